@@ -1,0 +1,14 @@
+# The behaviour language (XML -> AST -> checks -> flat table -> binary file) and, later, the engine.
+# Pure and deterministic: no threads, no clocks, no I/O on the engine's step.
+add_library(archangel_behaviours
+  src/parse.cpp
+  src/check.cpp
+  src/compile.cpp
+  src/table.cpp
+  src/table_io.cpp
+  src/dump.cpp)
+add_library(archangel::behaviours ALIAS archangel_behaviours)
+target_include_directories(archangel_behaviours PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(archangel_behaviours
+  PUBLIC archangel::config archangel::messages
+  PRIVATE nlohmann_json::nlohmann_json archangel_warnings)

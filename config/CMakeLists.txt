@@ -1,0 +1,9 @@
+# The XML reading layer (expat, located nodes, one diagnostics format) and the system configuration.
+add_library(archangel_config
+  src/diagnostics.cpp
+  src/xml.cpp)
+add_library(archangel::config ALIAS archangel_config)
+target_include_directories(archangel_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(archangel_config
+  PUBLIC archangel::messages
+  PRIVATE EXPAT::EXPAT nlohmann_json::nlohmann_json archangel_warnings)

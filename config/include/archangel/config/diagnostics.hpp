@@ -1,0 +1,83 @@
+#pragma once
+// One diagnostics format for every input the project reads (behaviour XML, configuration XML,
+// table files): `file:line:col: error|warning|note: message [code]`, or JSON on request.
+//
+// Two kinds of failure are kept apart (STYLE 3): a Diagnostic says "your file is wrong" and
+// always carries where and what was expected; a bug in our own code is an exception or an assert.
+#include <cstdint>
+#include <iosfwd>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace archangel::config {
+
+// A place in a source file. `file` indexes Diagnostics::file_name(); line and column are 1-based,
+// column counts Unicode code points (0 means "the whole file" / "the whole line").
+struct Location {
+  std::uint32_t file = 0;
+  std::uint32_t line = 0;
+  std::uint32_t column = 0;
+  friend bool operator==(const Location&, const Location&) = default;
+};
+
+enum class Severity : std::uint8_t { note, warning, error };
+[[nodiscard]] std::string_view to_string(Severity s) noexcept;
+
+struct Diagnostic {
+  Severity severity = Severity::error;
+  std::string file;
+  std::uint32_t line = 0;
+  std::uint32_t column = 0;
+  std::string code;     // stable short identifier, e.g. "unknown-element"
+  std::string message;  // says what is wrong and what was expected
+};
+
+// Collects diagnostics for a run. Not thread-safe; used by the offline tools and at start-up only.
+class Diagnostics {
+ public:
+  Diagnostics();
+
+  // Registers a source file name and returns its id for Location::file.
+  std::uint32_t add_file(std::string name);
+  [[nodiscard]] const std::string& file_name(std::uint32_t id) const;
+  [[nodiscard]] std::size_t file_count() const noexcept { return files_.size(); }
+
+  void report(Severity severity, Location where, std::string_view code, std::string message);
+  void error(Location where, std::string_view code, std::string message) {
+    report(Severity::error, where, code, std::move(message));
+  }
+  void warning(Location where, std::string_view code, std::string message) {
+    report(Severity::warning, where, code, std::move(message));
+  }
+  void note(Location where, std::string_view code, std::string message) {
+    report(Severity::note, where, code, std::move(message));
+  }
+
+  [[nodiscard]] std::size_t errors() const noexcept { return errors_; }
+  [[nodiscard]] std::size_t warnings() const noexcept { return warnings_; }
+  [[nodiscard]] bool has_errors() const noexcept { return errors_ != 0; }
+
+  // Diagnostics in a stable order: by file (registration order), line, column, then emission.
+  [[nodiscard]] std::vector<Diagnostic> sorted() const;
+  [[nodiscard]] const std::vector<Diagnostic>& unsorted() const noexcept { return items_; }
+
+ private:
+  struct Entry {
+    std::uint32_t file;
+    std::uint32_t seq;
+  };
+  std::vector<std::string> files_;
+  std::vector<std::size_t> per_file_errors_;
+  std::vector<Diagnostic> items_;
+  std::vector<Entry> keys_;
+  std::size_t errors_ = 0;
+  std::size_t warnings_ = 0;
+};
+
+enum class DiagnosticFormat : std::uint8_t { gcc, json };
+
+[[nodiscard]] std::string format_gcc(const Diagnostic& d);
+void write_diagnostics(std::ostream& out, const Diagnostics& diags, DiagnosticFormat format);
+
+}  // namespace archangel::config

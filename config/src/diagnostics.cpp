@@ -1,0 +1,109 @@
+#include "archangel/config/diagnostics.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <ostream>
+
+#include <archangel/shm/capacities.hpp>
+#include <nlohmann/json.hpp>
+
+namespace archangel::config {
+
+std::string_view to_string(Severity s) noexcept {
+  switch (s) {
+    case Severity::note: return "note";
+    case Severity::warning: return "warning";
+    case Severity::error: return "error";
+  }
+  return "error";
+}
+
+Diagnostics::Diagnostics() {
+  // File id 0 is "no file" (command-line problems, whole-run notes).
+  files_.emplace_back("<command line>");
+  per_file_errors_.push_back(0);
+}
+
+std::uint32_t Diagnostics::add_file(std::string name) {
+  files_.push_back(std::move(name));
+  per_file_errors_.push_back(0);
+  return static_cast<std::uint32_t>(files_.size() - 1);
+}
+
+const std::string& Diagnostics::file_name(std::uint32_t id) const {
+  return files_.at(id);
+}
+
+void Diagnostics::report(Severity severity, Location where, std::string_view code, std::string message) {
+  const std::uint32_t file = where.file < files_.size() ? where.file : 0;
+  if (severity == Severity::error) {
+    ++errors_;
+    // A binary or hostile file must not flood the terminal: cap errors per file, say so once.
+    auto& n = per_file_errors_[file];
+    ++n;
+    if (n > capacity::kDiagnosticsPerFile) {
+      if (n == capacity::kDiagnosticsPerFile + 1) {
+        items_.push_back({Severity::note, files_[file], where.line, where.column, "too-many-errors",
+                          "too many errors in this file; the rest are not shown"});
+        keys_.push_back({file, static_cast<std::uint32_t>(keys_.size())});
+      }
+      return;
+    }
+  } else if (severity == Severity::warning) {
+    ++warnings_;
+  }
+  items_.push_back({severity, files_[file], where.line, where.column, std::string(code), std::move(message)});
+  keys_.push_back({file, static_cast<std::uint32_t>(keys_.size())});
+}
+
+std::vector<Diagnostic> Diagnostics::sorted() const {
+  std::vector<std::size_t> order(items_.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const auto& da = items_[a];
+    const auto& db = items_[b];
+    if (keys_[a].file != keys_[b].file) return keys_[a].file < keys_[b].file;
+    if (da.line != db.line) return da.line < db.line;
+    if (da.column != db.column) return da.column < db.column;
+    return keys_[a].seq < keys_[b].seq;
+  });
+  std::vector<Diagnostic> out;
+  out.reserve(items_.size());
+  for (auto i : order) out.push_back(items_[i]);
+  return out;
+}
+
+std::string format_gcc(const Diagnostic& d) {
+  std::string s = d.file;
+  if (d.line != 0) {
+    s += ':' + std::to_string(d.line);
+    if (d.column != 0) s += ':' + std::to_string(d.column);
+  }
+  s += ": ";
+  s += to_string(d.severity);
+  s += ": ";
+  s += d.message;
+  if (!d.code.empty()) s += " [" + d.code + "]";
+  return s;
+}
+
+void write_diagnostics(std::ostream& out, const Diagnostics& diags, DiagnosticFormat format) {
+  const auto items = diags.sorted();
+  if (format == DiagnosticFormat::gcc) {
+    for (const auto& d : items) out << format_gcc(d) << '\n';
+    return;
+  }
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& d : items) {
+    list.push_back({{"file", d.file},
+                    {"line", d.line},
+                    {"column", d.column},
+                    {"severity", std::string(to_string(d.severity))},
+                    {"code", d.code},
+                    {"message", d.message}});
+  }
+  nlohmann::json doc = {{"errors", diags.errors()}, {"warnings", diags.warnings()}, {"diagnostics", list}};
+  out << doc.dump(2) << '\n';
+}
+
+}  // namespace archangel::config

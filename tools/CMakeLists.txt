@@ -1,0 +1,8 @@
+# The `archangel` command line: the only place that knows every module.
+find_package(CLI11 REQUIRED)
+add_executable(archangel
+  archangel/main.cpp
+  archangel/language.cpp)
+target_link_libraries(archangel PRIVATE
+  archangel::behaviours archangel::config CLI11::CLI11 nlohmann_json::nlohmann_json archangel_warnings)
+set_target_properties(archangel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,184 @@
+// `archangel check` and `archangel flatten`: the offline tools of behaviour authors.
+#include <CLI/CLI.hpp>
+
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <archangel/behaviours/check.hpp>
+#include <archangel/behaviours/compile.hpp>
+#include <archangel/behaviours/dump.hpp>
+#include <archangel/behaviours/parse.hpp>
+#include <archangel/behaviours/table_io.hpp>
+#include <archangel/config/xml.hpp>
+#include <nlohmann/json.hpp>
+
+#include "commands.hpp"
+
+namespace archangel::cli {
+
+namespace {
+
+using behaviours::CheckOptions;
+using behaviours::SetStats;
+using config::DiagnosticFormat;
+using config::Diagnostics;
+
+std::string path_text(const std::vector<std::string>& p) {
+  std::string s;
+  for (const auto& x : p) s += (s.empty() ? "" : " > ") + x;
+  return s;
+}
+
+void print_stats(std::ostream& out, const SetStats& s) {
+  out << "files " << s.files << ", behaviours " << s.behaviours << ", states " << s.states << ", conditions "
+      << s.conditions << ", tests " << s.tests << " (" << s.distinct_tests << " distinct), positions "
+      << s.distinct_positions << " distinct, actions " << s.actions << ", transitions " << s.transitions
+      << ", draw primitives " << s.draw_items << "\n";
+  out << "roots:";
+  for (const auto& r : s.roots) out << " " << r;
+  out << "\n";
+  out << "worst case per robot per cycle: " << s.worst.tests << " tests, " << s.worst.positions << " positions, "
+      << s.worst.actions << " actions, " << s.worst.candidates << " candidates (path " << path_text(s.worst.path)
+      << ")\n";
+}
+
+nlohmann::json stats_json(const SetStats& s) {
+  return {{"files", s.files},
+          {"behaviours", s.behaviours},
+          {"states", s.states},
+          {"conditions", s.conditions},
+          {"tests", s.tests},
+          {"distinct_tests", s.distinct_tests},
+          {"distinct_positions", s.distinct_positions},
+          {"actions", s.actions},
+          {"transitions", s.transitions},
+          {"draw_primitives", s.draw_items},
+          {"roots", s.roots},
+          {"worst_case",
+           {{"tests", s.worst.tests},
+            {"positions", s.worst.positions},
+            {"actions", s.worst.actions},
+            {"candidates", s.worst.candidates},
+            {"path", s.worst.path}}}};
+}
+
+struct CheckArgs {
+  std::vector<std::string> paths;
+  std::vector<std::string> roots;
+  bool werror = false;
+  bool stats = false;
+  DiagnosticFormat format = DiagnosticFormat::gcc;
+};
+
+int report(const Diagnostics& diags, const CheckArgs& a, const SetStats* stats) {
+  if (a.format == DiagnosticFormat::json) {
+    std::ostringstream s;
+    config::write_diagnostics(s, diags, DiagnosticFormat::json);
+    auto doc = nlohmann::json::parse(s.str());
+    if (stats != nullptr) doc["stats"] = stats_json(*stats);
+    std::cout << doc.dump(2) << "\n";
+  } else {
+    config::write_diagnostics(std::cerr, diags, DiagnosticFormat::gcc);
+    if (diags.errors() + diags.warnings() != 0) {
+      std::cerr << diags.errors() << " error(s), " << diags.warnings() << " warning(s)\n";
+    }
+    if (stats != nullptr) print_stats(std::cout, *stats);
+  }
+  if (diags.has_errors()) return kExitInput;
+  if (a.werror && diags.warnings() != 0) return kExitInput;
+  return kExitOk;
+}
+
+void add_common(CLI::App* cmd, CheckArgs& a) {
+  cmd->add_option("--root", a.roots,
+                  "behaviour a robot starts from (repeatable; default: every behaviour no list refers to)");
+  cmd->add_flag("--werror", a.werror, "treat warnings as errors (exit 1)");
+  const std::map<std::string, DiagnosticFormat> formats{{"gcc", DiagnosticFormat::gcc},
+                                                        {"json", DiagnosticFormat::json}};
+  cmd->add_option("--format", a.format, "diagnostics format: gcc (file:line:col: ..., on stderr) or json (stdout)")
+      ->transform(CLI::CheckedTransformer(formats, CLI::ignore_case));
+}
+
+}  // namespace
+
+void add_check(CLI::App& app, Runner& run) {
+  auto a = std::make_shared<CheckArgs>();
+  auto* cmd = app.add_subcommand("check", "check behaviour XML files and directories (all *.xml below)");
+  cmd->add_option("PATH", a->paths, "behaviour files or directories; together they form one set")->required();
+  add_common(cmd, *a);
+  cmd->add_flag("--stats", a->stats, "print the set's size and the bound on the work one cycle can do");
+  cmd->callback([a, &run] {
+    run = [a] {
+      Diagnostics diags;
+      const auto set = behaviours::load_behaviour_set(a->paths, diags);
+      CheckOptions options;
+      options.roots = a->roots;
+      const auto result = behaviours::check(set, diags, options);
+      return report(diags, *a, a->stats ? &result.stats : nullptr);
+    };
+  });
+}
+
+void add_flatten(CLI::App& app, Runner& run) {
+  struct Args : CheckArgs {
+    std::string output;
+    std::string dump;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand(
+      "flatten",
+      "flatten a behaviour set into a table file (-o), or print a readable dump (--dump) of a set or a table file");
+  cmd->add_option("PATH", a->paths, "behaviour files or directories, or one table file with --dump")->required();
+  cmd->add_option("-o,--output", a->output, "table file to write");
+  cmd->add_option("--dump", a->dump, "print the table as text (stable, diffable) or json")
+      ->check(CLI::IsMember({"text", "json"}));
+  add_common(cmd, *a);
+  cmd->callback([a, &run, cmd] {
+    if (a->output.empty() && a->dump.empty()) {
+      throw CLI::RequiredError("flatten needs -o FILE or --dump text|json");
+    }
+    (void)cmd;
+    run = [a] {
+      std::optional<behaviours::Table> table;
+      // One table file with --dump: load it (checked like any untrusted input) instead of compiling.
+      if (a->paths.size() == 1 && !a->dump.empty()) {
+        std::string why;
+        const auto head = config::read_file_head(a->paths[0], 16, why);
+        if (head && behaviours::looks_like_table({reinterpret_cast<const std::uint8_t*>(head->data()), head->size()})) {
+          table = behaviours::read_table_file(a->paths[0], why);
+          if (!table) {
+            std::cerr << why << "\n";
+            return kExitInput;
+          }
+        }
+      }
+      if (!table) {
+        Diagnostics diags;
+        const auto set = behaviours::load_behaviour_set(a->paths, diags);
+        CheckOptions options;
+        options.roots = a->roots;
+        table = behaviours::compile(set, diags, options);
+        CheckArgs quiet = *a;
+        quiet.stats = false;
+        const int status = report(diags, quiet, nullptr);
+        if (status != kExitOk || !table) return status == kExitOk ? kExitInput : status;
+      }
+      if (!a->output.empty()) {
+        std::string why;
+        if (!behaviours::write_table_file(a->output, *table, why)) {
+          std::cerr << why << "\n";
+          return kExitInput;
+        }
+      }
+      if (a->dump == "text") behaviours::dump_text(std::cout, *table);
+      if (a->dump == "json") std::cout << behaviours::dump_json(*table) << "\n";
+      return kExitOk;
+    };
+  });
+}
+
+}  // namespace archangel::cli

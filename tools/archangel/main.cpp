@@ -1,0 +1,43 @@
+// archangel: the command line of Archangel RT. The subcommands live in their own files; this file
+// only builds the parser and maps CLI11's outcomes to the documented exit codes.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+#include <iostream>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace archangel::cli;
+  CLI::App app{
+      "Archangel RT: real-time behaviour-based control for globally seen mobile robots.\n"
+      "Behaviours are XML (thesis appendix A); see docs/behaviour-language.md.",
+      "archangel"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "archangel 0.1.0");
+  app.footer("Exit status: 0 success, 1 the input has errors, 2 usage error.\n"
+             "Run 'archangel COMMAND --help' for one command's options.");
+  Runner run;
+  add_check(app, run);
+  add_flatten(app, run);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "archangel: " << e.what() << "\nRun 'archangel --help' for usage.\n";
+    return kExitUsage;
+  }
+  try {
+    return run ? run() : kExitUsage;
+  } catch (const std::exception& e) {
+    // Our code is wrong, not the user's input: say so plainly.
+    std::cerr << "archangel: internal error: " << e.what() << "\n";
+    return 70;  // EX_SOFTWARE
+  }
+}
