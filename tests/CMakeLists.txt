@@ -1,1 +1,40 @@
+# Tests mirror the source tree. Labels: unit (fast, in-process), integration (real binaries and
+# tools), stress (long or concurrent). Fuzz targets live in fuzz/ and build with the fuzz preset.
+if(ARCHANGEL_FUZZ)
+  add_subdirectory(fuzz)
+  return()
+endif()
 
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(archangel_test_support STATIC support/run_process.cpp)
+target_include_directories(archangel_test_support PUBLIC support)
+target_compile_definitions(archangel_test_support PUBLIC
+  ARCHANGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ARCHANGEL_CLI="$<TARGET_FILE:archangel>")
+target_link_libraries(archangel_test_support PUBLIC GTest::gtest GTest::gtest_main PRIVATE archangel_warnings)
+
+function(archangel_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE archangel_test_support archangel_warnings)
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+archangel_test(config_tests unit config/xml_test.cpp)
+target_link_libraries(config_tests PRIVATE archangel::config nlohmann_json::nlohmann_json)
+
+archangel_test(behaviours_tests unit
+  behaviours/language_test.cpp
+  behaviours/golden_test.cpp
+  behaviours/table_test.cpp
+  behaviours/library_test.cpp)
+target_link_libraries(behaviours_tests PRIVATE archangel::behaviours)
+
+archangel_test(cli_tests integration tools/cli_test.cpp)
+target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json)
+add_dependencies(cli_tests archangel)
+
+add_test(NAME library_validates_against_dtd_and_xsd
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/behaviours/validate_library.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(library_validates_against_dtd_and_xsd PROPERTIES LABELS integration)

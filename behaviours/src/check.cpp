@@ -1,6 +1,7 @@
 #include "archangel/behaviours/check.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <set>
@@ -18,6 +19,16 @@ namespace {
 std::string num(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+std::string range_text(double lo, double hi) {
+  char buf[64];
+  if (std::abs(hi - lo) < 1e-9) {
+    std::snprintf(buf, sizeof buf, "%.3g", lo);
+  } else {
+    std::snprintf(buf, sizeof buf, "%.3g..%.3g", lo, hi);
+  }
   return buf;
 }
 
@@ -334,6 +345,7 @@ class Checker {
 
   void transition_conditions(const Transition& t) {
     for (const auto& c : t.conditions) {
+      if (c.broken) continue;
       std::string why;
       if (!condition_can_hold(c, why)) {
         d_.warning(c.loc, "never-holds", "this condition can never hold: " + why);
@@ -373,10 +385,12 @@ class Checker {
     if (states.empty()) return;
     std::unordered_map<std::string, std::size_t> by_name;
     std::vector<std::string> state_names;
+    std::vector<bool> duplicate(states.size(), false);
     for (std::size_t k = 0; k < states.size(); ++k) {
-      by_name.emplace(states[k].name, k);
+      duplicate[k] = !by_name.emplace(states[k].name, k).second;
       state_names.push_back(states[k].name);
     }
+    bool unresolved = false;  // an error already reported: reachability would only cascade
     std::size_t initial = 0;
     if (x.execute.initial_state) {
       const auto it = by_name.find(*x.execute.initial_state);
@@ -384,6 +398,7 @@ class Checker {
         d_.error(x.execute.initial_loc, "unknown-state",
                  "initialState '" + *x.execute.initial_state + "' is not a state of '" + x.name + "'" +
                      suggestion(*x.execute.initial_state, state_names));
+        unresolved = true;
       } else {
         initial = it->second;
       }
@@ -393,9 +408,11 @@ class Checker {
       if (it != by_name.end()) return it->second;
       d_.error(t.target_loc, "unknown-state",
                "'" + t.target + "' is not a state of '" + x.name + "'" + suggestion(t.target, state_names));
+      unresolved = true;
       return std::nullopt;
     };
     std::vector<std::vector<std::size_t>> edges(states.size());
+    std::vector<bool> dead_end(states.size(), false);
     for (std::size_t k = 0; k < states.size(); ++k) {
       const State& s = states[k];
       bool can_leave = false;
@@ -434,12 +451,15 @@ class Checker {
           can_leave = can_leave || *to != k;
         }
       }
-      if (!can_leave && !end_state && s.next) {
-        d_.warning(s.name_loc, "dead-end-state",
-                   "state '" + s.name + "' of '" + x.name +
-                       "' can never be left: none of its transitions can fire (name the state itself in "
-                       "<next_state> to mark an end state)");
-      }
+      dead_end[k] = !can_leave && !end_state && s.next;
+    }
+    if (unresolved) return;
+    for (std::size_t k = 0; k < states.size(); ++k) {
+      if (!dead_end[k] || duplicate[k]) continue;
+      d_.warning(states[k].name_loc, "dead-end-state",
+                 "state '" + states[k].name + "' of '" + x.name +
+                     "' can never be left: none of its transitions can fire (name the state itself in "
+                     "<next_state> to mark an end state)");
     }
     std::vector<bool> seen(states.size(), false);
     std::vector<std::size_t> todo{initial};
@@ -451,7 +471,7 @@ class Checker {
       for (auto w : edges[v]) todo.push_back(w);
     }
     for (std::size_t k = 0; k < states.size(); ++k) {
-      if (!seen[k]) {
+      if (!seen[k] && !duplicate[k]) {
         d_.warning(states[k].name_loc, "unreachable-state",
                    "state '" + states[k].name + "' of '" + x.name + "' is unreachable from the initial state '" +
                        states[initial].name + "'");
@@ -462,6 +482,7 @@ class Checker {
   struct Range {
     double lo = 0;
     double hi = 0;
+    double lo_positive = 0;  // the least applicability above 0 it can have
     bool from_children = false;
     std::string never_why;
   };
@@ -484,10 +505,12 @@ class Checker {
             if (!any) {
               r.lo = range_[c].lo;
               r.hi = range_[c].hi;
+              r.lo_positive = range_[c].lo_positive;
               any = true;
             } else {
               r.lo = std::max(r.lo, range_[c].lo);
               r.hi = std::max(r.hi, range_[c].hi);
+              r.lo_positive = std::min(r.lo_positive, range_[c].lo_positive);
             }
           }
           if (!any || r.hi <= 0) r.never_why = "it takes the maximum of its children and none can be applicable";
@@ -503,6 +526,12 @@ class Checker {
       for (const auto& c : app.conditions) {
         std::string why;
         const double delta = condition_delta(c);
+        if (c.broken) {
+          // Already reported as an error; assume it can hold so nothing cascades from it.
+          up += std::max(delta, 0.0);
+          down += std::min(delta, 0.0);
+          continue;
+        }
         if (delta == 0) {
           d_.warning(c.loc, "no-effect",
                      "this condition changes nothing: expected <add> or <subtract> in one of its tests");
@@ -522,6 +551,16 @@ class Checker {
       }
       r.hi = std::clamp(base + up, 0.0, 1.0);
       r.lo = std::clamp(base + down, 0.0, 1.0);
+      double least_gain = base > 0 ? 0.0 : 2.0;
+      for (const auto& c : app.conditions) {
+        const double delta = condition_delta(c);
+        if (delta > 0 && !c.met) least_gain = std::min(least_gain, delta);
+      }
+      r.lo_positive = std::clamp(base + (least_gain > 1.5 ? 0.0 : least_gain) + down, 0.0, 1.0);
+      if (r.lo_positive <= 0) r.lo_positive = std::min(r.hi, 0.01);
+      const bool broken = std::any_of(app.conditions.begin(), app.conditions.end(),
+                                      [](const Condition& c) { return c.broken; });
+      if (broken && r.hi <= 0) r.hi = 1;  // unknown: do not warn on top of the error
       if (r.hi <= 0) {
         r.never_why = base == 0 && up == 0 ? "its base value is 0 and no condition that can hold adds to it"
                                            : "base value and additions never exceed 0";
@@ -530,7 +569,7 @@ class Checker {
     };
     for (std::uint32_t i = 0; i < n_; ++i) compute(i);
     for (std::uint32_t i = 0; i < n_; ++i) {
-      if (range_[i].hi > 0 || is_duplicate(i)) continue;
+      if (range_[i].hi > 0 || is_duplicate(i) || cyclic_[i]) continue;
       if (std::find(res.roots.begin(), res.roots.end(), i) != res.roots.end()) continue;  // a root always runs
       d_.warning(b(i).applicability.loc, "never-applicable",
                  "behaviour '" + b(i).name + "' can never be applicable: " + range_[i].never_why);
@@ -557,8 +596,9 @@ class Checker {
         if (s.count(Resolution::kNone) != 0) {
           d_.error(*use[i], "no-target-list",
                    "closestTarget needs a target list: expected <init><target_list src=\"World::videoObjects\"/></init> "
-                   "in '" + b(i).name + "' or in every behaviour whose <behaviour_list> leads to it from '" +
-                       b(root).name + "'");
+                   "in '" + b(i).name + "'" +
+                       (i == root ? std::string()
+                                  : " or in every behaviour whose <behaviour_list> leads to it from '" + b(root).name + "'"));
           reported[i] = true;
         } else if (s.size() > 1) {
           std::string owners;
@@ -644,9 +684,9 @@ class Checker {
           const Range& ru = range_[u];
           const Range& rv = range_[v];
           if (ru.hi <= 0 || rv.hi <= 0) continue;
-          const double lo_u = A * std::max(ru.lo, 1e-9) + B * b(u).reward.value_or(0.0);
+          const double lo_u = A * ru.lo_positive + B * b(u).reward.value_or(0.0);
           const double hi_u = A * ru.hi + B * b(u).reward.value_or(0.0);
-          const double lo_v = A * std::max(rv.lo, 1e-9) + B * b(v).reward.value_or(0.0);
+          const double lo_v = A * rv.lo_positive + B * b(v).reward.value_or(0.0);
           const double hi_v = A * rv.hi + B * b(v).reward.value_or(0.0);
           const bool overlap = lo_u <= hi_v + opt_.hysteresis && lo_v <= hi_u + opt_.hysteresis;
           if (!overlap || exclusive(u, v)) continue;
@@ -659,7 +699,7 @@ class Checker {
                      "'" + b(u).name + "' and '" + b(v).name + "' in '" + b(p).name +
                          "' can tie or oscillate: neither has minExecMicroSecs, both can be applicable at once, and "
                          "their activations overlap within the hysteresis (" +
-                         num(lo_u) + ".." + num(hi_u) + " vs " + num(lo_v) + ".." + num(hi_v) +
+                         range_text(lo_u, hi_u) + " vs " + range_text(lo_v, hi_v) +
                          "); give one a minExecMicroSecs or make their applicability exclusive");
         }
       }

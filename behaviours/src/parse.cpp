@@ -475,6 +475,7 @@ class Parser {
   Condition condition(const XmlElement& e) {
     Condition cond;
     cond.loc = e.loc;
+    const std::size_t errors_before = diags_.errors();
     AttributeReader attrs(e, diags_);
     cond.met = attrs.boolean("met", false).value_or(false);
     attrs.finish();
@@ -487,6 +488,7 @@ class Parser {
       if (auto t = test(c)) cond.tests.push_back(std::move(*t));
     }
     seq.finish();
+    cond.broken = diags_.errors() != errors_before;
     return cond;
   }
 

@@ -192,13 +192,21 @@ void sections(TableRef& t, F&& f) {
 }
 constexpr std::uint32_t kSectionCount = 14;
 
+// CRC of the whole file with the CRC field read as zero: covers the header and the payload.
+std::uint32_t file_crc(std::span<const std::uint8_t> bytes) {
+  constexpr std::array<std::uint8_t, 4> zero{};
+  std::uint32_t c = crc32(bytes.first(32));
+  c = crc32(zero, c);
+  return crc32(bytes.subspan(36), c);
+}
+
 void put_u32(std::vector<std::uint8_t>& out, std::size_t at, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) out[at + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(v >> (8 * i));
 }
 
 }  // namespace
 
-std::uint32_t crc32(std::span<const std::uint8_t> bytes) noexcept {
+std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t previous) noexcept {
   static const auto table = [] {
     std::array<std::uint32_t, 256> t{};
     for (std::uint32_t i = 0; i < 256; ++i) {
@@ -208,7 +216,7 @@ std::uint32_t crc32(std::span<const std::uint8_t> bytes) noexcept {
     }
     return t;
   }();
-  std::uint32_t c = 0xFFFFFFFFu;
+  std::uint32_t c = previous ^ 0xFFFFFFFFu;
   for (const auto b : bytes) c = table[(c ^ b) & 0xFFu] ^ (c >> 8);
   return c ^ 0xFFFFFFFFu;
 }
@@ -237,7 +245,7 @@ std::vector<std::uint8_t> serialize(const Table& table) {
   });
   const std::uint64_t payload = out.size() - payload_start;
   for (int i = 0; i < 8; ++i) out[24 + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(payload >> (8 * i));
-  put_u32(out, 32, crc32({out.data() + payload_start, out.size() - payload_start}));
+  put_u32(out, 32, file_crc(out));
   return out;
 }
 
@@ -292,7 +300,7 @@ std::optional<Table> deserialize(std::span<const std::uint8_t> bytes, std::strin
     return std::nullopt;
   }
   const auto body = bytes.subspan(kTableHeaderBytes);
-  if (const auto actual = crc32(body); actual != crc) {
+  if (const auto actual = file_crc(bytes); actual != crc) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "corrupt table file: CRC-32 is %08X, header says %08X", actual, crc);
     error = buf;

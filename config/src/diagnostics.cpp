@@ -45,7 +45,7 @@ void Diagnostics::report(Severity severity, Location where, std::string_view cod
       if (n == capacity::kDiagnosticsPerFile + 1) {
         items_.push_back({Severity::note, files_[file], where.line, where.column, "too-many-errors",
                           "too many errors in this file; the rest are not shown"});
-        keys_.push_back({file, static_cast<std::uint32_t>(keys_.size())});
+        keys_.push_back({file, where.line, where.column, static_cast<std::uint32_t>(keys_.size())});
       }
       return;
     }
@@ -53,19 +53,26 @@ void Diagnostics::report(Severity severity, Location where, std::string_view cod
     ++warnings_;
   }
   items_.push_back({severity, files_[file], where.line, where.column, std::string(code), std::move(message)});
-  keys_.push_back({file, static_cast<std::uint32_t>(keys_.size())});
+  // A note sorts with the diagnostic it explains.
+  Entry key{file, where.line, where.column, static_cast<std::uint32_t>(keys_.size())};
+  if (severity == Severity::note && !keys_.empty()) {
+    key.file = keys_.back().file;
+    key.line = keys_.back().line;
+    key.column = keys_.back().column;
+  }
+  keys_.push_back(key);
 }
 
 std::vector<Diagnostic> Diagnostics::sorted() const {
   std::vector<std::size_t> order(items_.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    const auto& da = items_[a];
-    const auto& db = items_[b];
-    if (keys_[a].file != keys_[b].file) return keys_[a].file < keys_[b].file;
-    if (da.line != db.line) return da.line < db.line;
-    if (da.column != db.column) return da.column < db.column;
-    return keys_[a].seq < keys_[b].seq;
+    const Entry& ka = keys_[a];
+    const Entry& kb = keys_[b];
+    if (ka.file != kb.file) return ka.file < kb.file;
+    if (ka.line != kb.line) return ka.line < kb.line;
+    if (ka.column != kb.column) return ka.column < kb.column;
+    return ka.seq < kb.seq;
   });
   std::vector<Diagnostic> out;
   out.reserve(items_.size());

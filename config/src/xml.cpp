@@ -273,6 +273,9 @@ std::string expat_message(const ParseContext& ctx, XML_Error code, std::size_t o
         const char c = ctx.text[offset];
         if (c == '<') return m + ": '<' must start a tag name, a comment or </closing-tag>";
         if (c == '&') return m + ": '&' must start &amp;, &lt;, &gt;, &quot;, &apos; or &#...;";
+        std::size_t back = offset;
+        while (back > 0 && is_xml_space(ctx.text[back - 1])) --back;
+        if (back > 0 && ctx.text[back - 1] == '=') return m + ": expected a quoted attribute value (\"...\" or '...')";
         m += ": unexpected character " + quote(std::string_view(&ctx.text[offset], 1));
       }
       return m;
@@ -370,7 +373,9 @@ std::optional<XmlDocument> parse_xml(std::string_view text, std::uint32_t file, 
   if (status != XML_STATUS_OK) {
     if (!ctx.aborted) {
       const XML_Error code = XML_GetErrorCode(parser.get());
-      const std::size_t offset = ctx.current_offset();
+      std::size_t offset = ctx.current_offset();
+      // expat points at the name of a bad closing tag; point at its '<'.
+      if (offset >= 2 && text.substr(offset - 2, 2) == "</") offset -= 2;
       diags.error(lines.locate(file, offset), "xml-malformed", expat_message(ctx, code, offset));
     }
     return std::nullopt;
@@ -540,7 +545,7 @@ std::optional<double> AttributeReader::number(std::string_view name, bool is_req
   }
   if (*v < range.min || *v > range.max) {
     char buf[160];
-    std::snprintf(buf, sizeof buf, " in [%g, %g]", range.min, range.max);
+    std::snprintf(buf, sizeof buf, " in [%.10g, %.10g]", range.min, range.max);
     diags_.error(a->value_loc, "out-of-range",
                  "'" + std::string(name) + "' of <" + element_.name + "> is " + a->value + ": expected " +
                      std::string(range.what) + buf);
@@ -622,7 +627,8 @@ void AttributeReader::finish() {
     }
     diags_.error(a.loc, "unknown-attribute",
                  "unknown attribute '" + a.name + "' on <" + element_.name + ">: " +
-                     (allowed.empty() ? std::string("expected no attributes") : "expected one of " + allowed));
+                     (allowed.empty() ? std::string("<" + element_.name + "> takes no attributes")
+                                      : "the attributes of <" + element_.name + "> are " + allowed));
   }
 }
 

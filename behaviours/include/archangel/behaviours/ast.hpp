@@ -72,6 +72,7 @@ struct Condition {
   Location loc;
   bool met = false;  // met="true": holds whatever its tests say
   std::vector<Test> tests;
+  bool broken = false;  // part of it had an error (already reported): no warnings about it
 };
 
 enum class TransitionKind : std::uint8_t { next_state, trigger_state, trigger_child };

@@ -7,7 +7,7 @@
 //   12     4     byte-order mark 0x01020304 (reads as 0x04030201 on a foreign-endian writer)
 //   16     8     source hash (FNV-1a 64 over the behaviour files, in set order)
 //   24     8     payload size in bytes
-//   32     4     CRC-32 (IEEE) of the payload
+//   32     4     CRC-32 (IEEE) of the whole file with these four bytes taken as zero
 //   36     4     section count
 //   40     ...   payload: sections in a fixed order, each
 //                  u32 tag (four ASCII letters), u32 element count, u32 element size (0: variable),
@@ -39,6 +39,7 @@ inline constexpr std::size_t kTableHeaderBytes = 40;
 [[nodiscard]] bool write_table_file(const std::string& path, const Table& table, std::string& error);
 [[nodiscard]] std::optional<Table> read_table_file(const std::string& path, std::string& error);
 
-[[nodiscard]] std::uint32_t crc32(std::span<const std::uint8_t> bytes) noexcept;
+// CRC-32 (IEEE 802.3); pass the previous result to continue over several pieces.
+[[nodiscard]] std::uint32_t crc32(std::span<const std::uint8_t> bytes, std::uint32_t previous = 0) noexcept;
 
 }  // namespace archangel::behaviours

@@ -50,6 +50,7 @@ class Diagnostics {
   void warning(Location where, std::string_view code, std::string message) {
     report(Severity::warning, where, code, std::move(message));
   }
+  // A note explains the diagnostic reported just before it and is listed right after it.
   void note(Location where, std::string_view code, std::string message) {
     report(Severity::note, where, code, std::move(message));
   }
@@ -65,6 +66,8 @@ class Diagnostics {
  private:
   struct Entry {
     std::uint32_t file;
+    std::uint32_t line;
+    std::uint32_t column;
     std::uint32_t seq;
   };
   std::vector<std::string> files_;

@@ -1,0 +1,16 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<behaviour name="b">
+  <applicability>
+    <condition>
+      <ball isFound="false" within="100">
+        <reference_position reference="World::self"/>
+        <add value="0.5"/>
+      </ball>
+    </condition>
+  </applicability>
+  <execute>
+    <goto>
+      <absolute_position x="100" y="100"/>
+    </goto>
+  </execute>
+</behaviour>

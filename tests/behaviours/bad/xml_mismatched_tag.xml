@@ -1,0 +1,5 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<behaviour name="b">
+  <applicability value="1">
+  </reward>
+</behaviour>

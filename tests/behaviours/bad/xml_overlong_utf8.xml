@@ -1,0 +1,6 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<behaviour name="b">
+  <!-- À¯ -->
+  <applicability value="1"/>
+  <execute/>
+</behaviour>

@@ -1,0 +1,301 @@
+// The behaviour language front end: parsing into the AST, the checker's rules, and the work bound.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include <archangel/behaviours/check.hpp>
+#include <archangel/behaviours/parse.hpp>
+
+#include "test_paths.hpp"
+
+namespace archangel::behaviours {
+namespace {
+
+struct Loaded {
+  config::Diagnostics diags;
+  BehaviourSet set;
+  CheckResult result;
+  std::vector<std::string> lines() const {
+    std::vector<std::string> out;
+    for (const auto& d : diags.sorted()) out.push_back(config::format_gcc(d));
+    return out;
+  }
+  std::string text() const {
+    std::string s;
+    for (const auto& l : lines()) s += l + "\n";
+    return s;
+  }
+};
+
+std::unique_ptr<Loaded> load(std::vector<SourceText> sources, CheckOptions options = {}) {
+  auto l = std::make_unique<Loaded>();
+  l->set = parse_behaviour_set(sources, l->diags);
+  l->result = check(l->set, l->diags, options);
+  return l;
+}
+
+std::unique_ptr<Loaded> load(const std::string& xml, CheckOptions options = {}) {
+  return load(std::vector<SourceText>{{"t.xml", xml}}, std::move(options));
+}
+
+const char* kKickForward = R"(<behaviour name="kickForward" minExecMicroSecs="150000">
+  <init/>
+  <reward value="1"/>
+  <applicability>
+    <condition>
+      <robot within="180">
+        <reference_position reference="World::ball"/>
+        <add value="0.2"/>
+      </robot>
+      <shot_on_goal checkFacingGoal="true" probability="high">
+        <add value="0.25"/>
+      </shot_on_goal>
+    </condition>
+  </applicability>
+  <execute initialState="kick" autoResetFSM="true">
+    <state name="kick" minExecMicroSecs="70000">
+      <kick type="forward"/>
+      <next_state name="backup">
+        <condition>
+          <ball isFound="false"/>
+        </condition>
+      </next_state>
+      <trigger_set>
+        <trigger_next_state targetName="backup">
+          <condition>
+            <ball>
+              <within_rect x="2710" y="435" width="30" height="650"/>
+            </ball>
+          </condition>
+        </trigger_next_state>
+      </trigger_set>
+    </state>
+    <state name="backup" minExecMicroSecs="70000">
+      <kick type="reverse"/>
+      <next_state name="kick">
+        <condition met="1"/>
+      </next_state>
+    </state>
+  </execute>
+</behaviour>)";
+
+TEST(Parse, ThesisFigure424IntoTheAst) {
+  const auto l = load(kKickForward);
+  EXPECT_EQ(l->text(), "");
+  ASSERT_EQ(l->set.behaviours.size(), 1u);
+  const Behaviour& b = l->set.behaviours[0];
+  EXPECT_EQ(b.name, "kickForward");
+  EXPECT_EQ(b.min_exec_us, 150000u);
+  EXPECT_EQ(b.reward, 1.0);
+  ASSERT_EQ(b.applicability.conditions.size(), 1u);
+  const auto& c = b.applicability.conditions[0];
+  ASSERT_EQ(c.tests.size(), 2u);
+  EXPECT_EQ(c.tests[0].subject, TestSubject::robot);
+  EXPECT_EQ(c.tests[0].within, 180.0);
+  EXPECT_EQ(c.tests[0].position->reference, Reference::ball);
+  EXPECT_DOUBLE_EQ(c.tests[0].delta, 0.2);
+  EXPECT_EQ(c.tests[1].subject, TestSubject::shot_on_goal);
+  EXPECT_TRUE(c.tests[1].facing_goal);
+  EXPECT_EQ(c.tests[1].probability.level, ProbabilityLevel::high);
+  EXPECT_TRUE(b.execute.auto_reset);
+  ASSERT_EQ(b.execute.states.size(), 2u);
+  const State& kick = b.execute.states[0];
+  EXPECT_EQ(kick.min_exec_us, 70000u);
+  EXPECT_EQ(kick.actions[0].kick, KickType::forward);
+  EXPECT_EQ(kick.next->target, "backup");
+  EXPECT_EQ(kick.next->conditions[0].tests[0].is_found, false);
+  ASSERT_EQ(kick.triggers.size(), 1u);
+  EXPECT_EQ(kick.triggers[0].conditions[0].tests[0].rect->width, 30.0);
+  EXPECT_TRUE(b.execute.states[1].next->conditions[0].met);
+}
+
+TEST(Parse, GotoTakesControlCommandBeforeOrAfterThePosition) {
+  const auto l = load(R"(<behaviours>
+  <behaviour name="a"><applicability value="1"/><execute>
+    <goto><control_command avoidBall="on"/><absolute_position x="1" y="2" orientation="90"/></goto>
+  </execute></behaviour>
+  <behaviour name="b"><applicability value="1"/><execute>
+    <goto within="40"><reference_position reference="World::ball"/><control_command avoidBall="0" maxSpeed="500"/></goto>
+  </execute></behaviour>
+</behaviours>)");
+  EXPECT_EQ(l->text(), "");
+  ASSERT_EQ(l->set.behaviours.size(), 2u);
+  const Action& a = l->set.behaviours[0].execute.actions[0];
+  EXPECT_EQ(a.control->avoid_ball, true);
+  EXPECT_EQ(a.target.orientation_deg, 90.0);
+  const Action& b = l->set.behaviours[1].execute.actions[0];
+  EXPECT_EQ(b.control->avoid_ball, false);
+  EXPECT_EQ(b.control->max_speed, 500.0);
+  EXPECT_EQ(b.within, 40.0);
+}
+
+TEST(Parse, DescriptiveAndNumericOffsetsAndProbabilities) {
+  const auto l = load(R"(<behaviour name="a"><applicability>
+  <condition>
+    <robot within="50"><relative_ref_focus_position offsetPos="farBehind" reference="World::ball" focusPoint="World::theirGoalCenter"/><add value="0.1"/></robot>
+    <robot within="50"><relative_abs_focus_position offsetPos="-120.5" reference="World::ball" focusPoint.x="2740" focusPoint.y="760"/></robot>
+    <shot_on_goal facingGoal="false" probability="0.35"/>
+  </condition></applicability><execute/></behaviour>)");
+  EXPECT_EQ(l->text(), "");
+  const auto& tests = l->set.behaviours[0].applicability.conditions[0].tests;
+  EXPECT_TRUE(tests[0].position->offset.is_level);
+  EXPECT_EQ(tests[0].position->offset.level, OffsetLevel::far_behind);
+  EXPECT_EQ(tests[0].position->focus_ref, Reference::their_goal_center);
+  EXPECT_FALSE(tests[1].position->offset.is_level);
+  EXPECT_EQ(tests[1].position->offset.mm, -120.5);
+  EXPECT_EQ(tests[1].position->focus_x, 2740.0);
+  EXPECT_FALSE(tests[2].probability.is_level);
+  EXPECT_EQ(tests[2].probability.value, 0.35);
+}
+
+TEST(Parse, NamesAreGlobalAcrossFiles) {
+  const auto l = load(std::vector<SourceText>{
+      {"root.xml", R"(<behaviour name="root"><behaviour_list><behaviour_ref name="leaf"/></behaviour_list>
+                      <applicability/><execute useBehaviourList="true"/></behaviour>)"},
+      {"leaf.xml", R"(<behaviour name="leaf"><applicability value="0.5"/><execute/></behaviour>)"}});
+  EXPECT_EQ(l->text(), "");
+  EXPECT_EQ(l->result.resolution.roots, (std::vector<std::uint32_t>{0}));
+  EXPECT_EQ(l->result.resolution.children[0], (std::vector<std::uint32_t>{1}));
+}
+
+TEST(Parse, LoadsDirectoriesSortedAndReportsMissingPaths) {
+  config::Diagnostics diags;
+  const std::vector<std::string> paths{test::library_dir() + "/goal_scoring", "/nonexistent/behaviours"};
+  const auto set = load_behaviour_set(paths, diags);
+  ASSERT_EQ(set.files.size(), 4u);
+  EXPECT_NE(set.files[0].path.find("goBackHome.xml"), std::string::npos);
+  EXPECT_NE(set.files[3].path.find("shooting.xml"), std::string::npos);
+  ASSERT_EQ(diags.errors(), 1u);
+  EXPECT_EQ(config::format_gcc(diags.sorted()[0]), "/nonexistent/behaviours: error: no such file or directory [io]");
+}
+
+TEST(Parse, SourceHashChangesWithContentAndOrder) {
+  config::Diagnostics d;
+  const std::string a = R"(<behaviour name="a"><applicability value="1"/><execute/></behaviour>)";
+  const std::string b = R"(<behaviour name="b"><applicability value="1"/><execute/></behaviour>)";
+  const auto ab = parse_behaviour_set(std::vector<SourceText>{{"a", a}, {"b", b}}, d);
+  const auto ab2 = parse_behaviour_set(std::vector<SourceText>{{"a", a}, {"b", b}}, d);
+  const auto ba = parse_behaviour_set(std::vector<SourceText>{{"b", b}, {"a", a}}, d);
+  const auto changed = parse_behaviour_set(std::vector<SourceText>{{"a", a + " "}, {"b", b}}, d);
+  EXPECT_EQ(ab.source_hash, ab2.source_hash);
+  EXPECT_NE(ab.source_hash, ba.source_hash);
+  EXPECT_NE(ab.source_hash, changed.source_hash);
+}
+
+// ---- checker -------------------------------------------------------------------------------
+
+TEST(Check, SharedChildUnderTwoRootsWithTheirOwnTargetListsIsFine) {
+  // Treasure Hunt change No. 2: the tank root reuses treasureHuntChase under its own list.
+  config::Diagnostics d;
+  const std::vector<std::string> paths{test::library_dir() + "/treasure_hunt"};
+  const auto set = load_behaviour_set(paths, d);
+  const auto r = check(set, d);
+  EXPECT_TRUE(r.ok);
+  EXPECT_EQ(d.errors() + d.warnings(), 0u);
+  EXPECT_EQ(r.stats.roots, (std::vector<std::string>{"treasureHunt", "treasureHuntTank"}));
+}
+
+TEST(Check, ClosestTargetUnderTwoListsWithinOneRootIsAmbiguous) {
+  const auto l = load(R"(<behaviours>
+  <behaviour name="root"><behaviour_list><behaviour_ref name="p1"/><behaviour_ref name="p2"/></behaviour_list>
+    <applicability/><execute useBehaviourList="true"/></behaviour>
+  <behaviour name="p1" minExecMicroSecs="1"><init><target_list src="World::videoObjects"/></init>
+    <behaviour_list><behaviour_ref name="chase"/></behaviour_list><applicability/><execute useBehaviourList="true"/></behaviour>
+  <behaviour name="p2" minExecMicroSecs="1"><init><target_list src="World::videoObjects" ofType="robot"/></init>
+    <behaviour_list><behaviour_ref name="chase"/></behaviour_list><applicability/><execute useBehaviourList="true"/></behaviour>
+  <behaviour name="chase"><applicability value="1"/><execute><goto><reference_position reference="closestTarget"/></goto></execute></behaviour>
+</behaviours>)");
+  EXPECT_FALSE(l->result.ok);
+  EXPECT_NE(l->text().find("t.xml:8:68: error: closestTarget in 'chase' is ambiguous: under root 'root' it is "
+                           "reached below different target lists ('p1', 'p2')"),
+            std::string::npos)
+      << l->text();
+}
+
+TEST(Check, ExplicitRootsWarnAboutBehavioursNotReachedFromThem) {
+  CheckOptions o;
+  o.roots = {"a"};
+  const auto l = load(R"(<behaviours>
+  <behaviour name="a"><applicability value="1"/><execute/></behaviour>
+  <behaviour name="stray"><applicability value="1"/><execute/></behaviour>
+</behaviours>)",
+                      o);
+  EXPECT_TRUE(l->result.ok);
+  EXPECT_EQ(l->text(), "t.xml:3:20: warning: behaviour 'stray' is never referenced from a root (a) [unreferenced-behaviour]\n");
+  CheckOptions unknown;
+  unknown.roots = {"b"};
+  const auto m = load(R"(<behaviour name="a"><applicability value="1"/><execute/></behaviour>)", unknown);
+  EXPECT_FALSE(m->result.ok);
+  EXPECT_EQ(m->lines()[0],
+            "<command line>: error: unknown root behaviour 'b': expected the name of a behaviour in the set; did you "
+            "mean 'a'? [unknown-behaviour]");
+}
+
+TEST(Check, ComplementaryApplicabilitiesDoNotWarnAboutOscillation) {
+  // treasureHuntChase (fartherThan 50) and a turn behaviour (within 50) without minimum times.
+  const auto l = load(R"(<behaviours>
+  <behaviour name="root"><init><target_list src="World::videoObjects"/></init>
+    <behaviour_list><behaviour_ref name="chase"/><behaviour_ref name="turn"/></behaviour_list>
+    <applicability value="1"/><execute useBehaviourList="true"/></behaviour>
+  <behaviour name="chase"><applicability><condition><robot fartherThan="50"><reference_position reference="closestTarget"/><add value="0.8"/></robot></condition></applicability><execute/></behaviour>
+  <behaviour name="turn"><applicability><condition><robot within="50"><reference_position reference="closestTarget"/><add value="0.8"/></robot></condition></applicability><execute/></behaviour>
+</behaviours>)");
+  EXPECT_EQ(l->text(), "");
+}
+
+TEST(Check, TriggerChildMustBeAListedChild) {
+  const auto l = load(R"(<behaviours>
+  <behaviour name="root"><behaviour_list><behaviour_ref name="kid"/></behaviour_list><applicability value="1"/>
+    <execute initialState="s"><state name="s"><next_state name="s"><condition met="true"/></next_state>
+      <trigger_set><trigger_child_behaviour targetName="kid"><condition met="true"/></trigger_child_behaviour></trigger_set>
+    </state></execute></behaviour>
+  <behaviour name="kid"><applicability value="1"/><execute/></behaviour>
+</behaviours>)");
+  EXPECT_EQ(l->text(), "");
+}
+
+TEST(Check, ApplicabilityFromChildrenTakesTheirMaximum) {
+  const auto l = load(R"(<behaviours>
+  <behaviour name="root"><behaviour_list><behaviour_ref name="mid"/></behaviour_list><applicability value="1"/><execute useBehaviourList="true"/></behaviour>
+  <behaviour name="mid"><behaviour_list><behaviour_ref name="z1"/><behaviour_ref name="z2"/></behaviour_list><applicability/><execute useBehaviourList="true"/></behaviour>
+  <behaviour name="z1" minExecMicroSecs="5"><applicability/><execute/></behaviour>
+  <behaviour name="z2" minExecMicroSecs="5"><applicability/><execute/></behaviour>
+</behaviours>)");
+  // Both leaves are never applicable, so neither is their parent.
+  const std::string t = l->text();
+  EXPECT_NE(t.find("behaviour 'mid' can never be applicable: it takes the maximum of its children and none"), std::string::npos) << t;
+  EXPECT_NE(t.find("behaviour 'z1' can never be applicable"), std::string::npos) << t;
+}
+
+TEST(Check, DeepTreesAreRefused) {
+  std::string xml = "<behaviours>\n";
+  for (int i = 0; i < 20; ++i) {
+    xml += "<behaviour name=\"b" + std::to_string(i) + "\">";
+    if (i < 19) xml += "<behaviour_list><behaviour_ref name=\"b" + std::to_string(i + 1) + "\"/></behaviour_list>";
+    xml += "<applicability value=\"1\"/><execute" + std::string(i < 19 ? " useBehaviourList=\"true\"" : "") +
+           "/></behaviour>\n";
+  }
+  xml += "</behaviours>\n";
+  const auto l = load(xml);
+  EXPECT_FALSE(l->result.ok);
+  EXPECT_NE(l->text().find("behaviour tree under 'b0' is 20 levels deep: expected at most 16"), std::string::npos)
+      << l->text();
+}
+
+TEST(Check, WorkBoundOfGoalScoring) {
+  config::Diagnostics d;
+  const std::vector<std::string> paths{test::library_dir() + "/goal_scoring"};
+  const auto r = check(load_behaviour_set(paths, d), d);
+  ASSERT_TRUE(r.ok);
+  // Candidates: the three children of shooting; the worst path runs moveBehindBallAndAim.
+  EXPECT_EQ(r.stats.worst.candidates, 3u);
+  EXPECT_EQ(r.stats.worst.path, (std::vector<std::string>{"shooting", "moveBehindBallAndAim"}));
+  EXPECT_EQ(r.stats.worst.tests, 8u);
+  EXPECT_EQ(r.stats.worst.positions, 2u);
+  EXPECT_EQ(r.stats.worst.actions, 1u);
+  EXPECT_EQ(r.stats.distinct_tests, 9u);
+}
+
+}  // namespace
+}  // namespace archangel::behaviours

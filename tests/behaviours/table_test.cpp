@@ -1,0 +1,206 @@
+// Flattening and the table file format: deduplication, round trip, and rejection of truncated,
+// corrupted, oversized and crafted files.
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+
+#include <archangel/behaviours/compile.hpp>
+#include <archangel/behaviours/dump.hpp>
+#include <archangel/behaviours/parse.hpp>
+#include <archangel/behaviours/table_io.hpp>
+
+#include "test_paths.hpp"
+
+namespace archangel::behaviours {
+namespace {
+
+Table compile_paths(const std::vector<std::string>& paths) {
+  config::Diagnostics d;
+  const auto set = load_behaviour_set(paths, d);
+  auto t = compile(set, d);
+  if (!t) throw std::runtime_error("library does not compile");
+  return *t;
+}
+
+Table library_table() { return compile_paths({test::library_dir()}); }
+
+std::string text_of(const Table& t) {
+  std::ostringstream s;
+  dump_text(s, t);
+  return s.str();
+}
+
+TEST(Compile, SharedPositionsAndTestsAreStoredOnce) {
+  config::Diagnostics d;
+  const std::vector<SourceText> src{{"t.xml", R"(<behaviour name="a"><applicability>
+    <condition><robot within="50"><absolute_position x="1" y="2"/><add value="0.5"/></robot></condition>
+    <condition><robot within="50"><absolute_position x="1" y="2"/><add value="0.25"/></robot>
+               <robot fartherThan="10"><absolute_position x="1" y="2"/></robot></condition>
+  </applicability><execute><goto><absolute_position x="1" y="2"/></goto></execute></behaviour>)"}};
+  const auto t = compile(parse_behaviour_set(src, d), d);
+  ASSERT_TRUE(t);
+  EXPECT_EQ(t->positions.size(), 1u);
+  EXPECT_EQ(t->tests.size(), 2u);  // within 50, fartherThan 10
+  ASSERT_EQ(t->conditions.size(), 2u);
+  EXPECT_FLOAT_EQ(t->conditions[0].delta, 0.5f);
+  EXPECT_FLOAT_EQ(t->conditions[1].delta, 0.25f);
+  EXPECT_EQ(t->condition_tests[t->conditions[0].tests.first], t->condition_tests[t->conditions[1].tests.first]);
+  EXPECT_EQ(t->actions[0].position, 0u);
+}
+
+TEST(Compile, StatesTransitionsAndFlagsOfKickForward) {
+  const Table t = compile_paths({test::library_dir() + "/goal_scoring"});
+  const auto b = t.find_behaviour("kickForward");
+  ASSERT_NE(b, kNoIndex);
+  const FlatBehaviour& kf = t.behaviours[b];
+  EXPECT_EQ(kf.min_exec_ns, 150'000'000u);
+  EXPECT_NE(kf.flags & flag::kAutoReset, 0);
+  ASSERT_EQ(kf.states.count, 2u);
+  const FlatState& kick = t.states[kf.initial_state];
+  EXPECT_EQ(t.name(kick.name), "kick");
+  EXPECT_EQ(kick.min_exec_ns, 70'000'000u);
+  EXPECT_EQ(kick.triggers.count, 1u);
+  EXPECT_EQ(t.state_name(t.transitions[kick.next].target), "backup");
+  EXPECT_EQ(t.actions[kick.actions.first].kick, KickType::forward);
+  const auto root = t.find_behaviour("shooting");
+  EXPECT_NE(t.behaviours[root].flags & flag::kFromChildren, 0);
+  EXPECT_EQ(t.roots, (std::vector<std::uint32_t>{root}));
+}
+
+TEST(TableFile, RoundTripPreservesEverything) {
+  const Table t = library_table();
+  const auto bytes = serialize(t);
+  std::string why;
+  const auto back = deserialize(bytes, why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_EQ(*back, t);
+  EXPECT_EQ(text_of(*back), text_of(t));
+  EXPECT_EQ(dump_json(*back), dump_json(t));
+  // Serialization is deterministic.
+  EXPECT_EQ(serialize(*back), bytes);
+}
+
+TEST(TableFile, EveryTruncationIsRejected) {
+  const auto bytes = serialize(library_table());
+  for (std::size_t n = 0; n < bytes.size(); ++n) {
+    std::string why;
+    EXPECT_FALSE(deserialize({bytes.data(), n}, why)) << "accepted a table cut at " << n;
+    EXPECT_FALSE(why.empty());
+  }
+}
+
+TEST(TableFile, EveryBitFlipIsRejected) {
+  const auto good = serialize(library_table());
+  for (std::size_t i = 0; i < good.size(); ++i) {
+    auto bytes = good;
+    bytes[i] ^= static_cast<std::uint8_t>(1u << (i % 8));
+    std::string why;
+    EXPECT_FALSE(deserialize(bytes, why)) << "accepted a flip in byte " << i;
+  }
+}
+
+TEST(TableFile, OversizedAndForeignFilesAreRejectedWithTheReason) {
+  const auto good = serialize(library_table());
+  std::string why;
+  auto longer = good;
+  longer.push_back(0);
+  EXPECT_FALSE(deserialize(longer, why));
+  EXPECT_NE(why.find("1 bytes after its declared end"), std::string::npos) << why;
+
+  auto wrong_magic = good;
+  wrong_magic[0] = 'X';
+  EXPECT_FALSE(deserialize(wrong_magic, why));
+  EXPECT_NE(why.find("bad magic"), std::string::npos) << why;
+
+  auto version = good;
+  version[8] = 9;
+  EXPECT_FALSE(deserialize(version, why));
+  EXPECT_NE(why.find("version 9 is not supported"), std::string::npos) << why;
+
+  auto big_endian = good;
+  std::swap(big_endian[12], big_endian[15]);
+  std::swap(big_endian[13], big_endian[14]);
+  EXPECT_FALSE(deserialize(big_endian, why));
+  EXPECT_NE(why.find("foreign byte order"), std::string::npos) << why;
+
+  auto huge = good;
+  huge[31] = 0x7F;  // payload size near 2^63
+  EXPECT_FALSE(deserialize(huge, why));
+  EXPECT_NE(why.find("truncated"), std::string::npos) << why;
+}
+
+// serialize() writes a correct CRC, so a table edited in memory gives a file whose only fault is
+// the edited index: the loader's bounds checks, not the CRC, must catch it.
+std::vector<std::uint8_t> with_fixed_crc(const Table& t) { return serialize(t); }
+
+TEST(TableFile, CraftedIndicesWithAValidCrcAreRejected) {
+  const Table good = library_table();
+  std::string why;
+  {
+    Table t = good;
+    t.children[0] = static_cast<std::uint32_t>(t.behaviours.size());
+    EXPECT_FALSE(deserialize(with_fixed_crc(t), why));
+    EXPECT_NE(why.find("child 0: behaviour index out of range"), std::string::npos) << why;
+  }
+  {
+    Table t = good;
+    t.tests[0].position = 1'000'000;
+    EXPECT_FALSE(deserialize(with_fixed_crc(t), why));
+    EXPECT_NE(why.find("test 0: position index out of range"), std::string::npos) << why;
+  }
+  {
+    Table t = good;
+    t.behaviours[0].conditions = {static_cast<std::uint32_t>(t.conditions.size()), 2};
+    EXPECT_FALSE(deserialize(with_fixed_crc(t), why));
+    EXPECT_NE(why.find("span out of range"), std::string::npos) << why;
+  }
+  {
+    Table t = good;
+    // A cycle: the first root lists itself.
+    const auto r = t.roots[0];
+    t.behaviours[r].children = {0, 1};
+    t.children[0] = r;
+    EXPECT_FALSE(deserialize(with_fixed_crc(t), why));
+    EXPECT_FALSE(why.empty());
+  }
+  {
+    Table t = good;
+    t.positions[0].reference = static_cast<Reference>(200);
+    EXPECT_FALSE(deserialize(with_fixed_crc(t), why));
+    EXPECT_NE(why.find("enumerated value out of range"), std::string::npos) << why;
+  }
+  {
+    Table t = good;
+    t.tests[0].within = std::numeric_limits<float>::quiet_NaN();
+    EXPECT_FALSE(deserialize(with_fixed_crc(t), why));
+    EXPECT_NE(why.find("not finite"), std::string::npos) << why;
+  }
+  {
+    Table t = good;
+    const auto s = t.behaviours[t.find_behaviour("kickForward")].states.first;
+    t.transitions[t.states[s].next].target = static_cast<std::uint32_t>(t.states.size() - 1);  // another behaviour's
+    EXPECT_FALSE(deserialize(with_fixed_crc(t), why));
+    EXPECT_NE(why.find("does not name a state of the same behaviour"), std::string::npos) << why;
+  }
+}
+
+TEST(TableFile, WritesAtomicallyAndReadsBack) {
+  const Table t = library_table();
+  const std::string path = ::testing::TempDir() + "/library.atbl";
+  std::string why;
+  ASSERT_TRUE(write_table_file(path, t, why)) << why;
+  const auto back = read_table_file(path, why);
+  ASSERT_TRUE(back) << why;
+  EXPECT_EQ(*back, t);
+  EXPECT_FALSE(read_table_file(path + ".missing", why));
+  EXPECT_NE(why.find("cannot open"), std::string::npos);
+}
+
+TEST(Crc32, MatchesTheStandardCheckValue) {
+  const std::string s = "123456789";
+  EXPECT_EQ(crc32({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}), 0xCBF43926u);
+}
+
+}  // namespace
+}  // namespace archangel::behaviours

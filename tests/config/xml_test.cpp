@@ -1,0 +1,238 @@
+// The XML reading layer: locations, limits, refusal of entities and DTDs, encoding checks, strict
+// value parsing and the diagnostics sink.
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <string>
+
+#include <archangel/config/diagnostics.hpp>
+#include <archangel/config/xml.hpp>
+#include <nlohmann/json.hpp>
+
+namespace archangel::config {
+namespace {
+
+struct Parsed {
+  Diagnostics diags;
+  std::optional<XmlDocument> doc;
+};
+
+std::unique_ptr<Parsed> parse(const std::string& text, const XmlLimits& limits = XmlLimits::defaults()) {
+  auto p = std::make_unique<Parsed>();
+  const auto file = p->diags.add_file("t.xml");
+  p->doc = parse_xml(text, file, p->diags, limits);
+  return p;
+}
+
+std::string first_error(const Parsed& p) {
+  const auto all = p.diags.sorted();
+  return all.empty() ? std::string() : format_gcc(all.front());
+}
+
+TEST(XmlReader, ElementsAndAttributesCarryLineAndColumn) {
+  const auto p = parse("<a>\n  <b  x=\"1\"\n     yy='2'/>\n</a>\n");
+  ASSERT_TRUE(p->doc);
+  const auto& root = p->doc->root();
+  EXPECT_EQ(root.name, "a");
+  EXPECT_EQ(root.loc, (Location{1, 1, 1}));
+  ASSERT_EQ(root.children.size(), 1u);
+  const auto& b = p->doc->child(root, 0);
+  EXPECT_EQ(b.loc, (Location{1, 2, 3}));
+  ASSERT_EQ(b.attributes.size(), 2u);
+  EXPECT_EQ(b.attributes[0].loc, (Location{1, 2, 7}));
+  EXPECT_EQ(b.attributes[0].value_loc, (Location{1, 2, 10}));
+  EXPECT_EQ(b.attributes[1].name, "yy");
+  EXPECT_EQ(b.attributes[1].loc, (Location{1, 3, 6}));
+  EXPECT_EQ(b.attributes[1].value_loc, (Location{1, 3, 10}));
+  EXPECT_EQ(b.parent, 0u);
+}
+
+TEST(XmlReader, ColumnsCountCodePointsNotBytes) {
+  // "é" is two bytes; the element after it is at column 6, not 7.
+  const auto p = parse("<a>é  <b/></a>");
+  ASSERT_TRUE(p->doc);
+  EXPECT_EQ(p->doc->child(p->doc->root(), 0).loc.column, 7u);
+  const auto q = parse("<a>éé<b/></a>");
+  ASSERT_TRUE(q->doc);
+  EXPECT_EQ(q->doc->child(q->doc->root(), 0).loc.column, 6u);
+}
+
+TEST(XmlReader, TextIsCollectedWithItsLocation) {
+  const auto p = parse("<a>\n   hello <![CDATA[world]]>\n</a>");
+  ASSERT_TRUE(p->doc);
+  EXPECT_EQ(p->doc->root().text, "hello world");
+  EXPECT_EQ(p->doc->root().text_loc, (Location{1, 2, 4}));
+}
+
+TEST(XmlReader, PredefinedEntitiesAndCharacterReferencesAreExpanded) {
+  const auto p = parse("<a v=\"&lt;&amp;&#65;&#x42;\"/>");
+  ASSERT_TRUE(p->doc);
+  EXPECT_EQ(p->doc->root().attributes[0].value, "<&AB");
+}
+
+TEST(XmlReader, AcceptsByteOrderMarkCommentsAndExternalDoctypeWithoutLoadingIt) {
+  const auto p = parse("\xEF\xBB\xBF<?xml version=\"1.0\"?>\n<!DOCTYPE a SYSTEM \"/nonexistent/x.dtd\">\n<!-- c -->\n<a/>");
+  ASSERT_TRUE(p->doc) << first_error(*p);
+  EXPECT_EQ(p->diags.errors(), 0u);
+}
+
+TEST(XmlReader, RefusesInternalSubsetAndEveryEntityDeclaration) {
+  const auto p = parse("<!DOCTYPE a [<!ENTITY x \"y\">]>\n<a>&x;</a>");
+  EXPECT_FALSE(p->doc);
+  EXPECT_NE(first_error(*p).find("internal DTD subset"), std::string::npos) << first_error(*p);
+}
+
+TEST(XmlReader, RefusesUndeclaredEntityEvenWithExternalDoctype) {
+  const auto p = parse("<!DOCTYPE a SYSTEM \"x.dtd\">\n<a>\n  &boom;</a>");
+  EXPECT_FALSE(p->doc);
+  EXPECT_EQ(first_error(*p).substr(0, 10), "t.xml:3:3:") << first_error(*p);
+}
+
+TEST(XmlReader, DepthLimitIsExact) {
+  XmlLimits limits = XmlLimits::defaults();
+  limits.max_depth = 4;
+  EXPECT_TRUE(parse("<a><b><c><d/></c></b></a>", limits)->doc);
+  const auto p = parse("<a><b><c><d><e/></d></c></b></a>", limits);
+  EXPECT_FALSE(p->doc);
+  EXPECT_NE(first_error(*p).find("t.xml:1:13: error: elements nested deeper than 4"), std::string::npos)
+      << first_error(*p);
+}
+
+TEST(XmlReader, ElementAttributeAndSizeLimits) {
+  XmlLimits limits = XmlLimits::defaults();
+  limits.max_elements = 3;
+  EXPECT_TRUE(parse("<a><b/><c/></a>", limits)->doc);
+  EXPECT_FALSE(parse("<a><b/><c/><d/></a>", limits)->doc);
+  limits = XmlLimits::defaults();
+  limits.max_attributes = 2;
+  EXPECT_TRUE(parse("<a x='1' y='2'/>", limits)->doc);
+  EXPECT_FALSE(parse("<a x='1' y='2' z='3'/>", limits)->doc);
+  limits = XmlLimits::defaults();
+  limits.max_bytes = 10;
+  const auto p = parse("<a>0123456789</a>", limits);
+  EXPECT_FALSE(p->doc);
+  EXPECT_NE(first_error(*p).find("expected at most 10"), std::string::npos);
+}
+
+TEST(XmlReader, LocatesInvalidUtf8AndControlBytes) {
+  EXPECT_EQ(first_error(*parse("<a>\n ok \xC3\x28</a>")).substr(0, 10), "t.xml:2:5:");
+  EXPECT_NE(first_error(*parse("<a>\x01</a>")).find("control byte 0x01"), std::string::npos);
+  EXPECT_NE(first_error(*parse("<a>\xED\xA0\x80</a>")).find("invalid UTF-8"), std::string::npos);  // surrogate
+  EXPECT_NE(first_error(*parse("<a>\xF0\x9F\x98</a>")).find("invalid UTF-8"), std::string::npos);  // truncated
+  EXPECT_TRUE(parse("<a>\xF0\x9F\x98\x80 \t</a>")->doc);                                           // emoji ok
+}
+
+TEST(XmlReader, EmptyAndMalformedInputSayWhatWasExpected) {
+  EXPECT_EQ(first_error(*parse("")),
+            "t.xml:1:1: error: empty file: expected an XML document with a root element [xml-empty]");
+  EXPECT_EQ(first_error(*parse("<a>\n<b>\n</a>")),
+            "t.xml:3:1: error: mismatched closing tag: expected </b> to close <b> from line 2 [xml-malformed]");
+  EXPECT_EQ(first_error(*parse("<a>\n<b>")),
+            "t.xml:2:4: error: unexpected end of file: expected </b> to close <b> from line 2 [xml-malformed]");
+}
+
+TEST(XmlReader, ReadsFilesAndReportsMissingOnes) {
+  Diagnostics diags;
+  EXPECT_FALSE(read_xml_file("/nonexistent/dir/file.xml", diags));
+  ASSERT_EQ(diags.errors(), 1u);
+  EXPECT_EQ(format_gcc(diags.sorted()[0]),
+            "/nonexistent/dir/file.xml: error: cannot open: No such file or directory [io]");
+}
+
+TEST(Values, NumbersParseWholeAndFinite) {
+  std::string why;
+  EXPECT_EQ(parse_number("1", why), 1.0);
+  EXPECT_EQ(parse_number("-2.5", why), -2.5);
+  EXPECT_EQ(parse_number("+3", why), 3.0);
+  EXPECT_EQ(parse_number("1e3", why), 1000.0);
+  EXPECT_EQ(parse_number(".5", why), 0.5);
+  for (const char* bad : {"", " 1", "1 ", "nan", "NaN", "inf", "-infinity", "0x10", "1e400", "1..2", "--1", "1e",
+                          "1,5", "five"}) {
+    EXPECT_FALSE(parse_number(bad, why)) << bad;
+  }
+  EXPECT_FALSE(parse_number("1e400", why));
+  EXPECT_EQ(why, "number out of range");
+}
+
+TEST(Values, UnsignedAndBooleans) {
+  std::string why;
+  EXPECT_EQ(parse_unsigned("5000000", why), 5000000u);
+  EXPECT_FALSE(parse_unsigned("-1", why));
+  EXPECT_FALSE(parse_unsigned("1.5", why));
+  EXPECT_FALSE(parse_unsigned("99999999999999999999999", why));
+  for (const char* t : {"true", "on", "1"}) EXPECT_EQ(parse_bool(t), true) << t;
+  for (const char* f : {"false", "off", "0"}) EXPECT_EQ(parse_bool(f), false) << f;
+  for (const char* x : {"yes", "True", "", "2"}) EXPECT_FALSE(parse_bool(x)) << x;
+}
+
+TEST(AttributeReader, ReportsMissingUnknownMalformedAndOutOfRange) {
+  const auto p = parse("<e a='1' b='x' c='7' d='maybe' zz='?'/>");
+  ASSERT_TRUE(p->doc);
+  Diagnostics& d = p->diags;
+  AttributeReader r(p->doc->root(), d);
+  EXPECT_EQ(r.number("a", true, {0, 10, "a thing"}), 1.0);
+  EXPECT_FALSE(r.number("b", true, {0, 10, "a thing"}));
+  EXPECT_FALSE(r.number("c", true, {0, 5, "a thing"}));
+  EXPECT_FALSE(r.boolean("d", false));
+  EXPECT_FALSE(r.required("missing"));
+  r.finish();
+  std::vector<std::string> lines;
+  for (const auto& x : d.sorted()) lines.push_back(format_gcc(x));
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[0], "t.xml:1:1: error: <e> needs the attribute 'missing' [missing-attribute]");
+  EXPECT_EQ(lines[1],
+            "t.xml:1:13: error: invalid number 'x' for 'b' of <e>: not a decimal number; expected a thing [bad-number]");
+  EXPECT_EQ(lines[2], "t.xml:1:19: error: 'c' of <e> is 7: expected a thing in [0, 5] [out-of-range]");
+  EXPECT_EQ(lines[3],
+            "t.xml:1:25: error: invalid value 'maybe' for attribute 'd' of <e>: expected true, false, on, off, 1 or 0 "
+            "[bad-enum]");
+  EXPECT_EQ(lines[4],
+            "t.xml:1:32: error: unknown attribute 'zz' on <e>: the attributes of <e> are a, b, c, d, missing "
+            "[unknown-attribute]");
+}
+
+TEST(Diagnostics, SortedByPlaceWithNotesAfterTheirError) {
+  Diagnostics d;
+  const auto f1 = d.add_file("one.xml");
+  const auto f2 = d.add_file("two.xml");
+  d.warning({f2, 1, 1}, "w", "late file");
+  d.error({f1, 9, 2}, "e", "second");
+  d.note({f1, 2, 1}, "n", "explains second");
+  d.error({f1, 3, 4}, "e", "first");
+  const auto all = d.sorted();
+  ASSERT_EQ(all.size(), 4u);
+  EXPECT_EQ(all[0].message, "first");
+  EXPECT_EQ(all[1].message, "second");
+  EXPECT_EQ(all[2].message, "explains second");
+  EXPECT_EQ(all[3].message, "late file");
+  EXPECT_EQ(d.errors(), 2u);
+  EXPECT_EQ(d.warnings(), 1u);
+}
+
+TEST(Diagnostics, CapsErrorsPerFileAndSaysSo) {
+  Diagnostics d;
+  const auto f = d.add_file("flood.xml");
+  for (int i = 0; i < 500; ++i) d.error({f, static_cast<std::uint32_t>(i + 1), 1}, "e", "x");
+  EXPECT_EQ(d.errors(), 500u);
+  const auto all = d.sorted();
+  EXPECT_EQ(all.size(), 101u);
+  EXPECT_EQ(all.back().code, "too-many-errors");
+}
+
+TEST(Diagnostics, JsonCarriesEveryField) {
+  Diagnostics d;
+  const auto f = d.add_file("a \"quoted\" name.xml");
+  d.error({f, 3, 7}, "bad-enum", "what");
+  std::ostringstream out;
+  write_diagnostics(out, d, DiagnosticFormat::json);
+  const auto j = nlohmann::json::parse(out.str());
+  EXPECT_EQ(j["errors"], 1);
+  EXPECT_EQ(j["diagnostics"][0]["file"], "a \"quoted\" name.xml");
+  EXPECT_EQ(j["diagnostics"][0]["line"], 3);
+  EXPECT_EQ(j["diagnostics"][0]["column"], 7);
+  EXPECT_EQ(j["diagnostics"][0]["severity"], "error");
+  EXPECT_EQ(j["diagnostics"][0]["code"], "bad-enum");
+}
+
+}  // namespace
+}  // namespace archangel::config

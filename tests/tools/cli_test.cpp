@@ -1,0 +1,136 @@
+// The `archangel` command line, run as a user runs it: exit codes, output formats, the bad-file
+// corpus, and the flatten round trip through a file.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "run_process.hpp"
+#include "test_paths.hpp"
+
+namespace archangel::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+ProcessResult cli(std::vector<std::string> args) {
+  args.insert(args.begin(), cli_path());
+  return run_process(args);
+}
+
+std::string lib(const std::string& sub = {}) { return sub.empty() ? library_dir() : library_dir() + "/" + sub; }
+
+TEST(Cli, HelpAndUsageErrors) {
+  const auto help = cli({"--help"});
+  EXPECT_EQ(help.status, 0);
+  EXPECT_NE(help.out.find("check"), std::string::npos);
+  EXPECT_NE(help.out.find("flatten"), std::string::npos);
+  const auto check_help = cli({"check", "--help"});
+  EXPECT_EQ(check_help.status, 0);
+  EXPECT_NE(check_help.out.find("--werror"), std::string::npos);
+  EXPECT_EQ(cli({}).status, 2);
+  EXPECT_EQ(cli({"check"}).status, 2);
+  EXPECT_EQ(cli({"check", "--format", "xml", lib()}).status, 2);
+  EXPECT_EQ(cli({"check", "--no-such-option", lib()}).status, 2);
+  EXPECT_EQ(cli({"frobnicate"}).status, 2);
+  EXPECT_EQ(cli({"flatten", lib()}).status, 2);  // needs -o or --dump
+}
+
+TEST(Cli, LibraryChecksCleanWithWerror) {
+  const auto r = cli({"check", "--werror", lib()});
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const auto s = cli({"check", "--stats", lib("goal_scoring")});
+  EXPECT_EQ(s.status, 0);
+  EXPECT_NE(s.out.find("worst case per robot per cycle: 8 tests, 2 positions, 1 actions, 3 candidates"),
+            std::string::npos)
+      << s.out;
+}
+
+TEST(Cli, JsonFormatIsMachineReadable) {
+  const std::string bad = source_dir() + "/tests/behaviours/bad/bad_enum.xml";
+  const auto r = cli({"check", "--format", "json", "--stats", bad});
+  EXPECT_EQ(r.status, 1);
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["errors"], 1);
+  EXPECT_EQ(j["diagnostics"][0]["line"], 5);
+  EXPECT_EQ(j["diagnostics"][0]["column"], 17);
+  EXPECT_EQ(j["diagnostics"][0]["code"], "bad-enum");
+  EXPECT_TRUE(j.contains("stats"));
+}
+
+TEST(Cli, MissingPathIsAnInputError) {
+  const auto r = cli({"check", "/nonexistent/file.xml"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("/nonexistent/file.xml: error: no such file or directory"), std::string::npos) << r.err;
+}
+
+// Each bad file: exit 1 (with --werror, so warning-only files count) and the first diagnostic is
+// on the golden file's first line and column.
+TEST(Cli, EveryBadFileFailsWithALocatedDiagnostic) {
+  const fs::path dir = source_dir() + "/tests/behaviours/bad";
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".xml") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  ASSERT_GE(files.size(), 30u);
+  for (const auto& f : files) {
+    const auto r = cli({"check", "--werror", f.string()});
+    EXPECT_EQ(r.status, 1) << f;
+    std::ifstream golden(dir / (f.stem().string() + ".expected"));
+    std::string first;
+    std::getline(golden, first);
+    // golden: "name.xml:L:C: ..."; the CLI prints the path it was given.
+    const std::string where = first.substr(0, first.find(": "));
+    const std::string expect = f.parent_path().string() + "/" + where;
+    EXPECT_EQ(r.err.substr(0, expect.size()), expect) << r.err;
+  }
+}
+
+TEST(Cli, FlattenToFileAndDumpRoundTrip) {
+  const std::string table = ::testing::TempDir() + "/cli-library.atbl";
+  const auto w = cli({"flatten", lib(), "-o", table});
+  ASSERT_EQ(w.status, 0) << w.err;
+  const auto from_xml = cli({"flatten", "--dump", "text", lib()});
+  const auto from_file = cli({"flatten", "--dump", "text", table});
+  ASSERT_EQ(from_xml.status, 0);
+  ASSERT_EQ(from_file.status, 0) << from_file.err;
+  EXPECT_EQ(from_xml.out, from_file.out);
+  EXPECT_NE(from_xml.out.find("behaviours 17"), std::string::npos);
+  const auto json = cli({"flatten", "--dump", "json", table});
+  ASSERT_EQ(json.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(json.out)["behaviours"].size(), 17u);
+}
+
+TEST(Cli, CorruptTableFileIsRejected) {
+  const std::string table = ::testing::TempDir() + "/cli-corrupt.atbl";
+  ASSERT_EQ(cli({"flatten", lib("racetrack"), "-o", table}).status, 0);
+  {
+    std::fstream f(table, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(100);
+    f.put('\x55');
+  }
+  const auto r = cli({"flatten", "--dump", "text", table});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("corrupt table file: CRC-32"), std::string::npos) << r.err;
+  fs::resize_file(table, 60);
+  const auto t = cli({"flatten", "--dump", "text", table});
+  EXPECT_EQ(t.status, 1);
+  EXPECT_NE(t.err.find("truncated table file"), std::string::npos) << t.err;
+}
+
+TEST(Cli, FlattenRefusesASetWithErrors) {
+  const std::string out = ::testing::TempDir() + "/never-written.atbl";
+  fs::remove(out);
+  const auto r = cli({"flatten", source_dir() + "/tests/behaviours/bad/cycle_in_behaviour_lists.xml", "-o", out});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace archangel::test
