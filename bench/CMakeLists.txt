@@ -1,1 +1,13 @@
+# Google Benchmark programs. Every benchmark that makes a claim runs its baseline in the same
+# binary and prints the ratio (support/compare.hpp). Figures: docs/benchmarks.md.
+find_package(benchmark REQUIRED)
 
+function(archangel_bench name)
+  add_executable(${name} ${name}.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE ARCHANGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_libraries(${name} PRIVATE benchmark::benchmark archangel_warnings ${ARGN})
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
+endfunction()
+
+archangel_bench(bm_language archangel::behaviours archangel::config)

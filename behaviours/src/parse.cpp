@@ -28,7 +28,6 @@ namespace {
 constexpr AttributeReader::Range kCoordinate{-1e6, 1e6, "a coordinate in mm"};
 constexpr AttributeReader::Range kDistance{0, 1e6, "a distance in mm"};
 constexpr AttributeReader::Range kSize{0, 1e6, "a size in mm"};
-constexpr AttributeReader::Range kUnit{0, 1, "a value"};
 constexpr AttributeReader::Range kOrientation{-360, 360, "an orientation in degrees"};
 constexpr AttributeReader::Range kSpeed{1, 1e5, "a speed in mm/s"};
 constexpr std::uint64_t kMaxMicros = 3'600'000'000ull;  // one hour

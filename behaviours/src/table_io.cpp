@@ -20,7 +20,6 @@ constexpr std::uint32_t kByteOrderMark = 0x01020304u;
 // Writes primitive values little-endian.
 class Writer {
  public:
-  static constexpr bool kReading = false;
   explicit Writer(std::vector<std::uint8_t>& out) : out_(out) {}
   void u8(const std::uint8_t& v) { out_.push_back(v); }
   void u16(const std::uint16_t& v) { put(v, 2); }
@@ -47,7 +46,6 @@ class Writer {
 // Reads primitive values with bounds checks; after the first failure every read yields zero.
 class Reader {
  public:
-  static constexpr bool kReading = true;
   explicit Reader(std::span<const std::uint8_t> in, std::size_t base) : in_(in), base_(base) {}
   void u8(std::uint8_t& v) { v = static_cast<std::uint8_t>(get(1)); }
   void u16(std::uint16_t& v) { v = static_cast<std::uint16_t>(get(2)); }

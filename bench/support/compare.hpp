@@ -1,0 +1,77 @@
+#pragma once
+// Runs the registered Google Benchmarks and then prints, for each declared comparison, the ratio
+// of a subject's time to its baseline's, both measured in this run (STYLE 13), plus any absolute
+// bound a claim makes. Benchmarks report; they do not fail a build.
+#include <benchmark/benchmark.h>
+
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace archangel::bench {
+
+struct Ratio {
+  std::string subject;
+  std::string baseline;
+  double max_ratio;  // the claim; <= 0: no claim, just report
+};
+
+struct Bound {
+  std::string subject;
+  double max_ns;  // the claim on the subject's mean real time per iteration
+};
+
+class CollectingReporter : public benchmark::ConsoleReporter {
+ public:
+  void ReportRuns(const std::vector<Run>& runs) override {
+    for (const auto& r : runs) {
+      if (r.run_type == Run::RT_Iteration && r.iterations > 0) {
+        ns_[r.benchmark_name()] = r.GetAdjustedRealTime() * to_ns(r.time_unit);
+      }
+    }
+    ConsoleReporter::ReportRuns(runs);
+  }
+  [[nodiscard]] const std::map<std::string, double>& ns() const { return ns_; }
+
+ private:
+  static double to_ns(benchmark::TimeUnit u) {
+    switch (u) {
+      case benchmark::kNanosecond: return 1.0;
+      case benchmark::kMicrosecond: return 1e3;
+      case benchmark::kMillisecond: return 1e6;
+      case benchmark::kSecond: return 1e9;
+    }
+    return 1.0;
+  }
+  std::map<std::string, double> ns_;
+};
+
+inline int run_and_compare(int argc, char** argv, const std::vector<Ratio>& ratios, const std::vector<Bound>& bounds) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  CollectingReporter reporter;
+  benchmark::RunSpecifiedBenchmarks(&reporter);
+  const auto& ns = reporter.ns();
+  std::printf("\n%-58s %12s %12s %8s %8s\n", "comparison (same run)", "subject", "baseline", "ratio", "claim");
+  for (const auto& r : ratios) {
+    const auto s = ns.find(r.subject);
+    const auto b = ns.find(r.baseline);
+    if (s == ns.end() || b == ns.end()) continue;
+    const double ratio = s->second / b->second;
+    char claim[32] = "-";
+    if (r.max_ratio > 0) std::snprintf(claim, sizeof claim, "%s %.2f", ratio <= r.max_ratio ? "<=" : "EXCEEDS", r.max_ratio);
+    std::printf("%-58s %10.1fns %10.1fns %8.3f %8s\n", (r.subject + " / " + r.baseline).c_str(), s->second, b->second,
+                ratio, claim);
+  }
+  for (const auto& bd : bounds) {
+    const auto s = ns.find(bd.subject);
+    if (s == ns.end()) continue;
+    std::printf("%-58s %10.1fns %12s %8s %s %.0fns\n", bd.subject.c_str(), s->second, "", "",
+                s->second <= bd.max_ns ? "<=" : "EXCEEDS", bd.max_ns);
+  }
+  benchmark::Shutdown();
+  return 0;
+}
+
+}  // namespace archangel::bench

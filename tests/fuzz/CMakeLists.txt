@@ -1,0 +1,37 @@
+# libFuzzer targets, one per parser, each with a seed corpus from the shipped files; CTest runs
+# each for a bounded time (ARCHANGEL_FUZZ_SECONDS). Built only by the `fuzz` preset (clang).
+set(ARCHANGEL_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs under CTest")
+
+function(archangel_fuzzer name)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(${name} PRIVATE ${ARGN})
+endfunction()
+
+archangel_fuzzer(fuzz_behaviour_xml archangel::behaviours)
+archangel_fuzzer(fuzz_table_file archangel::behaviours)
+
+add_executable(make_table_seeds make_table_seeds.cpp)
+target_link_libraries(make_table_seeds PRIVATE archangel::behaviours)
+
+set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
+add_test(NAME fuzz_prepare_corpus
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${corpus}/behaviour_xml ${corpus}/table_file ${corpus}/table_seeds)
+add_test(NAME fuzz_table_seeds
+  COMMAND make_table_seeds ${PROJECT_SOURCE_DIR}/behaviours/library ${corpus}/table_seeds)
+set_tests_properties(fuzz_prepare_corpus PROPERTIES FIXTURES_SETUP fuzz_corpus)
+set_tests_properties(fuzz_table_seeds PROPERTIES FIXTURES_SETUP fuzz_corpus DEPENDS fuzz_prepare_corpus)
+
+# Seed directories are read-only inputs; libFuzzer adds what it finds to the first directory.
+set(common -max_total_time=${ARCHANGEL_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1)
+add_test(NAME fuzz_behaviour_xml
+  COMMAND fuzz_behaviour_xml ${common} -max_len=65536 -dict=${CMAKE_CURRENT_SOURCE_DIR}/behaviour.dict
+          ${corpus}/behaviour_xml
+          ${PROJECT_SOURCE_DIR}/behaviours/library/racetrack ${PROJECT_SOURCE_DIR}/behaviours/library/treasure_hunt
+          ${PROJECT_SOURCE_DIR}/behaviours/library/obstacle_run ${PROJECT_SOURCE_DIR}/behaviours/library/goal_scoring
+          ${PROJECT_SOURCE_DIR}/behaviours/library/passing ${PROJECT_SOURCE_DIR}/tests/behaviours/bad)
+add_test(NAME fuzz_table_file
+  COMMAND fuzz_table_file ${common} -max_len=65536 ${corpus}/table_file ${corpus}/table_seeds)
+set_tests_properties(fuzz_behaviour_xml fuzz_table_file PROPERTIES
+  FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT 300)
