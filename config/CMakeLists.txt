@@ -1,7 +1,8 @@
 # The XML reading layer (expat, located nodes, one diagnostics format) and the system configuration.
 add_library(archangel_config
   src/diagnostics.cpp
-  src/xml.cpp)
+  src/xml.cpp
+  src/system.cpp)
 add_library(archangel::config ALIAS archangel_config)
 target_include_directories(archangel_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(archangel_config

@@ -28,7 +28,8 @@ archangel_test(behaviours_tests unit
   behaviours/language_test.cpp
   behaviours/golden_test.cpp
   behaviours/table_test.cpp
-  behaviours/library_test.cpp)
+  behaviours/library_test.cpp
+  behaviours/engine_test.cpp)
 target_link_libraries(behaviours_tests PRIVATE archangel::behaviours)
 
 archangel_test(cli_tests integration tools/cli_test.cpp)

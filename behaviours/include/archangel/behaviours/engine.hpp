@@ -1,0 +1,190 @@
+#pragma once
+// The behaviour engine and task manager (thesis 3.2.5): evaluates a flat table for one robot.
+//
+//   step(table, context, frame, now, state, decision)
+//
+// is a pure function of (table, frame, cycle time, engine state) — no clock, no randomness, no
+// I/O, no allocation, no exceptions (noexcept). The semantics are those of
+// docs/behaviour-language.md, "How a cycle runs". Threading: one EngineState per robot; step() for
+// one robot runs on one thread at a time (the control thread); different robots' steps share only
+// the read-only table and context.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <archangel/config/system.hpp>
+#include <archangel/shm/capacities.hpp>
+#include <archangel/shm/messages.hpp>
+
+#include "archangel/behaviours/geometry.hpp"
+#include "archangel/behaviours/language.hpp"
+#include "archangel/behaviours/table.hpp"
+
+namespace archangel::behaviours {
+
+// What does not change while a robot runs: who it is, its kind's numbers, the field, the weights.
+struct RobotContext {
+  shm::Team team = shm::Team::blue;
+  std::uint32_t id = 0;
+  std::uint32_t root = kNoIndex;  // behaviour the robot starts from; kNoIndex: the table's roots compete
+  std::array<float, kOffsetLevels> offsets{};        // mm, OffsetLevel order (midway unused)
+  std::array<float, kProbabilityLevels> probability{};
+  float alignment_tolerance = 0.26F;  // rad
+  float facing_tolerance = 0.52F;     // rad
+  float goto_tolerance = 20;          // mm
+  float weight_applicability = 1;
+  float weight_reward = 0.5F;
+  float hysteresis = 0.05F;
+  float ball_radius = 40;
+  float goal_x = 2740;  // their goal line
+  float goal_low = 435;
+  float goal_high = 1085;
+  std::array<Vec, kReferenceNames.size()> fixed{};  // field references by Reference value
+};
+
+// Builds a robot's context from the configuration; `root` must name a behaviour of the table
+// (empty: the table's roots compete). Returns false and sets `why` when it does not.
+[[nodiscard]] bool make_context(const Table& table, const config::SystemConfig& cfg, const config::RobotConfig& robot,
+                                RobotContext& out, std::string& why);
+// Field references (goal posts, centres, kick-off positions) from the field geometry.
+void set_field(const config::FieldConfig& field, RobotContext& ctx);
+void set_kind(const config::RobotKindConfig& kind, RobotContext& ctx);
+
+// What the robot should do this cycle (the motion layer turns it into a velocity).
+struct Intent {
+  enum class Motion : std::uint8_t { hold, go_to };
+  Motion motion = Motion::hold;
+  std::uint8_t has_heading = 0;  // goto target has an orientation
+  std::uint8_t has_face = 0;     // a <turn>: face (or turn away from) face_x/face_y
+  std::uint8_t unresolved = 0;   // an action's position could not be resolved: the robot holds
+  TurnDirection face_direction = TurnDirection::towards;
+  KickType kick = KickType::none;
+  std::uint8_t control = 0;      // flag::kAvoid*Set / kAvoid* / kMaxSpeedSet of the goto
+  std::uint8_t reserved = 0;
+  float x = 0;                   // goto target, mm
+  float y = 0;
+  float tolerance = 0;           // mm
+  float heading = 0;             // rad, when has_heading
+  float face_x = 0;
+  float face_y = 0;
+  float max_speed = 0;           // mm/s, when kMaxSpeedSet
+};
+
+struct Candidate {
+  std::uint32_t behaviour = kNoIndex;
+  std::uint32_t depth = 0;  // level of the selection it competed in (root's children: 1)
+  float applicability = 0;
+  float activation = 0;     // 0 when not a candidate (applicability 0)
+};
+
+struct DrawPrimitive {
+  DrawKind kind = DrawKind::line;
+  Colour colour = Colour::black;
+  std::uint16_t reserved = 0;
+  float a = 0;
+  float b = 0;
+  float c = 0;
+  float d = 0;
+};
+
+// One robot's output of one cycle: a POD, copied whole into the cycle report.
+struct Decision {
+  Intent intent;
+  std::uint8_t self_found = 0;
+  std::uint8_t path_length = 0;
+  std::uint8_t candidate_count = 0;
+  std::uint8_t draw_count = 0;
+  std::uint8_t marked_count = 0;
+  std::uint8_t transitions = 0;   // state changes this cycle
+  std::uint8_t truncated = 0;     // more candidates or draw primitives than the report holds
+  std::uint8_t reserved = 0;
+  std::array<std::uint32_t, capacity::kBehaviourDepth> path{};   // root first
+  std::array<std::uint32_t, capacity::kBehaviourDepth> state{};  // each path behaviour's state, or kNoIndex
+  std::array<Candidate, capacity::kReportedCandidates> candidates{};
+  std::array<DrawPrimitive, capacity::kDrawPerCycle> draw{};
+  std::array<std::uint32_t, 4> marked{};  // object ids marked visited this cycle
+  std::uint32_t tests_evaluated = 0;
+  std::uint32_t positions_evaluated = 0;
+};
+
+// No implicit padding: decisions are compared and recorded byte for byte.
+static_assert(sizeof(Intent) == 8 + 7 * sizeof(float));
+static_assert(sizeof(Candidate) == 16 && sizeof(DrawPrimitive) == 20);
+static_assert(sizeof(Decision) == sizeof(Intent) + 8 + 2 * 4 * capacity::kBehaviourDepth +
+                                      16 * capacity::kReportedCandidates + 20 * capacity::kDrawPerCycle + 4 * 4 + 8);
+
+// A robot's engine state: what the task manager and FSAs remember between cycles, target lists,
+// and the per-cycle memos. Sized from the table once (allocates only in the constructor).
+class EngineState {
+ public:
+  explicit EngineState(const Table& table);
+  // Forgets everything (as at start-up); does not allocate.
+  void reset() noexcept;
+
+  struct Target {
+    std::uint32_t id = 0;
+    float x = 0;
+    float y = 0;
+    std::uint8_t visited = 0;
+  };
+  struct TargetList {
+    std::uint8_t filled = 0;
+    std::uint8_t count = 0;
+    std::array<Target, capacity::kTargetsPerList> targets{};
+  };
+  [[nodiscard]] const TargetList& target_list(std::uint32_t slot) const { return lists_.at(slot); }
+  [[nodiscard]] std::uint32_t current_state(std::uint32_t behaviour) const { return runs_.at(behaviour).state; }
+  [[nodiscard]] std::uint64_t cycles() const noexcept { return cycle_ - 1; }
+
+ private:
+  friend class Stepper;
+  struct Run {
+    std::int64_t entered_ns = 0;        // when it was last (re-)entered
+    std::int64_t state_entered_ns = 0;
+    std::uint64_t on_path_cycle = 0;    // last cycle it was on the running path
+    std::uint32_t state = kNoIndex;     // FSA state (global index)
+    std::uint32_t child = kNoIndex;     // child running below it
+    std::uint8_t started = 0;           // its FSA has been entered once
+  };
+  struct PositionMemo {
+    std::uint32_t stamp = 0;
+    std::uint32_t slot = kNoIndex;
+    std::uint8_t valid = 0;
+    std::uint8_t has_orientation = 0;
+    float x = 0;
+    float y = 0;
+    float orientation = 0;
+  };
+  struct TestMemo {
+    std::uint32_t stamp = 0;
+    std::uint32_t slot = kNoIndex;
+    std::uint8_t value = 0;
+  };
+  struct ValueMemo {
+    std::uint32_t stamp = 0;
+    std::uint32_t slot = kNoIndex;
+    float value = 0;
+  };
+  std::vector<Run> runs_;
+  std::vector<PositionMemo> positions_;
+  std::vector<TestMemo> tests_;
+  std::vector<ValueMemo> applicability_;
+  std::vector<TargetList> lists_;
+  Run virtual_root_;
+  std::uint64_t cycle_ = 1;
+  std::uint32_t stamp_ = 0;
+  // World queries of the current stamp.
+  std::uint32_t query_stamp_ = 0;
+  std::int32_t closest_obstacle_ = -2;  // -2: not computed, -1: none
+  std::int32_t closest_robot_ = -2;
+};
+
+void step(const Table& table, const RobotContext& ctx, const shm::WorldFrame& frame, std::int64_t now_ns,
+          EngineState& state, Decision& out) noexcept;
+
+// The estimated probability that kicking now scores (docs/behaviour-language.md, <shot_on_goal>).
+[[nodiscard]] float shot_probability(const RobotContext& ctx, Vec robot, float heading, Vec ball,
+                                     bool check_facing) noexcept;
+
+}  // namespace archangel::behaviours

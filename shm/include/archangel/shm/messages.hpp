@@ -1,0 +1,77 @@
+#pragma once
+// The messages that cross threads and processes: fixed-size PODs with no pointers, so they can be
+// copied into shared memory, recorded byte for byte and replayed. Units: mm, mm/s, rad, rad/s,
+// nanoseconds of CLOCK_MONOTONIC. Coordinates are in the behaviour frame (origin at a field
+// corner, x towards their goal), after the vision driver's transform.
+#include <array>
+#include <cstdint>
+#include <type_traits>
+
+#include "archangel/shm/capacities.hpp"
+
+namespace archangel::shm {
+
+enum class Team : std::uint8_t { blue = 0, yellow = 1 };
+
+// One tracked object of the world model (thesis 3.2.2: type, position, orientation, velocity).
+struct ObjectState {
+  std::uint8_t found = 0;        // 1: seen recently (or an occluded ball still held)
+  std::uint8_t occluded = 0;     // 1: not seen this frame, position held by the perceptual filter
+  std::uint16_t reserved = 0;
+  std::uint32_t id = 0;          // robot id, obstacle id (stable across frames)
+  float x = 0;                   // mm
+  float y = 0;
+  float theta = 0;               // rad, counter-clockwise from +x
+  float vx = 0;                  // mm/s
+  float vy = 0;
+  float omega = 0;               // rad/s
+};
+
+struct WorldFrame {
+  std::uint64_t frame_number = 0;
+  std::int64_t capture_time_ns = 0;  // CLOCK_MONOTONIC of the capture, as mapped by the vision driver
+  std::uint32_t geometry_id = 0;     // which configured field geometry these coordinates use
+  std::uint32_t reserved = 0;
+  ObjectState ball;
+  std::array<ObjectState, capacity::kRobotsPerTeam> blue{};
+  std::array<ObjectState, capacity::kRobotsPerTeam> yellow{};
+  std::array<ObjectState, capacity::kObstacles> obstacles{};
+
+  [[nodiscard]] const std::array<ObjectState, capacity::kRobotsPerTeam>& team(Team t) const noexcept {
+    return t == Team::blue ? blue : yellow;
+  }
+  [[nodiscard]] std::array<ObjectState, capacity::kRobotsPerTeam>& team(Team t) noexcept {
+    return t == Team::blue ? blue : yellow;
+  }
+};
+
+// What a command generator produces for one robot and a sender turns into its wire protocol.
+enum class CommandKind : std::uint8_t {
+  velocity = 0,   // drive with (vx, vy, omega) in the robot frame
+  stop = 1,       // stop now (safe stop, starvation, shutdown)
+  keep_alive = 2  // repeat the last motion so the robot's own watchdog does not fire
+};
+
+enum class KickCommand : std::uint8_t { none = 0, flat = 1, chip = 2 };
+
+struct Command {
+  std::uint64_t sequence = 0;    // per robot, increasing
+  std::int64_t created_ns = 0;   // cycle time of the controller cycle that made it
+  std::uint16_t robot = 0;       // controller's robot client index
+  CommandKind kind = CommandKind::stop;
+  KickCommand kick = KickCommand::none;
+  std::uint8_t dribble = 0;
+  std::uint8_t reserved[3] = {0, 0, 0};
+  float vx = 0;                  // mm/s, forward
+  float vy = 0;                  // mm/s, left
+  float omega = 0;               // rad/s, counter-clockwise
+  float kick_speed = 0;          // mm/s, for robots with a kicker
+  std::uint32_t duration_us = 0; // > 0: run this command this long before the next (thesis 3.2.3)
+  std::array<std::int8_t, 4> motor{};  // per-motor power levels for motor-level links (-7..7)
+};
+
+static_assert(std::is_trivially_copyable_v<ObjectState> && std::is_standard_layout_v<ObjectState>);
+static_assert(std::is_trivially_copyable_v<WorldFrame> && std::is_standard_layout_v<WorldFrame>);
+static_assert(std::is_trivially_copyable_v<Command> && std::is_standard_layout_v<Command>);
+
+}  // namespace archangel::shm
