@@ -7,7 +7,9 @@ add_library(archangel_behaviours
   src/table.cpp
   src/table_io.cpp
   src/dump.cpp
-  src/engine.cpp)
+  src/engine.cpp
+  src/motion.cpp
+  src/planner.cpp)
 add_library(archangel::behaviours ALIAS archangel_behaviours)
 target_include_directories(archangel_behaviours PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(archangel_behaviours

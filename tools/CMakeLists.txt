@@ -2,7 +2,10 @@
 find_package(CLI11 REQUIRED)
 add_executable(archangel
   archangel/main.cpp
-  archangel/language.cpp)
+  archangel/language.cpp
+  archangel/paths.cpp
+  archangel/sim.cpp)
+target_compile_definitions(archangel PRIVATE ARCHANGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(archangel PRIVATE
-  archangel::behaviours archangel::config CLI11::CLI11 nlohmann_json::nlohmann_json archangel_warnings)
+  archangel::drivers archangel::behaviours archangel::config CLI11::CLI11 nlohmann_json::nlohmann_json archangel_warnings)
 set_target_properties(archangel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -34,6 +34,14 @@ void set_field(const config::FieldConfig& f, RobotContext& ctx) {
   ctx.ball_radius = f.ball_radius;
 }
 
+void set_reach(const config::FieldConfig& f, float robot_radius, RobotContext& ctx) {
+  const float margin = robot_radius + 50;  // motion keeps 40 mm off walls when braking
+  ctx.reach_x0 = std::min(margin, f.length / 2);
+  ctx.reach_y0 = std::min(margin, f.width / 2);
+  ctx.reach_x1 = std::max(f.length - margin, f.length / 2);
+  ctx.reach_y1 = std::max(f.width - margin, f.width / 2);
+}
+
 void set_kind(const config::RobotKindConfig& k, RobotContext& ctx) {
   std::copy(k.offsets.begin(), k.offsets.end(), ctx.offsets.begin());
   std::copy(k.probability.begin(), k.probability.end(), ctx.probability.begin());
@@ -54,6 +62,7 @@ bool make_context(const Table& table, const config::SystemConfig& cfg, const con
     return false;
   }
   set_kind(*kind, out);
+  set_reach(cfg.field, kind->radius, out);
   out.weight_applicability = cfg.task_manager.weight_applicability;
   out.weight_reward = cfg.task_manager.weight_reward;
   out.hysteresis = cfg.task_manager.hysteresis;
@@ -315,13 +324,36 @@ class Stepper {
         if (len2 < kEpsilon) break;
         float d = level ? ctx_.offsets[static_cast<std::size_t>(fp.offset_level)] : fp.offset_mm;
         if (level && is_in_front(fp.offset_level)) d = -d;
-        p = {true, false, r.p + away * (d / std::sqrt(len2)), 0};
+        p = {true, false, reachable(r.p, away * (d / std::sqrt(len2))), 0};
         break;
       }
     }
     m = {s_.stamp_, slot, static_cast<std::uint8_t>(p.valid), static_cast<std::uint8_t>(p.has_orientation), p.p.x,
          p.p.y, p.orientation};
     return p;
+  }
+
+  [[nodiscard]] bool inside_reach(Vec q) const noexcept {
+    return q.x >= ctx_.reach_x0 && q.x <= ctx_.reach_x1 && q.y >= ctx_.reach_y0 && q.y <= ctx_.reach_y1;
+  }
+
+  // reference + offset, or, when no robot can reach that point (behind a ball at a wall), the
+  // reachable point at the same distance from the reference in the nearest direction (turning
+  // the offset 5 degrees at a time); clamped into the field only if no direction is reachable.
+  [[nodiscard]] Vec reachable(Vec reference, Vec offset) const noexcept {
+    const Vec wanted = reference + offset;
+    if (inside_reach(wanted)) return wanted;
+    constexpr float kCos = 0.99619470F;  // 5 degrees
+    constexpr float kSin = 0.08715574F;
+    Vec left = offset;
+    Vec right = offset;
+    for (int step = 0; step < 36; ++step) {
+      left = rotate(left, kCos, kSin);
+      right = rotate(right, kCos, -kSin);
+      if (inside_reach(reference + left)) return reference + left;
+      if (inside_reach(reference + right)) return reference + right;
+    }
+    return {std::clamp(wanted.x, ctx_.reach_x0, ctx_.reach_x1), std::clamp(wanted.y, ctx_.reach_y0, ctx_.reach_y1)};
   }
 
   // ---- tests and conditions ----

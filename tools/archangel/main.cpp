@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   Runner run;
   add_check(app, run);
   add_flatten(app, run);
+  add_sim(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

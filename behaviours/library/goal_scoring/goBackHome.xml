@@ -4,7 +4,7 @@
   GoBackHome (thesis 4.3.4): wait behind the centre line for the next ball, facing their goal.
   Goal Scoring change No. 2: besides "the ball is in the goal", it also applies when the ball is
   found but off the field, and when the ball is not found at all. The home position is drawn.
-  The ball "in the goal" is the 650 mm goal mouth from just before the goal line into the net.
+  The ball is "in the goal" when its centre is past the goal line (x > 2740) within the 650 mm mouth.
 -->
 <behaviour name="goBackHome" minExecMicroSecs="300000">
   <init/>
@@ -16,7 +16,7 @@
   <applicability>
     <condition>
       <ball>
-        <within_rect x="2730" y="435" width="200" height="650"/>
+        <within_rect x="2741" y="435" width="200" height="650"/>
         <add value="0.9"/>
       </ball>
     </condition>

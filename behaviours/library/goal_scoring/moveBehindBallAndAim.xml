@@ -6,7 +6,9 @@
   Applicable while the ball is found on the field and not in the goal (Goal Scoring change No. 1).
   GoBehind: drive around the ball (avoiding it, so the robot never pushes it away from the goal)
   to the point behind it on the line from their goal centre; Aim once within 50 mm of that point.
-  Aim: turn towards the ball; back to GoBehind when more than 90 mm from the point.
+  Aim: turn towards the ball; back to GoBehind when more than 90 mm from the point. Aim also holds
+  the set-up point while it turns (goto within 20 mm): a robot that entered Aim up to 50 mm short
+  of the point would otherwise stay farther than KickForward's 180 mm from the ball and never kick.
 -->
 <behaviour name="moveBehindBallAndAim" minExecMicroSecs="200000">
   <init/>
@@ -18,7 +20,7 @@
         <add value="0.3"/>
       </ball>
       <ball>
-        <not_within_rect x="2730" y="435" width="200" height="650"/>
+        <not_within_rect x="2741" y="435" width="200" height="650"/>
       </ball>
     </condition>
   </applicability>
@@ -37,6 +39,10 @@
       </next_state>
     </state>
     <state name="aim">
+      <goto within="20">
+        <control_command avoidBall="true"/>
+        <relative_ref_focus_position offsetPos="behind" reference="World::ball" focusPoint="World::theirGoalCenter"/>
+      </goto>
       <turn direction="towards">
         <reference_position reference="World::ball"/>
       </turn>

@@ -13,6 +13,9 @@
     No. 3  the home position is away from the corner;
     No. 4  getting behind the ball avoids the ball, and the dribble set-up point is farBehind;
     No. 5  the dribble destination moved, and going home sets the orientation.
+  Dribbling and passing push the ball at a capped speed (maxSpeed), so the ball rolls into the
+  other half and stops there instead of running into the far wall, where no robot could get
+  behind it.
   The dribble and pass lines keep the ball far enough from the walls that the robot can always
   get behind it (a point "farBehind" a ball near a wall lies outside the field).
 -->
@@ -97,11 +100,15 @@
           </trigger_next_state>
         </trigger_set>
       </state>
-      <!-- Figure 4.28: push the ball into the other quadrant -->
+      <!-- Figure 4.28: push the ball into the other quadrant. Completed as Passing change No. 1
+           suggests ("move towards the ball as well"): from the set-up point behind the ball (on
+           its line to the destination) the robot drives straight through the ball, so it keeps
+           pushing it however the ball moves; the trigger below sets up again when the robot is no
+           longer behind the ball. -->
       <state name="dribble">
         <goto>
-          <control_command avoidBall="false"/>
-          <absolute_position x="600" y="480"/>
+          <control_command avoidBall="false" maxSpeed="300"/>
+          <relative_ref_focus_position offsetPos="farBehind" reference="World::ball" focusPoint="World::self"/>
         </goto>
         <next_state name="goBehindBallForPass">
           <condition>
@@ -122,6 +129,12 @@
                 <within_rect x="0" y="600" width="1370" height="920"/>
               </ball>
             </condition>
+            <!-- OR: the robot is no longer behind the ball (it drove past or beside it) -->
+            <condition>
+              <robot fartherThan="250">
+                <relative_abs_focus_position offsetPos="farBehind" reference="World::ball" focusPoint.x="600" focusPoint.y="480"/>
+              </robot>
+            </condition>
           </trigger_next_state>
         </trigger_set>
       </state>
@@ -129,12 +142,12 @@
       <state name="goBehindBallForPass">
         <goto>
           <control_command avoidBall="true"/>
-          <relative_abs_focus_position offsetPos="behind" reference="World::ball" focusPoint.x="2740" focusPoint.y="480"/>
+          <relative_abs_focus_position offsetPos="behind" reference="World::ball" focusPoint.x="2740" focusPoint.y="560"/>
         </goto>
         <next_state name="pass">
           <condition>
-            <robot within="50">
-              <relative_abs_focus_position offsetPos="behind" reference="World::ball" focusPoint.x="2740" focusPoint.y="480"/>
+            <robot within="30">
+              <relative_abs_focus_position offsetPos="behind" reference="World::ball" focusPoint.x="2740" focusPoint.y="560"/>
             </robot>
           </condition>
         </next_state>
@@ -149,10 +162,13 @@
           </trigger_next_state>
         </trigger_set>
       </state>
-      <!-- Figure 4.30: push the ball to the other half -->
+      <!-- Figure 4.30: push the ball to the other half. Completed: from the set-up point behind the
+           ball on its line to the pass target, the robot drives straight through the ball (a push
+           goes where the robot drives), at a capped speed so the ball stops in the other half. -->
       <state name="pass">
         <goto>
-          <absolute_position x="2740" y="480"/>
+          <control_command maxSpeed="550"/>
+          <relative_ref_focus_position offsetPos="farBehind" reference="World::ball" focusPoint="World::self"/>
         </goto>
         <next_state name="headHome">
           <condition>
@@ -172,6 +188,12 @@
               <ball>
                 <within_rect x="0" y="0" width="1370" height="1520"/>
               </ball>
+            </condition>
+            <!-- OR: the ball got away from the robot before crossing -->
+            <condition>
+              <robot fartherThan="400">
+                <relative_abs_focus_position offsetPos="behind" reference="World::ball" focusPoint.x="2740" focusPoint.y="560"/>
+              </robot>
             </condition>
           </trigger_next_state>
         </trigger_set>

@@ -41,6 +41,11 @@ struct RobotContext {
   float goal_low = 435;
   float goal_high = 1085;
   std::array<Vec, kReferenceNames.size()> fixed{};  // field references by Reference value
+  // Where a robot of this kind can be: relative positions are clamped into this rectangle.
+  float reach_x0 = 100;
+  float reach_y0 = 100;
+  float reach_x1 = 2640;
+  float reach_y1 = 1420;
 };
 
 // Builds a robot's context from the configuration; `root` must name a behaviour of the table
@@ -50,6 +55,8 @@ struct RobotContext {
 // Field references (goal posts, centres, kick-off positions) from the field geometry.
 void set_field(const config::FieldConfig& field, RobotContext& ctx);
 void set_kind(const config::RobotKindConfig& kind, RobotContext& ctx);
+// The rectangle a robot of `robot_radius` can reach on the field (relative positions clamp to it).
+void set_reach(const config::FieldConfig& field, float robot_radius, RobotContext& ctx);
 
 // What the robot should do this cycle (the motion layer turns it into a velocity).
 struct Intent {

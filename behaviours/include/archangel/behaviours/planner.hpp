@@ -1,0 +1,78 @@
+#pragma once
+// The path planner (thesis 3.2.3, "action sequencing": an on-demand component that finds the way
+// from the robot to a destination). Potential fields alone have local minima — a robot can be
+// trapped in a pocket between an obstacle and a wall — so when the straight way to the goal is
+// blocked, motion asks this planner where to head instead:
+//
+//  - the field is a grid (cells of at least 40 mm, at most 128 x 128); every object the robot must
+//    avoid is a disc inflated by the robot's radius: cells inside (radius + 5 mm) are impassable,
+//    cells within a further safety band cost 8x, so paths keep clear where they can and a robot
+//    that starts inside the band can still get out;
+//  - Dijkstra from the goal cell (8-connected, costs 5 and 7) gives every cell its distance to the
+//    goal: a navigation function without local minima;
+//  - the robot heads for the farthest cell of its descent path (up to 1.2 m ahead) that it can see
+//    in a straight line through cheap cells ("string pulling").
+// The distance field depends only on the goal and the obstacles, so it is kept until either
+// changes (a static obstacle course is planned once per goal).
+//
+// Threading: one planner per robot, used by the control thread; everything is allocated in the
+// constructor; waypoint() is noexcept and does not allocate.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "archangel/behaviours/geometry.hpp"
+
+namespace archangel::behaviours {
+
+struct Disc {
+  Vec centre;
+  float radius = 0;  // the object's own radius
+};
+
+class PathPlanner {
+ public:
+  static constexpr std::size_t kMaxDiscs = 64;
+  static constexpr int kMaxSide = 128;
+
+  // `robot_radius`: the planning robot's; `margin`: the safety band beyond contact.
+  PathPlanner(float field_length, float field_width, float robot_radius, float margin);
+
+  struct Result {
+    bool direct = true;   // the straight way is clear: head for the goal itself
+    bool found = true;    // a way exists (otherwise head for the goal and let the field cope)
+    Vec waypoint;
+    float path_length = 0;  // mm along the planned way (for braking)
+  };
+
+  [[nodiscard]] Result plan(Vec from, Vec goal, const Disc* discs, std::size_t count) noexcept;
+
+  [[nodiscard]] std::uint64_t replans() const noexcept { return replans_; }
+
+ private:
+  enum Cell : std::uint8_t { kFree = 0, kBand = 1, kBlocked = 2 };
+  [[nodiscard]] int cell_of(Vec p) const noexcept;
+  [[nodiscard]] Vec centre_of(int cell) const noexcept;
+  [[nodiscard]] bool segment_clear(Vec a, Vec b, std::uint8_t worst) const noexcept;
+  void rasterize(const Disc* discs, std::size_t count) noexcept;
+  void dijkstra(int goal) noexcept;
+  [[nodiscard]] std::uint64_t key(Vec goal, const Disc* discs, std::size_t count) const noexcept;
+
+  float length_;
+  float width_;
+  float robot_radius_;
+  float margin_;
+  float cell_;
+  int nx_;
+  int ny_;
+  std::vector<std::uint8_t> grid_;
+  std::vector<std::uint32_t> cost_;
+  std::vector<std::int32_t> heap_;      // cell indices
+  std::vector<std::int32_t> heap_pos_;  // position of a cell in heap_, -1 if absent
+  std::int32_t heap_size_ = 0;
+  std::uint64_t key_ = 0;
+  bool valid_ = false;
+  std::uint64_t replans_ = 0;
+};
+
+}  // namespace archangel::behaviours

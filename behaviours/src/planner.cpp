@@ -1,0 +1,240 @@
+#include "archangel/behaviours/planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace archangel::behaviours {
+
+namespace {
+
+constexpr std::uint32_t kInfinite = std::numeric_limits<std::uint32_t>::max();
+constexpr std::uint32_t kBandFactor = 8;
+constexpr int kLookahead = 30;  // cells
+
+std::uint64_t mix(std::uint64_t h, std::uint64_t v) noexcept {
+  h ^= v + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+  return h;
+}
+
+}  // namespace
+
+PathPlanner::PathPlanner(float field_length, float field_width, float robot_radius, float margin)
+    : length_(field_length), width_(field_width), robot_radius_(robot_radius), margin_(margin) {
+  cell_ = std::max(40.0F, std::max(field_length, field_width) / static_cast<float>(kMaxSide));
+  nx_ = std::clamp(static_cast<int>(std::ceil(field_length / cell_)), 1, kMaxSide);
+  ny_ = std::clamp(static_cast<int>(std::ceil(field_width / cell_)), 1, kMaxSide);
+  const auto n = static_cast<std::size_t>(nx_ * ny_);
+  grid_.assign(n, kFree);
+  cost_.assign(n, kInfinite);
+  heap_.assign(n, 0);
+  heap_pos_.assign(n, -1);
+}
+
+int PathPlanner::cell_of(Vec p) const noexcept {
+  const int x = std::clamp(static_cast<int>(p.x / cell_), 0, nx_ - 1);
+  const int y = std::clamp(static_cast<int>(p.y / cell_), 0, ny_ - 1);
+  return y * nx_ + x;
+}
+
+Vec PathPlanner::centre_of(int cell) const noexcept {
+  return {(static_cast<float>(cell % nx_) + 0.5F) * cell_, (static_cast<float>(cell / nx_) + 0.5F) * cell_};
+}
+
+std::uint64_t PathPlanner::key(Vec goal, const Disc* discs, std::size_t count) const noexcept {
+  std::uint64_t h = mix(0, static_cast<std::uint64_t>(cell_of(goal)));
+  for (std::size_t i = 0; i < count; ++i) {
+    h = mix(h, static_cast<std::uint64_t>(cell_of(discs[i].centre)));
+    h = mix(h, static_cast<std::uint64_t>(discs[i].radius));
+  }
+  return mix(h, count);
+}
+
+void PathPlanner::rasterize(const Disc* discs, std::size_t count) noexcept {
+  std::fill(grid_.begin(), grid_.end(), kFree);
+  // Walls: the robot's centre must stay a radius away; the band keeps it clear.
+  const float wall_block = robot_radius_ + 5;
+  const float wall_band = robot_radius_ + margin_;
+  for (int y = 0; y < ny_; ++y) {
+    for (int x = 0; x < nx_; ++x) {
+      const Vec c = centre_of(y * nx_ + x);
+      const float d = std::min({c.x, length_ - c.x, c.y, width_ - c.y});
+      auto& g = grid_[static_cast<std::size_t>(y * nx_ + x)];
+      g = d < wall_block ? kBlocked : (d < wall_band ? kBand : kFree);
+    }
+  }
+  for (std::size_t i = 0; i < count; ++i) {
+    const Disc& disc = discs[i];
+    const float block = disc.radius + robot_radius_ + 5;
+    const float band = disc.radius + robot_radius_ + margin_;
+    const int x0 = std::max(0, static_cast<int>((disc.centre.x - band) / cell_));
+    const int x1 = std::min(nx_ - 1, static_cast<int>((disc.centre.x + band) / cell_));
+    const int y0 = std::max(0, static_cast<int>((disc.centre.y - band) / cell_));
+    const int y1 = std::min(ny_ - 1, static_cast<int>((disc.centre.y + band) / cell_));
+    for (int y = y0; y <= y1; ++y) {
+      for (int x = x0; x <= x1; ++x) {
+        const int cell = y * nx_ + x;
+        const float d = norm(centre_of(cell) - disc.centre);
+        auto& g = grid_[static_cast<std::size_t>(cell)];
+        if (d < block) {
+          g = kBlocked;
+        } else if (d < band && g == kFree) {
+          g = kBand;
+        }
+      }
+    }
+  }
+}
+
+void PathPlanner::dijkstra(int goal) noexcept {
+  std::fill(cost_.begin(), cost_.end(), kInfinite);
+  std::fill(heap_pos_.begin(), heap_pos_.end(), -1);
+  heap_size_ = 0;
+  const auto less = [&](std::int32_t a, std::int32_t b) {
+    return cost_[static_cast<std::size_t>(a)] < cost_[static_cast<std::size_t>(b)];
+  };
+  const auto place = [&](std::int32_t i, std::int32_t cell) {
+    heap_[static_cast<std::size_t>(i)] = cell;
+    heap_pos_[static_cast<std::size_t>(cell)] = i;
+  };
+  const auto sift_up = [&](std::int32_t i) {
+    const std::int32_t cell = heap_[static_cast<std::size_t>(i)];
+    while (i > 0) {
+      const std::int32_t parent = (i - 1) / 2;
+      if (!less(cell, heap_[static_cast<std::size_t>(parent)])) break;
+      place(i, heap_[static_cast<std::size_t>(parent)]);
+      i = parent;
+    }
+    place(i, cell);
+  };
+  const auto sift_down = [&](std::int32_t i) {
+    const std::int32_t cell = heap_[static_cast<std::size_t>(i)];
+    while (true) {
+      std::int32_t child = 2 * i + 1;
+      if (child >= heap_size_) break;
+      if (child + 1 < heap_size_ && less(heap_[static_cast<std::size_t>(child + 1)], heap_[static_cast<std::size_t>(child)])) {
+        ++child;
+      }
+      if (!less(heap_[static_cast<std::size_t>(child)], cell)) break;
+      place(i, heap_[static_cast<std::size_t>(child)]);
+      i = child;
+    }
+    place(i, cell);
+  };
+  cost_[static_cast<std::size_t>(goal)] = 0;
+  place(0, goal);
+  heap_size_ = 1;
+  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  static constexpr std::uint32_t kStep[8] = {5, 5, 5, 5, 7, 7, 7, 7};
+  while (heap_size_ > 0) {
+    const std::int32_t cell = heap_[0];
+    heap_pos_[static_cast<std::size_t>(cell)] = -1;
+    --heap_size_;
+    if (heap_size_ > 0) {
+      place(0, heap_[static_cast<std::size_t>(heap_size_)]);
+      sift_down(0);
+    }
+    const int cx = cell % nx_;
+    const int cy = cell / nx_;
+    const std::uint32_t base = cost_[static_cast<std::size_t>(cell)];
+    for (int k = 0; k < 8; ++k) {
+      const int x = cx + kDx[k];
+      const int y = cy + kDy[k];
+      if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
+      const int next = y * nx_ + x;
+      const std::uint8_t g = grid_[static_cast<std::size_t>(next)];
+      if (g == kBlocked) continue;
+      const std::uint32_t c = base + kStep[k] * (g == kBand ? kBandFactor : 1u);
+      if (c >= cost_[static_cast<std::size_t>(next)]) continue;
+      cost_[static_cast<std::size_t>(next)] = c;
+      std::int32_t pos = heap_pos_[static_cast<std::size_t>(next)];
+      if (pos < 0) {
+        pos = heap_size_++;
+        place(pos, next);
+      }
+      sift_up(pos);
+    }
+  }
+}
+
+bool PathPlanner::segment_clear(Vec a, Vec b, std::uint8_t worst) const noexcept {
+  const float len = norm(b - a);
+  const int steps = std::max(1, static_cast<int>(len / (cell_ * 0.5F)));
+  for (int i = 0; i <= steps; ++i) {
+    const Vec p = a + (b - a) * (static_cast<float>(i) / static_cast<float>(steps));
+    if (grid_[static_cast<std::size_t>(cell_of(p))] > worst) return false;
+  }
+  return true;
+}
+
+PathPlanner::Result PathPlanner::plan(Vec from, Vec goal, const Disc* discs, std::size_t count) noexcept {
+  Result r;
+  r.waypoint = goal;
+  r.path_length = norm(goal - from);
+  count = std::min(count, kMaxDiscs);
+  // The straight way is clear when it keeps every disc's safety band (the same band the grid
+  // costs), so "direct" and "planned" agree and the robot does not switch between them. A disc
+  // the robot is already inside, or only the goal is near, does not block it.
+  bool blocked = false;
+  const Vec ab = goal - from;
+  const float ab2 = norm2(ab);
+  for (std::size_t i = 0; i < count && !blocked; ++i) {
+    const float reach = discs[i].radius + robot_radius_ + margin_;
+    const float t = ab2 > 0 ? std::clamp(dot(discs[i].centre - from, ab) / ab2, 0.0F, 1.0F) : 0.0F;
+    const float d = norm(discs[i].centre - (from + ab * t));
+    // Already touching it (clearing out) or the goal beside it: only what lies between counts.
+    if (d < reach && t > 0.0F && t < 1.0F && norm(discs[i].centre - from) > reach) blocked = true;
+  }
+  if (!blocked) return r;
+
+  r.direct = false;
+  const std::uint64_t k = key(goal, discs, count);
+  if (!valid_ || k != key_) {
+    rasterize(discs, count);
+    dijkstra(cell_of(goal));
+    key_ = k;
+    valid_ = true;
+    ++replans_;
+  }
+  int cell = cell_of(from);
+  if (cost_[static_cast<std::size_t>(cell)] == kInfinite) {
+    r.found = false;
+    return r;
+  }
+  const std::uint8_t start_grade = grid_[static_cast<std::size_t>(cell)];
+  const std::uint8_t allowed = std::max<std::uint8_t>(start_grade, kFree);
+  Vec best = centre_of(cell);
+  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
+  static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  for (int step = 0; step < kLookahead; ++step) {
+    const std::uint32_t here = cost_[static_cast<std::size_t>(cell)];
+    if (here == 0) {
+      best = goal;
+      break;
+    }
+    int next = cell;
+    std::uint32_t lowest = here;
+    const int cx = cell % nx_;
+    const int cy = cell / nx_;
+    for (int d = 0; d < 8; ++d) {
+      const int x = cx + kDx[d];
+      const int y = cy + kDy[d];
+      if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
+      const int n = y * nx_ + x;
+      if (cost_[static_cast<std::size_t>(n)] < lowest) {
+        lowest = cost_[static_cast<std::size_t>(n)];
+        next = n;
+      }
+    }
+    if (next == cell) break;
+    cell = next;
+    const Vec c = centre_of(cell);
+    if (segment_clear(from, c, allowed)) best = c;
+  }
+  r.waypoint = best;
+  r.path_length = static_cast<float>(cost_[static_cast<std::size_t>(cell_of(from))]) * cell_ / 5.0F;
+  return r;
+}
+
+}  // namespace archangel::behaviours

@@ -1,0 +1,33 @@
+#pragma once
+// Command generators, one per kind of robot (thesis 3.2.3, 4.2: "a Lego Mindstorm command
+// generator was required for the Lego robots, and a separate command generator was required for
+// the IR tanks"). They map the engine's intent and the planned motion to a Command:
+//  - no kicker (the Lego robots, the IR tanks): a kick is a burst of driving at full speed for the
+//    kick duration (forward/straight: ahead; reverse: back; spin kicks: on the spot, or as tight a
+//    turn as the drive allows), carried by a command with that duration;
+//  - a kicker (SSL-style robots, grSim): the kick speed goes with the ordinary motion command.
+// Every command also carries per-motor power levels (-7..7) for motor-level links (Power
+// Functions, RCX): four omni wheels at 45/135/225/315 degrees for a holonomic drive, left and right
+// tracks for a differential drive.
+#include <memory>
+
+#include <archangel/config/system.hpp>
+#include <archangel/rt/ports.hpp>
+
+namespace archangel::drivers {
+
+class KindCommandGenerator final : public rt::CommandGenerator {
+ public:
+  explicit KindCommandGenerator(const config::RobotKindConfig& kind) noexcept;
+  void generate(const behaviours::Intent& intent, const behaviours::MotionOutput& motion,
+                shm::Command& out) const noexcept override;
+  void stop(shm::Command& out) const noexcept override;
+
+ private:
+  void motor_levels(shm::Command& c) const noexcept;
+  config::RobotKindConfig kind_;
+};
+
+[[nodiscard]] std::unique_ptr<rt::CommandGenerator> make_command_generator(const config::RobotKindConfig& kind);
+
+}  // namespace archangel::drivers

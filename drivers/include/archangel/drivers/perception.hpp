@@ -1,0 +1,79 @@
+#pragma once
+// Perceptual processing (thesis 3.2.2): raw detections from one or more cameras -> the world
+// model as a WorldFrame. Per object: found while seen within the lost timeout; the ball, when it
+// disappears (occluded by a robot under an angled camera, thesis 4.2), is held at its last place
+// for the hold time; velocities come from a least-squares line fit over the last samples.
+// Several cameras may see the same object in one frame (grSim: four overlapping cameras): robots
+// merge by team and id, balls by nearness to the tracked ball.
+//
+// Threading: one filter per vision thread; add() and frame() do not allocate.
+#include <array>
+#include <cstdint>
+
+#include <archangel/config/system.hpp>
+#include <archangel/shm/messages.hpp>
+
+namespace archangel::drivers {
+
+struct RawObject {
+  float x = 0;  // mm, behaviour frame
+  float y = 0;
+  float theta = 0;
+  float confidence = 1;
+  std::uint32_t id = 0;
+  std::uint8_t has_theta = 0;
+};
+
+// What one camera saw at one instant.
+struct RawDetection {
+  std::int64_t capture_ns = 0;
+  std::uint32_t camera = 0;
+  std::uint64_t frame_number = 0;
+  std::uint8_t ball_count = 0;
+  std::uint8_t blue_count = 0;
+  std::uint8_t yellow_count = 0;
+  std::uint8_t obstacle_count = 0;
+  std::array<RawObject, 8> balls{};
+  std::array<RawObject, capacity::kRobotsPerTeam> blue{};
+  std::array<RawObject, capacity::kRobotsPerTeam> yellow{};
+  std::array<RawObject, capacity::kObstacles> obstacles{};
+};
+
+class PerceptualFilter {
+ public:
+  explicit PerceptualFilter(const config::PerceptionConfig& cfg) noexcept;
+
+  void add(const RawDetection& d) noexcept;
+  // The world model at `now_ns` (objects not seen for too long are lost).
+  [[nodiscard]] shm::WorldFrame frame(std::int64_t now_ns) const noexcept;
+  void reset() noexcept;
+
+ private:
+  static constexpr std::size_t kHistory = 64;
+  struct Track {
+    std::int64_t last_seen_ns = INT64_MIN;
+    std::uint32_t id = 0;
+    float theta = 0;
+    float omega = 0;
+    float vx = 0;
+    float vy = 0;
+    std::uint32_t count = 0;  // samples in history
+    std::uint32_t head = 0;
+    std::array<std::int64_t, kHistory> t{};
+    std::array<float, kHistory> x{};
+    std::array<float, kHistory> y{};
+  };
+  void observe(Track& tr, const RawObject& o, std::int64_t t, float max_speed) noexcept;
+  void fit(Track& tr) const noexcept;
+  void fill(shm::ObjectState& out, const Track& tr, std::int64_t now, std::uint32_t lost_us) const noexcept;
+
+  config::PerceptionConfig cfg_;
+  Track ball_;
+  std::array<Track, capacity::kRobotsPerTeam> blue_{};
+  std::array<Track, capacity::kRobotsPerTeam> yellow_{};
+  std::array<Track, capacity::kObstacles> obstacles_{};
+  std::uint64_t frames_ = 0;
+  std::int64_t latest_capture_ns_ = 0;
+};
+
+}  // namespace archangel::drivers

@@ -1,0 +1,75 @@
+#pragma once
+// The five thesis challenges (thesis 4.1) as simulator scenarios, their scoring from ground truth,
+// and the lockstep runner: simulator -> perceptual filter -> controller -> command sequencers ->
+// simulator, as fast as the CPU allows, deterministic for a seed.
+//
+// Scores:
+//  racetrack      laps (every checkpoint in order, back to the first), lap times, corner cuts
+//                 (entering an island of the track);
+//  treasure hunt  treasures marked (mark_complete), how many after >= dwell on them (within the
+//                 treasure radius without a break), marks made too early, time to mark them all;
+//  obstacle run   crossings (entering an end zone after being in the other), obstacle touches;
+//  goal scoring   goals: the ball's centre past the goal line within the mouth (after each one the ball is put at a random free spot after the replace
+//                 delay, as the person at the field did), own goals;
+//  passing        passes: the ball entering the other robot's half after it has been in the
+//                 passer's dribble quadrant since it last entered the passer's half; illegal
+//                 passes (no dribble first).
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <archangel/behaviours/table.hpp>
+#include <archangel/config/system.hpp>
+
+namespace archangel::drivers::sim {
+
+struct Score {
+  std::string challenge;
+  std::uint64_t seed = 0;
+  double seconds = 0;
+  std::uint64_t cycles = 0;
+  std::uint64_t stale_cycles = 0;
+  std::uint64_t command_hash = 0;  // FNV-1a over every command the controller produced
+  // racetrack
+  std::uint32_t laps = 0;
+  std::uint32_t corner_cuts = 0;
+  std::vector<double> lap_seconds;
+  // treasure hunt
+  std::uint32_t treasures = 0;
+  std::uint32_t treasures_marked = 0;
+  std::uint32_t marked_after_dwell = 0;
+  std::uint32_t premature_marks = 0;
+  double all_marked_at = -1;
+  // obstacle run
+  std::uint32_t crossings = 0;
+  std::uint32_t touches = 0;
+  // goal scoring
+  std::uint32_t goals = 0;
+  std::uint32_t own_goals = 0;
+  // passing
+  std::uint32_t passes = 0;
+  std::uint32_t illegal_passes = 0;
+  std::vector<std::string> events;  // "t=12.34s ..." lines, in order
+
+  // The challenge's headline figure (laps, treasures marked after the dwell, crossings, goals,
+  // passes).
+  [[nodiscard]] double headline() const;
+  [[nodiscard]] std::string summary() const;
+  [[nodiscard]] std::string json() const;
+};
+
+struct RunOptions {
+  double seconds = 0;  // 0: the challenge's own duration
+  std::function<void(double sim_seconds, const Score&)> progress;  // called about every 10 s of sim time
+  // One CSV line per robot per control cycle: time, robot, true pose, ball, what ran, the intent.
+  std::ostream* trace = nullptr;
+};
+
+// Runs a challenge in lockstep. `cfg` must hold a <challenge>; throws std::runtime_error with a
+// clear message when the configuration and the table do not fit together (unknown root, ...).
+[[nodiscard]] Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& table,
+                                  const RunOptions& options = {});
+
+}  // namespace archangel::drivers::sim

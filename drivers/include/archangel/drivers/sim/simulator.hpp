@@ -1,0 +1,107 @@
+#pragma once
+// The field simulator: a seeded 2D world stepped at a fixed physics rate.
+//  - robots: holonomic or differential drives with speed, acceleration and turn limits; a
+//    differential drive has no sideways velocity; static robots (a goalkeeper) do not move;
+//  - ball: rolling friction, bounces off walls, robots and obstacles (restitution), pushed along
+//    by a robot driving into it (dribbling by pushing), kicked by robots with a kicker;
+//  - walls around the field with a goal mouth and pocket at each end (the ball can go in);
+//  - static obstacles (solid) and treasures (seen by vision as obstacles, not solid);
+//  - vision: frames at a rate, delivered after a latency, with position and orientation noise,
+//    per-object dropouts, and the ball hidden behind robots from an angled camera (thesis 4.2).
+// Coordinates: the behaviour frame (mm, rad). Deterministic for a seed.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include <archangel/behaviours/geometry.hpp>
+#include <archangel/config/system.hpp>
+#include <archangel/drivers/perception.hpp>
+#include <archangel/drivers/sim/random.hpp>
+#include <archangel/shm/messages.hpp>
+
+namespace archangel::drivers::sim {
+
+using behaviours::Vec;
+
+struct Body {
+  Vec p;
+  Vec v;
+  float theta = 0;
+  float omega = 0;
+  float radius = 0;
+};
+
+struct SimRobot {
+  Body body;
+  shm::Team team = shm::Team::blue;
+  std::uint32_t id = 0;
+  bool is_static = false;
+  config::RobotKindConfig kind;
+  shm::Command command;  // what it is executing
+  std::uint32_t obstacle_touches = 0;
+};
+
+struct SimObstacle {
+  Vec p;
+  float radius = 100;
+  std::uint32_t id = 0;
+  bool solid = true;  // treasures are not
+};
+
+class Simulator {
+ public:
+  // Robots: every configured robot (controlled), then the challenge's static robots. Obstacles and
+  // treasures: the challenge's fixed ones and its random ones for this seed.
+  explicit Simulator(const config::SystemConfig& cfg);
+
+  [[nodiscard]] std::int64_t now_ns() const noexcept { return now_ns_; }
+  [[nodiscard]] std::int64_t tick_ns() const noexcept { return tick_ns_; }
+  void step() noexcept;
+
+  void command(std::size_t robot, const shm::Command& c) noexcept { robots_[robot].command = c; }
+
+  // A vision frame whose delivery time has come; false when none is due.
+  [[nodiscard]] bool poll_vision(RawDetection& out) noexcept;
+  // Ground truth as a world frame (no noise, nothing hidden): for scoring and tests.
+  [[nodiscard]] shm::WorldFrame truth() const noexcept;
+
+  [[nodiscard]] std::vector<SimRobot>& robots() noexcept { return robots_; }
+  [[nodiscard]] const std::vector<SimRobot>& robots() const noexcept { return robots_; }
+  [[nodiscard]] const std::vector<SimObstacle>& obstacles() const noexcept { return obstacles_; }
+  [[nodiscard]] const Body& ball() const noexcept { return ball_; }
+  void place_ball(Vec p, Vec v = {}) noexcept;
+  [[nodiscard]] bool ball_in_their_goal() const noexcept;
+  [[nodiscard]] bool ball_in_our_goal() const noexcept;
+  [[nodiscard]] Random& random() noexcept { return random_; }
+  [[nodiscard]] const config::SystemConfig& config() const noexcept { return cfg_; }
+  // Uniformly random point in `r` at least `clearance` from every robot, obstacle and the ball.
+  [[nodiscard]] Vec free_point(const config::Rect& r, float clearance) noexcept;
+
+ private:
+  void step_robot(SimRobot& r, float dt) noexcept;
+  void collide_robots() noexcept;
+  void step_ball(float dt) noexcept;
+  void capture() noexcept;
+  [[nodiscard]] bool ball_hidden() const noexcept;
+  void place_random(const config::RandomObjects& spec, bool solid, float radius);
+
+  config::SystemConfig cfg_;
+  Random random_;
+  std::vector<SimRobot> robots_;
+  std::vector<SimObstacle> obstacles_;
+  Body ball_;
+  bool ball_present_ = false;
+  std::int64_t now_ns_ = 0;
+  std::int64_t tick_ns_ = 1'000'000;
+  std::int64_t next_capture_ns_ = 0;
+  std::int64_t capture_period_ns_ = 0;
+  std::uint64_t frame_number_ = 0;
+  static constexpr std::size_t kPending = 64;
+  std::array<RawDetection, kPending> pending_{};
+  std::array<std::int64_t, kPending> deliver_at_{};
+  std::size_t pending_head_ = 0;
+  std::size_t pending_size_ = 0;
+  std::vector<std::vector<std::uint8_t>> touching_;  // [robot][obstacle]
+};
+
+}  // namespace archangel::drivers::sim

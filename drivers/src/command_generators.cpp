@@ -1,0 +1,86 @@
+#include "archangel/drivers/command_generators.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace archangel::drivers {
+
+using behaviours::KickType;
+
+KindCommandGenerator::KindCommandGenerator(const config::RobotKindConfig& kind) noexcept : kind_(kind) {}
+
+void KindCommandGenerator::stop(shm::Command& out) const noexcept {
+  const auto seq = out.sequence;
+  out = shm::Command{};
+  out.sequence = seq;
+  out.kind = shm::CommandKind::stop;
+}
+
+void KindCommandGenerator::generate(const behaviours::Intent& intent, const behaviours::MotionOutput& motion,
+                                    shm::Command& out) const noexcept {
+  const auto seq = out.sequence;
+  out = shm::Command{};
+  out.sequence = seq;
+  out.kind = shm::CommandKind::velocity;
+  out.vx = motion.vx;
+  out.vy = motion.vy;
+  out.omega = motion.omega;
+  if (intent.kick != KickType::none) {
+    if (kind_.kicker) {
+      out.kick = shm::KickCommand::flat;
+      out.kick_speed = kind_.kick_speed;
+    } else {
+      out.duration_us = kind_.kick_duration_us;
+      out.vy = 0;
+      out.omega = 0;
+      switch (intent.kick) {
+        case KickType::forward:
+        case KickType::straight: out.vx = kind_.max_speed; break;
+        case KickType::reverse: out.vx = -kind_.max_speed; break;
+        case KickType::spin_left:
+        case KickType::spin_right: {
+          const float sign = intent.kick == KickType::spin_left ? 1.0F : -1.0F;
+          out.omega = sign * kind_.max_omega;
+          // A drive that cannot turn on the spot spins as tightly as it can.
+          out.vx = kind_.min_turn_radius > 0 ? kind_.max_omega * kind_.min_turn_radius : 0.0F;
+          if (kind_.min_turn_radius > 0 && out.vx > kind_.max_speed) {
+            out.vx = kind_.max_speed;
+            out.omega = sign * kind_.max_speed / kind_.min_turn_radius;
+          }
+          break;
+        }
+        case KickType::none: break;
+      }
+    }
+  }
+  motor_levels(out);
+}
+
+void KindCommandGenerator::motor_levels(shm::Command& c) const noexcept {
+  const auto level = [](float share) {
+    return static_cast<std::int8_t>(std::clamp(std::lround(7.0F * share), -7L, 7L));
+  };
+  if (kind_.drive == config::Drive::differential) {
+    const float track = kind_.radius;  // half the track width is about the radius
+    const float left = c.vx - c.omega * track;
+    const float right = c.vx + c.omega * track;
+    const float top = std::max({std::fabs(left), std::fabs(right), kind_.max_speed});
+    c.motor = {level(left / top), level(right / top), 0, 0};
+    return;
+  }
+  // Four omni wheels at 45, 135, 225, 315 degrees; each drives along its tangent.
+  constexpr float kAngles[4] = {0.785398F, 2.356194F, 3.926991F, 5.497787F};
+  float w[4];
+  float top = kind_.max_speed;
+  for (int i = 0; i < 4; ++i) {
+    w[i] = -std::sin(kAngles[i]) * c.vx + std::cos(kAngles[i]) * c.vy + kind_.radius * c.omega;
+    top = std::max(top, std::fabs(w[i]));
+  }
+  for (int i = 0; i < 4; ++i) c.motor[static_cast<std::size_t>(i)] = level(w[i] / top);
+}
+
+std::unique_ptr<rt::CommandGenerator> make_command_generator(const config::RobotKindConfig& kind) {
+  return std::make_unique<KindCommandGenerator>(kind);
+}
+
+}  // namespace archangel::drivers

@@ -1,0 +1,144 @@
+#include "archangel/drivers/perception.hpp"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+
+#include <archangel/behaviours/geometry.hpp>
+
+namespace archangel::drivers {
+
+PerceptualFilter::PerceptualFilter(const config::PerceptionConfig& cfg) noexcept : cfg_(cfg) {}
+
+void PerceptualFilter::reset() noexcept {
+  ball_ = Track{};
+  blue_.fill(Track{});
+  yellow_.fill(Track{});
+  obstacles_.fill(Track{});
+  frames_ = 0;
+  latest_capture_ns_ = 0;
+}
+
+void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, float max_speed) noexcept {
+  if (tr.count > 0 && t <= tr.t[(tr.head + kHistory - 1) % kHistory]) {
+    // A second camera's view of the same instant: average into the latest sample.
+    const std::uint32_t last = (tr.head + kHistory - 1) % kHistory;
+    tr.x[last] = 0.5F * (tr.x[last] + o.x);
+    tr.y[last] = 0.5F * (tr.y[last] + o.y);
+    return;
+  }
+  if (tr.count > 0) {
+    const std::uint32_t last = (tr.head + kHistory - 1) % kHistory;
+    const double dt = static_cast<double>(t - tr.t[last]) * 1e-9;
+    const double jump = std::hypot(o.x - tr.x[last], o.y - tr.y[last]);
+    // A jump faster than anything can move is a new object (a ball put back by hand): start over.
+    if (dt > 0 && jump > static_cast<double>(max_speed) * dt + 50.0) tr.count = 0;
+    if (o.has_theta != 0 && dt > 0 && dt < 1.0) {
+      tr.omega = static_cast<float>(static_cast<double>(behaviours::wrap_angle(o.theta - tr.theta)) / dt);
+    }
+  }
+  tr.id = o.id;
+  if (o.has_theta != 0) tr.theta = o.theta;
+  tr.t[tr.head] = t;
+  tr.x[tr.head] = o.x;
+  tr.y[tr.head] = o.y;
+  tr.head = (tr.head + 1) % kHistory;
+  if (tr.count < kHistory) ++tr.count;
+  tr.last_seen_ns = t;
+  fit(tr);
+}
+
+// Velocity: slope of the least-squares line through the last samples (x and y against time).
+void PerceptualFilter::fit(Track& tr) const noexcept {
+  const std::uint32_t n = std::min<std::uint32_t>(tr.count, std::min<std::uint32_t>(cfg_.velocity_window, kHistory));
+  if (n < 2) {
+    tr.vx = tr.vy = 0;
+    return;
+  }
+  const std::uint32_t newest = (tr.head + kHistory - 1) % kHistory;
+  Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
+  Eigen::Vector2d atx = Eigen::Vector2d::Zero();
+  Eigen::Vector2d aty = Eigen::Vector2d::Zero();
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t i = (newest + kHistory - k) % kHistory;
+    const double dt = static_cast<double>(tr.t[i] - tr.t[newest]) * 1e-9;
+    const Eigen::Vector2d row(1.0, dt);
+    ata += row * row.transpose();
+    atx += row * tr.x[i];
+    aty += row * tr.y[i];
+  }
+  if (std::fabs(ata.determinant()) < 1e-12) {
+    tr.vx = tr.vy = 0;
+    return;
+  }
+  const Eigen::Matrix2d inv = ata.inverse();
+  tr.vx = static_cast<float>((inv * atx)(1));
+  tr.vy = static_cast<float>((inv * aty)(1));
+}
+
+void PerceptualFilter::add(const RawDetection& d) noexcept {
+  ++frames_;
+  if (d.capture_ns > latest_capture_ns_) latest_capture_ns_ = d.capture_ns;
+  // Robots by team and id.
+  const auto robots = [&](const auto& list, std::uint8_t count, auto& tracks) {
+    for (std::uint8_t i = 0; i < count && i < list.size(); ++i) {
+      if (list[i].id < tracks.size()) observe(tracks[list[i].id], list[i], d.capture_ns, cfg_.max_robot_speed);
+    }
+  };
+  robots(d.blue, d.blue_count, blue_);
+  robots(d.yellow, d.yellow_count, yellow_);
+  for (std::uint8_t i = 0; i < d.obstacle_count && i < d.obstacles.size(); ++i) {
+    const auto& o = d.obstacles[i];
+    if (o.id < obstacles_.size()) observe(obstacles_[o.id], o, d.capture_ns, cfg_.max_robot_speed);
+  }
+  // The ball: the detection nearest the tracked one (or the most confident when there is none).
+  if (d.ball_count > 0) {
+    std::size_t best = 0;
+    float best_score = 0;
+    const bool tracked = ball_.count > 0;
+    const std::uint32_t last = (ball_.head + kHistory - 1) % kHistory;
+    for (std::size_t i = 0; i < d.ball_count && i < d.balls.size(); ++i) {
+      const auto& b = d.balls[i];
+      const float score = tracked ? -std::hypot(b.x - ball_.x[last], b.y - ball_.y[last]) : b.confidence;
+      if (i == 0 || score > best_score) {
+        best = i;
+        best_score = score;
+      }
+    }
+    observe(ball_, d.balls[best], d.capture_ns, cfg_.max_ball_speed);
+  }
+}
+
+void PerceptualFilter::fill(shm::ObjectState& out, const Track& tr, std::int64_t now, std::uint32_t lost_us) const noexcept {
+  out = {};
+  if (tr.count == 0) return;
+  const std::int64_t age = now - tr.last_seen_ns;
+  if (age > static_cast<std::int64_t>(lost_us) * 1000) return;
+  const std::uint32_t last = (tr.head + kHistory - 1) % kHistory;
+  out.found = 1;
+  out.id = tr.id;
+  out.x = tr.x[last];
+  out.y = tr.y[last];
+  out.theta = tr.theta;
+  out.vx = tr.vx;
+  out.vy = tr.vy;
+  out.omega = tr.omega;
+}
+
+shm::WorldFrame PerceptualFilter::frame(std::int64_t now_ns) const noexcept {
+  shm::WorldFrame f;
+  f.frame_number = frames_;
+  f.capture_time_ns = latest_capture_ns_;
+  for (std::size_t i = 0; i < blue_.size(); ++i) fill(f.blue[i], blue_[i], now_ns, cfg_.lost_timeout_us);
+  for (std::size_t i = 0; i < yellow_.size(); ++i) fill(f.yellow[i], yellow_[i], now_ns, cfg_.lost_timeout_us);
+  for (std::size_t i = 0; i < obstacles_.size(); ++i) fill(f.obstacles[i], obstacles_[i], now_ns, cfg_.lost_timeout_us);
+  // The ball is held (found, zero velocity, marked occluded) for the hold time after it vanishes.
+  fill(f.ball, ball_, now_ns, std::max(cfg_.lost_timeout_us, cfg_.ball_hold_us));
+  if (f.ball.found != 0 && now_ns - ball_.last_seen_ns > static_cast<std::int64_t>(cfg_.lost_timeout_us) * 1000 / 4) {
+    f.ball.occluded = 1;
+    f.ball.vx = f.ball.vy = 0;
+  }
+  return f;
+}
+
+}  // namespace archangel::drivers

@@ -1,0 +1,379 @@
+#include "archangel/drivers/sim/challenge.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <ostream>
+#include <stdexcept>
+
+#include <archangel/behaviours/engine.hpp>
+#include <archangel/behaviours/motion.hpp>
+#include <archangel/drivers/command_generators.hpp>
+#include <archangel/drivers/perception.hpp>
+#include <archangel/drivers/sim/simulator.hpp>
+#include <archangel/rt/controller.hpp>
+#include <archangel/rt/sequencer.hpp>
+#include <nlohmann/json.hpp>
+
+namespace archangel::drivers::sim {
+
+namespace {
+
+using behaviours::norm;
+
+std::string at(double t) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "t=%.2fs", t);
+  return buf;
+}
+
+const char* kind_name(config::ChallengeKind k) {
+  switch (k) {
+    case config::ChallengeKind::racetrack: return "racetrack";
+    case config::ChallengeKind::treasure_hunt: return "treasure_hunt";
+    case config::ChallengeKind::obstacle_run: return "obstacle_run";
+    case config::ChallengeKind::goal_scoring: return "goal_scoring";
+    case config::ChallengeKind::passing: return "passing";
+  }
+  return "?";
+}
+
+class Scorer {
+ public:
+  Scorer(const config::SystemConfig& cfg, Simulator& sim, Score& score) : cfg_(cfg), ch_(*cfg.challenge), sim_(sim), s_(score) {
+    for (const auto& o : sim.obstacles()) {
+      if (!o.solid) {
+        treasures_.push_back({o.id, 0, false});
+        ++s_.treasures;
+      }
+    }
+    dribbled_.assign(ch_.passing.size(), false);
+    ball_side_ = side_of_ball();
+  }
+
+  void marked(std::uint32_t id, double t) {
+    for (auto& tr : treasures_) {
+      if (tr.id != id || tr.marked) continue;
+      tr.marked = true;
+      ++s_.treasures_marked;
+      const bool dwelled = tr.dwell_ns >= static_cast<std::int64_t>(ch_.dwell_us) * 1000;
+      if (dwelled) {
+        ++s_.marked_after_dwell;
+      } else {
+        ++s_.premature_marks;
+      }
+      s_.events.push_back(at(t) + " treasure " + std::to_string(id) + " marked after " +
+                          std::to_string(static_cast<double>(tr.dwell_ns) * 1e-9).substr(0, 4) + " s on it" +
+                          (dwelled ? "" : " (too early)"));
+      if (s_.treasures_marked == s_.treasures) s_.all_marked_at = t;
+    }
+  }
+
+  void tick() {
+    const double t = static_cast<double>(sim_.now_ns()) * 1e-9;
+    const auto& robots = sim_.robots();
+    const Vec p = robots.empty() ? Vec{} : robots[0].body.p;
+    switch (ch_.kind) {
+      case config::ChallengeKind::racetrack: racetrack(p, t); break;
+      case config::ChallengeKind::treasure_hunt: treasure(p); break;
+      case config::ChallengeKind::obstacle_run: obstacle_run(p, t); break;
+      case config::ChallengeKind::goal_scoring: goal_scoring(t); break;
+      case config::ChallengeKind::passing: passing(t); break;
+    }
+    std::uint32_t touches = 0;
+    for (const auto& r : robots) touches += r.obstacle_touches;
+    if (touches > s_.touches) {
+      s_.events.push_back(at(t) + " obstacle touched");
+      s_.touches = touches;
+    }
+  }
+
+ private:
+  void racetrack(Vec p, double t) {
+    const auto& gates = ch_.checkpoints;
+    if (gates.empty()) return;
+    bool in_island = false;
+    for (const auto& r : ch_.islands) in_island = in_island || r.contains(p.x, p.y);
+    if (in_island && !was_in_island_) {
+      ++s_.corner_cuts;
+      s_.events.push_back(at(t) + " corner cut");
+    }
+    was_in_island_ = in_island;
+    const auto& g = gates[next_gate_];
+    if (norm(p - Vec{g.x, g.y}) > ch_.checkpoint_radius) return;
+    if (next_gate_ == 0) {
+      if (lap_started_ && all_gates_) {
+        ++s_.laps;
+        s_.lap_seconds.push_back(t - lap_start_);
+        s_.events.push_back(at(t) + " lap " + std::to_string(s_.laps) + " in " +
+                            std::to_string(t - lap_start_).substr(0, 5) + " s");
+      }
+      lap_started_ = true;
+      lap_start_ = t;
+      all_gates_ = false;
+    }
+    next_gate_ = (next_gate_ + 1) % gates.size();
+    if (next_gate_ == 0) all_gates_ = true;
+  }
+
+  void treasure(Vec p) {
+    const std::int64_t dt = sim_.tick_ns();
+    for (auto& tr : treasures_) {
+      const auto& o = sim_.obstacles()[tr.id];
+      tr.dwell_ns = norm(p - o.p) <= ch_.treasure_radius ? tr.dwell_ns + dt : 0;
+    }
+  }
+
+  void obstacle_run(Vec p, double t) {
+    for (std::size_t z = 0; z < ch_.zones.size(); ++z) {
+      if (!ch_.zones[z].contains(p.x, p.y)) continue;
+      if (zone_ != static_cast<int>(z)) {
+        if (zone_ >= 0) {
+          ++s_.crossings;
+          s_.events.push_back(at(t) + " crossing " + std::to_string(s_.crossings));
+        }
+        zone_ = static_cast<int>(z);
+      }
+    }
+  }
+
+  void goal_scoring(double t) {
+    const bool theirs = sim_.ball_in_their_goal();
+    const bool ours = sim_.ball_in_our_goal();
+    if ((theirs || ours) && replace_at_ < 0) {
+      if (theirs) {
+        ++s_.goals;
+        s_.events.push_back(at(t) + " goal " + std::to_string(s_.goals));
+      } else {
+        ++s_.own_goals;
+        s_.events.push_back(at(t) + " own goal");
+      }
+      replace_at_ = sim_.now_ns() + static_cast<std::int64_t>(ch_.replace_delay_us) * 1000;
+    }
+    if (replace_at_ >= 0 && sim_.now_ns() >= replace_at_) {
+      replace_at_ = -1;
+      if (ch_.ball_region) sim_.place_ball(sim_.free_point(*ch_.ball_region, 300));
+    }
+  }
+
+  int side_of_ball() const {
+    const auto& b = sim_.ball().p;
+    for (std::size_t i = 0; i < ch_.passing.size(); ++i) {
+      if (ch_.passing[i].half.contains(b.x, b.y)) return static_cast<int>(i);
+    }
+    return -1;
+  }
+
+  void passing(double t) {
+    const int side = side_of_ball();
+    if (side < 0) return;
+    const auto& b = sim_.ball().p;
+    const auto idx = static_cast<std::size_t>(side);
+    if (ch_.passing[idx].dribble_quadrant.contains(b.x, b.y)) dribbled_[idx] = true;
+    if (side != ball_side_ && ball_side_ >= 0) {
+      const auto from = static_cast<std::size_t>(ball_side_);
+      if (dribbled_[from]) {
+        ++s_.passes;
+        s_.events.push_back(at(t) + " pass " + std::to_string(s_.passes) + " from " + ch_.passing[from].robot);
+      } else {
+        ++s_.illegal_passes;
+        s_.events.push_back(at(t) + " ball crossed without a dribble from " + ch_.passing[from].robot);
+      }
+      dribbled_[idx] = ch_.passing[idx].dribble_quadrant.contains(b.x, b.y);
+      dribbled_[from] = false;
+    }
+    ball_side_ = side;
+  }
+
+  struct Treasure {
+    std::uint32_t id;
+    std::int64_t dwell_ns;
+    bool marked;
+  };
+  const config::SystemConfig& cfg_;
+  const config::ChallengeConfig& ch_;
+  Simulator& sim_;
+  Score& s_;
+  std::vector<Treasure> treasures_;
+  std::size_t next_gate_ = 0;
+  bool lap_started_ = false;
+  bool all_gates_ = false;
+  double lap_start_ = 0;
+  bool was_in_island_ = false;
+  int zone_ = -1;
+  std::int64_t replace_at_ = -1;
+  std::vector<bool> dribbled_;
+  int ball_side_ = -1;
+};
+
+std::uint64_t fnv(const void* data, std::size_t n, std::uint64_t h) {
+  const auto* p = static_cast<const unsigned char*>(data);
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= p[i];
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+}  // namespace
+
+double Score::headline() const {
+  if (challenge == "racetrack") return laps;
+  if (challenge == "treasure_hunt") return marked_after_dwell;
+  if (challenge == "obstacle_run") return crossings;
+  if (challenge == "goal_scoring") return goals;
+  if (challenge == "passing") return passes;
+  return 0;
+}
+
+std::string Score::summary() const {
+  char buf[512];
+  if (challenge == "racetrack") {
+    double best = 0;
+    for (double l : lap_seconds) best = best == 0 ? l : std::min(best, l);
+    std::snprintf(buf, sizeof buf, "racetrack: %u laps in %.0f s, best lap %.1f s, %u corner cuts", laps, seconds, best,
+                  corner_cuts);
+  } else if (challenge == "treasure_hunt") {
+    std::snprintf(buf, sizeof buf,
+                  "treasure hunt: %u of %u treasures marked, %u after the dwell, %u too early, all marked %s", treasures_marked,
+                  treasures, marked_after_dwell, premature_marks,
+                  all_marked_at < 0 ? "never" : (std::to_string(all_marked_at).substr(0, 5) + " s").c_str());
+  } else if (challenge == "obstacle_run") {
+    std::snprintf(buf, sizeof buf, "obstacle run: %u crossings in %.0f s, %u obstacle touches", crossings, seconds, touches);
+  } else if (challenge == "goal_scoring") {
+    std::snprintf(buf, sizeof buf, "goal scoring: %u goals in %.0f s (%u own goals)", goals, seconds, own_goals);
+  } else {
+    std::snprintf(buf, sizeof buf, "passing: %u passes in %.0f s (%u crossings without a dribble)", passes, seconds,
+                  illegal_passes);
+  }
+  return buf;
+}
+
+std::string Score::json() const {
+  nlohmann::json j{{"challenge", challenge},
+                   {"seed", seed},
+                   {"seconds", seconds},
+                   {"headline", headline()},
+                   {"cycles", cycles},
+                   {"stale_cycles", stale_cycles},
+                   {"command_hash", command_hash},
+                   {"events", events}};
+  if (challenge == "racetrack") j.update({{"laps", laps}, {"corner_cuts", corner_cuts}, {"lap_seconds", lap_seconds}});
+  if (challenge == "treasure_hunt") {
+    j.update({{"treasures", treasures},
+              {"treasures_marked", treasures_marked},
+              {"marked_after_dwell", marked_after_dwell},
+              {"premature_marks", premature_marks},
+              {"all_marked_at", all_marked_at}});
+  }
+  if (challenge == "obstacle_run") j.update({{"crossings", crossings}, {"touches", touches}});
+  if (challenge == "goal_scoring") j.update({{"goals", goals}, {"own_goals", own_goals}});
+  if (challenge == "passing") j.update({{"passes", passes}, {"illegal_passes", illegal_passes}});
+  return j.dump(2);
+}
+
+Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& table, const RunOptions& options) {
+  if (!cfg.challenge) throw std::runtime_error("the configuration has no <challenge>");
+  if (cfg.robots.empty()) throw std::runtime_error("the challenge has no <robot> to control");
+  const auto& ch = *cfg.challenge;
+  Score score;
+  score.challenge = kind_name(ch.kind);
+  score.seed = cfg.simulation.seed;
+  score.seconds = options.seconds > 0 ? options.seconds : ch.seconds;
+  score.command_hash = 14695981039346656037ull;
+
+  Simulator sim(cfg);
+  PerceptualFilter filter(cfg.perception);
+  rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000);
+  std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
+  std::vector<rt::CommandSequencer> sequencers;
+  std::vector<std::int64_t> next_send;
+  std::vector<std::int64_t> send_interval;
+  for (const auto& rc : cfg.robots) {
+    behaviours::RobotContext ctx;
+    std::string why;
+    if (!behaviours::make_context(table, cfg, rc, ctx, why)) throw std::runtime_error(why);
+    const auto* kind = cfg.kind(rc.kind);
+    generators.push_back(make_command_generator(*kind));
+    controller.add_robot(rc.name, ctx, behaviours::motion_params(*kind, cfg.field), *generators.back());
+    sequencers.emplace_back(rt::SequencerConfig{rc.link.sequencing, static_cast<std::int64_t>(rc.link.keep_alive_us) * 1000,
+                                                static_cast<std::int64_t>(rc.link.stop_after_us) * 1000});
+    next_send.push_back(0);
+    send_interval.push_back(static_cast<std::int64_t>(rc.link.interval_us) * 1000);
+  }
+  Scorer scorer(cfg, sim, score);
+
+  if (options.trace != nullptr) {
+    *options.trace << "t,robot,x,y,theta,ball_found,ball_x,ball_y,seen_ball_x,seen_ball_y,path,state,intent,goal_x,goal_y,kick,vx,vy,omega,aim_x,aim_y,planned\n";
+  }
+  const auto trace = [&](double t, const shm::WorldFrame& frame) {
+    auto& out = *options.trace;
+    const auto& ball = sim.ball();
+    for (std::size_t i = 0; i < controller.robot_count(); ++i) {
+      const auto& r = controller.robot(i);
+      const auto& body = sim.robots()[i].body;
+      const auto& d = r.decision;
+      std::string path;
+      for (std::uint8_t k = 0; k < d.path_length; ++k) path += (k ? ">" : "") + std::string(table.behaviour_name(d.path[k]));
+      const auto s = d.path_length ? d.state[d.path_length - 1] : behaviours::kNoIndex;
+      char buf[600];
+      std::snprintf(buf, sizeof buf, "%.3f,%s,%.0f,%.0f,%.2f,%d,%.0f,%.0f,%.0f,%.0f,%s,%s,%s,%.0f,%.0f,%s,%.0f,%.0f,%.2f,%.0f,%.0f,%d\n", t,
+                    r.name.c_str(), static_cast<double>(body.p.x), static_cast<double>(body.p.y),
+                    static_cast<double>(body.theta), frame.ball.found, static_cast<double>(ball.p.x),
+                    static_cast<double>(ball.p.y), static_cast<double>(frame.ball.x), static_cast<double>(frame.ball.y),
+                    r.stopped ? "STOP" : path.c_str(),
+                    s == behaviours::kNoIndex ? "-" : std::string(table.state_name(s)).c_str(),
+                    d.intent.motion == behaviours::Intent::Motion::go_to ? "goto" : "hold",
+                    static_cast<double>(d.intent.x), static_cast<double>(d.intent.y),
+                    std::string(behaviours::to_string(d.intent.kick)).c_str(), static_cast<double>(r.command.vx),
+                    static_cast<double>(r.command.vy), static_cast<double>(r.command.omega),
+                    static_cast<double>(r.motion.aim_x), static_cast<double>(r.motion.aim_y), r.motion.planned);
+      out << buf;
+    }
+  };
+
+  const std::int64_t period = static_cast<std::int64_t>(cfg.control.period_us) * 1000;
+  const auto end = static_cast<std::int64_t>(score.seconds * 1e9);
+  std::int64_t next_cycle = 0;
+  std::int64_t next_progress = 10'000'000'000LL;
+  bool have_frame = false;
+  RawDetection detection;
+  while (sim.now_ns() < end) {
+    const std::int64_t now = sim.now_ns();
+    while (sim.poll_vision(detection)) {
+      filter.add(detection);
+      have_frame = true;
+    }
+    if (now >= next_cycle) {
+      next_cycle += period;
+      const shm::WorldFrame frame = filter.frame(now);
+      controller.cycle(have_frame ? &frame : nullptr, now);
+      if (options.trace != nullptr) trace(static_cast<double>(now) * 1e-9, frame);
+      for (std::size_t i = 0; i < controller.robot_count(); ++i) {
+        const auto& r = controller.robot(i);
+        score.command_hash = fnv(&r.command, sizeof r.command, score.command_hash);
+        sequencers[i].push(r.command, now);
+        for (std::uint8_t m = 0; m < r.decision.marked_count; ++m) {
+          scorer.marked(r.decision.marked[m], static_cast<double>(now) * 1e-9);
+        }
+      }
+    }
+    for (std::size_t i = 0; i < sequencers.size(); ++i) {
+      if (now < next_send[i]) continue;
+      next_send[i] = now + send_interval[i];
+      shm::Command out;
+      if (sequencers[i].next(now, out)) sim.command(i, out);
+    }
+    sim.step();
+    scorer.tick();
+    if (options.progress && sim.now_ns() >= next_progress) {
+      next_progress += 10'000'000'000LL;
+      options.progress(static_cast<double>(sim.now_ns()) * 1e-9, score);
+    }
+  }
+  score.cycles = controller.cycles();
+  score.stale_cycles = controller.stale_cycles();
+  return score;
+}
+
+}  // namespace archangel::drivers::sim

@@ -1,0 +1,381 @@
+#include "archangel/drivers/sim/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace archangel::drivers::sim {
+
+using behaviours::dot;
+using behaviours::norm;
+using behaviours::norm2;
+using behaviours::perp;
+using behaviours::wrap_angle;
+
+namespace {
+
+constexpr float kMaxBallSpeed = 8000;
+
+float clampf(float v, float lo, float hi) { return std::min(std::max(v, lo), hi); }
+
+// Distance from point c to the segment [a, b].
+float segment_distance(Vec c, Vec a, Vec b) {
+  const Vec ab = b - a;
+  const float len2 = norm2(ab);
+  float t = len2 > 0 ? dot(c - a, ab) / len2 : 0.0F;
+  t = clampf(t, 0, 1);
+  return norm(c - (a + ab * t));
+}
+
+}  // namespace
+
+Simulator::Simulator(const config::SystemConfig& cfg) : cfg_(cfg), random_(cfg.simulation.seed) {
+  tick_ns_ = 1'000'000'000LL / std::max<std::uint32_t>(cfg_.simulation.physics_hz, 1);
+  capture_period_ns_ = 1'000'000'000LL / std::max<std::uint32_t>(cfg_.simulation.vision_hz, 1);
+  const auto add_robot = [&](const config::RobotConfig& rc, bool is_static) {
+    SimRobot r;
+    r.team = rc.team;
+    r.id = rc.id;
+    r.is_static = is_static;
+    if (const auto* k = cfg_.kind(rc.kind)) {
+      r.kind = *k;
+    } else {
+      r.kind.radius = cfg_.field.robot_radius;
+    }
+    r.body.p = {rc.start.x, rc.start.y};
+    r.body.theta = rc.start_orientation;
+    r.body.radius = r.kind.radius;
+    r.command.kind = shm::CommandKind::stop;
+    robots_.push_back(r);
+  };
+  for (const auto& rc : cfg_.robots) add_robot(rc, false);
+  if (cfg_.challenge) {
+    const auto& ch = *cfg_.challenge;
+    for (const auto& rc : ch.static_robots) add_robot(rc, true);
+    for (const auto& o : ch.obstacles) {
+      obstacles_.push_back({{o.x, o.y}, cfg_.field.obstacle_radius, static_cast<std::uint32_t>(obstacles_.size()), true});
+    }
+    if (ch.ball) {
+      ball_present_ = true;
+      ball_.p = {ch.ball->x, ch.ball->y};
+    }
+    place_random(ch.random_obstacles, true, cfg_.field.obstacle_radius);
+    place_random(ch.treasures, false, cfg_.field.obstacle_radius);
+    if (!ch.ball && ch.ball_region) {
+      ball_present_ = true;
+      ball_.p = free_point(*ch.ball_region, 300);
+    }
+  }
+  ball_.radius = cfg_.field.ball_radius;
+  touching_.assign(robots_.size(), std::vector<std::uint8_t>(obstacles_.size(), 0));
+}
+
+Vec Simulator::free_point(const config::Rect& r, float clearance) noexcept {
+  Vec best{r.x + r.width / 2, r.y + r.height / 2};
+  float best_gap = -1;
+  for (int attempt = 0; attempt < 2000; ++attempt) {
+    const Vec p{static_cast<float>(random_.uniform(r.x, r.x + r.width)),
+                static_cast<float>(random_.uniform(r.y, r.y + r.height))};
+    float gap = 1e9F;
+    for (const auto& rb : robots_) gap = std::min(gap, norm(p - rb.body.p));
+    for (const auto& o : obstacles_) gap = std::min(gap, norm(p - o.p));
+    if (ball_present_) gap = std::min(gap, norm(p - ball_.p));
+    if (gap >= clearance) return p;
+    if (gap > best_gap) {
+      best_gap = gap;
+      best = p;
+    }
+  }
+  return best;
+}
+
+void Simulator::place_random(const config::RandomObjects& spec, bool solid, float radius) {
+  for (std::uint32_t i = 0; i < spec.count && obstacles_.size() < capacity::kObstacles; ++i) {
+    const Vec p = free_point(spec.region, spec.min_separation);
+    obstacles_.push_back({p, radius, static_cast<std::uint32_t>(obstacles_.size()), solid});
+  }
+}
+
+void Simulator::place_ball(Vec p, Vec v) noexcept {
+  ball_present_ = true;
+  ball_.p = p;
+  ball_.v = v;
+}
+
+bool Simulator::ball_in_their_goal() const noexcept {
+  const auto& f = cfg_.field;
+  return ball_present_ && ball_.p.x > f.length && ball_.p.y >= f.goal_low() && ball_.p.y <= f.goal_high();
+}
+
+bool Simulator::ball_in_our_goal() const noexcept {
+  const auto& f = cfg_.field;
+  return ball_present_ && ball_.p.x < 0 && ball_.p.y >= f.goal_low() && ball_.p.y <= f.goal_high();
+}
+
+void Simulator::step() noexcept {
+  const float dt = static_cast<float>(tick_ns_) * 1e-9F;
+  for (auto& r : robots_) step_robot(r, dt);
+  collide_robots();
+  step_ball(dt);
+  now_ns_ += tick_ns_;
+  if (now_ns_ >= next_capture_ns_) {
+    capture();
+    next_capture_ns_ += capture_period_ns_;
+  }
+}
+
+void Simulator::step_robot(SimRobot& r, float dt) noexcept {
+  Body& b = r.body;
+  if (r.is_static) {
+    b.v = {};
+    b.omega = 0;
+    return;
+  }
+  const auto& k = r.kind;
+  const float c = std::cos(b.theta);
+  const float s = std::sin(b.theta);
+  Vec target{};
+  float target_omega = 0;
+  if (r.command.kind != shm::CommandKind::stop) {
+    const float vy = k.drive == config::Drive::differential ? 0.0F : r.command.vy;
+    target = {c * r.command.vx - s * vy, s * r.command.vx + c * vy};
+    target_omega = r.command.omega;
+  }
+  const float speed = norm(target);
+  if (speed > k.max_speed) target = target * (k.max_speed / speed);
+  target_omega = clampf(target_omega, -k.max_omega, k.max_omega);
+  Vec dv = target - b.v;
+  const float dv_len = norm(dv);
+  const float max_dv = k.max_accel * dt;
+  if (dv_len > max_dv) dv = dv * (max_dv / dv_len);
+  b.v += dv;
+  const float dw = clampf(target_omega - b.omega, -k.max_alpha * dt, k.max_alpha * dt);
+  b.omega += dw;
+  if (k.drive == config::Drive::differential) {
+    const Vec heading{c, s};
+    b.v = heading * dot(b.v, heading);  // tracks do not slide sideways
+  }
+  b.p += b.v * dt;
+  b.theta = wrap_angle(b.theta + b.omega * dt);
+}
+
+void Simulator::collide_robots() noexcept {
+  const auto& f = cfg_.field;
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    Body& b = robots_[i].body;
+    if (robots_[i].is_static) continue;
+    // Walls.
+    if (b.p.x < b.radius) {
+      b.p.x = b.radius;
+      b.v.x = std::max(b.v.x, 0.0F);
+    }
+    if (b.p.x > f.length - b.radius) {
+      b.p.x = f.length - b.radius;
+      b.v.x = std::min(b.v.x, 0.0F);
+    }
+    if (b.p.y < b.radius) {
+      b.p.y = b.radius;
+      b.v.y = std::max(b.v.y, 0.0F);
+    }
+    if (b.p.y > f.width - b.radius) {
+      b.p.y = f.width - b.radius;
+      b.v.y = std::min(b.v.y, 0.0F);
+    }
+    // Solid obstacles; touches are counted when contact starts.
+    for (std::size_t o = 0; o < obstacles_.size(); ++o) {
+      const auto& ob = obstacles_[o];
+      if (!ob.solid) continue;
+      const Vec d = b.p - ob.p;
+      const float dist = norm(d);
+      const float min = b.radius + ob.radius;
+      if (dist < min + 1.0F) {
+        if (touching_[i][o] == 0) {
+          touching_[i][o] = 1;
+          ++robots_[i].obstacle_touches;
+        }
+      } else if (dist > min + 5.0F) {
+        touching_[i][o] = 0;
+      }
+      if (dist < min && dist > 1e-3F) {
+        const Vec n = d * (1.0F / dist);
+        b.p = ob.p + n * min;
+        const float vn = dot(b.v, n);
+        if (vn < 0) b.v = b.v - n * vn;
+      }
+    }
+  }
+  // Robot against robot: split the overlap between the movable ones.
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    for (std::size_t j = i + 1; j < robots_.size(); ++j) {
+      Body& a = robots_[i].body;
+      Body& c = robots_[j].body;
+      const Vec d = a.p - c.p;
+      const float dist = norm(d);
+      const float min = a.radius + c.radius;
+      if (dist >= min || dist < 1e-3F) continue;
+      const Vec n = d * (1.0F / dist);
+      const float overlap = min - dist;
+      const bool sa = robots_[i].is_static;
+      const bool sc = robots_[j].is_static;
+      if (sa && sc) continue;
+      const float share_a = sa ? 0.0F : (sc ? 1.0F : 0.5F);
+      a.p += n * (overlap * share_a);
+      c.p += n * (-overlap * (1.0F - share_a));
+      const float van = dot(a.v, n);
+      if (!sa && van < 0) a.v = a.v - n * van;
+      const float vcn = dot(c.v, n);
+      if (!sc && vcn > 0) c.v = c.v - n * vcn;
+    }
+  }
+}
+
+void Simulator::step_ball(float dt) noexcept {
+  if (!ball_present_) return;
+  const auto& f = cfg_.field;
+  const auto& s = cfg_.simulation;
+  Body& b = ball_;
+  const float speed = norm(b.v);
+  const float slow = s.ball_rolling_friction * dt;
+  b.v = speed <= slow ? Vec{} : b.v * ((speed - slow) / speed);
+  b.p += b.v * dt;
+  const float r = b.radius;
+  const float e = s.wall_restitution;
+  // Side walls of the field.
+  if (b.p.y < r && b.p.x >= 0 && b.p.x <= f.length) {
+    b.p.y = r;
+    b.v.y = std::fabs(b.v.y) * e;
+  }
+  if (b.p.y > f.width - r && b.p.x >= 0 && b.p.x <= f.length) {
+    b.p.y = f.width - r;
+    b.v.y = -std::fabs(b.v.y) * e;
+  }
+  // Goal lines: a wall, except the goal mouth, which leads into a pocket of the goal's depth.
+  for (int side = 0; side < 2; ++side) {
+    const float line = side == 0 ? 0.0F : f.length;
+    const float out = side == 0 ? -1.0F : 1.0F;   // pointing out of the field
+    const float past = (b.p.x - line) * out;       // > 0: beyond the goal line
+    if (past <= 0) {
+      const bool in_mouth = b.p.y - r >= f.goal_low() && b.p.y + r <= f.goal_high();
+      if (past + r > 0 && !in_mouth) {  // touching the line outside the mouth: bounce
+        b.p.x = line - out * r;
+        b.v.x = -out * std::fabs(b.v.x) * e;
+      }
+    } else {  // in the pocket: back and side walls
+      if (past + r > f.goal_depth) {
+        b.p.x = line + out * (f.goal_depth - r);
+        b.v.x = -out * std::fabs(b.v.x) * e;
+      }
+      if (b.p.y - r < f.goal_low()) {
+        b.p.y = f.goal_low() + r;
+        b.v.y = std::fabs(b.v.y) * e;
+      }
+      if (b.p.y + r > f.goal_high()) {
+        b.p.y = f.goal_high() - r;
+        b.v.y = -std::fabs(b.v.y) * e;
+      }
+    }
+  }
+  // Robots push and kick the ball.
+  for (const auto& rb : robots_) {
+    const Body& body = rb.body;
+    const Vec d = b.p - body.p;
+    float dist = norm(d);
+    const float min = r + body.radius;
+    const Vec heading{std::cos(body.theta), std::sin(body.theta)};
+    if (rb.kind.kicker && rb.command.kick != shm::KickCommand::none && dist < min + 20.0F && dist > 1e-3F &&
+        dot(d * (1.0F / dist), heading) > 0.87F) {
+      b.v = heading * std::min(rb.command.kick_speed, kMaxBallSpeed) + body.v;
+    }
+    if (dist >= min) continue;
+    const Vec n = dist > 1e-3F ? d * (1.0F / dist) : heading;
+    dist = std::max(dist, 1e-3F);
+    b.p = body.p + n * min;
+    const Vec contact = body.v + perp(n) * (body.omega * body.radius);
+    const float vn = dot(b.v - contact, n);
+    if (vn < 0) b.v = b.v - n * ((1.0F + s.ball_restitution) * vn);
+  }
+  for (const auto& o : obstacles_) {
+    if (!o.solid) continue;
+    const Vec d = b.p - o.p;
+    const float dist = norm(d);
+    const float min = r + o.radius;
+    if (dist >= min || dist < 1e-3F) continue;
+    const Vec n = d * (1.0F / dist);
+    b.p = o.p + n * min;
+    const float vn = dot(b.v, n);
+    if (vn < 0) b.v = b.v - n * ((1.0F + e) * vn);
+  }
+  const float v = norm(b.v);
+  if (v > kMaxBallSpeed) b.v = b.v * (kMaxBallSpeed / v);
+}
+
+bool Simulator::ball_hidden() const noexcept {
+  const auto& s = cfg_.simulation;
+  const Vec cam{s.camera_x, s.camera_y};
+  const float rise = s.camera_height - ball_.radius;
+  if (rise <= 0) return false;
+  const float share = std::clamp((s.robot_height - ball_.radius) / rise, 0.0F, 1.0F);
+  const Vec top = ball_.p + (cam - ball_.p) * share;  // where the line of sight leaves robot height
+  for (const auto& r : robots_) {
+    if (segment_distance(r.body.p, ball_.p, top) < r.body.radius) return true;
+  }
+  return false;
+}
+
+void Simulator::capture() noexcept {
+  const auto& s = cfg_.simulation;
+  RawDetection d;
+  d.capture_ns = now_ns_;
+  d.frame_number = ++frame_number_;
+  const auto seen = [&]() { return random_.uniform() >= static_cast<double>(s.dropout); };
+  const auto noisy = [&](float v, float sigma) { return v + static_cast<float>(random_.normal() * static_cast<double>(sigma)); };
+  if (ball_present_ && seen() && !(s.occlusion && ball_hidden())) {
+    d.balls[0] = {noisy(ball_.p.x, s.position_noise_mm), noisy(ball_.p.y, s.position_noise_mm), 0, 0.95F, 0, 0};
+    d.ball_count = 1;
+  }
+  for (const auto& r : robots_) {
+    if (!seen()) continue;
+    RawObject o{noisy(r.body.p.x, s.position_noise_mm), noisy(r.body.p.y, s.position_noise_mm),
+                wrap_angle(noisy(r.body.theta, s.orientation_noise_rad)), 1.0F, r.id, 1};
+    if (r.team == shm::Team::blue && d.blue_count < d.blue.size()) d.blue[d.blue_count++] = o;
+    if (r.team == shm::Team::yellow && d.yellow_count < d.yellow.size()) d.yellow[d.yellow_count++] = o;
+  }
+  for (const auto& ob : obstacles_) {
+    if (!seen() || d.obstacle_count >= d.obstacles.size()) continue;
+    d.obstacles[d.obstacle_count++] = {noisy(ob.p.x, s.position_noise_mm), noisy(ob.p.y, s.position_noise_mm), 0, 1.0F,
+                                       ob.id, 0};
+  }
+  if (pending_size_ == kPending) {  // the consumer fell behind: drop the oldest frame
+    pending_head_ = (pending_head_ + 1) % kPending;
+    --pending_size_;
+  }
+  const std::size_t slot = (pending_head_ + pending_size_) % kPending;
+  pending_[slot] = d;
+  deliver_at_[slot] = now_ns_ + static_cast<std::int64_t>(s.vision_latency_us) * 1000;
+  ++pending_size_;
+}
+
+bool Simulator::poll_vision(RawDetection& out) noexcept {
+  if (pending_size_ == 0 || deliver_at_[pending_head_] > now_ns_) return false;
+  out = pending_[pending_head_];
+  pending_head_ = (pending_head_ + 1) % kPending;
+  --pending_size_;
+  return true;
+}
+
+shm::WorldFrame Simulator::truth() const noexcept {
+  shm::WorldFrame w;
+  w.capture_time_ns = now_ns_;
+  if (ball_present_) {
+    w.ball = {1, 0, 0, 0, ball_.p.x, ball_.p.y, 0, ball_.v.x, ball_.v.y, 0};
+  }
+  for (const auto& r : robots_) {
+    if (r.id >= capacity::kRobotsPerTeam) continue;
+    w.team(r.team)[r.id] = {1, 0, 0, r.id, r.body.p.x, r.body.p.y, r.body.theta, r.body.v.x, r.body.v.y, r.body.omega};
+  }
+  for (const auto& o : obstacles_) {
+    if (o.id < w.obstacles.size()) w.obstacles[o.id] = {1, 0, 0, o.id, o.p.x, o.p.y, 0, 0, 0, 0};
+  }
+  return w;
+}
+
+}  // namespace archangel::drivers::sim

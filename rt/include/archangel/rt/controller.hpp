@@ -1,0 +1,79 @@
+#pragma once
+// The controller cycle: the MRClient execute function of thesis 3.2.5 for every robot client.
+// Each cycle takes the newest world frame; if there is none, or it is older than the vision
+// timeout, every robot is commanded to stop (safe stop). Otherwise, per robot: engine step ->
+// motion -> command generator for its kind -> command.
+//
+// Threading: set up (add_robot) before the control thread starts; cycle() runs on the control
+// thread only, is noexcept and allocates nothing. Readers of the per-robot results after a cycle
+// must be on the control thread too (or get copies through the telemetry ring).
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <archangel/behaviours/engine.hpp>
+#include <archangel/behaviours/motion.hpp>
+#include <archangel/behaviours/table.hpp>
+#include <archangel/shm/messages.hpp>
+
+#include "archangel/rt/ports.hpp"
+
+namespace archangel::rt {
+
+struct RobotClient {
+  std::string name;
+  behaviours::RobotContext context;
+  behaviours::EngineState engine;
+  behaviours::MotionParams motion_params;
+  behaviours::PathPlanner planner;
+  const CommandGenerator* generator = nullptr;
+  // Results of the last cycle.
+  behaviours::Decision decision;
+  behaviours::MotionOutput motion;
+  shm::Command command;
+  std::uint64_t sequence = 0;
+  std::uint8_t stopped = 0;  // the last cycle was a safe stop
+
+  RobotClient(std::string n, const behaviours::Table& table, const behaviours::RobotContext& ctx,
+              const behaviours::MotionParams& mp, const CommandGenerator& gen)
+      : name(std::move(n)),
+        context(ctx),
+        engine(table),
+        motion_params(mp),
+        planner(behaviours::make_planner(mp)),
+        generator(&gen) {}
+};
+
+struct CycleOutcome {
+  bool stale = false;              // safe stop: no fresh frame
+  std::int64_t frame_age_ns = -1;  // now - capture time of the frame used, -1 without frame
+};
+
+class Controller {
+ public:
+  Controller(const behaviours::Table& table, std::int64_t vision_timeout_ns);
+
+  // Start-up only (allocates). Returns the robot's index, used in its commands.
+  std::size_t add_robot(std::string name, const behaviours::RobotContext& ctx, const behaviours::MotionParams& mp,
+                        const CommandGenerator& generator);
+
+  // Control thread: one cycle at cycle time `now_ns`. `frame` may be null (no frame yet).
+  CycleOutcome cycle(const shm::WorldFrame* frame, std::int64_t now_ns) noexcept;
+
+  [[nodiscard]] std::size_t robot_count() const noexcept { return robots_.size(); }
+  [[nodiscard]] const RobotClient& robot(std::size_t i) const noexcept { return *robots_[i]; }
+  [[nodiscard]] RobotClient& robot(std::size_t i) noexcept { return *robots_[i]; }
+  [[nodiscard]] const behaviours::Table& table() const noexcept { return table_; }
+  [[nodiscard]] std::uint64_t cycles() const noexcept { return cycles_; }
+  [[nodiscard]] std::uint64_t stale_cycles() const noexcept { return stale_cycles_; }
+
+ private:
+  const behaviours::Table& table_;
+  std::int64_t vision_timeout_ns_;
+  std::vector<std::unique_ptr<RobotClient>> robots_;
+  std::uint64_t cycles_ = 0;
+  std::uint64_t stale_cycles_ = 0;
+};
+
+}  // namespace archangel::rt
