@@ -167,19 +167,45 @@ TEST(EnginePositions, RelativePositionsLieOnTheLineThroughFocusAndReference) {
   EXPECT_FLOAT_EQ(at("250", false).x, 1000 - 250);
   EXPECT_FLOAT_EQ(at("-50", true).x, 1000 + 50);
   EXPECT_FLOAT_EQ(at("behind", true).y, 760);
-  // A diagonal: behind the ball at (1000, 0) as seen from (0, 1000) is further along (+1, -1).
+  // A diagonal: behind the ball at (1000, 500) as seen from (0, 1500) is further along (+1, -1).
   Rig rig(go_to("<relative_abs_focus_position offsetPos=\"100\" reference=\"World::ball\" focusPoint.x=\"0\" "
-                "focusPoint.y=\"1000\"/>"));
-  rig.ball(1000, 0);
+                "focusPoint.y=\"1500\"/>"));
+  rig.ball(1000, 500);
   rig.step();
   EXPECT_NEAR(rig.intent().x, 1000 + 100 / std::sqrt(2.0F), 1e-3);
-  EXPECT_NEAR(rig.intent().y, -100 / std::sqrt(2.0F), 1e-3);
+  EXPECT_NEAR(rig.intent().y, 500 - 100 / std::sqrt(2.0F), 1e-3);
   // Reference on the focus point: no line, no position.
   Rig same(go_to("<relative_abs_focus_position offsetPos=\"behind\" reference=\"World::ball\" focusPoint.x=\"10\" "
                  "focusPoint.y=\"20\"/>"));
   same.ball(10, 20);
   same.step();
   EXPECT_EQ(same.intent().unresolved, 1);
+}
+
+TEST(EnginePositions, UnreachablePointsTurnAboutTheReferenceKeepingTheirDistance) {
+  // Behind a ball lying near the bottom wall, as seen from above: straight behind is outside the
+  // field; the point turns to the nearest reachable direction at the same 300 mm.
+  Rig rig(go_to("<relative_abs_focus_position offsetPos=\"farBehind\" reference=\"World::ball\" focusPoint.x=\"1000\" "
+                "focusPoint.y=\"1200\"/>"));
+  rig.ball(1000, 200);
+  rig.step();
+  const auto& i = rig.intent();
+  EXPECT_NEAR(std::hypot(i.x - 1000, i.y - 200), 300, 1e-2);
+  EXPECT_GE(i.y, rig.ctx().reach_y0);
+  EXPECT_LE(i.y, rig.ctx().reach_y0 + 30);  // the first reachable 5-degree step
+  // Nowhere reachable at that distance (a field barely larger than the robot): clamped.
+  Rig tiny(go_to("<relative_abs_focus_position offsetPos=\"farBehind\" reference=\"World::ball\" focusPoint.x=\"0\" "
+                 "focusPoint.y=\"0\"/>"));
+  config::FieldConfig small;
+  small.length = 300;
+  small.width = 300;
+  set_reach(small, 90, tiny.ctx());
+  tiny.ball(150, 150);
+  tiny.step();
+  // The reachable area is [140, 160]^2 (radius 90 + 50 mm from each wall); no direction at 300 mm
+  // from (150, 150) reaches it, so the wanted point (362, 362) is clamped to its corner.
+  EXPECT_FLOAT_EQ(tiny.intent().x, 160);
+  EXPECT_FLOAT_EQ(tiny.intent().y, 160);
 }
 
 TEST(EnginePositions, OffsetsComeFromTheRobotKind) {

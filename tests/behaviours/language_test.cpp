@@ -293,7 +293,7 @@ TEST(Check, WorkBoundOfGoalScoring) {
   EXPECT_EQ(r.stats.worst.path, (std::vector<std::string>{"shooting", "moveBehindBallAndAim"}));
   EXPECT_EQ(r.stats.worst.tests, 8u);
   EXPECT_EQ(r.stats.worst.positions, 2u);
-  EXPECT_EQ(r.stats.worst.actions, 1u);
+  EXPECT_EQ(r.stats.worst.actions, 2u);  // the Aim state: goto (hold the set-up point) and turn
   EXPECT_EQ(r.stats.distinct_tests, 9u);
 }
 

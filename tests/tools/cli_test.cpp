@@ -46,7 +46,7 @@ TEST(Cli, LibraryChecksCleanWithWerror) {
   EXPECT_EQ(r.err, "");
   const auto s = cli({"check", "--stats", lib("goal_scoring")});
   EXPECT_EQ(s.status, 0);
-  EXPECT_NE(s.out.find("worst case per robot per cycle: 8 tests, 2 positions, 1 actions, 3 candidates"),
+  EXPECT_NE(s.out.find("worst case per robot per cycle: 8 tests, 2 positions, 2 actions, 3 candidates"),
             std::string::npos)
       << s.out;
 }
