@@ -421,14 +421,18 @@ class Checker {
         transition_conditions(*s.next);
         if (const auto to = resolve_state(*s.next)) {
           end_state = *to == k;
-          if (!end_state && s.next->conditions.empty()) {
+          if (!end_state && s.next->conditions.empty() && s.max_exec_us == 0) {
             d_.warning(s.next->loc, "never-holds",
                        "<next_state> without a <condition> never fires: add <condition met=\"true\"/> to move on "
                        "unconditionally");
           }
-          if (can_fire(*s.next)) {
+          if (can_fire(*s.next) || s.max_exec_us != 0) {
             edges[k].push_back(*to);
             can_leave = can_leave || *to != k;
+          }
+          if (end_state && s.max_exec_us != 0) {
+            d_.warning(s.max_exec_loc, "no-effect",
+                       "maxExecMicroSecs on end state '" + s.name + "' has no effect: its <next_state> names itself");
           }
         }
       }

@@ -243,6 +243,7 @@ class Flattener {
       fs.name = intern(s.name);
       fs.behaviour = i;
       fs.min_exec_ns = s.min_exec_us * 1000u;
+      fs.max_exec_ns = s.max_exec_us * 1000u;
       fs.src = src(s.name_loc);
       fs.draw = draw(s.draw);
       fs.actions = actions(s.actions);

@@ -151,7 +151,9 @@ void dump_text(std::ostream& out, const Table& t) {
     const auto& s = t.states[i];
     out << "  [" << i << "] " << t.behaviour_name(s.behaviour) << "." << t.name(s.name) << "  (" << src(t, s.src)
         << ")\n";
-    out << "      min-exec " << s.min_exec_ns << "ns  actions " << span_text(s.actions) << "  draw "
+    out << "      min-exec " << s.min_exec_ns << "ns";
+    if (s.max_exec_ns != 0) out << "  max-exec " << s.max_exec_ns << "ns";
+    out << "  actions " << span_text(s.actions) << "  draw "
         << span_text(s.draw) << "  triggers " << span_text(s.triggers) << "  next " << idx(s.next)
         << ((s.flags & flag::kMarksComplete) != 0 ? "  marks-complete" : "")
         << ((s.flags & flag::kEndState) != 0 ? "  end-state" : "") << "\n";
@@ -223,6 +225,7 @@ std::string dump_json(const Table& t) {
                            {"behaviour", s.behaviour},
                            {"source", src(t, s.src)},
                            {"min_exec_ns", s.min_exec_ns},
+                           {"max_exec_ns", s.max_exec_ns},
                            {"actions", span(s.actions)},
                            {"draw", span(s.draw)},
                            {"triggers", span(s.triggers)},

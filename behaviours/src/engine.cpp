@@ -35,7 +35,7 @@ void set_field(const config::FieldConfig& f, RobotContext& ctx) {
 }
 
 void set_reach(const config::FieldConfig& f, float robot_radius, RobotContext& ctx) {
-  const float margin = robot_radius + 50;  // motion keeps 40 mm off walls when braking
+  const float margin = robot_radius + 70;  // motion keeps 60 mm off walls when braking
   ctx.reach_x0 = std::min(margin, f.length / 2);
   ctx.reach_y0 = std::min(margin, f.width / 2);
   ctx.reach_x1 = std::max(f.length - margin, f.length / 2);
@@ -517,13 +517,16 @@ class Stepper {
       enter_state(r, fb.initial_state, slot);
     }
     const FlatState& st = t_.states[r.state];
-    if (now_ - r.state_entered_ns >= static_cast<std::int64_t>(st.min_exec_ns)) {
+    const std::int64_t in_state = now_ - r.state_entered_ns;
+    if (in_state >= static_cast<std::int64_t>(st.min_exec_ns)) {
       std::uint32_t to = kNoIndex;
       for (std::uint32_t k = st.triggers.first; k < st.triggers.end() && to == kNoIndex; ++k) {
         const FlatTransition& x = t_.transitions[k];
         if (x.kind == FlatTransitionKind::trigger_state && fires(x, slot)) to = x.target;
       }
-      if (to == kNoIndex && fires(t_.transitions[st.next], slot)) to = t_.transitions[st.next].target;
+      // Past its maximum time the state's next_state fires whatever its conditions say.
+      const bool timed_out = st.max_exec_ns != 0 && in_state >= static_cast<std::int64_t>(st.max_exec_ns);
+      if (to == kNoIndex && (timed_out || fires(t_.transitions[st.next], slot))) to = t_.transitions[st.next].target;
       if (to != kNoIndex && to != r.state) enter_state(r, to, slot);
     }
     const FlatState& now_state = t_.states[r.state];

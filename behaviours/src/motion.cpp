@@ -14,7 +14,7 @@ MotionParams motion_params(const config::RobotKindConfig& kind, const config::Fi
   p.turn_gain = kind.turn_gain;
   p.min_turn_radius = kind.min_turn_radius;
   p.fields = kind.fields;
-  p.braking = 0.8F * kind.max_accel;
+  p.braking = 0.65F * kind.max_accel;  // plan with a margin below what the robot can do
   p.field_length = field.length;
   p.field_width = field.width;
   p.robot_radius = field.robot_radius;
@@ -34,7 +34,7 @@ float push(float c, float range, float gain) noexcept {
   return gain * range * (1.0F / c - 1.0F / range);
 }
 
-constexpr float kSafety = 40;  // mm kept free in front of an avoided object (covers the vision latency)
+constexpr float kSafety = 60;  // mm kept free in front of an avoided object (latency, velocity-estimate lag)
 
 // Caps the speed towards an object at what the robot can still brake from before touching it:
 // v . n <= sqrt(2 a (clearance - safety)); moving past it (the tangential part) stays free.
@@ -85,13 +85,15 @@ PathPlanner make_planner(const MotionParams& params) {
 }
 
 MotionOutput plan_motion(const MotionParams& prm, const Intent& in, const shm::WorldFrame& f, shm::Team team,
-                         std::uint32_t id, PathPlanner* planner) noexcept {
+                         std::uint32_t id, PathPlanner* planner, float lookahead_s) noexcept {
   MotionOutput out;
   if (id >= capacity::kRobotsPerTeam) return out;
   const shm::ObjectState& self = f.team(team)[id];
   if (self.found == 0) return out;
-  const Vec p{self.x, self.y};
-  const float theta = self.theta;
+  // Latency compensation: the robot moves on while the frame travels and the command is sent.
+  const float ahead = std::clamp(lookahead_s, 0.0F, 0.2F);
+  const Vec p{self.x + self.vx * ahead, self.y + self.vy * ahead};
+  const float theta = wrap_angle(self.theta + self.omega * ahead);
 
   float max_speed = prm.max_speed;
   if ((in.control & flag::kMaxSpeedSet) != 0) max_speed = std::min(max_speed, in.max_speed);

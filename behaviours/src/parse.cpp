@@ -405,6 +405,18 @@ class Parser {
     const auto name = attrs.identifier("name", true);
     if (const auto* a = e.attribute("name")) s.name_loc = a->value_loc;
     s.min_exec_us = micros(attrs, "minExecMicroSecs");
+    s.max_exec_us = micros(attrs, "maxExecMicroSecs");
+    if (const auto* a = e.attribute("maxExecMicroSecs")) {
+      s.max_exec_loc = a->value_loc;
+      if (s.max_exec_us == 0) {
+        diags_.error(a->value_loc, "out-of-range",
+                     "'maxExecMicroSecs' of <state> is 0: expected a time in microseconds greater than 0");
+      } else if (s.max_exec_us < s.min_exec_us) {
+        diags_.error(a->value_loc, "out-of-range",
+                     "'maxExecMicroSecs' of <state> (" + std::to_string(s.max_exec_us) +
+                         ") is less than its minExecMicroSecs (" + std::to_string(s.min_exec_us) + ")");
+      }
+    }
     attrs.finish();
     no_text(e);
     const std::array slots{one_of({"draw_env", "goto", "kick", "turn", "mark_complete"}, 0, kMany),

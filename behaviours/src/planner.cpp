@@ -158,12 +158,18 @@ void PathPlanner::dijkstra(int goal) noexcept {
   }
 }
 
-bool PathPlanner::segment_clear(Vec a, Vec b, std::uint8_t worst) const noexcept {
-  const float len = norm(b - a);
-  const int steps = std::max(1, static_cast<int>(len / (cell_ * 0.5F)));
-  for (int i = 0; i <= steps; ++i) {
-    const Vec p = a + (b - a) * (static_cast<float>(i) / static_cast<float>(steps));
-    if (grid_[static_cast<std::size_t>(cell_of(p))] > worst) return false;
+bool PathPlanner::segment_clear(Vec a, Vec b) const noexcept {
+  const float wall = robot_radius_ + margin_;
+  if (b.x < wall || b.y < wall || b.x > length_ - wall || b.y > width_ - wall) return false;
+  const Vec ab = b - a;
+  const float ab2 = norm2(ab);
+  for (std::size_t i = 0; i < disc_count_; ++i) {
+    const Disc& d = discs_[i];
+    const float band = d.radius + robot_radius_ + margin_;
+    const float t = ab2 > 0 ? std::clamp(dot(d.centre - a, ab) / ab2, 0.0F, 1.0F) : 0.0F;
+    const float closest = norm(d.centre - (a + ab * t));
+    const float start = norm(d.centre - a);
+    if (closest < band && closest < start - 1.0F) return false;
   }
   return true;
 }
@@ -173,37 +179,53 @@ PathPlanner::Result PathPlanner::plan(Vec from, Vec goal, const Disc* discs, std
   r.waypoint = goal;
   r.path_length = norm(goal - from);
   count = std::min(count, kMaxDiscs);
-  // The straight way is clear when it keeps every disc's safety band (the same band the grid
-  // costs), so "direct" and "planned" agree and the robot does not switch between them. A disc
-  // the robot is already inside, or only the goal is near, does not block it.
+  // The straight way is clear when, for every disc it passes, it keeps the disc's safety band (the
+  // band the grid costs, so "direct" and "planned" agree) — or only its hard core when the goal
+  // itself lies beside the disc. Where the robot already is inside a band, only getting closer
+  // than it is counts.
   bool blocked = false;
   const Vec ab = goal - from;
   const float ab2 = norm2(ab);
   for (std::size_t i = 0; i < count && !blocked; ++i) {
-    const float reach = discs[i].radius + robot_radius_ + margin_;
-    const float t = ab2 > 0 ? std::clamp(dot(discs[i].centre - from, ab) / ab2, 0.0F, 1.0F) : 0.0F;
-    const float d = norm(discs[i].centre - (from + ab * t));
-    // Already touching it (clearing out) or the goal beside it: only what lies between counts.
-    if (d < reach && t > 0.0F && t < 1.0F && norm(discs[i].centre - from) > reach) blocked = true;
+    const Disc& d = discs[i];
+    const float band = d.radius + robot_radius_ + margin_;
+    const float hard = d.radius + robot_radius_ + 5;
+    const float reach = norm(goal - d.centre) < band ? hard : band;
+    const float t = ab2 > 0 ? std::clamp(dot(d.centre - from, ab) / ab2, 0.0F, 1.0F) : 0.0F;
+    const float closest = norm(d.centre - (from + ab * t));
+    if (closest < reach && closest < norm(d.centre - from) - 1.0F) blocked = true;
   }
-  if (!blocked) return r;
+  if (!blocked) {
+    has_committed_ = false;
+    return r;
+  }
 
   r.direct = false;
+  std::copy(discs, discs + count, discs_.begin());
+  disc_count_ = count;
   const std::uint64_t k = key(goal, discs, count);
   if (!valid_ || k != key_) {
     rasterize(discs, count);
     dijkstra(cell_of(goal));
+    if (!valid_ || cell_of(goal) != cell_of(committed_goal_)) has_committed_ = false;
     key_ = k;
     valid_ = true;
     ++replans_;
   }
+  committed_goal_ = goal;
   int cell = cell_of(from);
   if (cost_[static_cast<std::size_t>(cell)] == kInfinite) {
     r.found = false;
     return r;
   }
-  const std::uint8_t start_grade = grid_[static_cast<std::size_t>(cell)];
-  const std::uint8_t allowed = std::max<std::uint8_t>(start_grade, kFree);
+  // Keep following the committed waypoint while it is in sight, still closer to the goal than the
+  // robot, and not yet reached.
+  if (has_committed_ && norm(committed_ - from) > 2.0F * cell_ && segment_clear(from, committed_) &&
+      cost_at(committed_) < cost_[static_cast<std::size_t>(cell)]) {
+    r.waypoint = committed_;
+    r.path_length = static_cast<float>(cost_[static_cast<std::size_t>(cell)]) * cell_ / 5.0F;
+    return r;
+  }
   Vec best = centre_of(cell);
   static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
   static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
@@ -230,9 +252,11 @@ PathPlanner::Result PathPlanner::plan(Vec from, Vec goal, const Disc* discs, std
     if (next == cell) break;
     cell = next;
     const Vec c = centre_of(cell);
-    if (segment_clear(from, c, allowed)) best = c;
+    if (segment_clear(from, c)) best = c;
   }
   r.waypoint = best;
+  committed_ = best;
+  has_committed_ = true;
   r.path_length = static_cast<float>(cost_[static_cast<std::size_t>(cell_of(from))]) * cell_ / 5.0F;
   return r;
 }

@@ -139,6 +139,7 @@ std::optional<std::string> validate(const Table& t) {
       return at("state", i) + ": span out of range";
     }
     if (s.next >= t.transitions.size()) return at("state", i) + ": next_state index out of range";
+    if (s.max_exec_ns != 0 && s.max_exec_ns < s.min_exec_ns) return at("state", i) + ": maxExec below minExec";
     if (!src_ok(s.src)) return at("state", i) + ": source file index out of range";
     const auto state_target_ok = [&](const FlatTransition& x) {
       if (x.kind == FlatTransitionKind::trigger_child) {

@@ -134,7 +134,7 @@ template <typename A>
 void io(A& a, FlatDraw& d) { a.e(d.kind); a.e(d.colour); a.f32(d.a); a.f32(d.b); a.f32(d.c); a.f32(d.d); }
 template <typename A>
 void io(A& a, FlatState& s) {
-  a.u32(s.name); a.u32(s.behaviour); a.u64(s.min_exec_ns);
+  a.u32(s.name); a.u32(s.behaviour); a.u64(s.min_exec_ns); a.u64(s.max_exec_ns);
   io_span(a, s.actions); io_span(a, s.draw); io_span(a, s.triggers); a.u32(s.next); a.u8(s.flags); io_src(a, s.src);
 }
 template <typename A>

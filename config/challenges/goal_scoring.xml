@@ -7,7 +7,8 @@
   <robot name="striker" team="blue" id="0" kind="lego" root="shooting" x="1000" y="760" orientation="0">
     <link type="sim" interval_ms="10"/>
   </robot>
-  <challenge name="goal_scoring" type="goal_scoring" seconds="300" replace_delay_ms="1000">
+  <!-- stuck_ball_ms: a ball wedged in a corner for 20 s is put back by hand (counted in the score) -->
+  <challenge name="goal_scoring" type="goal_scoring" seconds="300" replace_delay_ms="1000" stuck_ball_ms="20000">
     <ball x="1600" y="900"/>
     <ball_region x="400" y="250" width="1900" height="1020"/>
   </challenge>

@@ -373,6 +373,7 @@ class Loader {
     choice(a, "type", c.kind, kChallenges);
     num(a, "seconds", c.seconds, kSeconds);
     millis(a, "replace_delay_ms", c.replace_delay_us);
+    millis(a, "stuck_ball_ms", c.stuck_ball_us);
     num(a, "checkpoint_radius", c.checkpoint_radius, kPositiveLength);
     no_text(e);
     for (std::size_t i = 0; i < e.children.size(); ++i) {

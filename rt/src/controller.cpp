@@ -2,8 +2,8 @@
 
 namespace archangel::rt {
 
-Controller::Controller(const behaviours::Table& table, std::int64_t vision_timeout_ns)
-    : table_(table), vision_timeout_ns_(vision_timeout_ns) {}
+Controller::Controller(const behaviours::Table& table, std::int64_t vision_timeout_ns, std::int64_t actuation_delay_ns)
+    : table_(table), vision_timeout_ns_(vision_timeout_ns), actuation_delay_ns_(actuation_delay_ns) {}
 
 std::size_t Controller::add_robot(std::string name, const behaviours::RobotContext& ctx,
                                   const behaviours::MotionParams& mp, const CommandGenerator& generator) {
@@ -26,8 +26,9 @@ CycleOutcome Controller::cycle(const shm::WorldFrame* frame, std::int64_t now_ns
       r.stopped = 1;
     } else {
       behaviours::step(table_, r.context, *frame, now_ns, r.engine, r.decision);
+      const float lookahead = static_cast<float>(outcome.frame_age_ns + actuation_delay_ns_) * 1e-9F;
       r.motion = behaviours::plan_motion(r.motion_params, r.decision.intent, *frame, r.context.team, r.context.id,
-                                         &r.planner);
+                                         &r.planner, lookahead);
       r.generator->generate(r.decision.intent, r.motion, r.command);
       r.stopped = 0;
     }

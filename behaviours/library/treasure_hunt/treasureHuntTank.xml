@@ -9,7 +9,7 @@
 <behaviours>
   <behaviour name="treasureHuntTank">
     <init>
-      <target_list ofType="obstacle" src="World::videoObjects"/>
+      <target_list ofType="obstacle" src="World::videoObjects" updatable="true"/>
     </init>
     <behaviour_list>
       <behaviour_ref name="treasureHuntChase"/>

@@ -153,6 +153,21 @@ class Scorer {
     if (replace_at_ >= 0 && sim_.now_ns() >= replace_at_) {
       replace_at_ = -1;
       if (ch_.ball_region) sim_.place_ball(sim_.free_point(*ch_.ball_region, 300));
+      rest_since_ = sim_.now_ns();
+      rest_at_ = sim_.ball().p;
+    }
+    // A ball that has not moved for the stuck time is freed by hand.
+    if (ch_.stuck_ball_us == 0 || replace_at_ >= 0 || !ch_.ball_region) return;
+    if (norm(sim_.ball().p - rest_at_) > 50.0F) {
+      rest_at_ = sim_.ball().p;
+      rest_since_ = sim_.now_ns();
+    } else if (sim_.now_ns() - rest_since_ >= static_cast<std::int64_t>(ch_.stuck_ball_us) * 1000) {
+      ++s_.balls_freed;
+      s_.events.push_back(at(t) + " ball stuck at (" + std::to_string(static_cast<int>(rest_at_.x)) + ", " +
+                          std::to_string(static_cast<int>(rest_at_.y)) + "): put back by hand");
+      sim_.place_ball(sim_.free_point(*ch_.ball_region, 300));
+      rest_at_ = sim_.ball().p;
+      rest_since_ = sim_.now_ns();
     }
   }
 
@@ -202,6 +217,8 @@ class Scorer {
   bool was_in_island_ = false;
   int zone_ = -1;
   std::int64_t replace_at_ = -1;
+  Vec rest_at_{};
+  std::int64_t rest_since_ = 0;
   std::vector<bool> dribbled_;
   int ball_side_ = -1;
 };
@@ -241,7 +258,8 @@ std::string Score::summary() const {
   } else if (challenge == "obstacle_run") {
     std::snprintf(buf, sizeof buf, "obstacle run: %u crossings in %.0f s, %u obstacle touches", crossings, seconds, touches);
   } else if (challenge == "goal_scoring") {
-    std::snprintf(buf, sizeof buf, "goal scoring: %u goals in %.0f s (%u own goals)", goals, seconds, own_goals);
+    std::snprintf(buf, sizeof buf, "goal scoring: %u goals in %.0f s (%u own goals, %u stuck balls freed by hand)", goals,
+                  seconds, own_goals, balls_freed);
   } else {
     std::snprintf(buf, sizeof buf, "passing: %u passes in %.0f s (%u crossings without a dribble)", passes, seconds,
                   illegal_passes);
@@ -267,7 +285,7 @@ std::string Score::json() const {
               {"all_marked_at", all_marked_at}});
   }
   if (challenge == "obstacle_run") j.update({{"crossings", crossings}, {"touches", touches}});
-  if (challenge == "goal_scoring") j.update({{"goals", goals}, {"own_goals", own_goals}});
+  if (challenge == "goal_scoring") j.update({{"goals", goals}, {"own_goals", own_goals}, {"balls_freed", balls_freed}});
   if (challenge == "passing") j.update({{"passes", passes}, {"illegal_passes", illegal_passes}});
   return j.dump(2);
 }
@@ -284,7 +302,9 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
 
   Simulator sim(cfg);
   PerceptualFilter filter(cfg.perception);
-  rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000);
+  std::int64_t actuation = 0;
+  for (const auto& rc : cfg.robots) actuation = std::max(actuation, static_cast<std::int64_t>(rc.link.interval_us) * 1000);
+  rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000, actuation);
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
   std::vector<rt::CommandSequencer> sequencers;
   std::vector<std::int64_t> next_send;

@@ -120,6 +120,8 @@ struct State {
   Location loc;
   Location name_loc;
   std::uint64_t min_exec_us = 0;
+  std::uint64_t max_exec_us = 0;  // 0: none; after it, next_state fires whatever its conditions
+  Location max_exec_loc;
   std::vector<DrawItem> draw;
   std::vector<Action> actions;
   std::optional<Transition> next;

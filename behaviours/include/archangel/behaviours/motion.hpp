@@ -15,7 +15,7 @@
 //   obstacle wholly beyond the goal along the way does not repel (it cannot be hit before the robot
 //   stops; otherwise a goal near an obstacle would lie inside its field and never be reached).
 //   Finally the speed towards every avoided object and wall is capped so the robot can still brake
-//   before touching it (v . n <= sqrt(2 a (clearance - 40 mm))): passing by stays free.
+//   before touching it (v . n <= sqrt(2 a (clearance - 60 mm)), a = 65 % of the acceleration limit): passing by stays free.
 //   Inside the goto tolerance the robot stops translating. Heading: face the turn's point, else take the
 //   goto's orientation, else (differential drives) the direction of travel, else keep it.
 // A differential drive cannot move sideways: it steers towards the wanted velocity, drives forward
@@ -64,8 +64,11 @@ struct MotionOutput {
 // `planner` (one per robot, may be null): when the straight way to the goal is blocked, head for
 // the planner's waypoint instead of the goal, which gets the robot out of the field's local
 // minima (pockets between obstacles and walls).
+// `lookahead_s`: how old the frame is when the command takes effect (frame age plus actuation
+// delay); motion plans from where the robot will be by then, predicted with its measured velocity.
 [[nodiscard]] MotionOutput plan_motion(const MotionParams& params, const Intent& intent, const shm::WorldFrame& frame,
-                                       shm::Team team, std::uint32_t id, PathPlanner* planner = nullptr) noexcept;
+                                       shm::Team team, std::uint32_t id, PathPlanner* planner = nullptr,
+                                       float lookahead_s = 0) noexcept;
 
 // A robot kind's planner for this field.
 [[nodiscard]] PathPlanner make_planner(const MotionParams& params);

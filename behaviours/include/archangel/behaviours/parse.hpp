@@ -19,7 +19,7 @@
 //   applicability   := condition*  @value?
 //   execute         := (state | goto | kick | turn)*  @initialState? @autoResetFSM? @useBehaviourList?
 //   state           := (draw_env | goto | kick | turn | mark_complete)* next_state trigger_set?
-//                      @name @minExecMicroSecs?
+//                      @name @minExecMicroSecs? @maxExecMicroSecs?
 //   goto            := position & control_command?   @within?
 //   control_command := EMPTY  @avoidBall? @avoidObstacles? @avoidRobots? @maxSpeed?
 //   turn            := position  @direction

@@ -10,10 +10,12 @@
 //    that starts inside the band can still get out;
 //  - Dijkstra from the goal cell (8-connected, costs 5 and 7) gives every cell its distance to the
 //    goal: a navigation function without local minima;
-//  - the robot heads for the farthest cell of its descent path (up to 1.2 m ahead) that it can see
-//    in a straight line through cheap cells ("string pulling").
+//  - the robot heads for the farthest cell of its descent path (up to 1.2 m ahead) that it can
+//    reach in a straight line keeping every safety band ("string pulling").
 // The distance field depends only on the goal and the obstacles, so it is kept until either
-// changes (a static obstacle course is planned once per goal).
+// changes (a static obstacle course is planned once per goal). A waypoint, once chosen, is kept
+// while it stays in sight and downhill of the robot: where both ways round an obstacle cost about
+// the same, the robot does not switch sides from one cycle to the next.
 //
 // Threading: one planner per robot, used by the control thread; everything is allocated in the
 // constructor; waypoint() is noexcept and does not allocate.
@@ -53,7 +55,11 @@ class PathPlanner {
   enum Cell : std::uint8_t { kFree = 0, kBand = 1, kBlocked = 2 };
   [[nodiscard]] int cell_of(Vec p) const noexcept;
   [[nodiscard]] Vec centre_of(int cell) const noexcept;
-  [[nodiscard]] bool segment_clear(Vec a, Vec b, std::uint8_t worst) const noexcept;
+  // The straight segment keeps every disc's safety band and stays on the field (analytic, not on
+  // the grid, so a path cannot cut into a band by a cell's width). A disc `a` already lies in
+  // only counts where the segment gets closer to it than `a` is.
+  [[nodiscard]] bool segment_clear(Vec a, Vec b) const noexcept;
+  [[nodiscard]] std::uint32_t cost_at(Vec p) const noexcept { return cost_[static_cast<std::size_t>(cell_of(p))]; }
   void rasterize(const Disc* discs, std::size_t count) noexcept;
   void dijkstra(int goal) noexcept;
   [[nodiscard]] std::uint64_t key(Vec goal, const Disc* discs, std::size_t count) const noexcept;
@@ -70,8 +76,13 @@ class PathPlanner {
   std::vector<std::int32_t> heap_;      // cell indices
   std::vector<std::int32_t> heap_pos_;  // position of a cell in heap_, -1 if absent
   std::int32_t heap_size_ = 0;
+  std::array<Disc, kMaxDiscs> discs_{};
+  std::size_t disc_count_ = 0;
   std::uint64_t key_ = 0;
   bool valid_ = false;
+  Vec committed_;  // the waypoint being followed, kept while visible and downhill
+  Vec committed_goal_;
+  bool has_committed_ = false;
   std::uint64_t replans_ = 0;
 };
 

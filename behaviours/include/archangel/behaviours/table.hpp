@@ -136,6 +136,7 @@ struct FlatState {
   std::uint32_t name = 0;  // Table::names
   std::uint32_t behaviour = kNoIndex;
   std::uint64_t min_exec_ns = 0;
+  std::uint64_t max_exec_ns = 0;  // 0: none; after it, `next` fires whatever its conditions
   Span actions;   // Table::actions
   Span draw;      // Table::draw
   Span triggers;  // Table::transitions, in document order (checked before next)

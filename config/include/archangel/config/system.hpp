@@ -186,6 +186,9 @@ struct ChallengeConfig {
   std::optional<Vec2> ball;                  // start position
   std::optional<Rect> ball_region;           // random placements (goal scoring: after a goal)
   std::uint32_t replace_delay_us = 1'000'000;
+  // A ball that has not moved for this long (and is in no goal) is put at a random free spot of
+  // ball_region, as the person at the field frees a ball stuck in a corner. 0: never.
+  std::uint32_t stuck_ball_us = 0;
   std::vector<Vec2> obstacles;               // fixed
   RandomObjects random_obstacles;
   RandomObjects treasures;

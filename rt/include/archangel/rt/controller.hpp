@@ -52,7 +52,9 @@ struct CycleOutcome {
 
 class Controller {
  public:
-  Controller(const behaviours::Table& table, std::int64_t vision_timeout_ns);
+  // `actuation_delay_ns`: from the end of a cycle until a command takes effect (sender interval,
+  // link); motion plans that far ahead of the frame.
+  Controller(const behaviours::Table& table, std::int64_t vision_timeout_ns, std::int64_t actuation_delay_ns = 0);
 
   // Start-up only (allocates). Returns the robot's index, used in its commands.
   std::size_t add_robot(std::string name, const behaviours::RobotContext& ctx, const behaviours::MotionParams& mp,
@@ -71,6 +73,7 @@ class Controller {
  private:
   const behaviours::Table& table_;
   std::int64_t vision_timeout_ns_;
+  std::int64_t actuation_delay_ns_;
   std::vector<std::unique_ptr<RobotClient>> robots_;
   std::uint64_t cycles_ = 0;
   std::uint64_t stale_cycles_ = 0;

@@ -10,7 +10,8 @@
 //                 treasure radius without a break), marks made too early, time to mark them all;
 //  obstacle run   crossings (entering an end zone after being in the other), obstacle touches;
 //  goal scoring   goals: the ball's centre past the goal line within the mouth (after each one the ball is put at a random free spot after the replace
-//                 delay, as the person at the field did), own goals;
+//                 delay, as the person at the field did), own goals, and balls freed by hand
+//                 after being stuck (a corner) for the scenario's stuck_ball_ms;
 //  passing        passes: the ball entering the other robot's half after it has been in the
 //                 passer's dribble quadrant since it last entered the passer's half; illegal
 //                 passes (no dribble first).
@@ -48,6 +49,7 @@ struct Score {
   // goal scoring
   std::uint32_t goals = 0;
   std::uint32_t own_goals = 0;
+  std::uint32_t balls_freed = 0;  // stuck balls put back by hand (stuck_ball_ms)
   // passing
   std::uint32_t passes = 0;
   std::uint32_t illegal_passes = 0;
