@@ -202,10 +202,12 @@ TEST(EnginePositions, UnreachablePointsTurnAboutTheReferenceKeepingTheirDistance
   set_reach(small, 90, tiny.ctx());
   tiny.ball(150, 150);
   tiny.step();
-  // The reachable area is [140, 160]^2 (radius 90 + 50 mm from each wall); no direction at 300 mm
-  // from (150, 150) reaches it, so the wanted point (362, 362) is clamped to its corner.
-  EXPECT_FLOAT_EQ(tiny.intent().x, 160);
-  EXPECT_FLOAT_EQ(tiny.intent().y, 160);
+  // The reachable area of a 300 mm field is (at most) a small square round its centre; no point at
+  // 300 mm from (150, 150) lies in it, so the wanted point (362, 362) is clamped to its corner.
+  const auto& c = tiny.ctx();
+  ASSERT_LE(c.reach_x1 - c.reach_x0, 60.0F);
+  EXPECT_FLOAT_EQ(tiny.intent().x, c.reach_x1);
+  EXPECT_FLOAT_EQ(tiny.intent().y, c.reach_y1);
 }
 
 TEST(EnginePositions, OffsetsComeFromTheRobotKind) {

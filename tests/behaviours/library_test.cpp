@@ -39,7 +39,7 @@ TEST(Library, RootsAreTheChallengeEntryPoints) {
   std::vector<std::string> roots;
   for (auto r : t->roots) roots.emplace_back(t->behaviour_name(r));
   std::sort(roots.begin(), roots.end());
-  EXPECT_EQ(roots, (std::vector<std::string>{"obstacleRun", "raceTrack", "robot1Passing", "robot2Passing", "shooting",
+  EXPECT_EQ(roots, (std::vector<std::string>{"obstacleRun", "raceTrack", "robot1Passing", "robot2Passing", "shooting", "shootingPastKeeper",
                                              "treasureHunt", "treasureHuntTank"}));
 }
 

@@ -101,10 +101,10 @@ TEST(Cli, FlattenToFileAndDumpRoundTrip) {
   ASSERT_EQ(from_xml.status, 0);
   ASSERT_EQ(from_file.status, 0) << from_file.err;
   EXPECT_EQ(from_xml.out, from_file.out);
-  EXPECT_NE(from_xml.out.find("behaviours 17"), std::string::npos);
+  EXPECT_NE(from_xml.out.find("behaviours 20"), std::string::npos);
   const auto json = cli({"flatten", "--dump", "json", table});
   ASSERT_EQ(json.status, 0);
-  EXPECT_EQ(nlohmann::json::parse(json.out)["behaviours"].size(), 17u);
+  EXPECT_EQ(nlohmann::json::parse(json.out)["behaviours"].size(), 20u);
 }
 
 TEST(Cli, CorruptTableFileIsRejected) {
