@@ -39,3 +39,6 @@ add_dependencies(cli_tests archangel)
 add_test(NAME library_validates_against_dtd_and_xsd
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/behaviours/validate_library.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(library_validates_against_dtd_and_xsd PROPERTIES LABELS integration)
+
+archangel_test(challenge_tests integration drivers/challenge_test.cpp)
+target_link_libraries(challenge_tests PRIVATE archangel::drivers)

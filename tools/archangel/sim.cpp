@@ -32,6 +32,7 @@ struct SimArgs {
   std::vector<std::string> behaviours;
   std::string config_dir;
   std::string trace;
+  std::uint32_t vision_hz = 0;
 };
 
 int run_sim(const SimArgs& a) {
@@ -65,6 +66,7 @@ int run_sim(const SimArgs& a) {
   }
   drivers::sim::RunOptions run;
   run.seconds = a.seconds;
+  run.vision_hz = a.vision_hz;
   if (a.progress || (!a.json && isatty(STDERR_FILENO) != 0)) {
     run.progress = [](double t, const drivers::sim::Score& s) {
       std::fprintf(stderr, "\r[%6.0f s] %s", t, s.summary().c_str());
@@ -111,6 +113,8 @@ void add_sim(CLI::App& app, Runner& run) {
   cmd->add_option("--seconds", a->seconds, "simulated seconds (default: the challenge's)")->check(CLI::PositiveNumber);
   cmd->add_option("--behaviours", a->behaviours, "behaviour files or directories to run instead of the shipped ones");
   cmd->add_option("--config-dir", a->config_dir, "where config/challenges lives (default: found from the binary)");
+  cmd->add_option("--vision-hz", a->vision_hz, "camera frame rate (default: the configuration's, 30)")
+      ->check(CLI::Range(1, 1000));
   cmd->add_flag("--json", a->json, "print the score as JSON");
   cmd->add_option("--trace", a->trace, "write a CSV line per robot per control cycle (pose, ball, path, state, intent)");
   cmd->add_flag("--progress", a->progress, "print a progress line every 10 simulated seconds");

@@ -300,7 +300,9 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
   score.seconds = options.seconds > 0 ? options.seconds : ch.seconds;
   score.command_hash = 14695981039346656037ull;
 
-  Simulator sim(cfg);
+  config::SystemConfig run_cfg = cfg;
+  if (options.vision_hz != 0) run_cfg.simulation.vision_hz = options.vision_hz;
+  Simulator sim(run_cfg);
   PerceptualFilter filter(cfg.perception);
   std::int64_t actuation = 0;
   for (const auto& rc : cfg.robots) actuation = std::max(actuation, static_cast<std::int64_t>(rc.link.interval_us) * 1000);
@@ -369,6 +371,7 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
       const shm::WorldFrame frame = filter.frame(now);
       controller.cycle(have_frame ? &frame : nullptr, now);
       if (options.trace != nullptr) trace(static_cast<double>(now) * 1e-9, frame);
+      if (options.on_cycle) options.on_cycle(static_cast<double>(now) * 1e-9, frame, controller, sim);
       for (std::size_t i = 0; i < controller.robot_count(); ++i) {
         const auto& r = controller.robot(i);
         score.command_hash = fnv(&r.command, sizeof r.command, score.command_hash);

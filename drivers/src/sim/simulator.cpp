@@ -275,11 +275,17 @@ void Simulator::step_ball(float dt) noexcept {
     }
   }
   // Robots push and kick the ball.
-  for (const auto& rb : robots_) {
+  for (auto& rb : robots_) {
     const Body& body = rb.body;
     const Vec d = b.p - body.p;
     float dist = norm(d);
     const float min = r + body.radius;
+    if (dist < min + 1.0F) {
+      if (!rb.touching_ball) ++rb.ball_touches;
+      rb.touching_ball = true;
+    } else if (dist > min + 5.0F) {
+      rb.touching_ball = false;
+    }
     const Vec heading{std::cos(body.theta), std::sin(body.theta)};
     if (rb.kind.kicker && rb.command.kick != shm::KickCommand::none && dist < min + 20.0F && dist > 1e-3F &&
         dot(d * (1.0F / dist), heading) > 0.87F) {

@@ -23,6 +23,8 @@
 
 #include <archangel/behaviours/table.hpp>
 #include <archangel/config/system.hpp>
+#include <archangel/rt/controller.hpp>
+#include <archangel/shm/messages.hpp>
 
 namespace archangel::drivers::sim {
 
@@ -67,6 +69,13 @@ struct RunOptions {
   std::function<void(double sim_seconds, const Score&)> progress;  // called about every 10 s of sim time
   // One CSV line per robot per control cycle: time, robot, true pose, ball, what ran, the intent.
   std::ostream* trace = nullptr;
+  // Called after every control cycle with the frame the controller used and the simulator (ground
+  // truth), for tests and tools that watch decisions as they happen.
+  std::function<void(double t, const shm::WorldFrame& frame, const rt::Controller& controller,
+                     const class Simulator& sim)>
+      on_cycle;
+  // Simulator settings to override for this run (frame rate).
+  std::uint32_t vision_hz = 0;  // 0: the configuration's
 };
 
 // Runs a challenge in lockstep. `cfg` must hold a <challenge>; throws std::runtime_error with a

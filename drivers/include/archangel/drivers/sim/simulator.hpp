@@ -39,6 +39,8 @@ struct SimRobot {
   config::RobotKindConfig kind;
   shm::Command command;  // what it is executing
   std::uint32_t obstacle_touches = 0;
+  std::uint32_t ball_touches = 0;  // contacts with the ball (each counted when it starts)
+  bool touching_ball = false;
 };
 
 struct SimObstacle {

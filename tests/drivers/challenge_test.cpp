@@ -1,0 +1,328 @@
+// Closed-loop acceptance of the five thesis challenges in the lockstep simulator (20 seeds each),
+// determinism of the command stream, and the thesis's behaviour changes as tests that the XML
+// change has its documented effect (each against the behaviour with that change undone).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include <archangel/behaviours/compile.hpp>
+#include <archangel/behaviours/parse.hpp>
+#include <archangel/config/system.hpp>
+#include <archangel/drivers/sim/challenge.hpp>
+#include <archangel/drivers/sim/simulator.hpp>
+
+#include "test_paths.hpp"
+
+namespace archangel::drivers::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Loaded {
+  config::SystemConfig cfg;
+  behaviours::Table table;
+};
+
+std::string read(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The challenge's configuration, with its behaviour files (optionally replaced by in-memory
+// versions: file name -> new text).
+Loaded load(const std::string& challenge, const std::map<std::string, std::string>& replace = {}) {
+  config::Diagnostics diags;
+  auto cfg = config::load_config(test::source_dir() + "/config/challenges/" + challenge + ".xml", diags);
+  if (!cfg) throw std::runtime_error("challenge " + challenge + " does not load");
+  std::vector<behaviours::SourceText> sources;
+  for (const auto& p : cfg->behaviour_paths) {
+    std::vector<std::string> files;
+    for (const auto& e : fs::recursive_directory_iterator(p)) {
+      if (e.path().extension() == ".xml") files.push_back(e.path().string());
+    }
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      const auto name = fs::path(f).filename().string();
+      const auto it = replace.find(name);
+      sources.push_back({f, it == replace.end() ? read(f) : it->second});
+    }
+  }
+  auto table = behaviours::compile(behaviours::parse_behaviour_set(sources, diags), diags);
+  if (!table) {
+    std::string text;
+    for (const auto& d : diags.sorted()) text += config::format_gcc(d) + "\n";
+    throw std::runtime_error("behaviours of " + challenge + " do not compile:\n" + text);
+  }
+  return {*cfg, *table};
+}
+
+Score run(const Loaded& l, std::uint64_t seed, RunOptions options = {}) {
+  config::SystemConfig cfg = l.cfg;
+  cfg.simulation.seed = seed;
+  return run_challenge(cfg, l.table, options);
+}
+
+constexpr int kSeeds = 20;
+
+// ---- acceptance (thresholds from the engine issue) ----
+
+TEST(ChallengeAcceptance, RacetrackThreeLapsIn120sWithoutCornerCuts) {
+  const auto l = load("racetrack");
+  for (int s = 1; s <= kSeeds; ++s) {
+    const auto score = run(l, s);
+    EXPECT_GE(score.laps, 3u) << "seed " << s << ": " << score.summary();
+    EXPECT_EQ(score.corner_cuts, 0u) << "seed " << s << ": " << score.summary();
+  }
+}
+
+TEST(ChallengeAcceptance, TreasureHuntAllFiveMarkedEachAfterFiveSecondsWithin180s) {
+  for (const char* c : {"treasure_hunt", "treasure_hunt_tank"}) {
+    const auto l = load(c);
+    for (int s = 1; s <= kSeeds; ++s) {
+      const auto score = run(l, s);
+      EXPECT_EQ(score.treasures, 5u) << c << " seed " << s;
+      EXPECT_EQ(score.marked_after_dwell, 5u) << c << " seed " << s << ": " << score.summary();
+      EXPECT_EQ(score.premature_marks, 0u) << c << " seed " << s << ": " << score.summary();
+      EXPECT_GE(score.all_marked_at, 0.0) << c << " seed " << s;
+      EXPECT_LE(score.all_marked_at, 180.0) << c << " seed " << s;
+    }
+  }
+}
+
+TEST(ChallengeAcceptance, ObstacleRunSixCrossingsIn120sWithAtMostOneTouchOnAverage) {
+  const auto l = load("obstacle_run");
+  double touches = 0;
+  for (int s = 1; s <= kSeeds; ++s) {
+    const auto score = run(l, s);
+    EXPECT_GE(score.crossings, 6u) << "seed " << s << ": " << score.summary();
+    touches += score.touches;
+  }
+  EXPECT_LE(touches / kSeeds, 1.0);
+}
+
+TEST(ChallengeAcceptance, GoalScoringFiveGoalsIn300sAndThreePastAStaticKeeper) {
+  const auto open = load("goal_scoring");
+  const auto keeper = load("goal_scoring_keeper");
+  for (int s = 1; s <= kSeeds; ++s) {
+    const auto a = run(open, s);
+    EXPECT_GE(a.goals, 5u) << "seed " << s << ": " << a.summary();
+    const auto b = run(keeper, s);
+    EXPECT_GE(b.goals, 3u) << "keeper, seed " << s << ": " << b.summary();
+  }
+}
+
+TEST(ChallengeAcceptance, PassingSixPassesIn300s) {
+  const auto l = load("passing");
+  for (int s = 1; s <= kSeeds; ++s) {
+    const auto score = run(l, s);
+    EXPECT_GE(score.passes, 6u) << "seed " << s << ": " << score.summary();
+  }
+}
+
+TEST(ChallengeAcceptance, HoldsAtSixtyFramesPerSecondToo) {
+  RunOptions fast;
+  fast.vision_hz = 60;
+  for (int s = 1; s <= 3; ++s) {
+    EXPECT_GE(run(load("racetrack"), s, fast).laps, 3u);
+    EXPECT_EQ(run(load("treasure_hunt"), s, fast).marked_after_dwell, 5u);
+    EXPECT_GE(run(load("obstacle_run"), s, fast).crossings, 6u);
+    EXPECT_GE(run(load("goal_scoring"), s, fast).goals, 5u);
+    EXPECT_GE(run(load("passing"), s, fast).passes, 6u);
+  }
+}
+
+// ---- determinism ----
+
+TEST(ChallengeDeterminism, SameSeedSameCommandStreamBitForBit) {
+  for (const char* c : {"goal_scoring", "passing", "obstacle_run"}) {
+    const auto l = load(c);
+    RunOptions shortened;
+    shortened.seconds = 60;
+    const auto a = run(l, 7, shortened);
+    const auto b = run(l, 7, shortened);
+    EXPECT_EQ(a.command_hash, b.command_hash) << c;
+    EXPECT_EQ(a.events, b.events) << c;
+    EXPECT_EQ(a.cycles, 6000u) << c;
+    const auto other = run(l, 8, shortened);
+    EXPECT_NE(a.command_hash, other.command_hash) << c;
+  }
+}
+
+// ---- the thesis's changes ----
+
+std::string library_file(const std::string& rel) { return read(test::library_dir() + "/" + rel); }
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (auto pos = s.find(from); pos != std::string::npos; pos = s.find(from, pos + to.size())) s.replace(pos, from.size(), to);
+  return s;
+}
+
+// Obstacle Run change No. 2 (Figure 4.20): the robot stays five seconds in each end zone.
+TEST(ThesisChanges, ObstacleRunChange2PausesFiveSecondsInTheZone) {
+  // Before the change: reaching a zone leads straight to the run back.
+  std::string before = library_file("obstacle_run/obstacleRun.xml");
+  before = replace_all(before, "<next_state name=\"AfterZone1Pause\">", "<next_state name=\"RunToZone2\">");
+  before = replace_all(before, "<trigger_next_state targetName=\"AfterZone1Pause\">", "<trigger_next_state targetName=\"RunToZone2\">");
+  before = replace_all(before, "<next_state name=\"AfterZone2Pause\">", "<next_state name=\"RunToZone1\">");
+  before = replace_all(before, "<trigger_next_state targetName=\"AfterZone2Pause\">", "<trigger_next_state targetName=\"RunToZone1\">");
+  before = std::regex_replace(before, std::regex(R"(    <state name="AfterZone\dPause"[\s\S]*?    </state>\n)"), "");
+  ASSERT_EQ(before.find("Pause\""), std::string::npos);
+
+  // For each visit of an end zone after the start: how long the robot was in it, and how long of
+  // that it stood still (slower than 30 mm/s; it needs about 0.15 s to brake after entering).
+  struct Visit {
+    double inside;
+    double still;
+  };
+  const auto dwell = [](const Loaded& l) {
+    std::vector<Visit> stays;
+    bool in_zone = false;
+    bool started = false;  // the first zone is the start: the robot leaves it at once
+    double still = 0;
+    double inside = 0;
+    RunOptions o;
+    o.seconds = 60;
+    o.on_cycle = [&](double, const shm::WorldFrame&, const rt::Controller&, const Simulator& sim) {
+      const auto& body = sim.robots()[0].body;
+      bool zone = false;
+      for (const auto& z : l.cfg.challenge->zones) zone = zone || z.contains(body.p.x, body.p.y);
+      if (zone) inside += 0.01;  // one 10 ms control period
+      if (zone && behaviours::norm(body.v) < 30.0F) still += 0.01;
+      if (!zone && in_zone) {
+        if (started) stays.push_back({inside, still});
+        started = true;
+        still = inside = 0;
+      }
+      in_zone = zone;
+    };
+    (void)run(l, 3, o);
+    return stays;
+  };
+  const auto after_stays = dwell(load("obstacle_run"));
+  const auto before_stays = dwell(load("obstacle_run", {{"obstacleRun.xml", before}}));
+  ASSERT_GE(after_stays.size(), 3u);
+  ASSERT_GE(before_stays.size(), 3u);
+  for (const auto& v : after_stays) {
+    EXPECT_GE(v.inside, 5.0) << "the robot left the zone after " << v.inside << " s";
+    EXPECT_GE(v.still, 4.5) << "it moved while pausing";
+  }
+  for (const auto& v : before_stays) EXPECT_LT(v.inside, 2.0) << "without the change the robot does not wait";
+}
+
+// Treasure Hunt change No. 1: with only TreasureHuntTurn running (the thesis's test), no treasure
+// is marked before the robot is on it.
+TEST(ThesisChanges, TreasureHuntChange1NoMarkBeforeTheRobotIsThere) {
+  const std::string force = R"(<behaviour name="onlyTurn">
+  <init><target_list ofType="obstacle" src="World::videoObjects" updatable="true"/></init>
+  <behaviour_list><behaviour_ref name="treasureHuntTurn"/></behaviour_list>
+  <applicability value="1"/>
+  <execute initialState="s"><state name="s"><next_state name="s"><condition met="true"/></next_state>
+    <trigger_set><trigger_child_behaviour targetName="treasureHuntTurn"><condition met="true"/></trigger_child_behaviour></trigger_set>
+  </state></execute>
+</behaviour>)";
+  std::string before = library_file("treasure_hunt/treasureHuntTurn.xml");
+  before = replace_all(before, "initialState=\"stateTurn1\"", "initialState=\"stateMark\"");
+  const auto marks_far_away = [&](const std::string& turn) {
+    config::Diagnostics d;
+    const std::vector<behaviours::SourceText> src{{"force.xml", force}, {"turn.xml", turn}};
+    auto table = behaviours::compile(behaviours::parse_behaviour_set(src, d), d);
+    EXPECT_TRUE(table);
+    behaviours::RobotContext ctx;
+    behaviours::set_field(config::FieldConfig{}, ctx);
+    behaviours::set_kind(config::RobotKindConfig{}, ctx);
+    ctx.root = table->find_behaviour("onlyTurn");
+    behaviours::EngineState state(*table);
+    behaviours::Decision decision;
+    shm::WorldFrame f;
+    f.blue[0] = {1, 0, 0, 0, 200, 760, 0, 0, 0, 0};  // the robot far from every treasure
+    for (std::uint32_t i = 0; i < 5; ++i) f.obstacles[i] = {1, 0, 0, i, 600.0F + 400.0F * static_cast<float>(i), 400, 0, 0, 0, 0};
+    int marks = 0;
+    for (int cycle = 1; cycle <= 1000; ++cycle) {  // 10 s
+      behaviours::step(*table, ctx, f, cycle * 10'000'000LL, state, decision);
+      marks += decision.marked_count;
+    }
+    return marks;
+  };
+  EXPECT_EQ(marks_far_away(library_file("treasure_hunt/treasureHuntTurn.xml")), 0);
+  EXPECT_GT(marks_far_away(before), 0) << "before change No. 1 the robot marks treasures it never visited";
+}
+
+// Goal Scoring change No. 4: no kick farther than 200 mm from the ball.
+TEST(ThesisChanges, GoalScoringChange4NoKickFartherThan200mmFromTheBall) {
+  // Before the change the applicability came from the shot alone (its add carried the whole 0.45).
+  std::string before = library_file("goal_scoring/kickForward.xml");
+  before = std::regex_replace(before, std::regex(R"(      <robot within="200">[\s\S]*?      </robot>\n)"), "");
+  before = replace_all(before, "<add value=\"0.25\"/>", "<add value=\"0.45\"/>");
+  ASSERT_EQ(before.find("within=\"200\""), std::string::npos);
+  // The largest distance to the ball (as the robot sees it) at which kickForward was selected.
+  const auto farthest_kick = [](const Loaded& l) {
+    float farthest = 0;
+    const auto kick = l.table.find_behaviour("kickForward");
+    std::uint32_t last_leaf = behaviours::kNoIndex;
+    RunOptions o;
+    o.seconds = 120;
+    o.on_cycle = [&](double, const shm::WorldFrame& f, const rt::Controller& c, const Simulator&) {
+      const auto& d = c.robot(0).decision;
+      const auto leaf = d.path_length ? d.path[d.path_length - 1] : behaviours::kNoIndex;
+      if (leaf == kick && last_leaf != kick && f.ball.found) {
+        farthest = std::max(farthest, std::hypot(f.ball.x - f.blue[0].x, f.ball.y - f.blue[0].y));
+      }
+      last_leaf = leaf;
+    };
+    for (int s = 1; s <= 3; ++s) (void)run(l, s, o);
+    return farthest;
+  };
+  EXPECT_LE(farthest_kick(load("goal_scoring")), 200.0F);
+  EXPECT_GT(farthest_kick(load("goal_scoring", {{"kickForward.xml", before}})), 200.0F)
+      << "without change No. 4 the robot kicks from farther away";
+}
+
+// Passing change No. 4: avoiding the ball while getting behind it keeps the robot off the ball.
+TEST(ThesisChanges, PassingChange4AvoidBallKeepsTheRobotOffTheBall) {
+  // Before: the set-up states do not avoid the ball and set up "behind" instead of "farBehind".
+  const auto undo = [](std::string s) {
+    s = std::regex_replace(s, std::regex(R"re((<state name="goBehindBallFor(?:Dribble|Pass)">\n        <goto>\n)          <control_command avoidBall="true"/>\n)re"), "$1");
+    return replace_all(s, "offsetPos=\"farBehind\" reference=\"World::ball\" focusPoint.x",
+                       "offsetPos=\"behind\" reference=\"World::ball\" focusPoint.x");
+  };
+  const std::string r1 = undo(library_file("passing/robot1.xml"));
+  const std::string r2 = undo(library_file("passing/robot2.xml"));
+  ASSERT_EQ(r1.find("<state name=\"goBehindBallForDribble\">\n        <goto>\n          <control_command avoidBall"),
+            std::string::npos);
+  // Contacts with the ball while a robot is getting behind it.
+  const auto setup_contacts = [](const Loaded& l) {
+    std::uint32_t contacts = 0;
+    std::vector<std::uint32_t> seen(2, 0);
+    RunOptions o;
+    o.seconds = 120;
+    o.on_cycle = [&](double, const shm::WorldFrame&, const rt::Controller& c, const Simulator& sim) {
+      for (std::size_t i = 0; i < c.robot_count(); ++i) {
+        const auto& d = c.robot(i).decision;
+        const auto s = d.path_length ? d.state[d.path_length - 1] : behaviours::kNoIndex;
+        const std::string state = s == behaviours::kNoIndex ? "" : std::string(l.table.state_name(s));
+        const auto touches = sim.robots()[i].ball_touches;
+        if (state.rfind("goBehindBallFor", 0) == 0) contacts += touches - seen[i];
+        seen[i] = touches;
+      }
+    };
+    for (int s = 1; s <= 3; ++s) {
+      seen.assign(2, 0);
+      (void)run(l, s, o);
+    }
+    return contacts;
+  };
+  const auto with = setup_contacts(load("passing"));
+  const auto without = setup_contacts(load("passing", {{"robot1.xml", r1}, {"robot2.xml", r2}}));
+  EXPECT_LT(with * 4, without) << "contacts while setting up: " << with << " with avoidBall, " << without << " without";
+}
+
+}  // namespace
+}  // namespace archangel::drivers::sim
