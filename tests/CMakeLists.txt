@@ -29,7 +29,8 @@ archangel_test(behaviours_tests unit
   behaviours/golden_test.cpp
   behaviours/table_test.cpp
   behaviours/library_test.cpp
-  behaviours/engine_test.cpp)
+  behaviours/engine_test.cpp
+  behaviours/motion_test.cpp)
 target_link_libraries(behaviours_tests PRIVATE archangel::behaviours)
 
 archangel_test(cli_tests integration tools/cli_test.cpp)
@@ -42,3 +43,9 @@ set_tests_properties(library_validates_against_dtd_and_xsd PROPERTIES LABELS int
 
 archangel_test(challenge_tests integration drivers/challenge_test.cpp)
 target_link_libraries(challenge_tests PRIVATE archangel::drivers)
+
+archangel_test(drivers_tests unit drivers/perception_test.cpp drivers/simulator_test.cpp)
+target_link_libraries(drivers_tests PRIVATE archangel::drivers)
+
+archangel_test(rt_tests unit rt/controller_test.cpp)
+target_link_libraries(rt_tests PRIVATE archangel::rt archangel::drivers)

@@ -215,7 +215,34 @@ PathPlanner::Result PathPlanner::plan(Vec from, Vec goal, const Disc* discs, std
   committed_goal_ = goal;
   int cell = cell_of(from);
   if (cost_[static_cast<std::size_t>(cell)] == kInfinite) {
-    r.found = false;
+    // Pressed into an obstacle's core (or a wall's): start from the cheapest cell nearby, which
+    // leads out of it.
+    std::uint32_t best_cost = kInfinite;
+    const int cx = cell % nx_;
+    const int cy = cell / nx_;
+    for (int dy = -4; dy <= 4; ++dy) {
+      for (int dx = -4; dx <= 4; ++dx) {
+        const int x = cx + dx;
+        const int y = cy + dy;
+        if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
+        const int n = y * nx_ + x;
+        const std::uint32_t c = cost_[static_cast<std::size_t>(n)];
+        if (c == kInfinite) continue;
+        const auto ring = static_cast<std::uint32_t>(5 * std::max(std::abs(dx), std::abs(dy)));
+        if (c + ring < best_cost) {
+          best_cost = c + ring;
+          cell = n;
+        }
+      }
+    }
+    if (best_cost == kInfinite) {
+      r.found = false;
+      return r;
+    }
+    r.waypoint = centre_of(cell);
+    committed_ = r.waypoint;
+    has_committed_ = true;
+    r.path_length = static_cast<float>(best_cost) * cell_ / 5.0F;
     return r;
   }
   // Keep following the committed waypoint while it is in sight, still closer to the goal than the

@@ -259,18 +259,19 @@ void Simulator::step_ball(float dt) noexcept {
         b.p.x = line - out * r;
         b.v.x = -out * std::fabs(b.v.x) * e;
       }
-    } else {  // in the pocket: back and side walls
+    } else {  // in the pocket: the net absorbs the ball
+      constexpr float kNet = 0.1F;
       if (past + r > f.goal_depth) {
         b.p.x = line + out * (f.goal_depth - r);
-        b.v.x = -out * std::fabs(b.v.x) * e;
+        b.v.x = -out * std::fabs(b.v.x) * kNet;
       }
       if (b.p.y - r < f.goal_low()) {
         b.p.y = f.goal_low() + r;
-        b.v.y = std::fabs(b.v.y) * e;
+        b.v.y = std::fabs(b.v.y) * kNet;
       }
       if (b.p.y + r > f.goal_high()) {
         b.p.y = f.goal_high() - r;
-        b.v.y = -std::fabs(b.v.y) * e;
+        b.v.y = -std::fabs(b.v.y) * kNet;
       }
     }
   }

@@ -1,0 +1,180 @@
+// Motion: the potential field, braking, the differential drive and the path planner.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <archangel/behaviours/motion.hpp>
+
+namespace archangel::behaviours {
+namespace {
+
+struct Scene {
+  MotionParams params = motion_params(config::RobotKindConfig{}, config::FieldConfig{});
+  shm::WorldFrame frame;
+  Intent intent;
+  Scene(float x, float y, float theta = 0) {
+    frame.blue[0].found = 1;
+    frame.blue[0].x = x;
+    frame.blue[0].y = y;
+    frame.blue[0].theta = theta;
+  }
+  void go(float x, float y, float tolerance = 20) {
+    intent.motion = Intent::Motion::go_to;
+    intent.x = x;
+    intent.y = y;
+    intent.tolerance = tolerance;
+  }
+  void obstacle(std::size_t i, float x, float y) {
+    frame.obstacles[i].found = 1;
+    frame.obstacles[i].x = x;
+    frame.obstacles[i].y = y;
+  }
+  MotionOutput plan(PathPlanner* planner = nullptr) {
+    return plan_motion(params, intent, frame, shm::Team::blue, 0, planner);
+  }
+};
+
+TEST(Motion, HeadsForTheGoalAtTheSpeedLimitAndStopsInsideTheTolerance) {
+  Scene s(500, 760);
+  s.go(2000, 760);
+  auto m = s.plan();
+  EXPECT_NEAR(m.vx, 1000, 1);
+  EXPECT_NEAR(m.vy, 0, 1);
+  s.go(510, 760);
+  m = s.plan();
+  EXPECT_EQ(m.moving, 0);
+  EXPECT_EQ(m.vx, 0);
+}
+
+TEST(Motion, VelocitiesAreInTheRobotFrame) {
+  Scene s(500, 760, kPi / 2);  // facing +y
+  s.go(2000, 760);
+  const auto m = s.plan();
+  EXPECT_NEAR(m.vx, 0, 1);
+  EXPECT_NEAR(m.vy, -1000, 1);  // the goal is to its right
+}
+
+TEST(Motion, BrakesToStopAtTheGoal) {
+  Scene s(500, 760);
+  s.go(600, 760);
+  const auto m = s.plan();
+  // v <= sqrt(2 * 0.65 * 2000 * (100 - 20))
+  EXPECT_LE(m.vx, std::sqrt(2.0F * 0.65F * 2000.0F * 80.0F) + 1);
+  EXPECT_GT(m.vx, 0);
+}
+
+TEST(Motion, NeverClosesOnAnObstacleFasterThanItCanBrake) {
+  Scene s(500, 760);
+  s.obstacle(0, 800, 760);  // 300 between centres: 110 mm clearance
+  s.go(2000, 760);
+  const auto m = s.plan();
+  EXPECT_LE(m.vx, std::sqrt(2.0F * 0.65F * 2000.0F * (110.0F - 60.0F)) + 1);
+}
+
+TEST(Motion, TurnsToFaceAPointAndTakesAGotoOrientation) {
+  Scene s(500, 760);
+  s.intent.has_face = 1;
+  s.intent.face_x = 500;
+  s.intent.face_y = 1500;  // straight up: turn left
+  EXPECT_GT(s.plan().omega, 0);
+  s.intent.face_direction = TurnDirection::away_from;
+  EXPECT_LT(s.plan().omega, 0);
+  Scene h(500, 760);
+  h.go(500, 760);
+  h.intent.has_heading = 1;
+  h.intent.heading = -kPi / 2;
+  EXPECT_LT(h.plan().omega, 0);
+}
+
+TEST(Motion, ATankCannotTurnOnTheSpot) {
+  Scene s(500, 760);
+  config::RobotKindConfig tank;
+  tank.drive = config::Drive::differential;
+  tank.min_turn_radius = 120;
+  s.params = motion_params(tank, config::FieldConfig{});
+  s.intent.has_face = 1;
+  s.intent.face_x = 500;
+  s.intent.face_y = 1500;
+  const auto m = s.plan();
+  EXPECT_EQ(m.omega, 0);  // standing still it cannot turn
+  EXPECT_EQ(m.vy, 0);
+  s.go(500, 1400);  // moving, it steers with omega <= v / r
+  const auto g = s.plan();
+  EXPECT_EQ(g.vy, 0);
+  EXPECT_LE(std::fabs(g.omega), std::fabs(g.vx) / 120.0F + 1e-4F);
+  EXPECT_GT(g.omega, 0);
+}
+
+TEST(Motion, AvoidsTheBallOnlyWhenAsked) {
+  Scene s(500, 760);
+  s.frame.ball.found = 1;
+  s.frame.ball.x = 680;  // 50 mm clearance, straight ahead
+  s.frame.ball.y = 760;
+  s.go(2000, 760);
+  EXPECT_NEAR(s.plan().vx, 1000, 1);  // avoidBall defaults off: drive into it
+  s.intent.control = flag::kAvoidBallSet | flag::kAvoidBall;
+  EXPECT_LT(s.plan().vx, 100);
+}
+
+TEST(PathPlanner, LeadsOutOfAPocketBetweenAWallAndAnObstacle) {
+  // The robot against the bottom wall, an obstacle just above-ahead: the straight way is blocked
+  // and the field alone would push it into the pocket (the obstacle-run trap).
+  Scene s(1322, 100);
+  s.obstacle(0, 1418, 254);
+  s.go(2640, 760);
+  PathPlanner planner = make_planner(s.params);
+  const auto m = s.plan(&planner);
+  EXPECT_EQ(m.planned, 1);
+  EXPECT_LT(m.aim_x, 1322);  // back out and round the top of the obstacle
+  EXPECT_GT(m.aim_y, 100);
+  EXPECT_LT(m.vx, 0);
+}
+
+TEST(PathPlanner, GoesStraightWhenTheWayIsClearAndKeepsItsFieldForAStaticCourse) {
+  Scene s(300, 760);
+  s.obstacle(0, 1370, 760);
+  s.go(2500, 760);
+  PathPlanner planner = make_planner(s.params);
+  auto m = s.plan(&planner);
+  EXPECT_EQ(m.planned, 1);
+  EXPECT_NE(m.aim_y, 760);  // round the obstacle, one side or the other
+  s.frame.blue[0].x = 320;  // the robot moves, nothing else does
+  m = s.plan(&planner);
+  EXPECT_EQ(planner.replans(), 1u);
+  Scene clear(300, 200);
+  clear.obstacle(0, 1370, 760);
+  clear.go(2500, 200);
+  EXPECT_EQ(clear.plan(&planner).planned, 0);
+}
+
+TEST(PathPlanner, KeepsToOneSideOfAnObstacleRightOnTheWay) {
+  // Both ways round cost the same; with vision noise the robot, following the waypoints, must
+  // not switch sides from one cycle to the next, and gets round.
+  Scene s(300, 760);
+  s.obstacle(0, 1370, 760);
+  s.go(2500, 760);
+  PathPlanner planner = make_planner(s.params);
+  int side = 0;
+  bool passed = false;
+  for (int i = 0; i < 300 && !passed; ++i) {
+    const auto m = s.plan(&planner);
+    const float noise = (i % 2) != 0 ? 3.0F : -3.0F;
+    if (m.planned != 0) {
+      const int now = m.aim_y > 760 ? 1 : -1;
+      if (side == 0) side = now;
+      EXPECT_EQ(now, side) << "switched sides at step " << i;
+    }
+    // Follow: 20 mm towards where motion heads, plus noise.
+    Vec p{s.frame.blue[0].x, s.frame.blue[0].y};
+    const Vec to = Vec{m.aim_x, m.aim_y} - p;
+    p += to * (20.0F / std::max(norm(to), 1.0F));
+    s.frame.blue[0].x = p.x;
+    s.frame.blue[0].y = p.y + noise;
+    passed = p.x > 1600;
+    EXPECT_GT(norm(p - Vec{1370, 760}), 190.0F) << "ran into the obstacle at step " << i;
+  }
+  EXPECT_TRUE(passed);
+}
+
+}  // namespace
+}  // namespace archangel::behaviours

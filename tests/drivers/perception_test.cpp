@@ -1,0 +1,92 @@
+// The perceptual filter: found and lost, multi-camera merge, velocity fit, the held occluded ball.
+#include <gtest/gtest.h>
+
+#include <archangel/drivers/perception.hpp>
+
+namespace archangel::drivers {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+RawDetection frame(std::int64_t t, float ball_x = -1, float ball_y = 0) {
+  RawDetection d;
+  d.capture_ns = t;
+  if (ball_x >= 0) {
+    d.balls[0] = {ball_x, ball_y, 0, 1, 0, 0};
+    d.ball_count = 1;
+  }
+  return d;
+}
+
+TEST(Perception, ObjectsAreFoundWhileSeenAndLostAfterTheTimeout) {
+  config::PerceptionConfig cfg;
+  cfg.lost_timeout_us = 250'000;
+  PerceptualFilter f(cfg);
+  auto d = frame(0);
+  d.blue[0] = {100, 200, 0.5F, 1, 3, 1};
+  d.blue_count = 1;
+  d.obstacles[0] = {500, 600, 0, 1, 7, 0};
+  d.obstacle_count = 1;
+  f.add(d);
+  auto w = f.frame(10 * kMs);
+  EXPECT_EQ(w.blue[3].found, 1);
+  EXPECT_FLOAT_EQ(w.blue[3].x, 100);
+  EXPECT_FLOAT_EQ(w.blue[3].theta, 0.5F);
+  EXPECT_EQ(w.obstacles[7].found, 1);
+  EXPECT_EQ(w.blue[0].found, 0);
+  EXPECT_EQ(f.frame(250 * kMs).blue[3].found, 1);
+  EXPECT_EQ(f.frame(251 * kMs).blue[3].found, 0);
+}
+
+TEST(Perception, VelocityIsTheSlopeOfTheFit) {
+  PerceptualFilter f(config::PerceptionConfig{});
+  for (int i = 0; i < 10; ++i) {
+    auto d = frame(i * 33 * kMs);
+    d.yellow[0] = {1000.0F + 0.5F * 33.0F * static_cast<float>(i), 300, 0, 1, 2, 1};  // robot 2, 500 mm/s in x
+    d.yellow_count = 1;
+    f.add(d);
+  }
+  const auto w = f.frame(9 * 33 * kMs);
+  EXPECT_NEAR(w.yellow[2].vx, 500, 1);
+  EXPECT_NEAR(w.yellow[2].vy, 0, 1);
+}
+
+TEST(Perception, TwoCamerasSeeingOneRobotAtOnceAreMerged) {
+  PerceptualFilter f(config::PerceptionConfig{});
+  auto a = frame(0);
+  a.blue[0] = {100, 100, 0, 1, 1, 1};
+  a.blue_count = 1;
+  auto b = a;
+  b.camera = 1;
+  b.blue[0].x = 110;
+  f.add(a);
+  f.add(b);
+  EXPECT_FLOAT_EQ(f.frame(0).blue[1].x, 105);
+}
+
+TEST(Perception, AnOccludedBallIsHeldForTheHoldTime) {
+  config::PerceptionConfig cfg;
+  cfg.lost_timeout_us = 100'000;
+  cfg.ball_hold_us = 500'000;
+  PerceptualFilter f(cfg);
+  f.add(frame(0, 800, 400));
+  EXPECT_EQ(f.frame(10 * kMs).ball.occluded, 0);
+  const auto held = f.frame(300 * kMs);
+  EXPECT_EQ(held.ball.found, 1);
+  EXPECT_EQ(held.ball.occluded, 1);
+  EXPECT_FLOAT_EQ(held.ball.x, 800);
+  EXPECT_FLOAT_EQ(held.ball.vx, 0);
+  EXPECT_EQ(f.frame(501 * kMs).ball.found, 0);
+}
+
+TEST(Perception, ABallPutBackByHandStartsANewTrack) {
+  PerceptualFilter f(config::PerceptionConfig{});
+  for (int i = 0; i < 5; ++i) f.add(frame(i * 33 * kMs, 1000.0F + 10.0F * static_cast<float>(i), 500));
+  f.add(frame(5 * 33 * kMs, 200, 1200));  // 1.3 m in 33 ms: no ball is that fast
+  const auto w = f.frame(5 * 33 * kMs);
+  EXPECT_FLOAT_EQ(w.ball.x, 200);
+  EXPECT_FLOAT_EQ(w.ball.vx, 0);  // one sample: no velocity yet
+}
+
+}  // namespace
+}  // namespace archangel::drivers

@@ -1,0 +1,186 @@
+// The field simulator: physics (limits, friction, bounces, goals, pushes, kicks), the vision
+// model (rate, latency, dropouts, occlusion) and determinism.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <archangel/drivers/sim/simulator.hpp>
+
+namespace archangel::drivers::sim {
+namespace {
+
+config::SystemConfig world(bool with_robot = true) {
+  config::SystemConfig cfg;
+  config::RobotKindConfig lego;
+  lego.name = "lego";
+  config::RobotKindConfig ssl = lego;
+  ssl.name = "ssl";
+  ssl.kicker = true;
+  ssl.kick_speed = 3000;
+  cfg.kinds = {lego, ssl};
+  if (with_robot) {
+    config::RobotConfig r;
+    r.name = "r";
+    r.kind = "lego";
+    r.start = {500, 760};
+    cfg.robots.push_back(r);
+  }
+  cfg.simulation.dropout = 0;
+  cfg.simulation.position_noise_mm = 0;
+  cfg.simulation.orientation_noise_rad = 0;
+  cfg.challenge.emplace();
+  return cfg;
+}
+
+shm::Command drive(float vx, float vy = 0, float omega = 0) {
+  shm::Command c;
+  c.kind = shm::CommandKind::velocity;
+  c.vx = vx;
+  c.vy = vy;
+  c.omega = omega;
+  return c;
+}
+
+void run(Simulator& sim, double seconds) {
+  const auto steps = static_cast<int>(seconds * 1e9 / static_cast<double>(sim.tick_ns()));
+  for (int i = 0; i < steps; ++i) sim.step();
+}
+
+TEST(Simulator, RobotsRespectSpeedAndAccelerationLimits) {
+  Simulator sim(world());
+  sim.command(0, drive(5000));  // more than the kind allows
+  run(sim, 0.1);
+  EXPECT_NEAR(sim.robots()[0].body.v.x, 200, 5);  // 2000 mm/s^2 for 0.1 s
+  run(sim, 1.0);
+  EXPECT_NEAR(sim.robots()[0].body.v.x, 1000, 1);  // the kind's top speed
+  sim.command(0, shm::Command{});  // stop
+  run(sim, 1.0);
+  EXPECT_NEAR(sim.robots()[0].body.v.x, 0, 1e-3);
+}
+
+TEST(Simulator, ADifferentialDriveCannotMoveSideways) {
+  auto cfg = world();
+  cfg.kinds[0].drive = config::Drive::differential;
+  Simulator sim(cfg);
+  sim.command(0, drive(0, 500));
+  run(sim, 1.0);
+  EXPECT_NEAR(sim.robots()[0].body.p.y, 760, 1e-3);
+}
+
+TEST(Simulator, TheBallRollsToAStopAndBouncesOffWalls) {
+  Simulator sim(world(false));
+  sim.place_ball({1370, 300}, {0, -600});
+  run(sim, 0.5);
+  EXPECT_GT(sim.ball().v.y, 0);  // bounced off the bottom wall
+  run(sim, 5);
+  EXPECT_NEAR(behaviours::norm(sim.ball().v), 0, 1e-3);
+  EXPECT_GE(sim.ball().p.y, 40);
+}
+
+TEST(Simulator, GoalsNeedTheMouthAndThePocketHoldsTheBall) {
+  Simulator sim(world(false));
+  sim.place_ball({2600, 760}, {1500, 0});
+  run(sim, 1.0);
+  EXPECT_TRUE(sim.ball_in_their_goal());
+  EXPECT_LE(sim.ball().p.x, 2740 + 180 - 40 + 1e-3);  // held by the back of the net
+  Simulator post(world(false));
+  post.place_ball({2600, 300}, {1500, 0});  // below the mouth: the goal line is a wall
+  run(post, 0.5);
+  EXPECT_FALSE(post.ball_in_their_goal());
+  EXPECT_LT(post.ball().p.x, 2740);
+}
+
+TEST(Simulator, ARobotDrivingIntoTheBallPushesIt) {
+  auto cfg = world();
+  Simulator sim(cfg);
+  sim.place_ball({800, 760});
+  sim.command(0, drive(500));
+  run(sim, 1.5);
+  EXPECT_GT(sim.ball().p.x, 900);
+  EXPECT_GE(sim.robots()[0].ball_touches, 1u);
+}
+
+TEST(Simulator, AKickerKicksTheBallAlongTheHeading) {
+  auto cfg = world();
+  cfg.robots[0].kind = "ssl";
+  Simulator sim(cfg);
+  sim.place_ball({635, 760});  // touching the robot's front
+  auto c = drive(0);
+  c.kick = shm::KickCommand::flat;
+  c.kick_speed = 3000;
+  sim.command(0, c);
+  run(sim, 0.01);
+  EXPECT_GT(sim.ball().v.x, 2500);
+}
+
+TEST(Simulator, VisionComesAtTheFrameRateAfterTheLatency) {
+  auto cfg = world();
+  cfg.simulation.vision_hz = 50;
+  cfg.simulation.vision_latency_us = 30'000;
+  Simulator sim(cfg);
+  RawDetection d;
+  int frames = 0;
+  std::int64_t first_delivery = -1;
+  for (int i = 0; i < 1000; ++i) {
+    sim.step();
+    while (sim.poll_vision(d)) {
+      if (first_delivery < 0) first_delivery = sim.now_ns();
+      EXPECT_EQ(sim.now_ns() - d.capture_ns >= 30'000'000, true);
+      ++frames;
+    }
+  }
+  EXPECT_EQ(frames, 49);  // 1 s at 50 Hz, the last still in flight
+  EXPECT_EQ(first_delivery, 31'000'000);  // captured after the first tick, delivered 30 ms later
+}
+
+TEST(Simulator, ARobotBetweenTheCameraAndTheBallHidesIt) {
+  auto cfg = world();
+  cfg.robots[0].start = {1370, 600};
+  cfg.simulation.camera_x = 1370;
+  cfg.simulation.camera_y = -1200;
+  Simulator sim(cfg);
+  sim.place_ball({1370, 730});  // just behind the robot as the camera sees it
+  RawDetection d;
+  while (!sim.poll_vision(d)) sim.step();
+  EXPECT_EQ(d.ball_count, 0);
+  EXPECT_EQ(d.blue_count, 1);
+  sim.place_ball({1370, 400});  // in front of it
+  for (int i = 0; i < 100; ++i) sim.step();
+  while (sim.poll_vision(d)) {
+  }
+  for (int i = 0; i < 40 && !sim.poll_vision(d); ++i) sim.step();
+  EXPECT_EQ(d.ball_count, 1);
+}
+
+TEST(Simulator, TheSameSeedPlacesTheSameObstacles) {
+  auto cfg = world();
+  cfg.challenge->random_obstacles = {6, {500, 200, 1700, 1100}, 400};
+  cfg.simulation.seed = 42;
+  Simulator a(cfg);
+  Simulator b(cfg);
+  cfg.simulation.seed = 43;
+  Simulator c(cfg);
+  ASSERT_EQ(a.obstacles().size(), 6u);
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(a.obstacles()[i].p.x, b.obstacles()[i].p.x);
+    for (std::size_t j = 0; j < i; ++j) EXPECT_GE(behaviours::norm(a.obstacles()[i].p - a.obstacles()[j].p), 400.0F);
+  }
+  EXPECT_NE(a.obstacles()[0].p.x, c.obstacles()[0].p.x);
+}
+
+TEST(Random, NormalDrawsHaveUnitVariance) {
+  Random r(1);
+  double sum = 0;
+  double sq = 0;
+  constexpr int n = 100000;
+  for (int i = 0; i < n; ++i) {
+    const double v = r.normal();
+    sum += v;
+    sq += v * v;
+  }
+  EXPECT_NEAR(sum / n, 0, 0.02);
+  EXPECT_NEAR(sq / n, 1, 0.02);
+}
+
+}  // namespace
+}  // namespace archangel::drivers::sim

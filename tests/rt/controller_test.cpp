@@ -1,0 +1,163 @@
+// The controller cycle (safe stop on stale vision) and command sequencing (thesis 3.2.3).
+#include <gtest/gtest.h>
+
+#include <archangel/behaviours/compile.hpp>
+#include <archangel/behaviours/parse.hpp>
+#include <archangel/drivers/command_generators.hpp>
+#include <archangel/rt/controller.hpp>
+#include <archangel/rt/sequencer.hpp>
+
+namespace archangel::rt {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+behaviours::Table table_of(const std::string& xml) {
+  config::Diagnostics d;
+  const std::vector<behaviours::SourceText> src{{"t.xml", xml}};
+  auto t = behaviours::compile(behaviours::parse_behaviour_set(src, d), d);
+  if (!t) throw std::runtime_error("does not compile");
+  return *t;
+}
+
+TEST(Controller, StaleOrMissingVisionStopsEveryRobot) {
+  const auto table = table_of(R"(<behaviour name="g"><applicability value="1"/><execute><goto><absolute_position x="2000" y="760"/></goto></execute></behaviour>)");
+  config::RobotKindConfig kind;
+  drivers::KindCommandGenerator gen(kind);
+  Controller c(table, 200 * kMs);
+  behaviours::RobotContext ctx;
+  behaviours::set_field(config::FieldConfig{}, ctx);
+  behaviours::set_kind(kind, ctx);
+  for (std::uint32_t id = 0; id < 2; ++id) {
+    ctx.id = id;
+    c.add_robot("r" + std::to_string(id), ctx, behaviours::motion_params(kind, config::FieldConfig{}), gen);
+  }
+  auto out = c.cycle(nullptr, 10 * kMs);
+  EXPECT_TRUE(out.stale);
+  EXPECT_EQ(c.robot(0).command.kind, shm::CommandKind::stop);
+  shm::WorldFrame f;
+  f.capture_time_ns = 100 * kMs;
+  f.blue[0] = {1, 0, 0, 0, 500, 760, 0, 0, 0, 0};
+  f.blue[1] = {1, 0, 0, 1, 500, 300, 0, 0, 0, 0};
+  out = c.cycle(&f, 150 * kMs);
+  EXPECT_FALSE(out.stale);
+  EXPECT_EQ(out.frame_age_ns, 50 * kMs);
+  EXPECT_EQ(c.robot(0).command.kind, shm::CommandKind::velocity);
+  EXPECT_GT(c.robot(0).command.vx, 0);
+  out = c.cycle(&f, 301 * kMs);  // the same frame, now 201 ms old
+  EXPECT_TRUE(out.stale);
+  EXPECT_EQ(c.robot(0).command.kind, shm::CommandKind::stop);
+  EXPECT_EQ(c.robot(1).command.kind, shm::CommandKind::stop);
+  EXPECT_EQ(c.robot(1).command.robot, 1);
+  EXPECT_EQ(c.robot(1).command.sequence, 3u);
+  EXPECT_EQ(c.stale_cycles(), 2u);
+}
+
+shm::Command cmd(std::uint64_t seq, std::uint32_t duration_us = 0) {
+  shm::Command c;
+  c.kind = shm::CommandKind::velocity;
+  c.sequence = seq;
+  c.duration_us = duration_us;
+  return c;
+}
+
+TEST(Sequencer, ADurationHoldsBackTheNextCommand) {
+  CommandSequencer s({0, 500 * kMs, 1000 * kMs});
+  shm::Command out;
+  s.push(cmd(1, 150'000), 0);  // a kick: 150 ms
+  ASSERT_TRUE(s.next(0, out));
+  EXPECT_EQ(out.sequence, 1u);
+  s.push(cmd(2), 20 * kMs);
+  EXPECT_FALSE(s.next(20 * kMs, out));
+  EXPECT_FALSE(s.next(149 * kMs, out));
+  ASSERT_TRUE(s.next(150 * kMs, out));
+  EXPECT_EQ(out.sequence, 2u);
+}
+
+TEST(Sequencer, LatestOnlyKeepsTheNewestWhileAQueueKeepsTheOrder) {
+  CommandSequencer latest({0, 500 * kMs, 1000 * kMs});
+  shm::Command out;
+  latest.push(cmd(1, 100'000), 0);
+  ASSERT_TRUE(latest.next(0, out));
+  for (std::uint64_t i = 2; i <= 5; ++i) latest.push(cmd(i), static_cast<std::int64_t>(i) * kMs);
+  ASSERT_TRUE(latest.next(100 * kMs, out));
+  EXPECT_EQ(out.sequence, 5u);
+  EXPECT_EQ(latest.stats().replaced, 3u);
+
+  CommandSequencer queue({3, 500 * kMs, 1000 * kMs});
+  queue.push(cmd(1, 100'000), 0);
+  ASSERT_TRUE(queue.next(0, out));
+  for (std::uint64_t i = 2; i <= 5; ++i) queue.push(cmd(i), static_cast<std::int64_t>(i) * kMs);
+  for (std::uint64_t want : {3u, 4u, 5u}) {  // 2 was dropped: the oldest of a full queue goes
+    ASSERT_TRUE(queue.next(200 * kMs, out));
+    EXPECT_EQ(out.sequence, want);
+  }
+  EXPECT_EQ(queue.stats().replaced, 1u);
+}
+
+TEST(Sequencer, KeepAliveThenStopWhenTheControllerFallsSilent) {
+  CommandSequencer s({0, 500 * kMs, 1000 * kMs});
+  shm::Command out;
+  s.push(cmd(1), 0);
+  ASSERT_TRUE(s.next(0, out));
+  EXPECT_FALSE(s.next(400 * kMs, out));
+  ASSERT_TRUE(s.next(500 * kMs, out));
+  EXPECT_EQ(out.kind, shm::CommandKind::keep_alive);
+  EXPECT_FALSE(s.next(600 * kMs, out));
+  ASSERT_TRUE(s.next(1000 * kMs, out));
+  EXPECT_EQ(out.kind, shm::CommandKind::stop);
+  EXPECT_FALSE(s.next(2000 * kMs, out));  // stopped stays quiet
+  EXPECT_EQ(s.stats().starvation_stops, 1u);
+  EXPECT_EQ(s.stats().keep_alives, 1u);
+}
+
+TEST(CommandGenerators, KicksAreBurstsWithoutAKickerAndKicksWithOne) {
+  config::RobotKindConfig lego;
+  drivers::KindCommandGenerator g(lego);
+  behaviours::Intent in;
+  in.kick = behaviours::KickType::forward;
+  shm::Command c;
+  g.generate(in, {}, c);
+  EXPECT_EQ(c.vx, lego.max_speed);
+  EXPECT_EQ(c.duration_us, lego.kick_duration_us);
+  EXPECT_EQ(c.kick, shm::KickCommand::none);
+  in.kick = behaviours::KickType::reverse;
+  g.generate(in, {}, c);
+  EXPECT_EQ(c.vx, -lego.max_speed);
+  config::RobotKindConfig ssl;
+  ssl.kicker = true;
+  ssl.kick_speed = 4000;
+  drivers::KindCommandGenerator k(ssl);
+  in.kick = behaviours::KickType::forward;
+  behaviours::MotionOutput m;
+  m.vx = 300;
+  k.generate(in, m, c);
+  EXPECT_EQ(c.kick, shm::KickCommand::flat);
+  EXPECT_EQ(c.kick_speed, 4000);
+  EXPECT_EQ(c.vx, 300);
+  EXPECT_EQ(c.duration_us, 0u);
+}
+
+TEST(CommandGenerators, MotorLevelsForOmniWheelsAndTracks) {
+  config::RobotKindConfig lego;
+  drivers::KindCommandGenerator g(lego);
+  behaviours::MotionOutput m;
+  m.vx = 1000;  // full speed ahead
+  shm::Command c;
+  g.generate({}, m, c);
+  EXPECT_EQ(c.motor[0], -5);  // -sin(45 deg) * 7
+  EXPECT_EQ(c.motor[1], -5);
+  EXPECT_EQ(c.motor[2], 5);
+  EXPECT_EQ(c.motor[3], 5);
+  config::RobotKindConfig tank;
+  tank.drive = config::Drive::differential;
+  drivers::KindCommandGenerator t(tank);
+  m.vx = 500;
+  m.omega = 0;
+  t.generate({}, m, c);
+  EXPECT_EQ(c.motor[0], c.motor[1]);
+  EXPECT_GT(c.motor[0], 0);
+}
+
+}  // namespace
+}  // namespace archangel::rt
