@@ -49,3 +49,7 @@ target_link_libraries(drivers_tests PRIVATE archangel::drivers)
 
 archangel_test(rt_tests unit rt/controller_test.cpp)
 target_link_libraries(rt_tests PRIVATE archangel::rt archangel::drivers)
+
+# Its own binary: it replaces the global allocator to count allocations.
+archangel_test(no_alloc_tests unit rt/no_alloc_test.cpp support/alloc_counter.cpp)
+target_link_libraries(no_alloc_tests PRIVATE archangel::rt archangel::drivers)
