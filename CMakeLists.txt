@@ -27,6 +27,8 @@ endif()
 if(ARCHANGEL_WERROR)
   target_compile_options(archangel_warnings INTERFACE -Werror)
 endif()
+# Nothing reads errno after a math call; without this std::sqrt is a libm call on the hot path.
+add_compile_options(-fno-math-errno)
 
 if(ARCHANGEL_SANITIZE)
   add_compile_options(-fsanitize=${ARCHANGEL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

@@ -11,3 +11,7 @@ function(archangel_bench name)
 endfunction()
 
 archangel_bench(bm_language archangel::behaviours archangel::config)
+
+archangel_bench(bm_engine archangel::behaviours archangel::drivers)
+target_sources(bm_engine PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
+target_include_directories(bm_engine PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -53,3 +53,7 @@ target_link_libraries(rt_tests PRIVATE archangel::rt archangel::drivers)
 # Its own binary: it replaces the global allocator to count allocations.
 archangel_test(no_alloc_tests unit rt/no_alloc_test.cpp support/alloc_counter.cpp)
 target_link_libraries(no_alloc_tests PRIVATE archangel::rt archangel::drivers)
+
+archangel_test(baseline_tests integration behaviours/handwritten_test.cpp)
+target_include_directories(baseline_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+target_link_libraries(baseline_tests PRIVATE archangel::drivers)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <limits>
 
 namespace archangel::behaviours {
 
@@ -80,20 +82,120 @@ bool make_context(const Table& table, const config::SystemConfig& cfg, const con
 
 EngineState::EngineState(const Table& table)
     : runs_(table.behaviours.size()),
-      positions_(table.positions.size()),
-      tests_(table.tests.size()),
       applicability_(table.behaviours.size()),
-      lists_(table.target_lists.size()) {}
+      lists_(table.target_lists.size()),
+      ops_(table.tests.size()),
+      test_known_((table.tests.size() + 63) / 64),
+      test_true_((table.tests.size() + 63) / 64),
+      position_known_((table.positions.size() + 63) / 64),
+      position_values_(table.positions.size()),
+      memo_position_(table.positions.size()),
+      behaviour_draw_(table.behaviours.size()),
+      state_draw_(table.states.size()) {
+  // Uses of each test and position; a position through closestTarget depends on the list in
+  // context, so it (and any test of it) is never remembered.
+  std::vector<std::uint8_t> test_uses(table.tests.size());
+  const auto use = [](std::vector<std::uint8_t>& uses, std::uint32_t i) {
+    if (i < uses.size() && uses[i] < 2) ++uses[i];
+  };
+  for (const auto i : table.condition_tests) use(test_uses, i);
+  for (const auto& x : table.tests) use(memo_position_, x.position);
+  for (const auto& a : table.actions) use(memo_position_, a.position);
+  const auto by_context = [&](std::uint32_t pos) {
+    if (pos >= table.positions.size()) return false;
+    const FlatPosition& fp = table.positions[pos];
+    return fp.reference == Reference::closest_target ||
+           (fp.kind == PositionKind::relative_ref_focus && fp.focus_ref == Reference::closest_target);
+  };
+  for (std::size_t i = 0; i < memo_position_.size(); ++i) {
+    memo_position_[i] = memo_position_[i] > 1 && !by_context(static_cast<std::uint32_t>(i)) ? 1 : 0;
+  }
+  for (std::size_t i = 0; i < table.tests.size(); ++i) {
+    const FlatTest& x = table.tests[i];
+    TestOp& op = ops_[i];
+    op.memo = test_uses[i] > 1 && !by_context(x.position) ? 1 : 0;
+    op.position = x.position;
+    if (x.position < table.positions.size()) {
+      const FlatPosition& fp = table.positions[x.position];
+      op.target = TestOp::general;
+      if (fp.kind == PositionKind::absolute) {
+        op.target = TestOp::point;
+        op.tx = fp.x;
+        op.ty = fp.y;
+      } else if (fp.kind == PositionKind::reference) {
+        switch (fp.reference) {
+          case Reference::self: op.target = TestOp::self; break;
+          case Reference::ball: op.target = TestOp::ball; break;
+          case Reference::closest_target:
+          case Reference::closest_obstacle:
+          case Reference::closest_robot: break;
+          default:
+            op.target = TestOp::fixed;
+            op.fixed_ref = static_cast<std::uint8_t>(fp.reference);
+            break;
+        }
+      }
+    }
+    op.has_rect = (x.flags & flag::kRect) != 0 ? 1 : 0;
+    op.rect_inside = (x.flags & flag::kRectInside) != 0 ? 1 : 0;
+    op.x0 = x.x0;
+    op.y0 = x.y0;
+    op.x1 = x.x1;
+    op.y1 = x.y1;
+    op.within2 = (x.flags & flag::kWithin) != 0 ? x.within * x.within : std::numeric_limits<float>::infinity();
+    op.farther2 = (x.flags & flag::kFarther) != 0 ? x.farther * x.farther : -1.0F;
+    switch (x.subject) {
+      case TestSubject::robot:
+        op.kind = TestOp::place;
+        op.subject = 0;
+        break;
+      case TestSubject::ball:
+        if ((x.flags & flag::kFoundFalse) == 0) {
+          op.kind = TestOp::place;
+          op.subject = 1;
+        } else {  // isFound="false" holds only alone: with a place it can never hold
+          op.kind = x.position == kNoIndex && op.has_rect == 0 ? TestOp::ball_not_found : TestOp::never;
+        }
+        break;
+      case TestSubject::shot_on_goal:
+        op.kind = TestOp::shot;
+        op.facing = (x.flags & flag::kFacing) != 0 ? 1 : 0;
+        op.level_set = (x.flags & flag::kProbabilityIsLevel) != 0 ? 1 : 0;
+        op.level = static_cast<std::uint8_t>(x.level);
+        op.probability = x.probability;
+        break;
+    }
+  }
+  const auto resolve = [&](Span span) {
+    Span out{static_cast<std::uint32_t>(draw_.size()), 0};
+    Colour colour = Colour::black;
+    for (std::uint32_t k = span.first; k < span.end() && k < table.draw.size(); ++k) {
+      const FlatDraw& d = table.draw[k];
+      if (d.kind == DrawKind::pen) {
+        colour = d.colour;
+      } else {
+        draw_.push_back({d.kind, colour, 0, d.a, d.b, d.c, d.d});
+        ++out.count;
+      }
+    }
+    return out;
+  };
+  for (std::size_t b = 0; b < table.behaviours.size(); ++b) behaviour_draw_[b] = resolve(table.behaviours[b].draw);
+  for (std::size_t st = 0; st < table.states.size(); ++st) state_draw_[st] = resolve(table.states[st].draw);
+}
 
 void EngineState::reset() noexcept {
   std::fill(runs_.begin(), runs_.end(), Run{});
-  std::fill(positions_.begin(), positions_.end(), PositionMemo{});
-  std::fill(tests_.begin(), tests_.end(), TestMemo{});
+  std::fill(test_known_.begin(), test_known_.end(), 0);
+  std::fill(test_true_.begin(), test_true_.end(), 0);
+  std::fill(position_known_.begin(), position_known_.end(), 0);
+  std::fill(position_values_.begin(), position_values_.end(), PositionValue{});
   std::fill(applicability_.begin(), applicability_.end(), ValueMemo{});
   std::fill(lists_.begin(), lists_.end(), TargetList{});
   virtual_root_ = Run{};
   cycle_ = 1;
   stamp_ = 0;
+  stamp_key_ = 0;
   query_stamp_ = 0;
   closest_obstacle_ = -2;
   closest_robot_ = -2;
@@ -126,55 +228,89 @@ float shot_probability(const RobotContext& ctx, Vec robot, float heading, Vec ba
 
 // ---- the step -----------------------------------------------------------------------------------
 
+// The evaluator. Hot-path notes: the table's and the state's arrays are reached through raw
+// pointers held here; tests run as pre-decoded TestOps; only what the table uses more than once
+// is memoised; the decision's byte-sized counters are kept here and written once at the end.
 class Stepper {
  public:
   Stepper(const Table& t, const RobotContext& ctx, const shm::WorldFrame& f, std::int64_t now, EngineState& s,
           Decision& out) noexcept
-      : t_(t), ctx_(ctx), f_(f), now_(now), s_(s), out_(out) {}
+      : t_(t),
+        ctx_(ctx),
+        f_(f),
+        now_(now),
+        s_(s),
+        out_(out),
+        positions_(t.positions.data()),
+        condition_tests_(t.condition_tests.data()),
+        conditions_(t.conditions.data()),
+        transitions_(t.transitions.data()),
+        actions_(t.actions.data()),
+        states_(t.states.data()),
+        behaviours_(t.behaviours.data()),
+        children_(t.children.data()),
+        ops_(s.ops_.data()),
+        runs_(s.runs_.data()),
+        applicability_memo_(s.applicability_.data()),
+        test_known_(s.test_known_.data()),
+        test_true_(s.test_true_.data()),
+        position_known_(s.position_known_.data()),
+        position_values_(s.position_values_.data()),
+        memo_position_(s.memo_position_.data()) {}
 
   void run() noexcept {
     ++s_.cycle_;
+    cycle_ = s_.cycle_;
     new_stamp();
-    begin_output();
+    out_.intent = Intent{};
     const shm::ObjectState& self = f_.team(ctx_.team)[ctx_.id < capacity::kRobotsPerTeam ? ctx_.id : 0];
     self_found_ = ctx_.id < capacity::kRobotsPerTeam && self.found != 0;
     self_ = {self.x, self.y};
     heading_ = self.theta;
-    out_.self_found = self_found_ ? 1 : 0;
+    ball_found_ = f_.ball.found != 0;
+    ball_ = {f_.ball.x, f_.ball.y};
     if (ctx_.root != kNoIndex) {
       behaviour(ctx_.root, 0, kNoIndex);
     } else {
       virtual_root();
     }
+    out_.self_found = self_found_ ? 1 : 0;
+    out_.path_length = static_cast<std::uint8_t>(path_length_);
+    out_.candidate_count = static_cast<std::uint8_t>(candidate_count_);
+    out_.draw_count = static_cast<std::uint8_t>(draw_count_);
+    out_.marked_count = static_cast<std::uint8_t>(marked_count_);
+    out_.transitions = static_cast<std::uint8_t>(transition_count_);
+    out_.truncated = truncated_ ? 1 : 0;
+    out_.tests_evaluated = tests_evaluated_;
+    out_.positions_evaluated = positions_evaluated_;
   }
 
  private:
   // A memo is valid for one stamp: a new cycle, or a mark_complete (which moves closestTarget).
   void new_stamp() noexcept {
+    clear(s_.test_known_);
+    clear(s_.position_known_);
     if (++s_.stamp_ == 0) {
-      for (auto& m : s_.positions_) m.stamp = 0;
-      for (auto& m : s_.tests_) m.stamp = 0;
-      for (auto& m : s_.applicability_) m.stamp = 0;
+      for (auto& m : s_.applicability_) m.key = 0;
       s_.query_stamp_ = 0;
       s_.stamp_ = 1;
     }
+    s_.stamp_key_ = static_cast<std::uint64_t>(s_.stamp_) << 32;
+    stamp_key_ = s_.stamp_key_;
   }
 
-  void begin_output() noexcept {
-    out_.intent = Intent{};
-    out_.path_length = 0;
-    out_.candidate_count = 0;
-    out_.draw_count = 0;
-    out_.marked_count = 0;
-    out_.transitions = 0;
-    out_.truncated = 0;
-    out_.tests_evaluated = 0;
-    out_.positions_evaluated = 0;
+  // Most tables have at most 64 tests and positions: one word, no memset call.
+  static void clear(std::vector<std::uint64_t>& bits) noexcept {
+    if (bits.size() == 1) {
+      bits[0] = 0;
+    } else if (!bits.empty()) {
+      std::memset(bits.data(), 0, bits.size() * sizeof(std::uint64_t));
+    }
   }
 
-  [[nodiscard]] bool was_on_path(const EngineState::Run& r) const noexcept {
-    return r.on_path_cycle + 1 == s_.cycle_;
-  }
+  [[nodiscard]] std::uint64_t key(std::uint32_t slot) const noexcept { return stamp_key_ | slot; }
+
+  [[nodiscard]] bool was_on_path(const EngineState::Run& r) const noexcept { return r.on_path_cycle + 1 == cycle_; }
 
   // ---- world queries ----
 
@@ -268,7 +404,7 @@ class Stepper {
         if (self_found_) return {true, true, self_, heading_};
         return {};
       case Reference::ball:
-        if (f_.ball.found != 0) return {true, false, {f_.ball.x, f_.ball.y}, 0};
+        if (ball_found_) return {true, false, ball_, 0};
         return {};
       case Reference::closest_obstacle: {
         const auto i = closest_obstacle();
@@ -293,13 +429,15 @@ class Stepper {
     }
   }
 
-  Point position(std::uint32_t index, std::uint32_t slot) noexcept {
-    auto& m = s_.positions_[index];
-    if (m.stamp == s_.stamp_ && m.slot == slot) {
-      return {m.valid != 0, m.has_orientation != 0, {m.x, m.y}, m.orientation};
-    }
-    ++out_.positions_evaluated;
-    const FlatPosition& fp = t_.positions[index];
+  // The position's value this stamp; written into position_values_ and returned from there.
+  const EngineState::PositionValue& position(std::uint32_t index, std::uint32_t slot) noexcept {
+    EngineState::PositionValue& v = position_values_[index];
+    const std::uint64_t bit = std::uint64_t{1} << (index % 64);
+    std::uint64_t& known = position_known_[index / 64];
+    const bool memo = memo_position_[index] != 0;
+    if (memo && (known & bit) != 0) return v;
+    ++positions_evaluated_;
+    const FlatPosition& fp = positions_[index];
     Point p;
     switch (fp.kind) {
       case PositionKind::absolute:
@@ -328,9 +466,9 @@ class Stepper {
         break;
       }
     }
-    m = {s_.stamp_, slot, static_cast<std::uint8_t>(p.valid), static_cast<std::uint8_t>(p.has_orientation), p.p.x,
-         p.p.y, p.orientation};
-    return p;
+    v = {p.valid ? 1U : 0U, p.has_orientation ? 1U : 0U, p.p.x, p.p.y, p.orientation};
+    if (memo) known |= bit;
+    return v;
   }
 
   [[nodiscard]] bool inside_reach(Vec q) const noexcept {
@@ -358,96 +496,115 @@ class Stepper {
 
   // ---- tests and conditions ----
 
-  static bool place_ok(const FlatTest& x, Vec at, const Point& target) noexcept {
-    if (x.position != kNoIndex) {
-      if (!target.valid) return false;
-      const float d2 = norm2(at - target.p);
-      if ((x.flags & flag::kWithin) != 0 && d2 > x.within * x.within) return false;
-      if ((x.flags & flag::kFarther) != 0 && d2 <= x.farther * x.farther) return false;
+  // A robot or ball test on an object at `at`: distance to the test's position, then its rectangle.
+  bool place(const EngineState::TestOp& x, Vec at, std::uint32_t slot) noexcept {
+    if (x.target != EngineState::TestOp::none) {
+      Vec to;
+      switch (x.target) {
+        case EngineState::TestOp::point: to = {x.tx, x.ty}; break;
+        case EngineState::TestOp::self:
+          if (!self_found_) return false;
+          to = self_;
+          break;
+        case EngineState::TestOp::ball:
+          if (!ball_found_) return false;
+          to = ball_;
+          break;
+        case EngineState::TestOp::fixed: to = ctx_.fixed[x.fixed_ref]; break;
+        default: {
+          const EngineState::PositionValue& target = position(x.position, slot);
+          if (target.valid == 0) return false;
+          to = {target.x, target.y};
+          break;
+        }
+      }
+      const float d2 = norm2(at - to);
+      if (d2 > x.within2 || d2 <= x.farther2) return false;
     }
-    if ((x.flags & flag::kRect) != 0) {
+    if (x.has_rect != 0) {
       const bool inside = at.x >= x.x0 && at.x <= x.x1 && at.y >= x.y0 && at.y <= x.y1;
-      if (inside != ((x.flags & flag::kRectInside) != 0)) return false;
+      if (inside != (x.rect_inside != 0)) return false;
     }
     return true;
   }
 
   bool test(std::uint32_t index, std::uint32_t slot) noexcept {
-    auto& m = s_.tests_[index];
-    if (m.stamp == s_.stamp_ && m.slot == slot) return m.value != 0;
-    ++out_.tests_evaluated;
-    const FlatTest& x = t_.tests[index];
+    const EngineState::TestOp& x = ops_[index];
+    const std::uint64_t bit = std::uint64_t{1} << (index % 64);
+    const std::size_t word = index / 64;
+    if (x.memo != 0 && (test_known_[word] & bit) != 0) return (test_true_[word] & bit) != 0;
+    ++tests_evaluated_;
     bool v = false;
-    switch (x.subject) {
-      case TestSubject::robot:
-        v = self_found_ && place_ok(x, self_, x.position != kNoIndex ? position(x.position, slot) : Point{});
+    switch (x.kind) {
+      case EngineState::TestOp::place:
+        v = x.subject == 0 ? self_found_ && place(x, self_, slot) : ball_found_ && place(x, ball_, slot);
         break;
-      case TestSubject::ball: {
-        const bool found = f_.ball.found != 0;
-        if ((x.flags & flag::kFoundFalse) != 0) {
-          v = !found && x.position == kNoIndex && (x.flags & flag::kRect) == 0;
-        } else if (!found) {
-          v = false;
-        } else {
-          v = place_ok(x, {f_.ball.x, f_.ball.y}, x.position != kNoIndex ? position(x.position, slot) : Point{});
+      case EngineState::TestOp::ball_not_found: v = !ball_found_; break;
+      case EngineState::TestOp::never: break;
+      case EngineState::TestOp::shot:
+        if (self_found_ && ball_found_) {
+          const float need = x.level_set != 0 ? ctx_.probability[x.level] : x.probability;
+          v = shot_probability(ctx_, self_, heading_, ball_, x.facing != 0) >= need;
         }
         break;
-      }
-      case TestSubject::shot_on_goal: {
-        if (!self_found_ || f_.ball.found == 0) break;
-        const float need = (x.flags & flag::kProbabilityIsLevel) != 0
-                               ? ctx_.probability[static_cast<std::size_t>(x.level)]
-                               : x.probability;
-        v = shot_probability(ctx_, self_, heading_, {f_.ball.x, f_.ball.y}, (x.flags & flag::kFacing) != 0) >= need;
-        break;
+    }
+    if (x.memo != 0) {
+      test_known_[word] |= bit;
+      if (v) {
+        test_true_[word] |= bit;
+      } else {
+        test_true_[word] &= ~bit;
       }
     }
-    m = {s_.stamp_, slot, static_cast<std::uint8_t>(v)};
     return v;
   }
 
   bool holds(const FlatCondition& c, std::uint32_t slot) noexcept {
     if (c.met != 0) return true;
     if (c.tests.count == 0) return false;
-    for (std::uint32_t k = c.tests.first; k < c.tests.end(); ++k) {
-      if (!test(t_.condition_tests[k], slot)) return false;
+    const std::uint32_t* k = condition_tests_ + c.tests.first;
+    const std::uint32_t* const end = k + c.tests.count;
+    for (; k != end; ++k) {
+      if (!test(*k, slot)) return false;
     }
     return true;
   }
 
   bool fires(const FlatTransition& x, std::uint32_t slot) noexcept {
-    for (std::uint32_t k = x.conditions.first; k < x.conditions.end(); ++k) {
-      if (holds(t_.conditions[k], slot)) return true;
+    const FlatCondition* c = conditions_ + x.conditions.first;
+    const FlatCondition* const end = c + x.conditions.count;
+    for (; c != end; ++c) {
+      if (holds(*c, slot)) return true;
     }
     return false;
   }
 
-  [[nodiscard]] std::uint32_t slot_of(std::uint32_t b, std::uint32_t context) const noexcept {
-    const std::uint32_t own = t_.behaviours[b].target_list;
-    return own != kNoIndex ? own : context;
+  [[nodiscard]] std::uint32_t slot_of(const FlatBehaviour& fb, std::uint32_t context) const noexcept {
+    return fb.target_list != kNoIndex ? fb.target_list : context;
   }
 
   float applicability(std::uint32_t b, std::uint32_t context, std::uint32_t depth) noexcept {
-    const std::uint32_t slot = slot_of(b, context);
-    auto& m = s_.applicability_[b];
-    if (m.stamp == s_.stamp_ && m.slot == slot) return m.value;
-    const FlatBehaviour& fb = t_.behaviours[b];
+    const FlatBehaviour& fb = behaviours_[b];
+    const std::uint32_t slot = slot_of(fb, context);
+    auto& m = applicability_memo_[b];
+    if (m.key == key(slot)) return m.value;
     float v = 0;
     if ((fb.flags & flag::kFromChildren) != 0) {
       if (depth < capacity::kBehaviourDepth) {
         for (std::uint32_t k = fb.children.first; k < fb.children.end(); ++k) {
-          v = std::max(v, applicability(t_.children[k], slot, depth + 1));
+          v = std::max(v, applicability(children_[k], slot, depth + 1));
         }
       }
     } else {
       v = fb.base;
-      for (std::uint32_t k = fb.conditions.first; k < fb.conditions.end(); ++k) {
-        const FlatCondition& c = t_.conditions[k];
-        if (holds(c, slot)) v += c.delta;
+      const FlatCondition* c = conditions_ + fb.conditions.first;
+      const FlatCondition* const end = c + fb.conditions.count;
+      for (; c != end; ++c) {
+        if (holds(*c, slot)) v += c->delta;
       }
       v = std::clamp(v, 0.0F, 1.0F);
     }
-    m = {s_.stamp_, slot, v};
+    m = {key(slot), v};
     return v;
   }
 
@@ -490,7 +647,7 @@ class Stepper {
     if (i < 0) return;
     auto& target = s_.lists_[slot].targets[static_cast<std::size_t>(i)];
     target.visited = 1;
-    if (out_.marked_count < out_.marked.size()) out_.marked[out_.marked_count++] = target.id;
+    if (marked_count_ < out_.marked.size()) out_.marked[marked_count_++] = target.id;
     new_stamp();  // closestTarget moved: every memo is stale
   }
 
@@ -499,128 +656,123 @@ class Stepper {
   void enter_state(EngineState::Run& r, std::uint32_t state, std::uint32_t slot) noexcept {
     r.state = state;
     r.state_entered_ns = now_;
-    ++out_.transitions;
-    const FlatState& st = t_.states[state];
+    ++transition_count_;
+    const FlatState& st = states_[state];
     if ((st.flags & flag::kMarksComplete) != 0) {
       for (std::uint32_t k = st.actions.first; k < st.actions.end(); ++k) {
-        if (t_.actions[k].kind == ActionKind::mark_complete) mark_closest(slot);
+        if (actions_[k].kind == ActionKind::mark_complete) mark_closest(slot);
       }
     }
   }
 
   // Runs the FSA of a behaviour on the path; returns a child forced by trigger_child_behaviour.
-  std::uint32_t fsa(std::uint32_t b, EngineState::Run& r, bool entered, std::uint32_t slot) noexcept {
-    const FlatBehaviour& fb = t_.behaviours[b];
-    if (fb.states.count == 0) return kNoIndex;
+  std::uint32_t fsa(const FlatBehaviour& fb, EngineState::Run& r, bool entered, std::uint32_t slot) noexcept {
     if (entered && (r.started == 0 || (fb.flags & flag::kAutoReset) != 0)) {
       r.started = 1;
       enter_state(r, fb.initial_state, slot);
     }
-    const FlatState& st = t_.states[r.state];
+    const FlatState& st = states_[r.state];
     const std::int64_t in_state = now_ - r.state_entered_ns;
     if (in_state >= static_cast<std::int64_t>(st.min_exec_ns)) {
       std::uint32_t to = kNoIndex;
       for (std::uint32_t k = st.triggers.first; k < st.triggers.end() && to == kNoIndex; ++k) {
-        const FlatTransition& x = t_.transitions[k];
+        const FlatTransition& x = transitions_[k];
         if (x.kind == FlatTransitionKind::trigger_state && fires(x, slot)) to = x.target;
       }
       // Past its maximum time the state's next_state fires whatever its conditions say.
+      const FlatTransition& next = transitions_[st.next];
       const bool timed_out = st.max_exec_ns != 0 && in_state >= static_cast<std::int64_t>(st.max_exec_ns);
-      if (to == kNoIndex && (timed_out || fires(t_.transitions[st.next], slot))) to = t_.transitions[st.next].target;
+      if (to == kNoIndex && (timed_out || fires(next, slot))) to = next.target;
       if (to != kNoIndex && to != r.state) enter_state(r, to, slot);
     }
-    const FlatState& now_state = t_.states[r.state];
+    const FlatState& now_state = states_[r.state];
     for (std::uint32_t k = now_state.triggers.first; k < now_state.triggers.end(); ++k) {
-      const FlatTransition& x = t_.transitions[k];
+      const FlatTransition& x = transitions_[k];
       if (x.kind == FlatTransitionKind::trigger_child && fires(x, slot)) return x.target;
     }
     return kNoIndex;
-  }
-
-  void record(std::uint32_t b, std::uint32_t depth, float app, float act) noexcept {
-    if (out_.candidate_count >= out_.candidates.size()) {
-      out_.truncated = 1;
-      return;
-    }
-    out_.candidates[out_.candidate_count++] = {b, depth, app, act};
   }
 
   // The task manager: picks the child to run below a parent (thesis 3.2.5).
   std::uint32_t select(const std::uint32_t* first, const std::uint32_t* last, EngineState::Run& parent,
                        std::uint32_t slot, std::uint32_t depth) noexcept {
     std::uint32_t incumbent = parent.child;
-    if (incumbent != kNoIndex && !was_on_path(s_.runs_[incumbent])) incumbent = kNoIndex;
+    if (incumbent != kNoIndex && !was_on_path(runs_[incumbent])) incumbent = kNoIndex;
     std::uint32_t best = kNoIndex;
     float best_act = 0;
     float incumbent_act = -1;  // < 0: the incumbent is not a candidate
+    const float wa = ctx_.weight_applicability;
+    const float wr = ctx_.weight_reward;
     for (const std::uint32_t* c = first; c != last; ++c) {
-      const float app = applicability(*c, slot, depth);
-      const float act = app > 0 ? ctx_.weight_applicability * app + ctx_.weight_reward * t_.behaviours[*c].reward : 0;
-      record(*c, depth, app, act);
+      const std::uint32_t b = *c;
+      const float app = applicability(b, slot, depth);
+      const float act = app > 0 ? wa * app + wr * behaviours_[b].reward : 0;
+      if (candidate_count_ < out_.candidates.size()) {
+        out_.candidates[candidate_count_++] = {b, depth, app, act};
+      } else {
+        truncated_ = true;
+      }
       if (app <= 0) continue;
-      if (*c == incumbent) incumbent_act = act;
+      if (b == incumbent) incumbent_act = act;
       if (best == kNoIndex || act >= best_act) {  // ties: the later-listed wins
-        best = *c;
+        best = b;
         best_act = act;
       }
     }
     if (incumbent != kNoIndex) {
-      const auto& r = s_.runs_[incumbent];
-      if (now_ - r.entered_ns < static_cast<std::int64_t>(t_.behaviours[incumbent].min_exec_ns)) return incumbent;
+      const auto& r = runs_[incumbent];
+      if (now_ - r.entered_ns < static_cast<std::int64_t>(behaviours_[incumbent].min_exec_ns)) return incumbent;
       if (incumbent_act >= 0 && best != incumbent && !(best_act > incumbent_act + ctx_.hysteresis)) return incumbent;
     }
     return best;
   }
 
+  // Copies resolved primitives (EngineState::draw_) into the decision.
   void draw(Span span) noexcept {
-    Colour colour = Colour::black;
-    for (std::uint32_t k = span.first; k < span.end(); ++k) {
-      const FlatDraw& d = t_.draw[k];
-      if (d.kind == DrawKind::pen) {
-        colour = d.colour;
-        continue;
-      }
-      if (out_.draw_count >= out_.draw.size()) {
-        out_.truncated = 1;
-        return;
-      }
-      out_.draw[out_.draw_count++] = {d.kind, colour, 0, d.a, d.b, d.c, d.d};
+    if (span.count == 0) return;
+    const std::size_t room = out_.draw.size() - draw_count_;
+    std::size_t n = span.count;
+    if (n > room) {
+      n = room;
+      truncated_ = true;
     }
+    std::copy_n(s_.draw_.data() + span.first, n, out_.draw.data() + draw_count_);
+    draw_count_ += static_cast<std::uint32_t>(n);
   }
 
   void actions(Span span, std::uint32_t slot) noexcept {
     Intent& in = out_.intent;
     for (std::uint32_t k = span.first; k < span.end(); ++k) {
-      const FlatAction& a = t_.actions[k];
+      const FlatAction& a = actions_[k];
       switch (a.kind) {
         case ActionKind::go_to: {
-          const Point p = position(a.position, slot);
-          if (!p.valid) {
+          const EngineState::PositionValue& p = position(a.position, slot);
+          if (p.valid == 0) {
             in.unresolved = 1;
             break;
           }
           in.motion = Intent::Motion::go_to;
-          in.x = p.p.x;
-          in.y = p.p.y;
+          in.x = p.x;
+          in.y = p.y;
           in.tolerance = (a.control & flag::kWithinSet) != 0 ? a.within : ctx_.goto_tolerance;
           in.control = a.control;
           in.max_speed = a.max_speed;
           // An absolute target's orientation is the heading to take; a reference's is not.
-          if (p.has_orientation && t_.positions[a.position].kind == PositionKind::absolute) {
+          if (p.has_orientation != 0 && positions_[a.position].kind == PositionKind::absolute) {
             in.has_heading = 1;
             in.heading = p.orientation;
           }
           break;
         }
         case ActionKind::turn: {
-          const Point p = position(a.position, slot);
-          if (!p.valid) {
+          const EngineState::PositionValue& p = position(a.position, slot);
+          if (p.valid == 0) {
             in.unresolved = 1;
             break;
           }
           in.has_face = 1;
-          in.face_x = p.p.x;
-          in.face_y = p.p.y;
+          in.face_x = p.x;
+          in.face_y = p.y;
           in.face_direction = a.direction;
           break;
         }
@@ -633,29 +785,31 @@ class Stepper {
     }
   }
 
-  void behaviour(std::uint32_t b, std::uint32_t depth, std::uint32_t context) noexcept {
-    EngineState::Run& r = s_.runs_[b];
+  [[gnu::flatten]] void behaviour(std::uint32_t b, std::uint32_t depth, std::uint32_t context) noexcept {
+    EngineState::Run& r = runs_[b];
     const bool entered = !was_on_path(r);
     if (entered) r.entered_ns = now_;
-    r.on_path_cycle = s_.cycle_;
-    const FlatBehaviour& fb = t_.behaviours[b];
-    const std::uint32_t slot = slot_of(b, context);
+    r.on_path_cycle = cycle_;
+    const FlatBehaviour& fb = behaviours_[b];
+    const std::uint32_t slot = slot_of(fb, context);
     if (fb.target_list != kNoIndex) fill_list(fb.target_list);
     out_.path[depth] = b;
     out_.state[depth] = kNoIndex;
-    out_.path_length = static_cast<std::uint8_t>(depth + 1);
-    draw(fb.draw);
-    const std::uint32_t forced = fsa(b, r, entered, slot);
-    if (fb.states.count != 0) {
+    path_length_ = depth + 1;
+    draw(s_.behaviour_draw_[b]);
+    std::uint32_t forced = kNoIndex;
+    const bool has_fsa = fb.states.count != 0;
+    if (has_fsa) {
+      forced = fsa(fb, r, entered, slot);
       out_.state[depth] = r.state;
-      draw(t_.states[r.state].draw);
+      draw(s_.state_draw_[r.state]);
     }
     std::uint32_t child = kNoIndex;
     if (depth + 1 < capacity::kBehaviourDepth) {
       if (forced != kNoIndex) {
         child = forced;
       } else if ((fb.flags & flag::kUseList) != 0) {
-        const std::uint32_t* kids = t_.children.data() + fb.children.first;
+        const std::uint32_t* kids = children_ + fb.children.first;
         child = select(kids, kids + fb.children.count, r, slot, depth + 1);
       }
     }
@@ -664,11 +818,7 @@ class Stepper {
       behaviour(child, depth + 1, slot);
       return;
     }
-    if (fb.states.count != 0) {
-      actions(t_.states[r.state].actions, slot);
-    } else {
-      actions(fb.actions, slot);
-    }
+    actions(has_fsa ? states_[r.state].actions : fb.actions, slot);
   }
 
   // No configured root: the table's roots compete like the children of an unseen parent.
@@ -686,9 +836,37 @@ class Stepper {
   const std::int64_t now_;
   EngineState& s_;
   Decision& out_;
+  const FlatPosition* const positions_;
+  const std::uint32_t* const condition_tests_;
+  const FlatCondition* const conditions_;
+  const FlatTransition* const transitions_;
+  const FlatAction* const actions_;
+  const FlatState* const states_;
+  const FlatBehaviour* const behaviours_;
+  const std::uint32_t* const children_;
+  const EngineState::TestOp* const ops_;
+  EngineState::Run* const runs_;
+  EngineState::ValueMemo* const applicability_memo_;
+  std::uint64_t* const test_known_;
+  std::uint64_t* const test_true_;
+  std::uint64_t* const position_known_;
+  EngineState::PositionValue* const position_values_;
+  const std::uint8_t* const memo_position_;
+  std::uint64_t cycle_ = 0;
+  std::uint64_t stamp_key_ = 0;
   bool self_found_ = false;
+  bool ball_found_ = false;
+  bool truncated_ = false;
   Vec self_;
+  Vec ball_;
   float heading_ = 0;
+  std::uint32_t path_length_ = 0;
+  std::uint32_t candidate_count_ = 0;
+  std::uint32_t draw_count_ = 0;
+  std::uint32_t marked_count_ = 0;
+  std::uint32_t transition_count_ = 0;
+  std::uint32_t tests_evaluated_ = 0;
+  std::uint32_t positions_evaluated_ = 0;
 };
 
 void step(const Table& table, const RobotContext& ctx, const shm::WorldFrame& frame, std::int64_t now_ns,

@@ -154,33 +154,67 @@ class EngineState {
     std::uint32_t child = kNoIndex;     // child running below it
     std::uint8_t started = 0;           // its FSA has been entered once
   };
-  struct PositionMemo {
-    std::uint32_t stamp = 0;
-    std::uint32_t slot = kNoIndex;
-    std::uint8_t valid = 0;
-    std::uint8_t has_orientation = 0;
+  // The applicability memo is valid while its key matches (stamp << 32 | target-list slot).
+  struct ValueMemo {
+    std::uint64_t key = 0;
+    float value = 0;
+  };
+  // A resolved position; with its bit in position_known_ set it is this stamp's.
+  struct PositionValue {
+    std::uint32_t valid = 0;
+    std::uint32_t has_orientation = 0;
     float x = 0;
     float y = 0;
     float orientation = 0;
   };
-  struct TestMemo {
-    std::uint32_t stamp = 0;
-    std::uint32_t slot = kNoIndex;
-    std::uint8_t value = 0;
-  };
-  struct ValueMemo {
-    std::uint32_t stamp = 0;
-    std::uint32_t slot = kNoIndex;
-    float value = 0;
+  // A test decoded for evaluation: absent limits become ones that always pass, so a test is a few
+  // comparisons with no flag decoding.
+  struct TestOp {
+    enum Kind : std::uint8_t { place, ball_not_found, never, shot };
+    Kind kind = never;
+    std::uint8_t subject = 0;      // place: 0 the robot itself, 1 the ball
+    std::uint8_t memo = 0;         // used more than once and not by target-list context: remember it
+    std::uint8_t has_rect = 0;
+    std::uint8_t rect_inside = 0;  // with has_rect: inside wanted (else outside)
+    std::uint8_t facing = 0;       // shot: check the robot faces along the shot
+    std::uint8_t level = 0;        // shot: probability level index, when level_set
+    std::uint8_t level_set = 0;
+    // Where the test's position comes from: simple ones are read directly, not via position().
+    enum Target : std::uint8_t { none, point, self, ball, fixed, general };
+    Target target = none;
+    std::uint8_t fixed_ref = 0;  // fixed: RobotContext::fixed index
+    std::uint16_t reserved = 0;
+    std::uint32_t position = kNoIndex;  // general
+    float tx = 0;                       // point
+    float ty = 0;
+    float within2 = 0;    // fails when d2 > within2 (infinity: no limit)
+    float farther2 = -1;  // fails when d2 <= farther2 (-1: no limit)
+    float x0 = 0;
+    float y0 = 0;
+    float x1 = 0;
+    float y1 = 0;
+    float probability = 0;
   };
   std::vector<Run> runs_;
-  std::vector<PositionMemo> positions_;
-  std::vector<TestMemo> tests_;
   std::vector<ValueMemo> applicability_;
   std::vector<TargetList> lists_;
+  std::vector<TestOp> ops_;
+  // Memos of one stamp, one bit per test or position (cleared when a stamp starts). Only what the
+  // table uses more than once, and not through closestTarget, is remembered (TestOp::memo,
+  // memo_position_); the rest is evaluated where it is used.
+  std::vector<std::uint64_t> test_known_;
+  std::vector<std::uint64_t> test_true_;
+  std::vector<std::uint64_t> position_known_;
+  std::vector<PositionValue> position_values_;
+  std::vector<std::uint8_t> memo_position_;
+  // Each behaviour's and state's <draw_env> with its pens applied, ready to copy into a decision.
+  std::vector<DrawPrimitive> draw_;
+  std::vector<Span> behaviour_draw_;  // into draw_, by behaviour
+  std::vector<Span> state_draw_;      // into draw_, by state
   Run virtual_root_;
   std::uint64_t cycle_ = 1;
   std::uint32_t stamp_ = 0;
+  std::uint64_t stamp_key_ = 0;  // stamp_ << 32
   // World queries of the current stamp.
   std::uint32_t query_stamp_ = 0;
   std::int32_t closest_obstacle_ = -2;  // -2: not computed, -1: none
