@@ -178,7 +178,7 @@ void BM_Decision_Synthetic(benchmark::State& state) {
   }
   state.counters["behaviours"] = static_cast<double>(table.behaviours.size());
 }
-BENCHMARK(BM_Decision_Synthetic)->Arg(1)->Arg(3)->Arg(10)->Arg(50)->Arg(500);
+BENCHMARK(BM_Decision_Synthetic)->Arg(50)->Arg(500);
 
 }  // namespace
 

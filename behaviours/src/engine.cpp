@@ -165,6 +165,9 @@ EngineState::EngineState(const Table& table)
         op.probability = x.probability;
         break;
     }
+    if (op.kind == TestOp::place && op.target == TestOp::none && op.has_rect != 0) {
+      op.kind = op.subject == 0 ? TestOp::robot_rect : TestOp::ball_rect;
+    }
   }
   const auto resolve = [&](Span span) {
     Span out{static_cast<std::uint32_t>(draw_.size()), 0};
@@ -182,6 +185,43 @@ EngineState::EngineState(const Table& table)
   };
   for (std::size_t b = 0; b < table.behaviours.size(); ++b) behaviour_draw_[b] = resolve(table.behaviours[b].draw);
   for (std::size_t st = 0; st < table.states.size(); ++st) state_draw_[st] = resolve(table.states[st].draw);
+  shape_[0] = table.behaviours.size();
+  shape_[1] = table.tests.size();
+  shape_[2] = table.positions.size();
+  shape_[3] = table.states.size();
+  shape_[4] = table.target_lists.size();
+  shape_[5] = table.conditions.size();
+  bound_.ops = ops_.data();
+  bound_.runs = runs_.data();
+  bound_.applicability = applicability_.data();
+  bound_.test_known = test_known_.data();
+  bound_.test_true = test_true_.data();
+  bound_.position_known = position_known_.data();
+  bound_.position_values = position_values_.data();
+  bound_.memo_position = memo_position_.data();
+  (void)bind(table);
+}
+
+bool EngineState::bind(const Table& t) noexcept {
+  if (bound_.table == &t && bound_.behaviours == t.behaviours.data() && bound_.states == t.states.data() &&
+      bound_.conditions == t.conditions.data()) {
+    return true;
+  }
+  if (t.behaviours.size() != shape_[0] || t.tests.size() != shape_[1] || t.positions.size() != shape_[2] ||
+      t.states.size() != shape_[3] || t.target_lists.size() != shape_[4] || t.conditions.size() != shape_[5]) {
+    bound_.table = nullptr;
+    return false;
+  }
+  bound_.table = &t;
+  bound_.positions = t.positions.data();
+  bound_.condition_tests = t.condition_tests.data();
+  bound_.conditions = t.conditions.data();
+  bound_.transitions = t.transitions.data();
+  bound_.actions = t.actions.data();
+  bound_.states = t.states.data();
+  bound_.behaviours = t.behaviours.data();
+  bound_.children = t.children.data();
+  return true;
 }
 
 void EngineState::reset() noexcept {
@@ -235,28 +275,9 @@ class Stepper {
  public:
   Stepper(const Table& t, const RobotContext& ctx, const shm::WorldFrame& f, std::int64_t now, EngineState& s,
           Decision& out) noexcept
-      : t_(t),
-        ctx_(ctx),
-        f_(f),
-        now_(now),
-        s_(s),
-        out_(out),
-        positions_(t.positions.data()),
-        condition_tests_(t.condition_tests.data()),
-        conditions_(t.conditions.data()),
-        transitions_(t.transitions.data()),
-        actions_(t.actions.data()),
-        states_(t.states.data()),
-        behaviours_(t.behaviours.data()),
-        children_(t.children.data()),
-        ops_(s.ops_.data()),
-        runs_(s.runs_.data()),
-        applicability_memo_(s.applicability_.data()),
-        test_known_(s.test_known_.data()),
-        test_true_(s.test_true_.data()),
-        position_known_(s.position_known_.data()),
-        position_values_(s.position_values_.data()),
-        memo_position_(s.memo_position_.data()) {}
+      : t_(t), ctx_(ctx), f_(f), now_(now), s_(s), out_(out), b_(s.bound_) {}
+
+  static bool bind(EngineState& s, const Table& t) noexcept { return s.bind(t); }
 
   void run() noexcept {
     ++s_.cycle_;
@@ -429,15 +450,15 @@ class Stepper {
     }
   }
 
-  // The position's value this stamp; written into position_values_ and returned from there.
+  // The position's value this stamp; written into b_.position_values and returned from there.
   const EngineState::PositionValue& position(std::uint32_t index, std::uint32_t slot) noexcept {
-    EngineState::PositionValue& v = position_values_[index];
+    EngineState::PositionValue& v = b_.position_values[index];
     const std::uint64_t bit = std::uint64_t{1} << (index % 64);
-    std::uint64_t& known = position_known_[index / 64];
-    const bool memo = memo_position_[index] != 0;
+    std::uint64_t& known = b_.position_known[index / 64];
+    const bool memo = b_.memo_position[index] != 0;
     if (memo && (known & bit) != 0) return v;
     ++positions_evaluated_;
-    const FlatPosition& fp = positions_[index];
+    const FlatPosition& fp = b_.positions[index];
     Point p;
     switch (fp.kind) {
       case PositionKind::absolute:
@@ -528,17 +549,24 @@ class Stepper {
     return true;
   }
 
+  static bool in_rect(const EngineState::TestOp& x, Vec at) noexcept {
+    const bool inside = at.x >= x.x0 && at.x <= x.x1 && at.y >= x.y0 && at.y <= x.y1;
+    return inside == (x.rect_inside != 0);
+  }
+
   bool test(std::uint32_t index, std::uint32_t slot) noexcept {
-    const EngineState::TestOp& x = ops_[index];
+    const EngineState::TestOp& x = b_.ops[index];
     const std::uint64_t bit = std::uint64_t{1} << (index % 64);
     const std::size_t word = index / 64;
-    if (x.memo != 0 && (test_known_[word] & bit) != 0) return (test_true_[word] & bit) != 0;
+    if (x.memo != 0 && (b_.test_known[word] & bit) != 0) return (b_.test_true[word] & bit) != 0;
     ++tests_evaluated_;
     bool v = false;
     switch (x.kind) {
       case EngineState::TestOp::place:
         v = x.subject == 0 ? self_found_ && place(x, self_, slot) : ball_found_ && place(x, ball_, slot);
         break;
+      case EngineState::TestOp::ball_rect: v = ball_found_ && in_rect(x, ball_); break;
+      case EngineState::TestOp::robot_rect: v = self_found_ && in_rect(x, self_); break;
       case EngineState::TestOp::ball_not_found: v = !ball_found_; break;
       case EngineState::TestOp::never: break;
       case EngineState::TestOp::shot:
@@ -549,11 +577,11 @@ class Stepper {
         break;
     }
     if (x.memo != 0) {
-      test_known_[word] |= bit;
+      b_.test_known[word] |= bit;
       if (v) {
-        test_true_[word] |= bit;
+        b_.test_true[word] |= bit;
       } else {
-        test_true_[word] &= ~bit;
+        b_.test_true[word] &= ~bit;
       }
     }
     return v;
@@ -562,7 +590,7 @@ class Stepper {
   bool holds(const FlatCondition& c, std::uint32_t slot) noexcept {
     if (c.met != 0) return true;
     if (c.tests.count == 0) return false;
-    const std::uint32_t* k = condition_tests_ + c.tests.first;
+    const std::uint32_t* k = b_.condition_tests + c.tests.first;
     const std::uint32_t* const end = k + c.tests.count;
     for (; k != end; ++k) {
       if (!test(*k, slot)) return false;
@@ -571,7 +599,7 @@ class Stepper {
   }
 
   bool fires(const FlatTransition& x, std::uint32_t slot) noexcept {
-    const FlatCondition* c = conditions_ + x.conditions.first;
+    const FlatCondition* c = b_.conditions + x.conditions.first;
     const FlatCondition* const end = c + x.conditions.count;
     for (; c != end; ++c) {
       if (holds(*c, slot)) return true;
@@ -584,20 +612,20 @@ class Stepper {
   }
 
   float applicability(std::uint32_t b, std::uint32_t context, std::uint32_t depth) noexcept {
-    const FlatBehaviour& fb = behaviours_[b];
+    const FlatBehaviour& fb = b_.behaviours[b];
     const std::uint32_t slot = slot_of(fb, context);
-    auto& m = applicability_memo_[b];
+    auto& m = b_.applicability[b];
     if (m.key == key(slot)) return m.value;
     float v = 0;
     if ((fb.flags & flag::kFromChildren) != 0) {
       if (depth < capacity::kBehaviourDepth) {
         for (std::uint32_t k = fb.children.first; k < fb.children.end(); ++k) {
-          v = std::max(v, applicability(children_[k], slot, depth + 1));
+          v = std::max(v, applicability(b_.children[k], slot, depth + 1));
         }
       }
     } else {
       v = fb.base;
-      const FlatCondition* c = conditions_ + fb.conditions.first;
+      const FlatCondition* c = b_.conditions + fb.conditions.first;
       const FlatCondition* const end = c + fb.conditions.count;
       for (; c != end; ++c) {
         if (holds(*c, slot)) v += c->delta;
@@ -657,10 +685,10 @@ class Stepper {
     r.state = state;
     r.state_entered_ns = now_;
     ++transition_count_;
-    const FlatState& st = states_[state];
+    const FlatState& st = b_.states[state];
     if ((st.flags & flag::kMarksComplete) != 0) {
       for (std::uint32_t k = st.actions.first; k < st.actions.end(); ++k) {
-        if (actions_[k].kind == ActionKind::mark_complete) mark_closest(slot);
+        if (b_.actions[k].kind == ActionKind::mark_complete) mark_closest(slot);
       }
     }
   }
@@ -671,23 +699,23 @@ class Stepper {
       r.started = 1;
       enter_state(r, fb.initial_state, slot);
     }
-    const FlatState& st = states_[r.state];
+    const FlatState& st = b_.states[r.state];
     const std::int64_t in_state = now_ - r.state_entered_ns;
     if (in_state >= static_cast<std::int64_t>(st.min_exec_ns)) {
       std::uint32_t to = kNoIndex;
       for (std::uint32_t k = st.triggers.first; k < st.triggers.end() && to == kNoIndex; ++k) {
-        const FlatTransition& x = transitions_[k];
+        const FlatTransition& x = b_.transitions[k];
         if (x.kind == FlatTransitionKind::trigger_state && fires(x, slot)) to = x.target;
       }
       // Past its maximum time the state's next_state fires whatever its conditions say.
-      const FlatTransition& next = transitions_[st.next];
+      const FlatTransition& next = b_.transitions[st.next];
       const bool timed_out = st.max_exec_ns != 0 && in_state >= static_cast<std::int64_t>(st.max_exec_ns);
       if (to == kNoIndex && (timed_out || fires(next, slot))) to = next.target;
       if (to != kNoIndex && to != r.state) enter_state(r, to, slot);
     }
-    const FlatState& now_state = states_[r.state];
+    const FlatState& now_state = b_.states[r.state];
     for (std::uint32_t k = now_state.triggers.first; k < now_state.triggers.end(); ++k) {
-      const FlatTransition& x = transitions_[k];
+      const FlatTransition& x = b_.transitions[k];
       if (x.kind == FlatTransitionKind::trigger_child && fires(x, slot)) return x.target;
     }
     return kNoIndex;
@@ -697,7 +725,7 @@ class Stepper {
   std::uint32_t select(const std::uint32_t* first, const std::uint32_t* last, EngineState::Run& parent,
                        std::uint32_t slot, std::uint32_t depth) noexcept {
     std::uint32_t incumbent = parent.child;
-    if (incumbent != kNoIndex && !was_on_path(runs_[incumbent])) incumbent = kNoIndex;
+    if (incumbent != kNoIndex && !was_on_path(b_.runs[incumbent])) incumbent = kNoIndex;
     std::uint32_t best = kNoIndex;
     float best_act = 0;
     float incumbent_act = -1;  // < 0: the incumbent is not a candidate
@@ -706,7 +734,7 @@ class Stepper {
     for (const std::uint32_t* c = first; c != last; ++c) {
       const std::uint32_t b = *c;
       const float app = applicability(b, slot, depth);
-      const float act = app > 0 ? wa * app + wr * behaviours_[b].reward : 0;
+      const float act = app > 0 ? wa * app + wr * b_.behaviours[b].reward : 0;
       if (candidate_count_ < out_.candidates.size()) {
         out_.candidates[candidate_count_++] = {b, depth, app, act};
       } else {
@@ -720,8 +748,8 @@ class Stepper {
       }
     }
     if (incumbent != kNoIndex) {
-      const auto& r = runs_[incumbent];
-      if (now_ - r.entered_ns < static_cast<std::int64_t>(behaviours_[incumbent].min_exec_ns)) return incumbent;
+      const auto& r = b_.runs[incumbent];
+      if (now_ - r.entered_ns < static_cast<std::int64_t>(b_.behaviours[incumbent].min_exec_ns)) return incumbent;
       if (incumbent_act >= 0 && best != incumbent && !(best_act > incumbent_act + ctx_.hysteresis)) return incumbent;
     }
     return best;
@@ -743,7 +771,7 @@ class Stepper {
   void actions(Span span, std::uint32_t slot) noexcept {
     Intent& in = out_.intent;
     for (std::uint32_t k = span.first; k < span.end(); ++k) {
-      const FlatAction& a = actions_[k];
+      const FlatAction& a = b_.actions[k];
       switch (a.kind) {
         case ActionKind::go_to: {
           const EngineState::PositionValue& p = position(a.position, slot);
@@ -758,7 +786,7 @@ class Stepper {
           in.control = a.control;
           in.max_speed = a.max_speed;
           // An absolute target's orientation is the heading to take; a reference's is not.
-          if (p.has_orientation != 0 && positions_[a.position].kind == PositionKind::absolute) {
+          if (p.has_orientation != 0 && b_.positions[a.position].kind == PositionKind::absolute) {
             in.has_heading = 1;
             in.heading = p.orientation;
           }
@@ -786,11 +814,11 @@ class Stepper {
   }
 
   [[gnu::flatten]] void behaviour(std::uint32_t b, std::uint32_t depth, std::uint32_t context) noexcept {
-    EngineState::Run& r = runs_[b];
+    EngineState::Run& r = b_.runs[b];
     const bool entered = !was_on_path(r);
     if (entered) r.entered_ns = now_;
     r.on_path_cycle = cycle_;
-    const FlatBehaviour& fb = behaviours_[b];
+    const FlatBehaviour& fb = b_.behaviours[b];
     const std::uint32_t slot = slot_of(fb, context);
     if (fb.target_list != kNoIndex) fill_list(fb.target_list);
     out_.path[depth] = b;
@@ -809,7 +837,7 @@ class Stepper {
       if (forced != kNoIndex) {
         child = forced;
       } else if ((fb.flags & flag::kUseList) != 0) {
-        const std::uint32_t* kids = children_ + fb.children.first;
+        const std::uint32_t* kids = b_.children + fb.children.first;
         child = select(kids, kids + fb.children.count, r, slot, depth + 1);
       }
     }
@@ -818,7 +846,7 @@ class Stepper {
       behaviour(child, depth + 1, slot);
       return;
     }
-    actions(has_fsa ? states_[r.state].actions : fb.actions, slot);
+    actions(has_fsa ? b_.states[r.state].actions : fb.actions, slot);
   }
 
   // No configured root: the table's roots compete like the children of an unseen parent.
@@ -836,22 +864,7 @@ class Stepper {
   const std::int64_t now_;
   EngineState& s_;
   Decision& out_;
-  const FlatPosition* const positions_;
-  const std::uint32_t* const condition_tests_;
-  const FlatCondition* const conditions_;
-  const FlatTransition* const transitions_;
-  const FlatAction* const actions_;
-  const FlatState* const states_;
-  const FlatBehaviour* const behaviours_;
-  const std::uint32_t* const children_;
-  const EngineState::TestOp* const ops_;
-  EngineState::Run* const runs_;
-  EngineState::ValueMemo* const applicability_memo_;
-  std::uint64_t* const test_known_;
-  std::uint64_t* const test_true_;
-  std::uint64_t* const position_known_;
-  EngineState::PositionValue* const position_values_;
-  const std::uint8_t* const memo_position_;
+  const EngineState::Bound b_;  // a copy: the evaluator's arrays
   std::uint64_t cycle_ = 0;
   std::uint64_t stamp_key_ = 0;
   bool self_found_ = false;
@@ -871,6 +884,13 @@ class Stepper {
 
 void step(const Table& table, const RobotContext& ctx, const shm::WorldFrame& frame, std::int64_t now_ns,
           EngineState& state, Decision& out) noexcept {
+  if (!Stepper::bind(state, table)) {  // not the table this state was made for: decide nothing
+    out.intent = Intent{};
+    out.intent.unresolved = 1;
+    out.path_length = out.candidate_count = out.draw_count = out.marked_count = out.transitions = out.truncated = 0;
+    out.tests_evaluated = out.positions_evaluated = 0;
+    return;
+  }
   Stepper(table, ctx, frame, now_ns, state, out).run();
 }
 

@@ -5,6 +5,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <unistd.h>
 #include <map>
 #include <string>
 #include <vector>
@@ -24,15 +25,26 @@ struct Bound {
 
 class CollectingReporter : public benchmark::ConsoleReporter {
  public:
+  explicit CollectingReporter(bool colour)
+      : benchmark::ConsoleReporter(colour ? benchmark::ConsoleReporter::OO_ColorTabular
+                                          : benchmark::ConsoleReporter::OO_Tabular) {}
+  // With --benchmark_repetitions the median of the repetitions is used, else the single run.
   void ReportRuns(const std::vector<Run>& runs) override {
     for (const auto& r : runs) {
+      const double ns = r.GetAdjustedRealTime() * to_ns(r.time_unit);
       if (r.run_type == Run::RT_Iteration && r.iterations > 0) {
-        ns_[r.benchmark_name()] = r.GetAdjustedRealTime() * to_ns(r.time_unit);
+        ns_[r.run_name.str()] = ns;
+      } else if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
+        median_[r.run_name.str()] = ns;
       }
     }
     ConsoleReporter::ReportRuns(runs);
   }
-  [[nodiscard]] const std::map<std::string, double>& ns() const { return ns_; }
+  [[nodiscard]] std::map<std::string, double> ns() const {
+    auto all = ns_;
+    for (const auto& [name, v] : median_) all[name] = v;
+    return all;
+  }
 
  private:
   static double to_ns(benchmark::TimeUnit u) {
@@ -45,14 +57,29 @@ class CollectingReporter : public benchmark::ConsoleReporter {
     return 1.0;
   }
   std::map<std::string, double> ns_;
+  std::map<std::string, double> median_;
 };
 
+// Colour as --benchmark_color says (auto: only on a terminal); a custom reporter has to be told.
+inline bool want_colour(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a.rfind("--benchmark_color=", 0) == 0) {
+      const std::string v = a.substr(18);
+      if (v == "false" || v == "no" || v == "0") return false;
+      if (v == "true" || v == "yes" || v == "1") return true;
+    }
+  }
+  return isatty(STDOUT_FILENO) != 0;
+}
+
 inline int run_and_compare(int argc, char** argv, const std::vector<Ratio>& ratios, const std::vector<Bound>& bounds) {
+  const bool colour = want_colour(argc, argv);
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  CollectingReporter reporter;
+  CollectingReporter reporter(colour);
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  const auto& ns = reporter.ns();
+  const auto ns = reporter.ns();
   std::printf("\n%-58s %12s %12s %8s %8s\n", "comparison (same run)", "subject", "baseline", "ratio", "claim");
   for (const auto& r : ratios) {
     const auto s = ns.find(r.subject);

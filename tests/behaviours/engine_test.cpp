@@ -76,7 +76,6 @@ class Rig {
   [[nodiscard]] const EngineState& engine() const { return state_; }
   RobotContext& ctx() { return ctx_; }
 
- private:
   static Table compile_or_die(const std::string& xml) {
     config::Diagnostics diags;
     const std::vector<SourceText> src{{"t.xml", xml}};
@@ -87,6 +86,7 @@ class Rig {
     return *t;
   }
 
+ private:
   Table table_;
   RobotContext ctx_;
   EngineState state_;
@@ -644,6 +644,73 @@ TEST(EngineReport, DrawListCarriesPenColoursOfWhatRuns) {
   EXPECT_EQ(d.draw[1].colour, Colour::red);
   EXPECT_EQ(d.draw[2].colour, Colour::blue);
   EXPECT_FLOAT_EQ(d.draw[2].a, 9);
+}
+
+TEST(EngineReport, MoreDrawingThanTheReportHoldsIsTruncatedNotOverrun) {
+  std::string rects;
+  for (int i = 0; i < 70; ++i) rects += "<rect x=\"" + std::to_string(i) + "\" y=\"0\" width=\"1\" height=\"1\"/>";
+  Rig rig("<behaviour name=\"d\"><draw_env>" + rects +
+          "</draw_env><applicability value=\"1\"/><execute><kick type=\"forward\"/></execute></behaviour>");
+  const auto& d = rig.step();
+  EXPECT_EQ(d.draw_count, capacity::kDrawPerCycle);
+  EXPECT_EQ(d.truncated, 1);
+  EXPECT_FLOAT_EQ(d.draw[capacity::kDrawPerCycle - 1].a, static_cast<float>(capacity::kDrawPerCycle - 1));
+  EXPECT_EQ(d.intent.kick, KickType::forward);  // the decision itself is whole
+}
+
+TEST(EngineReport, MoreCandidatesThanTheReportHoldsAreTruncatedButStillCompete) {
+  std::string xml = "<behaviours><behaviour name=\"root\"><behaviour_list>";
+  for (int i = 0; i < 40; ++i) xml += "<behaviour_ref name=\"c" + std::to_string(i) + "\"/>";
+  xml += "</behaviour_list><applicability value=\"1\"/><execute useBehaviourList=\"true\"/></behaviour>";
+  for (int i = 0; i < 40; ++i) {
+    xml += "<behaviour name=\"c" + std::to_string(i) + "\"><applicability value=\"" + (i == 39 ? "0.9" : "0.1") +
+           "\"/><execute><kick type=\"forward\"/></execute></behaviour>";
+  }
+  xml += "</behaviours>";
+  Rig rig(xml, "root");
+  const auto& d = rig.step();
+  EXPECT_EQ(d.candidate_count, capacity::kReportedCandidates);
+  EXPECT_EQ(d.truncated, 1);
+  EXPECT_EQ(rig.leaf(), "c39");  // past the report's end, but the best
+}
+
+TEST(EngineEvaluation, ASharedTestOrPositionIsEvaluatedOncePerCycle) {
+  // Both children test "the robot is within 100 of (600,500)"; the flattener keeps one test and
+  // one position, and the engine evaluates each once a cycle for both.
+  Rig rig(R"(<behaviours><behaviour name="root"><behaviour_list><behaviour_ref name="a"/><behaviour_ref name="b"/></behaviour_list>
+<applicability value="1"/><execute useBehaviourList="true"/></behaviour>
+<behaviour name="a"><applicability><condition><robot within="100"><relative_abs_focus_position offsetPos="100" focusPoint.x="0" focusPoint.y="500" reference="World::self"/><add value="0.5"/></robot></condition></applicability>
+<execute><kick type="forward"/></execute></behaviour>
+<behaviour name="b"><applicability><condition><robot within="100"><relative_abs_focus_position offsetPos="100" focusPoint.x="0" focusPoint.y="500" reference="World::self"/><add value="0.4"/></robot></condition></applicability>
+<execute><kick type="reverse"/></execute></behaviour></behaviours>)",
+          "root");
+  ASSERT_EQ(rig.table().tests.size(), 1u);
+  ASSERT_EQ(rig.table().positions.size(), 1u);
+  for (int i = 0; i < 3; ++i) {
+    const auto& d = rig.step();
+    EXPECT_EQ(d.tests_evaluated, 1u);
+    EXPECT_EQ(d.positions_evaluated, 1u);
+    EXPECT_EQ(rig.leaf(), "a");
+  }
+}
+
+TEST(EngineState, RefusesATableOfAnotherShapeAndAcceptsACopyOfItsOwn) {
+  Rig rig(R"(<behaviour name="k"><applicability value="1"/><execute><kick type="forward"/></execute></behaviour>)");
+  const Table copy = rig.table();
+  EngineState state(rig.table());
+  Decision d;
+  shm::WorldFrame frame;
+  step(copy, rig.ctx(), frame, 1 * kMs, state, d);  // another object, same table: fine
+  EXPECT_EQ(d.intent.kick, KickType::forward);
+  EXPECT_EQ(d.path_length, 1);
+  const Table other = Rig::compile_or_die(
+      R"(<behaviours><behaviour name="x"><applicability value="1"/><execute><kick type="reverse"/></execute></behaviour>
+<behaviour name="y"><applicability value="0.5"/><execute><kick type="reverse"/></execute></behaviour></behaviours>)");
+  step(other, rig.ctx(), frame, 2 * kMs, state, d);  // not the table the state was made for
+  EXPECT_EQ(d.intent.kick, KickType::none);
+  EXPECT_EQ(d.intent.unresolved, 1);
+  EXPECT_EQ(d.path_length, 0);
+  EXPECT_EQ(d.candidate_count, 0);
 }
 
 TEST(EngineDeterminism, SameInputsGiveTheSameDecisionsBitForBit) {

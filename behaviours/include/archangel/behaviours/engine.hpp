@@ -170,7 +170,8 @@ class EngineState {
   // A test decoded for evaluation: absent limits become ones that always pass, so a test is a few
   // comparisons with no flag decoding.
   struct TestOp {
-    enum Kind : std::uint8_t { place, ball_not_found, never, shot };
+    // place: the general robot/ball test; the *_rect kinds are a rectangle alone (the common case).
+    enum Kind : std::uint8_t { place, ball_not_found, never, shot, ball_rect, robot_rect };
     Kind kind = never;
     std::uint8_t subject = 0;      // place: 0 the robot itself, 1 the ball
     std::uint8_t memo = 0;         // used more than once and not by target-list context: remember it
@@ -211,6 +212,32 @@ class EngineState {
   std::vector<DrawPrimitive> draw_;
   std::vector<Span> behaviour_draw_;  // into draw_, by behaviour
   std::vector<Span> state_draw_;      // into draw_, by state
+  // Raw views of the table's arrays and of this state's, for the evaluator: taken when the state
+  // is made and re-taken when step() is given another table object (which must have the shape of
+  // the one the state was made for: refused otherwise).
+  struct Bound {
+    const Table* table = nullptr;
+    const FlatPosition* positions = nullptr;
+    const std::uint32_t* condition_tests = nullptr;
+    const FlatCondition* conditions = nullptr;
+    const FlatTransition* transitions = nullptr;
+    const FlatAction* actions = nullptr;
+    const FlatState* states = nullptr;
+    const FlatBehaviour* behaviours = nullptr;
+    const std::uint32_t* children = nullptr;
+    const TestOp* ops = nullptr;
+    Run* runs = nullptr;
+    ValueMemo* applicability = nullptr;
+    std::uint64_t* test_known = nullptr;
+    std::uint64_t* test_true = nullptr;
+    std::uint64_t* position_known = nullptr;
+    PositionValue* position_values = nullptr;
+    const std::uint8_t* memo_position = nullptr;
+  };
+  // Points bound_ at `table`; false when the table does not have this state's shape.
+  bool bind(const Table& table) noexcept;
+  Bound bound_;
+  std::size_t shape_[6] = {};  // behaviours, tests, positions, states, target lists, conditions
   Run virtual_root_;
   std::uint64_t cycle_ = 1;
   std::uint32_t stamp_ = 0;
