@@ -67,9 +67,11 @@ int run_sim(const SimArgs& a) {
   drivers::sim::RunOptions run;
   run.seconds = a.seconds;
   run.vision_hz = a.vision_hz;
-  if (a.progress || (!a.json && isatty(STDERR_FILENO) != 0)) {
-    run.progress = [](double t, const drivers::sim::Score& s) {
-      std::fprintf(stderr, "\r[%6.0f s] %s", t, s.summary().c_str());
+  // On a terminal the progress line rewrites itself; into a file or pipe it is one line each.
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  if (a.progress || (!a.json && terminal)) {
+    run.progress = [terminal](double t, const drivers::sim::Score& s) {
+      std::fprintf(stderr, terminal ? "\r[%6.0f s] %s\033[K" : "[%6.0f s] %s\n", t, s.summary().c_str());
       std::fflush(stderr);
     };
   }
@@ -89,7 +91,7 @@ int run_sim(const SimArgs& a) {
     std::cerr << "\narchangel sim: " << file << ": " << e.what() << "\n";
     return kExitInput;
   }
-  if (run.progress) std::fprintf(stderr, "\n");
+  if (run.progress && terminal) std::fprintf(stderr, "\n");
   if (a.json) {
     std::cout << score.json() << "\n";
   } else {

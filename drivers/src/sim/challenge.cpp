@@ -258,8 +258,8 @@ std::string Score::summary() const {
   } else if (challenge == "obstacle_run") {
     std::snprintf(buf, sizeof buf, "obstacle run: %u crossings in %.0f s, %u obstacle touches", crossings, seconds, touches);
   } else if (challenge == "goal_scoring") {
-    std::snprintf(buf, sizeof buf, "goal scoring: %u goals in %.0f s (%u own goals, %u stuck balls freed by hand)", goals,
-                  seconds, own_goals, balls_freed);
+    std::snprintf(buf, sizeof buf, "goal scoring: %u goals in %.0f s (%u own goals, %u stuck ball%s freed by hand)", goals,
+                  seconds, own_goals, balls_freed, balls_freed == 1 ? "" : "s");
   } else {
     std::snprintf(buf, sizeof buf, "passing: %u passes in %.0f s (%u crossings without a dribble)", passes, seconds,
                   illegal_passes);
@@ -391,7 +391,11 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
     scorer.tick();
     if (options.progress && sim.now_ns() >= next_progress) {
       next_progress += 10'000'000'000LL;
-      options.progress(static_cast<double>(sim.now_ns()) * 1e-9, score);
+      // The score so far: its duration reads as the time simulated until now.
+      const double total = score.seconds;
+      score.seconds = static_cast<double>(sim.now_ns()) * 1e-9;
+      options.progress(score.seconds, score);
+      score.seconds = total;
     }
   }
   score.cycles = controller.cycles();

@@ -66,7 +66,8 @@ struct Score {
 
 struct RunOptions {
   double seconds = 0;  // 0: the challenge's own duration
-  std::function<void(double sim_seconds, const Score&)> progress;  // called about every 10 s of sim time
+  // Called every 10 s of simulated time with the score so far (its `seconds`: the time simulated).
+  std::function<void(double sim_seconds, const Score&)> progress;
   // One CSV line per robot per control cycle: time, robot, true pose, ball, what ran, the intent.
   std::ostream* trace = nullptr;
   // Called after every control cycle with the frame the controller used and the simulator (ground
