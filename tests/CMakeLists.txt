@@ -21,7 +21,7 @@ function(archangel_test name label)
   gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-archangel_test(config_tests unit config/xml_test.cpp)
+archangel_test(config_tests unit config/xml_test.cpp config/system_test.cpp)
 target_link_libraries(config_tests PRIVATE archangel::config nlohmann_json::nlohmann_json)
 
 archangel_test(behaviours_tests unit

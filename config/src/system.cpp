@@ -103,7 +103,9 @@ class Loader {
   Loader(Diagnostics& diags, SystemConfig& cfg) : d_(diags), cfg_(cfg) {}
 
   void file(const std::string& path, std::uint32_t depth, Location from) {
-    const std::string canonical = fs::weakly_canonical(path).string();
+    std::error_code ec;  // a path that cannot be resolved is reported when it is opened
+    std::string canonical = fs::weakly_canonical(path, ec).string();
+    if (ec) canonical = fs::path(path).lexically_normal().string();
     if (std::find(stack_.begin(), stack_.end(), canonical) != stack_.end()) {
       d_.error(from, "include-cycle", "configuration file '" + path + "' includes itself");
       return;
@@ -270,6 +272,7 @@ class Loader {
       it->name = *name;
     }
     RobotKindConfig& k = *it;
+    k.loc = e.loc;
     choice(a, "drive", k.drive, kDrives);
     num(a, "radius", k.radius, kPositiveLength);
     num(a, "max_speed", k.max_speed, kSpeed);
@@ -494,7 +497,7 @@ void validate(SystemConfig& cfg, Diagnostics& d) {
   }
   for (const auto& k : cfg.kinds) {
     if (k.drive == Drive::holonomic && k.min_turn_radius > 0) {
-      d.warning({}, "ignored-setting", "robot kind '" + k.name + "': min_turn_radius has no effect on a holonomic drive");
+      d.warning(k.loc, "ignored-setting", "robot kind '" + k.name + "': min_turn_radius has no effect on a holonomic drive");
     }
   }
 }

@@ -1,6 +1,9 @@
 #include "archangel/config/xml.hpp"
 
 #include <expat.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -384,37 +387,89 @@ std::optional<XmlDocument> parse_xml(std::string_view text, std::uint32_t file, 
   return std::move(ctx.doc);
 }
 
+namespace {
+
+// An open regular file, or why not. Opened without blocking so a FIFO or a device named by a
+// hostile configuration cannot stall the reader; anything but a regular file is refused.
+class InputFile {
+ public:
+  explicit InputFile(const std::string& path) : fd_(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)) {
+    if (fd_ < 0) {
+      why_ = std::string("cannot open: ") + std::strerror(errno);
+      return;
+    }
+    struct stat st {};
+    if (::fstat(fd_, &st) != 0) {
+      why_ = std::string("cannot stat: ") + std::strerror(errno);
+    } else if (S_ISDIR(st.st_mode)) {
+      why_ = "is a directory, not a file";
+    } else if (!S_ISREG(st.st_mode)) {
+      why_ = "not a regular file (a device, FIFO or socket cannot be read as input)";
+    }
+  }
+  InputFile(const InputFile&) = delete;
+  InputFile& operator=(const InputFile&) = delete;
+  ~InputFile() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  [[nodiscard]] bool ok() const noexcept { return why_.empty(); }
+  [[nodiscard]] const std::string& why() const noexcept { return why_; }
+  // Up to `n` bytes; -1 on error (errno set).
+  ssize_t read(char* buf, std::size_t n) const noexcept {
+    while (true) {
+      const ssize_t got = ::read(fd_, buf, n);
+      if (got >= 0 || errno != EINTR) return got;
+    }
+  }
+
+ private:
+  int fd_;
+  std::string why_;
+};
+
+}  // namespace
+
 std::optional<std::string> read_file_head(const std::string& path, std::size_t bytes, std::string& why) {
-  std::unique_ptr<std::FILE, decltype(&std::fclose)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) {
-    why = std::string("cannot open: ") + std::strerror(errno);
+  const InputFile f(path);
+  if (!f.ok()) {
+    why = f.why();
     return std::nullopt;
   }
   std::string data(bytes, '\0');
-  data.resize(std::fread(data.data(), 1, bytes, f.get()));
+  std::size_t have = 0;
+  while (have < bytes) {
+    const ssize_t n = f.read(data.data() + have, bytes - have);
+    if (n < 0) {
+      why = std::string("read error: ") + std::strerror(errno);
+      return std::nullopt;
+    }
+    if (n == 0) break;
+    have += static_cast<std::size_t>(n);
+  }
+  data.resize(have);
   return data;
 }
 
 std::optional<std::string> read_file_bounded(const std::string& path, std::size_t max_bytes, std::string& why) {
-  std::unique_ptr<std::FILE, decltype(&std::fclose)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) {
-    why = std::string("cannot open: ") + std::strerror(errno);
+  const InputFile f(path);
+  if (!f.ok()) {
+    why = f.why();
     return std::nullopt;
   }
   std::string data;
   char buf[65536];
   while (true) {
-    const std::size_t n = std::fread(buf, 1, sizeof buf, f.get());
+    const ssize_t n = f.read(buf, sizeof buf);
+    if (n < 0) {
+      why = std::string("read error: ") + std::strerror(errno);
+      return std::nullopt;
+    }
     if (n == 0) break;
-    if (data.size() + n > max_bytes) {
+    if (data.size() + static_cast<std::size_t>(n) > max_bytes) {
       why = "file is larger than " + std::to_string(max_bytes) + " bytes";
       return std::nullopt;
     }
-    data.append(buf, n);
-  }
-  if (std::ferror(f.get()) != 0) {
-    why = std::string("read error: ") + std::strerror(errno);
-    return std::nullopt;
+    data.append(buf, static_cast<std::size_t>(n));
   }
   return data;
 }

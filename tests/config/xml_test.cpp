@@ -2,6 +2,11 @@
 // value parsing and the diagnostics sink.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 
@@ -137,6 +142,44 @@ TEST(XmlReader, ReadsFilesAndReportsMissingOnes) {
   ASSERT_EQ(diags.errors(), 1u);
   EXPECT_EQ(format_gcc(diags.sorted()[0]),
             "/nonexistent/dir/file.xml: error: cannot open: No such file or directory [io]");
+}
+
+TEST(XmlReader, RefusesWhatIsNotARegularFileWithoutBlocking) {
+  // A FIFO nobody writes to would block a plain open() forever; a device never ends.
+  char dir[] = "/tmp/archangel-xml-XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  const std::string fifo = std::string(dir) + "/fifo.xml";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& path : {fifo, std::string("/dev/zero"), std::string(dir)}) {
+    Diagnostics diags;
+    EXPECT_FALSE(read_xml_file(path, diags)) << path;
+    ASSERT_EQ(diags.errors(), 1u) << path;
+    const std::string msg = format_gcc(diags.sorted()[0]);
+    EXPECT_NE(msg.find(path + ": error: "), std::string::npos) << msg;
+    EXPECT_TRUE(msg.find("not a regular file") != std::string::npos || msg.find("is a directory") != std::string::npos)
+        << msg;
+  }
+  std::string why;
+  EXPECT_FALSE(read_file_head(fifo, 16, why));
+  EXPECT_NE(why.find("not a regular file"), std::string::npos) << why;
+  std::remove(fifo.c_str());
+  rmdir(dir);
+}
+
+TEST(XmlReader, RefusesAFileLargerThanTheLimitBeforeParsing) {
+  char path[] = "/tmp/archangel-big-XXXXXX";
+  const int fd = mkstemp(path);
+  ASSERT_GE(fd, 0);
+  const std::string chunk(1 << 20, ' ');
+  for (int i = 0; i < 3; ++i) ASSERT_EQ(write(fd, chunk.data(), chunk.size()), static_cast<ssize_t>(chunk.size()));
+  close(fd);
+  Diagnostics diags;
+  XmlLimits limits;
+  limits.max_bytes = 2 << 20;
+  EXPECT_FALSE(read_xml_file(path, diags, nullptr, limits));
+  ASSERT_EQ(diags.errors(), 1u);
+  EXPECT_NE(format_gcc(diags.sorted()[0]).find("file is larger than 2097152 bytes [io]"), std::string::npos);
+  std::remove(path);
 }
 
 TEST(Values, NumbersParseWholeAndFinite) {

@@ -11,13 +11,15 @@ endfunction()
 
 archangel_fuzzer(fuzz_behaviour_xml archangel::behaviours)
 archangel_fuzzer(fuzz_table_file archangel::behaviours)
+archangel_fuzzer(fuzz_config_xml archangel::config)
 
 add_executable(make_table_seeds make_table_seeds.cpp)
 target_link_libraries(make_table_seeds PRIVATE archangel::behaviours)
 
 set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 add_test(NAME fuzz_prepare_corpus
-  COMMAND ${CMAKE_COMMAND} -E make_directory ${corpus}/behaviour_xml ${corpus}/table_file ${corpus}/table_seeds)
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${corpus}/behaviour_xml ${corpus}/table_file ${corpus}/table_seeds
+          ${corpus}/config_xml)
 add_test(NAME fuzz_table_seeds
   COMMAND make_table_seeds ${PROJECT_SOURCE_DIR}/behaviours/library ${corpus}/table_seeds)
 set_tests_properties(fuzz_prepare_corpus PROPERTIES FIXTURES_SETUP fuzz_corpus)
@@ -33,5 +35,8 @@ add_test(NAME fuzz_behaviour_xml
           ${PROJECT_SOURCE_DIR}/behaviours/library/passing ${PROJECT_SOURCE_DIR}/tests/behaviours/bad)
 add_test(NAME fuzz_table_file
   COMMAND fuzz_table_file ${common} -max_len=65536 ${corpus}/table_file ${corpus}/table_seeds)
-set_tests_properties(fuzz_behaviour_xml fuzz_table_file PROPERTIES
+add_test(NAME fuzz_config_xml
+  COMMAND fuzz_config_xml ${common} -max_len=65536 -dict=${CMAKE_CURRENT_SOURCE_DIR}/config.dict
+          ${corpus}/config_xml ${PROJECT_SOURCE_DIR}/config ${PROJECT_SOURCE_DIR}/config/challenges)
+set_tests_properties(fuzz_behaviour_xml fuzz_table_file fuzz_config_xml PROPERTIES
   FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT 300)

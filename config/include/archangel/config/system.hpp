@@ -117,6 +117,7 @@ struct RobotKindConfig {
   float alignment_tolerance_rad = 0.2618F;  // 15 degrees
   float facing_tolerance_rad = 0.5236F;     // 30 degrees
   PotentialFieldConfig fields;
+  Location loc;  // the last <robot_kind> element that set it
 };
 
 enum class LinkType : std::uint8_t { none, sim, grsim, serial, power_functions, rcx };

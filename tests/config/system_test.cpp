@@ -1,0 +1,246 @@
+// The system configuration loader: includes, attribute-by-attribute overrides, matching kinds and
+// robots by name, every value range checked with its location, cross-checks, hostile files.
+#include <gtest/gtest.h>
+
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <archangel/config/system.hpp>
+
+#include "test_paths.hpp"
+
+namespace archangel::config {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A scratch directory of configuration files, removed afterwards.
+class Files {
+ public:
+  Files() {
+    char dir[] = "/tmp/archangel-cfg-XXXXXX";
+    if (mkdtemp(dir) == nullptr) throw std::runtime_error("mkdtemp");
+    dir_ = dir;
+  }
+  Files(const Files&) = delete;
+  Files& operator=(const Files&) = delete;
+  ~Files() {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  std::string write(const std::string& name, const std::string& text) const {
+    const std::string path = dir_ + "/" + name;
+    fs::create_directories(fs::path(path).parent_path());
+    std::ofstream(path) << text;
+    return path;
+  }
+  [[nodiscard]] const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+};
+
+std::vector<std::string> messages(const Diagnostics& d) {
+  std::vector<std::string> out;
+  for (const auto& x : d.sorted()) out.push_back(format_gcc(x));
+  return out;
+}
+
+std::optional<SystemConfig> parse(const std::string& text, Diagnostics& d) {
+  return parse_config("c.xml", "<archangel>\n" + text + "\n</archangel>\n", "", d);
+}
+
+// The one error a text gives.
+std::string error_of(const std::string& text) {
+  Diagnostics d;
+  EXPECT_FALSE(parse(text, d)) << text;
+  const auto m = messages(d);
+  return m.empty() ? std::string("(no error)") : m.front();
+}
+
+TEST(SystemConfig, ShippedDefaultsAndEveryChallengeLoadCleanly) {
+  Diagnostics d;
+  const auto cfg = load_config(test::source_dir() + "/config/defaults.xml", d);
+  ASSERT_TRUE(cfg) << ::testing::PrintToString(messages(d));
+  EXPECT_EQ(d.warnings(), 0u);
+  EXPECT_FLOAT_EQ(cfg->field.length, 2740);
+  EXPECT_FLOAT_EQ(cfg->field.goal_low(), 435);
+  ASSERT_NE(cfg->kind("lego"), nullptr);
+  ASSERT_NE(cfg->kind("tank"), nullptr);
+  ASSERT_NE(cfg->kind("ssl"), nullptr);
+  EXPECT_EQ(cfg->kind("tank")->drive, Drive::differential);
+  EXPECT_TRUE(cfg->kind("ssl")->kicker);
+  EXPECT_NEAR(cfg->kind("lego")->alignment_tolerance_rad, 15 * M_PI / 180, 1e-5);
+  for (const auto& entry : fs::directory_iterator(test::source_dir() + "/config/challenges")) {
+    Diagnostics dc;
+    const auto c = load_config(entry.path().string(), dc);
+    ASSERT_TRUE(c) << entry.path() << ::testing::PrintToString(messages(dc));
+    EXPECT_EQ(dc.warnings(), 0u) << entry.path();
+    EXPECT_TRUE(c->challenge) << entry.path();
+    EXPECT_FALSE(c->robots.empty()) << entry.path();
+    EXPECT_FALSE(c->behaviour_paths.empty()) << entry.path();
+    for (const auto& p : c->behaviour_paths) EXPECT_TRUE(fs::exists(p)) << p;
+  }
+}
+
+TEST(SystemConfig, LaterElementsOverrideAttributeByAttribute) {
+  Files f;
+  f.write("base.xml", R"(<archangel><field length="3000" width="2000"/><control period_us="5000" priority="70"/>
+<robot_kind name="k" max_speed="900" radius="80"/><robot name="r" kind="k" id="1"/></archangel>)");
+  const auto top = f.write("top.xml", R"(<archangel><include file="base.xml"/><field width="1800"/>
+<control priority="90"/><robot_kind name="k" max_speed="1200"/><robot_kind name="k2"/>
+<robot name="r" team="yellow"/><robot name="s" kind="k2" id="1"/></archangel>)");
+  Diagnostics d;
+  const auto cfg = load_config(top, d);
+  ASSERT_TRUE(cfg) << ::testing::PrintToString(messages(d));
+  EXPECT_FLOAT_EQ(cfg->field.length, 3000);  // from the included file
+  EXPECT_FLOAT_EQ(cfg->field.width, 1800);   // overridden
+  EXPECT_EQ(cfg->control.period_us, 5000u);
+  EXPECT_EQ(cfg->control.priority, 90);
+  ASSERT_EQ(cfg->kinds.size(), 2u);  // k changed in place, k2 added
+  EXPECT_FLOAT_EQ(cfg->kind("k")->max_speed, 1200);
+  EXPECT_FLOAT_EQ(cfg->kind("k")->radius, 80);
+  ASSERT_EQ(cfg->robots.size(), 2u);
+  EXPECT_EQ(cfg->robots[0].team, shm::Team::yellow);
+  EXPECT_EQ(cfg->robots[0].id, 1u);  // kept from the first <robot name="r">
+  EXPECT_EQ(cfg->robots[0].kind, "k");
+  ASSERT_EQ(cfg->files.size(), 2u);
+}
+
+TEST(SystemConfig, UnitsAreConvertedOnce) {
+  Diagnostics d;
+  const auto cfg = parse(R"(<perception lost_timeout_ms="300" ball_hold_ms="0"/><control vision_timeout_ms="150"/>
+<simulation orientation_noise_deg="90"/><robot_kind name="k" kick_ms="120"><probability alignment_tolerance_deg="10"/></robot_kind>
+<robot name="r" kind="k" orientation="180"><link type="serial" interval_ms="15" keep_alive_ms="400" stop_after_ms="900"/></robot>)",
+                         d);
+  ASSERT_TRUE(cfg) << ::testing::PrintToString(messages(d));
+  EXPECT_EQ(cfg->perception.lost_timeout_us, 300'000u);
+  EXPECT_EQ(cfg->perception.ball_hold_us, 0u);
+  EXPECT_EQ(cfg->control.vision_timeout_us, 150'000u);
+  EXPECT_NEAR(cfg->simulation.orientation_noise_rad, M_PI / 2, 1e-6);
+  EXPECT_EQ(cfg->kind("k")->kick_duration_us, 120'000u);
+  EXPECT_NEAR(cfg->kind("k")->alignment_tolerance_rad, 10 * M_PI / 180, 1e-6);
+  EXPECT_NEAR(cfg->robots[0].start_orientation, M_PI, 1e-6);
+  EXPECT_EQ(cfg->robots[0].link.type, LinkType::serial);
+  EXPECT_EQ(cfg->robots[0].link.interval_us, 15'000u);
+  EXPECT_EQ(cfg->robots[0].link.keep_alive_us, 400'000u);
+  EXPECT_EQ(cfg->robots[0].link.stop_after_us, 900'000u);
+}
+
+TEST(SystemConfig, EveryBadValueIsLocatedAndSaysWhatWasExpected) {
+  EXPECT_EQ(error_of(R"(<control priority="0"/>)"),
+            "c.xml:2:20: error: 'priority' of <control> is 0: expected at least 1 [out-of-range]");
+  EXPECT_EQ(error_of(R"(<control priority="100"/>)"),
+            "c.xml:2:20: error: 'priority' of <control> is 100: expected a SCHED_FIFO priority of at most 99 "
+            "[out-of-range]");
+  EXPECT_NE(error_of(R"(<robot name="r" kind="k" id="16"/><robot_kind name="k"/>)").find("c.xml:2:30: error:"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"(<robot name="r" kind="k"><link port="70000"/></robot><robot_kind name="k"/>)").find("'port'"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"(<field length="-5"/>)").find("c.xml:2:16: error:"), std::string::npos);
+  EXPECT_NE(error_of(R"(<field length="1e400"/>)").find("out of range"), std::string::npos);
+  EXPECT_NE(error_of(R"(<field goal_width="3000"/>)").find("goal_width is wider than the field"), std::string::npos);
+  EXPECT_EQ(error_of(R"(<control overrun="later"/>)"),
+            "c.xml:2:19: error: invalid value 'later' for attribute 'overrun' of <control>: expected skip or resync "
+            "[bad-enum]");
+  EXPECT_NE(error_of(R"(<control cpu="1.5"/>)").find("expected a CPU number, or -1 for none"), std::string::npos);
+  EXPECT_NE(error_of(R"(<simulation occlusion="maybe"/>)").find("'occlusion'"), std::string::npos);
+  EXPECT_NE(error_of(R"(<perception velocity_window="1"/>)").find("expected at least 2"), std::string::npos);
+}
+
+TEST(SystemConfig, UnknownElementsAndAttributesListWhatIsExpected) {
+  const auto e = error_of(R"(<feild length="1"/>)");
+  EXPECT_NE(e.find("c.xml:2:1: error: unknown element <feild> in <archangel>: expected <include>, <field>"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(error_of(R"(<field lenght="1"/>)")
+                .find("c.xml:2:8: error: unknown attribute 'lenght' on <field>: the attributes of <field> are length, "),
+            std::string::npos);
+  EXPECT_NE(error_of(R"(<robot_kind name="k"><offset behind="1"/></robot_kind>)")
+                .find("expected <offsets>, <probability> or <potential_fields>"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"(<field><x/></field>)").find("expected it empty"), std::string::npos);
+  EXPECT_NE(error_of(R"(<field>text</field>)").find("unexpected text"), std::string::npos);
+  Diagnostics d;
+  EXPECT_FALSE(parse_config("c.xml", "<config/>", "", d));
+  EXPECT_NE(messages(d).at(0).find("expected <archangel>"), std::string::npos);
+}
+
+TEST(SystemConfig, CrossChecksNameTheRobot) {
+  EXPECT_NE(error_of(R"(<robot_kind name="k"/><robot name="a" kind="k" id="3"/><robot name="b" kind="k" id="3"/>)")
+                .find("robot 'b': another robot already has team blue and id 3"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"(<robot_kind name="k"/><robot name="a" kind="q"/>)")
+                .find("robot 'a' has kind 'q', which no <robot_kind> defines (known: k)"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"(<robot name="a"/>)").find("robot 'a' needs 'kind'"), std::string::npos);
+  // Same id in the other team is another robot.
+  Diagnostics d;
+  EXPECT_TRUE(parse(R"(<robot_kind name="k"/><robot name="a" kind="k" id="3"/><robot name="b" kind="k" id="3" team="yellow"/>)", d))
+      << ::testing::PrintToString(messages(d));
+  // A setting that has no effect is a located warning, not an error.
+  Diagnostics w;
+  EXPECT_TRUE(parse(R"(<robot_kind name="h" drive="holonomic" min_turn_radius="50"/>)", w));
+  ASSERT_EQ(w.warnings(), 1u);
+  EXPECT_EQ(messages(w).at(0),
+            "c.xml:2:1: warning: robot kind 'h': min_turn_radius has no effect on a holonomic drive [ignored-setting]");
+}
+
+TEST(SystemConfig, IncludesResolveRelativelyAndRefuseCyclesDepthAndMissingFiles) {
+  Files f;
+  f.write("sub/beh/x.xml", "<behaviour/>");
+  f.write("sub/part.xml", R"(<archangel><behaviours path="beh"/><table file="t.atbl"/></archangel>)");
+  const auto top = f.write("top.xml", R"(<archangel><include file="sub/part.xml"/></archangel>)");
+  Diagnostics d;
+  const auto cfg = load_config(top, d);
+  ASSERT_TRUE(cfg) << ::testing::PrintToString(messages(d));
+  ASSERT_EQ(cfg->behaviour_paths.size(), 1u);
+  EXPECT_EQ(cfg->behaviour_paths[0], f.dir() + "/sub/beh");
+  EXPECT_EQ(cfg->table_file, f.dir() + "/sub/t.atbl");
+
+  f.write("a.xml", R"(<archangel><include file="b.xml"/></archangel>)");
+  const auto b = f.write("b.xml", R"(<archangel>
+  <include file="a.xml"/></archangel>)");
+  Diagnostics dc;
+  EXPECT_FALSE(load_config(b, dc));
+  ASSERT_EQ(dc.errors(), 1u);
+  EXPECT_EQ(messages(dc)[0], f.dir() + "/a.xml:1:27: error: configuration file '" + f.dir() +
+                                 "/b.xml' includes itself [include-cycle]");
+
+  for (int i = 0; i < 10; ++i) {
+    f.write("d" + std::to_string(i) + ".xml",
+            "<archangel><include file=\"d" + std::to_string(i + 1) + ".xml\"/></archangel>");
+  }
+  f.write("d10.xml", "<archangel/>");
+  Diagnostics dd;
+  EXPECT_FALSE(load_config(f.dir() + "/d0.xml", dd));
+  EXPECT_NE(messages(dd).at(0).find("includes nested deeper than 8 [too-deep]"), std::string::npos);
+
+  const auto missing = f.write("m.xml", R"(<archangel><include file="nope.xml"/></archangel>)");
+  Diagnostics dm;
+  EXPECT_FALSE(load_config(missing, dm));
+  EXPECT_EQ(messages(dm).at(0), f.dir() + "/nope.xml: error: cannot open: No such file or directory [io]");
+}
+
+TEST(SystemConfig, HostileIncludesFailFastInsteadOfHanging) {
+  Files f;
+  const std::string fifo = f.dir() + "/fifo.xml";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  for (const std::string& target : {std::string("/dev/zero"), fifo, f.dir()}) {
+    const auto top = f.write("top.xml", "<archangel><include file=\"" + target + "\"/></archangel>");
+    Diagnostics d;
+    EXPECT_FALSE(load_config(top, d)) << target;
+    ASSERT_EQ(d.errors(), 1u) << target;
+    EXPECT_NE(messages(d)[0].find(target + ": error: "), std::string::npos) << messages(d)[0];
+  }
+}
+
+}  // namespace
+}  // namespace archangel::config
