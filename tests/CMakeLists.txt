@@ -47,8 +47,13 @@ target_link_libraries(challenge_tests PRIVATE archangel::drivers)
 archangel_test(drivers_tests unit drivers/perception_test.cpp drivers/simulator_test.cpp)
 target_link_libraries(drivers_tests PRIVATE archangel::drivers)
 
-archangel_test(rt_tests unit rt/controller_test.cpp)
+archangel_test(rt_tests unit rt/controller_test.cpp rt/histogram_test.cpp rt/scheduler_test.cpp rt/queue_test.cpp
+  rt/sender_test.cpp)
 target_link_libraries(rt_tests PRIVATE archangel::rt archangel::drivers)
+archangel_test(rt_runtime_tests integration rt/runtime_test.cpp rt/shutdown_test.cpp)
+target_link_libraries(rt_runtime_tests PRIVATE archangel::rt archangel::drivers)
+archangel_test(rt_stress_tests stress rt/queue_stress_test.cpp)
+target_link_libraries(rt_stress_tests PRIVATE archangel::rt)
 
 # Its own binary: it replaces the global allocator to count allocations.
 archangel_test(no_alloc_tests unit rt/no_alloc_test.cpp support/alloc_counter.cpp)

@@ -4,6 +4,7 @@
 // counted too.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <filesystem>
 #include <memory>
 
@@ -13,7 +14,9 @@
 #include <archangel/drivers/command_generators.hpp>
 #include <archangel/drivers/perception.hpp>
 #include <archangel/drivers/sim/simulator.hpp>
+#include <archangel/rt/clock.hpp>
 #include <archangel/rt/controller.hpp>
+#include <archangel/rt/runtime.hpp>
 #include <archangel/rt/sequencer.hpp>
 
 #include "alloc_counter.hpp"
@@ -90,6 +93,96 @@ TEST_P(NoAllocation, TenThousandControlCyclesAllocateNothing) {
 INSTANTIATE_TEST_SUITE_P(EveryChallenge, NoAllocation,
                          ::testing::Values("racetrack", "treasure_hunt", "treasure_hunt_tank", "obstacle_run",
                                            "goal_scoring", "goal_scoring_keeper", "passing"));
+
+// The real threads: the control thread (engine, motion, generators, queue pushes, cycle reports)
+// and the sender threads (queue drains, sequencers, transport writes, the final stops) allocate
+// nothing once their loops run, counted over several thousand cycles at 1 kHz. The frames are the
+// goal-scoring challenge's own, recorded in lockstep first and replayed as fresh vision.
+class ReplayVision final : public VisionSource {
+ public:
+  explicit ReplayVision(std::vector<shm::WorldFrame> frames) : frames_(std::move(frames)) {}
+  bool latest(shm::WorldFrame& out) noexcept override {
+    out = frames_[i_];
+    out.capture_time_ns = monotonic_ns() - 10'000'000;
+    if (++i_ == frames_.size()) i_ = 0;
+    return true;
+  }
+
+ private:
+  std::vector<shm::WorldFrame> frames_;
+  std::size_t i_ = 0;
+};
+
+class CountingTransport final : public Transport {
+ public:
+  WriteStatus write(const shm::Command& c) noexcept override {
+    writes.fetch_add(1, std::memory_order_relaxed);
+    if (c.kind == shm::CommandKind::stop) stops.fetch_add(1, std::memory_order_relaxed);
+    return WriteStatus::ok;
+  }
+  [[nodiscard]] const char* describe() const noexcept override { return "counting"; }
+  std::atomic<std::uint64_t> writes{0};
+  std::atomic<std::uint64_t> stops{0};
+};
+
+TEST(NoAllocationInRealThreads, ControlAndSenderThreadsAllocateNothingOverThousandsOfCycles) {
+  config::Diagnostics diags;
+  auto cfg = config::load_config(test::source_dir() + "/config/challenges/passing.xml", diags);
+  ASSERT_TRUE(cfg);
+  auto table = behaviours::compile(behaviours::load_behaviour_set(cfg->behaviour_paths, diags), diags);
+  ASSERT_TRUE(table);
+  // Record the challenge's frames (lockstep), then replay them.
+  std::vector<shm::WorldFrame> frames;
+  {
+    drivers::sim::Simulator sim(*cfg);
+    drivers::PerceptualFilter filter(cfg->perception);
+    drivers::RawDetection detection;
+    while (frames.size() < 2000) {
+      while (sim.poll_vision(detection)) filter.add(detection);
+      if (sim.now_ns() % 10'000'000 == 0) frames.push_back(filter.frame(sim.now_ns()));
+      sim.step();
+    }
+  }
+  ReplayVision vision(frames);
+  Controller controller(*table, 200'000'000, 10'000'000);
+  std::vector<std::unique_ptr<CommandGenerator>> generators;
+  std::vector<std::unique_ptr<CountingTransport>> transports;
+  std::vector<RobotLink> links;
+  for (const auto& rc : cfg->robots) {
+    behaviours::RobotContext ctx;
+    std::string why;
+    ASSERT_TRUE(behaviours::make_context(*table, *cfg, rc, ctx, why)) << why;
+    const auto* kind = cfg->kind(rc.kind);
+    generators.push_back(drivers::make_command_generator(*kind));
+    controller.add_robot(rc.name, ctx, behaviours::motion_params(*kind, cfg->field), *generators.back());
+    transports.push_back(std::make_unique<CountingTransport>());
+    links.push_back({transports.back().get(), SequencerConfig{2, 500'000'000, 1'000'000'000}, "tower", 3'000'000});
+  }
+  ASSERT_GE(links.size(), 2u);  // the passing drill: two robots on one sender
+  RuntimeConfig rc;
+  rc.control = {1'000'000, 0, Overrun::skip, 0};
+  rc.fifo_allowed = false;
+  rc.on_rt_thread_start = [] { AllocationCounter::arm(); };
+  rc.on_rt_thread_stop = [] { AllocationCounter::disarm(); };
+  AllocationCounter::reset();
+  Runtime rt(controller, vision, links, rc);
+  (void)rt.start();
+  auto report = std::make_unique<CycleReport>();
+  std::uint64_t reports = 0;
+  while (rt.control_stats().cycles.load() < 4000) {
+    while (rt.pop_report(*report)) ++reports;  // this (non-RT) thread is not counted
+    sleep_until(monotonic_ns() + 2'000'000);
+  }
+  rt.stop_and_join();
+  EXPECT_EQ(AllocationCounter::count(), 0u);
+  EXPECT_GE(rt.control_stats().cycles.load(), 4000u);
+  EXPECT_LT(controller.stale_cycles(), 10u);  // the engine really ran
+  EXPECT_GT(reports, 1000u);
+  for (const auto& t : transports) {
+    EXPECT_GT(t->writes.load(), 1000u);  // every 3 ms for 4 s
+    EXPECT_GE(t->stops.load(), 1u);      // the final stop (counted too)
+  }
+}
 
 // The zero above means something only if the counter sees allocations: new, containers, malloc.
 void* volatile sink = nullptr;

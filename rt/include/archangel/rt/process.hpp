@@ -1,0 +1,77 @@
+#pragma once
+// Process and thread set-up for real time (STYLE 2), done once before any RT thread starts:
+// lock memory (mlockall), keep the heap from shrinking or using mmap (mallopt), prefault heap and
+// stack, and find out whether SCHED_FIFO is allowed. When something is not allowed (no
+// capability, RLIMIT_RTPRIO 0, a container without an RT budget) the report says so and what to
+// do; the caller prints it once and the system runs best-effort. Nothing here is for the hot path.
+#include <atomic>
+#include <cstddef>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+namespace archangel::rt {
+
+struct ProcessConfig {
+  bool lock_memory = true;
+  std::size_t prefault_heap_bytes = 16u << 20;  // touched once, then kept by the allocator
+};
+
+struct RealtimeReport {
+  bool memory_locked = false;
+  bool fifo_allowed = false;   // SCHED_FIFO could be set (tried and undone on the calling thread)
+  int fifo_max_priority = 0;   // what the process may use (RLIMIT_RTPRIO, or 99 when privileged)
+  std::vector<std::string> warnings;  // one line each: what is not in place, why, what to do
+};
+
+// Main thread, start-up only.
+[[nodiscard]] RealtimeReport prepare_process(const ProcessConfig& cfg);
+
+struct ThreadPolicy {
+  std::string name;  // shown by ps/top (at most 15 characters are kept)
+  int priority = 0;  // SCHED_FIFO priority 1..99; 0: SCHED_OTHER
+  int cpu = -1;      // pin to this CPU; -1: any
+};
+
+// The calling thread, start-up only: name, affinity, scheduling class. Returns what could not be
+// applied (empty: all of it). With `fifo_allowed` false the FIFO request is not even tried (the
+// process report has already said why).
+[[nodiscard]] std::vector<std::string> apply_thread_policy(const ThreadPolicy& p, bool fifo_allowed);
+
+// Touches `bytes` of the calling thread's stack so that the first deep call does not fault.
+void prefault_stack(std::size_t bytes = 256u << 10) noexcept;
+
+// A thread started with a policy: start() returns once the new thread has applied it, with what
+// could not be applied; the body then runs. Start-up only (allocates).
+class RtThread {
+ public:
+  RtThread() = default;
+  RtThread(const RtThread&) = delete;
+  RtThread& operator=(const RtThread&) = delete;
+  ~RtThread() { join(); }
+
+  template <typename Body>
+  std::vector<std::string> start(const ThreadPolicy& policy, bool fifo_allowed, Body body) {
+    std::vector<std::string> warnings;
+    std::atomic<bool> ready{false};
+    thread_ = std::thread([&, policy, fifo_allowed, body = std::move(body)]() mutable {
+      warnings = apply_thread_policy(policy, fifo_allowed);
+      prefault_stack();
+      ready.store(true, std::memory_order_release);
+      ready.notify_one();
+      body();
+    });
+    ready.wait(false, std::memory_order_acquire);
+    return warnings;
+  }
+  void join() {
+    if (thread_.joinable()) thread_.join();
+  }
+  [[nodiscard]] bool running() const noexcept { return thread_.joinable(); }
+
+ private:
+  std::thread thread_;
+};
+
+}  // namespace archangel::rt

@@ -1,0 +1,46 @@
+#pragma once
+// The cycle report (DESIGN.md data flow): what one control cycle decided and how long it took,
+// pushed by the control thread into a RecordRing that a non-RT thread drains (for status,
+// recording, the simulator's scorer). A record holds the header and one RobotReport per robot
+// client, so a record's size grows with the robots actually controlled.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include <archangel/behaviours/engine.hpp>
+#include <archangel/shm/capacities.hpp>
+#include <archangel/shm/messages.hpp>
+
+namespace archangel::rt {
+
+struct CycleHeader {
+  std::uint64_t cycle = 0;
+  std::int64_t release_ns = 0;   // when the cycle was due
+  std::int64_t wake_ns = 0;      // when the control thread woke (the engine's cycle time)
+  std::int64_t step_end_ns = 0;  // when the robots were done (before this report was pushed)
+  std::uint64_t frame_number = 0;
+  std::int64_t frame_age_ns = -1;  // wake - capture time of the frame used; -1: none
+  std::uint8_t stale = 0;          // safe stop: no fresh frame
+  std::uint8_t robot_count = 0;
+  std::uint8_t reserved[6] = {};
+};
+
+struct RobotReport {
+  behaviours::Decision decision;
+  shm::Command command;
+  std::uint8_t stopped = 0;  // safe stop this cycle
+  std::uint8_t reserved[7] = {};
+};
+
+// A whole report, as a consumer receives it (robots[0..header.robot_count)).
+struct CycleReport {
+  CycleHeader header;
+  std::array<RobotReport, capacity::kRobotClients> robots;
+
+  [[nodiscard]] std::uint32_t bytes() const noexcept {
+    return static_cast<std::uint32_t>(sizeof header + header.robot_count * sizeof(RobotReport));
+  }
+};
+static_assert(offsetof(CycleReport, robots) == sizeof(CycleHeader), "a record is the header then the robots");
+
+}  // namespace archangel::rt

@@ -1,0 +1,128 @@
+#include "archangel/rt/process.hpp"
+
+#include <malloc.h>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <cstring>
+
+#include "archangel/rt/posix.hpp"
+
+namespace archangel::rt {
+
+namespace {
+
+std::string limit_text(rlim_t v) { return v == RLIM_INFINITY ? std::string("unlimited") : std::to_string(v); }
+
+// Whether this thread may switch to SCHED_FIFO: try it at priority 1, then put things back.
+bool try_fifo(std::string& why) {
+  sched_param old{};
+  int old_policy = 0;
+  pthread_getschedparam(pthread_self(), &old_policy, &old);
+  sched_param p{};
+  p.sched_priority = 1;
+  const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &p);
+  if (err != 0) {
+    why = std::strerror(err);
+    return false;
+  }
+  pthread_setschedparam(pthread_self(), old_policy, &old);
+  return true;
+}
+
+}  // namespace
+
+RealtimeReport prepare_process(const ProcessConfig& cfg) {
+  RealtimeReport r;
+  // Freed memory stays in the (locked) heap and large blocks do not come from fresh mmaps that
+  // would fault on first touch (mallopt(3); cactus-rt does the same).
+  mallopt(M_TRIM_THRESHOLD, -1);
+  mallopt(M_MMAP_MAX, 0);
+  if (cfg.lock_memory) {
+    if (retry_eintr([] { return mlockall(MCL_CURRENT | MCL_FUTURE); }) == 0) {
+      r.memory_locked = true;
+    } else {
+      const int err = errno;
+      rlimit lim{};
+      getrlimit(RLIMIT_MEMLOCK, &lim);
+      r.warnings.push_back(errno_message("memory not locked (mlockall", err) + "; RLIMIT_MEMLOCK is " +
+                           limit_text(lim.rlim_cur) +
+                           " bytes): page faults can delay the control thread. Run as root, or raise the limit "
+                           "(ulimit -l unlimited, LimitMEMLOCK=infinity in the systemd unit)");
+    }
+  }
+  if (cfg.prefault_heap_bytes > 0) {
+    // Touch a block once so the heap grows now, not in the first cycles; it stays (M_TRIM_THRESHOLD).
+    auto* block = static_cast<volatile char*>(std::malloc(cfg.prefault_heap_bytes));
+    if (block != nullptr) {
+      const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+      for (std::size_t i = 0; i < cfg.prefault_heap_bytes; i += page) block[i] = 0;
+      std::free(const_cast<char*>(block));
+    }
+  }
+  std::string why;
+  r.fifo_allowed = try_fifo(why);
+  rlimit rt{};
+  getrlimit(RLIMIT_RTPRIO, &rt);
+  if (geteuid() == 0 || rt.rlim_cur == RLIM_INFINITY) {
+    r.fifo_max_priority = sched_get_priority_max(SCHED_FIFO);
+  } else {
+    r.fifo_max_priority = static_cast<int>(rt.rlim_cur);
+  }
+  if (!r.fifo_allowed) {
+    r.warnings.push_back("SCHED_FIFO not allowed (" + why + "; RLIMIT_RTPRIO is " + limit_text(rt.rlim_cur) +
+                         "): the control and sender threads run best-effort under SCHED_OTHER and can be delayed "
+                         "by any other process. Run as root, grant CAP_SYS_NICE, or raise RLIMIT_RTPRIO "
+                         "(LimitRTPRIO=99 in the systemd unit; a container needs an RT budget)");
+    r.fifo_max_priority = 0;
+  }
+  return r;
+}
+
+std::vector<std::string> apply_thread_policy(const ThreadPolicy& p, bool fifo_allowed) {
+  std::vector<std::string> warnings;
+  if (!p.name.empty()) {
+    const std::string name = p.name.substr(0, 15);
+    pthread_setname_np(pthread_self(), name.c_str());
+  }
+  const std::string who = "thread '" + p.name + "'";
+  if (p.cpu >= 0) {
+    const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+    if (p.cpu >= cpus) {
+      warnings.push_back(who + ": not pinned to CPU " + std::to_string(p.cpu) + ": this machine has CPUs 0.." +
+                         std::to_string(cpus - 1));
+    } else {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(static_cast<unsigned>(p.cpu), &set);
+      if (const int err = pthread_setaffinity_np(pthread_self(), sizeof set, &set); err != 0) {
+        warnings.push_back(who + ": " + errno_message("not pinned to CPU " + std::to_string(p.cpu), err));
+      }
+    }
+  }
+  if (p.priority > 0 && fifo_allowed) {
+    sched_param sp{};
+    sp.sched_priority = p.priority;
+    if (const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); err != 0) {
+      warnings.push_back(who + ": " + errno_message("SCHED_FIFO priority " + std::to_string(p.priority) + " refused",
+                                                   err) +
+                         "; it runs under SCHED_OTHER");
+    }
+  }
+  return warnings;
+}
+
+void prefault_stack(std::size_t bytes) noexcept {
+  // A variable-length region on this frame, written page by page; volatile so it is not elided.
+  constexpr std::size_t kChunk = 4096;
+  volatile unsigned char probe[kChunk];
+  probe[0] = 0;
+  if (bytes > kChunk) prefault_stack(bytes - kChunk);
+  probe[kChunk - 1] = probe[0];
+}
+
+}  // namespace archangel::rt

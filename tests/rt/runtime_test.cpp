@@ -1,0 +1,190 @@
+// The runtime with its real threads: commands flow from the control thread through the queues to
+// the sender threads and their transports; stale vision stops every robot within one period after
+// the timeout; stopping writes a stop to every robot. Timing bounds are tolerant (shared machine).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <mutex>
+#include <vector>
+
+#include <archangel/behaviours/compile.hpp>
+#include <archangel/behaviours/parse.hpp>
+#include <archangel/drivers/command_generators.hpp>
+#include <archangel/rt/clock.hpp>
+#include <archangel/rt/runtime.hpp>
+
+namespace archangel::rt {
+namespace {
+
+constexpr std::int64_t kMs = 1'000'000;
+
+behaviours::Table table_of(const std::string& xml) {
+  config::Diagnostics d;
+  const std::vector<behaviours::SourceText> src{{"t.xml", xml}};
+  auto t = behaviours::compile(behaviours::parse_behaviour_set(src, d), d);
+  if (!t) throw std::runtime_error("does not compile");
+  return *t;
+}
+
+// Frames with both robots on the field; fresh (captured 5 ms ago) until cut() is called, after which
+// it keeps handing out the last one, which ages.
+class TestVision final : public VisionSource {
+ public:
+  bool latest(shm::WorldFrame& out) noexcept override {
+    if (!cut_.load(std::memory_order_acquire)) {
+      frame_.capture_time_ns = monotonic_ns() - 5 * kMs;
+      ++frame_.frame_number;
+      last_capture_.store(frame_.capture_time_ns, std::memory_order_release);
+    }
+    out = frame_;
+    return true;
+  }
+  void cut() noexcept { cut_.store(true, std::memory_order_release); }
+  [[nodiscard]] std::int64_t last_capture() const noexcept { return last_capture_.load(std::memory_order_acquire); }
+  TestVision() {
+    frame_.blue[0] = {1, 0, 0, 0, 500, 760, 0, 0, 0, 0};
+    frame_.blue[1] = {1, 0, 0, 1, 500, 300, 0, 0, 0, 0};
+  }
+
+ private:
+  shm::WorldFrame frame_{};
+  std::atomic<bool> cut_{false};
+  std::atomic<std::int64_t> last_capture_{0};
+};
+
+// Written by one sender thread, read by the test after the runtime has joined.
+class RecordingTransport final : public Transport {
+ public:
+  WriteStatus write(const shm::Command& c) noexcept override {
+    written.push_back(c);
+    return WriteStatus::ok;
+  }
+  [[nodiscard]] const char* describe() const noexcept override { return "recording"; }
+  std::vector<shm::Command> written;
+};
+
+struct Rig {
+  Rig(std::int64_t period_ns, std::int64_t timeout_ns)
+      : table(table_of(R"(<behaviour name="g"><applicability value="1"/><execute><goto><absolute_position x="2000" y="760"/></goto></execute></behaviour>)")),
+        gen(kind),
+        controller(table, timeout_ns) {
+    behaviours::RobotContext ctx;
+    behaviours::set_field(config::FieldConfig{}, ctx);
+    behaviours::set_kind(kind, ctx);
+    for (std::uint32_t id = 0; id < 2; ++id) {
+      ctx.id = id;
+      controller.add_robot("r" + std::to_string(id), ctx, behaviours::motion_params(kind, config::FieldConfig{}), gen);
+      transports[id].written.reserve(100'000);
+      links.push_back({&transports[id], SequencerConfig{0, 500 * kMs, 1000 * kMs}, "", 5 * kMs});
+    }
+    cfg.control = {period_ns, 0, Overrun::skip, 0};
+    cfg.fifo_allowed = false;  // the test machine's scheduling is not what is tested here
+  }
+  behaviours::Table table;
+  config::RobotKindConfig kind;
+  drivers::KindCommandGenerator gen;
+  Controller controller;
+  TestVision vision;
+  RecordingTransport transports[2];
+  std::vector<RobotLink> links;
+  RuntimeConfig cfg;
+};
+
+TEST(Runtime, CommandsFlowToEveryTransportAndStoppingStopsEveryRobot) {
+  Rig rig(2 * kMs, 200 * kMs);
+  Runtime rt(rig.controller, rig.vision, rig.links, rig.cfg);
+  EXPECT_TRUE(rt.start().empty());
+  sleep_until(monotonic_ns() + 300 * kMs);
+  rt.stop_and_join();
+  const auto cycles = rt.control_stats().cycles.load();
+  EXPECT_GT(cycles, 100u);   // 300 ms at 2 ms
+  EXPECT_LE(cycles, 151u);
+  for (const auto& t : rig.transports) {
+    ASSERT_GT(t.written.size(), 30u);  // a sender every 5 ms
+    std::uint64_t last = 0;
+    for (std::size_t i = 0; i + 1 < t.written.size(); ++i) {
+      EXPECT_EQ(t.written[i].kind, shm::CommandKind::velocity);
+      EXPECT_GT(t.written[i].sequence, last);  // latest only, never backwards
+      last = t.written[i].sequence;
+    }
+    EXPECT_EQ(t.written.back().kind, shm::CommandKind::stop);  // written at shutdown
+  }
+  EXPECT_EQ(rig.transports[0].written.front().robot, 0);
+  EXPECT_EQ(rig.transports[1].written.front().robot, 1);
+  for (const auto& s : rt.senders()) EXPECT_EQ(s->stats(0).final_stop_written.load(), 1);
+  EXPECT_NE(rt.summary().find("final stop written"), std::string::npos);
+  EXPECT_EQ(rt.summary().find("NOT written"), std::string::npos);
+}
+
+TEST(Runtime, StaleVisionStopsEveryRobotWithinOnePeriodAfterTheTimeout) {
+  constexpr std::int64_t kPeriod = 5 * kMs;
+  constexpr std::int64_t kTimeout = 50 * kMs;
+  Rig rig(kPeriod, kTimeout);
+  Runtime rt(rig.controller, rig.vision, rig.links, rig.cfg);
+  (void)rt.start();
+  auto report = std::make_unique<CycleReport>();
+  // Drain the reports while it runs; cut the vision after 100 ms.
+  const std::int64_t cut_at = monotonic_ns() + 100 * kMs;
+  bool cut = false;
+  std::int64_t first_stale_wake = 0;
+  std::uint64_t fresh_before = 0;
+  const std::int64_t give_up = monotonic_ns() + 2000 * kMs;
+  while (first_stale_wake == 0 && monotonic_ns() < give_up) {
+    if (!cut && monotonic_ns() >= cut_at) {
+      rig.vision.cut();
+      cut = true;
+    }
+    while (rt.pop_report(*report)) {
+      if (report->header.stale == 0) {
+        ++fresh_before;
+        continue;
+      }
+      if (first_stale_wake == 0) {
+        first_stale_wake = report->header.wake_ns;
+        ASSERT_EQ(report->header.robot_count, 2);
+        for (int i = 0; i < 2; ++i) {
+          EXPECT_EQ(report->robots[i].command.kind, shm::CommandKind::stop);
+          EXPECT_EQ(report->robots[i].stopped, 1);
+        }
+      }
+    }
+    sleep_until(monotonic_ns() + 1 * kMs);
+  }
+  sleep_until(monotonic_ns() + 30 * kMs);  // let the senders send the stops
+  rt.stop_and_join();
+  ASSERT_GT(first_stale_wake, 0) << "never stopped";
+  EXPECT_GT(fresh_before, 10u);
+  const std::int64_t expired = rig.vision.last_capture() + kTimeout;  // the frame is too old from here
+  EXPECT_GE(first_stale_wake, expired);
+  // Within one period after the timeout (plus the wake-up latency of this shared machine).
+  EXPECT_LE(first_stale_wake - expired, kPeriod + 5 * kMs);
+  // The senders wrote stops (before shutdown's own stop) once the robots were stopped.
+  for (const auto& t : rig.transports) {
+    ASSERT_GE(t.written.size(), 2u);
+    EXPECT_EQ(t.written[t.written.size() - 2].kind, shm::CommandKind::stop);
+  }
+  EXPECT_GT(rig.controller.stale_cycles(), 0u);
+}
+
+TEST(Runtime, RefusesLinksThatDoNotFit) {
+  Rig rig(2 * kMs, 200 * kMs);
+  auto links = rig.links;
+  links.pop_back();
+  EXPECT_THROW(Runtime(rig.controller, rig.vision, links, rig.cfg), std::invalid_argument);
+  links = rig.links;
+  links[0].sender = links[1].sender = "tower";
+  links[1].interval_ns = 7 * kMs;
+  try {
+    Runtime rt(rig.controller, rig.vision, links, rig.cfg);
+    FAIL() << "different intervals on one sender were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sender 'tower' have different intervals"), std::string::npos) << e.what();
+  }
+  links[1].interval_ns = links[0].interval_ns;
+  Runtime shared(rig.controller, rig.vision, links, rig.cfg);
+  ASSERT_EQ(shared.senders().size(), 1u);
+  EXPECT_EQ(shared.senders()[0]->robot_count(), 2u);
+}
+
+}  // namespace
+}  // namespace archangel::rt
