@@ -6,7 +6,8 @@ add_library(archangel_drivers
   src/perception.cpp
   src/command_generators.cpp
   src/sim/simulator.cpp
-  src/sim/challenge.cpp)
+  src/sim/challenge.cpp
+  src/sim/realtime.cpp)
 add_library(archangel::drivers ALIAS archangel_drivers)
 target_include_directories(archangel_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(archangel_drivers

@@ -4,6 +4,8 @@
 #include <poll.h>
 #include <spawn.h>
 #include <sys/wait.h>
+#include <signal.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -13,7 +15,8 @@ extern char** environ;
 
 namespace archangel::test {
 
-ProcessResult run_process(const std::vector<std::string>& argv, const std::string& stdin_data) {
+ProcessResult run_process(const std::vector<std::string>& argv, const std::string& stdin_data, int signal,
+                          int signal_after_ms) {
   int out_pipe[2];
   int err_pipe[2];
   int in_pipe[2];
@@ -49,11 +52,28 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   pollfd fds[2] = {{out_pipe[0], POLLIN, 0}, {err_pipe[0], POLLIN, 0}};
   int open_fds = 2;
   char buf[4096];
+  timespec started{};
+  clock_gettime(CLOCK_MONOTONIC, &started);
+  bool signalled = signal == 0;
   while (open_fds > 0) {
-    if (poll(fds, 2, -1) < 0) {
+    int timeout = -1;
+    if (!signalled) {
+      timespec now{};
+      clock_gettime(CLOCK_MONOTONIC, &now);
+      const long elapsed = (now.tv_sec - started.tv_sec) * 1000 + (now.tv_nsec - started.tv_nsec) / 1'000'000;
+      if (elapsed >= signal_after_ms) {
+        kill(pid, signal);
+        signalled = true;
+      } else {
+        timeout = static_cast<int>(signal_after_ms - elapsed);
+      }
+    }
+    const int ready = poll(fds, 2, timeout);
+    if (ready < 0) {
       if (errno == EINTR) continue;
       break;
     }
+    if (ready == 0) continue;
     for (int i = 0; i < 2; ++i) {
       if (fds[i].fd < 0 || (fds[i].revents & (POLLIN | POLLHUP)) == 0) continue;
       const ssize_t n = read(fds[i].fd, buf, sizeof buf);

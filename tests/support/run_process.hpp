@@ -11,6 +11,8 @@ struct ProcessResult {
   std::string err;
 };
 
-ProcessResult run_process(const std::vector<std::string>& argv, const std::string& stdin_data = {});
+// With `signal` != 0 the process is sent that signal once, `signal_after_ms` after it started.
+ProcessResult run_process(const std::vector<std::string>& argv, const std::string& stdin_data = {}, int signal = 0,
+                          int signal_after_ms = 0);
 
 }  // namespace archangel::test

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <signal.h>
+
 #include <nlohmann/json.hpp>
 
 #include "run_process.hpp"
@@ -130,6 +132,49 @@ TEST(Cli, FlattenRefusesASetWithErrors) {
   const auto r = cli({"flatten", source_dir() + "/tests/behaviours/bad/cycle_in_behaviour_lists.xml", "-o", out});
   EXPECT_EQ(r.status, 1);
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Cli, SimRunsAChallengeAndPrintsItsScore) {
+  const auto r = cli({"sim", "--challenge", "racetrack", "--seconds", "40", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["challenge"], "racetrack");
+  EXPECT_GE(j["laps"].get<int>(), 3);
+  EXPECT_EQ(j["corner_cuts"].get<int>(), 0);
+  const auto bad = cli({"sim", "--challenge", "rugby"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("no challenge 'rugby'; expected one of:"), std::string::npos) << bad.err;
+  const auto trace = cli({"sim", "--realtime", "--trace", "/tmp/x.csv"});
+  EXPECT_EQ(trace.status, 2);
+  EXPECT_NE(trace.err.find("--trace needs the lockstep run"), std::string::npos) << trace.err;
+}
+
+TEST(Cli, SimRealtimeRunsTheRealThreadsForItsDuration) {
+  const auto r = cli({"sim", "--realtime", "--challenge", "goal_scoring", "--seconds", "2"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("goal scoring: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("(seed 1, real time)"), std::string::npos) << r.out;
+  // 2 s of 10 ms cycles, every one accounted for in the statistics.
+  EXPECT_NE(r.err.find("control: 20"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("wake-up latency: min"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("robot striker:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("final stop written"), std::string::npos) << r.err;
+}
+
+TEST(Cli, SimRealtimeStopsEveryRobotOnSigterm) {
+  const auto r = run_process({cli_path(), "sim", "--realtime", "--challenge", "passing", "--seconds", "60"}, {},
+                             SIGTERM, 1500);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("SIGTERM: stopped every robot"), std::string::npos) << r.err;
+  // Both robots of the passing drill were sent their stop before the process exited.
+  std::size_t stops = 0;
+  for (std::size_t at = r.err.find("final stop written"); at != std::string::npos;
+       at = r.err.find("final stop written", at + 1)) {
+    ++stops;
+  }
+  EXPECT_EQ(stops, 2u) << r.err;
+  EXPECT_EQ(r.err.find("NOT written"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("passing: "), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
-// `archangel sim`: run a thesis challenge in the simulator and print its score.
+// `archangel sim`: run a thesis challenge in the simulator and print its score: lockstep (as fast
+// as the CPU allows, deterministic) or, with --realtime, at real speed with the real threads.
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstdio>
+#include <functional>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -14,6 +17,9 @@
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/config/system.hpp>
 #include <archangel/drivers/sim/challenge.hpp>
+#include <archangel/drivers/sim/realtime.hpp>
+#include <archangel/rt/process.hpp>
+#include <archangel/rt/signals.hpp>
 
 #include "commands.hpp"
 #include "paths.hpp"
@@ -33,7 +39,43 @@ struct SimArgs {
   std::string config_dir;
   std::string trace;
   std::uint32_t vision_hz = 0;
+  bool realtime = false;
 };
+
+// The real threads at real speed: the runtime against the simulated world. Signals end it cleanly.
+int run_realtime(const SimArgs& a, const std::string& file, config::SystemConfig& cfg, const behaviours::Table& table,
+                 drivers::sim::RealtimeOptions& run) {
+  rt::ShutdownSignals::block();  // before any thread exists, so every thread inherits the mask
+  const rt::RealtimeReport rt_report = rt::prepare_process({});
+  for (const auto& w : rt_report.warnings) std::cerr << "archangel sim: warning: " << w << "\n";
+  if (a.vision_hz != 0) cfg.simulation.vision_hz = a.vision_hz;
+  run.fifo_allowed = rt_report.fifo_allowed;
+  int signal = 0;
+  run.should_stop = [&signal] {
+    signal = rt::ShutdownSignals::wait(5'000'000);
+    return signal != 0;
+  };
+  std::string statistics;
+  std::string thread_warnings;
+  run.statistics = &statistics;
+  run.thread_warnings = &thread_warnings;
+  drivers::sim::Score score;
+  try {
+    score = drivers::sim::run_challenge_realtime(cfg, table, run);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "\narchangel sim: " << file << ": " << e.what() << "\n";
+    return kExitInput;
+  }
+  if (isatty(STDERR_FILENO) != 0 && run.progress) std::fprintf(stderr, "\n");
+  if (signal != 0) std::cerr << "archangel sim: " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << ": stopped every robot\n";
+  std::cerr << thread_warnings << statistics;
+  if (a.json) {
+    std::cout << score.json() << "\n";
+  } else {
+    std::cout << score.summary() << "  (seed " << score.seed << ", real time)\n";
+  }
+  return kExitOk;
+}
 
 int run_sim(const SimArgs& a) {
   const std::string file = find_challenge(a.challenge, a.config_dir);
@@ -64,17 +106,29 @@ int run_sim(const SimArgs& a) {
     config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
     return kExitInput;
   }
-  drivers::sim::RunOptions run;
-  run.seconds = a.seconds;
-  run.vision_hz = a.vision_hz;
   // On a terminal the progress line rewrites itself; into a file or pipe it is one line each.
   const bool terminal = isatty(STDERR_FILENO) != 0;
+  std::function<void(double, const drivers::sim::Score&)> progress;
   if (a.progress || (!a.json && terminal)) {
-    run.progress = [terminal](double t, const drivers::sim::Score& s) {
+    progress = [terminal](double t, const drivers::sim::Score& s) {
       std::fprintf(stderr, terminal ? "\r[%6.0f s] %s\033[K" : "[%6.0f s] %s\n", t, s.summary().c_str());
       std::fflush(stderr);
     };
   }
+  if (a.realtime) {
+    if (!a.trace.empty()) {
+      std::cerr << "archangel sim: --trace needs the lockstep run (without --realtime)\n";
+      return kExitUsage;
+    }
+    drivers::sim::RealtimeOptions run;
+    run.seconds = a.seconds;
+    run.progress = progress;
+    return run_realtime(a, file, *cfg, *table, run);
+  }
+  drivers::sim::RunOptions run;
+  run.seconds = a.seconds;
+  run.vision_hz = a.vision_hz;
+  run.progress = progress;
   std::ofstream trace;
   if (!a.trace.empty()) {
     trace.open(a.trace);
@@ -104,7 +158,7 @@ int run_sim(const SimArgs& a) {
 
 void add_sim(CLI::App& app, Runner& run) {
   auto a = std::make_shared<SimArgs>();
-  auto* cmd = app.add_subcommand("sim", "run a thesis challenge in the simulator (lockstep) and print its score");
+  auto* cmd = app.add_subcommand("sim", "run a thesis challenge in the simulator and print its score");
   cmd->add_option("--challenge", a->challenge,
                   "racetrack, treasure_hunt, treasure_hunt_tank, obstacle_run, goal_scoring, goal_scoring_keeper, "
                   "passing, or a challenge file")
@@ -120,6 +174,9 @@ void add_sim(CLI::App& app, Runner& run) {
   cmd->add_flag("--json", a->json, "print the score as JSON");
   cmd->add_option("--trace", a->trace, "write a CSV line per robot per control cycle (pose, ball, path, state, intent)");
   cmd->add_flag("--progress", a->progress, "print a progress line every 10 simulated seconds");
+  cmd->add_flag("--realtime", a->realtime,
+                "run at real speed with the real threads (control and sender threads, SCHED_FIFO when allowed); "
+                "SIGINT/SIGTERM stop every robot and print the statistics");
   cmd->callback([a, &run] { run = [a] { return run_sim(*a); }; });
 }
 
