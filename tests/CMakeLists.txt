@@ -1,5 +1,6 @@
 # Tests mirror the source tree. Labels: unit (fast, in-process), integration (real binaries and
-# tools), stress (long or concurrent). Fuzz targets live in fuzz/ and build with the fuzz preset.
+# tools), threads (real threads and processes; the ThreadSanitizer job runs these). Fuzz targets
+# live in fuzz/ and build with the fuzz preset.
 if(ARCHANGEL_FUZZ)
   add_subdirectory(fuzz)
   return()
@@ -50,9 +51,9 @@ target_link_libraries(drivers_tests PRIVATE archangel::drivers)
 archangel_test(rt_tests unit rt/controller_test.cpp rt/histogram_test.cpp rt/scheduler_test.cpp rt/queue_test.cpp
   rt/sender_test.cpp)
 target_link_libraries(rt_tests PRIVATE archangel::rt archangel::drivers)
-archangel_test(rt_runtime_tests integration rt/runtime_test.cpp rt/shutdown_test.cpp)
+archangel_test(rt_runtime_tests threads rt/runtime_test.cpp rt/shutdown_test.cpp)
 target_link_libraries(rt_runtime_tests PRIVATE archangel::rt archangel::drivers)
-archangel_test(rt_stress_tests stress rt/queue_stress_test.cpp)
+archangel_test(rt_stress_tests threads rt/queue_stress_test.cpp)
 target_link_libraries(rt_stress_tests PRIVATE archangel::rt)
 
 # Its own binary: it replaces the global allocator to count allocations.

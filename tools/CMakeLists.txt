@@ -4,7 +4,8 @@ add_executable(archangel
   archangel/main.cpp
   archangel/language.cpp
   archangel/paths.cpp
-  archangel/sim.cpp)
+  archangel/sim.cpp
+  archangel/bench_loop.cpp)
 target_compile_definitions(archangel PRIVATE ARCHANGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(archangel PRIVATE
   archangel::drivers archangel::behaviours archangel::config CLI11::CLI11 nlohmann_json::nlohmann_json archangel_warnings)

@@ -4,7 +4,7 @@
 # already present are skipped, the build is incremental.
 #
 #   tools/setup.sh demo   install, build (Release) and run the main job
-#   tools/setup.sh test   install, build (Release + fuzzers) and run every test
+#   tools/setup.sh test   install, build (Release, fuzzers, ThreadSanitizer) and run every test
 #   tools/setup.sh deps   install only
 set -euo pipefail
 
@@ -56,7 +56,11 @@ case "${1:-}" in
     ctest --preset release -j "$jobs"
     cmake --preset fuzz >/dev/null
     cmake --build --preset fuzz -j "$jobs"
-    ctest --preset fuzz ;;
+    ctest --preset fuzz
+    # The threads' tests again under ThreadSanitizer (only those binaries are built).
+    cmake --preset tsan >/dev/null
+    cmake --build --preset tsan -j "$jobs" --target rt_stress_tests rt_runtime_tests
+    ctest --preset tsan -L threads ;;
   *)
     echo "usage: tools/setup.sh demo|test|deps" >&2
     exit 2 ;;

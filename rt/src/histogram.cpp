@@ -21,6 +21,19 @@ std::int64_t LatencyHistogram::percentile(double q) const noexcept {
   return max;
 }
 
+std::vector<std::uint64_t> LatencyHistogram::per_microsecond(std::size_t max_us) const {
+  std::vector<std::uint64_t> out(max_us + 1, 0);
+  for (std::size_t b = 0; b < kBuckets; ++b) {
+    const std::uint64_t c = buckets_[b].load(std::memory_order_relaxed);
+    if (c == 0) continue;
+    // A bucket within one microsecond goes to that microsecond; a wider one to its last.
+    const std::int64_t edge = upper_edge(b);
+    const auto us = edge == INT64_MAX ? max_us : static_cast<std::size_t>((edge - 1) / 1000);
+    out[std::min(us, max_us)] += c;
+  }
+  return out;
+}
+
 std::uint64_t LatencyHistogram::count_above(std::int64_t ns) const noexcept {
   std::uint64_t n = 0;
   for (std::size_t b = bucket(ns) + 1; b < kBuckets; ++b) n += buckets_[b].load(std::memory_order_relaxed);

@@ -1,5 +1,6 @@
 #include "archangel/rt/process.hpp"
 
+#include <fcntl.h>
 #include <malloc.h>
 #include <pthread.h>
 #include <sched.h>
@@ -7,6 +8,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
@@ -63,6 +65,16 @@ RealtimeReport prepare_process(const ProcessConfig& cfg) {
       for (std::size_t i = 0; i < cfg.prefault_heap_bytes; i += page) block[i] = 0;
       std::free(const_cast<char*>(block));
     }
+  }
+  if (cfg.cpu_dma_latency_us >= 0) {
+    // The request lasts while the file stays open: the descriptor is kept until the process ends.
+    const int fd = retry_eintr([] { return ::open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC); });
+    if (fd >= 0) {
+      const std::int32_t us = cfg.cpu_dma_latency_us;
+      r.dma_latency_held = retry_eintr([&] { return ::write(fd, &us, sizeof us); }) == static_cast<ssize_t>(sizeof us);
+      if (!r.dma_latency_held) ::close(fd);
+    }
+    // Not there (a VM, a container) or not allowed: no warning, only a slower wake from idle.
   }
   std::string why;
   r.fifo_allowed = try_fifo(why);

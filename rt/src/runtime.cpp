@@ -66,19 +66,21 @@ std::vector<std::string> Runtime::start() {
   }
   add(control_thread_.start(cfg_.control_thread, cfg_.fifo_allowed, [this] {
     if (cfg_.on_rt_thread_start) cfg_.on_rt_thread_start();
-    control_.run(control_stop_, [this](std::int64_t release, std::int64_t wake) noexcept { control_step(release, wake); });
+    control_.run(control_stop_,
+                 [this](std::int64_t release, std::int64_t wake) noexcept { return control_step(release, wake); });
     if (cfg_.on_rt_thread_stop) cfg_.on_rt_thread_stop();
   }));
   started_ = true;
   return warnings;
 }
 
-void Runtime::control_step(std::int64_t release, std::int64_t wake) noexcept {
+bool Runtime::control_step(std::int64_t release, std::int64_t wake) noexcept {
+  if (cfg_.idle != nullptr && cfg_.idle->load(std::memory_order_relaxed)) return false;
   const bool have = vision_.latest(frame_);
   const CycleOutcome outcome = controller_.cycle(have ? &frame_ : nullptr, wake);
   const std::size_t n = controller_.robot_count();
   for (std::size_t i = 0; i < n; ++i) queues_[i]->push(controller_.robot(i).command);
-  if (!cfg_.telemetry) return;
+  if (!cfg_.telemetry) return true;
   CycleReport& r = *report_;
   r.header.cycle = controller_.cycles();
   r.header.release_ns = release;
@@ -95,6 +97,7 @@ void Runtime::control_step(std::int64_t release, std::int64_t wake) noexcept {
   }
   r.header.step_end_ns = monotonic_ns();
   (void)ring_->try_push(&r, r.bytes());  // full: dropped and counted, the RT side never waits
+  return true;
 }
 
 bool Runtime::pop_report(CycleReport& out) noexcept {

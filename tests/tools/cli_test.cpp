@@ -177,5 +177,23 @@ TEST(Cli, SimRealtimeStopsEveryRobotOnSigterm) {
   EXPECT_NE(r.out.find("passing: "), std::string::npos) << r.out;
 }
 
+TEST(Cli, BenchLoopMeasuresTheControlLoopAndItsBaseline) {
+  const auto r = cli({"bench-loop", "--period-us", "2000", "--seconds", "1", "--baseline", "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["period_us"], 2000);
+  // 1 s working and 1 s idle, half a second at a time, at 2 ms: about 1000 cycles in all.
+  EXPECT_GT(j["cycles"].get<int>(), 800);
+  EXPECT_GT(j["baseline"]["cycles"].get<int>(), 300);
+  for (const char* k : {"min_ns", "p50_ns", "p99_ns", "p999_ns", "max_ns"}) {
+    EXPECT_GT(j["wakeup"][k].get<double>(), 0) << k;
+    EXPECT_GT(j["runtime"][k].get<double>(), 0) << k;
+  }
+  EXPECT_LE(j["wakeup"]["p50_ns"].get<double>(), j["wakeup"]["p99_ns"].get<double>());
+  EXPECT_GT(j["p99_ratio_to_baseline"].get<double>(), 0);
+  const auto bad = cli({"bench-loop", "--period-us", "10"});
+  EXPECT_EQ(bad.status, 2);
+}
+
 }  // namespace
 }  // namespace archangel::test

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   add_check(app, run);
   add_flatten(app, run);
   add_sim(app, run);
+  add_bench_loop(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

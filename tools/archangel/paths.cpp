@@ -4,7 +4,13 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iostream>
 #include <vector>
+
+#include <archangel/behaviours/compile.hpp>
+#include <archangel/behaviours/parse.hpp>
+
+#include "commands.hpp"
 
 namespace archangel::cli {
 
@@ -38,6 +44,41 @@ std::string list_challenges(const std::string& explicit_dir) {
   std::string s;
   for (const auto& n : names) s += (s.empty() ? "" : ", ") + n;
   return s;
+}
+
+int load_challenge(const std::string& who, const std::string& name, const std::string& explicit_dir,
+                   const std::vector<std::string>& behaviours, std::optional<std::uint64_t> seed, LoadedChallenge& out) {
+  out.file = find_challenge(name, explicit_dir);
+  if (out.file.empty()) {
+    std::cerr << who << ": no challenge '" << name << "'; expected one of: " << list_challenges(explicit_dir)
+              << " (or a path to a challenge file)\n";
+    return kExitUsage;
+  }
+  config::Diagnostics diags;
+  auto cfg = config::load_config(out.file, diags);
+  if (!cfg) {
+    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
+    return kExitInput;
+  }
+  if (!cfg->challenge) {
+    std::cerr << out.file << ": error: not a challenge: expected a <challenge> element\n";
+    return kExitInput;
+  }
+  if (seed) cfg->simulation.seed = *seed;
+  if (!behaviours.empty()) cfg->behaviour_paths = behaviours;
+  behaviours::CheckOptions options;
+  for (const auto& r : cfg->robots) {
+    if (!r.root.empty()) options.roots.push_back(r.root);
+  }
+  const auto set = behaviours::load_behaviour_set(cfg->behaviour_paths, diags);
+  auto table = behaviours::compile(set, diags, options);
+  if (!table) {
+    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
+    return kExitInput;
+  }
+  out.cfg = std::move(*cfg);
+  out.table = std::move(*table);
+  return kExitOk;
 }
 
 }  // namespace archangel::cli

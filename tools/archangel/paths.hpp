@@ -1,6 +1,12 @@
 #pragma once
 // Finding the shipped configuration from the command line.
+#include <cstdint>
+#include <optional>
 #include <string>
+#include <vector>
+
+#include <archangel/behaviours/table.hpp>
+#include <archangel/config/system.hpp>
 
 namespace archangel::cli {
 
@@ -9,5 +15,17 @@ namespace archangel::cli {
 // A challenge file: a path as given, or config/challenges/NAME.xml. Empty when there is none.
 [[nodiscard]] std::string find_challenge(const std::string& name, const std::string& explicit_dir);
 [[nodiscard]] std::string list_challenges(const std::string& explicit_dir);
+
+struct LoadedChallenge {
+  std::string file;
+  config::SystemConfig cfg;
+  behaviours::Table table;
+};
+
+// Finds, loads and compiles a challenge (its behaviours, or `behaviours` instead), with `seed` if
+// given. Prints what is wrong, prefixed by `who`, and returns the exit code (0: loaded).
+[[nodiscard]] int load_challenge(const std::string& who, const std::string& name, const std::string& explicit_dir,
+                                 const std::vector<std::string>& behaviours, std::optional<std::uint64_t> seed,
+                                 LoadedChallenge& out);
 
 }  // namespace archangel::cli

@@ -78,34 +78,15 @@ int run_realtime(const SimArgs& a, const std::string& file, config::SystemConfig
 }
 
 int run_sim(const SimArgs& a) {
-  const std::string file = find_challenge(a.challenge, a.config_dir);
-  if (file.empty()) {
-    std::cerr << "archangel sim: no challenge '" << a.challenge << "'; expected one of: " << list_challenges(a.config_dir)
-              << " (or a path to a challenge file)\n";
-    return kExitUsage;
+  LoadedChallenge loaded;
+  if (const int rc = load_challenge("archangel sim", a.challenge, a.config_dir, a.behaviours,
+                                    a.seed_given ? std::optional<std::uint64_t>(a.seed) : std::nullopt, loaded);
+      rc != kExitOk) {
+    return rc;
   }
-  config::Diagnostics diags;
-  auto cfg = config::load_config(file, diags);
-  if (!cfg) {
-    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
-    return kExitInput;
-  }
-  if (!cfg->challenge) {
-    std::cerr << file << ": error: not a challenge: expected a <challenge> element\n";
-    return kExitInput;
-  }
-  if (a.seed_given) cfg->simulation.seed = a.seed;
-  if (!a.behaviours.empty()) cfg->behaviour_paths = a.behaviours;
-  behaviours::CheckOptions options;
-  for (const auto& r : cfg->robots) {
-    if (!r.root.empty()) options.roots.push_back(r.root);
-  }
-  const auto set = behaviours::load_behaviour_set(cfg->behaviour_paths, diags);
-  const auto table = behaviours::compile(set, diags, options);
-  if (!table) {
-    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
-    return kExitInput;
-  }
+  const std::string& file = loaded.file;
+  config::SystemConfig* cfg = &loaded.cfg;
+  const behaviours::Table* table = &loaded.table;
   // On a terminal the progress line rewrites itself; into a file or pipe it is one line each.
   const bool terminal = isatty(STDERR_FILENO) != 0;
   std::function<void(double, const drivers::sim::Score&)> progress;

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace archangel::rt {
 
@@ -50,6 +51,9 @@ class LatencyHistogram {
   [[nodiscard]] std::int64_t percentile(double q) const noexcept;
   // Samples above `ns` (bucket resolution).
   [[nodiscard]] std::uint64_t count_above(std::int64_t ns) const noexcept;
+  // Samples per whole microsecond, [k, k+1) us for k < max_us, everything above in the last bin
+  // (cyclictest -h's layout). Buckets wider than 1 us count at their upper edge.
+  [[nodiscard]] std::vector<std::uint64_t> per_microsecond(std::size_t max_us) const;
   // A text histogram: one line per decade-ish range with a bar (for bench-loop and status).
   [[nodiscard]] std::string render(int width = 50) const;
   // Only while no thread records.

@@ -16,12 +16,17 @@ namespace archangel::rt {
 struct ProcessConfig {
   bool lock_memory = true;
   std::size_t prefault_heap_bytes = 16u << 20;  // touched once, then kept by the allocator
+  // Hold /dev/cpu_dma_latency at this many microseconds for the life of the process, so idle CPUs
+  // stay out of deep sleep states that take long to leave (the PM QoS interface; cyclictest does
+  // the same). Negative: leave it alone.
+  int cpu_dma_latency_us = 0;
 };
 
 struct RealtimeReport {
   bool memory_locked = false;
   bool fifo_allowed = false;   // SCHED_FIFO could be set (tried and undone on the calling thread)
   int fifo_max_priority = 0;   // what the process may use (RLIMIT_RTPRIO, or 99 when privileged)
+  bool dma_latency_held = false;  // /dev/cpu_dma_latency is held at ProcessConfig::cpu_dma_latency_us
   std::vector<std::string> warnings;  // one line each: what is not in place, why, what to do
 };
 

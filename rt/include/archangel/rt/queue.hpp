@@ -25,11 +25,15 @@
 
 namespace archangel::rt {
 
-// Counters of one queue; written by one side each, read by anyone.
+inline constexpr std::size_t kCacheLine = 64;
+
+// Counters of one queue; written by one side each, read by anyone. The producer's and the
+// consumer's live on different cache lines so that counting does not bounce a line between the
+// two cores (the queue's own indices are padded the same way).
 struct QueueCounters {
-  std::atomic<std::uint64_t> pushed{0};    // producer
-  std::atomic<std::uint64_t> rejected{0};  // producer: a push found the queue full
-  std::atomic<std::uint64_t> popped{0};    // consumer
+  alignas(kCacheLine) std::atomic<std::uint64_t> pushed{0};  // producer
+  std::atomic<std::uint64_t> rejected{0};                     // producer: a push found the queue full
+  alignas(kCacheLine) std::atomic<std::uint64_t> popped{0};  // consumer
 };
 
 template <typename T, std::size_t Capacity>
@@ -113,11 +117,12 @@ class LatestBox {
   static constexpr std::uint8_t kIndex = 0x3;
   static constexpr std::uint8_t kFresh = 0x4;
   std::array<T, 3> slots_{};
-  std::uint8_t write_ = 0;                 // writer's slot
-  std::atomic<std::uint8_t> latest_{1};    // latest slot | kFresh when not yet taken
-  std::uint8_t read_ = 2;                  // reader's slot
-  bool have_ = false;                      // reader: something was taken once
+  // Writer's line, the shared index, reader's line: neither side's bookkeeping bounces the other's.
+  alignas(kCacheLine) std::uint8_t write_ = 0;  // writer's slot
   std::atomic<std::uint64_t> published_{0};
+  alignas(kCacheLine) std::atomic<std::uint8_t> latest_{1};  // latest slot | kFresh when not yet taken
+  alignas(kCacheLine) std::uint8_t read_ = 2;                // reader's slot
+  bool have_ = false;                                        // reader: something was taken once
 };
 
 // A robot's command queue with the drop-oldest policy. The producer cannot remove the oldest item
@@ -140,7 +145,7 @@ class CommandQueue {
   // since the last drain, oldest first, at most Capacity of them. Returns how many.
   template <typename Deliver>
   std::size_t drain(Deliver&& deliver) noexcept {
-    std::array<shm::Command, Capacity + 1> got;
+    auto& got = scratch_;
     std::size_t n = 0;
     shm::Command c;
     while (n < Capacity && queue_.try_pop(c)) got[n++] = c;
@@ -184,6 +189,7 @@ class CommandQueue {
   SpscQueue<shm::Command, Capacity> queue_;
   LatestBox<shm::Command> overflow_;
   // Consumer side.
+  alignas(kCacheLine) std::array<shm::Command, Capacity + 1> scratch_{};
   bool have_last_ = false;
   std::uint64_t last_sequence_ = 0;
   std::atomic<std::uint64_t> dropped_{0};
@@ -243,11 +249,11 @@ class RecordRing {
     c.store(c.load(std::memory_order_relaxed) + 1, std::memory_order_release);
   }
   boost::lockfree::spsc_queue<unsigned char, boost::lockfree::capacity<Bytes>> bytes_;
-  // Consumer side: a header read whose payload has not all arrived.
-  bool have_header_ = false;
-  std::uint32_t size_ = 0;
-  std::atomic<std::uint64_t> pushed_{0};
+  alignas(kCacheLine) std::atomic<std::uint64_t> pushed_{0};  // producer
   std::atomic<std::uint64_t> dropped_{0};
+  // Consumer side: a header read whose payload has not all arrived, and its counters.
+  alignas(kCacheLine) bool have_header_ = false;
+  std::uint32_t size_ = 0;
   std::atomic<std::uint64_t> popped_{0};
   std::atomic<std::uint64_t> oversized_{0};
 };

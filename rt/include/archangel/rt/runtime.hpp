@@ -39,6 +39,9 @@ struct RuntimeConfig {
   int sender_cpu = -1;
   bool fifo_allowed = true;                       // RealtimeReport::fifo_allowed
   bool telemetry = true;                          // push a cycle report every cycle
+  // bench-loop only: while it points at true, control cycles do nothing but sleep (the baseline,
+  // counted in LoopStats::idle_wakeup); robots get no new commands meanwhile.
+  const std::atomic<bool>* idle = nullptr;
   // Called on every RT thread (control, senders) after its policy is applied and before its loop,
   // and after the loop. Start-up hooks: tests arm an allocation counter here.
   std::function<void()> on_rt_thread_start;
@@ -78,7 +81,7 @@ class Runtime {
   [[nodiscard]] std::string summary() const;
 
  private:
-  void control_step(std::int64_t release, std::int64_t wake) noexcept;
+  bool control_step(std::int64_t release, std::int64_t wake) noexcept;
 
   Controller& controller_;
   VisionSource& vision_;

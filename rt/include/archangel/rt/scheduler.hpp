@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstdint>
+#include <type_traits>
 
 #include "archangel/rt/clock.hpp"
 #include "archangel/rt/histogram.hpp"
@@ -34,13 +35,18 @@ struct LoopStats {
   std::atomic<std::uint64_t> resyncs{0};
   LatencyHistogram wakeup;   // wake time - release time
   LatencyHistogram runtime;  // end of the step - wake time
+  // Cycles whose step said it had nothing to do (a bool step returning false): their wake-up is
+  // kept apart, as the baseline of what the same thread's sleep alone costs (bench-loop).
+  std::atomic<std::uint64_t> idle_cycles{0};
+  LatencyHistogram idle_wakeup;
 
   void add(std::atomic<std::uint64_t>& c, std::uint64_t n = 1) noexcept {
     c.store(c.load(std::memory_order_relaxed) + n, std::memory_order_relaxed);
   }
 };
 
-// Step: `void step(std::int64_t release_ns, std::int64_t wake_ns) noexcept`.
+// Step: `void step(std::int64_t release_ns, std::int64_t wake_ns) noexcept`, or the same returning
+// bool, false meaning "this cycle did nothing" (counted apart, see LoopStats::idle_wakeup).
 class PeriodicLoop {
  public:
   explicit PeriodicLoop(const PeriodicConfig& cfg) noexcept : cfg_(cfg) {
@@ -55,10 +61,20 @@ class PeriodicLoop {
     while (!stop.load(std::memory_order_acquire)) {
       sleep_until(release);
       const std::int64_t wake = monotonic_ns();
-      step(release, wake);
+      bool worked = true;
+      if constexpr (std::is_same_v<decltype(step(release, wake)), bool>) {
+        worked = step(release, wake);
+      } else {
+        step(release, wake);
+      }
       const std::int64_t end = monotonic_ns();
-      stats_.wakeup.record(wake - release);
-      stats_.runtime.record(end - wake);
+      if (worked) {
+        stats_.wakeup.record(wake - release);
+        stats_.runtime.record(end - wake);
+      } else {
+        stats_.idle_wakeup.record(wake - release);
+        stats_.add(stats_.idle_cycles);
+      }
       stats_.add(stats_.cycles);
       if (end - release > cfg_.deadline_ns) stats_.add(stats_.deadline_misses);
       release = next_release(release, end);
