@@ -49,7 +49,7 @@ archangel_test(drivers_tests unit drivers/perception_test.cpp drivers/simulator_
 target_link_libraries(drivers_tests PRIVATE archangel::drivers)
 
 archangel_test(rt_tests unit rt/controller_test.cpp rt/histogram_test.cpp rt/scheduler_test.cpp rt/queue_test.cpp
-  rt/sender_test.cpp)
+  rt/sender_test.cpp rt/process_test.cpp)
 target_link_libraries(rt_tests PRIVATE archangel::rt archangel::drivers)
 archangel_test(rt_runtime_tests threads rt/runtime_test.cpp rt/shutdown_test.cpp)
 target_link_libraries(rt_runtime_tests PRIVATE archangel::rt archangel::drivers)

@@ -30,7 +30,7 @@ void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, fl
   if (tr.count > 0) {
     const std::uint32_t last = (tr.head + kHistory - 1) % kHistory;
     const double dt = static_cast<double>(t - tr.t[last]) * 1e-9;
-    const double jump = std::hypot(o.x - tr.x[last], o.y - tr.y[last]);
+    const double jump = static_cast<double>(std::hypot(o.x - tr.x[last], o.y - tr.y[last]));
     // A jump faster than anything can move is a new object (a ball put back by hand): start over.
     if (dt > 0 && jump > static_cast<double>(max_speed) * dt + 50.0) tr.count = 0;
     if (o.has_theta != 0 && dt > 0 && dt < 1.0) {

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
@@ -19,6 +20,26 @@ namespace archangel::rt {
 namespace {
 
 std::string limit_text(rlim_t v) { return v == RLIM_INFINITY ? std::string("unlimited") : std::to_string(v); }
+
+// Whether the effective capabilities include `cap` (capabilities(7); read from /proc so that no
+// libcap is needed).
+bool has_capability(int cap) {
+  std::FILE* f = std::fopen("/proc/self/status", "re");
+  if (f == nullptr) return false;
+  char line[256];
+  unsigned long long eff = 0;
+  bool found = false;
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    if (std::sscanf(line, "CapEff: %llx", &eff) == 1) {
+      found = true;
+      break;
+    }
+  }
+  std::fclose(f);
+  return found && ((eff >> cap) & 1ULL) != 0;
+}
+
+constexpr int kCapIpcLock = 14;
 
 // Whether this thread may switch to SCHED_FIFO: try it at priority 1, then put things back.
 bool try_fifo(std::string& why) {
@@ -45,16 +66,20 @@ RealtimeReport prepare_process(const ProcessConfig& cfg) {
   mallopt(M_TRIM_THRESHOLD, -1);
   mallopt(M_MMAP_MAX, 0);
   if (cfg.lock_memory) {
-    if (retry_eintr([] { return mlockall(MCL_CURRENT | MCL_FUTURE); }) == 0) {
+    rlimit lim{};
+    getrlimit(RLIMIT_MEMLOCK, &lim);
+    const std::string advice = "page faults can delay the control thread. Run as root, grant CAP_IPC_LOCK, or raise "
+                               "the limit (ulimit -l unlimited, LimitMEMLOCK=infinity in the systemd unit)";
+    if (lim.rlim_cur != RLIM_INFINITY && !has_capability(kCapIpcLock)) {
+      // MCL_FUTURE under a finite limit would make every allocation past it fail later, at run
+      // time; better not to lock at all and say so.
+      r.warnings.push_back("memory not locked (RLIMIT_MEMLOCK is " + limit_text(lim.rlim_cur) +
+                           " bytes and the process lacks CAP_IPC_LOCK): " + advice);
+    } else if (retry_eintr([] { return mlockall(MCL_CURRENT | MCL_FUTURE); }) == 0) {
       r.memory_locked = true;
     } else {
-      const int err = errno;
-      rlimit lim{};
-      getrlimit(RLIMIT_MEMLOCK, &lim);
-      r.warnings.push_back(errno_message("memory not locked (mlockall", err) + "; RLIMIT_MEMLOCK is " +
-                           limit_text(lim.rlim_cur) +
-                           " bytes): page faults can delay the control thread. Run as root, or raise the limit "
-                           "(ulimit -l unlimited, LimitMEMLOCK=infinity in the systemd unit)");
+      r.warnings.push_back(errno_message("memory not locked (mlockall", errno) + "; RLIMIT_MEMLOCK is " +
+                           limit_text(lim.rlim_cur) + " bytes): " + advice);
     }
   }
   if (cfg.prefault_heap_bytes > 0) {

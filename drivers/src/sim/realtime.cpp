@@ -89,7 +89,7 @@ struct Tally {
 class World final : public rt::VisionSource {
  public:
   World(const config::SystemConfig& cfg, Score& score, std::size_t robots)
-      : cfg_(cfg), sim_(cfg), filter_(cfg.perception), scorer_(cfg, sim_, score), score_(score) {
+      : sim_(cfg), filter_(cfg.perception), scorer_(cfg, sim_, score), score_(score) {
     for (std::size_t i = 0; i < robots; ++i) transports_.push_back(std::make_unique<SimTransport>());
     tick_ns_ = 1'000'000'000LL / static_cast<std::int64_t>(std::max<std::uint32_t>(cfg.simulation.physics_hz, 1));
   }
@@ -145,7 +145,6 @@ class World final : public rt::VisionSource {
     }
   }
 
-  const config::SystemConfig& cfg_;
   Simulator sim_;
   PerceptualFilter filter_;
   detail::Scorer scorer_;

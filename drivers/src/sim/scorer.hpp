@@ -34,7 +34,7 @@ inline const char* kind_name(config::ChallengeKind k) {
 
 class Scorer {
  public:
-  Scorer(const config::SystemConfig& cfg, Simulator& sim, Score& score) : cfg_(cfg), ch_(*cfg.challenge), sim_(sim), s_(score) {
+  Scorer(const config::SystemConfig& cfg, Simulator& sim, Score& score) : ch_(*cfg.challenge), sim_(sim), s_(score) {
     for (const auto& o : sim.obstacles()) {
       if (!o.solid) {
         treasures_.push_back({o.id, 0, false});
@@ -199,7 +199,6 @@ class Scorer {
     std::int64_t dwell_ns;
     bool marked;
   };
-  const config::SystemConfig& cfg_;
   const config::ChallengeConfig& ch_;
   Simulator& sim_;
   Score& s_;

@@ -73,8 +73,8 @@ Vec Simulator::free_point(const config::Rect& r, float clearance) noexcept {
   Vec best{r.x + r.width / 2, r.y + r.height / 2};
   float best_gap = -1;
   for (int attempt = 0; attempt < 2000; ++attempt) {
-    const Vec p{static_cast<float>(random_.uniform(r.x, r.x + r.width)),
-                static_cast<float>(random_.uniform(r.y, r.y + r.height))};
+    const Vec p{static_cast<float>(random_.uniform(static_cast<double>(r.x), static_cast<double>(r.x + r.width))),
+                static_cast<float>(random_.uniform(static_cast<double>(r.y), static_cast<double>(r.y + r.height)))};
     float gap = 1e9F;
     for (const auto& rb : robots_) gap = std::min(gap, norm(p - rb.body.p));
     for (const auto& o : obstacles_) gap = std::min(gap, norm(p - o.p));
