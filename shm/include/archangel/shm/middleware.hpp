@@ -1,0 +1,141 @@
+#pragma once
+// Shared memory between processes: iceoryx 2.0 (Debian) underneath, byte-level publishers and
+// subscribers here, typed ones on top (DESIGN.md data flow: the vision process publishes
+// WorldFrames, the control daemon publishes CycleReports). iceoryx stays an implementation detail
+// of this library (linked privately).
+//
+// One Middleware per process, made before any publisher or subscriber:
+//   RouDi::external   - connect to the running RouDi daemon (`iox-roudi`, deployment). When none
+//                       answers, the constructor throws and says how to start it (iceoryx itself
+//                       would wait a minute and abort).
+//   RouDi::in_process - start a RouDi inside this process (single-process runs, tests: the
+//                       embedded default). Refused while another RouDi runs on this machine.
+//
+// Threading: publish() and take_latest() are lock-free and allocate nothing (iceoryx's chunk
+// pools are in shared memory): a publisher or subscriber is used by one thread at a time; the
+// control thread may own a subscriber.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <type_traits>
+
+namespace archangel::shm {
+
+enum class RouDi : std::uint8_t { external, in_process };
+
+struct MiddlewareConfig {
+  RouDi roudi = RouDi::in_process;
+  std::string app_name = "archangel";  // unique per process on one RouDi
+  // In-process RouDi: chunk pools (payload bytes x count). Frames (~2 KiB) and cycle reports
+  // (up to ~32 KiB) fit; an external RouDi's pools come from its own configuration.
+  std::uint32_t small_chunk_bytes = 4096;
+  std::uint32_t small_chunks = 256;
+  std::uint32_t large_chunk_bytes = 65536;
+  std::uint32_t large_chunks = 64;
+};
+
+class Middleware {
+ public:
+  // Start-up. Throws std::runtime_error saying what is wrong and what to do.
+  explicit Middleware(const MiddlewareConfig& cfg);
+  Middleware(const Middleware&) = delete;
+  Middleware& operator=(const Middleware&) = delete;
+  ~Middleware();
+
+  [[nodiscard]] RouDi roudi() const noexcept { return roudi_; }
+  // Whether a RouDi answers on this machine (its socket accepts a connection).
+  [[nodiscard]] static bool roudi_running() noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  RouDi roudi_;
+};
+
+// A topic: iceoryx's service / instance / event strings (at most 100 characters each).
+struct Topic {
+  const char* service;
+  const char* instance;
+  const char* event;
+};
+inline constexpr Topic kWorldFrameTopic{"archangel", "vision", "world_frame"};
+inline constexpr Topic kCycleReportTopic{"archangel", "control", "cycle_report"};
+
+class BytePublisher {
+ public:
+  // Start-up (needs the Middleware). `history`: samples a late subscriber gets on connecting.
+  BytePublisher(const Topic& topic, std::uint32_t max_bytes, std::uint32_t history = 1);
+  BytePublisher(const BytePublisher&) = delete;
+  BytePublisher& operator=(const BytePublisher&) = delete;
+  ~BytePublisher();
+  // Its one thread. Copies `size` bytes into a shared-memory chunk and publishes it; false when no
+  // chunk could be loaned (counted) or size > max_bytes.
+  [[nodiscard]] bool publish(const void* data, std::uint32_t size) noexcept;
+  [[nodiscard]] bool has_subscribers() const noexcept;
+  [[nodiscard]] std::uint64_t published() const noexcept { return published_; }
+  [[nodiscard]] std::uint64_t failed() const noexcept { return failed_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::uint32_t max_bytes_;
+  std::uint64_t published_ = 0;
+  std::uint64_t failed_ = 0;
+};
+
+class ByteSubscriber {
+ public:
+  // Start-up. Keeps only the newest sample (queue of one; older ones are discarded).
+  ByteSubscriber(const Topic& topic, std::uint32_t max_bytes);
+  ByteSubscriber(const ByteSubscriber&) = delete;
+  ByteSubscriber& operator=(const ByteSubscriber&) = delete;
+  ~ByteSubscriber();
+  // Its one thread. Copies the newest sample that arrived since the last call into `out` (at most
+  // `capacity` bytes) and returns its size; 0 when nothing new came. Never blocks or allocates.
+  [[nodiscard]] std::uint32_t take_latest(void* out, std::uint32_t capacity) noexcept;
+  // Connected to at least one publisher.
+  [[nodiscard]] bool subscribed() const noexcept;
+  [[nodiscard]] std::uint64_t received() const noexcept { return received_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::uint64_t received_ = 0;
+};
+
+// Typed views for trivially copyable messages (WorldFrame, CycleReport). A message may be sent
+// shorter than sizeof(T) (a cycle report's unused robot slots); the receiver's copy is then
+// complete up to what was sent.
+template <typename T>
+class Publisher {
+  static_assert(std::is_trivially_copyable_v<T>);
+
+ public:
+  explicit Publisher(const Topic& topic, std::uint32_t history = 1)
+      : bytes_(topic, static_cast<std::uint32_t>(sizeof(T)), history) {}
+  [[nodiscard]] bool publish(const T& m, std::uint32_t size = sizeof(T)) noexcept { return bytes_.publish(&m, size); }
+  [[nodiscard]] const BytePublisher& bytes() const noexcept { return bytes_; }
+
+ private:
+  BytePublisher bytes_;
+};
+
+template <typename T>
+class Subscriber {
+  static_assert(std::is_trivially_copyable_v<T>);
+
+ public:
+  explicit Subscriber(const Topic& topic) : bytes_(topic, static_cast<std::uint32_t>(sizeof(T))) {}
+  // The newest message since the last call: true and `out` filled, or false (nothing new).
+  [[nodiscard]] bool take_latest(T& out) noexcept {
+    return bytes_.take_latest(&out, static_cast<std::uint32_t>(sizeof(T))) != 0;
+  }
+  [[nodiscard]] const ByteSubscriber& bytes() const noexcept { return bytes_; }
+  [[nodiscard]] ByteSubscriber& bytes() noexcept { return bytes_; }
+
+ private:
+  ByteSubscriber bytes_;
+};
+
+}  // namespace archangel::shm

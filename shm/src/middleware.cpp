@@ -1,0 +1,207 @@
+#include "archangel/shm/middleware.hpp"
+
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstring>
+#include <mutex>
+#include <stdexcept>
+
+#include <iceoryx_hoofs/log/logmanager.hpp>
+#include <iceoryx_hoofs/posix_wrapper/posix_access_rights.hpp>
+#include <iceoryx_posh/iceoryx_posh_config.hpp>
+#include <iceoryx_posh/internal/roudi/roudi.hpp>
+#include <iceoryx_posh/mepoo/chunk_header.hpp>
+#include <iceoryx_posh/popo/untyped_publisher.hpp>
+#include <iceoryx_posh/popo/untyped_subscriber.hpp>
+#include <iceoryx_posh/roudi/iceoryx_roudi_components.hpp>
+#include <iceoryx_posh/runtime/posh_runtime.hpp>
+#include <iceoryx_posh/runtime/posh_runtime_single_process.hpp>
+
+namespace archangel::shm {
+
+namespace {
+
+// iceoryx 2.0: RouDi listens on the UNIX datagram socket /tmp/roudi (IOX_UDS_SOCKET_PATH_PREFIX +
+// IPC_CHANNEL_ROUDI_NAME).
+constexpr const char* kRouDiSocket = "/tmp/roudi";
+
+std::mutex made_mutex;
+bool made = false;  // one Middleware per process (iceoryx's runtime is a process singleton)
+
+// RouDi prints its start-up lines to stdout; a tool's stdout is its result (JSON, a score), so
+// they go to stderr for the while.
+class StdoutToStderr {
+ public:
+  StdoutToStderr() : saved_(::dup(STDOUT_FILENO)) {
+    std::fflush(stdout);
+    if (saved_ >= 0) ::dup2(STDERR_FILENO, STDOUT_FILENO);
+  }
+  StdoutToStderr(const StdoutToStderr&) = delete;
+  StdoutToStderr& operator=(const StdoutToStderr&) = delete;
+  ~StdoutToStderr() {
+    std::fflush(stdout);
+    if (saved_ >= 0) {
+      ::dup2(saved_, STDOUT_FILENO);
+      ::close(saved_);
+    }
+  }
+
+ private:
+  int saved_;
+};
+
+iox::capro::IdString_t id(const char* s) { return iox::capro::IdString_t(iox::cxx::TruncateToCapacity, s); }
+
+}  // namespace
+
+bool Middleware::roudi_running() noexcept {
+  const int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return false;
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::strncpy(addr.sun_path, kRouDiSocket, sizeof addr.sun_path - 1);
+  const bool ok = ::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) == 0;
+  ::close(fd);
+  return ok;
+}
+
+struct Middleware::Impl {
+  std::unique_ptr<iox::roudi::IceOryxRouDiComponents> components;
+  std::unique_ptr<iox::roudi::RouDi> roudi;
+  std::unique_ptr<iox::runtime::PoshRuntimeSingleProcess> single;
+};
+
+Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Impl>()), roudi_(cfg.roudi) {
+  {
+    std::lock_guard<std::mutex> lock(made_mutex);
+    if (made) throw std::logic_error("shm: a second Middleware in one process");
+    made = true;
+  }
+  try {
+    iox::log::LogManager::GetLogManager().SetDefaultLogLevel(iox::log::LogLevel::kError);
+    const iox::RuntimeName_t name(iox::cxx::TruncateToCapacity, cfg.app_name.c_str());
+    if (cfg.roudi == RouDi::external) {
+      if (!roudi_running()) {
+        throw std::runtime_error(
+            "no iceoryx RouDi is running (nothing answers on /tmp/roudi): start it with `iox-roudi` (Debian package "
+            "iceoryx), or as the service `systemctl start iox-roudi` (docs/deployment.md), or run with the in-process "
+            "RouDi instead");
+      }
+      iox::runtime::PoshRuntime::initRuntime(name);
+    } else {
+      if (roudi_running()) {
+        throw std::runtime_error(
+            "an iceoryx RouDi is already running on this machine (/tmp/roudi answers): connect to it (external RouDi) "
+            "or stop it before starting one in this process");
+      }
+      iox::RouDiConfig_t config;
+      iox::mepoo::MePooConfig pools;
+      pools.addMemPool({cfg.small_chunk_bytes, cfg.small_chunks});
+      pools.addMemPool({cfg.large_chunk_bytes, cfg.large_chunks});
+      const auto group = iox::posix::PosixGroup::getGroupOfCurrentProcess();
+      config.m_sharedMemorySegments.push_back({group.getName(), group.getName(), pools});
+      StdoutToStderr quiet;
+      impl_->components = std::make_unique<iox::roudi::IceOryxRouDiComponents>(config);
+      // Monitoring is for processes that may die; here every client is this process.
+      impl_->roudi = std::make_unique<iox::roudi::RouDi>(
+          impl_->components->rouDiMemoryManager, impl_->components->portManager,
+          iox::roudi::RouDi::RoudiStartupParameters{iox::roudi::MonitoringMode::OFF, false});
+      impl_->single = std::make_unique<iox::runtime::PoshRuntimeSingleProcess>(name);
+    }
+  } catch (...) {
+    std::lock_guard<std::mutex> lock(made_mutex);
+    made = false;
+    throw;
+  }
+}
+
+Middleware::~Middleware() {
+  impl_->single.reset();
+  impl_->roudi.reset();
+  impl_->components.reset();
+  std::lock_guard<std::mutex> lock(made_mutex);
+  made = false;
+}
+
+struct BytePublisher::Impl {
+  iox::popo::UntypedPublisher publisher;
+  Impl(const Topic& t, const iox::popo::PublisherOptions& o)
+      : publisher({id(t.service), id(t.instance), id(t.event)}, o) {}
+};
+
+BytePublisher::BytePublisher(const Topic& topic, std::uint32_t max_bytes, std::uint32_t history)
+    : max_bytes_(max_bytes) {
+  iox::popo::PublisherOptions o;
+  o.historyCapacity = history;
+  impl_ = std::make_unique<Impl>(topic, o);
+}
+
+BytePublisher::~BytePublisher() = default;
+
+bool BytePublisher::publish(const void* data, std::uint32_t size) noexcept {
+  if (size > max_bytes_) {
+    ++failed_;
+    return false;
+  }
+  bool ok = false;
+  impl_->publisher.loan(size, alignof(std::max_align_t))
+      .and_then([&](void* chunk) {
+        std::memcpy(chunk, data, size);
+        impl_->publisher.publish(chunk);
+        ok = true;
+      })
+      .or_else([&](auto&) { ok = false; });
+  if (ok) {
+    ++published_;
+  } else {
+    ++failed_;
+  }
+  return ok;
+}
+
+bool BytePublisher::has_subscribers() const noexcept { return impl_->publisher.hasSubscribers(); }
+
+struct ByteSubscriber::Impl {
+  iox::popo::UntypedSubscriber subscriber;
+  Impl(const Topic& t, const iox::popo::SubscriberOptions& o)
+      : subscriber({id(t.service), id(t.instance), id(t.event)}, o) {}
+};
+
+ByteSubscriber::ByteSubscriber(const Topic& topic, std::uint32_t) {
+  iox::popo::SubscriberOptions o;
+  o.queueCapacity = 1;  // only the newest matters; older samples are discarded as new ones come
+  o.historyRequest = 1;
+  o.queueFullPolicy = iox::popo::QueueFullPolicy::DISCARD_OLDEST_DATA;
+  impl_ = std::make_unique<Impl>(topic, o);
+}
+
+ByteSubscriber::~ByteSubscriber() = default;
+
+std::uint32_t ByteSubscriber::take_latest(void* out, std::uint32_t capacity) noexcept {
+  std::uint32_t got = 0;
+  // Drain: with a queue of one this is at most one sample, but a history delivery may add one.
+  while (true) {
+    bool taken = false;
+    impl_->subscriber.take()
+        .and_then([&](const void* payload) {
+          const auto size = iox::mepoo::ChunkHeader::fromUserPayload(payload)->userPayloadSize();
+          got = std::min(size, capacity);
+          std::memcpy(out, payload, got);
+          impl_->subscriber.release(payload);
+          taken = true;
+        })
+        .or_else([](auto&) {});
+    if (!taken) break;
+    ++received_;
+  }
+  return got;
+}
+
+bool ByteSubscriber::subscribed() const noexcept {
+  return impl_->subscriber.getSubscriptionState() == iox::SubscribeState::SUBSCRIBED;
+}
+
+}  // namespace archangel::shm

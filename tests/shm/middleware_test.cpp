@@ -1,0 +1,185 @@
+// The shared-memory transport over a real iceoryx RouDi: in this process (the embedded default)
+// and across processes (a forked child runs the RouDi, this process connects as a client), the
+// newest-only subscription, a publisher that goes away and comes back, RouDi missing or doubled.
+// These tests share /dev/shm and /tmp/roudi: CTest runs them one at a time (RESOURCE_LOCK).
+#include <gtest/gtest.h>
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+
+#include <archangel/shm/messages.hpp>
+#include <archangel/shm/middleware.hpp>
+
+#include "alloc_counter.hpp"
+
+namespace archangel::shm {
+namespace {
+
+WorldFrame frame(std::uint64_t n) {
+  WorldFrame f;
+  f.frame_number = n;
+  f.capture_time_ns = static_cast<std::int64_t>(n) * 1000;
+  f.ball.found = 1;
+  f.ball.x = static_cast<float>(n);
+  return f;
+}
+
+TEST(Middleware, InProcessRouDiCarriesTheNewestFrameOnly) {
+  Middleware mw({RouDi::in_process, "archangel-test"});
+  Publisher<WorldFrame> pub(kWorldFrameTopic);
+  Subscriber<WorldFrame> sub(kWorldFrameTopic);
+  WorldFrame got;
+  EXPECT_FALSE(sub.take_latest(got));  // nothing yet
+  for (std::uint64_t n = 1; n <= 5; ++n) ASSERT_TRUE(pub.publish(frame(n)));
+  ASSERT_TRUE(sub.take_latest(got));
+  EXPECT_EQ(got.frame_number, 5u);  // the older ones were discarded, not queued
+  EXPECT_FLOAT_EQ(got.ball.x, 5.0F);
+  EXPECT_FALSE(sub.take_latest(got));  // nothing new since
+  EXPECT_EQ(got.frame_number, 5u);     // and `got` is left as it was
+  EXPECT_TRUE(sub.bytes().subscribed());
+  EXPECT_TRUE(pub.bytes().has_subscribers());
+  EXPECT_EQ(pub.bytes().published(), 5u);
+}
+
+TEST(Middleware, APublisherThatGoesAwayLeavesSilenceAndOneThatComesBackIsPickedUp) {
+  Middleware mw({RouDi::in_process, "archangel-test"});
+  Subscriber<WorldFrame> sub(kWorldFrameTopic);
+  WorldFrame got;
+  {
+    Publisher<WorldFrame> pub(kWorldFrameTopic);
+    ASSERT_TRUE(pub.publish(frame(1)));
+    ASSERT_TRUE(sub.take_latest(got));
+    EXPECT_EQ(got.frame_number, 1u);
+  }
+  // Gone: nothing new arrives (the controller sees the frame age and stops the robots).
+  for (int i = 0; i < 10; ++i) EXPECT_FALSE(sub.take_latest(got));
+  Publisher<WorldFrame> again(kWorldFrameTopic);
+  // The subscriber reconnects through RouDi's discovery loop (about every 100 ms).
+  bool back = false;
+  for (int i = 0; i < 100 && !back; ++i) {
+    (void)again.publish(frame(100 + static_cast<std::uint64_t>(i)));
+    usleep(20'000);
+    back = sub.take_latest(got);
+  }
+  ASSERT_TRUE(back) << "the restarted publisher was not picked up";
+  EXPECT_GE(got.frame_number, 100u);
+}
+
+TEST(Middleware, AShortMessageArrivesAsShortAsItWasSent) {
+  struct Big {
+    std::uint32_t used;
+    char payload[8192];
+  };
+  Middleware mw({RouDi::in_process, "archangel-test"});
+  Publisher<Big> pub(kCycleReportTopic);
+  Subscriber<Big> sub(kCycleReportTopic);
+  Big b{};
+  b.used = 7;
+  std::memcpy(b.payload, "header", 7);
+  ASSERT_TRUE(pub.publish(b, 4 + 7));
+  Big got{};
+  EXPECT_EQ(sub.bytes().take_latest(&got, sizeof got), 11u);
+  EXPECT_STREQ(got.payload, "header");
+}
+
+TEST(Middleware, TakingAndPublishingAllocateNothing) {
+  Middleware mw({RouDi::in_process, "archangel-test"});
+  Publisher<WorldFrame> pub(kWorldFrameTopic);
+  Subscriber<WorldFrame> sub(kWorldFrameTopic);
+  WorldFrame f = frame(1);
+  WorldFrame got;
+  ASSERT_TRUE(pub.publish(f));
+  ASSERT_TRUE(sub.take_latest(got));
+  test::AllocationCounter::reset();
+  std::uint64_t taken = 0;
+  {
+    test::CountAllocations armed;
+    for (std::uint64_t n = 2; n < 5002; ++n) {
+      f.frame_number = n;
+      (void)pub.publish(f);
+      taken += sub.take_latest(got) ? 1 : 0;
+      (void)sub.take_latest(got);  // and a take with nothing new
+    }
+  }
+  EXPECT_EQ(test::AllocationCounter::count(), 0u);
+  EXPECT_EQ(taken, 5000u);
+  EXPECT_EQ(got.frame_number, 5001u);
+}
+
+TEST(Middleware, WithoutARunningRouDiTheClientSaysHowToStartOne) {
+  ASSERT_FALSE(Middleware::roudi_running()) << "a RouDi runs on this machine: this test needs none";
+  try {
+    Middleware mw({RouDi::external, "archangel-test"});
+    FAIL() << "connected to no RouDi";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("no iceoryx RouDi is running"), std::string::npos) << what;
+    EXPECT_NE(what.find("iox-roudi"), std::string::npos) << what;
+  }
+}
+
+// A child process runs the in-process RouDi and a subscriber; this process connects to that RouDi
+// as an ordinary client (the deployment case: one RouDi, several processes) and publishes.
+TEST(Middleware, ProcessesShareFramesThroughOneRouDiAndASecondRouDiIsRefused) {
+  int ready[2];
+  int result[2];
+  ASSERT_EQ(pipe(ready), 0);
+  ASSERT_EQ(pipe(result), 0);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    close(ready[0]);
+    close(result[0]);
+    try {
+      Middleware mw({RouDi::in_process, "archangel-test-child"});
+      Subscriber<WorldFrame> sub(kWorldFrameTopic);
+      const char ok = 'r';
+      if (write(ready[1], &ok, 1) != 1) _exit(3);
+      WorldFrame got;
+      for (int i = 0; i < 500; ++i) {  // up to 5 s
+        if (sub.take_latest(got) && got.frame_number == 42) {
+          const char yes = 'y';
+          if (write(result[1], &yes, 1) != 1) _exit(4);
+          break;
+        }
+        usleep(10'000);
+      }
+      usleep(200'000);  // let the client unregister before the RouDi goes
+    } catch (...) {
+      _exit(2);
+    }
+    _exit(0);
+  }
+  close(ready[1]);
+  close(result[1]);
+  char c = 0;
+  ASSERT_EQ(read(ready[0], &c, 1), 1);
+  ASSERT_TRUE(Middleware::roudi_running());
+  try {
+    Middleware second({RouDi::in_process, "archangel-test"});
+    ADD_FAILURE() << "a second RouDi was started";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("already running"), std::string::npos) << e.what();
+  }
+  bool delivered = false;
+  {
+    Middleware client({RouDi::external, "archangel-test-parent"});
+    Publisher<WorldFrame> pub(kWorldFrameTopic);
+    for (int i = 0; i < 300 && !delivered; ++i) {
+      (void)pub.publish(frame(42));
+      pollfd p{result[0], POLLIN, 0};
+      if (poll(&p, 1, 10) == 1 && read(result[0], &c, 1) == 1 && c == 'y') delivered = true;
+    }
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  EXPECT_TRUE(delivered) << "the frame did not cross from this process to the child";
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+}
+
+}  // namespace
+}  // namespace archangel::shm
