@@ -2,8 +2,23 @@
 # simulator and its challenges (and, with the drivers issue, vision decoders, wire encoders and
 # transports).
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Protobuf REQUIRED)
+
+# The wire protocols' messages (SSL-Vision, grSim), generated from the project's own .proto files.
+add_library(archangel_protocols STATIC
+  proto/ssl_vision_detection.proto proto/ssl_vision_geometry.proto proto/ssl_vision_wrapper.proto
+  proto/grsim_packet.proto)
+protobuf_generate(TARGET archangel_protocols LANGUAGE cpp APPEND_PATH IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/proto
+                  PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/proto)
+target_include_directories(archangel_protocols PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/proto)
+target_link_libraries(archangel_protocols PUBLIC protobuf::libprotobuf)
+set_target_properties(archangel_protocols PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 add_library(archangel_drivers
   src/perception.cpp
+  src/ssl_vision.cpp
+  src/udp.cpp
+  src/vision_receiver.cpp
   src/command_generators.cpp
   src/sim/simulator.cpp
   src/sim/challenge.cpp
@@ -12,4 +27,4 @@ add_library(archangel::drivers ALIAS archangel_drivers)
 target_include_directories(archangel_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(archangel_drivers
   PUBLIC archangel::rt archangel::behaviours archangel::config archangel::messages
-  PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json archangel_warnings)
+  PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json archangel_protocols archangel_warnings)

@@ -45,7 +45,7 @@ set_tests_properties(library_validates_against_dtd_and_xsd PROPERTIES LABELS int
 archangel_test(challenge_tests integration drivers/challenge_test.cpp)
 target_link_libraries(challenge_tests PRIVATE archangel::drivers)
 
-archangel_test(drivers_tests unit drivers/perception_test.cpp drivers/simulator_test.cpp)
+archangel_test(drivers_tests unit drivers/perception_test.cpp drivers/simulator_test.cpp drivers/ssl_vision_test.cpp)
 target_link_libraries(drivers_tests PRIVATE archangel::drivers)
 
 archangel_test(rt_tests unit rt/controller_test.cpp rt/histogram_test.cpp rt/scheduler_test.cpp rt/queue_test.cpp

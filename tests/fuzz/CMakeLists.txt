@@ -12,6 +12,10 @@ endfunction()
 archangel_fuzzer(fuzz_behaviour_xml archangel::behaviours)
 archangel_fuzzer(fuzz_table_file archangel::behaviours)
 archangel_fuzzer(fuzz_config_xml archangel::config)
+archangel_fuzzer(fuzz_ssl_packet archangel::drivers)
+
+add_executable(make_ssl_seeds make_ssl_seeds.cpp)
+target_link_libraries(make_ssl_seeds PRIVATE archangel::drivers)
 
 add_executable(make_table_seeds make_table_seeds.cpp)
 target_link_libraries(make_table_seeds PRIVATE archangel::behaviours)
@@ -19,11 +23,12 @@ target_link_libraries(make_table_seeds PRIVATE archangel::behaviours)
 set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 add_test(NAME fuzz_prepare_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory ${corpus}/behaviour_xml ${corpus}/table_file ${corpus}/table_seeds
-          ${corpus}/config_xml)
+          ${corpus}/config_xml ${corpus}/ssl_packet ${corpus}/ssl_seeds)
 add_test(NAME fuzz_table_seeds
   COMMAND make_table_seeds ${PROJECT_SOURCE_DIR}/behaviours/library ${corpus}/table_seeds)
+add_test(NAME fuzz_ssl_seeds COMMAND make_ssl_seeds ${corpus}/ssl_seeds)
 set_tests_properties(fuzz_prepare_corpus PROPERTIES FIXTURES_SETUP fuzz_corpus)
-set_tests_properties(fuzz_table_seeds PROPERTIES FIXTURES_SETUP fuzz_corpus DEPENDS fuzz_prepare_corpus)
+set_tests_properties(fuzz_table_seeds fuzz_ssl_seeds PROPERTIES FIXTURES_SETUP fuzz_corpus DEPENDS fuzz_prepare_corpus)
 
 # Seed directories are read-only inputs; libFuzzer adds what it finds to the first directory.
 set(common -max_total_time=${ARCHANGEL_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1)
@@ -38,5 +43,7 @@ add_test(NAME fuzz_table_file
 add_test(NAME fuzz_config_xml
   COMMAND fuzz_config_xml ${common} -max_len=65536 -dict=${CMAKE_CURRENT_SOURCE_DIR}/config.dict
           ${corpus}/config_xml ${PROJECT_SOURCE_DIR}/config ${PROJECT_SOURCE_DIR}/config/challenges)
-set_tests_properties(fuzz_behaviour_xml fuzz_table_file fuzz_config_xml PROPERTIES
+add_test(NAME fuzz_ssl_packet
+  COMMAND fuzz_ssl_packet ${common} -max_len=4096 ${corpus}/ssl_packet ${corpus}/ssl_seeds)
+set_tests_properties(fuzz_behaviour_xml fuzz_table_file fuzz_config_xml fuzz_ssl_packet PROPERTIES
   FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT 300)

@@ -1,0 +1,60 @@
+#pragma once
+// UDP sockets for the vision receiver (unicast or multicast) and for senders (grSim commands,
+// scripted scenes in tests). Start-up errors throw std::runtime_error naming the address and the
+// system's reason; receiving and sending return a status and never throw.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace archangel::drivers {
+
+struct UdpEndpoint {
+  std::string address = "127.0.0.1";  // IPv4; a multicast group (224.0.0.0/4) for receivers
+  std::uint16_t port = 0;
+  std::string interface = "0.0.0.0";   // multicast: the interface to join on (its IPv4 address)
+};
+
+[[nodiscard]] bool is_multicast(const std::string& ipv4);
+
+class UdpReceiver {
+ public:
+  // Binds to the endpoint's port (joining its multicast group when it is one). Throws.
+  explicit UdpReceiver(const UdpEndpoint& at);
+  UdpReceiver(const UdpReceiver&) = delete;
+  UdpReceiver& operator=(const UdpReceiver&) = delete;
+  ~UdpReceiver();
+
+  struct Datagram {
+    std::size_t size = 0;    // bytes stored in the buffer
+    bool truncated = false;  // the datagram was larger than the buffer (the rest is lost)
+    bool ready = false;      // false: timeout (or interrupted) with nothing received
+  };
+  // Waits up to `timeout_ms` for one datagram.
+  [[nodiscard]] Datagram receive(void* buffer, std::size_t capacity, int timeout_ms) noexcept;
+  [[nodiscard]] std::uint16_t port() const noexcept { return port_; }  // the bound port (useful with port 0)
+  [[nodiscard]] std::string describe() const;
+
+ private:
+  int fd_ = -1;
+  std::uint16_t port_ = 0;
+  UdpEndpoint at_;
+};
+
+class UdpSender {
+ public:
+  // A socket that sends to `to`. Throws when the address is not an IPv4 address.
+  explicit UdpSender(const UdpEndpoint& to);
+  UdpSender(const UdpSender&) = delete;
+  UdpSender& operator=(const UdpSender&) = delete;
+  ~UdpSender();
+  // One datagram; false when the system refused it (errno kept for the caller's counters).
+  [[nodiscard]] bool send(const void* data, std::size_t size) noexcept;
+  [[nodiscard]] std::string describe() const;
+
+ private:
+  int fd_ = -1;
+  UdpEndpoint to_;
+  unsigned char addr_[16] = {};  // sockaddr_in
+};
+
+}  // namespace archangel::drivers

@@ -1,0 +1,165 @@
+#include "archangel/drivers/ssl_vision.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "ssl_vision_wrapper.pb.h"
+
+namespace archangel::drivers {
+
+struct SslDecoder::Impl {
+  ssl::SSL_WrapperPacket packet;  // reused: parsing into it keeps its buffers
+};
+
+SslDecoder::SslDecoder(const VisionTransform& t) : impl_(std::make_unique<Impl>()), t_(t) {}
+SslDecoder::~SslDecoder() = default;
+
+float SslDecoder::scale() const noexcept {
+  if (t_.scale > 0) return t_.scale;
+  if (geometry_.valid && geometry_.field_length > 0) return t_.length / static_cast<float>(geometry_.field_length);
+  return 1;
+}
+
+namespace {
+
+RawObject transform(const VisionTransform& t, float scale, float x, float y, float theta, bool has_theta,
+                    float confidence, std::uint32_t id) {
+  RawObject o;
+  const float sx = t.flip ? -x : x;
+  const float sy = t.flip ? -y : y;
+  o.x = sx * scale + t.length / 2;
+  o.y = sy * scale + t.width / 2;
+  float th = theta + (t.flip ? std::numbers::pi_v<float> : 0.0F);
+  th = std::remainder(th, 2 * std::numbers::pi_v<float>);
+  o.theta = th;
+  o.has_theta = has_theta ? 1 : 0;
+  o.confidence = confidence;
+  o.id = id;
+  return o;
+}
+
+template <typename Robots, std::size_t N>
+std::uint8_t robots(const Robots& in, std::array<RawObject, N>& out, const VisionTransform& t, float scale,
+                    std::uint64_t& dropped) {
+  std::uint8_t n = 0;
+  for (const auto& r : in) {
+    if (!r.has_robot_id() || r.robot_id() >= N || n >= N || !std::isfinite(r.x()) || !std::isfinite(r.y())) {
+      ++dropped;
+      continue;
+    }
+    out[n++] = transform(t, scale, r.x(), r.y(), r.has_orientation() ? r.orientation() : 0.0F, r.has_orientation(),
+                         r.confidence(), r.robot_id());
+  }
+  return n;
+}
+
+}  // namespace
+
+SslDecoder::Result SslDecoder::decode(const void* data, std::size_t size, std::int64_t arrival_ns, RawDetection& out) {
+  ++stats_.packets;
+  auto& p = impl_->packet;
+  // ParsePartial + IsInitialized: the same check as ParseFromArray without protobuf logging every
+  // bad packet to stderr.
+  if (size > static_cast<std::size_t>(INT32_MAX) || !p.ParsePartialFromArray(data, static_cast<int>(size)) ||
+      !p.IsInitialized() || (!p.has_detection() && !p.has_geometry())) {
+    ++stats_.malformed;
+    return Result::malformed;
+  }
+  if (p.has_geometry()) {
+    ++stats_.geometry;
+    const auto& f = p.geometry().field();
+    SslGeometry g;
+    g.valid = f.field_length() > 0 && f.field_width() > 0;
+    g.field_length = f.field_length();
+    g.field_width = f.field_width();
+    g.goal_width = f.goal_width();
+    g.goal_depth = f.goal_depth();
+    g.boundary_width = f.boundary_width();
+    g.ball_radius = f.has_ball_radius() ? f.ball_radius() : 0.0F;
+    g.updates = geometry_.updates;
+    if (g.valid && (g.field_length != geometry_.field_length || g.field_width != geometry_.field_width ||
+                    g.goal_width != geometry_.goal_width || g.goal_depth != geometry_.goal_depth)) {
+      ++g.updates;
+    }
+    if (g.valid) geometry_ = g;
+  }
+  if (!p.has_detection()) return Result::nothing;
+  const auto& d = p.detection();
+  if (!std::isfinite(d.t_capture()) || !std::isfinite(d.t_sent())) {
+    ++stats_.malformed;
+    return Result::malformed;
+  }
+  ++stats_.detections;
+  if (d.camera_id() < 32) stats_.cameras |= 1u << d.camera_id();
+  const float s = scale();
+  out = RawDetection{};
+  // The sender's own delay from capture to send; a clock that runs backwards or a delay of more
+  // than a second is not believed.
+  const double delay = std::clamp(d.t_sent() - d.t_capture(), 0.0, 1.0);
+  out.capture_ns = arrival_ns - static_cast<std::int64_t>(delay * 1e9);
+  out.camera = d.camera_id();
+  out.frame_number = d.frame_number();
+  // Balls: the most confident ones first, as many as a detection holds.
+  std::array<std::pair<float, int>, 64> order{};
+  std::size_t nb = 0;
+  for (int i = 0; i < d.balls_size() && nb < order.size(); ++i) {
+    const auto& b = d.balls(i);
+    if (!std::isfinite(b.x()) || !std::isfinite(b.y())) continue;
+    order[nb++] = {b.confidence(), i};
+  }
+  if (static_cast<std::size_t>(d.balls_size()) > nb) stats_.dropped_objects += static_cast<std::size_t>(d.balls_size()) - nb;
+  std::stable_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(nb),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (std::size_t k = 0; k < nb; ++k) {
+    if (out.ball_count >= out.balls.size()) {
+      stats_.dropped_objects += nb - k;
+      break;
+    }
+    const auto& b = d.balls(order[k].second);
+    out.balls[out.ball_count++] = transform(t_, s, b.x(), b.y(), 0, false, b.confidence(), 0);
+  }
+  out.blue_count = robots(d.robots_blue(), out.blue, t_, s, stats_.dropped_objects);
+  out.yellow_count = robots(d.robots_yellow(), out.yellow, t_, s, stats_.dropped_objects);
+  return Result::detection;
+}
+
+std::string encode_ssl(const SslScene& scene) {
+  ssl::SSL_WrapperPacket p;
+  auto* d = p.mutable_detection();
+  d->set_frame_number(scene.frame_number);
+  d->set_t_capture(scene.t_capture);
+  d->set_t_sent(scene.t_sent);
+  d->set_camera_id(scene.camera_id);
+  for (const auto& b : scene.balls) {
+    auto* x = d->add_balls();
+    x->set_confidence(b.confidence);
+    x->set_x(b.x);
+    x->set_y(b.y);
+    x->set_pixel_x(b.x);
+    x->set_pixel_y(b.y);
+  }
+  const auto add = [](auto* robot, const SslObject& r) {
+    robot->set_confidence(r.confidence);
+    robot->set_robot_id(r.id);
+    robot->set_x(r.x);
+    robot->set_y(r.y);
+    robot->set_orientation(r.orientation);
+    robot->set_pixel_x(r.x);
+    robot->set_pixel_y(r.y);
+  };
+  for (const auto& r : scene.blue) add(d->add_robots_blue(), r);
+  for (const auto& r : scene.yellow) add(d->add_robots_yellow(), r);
+  if (scene.with_geometry) {
+    auto* f = p.mutable_geometry()->mutable_field();
+    f->set_field_length(scene.geometry.field_length);
+    f->set_field_width(scene.geometry.field_width);
+    f->set_goal_width(scene.geometry.goal_width);
+    f->set_goal_depth(scene.geometry.goal_depth);
+    f->set_boundary_width(scene.geometry.boundary_width);
+    if (scene.geometry.ball_radius > 0) f->set_ball_radius(scene.geometry.ball_radius);
+  }
+  return p.SerializeAsString();
+}
+
+}  // namespace archangel::drivers

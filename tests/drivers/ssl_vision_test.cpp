@@ -1,0 +1,188 @@
+// SSL-Vision decoding: hand-made bytes (not only our own encoder), the frame transform and scale,
+// capture times, geometry, caps on objects, everything malformed counted and dropped; then the
+// receiver on a real UDP socket on 127.0.0.1, and cameras merged by the perceptual filter.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <archangel/drivers/ssl_vision.hpp>
+#include <archangel/drivers/udp.hpp>
+#include <archangel/drivers/vision_receiver.hpp>
+#include <archangel/rt/clock.hpp>
+
+namespace archangel::drivers {
+namespace {
+
+constexpr std::int64_t kSecond = 1'000'000'000;
+
+// A wrapper packet as ssl-vision sends it, encoded by hand from the field numbers (camera 2,
+// frame 7, captured at 1.0 s and sent at 1.004 s; a ball at (100, -50) with confidence 0.9; blue
+// robot 3 at (-1000, 500) facing +y).
+const unsigned char kHandMade[] = {
+    0x0a, 0x53, 0x08, 0x07, 0x11, 0x00, 0x00, 0x00, 0x00, 0x00, 0x00, 0xf0, 0x3f, 0x19, 0xaa, 0xf1, 0xd2,
+    0x4d, 0x62, 0x10, 0xf0, 0x3f, 0x20, 0x02, 0x2a, 0x19, 0x0d, 0x66, 0x66, 0x66, 0x3f, 0x1d, 0x00, 0x00,
+    0xc8, 0x42, 0x25, 0x00, 0x00, 0x48, 0xc2, 0x35, 0x00, 0x00, 0xc8, 0x42, 0x3d, 0x00, 0x00, 0x48, 0xc2,
+    0x3a, 0x20, 0x0d, 0x00, 0x00, 0x80, 0x3f, 0x10, 0x03, 0x1d, 0x00, 0x00, 0x7a, 0xc4, 0x25, 0x00, 0x00,
+    0xfa, 0x43, 0x2d, 0xdb, 0x0f, 0xc9, 0x3f, 0x35, 0x00, 0x00, 0x7a, 0xc4, 0x3d, 0x00, 0x00, 0xfa, 0x43};
+
+TEST(SslDecoder, DecodesAHandMadePacketIntoTheBehaviourFrame) {
+  SslDecoder dec({2740, 1520, 1, false});
+  RawDetection d;
+  ASSERT_EQ(dec.decode(kHandMade, sizeof kHandMade, 50 * kSecond, d), SslDecoder::Result::detection);
+  EXPECT_EQ(d.camera, 2u);
+  EXPECT_EQ(d.frame_number, 7u);
+  EXPECT_EQ(d.capture_ns, 50 * kSecond - 4'000'000);  // arrival minus the sender's own 4 ms
+  ASSERT_EQ(d.ball_count, 1);
+  EXPECT_FLOAT_EQ(d.balls[0].x, 1370 + 100);  // centre origin -> corner origin
+  EXPECT_FLOAT_EQ(d.balls[0].y, 760 - 50);
+  EXPECT_NEAR(d.balls[0].confidence, 0.9, 1e-6);
+  ASSERT_EQ(d.blue_count, 1);
+  EXPECT_EQ(d.yellow_count, 0);
+  EXPECT_EQ(d.blue[0].id, 3u);
+  EXPECT_FLOAT_EQ(d.blue[0].x, 370);
+  EXPECT_FLOAT_EQ(d.blue[0].y, 1260);
+  EXPECT_NEAR(d.blue[0].theta, std::numbers::pi / 2, 1e-6);
+  EXPECT_EQ(d.blue[0].has_theta, 1);
+  EXPECT_EQ(dec.stats().detections, 1u);
+  EXPECT_EQ(dec.stats().cameras, 1u << 2);
+}
+
+TEST(SslDecoder, FlipTurnsTheFieldHalfRoundAndScaleShrinksIt) {
+  SslDecoder flipped({2740, 1520, 0.5F, true});
+  RawDetection d;
+  ASSERT_EQ(flipped.decode(kHandMade, sizeof kHandMade, kSecond, d), SslDecoder::Result::detection);
+  EXPECT_FLOAT_EQ(d.balls[0].x, 1370 - 50);   // -(100) * 0.5
+  EXPECT_FLOAT_EQ(d.balls[0].y, 760 + 25);    // -(-50) * 0.5
+  EXPECT_FLOAT_EQ(d.blue[0].x, 1370 + 500);   // -(-1000) * 0.5
+  EXPECT_NEAR(d.blue[0].theta, -std::numbers::pi / 2, 1e-6);  // facing +y, seen from the other end
+}
+
+TEST(SslDecoder, GeometryPacketsSetTheFieldAndFitTheScale) {
+  SslDecoder dec({2740, 1520, 0, false});  // scale 0: fit from the geometry
+  EXPECT_FLOAT_EQ(dec.scale(), 1);
+  SslScene s;
+  s.with_geometry = true;
+  s.geometry.field_length = 12000;
+  s.geometry.field_width = 9000;
+  s.geometry.goal_width = 1800;
+  s.geometry.goal_depth = 180;
+  s.geometry.boundary_width = 300;
+  s.geometry.ball_radius = 21.5F;
+  s.balls.push_back({0, 6000, 0, 0, 1});  // on their goal line
+  const std::string bytes = encode_ssl(s);
+  RawDetection d;
+  ASSERT_EQ(dec.decode(bytes.data(), bytes.size(), kSecond, d), SslDecoder::Result::detection);
+  EXPECT_TRUE(dec.geometry().valid);
+  EXPECT_EQ(dec.geometry().field_length, 12000);
+  EXPECT_EQ(dec.geometry().goal_width, 1800);
+  EXPECT_FLOAT_EQ(dec.geometry().ball_radius, 21.5F);
+  EXPECT_EQ(dec.geometry().updates, 1u);
+  EXPECT_FLOAT_EQ(dec.scale(), 2740.0F / 12000.0F);
+  EXPECT_NEAR(d.balls[0].x, 2740, 1e-3);  // their goal line maps onto ours
+  (void)dec.decode(bytes.data(), bytes.size(), kSecond, d);
+  EXPECT_EQ(dec.geometry().updates, 1u);  // the same geometry again is no change
+  EXPECT_EQ(dec.stats().geometry, 2u);
+}
+
+TEST(SslDecoder, KeepsWhatADetectionCanHoldAndCountsTheRest) {
+  SslDecoder dec({});
+  SslScene s;
+  for (int i = 0; i < 12; ++i) s.balls.push_back({0, static_cast<float>(i), 0, 0, 0.05F * static_cast<float>(i)});
+  s.blue.push_back({3, 0, 0, 0, 1});
+  s.blue.push_back({16, 0, 0, 0, 1});  // no such robot slot: ids are 0..15
+  s.yellow.push_back({15, 0, 0, 0, 1});
+  const std::string bytes = encode_ssl(s);
+  RawDetection d;
+  ASSERT_EQ(dec.decode(bytes.data(), bytes.size(), kSecond, d), SslDecoder::Result::detection);
+  ASSERT_EQ(d.ball_count, 8);
+  EXPECT_NEAR(d.balls[0].confidence, 0.55, 1e-6);  // the most confident first
+  EXPECT_EQ(d.blue_count, 1);
+  EXPECT_EQ(d.yellow_count, 1);
+  EXPECT_EQ(dec.stats().dropped_objects, 4u + 1u);
+}
+
+TEST(SslDecoder, EverythingMalformedIsCountedAndDropped) {
+  SslDecoder dec({});
+  RawDetection d;
+  std::mt19937 rng(7);
+  std::uniform_int_distribution<int> byte(0, 255);
+  int malformed = 0;
+  for (int i = 0; i < 200; ++i) {
+    std::string junk(1 + static_cast<std::size_t>(i % 97), '\0');
+    for (auto& c : junk) c = static_cast<char>(byte(rng));
+    if (dec.decode(junk.data(), junk.size(), kSecond, d) == SslDecoder::Result::malformed) ++malformed;
+  }
+  EXPECT_GT(malformed, 190);  // a random byte string is almost never a valid wrapper
+  const std::size_t before = dec.stats().malformed;
+  std::size_t cuts = 0;
+  for (std::size_t cut = 1; cut < sizeof kHandMade; cut += 7, ++cuts) {  // truncated packets
+    EXPECT_EQ(dec.decode(kHandMade, cut, kSecond, d), SslDecoder::Result::malformed) << cut;
+  }
+  EXPECT_EQ(dec.decode("", 0, kSecond, d), SslDecoder::Result::malformed);  // an empty wrapper
+  // A detection without its required camera id.
+  const unsigned char no_camera[] = {0x0a, 0x02, 0x08, 0x07};
+  EXPECT_EQ(dec.decode(no_camera, sizeof no_camera, kSecond, d), SslDecoder::Result::malformed);
+  EXPECT_GT(dec.stats().malformed, before + 10);
+  EXPECT_EQ(dec.stats().packets, 200u + cuts + 2);
+}
+
+TEST(VisionReceiver, ReceivesOn127001MergesCamerasAndDropsWhatIsWrong) {
+  VisionReceiverConfig cfg;
+  cfg.endpoint = {"127.0.0.1", 0, "0.0.0.0"};  // any free port
+  cfg.max_datagram = 512;
+  VisionReceiver rx(cfg);
+  UdpSender tx({"127.0.0.1", rx.port(), "0.0.0.0"});
+  // grSim style: one frame seen by two cameras; robot 3 near the axis is in both.
+  for (std::uint32_t cam = 0; cam < 2; ++cam) {
+    SslScene s;
+    s.camera_id = cam;
+    s.frame_number = 1;
+    s.t_capture = 10.0;
+    s.t_sent = 10.002;
+    s.blue.push_back({3, 10.0F + static_cast<float>(cam) * 2, 0, 0, 1});
+    s.balls.push_back({0, 500, 200, 0, 0.95F});
+    if (cam == 1) s.yellow.push_back({1, -800, -300, 3.1F, 1});
+    const std::string bytes = encode_ssl(s);
+    ASSERT_TRUE(tx.send(bytes.data(), bytes.size()));
+  }
+  const std::string junk = "not a protobuf at all";
+  ASSERT_TRUE(tx.send(junk.data(), junk.size()));
+  const std::string big(2000, 'x');
+  ASSERT_TRUE(tx.send(big.data(), big.size()));
+  bool news = false;
+  for (int i = 0; i < 20 && rx.stats().ssl.packets + rx.stats().oversized < 4; ++i) news |= rx.poll(50);
+  EXPECT_TRUE(news);
+  EXPECT_EQ(rx.stats().ssl.detections, 2u);
+  EXPECT_EQ(rx.stats().ssl.malformed, 1u);
+  EXPECT_EQ(rx.stats().oversized, 1u);
+  EXPECT_EQ(rx.stats().ssl.cameras, 0b11u);
+  const auto f = rx.frame(rt::monotonic_ns());
+  EXPECT_EQ(f.blue[3].found, 1);
+  EXPECT_NEAR(f.blue[3].x, 1370 + 11, 1.5);  // one robot, where the two cameras saw it
+  EXPECT_EQ(f.yellow[1].found, 1);
+  EXPECT_EQ(f.ball.found, 1);
+  EXPECT_NEAR(f.ball.x, 1870, 1);
+  int robots = 0;
+  for (const auto& r : f.blue) robots += r.found;
+  EXPECT_EQ(robots, 1);
+}
+
+TEST(Udp, MulticastIsRecognisedAndBadAddressesAreRefusedClearly) {
+  EXPECT_TRUE(is_multicast("224.5.23.2"));
+  EXPECT_FALSE(is_multicast("127.0.0.1"));
+  EXPECT_FALSE(is_multicast("not an address"));
+  try {
+    UdpReceiver r({"localhost", 10006, "0.0.0.0"});
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("'localhost' is not an IPv4 address"), std::string::npos) << e.what();
+  }
+  UdpReceiver first({"127.0.0.1", 0, "0.0.0.0"});
+  EXPECT_GT(first.port(), 0);
+  EXPECT_NE(first.describe().find("UDP 127.0.0.1:"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace archangel::drivers

@@ -1,0 +1,26 @@
+// libFuzzer target: one datagram into the SSL-Vision decoder, as the vision driver receives it
+// from the network. Must never crash, hang or grow without bound; whatever it accepts is within
+// the detection's capacities and finite.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+
+#include <archangel/drivers/ssl_vision.hpp>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace archangel::drivers;
+  static SslDecoder decoder({2740, 1520, 0, false});  // scale fitted from whatever geometry comes
+  RawDetection d;
+  if (decoder.decode(data, size, 1'000'000'000, d) == SslDecoder::Result::detection) {
+    if (d.ball_count > d.balls.size() || d.blue_count > d.blue.size() || d.yellow_count > d.yellow.size()) std::abort();
+    for (std::uint8_t i = 0; i < d.ball_count; ++i) {
+      if (!std::isfinite(d.balls[i].x) || !std::isfinite(d.balls[i].y)) std::abort();
+    }
+    for (std::uint8_t i = 0; i < d.blue_count; ++i) {
+      if (d.blue[i].id >= d.blue.size() || !std::isfinite(d.blue[i].x)) std::abort();
+    }
+    if (d.capture_ns > 1'000'000'000 || d.capture_ns < 0) std::abort();  // at most 1 s before arrival
+  }
+  return 0;
+}
