@@ -20,6 +20,8 @@ add_library(archangel_drivers
   src/udp.cpp
   src/vision_receiver.cpp
   src/command_generators.cpp
+  src/links/encoders.cpp
+  src/links/transports.cpp
   src/sim/simulator.cpp
   src/sim/challenge.cpp
   src/sim/realtime.cpp)

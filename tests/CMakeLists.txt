@@ -48,6 +48,10 @@ target_link_libraries(challenge_tests PRIVATE archangel::drivers)
 archangel_test(drivers_tests unit drivers/perception_test.cpp drivers/simulator_test.cpp drivers/ssl_vision_test.cpp)
 target_link_libraries(drivers_tests PRIVATE archangel::drivers)
 
+# Robot links against real UDP and pty pairs; counts allocations of the writes.
+archangel_test(links_tests unit drivers/links_test.cpp support/alloc_counter.cpp)
+target_link_libraries(links_tests PRIVATE archangel::drivers archangel_protocols)
+
 archangel_test(rt_tests unit rt/controller_test.cpp rt/histogram_test.cpp rt/scheduler_test.cpp rt/queue_test.cpp
   rt/sender_test.cpp rt/process_test.cpp)
 target_link_libraries(rt_tests PRIVATE archangel::rt archangel::drivers)

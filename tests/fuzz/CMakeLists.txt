@@ -13,6 +13,7 @@ archangel_fuzzer(fuzz_behaviour_xml archangel::behaviours)
 archangel_fuzzer(fuzz_table_file archangel::behaviours)
 archangel_fuzzer(fuzz_config_xml archangel::config)
 archangel_fuzzer(fuzz_ssl_packet archangel::drivers)
+archangel_fuzzer(fuzz_link_frames archangel::drivers)
 
 add_executable(make_ssl_seeds make_ssl_seeds.cpp)
 target_link_libraries(make_ssl_seeds PRIVATE archangel::drivers)
@@ -23,7 +24,7 @@ target_link_libraries(make_table_seeds PRIVATE archangel::behaviours)
 set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 add_test(NAME fuzz_prepare_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory ${corpus}/behaviour_xml ${corpus}/table_file ${corpus}/table_seeds
-          ${corpus}/config_xml ${corpus}/ssl_packet ${corpus}/ssl_seeds)
+          ${corpus}/config_xml ${corpus}/ssl_packet ${corpus}/ssl_seeds ${corpus}/link_frames)
 add_test(NAME fuzz_table_seeds
   COMMAND make_table_seeds ${PROJECT_SOURCE_DIR}/behaviours/library ${corpus}/table_seeds)
 add_test(NAME fuzz_ssl_seeds COMMAND make_ssl_seeds ${corpus}/ssl_seeds)
@@ -45,5 +46,8 @@ add_test(NAME fuzz_config_xml
           ${corpus}/config_xml ${PROJECT_SOURCE_DIR}/config ${PROJECT_SOURCE_DIR}/config/challenges)
 add_test(NAME fuzz_ssl_packet
   COMMAND fuzz_ssl_packet ${common} -max_len=4096 ${corpus}/ssl_packet ${corpus}/ssl_seeds)
-set_tests_properties(fuzz_behaviour_xml fuzz_table_file fuzz_config_xml fuzz_ssl_packet PROPERTIES
+add_test(NAME fuzz_link_frames
+  COMMAND fuzz_link_frames -max_total_time=15 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=64
+          ${corpus}/link_frames)
+set_tests_properties(fuzz_behaviour_xml fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames PROPERTIES
   FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT 300)

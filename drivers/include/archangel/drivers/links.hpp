@@ -1,0 +1,288 @@
+#pragma once
+// Robot links (DESIGN.md data flow, the last hop): a wire encoder per protocol and the transport
+// that carries it. Encoders are pure functions into caller-owned buffers (no allocation, usable
+// from the sender threads and from tests); transports implement rt::Transport.
+//
+//   grSim            grSim_Packet (the project's grsim_packet.proto, proto2 wire format written by
+//                    hand so the sender allocates nothing) over UDP, one packet per command
+//   serial bridge    a small framed protocol (below) over a termios tty at a configured baud
+//   Power Functions  the LEGO Power Functions RC protocol v1.20 (Combo PWM mode), as pulse/space
+//                    timings for a Linux LIRC device (/dev/lircN, LIRC_MODE_PULSE, 38 kHz)
+//   RCX              LEGO RCX IR tower messages (0x55 0xFF 0x00, each byte and its complement,
+//                    checksum and its complement) over the tower's tty at 2400 baud 8O1
+//
+// A transport whose device is missing or fails is not fatal to anyone else: it reports the error
+// once (error()), counts failed writes and tries to open its device again at most once a second
+// from its sender thread; the other robots keep running.
+//
+// Threading: construct on the start-up thread (opens the device); write() on the one sender thread
+// that serves the robot; error()/describe() from any thread while no write runs (start-up, end).
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include <archangel/config/system.hpp>
+#include <archangel/drivers/udp.hpp>
+#include <archangel/rt/ports.hpp>
+#include <archangel/shm/messages.hpp>
+
+namespace archangel::drivers {
+
+// ---- grSim ---------------------------------------------------------------------------------------
+
+// Bytes a grSim_Packet with one robot command takes at most.
+inline constexpr std::size_t kGrSimPacketMax = 64;
+
+// Encodes `c` as a grSim_Packet for robot `id` of `team`: veltangent = vx, velnormal = vy (m/s),
+// velangular = omega (rad/s), a flat kick as kickspeedx, a chip at 45 degrees split into kickspeedx
+// and kickspeedz (m/s), spinner = dribble; stop and keep-alive as velocity commands (stop: zero).
+// Returns the size written into `out`.
+[[nodiscard]] std::size_t encode_grsim(const shm::Command& c, shm::Team team, std::uint32_t id,
+                                       std::span<unsigned char, kGrSimPacketMax> out) noexcept;
+
+// ---- serial bridge ----------------------------------------------------------------------------------
+//
+// Frame (19 bytes, little-endian):
+//   0     0xA5 sync
+//   1     payload length (16)
+//   2     robot id
+//   3     sequence (low 8 bits of Command::sequence)
+//   4     kind: 0 velocity, 1 stop, 2 keep-alive
+//   5     flags: bits 0-1 kick (0 none, 1 flat, 2 chip), bit 2 dribbler on
+//   6-7   vx  int16 mm/s       8-9  vy int16 mm/s       10-11 omega int16 mrad/s
+//   12-13 kick speed uint16 mm/s
+//   14-17 motor levels int8 -7..7
+//   18    CRC-8 (polynomial 0x07, initial 0x00) of bytes 1..17
+// Values outside a field's range are saturated.
+inline constexpr std::size_t kSerialFrameSize = 19;
+inline constexpr std::uint8_t kSerialSync = 0xA5;
+
+[[nodiscard]] std::uint8_t crc8(std::span<const unsigned char> bytes) noexcept;
+void encode_serial_frame(const shm::Command& c, std::uint8_t robot_id,
+                         std::span<unsigned char, kSerialFrameSize> out) noexcept;
+
+struct SerialFrame {
+  std::uint8_t robot_id = 0;
+  std::uint8_t sequence = 0;
+  shm::CommandKind kind = shm::CommandKind::stop;
+  shm::KickCommand kick = shm::KickCommand::none;
+  bool dribble = false;
+  std::int16_t vx = 0, vy = 0, omega_mrad = 0;
+  std::uint16_t kick_speed = 0;
+  std::array<std::int8_t, 4> motor{};
+};
+enum class FrameError : std::uint8_t { none, short_input, bad_sync, bad_length, bad_crc, bad_field };
+[[nodiscard]] const char* frame_error_name(FrameError e) noexcept;
+// Decodes one frame at the start of `in` (what the robot's end does; tests and the fuzz target).
+[[nodiscard]] FrameError decode_serial_frame(std::span<const unsigned char> in, SerialFrame& out) noexcept;
+
+// ---- LEGO Power Functions -----------------------------------------------------------------------
+
+namespace pf {
+inline constexpr std::uint32_t kCarrierHz = 38'000;
+// Durations in microseconds of the protocol's cycles at 38 kHz: mark 6 cycles; spaces 10 (low
+// bit), 21 (high bit) and 39 (start and stop) cycles.
+inline constexpr std::uint32_t kMarkUs = 158;
+inline constexpr std::uint32_t kLowSpaceUs = 263;
+inline constexpr std::uint32_t kHighSpaceUs = 553;
+inline constexpr std::uint32_t kStartStopSpaceUs = 1026;
+inline constexpr std::uint32_t kMaxMessageUs = 16'000;  // Tm: the longest message (16 ms)
+// Pulse/space values of one message: start (mark, space), 16 bits (mark, space), stop mark. LIRC
+// wants an odd count that ends with a pulse; the stop space is the gap before the next message.
+inline constexpr std::size_t kTimingsPerMessage = 2 + 16 * 2 + 1;
+inline constexpr std::size_t kMaxRepeats = 5;
+// Messages and pauses of the longest write: up to 5 messages with the gaps between them.
+inline constexpr std::size_t kMaxTimings = kMaxRepeats * (kTimingsPerMessage + 1);
+
+// The PWM nibble of a power level -7..7: 0 float, 1..7 forward steps, 9..15 backward steps 7..1.
+// `brake` with level 0 gives 8 (brake then float).
+[[nodiscard]] std::uint8_t pwm_nibble(int level, bool brake = false) noexcept;
+// The 16-bit Combo PWM message for `channel` (0..3 = channels 1..4), outputs A and B:
+// nibble 1 = address 0, escape 1, channel; nibble 2 = output B; nibble 3 = output A;
+// LRC = 0xF ^ n1 ^ n2 ^ n3.
+[[nodiscard]] std::uint16_t combo_pwm(std::uint8_t channel, std::uint8_t nibble_a, std::uint8_t nibble_b) noexcept;
+// Whether a 16-bit word's LRC is right.
+[[nodiscard]] bool lrc_ok(std::uint16_t word) noexcept;
+// One message's pulse/space timings; returns the count written (kTimingsPerMessage).
+std::size_t message_timings(std::uint16_t word, std::span<std::uint32_t> out) noexcept;
+// `repeats` (1..5) copies of the message as the protocol's transmitter sends them: message k + 1
+// starts 5 Tm, 5 Tm, (6 + 2 Ch) Tm and (6 + 2 Ch) Tm after message k (Ch = 1..4, the channel's
+// number), the rest of each gap written as one space. (The spec's lead-in of (4 - Ch) Tm before
+// the first message is the sender interval's business.) Returns the count written (odd, ends with
+// a pulse).
+std::size_t transmission_timings(std::uint16_t word, std::uint8_t channel, std::size_t repeats,
+                                 std::span<std::uint32_t, kMaxTimings> out) noexcept;
+}  // namespace pf
+
+// ---- LEGO RCX IR tower ------------------------------------------------------------------------
+
+namespace rcx {
+inline constexpr std::size_t kMaxPayload = 8;
+inline constexpr std::size_t kMaxMessage = 3 + 2 * kMaxPayload + 2;
+// Opcodes for the motors (RCX firmware direct commands; bit 3 alternates between consecutive
+// messages with the same opcode, else the RCX ignores the repetition).
+inline constexpr std::uint8_t kSetDirection = 0xE1;  // motors | 0x80 forward, | 0x00 reverse
+inline constexpr std::uint8_t kSetPower = 0x13;      // motors, source 2 (constant), power 0..7
+inline constexpr std::uint8_t kSetOnOff = 0x21;      // motors | 0x80 on, | 0x40 off (brake), | 0x00 float
+inline constexpr std::uint32_t kBaud = 2400;         // 8 data bits, odd parity, 1 stop bit
+
+// Frames `payload` (opcode first, 1..kMaxPayload bytes): 0x55 0xFF 0x00, each byte followed by
+// its complement, then the checksum (sum of the payload bytes, mod 256) and its complement.
+// Returns the size written, 0 when the payload does not fit.
+[[nodiscard]] std::size_t frame(std::span<const std::uint8_t> payload, std::span<unsigned char, kMaxMessage> out) noexcept;
+// Checks a framed message and extracts its payload; the size, 0 when malformed.
+[[nodiscard]] std::size_t unframe(std::span<const unsigned char> in, std::span<std::uint8_t, kMaxPayload> payload) noexcept;
+
+// The messages that set the RCX's three outputs A, B, C to power levels -7..7 (0: brake), given
+// the levels it has now (`known`: false sends everything). Writes framed messages back to back
+// into `out`; returns the byte count. `toggle` carries bit 3 and the last opcode between calls.
+inline constexpr std::size_t kMaxMotorBytes = 8 * kMaxMessage;
+struct Toggle {
+  std::uint8_t bit = 0;
+  std::uint8_t last_opcode = 0;
+};
+[[nodiscard]] std::size_t motor_messages(const std::array<std::int8_t, 3>& levels, const std::array<std::int8_t, 3>& now,
+                                         bool known, Toggle& toggle,
+                                         std::span<unsigned char, kMaxMotorBytes> out) noexcept;
+}  // namespace rcx
+
+// ---- transports ---------------------------------------------------------------------------------
+
+// A tty in raw mode: configured baud, 8 data bits, parity none (or odd for the RCX tower), 1 stop.
+// Non-blocking writes bounded by a timeout, so a stalled device cannot hold the sender for more
+// than that.
+struct SerialSettings {
+  std::string device;
+  std::uint32_t baud = 115200;
+  bool odd_parity = false;
+  std::int64_t write_timeout_ns = 5'000'000;
+};
+
+class SerialPort {
+ public:
+  explicit SerialPort(SerialSettings s) noexcept : s_(std::move(s)) {}
+  SerialPort(const SerialPort&) = delete;
+  SerialPort& operator=(const SerialPort&) = delete;
+  ~SerialPort();
+  // Opens and configures the tty; false with error() set when it cannot.
+  bool open() noexcept;
+  [[nodiscard]] bool is_open() const noexcept { return fd_ >= 0; }
+  void close() noexcept;
+  // Writes all of `bytes` within the write timeout: ok, would_block (nothing written: the device
+  // takes nothing now) or failed (an error, or a partial write; errno in last_errno()).
+  [[nodiscard]] rt::WriteStatus write_all(const unsigned char* bytes, std::size_t size) noexcept;
+  // What went wrong when opening ("" when open). Not on the sender thread (builds a string).
+  [[nodiscard]] std::string error() const;
+  [[nodiscard]] int last_errno() const noexcept { return last_errno_; }
+  [[nodiscard]] const SerialSettings& settings() const noexcept { return s_; }
+
+ private:
+  enum class Stage : std::uint8_t { none, baud, open, not_a_tty, configure };
+  bool fail(Stage stage, int err) noexcept;
+  SerialSettings s_;
+  int fd_ = -1;
+  int last_errno_ = 0;
+  Stage stage_ = Stage::none;
+};
+
+// Whether `baud` is one termios supports (50 .. 4000000).
+[[nodiscard]] bool supported_baud(std::uint32_t baud) noexcept;
+
+// What every link transport offers besides rt::Transport.
+class LinkTransport : public rt::Transport {
+ public:
+  // The last open error (device missing, not a LIRC device), "" when the device is open. Builds a
+  // string: not on the sender thread.
+  [[nodiscard]] virtual std::string error() const = 0;
+  // Writes that failed (device gone, write error) since start.
+  [[nodiscard]] std::uint64_t failures() const noexcept { return failures_; }
+
+ protected:
+  std::uint64_t failures_ = 0;
+  std::int64_t next_reopen_ns_ = 0;
+  static constexpr std::int64_t kReopenIntervalNs = 1'000'000'000;
+  [[nodiscard]] bool reopen_due() noexcept;
+};
+
+class GrSimTransport final : public LinkTransport {
+ public:
+  GrSimTransport(const UdpEndpoint& to, shm::Team team, std::uint32_t id);
+  rt::WriteStatus write(const shm::Command& command) noexcept override;
+  [[nodiscard]] const char* describe() const noexcept override { return describe_.c_str(); }
+  [[nodiscard]] std::string error() const override { return ""; }
+
+ private:
+  UdpSender socket_;
+  shm::Team team_;
+  std::uint32_t id_;
+  std::string describe_;
+  std::array<unsigned char, kGrSimPacketMax> buffer_{};
+};
+
+class SerialBridgeTransport final : public LinkTransport {
+ public:
+  SerialBridgeTransport(const std::string& device, std::uint32_t baud, std::uint8_t robot_id);
+  rt::WriteStatus write(const shm::Command& command) noexcept override;
+  [[nodiscard]] const char* describe() const noexcept override { return describe_.c_str(); }
+  [[nodiscard]] std::string error() const override { return port_.error(); }
+
+ private:
+  SerialPort port_;
+  std::uint8_t id_;
+  std::string describe_;
+};
+
+// One robot on a LIRC transmitter: Combo PWM on `channel` for motors 0 (output A) and 1 (output B);
+// a robot with four motors (a holonomic drive) uses a second receiver on channel + 1 for motors 2
+// and 3. Several robots on one transmitter share a sender thread (<link sender="...">), so their
+// writes never interleave.
+class PowerFunctionsTransport final : public LinkTransport {
+ public:
+  PowerFunctionsTransport(const std::string& device, std::uint8_t channel, bool four_motors, std::size_t repeats = 1);
+  ~PowerFunctionsTransport() override;
+  rt::WriteStatus write(const shm::Command& command) noexcept override;
+  [[nodiscard]] const char* describe() const noexcept override { return describe_.c_str(); }
+  [[nodiscard]] std::string error() const override;
+
+ private:
+  enum class Stage : std::uint8_t { none, open, not_lirc, cannot_send, mode, carrier, write };
+  bool open() noexcept;  // the sender thread may call it: builds no strings
+  bool fail(Stage stage, int err) noexcept;
+  rt::WriteStatus send(std::uint16_t word, std::uint8_t channel) noexcept;
+  std::string device_;
+  std::uint8_t channel_;
+  bool four_;
+  std::size_t repeats_;
+  int fd_ = -1;
+  Stage stage_ = Stage::none;
+  int errno_ = 0;
+  std::string describe_;
+  std::array<std::uint32_t, pf::kMaxTimings> timings_{};
+};
+
+class RcxTransport final : public LinkTransport {
+ public:
+  explicit RcxTransport(const std::string& device);
+  rt::WriteStatus write(const shm::Command& command) noexcept override;
+  [[nodiscard]] const char* describe() const noexcept override { return describe_.c_str(); }
+  [[nodiscard]] std::string error() const override { return port_.error(); }
+
+ private:
+  SerialPort port_;
+  std::string describe_;
+  std::array<std::int8_t, 3> now_{};
+  bool known_ = false;
+  rcx::Toggle toggle_;
+  std::array<unsigned char, rcx::kMaxMotorBytes> buffer_{};
+};
+
+// The transport a robot's <link> names (grsim, serial, power_functions, rcx). Start-up; throws
+// std::runtime_error for a configuration it cannot use at all (bad address, unsupported baud);
+// a missing device is not an exception (see error()).
+[[nodiscard]] std::unique_ptr<LinkTransport> make_link_transport(const config::RobotConfig& robot,
+                                                                 const config::RobotKindConfig& kind);
+
+}  // namespace archangel::drivers

@@ -1,0 +1,338 @@
+// Link transports: UDP to grSim, termios serial (bridge and RCX tower), LIRC for Power Functions.
+#include <fcntl.h>
+#include <linux/lirc.h>
+#include <poll.h>
+#include <sys/ioctl.h>
+#include <sys/stat.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+#include <archangel/rt/clock.hpp>
+#include <archangel/rt/posix.hpp>
+
+#include "archangel/drivers/links.hpp"
+
+namespace archangel::drivers {
+
+namespace {
+
+struct BaudEntry {
+  std::uint32_t baud;
+  speed_t code;
+};
+constexpr BaudEntry kBauds[] = {
+    {50, B50},           {75, B75},           {110, B110},         {134, B134},         {150, B150},
+    {200, B200},         {300, B300},         {600, B600},         {1200, B1200},       {1800, B1800},
+    {2400, B2400},       {4800, B4800},       {9600, B9600},       {19200, B19200},     {38400, B38400},
+    {57600, B57600},     {115200, B115200},   {230400, B230400},   {460800, B460800},   {500000, B500000},
+    {576000, B576000},   {921600, B921600},   {1000000, B1000000}, {1152000, B1152000}, {1500000, B1500000},
+    {2000000, B2000000}, {2500000, B2500000}, {3000000, B3000000}, {3500000, B3500000}, {4000000, B4000000},
+};
+
+bool baud_code(std::uint32_t baud, speed_t& out) noexcept {
+  for (const auto& e : kBauds) {
+    if (e.baud == baud) {
+      out = e.code;
+      return true;
+    }
+  }
+  return false;
+}
+
+}  // namespace
+
+bool supported_baud(std::uint32_t baud) noexcept {
+  speed_t unused{};
+  return baud_code(baud, unused);
+}
+
+bool LinkTransport::reopen_due() noexcept {
+  const std::int64_t now = rt::monotonic_ns();
+  if (now < next_reopen_ns_) return false;
+  next_reopen_ns_ = now + kReopenIntervalNs;
+  return true;
+}
+
+// ---- SerialPort -------------------------------------------------------------------------------------
+
+SerialPort::~SerialPort() { close(); }
+
+void SerialPort::close() noexcept {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
+bool SerialPort::open() noexcept {
+  close();
+  speed_t speed{};
+  if (!baud_code(s_.baud, speed)) return fail(Stage::baud, EINVAL);
+  const int fd = ::open(s_.device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return fail(Stage::open, errno);
+  termios tio{};
+  if (::tcgetattr(fd, &tio) != 0) {
+    const int err = errno;
+    ::close(fd);
+    return fail(Stage::not_a_tty, err);
+  }
+  ::cfmakeraw(&tio);
+  tio.c_cflag |= CLOCAL | CREAD;
+  tio.c_cflag &= ~static_cast<tcflag_t>(CSTOPB | CRTSCTS | PARENB | PARODD);
+  if (s_.odd_parity) tio.c_cflag |= PARENB | PARODD;
+  tio.c_cc[VMIN] = 0;
+  tio.c_cc[VTIME] = 0;
+  ::cfsetispeed(&tio, speed);
+  ::cfsetospeed(&tio, speed);
+  if (::tcsetattr(fd, TCSANOW, &tio) != 0) {
+    const int err = errno;
+    ::close(fd);
+    return fail(Stage::configure, err);
+  }
+  fd_ = fd;
+  stage_ = Stage::none;
+  return true;
+}
+
+bool SerialPort::fail(Stage stage, int err) noexcept {
+  stage_ = stage;
+  last_errno_ = err;
+  return false;
+}
+
+std::string SerialPort::error() const {
+  switch (stage_) {
+    case Stage::none: return "";
+    case Stage::baud: return s_.device + ": unsupported baud rate " + std::to_string(s_.baud);
+    case Stage::open: return rt::errno_message("cannot open serial device " + s_.device, last_errno_);
+    case Stage::not_a_tty: return rt::errno_message(s_.device + " is not a serial device (tcgetattr)", last_errno_);
+    case Stage::configure: return rt::errno_message("cannot configure " + s_.device + " (tcsetattr)", last_errno_);
+  }
+  return "";
+}
+
+rt::WriteStatus SerialPort::write_all(const unsigned char* bytes, std::size_t size) noexcept {
+  if (fd_ < 0) return rt::WriteStatus::failed;
+  std::size_t done = 0;
+  const std::int64_t deadline = rt::monotonic_ns() + s_.write_timeout_ns;
+  while (done < size) {
+    const ssize_t n = ::write(fd_, bytes + done, size - done);
+    if (n > 0) {
+      done += static_cast<std::size_t>(n);
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && errno != EAGAIN) {
+      last_errno_ = errno;
+      return rt::WriteStatus::failed;
+    }
+    const std::int64_t left = deadline - rt::monotonic_ns();
+    if (left <= 0) break;
+    pollfd p{fd_, POLLOUT, 0};
+    (void)::poll(&p, 1, static_cast<int>((left + 999'999) / 1'000'000));
+    if ((p.revents & (POLLERR | POLLHUP | POLLNVAL)) != 0) {
+      last_errno_ = EIO;
+      return rt::WriteStatus::failed;
+    }
+  }
+  if (done == size) return rt::WriteStatus::ok;
+  last_errno_ = EAGAIN;
+  return done == 0 ? rt::WriteStatus::would_block : rt::WriteStatus::failed;
+}
+
+// ---- grSim ---------------------------------------------------------------------------------------
+
+GrSimTransport::GrSimTransport(const UdpEndpoint& to, shm::Team team, std::uint32_t id)
+    : socket_(to), team_(team), id_(id) {
+  describe_ = "grSim " + to.address + ":" + std::to_string(to.port) + " " +
+              (team == shm::Team::blue ? "blue " : "yellow ") + std::to_string(id);
+}
+
+rt::WriteStatus GrSimTransport::write(const shm::Command& command) noexcept {
+  const std::size_t n = encode_grsim(command, team_, id_, buffer_);
+  if (socket_.send(buffer_.data(), n)) return rt::WriteStatus::ok;
+  ++failures_;
+  return errno == EAGAIN || errno == ENOBUFS ? rt::WriteStatus::would_block : rt::WriteStatus::failed;
+}
+
+// ---- serial bridge -----------------------------------------------------------------------------------
+
+SerialBridgeTransport::SerialBridgeTransport(const std::string& device, std::uint32_t baud, std::uint8_t robot_id)
+    : port_(SerialSettings{device, baud, false, 5'000'000}), id_(robot_id) {
+  if (!supported_baud(baud)) throw std::runtime_error("serial link " + device + ": unsupported baud rate " + std::to_string(baud));
+  describe_ = "serial " + device + " @" + std::to_string(baud) + " id " + std::to_string(robot_id);
+  (void)port_.open();  // a missing device is reported by error() and retried from write()
+}
+
+rt::WriteStatus SerialBridgeTransport::write(const shm::Command& command) noexcept {
+  if (!port_.is_open() && !(reopen_due() && port_.open())) {
+    ++failures_;
+    return rt::WriteStatus::failed;
+  }
+  std::array<unsigned char, kSerialFrameSize> frame{};
+  encode_serial_frame(command, id_, frame);
+  const rt::WriteStatus s = port_.write_all(frame.data(), frame.size());
+  if (s == rt::WriteStatus::failed) {
+    ++failures_;
+    if (port_.last_errno() != EAGAIN) port_.close();  // gone (unplugged): reopen later
+  }
+  return s;
+}
+
+// ---- Power Functions over LIRC ------------------------------------------------------------------
+
+PowerFunctionsTransport::PowerFunctionsTransport(const std::string& device, std::uint8_t channel, bool four_motors,
+                                                 std::size_t repeats)
+    : device_(device), channel_(channel), four_(four_motors), repeats_(std::clamp<std::size_t>(repeats, 1, pf::kMaxRepeats)) {
+  if (channel > 3 || (four_motors && channel > 2)) {
+    throw std::runtime_error("Power Functions link " + device + ": channel " + std::to_string(channel + 1) +
+                             (four_motors ? " (and the next, for the second receiver of a four-motor robot)" : "") +
+                             " is not one of the protocol's channels 1..4");
+  }
+  describe_ = "Power Functions " + device + " channel " + std::to_string(channel + 1) +
+              (four_motors ? "+" + std::to_string(channel + 2) : "");
+  (void)open();
+}
+
+PowerFunctionsTransport::~PowerFunctionsTransport() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool PowerFunctionsTransport::open() noexcept {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = ::open(device_.c_str(), O_RDWR | O_CLOEXEC);
+  if (fd_ < 0) return fail(Stage::open, errno);
+  std::uint32_t features = 0;
+  std::uint32_t mode = LIRC_MODE_PULSE;
+  std::uint32_t carrier = pf::kCarrierHz;
+  bool ok = false;
+  if (::ioctl(fd_, LIRC_GET_FEATURES, &features) != 0) {
+    fail(Stage::not_lirc, errno);
+  } else if ((features & LIRC_CAN_SEND_PULSE) == 0) {
+    fail(Stage::cannot_send, 0);
+  } else if (::ioctl(fd_, LIRC_SET_SEND_MODE, &mode) != 0) {
+    fail(Stage::mode, errno);
+  } else if ((features & LIRC_CAN_SET_SEND_CARRIER) != 0 && ::ioctl(fd_, LIRC_SET_SEND_CARRIER, &carrier) != 0) {
+    fail(Stage::carrier, errno);
+  } else {
+    stage_ = Stage::none;
+    ok = true;
+  }
+  if (!ok) {
+    ::close(fd_);
+    fd_ = -1;
+  }
+  return ok;
+}
+
+bool PowerFunctionsTransport::fail(Stage stage, int err) noexcept {
+  stage_ = stage;
+  errno_ = err;
+  return false;
+}
+
+std::string PowerFunctionsTransport::error() const {
+  switch (stage_) {
+    case Stage::none: return "";
+    case Stage::open: return rt::errno_message("cannot open LIRC device " + device_, errno_);
+    case Stage::not_lirc: return rt::errno_message(device_ + " is not a LIRC device (LIRC_GET_FEATURES)", errno_);
+    case Stage::cannot_send: return device_ + " is a LIRC device that cannot send pulses (no LIRC_CAN_SEND_PULSE)";
+    case Stage::mode: return rt::errno_message(device_ + ": cannot select LIRC_MODE_PULSE", errno_);
+    case Stage::carrier: return rt::errno_message(device_ + ": cannot set the 38 kHz carrier", errno_);
+    case Stage::write: return rt::errno_message(device_ + ": write failed", errno_);
+  }
+  return "";
+}
+
+rt::WriteStatus PowerFunctionsTransport::send(std::uint16_t word, std::uint8_t channel) noexcept {
+  const std::size_t n = pf::transmission_timings(word, channel, repeats_, timings_);
+  const auto bytes = static_cast<ssize_t>(n * sizeof(std::uint32_t));
+  for (;;) {
+    const ssize_t w = ::write(fd_, timings_.data(), static_cast<std::size_t>(bytes));
+    if (w == bytes) return rt::WriteStatus::ok;  // LIRC returns once the signal has been sent
+    if (w < 0 && errno == EINTR) continue;
+    fail(Stage::write, w < 0 ? errno : EIO);
+    return rt::WriteStatus::failed;
+  }
+}
+
+rt::WriteStatus PowerFunctionsTransport::write(const shm::Command& c) noexcept {
+  if (fd_ < 0 && !(reopen_due() && open())) {
+    ++failures_;
+    return rt::WriteStatus::failed;
+  }
+  const bool stop = c.kind == shm::CommandKind::stop;
+  const auto nib = [&](std::size_t m) { return pf::pwm_nibble(stop ? 0 : c.motor[m], stop); };
+  rt::WriteStatus s = send(pf::combo_pwm(channel_, nib(0), nib(1)), channel_);
+  if (s == rt::WriteStatus::ok && four_) {
+    s = send(pf::combo_pwm(static_cast<std::uint8_t>(channel_ + 1), nib(2), nib(3)), static_cast<std::uint8_t>(channel_ + 1));
+  }
+  if (s != rt::WriteStatus::ok) {
+    ++failures_;
+    ::close(fd_);
+    fd_ = -1;
+  }
+  return s;
+}
+
+// ---- RCX tower -----------------------------------------------------------------------------------
+
+RcxTransport::RcxTransport(const std::string& device)
+    : port_(SerialSettings{device, rcx::kBaud, true, 400'000'000}) {
+  // 2400 baud 8O1 carries about 218 bytes a second: a full motor update (~75 bytes) takes about
+  // 350 ms, so the write timeout is generous and only changes are sent.
+  describe_ = "RCX tower " + device;
+  (void)port_.open();
+}
+
+rt::WriteStatus RcxTransport::write(const shm::Command& c) noexcept {
+  if (!port_.is_open() && !(reopen_due() && port_.open())) {
+    ++failures_;
+    known_ = false;
+    return rt::WriteStatus::failed;
+  }
+  const bool stop = c.kind == shm::CommandKind::stop;
+  const std::array<std::int8_t, 3> levels{stop ? std::int8_t{0} : c.motor[0], stop ? std::int8_t{0} : c.motor[1],
+                                          stop ? std::int8_t{0} : c.motor[2]};
+  // A keep-alive or a stop repeats the whole state, in case a message was lost on the way.
+  const bool full = !known_ || c.kind != shm::CommandKind::velocity;
+  const std::size_t n = rcx::motor_messages(levels, now_, !full, toggle_, buffer_);
+  if (n == 0) return rt::WriteStatus::ok;
+  const rt::WriteStatus s = port_.write_all(buffer_.data(), n);
+  if (s == rt::WriteStatus::ok) {
+    now_ = levels;
+    known_ = true;
+  } else {
+    known_ = false;
+    ++failures_;
+    if (s == rt::WriteStatus::failed && port_.last_errno() != EAGAIN) port_.close();
+  }
+  return s;
+}
+
+// ---- factory -------------------------------------------------------------------------------------
+
+std::unique_ptr<LinkTransport> make_link_transport(const config::RobotConfig& robot,
+                                                   const config::RobotKindConfig& kind) {
+  const auto& l = robot.link;
+  switch (l.type) {
+    case config::LinkType::grsim:
+      return std::make_unique<GrSimTransport>(UdpEndpoint{l.address, l.port, "0.0.0.0"}, robot.team, robot.id);
+    case config::LinkType::serial:
+      if (robot.id > 255) throw std::runtime_error("robot " + robot.name + ": a serial bridge id is 0..255");
+      return std::make_unique<SerialBridgeTransport>(l.device, l.baud, static_cast<std::uint8_t>(robot.id));
+    case config::LinkType::power_functions:
+      return std::make_unique<PowerFunctionsTransport>(l.device, l.channel, kind.drive == config::Drive::holonomic);
+    case config::LinkType::rcx:
+      return std::make_unique<RcxTransport>(l.device);
+    case config::LinkType::sim:
+    case config::LinkType::none:
+      break;
+  }
+  throw std::runtime_error("robot " + robot.name + ": its <link> type has no hardware transport");
+}
+
+}  // namespace archangel::drivers

@@ -1,0 +1,503 @@
+// Robot links: wire encoders against the protocols' numbers, and the transports against real
+// parts (UDP on 127.0.0.1, a pty pair for serial links), missing devices and write errors.
+#include <fcntl.h>
+#include <poll.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <numeric>
+#include <vector>
+
+#include <archangel/drivers/links.hpp>
+#include <archangel/drivers/udp.hpp>
+#include <archangel/rt/clock.hpp>
+#include <archangel/rt/sender.hpp>
+
+#include "alloc_counter.hpp"
+#include "grsim_packet.pb.h"
+
+namespace archangel::drivers {
+namespace {
+
+shm::Command velocity(float vx, float vy, float omega) {
+  shm::Command c;
+  c.kind = shm::CommandKind::velocity;
+  c.vx = vx;
+  c.vy = vy;
+  c.omega = omega;
+  c.sequence = 7;
+  c.created_ns = 2'500'000'000;
+  return c;
+}
+
+// ---- grSim -----------------------------------------------------------------------------------------
+
+TEST(GrSim, EncodesABodyFrameCommandThatProtobufParses) {
+  shm::Command c = velocity(800, -250, 1.5F);
+  c.kick = shm::KickCommand::flat;
+  c.kick_speed = 4000;
+  c.dribble = 1;
+  std::array<unsigned char, kGrSimPacketMax> buf{};
+  const std::size_t n = encode_grsim(c, shm::Team::yellow, 3, buf);
+  grsim::grSim_Packet p;
+  ASSERT_TRUE(p.ParseFromArray(buf.data(), static_cast<int>(n)));
+  ASSERT_TRUE(p.IsInitialized()) << "every required field is present";
+  ASSERT_TRUE(p.has_commands());
+  EXPECT_TRUE(p.commands().isteamyellow());
+  EXPECT_DOUBLE_EQ(p.commands().timestamp(), 2.5);
+  ASSERT_EQ(p.commands().robot_commands_size(), 1);
+  const auto& r = p.commands().robot_commands(0);
+  EXPECT_EQ(r.id(), 3U);
+  EXPECT_FLOAT_EQ(r.veltangent(), 0.8F);   // forward, m/s
+  EXPECT_FLOAT_EQ(r.velnormal(), -0.25F);  // left, m/s
+  EXPECT_FLOAT_EQ(r.velangular(), 1.5F);
+  EXPECT_FLOAT_EQ(r.kickspeedx(), 4.0F);
+  EXPECT_FLOAT_EQ(r.kickspeedz(), 0.0F);
+  EXPECT_TRUE(r.spinner());
+  EXPECT_FALSE(r.wheelsspeed());
+  // The same bytes protobuf itself would write.
+  std::string reference;
+  ASSERT_TRUE(p.SerializeToString(&reference));
+  EXPECT_EQ(reference, std::string(reinterpret_cast<const char*>(buf.data()), n));
+}
+
+TEST(GrSim, ChipSplitsTheSpeedAndStopIsAllZero) {
+  shm::Command c = velocity(500, 0, 0);
+  c.kick = shm::KickCommand::chip;
+  c.kick_speed = 2000;
+  std::array<unsigned char, kGrSimPacketMax> buf{};
+  grsim::grSim_Packet p;
+  ASSERT_TRUE(p.ParseFromArray(buf.data(), static_cast<int>(encode_grsim(c, shm::Team::blue, 0, buf))));
+  EXPECT_NEAR(p.commands().robot_commands(0).kickspeedx(), 1.4142F, 1e-3);
+  EXPECT_NEAR(p.commands().robot_commands(0).kickspeedz(), 1.4142F, 1e-3);
+  EXPECT_FALSE(p.commands().isteamyellow());
+
+  c.kind = shm::CommandKind::stop;
+  c.dribble = 1;
+  ASSERT_TRUE(p.ParseFromArray(buf.data(), static_cast<int>(encode_grsim(c, shm::Team::blue, 15, buf))));
+  const auto& r = p.commands().robot_commands(0);
+  EXPECT_EQ(r.id(), 15U);
+  EXPECT_EQ(r.veltangent(), 0.0F);
+  EXPECT_EQ(r.velangular(), 0.0F);
+  EXPECT_EQ(r.kickspeedx(), 0.0F);
+  EXPECT_FALSE(r.spinner());
+}
+
+TEST(GrSim, NonFiniteValuesAreSentAsZero) {
+  shm::Command c = velocity(std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 1);
+  std::array<unsigned char, kGrSimPacketMax> buf{};
+  grsim::grSim_Packet p;
+  ASSERT_TRUE(p.ParseFromArray(buf.data(), static_cast<int>(encode_grsim(c, shm::Team::blue, 1, buf))));
+  EXPECT_EQ(p.commands().robot_commands(0).veltangent(), 0.0F);
+  EXPECT_EQ(p.commands().robot_commands(0).velnormal(), 0.0F);
+}
+
+TEST(GrSim, TransportSendsOnePacketPerCommandOverUdp) {
+  UdpReceiver rx(UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
+  GrSimTransport tx(UdpEndpoint{"127.0.0.1", rx.port(), "0.0.0.0"}, shm::Team::blue, 4);
+  EXPECT_NE(std::string(tx.describe()).find("blue 4"), std::string::npos);
+  {
+    test::CountAllocations counting;
+    for (int i = 0; i < 100; ++i) ASSERT_EQ(tx.write(velocity(static_cast<float>(i), 0, 0)), rt::WriteStatus::ok);
+  }
+  EXPECT_EQ(test::AllocationCounter::count(), 0U);
+  test::AllocationCounter::reset();
+  for (int i = 0; i < 100; ++i) {
+    unsigned char buf[256];
+    const auto d = rx.receive(buf, sizeof buf, 1000);
+    ASSERT_TRUE(d.ready);
+    grsim::grSim_Packet p;
+    ASSERT_TRUE(p.ParseFromArray(buf, static_cast<int>(d.size)));
+    EXPECT_FLOAT_EQ(p.commands().robot_commands(0).veltangent(), static_cast<float>(i) * 1e-3F);
+  }
+}
+
+// ---- serial bridge -----------------------------------------------------------------------------------
+
+TEST(SerialFrame, RoundTripsAndSaturates) {
+  shm::Command c = velocity(1234, -40000, 2.5F);
+  c.kick = shm::KickCommand::chip;
+  c.kick_speed = 3000;
+  c.dribble = 1;
+  c.sequence = 0x1FF;
+  c.motor = {7, -7, 3, 0};
+  std::array<unsigned char, kSerialFrameSize> f{};
+  encode_serial_frame(c, 9, f);
+  EXPECT_EQ(f[0], kSerialSync);
+  SerialFrame d;
+  ASSERT_EQ(decode_serial_frame(f, d), FrameError::none);
+  EXPECT_EQ(d.robot_id, 9);
+  EXPECT_EQ(d.sequence, 0xFF);
+  EXPECT_EQ(d.kind, shm::CommandKind::velocity);
+  EXPECT_EQ(d.kick, shm::KickCommand::chip);
+  EXPECT_TRUE(d.dribble);
+  EXPECT_EQ(d.vx, 1234);
+  EXPECT_EQ(d.vy, -32768);  // saturated
+  EXPECT_EQ(d.omega_mrad, 2500);
+  EXPECT_EQ(d.kick_speed, 3000);
+  EXPECT_EQ(d.motor, (std::array<std::int8_t, 4>{7, -7, 3, 0}));
+
+  c.kind = shm::CommandKind::stop;
+  encode_serial_frame(c, 9, f);
+  ASSERT_EQ(decode_serial_frame(f, d), FrameError::none);
+  EXPECT_EQ(d.kind, shm::CommandKind::stop);
+  EXPECT_EQ(d.vx, 0);
+  EXPECT_EQ(d.kick, shm::KickCommand::none);
+  EXPECT_EQ(d.motor, (std::array<std::int8_t, 4>{}));
+}
+
+TEST(SerialFrame, Crc8IsTheStandardPolynomial) {
+  // CRC-8 (poly 0x07, init 0, no reflection) of "123456789" is 0xF4.
+  const std::string check = "123456789";
+  EXPECT_EQ(crc8(std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(check.data()), check.size())), 0xF4);
+}
+
+TEST(SerialFrame, EveryCorruptionIsRejected) {
+  std::array<unsigned char, kSerialFrameSize> f{};
+  encode_serial_frame(velocity(100, 200, 0.3F), 1, f);
+  SerialFrame d;
+  EXPECT_EQ(decode_serial_frame(std::span<const unsigned char>(f.data(), 10), d), FrameError::short_input);
+  for (std::size_t byte = 0; byte < f.size(); ++byte) {
+    for (int bit = 0; bit < 8; ++bit) {
+      auto g = f;
+      g[byte] ^= static_cast<unsigned char>(1 << bit);
+      EXPECT_NE(decode_serial_frame(g, d), FrameError::none) << "byte " << byte << " bit " << bit;
+    }
+  }
+}
+
+// A pty pair: the transport writes to the slave (a real tty), the test reads the master.
+struct Pty {
+  int master = -1;
+  std::string slave;
+  Pty() {
+    master = posix_openpt(O_RDWR | O_NOCTTY);
+    EXPECT_GE(master, 0);
+    EXPECT_EQ(grantpt(master), 0);
+    EXPECT_EQ(unlockpt(master), 0);
+    slave = ptsname(master);
+  }
+  ~Pty() { close_master(); }
+  void close_master() {
+    if (master >= 0) ::close(master);
+    master = -1;
+  }
+  std::vector<unsigned char> read_bytes(std::size_t n, int timeout_ms = 2000) const {
+    std::vector<unsigned char> out;
+    const std::int64_t end = rt::monotonic_ns() + std::int64_t{timeout_ms} * 1'000'000;
+    while (out.size() < n && rt::monotonic_ns() < end) {
+      pollfd p{master, POLLIN, 0};
+      if (::poll(&p, 1, 50) <= 0) continue;
+      unsigned char buf[512];
+      const ssize_t k = ::read(master, buf, std::min(sizeof buf, n - out.size()));
+      if (k > 0) out.insert(out.end(), buf, buf + k);
+    }
+    return out;
+  }
+};
+
+TEST(SerialBridge, FramesArriveOnARealPty) {
+  Pty pty;
+  SerialBridgeTransport link(pty.slave, 115200, 5);
+  ASSERT_EQ(link.error(), "");
+  std::vector<shm::Command> sent;
+  for (int i = 0; i < 50; ++i) {
+    shm::Command c = velocity(static_cast<float>(10 * i), -static_cast<float>(i), 0.01F * static_cast<float>(i));
+    c.sequence = static_cast<std::uint64_t>(i);
+    sent.push_back(c);
+    ASSERT_EQ(link.write(c), rt::WriteStatus::ok);
+  }
+  const auto bytes = pty.read_bytes(50 * kSerialFrameSize);
+  ASSERT_EQ(bytes.size(), 50 * kSerialFrameSize) << "raw mode: no byte added, changed or lost";
+  for (int i = 0; i < 50; ++i) {
+    SerialFrame d;
+    ASSERT_EQ(decode_serial_frame(std::span<const unsigned char>(&bytes[static_cast<std::size_t>(i) * kSerialFrameSize],
+                                                                  kSerialFrameSize), d),
+              FrameError::none);
+    EXPECT_EQ(d.robot_id, 5);
+    EXPECT_EQ(d.sequence, i);
+    EXPECT_EQ(d.vx, 10 * i);
+    EXPECT_EQ(d.vy, -i);
+    EXPECT_EQ(d.omega_mrad, 10 * i);
+  }
+}
+
+TEST(SerialBridge, WritesAllocateNothing) {
+  Pty pty;
+  SerialBridgeTransport link(pty.slave, 57600, 1);
+  {
+    test::CountAllocations counting;
+    for (int i = 0; i < 20; ++i) ASSERT_EQ(link.write(velocity(1, 2, 3)), rt::WriteStatus::ok);
+  }
+  EXPECT_EQ(test::AllocationCounter::count(), 0U);
+  test::AllocationCounter::reset();
+  EXPECT_EQ(pty.read_bytes(20 * kSerialFrameSize).size(), 20 * kSerialFrameSize);
+}
+
+TEST(SerialBridge, MissingDeviceIsReportedAndRetriedWithoutThrowing) {
+  SerialBridgeTransport link("/dev/archangel-no-such-tty", 115200, 1);
+  EXPECT_NE(link.error().find("cannot open serial device /dev/archangel-no-such-tty"), std::string::npos) << link.error();
+  EXPECT_NE(link.error().find("No such file"), std::string::npos) << link.error();
+  EXPECT_EQ(link.write(velocity(1, 0, 0)), rt::WriteStatus::failed);
+  EXPECT_EQ(link.write(velocity(1, 0, 0)), rt::WriteStatus::failed);
+  EXPECT_EQ(link.failures(), 2U);
+}
+
+TEST(SerialBridge, ARegularFileIsNotASerialDevice) {
+  char path[] = "/tmp/archangel-not-a-tty-XXXXXX";
+  const int fd = mkstemp(path);
+  ASSERT_GE(fd, 0);
+  ::close(fd);
+  SerialBridgeTransport link(path, 115200, 1);
+  EXPECT_NE(link.error().find("is not a serial device"), std::string::npos) << link.error();
+  ::unlink(path);
+}
+
+TEST(SerialBridge, UnsupportedBaudIsAStartUpError) {
+  EXPECT_THROW(SerialBridgeTransport("/dev/null", 12345, 1), std::runtime_error);
+  EXPECT_TRUE(supported_baud(2400));
+  EXPECT_TRUE(supported_baud(921600));
+  EXPECT_FALSE(supported_baud(0));
+}
+
+TEST(SerialBridge, AHungUpPeerIsAWriteErrorNotAHang) {
+  Pty pty;
+  SerialBridgeTransport link(pty.slave, 115200, 1);
+  ASSERT_EQ(link.write(velocity(1, 0, 0)), rt::WriteStatus::ok);
+  pty.close_master();  // the bridge was unplugged
+  const std::int64_t t0 = rt::monotonic_ns();
+  EXPECT_EQ(link.write(velocity(1, 0, 0)), rt::WriteStatus::failed);
+  EXPECT_EQ(link.write(velocity(1, 0, 0)), rt::WriteStatus::failed);
+  EXPECT_LT(rt::monotonic_ns() - t0, 1'000'000'000) << "bounded by the write timeout";
+  EXPECT_GE(link.failures(), 2U);
+}
+
+// A failing link does not hold up the others on the same sender thread.
+TEST(SerialBridge, AMissingDeviceKeepsTheOtherRobotsRunning) {
+  UdpReceiver rx(UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
+  GrSimTransport good(UdpEndpoint{"127.0.0.1", rx.port(), "0.0.0.0"}, shm::Team::blue, 0);
+  SerialBridgeTransport missing("/dev/archangel-no-such-tty", 115200, 1);
+  rt::RobotCommandQueue q0, q1;
+  rt::Sender sender("s", 10'000'000, {{0, &q0, &missing, {}}, {1, &q1, &good, {}}});
+  std::int64_t now = 1'000'000'000;
+  for (int i = 0; i < 10; ++i) {
+    shm::Command a = velocity(100, 0, 0);
+    a.robot = 0;
+    a.sequence = static_cast<std::uint64_t>(i + 1);
+    shm::Command b = a;
+    b.robot = 1;
+    q0.push(a);
+    q1.push(b);
+    sender.tick(now);
+    now += 10'000'000;
+  }
+  EXPECT_GE(sender.stats(0).failed.load(), 10U);
+  EXPECT_EQ(sender.stats(1).writes.load(), 10U);
+  int received = 0;
+  unsigned char buf[128];
+  while (rx.receive(buf, sizeof buf, 200).ready) ++received;
+  EXPECT_EQ(received, 10);
+}
+
+// ---- Power Functions -----------------------------------------------------------------------
+
+TEST(PowerFunctions, TimingsAreTheProtocolsCyclesAt38kHz) {
+  // 6, 10, 21 and 39 cycles of 1/38 kHz = 26.3 us.
+  EXPECT_NEAR(pf::kMarkUs, 6e6 / 38000, 1);
+  EXPECT_NEAR(pf::kLowSpaceUs, 10e6 / 38000, 1);
+  EXPECT_NEAR(pf::kHighSpaceUs, 21e6 / 38000, 1);
+  EXPECT_NEAR(pf::kStartStopSpaceUs, 39e6 / 38000, 1);
+}
+
+TEST(PowerFunctions, ComboPwmMessageAndLrc) {
+  // The protocol document's example: Combo PWM, channel 1, A forward step 2, B forward step 2.
+  EXPECT_EQ(pf::combo_pwm(0, 2, 2), 0x422B);
+  EXPECT_TRUE(pf::lrc_ok(0x422B));
+  EXPECT_FALSE(pf::lrc_ok(0x422A));
+  // Channel 4, A backward step 1 (15), B brake (8).
+  const std::uint16_t w = pf::combo_pwm(3, pf::pwm_nibble(-1), pf::pwm_nibble(0, true));
+  EXPECT_EQ(w >> 12, 0x7);
+  EXPECT_EQ((w >> 8) & 0xF, 8);
+  EXPECT_EQ((w >> 4) & 0xF, 15);
+  EXPECT_TRUE(pf::lrc_ok(w));
+  for (std::uint8_t ch = 0; ch < 4; ++ch) {
+    for (std::uint8_t a = 0; a < 16; ++a) {
+      for (std::uint8_t b = 0; b < 16; ++b) EXPECT_TRUE(pf::lrc_ok(pf::combo_pwm(ch, a, b)));
+    }
+  }
+}
+
+TEST(PowerFunctions, PwmSteps) {
+  EXPECT_EQ(pf::pwm_nibble(0), 0);      // float
+  EXPECT_EQ(pf::pwm_nibble(0, true), 8);  // brake
+  EXPECT_EQ(pf::pwm_nibble(1), 1);
+  EXPECT_EQ(pf::pwm_nibble(7), 7);
+  EXPECT_EQ(pf::pwm_nibble(-7), 9);
+  EXPECT_EQ(pf::pwm_nibble(-1), 15);
+  EXPECT_EQ(pf::pwm_nibble(99), 7);  // saturated
+}
+
+TEST(PowerFunctions, MessageIsStartSixteenBitsMsbFirstAndStop) {
+  std::array<std::uint32_t, pf::kTimingsPerMessage> t{};
+  const std::uint16_t word = 0x422B;
+  ASSERT_EQ(pf::message_timings(word, t), pf::kTimingsPerMessage);
+  EXPECT_EQ(t.size() % 2, 1U) << "LIRC wants an odd count that ends with a pulse";
+  EXPECT_EQ(t[0], pf::kMarkUs);
+  EXPECT_EQ(t[1], pf::kStartStopSpaceUs);
+  for (int i = 0; i < 16; ++i) {
+    EXPECT_EQ(t[2 + 2 * static_cast<std::size_t>(i)], pf::kMarkUs);
+    const bool high = ((word >> (15 - i)) & 1) != 0;
+    EXPECT_EQ(t[3 + 2 * static_cast<std::size_t>(i)], high ? pf::kHighSpaceUs : pf::kLowSpaceUs) << "bit " << i;
+  }
+  EXPECT_EQ(t.back(), pf::kMarkUs);
+  const auto total = std::accumulate(t.begin(), t.end(), 0U);
+  EXPECT_LT(total, pf::kMaxMessageUs) << "no message is longer than Tm = 16 ms";
+}
+
+TEST(PowerFunctions, FiveRepeatsKeepTheChannelsPauses) {
+  std::array<std::uint32_t, pf::kMaxTimings> t{};
+  const std::uint8_t channel = 2;  // channel 3
+  const std::size_t n = pf::transmission_timings(pf::combo_pwm(channel, 3, 4), channel, 5, t);
+  ASSERT_EQ(n, 5 * pf::kTimingsPerMessage + 4);
+  EXPECT_EQ(n % 2, 1U);
+  // Start-to-start distances: 5, 5, 6 + 2 Ch, 6 + 2 Ch times Tm, with Ch = 3.
+  const std::uint32_t expect_tm[4] = {5, 5, 12, 12};
+  std::size_t at = 0;
+  for (int k = 0; k < 4; ++k) {
+    std::uint32_t start_to_start = 0;
+    for (std::size_t i = 0; i < pf::kTimingsPerMessage + 1; ++i) start_to_start += t[at + i];
+    EXPECT_EQ(start_to_start, expect_tm[k] * pf::kMaxMessageUs) << "gap " << k;
+    at += pf::kTimingsPerMessage + 1;
+  }
+  EXPECT_EQ(pf::transmission_timings(0x422B, 0, 1, t), pf::kTimingsPerMessage);
+}
+
+TEST(PowerFunctions, MissingOrWrongDeviceIsReported) {
+  PowerFunctionsTransport missing("/dev/lirc-archangel-missing", 0, false);
+  EXPECT_NE(missing.error().find("cannot open LIRC device /dev/lirc-archangel-missing"), std::string::npos)
+      << missing.error();
+  EXPECT_EQ(missing.write(velocity(1, 0, 0)), rt::WriteStatus::failed);
+  EXPECT_EQ(missing.failures(), 1U);
+  PowerFunctionsTransport not_lirc("/dev/null", 0, false);
+  EXPECT_NE(not_lirc.error().find("/dev/null is not a LIRC device"), std::string::npos) << not_lirc.error();
+  EXPECT_THROW(PowerFunctionsTransport("/dev/null", 3, true), std::runtime_error) << "channel 4 has no next channel";
+  EXPECT_THROW(PowerFunctionsTransport("/dev/null", 4, false), std::runtime_error);
+}
+
+// ---- RCX -----------------------------------------------------------------------------------------
+
+TEST(Rcx, FrameIsHeaderBytesWithComplementsAndChecksum) {
+  const std::uint8_t payload[] = {0x13, 0x01, 0x02, 0x07};  // set power of A to 7
+  std::array<unsigned char, rcx::kMaxMessage> out{};
+  const std::size_t n = rcx::frame(payload, out);
+  const std::vector<unsigned char> expect{0x55, 0xFF, 0x00, 0x13, 0xEC, 0x01, 0xFE, 0x02, 0xFD,
+                                          0x07, 0xF8, 0x1D, 0xE2};
+  EXPECT_EQ(std::vector<unsigned char>(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n)), expect);
+  std::array<std::uint8_t, rcx::kMaxPayload> back{};
+  ASSERT_EQ(rcx::unframe(std::span<const unsigned char>(out.data(), n), back), 4U);
+  EXPECT_EQ(back[0], 0x13);
+  EXPECT_EQ(back[3], 0x07);
+  auto bad = out;
+  bad[6] ^= 0x01;  // a complement that is not one
+  EXPECT_EQ(rcx::unframe(std::span<const unsigned char>(bad.data(), n), back), 0U);
+  bad = out;
+  bad[11] ^= 0x01;  // checksum
+  bad[12] ^= 0x01;
+  EXPECT_EQ(rcx::unframe(std::span<const unsigned char>(bad.data(), n), back), 0U);
+  EXPECT_EQ(rcx::frame(std::span<const std::uint8_t>(), out), 0U);
+}
+
+// Splits a byte stream into RCX payloads.
+std::vector<std::vector<std::uint8_t>> messages(std::span<const unsigned char> bytes) {
+  std::vector<std::vector<std::uint8_t>> out;
+  std::size_t at = 0;
+  while (at < bytes.size()) {
+    for (std::size_t len = 7; at + len <= bytes.size(); len += 2) {
+      std::array<std::uint8_t, rcx::kMaxPayload> p{};
+      const std::size_t k = rcx::unframe(bytes.subspan(at, len), p);
+      if (k > 0) {
+        out.emplace_back(p.begin(), p.begin() + static_cast<std::ptrdiff_t>(k));
+        at += len;
+        goto next;
+      }
+    }
+    ADD_FAILURE() << "unframed bytes at " << at;
+    return out;
+  next:;
+  }
+  return out;
+}
+
+TEST(Rcx, MotorMessagesSetPowerDirectionAndOnOffAndSendOnlyChanges) {
+  std::array<unsigned char, rcx::kMaxMotorBytes> buf{};
+  rcx::Toggle toggle;
+  std::size_t n = rcx::motor_messages({5, -3, 0}, {0, 0, 0}, false, toggle, buf);
+  auto m = messages(std::span<const unsigned char>(buf.data(), n));
+  // Power A 5, power B 3 (bit 3 toggled: same opcode twice), A forward, B reverse, A+B on, C off.
+  ASSERT_EQ(m.size(), 6U);
+  EXPECT_EQ(m[0], (std::vector<std::uint8_t>{0x13, 0x01, 0x02, 0x05}));
+  EXPECT_EQ(m[1], (std::vector<std::uint8_t>{0x1B, 0x02, 0x02, 0x03}));
+  EXPECT_EQ(m[2], (std::vector<std::uint8_t>{0xE9, 0x81}));
+  EXPECT_EQ(m[3], (std::vector<std::uint8_t>{0xE1, 0x02}));
+  EXPECT_EQ(m[4][1], 0x83);
+  EXPECT_EQ(m[5][1], 0x44);
+  // Unchanged: nothing to send. A changes speed only: one power message.
+  EXPECT_EQ(rcx::motor_messages({5, -3, 0}, {5, -3, 0}, true, toggle, buf), 0U);
+  n = rcx::motor_messages({6, -3, 0}, {5, -3, 0}, true, toggle, buf);
+  m = messages(std::span<const unsigned char>(buf.data(), n));
+  ASSERT_EQ(m.size(), 1U);
+  EXPECT_EQ(m[0][1], 0x01);
+  EXPECT_EQ(m[0][3], 6);
+}
+
+TEST(Rcx, TransportWritesTheTowerBytesAndStopsWithABrake) {
+  Pty pty;
+  RcxTransport link(pty.slave);
+  ASSERT_EQ(link.error(), "");
+  shm::Command c = velocity(0, 0, 0);
+  c.motor = {7, 7, 0, 0};
+  ASSERT_EQ(link.write(c), rt::WriteStatus::ok);
+  shm::Command stop;
+  stop.kind = shm::CommandKind::stop;
+  ASSERT_EQ(link.write(stop), rt::WriteStatus::ok);
+  std::vector<unsigned char> bytes;
+  for (auto part = pty.read_bytes(4096, 500); !part.empty(); part = pty.read_bytes(4096, 200)) {
+    bytes.insert(bytes.end(), part.begin(), part.end());
+  }
+  const auto m = messages(bytes);
+  ASSERT_GE(m.size(), 2U);
+  EXPECT_EQ(m.back()[0] & ~0x08, rcx::kSetOnOff);
+  EXPECT_EQ(m.back()[1], 0x47) << "every output off (brake)";
+}
+
+TEST(Rcx, MissingTowerIsReported) {
+  RcxTransport link("/dev/archangel-no-tower");
+  EXPECT_NE(link.error().find("cannot open serial device /dev/archangel-no-tower"), std::string::npos);
+  EXPECT_EQ(link.write(velocity(1, 0, 0)), rt::WriteStatus::failed);
+}
+
+// ---- factory -------------------------------------------------------------------------------------
+
+TEST(LinkFactory, MakesTheConfiguredTransport) {
+  config::RobotKindConfig kind;
+  config::RobotConfig r;
+  r.name = "r";
+  r.id = 2;
+  r.link.type = config::LinkType::grsim;
+  r.link.port = 20011;
+  EXPECT_NE(std::string(make_link_transport(r, kind)->describe()).find("grSim 127.0.0.1:20011 blue 2"), std::string::npos);
+  r.link.type = config::LinkType::serial;
+  r.link.device = "/dev/archangel-none";
+  EXPECT_NE(make_link_transport(r, kind)->error(), "");
+  r.link.type = config::LinkType::sim;
+  EXPECT_THROW((void)make_link_transport(r, kind), std::runtime_error);
+  r.link.type = config::LinkType::grsim;
+  r.link.address = "not-an-address";
+  EXPECT_THROW((void)make_link_transport(r, kind), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace archangel::drivers
