@@ -22,11 +22,12 @@ add_library(archangel_drivers
   src/command_generators.cpp
   src/links/encoders.cpp
   src/links/transports.cpp
+  src/control_pc.cpp
   src/sim/simulator.cpp
   src/sim/challenge.cpp
   src/sim/realtime.cpp)
 add_library(archangel::drivers ALIAS archangel_drivers)
 target_include_directories(archangel_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(archangel_drivers
-  PUBLIC archangel::rt archangel::behaviours archangel::config archangel::messages
+  PUBLIC archangel::rt archangel::behaviours archangel::config archangel::messages archangel::shm
   PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json archangel_protocols archangel_warnings)

@@ -5,8 +5,9 @@ add_executable(archangel
   archangel/language.cpp
   archangel/paths.cpp
   archangel/sim.cpp
-  archangel/bench_loop.cpp)
+  archangel/bench_loop.cpp
+  archangel/daemon.cpp)
 target_compile_definitions(archangel PRIVATE ARCHANGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(archangel PRIVATE
-  archangel::drivers archangel::behaviours archangel::config CLI11::CLI11 nlohmann_json::nlohmann_json archangel_warnings)
+  archangel::drivers archangel::shm archangel::behaviours archangel::config CLI11::CLI11 nlohmann_json::nlohmann_json archangel_warnings)
 set_target_properties(archangel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,5 +1,7 @@
 #include "archangel/config/system.hpp"
 
+#include <arpa/inet.h>
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -97,6 +99,35 @@ constexpr std::array<EnumName<ChallengeKind>, 5> kChallenges{{{"racetrack", Chal
                                                               {"obstacle_run", ChallengeKind::obstacle_run},
                                                               {"goal_scoring", ChallengeKind::goal_scoring},
                                                               {"passing", ChallengeKind::passing}}};
+
+constexpr std::array<EnumName<VisionSource>, 3> kVisionSources{
+    {{"udp", VisionSource::udp}, {"shm", VisionSource::shm}, {"sim", VisionSource::sim}}};
+constexpr std::array<EnumName<RouDiMode>, 2> kRouDi{{{"in_process", RouDiMode::in_process}, {"external", RouDiMode::external}}};
+
+void cpu_attr(AttributeReader& a, std::string_view n, int& out) {
+  if (const auto* cpu = a.optional(n)) {
+    std::string why;
+    const auto v = parse_number(cpu->value, why);
+    if (!v || *v < -1 || *v > 1023 || std::floor(*v) != *v) {
+      a.diagnostics().error(cpu->value_loc, "out-of-range", "'" + std::string(n) + "' of <" + a.element().name + "> is " +
+                                                                quote(cpu->value) + ": expected a CPU number, or -1 for none");
+    } else {
+      out = static_cast<int>(*v);
+    }
+  }
+}
+
+void ipv4_attr(AttributeReader& a, std::string_view n, std::string& out) {
+  if (const auto* x = a.optional(n)) {
+    in_addr addr{};
+    if (inet_pton(AF_INET, x->value.c_str(), &addr) != 1) {
+      a.diagnostics().error(x->value_loc, "bad-value", "'" + std::string(n) + "' of <" + a.element().name + "> is " +
+                                                           quote(x->value) + ": expected an IPv4 address such as 224.5.23.2");
+    } else {
+      out = x->value;
+    }
+  }
+}
 
 class Loader {
  public:
@@ -211,16 +242,24 @@ class Loader {
         millis(a, "vision_timeout_ms", c.vision_timeout_us, 1);
         choice(a, "overrun", c.overrun, kOverrun);
         whole(a, "priority", c.priority, 1, 99, "a SCHED_FIFO priority");
-        if (const auto* cpu = a.optional("cpu")) {
-          std::string why;
-          const auto v = parse_number(cpu->value, why);
-          if (!v || *v < -1 || *v > 1023 || std::floor(*v) != *v) {
-            d_.error(cpu->value_loc, "out-of-range", "'cpu' of <control> is " + quote(cpu->value) +
-                                                         ": expected a CPU number, or -1 for none");
-          } else {
-            c.cpu = static_cast<int>(*v);
-          }
-        }
+        whole(a, "sender_priority", c.sender_priority, 1, 99, "a SCHED_FIFO priority");
+        cpu_attr(a, "cpu", c.cpu);
+        cpu_attr(a, "sender_cpu", c.sender_cpu);
+        leaf(doc, e);
+      } else if (e.name == "vision") {
+        auto& v = cfg_.vision;
+        v.loc = e.loc;
+        choice(a, "source", v.source, kVisionSources);
+        ipv4_attr(a, "address", v.address);
+        whole(a, "port", v.port, 1, 65535, "a UDP port");
+        ipv4_attr(a, "interface", v.interface);
+        num(a, "scale", v.scale, {0, 1000, "a scale (behaviour mm per vision mm, 0: fit)"});
+        flag(a, "flip", v.flip);
+        whole(a, "max_datagram", v.max_datagram, 512, 65536, "a size in bytes");
+        leaf(doc, e);
+      } else if (e.name == "shm") {
+        choice(a, "roudi", cfg_.shm.roudi, kRouDi);
+        if (auto n = a.identifier("app_name", false)) cfg_.shm.app_name = *n;
         leaf(doc, e);
       } else if (e.name == "simulation") {
         auto& s = cfg_.simulation;
@@ -254,7 +293,8 @@ class Loader {
         challenge(doc, e, a);
       } else {
         unknown(e, root,
-                "<include>, <field>, <task_manager>, <perception>, <control>, <simulation>, <robot_kind>, <robot>, "
+                "<include>, <field>, <task_manager>, <perception>, <control>, <simulation>, <vision>, <shm>, "
+                "<robot_kind>, <robot>, "
                 "<behaviours>, <table> or <challenge>");
         continue;
       }
@@ -326,7 +366,7 @@ class Loader {
     AttributeReader a(e, d_);
     choice(a, "type", l.type, kLinks);
     str_attr(a, "device", l.device);
-    str_attr(a, "address", l.address);
+    ipv4_attr(a, "address", l.address);
     whole(a, "port", l.port, 1, 65535, "a UDP port");
     whole(a, "baud", l.baud, 50, 4'000'000, "a baud rate");
     whole(a, "channel", l.channel, 0, 15, "a channel");
@@ -337,6 +377,16 @@ class Loader {
     str_attr(a, "sender", l.sender);
     a.finish();
     leaf(doc, e);
+    const bool device = l.type == LinkType::serial || l.type == LinkType::power_functions || l.type == LinkType::rcx;
+    if (device && l.device.empty()) {
+      d_.error(e.loc, "missing-attribute", "<link type=\"" + std::string(e.attribute("type")->value) +
+                                               "\"> needs 'device' (a tty such as /dev/ttyUSB0, or a LIRC device /dev/lircN)");
+    }
+    if (l.type == LinkType::power_functions && l.channel > 3) {
+      d_.error(e.attribute("channel")->value_loc, "out-of-range",
+               "'channel' of a Power Functions <link> is " + std::to_string(l.channel) +
+                   ": expected 0..3 (the receiver's channels 1..4)");
+    }
   }
 
   void robot(const XmlDocument& doc, const XmlElement& e, AttributeReader& a, std::vector<RobotConfig>& list) {

@@ -1,5 +1,6 @@
 // The system configuration loader: includes, attribute-by-attribute overrides, matching kinds and
 // robots by name, every value range checked with its location, cross-checks, hostile files.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
@@ -118,7 +119,7 @@ TEST(SystemConfig, UnitsAreConvertedOnce) {
   Diagnostics d;
   const auto cfg = parse(R"(<perception lost_timeout_ms="300" ball_hold_ms="0"/><control vision_timeout_ms="150"/>
 <simulation orientation_noise_deg="90"/><robot_kind name="k" kick_ms="120"><probability alignment_tolerance_deg="10"/></robot_kind>
-<robot name="r" kind="k" orientation="180"><link type="serial" interval_ms="15" keep_alive_ms="400" stop_after_ms="900"/></robot>)",
+<robot name="r" kind="k" orientation="180"><link type="serial" device="/dev/ttyUSB0" interval_ms="15" keep_alive_ms="400" stop_after_ms="900"/></robot>)",
                          d);
   ASSERT_TRUE(cfg) << ::testing::PrintToString(messages(d));
   EXPECT_EQ(cfg->perception.lost_timeout_us, 300'000u);
@@ -171,6 +172,56 @@ TEST(SystemConfig, UnknownElementsAndAttributesListWhatIsExpected) {
   Diagnostics d;
   EXPECT_FALSE(parse_config("c.xml", "<config/>", "", d));
   EXPECT_NE(messages(d).at(0).find("expected <archangel>"), std::string::npos);
+}
+
+TEST(SystemConfig, VisionSharedMemoryAndSenderThreads) {
+  Diagnostics d;
+  const auto cfg = parse(R"(<vision source="udp" address="127.0.0.1" port="10020" scale="0" flip="true"/>
+<shm roudi="external" app_name="ctl_pc"/><control priority="85" sender_priority="75" sender_cpu="1"/>)",
+                         d);
+  ASSERT_TRUE(cfg) << ::testing::PrintToString(messages(d));
+  EXPECT_EQ(cfg->vision.source, VisionSource::udp);
+  EXPECT_EQ(cfg->vision.address, "127.0.0.1");
+  EXPECT_EQ(cfg->vision.port, 10020);
+  EXPECT_EQ(cfg->vision.scale, 0.0F);
+  EXPECT_TRUE(cfg->vision.flip);
+  EXPECT_EQ(cfg->shm.roudi, RouDiMode::external);
+  EXPECT_EQ(cfg->shm.app_name, "ctl_pc");
+  EXPECT_EQ(cfg->control.sender_priority, 75);
+  EXPECT_EQ(cfg->control.sender_cpu, 1);
+  // Defaults: ssl-vision's multicast group and port, an in-process RouDi.
+  Diagnostics d2;
+  const auto def = parse("", d2);
+  ASSERT_TRUE(def);
+  EXPECT_EQ(def->vision.address, "224.5.23.2");
+  EXPECT_EQ(def->vision.port, 10006);
+  EXPECT_EQ(def->shm.roudi, RouDiMode::in_process);
+}
+
+// Every error a text gives.
+std::vector<std::string> errors_of(const std::string& text) {
+  Diagnostics d;
+  EXPECT_FALSE(parse(text, d)) << text;
+  return messages(d);
+}
+
+TEST(SystemConfig, BadVisionAndLinkAttributesAreLocated) {
+  using ::testing::Contains;
+  using ::testing::StartsWith;
+  EXPECT_EQ(error_of(R"(<vision address="224.5.23"/>)"),
+            "c.xml:2:18: error: 'address' of <vision> is '224.5.23': expected an IPv4 address such as 224.5.23.2 "
+            "[bad-value]");
+  EXPECT_THAT(error_of(R"(<vision source="camera"/>)"), StartsWith("c.xml:2:17: error: "));
+  EXPECT_THAT(error_of(R"(<vision source="camera"/>)"), ::testing::HasSubstr("udp"));
+  EXPECT_THAT(error_of(R"(<shm roudi="maybe"/>)"), StartsWith("c.xml:2:13: error: "));
+  EXPECT_THAT(errors_of(R"(<robot name="r"><link type="rcx"/></robot>)"),
+              Contains("c.xml:2:17: error: <link type=\"rcx\"> needs 'device' (a tty such as /dev/ttyUSB0, or a LIRC "
+                       "device /dev/lircN) [missing-attribute]"));
+  EXPECT_THAT(errors_of(R"(<robot name="r"><link type="power_functions" device="/dev/lirc0" channel="4"/></robot>)"),
+              Contains("c.xml:2:75: error: 'channel' of a Power Functions <link> is 4: expected 0..3 (the receiver's "
+                       "channels 1..4) [out-of-range]"));
+  EXPECT_THAT(errors_of(R"(<robot name="r"><link type="grsim" address="localhost"/></robot>)"),
+              Contains(StartsWith("c.xml:2:45: error: 'address' of <link> is 'localhost'")));
 }
 
 TEST(SystemConfig, CrossChecksNameTheRobot) {

@@ -19,5 +19,6 @@ void add_check(CLI::App& app, Runner& run);
 void add_flatten(CLI::App& app, Runner& run);
 void add_sim(CLI::App& app, Runner& run);
 void add_bench_loop(CLI::App& app, Runner& run);
+void add_daemon(CLI::App& app, Runner& run);
 
 }  // namespace archangel::cli

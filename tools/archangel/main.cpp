@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add_flatten(app, run);
   add_sim(app, run);
   add_bench_loop(app, run);
+  add_daemon(app, run);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

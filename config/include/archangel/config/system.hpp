@@ -6,6 +6,7 @@
 // File format (root <archangel>; every element optional, every attribute optional unless noted):
 //   <include file="PATH"/>          read another file first (relative to this one; depth <= 8)
 //   <field .../> <task_manager .../> <perception .../> <control .../> <simulation .../>
+//   <vision .../> <shm .../>        the daemon's world-frame source and shared memory
 //   <robot_kind name="K" ...> <offsets .../> <probability .../> <potential_fields .../> </robot_kind>
 //   <robot name="R" team=".." id=".." kind="K" root="B" [x y orientation]> <link .../> </robot>
 //   <behaviours path="P"/>          behaviour files or directories (repeatable), or
@@ -78,6 +79,8 @@ struct ControlConfig {
   OverrunPolicy overrun = OverrunPolicy::skip;
   int priority = 80;                          // SCHED_FIFO priority of the control thread
   int cpu = -1;                               // CPU to pin to, -1: none
+  int sender_priority = 70;                   // SCHED_FIFO priority of the sender threads (below the control thread)
+  int sender_cpu = -1;
 };
 
 enum class Drive : std::uint8_t { holonomic, differential };
@@ -134,6 +137,30 @@ struct LinkConfig {
   std::uint32_t keep_alive_us = 500'000;    // no new command this long: resend the last
   std::uint32_t stop_after_us = 1'000'000;  // no new command this long: send stop
   std::string sender;                       // robots with the same sender name share one thread
+};
+
+// Where `archangel run` gets its world frames (they always reach the control thread through
+// shared memory): `udp` - a vision thread of `run` receives SSL-Vision / grSim packets and
+// publishes the frames; `shm` - another process (`archangel vision`) publishes them; `sim` - the
+// field simulator runs inside `run` as the world (the embedded default; links of type sim).
+enum class VisionSource : std::uint8_t { udp, shm, sim };
+
+struct VisionConfig {
+  VisionSource source = VisionSource::udp;
+  std::string address = "224.5.23.2";  // ssl-vision's multicast group; 127.0.0.1 or a unicast address also work
+  std::uint16_t port = 10006;          // ssl-vision 10006, grSim 10020
+  std::string interface = "0.0.0.0";   // multicast: the interface's IPv4 address
+  float scale = 1;                     // behaviour mm per vision mm; 0: fit the field from the geometry packets
+  bool flip = false;                   // we attack towards the vision frame's -x
+  std::uint32_t max_datagram = 65536;  // larger datagrams are dropped (counted)
+  Location loc;
+};
+
+enum class RouDiMode : std::uint8_t { in_process, external };
+
+struct ShmConfig {
+  RouDiMode roudi = RouDiMode::in_process;  // external: the iox-roudi daemon (deployment)
+  std::string app_name = "archangel";       // unique per process on one RouDi
 };
 
 struct RobotConfig {
@@ -210,6 +237,8 @@ struct SystemConfig {
   PerceptionConfig perception;
   ControlConfig control;
   SimulationConfig simulation;
+  VisionConfig vision;
+  ShmConfig shm;
   std::vector<RobotKindConfig> kinds;
   std::vector<RobotConfig> robots;
   std::vector<std::string> behaviour_paths;  // resolved relative to the file that names them

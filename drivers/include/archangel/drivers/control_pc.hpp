@@ -1,0 +1,149 @@
+#pragma once
+// The control-PC daemon (`archangel run`), assembled from the configuration (DESIGN.md data flow):
+//
+//   world frames --iceoryx WorldFrame topic--> ShmVisionSource --> control thread (SCHED_FIFO)
+//        ^                                                             |  CommandQueue per robot
+//        |  <vision source="udp">: a vision thread of the daemon      v
+//        |  <vision source="shm">: another process (archangel vision)  sender threads --> links
+//        |  <vision source="sim">: the field simulator as the world    (grSim, serial, LIRC, RCX, sim)
+//   cycle reports --RecordRing--> service thread --iceoryx CycleReport + Status topics--> archangel status
+//
+// The control thread always takes its frames from shared memory, whichever process made them, so
+// the same daemon runs against a camera, grSim or the simulator. A link whose device is missing
+// is reported at start and retried; its robot is not driven, the others are.
+//
+// Threading: construct, start(), service() and stop() on one non-RT thread (the daemon's main
+// thread); service() publishes what the RT threads produced.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <archangel/behaviours/table.hpp>
+#include <archangel/config/system.hpp>
+#include <archangel/rt/ports.hpp>
+#include <archangel/rt/runtime.hpp>
+#include <archangel/rt/telemetry.hpp>
+#include <archangel/shm/middleware.hpp>
+
+namespace archangel::drivers {
+
+class LinkTransport;
+
+inline constexpr shm::Topic kStatusTopic{"archangel", "control", "status"};
+
+// The daemon's statistics, published once a second (and at stop) on kStatusTopic; a subscriber
+// that connects late gets the newest one at once. Fixed size, no pointers.
+struct StatusReport {
+  static constexpr std::size_t kName = 32;
+  static constexpr std::size_t kText = 64;
+  std::uint64_t sequence = 0;
+  std::int64_t time_ns = 0;        // CLOCK_MONOTONIC when made
+  std::int64_t started_ns = 0;
+  std::int32_t pid = 0;
+  std::uint8_t running = 1;        // 0: the last report, the daemon is stopping
+  std::uint8_t control_fifo = 0;   // the control thread runs SCHED_FIFO
+  std::uint8_t robot_count = 0;
+  std::uint8_t vision_source = 0;  // config::VisionSource
+  std::uint64_t cycles = 0;
+  std::uint64_t stale_cycles = 0;  // safe stops for want of a fresh frame
+  std::uint64_t deadline_misses = 0;
+  std::uint64_t overruns = 0;
+  std::int64_t wakeup_p50_ns = 0, wakeup_p99_ns = 0, wakeup_max_ns = 0;
+  std::int64_t run_p50_ns = 0, run_p99_ns = 0, run_max_ns = 0;
+  std::int64_t frame_age_ns = -1;  // of the newest cycle report
+  std::uint64_t vision_frames = 0, vision_packets = 0, vision_malformed = 0, vision_oversized = 0;
+  std::uint64_t reports_published = 0, reports_dropped = 0;
+  struct Robot {
+    std::array<char, kName> name{};
+    std::array<char, kText> link{};
+    std::array<char, kText> behaviour{};  // active path, root first ("a/b/c:state")
+    float vx = 0, vy = 0, omega = 0;      // last command
+    std::uint8_t kind = 0;                // shm::CommandKind of the last command
+    std::uint8_t link_ok = 1;             // 0: its device failed or is missing
+    std::uint8_t reserved[2] = {};
+    std::uint64_t writes = 0, failed = 0, would_block = 0, keep_alives = 0, starvation_stops = 0;
+  };
+  std::array<Robot, capacity::kRobotClients> robots{};
+};
+
+// The control thread's vision port: the newest WorldFrame from shared memory, never blocking.
+class ShmVisionSource final : public rt::VisionSource {
+ public:
+  ShmVisionSource() : sub_(shm::kWorldFrameTopic) {}
+  bool latest(shm::WorldFrame& out) noexcept override {
+    if (sub_.take_latest(frame_)) have_ = true;
+    if (have_) out = frame_;
+    return have_;
+  }
+  [[nodiscard]] bool connected() const noexcept { return sub_.bytes().subscribed(); }
+
+ private:
+  shm::Subscriber<shm::WorldFrame> sub_;
+  shm::WorldFrame frame_{};
+  bool have_ = false;
+};
+
+struct ControlPcOptions {
+  bool fifo_allowed = false;           // rt::RealtimeReport::fifo_allowed
+  std::string config_name;             // shown in the summary
+  double sim_seconds = 0;              // <vision source="sim">: the scenario ends after this (0: its own)
+};
+
+class ControlPc {
+ public:
+  // Start-up: shared memory (in-process RouDi or the running iox-roudi), transports, controller,
+  // runtime, vision. Throws std::runtime_error saying what is wrong and what to do.
+  ControlPc(const config::SystemConfig& cfg, const behaviours::Table& table, const ControlPcOptions& options);
+  ControlPc(const ControlPc&) = delete;
+  ControlPc& operator=(const ControlPc&) = delete;
+  ~ControlPc();
+
+  // Starts vision, the senders and the control thread; returns what could not be applied of the
+  // thread policies and the links' errors (one line each).
+  std::vector<std::string> start();
+  // The main thread, every few milliseconds: publishes the cycle reports and, once a second, the
+  // status. Returns false once a simulated scenario has run its time.
+  bool service();
+  // Stops the control thread, then the senders (each robot's stop written), then vision.
+  void stop();
+
+  // What runs where, several lines (the start-up summary).
+  [[nodiscard]] std::string summary() const;
+  // Statistics for the end of the run, several lines.
+  [[nodiscard]] std::string statistics() const;
+  [[nodiscard]] const StatusReport& status() const noexcept { return status_; }
+  [[nodiscard]] rt::Runtime& runtime() noexcept { return *runtime_; }
+
+ private:
+  struct Vision;
+  struct Sim;
+  void make_status(bool running);
+
+  const config::SystemConfig& cfg_;
+  const behaviours::Table& table_;
+  ControlPcOptions options_;
+  std::unique_ptr<shm::Middleware> middleware_;
+  std::vector<std::unique_ptr<LinkTransport>> transports_;
+  std::vector<std::string> link_errors_;
+  std::unique_ptr<Sim> sim_;
+  std::unique_ptr<Vision> vision_;
+  std::unique_ptr<ShmVisionSource> source_;
+  std::vector<std::unique_ptr<rt::CommandGenerator>> generators_;
+  std::unique_ptr<rt::Controller> controller_;
+  std::unique_ptr<rt::Runtime> runtime_;
+  std::unique_ptr<shm::Publisher<rt::CycleReport>> report_pub_;
+  std::unique_ptr<shm::Publisher<StatusReport>> status_pub_;
+  std::unique_ptr<rt::CycleReport> report_;
+  StatusReport status_;
+  std::int64_t next_status_ns_ = 0;
+  std::int64_t end_ns_ = 0;
+  bool started_ = false;
+  bool control_fifo_ = false;
+  std::vector<std::string> thread_warnings_;
+};
+
+}  // namespace archangel::drivers

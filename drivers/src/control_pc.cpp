@@ -1,0 +1,339 @@
+#include "archangel/drivers/control_pc.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include <archangel/drivers/links.hpp>
+#include <archangel/drivers/vision_receiver.hpp>
+#include <archangel/rt/clock.hpp>
+
+#include "assembly.hpp"
+#include "sim/world.hpp"
+
+namespace archangel::drivers {
+
+namespace {
+
+template <std::size_t N>
+void copy_text(std::array<char, N>& out, std::string_view s) {
+  const std::size_t n = std::min(s.size(), N - 1);
+  std::memcpy(out.data(), s.data(), n);
+  out[n] = '\0';
+}
+
+std::string us(std::int64_t ns) { return std::to_string((ns + 500) / 1000) + " us"; }
+
+}  // namespace
+
+// <vision source="udp">: SSL-Vision / grSim packets -> world frames -> shared memory, on a plain
+// (non-RT) thread of the daemon.
+struct ControlPc::Vision {
+  VisionReceiver receiver;
+  shm::Publisher<shm::WorldFrame> publisher;
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> frames{0}, packets{0}, malformed{0}, oversized{0};
+  std::thread thread;
+
+  explicit Vision(const VisionReceiverConfig& c) : receiver(c), publisher(shm::kWorldFrameTopic) {}
+  void run() {
+    while (!stop.load(std::memory_order_acquire)) {
+      if (receiver.poll(20)) {
+        const shm::WorldFrame f = receiver.frame(rt::monotonic_ns());
+        if (publisher.publish(f)) frames.fetch_add(1, std::memory_order_relaxed);
+      }
+      const auto& s = receiver.stats();
+      packets.store(s.ssl.packets + s.oversized, std::memory_order_relaxed);
+      malformed.store(s.ssl.malformed, std::memory_order_relaxed);
+      oversized.store(s.oversized, std::memory_order_relaxed);
+    }
+  }
+};
+
+// <vision source="sim">: the field simulator as the world; its frames go through shared memory
+// like a camera's, its robots are driven by their sim links.
+struct ControlPc::Sim final : sim::detail::FrameSink {
+  sim::Score score;
+  std::unique_ptr<sim::detail::World> world;
+  shm::Publisher<shm::WorldFrame> publisher;
+  std::atomic<std::uint64_t> frames{0};
+
+  Sim(const config::SystemConfig& cfg) : publisher(shm::kWorldFrameTopic) {
+    score.challenge = sim::detail::kind_name(cfg.challenge->kind);
+    score.seed = cfg.simulation.seed;
+    world = std::make_unique<sim::detail::World>(cfg, score, cfg.robots.size());
+    world->set_frame_sink(this);
+  }
+  void frame(const shm::WorldFrame& f) noexcept override {
+    if (publisher.publish(f)) frames.store(frames.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  }
+};
+
+ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& table, const ControlPcOptions& options)
+    : cfg_(cfg), table_(table), options_(options) {
+  if (cfg.robots.empty()) throw std::runtime_error("the configuration has no <robot> to control");
+  if (cfg.robots.size() > capacity::kRobotClients) {
+    throw std::runtime_error("the configuration has " + std::to_string(cfg.robots.size()) + " robots: at most " +
+                             std::to_string(capacity::kRobotClients) + " can be controlled");
+  }
+  const bool simulated = cfg.vision.source == config::VisionSource::sim;
+  if (simulated && !cfg.challenge) {
+    throw std::runtime_error("<vision source=\"sim\"> runs the field simulator, which needs a <challenge> scenario");
+  }
+  for (const auto& r : cfg.robots) {
+    if ((r.link.type == config::LinkType::sim) != simulated) {
+      throw std::runtime_error("robot " + r.name + ": " +
+                               (simulated ? "with <vision source=\"sim\"> every robot's <link> is type=\"sim\""
+                                          : "a <link type=\"sim\"> needs <vision source=\"sim\">"));
+    }
+    if (r.link.type == config::LinkType::none) throw std::runtime_error("robot " + r.name + " has no <link>");
+  }
+
+  shm::MiddlewareConfig mc;
+  mc.roudi = cfg.shm.roudi == config::RouDiMode::external ? shm::RouDi::external : shm::RouDi::in_process;
+  mc.app_name = cfg.shm.app_name;
+  middleware_ = std::make_unique<shm::Middleware>(mc);
+
+  // Links first: their devices are opened (and their errors known) before anything runs.
+  if (simulated) {
+    sim_ = std::make_unique<Sim>(cfg);
+  } else {
+    for (const auto& r : cfg.robots) {
+      auto t = make_link_transport(r, *cfg.kind(r.kind));
+      if (const std::string e = t->error(); !e.empty()) {
+        link_errors_.push_back("robot " + r.name + ": " + e + " (not driven until it opens; retried every second)");
+      }
+      transports_.push_back(std::move(t));
+    }
+  }
+  if (cfg.vision.source == config::VisionSource::udp) {
+    VisionReceiverConfig vc;
+    vc.endpoint = {cfg.vision.address, cfg.vision.port, cfg.vision.interface};
+    vc.transform = {cfg.field.length, cfg.field.width, cfg.vision.scale, cfg.vision.flip};
+    vc.perception = cfg.perception;
+    vc.max_datagram = cfg.vision.max_datagram;
+    vision_ = std::make_unique<Vision>(vc);
+  }
+  source_ = std::make_unique<ShmVisionSource>();
+
+  controller_ = std::make_unique<rt::Controller>(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
+                                                 detail::actuation_delay_ns(cfg));
+  detail::add_robots(cfg, table, *controller_, generators_);
+  std::vector<rt::RobotLink> links;
+  for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
+    rt::Transport& t = simulated ? sim_->world->transport(i) : *transports_[i];
+    links.push_back(detail::robot_link(cfg.robots[i], t));
+  }
+  runtime_ = std::make_unique<rt::Runtime>(*controller_, *source_, links,
+                                           detail::runtime_config(cfg, options.fifo_allowed, cfg.control.sender_priority));
+  report_pub_ = std::make_unique<shm::Publisher<rt::CycleReport>>(shm::kCycleReportTopic);
+  status_pub_ = std::make_unique<shm::Publisher<StatusReport>>(kStatusTopic);
+  report_ = std::make_unique<rt::CycleReport>();
+  status_.pid = static_cast<std::int32_t>(::getpid());
+  status_.vision_source = static_cast<std::uint8_t>(cfg.vision.source);
+  status_.robot_count = static_cast<std::uint8_t>(cfg.robots.size());
+  for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
+    copy_text(status_.robots[i].name, cfg.robots[i].name);
+    copy_text(status_.robots[i].link, links[i].transport->describe());
+  }
+}
+
+ControlPc::~ControlPc() { stop(); }
+
+std::vector<std::string> ControlPc::start() {
+  std::vector<std::string> warnings = link_errors_;
+  const std::int64_t now = rt::monotonic_ns();
+  status_.started_ns = now;
+  if (sim_) {
+    const auto w = sim_->world->start({"archangel-sim", std::max(cfg_.control.sender_priority - 10, 1), -1},
+                                      options_.fifo_allowed);
+    warnings.insert(warnings.end(), w.begin(), w.end());
+    const double seconds = options_.sim_seconds > 0 ? options_.sim_seconds : cfg_.challenge->seconds;
+    end_ns_ = now + static_cast<std::int64_t>(seconds * 1e9);
+  }
+  if (vision_) vision_->thread = std::thread([v = vision_.get()] { v->run(); });
+  thread_warnings_ = runtime_->start();
+  control_fifo_ = options_.fifo_allowed &&
+                  std::none_of(thread_warnings_.begin(), thread_warnings_.end(),
+                               [](const std::string& w) { return w.find("archangel-ctl") != std::string::npos; });
+  warnings.insert(warnings.end(), thread_warnings_.begin(), thread_warnings_.end());
+  started_ = true;
+  next_status_ns_ = now;
+  return warnings;
+}
+
+bool ControlPc::service() {
+  if (!started_) return false;
+  rt::CycleReport& r = *report_;
+  bool any = false;
+  while (runtime_->pop_report(r)) {
+    any = true;
+    (void)report_pub_->publish(r, r.bytes());
+    if (sim_) {
+      for (std::uint8_t k = 0; k < r.header.robot_count; ++k) {
+        const auto& d = r.robots[k].decision;
+        for (std::uint8_t m = 0; m < d.marked_count; ++m) sim_->world->marked(d.marked[m]);
+      }
+    }
+  }
+  if (any) status_.frame_age_ns = r.header.frame_age_ns;
+  const std::int64_t now = rt::monotonic_ns();
+  if (now >= next_status_ns_) {
+    next_status_ns_ = now + 1'000'000'000;
+    make_status(true);
+    (void)status_pub_->publish(status_);
+  }
+  return !(sim_ && now >= end_ns_);
+}
+
+void ControlPc::make_status(bool running) {
+  StatusReport& s = status_;
+  s.sequence++;
+  s.time_ns = rt::monotonic_ns();
+  s.running = running ? 1 : 0;
+  s.control_fifo = control_fifo_ ? 1 : 0;
+  const rt::LoopStats& ls = runtime_->control_stats();
+  s.cycles = ls.cycles.load(std::memory_order_relaxed);
+  s.stale_cycles = controller_->stale_cycles();
+  s.deadline_misses = ls.deadline_misses.load(std::memory_order_relaxed);
+  s.overruns = ls.overruns.load(std::memory_order_relaxed);
+  const auto w = ls.wakeup.summary();
+  const auto t = ls.runtime.summary();
+  s.wakeup_p50_ns = w.p50_ns;
+  s.wakeup_p99_ns = w.p99_ns;
+  s.wakeup_max_ns = w.max_ns;
+  s.run_p50_ns = t.p50_ns;
+  s.run_p99_ns = t.p99_ns;
+  s.run_max_ns = t.max_ns;
+  if (vision_) {
+    s.vision_frames = vision_->frames.load(std::memory_order_relaxed);
+    s.vision_packets = vision_->packets.load(std::memory_order_relaxed);
+    s.vision_malformed = vision_->malformed.load(std::memory_order_relaxed);
+    s.vision_oversized = vision_->oversized.load(std::memory_order_relaxed);
+  } else if (sim_) {
+    s.vision_frames = sim_->frames.load(std::memory_order_relaxed);
+  }
+  s.reports_published = report_pub_->bytes().published();
+  s.reports_dropped = runtime_->reports_dropped();
+  // Per robot: what the newest cycle report says it does, and its sender's counters.
+  const rt::CycleReport& r = *report_;
+  for (std::size_t i = 0; i < cfg_.robots.size(); ++i) {
+    auto& out = s.robots[i];
+    if (i < r.header.robot_count) {
+      const auto& d = r.robots[i].decision;
+      std::string path;
+      for (std::uint8_t k = 0; k < d.path_length && k < d.path.size(); ++k) {
+        if (!path.empty()) path += "/";
+        path += table_.behaviour_name(d.path[k]);
+        if (d.state[k] != behaviours::kNoIndex) path += ":" + std::string(table_.state_name(d.state[k]));
+      }
+      if (r.robots[i].stopped != 0) path = "(safe stop: no fresh frame)";
+      copy_text(out.behaviour, path);
+      out.vx = r.robots[i].command.vx;
+      out.vy = r.robots[i].command.vy;
+      out.omega = r.robots[i].command.omega;
+      out.kind = static_cast<std::uint8_t>(r.robots[i].command.kind);
+    }
+    for (const auto& sender : runtime_->senders()) {
+      for (std::size_t k = 0; k < sender->robot_count(); ++k) {
+        if (sender->robot(k) != i) continue;
+        const auto& st = sender->stats(k);
+        out.writes = st.writes.load(std::memory_order_relaxed);
+        out.failed = st.failed.load(std::memory_order_relaxed);
+        out.would_block = st.would_block.load(std::memory_order_relaxed);
+        out.keep_alives = st.keep_alives.load(std::memory_order_relaxed);
+        out.starvation_stops = st.starvation_stops.load(std::memory_order_relaxed);
+      }
+    }
+    out.link_ok = 1;
+    if (!transports_.empty()) {
+      out.link_ok = transports_[i]->error().empty() ? 1 : 0;
+    }
+  }
+}
+
+void ControlPc::stop() {
+  if (!started_) return;
+  runtime_->stop_and_join();  // control thread, then the senders write every robot's stop
+  if (vision_) {
+    vision_->stop.store(true, std::memory_order_release);
+    if (vision_->thread.joinable()) vision_->thread.join();
+  }
+  if (sim_) {
+    sim_->world->stop();
+    sim_->score.seconds = sim_->world->seconds();
+    sim_->score.cycles = controller_->cycles();
+    sim_->score.stale_cycles = controller_->stale_cycles();
+  }
+  (void)service();  // the last reports
+  make_status(false);
+  (void)status_pub_->publish(status_);
+  started_ = false;
+}
+
+std::string ControlPc::summary() const {
+  std::string out;
+  out += "configuration: " + options_.config_name + " (" + std::to_string(cfg_.files.size()) + " files), " +
+         std::to_string(table_.behaviours.size()) + " behaviours\n";
+  out += std::string("shared memory: iceoryx, ") +
+         (cfg_.shm.roudi == config::RouDiMode::external ? "the running RouDi (iox-roudi)" : "RouDi in this process") +
+         ", app '" + cfg_.shm.app_name + "'\n";
+  switch (cfg_.vision.source) {
+    case config::VisionSource::udp:
+      out += "vision: thread receiving SSL-Vision on " + vision_->receiver.describe() + ", scale " +
+             (cfg_.vision.scale == 0 ? std::string("fitted") : std::to_string(cfg_.vision.scale)) +
+             (cfg_.vision.flip ? ", flipped" : "") + " -> shared memory\n";
+      break;
+    case config::VisionSource::shm:
+      out += "vision: from shared memory (another process publishes, e.g. `archangel vision`)\n";
+      break;
+    case config::VisionSource::sim:
+      out += "vision: field simulator (" + cfg_.challenge->name + ", seed " + std::to_string(cfg_.simulation.seed) +
+             ", " + std::to_string(cfg_.simulation.vision_hz) + " Hz) -> shared memory\n";
+      break;
+  }
+  const auto fifo = [&](int prio) {
+    return options_.fifo_allowed ? "SCHED_FIFO " + std::to_string(prio) : std::string("SCHED_OTHER (best effort)");
+  };
+  out += "control thread: " + fifo(cfg_.control.priority) + ", cpu " +
+         (cfg_.control.cpu < 0 ? std::string("any") : std::to_string(cfg_.control.cpu)) + ", period " +
+         us(static_cast<std::int64_t>(cfg_.control.period_us) * 1000) + ", vision timeout " +
+         us(static_cast<std::int64_t>(cfg_.control.vision_timeout_us) * 1000) + "\n";
+  const int sender_prio = std::min(cfg_.control.sender_priority, std::max(cfg_.control.priority - 1, 1));
+  for (const auto& s : runtime_->senders()) {
+    out += "sender " + s->name() + ": " + fifo(sender_prio) + ", every " + us(s->interval_ns()) + ":";
+    for (std::size_t k = 0; k < s->robot_count(); ++k) {
+      const std::size_t i = s->robot(k);
+      out += std::string(k == 0 ? " " : ", ") + cfg_.robots[i].name + " (" +
+             (cfg_.robots[i].team == shm::Team::blue ? "blue " : "yellow ") + std::to_string(cfg_.robots[i].id) + ", " +
+             cfg_.robots[i].kind + ", root " + cfg_.robots[i].root + ") -> " + status_.robots[i].link.data();
+    }
+    out += "\n";
+  }
+  out += "status: `archangel status` (topic " + std::string(kStatusTopic.service) + "/" + kStatusTopic.instance + "/" +
+         kStatusTopic.event + ")\n";
+  return out;
+}
+
+std::string ControlPc::statistics() const {
+  std::string out = runtime_->summary();
+  if (vision_) {
+    out += "vision: " + std::to_string(vision_->frames.load()) + " frames from " + std::to_string(vision_->packets.load()) +
+           " packets, " + std::to_string(vision_->malformed.load()) + " malformed, " +
+           std::to_string(vision_->oversized.load()) + " oversized\n";
+  }
+  if (sim_) out += "simulation: " + sim_->score.summary() + "\n";
+  for (std::size_t i = 0; i < transports_.size(); ++i) {
+    const LinkTransport* link = transports_[i].get();
+    if (link->failures() > 0) {
+      out += "robot " + cfg_.robots[i].name + ": " + std::to_string(link->failures()) + " failed writes on " +
+             link->describe() + (link->error().empty() ? "" : " (" + link->error() + ")") + "\n";
+    }
+  }
+  return out;
+}
+
+}  // namespace archangel::drivers

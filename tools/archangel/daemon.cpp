@@ -1,0 +1,326 @@
+// `archangel run` (the control-PC daemon), `archangel vision` (the SSL-Vision receiver as its own
+// process, publishing world frames into shared memory) and `archangel status` (reads the daemon's
+// status and cycle reports from shared memory).
+#include <CLI/CLI.hpp>
+#include <unistd.h>
+
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include <archangel/behaviours/compile.hpp>
+#include <archangel/behaviours/parse.hpp>
+#include <archangel/behaviours/table_io.hpp>
+#include <archangel/config/system.hpp>
+#include <archangel/drivers/control_pc.hpp>
+#include <archangel/drivers/vision_receiver.hpp>
+#include <archangel/rt/clock.hpp>
+#include <archangel/rt/process.hpp>
+#include <archangel/rt/signals.hpp>
+#include <archangel/shm/middleware.hpp>
+
+#include "commands.hpp"
+#include "paths.hpp"
+
+namespace archangel::cli {
+
+namespace {
+
+// The embedded default: the goal-scoring scenario run by the simulator inside the daemon, with an
+// in-process RouDi (config/control-pc-sim.xml).
+std::string default_config(const std::string& config_dir_arg) {
+  return config_dir(config_dir_arg) + "/control-pc-sim.xml";
+}
+
+// Loads the configuration and its behaviours (XML, or a flattened table). Prints what is wrong.
+int load(const std::string& who, const std::string& file, config::SystemConfig& cfg, behaviours::Table& table) {
+  config::Diagnostics diags;
+  auto loaded = config::load_config(file, diags);
+  if (!loaded) {
+    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
+    return kExitInput;
+  }
+  config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);  // warnings
+  cfg = std::move(*loaded);
+  if (!cfg.table_file.empty()) {
+    std::string error;
+    auto t = behaviours::read_table_file(cfg.table_file, error);
+    if (!t) {
+      std::cerr << who << ": " << error << "\n";
+      return kExitInput;
+    }
+    table = std::move(*t);
+    return kExitOk;
+  }
+  if (cfg.behaviour_paths.empty()) {
+    std::cerr << file << ": error: no behaviours: expected <behaviours path=\"...\"/> or <table file=\"...\"/>\n";
+    return kExitInput;
+  }
+  behaviours::CheckOptions options;
+  for (const auto& r : cfg.robots) {
+    if (!r.root.empty()) options.roots.push_back(r.root);
+  }
+  const auto set = behaviours::load_behaviour_set(cfg.behaviour_paths, diags);
+  auto t = behaviours::compile(set, diags, options);
+  if (!t) {
+    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
+    return kExitInput;
+  }
+  table = std::move(*t);
+  return kExitOk;
+}
+
+struct RunArgs {
+  std::string config;
+  std::string config_dir;
+  double seconds = 0;
+};
+
+int run_daemon(const RunArgs& a) {
+  const std::string file = a.config.empty() ? default_config(a.config_dir) : a.config;
+  config::SystemConfig cfg;
+  behaviours::Table table;
+  if (const int rc = load("archangel run", file, cfg, table); rc != kExitOk) return rc;
+
+  rt::ShutdownSignals::block();  // before any thread exists, so every thread inherits the mask
+  const rt::RealtimeReport rt_report = rt::prepare_process({});
+  for (const auto& w : rt_report.warnings) std::cerr << "archangel run: warning: " << w << "\n";
+  drivers::ControlPcOptions options;
+  options.fifo_allowed = rt_report.fifo_allowed;
+  options.config_name = file;
+  options.sim_seconds = a.seconds;
+  std::unique_ptr<drivers::ControlPc> pc;
+  std::vector<std::string> warnings;
+  try {
+    pc = std::make_unique<drivers::ControlPc>(cfg, table, options);
+    warnings = pc->start();
+  } catch (const std::exception& e) {
+    std::cerr << "archangel run: " << file << ": " << e.what() << "\n";
+    return kExitInput;
+  }
+  std::cerr << "archangel run: started (pid " << ::getpid() << ")\n" << pc->summary();
+  for (const auto& w : warnings) std::cerr << "archangel run: warning: " << w << "\n";
+  std::cerr << std::flush;
+
+  const std::int64_t end = a.seconds > 0 ? rt::monotonic_ns() + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
+  int signal = 0;
+  while (signal == 0) {
+    if (!pc->service()) break;                       // a simulated scenario has run its time
+    if (end != 0 && rt::monotonic_ns() >= end) break;
+    signal = rt::ShutdownSignals::wait(5'000'000);  // the main thread's pace: 5 ms
+  }
+  pc->stop();
+  if (signal != 0) std::cerr << "archangel run: " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << ": stopped every robot\n";
+  std::cerr << pc->statistics();
+  return kExitOk;
+}
+
+struct VisionArgs {
+  std::string config;
+  std::string config_dir;
+  double seconds = 0;
+};
+
+// The vision receiver as its own process: UDP -> decoder -> perceptual filter -> shared memory.
+int run_vision(const VisionArgs& a) {
+  config::SystemConfig cfg;
+  {
+    config::Diagnostics diags;
+    auto loaded = config::load_config(a.config, diags);
+    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
+    if (!loaded) return kExitInput;
+    cfg = std::move(*loaded);
+  }
+  rt::ShutdownSignals::block();
+  std::unique_ptr<shm::Middleware> middleware;
+  std::unique_ptr<drivers::VisionReceiver> receiver;
+  std::unique_ptr<shm::Publisher<shm::WorldFrame>> publisher;
+  try {
+    // Beside a running RouDi (the daemon's own, or iox-roudi) it connects; alone it starts one
+    // only when the configuration asks for an in-process RouDi.
+    shm::MiddlewareConfig mc;
+    mc.roudi = cfg.shm.roudi == config::RouDiMode::in_process && !shm::Middleware::roudi_running()
+                   ? shm::RouDi::in_process
+                   : shm::RouDi::external;
+    mc.app_name = cfg.shm.app_name + "_vision";
+    middleware = std::make_unique<shm::Middleware>(mc);
+    drivers::VisionReceiverConfig vc;
+    vc.endpoint = {cfg.vision.address, cfg.vision.port, cfg.vision.interface};
+    vc.transform = {cfg.field.length, cfg.field.width, cfg.vision.scale, cfg.vision.flip};
+    vc.perception = cfg.perception;
+    vc.max_datagram = cfg.vision.max_datagram;
+    receiver = std::make_unique<drivers::VisionReceiver>(vc);
+    publisher = std::make_unique<shm::Publisher<shm::WorldFrame>>(shm::kWorldFrameTopic);
+  } catch (const std::exception& e) {
+    std::cerr << "archangel vision: " << a.config << ": " << e.what() << "\n";
+    return kExitInput;
+  }
+  std::cerr << "archangel vision: receiving on " << receiver->describe() << ", publishing world frames to shared memory\n";
+  const std::int64_t start = rt::monotonic_ns();
+  const std::int64_t end = a.seconds > 0 ? start + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
+  std::int64_t next_line = start + 10'000'000'000LL;
+  int signal = 0;
+  std::uint64_t published = 0;
+  while (signal == 0 && (end == 0 || rt::monotonic_ns() < end)) {
+    if (receiver->poll(20) && publisher->publish(receiver->frame(rt::monotonic_ns()))) ++published;
+    signal = rt::ShutdownSignals::wait(0);
+    if (rt::monotonic_ns() >= next_line) {
+      next_line += 10'000'000'000LL;
+      const auto& s = receiver->stats();
+      std::cerr << "archangel vision: " << s.ssl.packets << " packets, " << published << " frames, "
+                << s.ssl.malformed << " malformed, " << s.oversized << " oversized\n";
+    }
+  }
+  const auto& s = receiver->stats();
+  std::cerr << "archangel vision: " << s.ssl.packets << " packets, " << published << " frames published, "
+            << s.ssl.malformed << " malformed, " << s.oversized << " oversized dropped\n";
+  return kExitOk;
+}
+
+struct StatusArgs {
+  bool json = false;
+  double timeout = 3;
+};
+
+std::string text(const char* s) { return std::string(s); }
+
+int run_status(const StatusArgs& a) {
+  if (!shm::Middleware::roudi_running()) {
+    std::cerr << "archangel status: no RouDi runs on this machine, so no daemon does either "
+                 "(start one with `archangel run`)\n";
+    return kExitInput;
+  }
+  std::unique_ptr<shm::Middleware> middleware;
+  std::unique_ptr<shm::Subscriber<drivers::StatusReport>> status_sub;
+  std::unique_ptr<shm::Subscriber<rt::CycleReport>> cycle_sub;
+  try {
+    shm::MiddlewareConfig mc;
+    mc.roudi = shm::RouDi::external;
+    mc.app_name = "archangel_status_" + std::to_string(::getpid());
+    middleware = std::make_unique<shm::Middleware>(mc);
+    status_sub = std::make_unique<shm::Subscriber<drivers::StatusReport>>(drivers::kStatusTopic);
+    cycle_sub = std::make_unique<shm::Subscriber<rt::CycleReport>>(shm::kCycleReportTopic);
+  } catch (const std::exception& e) {
+    std::cerr << "archangel status: " << e.what() << "\n";
+    return kExitInput;
+  }
+  auto s = std::make_unique<drivers::StatusReport>();
+  auto c = std::make_unique<rt::CycleReport>();
+  bool have_status = false;
+  bool have_cycle = false;
+  const std::int64_t end = rt::monotonic_ns() + static_cast<std::int64_t>(a.timeout * 1e9);
+  while (rt::monotonic_ns() < end && !(have_status && have_cycle)) {
+    have_status = status_sub->take_latest(*s) || have_status;
+    have_cycle = cycle_sub->take_latest(*c) || have_cycle;
+    rt::sleep_until(rt::monotonic_ns() + 10'000'000);
+  }
+  if (!have_status) {
+    std::cerr << "archangel status: no daemon published a status within " << a.timeout << " s\n";
+    return kExitInput;
+  }
+  const double up = static_cast<double>(s->time_ns - s->started_ns) * 1e-9;
+  if (a.json) {
+    nlohmann::json j;
+    j["pid"] = s->pid;
+    j["running"] = s->running != 0;
+    j["uptime_s"] = up;
+    j["control_fifo"] = s->control_fifo != 0;
+    j["cycles"] = s->cycles;
+    j["stale_cycles"] = s->stale_cycles;
+    j["deadline_misses"] = s->deadline_misses;
+    j["overruns"] = s->overruns;
+    j["wakeup_ns"] = {{"p50", s->wakeup_p50_ns}, {"p99", s->wakeup_p99_ns}, {"max", s->wakeup_max_ns}};
+    j["run_ns"] = {{"p50", s->run_p50_ns}, {"p99", s->run_p99_ns}, {"max", s->run_max_ns}};
+    j["frame_age_ns"] = have_cycle ? c->header.frame_age_ns : s->frame_age_ns;
+    j["vision"] = {{"frames", s->vision_frames},
+                   {"packets", s->vision_packets},
+                   {"malformed", s->vision_malformed},
+                   {"oversized", s->vision_oversized}};
+    j["reports"] = {{"published", s->reports_published}, {"dropped", s->reports_dropped}};
+    j["robots"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < s->robot_count; ++i) {
+      const auto& r = s->robots[i];
+      const shm::Command* cmd = have_cycle && i < c->header.robot_count ? &c->robots[i].command : nullptr;
+      j["robots"].push_back({{"name", text(r.name.data())},
+                             {"link", text(r.link.data())},
+                             {"link_ok", r.link_ok != 0},
+                             {"behaviour", text(r.behaviour.data())},
+                             {"command", {{"kind", static_cast<int>(cmd ? cmd->kind : static_cast<shm::CommandKind>(r.kind))},
+                                          {"vx", cmd ? cmd->vx : r.vx},
+                                          {"vy", cmd ? cmd->vy : r.vy},
+                                          {"omega", cmd ? cmd->omega : r.omega}}},
+                             {"writes", r.writes},
+                             {"failed", r.failed},
+                             {"would_block", r.would_block},
+                             {"keep_alives", r.keep_alives},
+                             {"starvation_stops", r.starvation_stops}});
+    }
+    std::cout << j.dump() << "\n";
+    return kExitOk;
+  }
+  std::printf("archangel run (pid %d): %s, up %.1f s, control thread %s\n", s->pid,
+              s->running != 0 ? "running" : "stopped", up, s->control_fifo != 0 ? "SCHED_FIFO" : "best effort");
+  std::printf("cycles %llu, safe stops (stale vision) %llu, deadline misses %llu, overruns %llu\n",
+              static_cast<unsigned long long>(s->cycles), static_cast<unsigned long long>(s->stale_cycles),
+              static_cast<unsigned long long>(s->deadline_misses), static_cast<unsigned long long>(s->overruns));
+  std::printf("wake-up p50 %.1f us p99 %.1f us max %.1f us; run p50 %.1f us p99 %.1f us max %.1f us\n",
+              static_cast<double>(s->wakeup_p50_ns) * 1e-3, static_cast<double>(s->wakeup_p99_ns) * 1e-3,
+              static_cast<double>(s->wakeup_max_ns) * 1e-3, static_cast<double>(s->run_p50_ns) * 1e-3,
+              static_cast<double>(s->run_p99_ns) * 1e-3, static_cast<double>(s->run_max_ns) * 1e-3);
+  const std::int64_t age = have_cycle ? c->header.frame_age_ns : s->frame_age_ns;
+  std::printf("vision: %llu frames, %llu packets, %llu malformed, %llu oversized; newest frame age %s\n",
+              static_cast<unsigned long long>(s->vision_frames), static_cast<unsigned long long>(s->vision_packets),
+              static_cast<unsigned long long>(s->vision_malformed), static_cast<unsigned long long>(s->vision_oversized),
+              age < 0 ? "(none)" : (std::to_string(age / 1000) + " us").c_str());
+  for (std::size_t i = 0; i < s->robot_count; ++i) {
+    const auto& r = s->robots[i];
+    const shm::Command* cmd = have_cycle && i < c->header.robot_count ? &c->robots[i].command : nullptr;
+    std::printf("  %-12s %-40s %s\n", r.name.data(), r.link.data(), r.link_ok != 0 ? "" : "LINK DOWN");
+    std::printf("    behaviour %s; command vx %.0f vy %.0f omega %.2f; writes %llu failed %llu keep-alives %llu "
+                "starvation stops %llu\n",
+                r.behaviour.data(), static_cast<double>(cmd ? cmd->vx : r.vx), static_cast<double>(cmd ? cmd->vy : r.vy),
+                static_cast<double>(cmd ? cmd->omega : r.omega), static_cast<unsigned long long>(r.writes),
+                static_cast<unsigned long long>(r.failed), static_cast<unsigned long long>(r.keep_alives),
+                static_cast<unsigned long long>(r.starvation_stops));
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_daemon(CLI::App& app, Runner& run) {
+  {
+    auto a = std::make_shared<RunArgs>();
+    auto* cmd = app.add_subcommand(
+        "run", "the control-PC daemon: vision from shared memory, the control thread, the senders and robot links");
+    cmd->add_option("--config", a->config,
+                    "system configuration (default: config/control-pc-sim.xml, the simulator with an in-process RouDi)");
+    cmd->add_option("--config-dir", a->config_dir, "where config/ lives (default: found from the binary)");
+    cmd->add_option("--seconds", a->seconds, "stop after this long (default: until SIGINT/SIGTERM)")
+        ->check(CLI::PositiveNumber);
+    cmd->callback([a, &run] { run = [a] { return run_daemon(*a); }; });
+  }
+  {
+    auto a = std::make_shared<VisionArgs>();
+    auto* cmd = app.add_subcommand(
+        "vision", "receive SSL-Vision / grSim packets (<vision>) and publish world frames into shared memory");
+    cmd->add_option("--config", a->config, "system configuration (its <field>, <perception>, <vision>, <shm>)")
+        ->required();
+    cmd->add_option("--seconds", a->seconds, "stop after this long (default: until SIGINT/SIGTERM)")
+        ->check(CLI::PositiveNumber);
+    cmd->callback([a, &run] { run = [a] { return run_vision(*a); }; });
+  }
+  {
+    auto a = std::make_shared<StatusArgs>();
+    auto* cmd = app.add_subcommand("status", "print the running daemon's statistics (read from shared memory)");
+    cmd->add_flag("--json", a->json, "print them as JSON");
+    cmd->add_option("--timeout", a->timeout, "seconds to wait for the daemon's status")->check(CLI::PositiveNumber);
+    cmd->callback([a, &run] { run = [a] { return run_status(*a); }; });
+  }
+}
+
+}  // namespace archangel::cli
