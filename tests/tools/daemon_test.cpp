@@ -1,0 +1,240 @@
+// The control-PC daemon end to end, every part real, everything on 127.0.0.1: a UDP sender plays a
+// scripted scene as SSL-Vision packets -> `archangel run`'s vision thread -> iceoryx (its
+// in-process RouDi) -> the control thread -> the sender -> grSim command packets caught by a UDP
+// receiver here. `archangel status` reads the daemon's status from shared memory meanwhile, and
+// SIGTERM stops it with a stop for the robot.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include <archangel/drivers/ssl_vision.hpp>
+#include <archangel/drivers/udp.hpp>
+#include <archangel/rt/clock.hpp>
+
+#include "grsim_packet.pb.h"
+#include "run_process.hpp"
+#include "test_paths.hpp"
+
+namespace archangel {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A UDP port nobody listens on now (bound, read, released).
+std::uint16_t free_port() {
+  drivers::UdpReceiver probe(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
+  return probe.port();
+}
+
+struct Command {
+  double t = 0;  // s since the scene started
+  float vx = 0, vy = 0, omega = 0, kick = 0;
+};
+
+class Daemon : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("archangel-daemon-" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string write_config(std::uint16_t vision_port, std::uint16_t grsim_port) {
+    const std::string src = test::source_dir();
+    const std::string path = (dir_ / "control-pc.xml").string();
+    std::ofstream(path) << R"(<archangel>
+  <include file=")" << src << R"(/config/defaults.xml"/>
+  <behaviours path=")" << src << R"(/behaviours/library/goal_scoring"/>
+  <vision source="udp" address="127.0.0.1" port=")" << vision_port << R"(" scale="1"/>
+  <shm roudi="in_process" app_name="archangel_e2e"/>
+  <control period_us="10000" vision_timeout_ms="200"/>
+  <robot name="striker" team="blue" id="3" kind="ssl" root="shooting">
+    <link type="grsim" address="127.0.0.1" port=")" << grsim_port << R"(" interval_ms="10" keep_alive_ms="100" stop_after_ms="500"/>
+  </robot>
+</archangel>
+)";
+    return path;
+  }
+
+  fs::path dir_;
+};
+
+// Behaviour frame (corner origin, 2740 x 1520) -> vision frame (centre origin).
+drivers::SslObject at(float bx, float by, float orientation, std::uint32_t id = 0) {
+  return {id, bx - 1370.0F, by - 760.0F, orientation, 1.0F};
+}
+
+TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
+  drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
+  const std::uint16_t vision_port = free_port();
+  const std::string config = write_config(vision_port, grsim.port());
+
+  // The daemon, until SIGTERM after 9 s.
+  test::ProcessResult daemon;
+  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 9000); });
+
+  // The scene, at 60 frames a second, two cameras (the robot is seen by both, as near an axis):
+  //   0.0 - 3.0 s  robot at (700, 760) facing +x, ball at (1500, 760): behind the ball, lined up
+  //                with their goal at x = 2740, but 800 mm away;
+  //   3.0 - 5.0 s  robot at (1365, 760), touching the ball: lined up and close;
+  //   5.0 s -      no more packets.
+  drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
+  std::vector<Command> commands;
+  std::atomic<bool> listening{true};
+  std::thread listener([&] {
+    unsigned char buf[512];
+    const std::int64_t t0 = rt::monotonic_ns();
+    while (listening.load()) {
+      const auto d = grsim.receive(buf, sizeof buf, 50);
+      if (!d.ready) continue;
+      grsim::grSim_Packet p;
+      if (!p.ParseFromArray(buf, static_cast<int>(d.size)) || p.commands().robot_commands_size() != 1) continue;
+      const auto& r = p.commands().robot_commands(0);
+      if (r.id() != 3 || p.commands().isteamyellow()) continue;
+      commands.push_back({static_cast<double>(rt::monotonic_ns() - t0) * 1e-9, r.veltangent(), r.velnormal(),
+                          r.velangular(), r.kickspeedx()});
+    }
+  });
+
+  // Wait until the daemon listens (its RouDi and threads take a moment): resend the first frame.
+  const std::int64_t start = rt::monotonic_ns();
+  std::uint32_t frame = 0;
+  std::string status_json;
+  bool status_done = false;
+  for (;;) {
+    const double t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9;
+    if (t >= 5.0) break;
+    drivers::SslScene s;
+    s.frame_number = ++frame;
+    s.t_capture = t;
+    s.t_sent = t;
+    s.balls.push_back(at(1500, 760, 0));
+    s.blue.push_back(t < 3.0 ? at(700, 760, 0, 3) : at(1365, 760, 0, 3));
+    s.camera_id = 0;
+    const std::string a = drivers::encode_ssl(s);
+    ASSERT_TRUE(vision.send(a.data(), a.size()));
+    s.camera_id = 1;
+    s.balls.clear();
+    const std::string b = drivers::encode_ssl(s);
+    ASSERT_TRUE(vision.send(b.data(), b.size()));
+    if (!status_done && t > 2.5) {
+      status_done = true;
+      const auto st = test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", "3"});
+      EXPECT_EQ(st.status, 0) << st.err;
+      status_json = st.out;
+    }
+    rt::sleep_until(start + static_cast<std::int64_t>(frame) * 16'666'667);
+  }
+  const double vision_stopped = static_cast<double>(rt::monotonic_ns() - start) * 1e-9;
+  runner.join();
+  listening = false;
+  listener.join();
+
+  ASSERT_EQ(daemon.status, 0) << daemon.err;
+  EXPECT_NE(daemon.err.find("vision: thread receiving SSL-Vision on"), std::string::npos) << daemon.err;
+  EXPECT_NE(daemon.err.find("SIGTERM: stopped every robot"), std::string::npos) << daemon.err;
+  EXPECT_NE(daemon.err.find("final stop written"), std::string::npos) << daemon.err;
+  ASSERT_FALSE(commands.empty()) << daemon.err;
+
+  // Phase 1: driven forwards, towards the ball, without kicking (too far, goal scoring change 4).
+  int forward = 0, phase1 = 0, kicks_far = 0;
+  for (const auto& c : commands) {
+    if (c.t < 1.0 || c.t > 2.9) continue;
+    ++phase1;
+    if (c.vx > 0.1F && std::fabs(c.vy) < c.vx) ++forward;
+    if (c.kick > 0) ++kicks_far;
+  }
+  ASSERT_GT(phase1, 50) << "a command every sender interval";
+  EXPECT_GT(forward, phase1 * 8 / 10) << "the robot is driven towards the ball";
+  EXPECT_EQ(kicks_far, 0);
+
+  // Phase 2: lined up and close: a kick.
+  int kicks = 0;
+  for (const auto& c : commands) {
+    if (c.t > 3.0 && c.t < 5.0 && c.kick > 0) ++kicks;
+  }
+  EXPECT_GT(kicks, 0) << "kicks when lined up";
+
+  // Phase 3: frames stopped at `vision_stopped`; within the vision timeout (200 ms) and a couple of
+  // cycles every command is a stop, until SIGTERM.
+  int after = 0, moving_late = 0;
+  for (const auto& c : commands) {
+    if (c.t < vision_stopped + 0.3) continue;
+    ++after;
+    if (c.vx != 0 || c.vy != 0 || c.omega != 0 || c.kick != 0) ++moving_late;
+  }
+  EXPECT_GT(after, 0) << "stops keep being sent";
+  EXPECT_EQ(moving_late, 0) << "stale vision stops the robot";
+  EXPECT_EQ(commands.back().vx, 0.0F);
+
+  // `archangel status` saw the running daemon through shared memory.
+  ASSERT_FALSE(status_json.empty());
+  const auto j = nlohmann::json::parse(status_json);
+  EXPECT_TRUE(j["running"].get<bool>());
+  EXPECT_GT(j["cycles"].get<std::uint64_t>(), 50U);
+  EXPECT_GT(j["vision"]["frames"].get<std::uint64_t>(), 30U);
+  ASSERT_EQ(j["robots"].size(), 1U);
+  EXPECT_EQ(j["robots"][0]["name"], "striker");
+  EXPECT_NE(j["robots"][0]["link"].get<std::string>().find("grSim 127.0.0.1"), std::string::npos);
+  EXPECT_NE(j["robots"][0]["behaviour"].get<std::string>().find("shooting"), std::string::npos);
+}
+
+TEST_F(Daemon, MissingDeviceIsReportedAndTheOtherRobotRuns) {
+  drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
+  const std::string src = test::source_dir();
+  const std::string path = (dir_ / "two.xml").string();
+  std::ofstream(path) << R"(<archangel>
+  <include file=")" << src << R"(/config/defaults.xml"/>
+  <behaviours path=")" << src << R"(/behaviours/library/goal_scoring"/>
+  <vision source="udp" address="127.0.0.1" port=")" << free_port() << R"("/>
+  <shm roudi="in_process" app_name="archangel_e2e2"/>
+  <robot name="gone" team="blue" id="1" kind="lego" root="shooting">
+    <link type="serial" device="/dev/archangel-unplugged" baud="115200"/>
+  </robot>
+  <robot name="here" team="blue" id="2" kind="ssl" root="shooting">
+    <link type="grsim" address="127.0.0.1" port=")" << grsim.port() << R"("/>
+  </robot>
+</archangel>
+)";
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "1.5"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: robot gone: cannot open serial device /dev/archangel-unplugged: No such file or "
+                       "directory (not driven until it opens; retried every second)"),
+            std::string::npos)
+      << r.err;
+  int packets = 0;
+  unsigned char buf[256];
+  while (grsim.receive(buf, sizeof buf, 100).ready) ++packets;
+  EXPECT_GT(packets, 20) << "the other robot got its (stop) commands all along";
+}
+
+TEST_F(Daemon, BadConfigurationsGetLocatedDiagnostics) {
+  const std::string path = (dir_ / "bad.xml").string();
+  std::ofstream(path) << "<archangel>\n  <vision source=\"camera\" port=\"70000\"/>\n</archangel>\n";
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(path + ":2:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("error:"), std::string::npos) << r.err;
+
+  const std::string none = (dir_ / "none.xml").string();
+  std::ofstream(none) << "<archangel>\n  <behaviours path=\"" << test::source_dir()
+                      << "/behaviours/library/goal_scoring\"/>\n</archangel>\n";
+  const auto n = test::run_process({ARCHANGEL_CLI, "run", "--config", none});
+  EXPECT_EQ(n.status, 1);
+  EXPECT_NE(n.err.find("no <robot> to control"), std::string::npos) << n.err;
+}
+
+TEST_F(Daemon, StatusWithoutADaemonSaysSo) {
+  const auto r = test::run_process({ARCHANGEL_CLI, "status", "--timeout", "0.5"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find("no RouDi runs on this machine"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace archangel
