@@ -16,3 +16,11 @@ archangel_bench(bm_engine archangel::behaviours archangel::drivers)
 target_sources(bm_engine PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
 target_include_directories(bm_engine PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 archangel_bench(bm_queues archangel::rt)
+
+# Not a Google Benchmark: a latency distribution across two threads (p50/p99), its baseline
+# (iceoryx alone) alternating with it in the same run.
+add_executable(bench_frame_to_command frame_to_command.cpp ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
+target_include_directories(bench_frame_to_command PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(bench_frame_to_command PRIVATE ARCHANGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(bench_frame_to_command PRIVATE archangel::drivers archangel::shm archangel_warnings)
+set_target_properties(bench_frame_to_command PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)

@@ -185,6 +185,88 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   EXPECT_NE(j["robots"][0]["behaviour"].get<std::string>().find("shooting"), std::string::npos);
 }
 
+// The deployment shape: vision in its own process (`archangel vision`) publishing into the
+// daemon's RouDi. The vision process goes away -> frames go stale -> the robot is stopped; a new
+// vision process is picked up -> the robot is driven again.
+TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPickedUp) {
+  drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
+  const std::uint16_t vision_port = free_port();
+  const std::string src = test::source_dir();
+  const std::string config = (dir_ / "split.xml").string();
+  std::ofstream(config) << R"(<archangel>
+  <include file=")" << src << R"(/config/defaults.xml"/>
+  <behaviours path=")" << src << R"(/behaviours/library/goal_scoring"/>
+  <vision source="shm" address="127.0.0.1" port=")" << vision_port << R"("/>
+  <shm roudi="in_process" app_name="archangel_split"/>
+  <robot name="striker" team="blue" id="3" kind="ssl" root="shooting">
+    <link type="grsim" address="127.0.0.1" port=")" << grsim.port() << R"(" interval_ms="10"/>
+  </robot>
+</archangel>
+)";
+  const std::int64_t start = rt::monotonic_ns();
+  const auto since = [&] { return static_cast<double>(rt::monotonic_ns() - start) * 1e-9; };
+  test::ProcessResult daemon, vision1, vision2;
+  std::thread d([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 9500); });
+  std::thread v1, v2;
+  std::vector<Command> commands;
+  std::atomic<bool> listening{true};
+  std::thread listener([&] {
+    unsigned char buf[512];
+    while (listening.load()) {
+      const auto got = grsim.receive(buf, sizeof buf, 50);
+      if (!got.ready) continue;
+      grsim::grSim_Packet p;
+      if (!p.ParseFromArray(buf, static_cast<int>(got.size))) continue;
+      const auto& r = p.commands().robot_commands(0);
+      commands.push_back({since(), r.veltangent(), r.velnormal(), r.velangular(), r.kickspeedx()});
+    }
+  });
+  drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
+  std::uint32_t frame = 0;
+  bool started1 = false, started2 = false;
+  while (since() < 9.0) {
+    if (!started1 && since() > 1.0) {  // vision process 1: about 1.0 s .. 4.0 s
+      started1 = true;
+      v1 = std::thread([&] { vision1 = test::run_process({ARCHANGEL_CLI, "vision", "--config", config}, "", SIGTERM, 3000); });
+    }
+    if (!started2 && since() > 5.5) {  // vision process 2: about 5.5 s .. 9.0 s
+      started2 = true;
+      v2 = std::thread([&] { vision2 = test::run_process({ARCHANGEL_CLI, "vision", "--config", config}, "", SIGTERM, 3500); });
+    }
+    drivers::SslScene s;
+    s.frame_number = ++frame;
+    s.t_capture = since();
+    s.t_sent = s.t_capture;
+    s.balls.push_back(at(1500, 760, 0));
+    s.blue.push_back(at(700, 760, 0, 3));
+    const std::string bytes = drivers::encode_ssl(s);
+    ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
+    rt::sleep_until(start + static_cast<std::int64_t>(frame) * 16'666'667);
+  }
+  v1.join();
+  v2.join();
+  d.join();
+  listening = false;
+  listener.join();
+  ASSERT_EQ(daemon.status, 0) << daemon.err;
+  ASSERT_EQ(vision1.status, 0) << vision1.err;
+  ASSERT_EQ(vision2.status, 0) << vision2.err;
+  EXPECT_NE(daemon.err.find("vision: from shared memory"), std::string::npos) << daemon.err;
+
+  const auto moving_share = [&](double from, double to) {
+    int n = 0, moving = 0;
+    for (const auto& c : commands) {
+      if (c.t < from || c.t > to) continue;
+      ++n;
+      if (c.vx != 0 || c.vy != 0 || c.omega != 0) ++moving;
+    }
+    return n == 0 ? -1.0 : static_cast<double>(moving) / n;
+  };
+  EXPECT_GT(moving_share(2.5, 3.8), 0.9) << "driven while the first vision process publishes\n" << daemon.err;
+  EXPECT_EQ(moving_share(4.6, 5.4), 0.0) << "stopped once its frames went stale";
+  EXPECT_GT(moving_share(7.0, 8.8), 0.9) << "driven again with the second vision process";
+}
+
 TEST_F(Daemon, MissingDeviceIsReportedAndTheOtherRobotRuns) {
   drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
   const std::string src = test::source_dir();

@@ -1,0 +1,263 @@
+// Frame published in shared memory -> command handed to the transport (issue: p50 <= 5 us,
+// p99 <= 10 us), against its baseline in the same run: iceoryx alone (the same frame published ->
+// taken by the subscriber).
+//
+// Two threads on different CPUs, SCHED_FIFO when allowed, an in-process iceoryx RouDi:
+//   publisher thread: every --gap-us, stamps CLOCK_MONOTONIC into a WorldFrame and publishes it
+//                     (1.6 KiB through iceoryx);
+//   control thread:   polls its subscriber; for each new frame, either
+//                       baseline - records now - stamp (iceoryx alone), or
+//                       full     - runs the real control path: ShmVisionSource -> Controller::cycle
+//                                  (engine, motion, command generator; goal scoring behaviours)
+//                                  -> the robot's CommandQueue -> Sender::tick -> Transport::write,
+//                                  which records now - stamp.
+// Rounds alternate (baseline, full, baseline, ...) so drift hits both alike. What this leaves out
+// on purpose: the waits the configuration sets (the phase of the control period, the sender's
+// interval); they are chosen, not costs of the path. Allocations on the control thread are
+// counted over the whole measurement (expected 0).
+//
+//   build/release/bench/bench_frame_to_command [--rounds 10] [--samples 2000] [--gap-us 200] [--no-fifo] [--json]
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <archangel/behaviours/compile.hpp>
+#include <archangel/behaviours/parse.hpp>
+#include <archangel/config/system.hpp>
+#include <archangel/drivers/command_generators.hpp>
+#include <archangel/drivers/control_pc.hpp>
+#include <archangel/rt/clock.hpp>
+#include <archangel/rt/controller.hpp>
+#include <archangel/rt/histogram.hpp>
+#include <archangel/rt/process.hpp>
+#include <archangel/rt/sender.hpp>
+#include <archangel/shm/middleware.hpp>
+
+#include "alloc_counter.hpp"
+
+using namespace archangel;
+
+namespace {
+
+// The transport at the end of the path: records when the command reached it.
+class StampTransport final : public rt::Transport {
+ public:
+  rt::WriteStatus write(const shm::Command&) noexcept override {
+    if (stamp_ != 0) {
+      histogram->record(rt::monotonic_ns() - stamp_);
+      stamp_ = 0;
+      ++written;
+    }
+    return rt::WriteStatus::ok;
+  }
+  [[nodiscard]] const char* describe() const noexcept override { return "stamp"; }
+  void expect(std::int64_t stamp) noexcept { stamp_ = stamp; }
+  rt::LatencyHistogram* histogram = nullptr;
+  std::uint64_t written = 0;
+
+ private:
+  std::int64_t stamp_ = 0;
+};
+
+struct Args {
+  int rounds = 10;
+  int samples = 2000;
+  int gap_us = 200;
+  bool json = false;
+  bool fifo = true;
+};
+
+Args parse(int argc, char** argv) {
+  Args a;
+  for (int i = 1; i < argc; ++i) {
+    const std::string s = argv[i];
+    const auto next = [&] {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "%s needs a value\n", s.c_str());
+        std::exit(2);
+      }
+      return std::atoi(argv[++i]);
+    };
+    if (s == "--rounds") {
+      a.rounds = next();
+    } else if (s == "--samples") {
+      a.samples = next();
+    } else if (s == "--gap-us") {
+      a.gap_us = next();
+    } else if (s == "--json") {
+      a.json = true;
+    } else if (s == "--no-fifo") {
+      a.fifo = false;
+    } else {
+      std::fprintf(stderr, "usage: %s [--rounds N] [--samples N] [--gap-us N] [--no-fifo] [--json]\n", argv[0]);
+      std::exit(2);
+    }
+  }
+  if (a.rounds < 1 || a.samples < 1 || a.gap_us < 10) {
+    std::fprintf(stderr, "rounds and samples must be positive, gap at least 10 us\n");
+    std::exit(2);
+  }
+  return a;
+}
+
+// A frame of the goal-scoring scene: the robot behind the ball, lined up with their goal.
+shm::WorldFrame scene() {
+  shm::WorldFrame f;
+  f.ball.found = 1;
+  f.ball.x = 1500;
+  f.ball.y = 760;
+  f.blue[0].found = 1;
+  f.blue[0].x = 700;
+  f.blue[0].y = 760;
+  return f;
+}
+
+void print(const char* name, const rt::HistogramSummary& s) {
+  std::printf("%-26s n %7llu  min %6.2f  p50 %6.2f  p99 %6.2f  p99.9 %7.2f  max %8.2f us\n", name,
+              static_cast<unsigned long long>(s.count), static_cast<double>(s.min_ns) * 1e-3,
+              static_cast<double>(s.p50_ns) * 1e-3, static_cast<double>(s.p99_ns) * 1e-3,
+              static_cast<double>(s.p999_ns) * 1e-3, static_cast<double>(s.max_ns) * 1e-3);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const Args args = parse(argc, argv);
+  const std::string src = ARCHANGEL_SOURCE_DIR;
+  config::Diagnostics diags;
+  auto cfg = config::load_config(src + "/config/challenges/goal_scoring.xml", diags);
+  if (!cfg) {
+    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
+    return 1;
+  }
+  const auto set = behaviours::load_behaviour_set(cfg->behaviour_paths, diags);
+  const auto table = behaviours::compile(set, diags, {});
+  if (!table) {
+    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
+    return 1;
+  }
+
+  rt::RealtimeReport rt_report = rt::prepare_process({});
+  if (!args.fifo) rt_report.fifo_allowed = false;
+  for (const auto& w : rt_report.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  std::unique_ptr<shm::Middleware> mw;
+  try {
+    mw = std::make_unique<shm::Middleware>(shm::MiddlewareConfig{shm::RouDi::in_process, "bench_frame_to_command"});
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+
+  // The control side, as the runtime builds it.
+  rt::Controller controller(*table, static_cast<std::int64_t>(cfg->control.vision_timeout_us) * 1000);
+  const auto& rc = cfg->robots.front();
+  behaviours::RobotContext ctx;
+  std::string why;
+  if (!behaviours::make_context(*table, *cfg, rc, ctx, why)) {
+    std::fprintf(stderr, "%s\n", why.c_str());
+    return 1;
+  }
+  const auto* kind = cfg->kind(rc.kind);
+  const auto generator = drivers::make_command_generator(*kind);
+  controller.add_robot(rc.name, ctx, behaviours::motion_params(*kind, cfg->field), *generator);
+  auto queue = std::make_unique<rt::RobotCommandQueue>();
+  StampTransport transport;
+  rt::Sender sender("bench", 1'000'000, {{0, queue.get(), &transport, rt::SequencerConfig{}}});
+  drivers::ShmVisionSource source;
+  shm::Publisher<shm::WorldFrame> publisher(shm::kWorldFrameTopic);
+
+  auto baseline = std::make_unique<rt::LatencyHistogram>();
+  auto full = std::make_unique<rt::LatencyHistogram>();
+  transport.histogram = full.get();
+  std::atomic<std::uint64_t> consumed{0};
+  std::atomic<bool> full_mode{false};
+  std::atomic<bool> done{false};
+  std::uint64_t allocations = 0;
+
+  rt::RtThread control;
+  rt::RtThread pub;
+  const auto w1 = control.start({"bench-ctl", 80, 1}, rt_report.fifo_allowed, [&] {
+    auto frame = std::make_unique<shm::WorldFrame>();
+    std::uint64_t last = 0;
+    test::AllocationCounter::arm();
+    while (!done.load(std::memory_order_acquire)) {
+      if (!source.latest(*frame) || frame->frame_number == last) {  // poll, gently on the shared lines
+        __builtin_ia32_pause();
+        continue;
+      }
+      last = frame->frame_number;
+      const std::int64_t stamp = frame->capture_time_ns;
+      if (!full_mode.load(std::memory_order_relaxed)) {
+        baseline->record(rt::monotonic_ns() - stamp);
+      } else {
+        const std::int64_t now = rt::monotonic_ns();
+        (void)controller.cycle(frame.get(), now);
+        queue->push(controller.robot(0).command);
+        transport.expect(stamp);
+        sender.tick(now);
+      }
+      consumed.store(last, std::memory_order_release);
+    }
+    test::AllocationCounter::disarm();
+    allocations = test::AllocationCounter::count();
+  });
+  std::vector<std::string> w2;
+  w2 = pub.start({"bench-pub", 70, 0}, rt_report.fifo_allowed, [&] {
+    shm::WorldFrame f = scene();
+    std::uint64_t seq = 0;
+    for (int round = 0; round < 2 * args.rounds; ++round) {
+      full_mode.store(round % 2 == 1, std::memory_order_relaxed);
+      for (int i = 0; i < args.samples; ++i) {
+        // Spin through the gap rather than sleep: a wake-up's cold caches and C-state exit would be
+        // the publisher's cost, not the path's.
+        const std::int64_t until = rt::monotonic_ns() + args.gap_us * 1000LL;
+        while (rt::monotonic_ns() < until) {
+        }
+        f.frame_number = ++seq;
+        f.capture_time_ns = rt::monotonic_ns();
+        if (!publisher.publish(f)) continue;
+        // The next frame only after this one was handled, so samples do not overlap.
+        const std::int64_t give_up = rt::monotonic_ns() + 100'000'000;
+        while (consumed.load(std::memory_order_acquire) < seq && rt::monotonic_ns() < give_up) {
+        }
+      }
+    }
+    done.store(true, std::memory_order_release);
+  });
+  for (const auto& w : w1) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  for (const auto& w : w2) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  pub.join();
+  control.join();
+
+  const auto b = baseline->summary();
+  const auto f = full->summary();
+  const double r50 = b.p50_ns > 0 ? static_cast<double>(f.p50_ns) / static_cast<double>(b.p50_ns) : 0;
+  const double r99 = b.p99_ns > 0 ? static_cast<double>(f.p99_ns) / static_cast<double>(b.p99_ns) : 0;
+  if (args.json) {
+    std::printf(
+        "{\"baseline\":{\"count\":%llu,\"p50_ns\":%lld,\"p99_ns\":%lld,\"p999_ns\":%lld,\"max_ns\":%lld},"
+        "\"full\":{\"count\":%llu,\"p50_ns\":%lld,\"p99_ns\":%lld,\"p999_ns\":%lld,\"max_ns\":%lld},"
+        "\"ratio_p50\":%.3f,\"ratio_p99\":%.3f,\"allocations\":%llu,\"fifo\":%s}\n",
+        static_cast<unsigned long long>(b.count), static_cast<long long>(b.p50_ns), static_cast<long long>(b.p99_ns),
+        static_cast<long long>(b.p999_ns), static_cast<long long>(b.max_ns), static_cast<unsigned long long>(f.count),
+        static_cast<long long>(f.p50_ns), static_cast<long long>(f.p99_ns), static_cast<long long>(f.p999_ns),
+        static_cast<long long>(f.max_ns), r50, r99, static_cast<unsigned long long>(allocations),
+        rt_report.fifo_allowed ? "true" : "false");
+    return 0;
+  }
+  std::printf("frame published in shared memory -> command handed to the transport (%d rounds x %d samples each, "
+              "%s)\n",
+              args.rounds, args.samples, rt_report.fifo_allowed ? "SCHED_FIFO, control on CPU 1, publisher on CPU 0"
+                                                                : "best effort");
+  print("iceoryx alone (baseline)", b);
+  print("frame -> command", f);
+  std::printf("ratio p50 %.2f, p99 %.2f; the path adds p50 %.2f us; claims: p50 <= 5 us %s, p99 <= 10 us %s\n", r50,
+              r99, static_cast<double>(f.p50_ns - b.p50_ns) * 1e-3, f.p50_ns <= 5000 ? "met" : "NOT met",
+              f.p99_ns <= 10000 ? "met" : "NOT met");
+  std::printf("allocations on the control thread: %llu\n", static_cast<unsigned long long>(allocations));
+  return 0;
+}
