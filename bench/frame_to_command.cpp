@@ -48,19 +48,26 @@ class StampTransport final : public rt::Transport {
  public:
   rt::WriteStatus write(const shm::Command&) noexcept override {
     if (stamp_ != 0) {
-      histogram->record(rt::monotonic_ns() - stamp_);
+      const std::int64_t now = rt::monotonic_ns();
+      histogram->record(now - stamp_);
+      path->record(now - path_start_);
       stamp_ = 0;
       ++written;
     }
     return rt::WriteStatus::ok;
   }
   [[nodiscard]] const char* describe() const noexcept override { return "stamp"; }
-  void expect(std::int64_t stamp) noexcept { stamp_ = stamp; }
+  void expect(std::int64_t stamp, std::int64_t path_start) noexcept {
+    stamp_ = stamp;
+    path_start_ = path_start;
+  }
   rt::LatencyHistogram* histogram = nullptr;
+  rt::LatencyHistogram* path = nullptr;
   std::uint64_t written = 0;
 
  private:
   std::int64_t stamp_ = 0;
+  std::int64_t path_start_ = 0;
 };
 
 struct Args {
@@ -172,7 +179,9 @@ int main(int argc, char** argv) {
 
   auto baseline = std::make_unique<rt::LatencyHistogram>();
   auto full = std::make_unique<rt::LatencyHistogram>();
+  auto path = std::make_unique<rt::LatencyHistogram>();
   transport.histogram = full.get();
+  transport.path = path.get();
   std::atomic<std::uint64_t> consumed{0};
   std::atomic<bool> full_mode{false};
   std::atomic<bool> done{false};
@@ -197,7 +206,7 @@ int main(int argc, char** argv) {
         const std::int64_t now = rt::monotonic_ns();
         (void)controller.cycle(frame.get(), now);
         queue->push(controller.robot(0).command);
-        transport.expect(stamp);
+        transport.expect(stamp, now);
         sender.tick(now);
       }
       consumed.store(last, std::memory_order_release);
@@ -255,6 +264,7 @@ int main(int argc, char** argv) {
                                                                 : "best effort");
   print("iceoryx alone (baseline)", b);
   print("frame -> command", f);
+  print("  of which the control path", path->summary());
   std::printf("ratio p50 %.2f, p99 %.2f; the path adds p50 %.2f us; claims: p50 <= 5 us %s, p99 <= 10 us %s\n", r50,
               r99, static_cast<double>(f.p50_ns - b.p50_ns) * 1e-3, f.p50_ns <= 5000 ? "met" : "NOT met",
               f.p99_ns <= 10000 ? "met" : "NOT met");

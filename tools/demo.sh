@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# The main job on its embedded default: the shipped behaviour library, checked, then run closed
-# loop in the field simulator on each of the thesis's challenges (lockstep: perception, engine,
-# motion and command sequencing exactly as on the control PC, the field simulated at 1 kHz with a
-# 30 Hz camera). Prints each challenge's score. Run through `tools/setup.sh demo`, which builds
-# first.
+# The main job on its embedded default: the control-PC daemon (`archangel run`, no --config) with
+# the field simulator as the world and an iceoryx RouDi in the process. World frames reach the
+# SCHED_FIFO control thread through shared memory exactly as a camera's would; commands go out
+# through the sender thread; `archangel status` reads the statistics from shared memory meanwhile.
+# Before it, the shipped behaviour library is checked; after it, every thesis challenge runs
+# lockstep (as fast as the CPU allows, deterministic) and prints its score. Run through
+# `tools/setup.sh demo`, which builds first.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
@@ -12,9 +14,20 @@ archangel=build/release/archangel
 echo "== archangel check --werror behaviours/library"
 "$archangel" check --werror behaviours/library && echo "behaviour library: no errors, no warnings"
 echo
-echo "== archangel sim --challenge NAME   (each thesis challenge, its shipped behaviours, seed 1)"
+echo "== archangel run --seconds 20   (embedded default: config/control-pc-sim.xml, goal scoring)"
+"$archangel" run --seconds 20 2> >(grep --line-buffered -v -e '^Log level' -e '^Reserving' -e 'Reserving shared memory' -e '^RouDi is ready' >&2) &
+daemon=$!
+sleep 10
+echo
+echo "== archangel status   (while it runs, read from shared memory)"
+"$archangel" status 2> >(grep --line-buffered -v '^Log level' >&2) || true
+echo
+wait "$daemon"
+echo
+echo "== archangel sim --challenge NAME   (each thesis challenge lockstep, its shipped behaviours, seed 1)"
 for challenge in racetrack treasure_hunt treasure_hunt_tank obstacle_run goal_scoring goal_scoring_keeper passing; do
   "$archangel" sim --challenge "$challenge"
 done
 echo
-echo "Next: $archangel sim --challenge goal_scoring --seed 7 --trace /tmp/trace.csv  (one CSV line per cycle)"
+echo "Next: $archangel run --config config/control-pc.xml   (grSim: vision on 10020, commands to 20011)"
+echo "      $archangel sim --challenge goal_scoring --seed 7 --trace /tmp/trace.csv  (one CSV line per cycle)"
