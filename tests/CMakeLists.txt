@@ -49,6 +49,10 @@ target_link_libraries(daemon_tests PRIVATE archangel_test_support archangel_warn
   nlohmann_json::nlohmann_json)
 add_dependencies(daemon_tests archangel)
 gtest_discover_tests(daemon_tests PROPERTIES LABELS threads RESOURCE_LOCK iceoryx DISCOVERY_TIMEOUT 60)
+# Its own binary: it replaces the global allocator to count allocations.
+add_executable(daemon_alloc_tests tools/daemon_alloc_test.cpp support/alloc_counter.cpp)
+target_link_libraries(daemon_alloc_tests PRIVATE archangel_test_support archangel_warnings archangel::drivers)
+gtest_discover_tests(daemon_alloc_tests PROPERTIES LABELS threads RESOURCE_LOCK iceoryx DISCOVERY_TIMEOUT 60)
 
 archangel_test(challenge_tests integration drivers/challenge_test.cpp)
 target_link_libraries(challenge_tests PRIVATE archangel::drivers)

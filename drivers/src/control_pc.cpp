@@ -127,8 +127,10 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
     rt::Transport& t = simulated ? sim_->world->transport(i) : *transports_[i];
     links.push_back(detail::robot_link(cfg.robots[i], t));
   }
-  runtime_ = std::make_unique<rt::Runtime>(*controller_, *source_, links,
-                                           detail::runtime_config(cfg, options.fifo_allowed, cfg.control.sender_priority));
+  rt::RuntimeConfig rc = detail::runtime_config(cfg, options.fifo_allowed, cfg.control.sender_priority);
+  rc.on_rt_thread_start = options.on_rt_thread_start;
+  rc.on_rt_thread_stop = options.on_rt_thread_stop;
+  runtime_ = std::make_unique<rt::Runtime>(*controller_, *source_, links, rc);
   report_pub_ = std::make_unique<shm::Publisher<rt::CycleReport>>(shm::kCycleReportTopic);
   status_pub_ = std::make_unique<shm::Publisher<StatusReport>>(kStatusTopic);
   report_ = std::make_unique<rt::CycleReport>();

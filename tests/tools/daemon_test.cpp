@@ -312,6 +312,24 @@ TEST_F(Daemon, BadConfigurationsGetLocatedDiagnostics) {
   EXPECT_NE(n.err.find("no <robot> to control"), std::string::npos) << n.err;
 }
 
+TEST_F(Daemon, ExternalRouDiNotRunningIsAClearErrorAtStart) {
+  const std::string src = test::source_dir();
+  const std::string path = (dir_ / "external.xml").string();
+  std::ofstream(path) << R"(<archangel>
+  <include file=")" << src << R"(/config/control-pc.xml"/>
+  <vision source="udp" address="127.0.0.1" port=")" << free_port() << R"("/>
+  <shm roudi="external"/>
+</archangel>
+)";
+  const std::int64_t t0 = rt::monotonic_ns();
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("no iceoryx RouDi is running (nothing answers on /tmp/roudi): start it with `iox-roudi`"),
+            std::string::npos)
+      << r.err;
+  EXPECT_LT(rt::monotonic_ns() - t0, 5'000'000'000) << "at once, not after iceoryx's minute of waiting";
+}
+
 TEST_F(Daemon, StatusWithoutADaemonSaysSo) {
   const auto r = test::run_process({ARCHANGEL_CLI, "status", "--timeout", "0.5"});
   EXPECT_EQ(r.status, 1);

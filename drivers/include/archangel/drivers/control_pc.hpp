@@ -17,6 +17,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -91,6 +92,9 @@ struct ControlPcOptions {
   bool fifo_allowed = false;           // rt::RealtimeReport::fifo_allowed
   std::string config_name;             // shown in the summary
   double sim_seconds = 0;              // <vision source="sim">: the scenario ends after this (0: its own)
+  // rt::RuntimeConfig's hooks on the control and sender threads (tests count allocations there).
+  std::function<void()> on_rt_thread_start;
+  std::function<void()> on_rt_thread_stop;
 };
 
 class ControlPc {
