@@ -81,7 +81,7 @@ Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Imp
     made = true;
   }
   try {
-    iox::log::LogManager::GetLogManager().SetDefaultLogLevel(iox::log::LogLevel::kError);
+    iox::log::LogManager::GetLogManager().SetDefaultLogLevel(iox::log::LogLevel::kError, iox::log::LogLevelOutput::kHideLogLevel);
     const iox::RuntimeName_t name(iox::cxx::TruncateToCapacity, cfg.app_name.c_str());
     if (cfg.roudi == RouDi::external) {
       if (!roudi_running()) {
@@ -105,10 +105,11 @@ Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Imp
       config.m_sharedMemorySegments.push_back({group.getName(), group.getName(), pools});
       StdoutToStderr quiet;
       impl_->components = std::make_unique<iox::roudi::IceOryxRouDiComponents>(config);
-      // Monitoring is for processes that may die; here every client is this process.
+      // Monitoring on: other processes (`archangel vision`, `archangel status`) connect to this
+      // RouDi too, and one that dies without saying goodbye must have its ports cleaned up.
       impl_->roudi = std::make_unique<iox::roudi::RouDi>(
           impl_->components->rouDiMemoryManager, impl_->components->portManager,
-          iox::roudi::RouDi::RoudiStartupParameters{iox::roudi::MonitoringMode::OFF, false});
+          iox::roudi::RouDi::RoudiStartupParameters{iox::roudi::MonitoringMode::ON, false});
       impl_->single = std::make_unique<iox::runtime::PoshRuntimeSingleProcess>(name);
     }
   } catch (...) {
