@@ -110,12 +110,7 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
     }
   }
   if (cfg.vision.source == config::VisionSource::udp) {
-    VisionReceiverConfig vc;
-    vc.endpoint = {cfg.vision.address, cfg.vision.port, cfg.vision.interface};
-    vc.transform = {cfg.field.length, cfg.field.width, cfg.vision.scale, cfg.vision.flip};
-    vc.perception = cfg.perception;
-    vc.max_datagram = cfg.vision.max_datagram;
-    vision_ = std::make_unique<Vision>(vc);
+    vision_ = std::make_unique<Vision>(vision_receiver_config(cfg));
   }
   source_ = std::make_unique<ShmVisionSource>();
 

@@ -4,6 +4,15 @@
 
 namespace archangel::drivers {
 
+VisionReceiverConfig vision_receiver_config(const config::SystemConfig& cfg) {
+  VisionReceiverConfig vc;
+  vc.endpoint = {cfg.vision.address, cfg.vision.port, cfg.vision.interface};
+  vc.transform = {cfg.field.length, cfg.field.width, cfg.vision.scale, cfg.vision.flip};
+  vc.perception = cfg.perception;
+  vc.max_datagram = cfg.vision.max_datagram;
+  return vc;
+}
+
 VisionReceiver::VisionReceiver(const VisionReceiverConfig& cfg)
     : socket_(cfg.endpoint), decoder_(cfg.transform), filter_(cfg.perception), buffer_(cfg.max_datagram) {}
 

@@ -74,13 +74,14 @@ int load(const std::string& who, const std::string& file, config::SystemConfig& 
   return kExitOk;
 }
 
-struct RunArgs {
+// `run` and `vision`.
+struct ProcessArgs {
   std::string config;
-  std::string config_dir;
+  std::string config_dir;  // run only: where the embedded default lives
   double seconds = 0;
 };
 
-int run_daemon(const RunArgs& a) {
+int run_daemon(const ProcessArgs& a) {
   const std::string file = a.config.empty() ? default_config(a.config_dir) : a.config;
   config::SystemConfig cfg;
   behaviours::Table table;
@@ -119,14 +120,8 @@ int run_daemon(const RunArgs& a) {
   return kExitOk;
 }
 
-struct VisionArgs {
-  std::string config;
-  std::string config_dir;
-  double seconds = 0;
-};
-
 // The vision receiver as its own process: UDP -> decoder -> perceptual filter -> shared memory.
-int run_vision(const VisionArgs& a) {
+int run_vision(const ProcessArgs& a) {
   config::SystemConfig cfg;
   {
     config::Diagnostics diags;
@@ -148,12 +143,7 @@ int run_vision(const VisionArgs& a) {
                    : shm::RouDi::external;
     mc.app_name = cfg.shm.app_name + "_vision";
     middleware = std::make_unique<shm::Middleware>(mc);
-    drivers::VisionReceiverConfig vc;
-    vc.endpoint = {cfg.vision.address, cfg.vision.port, cfg.vision.interface};
-    vc.transform = {cfg.field.length, cfg.field.width, cfg.vision.scale, cfg.vision.flip};
-    vc.perception = cfg.perception;
-    vc.max_datagram = cfg.vision.max_datagram;
-    receiver = std::make_unique<drivers::VisionReceiver>(vc);
+    receiver = std::make_unique<drivers::VisionReceiver>(drivers::vision_receiver_config(cfg));
     publisher = std::make_unique<shm::Publisher<shm::WorldFrame>>(shm::kWorldFrameTopic);
   } catch (const std::exception& e) {
     std::cerr << "archangel vision: " << a.config << ": " << e.what() << "\n";
@@ -294,7 +284,7 @@ int run_status(const StatusArgs& a) {
 
 void add_daemon(CLI::App& app, Runner& run) {
   {
-    auto a = std::make_shared<RunArgs>();
+    auto a = std::make_shared<ProcessArgs>();
     auto* cmd = app.add_subcommand(
         "run", "the control-PC daemon: vision from shared memory, the control thread, the senders and robot links");
     cmd->add_option("--config", a->config,
@@ -305,7 +295,7 @@ void add_daemon(CLI::App& app, Runner& run) {
     cmd->callback([a, &run] { run = [a] { return run_daemon(*a); }; });
   }
   {
-    auto a = std::make_shared<VisionArgs>();
+    auto a = std::make_shared<ProcessArgs>();
     auto* cmd = app.add_subcommand(
         "vision", "receive SSL-Vision / grSim packets (<vision>) and publish world frames into shared memory");
     cmd->add_option("--config", a->config, "system configuration (its <field>, <perception>, <vision>, <shm>)")

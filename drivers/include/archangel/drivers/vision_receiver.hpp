@@ -24,6 +24,10 @@ struct VisionReceiverConfig {
   std::size_t max_datagram = 65536;  // larger datagrams are dropped as oversized
 };
 
+// The receiver a system configuration asks for: its <vision> endpoint and transform, <field>,
+// <perception>.
+[[nodiscard]] VisionReceiverConfig vision_receiver_config(const config::SystemConfig& cfg);
+
 struct VisionStats {
   SslStats ssl;
   std::uint64_t oversized = 0;
