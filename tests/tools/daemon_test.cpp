@@ -312,6 +312,34 @@ TEST_F(Daemon, BadConfigurationsGetLocatedDiagnostics) {
   EXPECT_NE(n.err.find("no <robot> to control"), std::string::npos) << n.err;
 }
 
+// The embedded default from a flattened table instead of XML, and a corrupt table refused.
+TEST_F(Daemon, RunsFromAFlattenedTableAndRefusesACorruptOne) {
+  const std::string src = test::source_dir();
+  const std::string table = (dir_ / "goal_scoring.table").string();
+  const auto f = test::run_process({ARCHANGEL_CLI, "flatten", src + "/behaviours/library/goal_scoring", "-o", table});
+  ASSERT_EQ(f.status, 0) << f.err;
+  const std::string path = (dir_ / "from-table.xml").string();
+  std::ofstream(path) << R"(<archangel>
+  <include file=")" << src << R"(/config/control-pc-sim.xml"/>
+  <table file="goal_scoring.table"/>
+</archangel>
+)";
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "2"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("vision: field simulator (goal_scoring"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("final stop written"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("simulation: goal scoring:"), std::string::npos) << r.err;
+
+  {
+    std::fstream corrupt(table, std::ios::in | std::ios::out | std::ios::binary);
+    corrupt.seekp(40);
+    corrupt.put('\x7f');
+  }
+  const auto bad = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "2"});
+  EXPECT_EQ(bad.status, 1) << bad.err;
+  EXPECT_NE(bad.err.find(table), std::string::npos) << bad.err;
+}
+
 TEST_F(Daemon, ExternalRouDiNotRunningIsAClearErrorAtStart) {
   const std::string src = test::source_dir();
   const std::string path = (dir_ / "external.xml").string();
