@@ -12,11 +12,11 @@ std::size_t Controller::add_robot(std::string name, const behaviours::RobotConte
 }
 
 CycleOutcome Controller::cycle(const shm::WorldFrame* frame, std::int64_t now_ns) noexcept {
-  ++cycles_;
+  cycles_.store(cycles_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   CycleOutcome outcome;
   if (frame != nullptr) outcome.frame_age_ns = now_ns - frame->capture_time_ns;
   outcome.stale = frame == nullptr || outcome.frame_age_ns > vision_timeout_ns_;
-  if (outcome.stale) ++stale_cycles_;
+  if (outcome.stale) stale_cycles_.store(stale_cycles_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     RobotClient& r = *robots_[i];
     if (outcome.stale) {

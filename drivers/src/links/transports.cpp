@@ -107,9 +107,9 @@ std::string SerialPort::error() const {
   switch (stage_) {
     case Stage::none: return "";
     case Stage::baud: return s_.device + ": unsupported baud rate " + std::to_string(s_.baud);
-    case Stage::open: return rt::errno_message("cannot open serial device " + s_.device, last_errno_);
-    case Stage::not_a_tty: return rt::errno_message(s_.device + " is not a serial device (tcgetattr)", last_errno_);
-    case Stage::configure: return rt::errno_message("cannot configure " + s_.device + " (tcsetattr)", last_errno_);
+    case Stage::open: return rt::errno_message("cannot open serial device " + s_.device, last_errno_.load());
+    case Stage::not_a_tty: return rt::errno_message(s_.device + " is not a serial device (tcgetattr)", last_errno_.load());
+    case Stage::configure: return rt::errno_message("cannot configure " + s_.device + " (tcsetattr)", last_errno_.load());
   }
   return "";
 }
@@ -154,7 +154,7 @@ GrSimTransport::GrSimTransport(const UdpEndpoint& to, shm::Team team, std::uint3
 rt::WriteStatus GrSimTransport::write(const shm::Command& command) noexcept {
   const std::size_t n = encode_grsim(command, team_, id_, buffer_);
   if (socket_.send(buffer_.data(), n)) return rt::WriteStatus::ok;
-  ++failures_;
+  count_failure();
   return errno == EAGAIN || errno == ENOBUFS ? rt::WriteStatus::would_block : rt::WriteStatus::failed;
 }
 
@@ -169,14 +169,14 @@ SerialBridgeTransport::SerialBridgeTransport(const std::string& device, std::uin
 
 rt::WriteStatus SerialBridgeTransport::write(const shm::Command& command) noexcept {
   if (!port_.is_open() && !(reopen_due() && port_.open())) {
-    ++failures_;
+    count_failure();
     return rt::WriteStatus::failed;
   }
   std::array<unsigned char, kSerialFrameSize> frame{};
   encode_serial_frame(command, id_, frame);
   const rt::WriteStatus s = port_.write_all(frame.data(), frame.size());
   if (s == rt::WriteStatus::failed) {
-    ++failures_;
+    count_failure();
     if (port_.last_errno() != EAGAIN) port_.close();  // gone (unplugged): reopen later
   }
   return s;
@@ -237,12 +237,12 @@ bool PowerFunctionsTransport::fail(Stage stage, int err) noexcept {
 std::string PowerFunctionsTransport::error() const {
   switch (stage_) {
     case Stage::none: return "";
-    case Stage::open: return rt::errno_message("cannot open LIRC device " + device_, errno_);
-    case Stage::not_lirc: return rt::errno_message(device_ + " is not a LIRC device (LIRC_GET_FEATURES)", errno_);
+    case Stage::open: return rt::errno_message("cannot open LIRC device " + device_, errno_.load());
+    case Stage::not_lirc: return rt::errno_message(device_ + " is not a LIRC device (LIRC_GET_FEATURES)", errno_.load());
     case Stage::cannot_send: return device_ + " is a LIRC device that cannot send pulses (no LIRC_CAN_SEND_PULSE)";
-    case Stage::mode: return rt::errno_message(device_ + ": cannot select LIRC_MODE_PULSE", errno_);
-    case Stage::carrier: return rt::errno_message(device_ + ": cannot set the 38 kHz carrier", errno_);
-    case Stage::write: return rt::errno_message(device_ + ": write failed", errno_);
+    case Stage::mode: return rt::errno_message(device_ + ": cannot select LIRC_MODE_PULSE", errno_.load());
+    case Stage::carrier: return rt::errno_message(device_ + ": cannot set the 38 kHz carrier", errno_.load());
+    case Stage::write: return rt::errno_message(device_ + ": write failed", errno_.load());
   }
   return "";
 }
@@ -261,7 +261,7 @@ rt::WriteStatus PowerFunctionsTransport::send(std::uint16_t word, std::uint8_t c
 
 rt::WriteStatus PowerFunctionsTransport::write(const shm::Command& c) noexcept {
   if (fd_ < 0 && !(reopen_due() && open())) {
-    ++failures_;
+    count_failure();
     return rt::WriteStatus::failed;
   }
   const bool stop = c.kind == shm::CommandKind::stop;
@@ -271,7 +271,7 @@ rt::WriteStatus PowerFunctionsTransport::write(const shm::Command& c) noexcept {
     s = send(pf::combo_pwm(static_cast<std::uint8_t>(channel_ + 1), nib(2), nib(3)), static_cast<std::uint8_t>(channel_ + 1));
   }
   if (s != rt::WriteStatus::ok) {
-    ++failures_;
+    count_failure();
     ::close(fd_);
     fd_ = -1;
   }
@@ -290,7 +290,7 @@ RcxTransport::RcxTransport(const std::string& device)
 
 rt::WriteStatus RcxTransport::write(const shm::Command& c) noexcept {
   if (!port_.is_open() && !(reopen_due() && port_.open())) {
-    ++failures_;
+    count_failure();
     known_ = false;
     return rt::WriteStatus::failed;
   }
@@ -307,7 +307,7 @@ rt::WriteStatus RcxTransport::write(const shm::Command& c) noexcept {
     known_ = true;
   } else {
     known_ = false;
-    ++failures_;
+    count_failure();
     if (s == rt::WriteStatus::failed && port_.last_errno() != EAGAIN) port_.close();
   }
   return s;

@@ -18,6 +18,7 @@
 // Threading: construct on the start-up thread (opens the device); write() on the one sender thread
 // that serves the robot; error()/describe() from any thread while no write runs (start-up, end).
 #include <array>
+#include <atomic>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -184,8 +185,9 @@ class SerialPort {
   bool fail(Stage stage, int err) noexcept;
   SerialSettings s_;
   int fd_ = -1;
-  int last_errno_ = 0;
-  Stage stage_ = Stage::none;
+  // Written by the sender thread, read by error() on another: atomics.
+  std::atomic<int> last_errno_{0};
+  std::atomic<Stage> stage_{Stage::none};
 };
 
 // Whether `baud` is one termios supports (50 .. 4000000).
@@ -198,10 +200,12 @@ class LinkTransport : public rt::Transport {
   // string: not on the sender thread.
   [[nodiscard]] virtual std::string error() const = 0;
   // Writes that failed (device gone, write error) since start.
-  [[nodiscard]] std::uint64_t failures() const noexcept { return failures_; }
+  [[nodiscard]] std::uint64_t failures() const noexcept { return failures_.load(std::memory_order_relaxed); }
 
  protected:
-  std::uint64_t failures_ = 0;
+  // Sender thread (the only writer).
+  void count_failure() noexcept { failures_.store(failures_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed); }
+  std::atomic<std::uint64_t> failures_{0};
   std::int64_t next_reopen_ns_ = 0;
   static constexpr std::int64_t kReopenIntervalNs = 1'000'000'000;
   [[nodiscard]] bool reopen_due() noexcept;
@@ -257,8 +261,8 @@ class PowerFunctionsTransport final : public LinkTransport {
   bool four_;
   std::size_t repeats_;
   int fd_ = -1;
-  Stage stage_ = Stage::none;
-  int errno_ = 0;
+  std::atomic<Stage> stage_{Stage::none};  // sender thread writes, error() reads
+  std::atomic<int> errno_{0};
   std::string describe_;
   std::array<std::uint32_t, pf::kMaxTimings> timings_{};
 };

@@ -7,6 +7,7 @@
 // Threading: set up (add_robot) before the control thread starts; cycle() runs on the control
 // thread only, is noexcept and allocates nothing. Readers of the per-robot results after a cycle
 // must be on the control thread too (or get copies through the telemetry ring).
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -67,16 +68,17 @@ class Controller {
   [[nodiscard]] const RobotClient& robot(std::size_t i) const noexcept { return *robots_[i]; }
   [[nodiscard]] RobotClient& robot(std::size_t i) noexcept { return *robots_[i]; }
   [[nodiscard]] const behaviours::Table& table() const noexcept { return table_; }
-  [[nodiscard]] std::uint64_t cycles() const noexcept { return cycles_; }
-  [[nodiscard]] std::uint64_t stale_cycles() const noexcept { return stale_cycles_; }
+  // Any thread (the control thread is their only writer).
+  [[nodiscard]] std::uint64_t cycles() const noexcept { return cycles_.load(std::memory_order_relaxed); }
+  [[nodiscard]] std::uint64_t stale_cycles() const noexcept { return stale_cycles_.load(std::memory_order_relaxed); }
 
  private:
   const behaviours::Table& table_;
   std::int64_t vision_timeout_ns_;
   std::int64_t actuation_delay_ns_;
   std::vector<std::unique_ptr<RobotClient>> robots_;
-  std::uint64_t cycles_ = 0;
-  std::uint64_t stale_cycles_ = 0;
+  std::atomic<std::uint64_t> cycles_{0};
+  std::atomic<std::uint64_t> stale_cycles_{0};
 };
 
 }  // namespace archangel::rt
