@@ -25,6 +25,12 @@ void copy_text(std::array<char, N>& out, std::string_view s) {
   out[n] = '\0';
 }
 
+std::string number(float v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", static_cast<double>(v));
+  return buf;
+}
+
 std::string us(std::int64_t ns) { return std::to_string((ns + 500) / 1000) + " us"; }
 
 }  // namespace
@@ -281,7 +287,7 @@ std::string ControlPc::summary() const {
   switch (cfg_.vision.source) {
     case config::VisionSource::udp:
       out += "vision: thread receiving SSL-Vision on " + vision_->receiver.describe() + ", scale " +
-             (cfg_.vision.scale == 0 ? std::string("fitted") : std::to_string(cfg_.vision.scale)) +
+             (cfg_.vision.scale == 0 ? std::string("fitted") : number(cfg_.vision.scale)) +
              (cfg_.vision.flip ? ", flipped" : "") + " -> shared memory\n";
       break;
     case config::VisionSource::shm:
