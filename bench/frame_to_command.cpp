@@ -180,6 +180,7 @@ int main(int argc, char** argv) {
   auto baseline = std::make_unique<rt::LatencyHistogram>();
   auto full = std::make_unique<rt::LatencyHistogram>();
   auto path = std::make_unique<rt::LatencyHistogram>();
+  auto hop = std::make_unique<rt::LatencyHistogram>();
   transport.histogram = full.get();
   transport.path = path.get();
   std::atomic<std::uint64_t> consumed{0};
@@ -204,6 +205,7 @@ int main(int argc, char** argv) {
         baseline->record(rt::monotonic_ns() - stamp);
       } else {
         const std::int64_t now = rt::monotonic_ns();
+        hop->record(now - stamp);
         (void)controller.cycle(frame.get(), now);
         queue->push(controller.robot(0).command);
         transport.expect(stamp, now);
@@ -264,6 +266,7 @@ int main(int argc, char** argv) {
                                                                 : "best effort");
   print("iceoryx alone (baseline)", b);
   print("frame -> command", f);
+  print("  of which the iceoryx hop", hop->summary());
   print("  of which the control path", path->summary());
   std::printf("ratio p50 %.2f, p99 %.2f; the path adds p50 %.2f us; claims: p50 <= 5 us %s, p99 <= 10 us %s\n", r50,
               r99, static_cast<double>(f.p50_ns - b.p50_ns) * 1e-3, f.p50_ns <= 5000 ? "met" : "NOT met",
