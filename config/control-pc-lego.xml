@@ -16,12 +16,13 @@
   <shm roudi="external" app_name="archangel"/>
   <control period_us="10000" vision_timeout_ms="200" priority="80" sender_priority="70" cpu="1" sender_cpu="1"/>
   <robot name="passer" team="blue" id="0" kind="lego" root="robot1Passing">
-    <!-- the robots wander after 3 s without IR (thesis 4.3.3): keep-alives well inside that -->
-    <link type="power_functions" device="/dev/lirc0" channel="0" interval_ms="40" keep_alive_ms="300"
+    <!-- the robots wander after 3 s without IR (thesis 4.3.3): keep-alives well inside that. Each
+         robot takes two Combo PWM messages (two receivers), up to 27.5 ms of IR: 60 ms covers both. -->
+    <link type="power_functions" device="/dev/lirc0" channel="0" interval_ms="60" keep_alive_ms="300"
           stop_after_ms="1000" sender="ir"/>
   </robot>
   <robot name="receiver" team="blue" id="1" kind="lego" root="robot2Passing">
-    <link type="power_functions" device="/dev/lirc0" channel="2" interval_ms="40" keep_alive_ms="300"
+    <link type="power_functions" device="/dev/lirc0" channel="2" interval_ms="60" keep_alive_ms="300"
           stop_after_ms="1000" sender="ir"/>
   </robot>
 </archangel>

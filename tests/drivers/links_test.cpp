@@ -387,6 +387,23 @@ TEST(PowerFunctions, MissingOrWrongDeviceIsReported) {
   EXPECT_THROW(PowerFunctionsTransport("/dev/null", 4, false), std::runtime_error);
 }
 
+TEST(PowerFunctions, AirtimeOfTheLongestTransmission) {
+  // Start 158 + 1026, sixteen high bits of 158 + 553, the stop mark 158 and its space 1026.
+  EXPECT_EQ(pf::worst_transmission_us(0, 1), 1184U + 16U * 711U + 158U + 1026U);
+  PowerFunctionsTransport two("/dev/null", 0, true);
+  EXPECT_EQ(two.airtime_ns(), 2 * 13'744'000) << "a four-motor robot: two receivers, two messages";
+  // Five repeats on channel 1: 5 + 5 + 8 + 8 Tm between starts, then the last message.
+  EXPECT_EQ(pf::worst_transmission_us(0, 5), 26U * 16'000U + 13'744U);
+}
+
+TEST(SerialBridge, AirtimeIsTheFramesBitsAtTheBaud) {
+  Pty pty;
+  SerialBridgeTransport link(pty.slave, 115200, 1);
+  EXPECT_EQ(link.airtime_ns(), 19LL * 10 * 1'000'000'000 / 115200);
+  RcxTransport tower(pty.slave);
+  EXPECT_GT(tower.airtime_ns(), 200'000'000) << "a full RCX motor update at 2400 baud takes a while";
+}
+
 // ---- RCX -----------------------------------------------------------------------------------------
 
 TEST(Rcx, FrameIsHeaderBytesWithComplementsAndChecksum) {

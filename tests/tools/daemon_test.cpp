@@ -296,6 +296,27 @@ TEST_F(Daemon, MissingDeviceIsReportedAndTheOtherRobotRuns) {
   EXPECT_GT(packets, 20) << "the other robot got its (stop) commands all along";
 }
 
+// Two holonomic Lego robots on one IR transmitter: two Combo PWM messages each, up to 55 ms of
+// IR per round, cannot fit a 20 ms sender interval; the daemon says so at start.
+TEST_F(Daemon, WarnsWhenASendersLinksNeedMoreTimeThanItsInterval) {
+  const std::string src = test::source_dir();
+  const std::string path = (dir_ / "ir.xml").string();
+  std::ofstream(path) << R"(<archangel>
+  <include file=")" << src << R"(/config/control-pc-lego.xml"/>
+  <vision source="udp" address="127.0.0.1" port=")" << free_port() << R"("/>
+  <shm roudi="in_process" app_name="archangel_ir"/>
+  <robot name="passer"><link interval_ms="20"/></robot>
+  <robot name="receiver"><link interval_ms="20"/></robot>
+</archangel>
+)";
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "0.5"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: sender ir (passer, receiver): one round of writes can keep its links busy 54976 us, "
+                       "longer than its 20000 us interval"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST_F(Daemon, BadConfigurationsGetLocatedDiagnostics) {
   const std::string path = (dir_ / "bad.xml").string();
   std::ofstream(path) << "<archangel>\n  <vision source=\"camera\" port=\"70000\"/>\n</archangel>\n";

@@ -196,6 +196,14 @@ bool lrc_ok(std::uint16_t w) noexcept {
   return ((0xF ^ (w >> 12) ^ (w >> 8) ^ (w >> 4)) & 0xF) == (w & 0xF);
 }
 
+std::uint32_t worst_transmission_us(std::uint8_t channel, std::size_t repeats) noexcept {
+  std::array<std::uint32_t, kMaxTimings> t{};
+  const std::size_t n = transmission_timings(0xFFFF, channel, repeats, t);
+  std::uint32_t sum = 0;
+  for (std::size_t i = 0; i < n; ++i) sum += t[i];
+  return sum + kStartStopSpaceUs;  // the stop bit's space before anything else may start
+}
+
 std::size_t message_timings(std::uint16_t word, std::span<std::uint32_t> out) noexcept {
   if (out.size() < kTimingsPerMessage) return 0;
   std::size_t n = 0;

@@ -182,6 +182,11 @@ rt::WriteStatus SerialBridgeTransport::write(const shm::Command& command) noexce
   return s;
 }
 
+std::int64_t SerialBridgeTransport::airtime_ns() const noexcept {
+  // 10 bits a byte (start, 8 data, stop).
+  return static_cast<std::int64_t>(kSerialFrameSize) * 10 * 1'000'000'000LL / port_.settings().baud;
+}
+
 // ---- Power Functions over LIRC ------------------------------------------------------------------
 
 PowerFunctionsTransport::PowerFunctionsTransport(const std::string& device, std::uint8_t channel, bool four_motors,
@@ -278,6 +283,12 @@ rt::WriteStatus PowerFunctionsTransport::write(const shm::Command& c) noexcept {
   return s;
 }
 
+std::int64_t PowerFunctionsTransport::airtime_ns() const noexcept {
+  std::int64_t us = pf::worst_transmission_us(channel_, repeats_);
+  if (four_) us += pf::worst_transmission_us(static_cast<std::uint8_t>(channel_ + 1), repeats_);
+  return us * 1000;
+}
+
 // ---- RCX tower -----------------------------------------------------------------------------------
 
 RcxTransport::RcxTransport(const std::string& device)
@@ -311,6 +322,14 @@ rt::WriteStatus RcxTransport::write(const shm::Command& c) noexcept {
     if (s == rt::WriteStatus::failed && port_.last_errno() != EAGAIN) port_.close();
   }
   return s;
+}
+
+std::int64_t RcxTransport::airtime_ns() const noexcept {
+  // A full update (every motor changed), 11 bits a byte (start, 8 data, odd parity, stop).
+  std::array<unsigned char, rcx::kMaxMotorBytes> scratch{};
+  rcx::Toggle toggle;
+  const std::size_t n = rcx::motor_messages({7, -7, 7}, {0, 0, 0}, false, toggle, scratch);
+  return static_cast<std::int64_t>(n) * 11 * 1'000'000'000LL / rcx::kBaud;
 }
 
 // ---- factory -------------------------------------------------------------------------------------

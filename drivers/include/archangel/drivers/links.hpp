@@ -107,6 +107,8 @@ inline constexpr std::size_t kMaxTimings = kMaxRepeats * (kTimingsPerMessage + 1
 [[nodiscard]] std::uint16_t combo_pwm(std::uint8_t channel, std::uint8_t nibble_a, std::uint8_t nibble_b) noexcept;
 // Whether a 16-bit word's LRC is right.
 [[nodiscard]] bool lrc_ok(std::uint16_t word) noexcept;
+// The longest transmission of `repeats` messages on `channel` (every bit high), in microseconds.
+[[nodiscard]] std::uint32_t worst_transmission_us(std::uint8_t channel, std::size_t repeats) noexcept;
 // One message's pulse/space timings; returns the count written (kTimingsPerMessage).
 std::size_t message_timings(std::uint16_t word, std::span<std::uint32_t> out) noexcept;
 // `repeats` (1..5) copies of the message as the protocol's transmitter sends them: message k + 1
@@ -201,6 +203,10 @@ class LinkTransport : public rt::Transport {
   [[nodiscard]] virtual std::string error() const = 0;
   // Writes that failed (device gone, write error) since start.
   [[nodiscard]] std::uint64_t failures() const noexcept { return failures_.load(std::memory_order_relaxed); }
+  // The longest time one write keeps the link (and its sender thread) busy: the signal's airtime
+  // on IR, the bytes' time on a serial line; 0 for UDP. The daemon warns when a sender's robots
+  // need more than its interval.
+  [[nodiscard]] virtual std::int64_t airtime_ns() const noexcept { return 0; }
 
  protected:
   // Sender thread (the only writer).
@@ -230,6 +236,7 @@ class SerialBridgeTransport final : public LinkTransport {
  public:
   SerialBridgeTransport(const std::string& device, std::uint32_t baud, std::uint8_t robot_id);
   rt::WriteStatus write(const shm::Command& command) noexcept override;
+  [[nodiscard]] std::int64_t airtime_ns() const noexcept override;
   [[nodiscard]] const char* describe() const noexcept override { return describe_.c_str(); }
   [[nodiscard]] std::string error() const override { return port_.error(); }
 
@@ -248,6 +255,7 @@ class PowerFunctionsTransport final : public LinkTransport {
   PowerFunctionsTransport(const std::string& device, std::uint8_t channel, bool four_motors, std::size_t repeats = 1);
   ~PowerFunctionsTransport() override;
   rt::WriteStatus write(const shm::Command& command) noexcept override;
+  [[nodiscard]] std::int64_t airtime_ns() const noexcept override;
   [[nodiscard]] const char* describe() const noexcept override { return describe_.c_str(); }
   [[nodiscard]] std::string error() const override;
 
@@ -271,6 +279,7 @@ class RcxTransport final : public LinkTransport {
  public:
   explicit RcxTransport(const std::string& device);
   rt::WriteStatus write(const shm::Command& command) noexcept override;
+  [[nodiscard]] std::int64_t airtime_ns() const noexcept override;
   [[nodiscard]] const char* describe() const noexcept override { return describe_.c_str(); }
   [[nodiscard]] std::string error() const override { return port_.error(); }
 
