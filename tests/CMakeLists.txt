@@ -45,7 +45,7 @@ set_tests_properties(library_validates_against_dtd_and_xsd PROPERTIES LABELS int
 # The daemon end to end: real processes, UDP on 127.0.0.1, an in-process iceoryx RouDi (one per
 # machine at a time).
 add_executable(daemon_tests tools/daemon_test.cpp)
-target_link_libraries(daemon_tests PRIVATE archangel_test_support archangel_warnings archangel::drivers archangel_protocols
+target_link_libraries(daemon_tests PRIVATE archangel_test_support archangel_warnings archangel::drivers archangel::shm archangel_protocols
   nlohmann_json::nlohmann_json)
 add_dependencies(daemon_tests archangel)
 gtest_discover_tests(daemon_tests PROPERTIES LABELS threads RESOURCE_LOCK iceoryx DISCOVERY_TIMEOUT 60)

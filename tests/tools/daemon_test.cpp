@@ -5,6 +5,9 @@
 // SIGTERM stops it with a stop for the robot.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -16,6 +19,7 @@
 #include <archangel/drivers/ssl_vision.hpp>
 #include <archangel/drivers/udp.hpp>
 #include <archangel/rt/clock.hpp>
+#include <archangel/shm/middleware.hpp>
 
 #include "grsim_packet.pb.h"
 #include "run_process.hpp"
@@ -359,6 +363,51 @@ TEST_F(Daemon, RunsFromAFlattenedTableAndRefusesACorruptOne) {
   const auto bad = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "2"});
   EXPECT_EQ(bad.status, 1) << bad.err;
   EXPECT_NE(bad.err.find(table), std::string::npos) << bad.err;
+}
+
+// Deployment's shape: the iox-roudi daemon (Debian's iceoryx) as its own process, the control
+// daemon connecting to it, `archangel status` reading through it.
+TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
+  const std::string src = test::source_dir();
+  ASSERT_FALSE(shm::Middleware::roudi_running()) << "another RouDi runs on this machine";
+  const pid_t roudi = ::fork();
+  ASSERT_GE(roudi, 0);
+  if (roudi == 0) {
+    const std::string toml = src + "/config/roudi.toml";
+    ::execlp("iox-roudi", "iox-roudi", "-c", toml.c_str(), "-l", "off", static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  const std::int64_t t0 = rt::monotonic_ns();
+  while (!shm::Middleware::roudi_running() && rt::monotonic_ns() - t0 < 10'000'000'000) {
+    rt::sleep_until(rt::monotonic_ns() + 20'000'000);
+  }
+  const bool up = shm::Middleware::roudi_running();
+  std::string status_json;
+  test::ProcessResult daemon;
+  if (up) {
+    const std::string path = (dir_ / "external-sim.xml").string();
+    std::ofstream(path) << R"(<archangel>
+  <include file=")" << src << R"(/config/control-pc-sim.xml"/>
+  <shm roudi="external" app_name="archangel_ext"/>
+</archangel>
+)";
+    std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "4"}); });
+    rt::sleep_until(rt::monotonic_ns() + 2'500'000'000);
+    const auto st = test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", "3"});
+    status_json = st.status == 0 ? st.out : "";
+    runner.join();
+  }
+  ::kill(roudi, SIGTERM);
+  int ws = 0;
+  ::waitpid(roudi, &ws, 0);
+  ASSERT_TRUE(up) << "iox-roudi did not come up (is the iceoryx package installed?)";
+  ASSERT_EQ(daemon.status, 0) << daemon.err;
+  EXPECT_NE(daemon.err.find("shared memory: iceoryx, the running RouDi (iox-roudi)"), std::string::npos) << daemon.err;
+  EXPECT_NE(daemon.err.find("final stop written"), std::string::npos) << daemon.err;
+  ASSERT_FALSE(status_json.empty());
+  const auto j = nlohmann::json::parse(status_json);
+  EXPECT_TRUE(j["running"].get<bool>());
+  EXPECT_GT(j["vision"]["frames"].get<std::uint64_t>(), 10U) << "simulated frames through iox-roudi's shared memory";
 }
 
 TEST_F(Daemon, ExternalRouDiNotRunningIsAClearErrorAtStart) {
