@@ -93,12 +93,16 @@ struct Rig {
 TEST(Runtime, CommandsFlowToEveryTransportAndStoppingStopsEveryRobot) {
   Rig rig(2 * kMs, 200 * kMs);
   Runtime rt(rig.controller, rig.vision, rig.links, rig.cfg);
+  const std::int64_t started = monotonic_ns();
   EXPECT_TRUE(rt.start().empty());
   sleep_until(monotonic_ns() + 300 * kMs);
   rt.stop_and_join();
+  // The stop takes effect by the end of stop_and_join(); this thread may itself wake late from
+  // its sleep (a loaded machine), so the upper bound is the time that really passed.
+  const std::int64_t elapsed = monotonic_ns() - started;
   const auto cycles = rt.control_stats().cycles.load();
-  EXPECT_GT(cycles, 100u);   // 300 ms at 2 ms
-  EXPECT_LE(cycles, 151u);
+  EXPECT_GT(cycles, 100u);  // 300 ms at 2 ms
+  EXPECT_LE(cycles, static_cast<std::uint64_t>(elapsed / (2 * kMs)) + 1) << "never more cycles than periods";
   for (const auto& t : rig.transports) {
     ASSERT_GT(t.written.size(), 30u);  // a sender every 5 ms
     std::uint64_t last = 0;

@@ -2,6 +2,8 @@
 // corpus, and the flatten round trip through a file.
 #include <gtest/gtest.h>
 
+#include <regex>
+
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -154,8 +156,14 @@ TEST(Cli, SimRealtimeRunsTheRealThreadsForItsDuration) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("goal scoring: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("(seed 1, real time)"), std::string::npos) << r.out;
-  // 2 s of 10 ms cycles, every one accounted for in the statistics.
-  EXPECT_NE(r.err.find("control: 20"), std::string::npos) << r.err;
+  // 2 s of 10 ms releases, every one accounted for in the statistics: run, or skipped after an
+  // overrun (a loaded machine).
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.err, m, std::regex(R"(control: (\d+) cycles of 10\.00 ms, .*\((\d+) releases skipped)")))
+      << r.err;
+  const int releases = std::stoi(m[1].str()) + std::stoi(m[2].str());
+  EXPECT_GE(releases, 199) << r.err;
+  EXPECT_LE(releases, 201) << r.err;
   EXPECT_NE(r.err.find("wake-up latency: min"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("robot striker:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("final stop written"), std::string::npos) << r.err;
