@@ -57,7 +57,8 @@ gtest_discover_tests(daemon_alloc_tests PROPERTIES LABELS threads RESOURCE_LOCK 
 archangel_test(challenge_tests integration drivers/challenge_test.cpp)
 target_link_libraries(challenge_tests PRIVATE archangel::drivers)
 
-archangel_test(drivers_tests unit drivers/perception_test.cpp drivers/simulator_test.cpp drivers/ssl_vision_test.cpp)
+archangel_test(drivers_tests unit drivers/perception_test.cpp drivers/simulator_test.cpp drivers/ssl_vision_test.cpp
+  drivers/recording_test.cpp)
 target_link_libraries(drivers_tests PRIVATE archangel::drivers)
 
 # Robot links against real UDP and pty pairs; counts allocations of the writes.

@@ -14,9 +14,13 @@ archangel_fuzzer(fuzz_table_file archangel::behaviours)
 archangel_fuzzer(fuzz_config_xml archangel::config)
 archangel_fuzzer(fuzz_ssl_packet archangel::drivers)
 archangel_fuzzer(fuzz_link_frames archangel::drivers)
+archangel_fuzzer(fuzz_recording archangel::drivers)
 
 add_executable(make_ssl_seeds make_ssl_seeds.cpp)
 target_link_libraries(make_ssl_seeds PRIVATE archangel::drivers)
+
+add_executable(make_recording_seeds make_recording_seeds.cpp)
+target_link_libraries(make_recording_seeds PRIVATE archangel::drivers)
 
 add_executable(make_table_seeds make_table_seeds.cpp)
 target_link_libraries(make_table_seeds PRIVATE archangel::behaviours)
@@ -24,12 +28,14 @@ target_link_libraries(make_table_seeds PRIVATE archangel::behaviours)
 set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 add_test(NAME fuzz_prepare_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory ${corpus}/behaviour_xml ${corpus}/table_file ${corpus}/table_seeds
-          ${corpus}/config_xml ${corpus}/ssl_packet ${corpus}/ssl_seeds ${corpus}/link_frames)
+          ${corpus}/config_xml ${corpus}/ssl_packet ${corpus}/ssl_seeds ${corpus}/link_frames
+          ${corpus}/recording ${corpus}/recording_seeds)
 add_test(NAME fuzz_table_seeds
   COMMAND make_table_seeds ${PROJECT_SOURCE_DIR}/behaviours/library ${corpus}/table_seeds)
 add_test(NAME fuzz_ssl_seeds COMMAND make_ssl_seeds ${corpus}/ssl_seeds)
+add_test(NAME fuzz_recording_seeds COMMAND make_recording_seeds ${corpus}/recording_seeds)
 set_tests_properties(fuzz_prepare_corpus PROPERTIES FIXTURES_SETUP fuzz_corpus)
-set_tests_properties(fuzz_table_seeds fuzz_ssl_seeds PROPERTIES FIXTURES_SETUP fuzz_corpus DEPENDS fuzz_prepare_corpus)
+set_tests_properties(fuzz_table_seeds fuzz_ssl_seeds fuzz_recording_seeds PROPERTIES FIXTURES_SETUP fuzz_corpus DEPENDS fuzz_prepare_corpus)
 
 # Seed directories are read-only inputs; libFuzzer adds what it finds to the first directory.
 set(common -max_total_time=${ARCHANGEL_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1)
@@ -49,5 +55,8 @@ add_test(NAME fuzz_ssl_packet
 add_test(NAME fuzz_link_frames
   COMMAND fuzz_link_frames -max_total_time=15 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=64
           ${corpus}/link_frames)
-set_tests_properties(fuzz_behaviour_xml fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames PROPERTIES
+add_test(NAME fuzz_recording
+  COMMAND fuzz_recording -max_total_time=15 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=8192
+          ${corpus}/recording ${corpus}/recording_seeds)
+set_tests_properties(fuzz_behaviour_xml fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_recording PROPERTIES
   FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT 300)

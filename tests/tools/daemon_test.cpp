@@ -410,6 +410,40 @@ TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
   EXPECT_GT(j["vision"]["frames"].get<std::uint64_t>(), 10U) << "simulated frames through iox-roudi's shared memory";
 }
 
+// CI's deterministic replay: record what the running daemon's vision publishes, replay it twice
+// through the controller, get the same command hash; a truncated copy is reported and the intact
+// frames still replayed.
+TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
+  const std::string rec = (dir_ / "scene.rec").string();
+  test::ProcessResult daemon;
+  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--seconds", "4"}); });
+  rt::sleep_until(rt::monotonic_ns() + 1'000'000'000);
+  const auto r = test::run_process({ARCHANGEL_CLI, "record", "--out", rec, "--seconds", "2"});
+  runner.join();
+  ASSERT_EQ(daemon.status, 0) << daemon.err;
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("frames into " + rec), std::string::npos) << r.err;
+
+  const auto a = test::run_process({ARCHANGEL_CLI, "replay", rec, "--json"});
+  const auto b = test::run_process({ARCHANGEL_CLI, "replay", rec, "--json"});
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out);
+  const auto jb = nlohmann::json::parse(b.out);
+  EXPECT_GT(ja["frames"].get<std::uint64_t>(), 40U) << "30 Hz for 2 s";
+  EXPECT_EQ(ja["hash"], jb["hash"]);
+  EXPECT_TRUE(ja["complete"].get<bool>());
+  EXPECT_GT(ja["robots"][0]["moving"].get<std::uint64_t>(), 20U);
+
+  fs::resize_file(rec, fs::file_size(rec) - 100);
+  const auto t = test::run_process({ARCHANGEL_CLI, "replay", rec, "--json"});
+  EXPECT_EQ(t.status, 1);
+  EXPECT_NE(t.err.find("truncated: the last frame has"), std::string::npos) << t.err;
+  const auto jt = nlohmann::json::parse(t.out);
+  EXPECT_EQ(jt["frames"].get<std::uint64_t>() + 1, ja["frames"].get<std::uint64_t>());
+  EXPECT_FALSE(jt["complete"].get<bool>());
+}
+
 TEST_F(Daemon, ExternalRouDiNotRunningIsAClearErrorAtStart) {
   const std::string src = test::source_dir();
   const std::string path = (dir_ / "external.xml").string();

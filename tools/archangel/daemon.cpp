@@ -17,6 +17,7 @@
 #include <archangel/behaviours/table_io.hpp>
 #include <archangel/config/system.hpp>
 #include <archangel/drivers/control_pc.hpp>
+#include <archangel/drivers/recording.hpp>
 #include <archangel/drivers/vision_receiver.hpp>
 #include <archangel/rt/clock.hpp>
 #include <archangel/rt/process.hpp>
@@ -280,6 +281,101 @@ int run_status(const StatusArgs& a) {
   return kExitOk;
 }
 
+struct RecordArgs {
+  std::string out;
+  double seconds = 0;
+  std::uint64_t frames = 0;
+};
+
+// Writes the world frames published in shared memory (by `archangel run`, `archangel vision`)
+// into a recording until SIGINT/SIGTERM, --seconds or --frames.
+int run_record(const RecordArgs& a) {
+  if (!shm::Middleware::roudi_running()) {
+    std::cerr << "archangel record: no RouDi runs on this machine, so nothing publishes world frames "
+                 "(start `archangel run` or `archangel vision` first)\n";
+    return kExitInput;
+  }
+  rt::ShutdownSignals::block();
+  std::unique_ptr<shm::Middleware> middleware;
+  std::unique_ptr<shm::Subscriber<shm::WorldFrame>> sub;
+  std::unique_ptr<drivers::RecordingWriter> writer;
+  try {
+    middleware = std::make_unique<shm::Middleware>(
+        shm::MiddlewareConfig{shm::RouDi::external, "archangel_record_" + std::to_string(::getpid())});
+    sub = std::make_unique<shm::Subscriber<shm::WorldFrame>>(shm::kWorldFrameTopic);
+    writer = std::make_unique<drivers::RecordingWriter>(a.out);
+  } catch (const std::exception& e) {
+    std::cerr << "archangel record: " << e.what() << "\n";
+    return kExitInput;
+  }
+  const std::int64_t start = rt::monotonic_ns();
+  const std::int64_t end = a.seconds > 0 ? start + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
+  auto frame = std::make_unique<shm::WorldFrame>();
+  int signal = 0;
+  while (signal == 0 && (end == 0 || rt::monotonic_ns() < end) && (a.frames == 0 || writer->frames() < a.frames)) {
+    while (sub->take_latest(*frame)) {
+      if (!writer->write(*frame)) {
+        std::cerr << "archangel record: " << writer->error() << "\n";
+        return kExitInput;
+      }
+    }
+    signal = rt::ShutdownSignals::wait(2'000'000);
+  }
+  if (!writer->close()) {
+    std::cerr << "archangel record: " << writer->error() << "\n";
+    return kExitInput;
+  }
+  std::cerr << "archangel record: " << writer->frames() << " frames into " << a.out << "\n";
+  return kExitOk;
+}
+
+struct ReplayArgs {
+  std::string recording;
+  std::string config;
+  std::string config_dir;
+  bool json = false;
+};
+
+// The controller over a recording, deterministically: the same inputs give the same hash.
+int run_replay(const ReplayArgs& a) {
+  const std::string file = a.config.empty() ? default_config(a.config_dir) : a.config;
+  config::SystemConfig cfg;
+  behaviours::Table table;
+  if (const int rc = load("archangel replay", file, cfg, table); rc != kExitOk) return rc;
+  const drivers::Recording rec = drivers::read_recording(a.recording);
+  if (!rec.error.empty()) std::cerr << "archangel replay: error: " << rec.error << "\n";
+  if (rec.frames.empty()) return kExitInput;
+  drivers::ReplayResult r;
+  try {
+    r = drivers::replay(cfg, table, rec.frames);
+  } catch (const std::exception& e) {
+    std::cerr << "archangel replay: " << file << ": " << e.what() << "\n";
+    return kExitInput;
+  }
+  char hash[32];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.hash));
+  if (a.json) {
+    nlohmann::json j;
+    j["recording"] = a.recording;
+    j["complete"] = rec.error.empty();
+    j["frames"] = r.frames;
+    j["stale_cycles"] = r.stale_cycles;
+    j["hash"] = hash;
+    j["robots"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
+      j["robots"].push_back({{"name", cfg.robots[i].name}, {"moving", r.moving[i]}, {"kicks", r.kicks[i]}});
+    }
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << a.recording << ": " << r.frames << " frames, " << r.stale_cycles << " safe stops, command hash "
+              << hash << "\n";
+    for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
+      std::cout << "  " << cfg.robots[i].name << ": " << r.moving[i] << " moving commands, " << r.kicks[i] << " kicks\n";
+    }
+  }
+  return rec.error.empty() ? kExitOk : kExitInput;
+}
+
 }  // namespace
 
 void add_daemon(CLI::App& app, Runner& run) {
@@ -303,6 +399,25 @@ void add_daemon(CLI::App& app, Runner& run) {
     cmd->add_option("--seconds", a->seconds, "stop after this long (default: until SIGINT/SIGTERM)")
         ->check(CLI::PositiveNumber);
     cmd->callback([a, &run] { run = [a] { return run_vision(*a); }; });
+  }
+  {
+    auto a = std::make_shared<RecordArgs>();
+    auto* cmd = app.add_subcommand("record", "write the world frames published in shared memory into a recording");
+    cmd->add_option("--out", a->out, "the recording file to write")->required();
+    cmd->add_option("--seconds", a->seconds, "stop after this long (default: until SIGINT/SIGTERM)")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--frames", a->frames, "stop after this many frames");
+    cmd->callback([a, &run] { run = [a] { return run_record(*a); }; });
+  }
+  {
+    auto a = std::make_shared<ReplayArgs>();
+    auto* cmd = app.add_subcommand(
+        "replay", "run the controller over a recording, one cycle per frame, and print a hash of its commands");
+    cmd->add_option("recording", a->recording, "a file made by `archangel record`")->required();
+    cmd->add_option("--config", a->config, "system configuration: robots, behaviours (default: config/control-pc-sim.xml)");
+    cmd->add_option("--config-dir", a->config_dir, "where config/ lives (default: found from the binary)");
+    cmd->add_flag("--json", a->json, "print the result as JSON");
+    cmd->callback([a, &run] { run = [a] { return run_replay(*a); }; });
   }
   {
     auto a = std::make_shared<StatusArgs>();

@@ -1,0 +1,141 @@
+// Recordings: what the writer writes the reader reads back exactly; every kind of damage is
+// reported with where and what, keeping the intact frames; replay is deterministic.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include <archangel/behaviours/compile.hpp>
+#include <archangel/behaviours/parse.hpp>
+#include <archangel/config/system.hpp>
+#include <archangel/drivers/recording.hpp>
+
+#include "test_paths.hpp"
+
+namespace archangel::drivers {
+namespace {
+
+namespace fs = std::filesystem;
+
+shm::WorldFrame frame(std::uint64_t n) {
+  shm::WorldFrame f;
+  f.frame_number = n;
+  f.capture_time_ns = 1'000'000'000 + static_cast<std::int64_t>(n) * 16'666'667;
+  f.ball.found = 1;
+  f.ball.x = 1500.0F + static_cast<float>(n);
+  f.ball.y = 760;
+  f.blue[0].found = 1;
+  f.blue[0].x = 700.0F + 5.0F * static_cast<float>(n);
+  f.blue[0].y = 760;
+  return f;
+}
+
+struct TempFile {
+  std::string path = (fs::temp_directory_path() / ("archangel-rec-" + std::to_string(::getpid()) + ".rec")).string();
+  ~TempFile() { fs::remove(path); }
+  std::vector<unsigned char> bytes() const {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+  }
+  void write(const std::vector<unsigned char>& b) const {
+    std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+  }
+};
+
+void record(const TempFile& t, int n) {
+  RecordingWriter w(t.path);
+  for (int i = 0; i < n; ++i) ASSERT_TRUE(w.write(frame(static_cast<std::uint64_t>(i))));
+  ASSERT_TRUE(w.close());
+  EXPECT_EQ(w.frames(), static_cast<std::uint64_t>(n));
+}
+
+TEST(Recording, RoundTripsEveryByte) {
+  TempFile t;
+  record(t, 20);
+  const Recording r = read_recording(t.path);
+  EXPECT_EQ(r.error, "");
+  ASSERT_EQ(r.frames.size(), 20U);
+  for (std::size_t i = 0; i < 20; ++i) {
+    const auto want = frame(i);
+    EXPECT_EQ(std::memcmp(&r.frames[i], &want, sizeof want), 0) << i;
+  }
+  EXPECT_EQ(fs::file_size(t.path), kRecordingHeaderBytes + 20 * kRecordBytes);
+}
+
+TEST(Recording, ATruncatedTailKeepsTheCompleteFramesAndSaysWhere) {
+  TempFile t;
+  record(t, 5);
+  auto b = t.bytes();
+  b.resize(b.size() - 10);
+  t.write(b);
+  const Recording r = read_recording(t.path);
+  EXPECT_EQ(r.frames.size(), 4U);
+  EXPECT_EQ(r.error, t.path + ": byte " + std::to_string(kRecordingHeaderBytes + 4 * kRecordBytes) +
+                         ": truncated: the last frame has " + std::to_string(kRecordBytes - 10) + " of its " +
+                         std::to_string(kRecordBytes) + " bytes; the 4 complete frames before it are kept");
+}
+
+TEST(Recording, ACorruptFrameStopsThereAndKeepsTheFramesBefore) {
+  TempFile t;
+  record(t, 5);
+  auto b = t.bytes();
+  b[kRecordingHeaderBytes + 2 * kRecordBytes + 100] ^= 0x10;
+  t.write(b);
+  const Recording r = read_recording(t.path);
+  EXPECT_EQ(r.frames.size(), 2U);
+  EXPECT_NE(r.error.find("byte " + std::to_string(kRecordingHeaderBytes + 2 * kRecordBytes) +
+                         ": frame 2 is corrupt (CRC mismatch)"),
+            std::string::npos)
+      << r.error;
+}
+
+TEST(Recording, HeadersThatAreNotOursAreRefused) {
+  TempFile t;
+  record(t, 1);
+  const auto good = t.bytes();
+  const auto error_with = [&](std::size_t at, unsigned char v) {
+    auto b = good;
+    b[at] = v;
+    return parse_recording(b, "x.rec").error;
+  };
+  EXPECT_EQ(error_with(0, 'X'), "x.rec: not a recording (expected the magic \"ARCHREC\" at byte 0)");
+  EXPECT_NE(error_with(8, 9).find("x.rec: byte 8: recording version 9: expected 1"), std::string::npos);
+  EXPECT_NE(error_with(12, 0x05).find("byte 12: recorded on a machine of the other byte order"), std::string::npos);
+  EXPECT_NE(error_with(16, 0x01).find("byte 16: frames of"), std::string::npos);
+  EXPECT_NE(parse_recording(std::span<const unsigned char>(good.data(), 7), "x.rec").error.find("too short"),
+            std::string::npos);
+  EXPECT_NE(read_recording("/nonexistent/x.rec").error.find("cannot read recording /nonexistent/x.rec"),
+            std::string::npos);
+  EXPECT_EQ(read_recording("/tmp").error, "/tmp: not a regular file");
+  EXPECT_THROW(RecordingWriter("/nonexistent/dir/x.rec"), std::runtime_error);
+}
+
+TEST(Recording, Crc32IsIeee) {
+  const std::string check = "123456789";
+  EXPECT_EQ(crc32(std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(check.data()), check.size())),
+            0xCBF43926U);
+}
+
+TEST(Replay, SameFramesSameCommandsBitForBit) {
+  config::Diagnostics d;
+  const auto cfg = config::load_config(test::source_dir() + "/config/challenges/goal_scoring.xml", d);
+  ASSERT_TRUE(cfg);
+  const auto table = behaviours::compile(behaviours::load_behaviour_set(cfg->behaviour_paths, d), d, {});
+  ASSERT_TRUE(table);
+  std::vector<shm::WorldFrame> frames;
+  for (std::uint64_t i = 0; i < 300; ++i) frames.push_back(frame(i));
+  const ReplayResult a = replay(*cfg, *table, frames);
+  const ReplayResult b = replay(*cfg, *table, frames);
+  EXPECT_EQ(a.frames, 300U);
+  EXPECT_EQ(a.hash, b.hash);
+  EXPECT_EQ(a.moving, b.moving);
+  EXPECT_GT(a.moving[0], 100U) << "the robot is driven";
+  frames[150].ball.x += 1;  // one frame differs by a millimetre
+  EXPECT_NE(replay(*cfg, *table, frames).hash, a.hash);
+}
+
+}  // namespace
+}  // namespace archangel::drivers
