@@ -161,16 +161,13 @@ int main(int argc, char** argv) {
 
   // The control side, as the runtime builds it.
   rt::Controller controller(*table, static_cast<std::int64_t>(cfg->control.vision_timeout_us) * 1000);
-  const auto& rc = cfg->robots.front();
-  behaviours::RobotContext ctx;
-  std::string why;
-  if (!behaviours::make_context(*table, *cfg, rc, ctx, why)) {
-    std::fprintf(stderr, "%s\n", why.c_str());
+  std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
+  try {
+    drivers::add_robots(*cfg, *table, controller, generators);  // the scenario's one robot
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
     return 1;
   }
-  const auto* kind = cfg->kind(rc.kind);
-  const auto generator = drivers::make_command_generator(*kind);
-  controller.add_robot(rc.name, ctx, behaviours::motion_params(*kind, cfg->field), *generator);
   auto queue = std::make_unique<rt::RobotCommandQueue>();
   StampTransport transport;
   rt::Sender sender("bench", 1'000'000, {{0, queue.get(), &transport, rt::SequencerConfig{}}});

@@ -1,6 +1,6 @@
 #pragma once
 // Start-up assembly shared by `archangel sim --realtime` and the control-PC daemon (internal to
-// drivers/): robot clients on the controller, the runtime's configuration, one robot's link.
+// drivers/): the runtime's configuration, one robot's link (robot clients: add_robots).
 #include <algorithm>
 #include <memory>
 #include <stdexcept>
@@ -21,21 +21,6 @@ inline std::int64_t actuation_delay_ns(const config::SystemConfig& cfg) {
   std::int64_t d = 0;
   for (const auto& rc : cfg.robots) d = std::max(d, static_cast<std::int64_t>(rc.link.interval_us) * 1000);
   return d;
-}
-
-// Adds every configured robot to the controller, with its kind's command generator (kept in
-// `generators`). Throws std::runtime_error naming the robot when its root or kind does not fit.
-inline void add_robots(const config::SystemConfig& cfg, const behaviours::Table& table, rt::Controller& controller,
-                       std::vector<std::unique_ptr<rt::CommandGenerator>>& generators) {
-  for (const auto& rc : cfg.robots) {
-    behaviours::RobotContext ctx;
-    std::string why;
-    if (!behaviours::make_context(table, cfg, rc, ctx, why)) throw std::runtime_error(why);
-    const auto* kind = cfg.kind(rc.kind);
-    if (kind == nullptr) throw std::runtime_error("robot " + rc.name + ": no robot kind '" + rc.kind + "'");
-    generators.push_back(make_command_generator(*kind));
-    controller.add_robot(rc.name, ctx, behaviours::motion_params(*kind, cfg.field), *generators.back());
-  }
 }
 
 inline rt::RobotLink robot_link(const config::RobotConfig& rc, rt::Transport& transport) {

@@ -1,5 +1,11 @@
 #include "archangel/drivers/command_generators.hpp"
 
+#include <stdexcept>
+#include <string>
+
+#include <archangel/behaviours/engine.hpp>
+#include <archangel/behaviours/motion.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -81,6 +87,19 @@ void KindCommandGenerator::motor_levels(shm::Command& c) const noexcept {
 
 std::unique_ptr<rt::CommandGenerator> make_command_generator(const config::RobotKindConfig& kind) {
   return std::make_unique<KindCommandGenerator>(kind);
+}
+
+void add_robots(const config::SystemConfig& cfg, const behaviours::Table& table, rt::Controller& controller,
+                std::vector<std::unique_ptr<rt::CommandGenerator>>& generators) {
+  for (const auto& rc : cfg.robots) {
+    behaviours::RobotContext ctx;
+    std::string why;
+    if (!behaviours::make_context(table, cfg, rc, ctx, why)) throw std::runtime_error(why);
+    const auto* kind = cfg.kind(rc.kind);
+    if (kind == nullptr) throw std::runtime_error("robot " + rc.name + ": no robot kind '" + rc.kind + "'");
+    generators.push_back(make_command_generator(*kind));
+    controller.add_robot(rc.name, ctx, behaviours::motion_params(*kind, cfg.field), *generators.back());
+  }
 }
 
 }  // namespace archangel::drivers

@@ -143,7 +143,7 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
 
   controller_ = std::make_unique<rt::Controller>(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
                                                  detail::actuation_delay_ns(cfg));
-  detail::add_robots(cfg, table, *controller_, generators_);
+  add_robots(cfg, table, *controller_, generators_);
   std::vector<rt::RobotLink> links;
   for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
     rt::Transport& t = simulated ? sim_->world->transport(i) : *transports_[i];
@@ -179,11 +179,9 @@ std::vector<std::string> ControlPc::start() {
     end_ns_ = now + static_cast<std::int64_t>(seconds * 1e9);
   }
   if (vision_) vision_->thread = std::thread([v = vision_.get()] { v->run(); });
-  thread_warnings_ = runtime_->start();
-  control_fifo_ = options_.fifo_allowed &&
-                  std::none_of(thread_warnings_.begin(), thread_warnings_.end(),
-                               [](const std::string& w) { return w.find("archangel-ctl") != std::string::npos; });
-  warnings.insert(warnings.end(), thread_warnings_.begin(), thread_warnings_.end());
+  const std::vector<std::string> thread_warnings = runtime_->start();
+  control_fifo_ = runtime_->control_fifo();
+  warnings.insert(warnings.end(), thread_warnings.begin(), thread_warnings.end());
   started_ = true;
   next_status_ns_ = now;
   return warnings;

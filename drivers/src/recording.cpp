@@ -174,7 +174,7 @@ ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& ta
   rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
                             detail::actuation_delay_ns(cfg));
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
-  detail::add_robots(cfg, table, controller, generators);
+  add_robots(cfg, table, controller, generators);
   ReplayResult r;
   r.moving.assign(controller.robot_count(), 0);
   r.kicks.assign(controller.robot_count(), 0);

@@ -7,18 +7,14 @@
 #include <archangel/rt/controller.hpp>
 #include <archangel/rt/sequencer.hpp>
 
+#include "tables.hpp"
+
 namespace archangel::rt {
 namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
 
-behaviours::Table table_of(const std::string& xml) {
-  config::Diagnostics d;
-  const std::vector<behaviours::SourceText> src{{"t.xml", xml}};
-  auto t = behaviours::compile(behaviours::parse_behaviour_set(src, d), d);
-  if (!t) throw std::runtime_error("does not compile");
-  return *t;
-}
+using test::table_of;
 
 TEST(Controller, StaleOrMissingVisionStopsEveryRobot) {
   const auto table = table_of(R"(<behaviour name="g"><applicability value="1"/><execute><goto><absolute_position x="2000" y="760"/></goto></execute></behaviour>)");

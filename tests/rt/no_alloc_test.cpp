@@ -41,13 +41,8 @@ TEST_P(NoAllocation, TenThousandControlCyclesAllocateNothing) {
   Controller controller(*table, static_cast<std::int64_t>(cfg->control.vision_timeout_us) * 1000, 10'000'000);
   std::vector<std::unique_ptr<CommandGenerator>> generators;
   std::vector<CommandSequencer> sequencers;
+  ASSERT_NO_THROW(drivers::add_robots(*cfg, *table, controller, generators));
   for (const auto& rc : cfg->robots) {
-    behaviours::RobotContext ctx;
-    std::string why;
-    ASSERT_TRUE(behaviours::make_context(*table, *cfg, rc, ctx, why)) << why;
-    const auto* kind = cfg->kind(rc.kind);
-    generators.push_back(drivers::make_command_generator(*kind));
-    controller.add_robot(rc.name, ctx, behaviours::motion_params(*kind, cfg->field), *generators.back());
     sequencers.emplace_back(SequencerConfig{rc.link.sequencing, 500'000'000, 1'000'000'000});
   }
   drivers::RawDetection detection;
@@ -148,13 +143,8 @@ TEST(NoAllocationInRealThreads, ControlAndSenderThreadsAllocateNothingOverThousa
   std::vector<std::unique_ptr<CommandGenerator>> generators;
   std::vector<std::unique_ptr<CountingTransport>> transports;
   std::vector<RobotLink> links;
-  for (const auto& rc : cfg->robots) {
-    behaviours::RobotContext ctx;
-    std::string why;
-    ASSERT_TRUE(behaviours::make_context(*table, *cfg, rc, ctx, why)) << why;
-    const auto* kind = cfg->kind(rc.kind);
-    generators.push_back(drivers::make_command_generator(*kind));
-    controller.add_robot(rc.name, ctx, behaviours::motion_params(*kind, cfg->field), *generators.back());
+  ASSERT_NO_THROW(drivers::add_robots(*cfg, *table, controller, generators));
+  for (std::size_t i = 0; i < cfg->robots.size(); ++i) {
     transports.push_back(std::make_unique<CountingTransport>());
     links.push_back({transports.back().get(), SequencerConfig{2, 500'000'000, 1'000'000'000}, "tower", 3'000'000});
   }

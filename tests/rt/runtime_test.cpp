@@ -13,18 +13,14 @@
 #include <archangel/rt/clock.hpp>
 #include <archangel/rt/runtime.hpp>
 
+#include "tables.hpp"
+
 namespace archangel::rt {
 namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
 
-behaviours::Table table_of(const std::string& xml) {
-  config::Diagnostics d;
-  const std::vector<behaviours::SourceText> src{{"t.xml", xml}};
-  auto t = behaviours::compile(behaviours::parse_behaviour_set(src, d), d);
-  if (!t) throw std::runtime_error("does not compile");
-  return *t;
-}
+using test::table_of;
 
 // Frames with both robots on the field; fresh (captured 5 ms ago) until cut() is called, after which
 // it keeps handing out the last one, which ages.

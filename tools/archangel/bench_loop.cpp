@@ -139,16 +139,13 @@ int run_bench(const BenchArgs& a) {
   rt::Controller controller(loaded.table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000, period);
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
   std::vector<rt::RobotLink> links;
+  try {
+    drivers::add_robots(cfg, loaded.table, controller, generators);
+  } catch (const std::runtime_error& e) {
+    std::cerr << "archangel bench-loop: " << e.what() << "\n";
+    return kExitInput;
+  }
   for (const auto& rc : cfg.robots) {
-    behaviours::RobotContext ctx;
-    std::string why;
-    if (!behaviours::make_context(loaded.table, cfg, rc, ctx, why)) {
-      std::cerr << "archangel bench-loop: " << why << "\n";
-      return kExitInput;
-    }
-    const auto* kind = cfg.kind(rc.kind);
-    generators.push_back(drivers::make_command_generator(*kind));
-    controller.add_robot(rc.name, ctx, behaviours::motion_params(*kind, cfg.field), *generators.back());
     links.push_back({&null, rt::SequencerConfig{rc.link.sequencing, 500'000'000, 1'000'000'000}, rc.link.sender,
                      static_cast<std::int64_t>(rc.link.interval_us) * 1000});
   }

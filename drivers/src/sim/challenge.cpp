@@ -15,6 +15,7 @@
 #include <archangel/rt/sequencer.hpp>
 #include <nlohmann/json.hpp>
 
+#include "../assembly.hpp"
 #include "scorer.hpp"
 
 namespace archangel::drivers::sim {
@@ -94,20 +95,14 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
   if (options.vision_hz != 0) run_cfg.simulation.vision_hz = options.vision_hz;
   Simulator sim(run_cfg);
   PerceptualFilter filter(cfg.perception);
-  std::int64_t actuation = 0;
-  for (const auto& rc : cfg.robots) actuation = std::max(actuation, static_cast<std::int64_t>(rc.link.interval_us) * 1000);
-  rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000, actuation);
+  rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
+                            drivers::detail::actuation_delay_ns(cfg));
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
+  add_robots(cfg, table, controller, generators);
   std::vector<rt::CommandSequencer> sequencers;
   std::vector<std::int64_t> next_send;
   std::vector<std::int64_t> send_interval;
   for (const auto& rc : cfg.robots) {
-    behaviours::RobotContext ctx;
-    std::string why;
-    if (!behaviours::make_context(table, cfg, rc, ctx, why)) throw std::runtime_error(why);
-    const auto* kind = cfg.kind(rc.kind);
-    generators.push_back(make_command_generator(*kind));
-    controller.add_robot(rc.name, ctx, behaviours::motion_params(*kind, cfg.field), *generators.back());
     sequencers.emplace_back(rt::SequencerConfig{rc.link.sequencing, static_cast<std::int64_t>(rc.link.keep_alive_us) * 1000,
                                                 static_cast<std::int64_t>(rc.link.stop_after_us) * 1000});
     next_send.push_back(0);

@@ -38,7 +38,7 @@ Score run_challenge_realtime(const config::SystemConfig& cfg, const behaviours::
   rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
                             drivers::detail::actuation_delay_ns(cfg));
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
-  drivers::detail::add_robots(cfg, table, controller, generators);
+  add_robots(cfg, table, controller, generators);
   std::vector<rt::RobotLink> links;
   for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
     links.push_back(drivers::detail::robot_link(cfg.robots[i], world->transport(i)));

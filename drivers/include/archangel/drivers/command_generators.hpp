@@ -10,8 +10,11 @@
 // Functions, RCX): four omni wheels at 45/135/225/315 degrees for a holonomic drive, left and right
 // tracks for a differential drive.
 #include <memory>
+#include <vector>
 
+#include <archangel/behaviours/table.hpp>
 #include <archangel/config/system.hpp>
+#include <archangel/rt/controller.hpp>
 #include <archangel/rt/ports.hpp>
 
 namespace archangel::drivers {
@@ -29,5 +32,11 @@ class KindCommandGenerator final : public rt::CommandGenerator {
 };
 
 [[nodiscard]] std::unique_ptr<rt::CommandGenerator> make_command_generator(const config::RobotKindConfig& kind);
+
+// Start-up: adds every configured robot to the controller (its context from the table and the
+// configuration, its kind's motion parameters and command generator, kept in `generators`), in
+// configuration order. Throws std::runtime_error naming the robot when its root or kind does not fit.
+void add_robots(const config::SystemConfig& cfg, const behaviours::Table& table, rt::Controller& controller,
+                std::vector<std::unique_ptr<rt::CommandGenerator>>& generators);
 
 }  // namespace archangel::drivers

@@ -147,7 +147,6 @@ class ControlPc {
   std::int64_t end_ns_ = 0;
   bool started_ = false;
   bool control_fifo_ = false;
-  std::vector<std::string> thread_warnings_;
 };
 
 }  // namespace archangel::drivers

@@ -4,6 +4,8 @@
 // stack, and find out whether SCHED_FIFO is allowed. When something is not allowed (no
 // capability, RLIMIT_RTPRIO 0, a container without an RT budget) the report says so and what to
 // do; the caller prints it once and the system runs best-effort. Nothing here is for the hot path.
+#include <sched.h>
+
 #include <atomic>
 #include <cstddef>
 #include <string>
@@ -62,6 +64,7 @@ class RtThread {
     std::atomic<bool> ready{false};
     thread_ = std::thread([&, policy, fifo_allowed, body = std::move(body)]() mutable {
       warnings = apply_thread_policy(policy, fifo_allowed);
+      fifo_ = sched_getscheduler(0) == SCHED_FIFO;
       prefault_stack();
       ready.store(true, std::memory_order_release);
       ready.notify_one();
@@ -74,9 +77,12 @@ class RtThread {
     if (thread_.joinable()) thread_.join();
   }
   [[nodiscard]] bool running() const noexcept { return thread_.joinable(); }
+  // After start(): whether the thread really runs SCHED_FIFO (what the policy achieved).
+  [[nodiscard]] bool fifo() const noexcept { return fifo_; }
 
  private:
   std::thread thread_;
+  bool fifo_ = false;
 };
 
 }  // namespace archangel::rt

@@ -72,6 +72,8 @@ class Runtime {
   [[nodiscard]] bool pop_report(CycleReport& out) noexcept;
 
   [[nodiscard]] const LoopStats& control_stats() const noexcept { return control_.stats(); }
+  // After start(): whether the control thread really runs SCHED_FIFO.
+  [[nodiscard]] bool control_fifo() const noexcept { return control_thread_.fifo(); }
   [[nodiscard]] const std::vector<std::unique_ptr<Sender>>& senders() const noexcept { return senders_; }
   [[nodiscard]] const RobotCommandQueue& queue(std::size_t robot) const noexcept { return *queues_[robot]; }
   [[nodiscard]] std::uint64_t reports_pushed() const noexcept { return ring_->pushed(); }
