@@ -177,7 +177,6 @@ struct StatusArgs {
   double timeout = 3;
 };
 
-std::string text(const char* s) { return std::string(s); }
 
 int run_status(const StatusArgs& a) {
   if (!shm::Middleware::roudi_running()) {
@@ -236,10 +235,10 @@ int run_status(const StatusArgs& a) {
     for (std::size_t i = 0; i < s->robot_count; ++i) {
       const auto& r = s->robots[i];
       const shm::Command* cmd = have_cycle && i < c->header.robot_count ? &c->robots[i].command : nullptr;
-      j["robots"].push_back({{"name", text(r.name.data())},
-                             {"link", text(r.link.data())},
+      j["robots"].push_back({{"name", std::string(r.name.data())},
+                             {"link", std::string(r.link.data())},
                              {"link_ok", r.link_ok != 0},
-                             {"behaviour", text(r.behaviour.data())},
+                             {"behaviour", std::string(r.behaviour.data())},
                              {"command", {{"kind", static_cast<int>(cmd ? cmd->kind : static_cast<shm::CommandKind>(r.kind))},
                                           {"vx", cmd ? cmd->vx : r.vx},
                                           {"vy", cmd ? cmd->vy : r.vy},
