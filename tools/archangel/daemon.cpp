@@ -177,7 +177,6 @@ struct StatusArgs {
   double timeout = 3;
 };
 
-
 int run_status(const StatusArgs& a) {
   if (!shm::Middleware::roudi_running()) {
     std::cerr << "archangel status: no RouDi runs on this machine, so no daemon does either "
