@@ -84,11 +84,9 @@ EngineState::EngineState(const Table& table)
     : runs_(table.behaviours.size()),
       applicability_(table.behaviours.size()),
       lists_(table.target_lists.size()),
-      ops_(table.tests.size()),
       test_known_((table.tests.size() + 63) / 64),
       test_true_((table.tests.size() + 63) / 64),
       position_known_((table.positions.size() + 63) / 64),
-      position_values_(table.positions.size()),
       memo_position_(table.positions.size()),
       behaviour_draw_(table.behaviours.size()),
       state_draw_(table.states.size()) {
@@ -110,64 +108,95 @@ EngineState::EngineState(const Table& table)
   for (std::size_t i = 0; i < memo_position_.size(); ++i) {
     memo_position_[i] = memo_position_[i] > 1 && !by_context(static_cast<std::uint32_t>(i)) ? 1 : 0;
   }
-  for (std::size_t i = 0; i < table.tests.size(); ++i) {
+  // values_: the per-cycle slots and field references, the positions, then each constant point.
+  position_slot_ = static_cast<std::uint32_t>(kFixedSlot + kReferenceNames.size());
+  values_.resize(position_slot_ + table.positions.size());
+  const auto decode = [&](std::uint32_t i) {
+    TestOp op;
+    if (i >= table.tests.size()) return op;  // a valid table has none: such a test never holds
     const FlatTest& x = table.tests[i];
-    TestOp& op = ops_[i];
-    op.memo = test_uses[i] > 1 && !by_context(x.position) ? 1 : 0;
-    op.position = x.position;
-    if (x.position < table.positions.size()) {
-      const FlatPosition& fp = table.positions[x.position];
-      op.target = TestOp::general;
-      if (fp.kind == PositionKind::absolute) {
-        op.target = TestOp::point;
-        op.tx = fp.x;
-        op.ty = fp.y;
-      } else if (fp.kind == PositionKind::reference) {
-        switch (fp.reference) {
-          case Reference::self: op.target = TestOp::self; break;
-          case Reference::ball: op.target = TestOp::ball; break;
-          case Reference::closest_target:
-          case Reference::closest_obstacle:
-          case Reference::closest_robot: break;
-          default:
-            op.target = TestOp::fixed;
-            op.fixed_ref = static_cast<std::uint8_t>(fp.reference);
-            break;
-        }
-      }
-    }
+    op.test = i;
     op.has_rect = (x.flags & flag::kRect) != 0 ? 1 : 0;
     op.rect_inside = (x.flags & flag::kRectInside) != 0 ? 1 : 0;
     op.x0 = x.x0;
     op.y0 = x.y0;
     op.x1 = x.x1;
     op.y1 = x.y1;
+    op.has_distance = x.position < table.positions.size() ? 1 : 0;
     op.within2 = (x.flags & flag::kWithin) != 0 ? x.within * x.within : std::numeric_limits<float>::infinity();
     op.farther2 = (x.flags & flag::kFarther) != 0 ? x.farther * x.farther : -1.0F;
     switch (x.subject) {
-      case TestSubject::robot:
-        op.kind = TestOp::place;
-        op.subject = 0;
-        break;
+      case TestSubject::robot: op.subject = kSelfSlot; break;
       case TestSubject::ball:
         if ((x.flags & flag::kFoundFalse) == 0) {
-          op.kind = TestOp::place;
-          op.subject = 1;
+          op.subject = kBallSlot;
+        } else if (op.has_distance == 0 && op.has_rect == 0) {
+          op.subject = kBallMissingSlot;
         } else {  // isFound="false" holds only alone: with a place it can never hold
-          op.kind = x.position == kNoIndex && op.has_rect == 0 ? TestOp::ball_not_found : TestOp::never;
+          op.subject = kNeverSlot;
         }
         break;
       case TestSubject::shot_on_goal:
         op.kind = TestOp::shot;
+        op.has_distance = 0;
+        op.memo = test_uses[i] > 1 ? 1 : 0;
         op.facing = (x.flags & flag::kFacing) != 0 ? 1 : 0;
         op.level_set = (x.flags & flag::kProbabilityIsLevel) != 0 ? 1 : 0;
         op.level = static_cast<std::uint8_t>(x.level);
         op.probability = x.probability;
         break;
     }
-    if (op.kind == TestOp::place && op.target == TestOp::none && op.has_rect != 0) {
-      op.kind = op.subject == 0 ? TestOp::robot_rect : TestOp::ball_rect;
+    if (op.has_distance == 0) return op;
+    const FlatPosition& fp = table.positions[x.position];
+    const bool simple_ref = fp.kind == PositionKind::reference && fp.reference != Reference::closest_target &&
+                            fp.reference != Reference::closest_obstacle && fp.reference != Reference::closest_robot;
+    if (fp.kind == PositionKind::absolute) {
+      op.target = static_cast<std::uint32_t>(values_.size());
+      values_.push_back({1, 0, fp.x, fp.y, 0});
+    } else if (simple_ref && fp.reference == Reference::self) {
+      op.target = kSelfSlot;
+    } else if (simple_ref && fp.reference == Reference::ball) {
+      op.target = kBallSlot;
+    } else if (simple_ref) {
+      op.target = kFixedSlot + static_cast<std::uint32_t>(fp.reference);
+      uses_fixed_ = true;
+    } else {
+      op.position = x.position;
+      op.target = position_slot_ + x.position;
+      op.memo = test_uses[i] > 1 && !by_context(x.position) ? 1 : 0;
     }
+    return op;
+  };
+  // Conditions that can never hold (no tests, not met) are left out.
+  const auto compile_conditions = [&](Span conditions) {
+    Span out{static_cast<std::uint32_t>(programs_.size()), 0};
+    for (std::uint32_t c = conditions.first; c < conditions.end() && c < table.conditions.size(); ++c) {
+      const FlatCondition& fc = table.conditions[c];
+      const auto first = programs_.size();
+      if (fc.met != 0) {
+        TestOp op;
+        op.kind = TestOp::always;
+        programs_.push_back(op);
+      } else {
+        for (std::uint32_t k = fc.tests.first; k < fc.tests.end() && k < table.condition_tests.size(); ++k) {
+          programs_.push_back(decode(table.condition_tests[k]));
+        }
+      }
+      if (programs_.size() == first) continue;
+      programs_.back().last = 1;
+      programs_.back().delta = fc.delta;
+      for (auto k = first; k < programs_.size(); ++k) programs_[k].next = static_cast<std::uint32_t>(programs_.size());
+    }
+    out.count = static_cast<std::uint32_t>(programs_.size()) - out.first;
+    return out;
+  };
+  applicability_program_.resize(table.behaviours.size());
+  for (std::size_t b = 0; b < table.behaviours.size(); ++b) {
+    applicability_program_[b] = compile_conditions(table.behaviours[b].conditions);
+  }
+  transition_program_.resize(table.transitions.size());
+  for (std::size_t x = 0; x < table.transitions.size(); ++x) {
+    transition_program_[x] = compile_conditions(table.transitions[x].conditions);
   }
   const auto resolve = [&](Span span) {
     Span out{static_cast<std::uint32_t>(draw_.size()), 0};
@@ -191,13 +220,17 @@ EngineState::EngineState(const Table& table)
   shape_[3] = table.states.size();
   shape_[4] = table.target_lists.size();
   shape_[5] = table.conditions.size();
-  bound_.ops = ops_.data();
+  shape_[6] = table.condition_tests.size();
+  bound_.programs = programs_.data();
+  bound_.applicability_program = applicability_program_.data();
+  bound_.transition_program = transition_program_.data();
+  bound_.values = values_.data();
   bound_.runs = runs_.data();
   bound_.applicability = applicability_.data();
   bound_.test_known = test_known_.data();
   bound_.test_true = test_true_.data();
   bound_.position_known = position_known_.data();
-  bound_.position_values = position_values_.data();
+  bound_.position_values = values_.data() + position_slot_;
   bound_.memo_position = memo_position_.data();
   (void)bind(table);
 }
@@ -208,13 +241,13 @@ bool EngineState::bind(const Table& t) noexcept {
     return true;
   }
   if (t.behaviours.size() != shape_[0] || t.tests.size() != shape_[1] || t.positions.size() != shape_[2] ||
-      t.states.size() != shape_[3] || t.target_lists.size() != shape_[4] || t.conditions.size() != shape_[5]) {
+      t.states.size() != shape_[3] || t.target_lists.size() != shape_[4] || t.conditions.size() != shape_[5] ||
+      t.condition_tests.size() != shape_[6]) {
     bound_.table = nullptr;
     return false;
   }
   bound_.table = &t;
   bound_.positions = t.positions.data();
-  bound_.condition_tests = t.condition_tests.data();
   bound_.conditions = t.conditions.data();
   bound_.transitions = t.transitions.data();
   bound_.actions = t.actions.data();
@@ -229,7 +262,7 @@ void EngineState::reset() noexcept {
   std::fill(test_known_.begin(), test_known_.end(), 0);
   std::fill(test_true_.begin(), test_true_.end(), 0);
   std::fill(position_known_.begin(), position_known_.end(), 0);
-  std::fill(position_values_.begin(), position_values_.end(), PositionValue{});
+  std::fill_n(values_.begin() + position_slot_, shape_[2], PositionValue{});
   std::fill(applicability_.begin(), applicability_.end(), ValueMemo{});
   std::fill(lists_.begin(), lists_.end(), TargetList{});
   virtual_root_ = Run{};
@@ -290,6 +323,15 @@ class Stepper {
     heading_ = self.theta;
     ball_found_ = f_.ball.found != 0;
     ball_ = {f_.ball.x, f_.ball.y};
+    EngineState::PositionValue* slots = b_.values;
+    slots[EngineState::kSelfSlot] = {self_found_ ? 1U : 0U, 1, self_.x, self_.y, heading_};
+    slots[EngineState::kBallSlot] = {ball_found_ ? 1U : 0U, 0, ball_.x, ball_.y, 0};
+    slots[EngineState::kBallMissingSlot].valid = ball_found_ ? 0U : 1U;
+    if (s_.uses_fixed_) {
+      for (std::size_t r = 0; r < ctx_.fixed.size(); ++r) {
+        slots[EngineState::kFixedSlot + r] = {1, 0, ctx_.fixed[r].x, ctx_.fixed[r].y, 0};
+      }
+    }
     if (ctx_.root != kNoIndex) {
       behaviour(ctx_.root, 0, kNoIndex);
     } else {
@@ -517,29 +559,16 @@ class Stepper {
 
   // ---- tests and conditions ----
 
-  // A robot or ball test on an object at `at`: distance to the test's position, then its rectangle.
-  bool place(const EngineState::TestOp& x, Vec at, std::uint32_t slot) noexcept {
-    if (x.target != EngineState::TestOp::none) {
-      Vec to;
-      switch (x.target) {
-        case EngineState::TestOp::point: to = {x.tx, x.ty}; break;
-        case EngineState::TestOp::self:
-          if (!self_found_) return false;
-          to = self_;
-          break;
-        case EngineState::TestOp::ball:
-          if (!ball_found_) return false;
-          to = ball_;
-          break;
-        case EngineState::TestOp::fixed: to = ctx_.fixed[x.fixed_ref]; break;
-        default: {
-          const EngineState::PositionValue& target = position(x.position, slot);
-          if (target.valid == 0) return false;
-          to = {target.x, target.y};
-          break;
-        }
-      }
-      const float d2 = norm2(at - to);
+  // A robot or ball test: the subject is found, within/farther than the target, in/out of the rectangle.
+  [[nodiscard]] bool place(const EngineState::TestOp& x) const noexcept {
+    const EngineState::PositionValue& at = b_.values[x.subject];
+    if (at.valid == 0) return false;
+    if (x.has_distance != 0) {
+      const EngineState::PositionValue& to = b_.values[x.target];
+      if (to.valid == 0) return false;
+      const float dx = at.x - to.x;
+      const float dy = at.y - to.y;
+      const float d2 = dx * dx + dy * dy;
       if (d2 > x.within2 || d2 <= x.farther2) return false;
     }
     if (x.has_rect != 0) {
@@ -549,32 +578,22 @@ class Stepper {
     return true;
   }
 
-  static bool in_rect(const EngineState::TestOp& x, Vec at) noexcept {
-    const bool inside = at.x >= x.x0 && at.x <= x.x1 && at.y >= x.y0 && at.y <= x.y1;
-    return inside == (x.rect_inside != 0);
-  }
-
-  bool test(std::uint32_t index, std::uint32_t slot) noexcept {
-    const EngineState::TestOp& x = b_.ops[index];
-    const std::uint64_t bit = std::uint64_t{1} << (index % 64);
-    const std::size_t word = index / 64;
+  // A test that is dearer than a few comparisons: a shot, or one against a computed position; remembered
+  // for the stamp when the table uses it more than once.
+  bool dear_test(const EngineState::TestOp& x, std::uint32_t slot) noexcept {
+    const std::uint64_t bit = std::uint64_t{1} << (x.test % 64);
+    const std::size_t word = x.test / 64;
     if (x.memo != 0 && (b_.test_known[word] & bit) != 0) return (b_.test_true[word] & bit) != 0;
     ++tests_evaluated_;
     bool v = false;
-    switch (x.kind) {
-      case EngineState::TestOp::place:
-        v = x.subject == 0 ? self_found_ && place(x, self_, slot) : ball_found_ && place(x, ball_, slot);
-        break;
-      case EngineState::TestOp::ball_rect: v = ball_found_ && in_rect(x, ball_); break;
-      case EngineState::TestOp::robot_rect: v = self_found_ && in_rect(x, self_); break;
-      case EngineState::TestOp::ball_not_found: v = !ball_found_; break;
-      case EngineState::TestOp::never: break;
-      case EngineState::TestOp::shot:
-        if (self_found_ && ball_found_) {
-          const float need = x.level_set != 0 ? ctx_.probability[x.level] : x.probability;
-          v = shot_probability(ctx_, self_, heading_, ball_, x.facing != 0) >= need;
-        }
-        break;
+    if (x.kind == EngineState::TestOp::shot) {
+      if (self_found_ && ball_found_) {
+        const float need = x.level_set != 0 ? ctx_.probability[x.level] : x.probability;
+        v = shot_probability(ctx_, self_, heading_, ball_, x.facing != 0) >= need;
+      }
+    } else if (b_.values[x.subject].valid != 0) {
+      (void)position(x.position, slot);  // into values_[x.target]
+      v = place(x);
     }
     if (x.memo != 0) {
       b_.test_known[word] |= bit;
@@ -587,24 +606,39 @@ class Stepper {
     return v;
   }
 
-  bool holds(const FlatCondition& c, std::uint32_t slot) noexcept {
-    if (c.met != 0) return true;
-    if (c.tests.count == 0) return false;
-    const std::uint32_t* k = b_.condition_tests + c.tests.first;
-    const std::uint32_t* const end = k + c.tests.count;
-    for (; k != end; ++k) {
-      if (!test(*k, slot)) return false;
+  bool test(const EngineState::TestOp& x, std::uint32_t slot) noexcept {
+    if (x.kind == EngineState::TestOp::place && x.position == kNoIndex) {
+      ++tests_evaluated_;
+      return place(x);
     }
-    return true;
+    if (x.kind == EngineState::TestOp::always) return true;
+    return dear_test(x, slot);
   }
 
-  bool fires(const FlatTransition& x, std::uint32_t slot) noexcept {
-    const FlatCondition* c = b_.conditions + x.conditions.first;
-    const FlatCondition* const end = c + x.conditions.count;
-    for (; c != end; ++c) {
-      if (holds(*c, slot)) return true;
+  // Runs a compiled list of conditions: `sum` plus the deltas of those that hold, in order, or
+  // (kAny) 1 as soon as one holds.
+  template <bool kAny>
+  float conditions(Span program, std::uint32_t slot, float sum = 0) noexcept {
+    const EngineState::TestOp* const ops = b_.programs;
+    std::uint32_t k = program.first;
+    const std::uint32_t end = program.end();
+    while (k < end) {
+      const EngineState::TestOp& x = ops[k];
+      if (!test(x, slot)) {
+        k = x.next;
+        continue;
+      }
+      if (x.last != 0) {
+        if constexpr (kAny) return 1;
+        sum += x.delta;
+      }
+      ++k;
     }
-    return false;
+    return sum;
+  }
+
+  bool fires(std::uint32_t transition, std::uint32_t slot) noexcept {
+    return conditions<true>(b_.transition_program[transition], slot) != 0;
   }
 
   [[nodiscard]] std::uint32_t slot_of(const FlatBehaviour& fb, std::uint32_t context) const noexcept {
@@ -624,13 +658,7 @@ class Stepper {
         }
       }
     } else {
-      v = fb.base;
-      const FlatCondition* c = b_.conditions + fb.conditions.first;
-      const FlatCondition* const end = c + fb.conditions.count;
-      for (; c != end; ++c) {
-        if (holds(*c, slot)) v += c->delta;
-      }
-      v = std::clamp(v, 0.0F, 1.0F);
+      v = std::clamp(conditions<false>(b_.applicability_program[b], slot, fb.base), 0.0F, 1.0F);
     }
     m = {key(slot), v};
     return v;
@@ -705,18 +733,18 @@ class Stepper {
       std::uint32_t to = kNoIndex;
       for (std::uint32_t k = st.triggers.first; k < st.triggers.end() && to == kNoIndex; ++k) {
         const FlatTransition& x = b_.transitions[k];
-        if (x.kind == FlatTransitionKind::trigger_state && fires(x, slot)) to = x.target;
+        if (x.kind == FlatTransitionKind::trigger_state && fires(k, slot)) to = x.target;
       }
       // Past its maximum time the state's next_state fires whatever its conditions say.
       const FlatTransition& next = b_.transitions[st.next];
       const bool timed_out = st.max_exec_ns != 0 && in_state >= static_cast<std::int64_t>(st.max_exec_ns);
-      if (to == kNoIndex && (timed_out || fires(next, slot))) to = next.target;
+      if (to == kNoIndex && (timed_out || fires(st.next, slot))) to = next.target;
       if (to != kNoIndex && to != r.state) enter_state(r, to, slot);
     }
     const FlatState& now_state = b_.states[r.state];
     for (std::uint32_t k = now_state.triggers.first; k < now_state.triggers.end(); ++k) {
       const FlatTransition& x = b_.transitions[k];
-      if (x.kind == FlatTransitionKind::trigger_child && fires(x, slot)) return x.target;
+      if (x.kind == FlatTransitionKind::trigger_child && fires(k, slot)) return x.target;
     }
     return kNoIndex;
   }

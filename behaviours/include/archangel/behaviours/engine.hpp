@@ -167,27 +167,29 @@ class EngineState {
     float y = 0;
     float orientation = 0;
   };
-  // A test decoded for evaluation: absent limits become ones that always pass, so a test is a few
-  // comparisons with no flag decoding.
+  // Conditions compiled for evaluation: each condition's tests in a row, and the conditions of one
+  // <applicability> or one transition one after another (EngineState::programs_), so evaluating them is
+  // one loop: a test that fails jumps to the next condition (`next`), the last test of a condition
+  // that holds ends it (`last`, with the condition's `delta`). Absent limits are flags, and what a test
+  // compares are slots of values_ (the robot, the ball, a field reference, a constant point, a
+  // resolved position), so a robot or ball test is a few comparisons with no decoding and no switch.
   struct TestOp {
-    // place: the general robot/ball test; the *_rect kinds are a rectangle alone (the common case).
-    enum Kind : std::uint8_t { place, ball_not_found, never, shot, ball_rect, robot_rect };
-    Kind kind = never;
-    std::uint8_t subject = 0;      // place: 0 the robot itself, 1 the ball
-    std::uint8_t memo = 0;         // used more than once and not by target-list context: remember it
+    enum Kind : std::uint8_t { place, shot, always };
+    Kind kind = place;
+    std::uint8_t memo = 0;          // worth remembering (a shot, or a computed position) and used more than once
+    std::uint8_t has_distance = 0;  // within / fartherThan: compare with values_[target]
     std::uint8_t has_rect = 0;
-    std::uint8_t rect_inside = 0;  // with has_rect: inside wanted (else outside)
-    std::uint8_t facing = 0;       // shot: check the robot faces along the shot
-    std::uint8_t level = 0;        // shot: probability level index, when level_set
+    std::uint8_t rect_inside = 0;   // with has_rect: inside wanted (else outside)
+    std::uint8_t facing = 0;        // shot: check the robot faces along the shot
+    std::uint8_t level = 0;         // shot: probability level index, when level_set
     std::uint8_t level_set = 0;
-    // Where the test's position comes from: simple ones are read directly, not via position().
-    enum Target : std::uint8_t { none, point, self, ball, fixed, general };
-    Target target = none;
-    std::uint8_t fixed_ref = 0;  // fixed: RobotContext::fixed index
-    std::uint16_t reserved = 0;
-    std::uint32_t position = kNoIndex;  // general
-    float tx = 0;                       // point
-    float ty = 0;
+    std::uint8_t last = 0;                // the condition's last test
+    std::uint32_t subject = kNeverSlot;   // values_ slot of what is tested (place)
+    std::uint32_t target = kNeverSlot;    // values_ slot it is compared with (has_distance)
+    std::uint32_t position = kNoIndex;    // a computed position to resolve first (its slot is target)
+    std::uint32_t test = 0;               // index into Table::tests: the memo bit
+    std::uint32_t next = 0;               // programs_ index of the next condition
+    float delta = 0;                      // last: the condition's delta
     float within2 = 0;    // fails when d2 > within2 (infinity: no limit)
     float farther2 = -1;  // fails when d2 <= farther2 (-1: no limit)
     float x0 = 0;
@@ -196,17 +198,28 @@ class EngineState {
     float y1 = 0;
     float probability = 0;
   };
+  // values_ layout: the per-cycle slots, the field references (copied from the context each
+  // cycle when a test uses one), one slot per table position, then the constant points of tests.
+  static constexpr std::uint32_t kSelfSlot = 0;
+  static constexpr std::uint32_t kBallSlot = 1;
+  static constexpr std::uint32_t kBallMissingSlot = 2;  // valid while the ball is not found
+  static constexpr std::uint32_t kNeverSlot = 3;        // never valid
+  static constexpr std::uint32_t kFixedSlot = 4;        // + Reference value
   std::vector<Run> runs_;
   std::vector<ValueMemo> applicability_;
   std::vector<TargetList> lists_;
-  std::vector<TestOp> ops_;
-  // Memos of one stamp, one bit per test or position (cleared when a stamp starts). Only what the
-  // table uses more than once, and not through closestTarget, is remembered (TestOp::memo,
-  // memo_position_); the rest is evaluated where it is used.
+  std::vector<TestOp> programs_;
+  std::vector<Span> applicability_program_;  // into programs_, by behaviour
+  std::vector<Span> transition_program_;     // into programs_, by transition
+  std::vector<PositionValue> values_;
+  std::uint32_t position_slot_ = 0;  // values_ index of position 0
+  bool uses_fixed_ = false;          // some test compares with a field reference
+  // Memos of one stamp, one bit per test or position (cleared when a stamp starts). Only what is
+  // dearer than its memo (a shot, a computed position), used more than once and not through
+  // closestTarget, is remembered (TestOp::memo, memo_position_); the rest is evaluated where it is used.
   std::vector<std::uint64_t> test_known_;
   std::vector<std::uint64_t> test_true_;
   std::vector<std::uint64_t> position_known_;
-  std::vector<PositionValue> position_values_;
   std::vector<std::uint8_t> memo_position_;
   // Each behaviour's and state's <draw_env> with its pens applied, ready to copy into a decision.
   std::vector<DrawPrimitive> draw_;
@@ -218,26 +231,28 @@ class EngineState {
   struct Bound {
     const Table* table = nullptr;
     const FlatPosition* positions = nullptr;
-    const std::uint32_t* condition_tests = nullptr;
     const FlatCondition* conditions = nullptr;
     const FlatTransition* transitions = nullptr;
     const FlatAction* actions = nullptr;
     const FlatState* states = nullptr;
     const FlatBehaviour* behaviours = nullptr;
     const std::uint32_t* children = nullptr;
-    const TestOp* ops = nullptr;
+    const TestOp* programs = nullptr;
+    const Span* applicability_program = nullptr;
+    const Span* transition_program = nullptr;
     Run* runs = nullptr;
     ValueMemo* applicability = nullptr;
     std::uint64_t* test_known = nullptr;
     std::uint64_t* test_true = nullptr;
     std::uint64_t* position_known = nullptr;
-    PositionValue* position_values = nullptr;
+    PositionValue* values = nullptr;
+    PositionValue* position_values = nullptr;  // values + position_slot_
     const std::uint8_t* memo_position = nullptr;
   };
   // Points bound_ at `table`; false when the table does not have this state's shape.
   bool bind(const Table& table) noexcept;
   Bound bound_;
-  std::size_t shape_[6] = {};  // behaviours, tests, positions, states, target lists, conditions
+  std::size_t shape_[7] = {};  // behaviours, tests, positions, states, target lists, conditions, condition tests
   Run virtual_root_;
   std::uint64_t cycle_ = 1;
   std::uint32_t stamp_ = 0;
