@@ -492,6 +492,40 @@ TEST(EngineFsa, NextStateFiresAndTriggersComeFirst) {
   EXPECT_EQ(rig.state(), "s3");
 }
 
+TEST(EngineFsa, ATransitionFiresWhenAnyConditionHasAllItsTestsTrue) {
+  // Two conditions: (robot in the left strip AND ball found) OR (robot near (2000, 1000)). Each
+  // condition's tests must all hold; a failing first test of one condition does not end the others.
+  Rig rig(R"(<behaviour name="f"><applicability value="1"/><execute initialState="wait">
+  <state name="wait"><kick type="forward"/>
+    <next_state name="go"><condition><robot><within_rect x="0" y="0" width="300" height="1520"/></robot><ball isFound="true"/></condition>
+      <condition><robot within="100"><absolute_position x="2000" y="1000"/></robot></condition></next_state>
+  </state>
+  <state name="go"><kick type="reverse"/><next_state name="go"><condition met="true"/></next_state></state>
+</execute></behaviour>)");
+  rig.self(200, 500);  // first condition: first test holds, second (ball) does not
+  rig.no_ball();
+  rig.step();
+  rig.step();
+  EXPECT_EQ(rig.state(), "wait");
+  rig.self(1990, 1010);  // first condition fails on its first test; the second holds
+  rig.step();
+  EXPECT_EQ(rig.state(), "go");
+
+  Rig both(R"(<behaviour name="f"><applicability value="1"/><execute initialState="wait">
+  <state name="wait"><kick type="forward"/>
+    <next_state name="go"><condition><robot><within_rect x="0" y="0" width="300" height="1520"/></robot><ball isFound="true"/></condition></next_state>
+  </state>
+  <state name="go"><kick type="reverse"/><next_state name="go"><condition met="true"/></next_state></state>
+</execute></behaviour>)");
+  both.self(200, 500);
+  both.no_ball();
+  both.step();
+  EXPECT_EQ(both.state(), "wait");
+  both.ball(1000, 700);  // now both tests of the one condition hold
+  both.step();
+  EXPECT_EQ(both.state(), "go");
+}
+
 TEST(EngineFsa, OneTransitionPerCycleAndStateMinimumTimeDelaysTheWayOut) {
   Rig rig(kFsa);
   rig.ball(1000, 1000);
