@@ -33,6 +33,11 @@ add_compile_options(-fno-math-errno)
 if(ARCHANGEL_SANITIZE)
   add_compile_options(-fsanitize=${ARCHANGEL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${ARCHANGEL_SANITIZE})
+  # GCC 12's flow analysis on sanitizer-instrumented code reports maybe-uninitialized inside
+  # libstdc++'s <regex> and <functional> (false positives, not in this project's code).
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(archangel_warnings INTERFACE -Wno-maybe-uninitialized)
+  endif()
 endif()
 if(ARCHANGEL_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")

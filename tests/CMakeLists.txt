@@ -77,8 +77,10 @@ target_link_libraries(rt_runtime_tests PRIVATE archangel::rt archangel::drivers)
 archangel_test(rt_stress_tests threads rt/queue_stress_test.cpp)
 target_link_libraries(rt_stress_tests PRIVATE archangel::rt)
 
-# Its own binary: it replaces the global allocator to count allocations.
-archangel_test(no_alloc_tests unit rt/no_alloc_test.cpp support/alloc_counter.cpp)
+# Its own binary: it replaces the global allocator to count allocations (under ASan or TSan it
+# counts through their allocation hooks). Labelled threads: its real control and sender threads
+# also run under ThreadSanitizer in CI.
+archangel_test(no_alloc_tests threads rt/no_alloc_test.cpp support/alloc_counter.cpp)
 target_link_libraries(no_alloc_tests PRIVATE archangel::rt archangel::drivers)
 
 archangel_test(baseline_tests integration behaviours/handwritten_test.cpp)

@@ -59,7 +59,7 @@ case "${1:-}" in
     ctest --preset fuzz
     # The threads' tests again under ThreadSanitizer (only those binaries are built).
     cmake --preset tsan >/dev/null
-    cmake --build --preset tsan -j "$jobs" --target rt_stress_tests rt_runtime_tests
+    cmake --build --preset tsan -j "$jobs" --target rt_stress_tests rt_runtime_tests no_alloc_tests
     ctest --preset tsan -L threads ;;
   *)
     echo "usage: tools/setup.sh demo|test|deps" >&2

@@ -6,6 +6,18 @@
 #include <cstdlib>
 #include <new>
 
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define ARCHANGEL_UNDER_SANITIZER 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define ARCHANGEL_UNDER_SANITIZER 1
+#endif
+#endif
+#ifndef ARCHANGEL_UNDER_SANITIZER
+#define ARCHANGEL_UNDER_SANITIZER 0
+#endif
+
+#if !ARCHANGEL_UNDER_SANITIZER
 extern "C" {
 void* __libc_malloc(std::size_t);
 void* __libc_calloc(std::size_t, std::size_t);
@@ -13,6 +25,7 @@ void* __libc_realloc(void*, std::size_t);
 void __libc_free(void*);
 void* __libc_memalign(std::size_t, std::size_t);
 }
+#endif
 
 namespace {
 thread_local bool armed = false;
@@ -29,6 +42,20 @@ std::uint64_t AllocationCounter::count() noexcept { return allocations.load(); }
 void AllocationCounter::reset() noexcept { allocations.store(0); }
 }  // namespace archangel::test
 
+#if ARCHANGEL_UNDER_SANITIZER
+// ASan and TSan own malloc and operator new; replacing them would hand their pointers to glibc.
+// They call these hooks on every allocation instead (operator new included). Declared here as in
+// the sanitizers' <sanitizer/allocator_interface.h>, which GCC does not install.
+extern "C" {
+int __sanitizer_install_malloc_and_free_hooks(void (*)(const volatile void*, std::size_t),
+                                              void (*)(const volatile void*));
+}
+namespace {
+void on_allocation(const volatile void*, std::size_t) { note(); }
+void on_free(const volatile void*) {}
+[[maybe_unused]] const int hooks_installed = __sanitizer_install_malloc_and_free_hooks(on_allocation, on_free);
+}  // namespace
+#else
 extern "C" {
 void* malloc(std::size_t n) {
   note();
@@ -81,3 +108,4 @@ void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete[](void* p, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
 void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+#endif
