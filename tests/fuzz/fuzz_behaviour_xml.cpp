@@ -1,6 +1,6 @@
 // libFuzzer target: the whole XML front end (reader, parser, checker, flattening) on arbitrary
 // bytes, and the table round trip on whatever compiles. Must never crash, hang or grow without
-// bound; a table it compiles must survive serialize -> deserialize unchanged.
+// bound; a table it compiles must survive serialize -> deserialize unchanged and run in the engine.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -10,6 +10,8 @@
 #include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/behaviours/table_io.hpp>
+
+#include "run_engine.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace archangel::behaviours;
@@ -21,6 +23,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     std::string why;
     const auto back = deserialize(serialize(*table), why);
     if (!back || !(*back == *table)) std::abort();
+    archangel::fuzz::run_engine(*table, size);
   }
   return 0;
 }

@@ -1,5 +1,5 @@
 // libFuzzer target: the table file loader on arbitrary bytes. A table it accepts must be valid,
-// dump without trouble and serialize back to the same bytes.
+// dump without trouble, serialize back to the same bytes and run in the engine.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -8,6 +8,8 @@
 
 #include <archangel/behaviours/dump.hpp>
 #include <archangel/behaviours/table_io.hpp>
+
+#include "run_engine.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace archangel::behaviours;
@@ -23,5 +25,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)dump_json(*table);
   const auto again = serialize(*table);
   if (again.size() != size || !std::equal(again.begin(), again.end(), data)) std::abort();
+  archangel::fuzz::run_engine(*table, size);
   return 0;
 }
