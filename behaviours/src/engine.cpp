@@ -566,9 +566,7 @@ class Stepper {
     if (x.has_distance != 0) {
       const EngineState::PositionValue& to = b_.values[x.target];
       if (to.valid == 0) return false;
-      const float dx = at.x - to.x;
-      const float dy = at.y - to.y;
-      const float d2 = dx * dx + dy * dy;
+      const float d2 = norm2(Vec{at.x, at.y} - Vec{to.x, to.y});
       if (d2 > x.within2 || d2 <= x.farther2) return false;
     }
     if (x.has_rect != 0) {
