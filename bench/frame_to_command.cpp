@@ -16,7 +16,16 @@
 // interval); they are chosen, not costs of the path. Allocations on the control thread are
 // counted over the whole measurement (expected 0).
 //
-//   build/release/bench/bench_frame_to_command [--rounds 10] [--samples 2000] [--gap-us 200] [--no-fifo] [--json]
+// Before the rounds, the same two threads spin for --probe-seconds (support/cpu_probe.hpp) and
+// record how often and how long their CPUs are taken from them; the report then gives the floor
+// the machine sets: the share of samples that would exceed 10 us even if the path needed no more
+// of the control CPU than the fastest sample took.
+//
+//   build/release/bench/bench_frame_to_command [--rounds 10] [--samples 2000] [--gap-us 200]
+//                                              [--probe-seconds 2] [--no-fifo] [--json]
+#include <algorithm>
+#include <climits>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -38,6 +47,7 @@
 #include <archangel/shm/middleware.hpp>
 
 #include "alloc_counter.hpp"
+#include "support/cpu_probe.hpp"
 
 using namespace archangel;
 
@@ -74,6 +84,7 @@ struct Args {
   int rounds = 10;
   int samples = 2000;
   int gap_us = 200;
+  int probe_seconds = 2;
   bool json = false;
   bool fifo = true;
 };
@@ -95,17 +106,19 @@ Args parse(int argc, char** argv) {
       a.samples = next();
     } else if (s == "--gap-us") {
       a.gap_us = next();
+    } else if (s == "--probe-seconds") {
+      a.probe_seconds = next();
     } else if (s == "--json") {
       a.json = true;
     } else if (s == "--no-fifo") {
       a.fifo = false;
     } else {
-      std::fprintf(stderr, "usage: %s [--rounds N] [--samples N] [--gap-us N] [--no-fifo] [--json]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--rounds N] [--samples N] [--gap-us N] [--probe-seconds N] [--no-fifo] [--json]\n", argv[0]);
       std::exit(2);
     }
   }
-  if (a.rounds < 1 || a.samples < 1 || a.gap_us < 10) {
-    std::fprintf(stderr, "rounds and samples must be positive, gap at least 10 us\n");
+  if (a.rounds < 1 || a.samples < 1 || a.gap_us < 10 || a.probe_seconds < 0) {
+    std::fprintf(stderr, "rounds and samples must be positive, gap at least 10 us, probe seconds not negative\n");
     std::exit(2);
   }
   return a;
@@ -184,6 +197,28 @@ int main(int argc, char** argv) {
   std::atomic<bool> full_mode{false};
   std::atomic<bool> done{false};
   std::uint64_t allocations = 0;
+  std::int64_t publish_min = INT64_MAX;  // stamp -> publish() returned, the publisher's fastest
+
+  // The machine's share first: both threads' CPUs, spinning, at the threads' priorities.
+  bench::CpuProbe probe_ctl;
+  bench::CpuProbe probe_pub;
+  std::vector<std::uint64_t> irq_before;
+  std::vector<std::uint64_t> irq_after;
+  if (args.probe_seconds > 0) {
+    const std::int64_t probe_ns = args.probe_seconds * 1'000'000'000LL;
+    irq_before = bench::interrupts_per_cpu();
+    rt::RtThread a;
+    rt::RtThread b;
+    (void)a.start({"probe-ctl", 80, 1}, rt_report.fifo_allowed, [&] { probe_ctl.run(probe_ns); });
+    (void)b.start({"probe-pub", 70, 0}, rt_report.fifo_allowed, [&] { probe_pub.run(probe_ns); });
+    a.join();
+    b.join();
+    irq_after = bench::interrupts_per_cpu();
+  }
+  const auto irq_rate = [&](std::size_t cpu) {
+    if (cpu >= irq_before.size() || cpu >= irq_after.size() || probe_ctl.seconds() <= 0) return 0.0;
+    return static_cast<double>(irq_after[cpu] - irq_before[cpu]) / probe_ctl.seconds();
+  };
 
   rt::RtThread control;
   rt::RtThread pub;
@@ -228,6 +263,7 @@ int main(int argc, char** argv) {
         f.frame_number = ++seq;
         f.capture_time_ns = rt::monotonic_ns();
         if (!publisher.publish(f)) continue;
+        publish_min = std::min(publish_min, rt::monotonic_ns() - f.capture_time_ns);
         // The next frame only after this one was handled, so samples do not overlap.
         const std::int64_t give_up = rt::monotonic_ns() + 100'000'000;
         while (consumed.load(std::memory_order_acquire) < seq && rt::monotonic_ns() < give_up) {
@@ -245,16 +281,29 @@ int main(int argc, char** argv) {
   const auto f = full->summary();
   const double r50 = b.p50_ns > 0 ? static_cast<double>(f.p50_ns) / static_cast<double>(b.p50_ns) : 0;
   const double r99 = b.p99_ns > 0 ? static_cast<double>(f.p99_ns) / static_cast<double>(b.p99_ns) : 0;
+  // The floor the machine sets: the share of samples over 10 us, on the probed CPUs, for a sample
+  // that needs no more than the fastest publish on CPU 0 and then the fastest control path on
+  // CPU 1 (taking the frame from iceoryx and the cache lines crossing left out: a lower bound).
+  constexpr std::int64_t kBound = 10'000;
+  const auto path_summary = path->summary();
+  const double floor = args.probe_seconds > 0 ? bench::CpuProbe::fraction_over(probe_pub, publish_min, probe_ctl,
+                                                                               path_summary.min_ns, kBound)
+                                              : 0;
   if (args.json) {
     std::printf(
         "{\"baseline\":{\"count\":%llu,\"p50_ns\":%lld,\"p99_ns\":%lld,\"p999_ns\":%lld,\"max_ns\":%lld},"
         "\"full\":{\"count\":%llu,\"p50_ns\":%lld,\"p99_ns\":%lld,\"p999_ns\":%lld,\"max_ns\":%lld},"
-        "\"ratio_p50\":%.3f,\"ratio_p99\":%.3f,\"allocations\":%llu,\"fifo\":%s}\n",
+        "\"ratio_p50\":%.3f,\"ratio_p99\":%.3f,\"allocations\":%llu,\"fifo\":%s,"
+        "\"probe\":{\"seconds\":%.2f,\"lost_cpu0\":%.4f,\"lost_cpu1\":%.4f,\"over_10us_per_s_cpu0\":%.1f,"
+        "\"over_10us_per_s_cpu1\":%.1f,\"interrupts_per_s_cpu0\":%.1f,\"interrupts_per_s_cpu1\":%.1f,"
+        "\"fraction_over_10us\":%.4f}}\n",
         static_cast<unsigned long long>(b.count), static_cast<long long>(b.p50_ns), static_cast<long long>(b.p99_ns),
         static_cast<long long>(b.p999_ns), static_cast<long long>(b.max_ns), static_cast<unsigned long long>(f.count),
         static_cast<long long>(f.p50_ns), static_cast<long long>(f.p99_ns), static_cast<long long>(f.p999_ns),
         static_cast<long long>(f.max_ns), r50, r99, static_cast<unsigned long long>(allocations),
-        rt_report.fifo_allowed ? "true" : "false");
+        rt_report.fifo_allowed ? "true" : "false", probe_ctl.seconds(), probe_pub.lost_fraction(),
+        probe_ctl.lost_fraction(), probe_pub.rate_over(kBound), probe_ctl.rate_over(kBound), irq_rate(0), irq_rate(1),
+        floor);
     return 0;
   }
   std::printf("frame published in shared memory -> command handed to the transport (%d rounds x %d samples each, "
@@ -264,10 +313,31 @@ int main(int argc, char** argv) {
   print("iceoryx alone (baseline)", b);
   print("frame -> command", f);
   print("  of which the iceoryx hop", hop->summary());
-  print("  of which the control path", path->summary());
+  print("  of which the control path", path_summary);
   std::printf("ratio p50 %.2f, p99 %.2f; the path adds p50 %.2f us; claims: p50 <= 5 us %s, p99 <= 10 us %s\n", r50,
               r99, static_cast<double>(f.p50_ns - b.p50_ns) * 1e-3, f.p50_ns <= 5000 ? "met" : "NOT met",
               f.p99_ns <= 10000 ? "met" : "NOT met");
   std::printf("allocations on the control thread: %llu\n", static_cast<unsigned long long>(allocations));
+  if (args.probe_seconds > 0) {
+    std::printf("the machine, probed %.1f s before the rounds (a thread spinning at the same priority on each CPU):\n",
+                probe_ctl.seconds());
+    const auto line = [&](int cpu, const bench::CpuProbe& p) {
+      std::printf("  CPU %d: %.1f %% of the time taken away; %.0f times/s for over 10 us (median %.1f us); "
+                  "the kernel delivered %.0f interrupts/s there meanwhile\n",
+                  cpu, 100 * p.lost_fraction(), p.rate_over(kBound), static_cast<double>(p.median_over(kBound)) * 1e-3,
+                  irq_rate(static_cast<std::size_t>(cpu)));
+    };
+    line(0, probe_pub);
+    line(1, probe_ctl);
+    std::printf("  floor: a sample needing only %.2f us of CPU 0 (the fastest publish) and then %.2f us of CPU 1 (the "
+                "fastest control path) takes over 10 us in %.2f %% of the moments CPU 0 runs%s\n",
+                static_cast<double>(publish_min) * 1e-3, static_cast<double>(path_summary.min_ns) * 1e-3, 100 * floor,
+                floor >= 0.01 ? ": p99 <= 10 us is out of reach on this machine, whatever the software" : "");
+    const auto share = [&](const rt::LatencyHistogram& h) {
+      return h.count() > 0 ? 100.0 * static_cast<double>(h.count_above(kBound)) / static_cast<double>(h.count()) : 0.0;
+    };
+    std::printf("  measured over 10 us: %.2f %% of frame -> command samples, %.2f %% of iceoryx-alone samples\n",
+                share(*full), share(*baseline));
+  }
   return 0;
 }

@@ -83,6 +83,11 @@ target_link_libraries(rt_stress_tests PRIVATE archangel::rt)
 archangel_test(no_alloc_tests threads rt/no_alloc_test.cpp support/alloc_counter.cpp)
 target_link_libraries(no_alloc_tests PRIVATE archangel::rt archangel::drivers)
 
+# The benchmarks' own analysis (the machine probe of bench_frame_to_command).
+archangel_test(bench_support_tests unit bench/cpu_probe_test.cpp)
+target_include_directories(bench_support_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+target_link_libraries(bench_support_tests PRIVATE archangel::rt)
+
 archangel_test(baseline_tests integration behaviours/handwritten_test.cpp)
 target_include_directories(baseline_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(baseline_tests PRIVATE archangel::drivers)
