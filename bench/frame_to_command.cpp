@@ -16,13 +16,13 @@
 // interval); they are chosen, not costs of the path. Allocations on the control thread are
 // counted over the whole measurement (expected 0).
 //
-// Before the rounds, the same two threads spin for --probe-seconds (support/cpu_probe.hpp) and
-// record how often and how long their CPUs are taken from them; the report then gives the floor
-// the machine sets: the share of samples that would exceed 10 us even if the path needed no more
-// of the control CPU than the fastest sample took.
+// At the start of every round the same two threads spin for --probe-ms (support/cpu_probe.hpp)
+// and record how often and how long their CPUs are taken from them; the report then gives what
+// that costs: the share of samples that would take over 10 us, in the probed moments, even if a
+// sample needed no more CPU than the fastest publish and the fastest control path.
 //
 //   build/release/bench/bench_frame_to_command [--rounds 10] [--samples 2000] [--gap-us 200]
-//                                              [--probe-seconds 2] [--no-fifo] [--json]
+//                                              [--probe-ms 100] [--no-fifo] [--json]
 #include <algorithm>
 #include <climits>
 #include <cstdint>
@@ -84,7 +84,7 @@ struct Args {
   int rounds = 10;
   int samples = 2000;
   int gap_us = 200;
-  int probe_seconds = 2;
+  int probe_ms = 100;  // per round
   bool json = false;
   bool fifo = true;
 };
@@ -106,19 +106,19 @@ Args parse(int argc, char** argv) {
       a.samples = next();
     } else if (s == "--gap-us") {
       a.gap_us = next();
-    } else if (s == "--probe-seconds") {
-      a.probe_seconds = next();
+    } else if (s == "--probe-ms") {
+      a.probe_ms = next();
     } else if (s == "--json") {
       a.json = true;
     } else if (s == "--no-fifo") {
       a.fifo = false;
     } else {
-      std::fprintf(stderr, "usage: %s [--rounds N] [--samples N] [--gap-us N] [--probe-seconds N] [--no-fifo] [--json]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--rounds N] [--samples N] [--gap-us N] [--probe-ms N] [--no-fifo] [--json]\n", argv[0]);
       std::exit(2);
     }
   }
-  if (a.rounds < 1 || a.samples < 1 || a.gap_us < 10 || a.probe_seconds < 0) {
-    std::fprintf(stderr, "rounds and samples must be positive, gap at least 10 us, probe seconds not negative\n");
+  if (a.rounds < 1 || a.samples < 1 || a.gap_us < 10 || a.probe_ms < 0) {
+    std::fprintf(stderr, "rounds and samples must be positive, gap at least 10 us, probe time not negative\n");
     std::exit(2);
   }
   return a;
@@ -199,25 +199,18 @@ int main(int argc, char** argv) {
   std::uint64_t allocations = 0;
   std::int64_t publish_min = INT64_MAX;  // stamp -> publish() returned, the publisher's fastest
 
-  // The machine's share first: both threads' CPUs, spinning, at the threads' priorities.
+  // The machine's share, probed between the rounds: at each round's start both threads spin for
+  // --probe-ms and record the gaps (support/cpu_probe.hpp); the publisher reads the kernel's
+  // interrupt counts around each probe.
+  const std::int64_t probe_ns = static_cast<std::int64_t>(args.probe_ms) * 1'000'000;
   bench::CpuProbe probe_ctl;
   bench::CpuProbe probe_pub;
-  std::vector<std::uint64_t> irq_before;
-  std::vector<std::uint64_t> irq_after;
-  if (args.probe_seconds > 0) {
-    const std::int64_t probe_ns = args.probe_seconds * 1'000'000'000LL;
-    irq_before = bench::interrupts_per_cpu();
-    rt::RtThread a;
-    rt::RtThread b;
-    (void)a.start({"probe-ctl", 80, 1}, rt_report.fifo_allowed, [&] { probe_ctl.run(probe_ns); });
-    (void)b.start({"probe-pub", 70, 0}, rt_report.fifo_allowed, [&] { probe_pub.run(probe_ns); });
-    a.join();
-    b.join();
-    irq_after = bench::interrupts_per_cpu();
-  }
+  std::atomic<int> probe_go{0};    // round + 1 whose probe the control thread is to run
+  std::atomic<int> probe_done{0};  // round + 1 whose probe it has run
+  std::vector<std::uint64_t> irq_total;
   const auto irq_rate = [&](std::size_t cpu) {
-    if (cpu >= irq_before.size() || cpu >= irq_after.size() || probe_ctl.seconds() <= 0) return 0.0;
-    return static_cast<double>(irq_after[cpu] - irq_before[cpu]) / probe_ctl.seconds();
+    if (cpu >= irq_total.size() || probe_pub.seconds() <= 0) return 0.0;
+    return static_cast<double>(irq_total[cpu]) / probe_pub.seconds();
   };
 
   rt::RtThread control;
@@ -227,6 +220,11 @@ int main(int argc, char** argv) {
     std::uint64_t last = 0;
     test::AllocationCounter::arm();
     while (!done.load(std::memory_order_acquire)) {
+      if (const int go = probe_go.load(std::memory_order_acquire); go != probe_done.load(std::memory_order_relaxed)) {
+        probe_ctl.run(probe_ns);
+        probe_done.store(go, std::memory_order_release);
+        continue;
+      }
       if (!source.latest(*frame) || frame->frame_number == last) {  // poll, gently on the shared lines
         __builtin_ia32_pause();
         continue;
@@ -253,6 +251,16 @@ int main(int argc, char** argv) {
     shm::WorldFrame f = scene();
     std::uint64_t seq = 0;
     for (int round = 0; round < 2 * args.rounds; ++round) {
+      if (probe_ns > 0) {  // between rounds: the reads of /proc allocate, the probe does not
+        const auto before = bench::interrupts_per_cpu();
+        probe_go.store(round + 1, std::memory_order_release);
+        probe_pub.run(probe_ns);
+        while (probe_done.load(std::memory_order_acquire) != round + 1) {
+        }
+        const auto after = bench::interrupts_per_cpu();
+        irq_total.resize(std::min(before.size(), after.size()));
+        for (std::size_t c = 0; c < irq_total.size(); ++c) irq_total[c] += after[c] - before[c];
+      }
       full_mode.store(round % 2 == 1, std::memory_order_relaxed);
       for (int i = 0; i < args.samples; ++i) {
         // Spin through the gap rather than sleep: a wake-up's cold caches and C-state exit would be
@@ -281,14 +289,13 @@ int main(int argc, char** argv) {
   const auto f = full->summary();
   const double r50 = b.p50_ns > 0 ? static_cast<double>(f.p50_ns) / static_cast<double>(b.p50_ns) : 0;
   const double r99 = b.p99_ns > 0 ? static_cast<double>(f.p99_ns) / static_cast<double>(b.p99_ns) : 0;
-  // The floor the machine sets: the share of samples over 10 us, on the probed CPUs, for a sample
-  // that needs no more than the fastest publish on CPU 0 and then the fastest control path on
-  // CPU 1 (taking the frame from iceoryx and the cache lines crossing left out: a lower bound).
+  // The floor the machine set in the probed moments: the share of samples over 10 us for a
+  // sample that needs no more than the fastest publish on CPU 0 and then the fastest control path
+  // on CPU 1 (taking the frame from iceoryx and the cache lines crossing left out).
   constexpr std::int64_t kBound = 10'000;
   const auto path_summary = path->summary();
-  const double floor = args.probe_seconds > 0 ? bench::CpuProbe::fraction_over(probe_pub, publish_min, probe_ctl,
-                                                                               path_summary.min_ns, kBound)
-                                              : 0;
+  const double floor =
+      probe_ns > 0 ? bench::CpuProbe::fraction_over(probe_pub, publish_min, probe_ctl, path_summary.min_ns, kBound) : 0;
   if (args.json) {
     std::printf(
         "{\"baseline\":{\"count\":%llu,\"p50_ns\":%lld,\"p99_ns\":%lld,\"p999_ns\":%lld,\"max_ns\":%lld},"
@@ -318,8 +325,8 @@ int main(int argc, char** argv) {
               r99, static_cast<double>(f.p50_ns - b.p50_ns) * 1e-3, f.p50_ns <= 5000 ? "met" : "NOT met",
               f.p99_ns <= 10000 ? "met" : "NOT met");
   std::printf("allocations on the control thread: %llu\n", static_cast<unsigned long long>(allocations));
-  if (args.probe_seconds > 0) {
-    std::printf("the machine, probed %.1f s before the rounds (a thread spinning at the same priority on each CPU):\n",
+  if (probe_ns > 0) {
+    std::printf("the machine, probed %.1f s between the rounds (a thread spinning at the same priority on each CPU):\n",
                 probe_ctl.seconds());
     const auto line = [&](int cpu, const bench::CpuProbe& p) {
       std::printf("  CPU %d: %.1f %% of the time taken away; %.0f times/s for over 10 us (median %.1f us); "
@@ -330,9 +337,9 @@ int main(int argc, char** argv) {
     line(0, probe_pub);
     line(1, probe_ctl);
     std::printf("  floor: a sample needing only %.2f us of CPU 0 (the fastest publish) and then %.2f us of CPU 1 (the "
-                "fastest control path) takes over 10 us in %.2f %% of the moments CPU 0 runs%s\n",
+                "fastest control path) takes over 10 us at %.2f %% of the probed moments%s\n",
                 static_cast<double>(publish_min) * 1e-3, static_cast<double>(path_summary.min_ns) * 1e-3, 100 * floor,
-                floor >= 0.01 ? ": p99 <= 10 us is out of reach on this machine, whatever the software" : "");
+                floor >= 0.01 ? ": p99 <= 10 us out of reach in these minutes, whatever the software" : "");
     const auto share = [&](const rt::LatencyHistogram& h) {
       return h.count() > 0 ? 100.0 * static_cast<double>(h.count_above(kBound)) / static_cast<double>(h.count()) : 0.0;
     };
