@@ -146,7 +146,12 @@ EngineState::EngineState(const Table& table)
         op.probability = x.probability;
         break;
     }
-    if (op.has_distance == 0) return op;
+    if (op.has_distance == 0) {
+      if (op.kind == TestOp::place) {
+        op.kind = op.has_rect == 0 ? TestOp::found : op.rect_inside != 0 ? TestOp::rect_in : TestOp::rect_out;
+      }
+      return op;
+    }
     const FlatPosition& fp = table.positions[x.position];
     const bool simple_ref = fp.kind == PositionKind::reference && fp.reference != Reference::closest_target &&
                             fp.reference != Reference::closest_obstacle && fp.reference != Reference::closest_robot;
@@ -161,10 +166,12 @@ EngineState::EngineState(const Table& table)
       op.target = kFixedSlot + static_cast<std::uint32_t>(fp.reference);
       uses_fixed_ = true;
     } else {
+      op.kind = TestOp::computed;
       op.position = x.position;
       op.target = position_slot_ + x.position;
       op.memo = test_uses[i] > 1 && !by_context(x.position) ? 1 : 0;
     }
+    if (op.kind == TestOp::place && op.has_rect == 0) op.kind = TestOp::distance;
     return op;
   };
   // Conditions that can never hold (no tests, not met) are left out.
@@ -605,11 +612,34 @@ class Stepper {
   }
 
   bool test(const EngineState::TestOp& x, std::uint32_t slot) noexcept {
-    if (x.kind == EngineState::TestOp::place && x.position == kNoIndex) {
-      ++tests_evaluated_;
-      return place(x);
+    using Op = EngineState::TestOp;
+    const EngineState::PositionValue& at = b_.values[x.subject];
+    switch (x.kind) {
+      case Op::found:
+        ++tests_evaluated_;
+        return at.valid != 0;
+      case Op::rect_in:
+        ++tests_evaluated_;
+        return at.valid != 0 && at.x >= x.x0 && at.x <= x.x1 && at.y >= x.y0 && at.y <= x.y1;
+      case Op::rect_out:
+        ++tests_evaluated_;
+        return at.valid != 0 && !(at.x >= x.x0 && at.x <= x.x1 && at.y >= x.y0 && at.y <= x.y1);
+      case Op::distance: {
+        ++tests_evaluated_;
+        const EngineState::PositionValue& to = b_.values[x.target];
+        if (at.valid == 0 || to.valid == 0) return false;
+        const float d2 = norm2(Vec{at.x, at.y} - Vec{to.x, to.y});
+        return !(d2 > x.within2 || d2 <= x.farther2);  // as place(): NaN holds the same way
+      }
+      case Op::place:
+        ++tests_evaluated_;
+        return place(x);
+      case Op::always:
+        return true;
+      case Op::shot:
+      case Op::computed:
+        break;
     }
-    if (x.kind == EngineState::TestOp::always) return true;
     return dear_test(x, slot);
   }
 

@@ -174,7 +174,10 @@ class EngineState {
   // compares are slots of values_ (the robot, the ball, a field reference, a constant point, a
   // resolved position), so a robot or ball test is a few comparisons with no decoding and no switch.
   struct TestOp {
-    enum Kind : std::uint8_t { place, shot, always };
+    // What the test does, so evaluating it is one switch: a robot or ball test that only asks
+    // whether its subject is found, that compares only a rectangle (inside or outside wanted),
+    // only a distance, or both (place); a shot; one against a computed position; always true.
+    enum Kind : std::uint8_t { found, rect_in, rect_out, distance, place, shot, computed, always };
     Kind kind = place;
     std::uint8_t memo = 0;          // worth remembering (a shot, or a computed position) and used more than once
     std::uint8_t has_distance = 0;  // within / fartherThan: compare with values_[target]
