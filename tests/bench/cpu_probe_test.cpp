@@ -74,6 +74,7 @@ TEST(CpuProbe, RunsOnTheCallingThread) {
 
 TEST(CpuProbe, InterruptCountsPerCpu) {
   const auto n = interrupts_per_cpu();
+  if (n.empty()) GTEST_SKIP() << "/proc/interrupts is not readable here (a container that masks it)";
   ASSERT_EQ(n.size(), static_cast<std::size_t>(sysconf(_SC_NPROCESSORS_ONLN)));
   std::uint64_t total = 0;
   for (const auto v : n) total += v;
