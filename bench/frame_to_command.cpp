@@ -329,10 +329,13 @@ int main(int argc, char** argv) {
     std::printf("the machine, probed %.1f s between the rounds (a thread spinning at the same priority on each CPU):\n",
                 probe_ctl.seconds());
     const auto line = [&](int cpu, const bench::CpuProbe& p) {
-      std::printf("  CPU %d: %.1f %% of the time taken away; %.0f times/s for over 10 us (median %.1f us); "
-                  "the kernel delivered %.0f interrupts/s there meanwhile\n",
-                  cpu, 100 * p.lost_fraction(), p.rate_over(kBound), static_cast<double>(p.median_over(kBound)) * 1e-3,
-                  irq_rate(static_cast<std::size_t>(cpu)));
+      std::printf("  CPU %d: %.1f %% of the time taken away; %.0f times/s for over 10 us (median %.1f us); ", cpu,
+                  100 * p.lost_fraction(), p.rate_over(kBound), static_cast<double>(p.median_over(kBound)) * 1e-3);
+      if (static_cast<std::size_t>(cpu) < irq_total.size()) {
+        std::printf("the kernel delivered %.0f interrupts/s there meanwhile\n", irq_rate(static_cast<std::size_t>(cpu)));
+      } else {
+        std::printf("interrupt counts unknown (/proc/interrupts not readable)\n");
+      }
     };
     line(0, probe_pub);
     line(1, probe_ctl);
