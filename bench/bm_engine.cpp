@@ -1,21 +1,22 @@
 // The decision cycle: engine.step for one robot on frames recorded from each challenge, against
 // the goal-scoring behaviours hand-written in C++ (same decisions, no table) in the same binary;
-// the growth with the number of robots and of behaviours; and allocations per cycle (must be 0).
+// the whole control cycle (engine, motion, command generator); the growth with the number of
+// robots and of behaviours; and allocations per cycle (must be 0).
 // Claims (engine issue): goal scoring <= 100 ns per robot per cycle and <= 1.5x hand-written.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
-#include <cmath>
 #include <map>
-#include <stdexcept>
-#include <stdexcept>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/engine.hpp>
 #include <archangel/behaviours/parse.hpp>
+#include <archangel/drivers/command_generators.hpp>
+#include <archangel/rt/controller.hpp>
 
 #include "alloc_counter.hpp"
 #include "handwritten_goal_scoring.hpp"
@@ -94,6 +95,38 @@ void BM_HandWritten_GoalScoring(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_HandWritten_GoalScoring);
+
+// The whole control cycle of one robot, as the control thread runs it: Controller::cycle (engine,
+// motion with the potential field and path planner, command generator). Beside the engine alone it
+// shows what motion and command generation add. Recorded frames replay with their times shifted on
+// every pass, so the engine's timers run on.
+void BM_ControlCycle_GoalScoring(benchmark::State& state) {
+  const auto& rec = recorded("goal_scoring");
+  rt::Controller controller(rec.table, static_cast<std::int64_t>(rec.cfg.control.vision_timeout_us) * 1000);
+  std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
+  drivers::add_robots(rec.cfg, rec.table, controller, generators);
+  std::vector<shm::WorldFrame> frames = rec.frames;
+  const std::int64_t pass = rec.times.back() - rec.times.front() + 10'000'000;
+  std::int64_t offset = 0;
+  std::size_t i = 0;
+  test::AllocationCounter::reset();
+  test::AllocationCounter::arm();
+  for (auto _ : state) {
+    (void)controller.cycle(&frames[i], rec.times[i] + offset);
+    benchmark::DoNotOptimize(controller.robot(0).command);
+    if (++i == frames.size()) {
+      state.PauseTiming();
+      i = 0;
+      offset += pass;
+      for (auto& f : frames) f.capture_time_ns += pass;
+      state.ResumeTiming();
+    }
+  }
+  test::AllocationCounter::disarm();
+  state.counters["allocs/cycle"] =
+      benchmark::Counter(static_cast<double>(test::AllocationCounter::count()), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_ControlCycle_GoalScoring);
 
 // N robots of the goal-scoring set on one frame sequence: each robot its own state; the others
 // stand where the recorded robot was, offset, so every robot sees a real situation.
@@ -186,6 +219,7 @@ int main(int argc, char** argv) {
   return archangel::bench::run_and_compare(
       argc, argv,
       {{"BM_Decision_GoalScoring", "BM_HandWritten_GoalScoring", 1.5},
+       {"BM_ControlCycle_GoalScoring", "BM_Decision_GoalScoring", 0},
        {"BM_Decision_GoalScoring_Robots/16", "BM_Decision_GoalScoring_Robots/1", 0},
        {"BM_Decision_Synthetic/500", "BM_Decision_Synthetic/50", 0}},
       {{"BM_Decision_GoalScoring", 100}});

@@ -24,21 +24,34 @@ PathPlanner::PathPlanner(float field_length, float field_width, float robot_radi
   cell_ = std::max(40.0F, std::max(field_length, field_width) / static_cast<float>(kMaxSide));
   nx_ = std::clamp(static_cast<int>(std::ceil(field_length / cell_)), 1, kMaxSide);
   ny_ = std::clamp(static_cast<int>(std::ceil(field_width / cell_)), 1, kMaxSide);
-  const auto n = static_cast<std::size_t>(nx_ * ny_);
-  grid_.assign(n, kFree);
+  stride_ = nx_ + 2;
+  neighbour_ = {1, -1, stride_, -stride_, stride_ + 1, -stride_ + 1, stride_ - 1, -stride_ - 1};
+  const auto n = static_cast<std::size_t>(stride_ * (ny_ + 2));
+  // The walls, once: the robot's centre must stay a radius away; the band keeps it clear. The
+  // border stays blocked.
+  walls_.assign(n, kBlocked);
+  const float wall_block = robot_radius_ + 5;
+  const float wall_band = robot_radius_ + margin_;
+  for (int y = 0; y < ny_; ++y) {
+    for (int x = 0; x < nx_; ++x) {
+      const Vec c = centre_of(index(x, y));
+      const float d = std::min({c.x, length_ - c.x, c.y, width_ - c.y});
+      walls_[static_cast<std::size_t>(index(x, y))] = d < wall_block ? kBlocked : (d < wall_band ? kBand : kFree);
+    }
+  }
+  grid_ = walls_;
   cost_.assign(n, kInfinite);
-  heap_.assign(n, 0);
-  heap_pos_.assign(n, -1);
+  entries_.resize(8 * n + 1);
 }
 
 int PathPlanner::cell_of(Vec p) const noexcept {
   const int x = std::clamp(static_cast<int>(p.x / cell_), 0, nx_ - 1);
   const int y = std::clamp(static_cast<int>(p.y / cell_), 0, ny_ - 1);
-  return y * nx_ + x;
+  return index(x, y);
 }
 
 Vec PathPlanner::centre_of(int cell) const noexcept {
-  return {(static_cast<float>(cell % nx_) + 0.5F) * cell_, (static_cast<float>(cell / nx_) + 0.5F) * cell_};
+  return {(static_cast<float>(x_of(cell)) + 0.5F) * cell_, (static_cast<float>(y_of(cell)) + 0.5F) * cell_};
 }
 
 std::uint64_t PathPlanner::key(Vec goal, const Disc* discs, std::size_t count) const noexcept {
@@ -51,18 +64,7 @@ std::uint64_t PathPlanner::key(Vec goal, const Disc* discs, std::size_t count) c
 }
 
 void PathPlanner::rasterize(const Disc* discs, std::size_t count) noexcept {
-  std::fill(grid_.begin(), grid_.end(), kFree);
-  // Walls: the robot's centre must stay a radius away; the band keeps it clear.
-  const float wall_block = robot_radius_ + 5;
-  const float wall_band = robot_radius_ + margin_;
-  for (int y = 0; y < ny_; ++y) {
-    for (int x = 0; x < nx_; ++x) {
-      const Vec c = centre_of(y * nx_ + x);
-      const float d = std::min({c.x, length_ - c.x, c.y, width_ - c.y});
-      auto& g = grid_[static_cast<std::size_t>(y * nx_ + x)];
-      g = d < wall_block ? kBlocked : (d < wall_band ? kBand : kFree);
-    }
-  }
+  std::copy(walls_.begin(), walls_.end(), grid_.begin());
   for (std::size_t i = 0; i < count; ++i) {
     const Disc& disc = discs[i];
     const float block = disc.radius + robot_radius_ + 5;
@@ -73,7 +75,7 @@ void PathPlanner::rasterize(const Disc* discs, std::size_t count) noexcept {
     const int y1 = std::min(ny_ - 1, static_cast<int>((disc.centre.y + band) / cell_));
     for (int y = y0; y <= y1; ++y) {
       for (int x = x0; x <= x1; ++x) {
-        const int cell = y * nx_ + x;
+        const int cell = index(x, y);
         const float d = norm(centre_of(cell) - disc.centre);
         auto& g = grid_[static_cast<std::size_t>(cell)];
         if (d < block) {
@@ -88,72 +90,37 @@ void PathPlanner::rasterize(const Disc* discs, std::size_t count) noexcept {
 
 void PathPlanner::dijkstra(int goal) noexcept {
   std::fill(cost_.begin(), cost_.end(), kInfinite);
-  std::fill(heap_pos_.begin(), heap_pos_.end(), -1);
-  heap_size_ = 0;
-  const auto less = [&](std::int32_t a, std::int32_t b) {
-    return cost_[static_cast<std::size_t>(a)] < cost_[static_cast<std::size_t>(b)];
-  };
-  const auto place = [&](std::int32_t i, std::int32_t cell) {
-    heap_[static_cast<std::size_t>(i)] = cell;
-    heap_pos_[static_cast<std::size_t>(cell)] = i;
-  };
-  const auto sift_up = [&](std::int32_t i) {
-    const std::int32_t cell = heap_[static_cast<std::size_t>(i)];
-    while (i > 0) {
-      const std::int32_t parent = (i - 1) / 2;
-      if (!less(cell, heap_[static_cast<std::size_t>(parent)])) break;
-      place(i, heap_[static_cast<std::size_t>(parent)]);
-      i = parent;
-    }
-    place(i, cell);
-  };
-  const auto sift_down = [&](std::int32_t i) {
-    const std::int32_t cell = heap_[static_cast<std::size_t>(i)];
-    while (true) {
-      std::int32_t child = 2 * i + 1;
-      if (child >= heap_size_) break;
-      if (child + 1 < heap_size_ && less(heap_[static_cast<std::size_t>(child + 1)], heap_[static_cast<std::size_t>(child)])) {
-        ++child;
-      }
-      if (!less(heap_[static_cast<std::size_t>(child)], cell)) break;
-      place(i, heap_[static_cast<std::size_t>(child)]);
-      i = child;
-    }
-    place(i, cell);
+  buckets_.fill(-1);
+  std::int32_t used = 0;
+  std::int64_t pending = 0;  // entries not yet taken out
+  const auto push = [&](std::int32_t cell, std::uint32_t cost) {
+    auto& head = buckets_[cost % buckets_.size()];
+    entries_[static_cast<std::size_t>(used)] = {cell, head};
+    head = used++;
+    ++pending;
   };
   cost_[static_cast<std::size_t>(goal)] = 0;
-  place(0, goal);
-  heap_size_ = 1;
-  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-  static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  push(goal, 0);
   static constexpr std::uint32_t kStep[8] = {5, 5, 5, 5, 7, 7, 7, 7};
-  while (heap_size_ > 0) {
-    const std::int32_t cell = heap_[0];
-    heap_pos_[static_cast<std::size_t>(cell)] = -1;
-    --heap_size_;
-    if (heap_size_ > 0) {
-      place(0, heap_[static_cast<std::size_t>(heap_size_)]);
-      sift_down(0);
-    }
-    const int cx = cell % nx_;
-    const int cy = cell / nx_;
-    const std::uint32_t base = cost_[static_cast<std::size_t>(cell)];
-    for (int k = 0; k < 8; ++k) {
-      const int x = cx + kDx[k];
-      const int y = cy + kDy[k];
-      if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
-      const int next = y * nx_ + x;
-      const std::uint8_t g = grid_[static_cast<std::size_t>(next)];
-      if (g == kBlocked) continue;
-      const std::uint32_t c = base + kStep[k] * (g == kBand ? kBandFactor : 1u);
-      if (c >= cost_[static_cast<std::size_t>(next)]) continue;
-      cost_[static_cast<std::size_t>(next)] = c;
-      std::int32_t pos = heap_pos_[static_cast<std::size_t>(next)];
-      if (pos < 0) {
-        pos = heap_size_++;
-        place(pos, next);
+  static_assert(7 * kBandFactor <= kMaxStep);
+  // Every entry's cost lies in [d, d + kMaxStep] while bucket d is worked, so the ring never mixes
+  // two costs in one bucket; cells come out in order of cost, as from a heap.
+  for (std::uint32_t d = 0; pending > 0; ++d) {
+    auto& head = buckets_[d % buckets_.size()];
+    while (head >= 0) {
+      const Entry e = entries_[static_cast<std::size_t>(head)];
+      head = e.next;
+      --pending;
+      if (cost_[static_cast<std::size_t>(e.cell)] != d) continue;  // improved since: a stale entry
+      for (int k = 0; k < 8; ++k) {
+        const int next = e.cell + neighbour_[static_cast<std::size_t>(k)];  // the border is blocked
+        const std::uint8_t g = grid_[static_cast<std::size_t>(next)];
+        if (g == kBlocked) continue;
+        const std::uint32_t c = d + kStep[k] * (g == kBand ? kBandFactor : 1u);
+        if (c >= cost_[static_cast<std::size_t>(next)]) continue;
+        cost_[static_cast<std::size_t>(next)] = c;
+        push(next, c);
       }
-      sift_up(pos);
     }
   }
 }
@@ -218,14 +185,14 @@ PathPlanner::Result PathPlanner::plan(Vec from, Vec goal, const Disc* discs, std
     // Pressed into an obstacle's core (or a wall's): start from the cheapest cell nearby, which
     // leads out of it.
     std::uint32_t best_cost = kInfinite;
-    const int cx = cell % nx_;
-    const int cy = cell / nx_;
+    const int cx = x_of(cell);
+    const int cy = y_of(cell);
     for (int dy = -4; dy <= 4; ++dy) {
       for (int dx = -4; dx <= 4; ++dx) {
         const int x = cx + dx;
         const int y = cy + dy;
         if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
-        const int n = y * nx_ + x;
+        const int n = index(x, y);
         const std::uint32_t c = cost_[static_cast<std::size_t>(n)];
         if (c == kInfinite) continue;
         const auto ring = static_cast<std::uint32_t>(5 * std::max(std::abs(dx), std::abs(dy)));
@@ -254,8 +221,6 @@ PathPlanner::Result PathPlanner::plan(Vec from, Vec goal, const Disc* discs, std
     return r;
   }
   Vec best = centre_of(cell);
-  static constexpr int kDx[8] = {1, -1, 0, 0, 1, 1, -1, -1};
-  static constexpr int kDy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
   for (int step = 0; step < kLookahead; ++step) {
     const std::uint32_t here = cost_[static_cast<std::size_t>(cell)];
     if (here == 0) {
@@ -264,13 +229,8 @@ PathPlanner::Result PathPlanner::plan(Vec from, Vec goal, const Disc* discs, std
     }
     int next = cell;
     std::uint32_t lowest = here;
-    const int cx = cell % nx_;
-    const int cy = cell / nx_;
     for (int d = 0; d < 8; ++d) {
-      const int x = cx + kDx[d];
-      const int y = cy + kDy[d];
-      if (x < 0 || y < 0 || x >= nx_ || y >= ny_) continue;
-      const int n = y * nx_ + x;
+      const int n = cell + neighbour_[static_cast<std::size_t>(d)];  // the border's cost is infinite
       if (cost_[static_cast<std::size_t>(n)] < lowest) {
         lowest = cost_[static_cast<std::size_t>(n)];
         next = n;

@@ -8,8 +8,9 @@
 //    avoid is a disc inflated by the robot's radius: cells inside (radius + 5 mm) are impassable,
 //    cells within a further safety band cost 8x, so paths keep clear where they can and a robot
 //    that starts inside the band can still get out;
-//  - Dijkstra from the goal cell (8-connected, costs 5 and 7) gives every cell its distance to the
-//    goal: a navigation function without local minima;
+//  - Dijkstra from the goal cell (8-connected, costs 5 and 7; a ring of buckets for its queue, as
+//    the costs are small integers) gives every cell its distance to the goal: a navigation
+//    function without local minima;
 //  - the robot heads for the farthest cell of its descent path (up to 1.2 m ahead) that it can
 //    reach in a straight line keeping every safety band ("string pulling").
 // The distance field depends only on the goal and the obstacles, so it is kept until either
@@ -53,6 +54,11 @@ class PathPlanner {
 
  private:
   enum Cell : std::uint8_t { kFree = 0, kBand = 1, kBlocked = 2 };
+  // The grid has a border of blocked cells around the field, so a cell's 8 neighbours are fixed
+  // offsets (kNeighbour order: +x, -x, +y, -y, then the diagonals) with no bounds to check.
+  [[nodiscard]] int index(int x, int y) const noexcept { return (y + 1) * stride_ + x + 1; }
+  [[nodiscard]] int x_of(int cell) const noexcept { return cell % stride_ - 1; }
+  [[nodiscard]] int y_of(int cell) const noexcept { return cell / stride_ - 1; }
   [[nodiscard]] int cell_of(Vec p) const noexcept;
   [[nodiscard]] Vec centre_of(int cell) const noexcept;
   // The straight segment keeps every disc's safety band and stays on the field (analytic, not on
@@ -71,11 +77,22 @@ class PathPlanner {
   float cell_;
   int nx_;
   int ny_;
+  int stride_;                       // nx_ + 2: a row of the bordered grid
+  std::array<int, 8> neighbour_{};   // index offsets of the 8 neighbours
+  std::vector<std::uint8_t> walls_;  // the grid with the walls alone (made once)
   std::vector<std::uint8_t> grid_;
   std::vector<std::uint32_t> cost_;
-  std::vector<std::int32_t> heap_;      // cell indices
-  std::vector<std::int32_t> heap_pos_;  // position of a cell in heap_, -1 if absent
-  std::int32_t heap_size_ = 0;
+  // Dijkstra's queue: the step costs are small integers (at most kMaxStep), so a ring of
+  // kMaxStep + 1 buckets of equal cost (Dial's algorithm) replaces a heap. Entries are cells in
+  // lists threaded through entries_ (a cell is entered again when its cost improves; the stale
+  // entry is skipped when its bucket comes up). At most 8 entries per cell settled, plus the goal.
+  static constexpr std::uint32_t kMaxStep = 7 * 8;
+  struct Entry {
+    std::int32_t cell;
+    std::int32_t next;  // index into entries_, -1: end of the bucket
+  };
+  std::vector<Entry> entries_;
+  std::array<std::int32_t, kMaxStep + 1> buckets_{};  // first entry of each bucket, -1: empty
   std::array<Disc, kMaxDiscs> discs_{};
   std::size_t disc_count_ = 0;
   std::uint64_t key_ = 0;
