@@ -5,6 +5,7 @@
 // Claims (engine issue): goal scoring <= 100 ns per robot per cycle and <= 1.5x hand-written.
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cmath>
 #include <map>
 #include <memory>
@@ -14,6 +15,7 @@
 
 #include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/engine.hpp>
+#include <archangel/behaviours/motion.hpp>
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/drivers/command_generators.hpp>
 #include <archangel/rt/controller.hpp>
@@ -127,6 +129,32 @@ void BM_ControlCycle_GoalScoring(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(test::AllocationCounter::count()), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_ControlCycle_GoalScoring);
+
+// The dearest part of a control cycle: the path planner replanning (rasterising the obstacles and
+// a Dijkstra over the whole field grid), which a cycle does only when the goal or an obstacle has
+// moved to another cell while the straight way is blocked. Here every call replans: the robot and
+// its goal on either side of the ball, the ball moving between two cells.
+void BM_PathPlanner_Replan(benchmark::State& state) {
+  const auto& rec = recorded("goal_scoring");
+  const auto* kind = rec.cfg.kind(rec.cfg.robots[0].kind);
+  if (kind == nullptr) {
+    state.SkipWithError("no robot kind");
+    return;
+  }
+  auto planner = behaviours::make_planner(behaviours::motion_params(*kind, rec.cfg.field));
+  const behaviours::Vec from{700, 760};
+  const behaviours::Vec goal{2300, 760};
+  std::array<behaviours::Disc, 1> ball{};
+  std::uint64_t k = 0;
+  for (auto _ : state) {
+    ball[0] = {{1500.0F, (k++ & 1) != 0 ? 810.0F : 760.0F}, rec.cfg.field.ball_radius};
+    auto r = planner.plan(from, goal, ball.data(), ball.size());
+    benchmark::DoNotOptimize(r);
+  }
+  state.counters["replans/call"] =
+      benchmark::Counter(static_cast<double>(planner.replans()), benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_PathPlanner_Replan);
 
 // N robots of the goal-scoring set on one frame sequence: each robot its own state; the others
 // stand where the recorded robot was, offset, so every robot sees a real situation.
