@@ -34,18 +34,19 @@ class CpuProbe {
   // Spins for `duration_ns` on the calling thread, adding to what earlier runs recorded (so
   // short runs between a benchmark's rounds probe the same minutes as the rounds).
   void run(std::int64_t duration_ns) noexcept {
+    const bool keep = runs_.size() < runs_.capacity();  // past its room a run is spun, not recorded
     const std::int64_t begin = rt::monotonic_ns();
     const std::int64_t end = begin + duration_ns;
     std::int64_t previous = begin;
     while (previous < end) {
       const std::int64_t now = rt::monotonic_ns();
-      if (now - previous > threshold_ns_ && starts_.size() < starts_.capacity()) {
+      if (keep && now - previous > threshold_ns_ && starts_.size() < starts_.capacity()) {
         starts_.push_back(previous);
         lengths_.push_back(now - previous);
       }
       previous = now;
     }
-    if (runs_.size() < runs_.capacity()) runs_.push_back({begin, previous});
+    if (keep) runs_.push_back({begin, previous});
   }
 
   // A probe made of runs and gaps recorded elsewhere (and for tests): runs as {begin, end}, in
