@@ -1,7 +1,11 @@
 // Motion: the potential field, braking, the differential drive and the path planner.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
 
 #include <archangel/behaviours/motion.hpp>
 
@@ -174,6 +178,72 @@ TEST(PathPlanner, KeepsToOneSideOfAnObstacleRightOnTheWay) {
     EXPECT_GT(norm(p - Vec{1370, 760}), 190.0F) << "ran into the obstacle at step " << i;
   }
   EXPECT_TRUE(passed);
+}
+
+// The planner's distance field is the exact shortest distance on its grid: checked cell by cell
+// against a plain Dijkstra (array scan, no queue) over the grid the planner rasterised, for a
+// course of obstacles of different sizes, one touching a wall.
+TEST(PathPlanner, DistanceFieldIsTheShortestDistanceOnItsGrid) {
+  Scene s(200, 200);
+  s.obstacle(0, 700, 300);
+  s.obstacle(1, 900, 1200);
+  s.obstacle(2, 1400, 760);
+  s.obstacle(3, 2000, 150);
+  s.obstacle(4, 2300, 1000);
+  s.go(2600, 1300);
+  PathPlanner planner = make_planner(s.params);
+  const auto m = s.plan(&planner);
+  ASSERT_EQ(m.planned, 1);
+  const int nx = planner.columns();
+  const int ny = planner.rows();
+  const auto n = static_cast<std::size_t>(nx * ny);
+  constexpr std::uint32_t kInf = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> dist(n, kInf);
+  std::vector<char> done(n, 0);
+  const float cell = planner.cell_size();
+  const int gx = std::min(static_cast<int>(2600 / cell), nx - 1);
+  const int gy = std::min(static_cast<int>(1300 / cell), ny - 1);
+  dist[static_cast<std::size_t>(gy * nx + gx)] = 0;
+  int blocked = 0;
+  int band = 0;
+  for (int y = 0; y < ny; ++y) {
+    for (int x = 0; x < nx; ++x) {
+      blocked += planner.cell_kind(x, y) == 2 ? 1 : 0;
+      band += planner.cell_kind(x, y) == 1 ? 1 : 0;
+    }
+  }
+  ASSERT_GT(blocked, 0);
+  ASSERT_GT(band, 0);
+  for (;;) {
+    std::size_t best = n;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (done[i] == 0 && dist[i] != kInf && (best == n || dist[i] < dist[best])) best = i;
+    }
+    if (best == n) break;
+    done[best] = 1;
+    const int bx = static_cast<int>(best) % nx;
+    const int by = static_cast<int>(best) / nx;
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int x = bx + dx;
+        const int y = by + dy;
+        if ((dx == 0 && dy == 0) || x < 0 || y < 0 || x >= nx || y >= ny) continue;
+        const int kind = planner.cell_kind(x, y);
+        if (kind == 2) continue;
+        const std::uint32_t step = (dx != 0 && dy != 0 ? 7U : 5U) * (kind == 1 ? 8U : 1U);
+        auto& d = dist[static_cast<std::size_t>(y * nx + x)];
+        d = std::min(d, dist[best] + step);
+      }
+    }
+  }
+  int reached = 0;
+  for (int y = 0; y < ny; ++y) {
+    for (int x = 0; x < nx; ++x) {
+      ASSERT_EQ(planner.distance(x, y), dist[static_cast<std::size_t>(y * nx + x)]) << "cell " << x << "," << y;
+      reached += dist[static_cast<std::size_t>(y * nx + x)] != kInf ? 1 : 0;
+    }
+  }
+  EXPECT_GT(reached, nx * ny / 2);
 }
 
 }  // namespace

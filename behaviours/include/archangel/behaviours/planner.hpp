@@ -52,6 +52,15 @@ class PathPlanner {
 
   [[nodiscard]] std::uint64_t replans() const noexcept { return replans_; }
 
+  // The grid of the last replan, for tests and diagnostics: columns x rows cells of cell_size()
+  // mm; a cell is 0 free, 1 in a safety band (its steps cost 8x), 2 blocked; its distance to the
+  // goal in steps of 5 (side) and 7 (diagonal), or UINT32_MAX where the goal cannot be reached.
+  [[nodiscard]] int columns() const noexcept { return nx_; }
+  [[nodiscard]] int rows() const noexcept { return ny_; }
+  [[nodiscard]] float cell_size() const noexcept { return cell_; }
+  [[nodiscard]] int cell_kind(int x, int y) const noexcept { return grid_[static_cast<std::size_t>(index(x, y))]; }
+  [[nodiscard]] std::uint32_t distance(int x, int y) const noexcept { return cost_[static_cast<std::size_t>(index(x, y))]; }
+
  private:
   enum Cell : std::uint8_t { kFree = 0, kBand = 1, kBlocked = 2 };
   // The grid has a border of blocked cells around the field, so a cell's 8 neighbours are fixed
