@@ -294,8 +294,9 @@ int main(int argc, char** argv) {
   // on CPU 1 (taking the frame from iceoryx and the cache lines crossing left out).
   constexpr std::int64_t kBound = 10'000;
   const auto path_summary = path->summary();
+  const bool have_floor = probe_ns > 0 && publish_min != INT64_MAX && path_summary.count > 0;  // something published
   const double floor =
-      probe_ns > 0 ? bench::CpuProbe::fraction_over(probe_pub, publish_min, probe_ctl, path_summary.min_ns, kBound) : 0;
+      have_floor ? bench::CpuProbe::fraction_over(probe_pub, publish_min, probe_ctl, path_summary.min_ns, kBound) : 0;
   if (args.json) {
     std::printf(
         "{\"baseline\":{\"count\":%llu,\"p50_ns\":%lld,\"p99_ns\":%lld,\"p999_ns\":%lld,\"max_ns\":%lld},"
@@ -339,10 +340,12 @@ int main(int argc, char** argv) {
     };
     line(0, probe_pub);
     line(1, probe_ctl);
-    std::printf("  floor: a sample needing only %.2f us of CPU 0 (the fastest publish) and then %.2f us of CPU 1 (the "
-                "fastest control path) takes over 10 us at %.2f %% of the probed moments%s\n",
-                static_cast<double>(publish_min) * 1e-3, static_cast<double>(path_summary.min_ns) * 1e-3, 100 * floor,
-                floor >= 0.01 ? ": p99 <= 10 us out of reach in these minutes, whatever the software" : "");
+    if (have_floor) {
+      std::printf("  floor: a sample needing only %.2f us of CPU 0 (the fastest publish) and then %.2f us of CPU 1 "
+                  "(the fastest control path) takes over 10 us at %.2f %% of the probed moments%s\n",
+                  static_cast<double>(publish_min) * 1e-3, static_cast<double>(path_summary.min_ns) * 1e-3, 100 * floor,
+                  floor >= 0.01 ? ": p99 <= 10 us out of reach in these minutes, whatever the software" : "");
+    }
     const auto share = [&](const rt::LatencyHistogram& h) {
       return h.count() > 0 ? 100.0 * static_cast<double>(h.count_above(kBound)) / static_cast<double>(h.count()) : 0.0;
     };
