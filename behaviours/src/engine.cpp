@@ -566,21 +566,26 @@ class Stepper {
 
   // ---- tests and conditions ----
 
+  // The two comparisons of a robot or ball test, on a found subject: in the test's rectangle, and
+  // no farther than within / farther than fartherThan from a found target (a NaN distance holds).
+  [[nodiscard]] static bool in_rect(const EngineState::PositionValue& at, const EngineState::TestOp& x) noexcept {
+    return at.x >= x.x0 && at.x <= x.x1 && at.y >= x.y0 && at.y <= x.y1;
+  }
+  [[nodiscard]] static bool distance_holds(const EngineState::PositionValue& at, const EngineState::PositionValue& to,
+                                           const EngineState::TestOp& x) noexcept {
+    const float d2 = norm2(Vec{at.x, at.y} - Vec{to.x, to.y});
+    return !(d2 > x.within2 || d2 <= x.farther2);
+  }
+
   // A robot or ball test: the subject is found, within/farther than the target, in/out of the rectangle.
   [[nodiscard]] bool place(const EngineState::TestOp& x) const noexcept {
     const EngineState::PositionValue& at = b_.values[x.subject];
     if (at.valid == 0) return false;
     if (x.has_distance != 0) {
       const EngineState::PositionValue& to = b_.values[x.target];
-      if (to.valid == 0) return false;
-      const float d2 = norm2(Vec{at.x, at.y} - Vec{to.x, to.y});
-      if (d2 > x.within2 || d2 <= x.farther2) return false;
+      if (to.valid == 0 || !distance_holds(at, to, x)) return false;
     }
-    if (x.has_rect != 0) {
-      const bool inside = at.x >= x.x0 && at.x <= x.x1 && at.y >= x.y0 && at.y <= x.y1;
-      if (inside != (x.rect_inside != 0)) return false;
-    }
-    return true;
+    return x.has_rect == 0 || in_rect(at, x) == (x.rect_inside != 0);
   }
 
   // A test that is dearer than a few comparisons: a shot, or one against a computed position; remembered
@@ -620,16 +625,14 @@ class Stepper {
         return at.valid != 0;
       case Op::rect_in:
         ++tests_evaluated_;
-        return at.valid != 0 && at.x >= x.x0 && at.x <= x.x1 && at.y >= x.y0 && at.y <= x.y1;
+        return at.valid != 0 && in_rect(at, x);
       case Op::rect_out:
         ++tests_evaluated_;
-        return at.valid != 0 && !(at.x >= x.x0 && at.x <= x.x1 && at.y >= x.y0 && at.y <= x.y1);
+        return at.valid != 0 && !in_rect(at, x);
       case Op::distance: {
         ++tests_evaluated_;
         const EngineState::PositionValue& to = b_.values[x.target];
-        if (at.valid == 0 || to.valid == 0) return false;
-        const float d2 = norm2(Vec{at.x, at.y} - Vec{to.x, to.y});
-        return !(d2 > x.within2 || d2 <= x.farther2);  // as place(): NaN holds the same way
+        return at.valid != 0 && to.valid != 0 && distance_holds(at, to, x);
       }
       case Op::place:
         ++tests_evaluated_;
