@@ -23,9 +23,12 @@ float SslDecoder::scale() const noexcept {
 
 namespace {
 
-RawObject transform(const VisionTransform& t, float scale, float x, float y, float theta, bool has_theta,
-                    float confidence, std::uint32_t id) {
-  RawObject o;
+// Into the behaviour frame. False when the result is no place on any field: a coordinate or an
+// orientation that is not finite, or beyond shm::kMaxMagnitude once scaled (finite numbers in the
+// packet can overflow with the scale a hostile geometry packet sets).
+bool transform(const VisionTransform& t, float scale, float x, float y, float theta, bool has_theta, float confidence,
+               std::uint32_t id, RawObject& o) {
+  o = RawObject{};
   const float sx = t.flip ? -x : x;
   const float sy = t.flip ? -y : y;
   o.x = sx * scale + t.length / 2;
@@ -36,7 +39,8 @@ RawObject transform(const VisionTransform& t, float scale, float x, float y, flo
   o.has_theta = has_theta ? 1 : 0;
   o.confidence = confidence;
   o.id = id;
-  return o;
+  const auto ok = [](float v) { return v <= shm::kMaxMagnitude && v >= -shm::kMaxMagnitude; };  // NaN fails
+  return ok(o.x) && ok(o.y) && ok(o.theta);
 }
 
 template <typename Robots, std::size_t N>
@@ -44,12 +48,13 @@ std::uint8_t robots(const Robots& in, std::array<RawObject, N>& out, const Visio
                     std::uint64_t& dropped) {
   std::uint8_t n = 0;
   for (const auto& r : in) {
-    if (!r.has_robot_id() || r.robot_id() >= N || n >= N || !std::isfinite(r.x()) || !std::isfinite(r.y())) {
+    if (!r.has_robot_id() || r.robot_id() >= N || n >= N ||
+        !transform(t, scale, r.x(), r.y(), r.has_orientation() ? r.orientation() : 0.0F, r.has_orientation(),
+                   r.confidence(), r.robot_id(), out[n])) {
       ++dropped;
       continue;
     }
-    out[n++] = transform(t, scale, r.x(), r.y(), r.has_orientation() ? r.orientation() : 0.0F, r.has_orientation(),
-                         r.confidence(), r.robot_id());
+    ++n;
   }
   return n;
 }
@@ -117,7 +122,11 @@ SslDecoder::Result SslDecoder::decode(const void* data, std::size_t size, std::i
       break;
     }
     const auto& b = d.balls(order[k].second);
-    out.balls[out.ball_count++] = transform(t_, s, b.x(), b.y(), 0, false, b.confidence(), 0);
+    if (transform(t_, s, b.x(), b.y(), 0, false, b.confidence(), 0, out.balls[out.ball_count])) {
+      ++out.ball_count;
+    } else {
+      ++stats_.dropped_objects;
+    }
   }
   out.blue_count = robots(d.robots_blue(), out.blue, t_, s, stats_.dropped_objects);
   out.yellow_count = robots(d.robots_yellow(), out.yellow, t_, s, stats_.dropped_objects);

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 
@@ -101,6 +102,31 @@ TEST(SslDecoder, KeepsWhatADetectionCanHoldAndCountsTheRest) {
   EXPECT_EQ(d.blue_count, 1);
   EXPECT_EQ(d.yellow_count, 1);
   EXPECT_EQ(dec.stats().dropped_objects, 4u + 1u);
+}
+
+// Finite numbers in a packet can still be no place on a field: a geometry packet that says the
+// field is 1 mm long scales every coordinate by 2740, and a robot at 1e36 mm overflows. Objects
+// whose coordinates or orientation are not finite or absurd once transformed are dropped and counted.
+TEST(SslDecoder, ObjectsThatAreNoPlaceOnAFieldAreDroppedAndCounted) {
+  SslDecoder dec({2740, 1520, 0, false});
+  SslScene s;
+  s.with_geometry = true;
+  s.geometry.field_length = 1;
+  s.geometry.field_width = 1;
+  s.balls.push_back({0, 1e36F, 0, 0, 1});   // overflows once scaled
+  s.balls.push_back({0, 100, 0, 0, 0.5F});  // 274 mm from the centre: kept
+  s.blue.push_back({1, 0, 0, 0, 1});
+  s.blue.push_back({2, 0, 0, std::numeric_limits<float>::infinity(), 1});  // no orientation at all
+  s.yellow.push_back({3, 1e5F, 0, 0, 1});  // 274 km: absurd
+  const std::string bytes = encode_ssl(s);
+  RawDetection d;
+  ASSERT_EQ(dec.decode(bytes.data(), bytes.size(), kSecond, d), SslDecoder::Result::detection);
+  ASSERT_EQ(d.ball_count, 1);
+  EXPECT_FLOAT_EQ(d.balls[0].x, 1370 + 274000);
+  ASSERT_EQ(d.blue_count, 1);
+  EXPECT_EQ(d.blue[0].id, 1u);
+  EXPECT_EQ(d.yellow_count, 0);
+  EXPECT_EQ(dec.stats().dropped_objects, 3u);
 }
 
 TEST(SslDecoder, EverythingMalformedIsCountedAndDropped) {

@@ -14,11 +14,22 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   RawDetection d;
   if (decoder.decode(data, size, 1'000'000'000, d) == SslDecoder::Result::detection) {
     if (d.ball_count > d.balls.size() || d.blue_count > d.blue.size() || d.yellow_count > d.yellow.size()) std::abort();
+    // Every object it keeps is somewhere on a field: finite, plausible numbers (shm::plausible).
+    const auto ok = [](const RawObject& o) {
+      archangel::shm::ObjectState s;
+      s.x = o.x;
+      s.y = o.y;
+      s.theta = o.theta;
+      return archangel::shm::plausible(s);
+    };
     for (std::uint8_t i = 0; i < d.ball_count; ++i) {
-      if (!std::isfinite(d.balls[i].x) || !std::isfinite(d.balls[i].y)) std::abort();
+      if (!ok(d.balls[i])) std::abort();
     }
     for (std::uint8_t i = 0; i < d.blue_count; ++i) {
-      if (d.blue[i].id >= d.blue.size() || !std::isfinite(d.blue[i].x)) std::abort();
+      if (d.blue[i].id >= d.blue.size() || !ok(d.blue[i])) std::abort();
+    }
+    for (std::uint8_t i = 0; i < d.yellow_count; ++i) {
+      if (d.yellow[i].id >= d.yellow.size() || !ok(d.yellow[i])) std::abort();
     }
     if (d.capture_ns > 1'000'000'000 || d.capture_ns < 0) std::abort();  // at most 1 s before arrival
   }

@@ -48,7 +48,9 @@ struct SslStats {
   std::uint64_t geometry = 0;
   std::uint64_t malformed = 0;       // not a wrapper packet: dropped
   std::uint64_t oversized = 0;       // larger than a datagram we accept: dropped (counted by the receiver)
-  std::uint64_t dropped_objects = 0; // robots with ids beyond the team capacity, balls beyond 8
+  std::uint64_t dropped_objects = 0; // robots with ids beyond the team capacity, balls beyond 8, objects
+                                     // whose coordinates or orientation are not finite or absurd
+                                     // (beyond shm::kMaxMagnitude in the behaviour frame)
   std::uint32_t cameras = 0;         // bit per camera id seen (ids < 32)
 };
 

@@ -27,6 +27,16 @@ struct ObjectState {
   float omega = 0;               // rad/s
 };
 
+// Frames cross process boundaries (shared memory, recordings), so a reader checks what it uses:
+// an object's numbers are plausible when each is finite and within kMaxMagnitude (mm, mm/s, rad,
+// rad/s: a kilometre, or a kilometre a second, is no small robot's field).
+inline constexpr float kMaxMagnitude = 1e6F;
+[[nodiscard]] inline bool plausible(const ObjectState& o) noexcept {
+  // Written so that NaN fails every comparison: !(|v| <= limit).
+  const auto ok = [](float v) { return v <= kMaxMagnitude && v >= -kMaxMagnitude; };
+  return ok(o.x) && ok(o.y) && ok(o.theta) && ok(o.vx) && ok(o.vy) && ok(o.omega);
+}
+
 struct WorldFrame {
   std::uint64_t frame_number = 0;
   std::int64_t capture_time_ns = 0;  // CLOCK_MONOTONIC of the capture, as mapped by the vision driver
