@@ -20,11 +20,14 @@ void PerceptualFilter::reset() noexcept {
 }
 
 void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, float max_speed) noexcept {
-  if (tr.count > 0 && t <= tr.t[(tr.head + kHistory - 1) % kHistory]) {
-    // A second camera's view of the same instant: average into the latest sample.
+  if (tr.count > 0 && t - tr.t[(tr.head + kHistory - 1) % kHistory] < kSameInstantNs) {
+    // A second camera's view of the same instant (cameras that are not synchronised capture a
+    // little apart; as separate samples, a few mm between their views over microseconds would
+    // be a velocity of km/s): average into the latest sample.
     const std::uint32_t last = (tr.head + kHistory - 1) % kHistory;
     tr.x[last] = 0.5F * (tr.x[last] + o.x);
     tr.y[last] = 0.5F * (tr.y[last] + o.y);
+    fit(tr);  // the merged sample moves the line
     return;
   }
   if (tr.count > 0) {

@@ -64,6 +64,37 @@ TEST(Perception, TwoCamerasSeeingOneRobotAtOnceAreMerged) {
   EXPECT_FLOAT_EQ(f.frame(0).blue[1].x, 105);
 }
 
+// Cameras that are not synchronised capture one frame a little apart: their two views of a robot
+// are one sample, not a velocity of 10 mm in 200 us (50 m/s).
+TEST(Perception, CamerasCapturingAFractionOfAMillisecondApartAreOneSample) {
+  PerceptualFilter f(config::PerceptionConfig{});
+  for (int i = 0; i < 4; ++i) {
+    auto a = frame(i * 33 * kMs);
+    a.blue[0] = {100, 100, 0, 1, 1, 1};  // standing still
+    a.blue_count = 1;
+    auto b = a;
+    b.camera = 1;
+    b.capture_ns += 200'000;
+    b.blue[0].x = 110;
+    f.add(a);
+    f.add(b);
+  }
+  const auto w = f.frame(3 * 33 * kMs + 200'000);
+  EXPECT_FLOAT_EQ(w.blue[1].x, 105);
+  EXPECT_NEAR(w.blue[1].vx, 0, 1);
+  // A millisecond apart they are two samples.
+  PerceptualFilter g(config::PerceptionConfig{});
+  auto a = frame(0);
+  a.blue[0] = {100, 100, 0, 1, 1, 1};
+  a.blue_count = 1;
+  auto b = a;
+  b.capture_ns = kMs;
+  b.blue[0].x = 101;
+  g.add(a);
+  g.add(b);
+  EXPECT_NEAR(g.frame(kMs).blue[1].vx, 1000, 1);  // 1 mm in 1 ms
+}
+
 TEST(Perception, AnOccludedBallIsHeldForTheHoldTime) {
   config::PerceptionConfig cfg;
   cfg.lost_timeout_us = 100'000;

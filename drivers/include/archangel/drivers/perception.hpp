@@ -50,6 +50,8 @@ class PerceptualFilter {
 
  private:
   static constexpr std::size_t kHistory = 64;
+  // Detections of one object less than this apart are one sample (cameras of one frame).
+  static constexpr std::int64_t kSameInstantNs = 1'000'000;
   struct Track {
     std::int64_t last_seen_ns = INT64_MIN;
     std::uint32_t id = 0;
