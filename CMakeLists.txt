@@ -44,7 +44,7 @@ if(ARCHANGEL_FUZZ)
     message(FATAL_ERROR "ARCHANGEL_FUZZ needs clang (libFuzzer); use the 'fuzz' preset")
   endif()
   # Instrument every library for coverage; the fuzz targets add -fsanitize=fuzzer themselves.
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
   set(ARCHANGEL_BUILD_TESTS OFF)
   set(ARCHANGEL_BUILD_BENCH OFF)

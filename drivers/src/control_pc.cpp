@@ -220,6 +220,8 @@ void ControlPc::make_status(bool running) {
   const rt::LoopStats& ls = runtime_->control_stats();
   s.cycles = ls.cycles.load(std::memory_order_relaxed);
   s.stale_cycles = controller_->stale_cycles();
+  s.future_frames = controller_->future_frames();
+  s.implausible_objects = controller_->implausible_objects();
   s.deadline_misses = ls.deadline_misses.load(std::memory_order_relaxed);
   s.overruns = ls.overruns.load(std::memory_order_relaxed);
   const auto w = ls.wakeup.summary();

@@ -203,6 +203,8 @@ ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& ta
     ++r.frames;
   }
   r.hash = fnv.h;
+  r.future_frames = controller.future_frames();
+  r.implausible_objects = controller.implausible_objects();
   return r;
 }
 

@@ -1,5 +1,8 @@
 #include "archangel/rt/controller.hpp"
 
+#include <algorithm>
+#include <limits>
+
 namespace archangel::rt {
 
 Controller::Controller(const behaviours::Table& table, std::int64_t vision_timeout_ns, std::int64_t actuation_delay_ns)
@@ -11,12 +14,56 @@ std::size_t Controller::add_robot(std::string name, const behaviours::RobotConte
   return robots_.size() - 1;
 }
 
+namespace {
+
+void bump(std::atomic<std::uint64_t>& counter, std::uint64_t by = 1) noexcept {
+  counter.store(counter.load(std::memory_order_relaxed) + by, std::memory_order_relaxed);
+}
+
+template <typename Frame, typename F>
+void for_each_object(Frame& f, F&& fn) noexcept {
+  fn(f.ball);
+  for (auto& o : f.blue) fn(o);
+  for (auto& o : f.yellow) fn(o);
+  for (auto& o : f.obstacles) fn(o);
+}
+
+std::uint64_t implausible(const shm::WorldFrame& f) noexcept {
+  std::uint64_t n = 0;
+  for_each_object(f, [&n](const shm::ObjectState& o) { n += o.found != 0 && !shm::plausible(o) ? 1 : 0; });
+  return n;
+}
+
+}  // namespace
+
 CycleOutcome Controller::cycle(const shm::WorldFrame* frame, std::int64_t now_ns) noexcept {
-  cycles_.store(cycles_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  bump(cycles_);
+  now_ns = std::max({now_ns, last_now_ns_, std::int64_t{0}});
+  last_now_ns_ = now_ns;
   CycleOutcome outcome;
-  if (frame != nullptr) outcome.frame_age_ns = now_ns - frame->capture_time_ns;
-  outcome.stale = frame == nullptr || outcome.frame_age_ns > vision_timeout_ns_;
-  if (outcome.stale) stale_cycles_.store(stale_cycles_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  bool future = false;
+  if (frame != nullptr) {
+    // now_ns >= 0: only a capture time near the bottom of the range overflows, an ancient frame.
+    if (__builtin_sub_overflow(now_ns, frame->capture_time_ns, &outcome.frame_age_ns)) {
+      outcome.frame_age_ns = std::numeric_limits<std::int64_t>::max();
+    }
+    future = outcome.frame_age_ns < -vision_timeout_ns_;
+  }
+  outcome.stale = frame == nullptr || future || outcome.frame_age_ns > vision_timeout_ns_;
+  if (outcome.stale) bump(stale_cycles_);
+  if (future) bump(future_frames_);
+  if (!outcome.stale) {
+    if (const std::uint64_t bad = implausible(*frame); bad != 0) {
+      checked_ = *frame;
+      for_each_object(checked_, [](shm::ObjectState& o) {
+        if (!shm::plausible(o)) o.found = 0;
+      });
+      frame = &checked_;
+      bump(implausible_objects_, bad);
+    }
+  }
+  // A frame dated a little after the cycle (within the timeout) is taken as just captured.
+  const std::int64_t age = std::max<std::int64_t>(outcome.frame_age_ns, 0);
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     RobotClient& r = *robots_[i];
     if (outcome.stale) {
@@ -26,7 +73,7 @@ CycleOutcome Controller::cycle(const shm::WorldFrame* frame, std::int64_t now_ns
       r.stopped = 1;
     } else {
       behaviours::step(table_, r.context, *frame, now_ns, r.engine, r.decision);
-      const float lookahead = static_cast<float>(outcome.frame_age_ns + actuation_delay_ns_) * 1e-9F;
+      const float lookahead = static_cast<float>(age + actuation_delay_ns_) * 1e-9F;
       r.motion = behaviours::plan_motion(r.motion_params, r.decision.intent, *frame, r.context.team, r.context.id,
                                          &r.planner, lookahead);
       r.generator->generate(r.decision.intent, r.motion, r.command);

@@ -15,12 +15,17 @@ archangel_fuzzer(fuzz_config_xml archangel::config)
 archangel_fuzzer(fuzz_ssl_packet archangel::drivers)
 archangel_fuzzer(fuzz_link_frames archangel::drivers)
 archangel_fuzzer(fuzz_recording archangel::drivers)
+archangel_fuzzer(fuzz_world_frames archangel::drivers)
+target_compile_definitions(fuzz_world_frames PRIVATE ARCHANGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(make_ssl_seeds make_ssl_seeds.cpp)
 target_link_libraries(make_ssl_seeds PRIVATE archangel::drivers)
 
 add_executable(make_recording_seeds make_recording_seeds.cpp)
 target_link_libraries(make_recording_seeds PRIVATE archangel::drivers)
+
+add_executable(make_frame_seeds make_frame_seeds.cpp)
+target_link_libraries(make_frame_seeds PRIVATE archangel::drivers)
 
 add_executable(make_table_seeds make_table_seeds.cpp)
 target_link_libraries(make_table_seeds PRIVATE archangel::behaviours)
@@ -29,13 +34,14 @@ set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 add_test(NAME fuzz_prepare_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory ${corpus}/behaviour_xml ${corpus}/table_file ${corpus}/table_seeds
           ${corpus}/config_xml ${corpus}/ssl_packet ${corpus}/ssl_seeds ${corpus}/link_frames
-          ${corpus}/recording ${corpus}/recording_seeds)
+          ${corpus}/recording ${corpus}/recording_seeds ${corpus}/world_frames ${corpus}/frame_seeds)
 add_test(NAME fuzz_table_seeds
   COMMAND make_table_seeds ${PROJECT_SOURCE_DIR}/behaviours/library ${corpus}/table_seeds)
 add_test(NAME fuzz_ssl_seeds COMMAND make_ssl_seeds ${corpus}/ssl_seeds)
 add_test(NAME fuzz_recording_seeds COMMAND make_recording_seeds ${corpus}/recording_seeds)
+add_test(NAME fuzz_frame_seeds COMMAND make_frame_seeds ${PROJECT_SOURCE_DIR} ${corpus}/frame_seeds)
 set_tests_properties(fuzz_prepare_corpus PROPERTIES FIXTURES_SETUP fuzz_corpus)
-set_tests_properties(fuzz_table_seeds fuzz_ssl_seeds fuzz_recording_seeds PROPERTIES FIXTURES_SETUP fuzz_corpus DEPENDS fuzz_prepare_corpus)
+set_tests_properties(fuzz_table_seeds fuzz_ssl_seeds fuzz_recording_seeds fuzz_frame_seeds PROPERTIES FIXTURES_SETUP fuzz_corpus DEPENDS fuzz_prepare_corpus)
 
 # Seed directories are read-only inputs; libFuzzer adds what it finds to the first directory.
 set(common -max_total_time=${ARCHANGEL_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1)
@@ -58,5 +64,11 @@ add_test(NAME fuzz_link_frames
 add_test(NAME fuzz_recording
   COMMAND fuzz_recording -max_total_time=15 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=8192
           ${corpus}/recording ${corpus}/recording_seeds)
-set_tests_properties(fuzz_behaviour_xml fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_recording PROPERTIES
+# Ten frames at most: enough for FSAs, minimum execution times and replans to come into play.
+set(world_frames_max_len 16384)
+add_test(NAME fuzz_world_frames
+  COMMAND fuzz_world_frames -max_total_time=${ARCHANGEL_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+          -max_len=${world_frames_max_len} ${corpus}/world_frames ${corpus}/frame_seeds)
+set_tests_properties(fuzz_behaviour_xml fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_recording
+                     fuzz_world_frames PROPERTIES
   FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT 300)

@@ -1,6 +1,9 @@
 // The controller cycle (safe stop on stale vision) and command sequencing (thesis 3.2.3).
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/drivers/command_generators.hpp>
@@ -16,37 +19,117 @@ constexpr std::int64_t kMs = 1'000'000;
 
 using test::table_of;
 
-TEST(Controller, StaleOrMissingVisionStopsEveryRobot) {
-  const auto table = table_of(R"(<behaviour name="g"><applicability value="1"/><execute><goto><absolute_position x="2000" y="760"/></goto></execute></behaviour>)");
+// Two robots going to (2000, 760), on a 200 ms vision timeout.
+struct TwoRobots {
+  behaviours::Table table = table_of(
+      R"(<behaviour name="g"><applicability value="1"/><execute><goto><absolute_position x="2000" y="760"/></goto></execute></behaviour>)");
   config::RobotKindConfig kind;
-  drivers::KindCommandGenerator gen(kind);
-  Controller c(table, 200 * kMs);
-  behaviours::RobotContext ctx;
-  behaviours::set_field(config::FieldConfig{}, ctx);
-  behaviours::set_kind(kind, ctx);
-  for (std::uint32_t id = 0; id < 2; ++id) {
-    ctx.id = id;
-    c.add_robot("r" + std::to_string(id), ctx, behaviours::motion_params(kind, config::FieldConfig{}), gen);
+  drivers::KindCommandGenerator gen{kind};
+  Controller c{table, 200 * kMs};
+  shm::WorldFrame f;
+  TwoRobots() {
+    behaviours::RobotContext ctx;
+    behaviours::set_field(config::FieldConfig{}, ctx);
+    behaviours::set_kind(kind, ctx);
+    for (std::uint32_t id = 0; id < 2; ++id) {
+      ctx.id = id;
+      c.add_robot("r" + std::to_string(id), ctx, behaviours::motion_params(kind, config::FieldConfig{}), gen);
+    }
+    f.blue[0] = {1, 0, 0, 0, 500, 760, 0, 0, 0, 0};
+    f.blue[1] = {1, 0, 0, 1, 500, 300, 0, 0, 0, 0};
   }
+};
+
+TEST(Controller, StaleOrMissingVisionStopsEveryRobot) {
+  TwoRobots t;
+  Controller& c = t.c;
   auto out = c.cycle(nullptr, 10 * kMs);
   EXPECT_TRUE(out.stale);
   EXPECT_EQ(c.robot(0).command.kind, shm::CommandKind::stop);
-  shm::WorldFrame f;
-  f.capture_time_ns = 100 * kMs;
-  f.blue[0] = {1, 0, 0, 0, 500, 760, 0, 0, 0, 0};
-  f.blue[1] = {1, 0, 0, 1, 500, 300, 0, 0, 0, 0};
-  out = c.cycle(&f, 150 * kMs);
+  t.f.capture_time_ns = 100 * kMs;
+  out = c.cycle(&t.f, 150 * kMs);
   EXPECT_FALSE(out.stale);
   EXPECT_EQ(out.frame_age_ns, 50 * kMs);
   EXPECT_EQ(c.robot(0).command.kind, shm::CommandKind::velocity);
   EXPECT_GT(c.robot(0).command.vx, 0);
-  out = c.cycle(&f, 301 * kMs);  // the same frame, now 201 ms old
+  out = c.cycle(&t.f, 301 * kMs);  // the same frame, now 201 ms old
   EXPECT_TRUE(out.stale);
   EXPECT_EQ(c.robot(0).command.kind, shm::CommandKind::stop);
   EXPECT_EQ(c.robot(1).command.kind, shm::CommandKind::stop);
   EXPECT_EQ(c.robot(1).command.robot, 1);
   EXPECT_EQ(c.robot(1).command.sequence, 3u);
   EXPECT_EQ(c.stale_cycles(), 2u);
+}
+
+bool finite(const shm::Command& c) {
+  return std::isfinite(c.vx) && std::isfinite(c.vy) && std::isfinite(c.omega) && std::isfinite(c.kick_speed);
+}
+
+// A frame is untrusted: a found object with a NaN, an infinity or an absurd number is taken as not
+// seen (the frame itself is left as it is), and counted; the others are used as ever.
+TEST(Controller, ImplausibleObjectsAreTakenAsNotSeenAndCounted) {
+  TwoRobots t;
+  t.f.capture_time_ns = 100 * kMs;
+  t.f.blue[0].x = std::numeric_limits<float>::quiet_NaN();
+  t.f.obstacles[0] = {1, 0, 0, 0, 1000, 760, 0, std::numeric_limits<float>::infinity(), 0, 0};
+  t.f.obstacles[1] = {0, 0, 0, 1, std::numeric_limits<float>::quiet_NaN(), 0, 0, 0, 0, 0};  // not found: ignored
+  t.f.yellow[5] = {1, 0, 0, 5, 2e6F, 700, 0, 0, 0, 0};  // 2 km away
+  const auto out = t.c.cycle(&t.f, 110 * kMs);
+  EXPECT_FALSE(out.stale);
+  EXPECT_EQ(t.c.implausible_objects(), 3u);
+  EXPECT_TRUE(std::isnan(t.f.blue[0].x));  // the caller's frame is not touched
+  EXPECT_EQ(t.c.robot(0).decision.self_found, 0);  // it cannot see itself: it holds
+  EXPECT_TRUE(finite(t.c.robot(0).command));
+  EXPECT_EQ(t.c.robot(0).command.vx, 0);
+  EXPECT_EQ(t.c.robot(1).decision.self_found, 1);  // the other one drives on
+  EXPECT_GT(t.c.robot(1).command.vx, 0);
+  EXPECT_TRUE(finite(t.c.robot(1).command));
+  t.f.blue[0].x = 500;
+  t.f.obstacles[0].vx = 0;
+  t.f.yellow[5].x = 2500;
+  (void)t.c.cycle(&t.f, 120 * kMs);
+  EXPECT_EQ(t.c.implausible_objects(), 3u);
+  EXPECT_GT(t.c.robot(0).command.vx, 0);
+}
+
+// A vision clock that is wrong must not keep robots driving on a frame that never ages: a frame
+// dated more than the vision timeout after the cycle is refused like a stale one.
+TEST(Controller, AFrameDatedAfterItsCycleIsRefused) {
+  TwoRobots t;
+  t.f.capture_time_ns = 1000 * kMs;
+  auto out = t.c.cycle(&t.f, 500 * kMs);
+  EXPECT_TRUE(out.stale);
+  EXPECT_EQ(t.c.future_frames(), 1u);
+  EXPECT_EQ(t.c.robot(0).command.kind, shm::CommandKind::stop);
+  out = t.c.cycle(&t.f, 850 * kMs);  // 150 ms early: within the timeout, taken as just captured
+  EXPECT_FALSE(out.stale);
+  EXPECT_EQ(out.frame_age_ns, -150 * kMs);
+  EXPECT_EQ(t.c.robot(0).command.kind, shm::CommandKind::velocity);
+  EXPECT_EQ(t.c.future_frames(), 1u);
+  t.f.capture_time_ns = std::numeric_limits<std::int64_t>::min();  // older than anything: no overflow
+  out = t.c.cycle(&t.f, 900 * kMs);
+  EXPECT_TRUE(out.stale);
+  EXPECT_EQ(out.frame_age_ns, std::numeric_limits<std::int64_t>::max());
+  t.f.capture_time_ns = std::numeric_limits<std::int64_t>::max();
+  EXPECT_TRUE(t.c.cycle(&t.f, 950 * kMs).stale);
+  EXPECT_EQ(t.c.future_frames(), 2u);
+}
+
+// Replay uses a recording's capture times as cycle times; a recording can go back in time. The
+// controller's clock does not: an earlier time (or one below zero) is taken as the last one.
+TEST(Controller, TheCycleClockNeverRunsBackwards) {
+  TwoRobots t;
+  t.f.capture_time_ns = 100 * kMs;
+  (void)t.c.cycle(&t.f, 100 * kMs);
+  EXPECT_EQ(t.c.robot(0).command.created_ns, 100 * kMs);
+  t.f.capture_time_ns = 40 * kMs;
+  const auto out = t.c.cycle(&t.f, 40 * kMs);
+  EXPECT_EQ(t.c.robot(0).command.created_ns, 100 * kMs);
+  EXPECT_EQ(out.frame_age_ns, 60 * kMs);
+  TwoRobots u;
+  u.f.capture_time_ns = std::numeric_limits<std::int64_t>::min();
+  (void)u.c.cycle(&u.f, std::numeric_limits<std::int64_t>::min());
+  EXPECT_EQ(u.c.robot(0).command.created_ns, 0);
 }
 
 shm::Command cmd(std::uint64_t seq, std::uint32_t duration_us = 0) {

@@ -228,7 +228,9 @@ int run_status(const StatusArgs& a) {
     j["vision"] = {{"frames", s->vision_frames},
                    {"packets", s->vision_packets},
                    {"malformed", s->vision_malformed},
-                   {"oversized", s->vision_oversized}};
+                   {"oversized", s->vision_oversized},
+                   {"future_frames", s->future_frames},
+                   {"implausible_objects", s->implausible_objects}};
     j["reports"] = {{"published", s->reports_published}, {"dropped", s->reports_dropped}};
     j["robots"] = nlohmann::json::array();
     for (std::size_t i = 0; i < s->robot_count; ++i) {
@@ -265,6 +267,11 @@ int run_status(const StatusArgs& a) {
               static_cast<unsigned long long>(s->vision_frames), static_cast<unsigned long long>(s->vision_packets),
               static_cast<unsigned long long>(s->vision_malformed), static_cast<unsigned long long>(s->vision_oversized),
               age < 0 ? "(none)" : (std::to_string(age / 1000) + " us").c_str());
+  if (s->future_frames != 0 || s->implausible_objects != 0) {
+    std::printf("refused: %llu frames dated after their cycle, %llu implausible objects (taken as not seen)\n",
+                static_cast<unsigned long long>(s->future_frames),
+                static_cast<unsigned long long>(s->implausible_objects));
+  }
   for (std::size_t i = 0; i < s->robot_count; ++i) {
     const auto& r = s->robots[i];
     const shm::Command* cmd = have_cycle && i < c->header.robot_count ? &c->robots[i].command : nullptr;
@@ -358,6 +365,8 @@ int run_replay(const ReplayArgs& a) {
     j["complete"] = rec.error.empty();
     j["frames"] = r.frames;
     j["stale_cycles"] = r.stale_cycles;
+    j["future_frames"] = r.future_frames;
+    j["implausible_objects"] = r.implausible_objects;
     j["hash"] = hash;
     j["robots"] = nlohmann::json::array();
     for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
@@ -367,6 +376,10 @@ int run_replay(const ReplayArgs& a) {
   } else {
     std::cout << a.recording << ": " << r.frames << " frames, " << r.stale_cycles << " safe stops, command hash "
               << hash << "\n";
+    if (r.future_frames != 0 || r.implausible_objects != 0) {
+      std::cout << "  refused: " << r.future_frames << " frames dated after their cycle, " << r.implausible_objects
+                << " implausible objects (taken as not seen)\n";
+    }
     for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
       std::cout << "  " << cfg.robots[i].name << ": " << r.moving[i] << " moving commands, " << r.kicks[i] << " kicks\n";
     }

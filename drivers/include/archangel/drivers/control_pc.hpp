@@ -57,6 +57,8 @@ struct StatusReport {
   std::int64_t run_p50_ns = 0, run_p99_ns = 0, run_max_ns = 0;
   std::int64_t frame_age_ns = -1;  // of the newest cycle report
   std::uint64_t vision_frames = 0, vision_packets = 0, vision_malformed = 0, vision_oversized = 0;
+  std::uint64_t future_frames = 0;        // frames refused for a capture time ahead of the cycle
+  std::uint64_t implausible_objects = 0;  // found objects taken as not seen (non-finite or absurd numbers)
   std::uint64_t reports_published = 0, reports_dropped = 0;
   struct Robot {
     std::array<char, kName> name{};

@@ -67,6 +67,8 @@ struct Recording {
 struct ReplayResult {
   std::uint64_t frames = 0;
   std::uint64_t stale_cycles = 0;          // frames whose robots got a safe stop
+  std::uint64_t future_frames = 0;         // of those, frames dated after their cycle (rt::Controller)
+  std::uint64_t implausible_objects = 0;   // found objects taken as not seen (rt::Controller)
   std::uint64_t hash = 0;                  // FNV-1a 64 over every command's fields, in order
   std::vector<std::uint64_t> moving;       // per robot: velocity commands with some motion
   std::vector<std::uint64_t> kicks;        // per robot: commands with a kick

@@ -4,6 +4,13 @@
 // timeout, every robot is commanded to stop (safe stop). Otherwise, per robot: engine step ->
 // motion -> command generator for its kind -> command.
 //
+// A frame is untrusted input (another process wrote it, or a recording): one dated more than the
+// vision timeout after the cycle is refused like a stale one (a vision clock that is wrong must
+// not keep robots driving on a frame that never ages); a found object with a non-finite or absurd
+// number (shm::plausible) is taken as not seen, in a copy of the frame, and counted. The cycle
+// clock never runs backwards and never below zero (CLOCK_MONOTONIC cannot; a recording's capture
+// times, used as cycle times by replay, might): an earlier time is taken as the last one.
+//
 // Threading: set up (add_robot) before the control thread starts; cycle() runs on the control
 // thread only, is noexcept and allocates nothing. Readers of the per-robot results after a cycle
 // must be on the control thread too (or get copies through the telemetry ring).
@@ -71,6 +78,12 @@ class Controller {
   // Any thread (the control thread is their only writer).
   [[nodiscard]] std::uint64_t cycles() const noexcept { return cycles_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t stale_cycles() const noexcept { return stale_cycles_.load(std::memory_order_relaxed); }
+  // Frames refused for a capture time past the cycle's (counted in stale_cycles() too).
+  [[nodiscard]] std::uint64_t future_frames() const noexcept { return future_frames_.load(std::memory_order_relaxed); }
+  // Found objects taken as not seen for an implausible number.
+  [[nodiscard]] std::uint64_t implausible_objects() const noexcept {
+    return implausible_objects_.load(std::memory_order_relaxed);
+  }
 
  private:
   const behaviours::Table& table_;
@@ -79,6 +92,10 @@ class Controller {
   std::vector<std::unique_ptr<RobotClient>> robots_;
   std::atomic<std::uint64_t> cycles_{0};
   std::atomic<std::uint64_t> stale_cycles_{0};
+  std::atomic<std::uint64_t> future_frames_{0};
+  std::atomic<std::uint64_t> implausible_objects_{0};
+  std::int64_t last_now_ns_ = 0;
+  shm::WorldFrame checked_;  // the frame with its implausible objects taken out, when it has any
 };
 
 }  // namespace archangel::rt
