@@ -278,7 +278,8 @@ std::string dump_json(const Table& t) {
                                  {"sort_by", to_string(l.sort_by)},
                                  {"updatable", l.updatable != 0}});
   }
-  return j.dump(2);
+  // File names are whatever the file system holds: what is not UTF-8 becomes U+FFFD.
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 }  // namespace archangel::behaviours

@@ -29,6 +29,44 @@ bool span_ok(const Span& s, std::size_t size) {
 
 std::string at(std::string_view what, std::size_t i) { return std::string(what) + " " + std::to_string(i); }
 
+// Well-formed UTF-8 (no overlong forms, no surrogates, at most U+10FFFF), as every name read from
+// XML is.
+bool utf8_ok(std::string_view s) {
+  std::size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    std::size_t n = 0;
+    std::uint32_t cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    }
+    if (c >= 0xC2 && c <= 0xDF) {
+      n = 1;
+      cp = c & 0x1Fu;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      n = 2;
+      cp = c & 0x0Fu;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      n = 3;
+      cp = c & 0x07u;
+    } else {
+      return false;
+    }
+    if (s.size() - i <= n) return false;
+    for (std::size_t k = 1; k <= n; ++k) {
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d & 0xC0u) != 0x80u) return false;
+      cp = (cp << 6) | (d & 0x3Fu);
+    }
+    if ((n == 2 && cp < 0x800) || (n == 3 && (cp < 0x10000 || cp > 0x10FFFF)) || (cp >= 0xD800 && cp <= 0xDFFF)) {
+      return false;
+    }
+    i += n + 1;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::optional<std::string> validate(const Table& t) {
@@ -56,6 +94,9 @@ std::optional<std::string> validate(const Table& t) {
   for (const auto& n : t.names) bytes += n.size();
   for (const auto& f : t.files) bytes += f.size();
   if (bytes > cap::kStringBytes) return "names and file names exceed " + std::to_string(cap::kStringBytes) + " bytes";
+  for (std::size_t i = 0; i < t.names.size(); ++i) {
+    if (!utf8_ok(t.names[i])) return at("name", i) + ": not UTF-8 (names are read from XML)";
+  }
 
   const auto src_ok = [&](const SourceRef& s) { return s.file == kNoIndex || s.file < t.files.size(); };
   const auto list_ok = [&](std::uint32_t l) { return l == kNoIndex || l < t.target_lists.size(); };

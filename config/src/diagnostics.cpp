@@ -110,7 +110,7 @@ void write_diagnostics(std::ostream& out, const Diagnostics& diags, DiagnosticFo
                     {"message", d.message}});
   }
   nlohmann::json doc = {{"errors", diags.errors()}, {"warnings", diags.warnings()}, {"diagnostics", list}};
-  out << doc.dump(2) << '\n';
+  out << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
 }
 
 }  // namespace archangel::config

@@ -183,6 +183,26 @@ TEST(TableFile, CraftedIndicesWithAValidCrcAreRejected) {
     EXPECT_FALSE(deserialize(with_fixed_crc(t), why));
     EXPECT_NE(why.find("does not name a state of the same behaviour"), std::string::npos) << why;
   }
+  // Names come from XML, so they are UTF-8; one that is not is a corrupt table (found by
+  // fuzz_table_file: the JSON dump threw on it).
+  for (const std::string bad : {"\xff", "a\xc3", "\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80"}) {
+    Table t = good;
+    t.names[0] = bad;
+    EXPECT_FALSE(deserialize(with_fixed_crc(t), why));
+    EXPECT_NE(why.find("name 0: not UTF-8"), std::string::npos) << why;
+  }
+  Table t = good;
+  t.names[0] = "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\xa4\x96";  // é, €, a robot face
+  EXPECT_TRUE(deserialize(with_fixed_crc(t), why)) << why;
+}
+
+// File names are whatever the file system holds: the JSON dump replaces what is not UTF-8
+// (U+FFFD) rather than failing.
+TEST(TableFile, TheJsonDumpTakesFileNamesThatAreNotUtf8) {
+  Table t = library_table();
+  t.files[0] = "behaviours/\xe9t\xe9.xml";  // Latin-1
+  const std::string json = dump_json(t);
+  EXPECT_NE(json.find("behaviours/\xef\xbf\xbdt\xef\xbf\xbd.xml"), std::string::npos);
 }
 
 TEST(TableFile, WritesAtomicallyAndReadsBack) {

@@ -5,19 +5,22 @@
 #include <cstdlib>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <archangel/behaviours/dump.hpp>
 #include <archangel/behaviours/table_io.hpp>
 
 #include "run_engine.hpp"
 
-extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+namespace {
+
+void load(const std::uint8_t* data, std::size_t size) {
   using namespace archangel::behaviours;
   std::string why;
   const auto table = deserialize({data, size}, why);
   if (!table) {
     if (why.empty()) std::abort();  // every rejection says why
-    return 0;
+    return;
   }
   if (validate(*table)) std::abort();
   std::ostringstream text;
@@ -26,5 +29,23 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto again = serialize(*table);
   if (again.size() != size || !std::equal(again.begin(), again.end(), data)) std::abort();
   archangel::fuzz::run_engine(*table, size);
+}
+
+}  // namespace
+
+// The bytes as they are (the CRC almost always refuses a mutation), then with the header's payload
+// size and CRC made right: a table file that is corrupt where a CRC cannot see it (a bad writer,
+// a hostile file) reaches the section reader and validate().
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  using namespace archangel::behaviours;
+  load(data, size);
+  if (size < kTableHeaderBytes || !looks_like_table({data, size})) return 0;
+  std::vector<std::uint8_t> fixed(data, data + size);
+  const std::uint64_t payload = size - kTableHeaderBytes;
+  for (std::size_t i = 0; i < 8; ++i) fixed[24 + i] = static_cast<std::uint8_t>(payload >> (8 * i));
+  for (std::size_t i = 32; i < 36; ++i) fixed[i] = 0;
+  const std::uint32_t crc = crc32(fixed);
+  for (std::size_t i = 0; i < 4; ++i) fixed[32 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  if (!std::equal(fixed.begin(), fixed.end(), data)) load(fixed.data(), fixed.size());
   return 0;
 }

@@ -215,7 +215,7 @@ int run_bench(const BenchArgs& a) {
     }
   }
   if (a.json) {
-    std::cout << out.dump(2) << "\n";
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     std::cout << text;
   }

@@ -250,7 +250,7 @@ int run_status(const StatusArgs& a) {
                              {"keep_alives", r.keep_alives},
                              {"starvation_stops", r.starvation_stops}});
     }
-    std::cout << j.dump() << "\n";
+    std::cout << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return kExitOk;
   }
   std::printf("archangel run (pid %d): %s, up %.1f s, control thread %s\n", s->pid,
@@ -372,7 +372,7 @@ int run_replay(const ReplayArgs& a) {
     for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
       j["robots"].push_back({{"name", cfg.robots[i].name}, {"moving", r.moving[i]}, {"kicks", r.kicks[i]}});
     }
-    std::cout << j.dump() << "\n";
+    std::cout << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     std::cout << a.recording << ": " << r.frames << " frames, " << r.stale_cycles << " safe stops, command hash "
               << hash << "\n";

@@ -80,7 +80,7 @@ int report(const Diagnostics& diags, const CheckArgs& a, const SetStats* stats) 
     config::write_diagnostics(s, diags, DiagnosticFormat::json);
     auto doc = nlohmann::json::parse(s.str());
     if (stats != nullptr) doc["stats"] = stats_json(*stats);
-    std::cout << doc.dump(2) << "\n";
+    std::cout << doc.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     config::write_diagnostics(std::cerr, diags, DiagnosticFormat::gcc);
     if (diags.errors() + diags.warnings() != 0) {

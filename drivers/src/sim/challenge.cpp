@@ -78,7 +78,7 @@ std::string Score::json() const {
   if (challenge == "obstacle_run") j.update({{"crossings", crossings}, {"touches", touches}});
   if (challenge == "goal_scoring") j.update({{"goals", goals}, {"own_goals", own_goals}, {"balls_freed", balls_freed}});
   if (challenge == "passing") j.update({{"passes", passes}, {"illegal_passes", illegal_passes}});
-  return j.dump(2);
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
 Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& table, const RunOptions& options) {
