@@ -4,9 +4,10 @@
 // the whole controller (engine, motion with the path planner, command generators), for holonomic
 // and tank robots, with and without obstacles on the field: at the frames' own capture times as
 // `archangel replay` runs (the first input byte even), or on a steady clock that the capture
-// times may be far from (odd). Must never crash, hang, read out of bounds or do anything undefined (the fuzz build
-// stops at the first UBSan report), and must give the same commands twice (no uninitialised or
-// hidden state). Every command must be finite: a NaN from a hostile frame must not reach a robot.
+// times may be far from (odd). Must never crash, hang, read out of bounds or do anything
+// undefined (the fuzz build stops at the first UBSan report), and must give the same commands
+// twice (no uninitialised or hidden state). Every command must be finite: a NaN from a hostile
+// frame must not reach a robot.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
