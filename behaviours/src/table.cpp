@@ -23,6 +23,12 @@ bool enum_ok(E v, std::size_t count) {
 
 bool finite(float v) { return std::isfinite(v); }
 
+// A number of a place, a distance or a size: no more than XML allows (coordinates and sizes are
+// within 10^6 mm, so a rectangle's far corner is within 2 x 10^6). A table file is untrusted:
+// a finite 1e30 would overflow the path planner's grid arithmetic.
+constexpr float kMaxTableMagnitude = 2e6F;
+bool bounded(float v) { return v <= kMaxTableMagnitude && v >= -kMaxTableMagnitude; }  // NaN fails
+
 bool span_ok(const Span& s, std::size_t size) {
   return s.first <= size && s.count <= size - s.first;
 }
@@ -107,8 +113,8 @@ std::optional<std::string> validate(const Table& t) {
         !enum_ok(p.focus_ref, kReferenceNames.size()) || !enum_ok(p.offset_level, kOffsetLevels)) {
       return at("position", i) + ": enumerated value out of range";
     }
-    if (!finite(p.x) || !finite(p.y) || !finite(p.orientation) || !finite(p.offset_mm)) {
-      return at("position", i) + ": number is not finite";
+    if (!bounded(p.x) || !bounded(p.y) || !bounded(p.orientation) || !bounded(p.offset_mm)) {
+      return at("position", i) + ": number is not finite or beyond 2e6";
     }
   }
   for (std::size_t i = 0; i < t.tests.size(); ++i) {
@@ -121,7 +127,7 @@ std::optional<std::string> validate(const Table& t) {
       return at("test", i) + ": a distance test without a position";
     }
     for (const float v : {x.within, x.farther, x.x0, x.y0, x.x1, x.y1, x.probability}) {
-      if (!finite(v)) return at("test", i) + ": number is not finite";
+      if (!bounded(v)) return at("test", i) + ": number is not finite or beyond 2e6";
     }
     if (x.within < 0 || x.farther < 0 || x.x1 < x.x0 || x.y1 < x.y0 || x.probability < 0 || x.probability > 1) {
       return at("test", i) + ": number out of range";
@@ -150,14 +156,16 @@ std::optional<std::string> validate(const Table& t) {
     const bool positional = a.kind == ActionKind::go_to || a.kind == ActionKind::turn;
     if (positional && a.position >= t.positions.size()) return at("action", i) + ": position index out of range";
     if (!positional && a.position != kNoIndex) return at("action", i) + ": unexpected position";
-    if (!finite(a.within) || !finite(a.max_speed) || a.within < 0 || a.max_speed < 0) {
+    if (!bounded(a.within) || !bounded(a.max_speed) || a.within < 0 || a.max_speed < 0) {
       return at("action", i) + ": number out of range";
     }
   }
   for (std::size_t i = 0; i < t.draw.size(); ++i) {
     const auto& d = t.draw[i];
     if (!enum_ok(d.kind, 3) || !enum_ok(d.colour, kColourNames.size())) return at("draw primitive", i) + ": bad enum";
-    if (!finite(d.a) || !finite(d.b) || !finite(d.c) || !finite(d.d)) return at("draw primitive", i) + ": not finite";
+    if (!bounded(d.a) || !bounded(d.b) || !bounded(d.c) || !bounded(d.d)) {
+      return at("draw primitive", i) + ": not finite or beyond 2e6";
+    }
   }
   for (std::size_t i = 0; i < t.target_lists.size(); ++i) {
     const auto& l = t.target_lists[i];

@@ -177,6 +177,13 @@ TEST(TableFile, CraftedIndicesWithAValidCrcAreRejected) {
     EXPECT_NE(why.find("not finite"), std::string::npos) << why;
   }
   {
+    // Finite, but no place XML allows: a goto there would overflow the planner's grid arithmetic.
+    Table t = good;
+    t.positions[0].x = 1e30F;
+    EXPECT_FALSE(deserialize(with_fixed_crc(t), why));
+    EXPECT_NE(why.find("position 0: number is not finite or beyond 2e6"), std::string::npos) << why;
+  }
+  {
     Table t = good;
     const auto s = t.behaviours[t.find_behaviour("kickForward")].states.first;
     t.transitions[t.states[s].next].target = static_cast<std::uint32_t>(t.states.size() - 1);  // another behaviour's

@@ -9,6 +9,7 @@
 #include <cstdlib>
 
 #include <archangel/behaviours/engine.hpp>
+#include <archangel/behaviours/motion.hpp>
 #include <archangel/config/system.hpp>
 
 namespace archangel::fuzz {
@@ -32,6 +33,10 @@ inline void run_engine(const behaviours::Table& table, std::uint64_t seed) {
   for (const auto root : roots) {
     ctx.root = root;
     behaviours::EngineState state(table);
+    // The intent goes on to motion and the path planner, as on the control PC: whatever place
+    // the table names, the velocity must be finite.
+    const auto mp = behaviours::motion_params(config::RobotKindConfig{}, cfg.field);
+    auto planner = behaviours::make_planner(mp);
     behaviours::Decision d;
     shm::WorldFrame f;
     for (int cycle = 0; cycle < 40; ++cycle) {
@@ -53,6 +58,8 @@ inline void run_engine(const behaviours::Table& table, std::uint64_t seed) {
         f.obstacles[o].y = coordinate();
       }
       behaviours::step(table, ctx, f, static_cast<std::int64_t>(cycle) * 37'000'000, state, d);
+      const auto m = behaviours::plan_motion(mp, d.intent, f, shm::Team::blue, 0, &planner, 0.03F);
+      if (!std::isfinite(m.vx) || !std::isfinite(m.vy) || !std::isfinite(m.omega)) std::abort();
       // What the engine reports must name the table's behaviours and states and fit the report.
       if (d.path_length > capacity::kBehaviourDepth || d.candidate_count > d.candidates.size() ||
           d.draw_count > d.draw.size() || d.marked_count > d.marked.size()) {
