@@ -7,6 +7,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <optional>
+#include <stdexcept>
 
 #include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/parse.hpp>
@@ -119,12 +122,23 @@ TEST(Recording, Crc32IsIeee) {
             0xCBF43926U);
 }
 
+// The goal-scoring scenario and its behaviours, as replay is given them.
+struct GoalScoring {
+  std::optional<config::SystemConfig> cfg;
+  std::optional<behaviours::Table> table;
+  GoalScoring() {
+    config::Diagnostics d;
+    cfg = config::load_config(test::source_dir() + "/config/challenges/goal_scoring.xml", d);
+    if (!cfg) throw std::runtime_error("goal_scoring.xml does not load");
+    table = behaviours::compile(behaviours::load_behaviour_set(cfg->behaviour_paths, d), d, {});
+    if (!table) throw std::runtime_error("the goal-scoring behaviours do not compile");
+  }
+};
+
 TEST(Replay, SameFramesSameCommandsBitForBit) {
-  config::Diagnostics d;
-  const auto cfg = config::load_config(test::source_dir() + "/config/challenges/goal_scoring.xml", d);
-  ASSERT_TRUE(cfg);
-  const auto table = behaviours::compile(behaviours::load_behaviour_set(cfg->behaviour_paths, d), d, {});
-  ASSERT_TRUE(table);
+  const GoalScoring g;
+  const auto& cfg = g.cfg;
+  const auto& table = g.table;
   std::vector<shm::WorldFrame> frames;
   for (std::uint64_t i = 0; i < 300; ++i) frames.push_back(frame(i));
   const ReplayResult a = replay(*cfg, *table, frames);
@@ -135,6 +149,29 @@ TEST(Replay, SameFramesSameCommandsBitForBit) {
   EXPECT_GT(a.moving[0], 100U) << "the robot is driven";
   frames[150].ball.x += 1;  // one frame differs by a millimetre
   EXPECT_NE(replay(*cfg, *table, frames).hash, a.hash);
+}
+
+// A recording whose CRCs are intact can still be hostile (a bad writer, a crafted file): frames
+// with NaN or absurd objects, capture times that go back or overflow. Replay counts what the
+// controller refused and stays deterministic (fuzz_world_frames checks every command is finite).
+TEST(Replay, HostileFramesAreCountedAndReplayStaysDeterministic) {
+  const GoalScoring g;
+  const auto& cfg = g.cfg;
+  const auto& table = g.table;
+  std::vector<shm::WorldFrame> frames;
+  for (std::uint64_t i = 0; i < 60; ++i) frames.push_back(frame(i));
+  frames[10].ball.x = std::numeric_limits<float>::quiet_NaN();
+  frames[11].blue[0].y = std::numeric_limits<float>::infinity();
+  frames[12].obstacles[3] = {1, 0, 0, 3, 1e9F, 0, 0, 0, 0, 0};
+  frames[20].capture_time_ns = frames[5].capture_time_ns;  // back in time: 233 ms before the last cycle
+  frames[30].capture_time_ns = std::numeric_limits<std::int64_t>::min();
+  const ReplayResult a = replay(*cfg, *table, frames);
+  EXPECT_EQ(a.frames, 60U);
+  EXPECT_EQ(a.implausible_objects, 3U);
+  EXPECT_EQ(a.stale_cycles, 2U);  // the frame from the past and the one from before time
+  EXPECT_EQ(a.future_frames, 0U);  // replay's cycle time is the capture time: never ahead
+  EXPECT_EQ(replay(*cfg, *table, frames).hash, a.hash);
+  EXPECT_GT(a.moving[0], 30U) << "the other frames still drive the robot";
 }
 
 }  // namespace
