@@ -39,8 +39,7 @@ bool transform(const VisionTransform& t, float scale, float x, float y, float th
   o.has_theta = has_theta ? 1 : 0;
   o.confidence = confidence;
   o.id = id;
-  const auto ok = [](float v) { return v <= shm::kMaxMagnitude && v >= -shm::kMaxMagnitude; };  // NaN fails
-  return ok(o.x) && ok(o.y) && ok(o.theta);
+  return shm::plausible(o.x) && shm::plausible(o.y) && shm::plausible(o.theta);
 }
 
 template <typename Robots, std::size_t N>

@@ -36,6 +36,13 @@ shm::WorldFrame frame(std::uint64_t n) {
   return f;
 }
 
+// The scene's first n frames.
+std::vector<shm::WorldFrame> first_frames(std::uint64_t n) {
+  std::vector<shm::WorldFrame> v;
+  for (std::uint64_t i = 0; i < n; ++i) v.push_back(frame(i));
+  return v;
+}
+
 struct TempFile {
   std::string path = (fs::temp_directory_path() / ("archangel-rec-" + std::to_string(::getpid()) + ".rec")).string();
   ~TempFile() { fs::remove(path); }
@@ -139,8 +146,7 @@ TEST(Replay, SameFramesSameCommandsBitForBit) {
   const GoalScoring g;
   const auto& cfg = g.cfg;
   const auto& table = g.table;
-  std::vector<shm::WorldFrame> frames;
-  for (std::uint64_t i = 0; i < 300; ++i) frames.push_back(frame(i));
+  auto frames = first_frames(300);
   const ReplayResult a = replay(*cfg, *table, frames);
   const ReplayResult b = replay(*cfg, *table, frames);
   EXPECT_EQ(a.frames, 300U);
@@ -158,8 +164,7 @@ TEST(Replay, HostileFramesAreCountedAndReplayStaysDeterministic) {
   const GoalScoring g;
   const auto& cfg = g.cfg;
   const auto& table = g.table;
-  std::vector<shm::WorldFrame> frames;
-  for (std::uint64_t i = 0; i < 60; ++i) frames.push_back(frame(i));
+  auto frames = first_frames(60);
   frames[10].ball.x = std::numeric_limits<float>::quiet_NaN();
   frames[11].blue[0].y = std::numeric_limits<float>::infinity();
   frames[12].obstacles[3] = {1, 0, 0, 3, 1e9F, 0, 0, 0, 0, 0};

@@ -16,11 +16,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     if (d.ball_count > d.balls.size() || d.blue_count > d.blue.size() || d.yellow_count > d.yellow.size()) std::abort();
     // Every object it keeps is somewhere on a field: finite, plausible numbers (shm::plausible).
     const auto ok = [](const RawObject& o) {
-      archangel::shm::ObjectState s;
-      s.x = o.x;
-      s.y = o.y;
-      s.theta = o.theta;
-      return archangel::shm::plausible(s);
+      using archangel::shm::plausible;
+      return plausible(o.x) && plausible(o.y) && plausible(o.theta);
     };
     for (std::uint8_t i = 0; i < d.ball_count; ++i) {
       if (!ok(d.balls[i])) std::abort();

@@ -31,10 +31,11 @@ struct ObjectState {
 // an object's numbers are plausible when each is finite and within kMaxMagnitude (mm, mm/s, rad,
 // rad/s: a kilometre, or a kilometre a second, is no small robot's field).
 inline constexpr float kMaxMagnitude = 1e6F;
-[[nodiscard]] inline bool plausible(const ObjectState& o) noexcept {
-  // Written so that NaN fails every comparison: !(|v| <= limit).
-  const auto ok = [](float v) { return v <= kMaxMagnitude && v >= -kMaxMagnitude; };
-  return ok(o.x) && ok(o.y) && ok(o.theta) && ok(o.vx) && ok(o.vy) && ok(o.omega);
+// Written so that NaN fails both comparisons.
+[[nodiscard]] constexpr bool plausible(float v) noexcept { return v <= kMaxMagnitude && v >= -kMaxMagnitude; }
+[[nodiscard]] constexpr bool plausible(const ObjectState& o) noexcept {
+  return plausible(o.x) && plausible(o.y) && plausible(o.theta) && plausible(o.vx) && plausible(o.vy) &&
+         plausible(o.omega);
 }
 
 struct WorldFrame {
