@@ -129,8 +129,14 @@ Middleware::~Middleware() {
 
 struct BytePublisher::Impl {
   iox::popo::UntypedPublisher publisher;
+  void* prepared = nullptr;  // a loaned full-size chunk for the next full-size send
   Impl(const Topic& t, const iox::popo::PublisherOptions& o)
       : publisher({id(t.service), id(t.instance), id(t.event)}, o) {}
+  ~Impl() {
+    if (prepared != nullptr) publisher.release(prepared);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
 };
 
 BytePublisher::BytePublisher(const Topic& topic, std::uint32_t max_bytes, std::uint32_t history)
@@ -142,25 +148,44 @@ BytePublisher::BytePublisher(const Topic& topic, std::uint32_t max_bytes, std::u
 
 BytePublisher::~BytePublisher() = default;
 
-bool BytePublisher::publish(const void* data, std::uint32_t size) noexcept {
+bool BytePublisher::prepare() noexcept {
+  if (impl_->prepared != nullptr) return true;
+  impl_->publisher.loan(max_bytes_, alignof(std::max_align_t))
+      .and_then([&](void* chunk) { impl_->prepared = chunk; })
+      .or_else([](auto&) {});
+  return impl_->prepared != nullptr;
+}
+
+bool BytePublisher::send(const void* data, std::uint32_t size) noexcept {
   if (size > max_bytes_) {
     ++failed_;
     return false;
   }
-  bool ok = false;
-  impl_->publisher.loan(size, alignof(std::max_align_t))
-      .and_then([&](void* chunk) {
-        std::memcpy(chunk, data, size);
-        impl_->publisher.publish(chunk);
-        ok = true;
-      })
-      .or_else([&](auto&) { ok = false; });
-  if (ok) {
-    ++published_;
+  // The chunk's payload size is fixed when it is loaned (the subscriber copies that many bytes),
+  // so only a full-size message goes into the prepared chunk.
+  void* chunk = nullptr;
+  if (size == max_bytes_ && impl_->prepared != nullptr) {
+    chunk = impl_->prepared;
+    impl_->prepared = nullptr;
   } else {
-    ++failed_;
+    impl_->publisher.loan(size, alignof(std::max_align_t))
+        .and_then([&](void* c) { chunk = c; })
+        .or_else([](auto&) {});
   }
-  return ok;
+  if (chunk == nullptr) {
+    ++failed_;
+    return false;
+  }
+  std::memcpy(chunk, data, size);
+  impl_->publisher.publish(chunk);
+  ++published_;
+  return true;
+}
+
+bool BytePublisher::publish(const void* data, std::uint32_t size) noexcept {
+  if (!send(data, size)) return false;
+  if (size == max_bytes_) (void)prepare();
+  return true;
 }
 
 bool BytePublisher::has_subscribers() const noexcept { return impl_->publisher.hasSubscribers(); }

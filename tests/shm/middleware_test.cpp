@@ -69,21 +69,66 @@ TEST(Middleware, APublisherThatGoesAwayLeavesSilenceAndOneThatComesBackIsPickedU
   EXPECT_GE(got.frame_number, 100u);
 }
 
+// A message that is often sent shorter than it is (like a cycle report), in the large chunks.
+struct Big {
+  std::uint32_t used;
+  std::uint32_t n;
+  char payload[8192];
+};
+
 TEST(Middleware, AShortMessageArrivesAsShortAsItWasSent) {
-  struct Big {
-    std::uint32_t used;
-    char payload[8192];
-  };
   Middleware mw({RouDi::in_process, "archangel-test"});
   Publisher<Big> pub(kCycleReportTopic);
   Subscriber<Big> sub(kCycleReportTopic);
   Big b{};
   b.used = 7;
   std::memcpy(b.payload, "header", 7);
-  ASSERT_TRUE(pub.publish(b, 4 + 7));
+  ASSERT_TRUE(pub.publish(b, 8 + 7));
   Big got{};
-  EXPECT_EQ(sub.bytes().take_latest(&got, sizeof got), 11u);
+  EXPECT_EQ(sub.bytes().take_latest(&got, sizeof got), 15u);
   EXPECT_STREQ(got.payload, "header");
+}
+
+// A full-size publish leaves the next chunk loaned (BytePublisher::prepare): every frame must
+// still arrive whole and as sent, a short message between full ones must still arrive short, and
+// no chunk may be lost (far more messages than the pool's 64 large chunks).
+TEST(Middleware, ThePreparedChunkCarriesEachFrameWholeAndNoChunkIsLost) {
+  Middleware mw({RouDi::in_process, "archangel-test"});
+  Publisher<Big> pub(kCycleReportTopic);
+  Subscriber<Big> sub(kCycleReportTopic);
+  Big b{};
+  Big got{};
+  for (std::uint32_t n = 1; n <= 2000; ++n) {
+    b.n = n;
+    std::memset(b.payload, static_cast<int>('a' + n % 26), sizeof b.payload);
+    if (n % 3 == 0) {  // a short one: only `used` and `n` are sent
+      b.used = 8;
+      ASSERT_TRUE(pub.publish(b, 8)) << n;
+      got = Big{};
+      ASSERT_EQ(sub.bytes().take_latest(&got, sizeof got), 8u) << n;
+      EXPECT_EQ(got.n, n);
+      EXPECT_EQ(got.payload[0], 0) << "bytes past a short message's end arrived: " << n;
+    } else {
+      b.used = sizeof b;
+      ASSERT_TRUE(pub.publish(b)) << n;
+      got = Big{};
+      ASSERT_EQ(sub.bytes().take_latest(&got, sizeof got), sizeof(Big)) << n;
+      ASSERT_EQ(got.n, n);
+      ASSERT_EQ(std::memcmp(got.payload, b.payload, sizeof b.payload), 0) << n;
+    }
+  }
+  EXPECT_EQ(pub.bytes().published(), 2000u);
+  EXPECT_EQ(pub.bytes().failed(), 0u);
+  // send() without prepare() loans its own chunk; prepare() holds one for the next full send.
+  b.n = 9999;
+  for (int i = 0; i < 300; ++i) ASSERT_TRUE(pub.prepare()) << i;  // holds one chunk, not 300
+  ASSERT_TRUE(pub.send(b, 8));  // a short one loans its own beside the held one
+  ASSERT_TRUE(sub.take_latest(got));
+  ASSERT_TRUE(pub.send(b));
+  ASSERT_TRUE(sub.take_latest(got));
+  EXPECT_EQ(got.n, 9999u);
+  ASSERT_TRUE(pub.send(b));  // nothing prepared: loans now
+  EXPECT_EQ(pub.bytes().failed(), 0u);
 }
 
 TEST(Middleware, TakingAndPublishingAllocateNothing) {

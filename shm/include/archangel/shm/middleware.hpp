@@ -70,8 +70,16 @@ class BytePublisher {
   BytePublisher& operator=(const BytePublisher&) = delete;
   ~BytePublisher();
   // Its one thread. Copies `size` bytes into a shared-memory chunk and publishes it; false when no
-  // chunk could be loaned (counted) or size > max_bytes.
+  // chunk could be loaned (counted) or size > max_bytes. A full-size message (max_bytes) then
+  // loans the chunk for the next one (prepare()), so the next publish hands its frame over
+  // without a loan, which costs iceoryx 2.0 about as much as the send itself (docs/benchmarks.md).
   [[nodiscard]] bool publish(const void* data, std::uint32_t size) noexcept;
+  // publish() in its two parts: send() publishes (into the prepared chunk when it is full-size
+  // and one is held, else into one loaned now); prepare() loans a full-size chunk and holds it
+  // until the next full-size send (false when none could be loaned: that send loans its own).
+  // At most one chunk is held; the destructor gives it back.
+  [[nodiscard]] bool send(const void* data, std::uint32_t size) noexcept;
+  bool prepare() noexcept;
   [[nodiscard]] bool has_subscribers() const noexcept;
   [[nodiscard]] std::uint64_t published() const noexcept { return published_; }
   [[nodiscard]] std::uint64_t failed() const noexcept { return failed_; }
@@ -115,6 +123,8 @@ class Publisher {
   explicit Publisher(const Topic& topic, std::uint32_t history = 1)
       : bytes_(topic, static_cast<std::uint32_t>(sizeof(T)), history) {}
   [[nodiscard]] bool publish(const T& m, std::uint32_t size = sizeof(T)) noexcept { return bytes_.publish(&m, size); }
+  [[nodiscard]] bool send(const T& m, std::uint32_t size = sizeof(T)) noexcept { return bytes_.send(&m, size); }
+  bool prepare() noexcept { return bytes_.prepare(); }
   [[nodiscard]] const BytePublisher& bytes() const noexcept { return bytes_; }
 
  private:
