@@ -11,7 +11,10 @@
 //                                  (engine, motion, command generator; goal scoring behaviours)
 //                                  -> the robot's CommandQueue -> Sender::tick -> Transport::write,
 //                                  which records now - stamp.
-// Rounds alternate (baseline, full, baseline, ...) so drift hits both alike. What this leaves out
+// Rounds alternate (baseline, full, baseline, ...) so drift hits both alike. With --compare-loan
+// a third kind of round joins them: iceoryx alone again, but with the publisher loaning each chunk
+// when it sends (as before BytePublisher::prepare), so what preparing the chunk saves is measured
+// in the same run (reported as a ratio against the baseline). What this leaves out
 // on purpose: the waits the configuration sets (the phase of the control period, the sender's
 // interval); they are chosen, not costs of the path. Allocations on the control thread are
 // counted over the whole measurement (expected 0).
@@ -22,7 +25,7 @@
 // sample needed no more CPU than the fastest publish and the fastest control path.
 //
 //   build/release/bench/bench_frame_to_command [--rounds 10] [--samples 2000] [--gap-us 200]
-//                                              [--probe-ms 100] [--no-fifo] [--json]
+//                                              [--probe-ms 100] [--compare-loan] [--no-fifo] [--json]
 #include <algorithm>
 #include <climits>
 #include <cstdint>
@@ -87,6 +90,7 @@ struct Args {
   int probe_ms = 100;  // per round
   bool json = false;
   bool fifo = true;
+  bool compare_loan = false;
 };
 
 Args parse(int argc, char** argv) {
@@ -110,10 +114,13 @@ Args parse(int argc, char** argv) {
       a.probe_ms = next();
     } else if (s == "--json") {
       a.json = true;
+    } else if (s == "--compare-loan") {
+      a.compare_loan = true;
     } else if (s == "--no-fifo") {
       a.fifo = false;
     } else {
-      std::fprintf(stderr, "usage: %s [--rounds N] [--samples N] [--gap-us N] [--probe-ms N] [--no-fifo] [--json]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--rounds N] [--samples N] [--gap-us N] [--probe-ms N] [--compare-loan] [--no-fifo] [--json]\n",
+                   argv[0]);
       std::exit(2);
     }
   }
@@ -191,10 +198,13 @@ int main(int argc, char** argv) {
   auto full = std::make_unique<rt::LatencyHistogram>();
   auto path = std::make_unique<rt::LatencyHistogram>();
   auto hop = std::make_unique<rt::LatencyHistogram>();
+  auto loaning = std::make_unique<rt::LatencyHistogram>();  // --compare-loan: iceoryx alone, loan at send
   transport.histogram = full.get();
   transport.path = path.get();
   std::atomic<std::uint64_t> consumed{0};
-  std::atomic<bool> full_mode{false};
+  enum Mode : int { kBaseline, kFull, kLoaning };
+  const int kinds = args.compare_loan ? 3 : 2;  // kinds of round, in turn
+  std::atomic<int> mode{kBaseline};
   std::atomic<bool> done{false};
   std::uint64_t allocations = 0;
   std::int64_t publish_min = INT64_MAX;  // stamp -> send() returned, the publisher's fastest
@@ -231,8 +241,8 @@ int main(int argc, char** argv) {
       }
       last = frame->frame_number;
       const std::int64_t stamp = frame->capture_time_ns;
-      if (!full_mode.load(std::memory_order_relaxed)) {
-        baseline->record(rt::monotonic_ns() - stamp);
+      if (const int m = mode.load(std::memory_order_relaxed); m != kFull) {
+        (m == kBaseline ? baseline : loaning)->record(rt::monotonic_ns() - stamp);
       } else {
         const std::int64_t now = rt::monotonic_ns();
         hop->record(now - stamp);
@@ -250,7 +260,7 @@ int main(int argc, char** argv) {
   w2 = pub.start({"bench-pub", 70, 0}, rt_report.fifo_allowed, [&] {
     shm::WorldFrame f = scene();
     std::uint64_t seq = 0;
-    for (int round = 0; round < 2 * args.rounds; ++round) {
+    for (int round = 0; round < kinds * args.rounds; ++round) {
       if (probe_ns > 0) {  // between rounds: the reads of /proc allocate, the probe does not
         const auto before = bench::interrupts_per_cpu();
         probe_go.store(round + 1, std::memory_order_release);
@@ -261,7 +271,8 @@ int main(int argc, char** argv) {
         irq_total.resize(std::min(before.size(), after.size()));
         for (std::size_t c = 0; c < irq_total.size(); ++c) irq_total[c] += after[c] - before[c];
       }
-      full_mode.store(round % 2 == 1, std::memory_order_relaxed);
+      const int m = round % kinds;
+      mode.store(m, std::memory_order_relaxed);
       for (int i = 0; i < args.samples; ++i) {
         // Spin through the gap rather than sleep: a wake-up's cold caches and C-state exit would be
         // the publisher's cost, not the path's.
@@ -272,9 +283,12 @@ int main(int argc, char** argv) {
         f.capture_time_ns = rt::monotonic_ns();
         // publish() in its parts, so the publisher's fastest time to hand a frame over does not
         // include loaning the next chunk, which it does after the frame is on its way.
+        // In a --compare-loan round nothing is prepared, so every send but the round's first loans.
         if (!publisher.send(f)) continue;
-        publish_min = std::min(publish_min, rt::monotonic_ns() - f.capture_time_ns);
-        (void)publisher.prepare();
+        if (m != kLoaning) {
+          publish_min = std::min(publish_min, rt::monotonic_ns() - f.capture_time_ns);
+          (void)publisher.prepare();
+        }
         // The next frame only after this one was handled, so samples do not overlap.
         const std::int64_t give_up = rt::monotonic_ns() + 100'000'000;
         while (consumed.load(std::memory_order_acquire) < seq && rt::monotonic_ns() < give_up) {
@@ -292,6 +306,9 @@ int main(int argc, char** argv) {
   const auto f = full->summary();
   const double r50 = b.p50_ns > 0 ? static_cast<double>(f.p50_ns) / static_cast<double>(b.p50_ns) : 0;
   const double r99 = b.p99_ns > 0 ? static_cast<double>(f.p99_ns) / static_cast<double>(b.p99_ns) : 0;
+  const auto l = loaning->summary();  // --compare-loan
+  const double l50 = l.p50_ns > 0 ? static_cast<double>(b.p50_ns) / static_cast<double>(l.p50_ns) : 0;
+  const double l99 = l.p99_ns > 0 ? static_cast<double>(b.p99_ns) / static_cast<double>(l.p99_ns) : 0;
   // The floor the machine set in the probed moments: the share of samples over 10 us for a
   // sample that needs no more than the fastest publish on CPU 0 and then the fastest control path
   // on CPU 1 (taking the frame from iceoryx and the cache lines crossing left out).
@@ -307,7 +324,7 @@ int main(int argc, char** argv) {
         "\"ratio_p50\":%.3f,\"ratio_p99\":%.3f,\"allocations\":%llu,\"fifo\":%s,"
         "\"probe\":{\"seconds\":%.2f,\"lost_cpu0\":%.4f,\"lost_cpu1\":%.4f,\"over_10us_per_s_cpu0\":%.1f,"
         "\"over_10us_per_s_cpu1\":%.1f,\"interrupts_per_s_cpu0\":%.1f,\"interrupts_per_s_cpu1\":%.1f,"
-        "\"fraction_over_10us\":%.4f}}\n",
+        "\"fraction_over_10us\":%.4f}",
         static_cast<unsigned long long>(b.count), static_cast<long long>(b.p50_ns), static_cast<long long>(b.p99_ns),
         static_cast<long long>(b.p999_ns), static_cast<long long>(b.max_ns), static_cast<unsigned long long>(f.count),
         static_cast<long long>(f.p50_ns), static_cast<long long>(f.p99_ns), static_cast<long long>(f.p999_ns),
@@ -315,6 +332,14 @@ int main(int argc, char** argv) {
         rt_report.fifo_allowed ? "true" : "false", probe_ctl.seconds(), probe_pub.lost_fraction(),
         probe_ctl.lost_fraction(), probe_pub.rate_over(kBound), probe_ctl.rate_over(kBound), irq_rate(0), irq_rate(1),
         floor);
+    if (args.compare_loan) {
+      std::printf(",\"loaning\":{\"count\":%llu,\"p50_ns\":%lld,\"p99_ns\":%lld,\"p999_ns\":%lld,\"max_ns\":%lld},"
+                  "\"prepared_over_loaning_p50\":%.3f,\"prepared_over_loaning_p99\":%.3f",
+                  static_cast<unsigned long long>(l.count), static_cast<long long>(l.p50_ns),
+                  static_cast<long long>(l.p99_ns), static_cast<long long>(l.p999_ns), static_cast<long long>(l.max_ns),
+                  l50, l99);
+    }
+    std::printf("}\n");
     return 0;
   }
   std::printf("frame published in shared memory -> command handed to the transport (%d rounds x %d samples each, "
@@ -322,12 +347,19 @@ int main(int argc, char** argv) {
               args.rounds, args.samples, rt_report.fifo_allowed ? "SCHED_FIFO, control on CPU 1, publisher on CPU 0"
                                                                 : "best effort");
   print("iceoryx alone (baseline)", b);
+  if (args.compare_loan) print("iceoryx alone, loan at send", l);
   print("frame -> command", f);
   print("  of which the iceoryx hop", hop->summary());
   print("  of which the control path", path_summary);
   std::printf("ratio p50 %.2f, p99 %.2f; the path adds p50 %.2f us; claims: p50 <= 5 us %s, p99 <= 10 us %s\n", r50,
               r99, static_cast<double>(f.p50_ns - b.p50_ns) * 1e-3, f.p50_ns <= 5000 ? "met" : "NOT met",
               f.p99_ns <= 10000 ? "met" : "NOT met");
+  if (args.compare_loan) {
+    std::printf("iceoryx alone, the prepared chunk against a loan at each send: p50 %.2f vs %.2f us (ratio %.2f), "
+                "p99 %.2f vs %.2f us (ratio %.2f)\n",
+                static_cast<double>(b.p50_ns) * 1e-3, static_cast<double>(l.p50_ns) * 1e-3, l50,
+                static_cast<double>(b.p99_ns) * 1e-3, static_cast<double>(l.p99_ns) * 1e-3, l99);
+  }
   std::printf("allocations on the control thread: %llu\n", static_cast<unsigned long long>(allocations));
   if (probe_ns > 0) {
     std::printf("the machine, probed %.1f s between the rounds (a thread spinning at the same priority on each CPU):\n",

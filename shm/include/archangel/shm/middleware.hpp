@@ -72,7 +72,7 @@ class BytePublisher {
   // Its one thread. Copies `size` bytes into a shared-memory chunk and publishes it; false when no
   // chunk could be loaned (counted) or size > max_bytes. A full-size message (max_bytes) then
   // loans the chunk for the next one (prepare()), so the next publish hands its frame over
-  // without a loan, which costs iceoryx 2.0 about as much as the send itself (docs/benchmarks.md).
+  // without a loan (in iceoryx 2.0 about half the cost of the send itself, docs/benchmarks.md).
   [[nodiscard]] bool publish(const void* data, std::uint32_t size) noexcept;
   // publish() in its two parts: send() publishes (into the prepared chunk when it is full-size
   // and one is held, else into one loaned now); prepare() loans a full-size chunk and holds it
