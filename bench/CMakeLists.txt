@@ -25,12 +25,11 @@ target_compile_definitions(bench_frame_to_command PRIVATE ARCHANGEL_SOURCE_DIR="
 target_link_libraries(bench_frame_to_command PRIVATE archangel::drivers archangel::shm archangel_warnings)
 set_target_properties(bench_frame_to_command PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bench)
 
-# The harness itself, not its figures: a tiny run must complete, report every kind of round in
+# The harness itself, not its figures: a tiny run must exit cleanly, report every kind of round in
 # full and allocate nothing on the control thread (no time is asserted).
 if(ARCHANGEL_BUILD_TESTS)
   add_test(NAME bench_frame_to_command_runs
-           COMMAND bench_frame_to_command --rounds 1 --samples 50 --probe-ms 1 --compare-loan --json)
-  set_tests_properties(bench_frame_to_command_runs PROPERTIES
-    LABELS integration RESOURCE_LOCK iceoryx TIMEOUT 120
-    PASS_REGULAR_EXPRESSION "\\{\"baseline\":\\{\"count\":50,.*\"full\":\\{\"count\":50,.*\"allocations\":0,.*\"loaning\":\\{\"count\":50,")
+           COMMAND ${CMAKE_COMMAND} -DBIN=$<TARGET_FILE:bench_frame_to_command>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_frame_to_command.cmake)
+  set_tests_properties(bench_frame_to_command_runs PROPERTIES LABELS integration RESOURCE_LOCK iceoryx TIMEOUT 120)
 endif()
