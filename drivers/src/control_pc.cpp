@@ -42,6 +42,7 @@ struct ControlPc::Vision {
   shm::Publisher<shm::WorldFrame> publisher;
   std::atomic<bool> stop{false};
   std::atomic<std::uint64_t> frames{0}, packets{0}, malformed{0}, oversized{0};
+  std::atomic<std::uint64_t> unpublished{0};  // no shared-memory chunk to put the frame in
   std::thread thread;
 
   explicit Vision(const VisionReceiverConfig& c) : receiver(c), publisher(shm::kWorldFrameTopic) {}
@@ -49,7 +50,7 @@ struct ControlPc::Vision {
     while (!stop.load(std::memory_order_acquire)) {
       if (receiver.poll(20)) {
         const shm::WorldFrame f = receiver.frame(rt::monotonic_ns());
-        if (publisher.publish(f)) frames.fetch_add(1, std::memory_order_relaxed);
+        (publisher.publish(f) ? frames : unpublished).fetch_add(1, std::memory_order_relaxed);
       }
       const auto& s = receiver.stats();
       packets.store(s.ssl.packets + s.oversized, std::memory_order_relaxed);
@@ -66,6 +67,7 @@ struct ControlPc::Sim final : sim::detail::FrameSink {
   std::unique_ptr<sim::detail::World> world;
   shm::Publisher<shm::WorldFrame> publisher;
   std::atomic<std::uint64_t> frames{0};
+  std::atomic<std::uint64_t> unpublished{0};
 
   Sim(const config::SystemConfig& cfg) : publisher(shm::kWorldFrameTopic) {
     score.challenge = sim::detail::kind_name(cfg.challenge->kind);
@@ -74,7 +76,8 @@ struct ControlPc::Sim final : sim::detail::FrameSink {
     world->set_frame_sink(this);
   }
   void frame(const shm::WorldFrame& f) noexcept override {
-    if (publisher.publish(f)) frames.store(frames.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    auto& count = publisher.publish(f) ? frames : unpublished;  // one writer: this thread
+    count.store(count.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   }
 };
 
@@ -237,8 +240,10 @@ void ControlPc::make_status(bool running) {
     s.vision_packets = vision_->packets.load(std::memory_order_relaxed);
     s.vision_malformed = vision_->malformed.load(std::memory_order_relaxed);
     s.vision_oversized = vision_->oversized.load(std::memory_order_relaxed);
+    s.vision_unpublished = vision_->unpublished.load(std::memory_order_relaxed);
   } else if (sim_) {
     s.vision_frames = sim_->frames.load(std::memory_order_relaxed);
+    s.vision_unpublished = sim_->unpublished.load(std::memory_order_relaxed);
   }
   s.reports_published = report_pub_->bytes().published();
   s.reports_dropped = runtime_->reports_dropped();
@@ -348,6 +353,10 @@ std::string ControlPc::statistics() const {
     out += "vision: " + std::to_string(vision_->frames.load()) + " frames from " + std::to_string(vision_->packets.load()) +
            " packets, " + std::to_string(vision_->malformed.load()) + " malformed, " +
            std::to_string(vision_->oversized.load()) + " oversized\n";
+  }
+  const std::uint64_t unpublished = vision_ ? vision_->unpublished.load() : sim_ ? sim_->unpublished.load() : 0;
+  if (unpublished > 0) {
+    out += "vision: " + std::to_string(unpublished) + " frames not published (no shared-memory chunk)\n";
   }
   if (sim_) out += "simulation: " + sim_->score.summary() + "\n";
   for (std::size_t i = 0; i < transports_.size(); ++i) {

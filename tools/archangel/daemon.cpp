@@ -156,19 +156,22 @@ int run_vision(const ProcessArgs& a) {
   std::int64_t next_line = start + 10'000'000'000LL;
   int signal = 0;
   std::uint64_t published = 0;
+  std::uint64_t unpublished = 0;  // no shared-memory chunk for the frame (RouDi's pools used up)
   while (signal == 0 && (end == 0 || rt::monotonic_ns() < end)) {
-    if (receiver->poll(20) && publisher->publish(receiver->frame(rt::monotonic_ns()))) ++published;
+    if (receiver->poll(20)) ++(publisher->publish(receiver->frame(rt::monotonic_ns())) ? published : unpublished);
     signal = rt::ShutdownSignals::wait(0);
     if (rt::monotonic_ns() >= next_line) {
       next_line += 10'000'000'000LL;
       const auto& s = receiver->stats();
       std::cerr << "archangel vision: " << s.ssl.packets << " packets, " << published << " frames, "
-                << s.ssl.malformed << " malformed, " << s.oversized << " oversized\n";
+                << s.ssl.malformed << " malformed, " << s.oversized << " oversized, " << unpublished
+                << " not published\n";
     }
   }
   const auto& s = receiver->stats();
   std::cerr << "archangel vision: " << s.ssl.packets << " packets, " << published << " frames published, "
-            << s.ssl.malformed << " malformed, " << s.oversized << " oversized dropped\n";
+            << s.ssl.malformed << " malformed, " << s.oversized << " oversized dropped, " << unpublished
+            << " not published (no shared-memory chunk)\n";
   return kExitOk;
 }
 
@@ -229,6 +232,7 @@ int run_status(const StatusArgs& a) {
                    {"packets", s->vision_packets},
                    {"malformed", s->vision_malformed},
                    {"oversized", s->vision_oversized},
+                   {"unpublished", s->vision_unpublished},
                    {"future_frames", s->future_frames},
                    {"implausible_objects", s->implausible_objects}};
     j["reports"] = {{"published", s->reports_published}, {"dropped", s->reports_dropped}};
@@ -267,6 +271,10 @@ int run_status(const StatusArgs& a) {
               static_cast<unsigned long long>(s->vision_frames), static_cast<unsigned long long>(s->vision_packets),
               static_cast<unsigned long long>(s->vision_malformed), static_cast<unsigned long long>(s->vision_oversized),
               age < 0 ? "(none)" : (std::to_string(age / 1000) + " us").c_str());
+  if (s->vision_unpublished != 0) {
+    std::printf("not published: %llu frames found no shared-memory chunk (RouDi's memory pools are used up)\n",
+                static_cast<unsigned long long>(s->vision_unpublished));
+  }
   if (s->future_frames != 0 || s->implausible_objects != 0) {
     std::printf("refused: %llu frames dated after their cycle, %llu implausible objects (taken as not seen)\n",
                 static_cast<unsigned long long>(s->future_frames),

@@ -59,6 +59,7 @@ struct StatusReport {
   std::uint64_t vision_frames = 0, vision_packets = 0, vision_malformed = 0, vision_oversized = 0;
   std::uint64_t future_frames = 0;        // frames refused for a capture time ahead of the cycle
   std::uint64_t implausible_objects = 0;  // found objects taken as not seen (non-finite or absurd numbers)
+  std::uint64_t vision_unpublished = 0;   // frames that found no shared-memory chunk (RouDi's pools used up)
   std::uint64_t reports_published = 0, reports_dropped = 0;
   struct Robot {
     std::array<char, kName> name{};
