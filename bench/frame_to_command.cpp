@@ -119,7 +119,9 @@ Args parse(int argc, char** argv) {
     } else if (s == "--no-fifo") {
       a.fifo = false;
     } else {
-      std::fprintf(stderr, "usage: %s [--rounds N] [--samples N] [--gap-us N] [--probe-ms N] [--compare-loan] [--no-fifo] [--json]\n",
+      std::fprintf(stderr,
+                   "usage: %s [--rounds N] [--samples N] [--gap-us N] [--probe-ms N] [--compare-loan] [--no-fifo] "
+                   "[--json]\n",
                    argv[0]);
       std::exit(2);
     }
@@ -283,7 +285,8 @@ int main(int argc, char** argv) {
         f.capture_time_ns = rt::monotonic_ns();
         // publish() in its parts, so the publisher's fastest time to hand a frame over does not
         // include loaning the next chunk, which it does after the frame is on its way.
-        // In a --compare-loan round nothing is prepared, so every send but the round's first loans.
+        // In a --compare-loan round nothing is prepared, so every send but the round's first loans
+        // (and so does the first send of the round after it: 2 samples in 2000 per round).
         if (!publisher.send(f)) continue;
         if (m != kLoaning) {
           publish_min = std::min(publish_min, rt::monotonic_ns() - f.capture_time_ns);
