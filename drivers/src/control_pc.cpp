@@ -41,8 +41,7 @@ struct ControlPc::Vision {
   VisionReceiver receiver;
   shm::Publisher<shm::WorldFrame> publisher;
   std::atomic<bool> stop{false};
-  std::atomic<std::uint64_t> frames{0}, packets{0}, malformed{0}, oversized{0};
-  std::atomic<std::uint64_t> unpublished{0};  // no shared-memory chunk to put the frame in
+  std::atomic<std::uint64_t> packets{0}, malformed{0}, oversized{0};  // frames: publisher's counts
   std::thread thread;
 
   explicit Vision(const VisionReceiverConfig& c) : receiver(c), publisher(shm::kWorldFrameTopic) {}
@@ -50,7 +49,7 @@ struct ControlPc::Vision {
     while (!stop.load(std::memory_order_acquire)) {
       if (receiver.poll(20)) {
         const shm::WorldFrame f = receiver.frame(rt::monotonic_ns());
-        (publisher.publish(f) ? frames : unpublished).fetch_add(1, std::memory_order_relaxed);
+        (void)publisher.publish(f);  // counted by the publisher (failed: no shared-memory chunk)
       }
       const auto& s = receiver.stats();
       packets.store(s.ssl.packets + s.oversized, std::memory_order_relaxed);
@@ -66,8 +65,6 @@ struct ControlPc::Sim final : sim::detail::FrameSink {
   sim::Score score;
   std::unique_ptr<sim::detail::World> world;
   shm::Publisher<shm::WorldFrame> publisher;
-  std::atomic<std::uint64_t> frames{0};
-  std::atomic<std::uint64_t> unpublished{0};
 
   Sim(const config::SystemConfig& cfg) : publisher(shm::kWorldFrameTopic) {
     score.challenge = sim::detail::kind_name(cfg.challenge->kind);
@@ -76,8 +73,7 @@ struct ControlPc::Sim final : sim::detail::FrameSink {
     world->set_frame_sink(this);
   }
   void frame(const shm::WorldFrame& f) noexcept override {
-    auto& count = publisher.publish(f) ? frames : unpublished;  // one writer: this thread
-    count.store(count.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    (void)publisher.publish(f);  // counted by the publisher
   }
 };
 
@@ -236,14 +232,14 @@ void ControlPc::make_status(bool running) {
   s.run_p99_ns = t.p99_ns;
   s.run_max_ns = t.max_ns;
   if (vision_) {
-    s.vision_frames = vision_->frames.load(std::memory_order_relaxed);
+    s.vision_frames = vision_->publisher.bytes().published();
     s.vision_packets = vision_->packets.load(std::memory_order_relaxed);
     s.vision_malformed = vision_->malformed.load(std::memory_order_relaxed);
     s.vision_oversized = vision_->oversized.load(std::memory_order_relaxed);
-    s.vision_unpublished = vision_->unpublished.load(std::memory_order_relaxed);
+    s.vision_unpublished = vision_->publisher.bytes().failed();
   } else if (sim_) {
-    s.vision_frames = sim_->frames.load(std::memory_order_relaxed);
-    s.vision_unpublished = sim_->unpublished.load(std::memory_order_relaxed);
+    s.vision_frames = sim_->publisher.bytes().published();
+    s.vision_unpublished = sim_->publisher.bytes().failed();
   }
   s.reports_published = report_pub_->bytes().published();
   s.reports_dropped = runtime_->reports_dropped();
@@ -350,11 +346,13 @@ std::string ControlPc::summary() const {
 std::string ControlPc::statistics() const {
   std::string out = runtime_->summary();
   if (vision_) {
-    out += "vision: " + std::to_string(vision_->frames.load()) + " frames from " + std::to_string(vision_->packets.load()) +
-           " packets, " + std::to_string(vision_->malformed.load()) + " malformed, " +
-           std::to_string(vision_->oversized.load()) + " oversized\n";
+    out += "vision: " + std::to_string(vision_->publisher.bytes().published()) + " frames from " +
+           std::to_string(vision_->packets.load()) + " packets, " + std::to_string(vision_->malformed.load()) +
+           " malformed, " + std::to_string(vision_->oversized.load()) + " oversized\n";
   }
-  const std::uint64_t unpublished = vision_ ? vision_->unpublished.load() : sim_ ? sim_->unpublished.load() : 0;
+  const std::uint64_t unpublished = vision_ ? vision_->publisher.bytes().failed()
+                                    : sim_    ? sim_->publisher.bytes().failed()
+                                              : 0;
   if (unpublished > 0) {
     out += "vision: " + std::to_string(unpublished) + " frames not published (no shared-memory chunk)\n";
   }

@@ -158,7 +158,7 @@ bool BytePublisher::prepare() noexcept {
 
 bool BytePublisher::send(const void* data, std::uint32_t size) noexcept {
   if (size > max_bytes_) {
-    ++failed_;
+    failed_.store(failed_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
     return false;
   }
   // The chunk's payload size is fixed when it is loaned (the subscriber copies that many bytes),
@@ -173,12 +173,12 @@ bool BytePublisher::send(const void* data, std::uint32_t size) noexcept {
         .or_else([](auto&) {});
   }
   if (chunk == nullptr) {
-    ++failed_;
+    failed_.store(failed_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
     return false;
   }
   std::memcpy(chunk, data, size);
   impl_->publisher.publish(chunk);
-  ++published_;
+  published_.store(published_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   return true;
 }
 

@@ -155,22 +155,23 @@ int run_vision(const ProcessArgs& a) {
   const std::int64_t end = a.seconds > 0 ? start + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
   std::int64_t next_line = start + 10'000'000'000LL;
   int signal = 0;
-  std::uint64_t published = 0;
-  std::uint64_t unpublished = 0;  // no shared-memory chunk for the frame (RouDi's pools used up)
+  // Frames published, and not (no shared-memory chunk: RouDi's pools used up): the publisher counts.
+  const auto published = [&] { return publisher->bytes().published(); };
+  const auto unpublished = [&] { return publisher->bytes().failed(); };
   while (signal == 0 && (end == 0 || rt::monotonic_ns() < end)) {
-    if (receiver->poll(20)) ++(publisher->publish(receiver->frame(rt::monotonic_ns())) ? published : unpublished);
+    if (receiver->poll(20)) (void)publisher->publish(receiver->frame(rt::monotonic_ns()));
     signal = rt::ShutdownSignals::wait(0);
     if (rt::monotonic_ns() >= next_line) {
       next_line += 10'000'000'000LL;
       const auto& s = receiver->stats();
-      std::cerr << "archangel vision: " << s.ssl.packets << " packets, " << published << " frames, "
-                << s.ssl.malformed << " malformed, " << s.oversized << " oversized, " << unpublished
+      std::cerr << "archangel vision: " << s.ssl.packets << " packets, " << published() << " frames, "
+                << s.ssl.malformed << " malformed, " << s.oversized << " oversized, " << unpublished()
                 << " not published\n";
     }
   }
   const auto& s = receiver->stats();
-  std::cerr << "archangel vision: " << s.ssl.packets << " packets, " << published << " frames published, "
-            << s.ssl.malformed << " malformed, " << s.oversized << " oversized dropped, " << unpublished
+  std::cerr << "archangel vision: " << s.ssl.packets << " packets, " << published() << " frames published, "
+            << s.ssl.malformed << " malformed, " << s.oversized << " oversized dropped, " << unpublished()
             << " not published (no shared-memory chunk)\n";
   return kExitOk;
 }

@@ -15,6 +15,7 @@
 // pools are in shared memory): a publisher or subscriber is used by one thread at a time; the
 // control thread may own a subscriber.
 #include <cstddef>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -81,15 +82,16 @@ class BytePublisher {
   [[nodiscard]] bool send(const void* data, std::uint32_t size) noexcept;
   bool prepare() noexcept;
   [[nodiscard]] bool has_subscribers() const noexcept;
-  [[nodiscard]] std::uint64_t published() const noexcept { return published_; }
-  [[nodiscard]] std::uint64_t failed() const noexcept { return failed_; }
+  // Counts of messages sent and not sent; readable from any thread (written by the publisher's).
+  [[nodiscard]] std::uint64_t published() const noexcept { return published_.load(std::memory_order_relaxed); }
+  [[nodiscard]] std::uint64_t failed() const noexcept { return failed_.load(std::memory_order_relaxed); }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::uint32_t max_bytes_;
-  std::uint64_t published_ = 0;
-  std::uint64_t failed_ = 0;
+  std::atomic<std::uint64_t> published_{0};  // one writer: the publisher's thread
+  std::atomic<std::uint64_t> failed_{0};
 };
 
 class ByteSubscriber {
