@@ -177,6 +177,28 @@ std::optional<std::string> validate(const Table& t) {
   for (std::size_t i = 0; i < t.children.size(); ++i) {
     if (t.children[i] >= t.behaviours.size()) return at("child", i) + ": behaviour index out of range";
   }
+  // Behaviours before states: a state's checks read its behaviour's spans (its states, its children).
+  for (std::size_t i = 0; i < t.behaviours.size(); ++i) {
+    const auto& b = t.behaviours[i];
+    if (b.name >= t.names.size()) return at("behaviour", i) + ": name index out of range";
+    if (!span_ok(b.conditions, t.conditions.size()) || !span_ok(b.children, t.children.size()) ||
+        !span_ok(b.states, t.states.size()) || !span_ok(b.actions, t.actions.size()) || !span_ok(b.draw, t.draw.size())) {
+      return at("behaviour", i) + ": span out of range";
+    }
+    if (b.states.count == 0 ? b.initial_state != kNoIndex
+                            : (b.initial_state < b.states.first || b.initial_state >= b.states.end())) {
+      return at("behaviour", i) + ": initial state outside its states";
+    }
+    if (!finite(b.base) || !finite(b.reward) || b.base < 0 || b.base > 1 || b.reward < 0 || b.reward > 1) {
+      return at("behaviour", i) + ": applicability or reward out of [0, 1]";
+    }
+    if (!list_ok(b.target_list) || !src_ok(b.src)) return at("behaviour", i) + ": index out of range";
+    const bool owns = (b.flags & flag::kOwnsTargetList) != 0;
+    if (owns != (b.target_list != kNoIndex) ||
+        (owns && t.target_lists[b.target_list].owner != i)) {
+      return at("behaviour", i) + ": target list does not match its owner";
+    }
+  }
   for (std::size_t i = 0; i < t.states.size(); ++i) {
     const auto& s = t.states[i];
     if (s.name >= t.names.size()) return at("state", i) + ": name index out of range";
@@ -207,27 +229,6 @@ std::optional<std::string> validate(const Table& t) {
       if (t.transitions[k].kind == FlatTransitionKind::next_state || !state_target_ok(t.transitions[k])) {
         return at("state", i) + ": trigger target outside its behaviour";
       }
-    }
-  }
-  for (std::size_t i = 0; i < t.behaviours.size(); ++i) {
-    const auto& b = t.behaviours[i];
-    if (b.name >= t.names.size()) return at("behaviour", i) + ": name index out of range";
-    if (!span_ok(b.conditions, t.conditions.size()) || !span_ok(b.children, t.children.size()) ||
-        !span_ok(b.states, t.states.size()) || !span_ok(b.actions, t.actions.size()) || !span_ok(b.draw, t.draw.size())) {
-      return at("behaviour", i) + ": span out of range";
-    }
-    if (b.states.count == 0 ? b.initial_state != kNoIndex
-                            : (b.initial_state < b.states.first || b.initial_state >= b.states.end())) {
-      return at("behaviour", i) + ": initial state outside its states";
-    }
-    if (!finite(b.base) || !finite(b.reward) || b.base < 0 || b.base > 1 || b.reward < 0 || b.reward > 1) {
-      return at("behaviour", i) + ": applicability or reward out of [0, 1]";
-    }
-    if (!list_ok(b.target_list) || !src_ok(b.src)) return at("behaviour", i) + ": index out of range";
-    const bool owns = (b.flags & flag::kOwnsTargetList) != 0;
-    if (owns != (b.target_list != kNoIndex) ||
-        (owns && t.target_lists[b.target_list].owner != i)) {
-      return at("behaviour", i) + ": target list does not match its owner";
     }
   }
   for (std::size_t i = 0; i < t.roots.size(); ++i) {

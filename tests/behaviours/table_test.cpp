@@ -190,6 +190,21 @@ TEST(TableFile, CraftedIndicesWithAValidCrcAreRejected) {
     EXPECT_FALSE(deserialize(with_fixed_crc(t), why));
     EXPECT_NE(why.find("does not name a state of the same behaviour"), std::string::npos) << why;
   }
+  {
+    // A state's trigger_child is checked against its behaviour's children: with that behaviour's
+    // span of children far out of range, the check must not read there (found by fuzz_table_file:
+    // the states were checked before the behaviours' spans).
+    Table t = good;
+    const auto b = t.find_behaviour("kickForward");
+    const auto s = t.behaviours[b].states.first;
+    ASSERT_GT(t.states[s].triggers.count, 0u);
+    FlatTransition& x = t.transitions[t.states[s].triggers.first];
+    x.kind = FlatTransitionKind::trigger_child;
+    x.target = 0;
+    t.behaviours[b].children = {0x7FFF'0000u, 4};
+    EXPECT_FALSE(deserialize(with_fixed_crc(t), why));
+    EXPECT_NE(why.find("behaviour " + std::to_string(b) + ": span out of range"), std::string::npos) << why;
+  }
   // Names come from XML, so they are UTF-8; one that is not is a corrupt table (found by
   // fuzz_table_file: the JSON dump threw on it).
   for (const std::string bad : {"\xff", "a\xc3", "\xc0\xaf", "\xed\xa0\x80", "\xf4\x90\x80\x80"}) {
