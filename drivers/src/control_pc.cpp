@@ -262,6 +262,7 @@ void ControlPc::make_status(bool running) {
       out.omega = r.robots[i].command.omega;
       out.kind = static_cast<std::uint8_t>(r.robots[i].command.kind);
     }
+    if (i < controller_->robot_count()) out.replans = controller_->robot(i).replans.load(std::memory_order_relaxed);
     for (const auto& sender : runtime_->senders()) {
       for (std::size_t k = 0; k < sender->robot_count(); ++k) {
         if (sender->robot(k) != i) continue;

@@ -76,6 +76,7 @@ CycleOutcome Controller::cycle(const shm::WorldFrame* frame, std::int64_t now_ns
       const float lookahead = static_cast<float>(age + actuation_delay_ns_) * 1e-9F;
       r.motion = behaviours::plan_motion(r.motion_params, r.decision.intent, *frame, r.context.team, r.context.id,
                                          &r.planner, lookahead);
+      r.replans.store(r.planner.replans(), std::memory_order_relaxed);
       r.generator->generate(r.decision.intent, r.motion, r.command);
       r.stopped = 0;
     }

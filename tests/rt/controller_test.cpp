@@ -61,6 +61,26 @@ TEST(Controller, StaleOrMissingVisionStopsEveryRobot) {
   EXPECT_EQ(c.stale_cycles(), 2u);
 }
 
+// Each robot's path-planner searches are counted where any thread can read them (status, bench-loop):
+// one for a blocked way, none more while nothing moves, one more when the obstacle moves.
+TEST(Controller, CountsEachRobotsPathReplans) {
+  TwoRobots t;
+  Controller& c = t.c;
+  t.f.obstacles[0] = {1, 0, 0, 0, 1250, 760, 0, 0, 0, 0};  // on robot 0's straight way to (2000, 760)
+  t.f.capture_time_ns = 10 * kMs;
+  (void)c.cycle(&t.f, 10 * kMs);
+  EXPECT_EQ(c.robot(0).replans.load(), 1u);
+  EXPECT_EQ(c.robot(0).replans.load(), c.robot(0).planner.replans());
+  t.f.capture_time_ns = 20 * kMs;
+  (void)c.cycle(&t.f, 20 * kMs);
+  EXPECT_EQ(c.robot(0).replans.load(), 1u);
+  t.f.obstacles[0].y = 700;
+  t.f.capture_time_ns = 30 * kMs;
+  (void)c.cycle(&t.f, 30 * kMs);
+  EXPECT_EQ(c.robot(0).replans.load(), 2u);
+  EXPECT_EQ(c.robot(1).replans.load(), c.robot(1).planner.replans());
+}
+
 bool finite(const shm::Command& c) {
   return std::isfinite(c.vx) && std::isfinite(c.vy) && std::isfinite(c.omega) && std::isfinite(c.kick_speed);
 }

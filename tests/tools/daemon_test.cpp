@@ -188,6 +188,7 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   EXPECT_EQ(j["robots"][0]["name"], "striker");
   EXPECT_NE(j["robots"][0]["link"].get<std::string>().find("grSim 127.0.0.1"), std::string::npos);
   EXPECT_NE(j["robots"][0]["behaviour"].get<std::string>().find("shooting"), std::string::npos);
+  EXPECT_TRUE(j["robots"][0]["replans"].is_number_unsigned());  // counted by Controller.CountsEachRobotsPathReplans
 }
 
 // The deployment shape: vision in its own process (`archangel vision`) publishing into the

@@ -190,6 +190,11 @@ int run_bench(const BenchArgs& a) {
                 static_cast<unsigned long long>(s.deadline_misses.load()),
                 static_cast<unsigned long long>(s.overruns.load()));
   text += head + line("  wake-up latency", wake) + line("  run time", run);
+  // The run time's tail is mostly the path planner's grid searches: how many there were.
+  std::uint64_t replans = 0;
+  for (std::size_t i = 0; i < controller.robot_count(); ++i) replans += controller.robot(i).replans.load();
+  out["replans"] = replans;
+  text += "  path replans (grid searches): " + std::to_string(replans) + "\n";
   const auto base = s.idle_wakeup.summary();
   if (a.baseline) {
     out["baseline"] = {{"cycles", s.idle_cycles.load()}, {"wakeup", to_json(base)}};

@@ -253,7 +253,8 @@ int run_status(const StatusArgs& a) {
                              {"failed", r.failed},
                              {"would_block", r.would_block},
                              {"keep_alives", r.keep_alives},
-                             {"starvation_stops", r.starvation_stops}});
+                             {"starvation_stops", r.starvation_stops},
+                             {"replans", r.replans}});
     }
     std::cout << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return kExitOk;
@@ -286,11 +287,11 @@ int run_status(const StatusArgs& a) {
     const shm::Command* cmd = have_cycle && i < c->header.robot_count ? &c->robots[i].command : nullptr;
     std::printf("  %-12s %-40s %s\n", r.name.data(), r.link.data(), r.link_ok != 0 ? "" : "LINK DOWN");
     std::printf("    behaviour %s; command vx %.0f vy %.0f omega %.2f; writes %llu failed %llu keep-alives %llu "
-                "starvation stops %llu\n",
+                "starvation stops %llu; path replans %llu\n",
                 r.behaviour.data(), static_cast<double>(cmd ? cmd->vx : r.vx), static_cast<double>(cmd ? cmd->vy : r.vy),
                 static_cast<double>(cmd ? cmd->omega : r.omega), static_cast<unsigned long long>(r.writes),
                 static_cast<unsigned long long>(r.failed), static_cast<unsigned long long>(r.keep_alives),
-                static_cast<unsigned long long>(r.starvation_stops));
+                static_cast<unsigned long long>(r.starvation_stops), static_cast<unsigned long long>(r.replans));
   }
   return kExitOk;
 }

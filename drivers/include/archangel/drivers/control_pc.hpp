@@ -70,9 +70,11 @@ struct StatusReport {
     std::uint8_t link_ok = 1;             // 0: its device failed or is missing
     std::uint8_t reserved[2] = {};
     std::uint64_t writes = 0, failed = 0, would_block = 0, keep_alives = 0, starvation_stops = 0;
+    std::uint64_t replans = 0;  // its path planner's grid searches so far
   };
   std::array<Robot, capacity::kRobotClients> robots{};
 };
+static_assert(sizeof(StatusReport) <= shm::kSmallChunkBytes, "the status travels in RouDi's small chunks");
 
 // The control thread's vision port: the newest WorldFrame from shared memory, never blocking.
 class ShmVisionSource final : public rt::VisionSource {

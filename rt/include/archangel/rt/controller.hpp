@@ -42,6 +42,9 @@ struct RobotClient {
   shm::Command command;
   std::uint64_t sequence = 0;
   std::uint8_t stopped = 0;  // the last cycle was a safe stop
+  // Grid searches of its path planner so far (planner.replans(), kept where any thread may read it:
+  // the searches are what a cycle's run-time tail is made of).
+  std::atomic<std::uint64_t> replans{0};
 
   RobotClient(std::string n, const behaviours::Table& table, const behaviours::RobotContext& ctx,
               const behaviours::MotionParams& mp, const CommandGenerator& gen)

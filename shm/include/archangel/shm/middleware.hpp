@@ -25,12 +25,16 @@ namespace archangel::shm {
 
 enum class RouDi : std::uint8_t { external, in_process };
 
+// Payload bytes of RouDi's small chunks, the in-process default and config/roudi.toml's first pool:
+// world frames and the daemon's status must fit.
+inline constexpr std::uint32_t kSmallChunkBytes = 4096;
+
 struct MiddlewareConfig {
   RouDi roudi = RouDi::in_process;
   std::string app_name = "archangel";  // unique per process on one RouDi
   // In-process RouDi: chunk pools (payload bytes x count). Frames (~2 KiB) and cycle reports
   // (up to ~32 KiB) fit; an external RouDi's pools come from its own configuration.
-  std::uint32_t small_chunk_bytes = 4096;
+  std::uint32_t small_chunk_bytes = kSmallChunkBytes;
   std::uint32_t small_chunks = 256;
   std::uint32_t large_chunk_bytes = 65536;
   std::uint32_t large_chunks = 64;
