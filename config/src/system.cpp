@@ -377,13 +377,24 @@ class Loader {
     str_attr(a, "sender", l.sender);
     a.finish();
     leaf(doc, e);
+    // A robot named again (an override after an include) changes only what its <link> says, so the
+    // type or the channel checked here may come from the earlier one: point at the attribute when
+    // this element has it, else at the element.
+    const auto where = [&](const char* attribute) {
+      const XmlAttribute* x = e.attribute(attribute);
+      return x != nullptr ? x->value_loc : e.loc;
+    };
     const bool device = l.type == LinkType::serial || l.type == LinkType::power_functions || l.type == LinkType::rcx;
     if (device && l.device.empty()) {
-      d_.error(e.loc, "missing-attribute", "<link type=\"" + std::string(e.attribute("type")->value) +
+      std::string_view type = "?";
+      for (const auto& n : kLinks) {
+        if (n.value == l.type) type = n.name;
+      }
+      d_.error(e.loc, "missing-attribute", "<link type=\"" + std::string(type) +
                                                "\"> needs 'device' (a tty such as /dev/ttyUSB0, or a LIRC device /dev/lircN)");
     }
     if (l.type == LinkType::power_functions && l.channel > 3) {
-      d_.error(e.attribute("channel")->value_loc, "out-of-range",
+      d_.error(where("channel"), "out-of-range",
                "'channel' of a Power Functions <link> is " + std::to_string(l.channel) +
                    ": expected 0..3 (the receiver's channels 1..4)");
     }

@@ -220,6 +220,15 @@ TEST(SystemConfig, BadVisionAndLinkAttributesAreLocated) {
   EXPECT_THAT(errors_of(R"(<robot name="r"><link type="power_functions" device="/dev/lirc0" channel="4"/></robot>)"),
               Contains("c.xml:2:75: error: 'channel' of a Power Functions <link> is 4: expected 0..3 (the receiver's "
                        "channels 1..4) [out-of-range]"));
+  // A robot named again keeps the type and channel of its earlier <link>: the checks of the second
+  // <link> point at that element (found by fuzz_config_xml: they read the attribute it did not have).
+  EXPECT_THAT(errors_of(R"(<robot name="r"><link type="rcx"/></robot><robot name="r"><link interval_ms="400"/></robot>)"),
+              Contains("c.xml:2:59: error: <link type=\"rcx\"> needs 'device' (a tty such as /dev/ttyUSB0, or a LIRC "
+                       "device /dev/lircN) [missing-attribute]"));
+  EXPECT_THAT(errors_of(R"(<robot name="r"><link type="power_functions" device="/dev/lirc0" channel="4"/></robot>)"
+                        R"(<robot name="r"><link interval_ms="60"/></robot>)"),
+              Contains("c.xml:2:103: error: 'channel' of a Power Functions <link> is 4: expected 0..3 (the receiver's "
+                       "channels 1..4) [out-of-range]"));
   EXPECT_THAT(errors_of(R"(<robot name="r"><link type="grsim" address="localhost"/></robot>)"),
               Contains(StartsWith("c.xml:2:45: error: 'address' of <link> is 'localhost'")));
 }
