@@ -5,10 +5,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
+#include <exception>
+#include <functional>
 #include <mutex>
 #include <stdexcept>
+#include <string>
 
+#include <iceoryx_hoofs/error_handling/error_handling.hpp>
 #include <iceoryx_hoofs/log/logmanager.hpp>
 #include <iceoryx_hoofs/posix_wrapper/posix_access_rights.hpp>
 #include <iceoryx_posh/iceoryx_posh_config.hpp>
@@ -144,6 +149,34 @@ BytePublisher::BytePublisher(const Topic& topic, std::uint32_t max_bytes, std::u
   iox::popo::PublisherOptions o;
   o.historyCapacity = history;
   impl_ = std::make_unique<Impl>(topic, o);
+  // Whether RouDi's pools hold this topic's largest message, tried now: asked for a chunk larger
+  // than every pool, iceoryx 2.0 calls its error handler at SEVERE level, which aborts the process
+  // (Debian's build keeps assertions) at the first publish. An external RouDi's pools are its own
+  // configuration, so this is where a deployment with too small pools is told so. The handler is
+  // the process's for these few microseconds: an error of another thread meanwhile is printed, and
+  // a fatal one still ends the process.
+  bool too_large = false;
+  {
+    const auto restore = iox::ErrorHandler::setTemporaryErrorHandler(
+        [&too_large](const iox::Error error, const std::function<void()>&, const iox::ErrorLevel level) {
+          if (error == iox::Error::kMEPOO__MEMPOOL_GETCHUNK_CHUNK_IS_TOO_LARGE) {
+            too_large = true;
+            return;
+          }
+          std::fprintf(stderr, "iceoryx error %s\n", iox::ErrorHandler::toString(error));
+          if (level == iox::ErrorLevel::FATAL) std::terminate();
+        });
+    impl_->publisher.loan(max_bytes_, alignof(std::max_align_t))
+        .and_then([&](void* chunk) { impl_->publisher.release(chunk); })
+        .or_else([](auto&) {});  // out of chunks for now: counted when it happens at a publish
+  }
+  if (too_large) {
+    throw std::runtime_error("shm: RouDi has no memory pool whose chunks hold " + std::to_string(max_bytes_) +
+                             " bytes (aligned to " +
+                             std::to_string(alignof(std::max_align_t)) + "), the largest message of topic " + topic.service + "/" + topic.instance + "/" +
+                             topic.event + " (iceoryx lists the pools it has above); start iox-roudi with "
+                             "Archangel's pools: `iox-roudi -c config/roudi.toml` (docs/deployment.md)");
+  }
 }
 
 BytePublisher::~BytePublisher() = default;

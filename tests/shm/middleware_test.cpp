@@ -10,6 +10,8 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <stdexcept>
+#include <string>
 
 #include <archangel/shm/messages.hpp>
 #include <archangel/shm/middleware.hpp>
@@ -153,6 +155,36 @@ TEST(Middleware, TakingAndPublishingAllocateNothing) {
   EXPECT_EQ(test::AllocationCounter::count(), 0u);
   EXPECT_EQ(taken, 5000u);
   EXPECT_EQ(got.frame_number, 5001u);
+}
+
+// Pools too small for a topic's largest message: iceoryx would abort the process at the first such
+// loan; the publisher tries one at start and throws, naming the size and how to start RouDi, and the
+// process and its other publishers go on.
+TEST(Middleware, APublisherWhoseMessageFitsNoPoolIsRefusedAtStart) {
+  MiddlewareConfig cfg{RouDi::in_process, "archangel-test"};
+  cfg.small_chunk_bytes = 1024;
+  cfg.small_chunks = 8;
+  cfg.large_chunk_bytes = 2048;
+  cfg.large_chunks = 4;
+  Middleware mw(cfg);
+  BytePublisher fits(kWorldFrameTopic, 2000);
+  ByteSubscriber sub(kWorldFrameTopic, 2000);
+  try {
+    BytePublisher too_big(kCycleReportTopic, 4000);
+    FAIL() << "a publisher whose messages fit no pool";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("RouDi has no memory pool whose chunks hold 4000 bytes"), std::string::npos) << what;
+    EXPECT_NE(what.find("archangel/control/cycle_report"), std::string::npos) << what;
+    EXPECT_NE(what.find("iox-roudi -c config/roudi.toml"), std::string::npos) << what;
+  }
+  char bytes[2000] = {};
+  bytes[0] = 42;
+  ASSERT_TRUE(fits.publish(bytes, sizeof bytes));
+  char got[2000] = {};
+  ASSERT_EQ(sub.take_latest(got, sizeof got), 2000u);
+  EXPECT_EQ(got[0], 42);
+  EXPECT_EQ(fits.failed(), 0u);
 }
 
 TEST(Middleware, WithoutARunningRouDiTheClientSaysHowToStartOne) {

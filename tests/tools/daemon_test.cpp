@@ -367,42 +367,64 @@ TEST_F(Daemon, RunsFromAFlattenedTableAndRefusesACorruptOne) {
   EXPECT_NE(bad.err.find(table), std::string::npos) << bad.err;
 }
 
+// The embedded default's configuration, connecting to a running RouDi as `app`.
+std::string external_sim_config(const fs::path& dir, const std::string& app) {
+  const std::string path = (dir / (app + ".xml")).string();
+  std::ofstream(path) << R"(<archangel>
+  <include file=")" << test::source_dir() << R"(/config/control-pc-sim.xml"/>
+  <shm roudi="external" app_name=")" << app << R"("/>
+</archangel>
+)";
+  return path;
+}
+
+// Debian's iox-roudi as its own process, with the given pool configuration; stopped on leaving.
+class IoxRoudi {
+ public:
+  explicit IoxRoudi(const std::string& toml) : pid_(::fork()) {
+    if (pid_ == 0) {
+      ::execlp("iox-roudi", "iox-roudi", "-c", toml.c_str(), "-l", "off", static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    const std::int64_t t0 = rt::monotonic_ns();
+    while (pid_ > 0 && !shm::Middleware::roudi_running() && rt::monotonic_ns() - t0 < 10'000'000'000) {
+      rt::sleep_until(rt::monotonic_ns() + 20'000'000);
+    }
+    up_ = pid_ > 0 && shm::Middleware::roudi_running();
+  }
+  IoxRoudi(const IoxRoudi&) = delete;
+  IoxRoudi& operator=(const IoxRoudi&) = delete;
+  ~IoxRoudi() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGTERM);
+    int ws = 0;
+    ::waitpid(pid_, &ws, 0);
+  }
+  [[nodiscard]] bool up() const { return up_; }
+
+ private:
+  pid_t pid_;
+  bool up_ = false;
+};
+
 // Deployment's shape: the iox-roudi daemon (Debian's iceoryx) as its own process, the control
-// daemon connecting to it, `archangel status` reading through it.
+// daemon connecting to it, `archangel status` reading through it. config/roudi.toml's pools hold
+// every message the daemon publishes (each publisher tries its largest at start).
 TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
   const std::string src = test::source_dir();
   ASSERT_FALSE(shm::Middleware::roudi_running()) << "another RouDi runs on this machine";
-  const pid_t roudi = ::fork();
-  ASSERT_GE(roudi, 0);
-  if (roudi == 0) {
-    const std::string toml = src + "/config/roudi.toml";
-    ::execlp("iox-roudi", "iox-roudi", "-c", toml.c_str(), "-l", "off", static_cast<char*>(nullptr));
-    ::_exit(127);
-  }
-  const std::int64_t t0 = rt::monotonic_ns();
-  while (!shm::Middleware::roudi_running() && rt::monotonic_ns() - t0 < 10'000'000'000) {
-    rt::sleep_until(rt::monotonic_ns() + 20'000'000);
-  }
-  const bool up = shm::Middleware::roudi_running();
   std::string status_json;
   test::ProcessResult daemon;
-  if (up) {
-    const std::string path = (dir_ / "external-sim.xml").string();
-    std::ofstream(path) << R"(<archangel>
-  <include file=")" << src << R"(/config/control-pc-sim.xml"/>
-  <shm roudi="external" app_name="archangel_ext"/>
-</archangel>
-)";
+  {
+    const IoxRoudi roudi(src + "/config/roudi.toml");
+    ASSERT_TRUE(roudi.up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
+    const std::string path = external_sim_config(dir_, "archangel_ext");
     std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "4"}); });
     rt::sleep_until(rt::monotonic_ns() + 2'500'000'000);
     const auto st = test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", "3"});
     status_json = st.status == 0 ? st.out : "";
     runner.join();
   }
-  ::kill(roudi, SIGTERM);
-  int ws = 0;
-  ::waitpid(roudi, &ws, 0);
-  ASSERT_TRUE(up) << "iox-roudi did not come up (is the iceoryx package installed?)";
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   EXPECT_NE(daemon.err.find("shared memory: iceoryx, the running RouDi (iox-roudi)"), std::string::npos) << daemon.err;
   EXPECT_NE(daemon.err.find("final stop written"), std::string::npos) << daemon.err;
@@ -410,6 +432,25 @@ TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
   const auto j = nlohmann::json::parse(status_json);
   EXPECT_TRUE(j["running"].get<bool>());
   EXPECT_GT(j["vision"]["frames"].get<std::uint64_t>(), 10U) << "simulated frames through iox-roudi's shared memory";
+}
+
+// A RouDi configured with pools too small for Archangel's messages: iceoryx itself would abort the
+// daemon at its first publish; the daemon refuses at start instead and says which message and how
+// to start RouDi.
+TEST_F(Daemon, AnIoxRoudiWithTooSmallPoolsIsAClearErrorAtStart) {
+  ASSERT_FALSE(shm::Middleware::roudi_running()) << "another RouDi runs on this machine";
+  const std::string toml = (dir_ / "small.toml").string();
+  std::ofstream(toml) << "[general]\nversion = 1\n\n[[segment]]\n\n[[segment.mempool]]\nsize = 1024\ncount = 64\n";
+  test::ProcessResult daemon;
+  {
+    const IoxRoudi roudi(toml);
+    ASSERT_TRUE(roudi.up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
+    const std::string path = external_sim_config(dir_, "archangel_small");
+    daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "2"});
+  }
+  EXPECT_EQ(daemon.status, 1) << daemon.err;
+  EXPECT_NE(daemon.err.find("RouDi has no memory pool whose chunks hold"), std::string::npos) << daemon.err;
+  EXPECT_NE(daemon.err.find("`iox-roudi -c config/roudi.toml`"), std::string::npos) << daemon.err;
 }
 
 // CI's deterministic replay: record what the running daemon's vision publishes, replay it twice

@@ -74,7 +74,7 @@ struct StatusReport {
   };
   std::array<Robot, capacity::kRobotClients> robots{};
 };
-static_assert(sizeof(StatusReport) <= shm::kSmallChunkBytes, "the status travels in RouDi's small chunks");
+static_assert(sizeof(StatusReport) + shm::kLoanPadding <= shm::kSmallChunkBytes, "the status travels in RouDi's small chunks");
 
 // The control thread's vision port: the newest WorldFrame from shared memory, never blocking.
 class ShmVisionSource final : public rt::VisionSource {

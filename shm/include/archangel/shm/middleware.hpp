@@ -28,6 +28,10 @@ enum class RouDi : std::uint8_t { external, in_process };
 // Payload bytes of RouDi's small chunks, the in-process default and config/roudi.toml's first pool:
 // world frames and the daemon's status must fit.
 inline constexpr std::uint32_t kSmallChunkBytes = 4096;
+// A message is loaned aligned to alignof(std::max_align_t) behind iceoryx's 8-aligned chunk header,
+// so a message of n bytes needs a pool whose chunks hold n + kLoanPadding (measured: 4088 bytes
+// fit a 4096-byte pool, 4089 do not).
+inline constexpr std::uint32_t kLoanPadding = alignof(std::max_align_t) - 8;
 
 struct MiddlewareConfig {
   RouDi roudi = RouDi::in_process;
