@@ -401,6 +401,14 @@ class IoxRoudi {
     ::waitpid(pid_, &ws, 0);
   }
   [[nodiscard]] bool up() const { return up_; }
+  // As a crash would: no goodbye to its clients, its socket and shared memory left behind.
+  void kill_now() {
+    if (pid_ <= 0) return;
+    ::kill(pid_, SIGKILL);
+    int ws = 0;
+    ::waitpid(pid_, &ws, 0);
+    pid_ = -1;
+  }
 
  private:
   pid_t pid_;
@@ -451,6 +459,31 @@ TEST_F(Daemon, AnIoxRoudiWithTooSmallPoolsIsAClearErrorAtStart) {
   EXPECT_EQ(daemon.status, 1) << daemon.err;
   EXPECT_NE(daemon.err.find("RouDi has no memory pool whose chunks hold"), std::string::npos) << daemon.err;
   EXPECT_NE(daemon.err.find("`iox-roudi -c config/roudi.toml`"), std::string::npos) << daemon.err;
+}
+
+// RouDi dies while the daemon runs: the frames between the processes already connected go on
+// (the robots keep being driven), the daemon says what no longer works, and stops as usual.
+TEST_F(Daemon, ARouDiThatDiesLeavesTheDaemonDrivingAndSaysSo) {
+  ASSERT_FALSE(shm::Middleware::roudi_running()) << "another RouDi runs on this machine";
+  test::ProcessResult daemon;
+  {
+    IoxRoudi roudi(test::source_dir() + "/config/roudi.toml");
+    ASSERT_TRUE(roudi.up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
+    const std::string path = external_sim_config(dir_, "archangel_orphan");
+    std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "4"}); });
+    rt::sleep_until(rt::monotonic_ns() + 1'500'000'000);
+    roudi.kill_now();
+    runner.join();
+  }
+  ASSERT_EQ(daemon.status, 0) << daemon.err;
+  EXPECT_NE(daemon.err.find("warning: RouDi stopped answering (/tmp/roudi)"), std::string::npos) << daemon.err;
+  EXPECT_NE(daemon.err.find("final stop written"), std::string::npos) << daemon.err;
+  // 400 cycles; without frames after the kill, 250 of them would have none.
+  const auto at = daemon.err.find(" cycles without a fresh frame");
+  if (at != std::string::npos) {
+    const auto from = daemon.err.rfind(' ', at - 1) + 1;
+    EXPECT_LT(std::stoul(daemon.err.substr(from, at - from)), 50UL) << daemon.err;
+  }
 }
 
 // CI's deterministic replay: record what the running daemon's vision publishes, replay it twice

@@ -82,6 +82,40 @@ struct ProcessArgs {
   double seconds = 0;
 };
 
+// The running RouDi (iox-roudi) going away while a process runs: iceoryx 2.0 clients cannot
+// reconnect. The processes already connected still share frames through the segments they have
+// mapped, so the robots go on as long as those frames come; but nothing new can connect
+// (`archangel status`, a restarted vision process), and a RouDi started again is a new one that
+// knows nothing of the processes before it. Said once when it stops answering and once when one
+// answers again.
+class RouDiWatch {
+ public:
+  RouDiWatch(bool external, const char* who) : external_(external), who_(who) {}
+  void check(std::int64_t now) {
+    if (!external_ || now < next_ns_) return;
+    next_ns_ = now + 1'000'000'000;
+    const bool up = shm::Middleware::roudi_running();
+    if (up == up_) return;
+    up_ = up;
+    if (!up) {
+      std::cerr << who_ << ": warning: RouDi stopped answering (/tmp/roudi): the processes already connected still "
+                << "share frames, but nothing new can connect (archangel status, a restarted vision process); "
+                << "restart this process once RouDi runs again\n"
+                << std::flush;
+    } else {
+      std::cerr << who_ << ": warning: a RouDi answers again, but a new one that does not know this process "
+                << "(iceoryx cannot reconnect): restart it\n"
+                << std::flush;
+    }
+  }
+
+ private:
+  bool external_;
+  const char* who_;
+  bool up_ = true;  // it answered at start, or the process would not have started
+  std::int64_t next_ns_ = 0;
+};
+
 int run_daemon(const ProcessArgs& a) {
   const std::string file = a.config.empty() ? default_config(a.config_dir) : a.config;
   config::SystemConfig cfg;
@@ -109,10 +143,13 @@ int run_daemon(const ProcessArgs& a) {
   std::cerr << std::flush;
 
   const std::int64_t end = a.seconds > 0 ? rt::monotonic_ns() + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
+  RouDiWatch roudi(cfg.shm.roudi == config::RouDiMode::external, "archangel run");
   int signal = 0;
   while (signal == 0) {
     if (!pc->service()) break;                       // a simulated scenario has run its time
-    if (end != 0 && rt::monotonic_ns() >= end) break;
+    const std::int64_t now = rt::monotonic_ns();
+    if (end != 0 && now >= end) break;
+    roudi.check(now);
     signal = rt::ShutdownSignals::wait(5'000'000);  // the main thread's pace: 5 ms
   }
   pc->stop();
@@ -158,9 +195,11 @@ int run_vision(const ProcessArgs& a) {
   // Frames published, and not (no shared-memory chunk: RouDi's pools used up): the publisher counts.
   const auto published = [&] { return publisher->bytes().published(); };
   const auto unpublished = [&] { return publisher->bytes().failed(); };
+  RouDiWatch roudi(middleware->roudi() == shm::RouDi::external, "archangel vision");
   while (signal == 0 && (end == 0 || rt::monotonic_ns() < end)) {
     if (receiver->poll(20)) (void)publisher->publish(receiver->frame(rt::monotonic_ns()));
     signal = rt::ShutdownSignals::wait(0);
+    roudi.check(rt::monotonic_ns());
     if (rt::monotonic_ns() >= next_line) {
       next_line += 10'000'000'000LL;
       const auto& s = receiver->stats();
