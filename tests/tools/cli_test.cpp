@@ -44,6 +44,27 @@ TEST(Cli, HelpAndUsageErrors) {
   EXPECT_EQ(cli({"flatten", lib()}).status, 2);  // needs -o or --dump
 }
 
+// Numbers out of range are usage errors that say what is wanted (not CLI11's range of a double,
+// not a negative seed taken as 2^64 - 5).
+TEST(Cli, BadNumbersAreUsageErrorsThatSayWhatIsWanted) {
+  const auto zero = cli({"sim", "--challenge", "passing", "--seconds", "0"});
+  EXPECT_EQ(zero.status, 2);
+  EXPECT_NE(zero.err.find("--seconds: '0' is not a number of seconds greater than 0"), std::string::npos) << zero.err;
+  EXPECT_LT(zero.err.size(), 200U) << zero.err;
+  for (const char* bad : {"-2", "abc", "inf", "nan", "1e999", "3s"}) {
+    const auto r = cli({"run", "--seconds", bad});
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.err.find("is not a number of seconds greater than 0"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(cli({"status", "--timeout", "-1"}).status, 2);
+  for (const char* bad : {"-5", "1.5", "99999999999999999999", ""}) {
+    const auto r = cli({"sim", "--challenge", "passing", "--seed", bad});
+    EXPECT_EQ(r.status, 2) << bad;
+    EXPECT_NE(r.err.find("is not a whole number from 0 to 18446744073709551615"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(cli({"record", "--out", "x.rec", "--frames", "-3"}).status, 2);
+}
+
 TEST(Cli, LibraryChecksCleanWithWerror) {
   const auto r = cli({"check", "--werror", lib()});
   EXPECT_EQ(r.status, 0) << r.err;

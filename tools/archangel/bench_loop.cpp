@@ -27,6 +27,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "paths.hpp"
 
 namespace archangel::cli {
@@ -237,7 +238,7 @@ void add_bench_loop(CLI::App& app, Runner& run) {
       ->check(CLI::Range(100, 1'000'000));
   cmd->add_option("--seconds", a->seconds, "how long to run the loop (with --baseline: as long again idle)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_seconds());
   cmd->add_option("--challenge", a->challenge, "whose behaviours and frames to run")->capture_default_str();
   cmd->add_option("--config-dir", a->config_dir, "where config/challenges lives (default: found from the binary)");
   cmd->add_option("--priority", a->priority, "SCHED_FIFO priority of the control thread")

@@ -25,6 +25,7 @@
 #include <archangel/shm/middleware.hpp>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "paths.hpp"
 
 namespace archangel::cli {
@@ -447,7 +448,7 @@ void add_daemon(CLI::App& app, Runner& run) {
                     "system configuration (default: config/control-pc-sim.xml, the simulator with an in-process RouDi)");
     cmd->add_option("--config-dir", a->config_dir, "where config/ lives (default: found from the binary)");
     cmd->add_option("--seconds", a->seconds, "stop after this long (default: until SIGINT/SIGTERM)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive_seconds());
     cmd->callback([a, &run] { run = [a] { return run_daemon(*a); }; });
   }
   {
@@ -457,7 +458,7 @@ void add_daemon(CLI::App& app, Runner& run) {
     cmd->add_option("--config", a->config, "system configuration (its <field>, <perception>, <vision>, <shm>)")
         ->required();
     cmd->add_option("--seconds", a->seconds, "stop after this long (default: until SIGINT/SIGTERM)")
-        ->check(CLI::PositiveNumber);
+        ->check(positive_seconds());
     cmd->callback([a, &run] { run = [a] { return run_vision(*a); }; });
   }
   {
@@ -465,8 +466,8 @@ void add_daemon(CLI::App& app, Runner& run) {
     auto* cmd = app.add_subcommand("record", "write the world frames published in shared memory into a recording");
     cmd->add_option("--out", a->out, "the recording file to write")->required();
     cmd->add_option("--seconds", a->seconds, "stop after this long (default: until SIGINT/SIGTERM)")
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--frames", a->frames, "stop after this many frames");
+        ->check(positive_seconds());
+    cmd->add_option("--frames", a->frames, "stop after this many frames")->check(whole_number());
     cmd->callback([a, &run] { run = [a] { return run_record(*a); }; });
   }
   {
@@ -483,7 +484,7 @@ void add_daemon(CLI::App& app, Runner& run) {
     auto a = std::make_shared<StatusArgs>();
     auto* cmd = app.add_subcommand("status", "print the running daemon's statistics (read from shared memory)");
     cmd->add_flag("--json", a->json, "print them as JSON");
-    cmd->add_option("--timeout", a->timeout, "seconds to wait for the daemon's status")->check(CLI::PositiveNumber);
+    cmd->add_option("--timeout", a->timeout, "seconds to wait for the daemon's status")->check(positive_seconds());
     cmd->callback([a, &run] { run = [a] { return run_status(*a); }; });
   }
 }

@@ -22,6 +22,7 @@
 #include <archangel/rt/signals.hpp>
 
 #include "commands.hpp"
+#include "options.hpp"
 #include "paths.hpp"
 
 namespace archangel::cli {
@@ -144,10 +145,10 @@ void add_sim(CLI::App& app, Runner& run) {
                   "racetrack, treasure_hunt, treasure_hunt_tank, obstacle_run, goal_scoring, goal_scoring_keeper, "
                   "passing, or a challenge file")
       ->capture_default_str();
-  cmd->add_option("--seed", a->seed, "random seed (placements, vision noise)")->each([a](const std::string&) {
+  cmd->add_option("--seed", a->seed, "random seed (placements, vision noise)")->check(whole_number())->each([a](const std::string&) {
     a->seed_given = true;
   });
-  cmd->add_option("--seconds", a->seconds, "simulated seconds (default: the challenge's)")->check(CLI::PositiveNumber);
+  cmd->add_option("--seconds", a->seconds, "simulated seconds (default: the challenge's)")->check(positive_seconds());
   cmd->add_option("--behaviours", a->behaviours, "behaviour files or directories to run instead of the shipped ones");
   cmd->add_option("--config-dir", a->config_dir, "where config/challenges lives (default: found from the binary)");
   cmd->add_option("--vision-hz", a->vision_hz, "camera frame rate (default: the configuration's, 30)")
