@@ -1,6 +1,11 @@
 # libFuzzer targets, one per parser, each with a seed corpus from the shipped files; CTest runs
 # each for a bounded time (ARCHANGEL_FUZZ_SECONDS). Built only by the `fuzz` preset (clang).
+# CI runs each for 30 s (the two with tiny inputs for half that). A longer campaign, the same
+# targets and corpora (minutes per target found bugs that 30 s did not):
+#   cmake --preset fuzz -DARCHANGEL_FUZZ_SECONDS=900 && cmake --build --preset fuzz && ctest --preset fuzz
 set(ARCHANGEL_FUZZ_SECONDS 30 CACHE STRING "Seconds each fuzz target runs under CTest")
+math(EXPR fuzz_short_seconds "(${ARCHANGEL_FUZZ_SECONDS} + 1) / 2")
+math(EXPR fuzz_timeout "${ARCHANGEL_FUZZ_SECONDS} + 270")  # libFuzzer's own -timeout and the final merge
 
 function(archangel_fuzzer name)
   add_executable(${name} ${name}.cpp)
@@ -59,10 +64,10 @@ add_test(NAME fuzz_config_xml
 add_test(NAME fuzz_ssl_packet
   COMMAND fuzz_ssl_packet ${common} -max_len=4096 ${corpus}/ssl_packet ${corpus}/ssl_seeds)
 add_test(NAME fuzz_link_frames
-  COMMAND fuzz_link_frames -max_total_time=15 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=64
+  COMMAND fuzz_link_frames -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=64
           ${corpus}/link_frames)
 add_test(NAME fuzz_recording
-  COMMAND fuzz_recording -max_total_time=15 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=8192
+  COMMAND fuzz_recording -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=8192
           ${corpus}/recording ${corpus}/recording_seeds)
 # Ten frames at most: enough for FSAs, minimum execution times and replans to come into play.
 set(world_frames_max_len 16384)
@@ -71,4 +76,4 @@ add_test(NAME fuzz_world_frames
           -max_len=${world_frames_max_len} ${corpus}/world_frames ${corpus}/frame_seeds)
 set_tests_properties(fuzz_behaviour_xml fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_recording
                      fuzz_world_frames PROPERTIES
-  FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT 300)
+  FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT ${fuzz_timeout})
