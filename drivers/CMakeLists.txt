@@ -23,6 +23,7 @@ add_library(archangel_drivers
   src/links/encoders.cpp
   src/links/transports.cpp
   src/control_pc.cpp
+  src/status.cpp
   src/recording.cpp
   src/sim/simulator.cpp
   src/sim/challenge.cpp

@@ -58,8 +58,8 @@ archangel_test(challenge_tests integration drivers/challenge_test.cpp)
 target_link_libraries(challenge_tests PRIVATE archangel::drivers)
 
 archangel_test(drivers_tests unit drivers/perception_test.cpp drivers/simulator_test.cpp drivers/ssl_vision_test.cpp
-  drivers/recording_test.cpp)
-target_link_libraries(drivers_tests PRIVATE archangel::drivers)
+  drivers/recording_test.cpp drivers/status_test.cpp)
+target_link_libraries(drivers_tests PRIVATE archangel::drivers nlohmann_json::nlohmann_json)
 
 # Robot links against real UDP and pty pairs; counts allocations of the writes.
 archangel_test(links_tests unit drivers/links_test.cpp support/alloc_counter.cpp)

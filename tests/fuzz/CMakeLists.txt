@@ -21,6 +21,7 @@ archangel_fuzzer(fuzz_ssl_packet archangel::drivers)
 archangel_fuzzer(fuzz_link_frames archangel::drivers)
 archangel_fuzzer(fuzz_recording archangel::drivers)
 archangel_fuzzer(fuzz_world_frames archangel::drivers)
+archangel_fuzzer(fuzz_status_report archangel::drivers nlohmann_json::nlohmann_json)
 target_compile_definitions(fuzz_world_frames PRIVATE ARCHANGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(make_ssl_seeds make_ssl_seeds.cpp)
@@ -39,7 +40,8 @@ set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 add_test(NAME fuzz_prepare_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory ${corpus}/behaviour_xml ${corpus}/table_file ${corpus}/table_seeds
           ${corpus}/config_xml ${corpus}/ssl_packet ${corpus}/ssl_seeds ${corpus}/link_frames
-          ${corpus}/recording ${corpus}/recording_seeds ${corpus}/world_frames ${corpus}/frame_seeds)
+          ${corpus}/recording ${corpus}/recording_seeds ${corpus}/world_frames ${corpus}/frame_seeds
+          ${corpus}/status_report)
 add_test(NAME fuzz_table_seeds
   COMMAND make_table_seeds ${PROJECT_SOURCE_DIR}/behaviours/library ${corpus}/table_seeds)
 add_test(NAME fuzz_ssl_seeds COMMAND make_ssl_seeds ${corpus}/ssl_seeds)
@@ -74,6 +76,10 @@ set(world_frames_max_len 16384)
 add_test(NAME fuzz_world_frames
   COMMAND fuzz_world_frames -max_total_time=${ARCHANGEL_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
           -max_len=${world_frames_max_len} ${corpus}/world_frames ${corpus}/frame_seeds)
+# A status and a cycle report with a few robots (each RobotReport is ~1 KiB).
+add_test(NAME fuzz_status_report
+  COMMAND fuzz_status_report -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+          -max_len=12288 ${corpus}/status_report)
 set_tests_properties(fuzz_behaviour_xml fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_recording
-                     fuzz_world_frames PROPERTIES
+                     fuzz_world_frames fuzz_status_report PROPERTIES
   FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT ${fuzz_timeout})

@@ -18,6 +18,7 @@
 #include <archangel/config/system.hpp>
 #include <archangel/drivers/control_pc.hpp>
 #include <archangel/drivers/recording.hpp>
+#include <archangel/drivers/status.hpp>
 #include <archangel/drivers/vision_receiver.hpp>
 #include <archangel/rt/clock.hpp>
 #include <archangel/rt/process.hpp>
@@ -243,96 +244,25 @@ int run_status(const StatusArgs& a) {
   }
   auto s = std::make_unique<drivers::StatusReport>();
   auto c = std::make_unique<rt::CycleReport>();
-  bool have_status = false;
-  bool have_cycle = false;
+  std::uint32_t status_bytes = 0;  // of the newest of each
+  std::uint32_t cycle_bytes = 0;
   const std::int64_t end = rt::monotonic_ns() + static_cast<std::int64_t>(a.timeout * 1e9);
-  while (rt::monotonic_ns() < end && !(have_status && have_cycle)) {
-    have_status = status_sub->take_latest(*s) || have_status;
-    have_cycle = cycle_sub->take_latest(*c) || have_cycle;
+  while (rt::monotonic_ns() < end && (status_bytes == 0 || cycle_bytes == 0)) {
+    if (const auto n = status_sub->bytes().take_latest(s.get(), sizeof *s); n != 0) status_bytes = n;
+    if (const auto n = cycle_sub->bytes().take_latest(c.get(), sizeof *c); n != 0) cycle_bytes = n;
     rt::sleep_until(rt::monotonic_ns() + 10'000'000);
   }
-  if (!have_status) {
+  if (status_bytes == 0) {
     std::cerr << "archangel status: no daemon published a status within " << a.timeout << " s\n";
     return kExitInput;
   }
-  const double up = static_cast<double>(s->time_ns - s->started_ns) * 1e-9;
-  if (a.json) {
-    nlohmann::json j;
-    j["pid"] = s->pid;
-    j["running"] = s->running != 0;
-    j["uptime_s"] = up;
-    j["control_fifo"] = s->control_fifo != 0;
-    j["cycles"] = s->cycles;
-    j["stale_cycles"] = s->stale_cycles;
-    j["deadline_misses"] = s->deadline_misses;
-    j["overruns"] = s->overruns;
-    j["wakeup_ns"] = {{"p50", s->wakeup_p50_ns}, {"p99", s->wakeup_p99_ns}, {"max", s->wakeup_max_ns}};
-    j["run_ns"] = {{"p50", s->run_p50_ns}, {"p99", s->run_p99_ns}, {"max", s->run_max_ns}};
-    j["frame_age_ns"] = have_cycle ? c->header.frame_age_ns : s->frame_age_ns;
-    j["vision"] = {{"frames", s->vision_frames},
-                   {"packets", s->vision_packets},
-                   {"malformed", s->vision_malformed},
-                   {"oversized", s->vision_oversized},
-                   {"unpublished", s->vision_unpublished},
-                   {"future_frames", s->future_frames},
-                   {"implausible_objects", s->implausible_objects}};
-    j["reports"] = {{"published", s->reports_published}, {"dropped", s->reports_dropped}};
-    j["robots"] = nlohmann::json::array();
-    for (std::size_t i = 0; i < s->robot_count; ++i) {
-      const auto& r = s->robots[i];
-      const shm::Command* cmd = have_cycle && i < c->header.robot_count ? &c->robots[i].command : nullptr;
-      j["robots"].push_back({{"name", std::string(r.name.data())},
-                             {"link", std::string(r.link.data())},
-                             {"link_ok", r.link_ok != 0},
-                             {"behaviour", std::string(r.behaviour.data())},
-                             {"command", {{"kind", static_cast<int>(cmd ? cmd->kind : static_cast<shm::CommandKind>(r.kind))},
-                                          {"vx", cmd ? cmd->vx : r.vx},
-                                          {"vy", cmd ? cmd->vy : r.vy},
-                                          {"omega", cmd ? cmd->omega : r.omega}}},
-                             {"writes", r.writes},
-                             {"failed", r.failed},
-                             {"would_block", r.would_block},
-                             {"keep_alives", r.keep_alives},
-                             {"starvation_stops", r.starvation_stops},
-                             {"replans", r.replans}});
-    }
-    std::cout << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
-    return kExitOk;
+  if (const std::string wrong = drivers::check_status(*s, status_bytes); !wrong.empty()) {
+    std::cerr << "archangel status: " << wrong << "\n";
+    return kExitInput;
   }
-  std::printf("archangel run (pid %d): %s, up %.1f s, control thread %s\n", s->pid,
-              s->running != 0 ? "running" : "stopped", up, s->control_fifo != 0 ? "SCHED_FIFO" : "best effort");
-  std::printf("cycles %llu, safe stops (stale vision) %llu, deadline misses %llu, overruns %llu\n",
-              static_cast<unsigned long long>(s->cycles), static_cast<unsigned long long>(s->stale_cycles),
-              static_cast<unsigned long long>(s->deadline_misses), static_cast<unsigned long long>(s->overruns));
-  std::printf("wake-up p50 %.1f us p99 %.1f us max %.1f us; run p50 %.1f us p99 %.1f us max %.1f us\n",
-              static_cast<double>(s->wakeup_p50_ns) * 1e-3, static_cast<double>(s->wakeup_p99_ns) * 1e-3,
-              static_cast<double>(s->wakeup_max_ns) * 1e-3, static_cast<double>(s->run_p50_ns) * 1e-3,
-              static_cast<double>(s->run_p99_ns) * 1e-3, static_cast<double>(s->run_max_ns) * 1e-3);
-  const std::int64_t age = have_cycle ? c->header.frame_age_ns : s->frame_age_ns;
-  std::printf("vision: %llu frames, %llu packets, %llu malformed, %llu oversized; newest frame age %s\n",
-              static_cast<unsigned long long>(s->vision_frames), static_cast<unsigned long long>(s->vision_packets),
-              static_cast<unsigned long long>(s->vision_malformed), static_cast<unsigned long long>(s->vision_oversized),
-              age < 0 ? "(none)" : (std::to_string(age / 1000) + " us").c_str());
-  if (s->vision_unpublished != 0) {
-    std::printf("not published: %llu frames found no shared-memory chunk (RouDi's memory pools are used up)\n",
-                static_cast<unsigned long long>(s->vision_unpublished));
-  }
-  if (s->future_frames != 0 || s->implausible_objects != 0) {
-    std::printf("refused: %llu frames dated after their cycle, %llu implausible objects (taken as not seen)\n",
-                static_cast<unsigned long long>(s->future_frames),
-                static_cast<unsigned long long>(s->implausible_objects));
-  }
-  for (std::size_t i = 0; i < s->robot_count; ++i) {
-    const auto& r = s->robots[i];
-    const shm::Command* cmd = have_cycle && i < c->header.robot_count ? &c->robots[i].command : nullptr;
-    std::printf("  %-12s %-40s %s\n", r.name.data(), r.link.data(), r.link_ok != 0 ? "" : "LINK DOWN");
-    std::printf("    behaviour %s; command vx %.0f vy %.0f omega %.2f; writes %llu failed %llu keep-alives %llu "
-                "starvation stops %llu; path replans %llu\n",
-                r.behaviour.data(), static_cast<double>(cmd ? cmd->vx : r.vx), static_cast<double>(cmd ? cmd->vy : r.vy),
-                static_cast<double>(cmd ? cmd->omega : r.omega), static_cast<unsigned long long>(r.writes),
-                static_cast<unsigned long long>(r.failed), static_cast<unsigned long long>(r.keep_alives),
-                static_cast<unsigned long long>(r.starvation_stops), static_cast<unsigned long long>(r.replans));
-  }
+  // A cycle report that is not whole is left out: the status's own last commands are shown.
+  const rt::CycleReport* cycle = cycle_bytes != 0 && drivers::check_cycle_report(*c, cycle_bytes) ? c.get() : nullptr;
+  std::cout << (a.json ? drivers::status_json(*s, cycle) : drivers::status_text(*s, cycle)) << std::flush;
   return kExitOk;
 }
 

@@ -37,10 +37,15 @@ class LinkTransport;
 inline constexpr shm::Topic kStatusTopic{"archangel", "control", "status"};
 
 // The daemon's statistics, published once a second (and at stop) on kStatusTopic; a subscriber
-// that connects late gets the newest one at once. Fixed size, no pointers.
+// that connects late gets the newest one at once. Fixed size, no pointers. Another process reads
+// it (drivers/status.hpp checks it first): a change of its layout raises kVersion.
 struct StatusReport {
   static constexpr std::size_t kName = 32;
   static constexpr std::size_t kText = 64;
+  static constexpr std::uint32_t kMagic = 0x54534141;  // "AAST" in memory
+  static constexpr std::uint32_t kVersion = 1;
+  std::uint32_t magic = kMagic;
+  std::uint32_t version = kVersion;
   std::uint64_t sequence = 0;
   std::int64_t time_ns = 0;        // CLOCK_MONOTONIC when made
   std::int64_t started_ns = 0;
@@ -75,6 +80,7 @@ struct StatusReport {
   std::array<Robot, capacity::kRobotClients> robots{};
 };
 static_assert(sizeof(StatusReport) + shm::kLoanPadding <= shm::kSmallChunkBytes, "the status travels in RouDi's small chunks");
+static_assert(sizeof(StatusReport) == 3784, "the status's layout changed: raise StatusReport::kVersion and this size");
 
 // The control thread's vision port: the newest WorldFrame from shared memory, never blocking.
 class ShmVisionSource final : public rt::VisionSource {

@@ -1,0 +1,145 @@
+#include "archangel/drivers/status.hpp"
+
+#include <algorithm>
+#include <cstdarg>
+#include <cstdio>
+
+#include <nlohmann/json.hpp>
+
+namespace archangel::drivers {
+
+namespace {
+
+template <std::size_t N>
+void terminate_text(std::array<char, N>& text) noexcept {
+  text[N - 1] = '\0';
+}
+
+[[gnu::format(printf, 2, 3)]] void appendf(std::string& out, const char* format, ...) {
+  char line[512];
+  va_list args;
+  va_start(args, format);
+  const int n = std::vsnprintf(line, sizeof line, format, args);
+  va_end(args);
+  if (n > 0) out.append(line, std::min(static_cast<std::size_t>(n), sizeof line - 1));
+}
+
+using ull = unsigned long long;
+
+// In double: the two times come from another process and their difference may not fit.
+double uptime_s(const StatusReport& s) noexcept {
+  return (static_cast<double>(s.time_ns) - static_cast<double>(s.started_ns)) * 1e-9;
+}
+
+// The robot's newest command: from the cycle report when it has the robot, else the status's.
+const shm::Command* command_of(const rt::CycleReport* cycle, std::size_t i) noexcept {
+  return cycle != nullptr && i < cycle->header.robot_count ? &cycle->robots[i].command : nullptr;
+}
+
+}  // namespace
+
+std::string check_status(StatusReport& s, std::uint32_t size) {
+  if (size < 2 * sizeof(std::uint32_t) || s.magic != StatusReport::kMagic) {
+    return "what was published on " + std::string(kStatusTopic.service) + "/" + kStatusTopic.instance + "/" +
+           kStatusTopic.event + " is not an Archangel status (" + std::to_string(size) + " bytes)";
+  }
+  if (s.version != StatusReport::kVersion || size != sizeof(StatusReport)) {
+    return "the daemon publishes a status of version " + std::to_string(s.version) + " (" + std::to_string(size) +
+           " bytes), this archangel reads version " + std::to_string(StatusReport::kVersion) + " (" +
+           std::to_string(sizeof(StatusReport)) + " bytes): run the status of the daemon's own archangel";
+  }
+  s.robot_count = static_cast<std::uint8_t>(std::min<std::size_t>(s.robot_count, s.robots.size()));
+  for (auto& r : s.robots) {
+    terminate_text(r.name);
+    terminate_text(r.link);
+    terminate_text(r.behaviour);
+  }
+  return {};
+}
+
+bool check_cycle_report(const rt::CycleReport& c, std::uint32_t size) noexcept {
+  return size >= sizeof(rt::CycleHeader) && c.header.robot_count <= c.robots.size() && size == c.bytes();
+}
+
+std::string status_json(const StatusReport& s, const rt::CycleReport* cycle) {
+  nlohmann::json j;
+  j["pid"] = s.pid;
+  j["running"] = s.running != 0;
+  j["uptime_s"] = uptime_s(s);
+  j["control_fifo"] = s.control_fifo != 0;
+  j["cycles"] = s.cycles;
+  j["stale_cycles"] = s.stale_cycles;
+  j["deadline_misses"] = s.deadline_misses;
+  j["overruns"] = s.overruns;
+  j["wakeup_ns"] = {{"p50", s.wakeup_p50_ns}, {"p99", s.wakeup_p99_ns}, {"max", s.wakeup_max_ns}};
+  j["run_ns"] = {{"p50", s.run_p50_ns}, {"p99", s.run_p99_ns}, {"max", s.run_max_ns}};
+  j["frame_age_ns"] = cycle != nullptr ? cycle->header.frame_age_ns : s.frame_age_ns;
+  j["vision"] = {{"frames", s.vision_frames},
+                 {"packets", s.vision_packets},
+                 {"malformed", s.vision_malformed},
+                 {"oversized", s.vision_oversized},
+                 {"unpublished", s.vision_unpublished},
+                 {"future_frames", s.future_frames},
+                 {"implausible_objects", s.implausible_objects}};
+  j["reports"] = {{"published", s.reports_published}, {"dropped", s.reports_dropped}};
+  j["robots"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < s.robot_count && i < s.robots.size(); ++i) {
+    const auto& r = s.robots[i];
+    const shm::Command* cmd = command_of(cycle, i);
+    j["robots"].push_back({{"name", std::string(r.name.data())},
+                           {"link", std::string(r.link.data())},
+                           {"link_ok", r.link_ok != 0},
+                           {"behaviour", std::string(r.behaviour.data())},
+                           {"command", {{"kind", static_cast<int>(cmd ? cmd->kind : static_cast<shm::CommandKind>(r.kind))},
+                                        {"vx", cmd ? cmd->vx : r.vx},
+                                        {"vy", cmd ? cmd->vy : r.vy},
+                                        {"omega", cmd ? cmd->omega : r.omega}}},
+                           {"writes", r.writes},
+                           {"failed", r.failed},
+                           {"would_block", r.would_block},
+                           {"keep_alives", r.keep_alives},
+                           {"starvation_stops", r.starvation_stops},
+                           {"replans", r.replans}});
+  }
+  return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
+std::string status_text(const StatusReport& s, const rt::CycleReport* cycle) {
+  std::string out;
+  const double up = uptime_s(s);
+  appendf(out, "archangel run (pid %d): %s, up %.1f s, control thread %s\n", s.pid,
+          s.running != 0 ? "running" : "stopped", up, s.control_fifo != 0 ? "SCHED_FIFO" : "best effort");
+  appendf(out, "cycles %llu, safe stops (stale vision) %llu, deadline misses %llu, overruns %llu\n",
+          static_cast<ull>(s.cycles), static_cast<ull>(s.stale_cycles), static_cast<ull>(s.deadline_misses),
+          static_cast<ull>(s.overruns));
+  appendf(out, "wake-up p50 %.1f us p99 %.1f us max %.1f us; run p50 %.1f us p99 %.1f us max %.1f us\n",
+          static_cast<double>(s.wakeup_p50_ns) * 1e-3, static_cast<double>(s.wakeup_p99_ns) * 1e-3,
+          static_cast<double>(s.wakeup_max_ns) * 1e-3, static_cast<double>(s.run_p50_ns) * 1e-3,
+          static_cast<double>(s.run_p99_ns) * 1e-3, static_cast<double>(s.run_max_ns) * 1e-3);
+  const std::int64_t age = cycle != nullptr ? cycle->header.frame_age_ns : s.frame_age_ns;
+  appendf(out, "vision: %llu frames, %llu packets, %llu malformed, %llu oversized; newest frame age %s\n",
+          static_cast<ull>(s.vision_frames), static_cast<ull>(s.vision_packets), static_cast<ull>(s.vision_malformed),
+          static_cast<ull>(s.vision_oversized), age < 0 ? "(none)" : (std::to_string(age / 1000) + " us").c_str());
+  if (s.vision_unpublished != 0) {
+    appendf(out, "not published: %llu frames found no shared-memory chunk (RouDi's memory pools are used up)\n",
+            static_cast<ull>(s.vision_unpublished));
+  }
+  if (s.future_frames != 0 || s.implausible_objects != 0) {
+    appendf(out, "refused: %llu frames dated after their cycle, %llu implausible objects (taken as not seen)\n",
+            static_cast<ull>(s.future_frames), static_cast<ull>(s.implausible_objects));
+  }
+  for (std::size_t i = 0; i < s.robot_count && i < s.robots.size(); ++i) {
+    const auto& r = s.robots[i];
+    const shm::Command* cmd = command_of(cycle, i);
+    appendf(out, "  %-12s %-40s %s\n", r.name.data(), r.link.data(), r.link_ok != 0 ? "" : "LINK DOWN");
+    appendf(out,
+            "    behaviour %s; command vx %.0f vy %.0f omega %.2f; writes %llu failed %llu keep-alives %llu "
+            "starvation stops %llu; path replans %llu\n",
+            r.behaviour.data(), static_cast<double>(cmd ? cmd->vx : r.vx), static_cast<double>(cmd ? cmd->vy : r.vy),
+            static_cast<double>(cmd ? cmd->omega : r.omega), static_cast<ull>(r.writes), static_cast<ull>(r.failed),
+            static_cast<ull>(r.keep_alives), static_cast<ull>(r.starvation_stops), static_cast<ull>(r.replans));
+  }
+  return out;
+}
+
+}  // namespace archangel::drivers

@@ -1,0 +1,101 @@
+// `archangel status` reads what another process published: a status of another version, a short
+// or faulty one, and a cycle report that is not whole are refused or left out, and nothing shown
+// reads outside the messages.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include <archangel/drivers/status.hpp>
+
+namespace archangel::drivers {
+namespace {
+
+std::unique_ptr<StatusReport> status_with_robots(std::uint8_t n) {
+  auto s = std::make_unique<StatusReport>();
+  s->pid = 42;
+  s->cycles = 1000;
+  s->robot_count = n;
+  for (std::uint8_t i = 0; i < n && i < s->robots.size(); ++i) {
+    std::snprintf(s->robots[i].name.data(), s->robots[i].name.size(), "robot-%d", i);
+    std::snprintf(s->robots[i].link.data(), s->robots[i].link.size(), "grsim 127.0.0.1:20011");
+    s->robots[i].writes = 10U + i;
+  }
+  return s;
+}
+
+TEST(Status, AWholeStatusOfThisVersionIsShownAsTextAndJson) {
+  auto s = status_with_robots(2);
+  EXPECT_EQ(check_status(*s, sizeof *s), "");
+  const std::string text = status_text(*s, nullptr);
+  EXPECT_NE(text.find("archangel run (pid 42): running"), std::string::npos) << text;
+  EXPECT_NE(text.find("robot-1"), std::string::npos) << text;
+  const auto j = nlohmann::json::parse(status_json(*s, nullptr));
+  ASSERT_EQ(j["robots"].size(), 2U);
+  EXPECT_EQ(j["robots"][1]["name"], "robot-1");
+  EXPECT_EQ(j["robots"][1]["writes"], 11);
+}
+
+TEST(Status, AnotherVersionOrSizeOrNoStatusAtAllIsRefusedWithWhatIsWrong) {
+  auto s = status_with_robots(1);
+  s->version = StatusReport::kVersion + 1;
+  const std::string version = check_status(*s, sizeof *s);
+  EXPECT_NE(version.find("status of version 2"), std::string::npos) << version;
+  EXPECT_NE(version.find("this archangel reads version 1"), std::string::npos) << version;
+
+  s = status_with_robots(1);
+  const std::string shorter = check_status(*s, sizeof *s - 8);
+  EXPECT_NE(shorter.find("(3776 bytes)"), std::string::npos) << shorter;
+
+  s = status_with_robots(1);
+  s->magic = 0;
+  const std::string other = check_status(*s, sizeof *s);
+  EXPECT_NE(other.find("is not an Archangel status"), std::string::npos) << other;
+  EXPECT_NE(check_status(*status_with_robots(1), 4), "");
+}
+
+// A faulty publisher's counts and texts: the robot count is clamped to the capacity and every text
+// ends inside its field (ASan would see a read outside them).
+TEST(Status, ACountBeyondTheCapacityAndUnterminatedTextsStayInside) {
+  auto s = status_with_robots(0);
+  s->robot_count = 255;
+  s->time_ns = INT64_MAX;  // an uptime that no int64 holds (found by fuzz_status_report under UBSan)
+  s->started_ns = INT64_MIN;
+  for (auto& r : s->robots) {
+    std::memset(r.name.data(), 'n', r.name.size());
+    std::memset(r.link.data(), 'l', r.link.size());
+    std::memset(r.behaviour.data(), 'b', r.behaviour.size());
+  }
+  ASSERT_EQ(check_status(*s, sizeof *s), "");
+  EXPECT_EQ(s->robot_count, s->robots.size());
+  const auto j = nlohmann::json::parse(status_json(*s, nullptr));
+  ASSERT_EQ(j["robots"].size(), s->robots.size());
+  EXPECT_EQ(j["robots"][15]["name"].get<std::string>(), std::string(StatusReport::kName - 1, 'n'));
+  EXPECT_EQ(j["robots"][15]["behaviour"].get<std::string>(), std::string(StatusReport::kText - 1, 'b'));
+  EXPECT_NE(status_text(*s, nullptr).find(std::string(StatusReport::kText - 1, 'l')), std::string::npos);
+  EXPECT_GT(j["uptime_s"].get<double>(), 1.8e10);
+}
+
+TEST(Status, OnlyAWholeCycleReportGivesTheCommands) {
+  auto c = std::make_unique<rt::CycleReport>();
+  c->header.robot_count = 1;
+  c->robots[0].command.vx = 123;
+  EXPECT_TRUE(check_cycle_report(*c, c->bytes()));
+  EXPECT_FALSE(check_cycle_report(*c, c->bytes() - 1));
+  EXPECT_FALSE(check_cycle_report(*c, 8));
+  c->header.robot_count = 200;  // more robots than there is room for
+  EXPECT_FALSE(check_cycle_report(*c, sizeof *c));
+  c->header.robot_count = 1;
+  auto s = status_with_robots(2);
+  ASSERT_EQ(check_status(*s, sizeof *s), "");
+  const auto j = nlohmann::json::parse(status_json(*s, c.get()));
+  EXPECT_EQ(j["robots"][0]["command"]["vx"], 123);
+  EXPECT_EQ(j["robots"][1]["command"]["vx"], 0) << "the report has one robot: the second's is the status's own";
+}
+
+}  // namespace
+}  // namespace archangel::drivers
