@@ -241,6 +241,7 @@ void ControlPc::make_status(bool running) {
     s.vision_frames = sim_->publisher.bytes().published();
     s.vision_unpublished = sim_->publisher.bytes().failed();
   }
+  s.vision_wrong_size = source_->wrong_size();
   s.reports_published = report_pub_->bytes().published();
   s.reports_dropped = runtime_->reports_dropped();
   // Per robot: what the newest cycle report says it does, and its sender's counters.
@@ -356,6 +357,10 @@ std::string ControlPc::statistics() const {
                                               : 0;
   if (unpublished > 0) {
     out += "vision: " + std::to_string(unpublished) + " frames not published (no shared-memory chunk)\n";
+  }
+  if (source_->wrong_size() > 0) {
+    out += "vision: " + std::to_string(source_->wrong_size()) + " frames refused: not of this build's size (" +
+           std::to_string(sizeof(shm::WorldFrame)) + " bytes; a vision process of another version)\n";
   }
   if (sim_) out += "simulation: " + sim_->score.summary() + "\n";
   for (std::size_t i = 0; i < transports_.size(); ++i) {

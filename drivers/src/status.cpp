@@ -79,6 +79,7 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle) {
                  {"malformed", s.vision_malformed},
                  {"oversized", s.vision_oversized},
                  {"unpublished", s.vision_unpublished},
+                 {"wrong_size", s.vision_wrong_size},
                  {"future_frames", s.future_frames},
                  {"implausible_objects", s.implausible_objects}};
   j["reports"] = {{"published", s.reports_published}, {"dropped", s.reports_dropped}};
@@ -123,6 +124,10 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle) {
   if (s.vision_unpublished != 0) {
     appendf(out, "not published: %llu frames found no shared-memory chunk (RouDi's memory pools are used up)\n",
             static_cast<ull>(s.vision_unpublished));
+  }
+  if (s.vision_wrong_size != 0) {
+    appendf(out, "refused: %llu world frames not of this build's size (%zu bytes): a vision process of another version\n",
+            static_cast<ull>(s.vision_wrong_size), sizeof(shm::WorldFrame));
   }
   if (s.future_frames != 0 || s.implausible_objects != 0) {
     appendf(out, "refused: %llu frames dated after their cycle, %llu implausible objects (taken as not seen)\n",

@@ -239,23 +239,48 @@ ByteSubscriber::ByteSubscriber(const Topic& topic, std::uint32_t) {
 
 ByteSubscriber::~ByteSubscriber() = default;
 
-std::uint32_t ByteSubscriber::take_latest(void* out, std::uint32_t capacity) noexcept {
-  std::uint32_t got = 0;
-  // Drain: with a queue of one this is at most one sample, but a history delivery may add one.
+namespace {
+
+// Takes every sample that arrived, oldest first (with a queue of one this is at most one, but a
+// history delivery may add one), handing each payload and its size to `use`, then releasing it.
+template <typename Use>
+std::uint64_t drain(iox::popo::UntypedSubscriber& subscriber, Use&& use) noexcept {
+  std::uint64_t taken = 0;
   while (true) {
-    bool taken = false;
-    impl_->subscriber.take()
+    bool took = false;
+    subscriber.take()
         .and_then([&](const void* payload) {
-          const auto size = iox::mepoo::ChunkHeader::fromUserPayload(payload)->userPayloadSize();
-          got = std::min(size, capacity);
-          std::memcpy(out, payload, got);
-          impl_->subscriber.release(payload);
-          taken = true;
+          use(payload, iox::mepoo::ChunkHeader::fromUserPayload(payload)->userPayloadSize());
+          subscriber.release(payload);
+          took = true;
         })
         .or_else([](auto&) {});
-    if (!taken) break;
-    ++received_;
+    if (!took) return taken;
+    ++taken;
   }
+}
+
+}  // namespace
+
+std::uint32_t ByteSubscriber::take_latest(void* out, std::uint32_t capacity) noexcept {
+  std::uint32_t got = 0;
+  received_ += drain(impl_->subscriber, [&](const void* payload, std::uint32_t size) {
+    got = std::min(size, capacity);
+    std::memcpy(out, payload, got);
+  });
+  return got;
+}
+
+bool ByteSubscriber::take_latest_whole(void* out, std::uint32_t size) noexcept {
+  bool got = false;
+  received_ += drain(impl_->subscriber, [&](const void* payload, std::uint32_t sent) {
+    if (sent == size) {
+      std::memcpy(out, payload, size);
+      got = true;
+    } else {
+      wrong_size_.store(wrong_size_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    }
+  });
   return got;
 }
 

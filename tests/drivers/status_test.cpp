@@ -33,11 +33,16 @@ TEST(Status, AWholeStatusOfThisVersionIsShownAsTextAndJson) {
   EXPECT_EQ(check_status(*s, sizeof *s), "");
   const std::string text = status_text(*s, nullptr);
   EXPECT_NE(text.find("archangel run (pid 42): running"), std::string::npos) << text;
+  EXPECT_EQ(text.find("refused"), std::string::npos) << text;
+  s->vision_wrong_size = 3;
+  const std::string wrong = status_text(*s, nullptr);
+  EXPECT_NE(wrong.find("refused: 3 world frames not of this build's size"), std::string::npos) << wrong;
   EXPECT_NE(text.find("robot-1"), std::string::npos) << text;
   const auto j = nlohmann::json::parse(status_json(*s, nullptr));
   ASSERT_EQ(j["robots"].size(), 2U);
   EXPECT_EQ(j["robots"][1]["name"], "robot-1");
   EXPECT_EQ(j["robots"][1]["writes"], 11);
+  EXPECT_EQ(j["vision"]["wrong_size"], 3);
 }
 
 TEST(Status, AnotherVersionOrSizeOrNoStatusAtAllIsRefusedWithWhatIsWrong) {
@@ -49,7 +54,7 @@ TEST(Status, AnotherVersionOrSizeOrNoStatusAtAllIsRefusedWithWhatIsWrong) {
 
   s = status_with_robots(1);
   const std::string shorter = check_status(*s, sizeof *s - 8);
-  EXPECT_NE(shorter.find("(3776 bytes)"), std::string::npos) << shorter;
+  EXPECT_NE(shorter.find("(" + std::to_string(sizeof *s - 8) + " bytes)"), std::string::npos) << shorter;
 
   s = status_with_robots(1);
   s->magic = 0;

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <archangel/shm/messages.hpp>
 #include <archangel/shm/middleware.hpp>
@@ -155,6 +156,36 @@ TEST(Middleware, TakingAndPublishingAllocateNothing) {
   EXPECT_EQ(test::AllocationCounter::count(), 0u);
   EXPECT_EQ(taken, 5000u);
   EXPECT_EQ(got.frame_number, 5001u);
+}
+
+// A publisher of another version's world frame (another size): its frames are dropped and counted,
+// and the frame taken before is left whole, not half overwritten.
+TEST(Middleware, AFrameOfAnotherSizeIsDroppedAndTheLastWholeOneKept) {
+  Middleware mw({RouDi::in_process, "archangel-test"});
+  Subscriber<WorldFrame> sub(kWorldFrameTopic);
+  WorldFrame got;
+  {
+    Publisher<WorldFrame> pub(kWorldFrameTopic);
+    ASSERT_TRUE(pub.publish(frame(7)));
+    ASSERT_TRUE(sub.take_latest_whole(got));
+    EXPECT_EQ(got.frame_number, 7u);
+  }
+  BytePublisher other(kWorldFrameTopic, sizeof(WorldFrame) + 64);
+  std::vector<unsigned char> bigger(sizeof(WorldFrame) + 64, 0xab);
+  std::vector<unsigned char> smaller(sizeof(WorldFrame) / 2, 0xcd);
+  for (int i = 0; i < 50 && !sub.bytes().subscribed(); ++i) usleep(10'000);
+  ASSERT_TRUE(other.publish(bigger.data(), static_cast<std::uint32_t>(bigger.size())));
+  EXPECT_FALSE(sub.take_latest_whole(got));
+  ASSERT_TRUE(other.publish(smaller.data(), static_cast<std::uint32_t>(smaller.size())));
+  EXPECT_FALSE(sub.take_latest_whole(got));
+  EXPECT_EQ(sub.bytes().wrong_size(), 2u);
+  EXPECT_EQ(got.frame_number, 7u);  // untouched
+  EXPECT_FLOAT_EQ(got.ball.x, 7.0F);
+  WorldFrame right = frame(8);
+  ASSERT_TRUE(other.publish(&right, sizeof right));
+  ASSERT_TRUE(sub.take_latest_whole(got));
+  EXPECT_EQ(got.frame_number, 8u);
+  EXPECT_EQ(sub.bytes().wrong_size(), 2u);
 }
 
 // Pools too small for a topic's largest message: iceoryx would abort the process at the first such

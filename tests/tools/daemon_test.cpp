@@ -184,6 +184,7 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   EXPECT_GT(j["cycles"].get<std::uint64_t>(), 50U);
   EXPECT_GT(j["vision"]["frames"].get<std::uint64_t>(), 30U);
   EXPECT_EQ(j["vision"]["unpublished"].get<std::uint64_t>(), 0U);  // every frame found a chunk
+  EXPECT_EQ(j["vision"]["wrong_size"].get<std::uint64_t>(), 0U);   // and was of this build's size
   ASSERT_EQ(j["robots"].size(), 1U);
   EXPECT_EQ(j["robots"][0]["name"], "striker");
   EXPECT_NE(j["robots"][0]["link"].get<std::string>().find("grSim 127.0.0.1"), std::string::npos);

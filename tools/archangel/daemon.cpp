@@ -298,7 +298,7 @@ int run_record(const RecordArgs& a) {
   auto frame = std::make_unique<shm::WorldFrame>();
   int signal = 0;
   while (signal == 0 && (end == 0 || rt::monotonic_ns() < end) && (a.frames == 0 || writer->frames() < a.frames)) {
-    while (sub->take_latest(*frame)) {
+    while (sub->take_latest_whole(*frame)) {
       if (!writer->write(*frame)) {
         std::cerr << "archangel record: " << writer->error() << "\n";
         return kExitInput;
@@ -311,6 +311,10 @@ int run_record(const RecordArgs& a) {
     return kExitInput;
   }
   std::cerr << "archangel record: " << writer->frames() << " frames into " << a.out << "\n";
+  if (sub->bytes().wrong_size() != 0) {
+    std::cerr << "archangel record: " << sub->bytes().wrong_size() << " frames not recorded: not of this build's size ("
+              << sizeof(shm::WorldFrame) << " bytes; a publisher of another version)\n";
+  }
   return kExitOk;
 }
 

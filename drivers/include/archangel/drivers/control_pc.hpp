@@ -65,6 +65,7 @@ struct StatusReport {
   std::uint64_t future_frames = 0;        // frames refused for a capture time ahead of the cycle
   std::uint64_t implausible_objects = 0;  // found objects taken as not seen (non-finite or absurd numbers)
   std::uint64_t vision_unpublished = 0;   // frames that found no shared-memory chunk (RouDi's pools used up)
+  std::uint64_t vision_wrong_size = 0;    // frames of another size than this build's (another version), dropped
   std::uint64_t reports_published = 0, reports_dropped = 0;
   struct Robot {
     std::array<char, kName> name{};
@@ -80,18 +81,21 @@ struct StatusReport {
   std::array<Robot, capacity::kRobotClients> robots{};
 };
 static_assert(sizeof(StatusReport) + shm::kLoanPadding <= shm::kSmallChunkBytes, "the status travels in RouDi's small chunks");
-static_assert(sizeof(StatusReport) == 3784, "the status's layout changed: raise StatusReport::kVersion and this size");
+static_assert(sizeof(StatusReport) == 3792, "the status's layout changed: raise StatusReport::kVersion and this size");
 
 // The control thread's vision port: the newest WorldFrame from shared memory, never blocking.
 class ShmVisionSource final : public rt::VisionSource {
  public:
   ShmVisionSource() : sub_(shm::kWorldFrameTopic) {}
   bool latest(shm::WorldFrame& out) noexcept override {
-    if (sub_.take_latest(frame_)) have_ = true;
+    if (sub_.take_latest_whole(frame_)) have_ = true;
     if (have_) out = frame_;
     return have_;
   }
   [[nodiscard]] bool connected() const noexcept { return sub_.bytes().subscribed(); }
+  // Frames of another size than this build's WorldFrame (a vision process of another version),
+  // dropped; readable from any thread.
+  [[nodiscard]] std::uint64_t wrong_size() const noexcept { return sub_.bytes().wrong_size(); }
 
  private:
   shm::Subscriber<shm::WorldFrame> sub_;

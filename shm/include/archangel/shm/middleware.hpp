@@ -112,19 +112,27 @@ class ByteSubscriber {
   // Its one thread. Copies the newest sample that arrived since the last call into `out` (at most
   // `capacity` bytes) and returns its size; 0 when nothing new came. Never blocks or allocates.
   [[nodiscard]] std::uint32_t take_latest(void* out, std::uint32_t capacity) noexcept;
+  // The same for a message of one size: only a sample of exactly `size` bytes is copied into `out`
+  // (true). One of another size (a publisher built from another version of a message) is dropped
+  // and counted, and `out` is left as it was, not half overwritten.
+  [[nodiscard]] bool take_latest_whole(void* out, std::uint32_t size) noexcept;
   // Connected to at least one publisher.
   [[nodiscard]] bool subscribed() const noexcept;
   [[nodiscard]] std::uint64_t received() const noexcept { return received_; }
+  // Samples take_latest_whole() dropped for their size; readable from any thread.
+  [[nodiscard]] std::uint64_t wrong_size() const noexcept { return wrong_size_.load(std::memory_order_relaxed); }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::uint64_t received_ = 0;
+  std::atomic<std::uint64_t> wrong_size_{0};  // one writer: the subscriber's thread
 };
 
 // Typed views for trivially copyable messages (WorldFrame, CycleReport). A message may be sent
 // shorter than sizeof(T) (a cycle report's unused robot slots); the receiver's copy is then
-// complete up to what was sent.
+// complete up to what was sent. A message always sent whole (a world frame) is taken with
+// take_latest_whole(), which refuses any other size.
 template <typename T>
 class Publisher {
   static_assert(std::is_trivially_copyable_v<T>);
@@ -150,6 +158,10 @@ class Subscriber {
   // The newest message since the last call: true and `out` filled, or false (nothing new).
   [[nodiscard]] bool take_latest(T& out) noexcept {
     return bytes_.take_latest(&out, static_cast<std::uint32_t>(sizeof(T))) != 0;
+  }
+  // The newest message of exactly sizeof(T) bytes since the last call (ByteSubscriber::take_latest_whole).
+  [[nodiscard]] bool take_latest_whole(T& out) noexcept {
+    return bytes_.take_latest_whole(&out, static_cast<std::uint32_t>(sizeof(T)));
   }
   [[nodiscard]] const ByteSubscriber& bytes() const noexcept { return bytes_; }
   [[nodiscard]] ByteSubscriber& bytes() noexcept { return bytes_; }
