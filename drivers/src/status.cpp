@@ -126,7 +126,8 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle) {
             static_cast<ull>(s.vision_unpublished));
   }
   if (s.vision_wrong_size != 0) {
-    appendf(out, "refused: %llu world frames not of this build's size (%zu bytes): a vision process of another version\n",
+    appendf(out,
+            "refused: %llu world frames not of this build's size (%zu bytes): a vision process of another version\n",
             static_cast<ull>(s.vision_wrong_size), sizeof(shm::WorldFrame));
   }
   if (s.future_frames != 0 || s.implausible_objects != 0) {

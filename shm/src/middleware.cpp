@@ -172,10 +172,11 @@ BytePublisher::BytePublisher(const Topic& topic, std::uint32_t max_bytes, std::u
   }
   if (too_large) {
     throw std::runtime_error("shm: RouDi has no memory pool whose chunks hold " + std::to_string(max_bytes_) +
-                             " bytes (aligned to " +
-                             std::to_string(alignof(std::max_align_t)) + "), the largest message of topic " + topic.service + "/" + topic.instance + "/" +
-                             topic.event + " (iceoryx lists the pools it has above); start iox-roudi with "
-                             "Archangel's pools: `iox-roudi -c config/roudi.toml` (docs/deployment.md)");
+                             " bytes (aligned to " + std::to_string(alignof(std::max_align_t)) +
+                             "), the largest message of topic " + topic.service + "/" + topic.instance + "/" +
+                             topic.event +
+                             " (iceoryx lists the pools it has above); start iox-roudi with Archangel's pools: "
+                             "`iox-roudi -c config/roudi.toml` (docs/deployment.md)");
   }
 }
 

@@ -80,7 +80,8 @@ struct StatusReport {
   };
   std::array<Robot, capacity::kRobotClients> robots{};
 };
-static_assert(sizeof(StatusReport) + shm::kLoanPadding <= shm::kSmallChunkBytes, "the status travels in RouDi's small chunks");
+static_assert(sizeof(StatusReport) + shm::kLoanPadding <= shm::kSmallChunkBytes,
+              "the status travels in RouDi's small chunks");
 static_assert(sizeof(StatusReport) == 3792, "the status's layout changed: raise StatusReport::kVersion and this size");
 
 // The control thread's vision port: the newest WorldFrame from shared memory, never blocking.
