@@ -79,7 +79,7 @@ add_test(NAME fuzz_world_frames
 # A status and a cycle report with a few robots (each RobotReport is ~1 KiB).
 add_test(NAME fuzz_status_report
   COMMAND fuzz_status_report -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
-          -max_len=12288 ${corpus}/status_report)
+          -max_len=12288 -len_control=0 ${corpus}/status_report)
 set_tests_properties(fuzz_behaviour_xml fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_recording
                      fuzz_world_frames fuzz_status_report PROPERTIES
   FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT ${fuzz_timeout})
