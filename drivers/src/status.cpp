@@ -41,7 +41,8 @@ const shm::Command* command_of(const rt::CycleReport* cycle, std::size_t i) noex
 std::string check_status(StatusReport& s, std::uint32_t size) {
   if (size < 2 * sizeof(std::uint32_t) || s.magic != StatusReport::kMagic) {
     return "what was published on " + std::string(kStatusTopic.service) + "/" + kStatusTopic.instance + "/" +
-           kStatusTopic.event + " is not an Archangel status (" + std::to_string(size) + " bytes)";
+           kStatusTopic.event + " is not a status this archangel can read (" + std::to_string(size) +
+           " bytes, no version mark): a daemon of an older archangel, or not an archangel at all";
   }
   if (s.version != StatusReport::kVersion || size != sizeof(StatusReport)) {
     return "the daemon publishes a status of version " + std::to_string(s.version) + " (" + std::to_string(size) +

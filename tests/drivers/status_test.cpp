@@ -59,7 +59,8 @@ TEST(Status, AnotherVersionOrSizeOrNoStatusAtAllIsRefusedWithWhatIsWrong) {
   s = status_with_robots(1);
   s->magic = 0;
   const std::string other = check_status(*s, sizeof *s);
-  EXPECT_NE(other.find("is not an Archangel status"), std::string::npos) << other;
+  EXPECT_NE(other.find("is not a status this archangel can read"), std::string::npos) << other;
+  EXPECT_NE(other.find("a daemon of an older archangel"), std::string::npos) << other;
   EXPECT_NE(check_status(*status_with_robots(1), 4), "");
 }
 
