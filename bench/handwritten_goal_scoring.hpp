@@ -190,8 +190,8 @@ class HandWrittenGoalScoring {
     behaviours::Vec left = offset;
     behaviours::Vec right = offset;
     for (int step = 0; step < 36; ++step) {
-      left = behaviours::rotate(left, 0.99619470F, 0.08715574F);
-      right = behaviours::rotate(right, 0.99619470F, -0.08715574F);
+      left = behaviours::rotate(left, 0.9961946981F, 0.0871557427F);
+      right = behaviours::rotate(right, 0.9961946981F, -0.0871557427F);
       if (inside(ref + left)) return ref + left;
       if (inside(ref + right)) return ref + right;
     }

@@ -551,8 +551,8 @@ class Stepper {
   [[nodiscard]] Vec reachable(Vec reference, Vec offset) const noexcept {
     const Vec wanted = reference + offset;
     if (inside_reach(wanted)) return wanted;
-    constexpr float kCos = 0.99619470F;  // 5 degrees
-    constexpr float kSin = 0.08715574F;
+    constexpr float kCos = 0.9961946981F;  // cos and sin of 5 degrees, each the nearest float
+    constexpr float kSin = 0.0871557427F;
     Vec left = offset;
     Vec right = offset;
     for (int step = 0; step < 36; ++step) {
