@@ -701,17 +701,23 @@ class Stepper {
     auto& list = s_.lists_[slot];
     const FlatTargetList& decl = t_.target_lists[slot];
     if (list.filled != 0 && decl.updatable == 0) return;
+    bool changed = false;
     const auto add_or_update = [&](std::uint32_t id, float x, float y) {
       for (std::uint8_t i = 0; i < list.count; ++i) {
-        if (list.targets[i].id == id) {
-          if (decl.updatable != 0) {
-            list.targets[i].x = x;
-            list.targets[i].y = y;
+        auto& target = list.targets[i];
+        if (target.id == id) {
+          if (decl.updatable != 0 && (target.x != x || target.y != y)) {
+            target.x = x;
+            target.y = y;
+            changed = true;
           }
           return;
         }
       }
-      if (list.count < list.targets.size()) list.targets[list.count++] = {id, x, y, 0};
+      if (list.count < list.targets.size()) {
+        list.targets[list.count++] = {id, x, y, 0};
+        changed = true;
+      }
     };
     if (decl.of_type == ObjectType::obstacle) {
       for (const auto& o : f_.obstacles) {
@@ -727,6 +733,9 @@ class Stepper {
       }
     }
     list.filled = list.count > 0 ? 1 : 0;
+    // closestTarget may have moved: what was remembered from the list before (a parent's
+    // applicability taken from this behaviour's children, earlier this cycle) is stale.
+    if (changed) new_stamp();
   }
 
   void mark_closest(std::uint32_t slot) noexcept {
