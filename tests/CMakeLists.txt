@@ -88,6 +88,6 @@ archangel_test(bench_support_tests unit bench/cpu_probe_test.cpp)
 target_include_directories(bench_support_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(bench_support_tests PRIVATE archangel::rt)
 
-archangel_test(baseline_tests integration behaviours/handwritten_test.cpp)
+archangel_test(baseline_tests integration behaviours/handwritten_test.cpp behaviours/reference_test.cpp)
 target_include_directories(baseline_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 target_link_libraries(baseline_tests PRIVATE archangel::drivers)

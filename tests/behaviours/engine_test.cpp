@@ -413,6 +413,21 @@ TEST(EngineSelection, HysteresisKeepsTheIncumbentUnlessBeatenByMore) {
   EXPECT_EQ(rig.leaf(), "b");
 }
 
+TEST(EngineSelection, BeatingTheIncumbentByExactlyTheHysteresisIsNotEnough) {
+  // Activations exact in binary: with no ball a is 0.25 + 0.5 * 0.5 = 0.5 and b 0.5 + 0.25 = 0.75.
+  Rig rig(two(0.25F, 0.5F), "root");
+  rig.ctx().hysteresis = 0.25F;
+  rig.ball(100, 100);  // a 0.55, b 0.5
+  rig.step();
+  ASSERT_EQ(rig.leaf(), "a");
+  rig.no_ball();  // b leads by 0.25: "more than the hysteresis" it is not
+  rig.step();
+  EXPECT_EQ(rig.leaf(), "a");
+  rig.ctx().hysteresis = 0.24F;  // now it is
+  rig.step();
+  EXPECT_EQ(rig.leaf(), "b");
+}
+
 TEST(EngineSelection, MinimumExecutionTimeHoldsEvenWithoutApplicability) {
   Rig rig(two(0.0F, 0.0F, "200000", "0"), "root");
   rig.ball(100, 100);  // a 0.3, b 0

@@ -12,6 +12,7 @@ function(archangel_fuzzer name)
   target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_link_libraries(${name} PRIVATE ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 endfunction()
 
 archangel_fuzzer(fuzz_behaviour_xml archangel::behaviours)

@@ -7,9 +7,12 @@
 // times may be far from (odd). Must never crash, hang, read out of bounds or do anything
 // undefined (the fuzz build stops at the first UBSan report), and must give the same commands
 // twice (no uninitialised or hidden state). Every command must be finite: a NaN from a hostile
-// frame must not reach a robot.
+// frame must not reach a robot. And on the same hostile frames each robot's engine must decide
+// what the document's plain reading decides (tests/support/reference_engine.hpp).
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdio>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -23,6 +26,8 @@
 #include <archangel/config/system.hpp>
 #include <archangel/drivers/command_generators.hpp>
 #include <archangel/rt/controller.hpp>
+
+#include "reference_engine.hpp"
 
 namespace {
 
@@ -97,6 +102,33 @@ std::uint64_t run(const Setup& s, const std::vector<archangel::shm::WorldFrame>&
   return h;
 }
 
+// Each robot's engine against the reference, frame by frame, on the raw frames (no plausibility
+// check in between: NaN and infinite positions reach both).
+void compare_with_reference(const Setup& s, const std::vector<archangel::shm::WorldFrame>& frames) {
+  using namespace archangel;
+  for (const auto& robot : s.cfg.robots) {
+    behaviours::RobotContext ctx;
+    std::string why;
+    if (!behaviours::make_context(s.table, s.cfg, robot, ctx, why)) std::abort();
+    behaviours::EngineState state(s.table);
+    test::ReferenceEngine reference(s.table);
+    behaviours::Decision engine;
+    behaviours::Decision expected;
+    std::int64_t now = 0;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+      // The cycle times a controller gives the engine: its frames' capture times, never backwards.
+      now = std::max(now, frames[i].capture_time_ns);
+      behaviours::step(s.table, ctx, frames[i], now, state, engine);
+      reference.step(ctx, frames[i], now, expected);
+      if (const std::string diff = test::decision_difference(engine, expected); !diff.empty()) {
+        std::fprintf(stderr, "robot %s, frame %zu: engine and reference differ:%s\n", robot.name.c_str(), i,
+                     diff.c_str());
+        std::abort();
+      }
+    }
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -113,6 +145,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   for (const auto& s : setups()) {
     if (run(s, frames, hostile_times) != run(s, frames, hostile_times)) std::abort();
+    compare_with_reference(s, frames);
   }
   return 0;
 }

@@ -1,16 +1,22 @@
 #pragma once
 // For the fuzz targets that produce tables: a table that loads or compiles is what a control PC
 // would run, so the engine must run it too, without crashing, reading out of bounds or reporting
-// something impossible. Every robot start (no root: the table's roots compete; the first and the
-// last behaviour as root) for a few dozen cycles over a scene drawn from the input: the ball and
-// the robot appear, move (also off the field) and vanish; obstacles and another robot come and go.
+// something impossible, and must decide what the document's plain reading decides
+// (tests/support/reference_engine.hpp). Every robot start (no root: the table's roots compete;
+// the first and the last behaviour as root) for a few dozen cycles over a scene drawn from the
+// input (tests/support/random_scene.hpp).
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include <archangel/behaviours/engine.hpp>
 #include <archangel/behaviours/motion.hpp>
 #include <archangel/config/system.hpp>
+
+#include "random_scene.hpp"
+#include "reference_engine.hpp"
 
 namespace archangel::fuzz {
 
@@ -23,13 +29,6 @@ inline void run_engine(const behaviours::Table& table, std::uint64_t seed) {
   behaviours::set_reach(cfg.field, 90, ctx);
   const auto n = static_cast<std::uint32_t>(table.behaviours.size());
   const std::uint32_t roots[] = {kNoIndex, n > 0 ? 0 : kNoIndex, n > 1 ? n - 1 : kNoIndex};
-  std::uint64_t x = seed | 1;
-  const auto next = [&x] {
-    x = x * 6364136223846793005ULL + 1442695040888963407ULL;
-    return static_cast<std::uint32_t>(x >> 33);
-  };
-  // -500 .. 3499 mm: the field (2740 x 1520) and beyond its walls on every side.
-  const auto coordinate = [&] { return static_cast<float>(next() % 4000) - 500.0F; };
   for (const auto root : roots) {
     ctx.root = root;
     behaviours::EngineState state(table);
@@ -38,26 +37,20 @@ inline void run_engine(const behaviours::Table& table, std::uint64_t seed) {
     const auto mp = behaviours::motion_params(config::RobotKindConfig{}, cfg.field);
     auto planner = behaviours::make_planner(mp);
     behaviours::Decision d;
+    // The same cycle by the document's plain reading: the engine must decide the same.
+    test::ReferenceEngine reference(table);
+    behaviours::Decision expected;
+    test::RandomScene scene(seed);
     shm::WorldFrame f;
     for (int cycle = 0; cycle < 40; ++cycle) {
-      const std::uint32_t r = next();
-      f.ball.found = (r & 3) != 0 ? 1 : 0;
-      f.ball.x = coordinate();
-      f.ball.y = coordinate();
-      f.blue[0].found = (r & 12) != 0 ? 1 : 0;
-      f.blue[0].x = coordinate();
-      f.blue[0].y = coordinate();
-      f.blue[0].theta = static_cast<float>(next() % 628) / 100.0F - 3.14F;
-      f.yellow[1].found = (r >> 4) & 1;
-      f.yellow[1].x = coordinate();
-      f.yellow[1].y = coordinate();
-      for (std::size_t o = 0; o < 3; ++o) {
-        f.obstacles[o].found = (r >> (5 + o)) & 1;
-        f.obstacles[o].id = static_cast<std::uint32_t>(o);
-        f.obstacles[o].x = coordinate();
-        f.obstacles[o].y = coordinate();
+      scene.fill(f);
+      const auto now = static_cast<std::int64_t>(cycle) * 37'000'000;
+      behaviours::step(table, ctx, f, now, state, d);
+      reference.step(ctx, f, now, expected);
+      if (const std::string diff = test::decision_difference(d, expected); !diff.empty()) {
+        std::fprintf(stderr, "engine and reference differ (root %u, cycle %d):%s\n", root, cycle, diff.c_str());
+        std::abort();
       }
-      behaviours::step(table, ctx, f, static_cast<std::int64_t>(cycle) * 37'000'000, state, d);
       const auto m = behaviours::plan_motion(mp, d.intent, f, shm::Team::blue, 0, &planner, 0.03F);
       if (!std::isfinite(m.vx) || !std::isfinite(m.vy) || !std::isfinite(m.omega)) std::abort();
       // What the engine reports must name the table's behaviours and states and fit the report.
