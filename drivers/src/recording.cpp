@@ -3,6 +3,7 @@
 #include <sys/stat.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
@@ -205,6 +206,96 @@ ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& ta
   r.hash = fnv.h;
   r.future_frames = controller.future_frames();
   r.implausible_objects = controller.implausible_objects();
+  return r;
+}
+
+namespace {
+
+std::string intent_text(const behaviours::Intent& in) {
+  char buf[160];
+  std::string t;
+  if (in.motion == behaviours::Intent::Motion::go_to) {
+    std::snprintf(buf, sizeof buf, "goto (%.0f, %.0f) within %.0f mm", static_cast<double>(in.x),
+                  static_cast<double>(in.y), static_cast<double>(in.tolerance));
+    t = buf;
+  } else {
+    t = "hold";
+  }
+  if (in.has_face != 0) {
+    const std::string direction(behaviours::to_string(in.face_direction));
+    std::snprintf(buf, sizeof buf, ", turn %s (%.0f, %.0f)", direction.c_str(), static_cast<double>(in.face_x),
+                  static_cast<double>(in.face_y));
+    t += buf;
+  }
+  if (in.kick != behaviours::KickType::none) t += ", kick " + std::string(behaviours::to_string(in.kick));
+  if (in.unresolved != 0) t += " (a position could not be resolved)";
+  return t;
+}
+
+DecisionView view(const behaviours::Table& table, const rt::RobotClient& r) {
+  DecisionView v;
+  const behaviours::Decision& d = r.decision;
+  if (r.stopped == 0) {
+    for (std::size_t k = 0; k < d.path_length; ++k) {
+      std::string step(table.behaviour_name(d.path[k]));
+      if (d.state[k] != behaviours::kNoIndex) step += "/" + std::string(table.state_name(d.state[k]));
+      v.path.push_back(std::move(step));
+    }
+    v.intent = intent_text(d.intent);
+    for (std::size_t k = 0; k < d.candidate_count; ++k) {
+      const behaviours::Candidate& c = d.candidates[k];
+      v.candidates.push_back(
+          {std::string(table.behaviour_name(c.behaviour)), c.depth, c.applicability, c.activation});
+    }
+  } else {
+    v.intent = "safe stop (no current frame: the engine did not run)";
+  }
+  v.command = r.command;
+  return v;
+}
+
+// The same command, field by field (not the sequence number or the cycle time: both sides share them).
+bool same_command(const shm::Command& x, const shm::Command& y) {
+  const auto bits = [](float f) {
+    std::uint32_t u = 0;
+    std::memcpy(&u, &f, sizeof u);
+    return u;
+  };
+  return x.kind == y.kind && x.kick == y.kick && x.dribble == y.dribble && bits(x.vx) == bits(y.vx) &&
+         bits(x.vy) == bits(y.vy) && bits(x.omega) == bits(y.omega) && bits(x.kick_speed) == bits(y.kick_speed) &&
+         x.duration_us == y.duration_us && x.motor == y.motor;
+}
+
+}  // namespace
+
+ReplayDifference first_difference(const config::SystemConfig& cfg, const behaviours::Table& a,
+                                  const behaviours::Table& b, const std::vector<shm::WorldFrame>& frames) {
+  const std::int64_t timeout = static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000;
+  rt::Controller ca(a, timeout, detail::actuation_delay_ns(cfg));
+  rt::Controller cb(b, timeout, detail::actuation_delay_ns(cfg));
+  std::vector<std::unique_ptr<rt::CommandGenerator>> ga;
+  std::vector<std::unique_ptr<rt::CommandGenerator>> gb;
+  add_robots(cfg, a, ca, ga);
+  add_robots(cfg, b, cb, gb);
+  ReplayDifference r;
+  for (const auto& f : frames) {
+    (void)ca.cycle(&f, f.capture_time_ns);
+    (void)cb.cycle(&f, f.capture_time_ns);
+    for (std::size_t i = 0; i < ca.robot_count(); ++i) {
+      DecisionView va = view(a, ca.robot(i));
+      DecisionView vb = view(b, cb.robot(i));
+      if (va.path == vb.path && same_command(va.command, vb.command)) continue;
+      r.differs = true;
+      r.cycle = r.frames;
+      r.capture_time_ns = f.capture_time_ns;
+      r.robot = cfg.robots[i].name;
+      r.a = std::move(va);
+      r.b = std::move(vb);
+      ++r.frames;
+      return r;
+    }
+    ++r.frames;
+  }
   return r;
 }
 

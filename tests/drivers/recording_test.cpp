@@ -9,6 +9,7 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <sstream>
 #include <stdexcept>
 
 #include <archangel/behaviours/compile.hpp>
@@ -177,6 +178,63 @@ TEST(Replay, HostileFramesAreCountedAndReplayStaysDeterministic) {
   EXPECT_EQ(a.future_frames, 0U);  // replay's cycle time is the capture time: never ahead
   EXPECT_EQ(replay(*cfg, *table, frames).hash, a.hash);
   EXPECT_GT(a.moving[0], 30U) << "the other frames still drive the robot";
+}
+
+// A behaviour author's question: where does my changed set first decide otherwise on this
+// recording, and why? Here kickForward may kick only within 150 mm of the ball, not 200: the
+// robot, closing in on the ball 4 mm a frame, kicks later.
+TEST(Replay, AgainstAChangedBehaviourSetFindsTheFirstCycleThatDiffersAndWhy) {
+  const GoalScoring g;
+  const auto frames = first_frames(300);
+  const ReplayDifference same = first_difference(*g.cfg, *g.table, *g.table, frames);
+  EXPECT_FALSE(same.differs);
+  EXPECT_EQ(same.frames, 300U);
+
+  const fs::path dir = fs::temp_directory_path() / ("archangel-against-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const auto& e : fs::directory_iterator(test::library_dir() + "/goal_scoring")) {
+    std::ifstream in(e.path());
+    std::ostringstream whole;
+    whole << in.rdbuf();
+    std::string text = whole.str();
+    if (e.path().filename() == "kickForward.xml") {
+      const auto at = text.find("<robot within=\"200\">");
+      ASSERT_NE(at, std::string::npos);
+      text.replace(at, 21, "<robot within=\"150\">");
+    }
+    std::ofstream(dir / e.path().filename()) << text;
+  }
+  config::Diagnostics d;
+  const std::vector<std::string> paths{dir.string()};
+  const auto changed = behaviours::compile(behaviours::load_behaviour_set(paths, d), d, {});
+  fs::remove_all(dir);
+  ASSERT_TRUE(changed);
+
+  const ReplayDifference r = first_difference(*g.cfg, *g.table, *changed, frames);
+  ASSERT_TRUE(r.differs);
+  EXPECT_EQ(r.robot, "striker");
+  EXPECT_EQ(r.capture_time_ns, frames[r.cycle].capture_time_ns);
+  EXPECT_EQ(r.frames, r.cycle + 1);
+  // The first: every command before it is the same on both sides, and that cycle's is not.
+  const auto at = frames.begin() + static_cast<std::ptrdiff_t>(r.cycle);
+  const std::vector<shm::WorldFrame> before(frames.begin(), at);
+  EXPECT_EQ(replay(*g.cfg, *g.table, before).hash, replay(*g.cfg, *changed, before).hash);
+  const std::vector<shm::WorldFrame> through(frames.begin(), at + 1);
+  EXPECT_NE(replay(*g.cfg, *g.table, through).hash, replay(*g.cfg, *changed, through).hash);
+  // Why: the configured set kicks, the changed one still aims; kickForward's candidate says so.
+  ASSERT_FALSE(r.a.path.empty());
+  ASSERT_FALSE(r.b.path.empty());
+  EXPECT_EQ(r.a.path.back(), "kickForward/kick");
+  EXPECT_NE(r.b.path.back(), "kickForward/kick");
+  EXPECT_NE(r.a.intent.find("kick forward"), std::string::npos) << r.a.intent;
+  const auto kick = [](const DecisionView& v) {
+    for (const auto& c : v.candidates) {
+      if (c.behaviour == "kickForward") return c.applicability;
+    }
+    return -1.0F;
+  };
+  EXPECT_FLOAT_EQ(kick(r.a), 0.45F);
+  EXPECT_FLOAT_EQ(kick(r.b), 0.0F);
 }
 
 }  // namespace

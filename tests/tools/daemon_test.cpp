@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <thread>
 
 #include <archangel/drivers/ssl_vision.hpp>
@@ -511,6 +512,44 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   EXPECT_EQ(ja["hash"], jb["hash"]);
   EXPECT_TRUE(ja["complete"].get<bool>());
   EXPECT_GT(ja["robots"][0]["moving"].get<std::uint64_t>(), 20U);
+
+  // A behaviour author's replay: the shipped set against itself decides the same; against a copy
+  // whose set-up point lies farther behind the ball, the first differing cycle is shown with both
+  // sides' decisions and candidates, from behaviour files and from their table file alike.
+  const std::string shipped = test::library_dir() + "/goal_scoring";
+  const auto same = test::run_process({ARCHANGEL_CLI, "replay", rec, "--against", shipped});
+  EXPECT_EQ(same.status, 0) << same.err;
+  EXPECT_NE(same.out.find("the two behaviour sets decide the same in all"), std::string::npos) << same.out;
+  const fs::path farther = dir_ / "farther";
+  fs::create_directories(farther);
+  for (const auto& e : fs::directory_iterator(shipped)) {
+    std::ifstream in(e.path());
+    std::ostringstream whole;
+    whole << in.rdbuf();
+    std::string text = whole.str();
+    const std::string behind = "offsetPos=\"behind\"";
+    for (auto at = text.find(behind); at != std::string::npos; at = text.find(behind)) {
+      text.replace(at, behind.size(), "offsetPos=\"farBehind\"");
+    }
+    std::ofstream(farther / e.path().filename()) << text;
+  }
+  const auto differs = test::run_process({ARCHANGEL_CLI, "replay", rec, "--against", farther.string(), "--json"});
+  EXPECT_EQ(differs.status, 1) << differs.err;
+  const auto jd = nlohmann::json::parse(differs.out);
+  ASSERT_TRUE(jd["differs"].get<bool>()) << differs.out;
+  const auto& first = jd["first_difference"];
+  EXPECT_EQ(first["robot"], "striker");
+  EXPECT_EQ(jd["frames"].get<std::uint64_t>(), first["cycle"].get<std::uint64_t>() + 1);
+  EXPECT_NE(first["configured"], first["against"]);
+  EXPECT_FALSE(first["configured"]["candidates"].empty());
+  const std::string table = (dir_ / "farther.atbl").string();
+  ASSERT_EQ(test::run_process({ARCHANGEL_CLI, "flatten", farther.string(), "-o", table}).status, 0);
+  const auto from_table = test::run_process({ARCHANGEL_CLI, "replay", rec, "--against", table, "--json"});
+  EXPECT_EQ(from_table.status, 1) << from_table.err;
+  EXPECT_EQ(nlohmann::json::parse(from_table.out)["first_difference"], first);
+  const auto human = test::run_process({ARCHANGEL_CLI, "replay", rec, "--against", farther.string()});
+  EXPECT_NE(human.out.find("first difference at cycle"), std::string::npos) << human.out;
+  EXPECT_NE(human.out.find("activation"), std::string::npos) << human.out;
 
   fs::resize_file(rec, fs::file_size(rec) - 100);
   const auto t = test::run_process({ARCHANGEL_CLI, "replay", rec, "--json"});

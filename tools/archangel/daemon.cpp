@@ -40,6 +40,38 @@ std::string default_config(const std::string& config_dir_arg) {
 }
 
 // Loads the configuration and its behaviours (XML, or a flattened table). Prints what is wrong.
+// Behaviour files and directories checked and flattened for the configuration's robots (their
+// roots must be in the set), or one table file from `archangel flatten`.
+int load_behaviours(const std::string& who, const config::SystemConfig& cfg, const std::vector<std::string>& paths,
+                    behaviours::Table& table) {
+  if (paths.size() == 1) {
+    std::string why;
+    const auto head = config::read_file_head(paths[0], 16, why);
+    if (head && behaviours::looks_like_table({reinterpret_cast<const std::uint8_t*>(head->data()), head->size()})) {
+      auto t = behaviours::read_table_file(paths[0], why);
+      if (!t) {
+        std::cerr << who << ": " << why << "\n";
+        return kExitInput;
+      }
+      table = std::move(*t);
+      return kExitOk;
+    }
+  }
+  config::Diagnostics diags;
+  behaviours::CheckOptions options;
+  for (const auto& r : cfg.robots) {
+    if (!r.root.empty()) options.roots.push_back(r.root);
+  }
+  const auto set = behaviours::load_behaviour_set(paths, diags);
+  auto t = behaviours::compile(set, diags, options);
+  if (!t) {
+    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
+    return kExitInput;
+  }
+  table = std::move(*t);
+  return kExitOk;
+}
+
 int load(const std::string& who, const std::string& file, config::SystemConfig& cfg, behaviours::Table& table) {
   config::Diagnostics diags;
   auto loaded = config::load_config(file, diags);
@@ -63,18 +95,7 @@ int load(const std::string& who, const std::string& file, config::SystemConfig& 
     std::cerr << file << ": error: no behaviours: expected <behaviours path=\"...\"/> or <table file=\"...\"/>\n";
     return kExitInput;
   }
-  behaviours::CheckOptions options;
-  for (const auto& r : cfg.robots) {
-    if (!r.root.empty()) options.roots.push_back(r.root);
-  }
-  const auto set = behaviours::load_behaviour_set(cfg.behaviour_paths, diags);
-  auto t = behaviours::compile(set, diags, options);
-  if (!t) {
-    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
-    return kExitInput;
-  }
-  table = std::move(*t);
-  return kExitOk;
+  return load_behaviours(who, cfg, cfg.behaviour_paths, table);
 }
 
 // `run` and `vision`.
@@ -322,8 +343,79 @@ struct ReplayArgs {
   std::string recording;
   std::string config;
   std::string config_dir;
+  std::vector<std::string> against;  // another behaviour set (files, directories, or a table file)
   bool json = false;
 };
+
+nlohmann::json view_json(const drivers::DecisionView& v) {
+  nlohmann::json j;
+  j["path"] = v.path;
+  j["intent"] = v.intent;
+  const shm::Command& c = v.command;
+  j["command"] = {{"kind", static_cast<int>(c.kind)}, {"vx", c.vx}, {"vy", c.vy}, {"omega", c.omega},
+                  {"kick", static_cast<int>(c.kick)}, {"kick_speed", c.kick_speed}, {"duration_us", c.duration_us}};
+  j["candidates"] = nlohmann::json::array();
+  for (const auto& k : v.candidates) {
+    j["candidates"].push_back({{"behaviour", k.behaviour}, {"depth", k.depth}, {"applicability", k.applicability},
+                               {"activation", k.activation}});
+  }
+  return j;
+}
+
+void print_view(const char* side, const drivers::DecisionView& v) {
+  std::string path;
+  for (const auto& p : v.path) path += (path.empty() ? "" : " > ") + p;
+  const shm::Command& c = v.command;
+  const char* kind = c.kind == shm::CommandKind::velocity ? "velocity"
+                     : c.kind == shm::CommandKind::stop   ? "stop"
+                                                          : "keep-alive";
+  std::printf("  %s: %s\n     %s; command %s vx %.1f vy %.1f omega %.3f%s\n", side,
+              path.empty() ? "(nothing runs)" : path.c_str(), v.intent.c_str(), kind, static_cast<double>(c.vx),
+              static_cast<double>(c.vy), static_cast<double>(c.omega),
+              c.kick != shm::KickCommand::none || c.duration_us > 0 ? ", kick" : "");
+  for (const auto& k : v.candidates) {
+    std::printf("     %*s%-28s applicability %.3f activation %.3f\n", static_cast<int>(2 * k.depth), "",
+                k.behaviour.c_str(), static_cast<double>(k.applicability), static_cast<double>(k.activation));
+  }
+}
+
+// The recording replayed with the configuration's behaviours and with --against: the first cycle
+// where a robot's decision differs, and why. Exit 0 when none does, 1 when one does (as diff).
+int run_replay_against(const ReplayArgs& a, const config::SystemConfig& cfg, const behaviours::Table& table,
+                       const drivers::Recording& rec) {
+  behaviours::Table other;
+  if (const int rc = load_behaviours("archangel replay", cfg, a.against, other); rc != kExitOk) return rc;
+  drivers::ReplayDifference d;
+  try {
+    d = drivers::first_difference(cfg, table, other, rec.frames);
+  } catch (const std::exception& e) {
+    std::cerr << "archangel replay: --against: " << e.what() << "\n";
+    return kExitInput;
+  }
+  if (a.json) {
+    nlohmann::json j;
+    j["recording"] = a.recording;
+    j["complete"] = rec.error.empty();
+    j["frames"] = d.frames;
+    j["differs"] = d.differs;
+    if (d.differs) {
+      j["first_difference"] = {{"cycle", d.cycle}, {"capture_time_ns", d.capture_time_ns}, {"robot", d.robot},
+                               {"configured", view_json(d.a)}, {"against", view_json(d.b)}};
+    }
+    std::cout << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  } else if (!d.differs) {
+    std::printf("%s: the two behaviour sets decide the same in all %llu cycles\n", a.recording.c_str(),
+                static_cast<unsigned long long>(d.frames));
+  } else {
+    std::printf("%s: first difference at cycle %llu (frame captured at %.3f s), robot %s\n", a.recording.c_str(),
+                static_cast<unsigned long long>(d.cycle), static_cast<double>(d.capture_time_ns) * 1e-9,
+                d.robot.c_str());
+    print_view("configured", d.a);
+    print_view("against   ", d.b);
+  }
+  if (!rec.error.empty()) return kExitInput;
+  return d.differs ? kExitInput : kExitOk;
+}
 
 // The controller over a recording, deterministically: the same inputs give the same hash.
 int run_replay(const ReplayArgs& a) {
@@ -334,6 +426,7 @@ int run_replay(const ReplayArgs& a) {
   const drivers::Recording rec = drivers::read_recording(a.recording);
   if (!rec.error.empty()) std::cerr << "archangel replay: error: " << rec.error << "\n";
   if (rec.frames.empty()) return kExitInput;
+  if (!a.against.empty()) return run_replay_against(a, cfg, table, rec);
   drivers::ReplayResult r;
   try {
     r = drivers::replay(cfg, table, rec.frames);
@@ -411,6 +504,9 @@ void add_daemon(CLI::App& app, Runner& run) {
     cmd->add_option("recording", a->recording, "a file made by `archangel record`")->required();
     cmd->add_option("--config", a->config, "system configuration: robots, behaviours (default: config/control-pc-sim.xml)");
     cmd->add_option("--config-dir", a->config_dir, "where config/ lives (default: found from the binary)");
+    cmd->add_option("--against", a->against,
+                    "another behaviour set (files, directories or a table file): print the first cycle where a "
+                    "robot decides otherwise, with both sides' candidates (exit 1 when one does)");
     cmd->add_flag("--json", a->json, "print the result as JSON");
     cmd->callback([a, &run] { run = [a] { return run_replay(*a); }; });
   }

@@ -1,7 +1,8 @@
 #pragma once
 // Recordings of world frames (`archangel record` writes what the vision side publishes;
 // `archangel replay` runs the controller over it, deterministically, for CI and for behaviour
-// authors). The file:
+// authors, and with `--against` finds where another behaviour set first decides otherwise).
+// The file:
 //
 //   header, 32 bytes: magic "ARCHREC\0", version (1), byte-order mark 0x01020304, frame size
 //                     (sizeof(shm::WorldFrame)), 12 reserved bytes (0)
@@ -76,5 +77,37 @@ struct ReplayResult {
 // Throws std::runtime_error when the configuration does not fit the table.
 [[nodiscard]] ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,
                                   const std::vector<shm::WorldFrame>& frames);
+
+// One robot's decision in one cycle, by name: two behaviour sets number their behaviours apart.
+struct DecisionView {
+  struct Candidate {
+    std::string behaviour;
+    std::uint32_t depth = 0;  // the level it competed in (the root's children: 1)
+    float applicability = 0;
+    float activation = 0;
+  };
+  std::vector<std::string> path;  // root first; "behaviour" or "behaviour/state"
+  std::string intent;             // what the engine wants, in words
+  shm::Command command;           // what the link is given
+  std::vector<Candidate> candidates;
+};
+
+// Replays a recording with two behaviour sets (the same configuration: robots, roots, timing) and
+// finds the first cycle where a robot's decision differs: its running path (behaviours and
+// states, by name) or its command. `a` and `b` then hold that cycle's decisions on both sides,
+// with every candidate's applicability and activation: why they differ.
+struct ReplayDifference {
+  std::uint64_t frames = 0;       // cycles compared (all of them when nothing differs)
+  bool differs = false;
+  std::uint64_t cycle = 0;        // the first that differs, counted from 0
+  std::int64_t capture_time_ns = 0;
+  std::string robot;
+  DecisionView a;
+  DecisionView b;
+};
+// Throws std::runtime_error when the configuration does not fit a table (a root it lacks).
+[[nodiscard]] ReplayDifference first_difference(const config::SystemConfig& cfg, const behaviours::Table& a,
+                                                const behaviours::Table& b,
+                                                const std::vector<shm::WorldFrame>& frames);
 
 }  // namespace archangel::drivers
