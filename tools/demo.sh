@@ -32,3 +32,4 @@ echo
 echo "Next: $archangel run --config config/control-pc.xml   (grSim: vision on 10020, commands to 20011)"
 echo "      $archangel sim --challenge goal_scoring --seed 7 --trace /tmp/trace.csv  (one CSV line per cycle)"
 echo "      $archangel record --out /tmp/scene.rec --seconds 5   (beside a running daemon), then $archangel replay /tmp/scene.rec"
+echo "      $archangel replay /tmp/scene.rec --against DIR   (where a changed behaviour set first decides otherwise, and why)"
