@@ -39,9 +39,8 @@ std::string default_config(const std::string& config_dir_arg) {
   return config_dir(config_dir_arg) + "/control-pc-sim.xml";
 }
 
-// Loads the configuration and its behaviours (XML, or a flattened table). Prints what is wrong.
 // Behaviour files and directories checked and flattened for the configuration's robots (their
-// roots must be in the set), or one table file from `archangel flatten`.
+// roots must be in the set), or one table file from `archangel flatten`. Prints what is wrong.
 int load_behaviours(const std::string& who, const config::SystemConfig& cfg, const std::vector<std::string>& paths,
                     behaviours::Table& table) {
   if (paths.size() == 1) {
@@ -72,6 +71,7 @@ int load_behaviours(const std::string& who, const config::SystemConfig& cfg, con
   return kExitOk;
 }
 
+// Loads the configuration and its behaviours (XML, or a flattened table). Prints what is wrong.
 int load(const std::string& who, const std::string& file, config::SystemConfig& cfg, behaviours::Table& table) {
   config::Diagnostics diags;
   auto loaded = config::load_config(file, diags);
