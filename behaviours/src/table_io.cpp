@@ -251,6 +251,12 @@ bool looks_like_table(std::span<const std::uint8_t> bytes) noexcept {
   return bytes.size() >= kMagic.size() && std::equal(kMagic.begin(), kMagic.end(), bytes.begin());
 }
 
+bool is_table_file(const std::string& path) {
+  std::string why;
+  const auto head = config::read_file_head(path, kMagic.size(), why);
+  return head && looks_like_table({reinterpret_cast<const std::uint8_t*>(head->data()), head->size()});
+}
+
 std::optional<Table> deserialize(std::span<const std::uint8_t> bytes, std::string& error) {
   if (bytes.size() < kTableHeaderBytes) {
     error = "truncated table file: " + std::to_string(bytes.size()) + " bytes, expected a " +

@@ -25,10 +25,8 @@ namespace {
 
 // What a comparison went through, so a test can ask that it was not trivial.
 struct Coverage {
-  std::size_t cycles = 0;
   std::size_t transitions = 0;
   std::size_t marked = 0;
-  std::size_t drawn = 0;
   std::size_t truncated = 0;
   std::set<std::uint32_t> behaviours_run;
   std::set<std::uint32_t> states_run;
@@ -45,15 +43,13 @@ void compare(const behaviours::Table& table, const behaviours::RobotContext& ctx
   shm::WorldFrame f;
   std::int64_t now = 0;
   for (std::size_t i = 0; i < cycles; ++i) {
-    if (!next_frame(i, f, now)) break;
+    next_frame(i, f, now);
     behaviours::step(table, ctx, f, now, state, engine);
     reference.step(ctx, f, now, expected);
     const std::string diff = decision_difference(engine, expected);
     ASSERT_EQ(diff, "") << what << ", cycle " << i;
-    ++cov.cycles;
     cov.transitions += engine.transitions;
     cov.marked += engine.marked_count;
-    cov.drawn += engine.draw_count;
     cov.truncated += engine.truncated;
     for (std::size_t k = 0; k < engine.path_length; ++k) {
       cov.behaviours_run.insert(engine.path[k]);
@@ -76,7 +72,6 @@ auto scenes(std::uint64_t seed, std::int64_t period_ns) {
   return [scene = RandomScene(seed), period_ns](std::size_t i, shm::WorldFrame& f, std::int64_t& now) mutable {
     scene.fill(f);
     now = static_cast<std::int64_t>(i) * period_ns;
-    return true;
   };
 }
 
@@ -95,7 +90,6 @@ TEST_P(EveryChallenge, EveryRobotDecidesAsTheDocumentSaysOnRecordedFrames) {
         [&](std::size_t i, shm::WorldFrame& f, std::int64_t& now) {
           f = rec.frames[i];
           now = rec.times[i];
-          return true;
         },
         cov, GetParam() + ", robot " + robot.name);
   }

@@ -43,18 +43,15 @@ std::string default_config(const std::string& config_dir_arg) {
 // roots must be in the set), or one table file from `archangel flatten`. Prints what is wrong.
 int load_behaviours(const std::string& who, const config::SystemConfig& cfg, const std::vector<std::string>& paths,
                     behaviours::Table& table) {
-  if (paths.size() == 1) {
+  if (paths.size() == 1 && behaviours::is_table_file(paths[0])) {
     std::string why;
-    const auto head = config::read_file_head(paths[0], 16, why);
-    if (head && behaviours::looks_like_table({reinterpret_cast<const std::uint8_t*>(head->data()), head->size()})) {
-      auto t = behaviours::read_table_file(paths[0], why);
-      if (!t) {
-        std::cerr << who << ": " << why << "\n";
-        return kExitInput;
-      }
-      table = std::move(*t);
-      return kExitOk;
+    auto t = behaviours::read_table_file(paths[0], why);
+    if (!t) {
+      std::cerr << who << ": " << why << "\n";
+      return kExitInput;
     }
+    table = std::move(*t);
+    return kExitOk;
   }
   config::Diagnostics diags;
   behaviours::CheckOptions options;

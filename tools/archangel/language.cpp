@@ -13,7 +13,6 @@
 #include <archangel/behaviours/dump.hpp>
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/behaviours/table_io.hpp>
-#include <archangel/config/xml.hpp>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -145,15 +144,12 @@ void add_flatten(CLI::App& app, Runner& run) {
     run = [a] {
       std::optional<behaviours::Table> table;
       // One table file with --dump: load it (checked like any untrusted input) instead of compiling.
-      if (a->paths.size() == 1 && !a->dump.empty()) {
+      if (a->paths.size() == 1 && !a->dump.empty() && behaviours::is_table_file(a->paths[0])) {
         std::string why;
-        const auto head = config::read_file_head(a->paths[0], 16, why);
-        if (head && behaviours::looks_like_table({reinterpret_cast<const std::uint8_t*>(head->data()), head->size()})) {
-          table = behaviours::read_table_file(a->paths[0], why);
-          if (!table) {
-            std::cerr << why << "\n";
-            return kExitInput;
-          }
+        table = behaviours::read_table_file(a->paths[0], why);
+        if (!table) {
+          std::cerr << why << "\n";
+          return kExitInput;
         }
       }
       if (!table) {

@@ -34,6 +34,9 @@ inline constexpr std::size_t kTableHeaderBytes = 40;
 
 // True when `bytes` start with the table magic (lets tools accept XML or a table file).
 [[nodiscard]] bool looks_like_table(std::span<const std::uint8_t> bytes) noexcept;
+// True when the file at `path` starts with the table magic (false when it cannot be read: the
+// caller then reads it as XML and reports what is wrong there).
+[[nodiscard]] bool is_table_file(const std::string& path);
 
 // File helpers: errors are "path: what".
 [[nodiscard]] bool write_table_file(const std::string& path, const Table& table, std::string& error);
