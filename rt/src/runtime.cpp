@@ -1,5 +1,6 @@
 #include "archangel/rt/runtime.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <map>
@@ -15,7 +16,8 @@ Runtime::Runtime(Controller& controller, VisionSource& vision, const std::vector
       cfg_(std::move(cfg)),
       control_(cfg_.control),
       ring_(std::make_unique<RecordRing<kTelemetryBytes>>()),
-      report_(std::make_unique<CycleReport>()) {
+      report_(std::make_unique<CycleReport>()),
+      popped_(std::make_unique<unsigned char[]>(sizeof(CycleReport) + sizeof(shm::WorldFrame))) {
   if (links.size() != controller_.robot_count()) {
     throw std::invalid_argument("runtime: " + std::to_string(links.size()) + " links for " +
                                 std::to_string(controller_.robot_count()) + " robots");
@@ -89,6 +91,10 @@ bool Runtime::control_step(std::int64_t release, std::int64_t wake) noexcept {
   r.header.frame_age_ns = outcome.frame_age_ns;
   r.header.stale = outcome.stale ? 1 : 0;
   r.header.robot_count = static_cast<std::uint8_t>(n);
+  r.header.have_frame = have ? 1 : 0;
+  const bool attach =
+      cfg_.attach_frames && have && (!attached_any_ || std::memcmp(&frame_, &attached_, sizeof frame_) != 0);
+  r.header.frame_attached = attach ? 1 : 0;
   for (std::size_t i = 0; i < n; ++i) {
     const RobotClient& c = controller_.robot(i);
     r.robots[i].decision = c.decision;
@@ -96,12 +102,30 @@ bool Runtime::control_step(std::int64_t release, std::int64_t wake) noexcept {
     r.robots[i].stopped = c.stopped;
   }
   r.header.step_end_ns = monotonic_ns();
-  (void)ring_->try_push(&r, r.bytes());  // full: dropped and counted, the RT side never waits
+  // Full: dropped and counted, the RT side never waits. A frame is remembered as carried only
+  // when its report got in, so the next report carries it again otherwise.
+  if (attach) {
+    if (ring_->try_push(&r, r.bytes(), &frame_, static_cast<std::uint32_t>(sizeof frame_))) {
+      attached_ = frame_;
+      attached_any_ = true;
+    }
+  } else {
+    (void)ring_->try_push(&r, r.bytes());
+  }
   return true;
 }
 
-bool Runtime::pop_report(CycleReport& out) noexcept {
-  return ring_->try_pop(&out, static_cast<std::uint32_t>(sizeof out)) != 0;
+bool Runtime::pop_report(CycleReport& out, shm::WorldFrame* frame) noexcept {
+  constexpr auto kMax = static_cast<std::uint32_t>(sizeof(CycleReport) + sizeof(shm::WorldFrame));
+  const std::uint32_t n = ring_->try_pop(popped_.get(), kMax);
+  if (n < sizeof(CycleHeader)) return false;  // (the control thread pushes nothing shorter)
+  std::memcpy(&out.header, popped_.get(), sizeof out.header);
+  const std::uint32_t report = std::min({out.bytes(), n, static_cast<std::uint32_t>(sizeof out)});
+  std::memcpy(&out, popped_.get(), report);
+  if (out.header.frame_attached != 0 && frame != nullptr && n == report + sizeof(shm::WorldFrame)) {
+    std::memcpy(frame, popped_.get() + report, sizeof *frame);
+  }
+  return true;
 }
 
 void Runtime::stop_and_join() {

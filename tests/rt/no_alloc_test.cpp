@@ -91,8 +91,9 @@ INSTANTIATE_TEST_SUITE_P(EveryChallenge, NoAllocation,
 
 // The real threads: the control thread (engine, motion, generators, queue pushes, cycle reports)
 // and the sender threads (queue drains, sequencers, transport writes, the final stops) allocate
-// nothing once their loops run, counted over several thousand cycles at 1 kHz. The frames are the
-// goal-scoring challenge's own, recorded in lockstep first and replayed as fresh vision.
+// nothing once their loops run, counted over several thousand cycles at 1 kHz, with the reports
+// carrying their frames as for a recording. The frames are the passing challenge's own, recorded
+// in lockstep first and replayed as fresh vision.
 class ReplayVision final : public VisionSource {
  public:
   explicit ReplayVision(std::vector<shm::WorldFrame> frames) : frames_(std::move(frames)) {}
@@ -152,18 +153,25 @@ TEST(NoAllocationInRealThreads, ControlAndSenderThreadsAllocateNothingOverThousa
   RuntimeConfig rc;
   rc.control = {1'000'000, 0, Overrun::skip, 0};
   rc.fifo_allowed = false;
+  rc.attach_frames = true;  // as `archangel run --record` runs it
   rc.on_rt_thread_start = [] { AllocationCounter::arm(); };
   rc.on_rt_thread_stop = [] { AllocationCounter::disarm(); };
   AllocationCounter::reset();
   Runtime rt(controller, vision, links, rc);
   (void)rt.start();
   auto report = std::make_unique<CycleReport>();
+  auto frame = std::make_unique<shm::WorldFrame>();
   std::uint64_t reports = 0;
+  std::uint64_t carried = 0;
   while (rt.control_stats().cycles.load() < 4000) {
-    while (rt.pop_report(*report)) ++reports;  // this (non-RT) thread is not counted
+    while (rt.pop_report(*report, frame.get())) {  // this (non-RT) thread is not counted
+      ++reports;
+      if (report->header.frame_attached != 0) ++carried;
+    }
     sleep_until(monotonic_ns() + 2'000'000);
   }
   rt.stop_and_join();
+  EXPECT_EQ(carried, reports) << "every cycle's frame is a new one (its capture time), so every report carries it";
   EXPECT_EQ(AllocationCounter::count(), 0u);
   EXPECT_GE(rt.control_stats().cycles.load(), 4000u);
   EXPECT_LT(controller.stale_cycles(), 10u);  // the engine really ran

@@ -166,6 +166,52 @@ TEST(Runtime, StaleVisionStopsEveryRobotWithinOnePeriodAfterTheTimeout) {
   EXPECT_GT(rig.controller.stale_cycles(), 0u);
 }
 
+// Recording's input: with attach_frames a report carries its cycle's frame exactly when that frame
+// is new (the first cycle that used it), so every cycle's input can be rebuilt from the reports.
+TEST(Runtime, WithAttachFramesEachFrameIsCarriedOnceByTheFirstCycleThatUsedIt) {
+  Rig rig(2 * kMs, 1000 * kMs);
+  rig.cfg.attach_frames = true;
+  Runtime rt(rig.controller, rig.vision, rig.links, rig.cfg);
+  (void)rt.start();
+  auto report = std::make_unique<CycleReport>();
+  auto frame = std::make_unique<shm::WorldFrame>();
+  std::uint64_t current = 0;  // frame_number of the newest frame carried
+  std::uint64_t carried = 0;
+  std::uint64_t reused = 0;   // cycles after the cut: they used the last frame again
+  std::uint64_t distinct = 0;
+  std::uint64_t last_number = ~0ULL;
+  const std::int64_t cut_at = monotonic_ns() + 100 * kMs;
+  const std::int64_t end = cut_at + 100 * kMs;
+  bool cut = false;
+  while (monotonic_ns() < end) {
+    if (!cut && monotonic_ns() >= cut_at) {
+      rig.vision.cut();
+      cut = true;
+    }
+    while (rt.pop_report(*report, frame.get())) {
+      const CycleHeader& h = report->header;
+      ASSERT_EQ(h.have_frame, 1);
+      if (h.frame_number != last_number) ++distinct;
+      last_number = h.frame_number;
+      if (h.frame_attached != 0) {
+        ++carried;
+        EXPECT_EQ(frame->frame_number, h.frame_number);
+        EXPECT_NE(frame->frame_number, current) << "carried twice";
+        current = frame->frame_number;
+      } else {
+        EXPECT_EQ(h.frame_number, current) << "a cycle used a frame no report carried";
+        ++reused;
+      }
+    }
+    sleep_until(monotonic_ns() + 1 * kMs);
+  }
+  rt.stop_and_join();
+  EXPECT_EQ(rt.reports_dropped(), 0u);
+  EXPECT_GT(carried, 20u);
+  EXPECT_EQ(carried, distinct);
+  EXPECT_GT(reused, 20u) << "after the cut every cycle uses the same frame";
+}
+
 TEST(Runtime, RefusesLinksThatDoNotFit) {
   Rig rig(2 * kMs, 200 * kMs);
   auto links = rig.links;

@@ -214,6 +214,19 @@ class RecordRing {
     bump(pushed_);
     return true;
   }
+  // Producer: one record made of two parts, `a` then `b` (a report and the frame it used).
+  [[nodiscard]] bool try_push(const void* a, std::uint32_t a_size, const void* b, std::uint32_t b_size) noexcept {
+    const std::uint32_t size = a_size + b_size;
+    if (bytes_.write_available() < sizeof size + size) {
+      bump(dropped_);
+      return false;
+    }
+    bytes_.push(reinterpret_cast<const unsigned char*>(&size), sizeof size);
+    bytes_.push(static_cast<const unsigned char*>(a), a_size);
+    bytes_.push(static_cast<const unsigned char*>(b), b_size);
+    bump(pushed_);
+    return true;
+  }
   // Consumer. Copies the next complete record into `out` (at most `capacity` bytes) and returns
   // its size; 0 when no complete record is waiting. A record larger than `capacity` is skipped
   // and counted.

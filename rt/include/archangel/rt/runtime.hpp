@@ -39,6 +39,9 @@ struct RuntimeConfig {
   int sender_cpu = -1;
   bool fifo_allowed = true;                       // RealtimeReport::fifo_allowed
   bool telemetry = true;                          // push a cycle report every cycle
+  // Recording (with telemetry): each report also carries the frame its cycle used whenever that
+  // frame differs from the last one carried, so the consumer sees every input (pop_report's frame).
+  bool attach_frames = false;
   // bench-loop only: while it points at true, control cycles do nothing but sleep (the baseline,
   // counted in LoopStats::idle_wakeup); robots get no new commands meanwhile.
   const std::atomic<bool>* idle = nullptr;
@@ -69,7 +72,9 @@ class Runtime {
   void stop_and_join();
 
   // The consumer thread: the next cycle report, false when none is waiting. Does not allocate.
-  [[nodiscard]] bool pop_report(CycleReport& out) noexcept;
+  // With attach_frames, `frame` (when not null) gets the frame a report carries
+  // (out.header.frame_attached); a report that carries none leaves it as it was.
+  [[nodiscard]] bool pop_report(CycleReport& out, shm::WorldFrame* frame = nullptr) noexcept;
 
   [[nodiscard]] const LoopStats& control_stats() const noexcept { return control_.stats(); }
   // After start(): whether the control thread really runs SCHED_FIFO.
@@ -94,6 +99,9 @@ class Runtime {
   std::unique_ptr<RecordRing<kTelemetryBytes>> ring_;
   std::unique_ptr<CycleReport> report_;  // the control thread's staging buffer
   shm::WorldFrame frame_{};              // the control thread's copy of the latest frame
+  shm::WorldFrame attached_{};           // attach_frames: the last frame a pushed report carried
+  bool attached_any_ = false;
+  std::unique_ptr<unsigned char[]> popped_;  // the consumer's staging: a report and a frame
   std::atomic<bool> control_stop_{false};
   std::atomic<bool> sender_stop_{false};
   RtThread control_thread_;

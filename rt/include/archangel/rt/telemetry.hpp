@@ -22,7 +22,11 @@ struct CycleHeader {
   std::int64_t frame_age_ns = -1;  // wake - capture time of the frame used; -1: none
   std::uint8_t stale = 0;          // safe stop: no fresh frame
   std::uint8_t robot_count = 0;
-  std::uint8_t reserved[6] = {};
+  std::uint8_t have_frame = 0;     // the cycle had a frame (fresh or stale); 0: none had come yet
+  // RuntimeConfig::attach_frames: the record in the ring carries the frame the cycle used, after
+  // the robots, because it differs from the last one attached (a recording needs each frame once).
+  std::uint8_t frame_attached = 0;
+  std::uint8_t reserved[4] = {};
 };
 
 struct RobotReport {
