@@ -2,7 +2,8 @@
 # The main job on its embedded default: the control-PC daemon (`archangel run`, no --config) with
 # the field simulator as the world and an iceoryx RouDi in the process. World frames reach the
 # SCHED_FIFO control thread through shared memory exactly as a camera's would; commands go out
-# through the sender thread; `archangel status` reads the statistics from shared memory meanwhile.
+# through the sender thread; `archangel status` reads the statistics from shared memory meanwhile,
+# and every control cycle is recorded, then replayed and checked command for command.
 # Before it, the shipped behaviour library is checked; after it, every thesis challenge runs
 # lockstep (as fast as the CPU allows, deterministic) and prints its score. Run through
 # `tools/setup.sh demo`, which builds first.
@@ -14,8 +15,9 @@ archangel=build/release/archangel
 echo "== archangel check --werror behaviours/library"
 "$archangel" check --werror behaviours/library && echo "behaviour library: no errors, no warnings"
 echo
-echo "== archangel run --seconds 20   (embedded default: config/control-pc-sim.xml, goal scoring)"
-"$archangel" run --seconds 20 2> >(grep --line-buffered -v -e '^Log level' -e '^Reserving' -e 'Reserving shared memory' -e '^RouDi is ready' >&2) &
+recording=build/demo-run.rec
+echo "== archangel run --seconds 20 --record $recording   (embedded default: config/control-pc-sim.xml, goal scoring)"
+"$archangel" run --seconds 20 --record "$recording" 2> >(grep --line-buffered -v -e '^Log level' -e '^Reserving' -e 'Reserving shared memory' -e '^RouDi is ready' >&2) &
 daemon=$!
 sleep 10
 echo
@@ -23,6 +25,9 @@ echo "== archangel status   (while it runs, read from shared memory)"
 "$archangel" status 2> >(grep --line-buffered -v '^Log level' >&2) || true
 echo
 wait "$daemon"
+echo
+echo "== archangel replay $recording   (every cycle the daemon ran, replayed and checked bit for bit)"
+"$archangel" replay "$recording" 2> >(grep --line-buffered -v '^Log level' >&2)
 echo
 echo "== archangel sim --challenge NAME   (each thesis challenge lockstep, its shipped behaviours, seed 1)"
 for challenge in racetrack treasure_hunt treasure_hunt_tank obstacle_run goal_scoring goal_scoring_keeper passing; do

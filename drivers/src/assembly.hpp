@@ -16,13 +16,6 @@
 
 namespace archangel::drivers::detail {
 
-// The longest sender interval: how far ahead of the frame motion plans.
-inline std::int64_t actuation_delay_ns(const config::SystemConfig& cfg) {
-  std::int64_t d = 0;
-  for (const auto& rc : cfg.robots) d = std::max(d, static_cast<std::int64_t>(rc.link.interval_us) * 1000);
-  return d;
-}
-
 inline rt::RobotLink robot_link(const config::RobotConfig& rc, rt::Transport& transport) {
   return {&transport,
           rt::SequencerConfig{rc.link.sequencing, static_cast<std::int64_t>(rc.link.keep_alive_us) * 1000,

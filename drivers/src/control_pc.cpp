@@ -141,7 +141,7 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
   source_ = std::make_unique<ShmVisionSource>();
 
   controller_ = std::make_unique<rt::Controller>(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
-                                                 detail::actuation_delay_ns(cfg));
+                                                 actuation_delay_ns(cfg));
   add_robots(cfg, table, *controller_, generators_);
   std::vector<rt::RobotLink> links;
   for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
@@ -151,6 +151,13 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
   rt::RuntimeConfig rc = detail::runtime_config(cfg, options.fifo_allowed, cfg.control.sender_priority);
   rc.on_rt_thread_start = options.on_rt_thread_start;
   rc.on_rt_thread_stop = options.on_rt_thread_stop;
+  if (!options.record_path.empty()) {
+    std::vector<std::string> names;
+    for (const auto& r : cfg.robots) names.push_back(r.name);
+    recorder_ = std::make_unique<RecordingWriter>(options.record_path, names);
+    report_frame_ = std::make_unique<shm::WorldFrame>();
+    rc.attach_frames = true;
+  }
   runtime_ = std::make_unique<rt::Runtime>(*controller_, *source_, links, rc);
   report_pub_ = std::make_unique<shm::Publisher<rt::CycleReport>>(shm::kCycleReportTopic);
   status_pub_ = std::make_unique<shm::Publisher<StatusReport>>(kStatusTopic);
@@ -190,9 +197,12 @@ bool ControlPc::service() {
   if (!started_) return false;
   rt::CycleReport& r = *report_;
   bool any = false;
-  while (runtime_->pop_report(r)) {
+  while (runtime_->pop_report(r, report_frame_.get())) {
     any = true;
     (void)report_pub_->publish(r, r.bytes());
+    if (recorder_ && recorder_->error().empty()) {
+      (void)recorder_->write(r, r.header.frame_attached != 0 ? report_frame_.get() : nullptr);
+    }
     if (sim_) {
       for (std::uint8_t k = 0; k < r.header.robot_count; ++k) {
         const auto& d = r.robots[k].decision;
@@ -296,6 +306,7 @@ void ControlPc::stop() {
     sim_->score.stale_cycles = controller_->stale_cycles();
   }
   (void)service();  // the last reports
+  if (recorder_) (void)recorder_->close();
   make_status(false);
   (void)status_pub_->publish(status_);
   started_ = false;
@@ -340,6 +351,7 @@ std::string ControlPc::summary() const {
     }
     out += "\n";
   }
+  if (recorder_) out += "recording: every control cycle into " + options_.record_path + " (`archangel replay` checks it)\n";
   out += "status: `archangel status` (topic " + std::string(kStatusTopic.service) + "/" + kStatusTopic.instance + "/" +
          kStatusTopic.event + ")\n";
   return out;
@@ -363,6 +375,15 @@ std::string ControlPc::statistics() const {
            std::to_string(sizeof(shm::WorldFrame)) + " bytes; a vision process of another version)\n";
   }
   if (sim_) out += "simulation: " + sim_->score.summary() + "\n";
+  if (recorder_) {
+    out += "recording: " + std::to_string(recorder_->cycles()) + " cycles and " + std::to_string(recorder_->frames()) +
+           " frames into " + options_.record_path;
+    if (recorder_->missing_cycles() > 0) {
+      out += ", " + std::to_string(recorder_->missing_cycles()) +
+             " cycles missing (the telemetry ring was full: replay stops at the first gap)";
+    }
+    out += recorder_->error().empty() ? "\n" : "; stopped: " + recorder_->error() + "\n";
+  }
   for (std::size_t i = 0; i < transports_.size(); ++i) {
     const LinkTransport* link = transports_[i].get();
     if (link->failures() > 0) {

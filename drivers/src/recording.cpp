@@ -2,11 +2,15 @@
 
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <stdexcept>
+#include <tuple>
+#include <type_traits>
 
 #include <archangel/rt/controller.hpp>
 #include <archangel/rt/posix.hpp>
@@ -27,6 +31,76 @@ std::uint32_t get32(const unsigned char* p) noexcept {
   return v;
 }
 
+void append(std::vector<unsigned char>& out, const void* data, std::size_t n) {
+  const auto* b = static_cast<const unsigned char*>(data);
+  out.insert(out.end(), b, b + n);
+}
+
+static_assert(std::is_standard_layout_v<behaviours::Decision> && std::is_trivially_copyable_v<behaviours::Decision>);
+constexpr std::size_t kDecisionHead = offsetof(behaviours::Decision, candidates);
+constexpr std::size_t kRobotHead = sizeof(shm::Command) + 8 + kDecisionHead;
+constexpr std::size_t kRobotMax = kRobotHead + sizeof(behaviours::Candidate) * capacity::kReportedCandidates +
+                                  sizeof(behaviours::DrawPrimitive) * capacity::kDrawPerCycle +
+                                  4 * std::tuple_size_v<decltype(behaviours::Decision::marked)> + 8;
+
+// A robot's report as a version 2 recording holds it: what the decision does not use is left out
+// (and the path and states past path_length are written as 0), so equal decisions have equal bytes.
+void encode_robot(const rt::RobotReport& r, std::vector<unsigned char>& out) {
+  append(out, &r.command, sizeof r.command);
+  const unsigned char stopped[8] = {r.stopped, 0, 0, 0, 0, 0, 0, 0};
+  append(out, stopped, sizeof stopped);
+  behaviours::Decision head;
+  std::memcpy(static_cast<void*>(&head), &r.decision, kDecisionHead);
+  const std::size_t used = std::min<std::size_t>(head.path_length, capacity::kBehaviourDepth);
+  for (std::size_t k = used; k < capacity::kBehaviourDepth; ++k) head.path[k] = head.state[k] = 0;
+  append(out, &head, kDecisionHead);
+  const behaviours::Decision& d = r.decision;
+  append(out, d.candidates.data(), sizeof d.candidates[0] * std::min<std::size_t>(d.candidate_count, d.candidates.size()));
+  append(out, d.draw.data(), sizeof d.draw[0] * std::min<std::size_t>(d.draw_count, d.draw.size()));
+  append(out, d.marked.data(), sizeof d.marked[0] * std::min<std::size_t>(d.marked_count, d.marked.size()));
+  append(out, &d.tests_evaluated, 4);
+  append(out, &d.positions_evaluated, 4);
+}
+
+// Reads one robot at `p` (at most `end`), into `out` when not null; "" when it is whole and
+// sound, else what is wrong. Advances `p` past it.
+std::string decode_robot(const unsigned char*& p, const unsigned char* end, rt::RobotReport* out) {
+  if (static_cast<std::size_t>(end - p) < kRobotHead) return "a robot's report is cut short";
+  rt::RobotReport r;
+  std::memcpy(&r.command, p, sizeof r.command);
+  r.stopped = p[sizeof r.command];
+  std::memcpy(static_cast<void*>(&r.decision), p + sizeof r.command + 8, kDecisionHead);
+  behaviours::Decision& d = r.decision;
+  if (r.stopped > 1) return "a robot's safe-stop flag is " + std::to_string(r.stopped);
+  if (std::any_of(p + sizeof r.command + 1, p + sizeof r.command + 8, [](unsigned char c) { return c != 0; })) {
+    return "a robot's reserved bytes are not 0";
+  }
+  if (d.path_length > capacity::kBehaviourDepth || d.candidate_count > d.candidates.size() ||
+      d.draw_count > d.draw.size() || d.marked_count > d.marked.size()) {
+    return "a robot's decision claims more than a report holds (path " + std::to_string(d.path_length) +
+           ", candidates " + std::to_string(d.candidate_count) + ", drawing " + std::to_string(d.draw_count) +
+           ", marks " + std::to_string(d.marked_count) + ")";
+  }
+  for (std::size_t k = d.path_length; k < capacity::kBehaviourDepth; ++k) {
+    if (d.path[k] != 0 || d.state[k] != 0) return "a robot's path has entries past its length";
+  }
+  const std::size_t rest = sizeof d.candidates[0] * d.candidate_count + sizeof d.draw[0] * d.draw_count +
+                           sizeof d.marked[0] * d.marked_count + 8;
+  if (static_cast<std::size_t>(end - p) < kRobotHead + rest) return "a robot's report is cut short";
+  const unsigned char* q = p + kRobotHead;
+  std::memcpy(d.candidates.data(), q, sizeof d.candidates[0] * d.candidate_count);
+  q += sizeof d.candidates[0] * d.candidate_count;
+  std::memcpy(d.draw.data(), q, sizeof d.draw[0] * d.draw_count);
+  q += sizeof d.draw[0] * d.draw_count;
+  std::memcpy(d.marked.data(), q, sizeof d.marked[0] * d.marked_count);
+  q += sizeof d.marked[0] * d.marked_count;
+  std::memcpy(&d.tests_evaluated, q, 4);
+  std::memcpy(&d.positions_evaluated, q + 4, 4);
+  p = q + 8;
+  if (out != nullptr) *out = r;
+  return "";
+}
+
 }  // namespace
 
 std::uint32_t crc32(std::span<const unsigned char> bytes) noexcept {
@@ -38,33 +112,105 @@ std::uint32_t crc32(std::span<const unsigned char> bytes) noexcept {
   return ~crc;
 }
 
-RecordingWriter::RecordingWriter(const std::string& path) : path_(path) {
-  f_ = std::fopen(path.c_str(), "wb");
-  if (f_ == nullptr) throw std::runtime_error(rt::errno_message("cannot write recording " + path, errno));
-  unsigned char h[kRecordingHeaderBytes] = {};
-  std::memcpy(h, kRecordingMagic, 8);
-  put32(h + 8, kRecordingVersion);
-  put32(h + 12, kByteOrderMark);
-  put32(h + 16, static_cast<std::uint32_t>(sizeof(shm::WorldFrame)));
-  if (std::fwrite(h, 1, sizeof h, f_) != sizeof h) {
+RecordingWriter::RecordingWriter(const std::string& path) : path_(path) { open(kRecordingVersion, {}); }
+
+RecordingWriter::RecordingWriter(const std::string& path, const std::vector<std::string>& robots) : path_(path) {
+  if (robots.size() > capacity::kRobotClients) {
+    throw std::invalid_argument("recording " + path + ": " + std::to_string(robots.size()) + " robots: at most " +
+                                std::to_string(capacity::kRobotClients));
+  }
+  for (const auto& name : robots) {
+    if (name.size() >= kRobotNameBytes) {
+      throw std::invalid_argument("recording " + path + ": robot name '" + name + "' is longer than " +
+                                  std::to_string(kRobotNameBytes - 1) + " bytes");
+    }
+  }
+  open(kCycleRecordingVersion, robots);
+}
+
+void RecordingWriter::open(std::uint32_t version, const std::vector<std::string>& robots) {
+  version_ = version;
+  robots_ = robots.size();
+  f_ = std::fopen(path_.c_str(), "wb");
+  if (f_ == nullptr) throw std::runtime_error(rt::errno_message("cannot write recording " + path_, errno));
+  std::vector<unsigned char> h(kRecordingHeaderBytes);
+  std::memcpy(h.data(), kRecordingMagic, 8);
+  put32(h.data() + 8, version);
+  put32(h.data() + 12, kByteOrderMark);
+  put32(h.data() + 16, static_cast<std::uint32_t>(sizeof(shm::WorldFrame)));
+  if (version == kCycleRecordingVersion) {
+    put32(h.data() + 20, static_cast<std::uint32_t>(robots.size()));
+    const std::size_t names = h.size();
+    h.resize(names + robots.size() * kRobotNameBytes + 4);
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      std::memcpy(h.data() + names + i * kRobotNameBytes, robots[i].data(), robots[i].size());
+    }
+    const std::size_t end = h.size() - 4;
+    put32(h.data() + end, crc32(std::span<const unsigned char>(h.data() + names, end - names)));
+  }
+  if (std::fwrite(h.data(), 1, h.size(), f_) != h.size()) {
     const int err = errno;
     std::fclose(f_);
     f_ = nullptr;
-    throw std::runtime_error(rt::errno_message("cannot write recording " + path, err));
+    throw std::runtime_error(rt::errno_message("cannot write recording " + path_, err));
   }
+}
+
+void append_cycle_record(const rt::CycleReport& report, const shm::WorldFrame* frame, std::vector<unsigned char>& out) {
+  const std::size_t start = out.size();
+  out.resize(start + 8);
+  append(out, &report.header, sizeof report.header);
+  if (frame != nullptr) append(out, frame, sizeof *frame);
+  for (std::size_t k = 0; k < report.header.robot_count && k < report.robots.size(); ++k) {
+    encode_robot(report.robots[k], out);
+  }
+  const std::span<const unsigned char> body(out.data() + start + 8, out.size() - start - 8);
+  put32(out.data() + start, static_cast<std::uint32_t>(body.size()));
+  put32(out.data() + start + 4, crc32(body));
 }
 
 RecordingWriter::~RecordingWriter() { (void)close(); }
 
+bool RecordingWriter::put(const void* data, std::size_t n) {
+  if (std::fwrite(data, 1, n, f_) == n) return true;
+  error_ = rt::errno_message("cannot write recording " + path_, errno);
+  return false;
+}
+
 bool RecordingWriter::write(const shm::WorldFrame& frame) {
-  if (f_ == nullptr) return false;
-  unsigned char crc[4];
-  put32(crc, crc32(std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(&frame), sizeof frame)));
-  if (std::fwrite(crc, 1, 4, f_) != 4 || std::fwrite(&frame, 1, sizeof frame, f_) != sizeof frame) {
-    error_ = rt::errno_message("cannot write recording " + path_, errno);
+  if (f_ == nullptr || !error_.empty()) return false;
+  if (version_ != kRecordingVersion) {
+    error_ = "recording " + path_ + ": a recording of control cycles takes cycles, not frames";
     return false;
   }
+  unsigned char crc[4];
+  put32(crc, crc32(std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(&frame), sizeof frame)));
+  if (!put(crc, 4) || !put(&frame, sizeof frame)) return false;
   ++frames_;
+  return true;
+}
+
+bool RecordingWriter::write(const rt::CycleReport& report, const shm::WorldFrame* frame) {
+  if (f_ == nullptr || !error_.empty()) return false;
+  const rt::CycleHeader& h = report.header;
+  if (version_ != kCycleRecordingVersion || h.robot_count != robots_) {
+    error_ = "recording " + path_ + ": a cycle of " + std::to_string(h.robot_count) + " robots for a recording of " +
+             (version_ == kCycleRecordingVersion ? std::to_string(robots_) + " robots" : std::string("frames"));
+    return false;
+  }
+  if ((h.frame_attached != 0) != (frame != nullptr)) {
+    error_ = "recording " + path_ + ": cycle " + std::to_string(h.cycle) +
+             (frame != nullptr ? ": a frame for a cycle that carries none" : ": it carries a frame, none was given");
+    return false;
+  }
+  const std::uint64_t expected = last_cycle_ + 1;
+  if (h.cycle > expected) missing_ += h.cycle - expected;
+  last_cycle_ = h.cycle;
+  payload_.clear();
+  append_cycle_record(report, frame, payload_);
+  if (!put(payload_.data(), payload_.size())) return false;
+  ++cycles_;
+  if (frame != nullptr) ++frames_;
   return true;
 }
 
@@ -75,6 +221,124 @@ bool RecordingWriter::close() {
   std::fclose(f_);
   f_ = nullptr;
   return ok && error_.empty();
+}
+
+namespace {
+
+// Version 2 after the common header checks.
+void parse_cycles(std::span<const unsigned char> bytes, const std::string& name, Recording& r) {
+  const auto at = [&](std::size_t offset) { return name + ": byte " + std::to_string(offset) + ": "; };
+  const std::uint32_t robots = get32(bytes.data() + 20);
+  if (robots > capacity::kRobotClients) {
+    r.error = at(20) + std::to_string(robots) + " robots: a control cycle has at most " +
+              std::to_string(capacity::kRobotClients);
+    return;
+  }
+  const std::size_t names = kRecordingHeaderBytes;
+  const std::size_t names_end = names + robots * kRobotNameBytes;
+  if (bytes.size() < names_end + 4) {
+    r.error = at(names) + "truncated: the names of the " + std::to_string(robots) + " robots end at byte " +
+              std::to_string(names_end + 4) + ", the file at " + std::to_string(bytes.size());
+    return;
+  }
+  if (crc32(bytes.subspan(names, names_end - names)) != get32(bytes.data() + names_end)) {
+    r.error = at(names) + "the robots' names are corrupt (CRC mismatch)";
+    return;
+  }
+  for (std::uint32_t i = 0; i < robots; ++i) {
+    const auto* p = reinterpret_cast<const char*>(bytes.data() + names + i * kRobotNameBytes);
+    std::string robot(p, strnlen(p, kRobotNameBytes));
+    if (robot.size() == kRobotNameBytes || robot.empty()) {
+      r.error = at(names + i * kRobotNameBytes) + "robot " + std::to_string(i) + "'s name is " +
+                (robot.empty() ? "empty" : "not terminated");
+      r.robots.clear();
+      return;
+    }
+    r.robots.push_back(std::move(robot));
+  }
+  const std::size_t most = sizeof(rt::CycleHeader) + sizeof(shm::WorldFrame) + robots * kRobotMax;
+  std::size_t offset = names_end + 4;
+  const auto kept = [&] { return "; the " + std::to_string(r.cycles.size()) + " cycles before it are kept"; };
+  while (offset < bytes.size()) {
+    const std::size_t k = r.cycles.size();
+    const std::string which = "cycle record " + std::to_string(k);
+    if (bytes.size() - offset < 8) {
+      r.error = at(offset) + "truncated: " + which + " has " + std::to_string(bytes.size() - offset) +
+                " of its 8 header bytes" + kept();
+      return;
+    }
+    const std::uint32_t size = get32(bytes.data() + offset);
+    if (size < sizeof(rt::CycleHeader) || size > most) {
+      r.error = at(offset) + which + " says it has " + std::to_string(size) + " bytes: a cycle of " +
+                std::to_string(robots) + " robots has " + std::to_string(sizeof(rt::CycleHeader)) + " to " +
+                std::to_string(most) + kept();
+      return;
+    }
+    if (bytes.size() - offset - 8 < size) {
+      r.error = at(offset) + "truncated: " + which + " has " + std::to_string(bytes.size() - offset - 8) + " of its " +
+                std::to_string(size) + " bytes" + kept();
+      return;
+    }
+    const std::span<const unsigned char> payload = bytes.subspan(offset + 8, size);
+    if (crc32(payload) != get32(bytes.data() + offset + 4)) {
+      r.error = at(offset) + which + " is corrupt (CRC mismatch)" + kept();
+      return;
+    }
+    Recording::Cycle c;
+    std::memcpy(&c.header, payload.data(), sizeof c.header);
+    const rt::CycleHeader& h = c.header;
+    std::string wrong;
+    if (h.robot_count != robots) {
+      wrong = "has " + std::to_string(h.robot_count) + " robots, the recording " + std::to_string(robots);
+    } else if (h.have_frame > 1 || h.frame_attached > 1 || h.stale > 1 || (h.frame_attached != 0 && h.have_frame == 0)) {
+      wrong = "has impossible flags (frame " + std::to_string(h.have_frame) + ", attached " +
+              std::to_string(h.frame_attached) + ", stale " + std::to_string(h.stale) + ")";
+    } else if (h.have_frame != 0 && h.frame_attached == 0 && r.frames.empty()) {
+      wrong = "used a frame the recording does not hold (no earlier cycle carried one)";
+    }
+    const unsigned char* p = payload.data() + sizeof h;
+    const unsigned char* const end = payload.data() + payload.size();
+    const unsigned char* frame = nullptr;
+    if (wrong.empty() && h.frame_attached != 0) {
+      if (static_cast<std::size_t>(end - p) < sizeof(shm::WorldFrame)) {
+        wrong = "is cut short in its frame";
+      } else {
+        frame = p;
+        p += sizeof(shm::WorldFrame);
+      }
+    }
+    const unsigned char* const robots_start = p;
+    for (std::uint32_t i = 0; wrong.empty() && i < robots; ++i) {
+      if (const std::string e = decode_robot(p, end, nullptr); !e.empty()) wrong = "robot " + r.robots[i] + ": " + e;
+    }
+    if (wrong.empty() && p != end) wrong = "has " + std::to_string(end - p) + " bytes after its last robot";
+    if (!wrong.empty()) {
+      r.error = at(offset + 8) + which + " (control cycle " + std::to_string(h.cycle) + ") " + wrong + kept();
+      return;
+    }
+    if (frame != nullptr) {
+      shm::WorldFrame f;
+      std::memcpy(&f, frame, sizeof f);
+      r.frames.push_back(f);
+    }
+    if (h.have_frame != 0) c.frame = static_cast<std::int64_t>(r.frames.size()) - 1;
+    c.robots_at = r.robot_bytes.size();
+    r.robot_bytes.insert(r.robot_bytes.end(), robots_start, end);
+    r.cycles.push_back(c);
+    offset += 8 + size;
+  }
+}
+
+}  // namespace
+
+void Recording::robots_of(const Cycle& c, std::vector<rt::RobotReport>& out) const {
+  out.resize(robots.size());
+  const unsigned char* p = robot_bytes.data() + c.robots_at;
+  const unsigned char* const end = robot_bytes.data() + robot_bytes.size();
+  for (auto& robot : out) {
+    robot = rt::RobotReport{};
+    (void)decode_robot(p, end, &robot);  // checked when parsed
+  }
 }
 
 Recording parse_recording(std::span<const unsigned char> bytes, const std::string& name) {
@@ -95,14 +359,20 @@ Recording parse_recording(std::span<const unsigned char> bytes, const std::strin
     r.error = name + ": byte 12: recorded on a machine of the other byte order (or corrupt): expected 0x01020304";
     return r;
   }
-  if (version != kRecordingVersion) {
+  if (version != kRecordingVersion && version != kCycleRecordingVersion) {
     r.error = name + ": byte 8: recording version " + std::to_string(version) + ": expected " +
-              std::to_string(kRecordingVersion);
+              std::to_string(kRecordingVersion) + " (world frames) or " + std::to_string(kCycleRecordingVersion) +
+              " (control cycles)";
     return r;
   }
   if (frame_bytes != sizeof(shm::WorldFrame)) {
     r.error = name + ": byte 16: frames of " + std::to_string(frame_bytes) + " bytes: this build's WorldFrame has " +
               std::to_string(sizeof(shm::WorldFrame));
+    return r;
+  }
+  r.version = version;
+  if (version == kCycleRecordingVersion) {
+    parse_cycles(bytes, name, r);
     return r;
   }
   const std::size_t body = bytes.size() - kRecordingHeaderBytes;
@@ -153,61 +423,6 @@ Recording read_recording(const std::string& path) {
   return parse_recording(bytes, path);
 }
 
-namespace {
-
-struct Fnv {
-  std::uint64_t h = 1469598103934665603ULL;
-  template <typename T>
-  void add(const T& v) noexcept {
-    unsigned char b[sizeof v];
-    std::memcpy(b, &v, sizeof v);
-    for (unsigned char c : b) {
-      h ^= c;
-      h *= 1099511628211ULL;
-    }
-  }
-};
-
-}  // namespace
-
-ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,
-                    const std::vector<shm::WorldFrame>& frames) {
-  rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
-                            detail::actuation_delay_ns(cfg));
-  std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
-  add_robots(cfg, table, controller, generators);
-  ReplayResult r;
-  r.moving.assign(controller.robot_count(), 0);
-  r.kicks.assign(controller.robot_count(), 0);
-  Fnv fnv;
-  for (const auto& f : frames) {
-    const auto outcome = controller.cycle(&f, f.capture_time_ns);
-    if (outcome.stale) ++r.stale_cycles;
-    for (std::size_t i = 0; i < controller.robot_count(); ++i) {
-      // Field by field: the struct's padding is not part of the command.
-      const shm::Command& c = controller.robot(i).command;
-      fnv.add(c.sequence);
-      fnv.add(c.created_ns);
-      fnv.add(c.robot);
-      fnv.add(c.kind);
-      fnv.add(c.kick);
-      fnv.add(c.dribble);
-      fnv.add(c.vx);
-      fnv.add(c.vy);
-      fnv.add(c.omega);
-      fnv.add(c.kick_speed);
-      fnv.add(c.duration_us);
-      fnv.add(c.motor);
-      if (c.kind == shm::CommandKind::velocity && (c.vx != 0 || c.vy != 0 || c.omega != 0)) ++r.moving[i];
-      if (c.kick != shm::KickCommand::none || c.duration_us > 0) ++r.kicks[i];
-    }
-    ++r.frames;
-  }
-  r.hash = fnv.h;
-  r.future_frames = controller.future_frames();
-  r.implausible_objects = controller.implausible_objects();
-  return r;
-}
 
 namespace {
 
@@ -232,17 +447,17 @@ std::string intent_text(const behaviours::Intent& in) {
   return t;
 }
 
-DecisionView view(const behaviours::Table& table, const rt::RobotClient& r) {
+DecisionView view(const behaviours::Table& table, const behaviours::Decision& d, std::uint8_t stopped,
+                  const shm::Command& command) {
   DecisionView v;
-  const behaviours::Decision& d = r.decision;
-  if (r.stopped == 0) {
-    for (std::size_t k = 0; k < d.path_length; ++k) {
+  if (stopped == 0) {
+    for (std::size_t k = 0; k < d.path_length && k < d.path.size(); ++k) {
       std::string step(table.behaviour_name(d.path[k]));
       if (d.state[k] != behaviours::kNoIndex) step += "/" + std::string(table.state_name(d.state[k]));
       v.path.push_back(std::move(step));
     }
     v.intent = intent_text(d.intent);
-    for (std::size_t k = 0; k < d.candidate_count; ++k) {
+    for (std::size_t k = 0; k < d.candidate_count && k < d.candidates.size(); ++k) {
       const behaviours::Candidate& c = d.candidates[k];
       v.candidates.push_back(
           {std::string(table.behaviour_name(c.behaviour)), c.depth, c.applicability, c.activation});
@@ -250,8 +465,12 @@ DecisionView view(const behaviours::Table& table, const rt::RobotClient& r) {
   } else {
     v.intent = "safe stop (no current frame: the engine did not run)";
   }
-  v.command = r.command;
+  v.command = command;
   return v;
+}
+
+DecisionView view(const behaviours::Table& table, const rt::RobotClient& r) {
+  return view(table, r.decision, r.stopped, r.command);
 }
 
 // The same command, field by field (not the sequence number or the cycle time: both sides share them).
@@ -266,28 +485,168 @@ bool same_command(const shm::Command& x, const shm::Command& y) {
          x.duration_us == y.duration_us && x.motor == y.motor;
 }
 
+struct Fnv {
+  std::uint64_t h = 1469598103934665603ULL;
+  template <typename T>
+  void add(const T& v) noexcept {
+    unsigned char b[sizeof v];
+    std::memcpy(b, &v, sizeof v);
+    for (unsigned char c : b) {
+      h ^= c;
+      h *= 1099511628211ULL;
+    }
+  }
+  // Field by field: the struct's padding is not part of the command.
+  void add_command(const shm::Command& c) noexcept {
+    add(c.sequence);
+    add(c.created_ns);
+    add(c.robot);
+    add(c.kind);
+    add(c.kick);
+    add(c.dribble);
+    add(c.vx);
+    add(c.vy);
+    add(c.omega);
+    add(c.kick_speed);
+    add(c.duration_us);
+    add(c.motor);
+  }
+};
+
+// Where a replayed robot differs from the recorded one; "" when it does not.
+std::string mismatch(const rt::RobotReport& recorded, const rt::RobotReport& replayed) {
+  if (recorded.stopped != replayed.stopped) return "safe stop";
+  const bool command = std::memcmp(&recorded.command, &replayed.command, sizeof recorded.command) != 0;
+  std::vector<unsigned char> a;
+  std::vector<unsigned char> b;
+  encode_robot(recorded, a);
+  encode_robot(replayed, b);
+  // (the command is in both encodings: compare what follows it)
+  const bool decision = !std::equal(a.begin() + sizeof(shm::Command), a.end(), b.begin() + sizeof(shm::Command), b.end());
+  return decision && command ? "decision and command" : decision ? "decision" : command ? "command" : "";
+}
+
+ReplayResult run_replay(const config::SystemConfig& cfg, const behaviours::Table& table,
+                        const std::vector<CycleInput>& inputs, const Recording* recorded) {
+  if (recorded != nullptr) {
+    std::vector<std::string> names;
+    for (const auto& rc : cfg.robots) names.push_back(rc.name);
+    if (names != recorded->robots) {
+      const auto list = [](const std::vector<std::string>& v) {
+        std::string t;
+        for (const auto& n : v) t += (t.empty() ? "" : ", ") + n;
+        return t.empty() ? std::string("none") : t;
+      };
+      throw std::runtime_error("the recording's robots (" + list(recorded->robots) + ") are not the configuration's (" +
+                               list(names) + "): replay it with the configuration it was recorded with");
+    }
+  }
+  rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
+                            actuation_delay_ns(cfg));
+  std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
+  add_robots(cfg, table, controller, generators);
+  ReplayResult r;
+  r.moving.assign(controller.robot_count(), 0);
+  r.kicks.assign(controller.robot_count(), 0);
+  Fnv fnv;
+  std::vector<rt::RobotReport> robots;
+  std::uint64_t last_cycle = 0;
+  for (std::size_t n = 0; n < inputs.size(); ++n) {
+    const Recording::Cycle* rc = recorded != nullptr ? &recorded->cycles[n] : nullptr;
+    if (rc != nullptr && rc->header.cycle != last_cycle + 1) {
+      r.missing_after = last_cycle;
+      r.missing_cycles = rc->header.cycle > last_cycle ? rc->header.cycle - last_cycle - 1 : 0;
+      if (r.missing_cycles == 0) r.missing_cycles = 1;  // a number that goes back: something is lost
+      break;
+    }
+    if (rc != nullptr) last_cycle = rc->header.cycle;
+    const auto outcome = controller.cycle(inputs[n].frame, inputs[n].now_ns);
+    if (outcome.stale) ++r.stale_cycles;
+    ++r.frames;
+    for (std::size_t i = 0; i < controller.robot_count(); ++i) {
+      const shm::Command& c = controller.robot(i).command;
+      fnv.add_command(c);
+      if (c.kind == shm::CommandKind::velocity && (c.vx != 0 || c.vy != 0 || c.omega != 0)) ++r.moving[i];
+      if (c.kick != shm::KickCommand::none || c.duration_us > 0) ++r.kicks[i];
+    }
+    if (rc == nullptr) continue;
+    recorded->robots_of(*rc, robots);
+    for (std::size_t i = 0; i < controller.robot_count() && !r.mismatch; ++i) {
+      const rt::RobotClient& client = controller.robot(i);
+      rt::RobotReport replayed;
+      replayed.decision = client.decision;
+      replayed.command = client.command;
+      replayed.stopped = client.stopped;
+      const std::string what = mismatch(robots[i], replayed);
+      if (what.empty()) continue;
+      r.mismatch = true;
+      ReplayMismatch& m = r.first_mismatch;
+      m.index = n;
+      m.cycle = rc->header.cycle;
+      m.now_ns = inputs[n].now_ns;
+      m.robot = cfg.robots[i].name;
+      m.what = what;
+      m.recorded = view(table, robots[i].decision, robots[i].stopped, robots[i].command);
+      m.replayed = view(table, client);
+    }
+    if (r.mismatch) break;
+    ++r.verified;
+  }
+  r.hash = fnv.h;
+  r.future_frames = controller.future_frames();
+  r.implausible_objects = controller.implausible_objects();
+  return r;
+}
+
 }  // namespace
 
+std::vector<CycleInput> cycle_inputs(const std::vector<shm::WorldFrame>& frames) {
+  std::vector<CycleInput> v;
+  v.reserve(frames.size());
+  for (const auto& f : frames) v.push_back({&f, f.capture_time_ns});
+  return v;
+}
+
+std::vector<CycleInput> cycle_inputs(const Recording& r) {
+  if (r.version != kCycleRecordingVersion) return cycle_inputs(r.frames);
+  std::vector<CycleInput> v;
+  v.reserve(r.cycles.size());
+  for (const auto& c : r.cycles) {
+    v.push_back({c.frame >= 0 ? &r.frames[static_cast<std::size_t>(c.frame)] : nullptr, c.header.wake_ns});
+  }
+  return v;
+}
+
+ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table, const Recording& recording) {
+  return run_replay(cfg, table, cycle_inputs(recording),
+                    recording.version == kCycleRecordingVersion ? &recording : nullptr);
+}
+
+ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,
+                    const std::vector<shm::WorldFrame>& frames) {
+  return run_replay(cfg, table, cycle_inputs(frames), nullptr);
+}
+
 ReplayDifference first_difference(const config::SystemConfig& cfg, const behaviours::Table& a,
-                                  const behaviours::Table& b, const std::vector<shm::WorldFrame>& frames) {
+                                  const behaviours::Table& b, const std::vector<CycleInput>& cycles) {
   const std::int64_t timeout = static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000;
-  rt::Controller ca(a, timeout, detail::actuation_delay_ns(cfg));
-  rt::Controller cb(b, timeout, detail::actuation_delay_ns(cfg));
+  rt::Controller ca(a, timeout, actuation_delay_ns(cfg));
+  rt::Controller cb(b, timeout, actuation_delay_ns(cfg));
   std::vector<std::unique_ptr<rt::CommandGenerator>> ga;
   std::vector<std::unique_ptr<rt::CommandGenerator>> gb;
   add_robots(cfg, a, ca, ga);
   add_robots(cfg, b, cb, gb);
   ReplayDifference r;
-  for (const auto& f : frames) {
-    (void)ca.cycle(&f, f.capture_time_ns);
-    (void)cb.cycle(&f, f.capture_time_ns);
+  for (const auto& in : cycles) {
+    (void)ca.cycle(in.frame, in.now_ns);
+    (void)cb.cycle(in.frame, in.now_ns);
     for (std::size_t i = 0; i < ca.robot_count(); ++i) {
       DecisionView va = view(a, ca.robot(i));
       DecisionView vb = view(b, cb.robot(i));
       if (va.path == vb.path && same_command(va.command, vb.command)) continue;
       r.differs = true;
       r.cycle = r.frames;
-      r.capture_time_ns = f.capture_time_ns;
+      r.capture_time_ns = in.now_ns;
       r.robot = cfg.robots[i].name;
       r.a = std::move(va);
       r.b = std::move(vb);

@@ -15,7 +15,9 @@
 #include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/config/system.hpp>
+#include <archangel/drivers/command_generators.hpp>
 #include <archangel/drivers/recording.hpp>
+#include <archangel/rt/controller.hpp>
 
 #include "test_paths.hpp"
 
@@ -143,6 +145,29 @@ struct GoalScoring {
   }
 };
 
+// The goal-scoring set with kickForward allowed only within 150 mm of the ball, not 200.
+std::optional<behaviours::Table> kicking_closer() {
+  const fs::path dir = fs::temp_directory_path() / ("archangel-against-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const auto& e : fs::directory_iterator(test::library_dir() + "/goal_scoring")) {
+    std::ifstream in(e.path());
+    std::ostringstream whole;
+    whole << in.rdbuf();
+    std::string text = whole.str();
+    if (e.path().filename() == "kickForward.xml") {
+      const auto at = text.find("<robot within=\"200\">");
+      if (at == std::string::npos) return std::nullopt;
+      text.replace(at, 21, "<robot within=\"150\">");
+    }
+    std::ofstream(dir / e.path().filename()) << text;
+  }
+  config::Diagnostics d;
+  const std::vector<std::string> paths{dir.string()};
+  auto changed = behaviours::compile(behaviours::load_behaviour_set(paths, d), d, {});
+  fs::remove_all(dir);
+  return changed;
+}
+
 TEST(Replay, SameFramesSameCommandsBitForBit) {
   const GoalScoring g;
   const auto& cfg = g.cfg;
@@ -186,31 +211,14 @@ TEST(Replay, HostileFramesAreCountedAndReplayStaysDeterministic) {
 TEST(Replay, AgainstAChangedBehaviourSetFindsTheFirstCycleThatDiffersAndWhy) {
   const GoalScoring g;
   const auto frames = first_frames(300);
-  const ReplayDifference same = first_difference(*g.cfg, *g.table, *g.table, frames);
+  const ReplayDifference same = first_difference(*g.cfg, *g.table, *g.table, cycle_inputs(frames));
   EXPECT_FALSE(same.differs);
   EXPECT_EQ(same.frames, 300U);
 
-  const fs::path dir = fs::temp_directory_path() / ("archangel-against-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  for (const auto& e : fs::directory_iterator(test::library_dir() + "/goal_scoring")) {
-    std::ifstream in(e.path());
-    std::ostringstream whole;
-    whole << in.rdbuf();
-    std::string text = whole.str();
-    if (e.path().filename() == "kickForward.xml") {
-      const auto at = text.find("<robot within=\"200\">");
-      ASSERT_NE(at, std::string::npos);
-      text.replace(at, 21, "<robot within=\"150\">");
-    }
-    std::ofstream(dir / e.path().filename()) << text;
-  }
-  config::Diagnostics d;
-  const std::vector<std::string> paths{dir.string()};
-  const auto changed = behaviours::compile(behaviours::load_behaviour_set(paths, d), d, {});
-  fs::remove_all(dir);
+  const auto changed = kicking_closer();
   ASSERT_TRUE(changed);
 
-  const ReplayDifference r = first_difference(*g.cfg, *g.table, *changed, frames);
+  const ReplayDifference r = first_difference(*g.cfg, *g.table, *changed, cycle_inputs(frames));
   ASSERT_TRUE(r.differs);
   EXPECT_EQ(r.robot, "striker");
   EXPECT_EQ(r.capture_time_ns, frames[r.cycle].capture_time_ns);
@@ -235,6 +243,283 @@ TEST(Replay, AgainstAChangedBehaviourSetFindsTheFirstCycleThatDiffersAndWhy) {
   };
   EXPECT_FLOAT_EQ(kick(r.a), 0.45F);
   EXPECT_FLOAT_EQ(kick(r.b), 0.0F);
+}
+
+// ---- recordings of control cycles (version 2) ----
+
+// Control cycles as the daemon's control thread makes them (rt::Runtime::control_step with
+// attach_frames): one every 10 ms on the newest frame, none for the first two cycles, then a new
+// frame every third cycle, carried by the first report that uses it. `skip` (a cycle number that
+// carries no frame) is left out, as a full telemetry ring would; `alter` changes that cycle's
+// recorded command. Returns what was written, report by report.
+std::vector<rt::CycleReport> record_cycles(const GoalScoring& g, const std::string& path, std::uint64_t cycles,
+                                           std::uint64_t skip = 0, std::uint64_t alter = 0) {
+  rt::Controller controller(*g.table, static_cast<std::int64_t>(g.cfg->control.vision_timeout_us) * 1000,
+                            actuation_delay_ns(*g.cfg));
+  std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
+  add_robots(*g.cfg, *g.table, controller, generators);
+  std::vector<std::string> names;
+  for (const auto& r : g.cfg->robots) names.push_back(r.name);
+  RecordingWriter w(path, names);
+  std::vector<rt::CycleReport> written;
+  shm::WorldFrame f;
+  bool have = false;
+  for (std::uint64_t n = 0; n < cycles; ++n) {
+    const std::int64_t now = 1'000'000'000 + static_cast<std::int64_t>(n) * 10'000'000;
+    const bool attach = n >= 2 && n % 3 == 2;
+    if (attach) {
+      f = frame((n - 2) / 3);
+      f.capture_time_ns = now - 5'000'000;
+      have = true;
+    }
+    const auto outcome = controller.cycle(have ? &f : nullptr, now);
+    rt::CycleReport r;
+    r.header.cycle = controller.cycles();
+    r.header.release_ns = now;
+    r.header.wake_ns = now;
+    r.header.step_end_ns = now + 20'000;
+    r.header.frame_number = have ? f.frame_number : 0;
+    r.header.frame_age_ns = outcome.frame_age_ns;
+    r.header.stale = outcome.stale ? 1 : 0;
+    r.header.robot_count = static_cast<std::uint8_t>(controller.robot_count());
+    r.header.have_frame = have ? 1 : 0;
+    r.header.frame_attached = attach ? 1 : 0;
+    for (std::size_t i = 0; i < controller.robot_count(); ++i) {
+      r.robots[i].decision = controller.robot(i).decision;
+      r.robots[i].command = controller.robot(i).command;
+      r.robots[i].stopped = controller.robot(i).stopped;
+    }
+    if (r.header.cycle == alter) r.robots[0].command.vx += 1;
+    if (r.header.cycle == skip) {
+      EXPECT_FALSE(attach) << "a skipped cycle's frame would be carried by the next";
+      continue;
+    }
+    EXPECT_TRUE(w.write(r, attach ? &f : nullptr)) << w.error();
+    written.push_back(r);
+  }
+  EXPECT_TRUE(w.close());
+  EXPECT_EQ(w.cycles(), written.size());
+  EXPECT_EQ(w.missing_cycles(), skip != 0 && skip <= cycles ? 1U : 0U);
+  return written;
+}
+
+TEST(CycleRecording, RoundTripsEveryCycleFrameAndDecision) {
+  const GoalScoring g;
+  TempFile t;
+  const auto written = record_cycles(g, t.path, 90);
+  const Recording r = read_recording(t.path);
+  EXPECT_EQ(r.error, "");
+  EXPECT_EQ(r.version, kCycleRecordingVersion);
+  EXPECT_EQ(r.robots, std::vector<std::string>{"striker"});
+  ASSERT_EQ(r.cycles.size(), 90U);
+  EXPECT_EQ(r.frames.size(), 30U) << "each frame once";
+  std::vector<rt::RobotReport> robots;
+  std::size_t used_frames = 0;
+  for (std::size_t n = 0; n < r.cycles.size(); ++n) {
+    const auto& c = r.cycles[n];
+    EXPECT_EQ(std::memcmp(&c.header, &written[n].header, sizeof c.header), 0) << n;
+    if (n < 2) {
+      EXPECT_EQ(c.frame, -1) << n;
+    } else {
+      ASSERT_GE(c.frame, 0) << n;
+      EXPECT_EQ(r.frames[static_cast<std::size_t>(c.frame)].frame_number, (n - 2) / 3) << n;
+      used_frames += c.header.frame_attached;
+    }
+    r.robots_of(c, robots);
+    ASSERT_EQ(robots.size(), 1U);
+    const auto& want = written[n].robots[0];
+    const auto& got = robots[0];
+    EXPECT_EQ(std::memcmp(&got.command, &want.command, sizeof got.command), 0) << n;
+    EXPECT_EQ(got.stopped, want.stopped);
+    const auto& a = got.decision;
+    const auto& b = want.decision;
+    EXPECT_EQ(std::memcmp(&a.intent, &b.intent, sizeof a.intent), 0) << n;
+    ASSERT_EQ(a.path_length, b.path_length);
+    ASSERT_EQ(a.candidate_count, b.candidate_count);
+    ASSERT_EQ(a.draw_count, b.draw_count);
+    for (std::size_t k = 0; k < a.path_length; ++k) {
+      EXPECT_EQ(a.path[k], b.path[k]);
+      EXPECT_EQ(a.state[k], b.state[k]);
+    }
+    EXPECT_EQ(std::memcmp(a.candidates.data(), b.candidates.data(), a.candidate_count * sizeof a.candidates[0]), 0);
+    EXPECT_EQ(std::memcmp(a.draw.data(), b.draw.data(), a.draw_count * sizeof a.draw[0]), 0);
+    EXPECT_EQ(a.tests_evaluated, b.tests_evaluated);
+  }
+  EXPECT_EQ(used_frames, 30U);
+  EXPECT_GT(r.cycles[80].robots_at, 0U);
+}
+
+TEST(CycleRecording, ReplayReproducesEveryCycleAndFindsTheFirstThatIsNotAsRecorded) {
+  const GoalScoring g;
+  TempFile t;
+  record_cycles(g, t.path, 600);
+  const Recording r = read_recording(t.path);
+  ASSERT_EQ(r.error, "");
+  const ReplayResult a = replay(*g.cfg, *g.table, r);
+  EXPECT_EQ(a.frames, 600U);
+  EXPECT_EQ(a.verified, 600U);
+  EXPECT_FALSE(a.mismatch);
+  EXPECT_EQ(a.missing_cycles, 0U);
+  EXPECT_EQ(a.stale_cycles, 2U) << "the two cycles before the first frame";
+  EXPECT_GT(a.kicks[0], 0U) << "the scene gets the robot to kick";
+  EXPECT_EQ(replay(*g.cfg, *g.table, r).hash, a.hash);
+
+  // The recording says one command was other than the controller makes: found, and nothing before it.
+  TempFile altered;
+  record_cycles(g, altered.path, 600, 0, 250);
+  const ReplayResult b = replay(*g.cfg, *g.table, read_recording(altered.path));
+  ASSERT_TRUE(b.mismatch);
+  EXPECT_EQ(b.verified, 249U);
+  EXPECT_EQ(b.first_mismatch.index, 249U);
+  EXPECT_EQ(b.first_mismatch.cycle, 250U);
+  EXPECT_EQ(b.first_mismatch.now_ns, 1'000'000'000 + 249 * 10'000'000LL);
+  EXPECT_EQ(b.first_mismatch.robot, "striker");
+  EXPECT_EQ(b.first_mismatch.what, "command");
+  EXPECT_EQ(b.first_mismatch.recorded.command.vx, b.first_mismatch.replayed.command.vx + 1);
+  EXPECT_EQ(b.first_mismatch.recorded.path, b.first_mismatch.replayed.path);
+  EXPECT_EQ(b.frames, 250U) << "it stops there";
+
+  // Another behaviour set than the one recorded decides otherwise somewhere: the first such cycle.
+  const auto changed = kicking_closer();
+  ASSERT_TRUE(changed);
+  const ReplayResult c = replay(*g.cfg, *changed, r);
+  ASSERT_TRUE(c.mismatch);
+  EXPECT_EQ(c.verified, c.first_mismatch.index);
+  EXPECT_NE(c.first_mismatch.recorded.path, c.first_mismatch.replayed.path);
+  EXPECT_EQ(c.first_mismatch.what, "decision and command");
+  EXPECT_EQ(c.first_mismatch.recorded.path.back(), "kickForward/kick");
+  // And first_difference on the recording's cycles agrees on where.
+  const ReplayDifference d = first_difference(*g.cfg, *g.table, *changed, cycle_inputs(r));
+  ASSERT_TRUE(d.differs);
+  EXPECT_EQ(d.cycle, c.first_mismatch.index);
+  EXPECT_EQ(d.capture_time_ns, c.first_mismatch.now_ns);
+}
+
+TEST(CycleRecording, AGapStopsTheReplayWhereTheEngineStateBecomesUnknown) {
+  const GoalScoring g;
+  TempFile t;
+  record_cycles(g, t.path, 100, 40);
+  const Recording r = read_recording(t.path);
+  ASSERT_EQ(r.error, "");
+  ASSERT_EQ(r.cycles.size(), 99U);
+  const ReplayResult a = replay(*g.cfg, *g.table, r);
+  EXPECT_FALSE(a.mismatch);
+  EXPECT_EQ(a.verified, 39U);
+  EXPECT_EQ(a.missing_after, 39U);
+  EXPECT_EQ(a.missing_cycles, 1U);
+}
+
+TEST(CycleRecording, AConfigurationOfOtherRobotsIsRefused) {
+  GoalScoring g;
+  TempFile t;
+  record_cycles(g, t.path, 10);
+  g.cfg->robots[0].name = "keeper";
+  try {
+    (void)replay(*g.cfg, *g.table, read_recording(t.path));
+    FAIL() << "replayed with other robots";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "the recording's robots (striker) are not the configuration's (keeper): replay "
+                                     "it with the configuration it was recorded with");
+  }
+}
+
+TEST(CycleRecording, DamageIsLocatedAndTheIntactCyclesKept) {
+  const GoalScoring g;
+  TempFile t;
+  record_cycles(g, t.path, 10);
+  const auto good = t.bytes();
+  const std::size_t first = kRecordingHeaderBytes + kRobotNameBytes + 4;  // the first cycle record
+  const auto record_at = [&](std::size_t k) {  // where cycle record k starts
+    std::size_t at = first;
+    for (std::size_t i = 0; i < k; ++i) {
+      std::uint32_t size = 0;
+      std::memcpy(&size, good.data() + at, 4);
+      at += 8 + size;
+    }
+    return at;
+  };
+  const auto parse = [](const std::vector<unsigned char>& b) { return parse_recording(b, "c.rec"); };
+  {  // cut inside the last record: the nine before it
+    auto b = good;
+    b.resize(b.size() - 5);
+    const Recording r = parse(b);
+    EXPECT_EQ(r.cycles.size(), 9U);
+    EXPECT_NE(r.error.find("c.rec: byte " + std::to_string(record_at(9)) + ": truncated: cycle record 9 has"),
+              std::string::npos)
+        << r.error;
+    EXPECT_NE(r.error.find("the 9 cycles before it are kept"), std::string::npos) << r.error;
+  }
+  {  // a flipped bit in record 5
+    auto b = good;
+    b[record_at(5) + 100] ^= 0x04;
+    const Recording r = parse(b);
+    EXPECT_EQ(r.cycles.size(), 5U);
+    EXPECT_NE(r.error.find("byte " + std::to_string(record_at(5)) + ": cycle record 5 is corrupt (CRC mismatch)"),
+              std::string::npos)
+        << r.error;
+    EXPECT_EQ(r.frames.size(), 1U) << "only the frame of a kept cycle";
+  }
+  {  // an absurd size
+    auto b = good;
+    const std::uint32_t huge = 0x7FFFFFFF;
+    std::memcpy(b.data() + record_at(3), &huge, 4);
+    const Recording r = parse(b);
+    EXPECT_EQ(r.cycles.size(), 3U);
+    EXPECT_NE(r.error.find("cycle record 3 says it has 2147483647 bytes"), std::string::npos) << r.error;
+  }
+  {  // the names: cut, corrupt
+    const std::vector<unsigned char> cut(good.begin(), good.begin() + kRecordingHeaderBytes + 10);
+    EXPECT_NE(parse(cut).error.find("truncated: the names of the 1 robots"), std::string::npos) << parse(cut).error;
+    auto b = good;
+    b[kRecordingHeaderBytes + 2] ^= 0x01;
+    EXPECT_NE(parse(b).error.find("the robots' names are corrupt"), std::string::npos) << parse(b).error;
+    b = good;
+    const std::uint32_t many = 300;
+    std::memcpy(b.data() + 20, &many, 4);
+    EXPECT_NE(parse(b).error.find("byte 20: 300 robots"), std::string::npos) << parse(b).error;
+  }
+  // Records whose CRC is right but whose content is not (a bad writer, a crafted file).
+  const std::vector<unsigned char> head(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(first));
+  const auto with = [&](const rt::CycleReport& report, const shm::WorldFrame* frame) {
+    auto b = head;
+    append_cycle_record(report, frame, b);
+    return parse(b).error;
+  };
+  rt::CycleReport report;
+  report.header.cycle = 1;
+  report.header.robot_count = 2;
+  EXPECT_NE(with(report, nullptr).find("(control cycle 1) has 2 robots, the recording 1"), std::string::npos);
+  report.header.robot_count = 1;
+  report.header.have_frame = 1;
+  EXPECT_NE(with(report, nullptr).find("used a frame the recording does not hold"), std::string::npos);
+  report.header.have_frame = 0;
+  report.header.frame_attached = 1;
+  const shm::WorldFrame f;
+  EXPECT_NE(with(report, &f).find("impossible flags"), std::string::npos);
+  report.header.frame_attached = 0;
+  EXPECT_EQ(with(report, nullptr), "");
+  report.robots[0].stopped = 2;
+  EXPECT_NE(with(report, nullptr).find("robot striker: a robot's safe-stop flag is 2"), std::string::npos);
+  report.robots[0].stopped = 0;
+  report.robots[0].decision.candidate_count = 200;
+  EXPECT_NE(with(report, nullptr).find("claims more than a report holds"), std::string::npos);
+}
+
+TEST(CycleRecording, TheWriterRefusesWhatDoesNotFit) {
+  TempFile t;
+  RecordingWriter w(t.path, {"a", "b"});
+  EXPECT_FALSE(w.write(shm::WorldFrame{}));
+  EXPECT_NE(w.error().find("takes cycles, not frames"), std::string::npos) << w.error();
+  RecordingWriter v(t.path, {"a", "b"});
+  rt::CycleReport r;
+  r.header.cycle = 1;
+  r.header.robot_count = 1;
+  EXPECT_FALSE(v.write(r, nullptr));
+  EXPECT_NE(v.error().find("a cycle of 1 robots for a recording of 2 robots"), std::string::npos) << v.error();
+  RecordingWriter frames(t.path);
+  EXPECT_FALSE(frames.write(r, nullptr));
+  EXPECT_THROW(RecordingWriter(t.path, {std::string(40, 'x')}), std::invalid_argument);
+  EXPECT_THROW(RecordingWriter(t.path, std::vector<std::string>(17, "r")), std::invalid_argument);
 }
 
 }  // namespace

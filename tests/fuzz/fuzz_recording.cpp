@@ -1,14 +1,51 @@
-// Fuzz target: the recording reader. Whatever it keeps must be exactly the input's intact frames.
+// Fuzz target: the recording reader. Whatever it keeps must be exactly the input's intact records:
+// version 1, the frames at their places; version 2, the cycles, which written again (with the
+// frames they carried) give back the input's bytes up to where the reader stopped.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <vector>
 
 #include <archangel/drivers/recording.hpp>
+
+namespace {
+
+using namespace archangel;
+
+void check_cycles(const std::uint8_t* data, std::size_t size, const drivers::Recording& r) {
+  const std::size_t start = drivers::kRecordingHeaderBytes + r.robots.size() * drivers::kRobotNameBytes + 4;
+  std::vector<unsigned char> again;
+  std::vector<rt::RobotReport> robots;
+  rt::CycleReport report;
+  std::size_t frames = 0;
+  for (const auto& c : r.cycles) {
+    report.header = c.header;
+    r.robots_of(c, robots);
+    if (robots.size() != c.header.robot_count) std::abort();
+    for (std::size_t k = 0; k < robots.size(); ++k) report.robots[k] = robots[k];
+    const shm::WorldFrame* frame = nullptr;
+    if (c.header.frame_attached != 0) {
+      if (frames >= r.frames.size() || c.frame != static_cast<std::int64_t>(frames)) std::abort();
+      frame = &r.frames[frames++];
+    }
+    drivers::append_cycle_record(report, frame, again);
+  }
+  if (frames != r.frames.size()) std::abort();
+  if (start + again.size() > size || std::memcmp(data + start, again.data(), again.size()) != 0) std::abort();
+  if (r.error.empty() && start + again.size() != size) std::abort();
+}
+
+}  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace archangel::drivers;
   const Recording r = parse_recording(std::span<const unsigned char>(data, size), "fuzz.rec");
+  if (r.version == kCycleRecordingVersion) {
+    check_cycles(data, size, r);
+    return 0;
+  }
+  if (!r.cycles.empty()) std::abort();
   for (std::size_t k = 0; k < r.frames.size(); ++k) {
     const std::size_t at = kRecordingHeaderBytes + k * kRecordBytes + 4;
     if (at + sizeof(r.frames[k]) > size || std::memcmp(data + at, &r.frames[k], sizeof(r.frames[k])) != 0) std::abort();

@@ -1,4 +1,6 @@
-// Writes seed recordings for fuzz_recording: an empty one, one frame, three frames.
+// Writes seed recordings for fuzz_recording: world frames (an empty one, one frame, three frames)
+// and control cycles (none; four cycles of two robots, some carrying a frame, with candidates,
+// drawing and a mark).
 #include <cstdio>
 #include <string>
 
@@ -10,14 +12,48 @@ int main(int argc, char** argv) {
     return 2;
   }
   using namespace archangel;
+  const std::string dir = argv[1];
   for (int n : {0, 1, 3}) {
-    drivers::RecordingWriter w(std::string(argv[1]) + "/seed" + std::to_string(n) + ".rec");
+    drivers::RecordingWriter w(dir + "/seed" + std::to_string(n) + ".rec");
     for (int i = 0; i < n; ++i) {
       shm::WorldFrame f;
       f.frame_number = static_cast<std::uint64_t>(i);
       f.ball.found = 1;
       f.ball.x = 100.0F * static_cast<float>(i);
       if (!w.write(f)) return 1;
+    }
+    if (!w.close()) return 1;
+  }
+  for (int n : {0, 4}) {
+    drivers::RecordingWriter w(dir + "/cycles" + std::to_string(n) + ".rec", {"striker", "keeper"});
+    rt::CycleReport r;
+    shm::WorldFrame f;
+    for (int i = 0; i < n; ++i) {
+      r.header.cycle = static_cast<std::uint64_t>(i + 1);
+      r.header.wake_ns = 10'000'000LL * (i + 1);
+      r.header.robot_count = 2;
+      r.header.have_frame = i > 0 ? 1 : 0;
+      r.header.frame_attached = i == 1 || i == 3 ? 1 : 0;
+      f.frame_number = static_cast<std::uint64_t>(i);
+      f.ball.found = 1;
+      f.ball.x = 100.0F * static_cast<float>(i);
+      for (auto& robot : r.robots) {
+        auto& d = robot.decision;
+        d.path_length = 2;
+        d.path[0] = 0;
+        d.path[1] = 1;
+        d.state[0] = d.state[1] = behaviours::kNoIndex;
+        d.candidate_count = 2;
+        d.candidates[0] = {1, 1, 0.5F, 0.75F};
+        d.candidates[1] = {2, 1, 0.0F, 0.0F};
+        d.draw_count = 1;
+        d.marked_count = i == 2 ? 1 : 0;
+        d.marked[0] = 7;
+        robot.command.sequence = static_cast<std::uint64_t>(i + 1);
+        robot.command.kind = shm::CommandKind::velocity;
+        robot.command.vx = 100;
+      }
+      if (!w.write(r, r.header.frame_attached != 0 ? &f : nullptr)) return 1;
     }
     if (!w.close()) return 1;
   }

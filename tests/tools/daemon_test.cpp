@@ -488,6 +488,24 @@ TEST_F(Daemon, ARouDiThatDiesLeavesTheDaemonDrivingAndSaysSo) {
   }
 }
 
+// A copy of the goal-scoring set whose set-up point lies farther behind the ball.
+fs::path farther_behind(const fs::path& dir) {
+  const fs::path farther = dir / "farther";
+  fs::create_directories(farther);
+  for (const auto& e : fs::directory_iterator(test::library_dir() + "/goal_scoring")) {
+    std::ifstream in(e.path());
+    std::ostringstream whole;
+    whole << in.rdbuf();
+    std::string text = whole.str();
+    const std::string behind = "offsetPos=\"behind\"";
+    for (auto at = text.find(behind); at != std::string::npos; at = text.find(behind)) {
+      text.replace(at, behind.size(), "offsetPos=\"farBehind\"");
+    }
+    std::ofstream(farther / e.path().filename()) << text;
+  }
+  return farther;
+}
+
 // CI's deterministic replay: record what the running daemon's vision publishes, replay it twice
 // through the controller, get the same command hash; a truncated copy is reported and the intact
 // frames still replayed.
@@ -520,19 +538,7 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   const auto same = test::run_process({ARCHANGEL_CLI, "replay", rec, "--against", shipped});
   EXPECT_EQ(same.status, 0) << same.err;
   EXPECT_NE(same.out.find("the two behaviour sets decide the same in all"), std::string::npos) << same.out;
-  const fs::path farther = dir_ / "farther";
-  fs::create_directories(farther);
-  for (const auto& e : fs::directory_iterator(shipped)) {
-    std::ifstream in(e.path());
-    std::ostringstream whole;
-    whole << in.rdbuf();
-    std::string text = whole.str();
-    const std::string behind = "offsetPos=\"behind\"";
-    for (auto at = text.find(behind); at != std::string::npos; at = text.find(behind)) {
-      text.replace(at, behind.size(), "offsetPos=\"farBehind\"");
-    }
-    std::ofstream(farther / e.path().filename()) << text;
-  }
+  const fs::path farther = farther_behind(dir_);
   const auto differs = test::run_process({ARCHANGEL_CLI, "replay", rec, "--against", farther.string(), "--json"});
   EXPECT_EQ(differs.status, 1) << differs.err;
   const auto jd = nlohmann::json::parse(differs.out);
@@ -558,6 +564,63 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   const auto jt = nlohmann::json::parse(t.out);
   EXPECT_EQ(jt["frames"].get<std::uint64_t>() + 1, ja["frames"].get<std::uint64_t>());
   EXPECT_FALSE(jt["complete"].get<bool>());
+}
+
+// The flight recorder: `run --record` writes every control cycle of the real threads (cycle time,
+// frame, command, decision); replay runs the controller over the same inputs and gets every
+// command and decision back, bit for bit. With another behaviour set configured it names the first
+// cycle that is not as recorded and shows both; damage is located and the cycles before it checked.
+TEST_F(Daemon, RunRecordsEveryCycleAndReplayReproducesThemBitForBit) {
+  const std::string rec = (dir_ / "run.rec").string();
+  const auto daemon = test::run_process({ARCHANGEL_CLI, "run", "--seconds", "3", "--record", rec});
+  ASSERT_EQ(daemon.status, 0) << daemon.err;
+  EXPECT_NE(daemon.err.find("recording: every control cycle into " + rec), std::string::npos) << daemon.err;
+  EXPECT_NE(daemon.err.find("frames into " + rec + "\n"), std::string::npos) << daemon.err;
+
+  const auto a = test::run_process({ARCHANGEL_CLI, "replay", rec, "--json"});
+  ASSERT_EQ(a.status, 0) << a.err << a.out;
+  const auto ja = nlohmann::json::parse(a.out);
+  EXPECT_EQ(ja["kind"], "control cycles");
+  EXPECT_TRUE(ja["same_as_recorded"].get<bool>()) << a.out;
+  EXPECT_GT(ja["recorded_cycles"].get<std::uint64_t>(), 250U) << "100 Hz for 3 s";
+  EXPECT_EQ(ja["verified"], ja["recorded_cycles"]);
+  EXPECT_GT(ja["robots"][0]["moving"].get<std::uint64_t>(), 200U) << "the robot was driven";
+  const auto text = test::run_process({ARCHANGEL_CLI, "replay", rec});
+  EXPECT_EQ(text.status, 0);
+  EXPECT_NE(text.out.find("the same as recorded in all"), std::string::npos) << text.out;
+
+  // Replayed with another behaviour set than the one it ran with.
+  const std::string table = (dir_ / "farther.atbl").string();
+  ASSERT_EQ(test::run_process({ARCHANGEL_CLI, "flatten", farther_behind(dir_).string(), "-o", table}).status, 0);
+  const std::string other = (dir_ / "other.xml").string();
+  std::ofstream(other) << "<archangel>\n  <include file=\"" << test::source_dir()
+                       << "/config/control-pc-sim.xml\"/>\n  <table file=\"" << table << "\"/>\n</archangel>\n";
+  const auto b = test::run_process({ARCHANGEL_CLI, "replay", rec, "--config", other, "--json"});
+  EXPECT_EQ(b.status, 1) << b.err;
+  const auto jb = nlohmann::json::parse(b.out);
+  EXPECT_FALSE(jb["same_as_recorded"].get<bool>());
+  const auto& m = jb["first_mismatch"];
+  EXPECT_EQ(m["robot"], "striker");
+  EXPECT_EQ(jb["verified"], m["index"]);
+  EXPECT_NE(m["what"].get<std::string>().find("decision"), std::string::npos) << b.out;
+  EXPECT_NE(m["recorded"]["intent"], m["replayed"]["intent"]) << "the set-up point is farther behind the ball";
+  const auto human = test::run_process({ARCHANGEL_CLI, "replay", rec, "--config", other});
+  EXPECT_NE(human.out.find("differs from the recording at cycle"), std::string::npos) << human.out;
+  EXPECT_NE(human.out.find("recorded: shooting"), std::string::npos) << human.out;
+
+  // A flipped bit half-way: where, and the cycles before it still checked (exit 1).
+  {
+    std::fstream f(rec, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(static_cast<std::streamoff>(fs::file_size(rec) / 2));
+    f.put('\x5a');
+  }
+  const auto c = test::run_process({ARCHANGEL_CLI, "replay", rec, "--json"});
+  EXPECT_EQ(c.status, 1);
+  EXPECT_NE(c.err.find("is corrupt (CRC mismatch); the "), std::string::npos) << c.err;
+  const auto jc = nlohmann::json::parse(c.out);
+  EXPECT_EQ(jc["verified"], jc["recorded_cycles"]);
+  EXPECT_LT(jc["recorded_cycles"].get<std::uint64_t>(), ja["recorded_cycles"].get<std::uint64_t>());
+  EXPECT_GT(jc["recorded_cycles"].get<std::uint64_t>(), 50U);
 }
 
 TEST_F(Daemon, ExternalRouDiNotRunningIsAClearErrorAtStart) {

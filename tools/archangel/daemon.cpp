@@ -99,6 +99,7 @@ int load(const std::string& who, const std::string& file, config::SystemConfig& 
 struct ProcessArgs {
   std::string config;
   std::string config_dir;  // run only: where the embedded default lives
+  std::string record;      // run only: a recording of every control cycle
   double seconds = 0;
 };
 
@@ -149,6 +150,7 @@ int run_daemon(const ProcessArgs& a) {
   options.fifo_allowed = rt_report.fifo_allowed;
   options.config_name = file;
   options.sim_seconds = a.seconds;
+  options.record_path = a.record;
   std::unique_ptr<drivers::ControlPc> pc;
   std::vector<std::string> warnings;
   try {
@@ -165,8 +167,14 @@ int run_daemon(const ProcessArgs& a) {
   const std::int64_t end = a.seconds > 0 ? rt::monotonic_ns() + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
   RouDiWatch roudi(cfg.shm.roudi == config::RouDiMode::external, "archangel run");
   int signal = 0;
+  bool said_recording = false;
   while (signal == 0) {
     if (!pc->service()) break;                       // a simulated scenario has run its time
+    if (const auto* rec = pc->recording(); rec != nullptr && !rec->error().empty() && !said_recording) {
+      said_recording = true;
+      std::cerr << "archangel run: warning: " << rec->error() << ": recording stopped, the robots run on\n"
+                << std::flush;
+    }
     const std::int64_t now = rt::monotonic_ns();
     if (end != 0 && now >= end) break;
     roudi.check(now);
@@ -384,7 +392,7 @@ int run_replay_against(const ReplayArgs& a, const config::SystemConfig& cfg, con
   if (const int rc = load_behaviours("archangel replay", cfg, a.against, other); rc != kExitOk) return rc;
   drivers::ReplayDifference d;
   try {
-    d = drivers::first_difference(cfg, table, other, rec.frames);
+    d = drivers::first_difference(cfg, table, other, drivers::cycle_inputs(rec));
   } catch (const std::exception& e) {
     std::cerr << "archangel replay: --against: " << e.what() << "\n";
     return kExitInput;
@@ -404,9 +412,10 @@ int run_replay_against(const ReplayArgs& a, const config::SystemConfig& cfg, con
     std::printf("%s: the two behaviour sets decide the same in all %llu cycles\n", a.recording.c_str(),
                 static_cast<unsigned long long>(d.frames));
   } else {
-    std::printf("%s: first difference at cycle %llu (frame captured at %.3f s), robot %s\n", a.recording.c_str(),
-                static_cast<unsigned long long>(d.cycle), static_cast<double>(d.capture_time_ns) * 1e-9,
-                d.robot.c_str());
+    std::printf("%s: first difference at cycle %llu (%s %.3f s), robot %s\n", a.recording.c_str(),
+                static_cast<unsigned long long>(d.cycle),
+                rec.version == drivers::kCycleRecordingVersion ? "cycle time" : "frame captured at",
+                static_cast<double>(d.capture_time_ns) * 1e-9, d.robot.c_str());
     print_view("configured", d.a);
     print_view("against   ", d.b);
   }
@@ -414,7 +423,8 @@ int run_replay_against(const ReplayArgs& a, const config::SystemConfig& cfg, con
   return d.differs ? kExitInput : kExitOk;
 }
 
-// The controller over a recording, deterministically: the same inputs give the same hash.
+// The controller over a recording, deterministically: the same inputs give the same hash; a
+// recording of control cycles is checked cycle by cycle against what was recorded.
 int run_replay(const ReplayArgs& a) {
   const std::string file = a.config.empty() ? default_config(a.config_dir) : a.config;
   config::SystemConfig cfg;
@@ -422,20 +432,23 @@ int run_replay(const ReplayArgs& a) {
   if (const int rc = load("archangel replay", file, cfg, table); rc != kExitOk) return rc;
   const drivers::Recording rec = drivers::read_recording(a.recording);
   if (!rec.error.empty()) std::cerr << "archangel replay: error: " << rec.error << "\n";
-  if (rec.frames.empty()) return kExitInput;
+  const bool cycles = rec.version == drivers::kCycleRecordingVersion;
+  if (cycles ? rec.cycles.empty() : rec.frames.empty()) return kExitInput;
   if (!a.against.empty()) return run_replay_against(a, cfg, table, rec);
   drivers::ReplayResult r;
   try {
-    r = drivers::replay(cfg, table, rec.frames);
+    r = drivers::replay(cfg, table, rec);
   } catch (const std::exception& e) {
     std::cerr << "archangel replay: " << file << ": " << e.what() << "\n";
     return kExitInput;
   }
   char hash[32];
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.hash));
+  const drivers::ReplayMismatch& m = r.first_mismatch;
   if (a.json) {
     nlohmann::json j;
     j["recording"] = a.recording;
+    j["kind"] = cycles ? "control cycles" : "world frames";
     j["complete"] = rec.error.empty();
     j["frames"] = r.frames;
     j["stale_cycles"] = r.stale_cycles;
@@ -446,10 +459,22 @@ int run_replay(const ReplayArgs& a) {
     for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
       j["robots"].push_back({{"name", cfg.robots[i].name}, {"moving", r.moving[i]}, {"kicks", r.kicks[i]}});
     }
+    if (cycles) {
+      j["recorded_cycles"] = rec.cycles.size();
+      j["verified"] = r.verified;
+      j["same_as_recorded"] = !r.mismatch && r.missing_cycles == 0 && r.verified == rec.cycles.size();
+      if (r.mismatch) {
+        j["first_mismatch"] = {{"index", m.index},   {"cycle", m.cycle},
+                               {"cycle_time_ns", m.now_ns}, {"robot", m.robot},
+                               {"what", m.what},     {"recorded", view_json(m.recorded)},
+                               {"replayed", view_json(m.replayed)}};
+      }
+      if (r.missing_cycles != 0) j["missing"] = {{"after_cycle", r.missing_after}, {"cycles", r.missing_cycles}};
+    }
     std::cout << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
-    std::cout << a.recording << ": " << r.frames << " frames, " << r.stale_cycles << " safe stops, command hash "
-              << hash << "\n";
+    std::cout << a.recording << ": " << r.frames << (cycles ? " control cycles, " : " frames, ") << r.stale_cycles
+              << " safe stops, command hash " << hash << "\n";
     if (r.future_frames != 0 || r.implausible_objects != 0) {
       std::cout << "  refused: " << r.future_frames << " frames dated after their cycle, " << r.implausible_objects
                 << " implausible objects (taken as not seen)\n";
@@ -457,8 +482,26 @@ int run_replay(const ReplayArgs& a) {
     for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
       std::cout << "  " << cfg.robots[i].name << ": " << r.moving[i] << " moving commands, " << r.kicks[i] << " kicks\n";
     }
+    if (cycles && r.mismatch) {
+      std::printf("  differs from the recording at cycle %llu (cycle time %.3f s), robot %s: its %s (the %llu cycles "
+                  "before are the same)\n",
+                  static_cast<unsigned long long>(m.cycle), static_cast<double>(m.now_ns) * 1e-9, m.robot.c_str(),
+                  m.what.c_str(), static_cast<unsigned long long>(r.verified));
+      print_view("recorded", m.recorded);
+      print_view("replayed", m.replayed);
+    } else if (cycles && r.missing_cycles != 0) {
+      std::printf("  the same as recorded for %llu cycles; then %llu cycles after cycle %llu are not in the recording "
+                  "(the daemon's telemetry ring was full), so the rest cannot be reproduced\n",
+                  static_cast<unsigned long long>(r.verified), static_cast<unsigned long long>(r.missing_cycles),
+                  static_cast<unsigned long long>(r.missing_after));
+    } else if (cycles) {
+      std::printf("  the same as recorded in all %llu cycles: every command and decision, bit for bit\n",
+                  static_cast<unsigned long long>(r.verified));
+    }
+    std::cout << std::flush;
   }
-  return rec.error.empty() ? kExitOk : kExitInput;
+  if (!rec.error.empty() || r.mismatch || r.missing_cycles != 0) return kExitInput;
+  return kExitOk;
 }
 
 }  // namespace
@@ -473,6 +516,9 @@ void add_daemon(CLI::App& app, Runner& run) {
     cmd->add_option("--config-dir", a->config_dir, "where config/ lives (default: found from the binary)");
     cmd->add_option("--seconds", a->seconds, "stop after this long (default: until SIGINT/SIGTERM)")
         ->check(positive_seconds());
+    cmd->add_option("--record", a->record,
+                    "write every control cycle (its time, the frame it used, each robot's command and decision) "
+                    "into this recording, for `archangel replay`");
     cmd->callback([a, &run] { run = [a] { return run_daemon(*a); }; });
   }
   {
@@ -497,8 +543,11 @@ void add_daemon(CLI::App& app, Runner& run) {
   {
     auto a = std::make_shared<ReplayArgs>();
     auto* cmd = app.add_subcommand(
-        "replay", "run the controller over a recording, one cycle per frame, and print a hash of its commands");
-    cmd->add_option("recording", a->recording, "a file made by `archangel record`")->required();
+        "replay", "run the controller over a recording and print a hash of its commands; a recording of control "
+                  "cycles (run --record) is checked against what the daemon commanded, cycle by cycle (exit 1 when "
+                  "it differs)");
+    cmd->add_option("recording", a->recording, "a file made by `archangel run --record` or `archangel record`")
+        ->required();
     cmd->add_option("--config", a->config, "system configuration: robots, behaviours (default: config/control-pc-sim.xml)");
     cmd->add_option("--config-dir", a->config_dir, "where config/ lives (default: found from the binary)");
     cmd->add_option("--against", a->against,

@@ -96,7 +96,7 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
   Simulator sim(run_cfg);
   PerceptualFilter filter(cfg.perception);
   rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
-                            drivers::detail::actuation_delay_ns(cfg));
+                            actuation_delay_ns(cfg));
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
   add_robots(cfg, table, controller, generators);
   std::vector<rt::CommandSequencer> sequencers;

@@ -36,7 +36,7 @@ Score run_challenge_realtime(const config::SystemConfig& cfg, const behaviours::
 
   auto world = std::make_unique<World>(cfg, score, cfg.robots.size());
   rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
-                            drivers::detail::actuation_delay_ns(cfg));
+                            actuation_delay_ns(cfg));
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
   add_robots(cfg, table, controller, generators);
   std::vector<rt::RobotLink> links;

@@ -9,6 +9,8 @@
 // Every command also carries per-motor power levels (-7..7) for motor-level links (Power
 // Functions, RCX): four omni wheels at 45/135/225/315 degrees for a holonomic drive, left and right
 // tracks for a differential drive.
+#include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -32,6 +34,14 @@ class KindCommandGenerator final : public rt::CommandGenerator {
 };
 
 [[nodiscard]] std::unique_ptr<rt::CommandGenerator> make_command_generator(const config::RobotKindConfig& kind);
+
+// The controller's actuation delay for a configuration: its longest sender interval (how far
+// ahead of the frame motion plans).
+[[nodiscard]] inline std::int64_t actuation_delay_ns(const config::SystemConfig& cfg) {
+  std::int64_t d = 0;
+  for (const auto& rc : cfg.robots) d = std::max(d, static_cast<std::int64_t>(rc.link.interval_us) * 1000);
+  return d;
+}
 
 // Start-up: adds every configured robot to the controller (its context from the table and the
 // configuration, its kind's motion parameters and command generator, kept in `generators`), in

@@ -7,6 +7,7 @@
 //        |  <vision source="shm">: another process (archangel vision)  sender threads --> links
 //        |  <vision source="sim">: the field simulator as the world    (grSim, serial, LIRC, RCX, sim)
 //   cycle reports --RecordRing--> service thread --iceoryx CycleReport + Status topics--> archangel status
+//                                                \--> recording of every cycle (--record)
 //
 // The control thread always takes its frames from shared memory, whichever process made them, so
 // the same daemon runs against a camera, grSim or the simulator. A link whose device is missing
@@ -25,6 +26,7 @@
 
 #include <archangel/behaviours/table.hpp>
 #include <archangel/config/system.hpp>
+#include <archangel/drivers/recording.hpp>
 #include <archangel/rt/ports.hpp>
 #include <archangel/rt/runtime.hpp>
 #include <archangel/rt/telemetry.hpp>
@@ -108,6 +110,9 @@ struct ControlPcOptions {
   bool fifo_allowed = false;           // rt::RealtimeReport::fifo_allowed
   std::string config_name;             // shown in the summary
   double sim_seconds = 0;              // <vision source="sim">: the scenario ends after this (0: its own)
+  // When not empty: every control cycle (its time, the frame it used, each robot's command and
+  // decision) is written into this recording (version 2) by the service thread.
+  std::string record_path;
   // rt::RuntimeConfig's hooks on the control and sender threads (tests count allocations there).
   std::function<void()> on_rt_thread_start;
   std::function<void()> on_rt_thread_stop;
@@ -137,6 +142,9 @@ class ControlPc {
   [[nodiscard]] std::string statistics() const;
   [[nodiscard]] const StatusReport& status() const noexcept { return status_; }
   [[nodiscard]] rt::Runtime& runtime() noexcept { return *runtime_; }
+  // The recording (record_path), null without one. Its error() is set once a write failed; the
+  // recording then stops and the robots run on.
+  [[nodiscard]] const RecordingWriter* recording() const noexcept { return recorder_.get(); }
 
  private:
   struct Vision;
@@ -158,6 +166,8 @@ class ControlPc {
   std::unique_ptr<shm::Publisher<rt::CycleReport>> report_pub_;
   std::unique_ptr<shm::Publisher<StatusReport>> status_pub_;
   std::unique_ptr<rt::CycleReport> report_;
+  std::unique_ptr<shm::WorldFrame> report_frame_;  // the frame a report carries (record_path)
+  std::unique_ptr<RecordingWriter> recorder_;
   StatusReport status_;
   std::int64_t next_status_ns_ = 0;
   std::int64_t end_ns_ = 0;

@@ -1,16 +1,32 @@
 #pragma once
-// Recordings of world frames (`archangel record` writes what the vision side publishes;
-// `archangel replay` runs the controller over it, deterministically, for CI and for behaviour
-// authors, and with `--against` finds where another behaviour set first decides otherwise).
-// The file:
+// Recordings (DESIGN.md, determinism and replay), for CI and for behaviour authors:
 //
+// - version 1, world frames: `archangel record` writes what the vision side publishes, and
+//   `archangel replay` runs the controller over it, one cycle per frame at its capture time;
+// - version 2, control cycles: `archangel run --record` writes every cycle the control thread
+//   ran, with its cycle time, the frame it used and every robot's command and decision (the
+//   cycle report), and `archangel replay` runs the controller over the same inputs and checks
+//   that it decides and commands the same, bit for bit, cycle by cycle.
+//
+// With `--against` either kind shows where another behaviour set first decides otherwise.
+//
+// Version 1:
 //   header, 32 bytes: magic "ARCHREC\0", version (1), byte-order mark 0x01020304, frame size
 //                     (sizeof(shm::WorldFrame)), 12 reserved bytes (0)
 //   records:          CRC-32 (IEEE, of the frame's bytes), then the frame's bytes
+// Version 2:
+//   header, 32 bytes: as version 1 with version 2, then at byte 20 the robot count, 8 reserved (0)
+//   the robots:       each one's name in 32 bytes (zero-padded), then the CRC-32 of those names
+//   records:          payload size, CRC-32 of the payload, the payload: the cycle's rt::CycleHeader;
+//                     the frame it used when the header says frame_attached (a frame is recorded
+//                     once, with the first cycle that used it); then per robot its shm::Command,
+//                     `stopped` and 7 zero bytes, and its decision without the unused ends of its
+//                     arrays: the bytes up to the candidates, candidate_count candidates,
+//                     draw_count primitives, marked_count ids, then the two counters
 //
 // Integers are in the writing machine's byte order; the mark says which (a recording from a
 // machine of the other order is refused). The reader checks everything and says where a file is
-// wrong: a truncated tail keeps every complete frame before it; a bad CRC stops at that frame.
+// wrong: a truncated tail keeps every complete record before it; a bad CRC stops at that record.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -20,41 +36,79 @@
 
 #include <archangel/behaviours/table.hpp>
 #include <archangel/config/system.hpp>
+#include <archangel/rt/telemetry.hpp>
 #include <archangel/shm/messages.hpp>
 
 namespace archangel::drivers {
 
 inline constexpr char kRecordingMagic[8] = {'A', 'R', 'C', 'H', 'R', 'E', 'C', '\0'};
-inline constexpr std::uint32_t kRecordingVersion = 1;
+inline constexpr std::uint32_t kRecordingVersion = 1;       // world frames
+inline constexpr std::uint32_t kCycleRecordingVersion = 2;  // control cycles
 inline constexpr std::size_t kRecordingHeaderBytes = 32;
-inline constexpr std::size_t kRecordBytes = 4 + sizeof(shm::WorldFrame);
+inline constexpr std::size_t kRecordBytes = 4 + sizeof(shm::WorldFrame);  // version 1
+inline constexpr std::size_t kRobotNameBytes = 32;                         // version 2
 
 [[nodiscard]] std::uint32_t crc32(std::span<const unsigned char> bytes) noexcept;
 
+// Version 2: appends to `out` the record of one cycle (as RecordingWriter writes it).
+void append_cycle_record(const rt::CycleReport& report, const shm::WorldFrame* frame, std::vector<unsigned char>& out);
+
 class RecordingWriter {
  public:
-  // Creates (truncates) `path` and writes the header. Throws std::runtime_error when it cannot.
+  // Creates (truncates) `path` and writes the header: a recording of world frames (version 1).
+  // Throws std::runtime_error when it cannot.
   explicit RecordingWriter(const std::string& path);
+  // A recording of the control cycles of these robots (version 2; at most 255, names of at most
+  // 31 bytes). Throws std::invalid_argument or std::runtime_error.
+  RecordingWriter(const std::string& path, const std::vector<std::string>& robots);
   RecordingWriter(const RecordingWriter&) = delete;
   RecordingWriter& operator=(const RecordingWriter&) = delete;
   ~RecordingWriter();
-  // Appends one frame; false (and error()) when the write failed.
+  // Version 1: appends one frame; false (and error()) when the write failed.
   bool write(const shm::WorldFrame& frame);
+  // Version 2: appends one cycle; `frame` is the frame it carries (report.header.frame_attached),
+  // else null. Cycles are expected one after the other: a cycle number that jumps counts the
+  // cycles in between as missing (the telemetry ring was full). Not for a real-time thread.
+  bool write(const rt::CycleReport& report, const shm::WorldFrame* frame);
   // Flushes and closes; false when anything failed on the way.
   bool close();
   [[nodiscard]] std::uint64_t frames() const noexcept { return frames_; }
+  [[nodiscard]] std::uint64_t cycles() const noexcept { return cycles_; }
+  [[nodiscard]] std::uint64_t missing_cycles() const noexcept { return missing_; }
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
 
  private:
+  void open(std::uint32_t version, const std::vector<std::string>& robots);
+  bool put(const void* data, std::size_t n);
+
   std::FILE* f_ = nullptr;
   std::string path_;
+  std::uint32_t version_ = kRecordingVersion;
+  std::size_t robots_ = 0;
   std::uint64_t frames_ = 0;
+  std::uint64_t cycles_ = 0;
+  std::uint64_t last_cycle_ = 0;
+  std::uint64_t missing_ = 0;
+  std::vector<unsigned char> payload_;  // version 2: the record being written
   std::string error_;
 };
 
 struct Recording {
+  std::uint32_t version = 0;
   std::vector<shm::WorldFrame> frames;  // every complete, intact frame, in order
-  std::string error;                    // "" when the whole file is good; else where and what
+  // Version 2:
+  struct Cycle {
+    rt::CycleHeader header;
+    std::int64_t frame = -1;   // index in `frames` of the frame the cycle used; -1: none had come
+    std::size_t robots_at = 0;  // where its robots start in robot_bytes
+  };
+  std::vector<std::string> robots;         // the robots the cycles are of, in order
+  std::vector<Cycle> cycles;               // every complete, intact cycle, in order
+  std::vector<unsigned char> robot_bytes;  // the cycles' robots as recorded (checked)
+  std::string error;                       // "" when the whole file is good; else where and what
+
+  // Version 2: a cycle's robots as they were reported (the unused ends of a decision's arrays 0).
+  void robots_of(const Cycle& c, std::vector<rt::RobotReport>& out) const;
 };
 
 // Parses a recording held in memory (`name` for messages). Never throws, never reads outside.
@@ -62,21 +116,17 @@ struct Recording {
 // Reads a file (regular files only, at most 4 GiB).
 [[nodiscard]] Recording read_recording(const std::string& path);
 
-// The controller over a recording: one control cycle per frame at the frame's capture time, every
-// configured robot stepped (engine, motion, command generator) as on the control PC. The same
+// The controller over a recording, every configured robot stepped (engine, motion, command
+// generator) as on the control PC: version 1, one control cycle per frame at its capture time;
+// version 2, the recorded cycles, each at its cycle time with the frame it used. The same
 // recording, configuration and behaviours give the same commands, bit for bit.
-struct ReplayResult {
-  std::uint64_t frames = 0;
-  std::uint64_t stale_cycles = 0;          // frames whose robots got a safe stop
-  std::uint64_t future_frames = 0;         // of those, frames dated after their cycle (rt::Controller)
-  std::uint64_t implausible_objects = 0;   // found objects taken as not seen (rt::Controller)
-  std::uint64_t hash = 0;                  // FNV-1a 64 over every command's fields, in order
-  std::vector<std::uint64_t> moving;       // per robot: velocity commands with some motion
-  std::vector<std::uint64_t> kicks;        // per robot: commands with a kick
+struct CycleInput {
+  const shm::WorldFrame* frame = nullptr;  // null: the cycle had no frame
+  std::int64_t now_ns = 0;
 };
-// Throws std::runtime_error when the configuration does not fit the table.
-[[nodiscard]] ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,
-                                  const std::vector<shm::WorldFrame>& frames);
+// The recording's cycles (pointing into it).
+[[nodiscard]] std::vector<CycleInput> cycle_inputs(const Recording& r);
+[[nodiscard]] std::vector<CycleInput> cycle_inputs(const std::vector<shm::WorldFrame>& frames);
 
 // One robot's decision in one cycle, by name: two behaviour sets number their behaviours apart.
 struct DecisionView {
@@ -92,6 +142,41 @@ struct DecisionView {
   std::vector<Candidate> candidates;
 };
 
+// Version 2: the first cycle where the replay does not decide or command what was recorded.
+struct ReplayMismatch {
+  std::uint64_t index = 0;  // among the recording's cycles, from 0
+  std::uint64_t cycle = 0;  // the control thread's cycle number
+  std::int64_t now_ns = 0;
+  std::string robot;
+  std::string what;  // which part differs: "decision", "command", "decision and command", "safe stop"
+  DecisionView recorded;
+  DecisionView replayed;
+};
+
+struct ReplayResult {
+  std::uint64_t frames = 0;                // cycles run (version 1: one per frame)
+  std::uint64_t stale_cycles = 0;          // cycles whose robots got a safe stop
+  std::uint64_t future_frames = 0;         // of those, frames dated after their cycle (rt::Controller)
+  std::uint64_t implausible_objects = 0;   // found objects taken as not seen (rt::Controller)
+  std::uint64_t hash = 0;                  // FNV-1a 64 over every command's fields, in order
+  std::vector<std::uint64_t> moving;       // per robot: velocity commands with some motion
+  std::vector<std::uint64_t> kicks;        // per robot: commands with a kick
+  // Version 2: cycles checked and the same as recorded; the first that is not (the replay stops
+  // there); and a jump in the cycle numbers (the daemon's telemetry ring was full), after which
+  // the engine's state is unknown, so the replay stops there too.
+  std::uint64_t verified = 0;
+  bool mismatch = false;
+  ReplayMismatch first_mismatch;
+  std::uint64_t missing_cycles = 0;  // the gap's length (0: none)
+  std::uint64_t missing_after = 0;   // the cycle number before it (0: the recording starts late)
+};
+// Throws std::runtime_error when the configuration does not fit the table, or (version 2) its
+// robots are not the recording's.
+[[nodiscard]] ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,
+                                  const Recording& recording);
+[[nodiscard]] ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,
+                                  const std::vector<shm::WorldFrame>& frames);
+
 // Replays a recording with two behaviour sets (the same configuration: robots, roots, timing) and
 // finds the first cycle where a robot's decision differs: its running path (behaviours and
 // states, by name) or its command. `a` and `b` then hold that cycle's decisions on both sides,
@@ -100,7 +185,7 @@ struct ReplayDifference {
   std::uint64_t frames = 0;       // cycles compared (all of them when nothing differs)
   bool differs = false;
   std::uint64_t cycle = 0;        // the first that differs, counted from 0
-  std::int64_t capture_time_ns = 0;
+  std::int64_t capture_time_ns = 0;  // its cycle time (version 1: the frame's capture time)
   std::string robot;
   DecisionView a;
   DecisionView b;
@@ -108,6 +193,6 @@ struct ReplayDifference {
 // Throws std::runtime_error when the configuration does not fit a table (a root it lacks).
 [[nodiscard]] ReplayDifference first_difference(const config::SystemConfig& cfg, const behaviours::Table& a,
                                                 const behaviours::Table& b,
-                                                const std::vector<shm::WorldFrame>& frames);
+                                                const std::vector<CycleInput>& cycles);
 
 }  // namespace archangel::drivers
