@@ -14,6 +14,10 @@ namespace {
 using namespace archangel;
 
 void check_cycles(const std::uint8_t* data, std::size_t size, const drivers::Recording& r) {
+  if (r.cycles.empty() && !r.error.empty()) {  // refused in the header or the names: nothing kept
+    if (!r.frames.empty()) std::abort();
+    return;
+  }
   const std::size_t start = drivers::kRecordingHeaderBytes + r.robots.size() * drivers::kRobotNameBytes + 4;
   std::vector<unsigned char> again;
   std::vector<rt::RobotReport> robots;
@@ -32,7 +36,8 @@ void check_cycles(const std::uint8_t* data, std::size_t size, const drivers::Rec
     drivers::append_cycle_record(report, frame, again);
   }
   if (frames != r.frames.size()) std::abort();
-  if (start + again.size() > size || std::memcmp(data + start, again.data(), again.size()) != 0) std::abort();
+  if (start + again.size() > size) std::abort();
+  if (!again.empty() && std::memcmp(data + start, again.data(), again.size()) != 0) std::abort();
   if (r.error.empty() && start + again.size() != size) std::abort();
 }
 
