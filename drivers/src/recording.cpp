@@ -120,9 +120,9 @@ RecordingWriter::RecordingWriter(const std::string& path, const std::vector<std:
                                 std::to_string(capacity::kRobotClients));
   }
   for (const auto& name : robots) {
-    if (name.size() >= kRobotNameBytes) {
-      throw std::invalid_argument("recording " + path + ": robot name '" + name + "' is longer than " +
-                                  std::to_string(kRobotNameBytes - 1) + " bytes");
+    if (name.empty() || name.size() >= kRobotNameBytes || name.find('\0') != std::string::npos) {
+      throw std::invalid_argument("recording " + path + ": robot name '" + name + "': a recording takes names of 1 to " +
+                                  std::to_string(kRobotNameBytes - 1) + " bytes, without NUL");
     }
   }
   open(kCycleRecordingVersion, robots);

@@ -519,6 +519,7 @@ TEST(CycleRecording, TheWriterRefusesWhatDoesNotFit) {
   RecordingWriter frames(t.path);
   EXPECT_FALSE(frames.write(r, nullptr));
   EXPECT_THROW(RecordingWriter(t.path, {std::string(40, 'x')}), std::invalid_argument);
+  EXPECT_THROW(RecordingWriter(t.path, {""}), std::invalid_argument);
   EXPECT_THROW(RecordingWriter(t.path, std::vector<std::string>(17, "r")), std::invalid_argument);
 }
 
