@@ -116,6 +116,8 @@ bool Runtime::control_step(std::int64_t release, std::int64_t wake) noexcept {
 }
 
 bool Runtime::pop_report(CycleReport& out, shm::WorldFrame* frame) noexcept {
+  // Without attach_frames no record is longer than a report: straight into `out`.
+  if (!cfg_.attach_frames) return ring_->try_pop(&out, static_cast<std::uint32_t>(sizeof out)) != 0;
   constexpr auto kMax = static_cast<std::uint32_t>(sizeof(CycleReport) + sizeof(shm::WorldFrame));
   const std::uint32_t n = ring_->try_pop(popped_.get(), kMax);
   if (n < sizeof(CycleHeader)) return false;  // (the control thread pushes nothing shorter)
