@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -170,6 +171,24 @@ TEST(Cli, SimRunsAChallengeAndPrintsItsScore) {
   const auto trace = cli({"sim", "--realtime", "--trace", "/tmp/x.csv"});
   EXPECT_EQ(trace.status, 2);
   EXPECT_NE(trace.err.find("--trace needs the lockstep run"), std::string::npos) << trace.err;
+}
+
+// A behaviour set that has warnings runs, and its warnings are said (as `check` says them) when it
+// is loaded: by `sim --behaviours` here, by `run` and `replay --against` through the same loader.
+TEST(Cli, ABehaviourSetsWarningsAreSaidWhenItIsLoaded) {
+  const fs::path dir = fs::temp_directory_path() / ("archangel-warn-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::copy(lib("goal_scoring"), dir);
+  std::ofstream(dir / "spare.xml")
+      << R"(<behaviour name="spare"><applicability value="1"/><execute><kick type="forward"/></execute></behaviour>)";
+  const auto r = cli({"sim", "--challenge", "goal_scoring", "--seconds", "5", "--behaviours", dir.string(), "--json"});
+  fs::remove_all(dir);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("spare.xml:1:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("warning: behaviour 'spare' is never referenced from a root (shooting) [unreferenced-behaviour]"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["challenge"], "goal_scoring");
 }
 
 TEST(Cli, SimRealtimeRunsTheRealThreadsForItsDuration) {

@@ -40,7 +40,8 @@ std::string default_config(const std::string& config_dir_arg) {
 }
 
 // Behaviour files and directories checked and flattened for the configuration's robots (their
-// roots must be in the set), or one table file from `archangel flatten`. Prints what is wrong.
+// roots must be in the set), or one table file from `archangel flatten`. Prints what is wrong,
+// and the set's warnings (the start-up summary's "which warnings").
 int load_behaviours(const std::string& who, const config::SystemConfig& cfg, const std::vector<std::string>& paths,
                     behaviours::Table& table) {
   if (paths.size() == 1 && behaviours::is_table_file(paths[0])) {
@@ -53,17 +54,8 @@ int load_behaviours(const std::string& who, const config::SystemConfig& cfg, con
     table = std::move(*t);
     return kExitOk;
   }
-  config::Diagnostics diags;
-  behaviours::CheckOptions options;
-  for (const auto& r : cfg.robots) {
-    if (!r.root.empty()) options.roots.push_back(r.root);
-  }
-  const auto set = behaviours::load_behaviour_set(paths, diags);
-  auto t = behaviours::compile(set, diags, options);
-  if (!t) {
-    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
-    return kExitInput;
-  }
+  auto t = compile_behaviours(cfg, paths);
+  if (!t) return kExitInput;
   table = std::move(*t);
   return kExitOk;
 }

@@ -46,6 +46,19 @@ std::string list_challenges(const std::string& explicit_dir) {
   return s;
 }
 
+std::optional<behaviours::Table> compile_behaviours(const config::SystemConfig& cfg,
+                                                   const std::vector<std::string>& paths) {
+  config::Diagnostics diags;
+  behaviours::CheckOptions options;
+  for (const auto& r : cfg.robots) {
+    if (!r.root.empty()) options.roots.push_back(r.root);
+  }
+  const auto set = behaviours::load_behaviour_set(paths, diags);
+  auto table = behaviours::compile(set, diags, options);
+  config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);  // the errors, or the warnings
+  return table;
+}
+
 int load_challenge(const std::string& who, const std::string& name, const std::string& explicit_dir,
                    const std::vector<std::string>& behaviours, std::optional<std::uint64_t> seed, LoadedChallenge& out) {
   out.file = find_challenge(name, explicit_dir);
@@ -66,16 +79,8 @@ int load_challenge(const std::string& who, const std::string& name, const std::s
   }
   if (seed) cfg->simulation.seed = *seed;
   if (!behaviours.empty()) cfg->behaviour_paths = behaviours;
-  behaviours::CheckOptions options;
-  for (const auto& r : cfg->robots) {
-    if (!r.root.empty()) options.roots.push_back(r.root);
-  }
-  const auto set = behaviours::load_behaviour_set(cfg->behaviour_paths, diags);
-  auto table = behaviours::compile(set, diags, options);
-  if (!table) {
-    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
-    return kExitInput;
-  }
+  auto table = compile_behaviours(*cfg, cfg->behaviour_paths);
+  if (!table) return kExitInput;
   out.cfg = std::move(*cfg);
   out.table = std::move(*table);
   return kExitOk;

@@ -16,6 +16,12 @@ namespace archangel::cli {
 [[nodiscard]] std::string find_challenge(const std::string& name, const std::string& explicit_dir);
 [[nodiscard]] std::string list_challenges(const std::string& explicit_dir);
 
+// The configuration's behaviours from `paths` (files and directories, every *.xml below), checked
+// and flattened for its robots (their roots must be in the set). Prints every diagnostic on stderr,
+// warnings too; nullopt when the set has errors.
+[[nodiscard]] std::optional<behaviours::Table> compile_behaviours(const config::SystemConfig& cfg,
+                                                                  const std::vector<std::string>& paths);
+
 struct LoadedChallenge {
   std::string file;
   config::SystemConfig cfg;
