@@ -154,7 +154,7 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
   if (!options.record_path.empty()) {
     std::vector<std::string> names;
     for (const auto& r : cfg.robots) names.push_back(r.name);
-    recorder_ = std::make_unique<RecordingWriter>(options.record_path, names);
+    recorder_ = std::make_unique<RecordingWriter>(options.record_path, names, table.source_hash);
     report_frame_ = std::make_unique<shm::WorldFrame>();
     rc.attach_frames = true;
   }

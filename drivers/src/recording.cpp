@@ -112,9 +112,11 @@ std::uint32_t crc32(std::span<const unsigned char> bytes) noexcept {
   return ~crc;
 }
 
-RecordingWriter::RecordingWriter(const std::string& path) : path_(path) { open(kRecordingVersion, {}); }
+RecordingWriter::RecordingWriter(const std::string& path) : path_(path) { open(kRecordingVersion, {}, 0); }
 
-RecordingWriter::RecordingWriter(const std::string& path, const std::vector<std::string>& robots) : path_(path) {
+RecordingWriter::RecordingWriter(const std::string& path, const std::vector<std::string>& robots,
+                                 std::uint64_t behaviours_hash)
+    : path_(path) {
   if (robots.size() > capacity::kRobotClients) {
     throw std::invalid_argument("recording " + path + ": " + std::to_string(robots.size()) + " robots: at most " +
                                 std::to_string(capacity::kRobotClients));
@@ -125,10 +127,11 @@ RecordingWriter::RecordingWriter(const std::string& path, const std::vector<std:
                                   std::to_string(kRobotNameBytes - 1) + " bytes, without NUL");
     }
   }
-  open(kCycleRecordingVersion, robots);
+  open(kCycleRecordingVersion, robots, behaviours_hash);
 }
 
-void RecordingWriter::open(std::uint32_t version, const std::vector<std::string>& robots) {
+void RecordingWriter::open(std::uint32_t version, const std::vector<std::string>& robots,
+                           std::uint64_t behaviours_hash) {
   version_ = version;
   robots_ = robots.size();
   f_ = std::fopen(path_.c_str(), "wb");
@@ -140,6 +143,7 @@ void RecordingWriter::open(std::uint32_t version, const std::vector<std::string>
   put32(h.data() + 16, static_cast<std::uint32_t>(sizeof(shm::WorldFrame)));
   if (version == kCycleRecordingVersion) {
     put32(h.data() + 20, static_cast<std::uint32_t>(robots.size()));
+    std::memcpy(h.data() + 24, &behaviours_hash, 8);
     const std::size_t names = h.size();
     h.resize(names + robots.size() * kRobotNameBytes + 4);
     for (std::size_t i = 0; i < robots.size(); ++i) {
@@ -229,6 +233,7 @@ namespace {
 void parse_cycles(std::span<const unsigned char> bytes, const std::string& name, Recording& r) {
   const auto at = [&](std::size_t offset) { return name + ": byte " + std::to_string(offset) + ": "; };
   const std::uint32_t robots = get32(bytes.data() + 20);
+  std::memcpy(&r.behaviours_hash, bytes.data() + 24, 8);
   if (robots > capacity::kRobotClients) {
     r.error = at(20) + std::to_string(robots) + " robots: a control cycle has at most " +
               std::to_string(capacity::kRobotClients);

@@ -87,4 +87,24 @@ CycleOutcome Controller::cycle(const shm::WorldFrame* frame, std::int64_t now_ns
   return outcome;
 }
 
+void report_cycle(const Controller& c, const CycleOutcome& outcome, const shm::WorldFrame* frame,
+                  std::int64_t release_ns, std::int64_t wake_ns, CycleReport& out) noexcept {
+  const std::size_t n = std::min(c.robot_count(), out.robots.size());
+  CycleHeader& h = out.header;
+  h.cycle = c.cycles();
+  h.release_ns = release_ns;
+  h.wake_ns = wake_ns;
+  h.frame_number = frame != nullptr ? frame->frame_number : 0;
+  h.frame_age_ns = outcome.frame_age_ns;
+  h.stale = outcome.stale ? 1 : 0;
+  h.robot_count = static_cast<std::uint8_t>(n);
+  h.have_frame = frame != nullptr ? 1 : 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const RobotClient& robot = c.robot(i);
+    out.robots[i].decision = robot.decision;
+    out.robots[i].command = robot.command;
+    out.robots[i].stopped = robot.stopped;
+  }
+}
+
 }  // namespace archangel::rt

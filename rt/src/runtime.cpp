@@ -84,23 +84,10 @@ bool Runtime::control_step(std::int64_t release, std::int64_t wake) noexcept {
   for (std::size_t i = 0; i < n; ++i) queues_[i]->push(controller_.robot(i).command);
   if (!cfg_.telemetry) return true;
   CycleReport& r = *report_;
-  r.header.cycle = controller_.cycles();
-  r.header.release_ns = release;
-  r.header.wake_ns = wake;
-  r.header.frame_number = have ? frame_.frame_number : 0;
-  r.header.frame_age_ns = outcome.frame_age_ns;
-  r.header.stale = outcome.stale ? 1 : 0;
-  r.header.robot_count = static_cast<std::uint8_t>(n);
-  r.header.have_frame = have ? 1 : 0;
+  report_cycle(controller_, outcome, have ? &frame_ : nullptr, release, wake, r);
   const bool attach =
       cfg_.attach_frames && have && (!attached_any_ || std::memcmp(&frame_, &attached_, sizeof frame_) != 0);
   r.header.frame_attached = attach ? 1 : 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const RobotClient& c = controller_.robot(i);
-    r.robots[i].decision = c.decision;
-    r.robots[i].command = c.command;
-    r.robots[i].stopped = c.stopped;
-  }
   r.header.step_end_ns = monotonic_ns();
   // Full: dropped and counted, the RT side never waits. A frame is remembered as carried only
   // when its report got in, so the next report carries it again otherwise.

@@ -10,10 +10,12 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <unistd.h>
 
 #include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/config/system.hpp>
+#include <archangel/drivers/recording.hpp>
 #include <archangel/drivers/sim/challenge.hpp>
 #include <archangel/drivers/sim/simulator.hpp>
 
@@ -71,6 +73,13 @@ Score run(const Loaded& l, std::uint64_t seed, RunOptions options = {}) {
 }
 
 constexpr int kSeeds = 20;
+
+std::string library_file(const std::string& rel) { return read(test::library_dir() + "/" + rel); }
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (auto pos = s.find(from); pos != std::string::npos; pos = s.find(from, pos + to.size())) s.replace(pos, from.size(), to);
+  return s;
+}
 
 // ---- acceptance (thresholds from the engine issue) ----
 
@@ -156,14 +165,62 @@ TEST(ChallengeDeterminism, SameSeedSameCommandStreamBitForBit) {
   }
 }
 
-// ---- the thesis's changes ----
-
-std::string library_file(const std::string& rel) { return read(test::library_dir() + "/" + rel); }
-
-std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (auto pos = s.find(from); pos != std::string::npos; pos = s.find(from, pos + to.size())) s.replace(pos, from.size(), to);
-  return s;
+// A lockstep run's flight recorder (`archangel sim --record`): every cycle of every robot, which
+// replay reproduces bit for bit; a run with another behaviour set is named as such and found out.
+TEST(ChallengeDeterminism, ALockstepRunRecordsEveryCycleAndReplayReproducesIt) {
+  const fs::path dir = fs::temp_directory_path() / ("archangel-sim-record-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const char* c : {"treasure_hunt", "passing"}) {
+    const auto l = load(c);
+    const std::string path = (dir / (std::string(c) + ".rec")).string();
+    std::vector<std::string> names;
+    for (const auto& r : l.cfg.robots) names.push_back(r.name);
+    Score score;
+    {
+      RecordingWriter writer(path, names, l.table.source_hash);
+      RunOptions options;
+      options.seconds = 40;
+      options.record = &writer;
+      score = run(l, 3, options);
+      ASSERT_TRUE(writer.close()) << writer.error();
+      EXPECT_EQ(writer.cycles(), score.cycles) << c;
+      EXPECT_EQ(writer.missing_cycles(), 0U) << c;
+    }
+    const Recording rec = read_recording(path);
+    ASSERT_EQ(rec.error, "") << c;
+    EXPECT_EQ(rec.robots, names) << c;
+    EXPECT_EQ(rec.behaviours_hash, l.table.source_hash) << c;
+    ASSERT_EQ(rec.cycles.size(), 4000U) << c << ": 100 Hz for 40 s";
+    EXPECT_GT(rec.frames.size(), 1000U) << c << ": 30 Hz vision, each frame once";
+    EXPECT_LT(rec.frames.size(), 1300U) << c;
+    const ReplayResult r = replay(l.cfg, l.table, rec);
+    EXPECT_FALSE(r.mismatch) << c << ": cycle " << r.first_mismatch.cycle << " robot " << r.first_mismatch.robot
+                             << ": " << r.first_mismatch.what;
+    EXPECT_EQ(r.verified, rec.cycles.size()) << c;
+    EXPECT_EQ(r.stale_cycles, score.stale_cycles) << c;
+    std::uint64_t marks = 0;
+    std::vector<rt::RobotReport> robots;
+    for (const auto& cycle : rec.cycles) {
+      rec.robots_of(cycle, robots);
+      for (const auto& robot : robots) marks += robot.decision.marked_count;
+    }
+    if (std::string(c) == "treasure_hunt") {
+      EXPECT_GE(marks, 1U) << "a treasure marked on the way";
+    }
+  }
+  // The treasure hunt replayed with its dwell shortened: another behaviour set, which differs.
+  const auto changed = load("treasure_hunt", {{"treasureHuntTurn.xml",
+                                               replace_all(library_file("treasure_hunt/treasureHuntTurn.xml"),
+                                                           "minExecMicroSecs=\"5000000\"", "minExecMicroSecs=\"2000000\"")}});
+  ASSERT_NE(changed.table.source_hash, load("treasure_hunt").table.source_hash);
+  const Recording rec = read_recording((dir / "treasure_hunt.rec").string());
+  const ReplayResult r = replay(changed.cfg, changed.table, rec);
+  EXPECT_TRUE(r.mismatch);
+  EXPECT_LT(r.verified, rec.cycles.size());
+  fs::remove_all(dir);
 }
+
+// ---- the thesis's changes ----
 
 // Obstacle Run change No. 2 (Figure 4.20): the robot stays five seconds in each end zone.
 TEST(ThesisChanges, ObstacleRunChange2PausesFiveSecondsInTheZone) {

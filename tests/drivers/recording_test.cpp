@@ -260,7 +260,7 @@ std::vector<rt::CycleReport> record_cycles(const GoalScoring& g, const std::stri
   add_robots(*g.cfg, *g.table, controller, generators);
   std::vector<std::string> names;
   for (const auto& r : g.cfg->robots) names.push_back(r.name);
-  RecordingWriter w(path, names);
+  RecordingWriter w(path, names, g.table->source_hash);
   std::vector<rt::CycleReport> written;
   shm::WorldFrame f;
   bool have = false;
@@ -274,21 +274,9 @@ std::vector<rt::CycleReport> record_cycles(const GoalScoring& g, const std::stri
     }
     const auto outcome = controller.cycle(have ? &f : nullptr, now);
     rt::CycleReport r;
-    r.header.cycle = controller.cycles();
-    r.header.release_ns = now;
-    r.header.wake_ns = now;
+    rt::report_cycle(controller, outcome, have ? &f : nullptr, now, now, r);
     r.header.step_end_ns = now + 20'000;
-    r.header.frame_number = have ? f.frame_number : 0;
-    r.header.frame_age_ns = outcome.frame_age_ns;
-    r.header.stale = outcome.stale ? 1 : 0;
-    r.header.robot_count = static_cast<std::uint8_t>(controller.robot_count());
-    r.header.have_frame = have ? 1 : 0;
     r.header.frame_attached = attach ? 1 : 0;
-    for (std::size_t i = 0; i < controller.robot_count(); ++i) {
-      r.robots[i].decision = controller.robot(i).decision;
-      r.robots[i].command = controller.robot(i).command;
-      r.robots[i].stopped = controller.robot(i).stopped;
-    }
     if (r.header.cycle == alter) r.robots[0].command.vx += 1;
     if (r.header.cycle == skip) {
       EXPECT_FALSE(attach) << "a skipped cycle's frame would be carried by the next";
@@ -311,6 +299,8 @@ TEST(CycleRecording, RoundTripsEveryCycleFrameAndDecision) {
   EXPECT_EQ(r.error, "");
   EXPECT_EQ(r.version, kCycleRecordingVersion);
   EXPECT_EQ(r.robots, std::vector<std::string>{"striker"});
+  EXPECT_NE(g.table->source_hash, 0U);
+  EXPECT_EQ(r.behaviours_hash, g.table->source_hash) << "which behaviours decided";
   ASSERT_EQ(r.cycles.size(), 90U);
   EXPECT_EQ(r.frames.size(), 30U) << "each frame once";
   std::vector<rt::RobotReport> robots;
@@ -507,10 +497,10 @@ TEST(CycleRecording, DamageIsLocatedAndTheIntactCyclesKept) {
 
 TEST(CycleRecording, TheWriterRefusesWhatDoesNotFit) {
   TempFile t;
-  RecordingWriter w(t.path, {"a", "b"});
+  RecordingWriter w(t.path, {"a", "b"}, 0);
   EXPECT_FALSE(w.write(shm::WorldFrame{}));
   EXPECT_NE(w.error().find("takes cycles, not frames"), std::string::npos) << w.error();
-  RecordingWriter v(t.path, {"a", "b"});
+  RecordingWriter v(t.path, {"a", "b"}, 0);
   rt::CycleReport r;
   r.header.cycle = 1;
   r.header.robot_count = 1;
@@ -518,9 +508,9 @@ TEST(CycleRecording, TheWriterRefusesWhatDoesNotFit) {
   EXPECT_NE(v.error().find("a cycle of 1 robots for a recording of 2 robots"), std::string::npos) << v.error();
   RecordingWriter frames(t.path);
   EXPECT_FALSE(frames.write(r, nullptr));
-  EXPECT_THROW(RecordingWriter(t.path, {std::string(40, 'x')}), std::invalid_argument);
-  EXPECT_THROW(RecordingWriter(t.path, {""}), std::invalid_argument);
-  EXPECT_THROW(RecordingWriter(t.path, std::vector<std::string>(17, "r")), std::invalid_argument);
+  EXPECT_THROW(RecordingWriter(t.path, {std::string(40, 'x')}, 0), std::invalid_argument);
+  EXPECT_THROW(RecordingWriter(t.path, {""}, 0), std::invalid_argument);
+  EXPECT_THROW(RecordingWriter(t.path, std::vector<std::string>(17, "r"), 0), std::invalid_argument);
 }
 
 }  // namespace

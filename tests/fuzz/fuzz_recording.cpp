@@ -1,6 +1,7 @@
 // Fuzz target: the recording reader. Whatever it keeps must be exactly the input's intact records:
 // version 1, the frames at their places; version 2, the cycles, which written again (with the
-// frames they carried) give back the input's bytes up to where the reader stopped.
+// frames they carried) give back the input's bytes up to where the reader stopped, and the source
+// hash of the behaviours that decided is the header's.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -14,6 +15,9 @@ namespace {
 using namespace archangel;
 
 void check_cycles(const std::uint8_t* data, std::size_t size, const drivers::Recording& r) {
+  std::uint64_t behaviours = 0;  // a version 2 header is whole, or the version would be unknown
+  std::memcpy(&behaviours, data + 24, 8);
+  if (r.behaviours_hash != behaviours) std::abort();
   if (r.cycles.empty() && !r.error.empty()) {  // refused in the header or the names: nothing kept
     if (!r.frames.empty()) std::abort();
     return;

@@ -25,7 +25,8 @@ int main(int argc, char** argv) {
     if (!w.close()) return 1;
   }
   for (int n : {0, 4}) {
-    drivers::RecordingWriter w(dir + "/cycles" + std::to_string(n) + ".rec", {"striker", "keeper"});
+    drivers::RecordingWriter w(dir + "/cycles" + std::to_string(n) + ".rec", {"striker", "keeper"},
+                                 0x5eed0000 + static_cast<std::uint64_t>(n));
     rt::CycleReport r;
     shm::WorldFrame f;
     for (int i = 0; i < n; ++i) {

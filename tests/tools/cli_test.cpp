@@ -209,6 +209,41 @@ TEST(Cli, SimRealtimeRunsTheRealThreadsForItsDuration) {
   EXPECT_NE(r.err.find("final stop written"), std::string::npos) << r.err;
 }
 
+// `sim --record`: the run's every control cycle, which the replay command it prints checks bit
+// for bit; lockstep and real time alike.
+TEST(Cli, SimRecordsItsRunAndTheReplayItSuggestsChecksIt) {
+  const fs::path dir = fs::temp_directory_path() / ("archangel-sim-rec-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  for (const bool realtime : {false, true}) {
+    const std::string rec = (dir / (realtime ? "realtime.rec" : "lockstep.rec")).string();
+    std::vector<std::string> args{"sim", "--challenge", "goal_scoring", "--seconds", "3", "--record", rec};
+    if (realtime) args.push_back("--realtime");
+    const auto r = cli(args);
+    ASSERT_EQ(r.status, 0) << r.err;
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(r.err, m, std::regex(R"(recording: (\d+) cycles and (\d+) frames into (\S+); check )"
+                                                       R"(it with: archangel (replay \S+ --config \S+)\n)")))
+        << r.err;
+    if (!realtime) {
+      EXPECT_EQ(m[1].str(), "300") << "100 Hz for 3 s";
+    }
+    EXPECT_GT(std::stoi(m[1].str()), 250) << r.err;
+    EXPECT_GT(std::stoi(m[2].str()), 60) << "30 Hz vision";
+    EXPECT_EQ(m[3].str(), rec);
+    std::vector<std::string> replay;
+    std::istringstream words(m[4].str());
+    for (std::string w; words >> w;) replay.push_back(w);
+    const auto check = cli(replay);
+    EXPECT_EQ(check.status, 0) << check.err << check.out;
+    EXPECT_NE(check.out.find("the same as recorded in all " + m[1].str() + " cycles"), std::string::npos)
+        << check.out;
+  }
+  const auto bad = cli({"sim", "--challenge", "goal_scoring", "--seconds", "1", "--record", "/nonexistent/dir/x.rec"});
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("--record: cannot write recording /nonexistent/dir/x.rec"), std::string::npos) << bad.err;
+  fs::remove_all(dir);
+}
+
 TEST(Cli, SimRealtimeStopsEveryRobotOnSigterm) {
   const auto r = run_process({cli_path(), "sim", "--realtime", "--challenge", "passing", "--seconds", "60"}, {},
                              SIGTERM, 1500);

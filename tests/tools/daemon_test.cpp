@@ -545,7 +545,8 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   ASSERT_TRUE(jd["differs"].get<bool>()) << differs.out;
   const auto& first = jd["first_difference"];
   EXPECT_EQ(first["robot"], "striker");
-  EXPECT_EQ(jd["frames"].get<std::uint64_t>(), first["cycle"].get<std::uint64_t>() + 1);
+  EXPECT_EQ(jd["frames"].get<std::uint64_t>(), first["index"].get<std::uint64_t>() + 1);
+  EXPECT_EQ(first["cycle"], first["index"]) << "a recording of frames has no cycle numbers of its own";
   EXPECT_NE(first["configured"], first["against"]);
   EXPECT_FALSE(first["configured"]["candidates"].empty());
   const std::string table = (dir_ / "farther.atbl").string();
@@ -554,7 +555,7 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   EXPECT_EQ(from_table.status, 1) << from_table.err;
   EXPECT_EQ(nlohmann::json::parse(from_table.out)["first_difference"], first);
   const auto human = test::run_process({ARCHANGEL_CLI, "replay", rec, "--against", farther.string()});
-  EXPECT_NE(human.out.find("first difference at cycle"), std::string::npos) << human.out;
+  EXPECT_NE(human.out.find("first difference at frame"), std::string::npos) << human.out;
   EXPECT_NE(human.out.find("activation"), std::string::npos) << human.out;
 
   fs::resize_file(rec, fs::file_size(rec) - 100);
@@ -604,9 +605,33 @@ TEST_F(Daemon, RunRecordsEveryCycleAndReplayReproducesThemBitForBit) {
   EXPECT_EQ(jb["verified"], m["index"]);
   EXPECT_NE(m["what"].get<std::string>().find("decision"), std::string::npos) << b.out;
   EXPECT_NE(m["recorded"]["intent"], m["replayed"]["intent"]) << "the set-up point is farther behind the ball";
+  // The recording names the behaviours it was decided by, so replay says up front that these are others.
+  EXPECT_EQ(ja["recorded_behaviours"], ja["behaviours"]);
+  EXPECT_EQ(jb["recorded_behaviours"], ja["behaviours"]);
+  EXPECT_NE(jb["behaviours"], ja["behaviours"]);
+  EXPECT_NE(b.err.find("was decided by the behaviour set of source hash " + ja["behaviours"].get<std::string>() +
+                       ", these behaviours have " + jb["behaviours"].get<std::string>()),
+            std::string::npos)
+      << b.err;
+  EXPECT_EQ(a.err.find("was decided by"), std::string::npos) << a.err;
+  // --behaviours: the same other set with the default configuration, the same first mismatch.
+  const auto with = test::run_process({ARCHANGEL_CLI, "replay", rec, "--behaviours", table, "--json"});
+  EXPECT_EQ(with.status, 1) << with.err;
+  EXPECT_EQ(nlohmann::json::parse(with.out)["first_mismatch"], m);
   const auto human = test::run_process({ARCHANGEL_CLI, "replay", rec, "--config", other});
   EXPECT_NE(human.out.find("differs from the recording at cycle"), std::string::npos) << human.out;
   EXPECT_NE(human.out.find("recorded: shooting"), std::string::npos) << human.out;
+  // --against names the recorded cycle that differs, as the check of the recording does.
+  const auto vs = test::run_process({ARCHANGEL_CLI, "replay", rec, "--against", table, "--json"});
+  EXPECT_EQ(vs.status, 1) << vs.err;
+  const auto jvs = nlohmann::json::parse(vs.out);
+  const auto& first = jvs["first_difference"];
+  const auto number = [](const nlohmann::json& j) {
+    return j["cycle"].get<std::int64_t>() - j["index"].get<std::int64_t>();
+  };
+  EXPECT_EQ(number(first), number(m)) << "the recorded cycle numbers, not the order in the file";
+  EXPECT_GE(first["index"].get<std::int64_t>(), m["index"].get<std::int64_t>()) << "a different path or command is a "
+                                                                                      "different decision";
 
   // A flipped bit half-way: where, and the cycles before it still checked (exit 1).
   {

@@ -60,8 +60,10 @@ int load_behaviours(const std::string& who, const config::SystemConfig& cfg, con
   return kExitOk;
 }
 
-// Loads the configuration and its behaviours (XML, or a flattened table). Prints what is wrong.
-int load(const std::string& who, const std::string& file, config::SystemConfig& cfg, behaviours::Table& table) {
+// Loads the configuration and its behaviours (XML, or a flattened table), or `instead` of those
+// (files, directories, or a table file) when given. Prints what is wrong.
+int load(const std::string& who, const std::string& file, config::SystemConfig& cfg, behaviours::Table& table,
+         const std::vector<std::string>& instead = {}) {
   config::Diagnostics diags;
   auto loaded = config::load_config(file, diags);
   if (!loaded) {
@@ -70,6 +72,7 @@ int load(const std::string& who, const std::string& file, config::SystemConfig& 
   }
   config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);  // warnings
   cfg = std::move(*loaded);
+  if (!instead.empty()) return load_behaviours(who, cfg, instead, table);
   if (!cfg.table_file.empty()) {
     std::string error;
     auto t = behaviours::read_table_file(cfg.table_file, error);
@@ -340,9 +343,16 @@ struct ReplayArgs {
   std::string recording;
   std::string config;
   std::string config_dir;
-  std::vector<std::string> against;  // another behaviour set (files, directories, or a table file)
+  std::vector<std::string> behaviours;  // instead of the configuration's
+  std::vector<std::string> against;     // another behaviour set (files, directories, or a table file)
   bool json = false;
 };
+
+std::string hex64(std::uint64_t v) {
+  char s[20];
+  std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(v));
+  return s;
+}
 
 nlohmann::json view_json(const drivers::DecisionView& v) {
   nlohmann::json j;
@@ -389,6 +399,9 @@ int run_replay_against(const ReplayArgs& a, const config::SystemConfig& cfg, con
     std::cerr << "archangel replay: --against: " << e.what() << "\n";
     return kExitInput;
   }
+  // A recording of control cycles names its cycles; a recording of frames has only their order.
+  const bool cycles = rec.version == drivers::kCycleRecordingVersion && d.cycle < rec.cycles.size();
+  const std::uint64_t cycle = cycles ? rec.cycles[d.cycle].header.cycle : d.cycle;
   if (a.json) {
     nlohmann::json j;
     j["recording"] = a.recording;
@@ -396,17 +409,21 @@ int run_replay_against(const ReplayArgs& a, const config::SystemConfig& cfg, con
     j["frames"] = d.frames;
     j["differs"] = d.differs;
     if (d.differs) {
-      j["first_difference"] = {{"cycle", d.cycle}, {"capture_time_ns", d.capture_time_ns}, {"robot", d.robot},
-                               {"configured", view_json(d.a)}, {"against", view_json(d.b)}};
+      j["first_difference"] = {{"index", d.cycle},
+                               {"cycle", cycle},
+                               {"capture_time_ns", d.capture_time_ns},
+                               {"robot", d.robot},
+                               {"configured", view_json(d.a)},
+                               {"against", view_json(d.b)}};
     }
     std::cout << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else if (!d.differs) {
     std::printf("%s: the two behaviour sets decide the same in all %llu cycles\n", a.recording.c_str(),
                 static_cast<unsigned long long>(d.frames));
   } else {
-    std::printf("%s: first difference at cycle %llu (%s %.3f s), robot %s\n", a.recording.c_str(),
-                static_cast<unsigned long long>(d.cycle),
-                rec.version == drivers::kCycleRecordingVersion ? "cycle time" : "frame captured at",
+    std::printf("%s: first difference at %s %llu (%s %.3f s), robot %s\n", a.recording.c_str(),
+                cycles ? "cycle" : "frame", static_cast<unsigned long long>(cycle),
+                cycles ? "cycle time" : "captured at",
                 static_cast<double>(d.capture_time_ns) * 1e-9, d.robot.c_str());
     print_view("configured", d.a);
     print_view("against   ", d.b);
@@ -421,11 +438,19 @@ int run_replay(const ReplayArgs& a) {
   const std::string file = a.config.empty() ? default_config(a.config_dir) : a.config;
   config::SystemConfig cfg;
   behaviours::Table table;
-  if (const int rc = load("archangel replay", file, cfg, table); rc != kExitOk) return rc;
+  if (const int rc = load("archangel replay", file, cfg, table, a.behaviours); rc != kExitOk) return rc;
   const drivers::Recording rec = drivers::read_recording(a.recording);
   if (!rec.error.empty()) std::cerr << "archangel replay: error: " << rec.error << "\n";
   const bool cycles = rec.version == drivers::kCycleRecordingVersion;
   if (cycles ? rec.cycles.empty() : rec.frames.empty()) return kExitInput;
+  // A recording says which behaviours decided it (since it says so at all): replayed with others,
+  // it cannot be the same, and the first difference would otherwise look like a fault.
+  const bool other_behaviours = rec.behaviours_hash != 0 && rec.behaviours_hash != table.source_hash;
+  if (other_behaviours && a.against.empty()) {
+    std::cerr << "archangel replay: note: " << a.recording << " was decided by the behaviour set of source hash "
+              << hex64(rec.behaviours_hash) << ", these behaviours have " << hex64(table.source_hash)
+              << ", so it will not replay the same (--behaviours replays with others; --against compares two sets)\n";
+  }
   if (!a.against.empty()) return run_replay_against(a, cfg, table, rec);
   drivers::ReplayResult r;
   try {
@@ -434,8 +459,7 @@ int run_replay(const ReplayArgs& a) {
     std::cerr << "archangel replay: " << file << ": " << e.what() << "\n";
     return kExitInput;
   }
-  char hash[32];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(r.hash));
+  const std::string hash = hex64(r.hash);
   const drivers::ReplayMismatch& m = r.first_mismatch;
   if (a.json) {
     nlohmann::json j;
@@ -453,6 +477,8 @@ int run_replay(const ReplayArgs& a) {
     }
     if (cycles) {
       j["recorded_cycles"] = rec.cycles.size();
+      j["recorded_behaviours"] = rec.behaviours_hash != 0 ? nlohmann::json(hex64(rec.behaviours_hash)) : nlohmann::json();
+      j["behaviours"] = hex64(table.source_hash);
       j["verified"] = r.verified;
       j["same_as_recorded"] = !r.mismatch && r.missing_cycles == 0 && r.verified == rec.cycles.size();
       if (r.mismatch) {
@@ -542,6 +568,8 @@ void add_daemon(CLI::App& app, Runner& run) {
         ->required();
     cmd->add_option("--config", a->config, "system configuration: robots, behaviours (default: config/control-pc-sim.xml)");
     cmd->add_option("--config-dir", a->config_dir, "where config/ lives (default: found from the binary)");
+    cmd->add_option("--behaviours", a->behaviours,
+                    "replay with these behaviours (files, directories or a table file) instead of the configuration's");
     cmd->add_option("--against", a->against,
                     "another behaviour set (files, directories or a table file): print the first cycle where a "
                     "robot decides otherwise, with both sides' candidates (exit 1 when one does)");

@@ -69,10 +69,8 @@ int load_challenge(const std::string& who, const std::string& name, const std::s
   }
   config::Diagnostics diags;
   auto cfg = config::load_config(out.file, diags);
-  if (!cfg) {
-    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
-    return kExitInput;
-  }
+  config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);  // the errors, or the warnings
+  if (!cfg) return kExitInput;
   if (!cfg->challenge) {
     std::cerr << out.file << ": error: not a challenge: expected a <challenge> element\n";
     return kExitInput;

@@ -16,6 +16,7 @@
 #include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/config/system.hpp>
+#include <archangel/drivers/recording.hpp>
 #include <archangel/drivers/sim/challenge.hpp>
 #include <archangel/drivers/sim/realtime.hpp>
 #include <archangel/rt/process.hpp>
@@ -39,9 +40,49 @@ struct SimArgs {
   std::vector<std::string> behaviours;
   std::string config_dir;
   std::string trace;
+  std::string record;
   std::uint32_t vision_hz = 0;
   bool realtime = false;
 };
+
+// --record: the writer of a recording of control cycles for the challenge's robots (null without
+// the option); false when it cannot be made (said on stderr).
+bool open_recording(const SimArgs& a, const config::SystemConfig& cfg, const behaviours::Table& table,
+                    std::unique_ptr<drivers::RecordingWriter>& out) {
+  if (a.record.empty()) return true;
+  std::vector<std::string> names;
+  for (const auto& r : cfg.robots) names.push_back(r.name);
+  try {
+    out = std::make_unique<drivers::RecordingWriter>(a.record, names, table.source_hash);
+  } catch (const std::exception& e) {
+    std::cerr << "archangel sim: --record: " << e.what() << "\n";
+    return false;
+  }
+  return true;
+}
+
+// After the run: what the recording holds and how to check it, or why it stopped; false when it
+// is not whole.
+bool close_recording(drivers::RecordingWriter* w, const SimArgs& a, const std::string& challenge_file) {
+  if (w == nullptr) return true;
+  const bool ok = w->close();
+  std::cerr << "archangel sim: recording: " << w->cycles() << " cycles and " << w->frames() << " frames into "
+            << a.record;
+  if (w->missing_cycles() > 0) {
+    std::cerr << ", " << w->missing_cycles() << " cycles missing (the telemetry ring was full)";
+  }
+  if (!ok) {
+    std::cerr << "; stopped: " << w->error() << "\n";
+    return false;
+  }
+  std::cerr << "; check it with: archangel replay " << a.record << " --config " << challenge_file;
+  if (!a.behaviours.empty()) {
+    std::cerr << " --behaviours";
+    for (const auto& b : a.behaviours) std::cerr << " " << b;
+  }
+  std::cerr << "\n";
+  return true;
+}
 
 // The real threads at real speed: the runtime against the simulated world. Signals end it cleanly.
 int run_realtime(const SimArgs& a, const std::string& file, config::SystemConfig& cfg, const behaviours::Table& table,
@@ -60,6 +101,9 @@ int run_realtime(const SimArgs& a, const std::string& file, config::SystemConfig
   std::string thread_warnings;
   run.statistics = &statistics;
   run.thread_warnings = &thread_warnings;
+  std::unique_ptr<drivers::RecordingWriter> recording;
+  if (!open_recording(a, cfg, table, recording)) return kExitInput;
+  run.record = recording.get();
   drivers::sim::Score score;
   try {
     score = drivers::sim::run_challenge_realtime(cfg, table, run);
@@ -70,12 +114,13 @@ int run_realtime(const SimArgs& a, const std::string& file, config::SystemConfig
   if (isatty(STDERR_FILENO) != 0 && run.progress) std::fprintf(stderr, "\n");
   if (signal != 0) std::cerr << "archangel sim: " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << ": stopped every robot\n";
   std::cerr << thread_warnings << statistics;
+  const bool recorded = close_recording(recording.get(), a, file);
   if (a.json) {
     std::cout << score.json() << "\n";
   } else {
     std::cout << score.summary() << "  (seed " << score.seed << ", real time)\n";
   }
-  return kExitOk;
+  return recorded ? kExitOk : kExitInput;
 }
 
 int run_sim(const SimArgs& a) {
@@ -120,6 +165,9 @@ int run_sim(const SimArgs& a) {
     }
     run.trace = &trace;
   }
+  std::unique_ptr<drivers::RecordingWriter> recording;
+  if (!open_recording(a, *cfg, *table, recording)) return kExitInput;
+  run.record = recording.get();
   drivers::sim::Score score;
   try {
     score = drivers::sim::run_challenge(*cfg, *table, run);
@@ -128,12 +176,13 @@ int run_sim(const SimArgs& a) {
     return kExitInput;
   }
   if (run.progress && terminal) std::fprintf(stderr, "\n");
+  const bool recorded = close_recording(recording.get(), a, file);
   if (a.json) {
     std::cout << score.json() << "\n";
   } else {
     std::cout << score.summary() << "  (seed " << score.seed << ")\n";
   }
-  return kExitOk;
+  return recorded ? kExitOk : kExitInput;
 }
 
 }  // namespace
@@ -155,6 +204,9 @@ void add_sim(CLI::App& app, Runner& run) {
       ->check(CLI::Range(1, 1000));
   cmd->add_flag("--json", a->json, "print the score as JSON");
   cmd->add_option("--trace", a->trace, "write a CSV line per robot per control cycle (pose, ball, path, state, intent)");
+  cmd->add_option("--record", a->record,
+                  "write every control cycle (its time, the frame it used, each robot's command and decision) into "
+                  "this recording; `archangel replay FILE --config CHALLENGE_FILE` checks it bit for bit");
   cmd->add_flag("--progress", a->progress, "print a progress line every 10 simulated seconds");
   cmd->add_flag("--realtime", a->realtime,
                 "run at real speed with the real threads (control and sender threads, SCHED_FIFO when allowed); "

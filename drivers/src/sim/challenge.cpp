@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <ostream>
 #include <stdexcept>
@@ -10,6 +11,7 @@
 #include <archangel/behaviours/motion.hpp>
 #include <archangel/drivers/command_generators.hpp>
 #include <archangel/drivers/perception.hpp>
+#include <archangel/drivers/recording.hpp>
 #include <archangel/drivers/sim/simulator.hpp>
 #include <archangel/rt/controller.hpp>
 #include <archangel/rt/sequencer.hpp>
@@ -81,6 +83,40 @@ std::string Score::json() const {
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
 }
 
+namespace {
+
+// The lockstep run's flight recorder: each cycle as the daemon's control thread reports it
+// (rt::Runtime with attach_frames), the frame carried by the first cycle that uses it.
+class CycleRecorder {
+ public:
+  explicit CycleRecorder(RecordingWriter* writer)
+      : writer_(writer),
+        report_(writer != nullptr ? std::make_unique<rt::CycleReport>() : nullptr),
+        attached_(writer != nullptr ? std::make_unique<shm::WorldFrame>() : nullptr) {}
+
+  void write(const rt::Controller& c, const rt::CycleOutcome& outcome, const shm::WorldFrame* frame,
+             std::int64_t now) {
+    if (writer_ == nullptr || !writer_->error().empty()) return;
+    rt::CycleReport& r = *report_;
+    rt::report_cycle(c, outcome, frame, now, now, r);
+    r.header.step_end_ns = now;  // simulated time stands still while the controller runs
+    const bool attach = frame != nullptr && (!attached_any_ || std::memcmp(frame, attached_.get(), sizeof *frame) != 0);
+    r.header.frame_attached = attach ? 1 : 0;
+    if (writer_->write(r, attach ? frame : nullptr) && attach) {
+      *attached_ = *frame;
+      attached_any_ = true;
+    }
+  }
+
+ private:
+  RecordingWriter* writer_;
+  std::unique_ptr<rt::CycleReport> report_;
+  std::unique_ptr<shm::WorldFrame> attached_;
+  bool attached_any_ = false;
+};
+
+}  // namespace
+
 Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& table, const RunOptions& options) {
   if (!cfg.challenge) throw std::runtime_error("the configuration has no <challenge>");
   if (cfg.robots.empty()) throw std::runtime_error("the challenge has no <robot> to control");
@@ -109,6 +145,7 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
     send_interval.push_back(static_cast<std::int64_t>(rc.link.interval_us) * 1000);
   }
   Scorer scorer(cfg, sim, score);
+  CycleRecorder recorder(options.record);
 
   if (options.trace != nullptr) {
     *options.trace << "t,robot,x,y,theta,ball_found,ball_x,ball_y,seen_ball_x,seen_ball_y,path,state,intent,goal_x,goal_y,kick,vx,vy,omega,aim_x,aim_y,planned\n";
@@ -154,7 +191,8 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
     if (now >= next_cycle) {
       next_cycle += period;
       const shm::WorldFrame frame = filter.frame(now);
-      controller.cycle(have_frame ? &frame : nullptr, now);
+      const rt::CycleOutcome outcome = controller.cycle(have_frame ? &frame : nullptr, now);
+      if (options.record != nullptr) recorder.write(controller, outcome, have_frame ? &frame : nullptr, now);
       if (options.trace != nullptr) trace(static_cast<double>(now) * 1e-9, frame);
       if (options.on_cycle) options.on_cycle(static_cast<double>(now) * 1e-9, frame, controller, sim);
       for (std::size_t i = 0; i < controller.robot_count(); ++i) {

@@ -8,6 +8,7 @@
 #include <archangel/behaviours/motion.hpp>
 #include <archangel/drivers/command_generators.hpp>
 #include <archangel/drivers/perception.hpp>
+#include <archangel/drivers/recording.hpp>
 #include <archangel/drivers/sim/simulator.hpp>
 #include <archangel/rt/clock.hpp>
 #include <archangel/rt/process.hpp>
@@ -43,7 +44,8 @@ Score run_challenge_realtime(const config::SystemConfig& cfg, const behaviours::
   for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
     links.push_back(drivers::detail::robot_link(cfg.robots[i], world->transport(i)));
   }
-  const rt::RuntimeConfig rc = drivers::detail::runtime_config(cfg, options.fifo_allowed, options.sender_priority);
+  rt::RuntimeConfig rc = drivers::detail::runtime_config(cfg, options.fifo_allowed, options.sender_priority);
+  rc.attach_frames = options.record != nullptr;
   auto runtime = std::make_unique<rt::Runtime>(controller, *world, links, rc);
 
   std::vector<std::string> warnings = world->start(
@@ -55,16 +57,23 @@ Score run_challenge_realtime(const config::SystemConfig& cfg, const behaviours::
   }
 
   auto report = std::make_unique<rt::CycleReport>();
-  const std::int64_t start = rt::monotonic_ns();
-  const auto end = start + static_cast<std::int64_t>(seconds * 1e9);
-  std::int64_t next_progress = start + 10'000'000'000LL;
-  while (rt::monotonic_ns() < end) {
-    while (runtime->pop_report(*report)) {
+  auto report_frame = std::make_unique<shm::WorldFrame>();
+  const auto drain = [&] {
+    while (runtime->pop_report(*report, report_frame.get())) {
       for (std::uint8_t r = 0; r < report->header.robot_count; ++r) {
         const auto& d = report->robots[r].decision;
         for (std::uint8_t m = 0; m < d.marked_count; ++m) world->marked(d.marked[m]);
       }
+      if (options.record != nullptr && options.record->error().empty()) {
+        (void)options.record->write(*report, report->header.frame_attached != 0 ? report_frame.get() : nullptr);
+      }
     }
+  };
+  const std::int64_t start = rt::monotonic_ns();
+  const auto end = start + static_cast<std::int64_t>(seconds * 1e9);
+  std::int64_t next_progress = start + 10'000'000'000LL;
+  while (rt::monotonic_ns() < end) {
+    drain();
     if (options.should_stop && options.should_stop()) break;
     if (options.progress && rt::monotonic_ns() >= next_progress) {
       next_progress += 10'000'000'000LL;
@@ -79,6 +88,7 @@ Score run_challenge_realtime(const config::SystemConfig& cfg, const behaviours::
     if (!options.should_stop) rt::sleep_until(rt::monotonic_ns() + 5'000'000);
   }
   runtime->stop_and_join();  // robots stopped (and told so) before the world stops
+  drain();                   // the last cycles, for the recording
   world->stop();
   score.seconds = world->seconds();
   score.cycles = controller.cycles();

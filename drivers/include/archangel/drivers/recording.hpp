@@ -15,7 +15,9 @@
 //                     (sizeof(shm::WorldFrame)), 12 reserved bytes (0)
 //   records:          CRC-32 (IEEE, of the frame's bytes), then the frame's bytes
 // Version 2:
-//   header, 32 bytes: as version 1 with version 2, then at byte 20 the robot count, 8 reserved (0)
+//   header, 32 bytes: as version 1 with version 2, then at byte 20 the robot count, at byte 24 the
+//                     source hash of the behaviour set that decided (behaviours::Table::source_hash;
+//                     0: not said, as in the first recordings of this version)
 //   the robots:       each one's name in 32 bytes (zero-padded), then the CRC-32 of those names
 //   records:          payload size, CRC-32 of the payload, the payload: the cycle's rt::CycleHeader;
 //                     the frame it used when the header says frame_attached (a frame is recorded
@@ -59,8 +61,9 @@ class RecordingWriter {
   // Throws std::runtime_error when it cannot.
   explicit RecordingWriter(const std::string& path);
   // A recording of the control cycles of these robots (version 2; at most 255, names of at most
-  // 31 bytes). Throws std::invalid_argument or std::runtime_error.
-  RecordingWriter(const std::string& path, const std::vector<std::string>& robots);
+  // 31 bytes), decided by the behaviour set of this source hash. Throws std::invalid_argument or
+  // std::runtime_error.
+  RecordingWriter(const std::string& path, const std::vector<std::string>& robots, std::uint64_t behaviours_hash);
   RecordingWriter(const RecordingWriter&) = delete;
   RecordingWriter& operator=(const RecordingWriter&) = delete;
   ~RecordingWriter();
@@ -78,7 +81,7 @@ class RecordingWriter {
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
 
  private:
-  void open(std::uint32_t version, const std::vector<std::string>& robots);
+  void open(std::uint32_t version, const std::vector<std::string>& robots, std::uint64_t behaviours_hash);
   bool put(const void* data, std::size_t n);
 
   std::FILE* f_ = nullptr;
@@ -103,6 +106,7 @@ struct Recording {
     std::size_t robots_at = 0;  // where its robots start in robot_bytes
   };
   std::vector<std::string> robots;         // the robots the cycles are of, in order
+  std::uint64_t behaviours_hash = 0;       // the source hash of the behaviours that decided; 0: not said
   std::vector<Cycle> cycles;               // every complete, intact cycle, in order
   std::vector<unsigned char> robot_bytes;  // the cycles' robots as recorded (checked)
   std::string error;                       // "" when the whole file is good; else where and what

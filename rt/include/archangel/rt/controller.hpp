@@ -26,6 +26,7 @@
 #include <archangel/shm/messages.hpp>
 
 #include "archangel/rt/ports.hpp"
+#include "archangel/rt/telemetry.hpp"
 
 namespace archangel::rt {
 
@@ -100,5 +101,11 @@ class Controller {
   std::int64_t last_now_ns_ = 0;
   shm::WorldFrame checked_;  // the frame with its implausible objects taken out, when it has any
 };
+
+// The cycle `c` has just run (on `frame`, null for none, released at `release_ns`, run at
+// `wake_ns`) as a cycle report: its header, bar frame_attached and step_end_ns, which are the
+// caller's, and every robot's decision and command. Real-time safe: copies only.
+void report_cycle(const Controller& c, const CycleOutcome& outcome, const shm::WorldFrame* frame,
+                  std::int64_t release_ns, std::int64_t wake_ns, CycleReport& out) noexcept;
 
 }  // namespace archangel::rt

@@ -26,6 +26,10 @@
 #include <archangel/rt/controller.hpp>
 #include <archangel/shm/messages.hpp>
 
+namespace archangel::drivers {
+class RecordingWriter;
+}
+
 namespace archangel::drivers::sim {
 
 struct Score {
@@ -77,6 +81,11 @@ struct RunOptions {
       on_cycle;
   // Simulator settings to override for this run (frame rate).
   std::uint32_t vision_hz = 0;  // 0: the configuration's
+  // A flight recorder (a recording of control cycles, as `archangel run --record` makes):
+  // every cycle, with its cycle time, the frame it used and every robot's command and decision,
+  // so `archangel replay` can check the run bit for bit. A write error ends the recording (the
+  // writer's error() says why); the run goes on.
+  RecordingWriter* record = nullptr;
 };
 
 // Runs a challenge in lockstep. `cfg` must hold a <challenge>; throws std::runtime_error with a

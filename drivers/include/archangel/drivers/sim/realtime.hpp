@@ -35,6 +35,9 @@ struct RealtimeOptions {
   std::function<bool()> should_stop;
   std::string* statistics = nullptr;      // the runtime's summary at the end
   std::string* thread_warnings = nullptr; // what could not be applied of the thread policies
+  // A flight recorder, as for the lockstep run (RunOptions::record): the calling thread writes
+  // the cycles the control thread reports; a cycle dropped for a full ring is missing from it.
+  RecordingWriter* record = nullptr;
 };
 
 // Runs the challenge at real speed; returns its score (for the time actually run). Throws
