@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -163,6 +165,37 @@ TEST(ChallengeDeterminism, SameSeedSameCommandStreamBitForBit) {
     const auto other = run(l, 8, shortened);
     EXPECT_NE(a.command_hash, other.command_hash) << c;
   }
+}
+
+// The decisions themselves, pinned: every challenge's command stream (a hash of every command of
+// every cycle) for two seeds, against tests/drivers/golden/command_streams.txt. A change that
+// alters any decision anywhere (an engine optimisation that is not exact, a motion tweak, a
+// compiler flag) fails here even when the scores hold. After an intended change, regenerate with
+// ARCHANGEL_UPDATE_GOLDEN=1 and review the diff (the scores beside the hashes say what it did).
+TEST(ChallengeDeterminism, EveryChallengeCommandsAsItsGoldenRecordSays) {
+  std::ostringstream got;
+  got << "# challenge seed seconds cycles command_hash headline (tests/drivers/challenge_test.cpp)\n";
+  for (const char* c : {"racetrack", "treasure_hunt", "treasure_hunt_tank", "obstacle_run", "goal_scoring",
+                        "goal_scoring_keeper", "passing"}) {
+    const auto l = load(c);
+    for (const std::uint64_t seed : {1U, 2U}) {
+      RunOptions options;
+      options.seconds = 60;
+      const Score score = run(l, seed, options);
+      char hash[20];
+      std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(score.command_hash));
+      got << c << " " << seed << " " << options.seconds << " " << score.cycles << " " << hash << " "
+          << score.headline() << "\n";
+    }
+  }
+  const std::string expected = test::source_dir() + "/tests/drivers/golden/command_streams.txt";
+  if (std::getenv("ARCHANGEL_UPDATE_GOLDEN") != nullptr) {
+    fs::create_directories(fs::path(expected).parent_path());
+    std::ofstream(expected, std::ios::binary) << got.str();
+  }
+  ASSERT_TRUE(fs::exists(expected)) << "no golden file " << expected;
+  EXPECT_EQ(got.str(), read(expected)) << "a decision changed: if that is intended, regenerate with "
+                                          "ARCHANGEL_UPDATE_GOLDEN=1 and review the diff";
 }
 
 // A lockstep run's flight recorder (`archangel sim --record`): every cycle of every robot, which
