@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <stdexcept>
 #include <tuple>
@@ -110,6 +111,20 @@ std::uint32_t crc32(std::span<const unsigned char> bytes) noexcept {
     for (int i = 0; i < 8; ++i) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
   }
   return ~crc;
+}
+
+std::string recording_path(const std::string& given, std::int64_t unix_seconds, long pid) {
+  struct stat st{};
+  const bool directory = (!given.empty() && given.back() == '/') ||
+                         (::stat(given.c_str(), &st) == 0 && S_ISDIR(st.st_mode));
+  if (!directory) return given;
+  const std::time_t t = static_cast<std::time_t>(unix_seconds);
+  std::tm utc{};
+  ::gmtime_r(&t, &utc);
+  char name[64];
+  std::snprintf(name, sizeof name, "archangel-%04d%02d%02d-%02d%02d%02d-%ld.rec", utc.tm_year + 1900, utc.tm_mon + 1,
+                utc.tm_mday, utc.tm_hour, utc.tm_min, utc.tm_sec, pid);
+  return given + (given.back() == '/' ? "" : "/") + name;
 }
 
 RecordingWriter::RecordingWriter(const std::string& path) : path_(path) { open(kRecordingVersion, {}, 0); }

@@ -495,6 +495,20 @@ TEST(CycleRecording, DamageIsLocatedAndTheIntactCyclesKept) {
   EXPECT_NE(with(report, nullptr).find("claims more than a report holds"), std::string::npos);
 }
 
+// A daemon restarted after a failure records into a new file, not over the failed run's.
+TEST(CycleRecording, ADirectoryGetsANewFilePerRun) {
+  const fs::path dir = fs::temp_directory_path() / ("archangel-recdir-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // 2026-12-16 19:33:34 UTC
+  EXPECT_EQ(recording_path(dir.string(), 1797449614, 4242), dir.string() + "/archangel-20261216-193334-4242.rec");
+  EXPECT_EQ(recording_path(dir.string() + "/", 1797449614, 7), dir.string() + "/archangel-20261216-193334-7.rec");
+  EXPECT_NE(recording_path(dir.string(), 1797449614, 7), recording_path(dir.string(), 1797449615, 7));
+  EXPECT_EQ(recording_path("/no/such/dir/", 0, 1), "/no/such/dir/archangel-19700101-000000-1.rec")
+      << "a path ending in / names a directory even before it exists (the writer then says it cannot write)";
+  EXPECT_EQ(recording_path((dir / "run.rec").string(), 1797449614, 1), (dir / "run.rec").string());
+  fs::remove_all(dir);
+}
+
 TEST(CycleRecording, TheWriterRefusesWhatDoesNotFit) {
   TempFile t;
   RecordingWriter w(t.path, {"a", "b"}, 0);

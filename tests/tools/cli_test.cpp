@@ -238,6 +238,16 @@ TEST(Cli, SimRecordsItsRunAndTheReplayItSuggestsChecksIt) {
     EXPECT_NE(check.out.find("the same as recorded in all " + m[1].str() + " cycles"), std::string::npos)
         << check.out;
   }
+  // Into a directory: a new file per run, named for it.
+  const fs::path runs = dir / "runs";
+  fs::create_directories(runs);
+  const auto into = cli({"sim", "--challenge", "passing", "--seconds", "1", "--record", runs.string()});
+  ASSERT_EQ(into.status, 0) << into.err;
+  std::smatch named;
+  ASSERT_TRUE(std::regex_search(into.err, named, std::regex(R"(frames into (\S+/archangel-\d{8}-\d{6}-\d+\.rec);)")))
+      << into.err;
+  EXPECT_TRUE(fs::exists(named[1].str())) << named[1].str();
+  EXPECT_EQ(std::distance(fs::directory_iterator(runs), fs::directory_iterator{}), 1);
   const auto bad = cli({"sim", "--challenge", "goal_scoring", "--seconds", "1", "--record", "/nonexistent/dir/x.rec"});
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("--record: cannot write recording /nonexistent/dir/x.rec"), std::string::npos) << bad.err;

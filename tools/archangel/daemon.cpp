@@ -6,6 +6,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -145,7 +146,7 @@ int run_daemon(const ProcessArgs& a) {
   options.fifo_allowed = rt_report.fifo_allowed;
   options.config_name = file;
   options.sim_seconds = a.seconds;
-  options.record_path = a.record;
+  options.record_path = a.record.empty() ? a.record : drivers::recording_path(a.record, std::time(nullptr), ::getpid());
   std::unique_ptr<drivers::ControlPc> pc;
   std::vector<std::string> warnings;
   try {
@@ -536,7 +537,8 @@ void add_daemon(CLI::App& app, Runner& run) {
         ->check(positive_seconds());
     cmd->add_option("--record", a->record,
                     "write every control cycle (its time, the frame it used, each robot's command and decision) "
-                    "into this recording, for `archangel replay`");
+                    "into this recording, for `archangel replay`; a directory gets a new file per run, "
+                    "archangel-YYYYMMDD-HHMMSS-PID.rec");
     cmd->callback([a, &run] { run = [a] { return run_daemon(*a); }; });
   }
   {

@@ -5,6 +5,7 @@
 
 #include <csignal>
 #include <cstdio>
+#include <ctime>
 #include <functional>
 #include <filesystem>
 #include <fstream>
@@ -48,12 +49,13 @@ struct SimArgs {
 // --record: the writer of a recording of control cycles for the challenge's robots (null without
 // the option); false when it cannot be made (said on stderr).
 bool open_recording(const SimArgs& a, const config::SystemConfig& cfg, const behaviours::Table& table,
-                    std::unique_ptr<drivers::RecordingWriter>& out) {
+                    std::unique_ptr<drivers::RecordingWriter>& out, std::string& path) {
   if (a.record.empty()) return true;
   std::vector<std::string> names;
   for (const auto& r : cfg.robots) names.push_back(r.name);
+  path = drivers::recording_path(a.record, std::time(nullptr), ::getpid());
   try {
-    out = std::make_unique<drivers::RecordingWriter>(a.record, names, table.source_hash);
+    out = std::make_unique<drivers::RecordingWriter>(path, names, table.source_hash);
   } catch (const std::exception& e) {
     std::cerr << "archangel sim: --record: " << e.what() << "\n";
     return false;
@@ -63,11 +65,11 @@ bool open_recording(const SimArgs& a, const config::SystemConfig& cfg, const beh
 
 // After the run: what the recording holds and how to check it, or why it stopped; false when it
 // is not whole.
-bool close_recording(drivers::RecordingWriter* w, const SimArgs& a, const std::string& challenge_file) {
+bool close_recording(drivers::RecordingWriter* w, const std::string& path, const SimArgs& a,
+                     const std::string& challenge_file) {
   if (w == nullptr) return true;
   const bool ok = w->close();
-  std::cerr << "archangel sim: recording: " << w->cycles() << " cycles and " << w->frames() << " frames into "
-            << a.record;
+  std::cerr << "archangel sim: recording: " << w->cycles() << " cycles and " << w->frames() << " frames into " << path;
   if (w->missing_cycles() > 0) {
     std::cerr << ", " << w->missing_cycles() << " cycles missing (the telemetry ring was full)";
   }
@@ -75,7 +77,7 @@ bool close_recording(drivers::RecordingWriter* w, const SimArgs& a, const std::s
     std::cerr << "; stopped: " << w->error() << "\n";
     return false;
   }
-  std::cerr << "; check it with: archangel replay " << a.record << " --config " << challenge_file;
+  std::cerr << "; check it with: archangel replay " << path << " --config " << challenge_file;
   if (!a.behaviours.empty()) {
     std::cerr << " --behaviours";
     for (const auto& b : a.behaviours) std::cerr << " " << b;
@@ -102,7 +104,8 @@ int run_realtime(const SimArgs& a, const std::string& file, config::SystemConfig
   run.statistics = &statistics;
   run.thread_warnings = &thread_warnings;
   std::unique_ptr<drivers::RecordingWriter> recording;
-  if (!open_recording(a, cfg, table, recording)) return kExitInput;
+  std::string recording_path;
+  if (!open_recording(a, cfg, table, recording, recording_path)) return kExitInput;
   run.record = recording.get();
   drivers::sim::Score score;
   try {
@@ -114,7 +117,7 @@ int run_realtime(const SimArgs& a, const std::string& file, config::SystemConfig
   if (isatty(STDERR_FILENO) != 0 && run.progress) std::fprintf(stderr, "\n");
   if (signal != 0) std::cerr << "archangel sim: " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << ": stopped every robot\n";
   std::cerr << thread_warnings << statistics;
-  const bool recorded = close_recording(recording.get(), a, file);
+  const bool recorded = close_recording(recording.get(), recording_path, a, file);
   if (a.json) {
     std::cout << score.json() << "\n";
   } else {
@@ -166,7 +169,8 @@ int run_sim(const SimArgs& a) {
     run.trace = &trace;
   }
   std::unique_ptr<drivers::RecordingWriter> recording;
-  if (!open_recording(a, *cfg, *table, recording)) return kExitInput;
+  std::string recording_path;
+  if (!open_recording(a, *cfg, *table, recording, recording_path)) return kExitInput;
   run.record = recording.get();
   drivers::sim::Score score;
   try {
@@ -176,7 +180,7 @@ int run_sim(const SimArgs& a) {
     return kExitInput;
   }
   if (run.progress && terminal) std::fprintf(stderr, "\n");
-  const bool recorded = close_recording(recording.get(), a, file);
+  const bool recorded = close_recording(recording.get(), recording_path, a, file);
   if (a.json) {
     std::cout << score.json() << "\n";
   } else {
@@ -206,7 +210,8 @@ void add_sim(CLI::App& app, Runner& run) {
   cmd->add_option("--trace", a->trace, "write a CSV line per robot per control cycle (pose, ball, path, state, intent)");
   cmd->add_option("--record", a->record,
                   "write every control cycle (its time, the frame it used, each robot's command and decision) into "
-                  "this recording; `archangel replay FILE --config CHALLENGE_FILE` checks it bit for bit");
+                  "this recording (a directory: a new file in it, archangel-YYYYMMDD-HHMMSS-PID.rec); it prints the "
+                  "`archangel replay` command that checks it bit for bit");
   cmd->add_flag("--progress", a->progress, "print a progress line every 10 simulated seconds");
   cmd->add_flag("--realtime", a->realtime,
                 "run at real speed with the real threads (control and sender threads, SCHED_FIFO when allowed); "

@@ -52,6 +52,11 @@ inline constexpr std::size_t kRobotNameBytes = 32;                         // ve
 
 [[nodiscard]] std::uint32_t crc32(std::span<const unsigned char> bytes) noexcept;
 
+// Where a run records: `given` itself, or, when it names a directory (one that exists, or any path
+// ending in '/'), a new file in it named for the run, archangel-YYYYMMDD-HHMMSS-PID.rec (UTC), so
+// a daemon restarted after a failure does not overwrite the recording of the run that failed.
+[[nodiscard]] std::string recording_path(const std::string& given, std::int64_t unix_seconds, long pid);
+
 // Version 2: appends to `out` the record of one cycle (as RecordingWriter writes it).
 void append_cycle_record(const rt::CycleReport& report, const shm::WorldFrame* frame, std::vector<unsigned char>& out);
 
