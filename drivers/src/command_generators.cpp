@@ -102,4 +102,18 @@ void add_robots(const config::SystemConfig& cfg, const behaviours::Table& table,
   }
 }
 
+std::unique_ptr<rt::BehaviourSwap> behaviour_swap(const config::SystemConfig& cfg,
+                                                  std::unique_ptr<const behaviours::Table> table) {
+  auto swap = std::make_unique<rt::BehaviourSwap>();
+  for (const auto& rc : cfg.robots) {
+    behaviours::RobotContext ctx;
+    std::string why;
+    if (!behaviours::make_context(*table, cfg, rc, ctx, why)) throw std::runtime_error(why);
+    swap->contexts.push_back(ctx);
+    swap->engines.emplace_back(*table);
+  }
+  swap->table = std::move(table);
+  return swap;
+}
+
 }  // namespace archangel::drivers

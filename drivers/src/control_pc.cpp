@@ -78,7 +78,7 @@ struct ControlPc::Sim final : sim::detail::FrameSink {
 };
 
 ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& table, const ControlPcOptions& options)
-    : cfg_(cfg), table_(table), options_(options) {
+    : cfg_(cfg), table_(&table), options_(options) {
   if (cfg.robots.empty()) throw std::runtime_error("the configuration has no <robot> to control");
   if (cfg.robots.size() > capacity::kRobotClients) {
     throw std::runtime_error("the configuration has " + std::to_string(cfg.robots.size()) + " robots: at most " +
@@ -199,6 +199,14 @@ bool ControlPc::service() {
   bool any = false;
   while (runtime_->pop_report(r, report_frame_.get())) {
     any = true;
+    if (next_table_ != nullptr && r.header.behaviours_generation == next_generation_) {
+      // The first report of the reloaded set: none of the set it replaced is left to name, so
+      // that set (its table, the robots' old engine states) is freed here, off the RT threads.
+      table_ = next_table_;
+      next_table_ = nullptr;
+      ++reloads_;
+      (void)controller_->retired();
+    }
     (void)report_pub_->publish(r, r.bytes());
     if (recorder_ && recorder_->error().empty()) {
       (void)recorder_->write(r, r.header.frame_attached != 0 ? report_frame_.get() : nullptr);
@@ -218,6 +226,33 @@ bool ControlPc::service() {
     (void)status_pub_->publish(status_);
   }
   return !(sim_ && now >= end_ns_);
+}
+
+bool ControlPc::reload(std::unique_ptr<const behaviours::Table> table, std::string& why) {
+  if (!started_) {
+    why = "the daemon is not running";
+    return false;
+  }
+  if (next_table_ != nullptr) {
+    why = "the last reload is not in effect yet";
+    return false;
+  }
+  const behaviours::Table* incoming = table.get();
+  std::unique_ptr<rt::BehaviourSwap> swap;
+  try {
+    swap = behaviour_swap(cfg_, std::move(table));
+  } catch (const std::exception& e) {
+    why = e.what();
+    return false;
+  }
+  const std::uint32_t generation = controller_->generation();  // before the control thread can swap
+  if (!controller_->offer(swap)) {
+    why = "the control thread has not taken the last reload yet";
+    return false;
+  }
+  next_table_ = incoming;
+  next_generation_ = static_cast<std::uint8_t>(generation + 1);
+  return true;
 }
 
 void ControlPc::make_status(bool running) {
@@ -263,8 +298,8 @@ void ControlPc::make_status(bool running) {
       std::string path;
       for (std::uint8_t k = 0; k < d.path_length && k < d.path.size(); ++k) {
         if (!path.empty()) path += "/";
-        path += table_.behaviour_name(d.path[k]);
-        if (d.state[k] != behaviours::kNoIndex) path += ":" + std::string(table_.state_name(d.state[k]));
+        path += table_->behaviour_name(d.path[k]);
+        if (d.state[k] != behaviours::kNoIndex) path += ":" + std::string(table_->state_name(d.state[k]));
       }
       if (r.robots[i].stopped != 0) path = "(safe stop: no fresh frame)";
       copy_text(out.behaviour, path);
@@ -315,7 +350,7 @@ void ControlPc::stop() {
 std::string ControlPc::summary() const {
   std::string out;
   out += "configuration: " + options_.config_name + " (" + std::to_string(cfg_.files.size()) + " files), " +
-         std::to_string(table_.behaviours.size()) + " behaviours\n";
+         std::to_string(table_->behaviours.size()) + " behaviours\n";
   out += std::string("shared memory: iceoryx, ") +
          (cfg_.shm.roudi == config::RouDiMode::external ? "the running RouDi (iox-roudi)" : "RouDi in this process") +
          ", app '" + cfg_.shm.app_name + "'\n";
@@ -375,6 +410,12 @@ std::string ControlPc::statistics() const {
            std::to_string(sizeof(shm::WorldFrame)) + " bytes; a vision process of another version)\n";
   }
   if (sim_) out += "simulation: " + sim_->score.summary() + "\n";
+  if (reloads_ > 0) {
+    char hash[20];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(table_->source_hash));
+    out += "behaviours: reloaded " + std::to_string(reloads_) + (reloads_ == 1 ? " time" : " times") +
+           ", running source hash " + hash + " (" + std::to_string(table_->behaviours.size()) + " behaviours)\n";
+  }
   if (recorder_) {
     out += "recording: " + std::to_string(recorder_->cycles()) + " cycles and " + std::to_string(recorder_->frames()) +
            " frames into " + options_.record_path;

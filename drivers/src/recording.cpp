@@ -222,6 +222,12 @@ bool RecordingWriter::write(const rt::CycleReport& report, const shm::WorldFrame
              (frame != nullptr ? ": a frame for a cycle that carries none" : ": it carries a frame, none was given");
     return false;
   }
+  if (generation_ < 0) generation_ = h.behaviours_generation;
+  if (h.behaviours_generation != generation_) {
+    error_ = "recording " + path_ + ": behaviours reloaded at cycle " + std::to_string(h.cycle) +
+             ": the recording ends with cycle " + std::to_string(last_cycle_) + " (a replay runs one behaviour set)";
+    return false;
+  }
   const std::uint64_t expected = last_cycle_ + 1;
   if (h.cycle > expected) missing_ += h.cycle - expected;
   last_cycle_ = h.cycle;

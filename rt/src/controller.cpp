@@ -2,15 +2,21 @@
 
 #include <algorithm>
 #include <limits>
+#include <type_traits>
 
 namespace archangel::rt {
 
 Controller::Controller(const behaviours::Table& table, std::int64_t vision_timeout_ns, std::int64_t actuation_delay_ns)
-    : table_(table), vision_timeout_ns_(vision_timeout_ns), actuation_delay_ns_(actuation_delay_ns) {}
+    : table_(&table), vision_timeout_ns_(vision_timeout_ns), actuation_delay_ns_(actuation_delay_ns) {}
+
+Controller::~Controller() {
+  delete offered_.exchange(nullptr);
+  delete retired_.exchange(nullptr);
+}
 
 std::size_t Controller::add_robot(std::string name, const behaviours::RobotContext& ctx,
                                   const behaviours::MotionParams& mp, const CommandGenerator& generator) {
-  robots_.push_back(std::make_unique<RobotClient>(std::move(name), table_, ctx, mp, generator));
+  robots_.push_back(std::make_unique<RobotClient>(std::move(name), *table_, ctx, mp, generator));
   return robots_.size() - 1;
 }
 
@@ -36,7 +42,46 @@ std::uint64_t implausible(const shm::WorldFrame& f) noexcept {
 
 }  // namespace
 
+bool Controller::offer(std::unique_ptr<BehaviourSwap>& next) noexcept {
+  if (!next || next->table == nullptr || next->contexts.size() != robots_.size() ||
+      next->engines.size() != robots_.size()) {
+    return false;
+  }
+  if (offered_.load(std::memory_order_acquire) != nullptr || retired_.load(std::memory_order_acquire) != nullptr) {
+    return false;
+  }
+  offered_.store(next.release(), std::memory_order_release);
+  return true;
+}
+
+std::unique_ptr<BehaviourSwap> Controller::retired() noexcept {
+  return std::unique_ptr<BehaviourSwap>(retired_.exchange(nullptr, std::memory_order_acq_rel));
+}
+
+static_assert(std::is_nothrow_move_constructible_v<behaviours::EngineState> &&
+                  std::is_nothrow_move_assignable_v<behaviours::EngineState>,
+              "a swap at a cycle boundary moves engine states: no allocation, no throw");
+
+// Control thread: pointer and vector swaps only (a moved-from vector owns nothing to free).
+void Controller::swap_in(BehaviourSwap& next) noexcept {
+  std::unique_ptr<const behaviours::Table> incoming = std::move(next.table);
+  next.table = std::move(owned_table_);  // the old table if this controller owned it, else null
+  owned_table_ = std::move(incoming);
+  table_ = owned_table_.get();
+  for (std::size_t i = 0; i < robots_.size(); ++i) {
+    std::swap(robots_[i]->context, next.contexts[i]);
+    std::swap(robots_[i]->engine, next.engines[i]);
+  }
+  generation_.store(generation_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
+}
+
 CycleOutcome Controller::cycle(const shm::WorldFrame* frame, std::int64_t now_ns) noexcept {
+  if (BehaviourSwap* next = offered_.load(std::memory_order_acquire);
+      next != nullptr && retired_.load(std::memory_order_acquire) == nullptr) {
+    swap_in(*next);
+    retired_.store(next, std::memory_order_release);  // before offered_ is cleared: offer() waits for retired()
+    offered_.store(nullptr, std::memory_order_release);
+  }
   bump(cycles_);
   now_ns = std::max({now_ns, last_now_ns_, std::int64_t{0}});
   last_now_ns_ = now_ns;
@@ -72,7 +117,7 @@ CycleOutcome Controller::cycle(const shm::WorldFrame* frame, std::int64_t now_ns
       r.motion = {};
       r.stopped = 1;
     } else {
-      behaviours::step(table_, r.context, *frame, now_ns, r.engine, r.decision);
+      behaviours::step(*table_, r.context, *frame, now_ns, r.engine, r.decision);
       const float lookahead = static_cast<float>(age + actuation_delay_ns_) * 1e-9F;
       r.motion = behaviours::plan_motion(r.motion_params, r.decision.intent, *frame, r.context.team, r.context.id,
                                          &r.planner, lookahead);
@@ -99,6 +144,7 @@ void report_cycle(const Controller& c, const CycleOutcome& outcome, const shm::W
   h.stale = outcome.stale ? 1 : 0;
   h.robot_count = static_cast<std::uint8_t>(n);
   h.have_frame = frame != nullptr ? 1 : 0;
+  h.behaviours_generation = static_cast<std::uint8_t>(c.generation());
   for (std::size_t i = 0; i < n; ++i) {
     const RobotClient& robot = c.robot(i);
     out.robots[i].decision = robot.decision;

@@ -13,6 +13,7 @@ sigset_t shutdown_set() noexcept {
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
   return set;
 }
 }  // namespace
@@ -27,6 +28,15 @@ int ShutdownSignals::wait(std::int64_t timeout_ns) noexcept {
   const timespec ts = to_timespec(timeout_ns < 0 ? 0 : timeout_ns);
   const int sig = sigtimedwait(&set, nullptr, &ts);
   return sig > 0 ? sig : 0;  // EAGAIN (timeout) or EINTR: none
+}
+
+const char* ShutdownSignals::name(int sig) noexcept {
+  switch (sig) {
+    case SIGINT: return "SIGINT";
+    case SIGTERM: return "SIGTERM";
+    case SIGHUP: return "SIGHUP";
+    default: return "a signal";
+  }
 }
 
 }  // namespace archangel::rt

@@ -495,6 +495,30 @@ TEST(CycleRecording, DamageIsLocatedAndTheIntactCyclesKept) {
   EXPECT_NE(with(report, nullptr).find("claims more than a report holds"), std::string::npos);
 }
 
+// A cycle run with reloaded behaviours ends the recording: a replay runs one behaviour set. The
+// cycles before it are whole.
+TEST(CycleRecording, ACycleOfReloadedBehavioursEndsTheRecording) {
+  TempFile t;
+  RecordingWriter w(t.path, {"a"}, 0);
+  rt::CycleReport r;
+  r.header.robot_count = 1;
+  for (std::uint64_t n = 1; n <= 3; ++n) {
+    r.header.cycle = n;
+    ASSERT_TRUE(w.write(r, nullptr)) << w.error();
+  }
+  r.header.cycle = 4;
+  r.header.behaviours_generation = 1;
+  EXPECT_FALSE(w.write(r, nullptr));
+  EXPECT_NE(w.error().find("behaviours reloaded at cycle 4: the recording ends with cycle 3"), std::string::npos)
+      << w.error();
+  r.header.cycle = 5;
+  EXPECT_FALSE(w.write(r, nullptr)) << "nothing more after it";
+  EXPECT_FALSE(w.close());
+  const Recording rec = read_recording(t.path);
+  EXPECT_EQ(rec.error, "");
+  EXPECT_EQ(rec.cycles.size(), 3U);
+}
+
 // A daemon restarted after a failure records into a new file, not over the failed run's.
 TEST(CycleRecording, ADirectoryGetsANewFilePerRun) {
   const fs::path dir = fs::temp_directory_path() / ("archangel-recdir-" + std::to_string(::getpid()));

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 
 #include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/parse.hpp>
@@ -158,6 +159,68 @@ shm::Command cmd(std::uint64_t seq, std::uint32_t duration_us = 0) {
   c.sequence = seq;
   c.duration_us = duration_us;
   return c;
+}
+
+// A reload: the set offered from another thread is swapped in by the next cycle, before any robot
+// steps; every robot starts it afresh; the replaced set comes back to be freed, and only then may
+// the next one be offered. The first set was the caller's (not owned): what comes back owns none.
+TEST(Controller, AnOfferedBehaviourSetIsSwappedInAtTheNextCycle) {
+  TwoRobots t;
+  Controller& c = t.c;
+  t.f.capture_time_ns = 10 * kMs;
+  (void)c.cycle(&t.f, 10 * kMs);
+  EXPECT_GT(c.robot(0).decision.intent.x, 1999.0F);
+  const auto swap_to = [&](float x) {
+    auto table = std::make_unique<behaviours::Table>(table_of(
+        R"(<behaviour name="h"><applicability value="1"/><execute><goto><absolute_position x=")" + std::to_string(x) +
+        R"(" y="300"/></goto></execute></behaviour>)"));
+    auto swap = std::make_unique<BehaviourSwap>();
+    for (std::size_t i = 0; i < c.robot_count(); ++i) {
+      behaviours::RobotContext ctx = c.robot(i).context;
+      ctx.root = behaviours::kNoIndex;
+      swap->contexts.push_back(ctx);
+      swap->engines.emplace_back(*table);
+    }
+    swap->table = std::move(table);
+    return swap;
+  };
+  auto wrong = swap_to(100);
+  wrong->engines.pop_back();
+  EXPECT_FALSE(c.offer(wrong)) << "one engine state per robot";
+  EXPECT_TRUE(wrong) << "kept by the caller";
+
+  auto first = swap_to(100);
+  const behaviours::Table* incoming = first->table.get();
+  ASSERT_TRUE(c.offer(first));
+  EXPECT_FALSE(first);
+  auto again = swap_to(700);
+  EXPECT_FALSE(c.offer(again)) << "one at a time";
+  EXPECT_EQ(c.generation(), 0u);
+  EXPECT_EQ(c.retired(), nullptr) << "not swapped before a cycle";
+  t.f.capture_time_ns = 20 * kMs;
+  (void)c.cycle(&t.f, 20 * kMs);
+  EXPECT_EQ(c.generation(), 1u);
+  EXPECT_EQ(&c.table(), incoming);
+  for (std::size_t i = 0; i < c.robot_count(); ++i) {
+    EXPECT_FLOAT_EQ(c.robot(i).decision.intent.x, 100.0F) << i;
+    EXPECT_EQ(c.robot(i).engine.cycles(), 1u) << i << ": a fresh engine state";
+    EXPECT_EQ(c.robot(i).command.sequence, 2u) << i << ": the command sequence goes on";
+  }
+  EXPECT_FALSE(c.offer(again)) << "not before the replaced set is taken back";
+  auto old = c.retired();
+  ASSERT_TRUE(old);
+  EXPECT_EQ(old->table, nullptr) << "the first table was the caller's";
+  EXPECT_EQ(old->engines.size(), 2u);
+  EXPECT_EQ(old->engines[0].cycles(), 1u) << "the replaced state, as it was";
+  ASSERT_TRUE(c.offer(again));
+  t.f.capture_time_ns = 30 * kMs;
+  (void)c.cycle(&t.f, 30 * kMs);
+  EXPECT_EQ(c.generation(), 2u);
+  EXPECT_FLOAT_EQ(c.robot(1).decision.intent.x, 700.0F);
+  old = c.retired();
+  ASSERT_TRUE(old);
+  EXPECT_EQ(old->table.get(), incoming) << "the swapped-in table comes back to be freed";
+  EXPECT_EQ(c.retired(), nullptr);
 }
 
 TEST(Sequencer, ADurationHoldsBackTheNextCommand) {

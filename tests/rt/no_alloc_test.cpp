@@ -92,8 +92,9 @@ INSTANTIATE_TEST_SUITE_P(EveryChallenge, NoAllocation,
 // The real threads: the control thread (engine, motion, generators, queue pushes, cycle reports)
 // and the sender threads (queue drains, sequencers, transport writes, the final stops) allocate
 // nothing once their loops run, counted over several thousand cycles at 1 kHz, with the reports
-// carrying their frames as for a recording. The frames are the passing challenge's own, recorded
-// in lockstep first and replayed as fresh vision.
+// carrying their frames as for a recording, and across two behaviour reloads swapped in at cycle
+// boundaries. The frames are the passing challenge's own, recorded in lockstep first and replayed
+// as fresh vision.
 class ReplayVision final : public VisionSource {
  public:
   explicit ReplayVision(std::vector<shm::WorldFrame> frames) : frames_(std::move(frames)) {}
@@ -163,14 +164,34 @@ TEST(NoAllocationInRealThreads, ControlAndSenderThreadsAllocateNothingOverThousa
   auto frame = std::make_unique<shm::WorldFrame>();
   std::uint64_t reports = 0;
   std::uint64_t carried = 0;
+  // Two reloads on the way (as SIGHUP makes the daemon do): built here, swapped in by the control
+  // thread at a cycle boundary, the replaced set taken back and freed here.
+  std::uint32_t offered = 0;
+  std::uint32_t taken_back = 0;
+  std::uint8_t last_generation = 0;
+  std::uint64_t generation_changes = 0;
   while (rt.control_stats().cycles.load() < 4000) {
     while (rt.pop_report(*report, frame.get())) {  // this (non-RT) thread is not counted
       ++reports;
       if (report->header.frame_attached != 0) ++carried;
+      if (report->header.behaviours_generation != last_generation) ++generation_changes;
+      last_generation = report->header.behaviours_generation;
+    }
+    if (auto old = controller.retired()) ++taken_back;
+    const std::uint64_t cycles = rt.control_stats().cycles.load();
+    if (offered < 2 && cycles >= 1500 + 1000 * offered && taken_back == offered) {
+      auto swap = drivers::behaviour_swap(*cfg, std::make_unique<behaviours::Table>(*table));
+      ASSERT_TRUE(controller.offer(swap));
+      ++offered;
     }
     sleep_until(monotonic_ns() + 2'000'000);
   }
   rt.stop_and_join();
+  if (auto old = controller.retired()) ++taken_back;
+  EXPECT_EQ(offered, 2u);
+  EXPECT_EQ(taken_back, 2u);
+  EXPECT_EQ(controller.generation(), 2u);
+  EXPECT_EQ(generation_changes, 2u) << "the reports say which behaviours decided them";
   EXPECT_EQ(carried, reports) << "every cycle's frame is a new one (its capture time), so every report carries it";
   EXPECT_EQ(AllocationCounter::count(), 0u);
   EXPECT_GE(rt.control_stats().cycles.load(), 4000u);

@@ -8,6 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <stdexcept>
 
@@ -15,8 +16,9 @@ extern char** environ;
 
 namespace archangel::test {
 
-ProcessResult run_process(const std::vector<std::string>& argv, const std::string& stdin_data, int signal,
-                          int signal_after_ms) {
+namespace {
+
+ProcessResult run(const std::vector<std::string>& argv, const std::string& stdin_data, std::vector<WhileRunning> events) {
   int out_pipe[2];
   int err_pipe[2];
   int in_pipe[2];
@@ -54,19 +56,19 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   char buf[4096];
   timespec started{};
   clock_gettime(CLOCK_MONOTONIC, &started);
-  bool signalled = signal == 0;
+  std::stable_sort(events.begin(), events.end(), [](const auto& a, const auto& b) { return a.after_ms < b.after_ms; });
+  std::size_t next = 0;
   while (open_fds > 0) {
     int timeout = -1;
-    if (!signalled) {
+    while (next < events.size()) {
       timespec now{};
       clock_gettime(CLOCK_MONOTONIC, &now);
       const long elapsed = (now.tv_sec - started.tv_sec) * 1000 + (now.tv_nsec - started.tv_nsec) / 1'000'000;
-      if (elapsed >= signal_after_ms) {
-        kill(pid, signal);
-        signalled = true;
-      } else {
-        timeout = static_cast<int>(signal_after_ms - elapsed);
+      if (elapsed < events[next].after_ms) {
+        timeout = static_cast<int>(events[next].after_ms - elapsed);
+        break;
       }
+      events[next++].act(static_cast<int>(pid));
     }
     const int ready = poll(fds, 2, timeout);
     if (ready < 0) {
@@ -91,6 +93,19 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::strin
   }
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return r;
+}
+
+}  // namespace
+
+ProcessResult run_process(const std::vector<std::string>& argv, const std::string& stdin_data, int signal,
+                          int signal_after_ms) {
+  std::vector<WhileRunning> events;
+  if (signal != 0) events.push_back({signal_after_ms, [signal](int pid) { kill(pid, signal); }});
+  return run(argv, stdin_data, std::move(events));
+}
+
+ProcessResult run_process(const std::vector<std::string>& argv, std::vector<WhileRunning> events) {
+  return run(argv, {}, std::move(events));
 }
 
 }  // namespace archangel::test

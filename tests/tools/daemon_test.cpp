@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <sstream>
 #include <thread>
 
@@ -646,6 +647,84 @@ TEST_F(Daemon, RunRecordsEveryCycleAndReplayReproducesThemBitForBit) {
   EXPECT_EQ(jc["verified"], jc["recorded_cycles"]);
   EXPECT_LT(jc["recorded_cycles"].get<std::uint64_t>(), ja["recorded_cycles"].get<std::uint64_t>());
   EXPECT_GT(jc["recorded_cycles"].get<std::uint64_t>(), 50U);
+}
+
+// SIGHUP (systemctl reload): the configuration's behaviours are read, checked and flattened again
+// off the RT threads and swapped in at a cycle boundary, the robots running on; a set with errors
+// is said where and what, and the running one stays. A recording ends before the first cycle of
+// the reloaded set, and replays bit for bit with the set it was made with.
+TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken) {
+  const std::string src = test::source_dir();
+  const fs::path behaviours = dir_ / "goal_scoring";
+  fs::copy(test::library_dir() + "/goal_scoring", behaviours);
+  const std::string cfg = (dir_ / "reload.xml").string();
+  std::ofstream(cfg) << R"(<archangel>
+  <include file=")" << src << R"(/config/defaults.xml"/>
+  <behaviours path=")" << behaviours.string() << R"("/>
+  <robot name="striker" team="blue" id="0" kind="lego" root="shooting" x="1000" y="760" orientation="0">
+    <link type="sim" interval_ms="10"/>
+  </robot>
+  <challenge name="goal_scoring" type="goal_scoring" seconds="300" replace_delay_ms="1000" stuck_ball_ms="20000">
+    <ball x="1600" y="900"/>
+    <ball_region x="400" y="250" width="1900" height="1020"/>
+  </challenge>
+  <vision source="sim"/>
+  <shm roudi="in_process" app_name="archangel_reload"/>
+</archangel>
+)";
+  const fs::path kick = behaviours / "kickForward.xml";
+  const auto edit = [&](const std::string& from, const std::string& to) {
+    std::ifstream in(kick);
+    std::ostringstream text;
+    text << in.rdbuf();
+    std::string t = text.str();
+    const auto at = t.find(from);
+    ASSERT_NE(at, std::string::npos);
+    t.replace(at, from.size(), to);
+    std::ofstream(kick) << t;
+  };
+  const std::string rec = (dir_ / "reload.rec").string();
+  const auto r = test::run_process(
+      {ARCHANGEL_CLI, "run", "--config", cfg, "--seconds", "4", "--record", rec},
+      {{1500,
+        [&](int pid) {
+          edit("<robot within=\"200\">", "<robot within=\"150\">");
+          ::kill(pid, SIGHUP);
+        }},
+       {2500, [&](int pid) {
+          edit("</behaviour>", "</behaviour><behaviour name=\"half\"");
+          ::kill(pid, SIGHUP);
+        }}});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto dump = test::run_process({ARCHANGEL_CLI, "flatten", "--dump", "text", behaviours.string()});
+  EXPECT_NE(dump.status, 0) << "the set is broken now";
+  const auto shipped = test::run_process({ARCHANGEL_CLI, "flatten", "--dump", "text", test::library_dir() + "/goal_scoring"});
+  ASSERT_EQ(shipped.status, 0) << shipped.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.err, m, std::regex(R"(SIGHUP: behaviours reloaded \(4 behaviours, source hash ([0-9a-f]{16})\))")))
+      << r.err;
+  EXPECT_EQ(shipped.out.find("source-hash " + m[1].str()), std::string::npos) << "the changed set, not the shipped one";
+  EXPECT_NE(shipped.out.find("source-hash "), std::string::npos) << shipped.out;
+  EXPECT_NE(r.err.find("kickForward.xml:"), std::string::npos) << "the broken set's errors, located: " << r.err;
+  EXPECT_NE(r.err.find("SIGHUP: not reloaded: the behaviours have errors (above); the running ones stay"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("behaviours: reloaded 1 time, running source hash " + m[1].str()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("final stop written"), std::string::npos) << r.err;
+  std::smatch at;
+  ASSERT_TRUE(std::regex_search(r.err, at, std::regex(R"(behaviours reloaded at cycle (\d+): the recording ends with cycle (\d+))")))
+      << r.err;
+  const int reloaded_at = std::stoi(at[1].str());
+  EXPECT_GT(reloaded_at, 100) << "1.5 s in, at 100 Hz";
+  EXPECT_LT(reloaded_at, 250);
+  // The recording: every cycle before the reload, checked with the set it was made with.
+  const auto check = test::run_process(
+      {ARCHANGEL_CLI, "replay", rec, "--config", cfg, "--behaviours", test::library_dir() + "/goal_scoring", "--json"});
+  ASSERT_EQ(check.status, 0) << check.err << check.out;
+  const auto j = nlohmann::json::parse(check.out);
+  EXPECT_TRUE(j["same_as_recorded"].get<bool>());
+  EXPECT_EQ(j["recorded_cycles"].get<int>(), std::stoi(at[2].str()));
+  EXPECT_EQ(j["recorded_cycles"].get<int>() + 1, reloaded_at);
 }
 
 TEST_F(Daemon, ExternalRouDiNotRunningIsAClearErrorAtStart) {

@@ -61,19 +61,10 @@ int load_behaviours(const std::string& who, const config::SystemConfig& cfg, con
   return kExitOk;
 }
 
-// Loads the configuration and its behaviours (XML, or a flattened table), or `instead` of those
-// (files, directories, or a table file) when given. Prints what is wrong.
-int load(const std::string& who, const std::string& file, config::SystemConfig& cfg, behaviours::Table& table,
-         const std::vector<std::string>& instead = {}) {
-  config::Diagnostics diags;
-  auto loaded = config::load_config(file, diags);
-  if (!loaded) {
-    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
-    return kExitInput;
-  }
-  config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);  // warnings
-  cfg = std::move(*loaded);
-  if (!instead.empty()) return load_behaviours(who, cfg, instead, table);
+// The behaviours a loaded configuration names: its <table file>, else its <behaviours path>s.
+// Prints what is wrong.
+int configured_behaviours(const std::string& who, const std::string& file, const config::SystemConfig& cfg,
+                          behaviours::Table& table) {
   if (!cfg.table_file.empty()) {
     std::string error;
     auto t = behaviours::read_table_file(cfg.table_file, error);
@@ -89,6 +80,42 @@ int load(const std::string& who, const std::string& file, config::SystemConfig& 
     return kExitInput;
   }
   return load_behaviours(who, cfg, cfg.behaviour_paths, table);
+}
+
+// Loads the configuration and its behaviours (XML, or a flattened table), or `instead` of those
+// (files, directories, or a table file) when given. Prints what is wrong.
+int load(const std::string& who, const std::string& file, config::SystemConfig& cfg, behaviours::Table& table,
+         const std::vector<std::string>& instead = {}) {
+  config::Diagnostics diags;
+  auto loaded = config::load_config(file, diags);
+  config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);  // the errors, or the warnings
+  if (!loaded) return kExitInput;
+  cfg = std::move(*loaded);
+  if (!instead.empty()) return load_behaviours(who, cfg, instead, table);
+  return configured_behaviours(who, file, cfg, table);
+}
+
+// SIGHUP: the configuration's behaviours read, checked and flattened again (on this, the main
+// thread) and swapped in at the next control cycle; with errors, the running ones stay.
+void reload(drivers::ControlPc& pc, const std::string& file, const config::SystemConfig& cfg) {
+  const char* who = "archangel run";
+  auto table = std::make_unique<behaviours::Table>();
+  if (configured_behaviours(who, file, cfg, *table) != kExitOk) {
+    std::cerr << who << ": SIGHUP: not reloaded: the behaviours have errors (above); the running ones stay\n"
+              << std::flush;
+    return;
+  }
+  const std::size_t behaviours = table->behaviours.size();
+  char hash[20];
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(table->source_hash));
+  std::string why;
+  if (!pc.reload(std::move(table), why)) {
+    std::cerr << who << ": SIGHUP: not reloaded: " << why << "; the running behaviours stay\n" << std::flush;
+    return;
+  }
+  std::cerr << who << ": SIGHUP: behaviours reloaded (" << behaviours << " behaviours, source hash " << hash
+            << "): every robot starts them afresh at the next control cycle\n"
+            << std::flush;
 }
 
 // `run` and `vision`.
@@ -175,9 +202,13 @@ int run_daemon(const ProcessArgs& a) {
     if (end != 0 && now >= end) break;
     roudi.check(now);
     signal = rt::ShutdownSignals::wait(5'000'000);  // the main thread's pace: 5 ms
+    if (signal == SIGHUP) {
+      reload(*pc, file, cfg);
+      signal = 0;
+    }
   }
   pc->stop();
-  if (signal != 0) std::cerr << "archangel run: " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << ": stopped every robot\n";
+  if (signal != 0) std::cerr << "archangel run: " << rt::ShutdownSignals::name(signal) << ": stopped every robot\n";
   std::cerr << pc->statistics();
   return kExitOk;
 }
@@ -529,7 +560,8 @@ void add_daemon(CLI::App& app, Runner& run) {
   {
     auto a = std::make_shared<ProcessArgs>();
     auto* cmd = app.add_subcommand(
-        "run", "the control-PC daemon: vision from shared memory, the control thread, the senders and robot links");
+        "run", "the control-PC daemon: vision from shared memory, the control thread, the senders and robot links "
+               "(SIGINT/SIGTERM stop every robot and exit; SIGHUP reloads the behaviours)");
     cmd->add_option("--config", a->config,
                     "system configuration (default: config/control-pc-sim.xml, the simulator with an in-process RouDi)");
     cmd->add_option("--config-dir", a->config_dir, "where config/ lives (default: found from the binary)");

@@ -115,7 +115,7 @@ int run_realtime(const SimArgs& a, const std::string& file, config::SystemConfig
     return kExitInput;
   }
   if (isatty(STDERR_FILENO) != 0 && run.progress) std::fprintf(stderr, "\n");
-  if (signal != 0) std::cerr << "archangel sim: " << (signal == SIGINT ? "SIGINT" : "SIGTERM") << ": stopped every robot\n";
+  if (signal != 0) std::cerr << "archangel sim: " << rt::ShutdownSignals::name(signal) << ": stopped every robot\n";
   std::cerr << thread_warnings << statistics;
   const bool recorded = close_recording(recording.get(), recording_path, a, file);
   if (a.json) {

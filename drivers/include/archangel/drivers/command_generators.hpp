@@ -49,4 +49,10 @@ class KindCommandGenerator final : public rt::CommandGenerator {
 void add_robots(const config::SystemConfig& cfg, const behaviours::Table& table, rt::Controller& controller,
                 std::vector<std::unique_ptr<rt::CommandGenerator>>& generators);
 
+// A reload: `table` with, for each configured robot in that order (a controller add_robots made
+// from `cfg`), its context in it and a fresh engine state, for rt::Controller::offer. Throws
+// std::runtime_error naming the robot whose root the table lacks.
+[[nodiscard]] std::unique_ptr<rt::BehaviourSwap> behaviour_swap(const config::SystemConfig& cfg,
+                                                                 std::unique_ptr<const behaviours::Table> table);
+
 }  // namespace archangel::drivers

@@ -135,6 +135,13 @@ class ControlPc {
   bool service();
   // Stops the control thread, then the senders (each robot's stop written), then vision.
   void stop();
+  // The main thread, while running: switches every robot to `table` (compiled from the same
+  // configuration's behaviours) at the next cycle boundary; each starts it afresh, as at start-up.
+  // False, with `why`, when a robot's root is not in it or the last reload is not in effect yet.
+  // A recording ends at the cycle before the switch (its replay needs one table).
+  bool reload(std::unique_ptr<const behaviours::Table> table, std::string& why);
+  // Reloads in effect so far.
+  [[nodiscard]] std::uint32_t reloads() const noexcept { return reloads_; }
 
   // What runs where, several lines (the start-up summary).
   [[nodiscard]] std::string summary() const;
@@ -152,7 +159,12 @@ class ControlPc {
   void make_status(bool running);
 
   const config::SystemConfig& cfg_;
-  const behaviours::Table& table_;
+  const behaviours::Table* table_;  // the behaviours the newest reports name
+  // A reload offered to the controller: its table, its generation, until a report of it arrives;
+  // then the set it replaced (taken back from the controller) is freed.
+  const behaviours::Table* next_table_ = nullptr;
+  std::uint8_t next_generation_ = 0;
+  std::uint32_t reloads_ = 0;
   ControlPcOptions options_;
   std::unique_ptr<shm::Middleware> middleware_;
   std::vector<std::unique_ptr<LinkTransport>> transports_;

@@ -76,7 +76,9 @@ class RecordingWriter {
   bool write(const shm::WorldFrame& frame);
   // Version 2: appends one cycle; `frame` is the frame it carries (report.header.frame_attached),
   // else null. Cycles are expected one after the other: a cycle number that jumps counts the
-  // cycles in between as missing (the telemetry ring was full). Not for a real-time thread.
+  // cycles in between as missing (the telemetry ring was full). A cycle run with reloaded
+  // behaviours (another behaviours_generation than the first cycle's) ends the recording, since a
+  // replay runs one behaviour set: error() says at which cycle. Not for a real-time thread.
   bool write(const rt::CycleReport& report, const shm::WorldFrame* frame);
   // Flushes and closes; false when anything failed on the way.
   bool close();
@@ -97,6 +99,7 @@ class RecordingWriter {
   std::uint64_t cycles_ = 0;
   std::uint64_t last_cycle_ = 0;
   std::uint64_t missing_ = 0;
+  int generation_ = -1;                 // version 2: the first cycle's behaviours_generation
   std::vector<unsigned char> payload_;  // version 2: the record being written
   std::string error_;
 };

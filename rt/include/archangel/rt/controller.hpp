@@ -14,6 +14,13 @@
 // Threading: set up (add_robot) before the control thread starts; cycle() runs on the control
 // thread only, is noexcept and allocates nothing. Readers of the per-robot results after a cycle
 // must be on the control thread too (or get copies through the telemetry ring).
+//
+// Reload (DESIGN.md data flow: "compile off-thread, swap at a cycle boundary"): another thread
+// builds a BehaviourSwap (the new table, each robot's context in it and a fresh engine state, all
+// allocated there) and offer()s it; the next cycle() swaps it in before it steps any robot, with
+// pointer and vector swaps only, and leaves the old table and states in the swap for that thread
+// to take back (retired()) and free. Every robot starts the new behaviours afresh, as at start-up;
+// its motion, planner and command sequence go on.
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -57,6 +64,14 @@ struct RobotClient {
         generator(&gen) {}
 };
 
+// A behaviour set to switch to at a cycle boundary. Made off the control thread: `table` (owned)
+// and, per robot in the controller's order, its context in that table and a fresh engine state.
+struct BehaviourSwap {
+  std::unique_ptr<const behaviours::Table> table;
+  std::vector<behaviours::RobotContext> contexts;
+  std::vector<behaviours::EngineState> engines;
+};
+
 struct CycleOutcome {
   bool stale = false;              // safe stop: no fresh frame
   std::int64_t frame_age_ns = -1;  // now - capture time of the frame used, -1 without frame
@@ -67,6 +82,9 @@ class Controller {
   // `actuation_delay_ns`: from the end of a cycle until a command takes effect (sender interval,
   // link); motion plans that far ahead of the frame.
   Controller(const behaviours::Table& table, std::int64_t vision_timeout_ns, std::int64_t actuation_delay_ns = 0);
+  Controller(const Controller&) = delete;
+  Controller& operator=(const Controller&) = delete;
+  ~Controller();
 
   // Start-up only (allocates). Returns the robot's index, used in its commands.
   std::size_t add_robot(std::string name, const behaviours::RobotContext& ctx, const behaviours::MotionParams& mp,
@@ -78,7 +96,17 @@ class Controller {
   [[nodiscard]] std::size_t robot_count() const noexcept { return robots_.size(); }
   [[nodiscard]] const RobotClient& robot(std::size_t i) const noexcept { return *robots_[i]; }
   [[nodiscard]] RobotClient& robot(std::size_t i) noexcept { return *robots_[i]; }
-  [[nodiscard]] const behaviours::Table& table() const noexcept { return table_; }
+  // The table in use (on the control thread, or while it does not run).
+  [[nodiscard]] const behaviours::Table& table() const noexcept { return *table_; }
+
+  // Any one non-RT thread. Hands over a behaviour set for the next cycle; false (and `next` kept)
+  // when it does not fit the robots or the previous one has not been taken back yet (retired()).
+  bool offer(std::unique_ptr<BehaviourSwap>& next) noexcept;
+  // The same thread: once a cycle has swapped an offered set in, the swap holding the set it
+  // replaced (to be freed there), else null.
+  [[nodiscard]] std::unique_ptr<BehaviourSwap> retired() noexcept;
+  // Behaviour sets swapped in so far (0: the one it was made with); any thread.
+  [[nodiscard]] std::uint32_t generation() const noexcept { return generation_.load(std::memory_order_acquire); }
   // Any thread (the control thread is their only writer).
   [[nodiscard]] std::uint64_t cycles() const noexcept { return cycles_.load(std::memory_order_relaxed); }
   [[nodiscard]] std::uint64_t stale_cycles() const noexcept { return stale_cycles_.load(std::memory_order_relaxed); }
@@ -90,7 +118,13 @@ class Controller {
   }
 
  private:
-  const behaviours::Table& table_;
+  void swap_in(BehaviourSwap& next) noexcept;
+
+  const behaviours::Table* table_;
+  std::unique_ptr<const behaviours::Table> owned_table_;  // after a swap: the table in use
+  std::atomic<BehaviourSwap*> offered_{nullptr};          // set by offer(), taken by cycle()
+  std::atomic<BehaviourSwap*> retired_{nullptr};          // set by cycle(), taken by retired()
+  std::atomic<std::uint32_t> generation_{0};
   std::int64_t vision_timeout_ns_;
   std::int64_t actuation_delay_ns_;
   std::vector<std::unique_ptr<RobotClient>> robots_;

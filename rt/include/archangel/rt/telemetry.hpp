@@ -26,7 +26,10 @@ struct CycleHeader {
   // RuntimeConfig::attach_frames: the record in the ring carries the frame the cycle used, after
   // the robots, because it differs from the last one attached (a recording needs each frame once).
   std::uint8_t frame_attached = 0;
-  std::uint8_t reserved[4] = {};
+  // Behaviour sets swapped in before this cycle (Controller::generation(), mod 256): a report of
+  // another generation than the last names behaviours of another table.
+  std::uint8_t behaviours_generation = 0;
+  std::uint8_t reserved[3] = {};
 };
 
 struct RobotReport {
