@@ -206,6 +206,7 @@ bool ControlPc::service() {
       next_table_ = nullptr;
       ++reloads_;
       (void)controller_->retired();
+      next_status_ns_ = 0;  // `archangel status` says so at once
     }
     (void)report_pub_->publish(r, r.bytes());
     if (recorder_ && recorder_->error().empty()) {
@@ -289,6 +290,9 @@ void ControlPc::make_status(bool running) {
   s.vision_wrong_size = source_->wrong_size();
   s.reports_published = report_pub_->bytes().published();
   s.reports_dropped = runtime_->reports_dropped();
+  s.behaviours_hash = table_->source_hash;
+  s.behaviours = static_cast<std::uint32_t>(table_->behaviours.size());
+  s.reloads = reloads_;
   // Per robot: what the newest cycle report says it does, and its sender's counters.
   const rt::CycleReport& r = *report_;
   for (std::size_t i = 0; i < cfg_.robots.size(); ++i) {

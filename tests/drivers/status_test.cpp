@@ -43,14 +43,24 @@ TEST(Status, AWholeStatusOfThisVersionIsShownAsTextAndJson) {
   EXPECT_EQ(j["robots"][1]["name"], "robot-1");
   EXPECT_EQ(j["robots"][1]["writes"], 11);
   EXPECT_EQ(j["vision"]["wrong_size"], 3);
+  s->behaviours_hash = 0x7ec6a08ee61802dcULL;
+  s->behaviours = 4;
+  s->reloads = 1;
+  EXPECT_NE(status_text(*s, nullptr).find("behaviours: 4, source hash 7ec6a08ee61802dc, reloaded 1 time\n"),
+            std::string::npos);
+  const auto b = nlohmann::json::parse(status_json(*s, nullptr))["behaviours"];
+  EXPECT_EQ(b["source_hash"], "7ec6a08ee61802dc");
+  EXPECT_EQ(b["reloads"], 1);
 }
 
 TEST(Status, AnotherVersionOrSizeOrNoStatusAtAllIsRefusedWithWhatIsWrong) {
   auto s = status_with_robots(1);
   s->version = StatusReport::kVersion + 1;
   const std::string version = check_status(*s, sizeof *s);
-  EXPECT_NE(version.find("status of version 2"), std::string::npos) << version;
-  EXPECT_NE(version.find("this archangel reads version 1"), std::string::npos) << version;
+  EXPECT_NE(version.find("status of version " + std::to_string(StatusReport::kVersion + 1)), std::string::npos)
+      << version;
+  EXPECT_NE(version.find("this archangel reads version " + std::to_string(StatusReport::kVersion)), std::string::npos)
+      << version;
 
   s = status_with_robots(1);
   const std::string shorter = check_status(*s, sizeof *s - 8);

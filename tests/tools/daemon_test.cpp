@@ -684,6 +684,7 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
     std::ofstream(kick) << t;
   };
   const std::string rec = (dir_ / "reload.rec").string();
+  test::ProcessResult status;
   const auto r = test::run_process(
       {ARCHANGEL_CLI, "run", "--config", cfg, "--seconds", "4", "--record", rec},
       {{1500,
@@ -691,6 +692,7 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
           edit("<robot within=\"200\">", "<robot within=\"150\">");
           ::kill(pid, SIGHUP);
         }},
+       {2200, [&](int) { status = test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", "2"}); }},
        {2500, [&](int pid) {
           edit("</behaviour>", "</behaviour><behaviour name=\"half\"");
           ::kill(pid, SIGHUP);
@@ -710,6 +712,12 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("behaviours: reloaded 1 time, running source hash " + m[1].str()), std::string::npos) << r.err;
+  // `archangel status` in between says which set runs.
+  ASSERT_EQ(status.status, 0) << status.err;
+  const auto js = nlohmann::json::parse(status.out);
+  EXPECT_EQ(js["behaviours"]["reloads"], 1) << status.out;
+  EXPECT_EQ(js["behaviours"]["source_hash"], m[1].str());
+  EXPECT_EQ(js["behaviours"]["count"], 4);
   EXPECT_NE(r.err.find("final stop written"), std::string::npos) << r.err;
   std::smatch at;
   ASSERT_TRUE(std::regex_search(r.err, at, std::regex(R"(behaviours reloaded at cycle (\d+): the recording ends with cycle (\d+))")))

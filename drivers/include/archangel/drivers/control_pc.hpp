@@ -45,7 +45,7 @@ struct StatusReport {
   static constexpr std::size_t kName = 32;
   static constexpr std::size_t kText = 64;
   static constexpr std::uint32_t kMagic = 0x54534141;  // "AAST" in memory
-  static constexpr std::uint32_t kVersion = 1;
+  static constexpr std::uint32_t kVersion = 2;  // 2: the behaviours running and their reloads
   std::uint32_t magic = kMagic;
   std::uint32_t version = kVersion;
   std::uint64_t sequence = 0;
@@ -69,6 +69,9 @@ struct StatusReport {
   std::uint64_t vision_unpublished = 0;   // frames that found no shared-memory chunk (RouDi's pools used up)
   std::uint64_t vision_wrong_size = 0;    // frames of another size than this build's (another version), dropped
   std::uint64_t reports_published = 0, reports_dropped = 0;
+  std::uint64_t behaviours_hash = 0;  // source hash of the behaviour set the newest reports ran
+  std::uint32_t behaviours = 0;       // its behaviours
+  std::uint32_t reloads = 0;          // SIGHUP reloads in effect so far
   struct Robot {
     std::array<char, kName> name{};
     std::array<char, kText> link{};
@@ -84,7 +87,7 @@ struct StatusReport {
 };
 static_assert(sizeof(StatusReport) + shm::kLoanPadding <= shm::kSmallChunkBytes,
               "the status travels in RouDi's small chunks");
-static_assert(sizeof(StatusReport) == 3792, "the status's layout changed: raise StatusReport::kVersion and this size");
+static_assert(sizeof(StatusReport) == 3808, "the status's layout changed: raise StatusReport::kVersion and this size");
 
 // The control thread's vision port: the newest WorldFrame from shared memory, never blocking.
 class ShmVisionSource final : public rt::VisionSource {
