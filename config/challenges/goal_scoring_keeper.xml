@@ -4,6 +4,8 @@
      (behaviours/library/goal_scoring_keeper), reusing goBackHome and kickForward. -->
 <archangel>
   <include file="goal_scoring.xml"/>
+  <behaviours replace="true" path="../../behaviours/library/goal_scoring/goBackHome.xml"/>
+  <behaviours path="../../behaviours/library/goal_scoring/kickForward.xml"/>
   <behaviours path="../../behaviours/library/goal_scoring_keeper"/>
   <robot name="striker" root="shootingPastKeeper"/>
   <challenge name="goal_scoring_keeper">

@@ -3,7 +3,9 @@
      must stay five seconds on each. Vision reports the treasures as obstacles; they are not solid. -->
 <archangel>
   <include file="../defaults.xml"/>
-  <behaviours path="../../behaviours/library/treasure_hunt"/>
+  <behaviours path="../../behaviours/library/treasure_hunt/treasureHunt.xml"/>
+  <behaviours path="../../behaviours/library/treasure_hunt/treasureHuntTurn.xml"/>
+  <behaviours path="../../behaviours/library/treasure_hunt/treasureHuntChase.xml"/>
   <robot name="hunter" team="blue" id="0" kind="lego" root="treasureHunt" x="200" y="760" orientation="0">
     <link type="sim" interval_ms="10"/>
   </robot>

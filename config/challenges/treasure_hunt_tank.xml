@@ -3,5 +3,7 @@
      so on a treasure it does not move at all (root treasureHuntTank). -->
 <archangel>
   <include file="treasure_hunt.xml"/>
+  <behaviours replace="true" path="../../behaviours/library/treasure_hunt/treasureHuntTank.xml"/>
+  <behaviours path="../../behaviours/library/treasure_hunt/treasureHuntChase.xml"/>
   <robot name="hunter" kind="tank" root="treasureHuntTank"/>
 </archangel>

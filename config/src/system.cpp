@@ -284,6 +284,11 @@ class Loader {
       } else if (e.name == "robot") {
         robot(doc, e, a, cfg_.robots);
       } else if (e.name == "behaviours") {
+        // replace="true": instead of the paths named so far (by the files this one includes), as
+        // a challenge variant runs a part of its base challenge's set.
+        bool replace = false;
+        flag(a, "replace", replace);
+        if (replace) cfg_.behaviour_paths.clear();
         if (const auto* p = a.required("path")) cfg_.behaviour_paths.push_back(resolve(base, p->value));
         leaf(doc, e);
       } else if (e.name == "table") {

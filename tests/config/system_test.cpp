@@ -264,6 +264,16 @@ TEST(SystemConfig, IncludesResolveRelativelyAndRefuseCyclesDepthAndMissingFiles)
   ASSERT_EQ(cfg->behaviour_paths.size(), 1u);
   EXPECT_EQ(cfg->behaviour_paths[0], f.dir() + "/sub/beh");
   EXPECT_EQ(cfg->table_file, f.dir() + "/sub/t.atbl");
+  // A variant adds to its base's behaviour paths, or with replace="true" starts them afresh.
+  const auto more = f.write("more.xml", R"(<archangel><include file="sub/part.xml"/><behaviours path="y.xml"/></archangel>)");
+  const auto added = load_config(more, d);
+  ASSERT_TRUE(added);
+  EXPECT_EQ(added->behaviour_paths, (std::vector<std::string>{f.dir() + "/sub/beh", f.dir() + "/y.xml"}));
+  const auto only = f.write("only.xml", R"(<archangel><include file="sub/part.xml"/>
+<behaviours replace="true" path="y.xml"/><behaviours path="z.xml"/></archangel>)");
+  const auto replaced = load_config(only, d);
+  ASSERT_TRUE(replaced);
+  EXPECT_EQ(replaced->behaviour_paths, (std::vector<std::string>{f.dir() + "/y.xml", f.dir() + "/z.xml"}));
 
   f.write("a.xml", R"(<archangel><include file="b.xml"/></archangel>)");
   const auto b = f.write("b.xml", R"(<archangel>

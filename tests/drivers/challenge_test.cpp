@@ -49,7 +49,8 @@ Loaded load(const std::string& challenge, const std::map<std::string, std::strin
   std::vector<behaviours::SourceText> sources;
   for (const auto& p : cfg->behaviour_paths) {
     std::vector<std::string> files;
-    for (const auto& e : fs::recursive_directory_iterator(p)) {
+    if (fs::is_regular_file(p)) files.push_back(p);  // a path names a file or a directory
+    for (const auto& e : fs::is_directory(p) ? fs::recursive_directory_iterator(p) : fs::recursive_directory_iterator()) {
       if (e.path().extension() == ".xml") files.push_back(e.path().string());
     }
     std::sort(files.begin(), files.end());
