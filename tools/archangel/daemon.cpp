@@ -61,6 +61,12 @@ int load_behaviours(const std::string& who, const config::SystemConfig& cfg, con
   return kExitOk;
 }
 
+std::string hex64(std::uint64_t v) {
+  char s[20];
+  std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(v));
+  return s;
+}
+
 // The behaviours a loaded configuration names: its <table file>, else its <behaviours path>s.
 // Prints what is wrong.
 int configured_behaviours(const std::string& who, const std::string& file, const config::SystemConfig& cfg,
@@ -106,8 +112,7 @@ void reload(drivers::ControlPc& pc, const std::string& file, const config::Syste
     return;
   }
   const std::size_t behaviours = table->behaviours.size();
-  char hash[20];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(table->source_hash));
+  const std::string hash = hex64(table->source_hash);
   std::string why;
   if (!pc.reload(std::move(table), why)) {
     std::cerr << who << ": SIGHUP: not reloaded: " << why << "; the running behaviours stay\n" << std::flush;
@@ -379,12 +384,6 @@ struct ReplayArgs {
   std::vector<std::string> against;     // another behaviour set (files, directories, or a table file)
   bool json = false;
 };
-
-std::string hex64(std::uint64_t v) {
-  char s[20];
-  std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(v));
-  return s;
-}
 
 nlohmann::json view_json(const drivers::DecisionView& v) {
   nlohmann::json j;
