@@ -17,12 +17,6 @@ std::string num(float v) {
   return buf;
 }
 
-std::string hex64(std::uint64_t v) {
-  char buf[24];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
-  return buf;
-}
-
 std::string idx(std::uint32_t i) { return i == kNoIndex ? std::string("-") : std::to_string(i); }
 
 std::string src(const Table& t, const SourceRef& s) {
@@ -280,6 +274,12 @@ std::string dump_json(const Table& t) {
   }
   // File names are whatever the file system holds: what is not UTF-8 becomes U+FFFD.
   return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
+std::string hex64(std::uint64_t v) {
+  char buf[24];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(v));
+  return buf;
 }
 
 }  // namespace archangel::behaviours

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <archangel/behaviours/dump.hpp>
 #include <archangel/drivers/links.hpp>
 #include <archangel/drivers/vision_receiver.hpp>
 #include <archangel/rt/clock.hpp>
@@ -415,10 +416,8 @@ std::string ControlPc::statistics() const {
   }
   if (sim_) out += "simulation: " + sim_->score.summary() + "\n";
   if (reloads_ > 0) {
-    char hash[20];
-    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(table_->source_hash));
     out += "behaviours: reloaded " + std::to_string(reloads_) + (reloads_ == 1 ? " time" : " times") +
-           ", running source hash " + hash + " (" + std::to_string(table_->behaviours.size()) + " behaviours)\n";
+           ", running source hash " + behaviours::hex64(table_->source_hash) + " (" + std::to_string(table_->behaviours.size()) + " behaviours)\n";
   }
   if (recorder_) {
     out += "recording: " + std::to_string(recorder_->cycles()) + " cycles and " + std::to_string(recorder_->frames()) +

@@ -4,6 +4,7 @@
 #include <cstdarg>
 #include <cstdio>
 
+#include <archangel/behaviours/dump.hpp>
 #include <nlohmann/json.hpp>
 
 namespace archangel::drivers {
@@ -84,9 +85,8 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle) {
                  {"future_frames", s.future_frames},
                  {"implausible_objects", s.implausible_objects}};
   j["reports"] = {{"published", s.reports_published}, {"dropped", s.reports_dropped}};
-  char hash[20];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<ull>(s.behaviours_hash));
-  j["behaviours"] = {{"source_hash", hash}, {"count", s.behaviours}, {"reloads", s.reloads}};
+  j["behaviours"] = {{"source_hash", behaviours::hex64(s.behaviours_hash)}, {"count", s.behaviours},
+                     {"reloads", s.reloads}};
   j["robots"] = nlohmann::json::array();
   for (std::size_t i = 0; i < s.robot_count && i < s.robots.size(); ++i) {
     const auto& r = s.robots[i];
@@ -121,8 +121,8 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle) {
           static_cast<double>(s.wakeup_p50_ns) * 1e-3, static_cast<double>(s.wakeup_p99_ns) * 1e-3,
           static_cast<double>(s.wakeup_max_ns) * 1e-3, static_cast<double>(s.run_p50_ns) * 1e-3,
           static_cast<double>(s.run_p99_ns) * 1e-3, static_cast<double>(s.run_max_ns) * 1e-3);
-  appendf(out, "behaviours: %u, source hash %016llx, reloaded %u time%s\n", s.behaviours,
-          static_cast<ull>(s.behaviours_hash), s.reloads, s.reloads == 1 ? "" : "s");
+  appendf(out, "behaviours: %u, source hash %s, reloaded %u time%s\n", s.behaviours,
+          behaviours::hex64(s.behaviours_hash).c_str(), s.reloads, s.reloads == 1 ? "" : "s");
   const std::int64_t age = cycle != nullptr ? cycle->header.frame_age_ns : s.frame_age_ns;
   appendf(out, "vision: %llu frames, %llu packets, %llu malformed, %llu oversized; newest frame age %s\n",
           static_cast<ull>(s.vision_frames), static_cast<ull>(s.vision_packets), static_cast<ull>(s.vision_malformed),

@@ -14,6 +14,7 @@
 #include <archangel/behaviours/parse.hpp>
 
 #include "test_paths.hpp"
+#include "text_files.hpp"
 
 namespace archangel::behaviours {
 namespace {
@@ -22,12 +23,7 @@ namespace fs = std::filesystem;
 
 std::string bad_dir() { return test::source_dir() + "/tests/behaviours/bad"; }
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_text;
 
 std::vector<std::string> corpus() {
   std::vector<std::string> names;
@@ -40,7 +36,7 @@ std::vector<std::string> corpus() {
 
 std::string diagnose(const std::string& name) {
   config::Diagnostics diags;
-  const std::vector<SourceText> sources{{name, read(fs::path(bad_dir()) / name)}};
+  const std::vector<SourceText> sources{{name, read_text(fs::path(bad_dir()) / name)}};
   const auto set = parse_behaviour_set(sources, diags);
   (void)check(set, diags);
   std::string out;
@@ -58,7 +54,7 @@ TEST_P(Golden, DiagnosticsMatchTheGoldenFile) {
     std::ofstream(expected, std::ios::binary) << got;
   }
   ASSERT_TRUE(fs::exists(expected)) << "no golden file " << expected;
-  EXPECT_EQ(got, read(expected));
+  EXPECT_EQ(got, read_text(expected));
   // Every bad file must yield at least one located error or warning.
   EXPECT_NE(got.find(name + ":"), std::string::npos);
   EXPECT_TRUE(got.find(": error: ") != std::string::npos || got.find(": warning: ") != std::string::npos);

@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +14,7 @@
 #include <unistd.h>
 
 #include <archangel/behaviours/compile.hpp>
+#include <archangel/behaviours/dump.hpp>
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/config/system.hpp>
 #include <archangel/drivers/recording.hpp>
@@ -22,6 +22,7 @@
 #include <archangel/drivers/sim/simulator.hpp>
 
 #include "test_paths.hpp"
+#include "text_files.hpp"
 
 namespace archangel::drivers::sim {
 namespace {
@@ -33,12 +34,8 @@ struct Loaded {
   behaviours::Table table;
 };
 
-std::string read(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_text;
+using test::replace_all;
 
 // The challenge's configuration, with its behaviour files (optionally replaced by in-memory
 // versions: file name -> new text).
@@ -57,7 +54,7 @@ Loaded load(const std::string& challenge, const std::map<std::string, std::strin
     for (const auto& f : files) {
       const auto name = fs::path(f).filename().string();
       const auto it = replace.find(name);
-      sources.push_back({f, it == replace.end() ? read(f) : it->second});
+      sources.push_back({f, it == replace.end() ? read_text(f) : it->second});
     }
   }
   auto table = behaviours::compile(behaviours::parse_behaviour_set(sources, diags), diags);
@@ -77,12 +74,8 @@ Score run(const Loaded& l, std::uint64_t seed, RunOptions options = {}) {
 
 constexpr int kSeeds = 20;
 
-std::string library_file(const std::string& rel) { return read(test::library_dir() + "/" + rel); }
+std::string library_file(const std::string& rel) { return read_text(test::library_dir() + "/" + rel); }
 
-std::string replace_all(std::string s, const std::string& from, const std::string& to) {
-  for (auto pos = s.find(from); pos != std::string::npos; pos = s.find(from, pos + to.size())) s.replace(pos, from.size(), to);
-  return s;
-}
 
 // ---- acceptance (thresholds from the engine issue) ----
 
@@ -183,9 +176,8 @@ TEST(ChallengeDeterminism, EveryChallengeCommandsAsItsGoldenRecordSays) {
       RunOptions options;
       options.seconds = 60;
       const Score score = run(l, seed, options);
-      char hash[20];
-      std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(score.command_hash));
-      got << c << " " << seed << " " << options.seconds << " " << score.cycles << " " << hash << " "
+      got << c << " " << seed << " " << options.seconds << " " << score.cycles << " "
+          << behaviours::hex64(score.command_hash) << " "
           << score.headline() << "\n";
     }
   }
@@ -195,7 +187,7 @@ TEST(ChallengeDeterminism, EveryChallengeCommandsAsItsGoldenRecordSays) {
     std::ofstream(expected, std::ios::binary) << got.str();
   }
   ASSERT_TRUE(fs::exists(expected)) << "no golden file " << expected;
-  EXPECT_EQ(got.str(), read(expected)) << "a decision changed: if that is intended, regenerate with "
+  EXPECT_EQ(got.str(), read_text(expected)) << "a decision changed: if that is intended, regenerate with "
                                           "ARCHANGEL_UPDATE_GOLDEN=1 and review the diff";
 }
 

@@ -9,7 +9,6 @@
 #include <fstream>
 #include <limits>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 
 #include <archangel/behaviours/compile.hpp>
@@ -20,6 +19,7 @@
 #include <archangel/rt/controller.hpp>
 
 #include "test_paths.hpp"
+#include "text_files.hpp"
 
 namespace archangel::drivers {
 namespace {
@@ -148,18 +148,16 @@ struct GoalScoring {
 // The goal-scoring set with kickForward allowed only within 150 mm of the ball, not 200.
 std::optional<behaviours::Table> kicking_closer() {
   const fs::path dir = fs::temp_directory_path() / ("archangel-against-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  for (const auto& e : fs::directory_iterator(test::library_dir() + "/goal_scoring")) {
-    std::ifstream in(e.path());
-    std::ostringstream whole;
-    whole << in.rdbuf();
-    std::string text = whole.str();
-    if (e.path().filename() == "kickForward.xml") {
-      const auto at = text.find("<robot within=\"200\">");
-      if (at == std::string::npos) return std::nullopt;
-      text.replace(at, 21, "<robot within=\"150\">");
-    }
-    std::ofstream(dir / e.path().filename()) << text;
+  const std::string within = "<robot within=\"200\">";
+  bool found = false;
+  test::copy_edited(test::library_dir() + "/goal_scoring", dir, [&](const std::string& name, std::string& text) {
+    if (name != "kickForward.xml" || text.find(within) == std::string::npos) return;
+    found = true;
+    text = test::replace_all(text, within, "<robot within=\"150\">");
+  });
+  if (!found) {
+    fs::remove_all(dir);
+    return std::nullopt;
   }
   config::Diagnostics d;
   const std::vector<std::string> paths{dir.string()};

@@ -15,7 +15,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
-#include <sstream>
 #include <thread>
 
 #include <archangel/drivers/ssl_vision.hpp>
@@ -26,6 +25,7 @@
 #include "grsim_packet.pb.h"
 #include "run_process.hpp"
 #include "test_paths.hpp"
+#include "text_files.hpp"
 
 namespace archangel {
 namespace {
@@ -492,18 +492,9 @@ TEST_F(Daemon, ARouDiThatDiesLeavesTheDaemonDrivingAndSaysSo) {
 // A copy of the goal-scoring set whose set-up point lies farther behind the ball.
 fs::path farther_behind(const fs::path& dir) {
   const fs::path farther = dir / "farther";
-  fs::create_directories(farther);
-  for (const auto& e : fs::directory_iterator(test::library_dir() + "/goal_scoring")) {
-    std::ifstream in(e.path());
-    std::ostringstream whole;
-    whole << in.rdbuf();
-    std::string text = whole.str();
-    const std::string behind = "offsetPos=\"behind\"";
-    for (auto at = text.find(behind); at != std::string::npos; at = text.find(behind)) {
-      text.replace(at, behind.size(), "offsetPos=\"farBehind\"");
-    }
-    std::ofstream(farther / e.path().filename()) << text;
-  }
+  test::copy_edited(test::library_dir() + "/goal_scoring", farther, [](const std::string&, std::string& text) {
+    text = test::replace_all(text, "offsetPos=\"behind\"", "offsetPos=\"farBehind\"");
+  });
   return farther;
 }
 
@@ -674,10 +665,7 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
 )";
   const fs::path kick = behaviours / "kickForward.xml";
   const auto edit = [&](const std::string& from, const std::string& to) {
-    std::ifstream in(kick);
-    std::ostringstream text;
-    text << in.rdbuf();
-    std::string t = text.str();
+    std::string t = test::read_text(kick);
     const auto at = t.find(from);
     ASSERT_NE(at, std::string::npos);
     t.replace(at, from.size(), to);

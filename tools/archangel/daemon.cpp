@@ -18,6 +18,7 @@
 #include <archangel/behaviours/table_io.hpp>
 #include <archangel/config/system.hpp>
 #include <archangel/drivers/control_pc.hpp>
+#include <archangel/behaviours/dump.hpp>
 #include <archangel/drivers/recording.hpp>
 #include <archangel/drivers/status.hpp>
 #include <archangel/drivers/vision_receiver.hpp>
@@ -61,11 +62,7 @@ int load_behaviours(const std::string& who, const config::SystemConfig& cfg, con
   return kExitOk;
 }
 
-std::string hex64(std::uint64_t v) {
-  char s[20];
-  std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(v));
-  return s;
-}
+using behaviours::hex64;
 
 // The behaviours a loaded configuration names: its <table file>, else its <behaviours path>s.
 // Prints what is wrong.
