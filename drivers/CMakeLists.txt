@@ -30,6 +30,8 @@ add_library(archangel_drivers
   src/sim/realtime.cpp)
 add_library(archangel::drivers ALIAS archangel_drivers)
 target_include_directories(archangel_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The version a recording names as its recorder's, and `archangel --version`.
+target_compile_definitions(archangel_drivers PUBLIC ARCHANGEL_VERSION="${PROJECT_VERSION}")
 target_link_libraries(archangel_drivers
   PUBLIC archangel::rt archangel::behaviours archangel::config archangel::messages archangel::shm
   PRIVATE Eigen3::Eigen nlohmann_json::nlohmann_json archangel_protocols archangel_warnings)

@@ -14,15 +14,6 @@ using config::Diagnostics;
 using config::XmlDocument;
 using config::XmlElement;
 
-std::uint64_t fnv1a64(std::string_view data, std::uint64_t seed) noexcept {
-  std::uint64_t h = seed;
-  for (const char c : data) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
 namespace {
 
 constexpr AttributeReader::Range kCoordinate{-1e6, 1e6, "a coordinate in mm"};
@@ -807,8 +798,7 @@ class Parser {
 void add_source(BehaviourSet& set, const std::string& path, std::uint32_t file, std::string_view content) {
   const std::uint64_t h = fnv1a64(content);
   set.files.push_back({path, file, h});
-  // Order matters: the set hash changes if files are reordered, as the set's meaning can.
-  set.source_hash = fnv1a64(std::string_view(reinterpret_cast<const char*>(&h), sizeof h), set.source_hash);
+  set.source_hash = config::fold_file_hash(set.source_hash, h);
 }
 
 }  // namespace

@@ -149,18 +149,23 @@ class Loader {
     auto doc = read_xml_file(path, d_, &content);
     if (!doc) return;
     stack_.push_back(canonical);
-    cfg_.files.push_back(path);
+    add_file(path, content);
     document(*doc, fs::path(path).parent_path().string(), depth);
     stack_.pop_back();
   }
 
   void text(const std::string& name, const std::string& content, const std::string& base) {
     const auto file = d_.add_file(name);
-    cfg_.files.push_back(name);
+    add_file(name, content);
     if (auto doc = parse_xml(content, file, d_)) document(*doc, base, 0);
   }
 
  private:
+  void add_file(const std::string& name, std::string_view content) {
+    cfg_.files.push_back(name);
+    cfg_.source_hash = fold_file_hash(cfg_.source_hash, fnv1a64(content));
+  }
+
   static std::string resolve(const std::string& base, const std::string& p) {
     if (p.empty() || fs::path(p).is_absolute() || base.empty()) return p;
     return (fs::path(base) / p).lexically_normal().string();

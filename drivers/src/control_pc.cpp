@@ -97,6 +97,23 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
     }
     if (r.link.type == config::LinkType::none) throw std::runtime_error("robot " + r.name + " has no <link>");
   }
+  // The recording before anything starts: a file that cannot be written stops the start-up here.
+  if (!options.record_path.empty()) {
+    std::vector<std::string> names;
+    for (const auto& r : cfg.robots) names.push_back(r.name);
+    RecordingOrigin origin = RecordingOrigin::of(cfg, table, "archangel run");
+    origin.stamp_wall_clock();
+    recorder_ = std::make_unique<RecordingWriter>(options.record_path, names, origin);
+  }
+  // A start-up that fails after this point leaves no empty recording behind (systemd may retry it
+  // every few seconds into a directory).
+  struct DiscardOnFailure {
+    RecordingWriter* writer;
+    bool started = false;
+    ~DiscardOnFailure() {
+      if (!started && writer != nullptr) writer->discard_if_empty();
+    }
+  } discard{recorder_.get()};
 
   shm::MiddlewareConfig mc;
   mc.roudi = cfg.shm.roudi == config::RouDiMode::external ? shm::RouDi::external : shm::RouDi::in_process;
@@ -152,10 +169,7 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
   rt::RuntimeConfig rc = detail::runtime_config(cfg, options.fifo_allowed, cfg.control.sender_priority);
   rc.on_rt_thread_start = options.on_rt_thread_start;
   rc.on_rt_thread_stop = options.on_rt_thread_stop;
-  if (!options.record_path.empty()) {
-    std::vector<std::string> names;
-    for (const auto& r : cfg.robots) names.push_back(r.name);
-    recorder_ = std::make_unique<RecordingWriter>(options.record_path, names, table.source_hash);
+  if (recorder_) {
     report_frame_ = std::make_unique<shm::WorldFrame>();
     rc.attach_frames = true;
   }
@@ -170,6 +184,7 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
     copy_text(status_.robots[i].name, cfg.robots[i].name);
     copy_text(status_.robots[i].link, links[i].transport->describe());
   }
+  discard.started = true;
 }
 
 ControlPc::~ControlPc() { stop(); }

@@ -1,18 +1,22 @@
 #include "archangel/drivers/recording.hpp"
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <charconv>
 #include <cstddef>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
 #include <fstream>
 #include <stdexcept>
+#include <string_view>
 #include <tuple>
 #include <type_traits>
 
+#include <archangel/behaviours/dump.hpp>
 #include <archangel/rt/controller.hpp>
 #include <archangel/rt/posix.hpp>
 
@@ -127,10 +131,90 @@ std::string recording_path(const std::string& given, std::int64_t unix_seconds, 
   return given + (given.back() == '/' ? "" : "/") + name;
 }
 
-RecordingWriter::RecordingWriter(const std::string& path) : path_(path) { open(kRecordingVersion, {}, 0); }
+namespace {
+
+// The origin's text: one `key=value` line per field that is said (hashes in hex, as shown).
+std::string origin_text(const RecordingOrigin& o) {
+  std::string t;
+  const auto line = [&](const char* key, const std::string& value) {
+    if (!value.empty()) t += std::string(key) + "=" + value + "\n";
+  };
+  line("configuration", o.configuration);
+  if (o.configuration_hash != 0) line("configuration-hash", behaviours::hex64(o.configuration_hash));
+  line("recorder", o.recorder);
+  line("version", o.version);
+  line("started", o.started);
+  line("host", o.host);
+  return t;
+}
+
+// Reads the origin's text into `o` (its behaviours_hash is the header's); "" or what is wrong.
+std::string parse_origin(std::string_view text, RecordingOrigin& o) {
+  std::size_t line = 0;
+  while (!text.empty()) {
+    ++line;
+    const std::size_t end = text.find('\n');
+    if (end == std::string_view::npos) return "line " + std::to_string(line) + " does not end";
+    const std::string_view l = text.substr(0, end);
+    text.remove_prefix(end + 1);
+    const std::size_t eq = l.find('=');
+    const bool key_ok = eq != std::string_view::npos && eq > 0 &&
+                        std::all_of(l.begin(), l.begin() + static_cast<std::ptrdiff_t>(eq),
+                                    [](char c) { return (c >= 'a' && c <= 'z') || c == '-'; });
+    if (!key_ok || l.find('\0') != std::string_view::npos) {
+      return "line " + std::to_string(line) + " is not key=value";
+    }
+    const std::string_view key = l.substr(0, eq);
+    const std::string value(l.substr(eq + 1));
+    if (key == "configuration") {
+      o.configuration = value;
+    } else if (key == "configuration-hash") {
+      const char* end_of = value.data() + value.size();
+      const auto [stop, ec] = std::from_chars(value.data(), end_of, o.configuration_hash, 16);
+      if (value.empty() || value.size() > 16 || ec != std::errc() || stop != end_of) {
+        return "line " + std::to_string(line) + ": configuration-hash is not 1 to 16 hex digits";
+      }
+    } else if (key == "recorder") {
+      o.recorder = value;
+    } else if (key == "version") {
+      o.version = value;
+    } else if (key == "started") {
+      o.started = value;
+    } else if (key == "host") {
+      o.host = value;
+    }  // a key of a later version: skipped
+  }
+  return "";
+}
+
+}  // namespace
+
+RecordingOrigin RecordingOrigin::of(const config::SystemConfig& cfg, const behaviours::Table& table,
+                                    std::string recorder) {
+  RecordingOrigin o;
+  o.behaviours_hash = table.source_hash;
+  o.configuration = cfg.files.empty() ? std::string() : cfg.files.front();
+  o.configuration_hash = cfg.files.empty() ? 0 : cfg.source_hash;
+  o.recorder = std::move(recorder);
+  o.version = ARCHANGEL_VERSION;
+  return o;
+}
+
+void RecordingOrigin::stamp_wall_clock() {
+  const std::time_t t = std::time(nullptr);
+  std::tm utc{};
+  ::gmtime_r(&t, &utc);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  started = when;
+  char name[256] = {};
+  host = ::gethostname(name, sizeof name - 1) == 0 ? name : "";
+}
+
+RecordingWriter::RecordingWriter(const std::string& path) : path_(path) { open(kRecordingVersion, {}, {}); }
 
 RecordingWriter::RecordingWriter(const std::string& path, const std::vector<std::string>& robots,
-                                 std::uint64_t behaviours_hash)
+                                 const RecordingOrigin& origin)
     : path_(path) {
   if (robots.size() > capacity::kRobotClients) {
     throw std::invalid_argument("recording " + path + ": " + std::to_string(robots.size()) + " robots: at most " +
@@ -142,15 +226,25 @@ RecordingWriter::RecordingWriter(const std::string& path, const std::vector<std:
                                   std::to_string(kRobotNameBytes - 1) + " bytes, without NUL");
     }
   }
-  open(kCycleRecordingVersion, robots, behaviours_hash);
+  for (const std::string* v : {&origin.configuration, &origin.recorder, &origin.version, &origin.started,
+                               &origin.host}) {
+    if (v->find_first_of(std::string_view("\n\0", 2)) != std::string::npos) {
+      throw std::invalid_argument("recording " + path + ": its origin '" + *v + "' has a line break or NUL");
+    }
+  }
+  if (origin_text(origin).size() > kMaxOriginBytes) {
+    throw std::invalid_argument("recording " + path + ": its origin is longer than " +
+                                std::to_string(kMaxOriginBytes) + " bytes");
+  }
+  open(kCycleRecordingVersion, robots, origin);
 }
 
 void RecordingWriter::open(std::uint32_t version, const std::vector<std::string>& robots,
-                           std::uint64_t behaviours_hash) {
+                           const RecordingOrigin& origin) {
   version_ = version;
   robots_ = robots.size();
   f_ = std::fopen(path_.c_str(), "wb");
-  if (f_ == nullptr) throw std::runtime_error(rt::errno_message("cannot write recording " + path_, errno));
+  if (f_ == nullptr) throw RecordingError(rt::errno_message("cannot write recording " + path_, errno));
   std::vector<unsigned char> h(kRecordingHeaderBytes);
   std::memcpy(h.data(), kRecordingMagic, 8);
   put32(h.data() + 8, version);
@@ -158,7 +252,7 @@ void RecordingWriter::open(std::uint32_t version, const std::vector<std::string>
   put32(h.data() + 16, static_cast<std::uint32_t>(sizeof(shm::WorldFrame)));
   if (version == kCycleRecordingVersion) {
     put32(h.data() + 20, static_cast<std::uint32_t>(robots.size()));
-    std::memcpy(h.data() + 24, &behaviours_hash, 8);
+    std::memcpy(h.data() + 24, &origin.behaviours_hash, 8);
     const std::size_t names = h.size();
     h.resize(names + robots.size() * kRobotNameBytes + 4);
     for (std::size_t i = 0; i < robots.size(); ++i) {
@@ -166,12 +260,19 @@ void RecordingWriter::open(std::uint32_t version, const std::vector<std::string>
     }
     const std::size_t end = h.size() - 4;
     put32(h.data() + end, crc32(std::span<const unsigned char>(h.data() + names, end - names)));
+    const std::string text = origin_text(origin);
+    const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
+    unsigned char head[8];
+    put32(head, static_cast<std::uint32_t>(text.size()));
+    put32(head + 4, crc32(std::span<const unsigned char>(bytes, text.size())));
+    append(h, head, sizeof head);
+    append(h, bytes, text.size());
   }
   if (std::fwrite(h.data(), 1, h.size(), f_) != h.size()) {
     const int err = errno;
     std::fclose(f_);
     f_ = nullptr;
-    throw std::runtime_error(rt::errno_message("cannot write recording " + path_, err));
+    throw RecordingError(rt::errno_message("cannot write recording " + path_, err));
   }
 }
 
@@ -248,13 +349,55 @@ bool RecordingWriter::close() {
   return ok && error_.empty();
 }
 
+void RecordingWriter::discard_if_empty() {
+  if (f_ == nullptr || frames_ != 0 || cycles_ != 0) return;
+  std::fclose(f_);
+  f_ = nullptr;
+  std::remove(path_.c_str());
+}
+
 namespace {
 
-// Version 2 after the common header checks.
+// Version 3: the origin at `offset`; false (r.error set) when it is cut or wrong.
+bool parse_origin_at(std::span<const unsigned char> bytes, const std::string& name, std::size_t& offset,
+                     Recording& r) {
+  const auto at = [&](std::size_t o) { return name + ": byte " + std::to_string(o) + ": "; };
+  if (bytes.size() - offset < 8) {
+    r.error = at(offset) + "truncated: the recording's origin has " + std::to_string(bytes.size() - offset) +
+              " of its 8 header bytes";
+    return false;
+  }
+  const std::uint32_t size = get32(bytes.data() + offset);
+  if (size > kMaxOriginBytes) {
+    r.error = at(offset) + "the recording's origin says it has " + std::to_string(size) + " bytes: at most " +
+              std::to_string(kMaxOriginBytes);
+    return false;
+  }
+  if (bytes.size() - offset - 8 < size) {
+    r.error = at(offset) + "truncated: the recording's origin of " + std::to_string(size) + " bytes ends at byte " +
+              std::to_string(offset + 8 + size) + ", the file at " + std::to_string(bytes.size());
+    return false;
+  }
+  const auto text = bytes.subspan(offset + 8, size);
+  if (crc32(text) != get32(bytes.data() + offset + 4)) {
+    r.error = at(offset) + "the recording's origin is corrupt (CRC mismatch)";
+    return false;
+  }
+  const std::string why =
+      parse_origin(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()), r.origin);
+  if (!why.empty()) {
+    r.error = at(offset + 8) + "the recording's origin: " + why;
+    return false;
+  }
+  offset += 8 + size;
+  return true;
+}
+
+// Versions 2 and 3 after the common header checks.
 void parse_cycles(std::span<const unsigned char> bytes, const std::string& name, Recording& r) {
   const auto at = [&](std::size_t offset) { return name + ": byte " + std::to_string(offset) + ": "; };
   const std::uint32_t robots = get32(bytes.data() + 20);
-  std::memcpy(&r.behaviours_hash, bytes.data() + 24, 8);
+  std::memcpy(&r.origin.behaviours_hash, bytes.data() + 24, 8);
   if (robots > capacity::kRobotClients) {
     r.error = at(20) + std::to_string(robots) + " robots: a control cycle has at most " +
               std::to_string(capacity::kRobotClients);
@@ -284,6 +427,11 @@ void parse_cycles(std::span<const unsigned char> bytes, const std::string& name,
   }
   const std::size_t most = sizeof(rt::CycleHeader) + sizeof(shm::WorldFrame) + robots * kRobotMax;
   std::size_t offset = names_end + 4;
+  if (r.version >= kCycleRecordingVersion && !parse_origin_at(bytes, name, offset, r)) {
+    r.robots.clear();
+    return;
+  }
+  r.records_at = offset;
   const auto kept = [&] { return "; the " + std::to_string(r.cycles.size()) + " cycles before it are kept"; };
   while (offset < bytes.size()) {
     const std::size_t k = r.cycles.size();
@@ -385,10 +533,10 @@ Recording parse_recording(std::span<const unsigned char> bytes, const std::strin
     r.error = name + ": byte 12: recorded on a machine of the other byte order (or corrupt): expected 0x01020304";
     return r;
   }
-  if (version != kRecordingVersion && version != kCycleRecordingVersion) {
+  if (version != kRecordingVersion && version != kCycleRecordingVersion2 && version != kCycleRecordingVersion) {
     r.error = name + ": byte 8: recording version " + std::to_string(version) + ": expected " +
-              std::to_string(kRecordingVersion) + " (world frames) or " + std::to_string(kCycleRecordingVersion) +
-              " (control cycles)";
+              std::to_string(kRecordingVersion) + " (world frames), " + std::to_string(kCycleRecordingVersion2) +
+              " or " + std::to_string(kCycleRecordingVersion) + " (control cycles)";
     return r;
   }
   if (frame_bytes != sizeof(shm::WorldFrame)) {
@@ -397,10 +545,11 @@ Recording parse_recording(std::span<const unsigned char> bytes, const std::strin
     return r;
   }
   r.version = version;
-  if (version == kCycleRecordingVersion) {
+  if (r.of_cycles()) {
     parse_cycles(bytes, name, r);
     return r;
   }
+  r.records_at = kRecordingHeaderBytes;
   const std::size_t body = bytes.size() - kRecordingHeaderBytes;
   const std::size_t complete = body / kRecordBytes;
   r.frames.reserve(complete);
@@ -634,7 +783,7 @@ std::vector<CycleInput> cycle_inputs(const std::vector<shm::WorldFrame>& frames)
 }
 
 std::vector<CycleInput> cycle_inputs(const Recording& r) {
-  if (r.version != kCycleRecordingVersion) return cycle_inputs(r.frames);
+  if (!r.of_cycles()) return cycle_inputs(r.frames);
   std::vector<CycleInput> v;
   v.reserve(r.cycles.size());
   for (const auto& c : r.cycles) {
@@ -645,7 +794,7 @@ std::vector<CycleInput> cycle_inputs(const Recording& r) {
 
 ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table, const Recording& recording) {
   return run_replay(cfg, table, cycle_inputs(recording),
-                    recording.version == kCycleRecordingVersion ? &recording : nullptr);
+                    recording.of_cycles() ? &recording : nullptr);
 }
 
 ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,

@@ -299,6 +299,33 @@ TEST(SystemConfig, IncludesResolveRelativelyAndRefuseCyclesDepthAndMissingFiles)
   EXPECT_EQ(messages(dm).at(0), f.dir() + "/nope.xml: error: cannot open: No such file or directory [io]");
 }
 
+// The source hash names the configuration as read: every file's content, in order, so an edit in
+// an included file changes it as an edit in the main file does; loading it again does not.
+TEST(SystemConfig, TheSourceHashCoversEveryFileReadAndNothingElse) {
+  Files f;
+  f.write("part.xml", R"(<archangel><task_manager hysteresis="0.05"/></archangel>)");
+  const auto main = f.write("main.xml", R"(<archangel><include file="part.xml"/></archangel>)");
+  Diagnostics d;
+  const auto first = load_config(main, d);
+  const auto again = load_config(main, d);
+  ASSERT_TRUE(first && again);
+  EXPECT_EQ(first->source_hash, again->source_hash);
+  EXPECT_NE(first->source_hash, SystemConfig{}.source_hash);
+
+  f.write("part.xml", R"(<archangel><task_manager hysteresis="0.06"/></archangel>)");
+  const auto edited = load_config(main, d);
+  ASSERT_TRUE(edited);
+  EXPECT_NE(edited->source_hash, first->source_hash);
+
+  // The same bytes from text hash the same as from the file.
+  f.write("part.xml", R"(<archangel><task_manager hysteresis="0.05"/></archangel>)");
+  const auto from_text =
+      parse_config("main.xml", R"(<archangel><include file="part.xml"/></archangel>)", f.dir(), d);
+  ASSERT_TRUE(from_text);
+  EXPECT_EQ(from_text->source_hash, first->source_hash);
+  EXPECT_EQ(d.errors(), 0u);
+}
+
 TEST(SystemConfig, HostileIncludesFailFastInsteadOfHanging) {
   Files f;
   const std::string fifo = f.dir() + "/fifo.xml";

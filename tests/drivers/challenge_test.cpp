@@ -203,7 +203,7 @@ TEST(ChallengeDeterminism, ALockstepRunRecordsEveryCycleAndReplayReproducesIt) {
     for (const auto& r : l.cfg.robots) names.push_back(r.name);
     Score score;
     {
-      RecordingWriter writer(path, names, l.table.source_hash);
+      RecordingWriter writer(path, names, RecordingOrigin::of(l.cfg, l.table, "challenge_test"));
       RunOptions options;
       options.seconds = 40;
       options.record = &writer;
@@ -215,7 +215,8 @@ TEST(ChallengeDeterminism, ALockstepRunRecordsEveryCycleAndReplayReproducesIt) {
     const Recording rec = read_recording(path);
     ASSERT_EQ(rec.error, "") << c;
     EXPECT_EQ(rec.robots, names) << c;
-    EXPECT_EQ(rec.behaviours_hash, l.table.source_hash) << c;
+    EXPECT_EQ(rec.origin.behaviours_hash, l.table.source_hash) << c;
+    EXPECT_EQ(rec.origin.configuration_hash, l.cfg.source_hash) << c;
     ASSERT_EQ(rec.cycles.size(), 4000U) << c << ": 100 Hz for 40 s";
     EXPECT_GT(rec.frames.size(), 1000U) << c << ": 30 Hz vision, each frame once";
     EXPECT_LT(rec.frames.size(), 1300U) << c;

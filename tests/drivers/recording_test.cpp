@@ -258,7 +258,7 @@ std::vector<rt::CycleReport> record_cycles(const GoalScoring& g, const std::stri
   add_robots(*g.cfg, *g.table, controller, generators);
   std::vector<std::string> names;
   for (const auto& r : g.cfg->robots) names.push_back(r.name);
-  RecordingWriter w(path, names, g.table->source_hash);
+  RecordingWriter w(path, names, RecordingOrigin::of(*g.cfg, *g.table, "recording_test"));
   std::vector<rt::CycleReport> written;
   shm::WorldFrame f;
   bool have = false;
@@ -298,7 +298,7 @@ TEST(CycleRecording, RoundTripsEveryCycleFrameAndDecision) {
   EXPECT_EQ(r.version, kCycleRecordingVersion);
   EXPECT_EQ(r.robots, std::vector<std::string>{"striker"});
   EXPECT_NE(g.table->source_hash, 0U);
-  EXPECT_EQ(r.behaviours_hash, g.table->source_hash) << "which behaviours decided";
+  EXPECT_EQ(r.origin.behaviours_hash, g.table->source_hash) << "which behaviours decided";
   ASSERT_EQ(r.cycles.size(), 90U);
   EXPECT_EQ(r.frames.size(), 30U) << "each frame once";
   std::vector<rt::RobotReport> robots;
@@ -416,7 +416,8 @@ TEST(CycleRecording, DamageIsLocatedAndTheIntactCyclesKept) {
   TempFile t;
   record_cycles(g, t.path, 10);
   const auto good = t.bytes();
-  const std::size_t first = kRecordingHeaderBytes + kRobotNameBytes + 4;  // the first cycle record
+  const std::size_t first = parse_recording(good, "c.rec").records_at;  // the first cycle record
+  ASSERT_GT(first, kRecordingHeaderBytes + kRobotNameBytes + 4 + 8) << "after the names and the origin";
   const auto record_at = [&](std::size_t k) {  // where cycle record k starts
     std::size_t at = first;
     for (std::size_t i = 0; i < k; ++i) {
@@ -497,7 +498,7 @@ TEST(CycleRecording, DamageIsLocatedAndTheIntactCyclesKept) {
 // cycles before it are whole.
 TEST(CycleRecording, ACycleOfReloadedBehavioursEndsTheRecording) {
   TempFile t;
-  RecordingWriter w(t.path, {"a"}, 0);
+  RecordingWriter w(t.path, {"a"}, {});
   rt::CycleReport r;
   r.header.robot_count = 1;
   for (std::uint64_t n = 1; n <= 3; ++n) {
@@ -531,12 +532,131 @@ TEST(CycleRecording, ADirectoryGetsANewFilePerRun) {
   fs::remove_all(dir);
 }
 
+// Three cycles of robot "a" from `origin`: the file's bytes.
+std::vector<unsigned char> three_cycles(const TempFile& t, const RecordingOrigin& origin) {
+  RecordingWriter w(t.path, {"a"}, origin);
+  rt::CycleReport r;
+  r.header.robot_count = 1;
+  for (std::uint64_t n = 1; n <= 3; ++n) {
+    r.header.cycle = n;
+    r.robots[0].command.vx = static_cast<float>(n);
+    EXPECT_TRUE(w.write(r, nullptr)) << w.error();
+  }
+  EXPECT_TRUE(w.close()) << w.error();
+  return t.bytes();
+}
+
+// A recording says where it comes from (version 3): the configuration and behaviours, the
+// command that made it; a version 2 file (which says only the behaviours) is still read; a damaged
+// origin is located, and a key of a later version is skipped.
+TEST(CycleRecording, TheOriginSaysWhereItComesFromAndVersion2IsStillRead) {
+  TempFile t;
+  RecordingOrigin o;
+  o.behaviours_hash = 0xbe4a;
+  o.configuration = "config/challenges/passing.xml";
+  o.configuration_hash = 0xc0ff1e;
+  o.recorder = "archangel sim --challenge passing --seed 9";
+  o.version = "0.1.0";
+  o.started = "2026-12-16T22:00:00Z";
+  o.host = "control-pc";
+  const auto good = three_cycles(t, o);
+  const Recording r = parse_recording(good, "o.rec");
+  ASSERT_EQ(r.error, "");
+  EXPECT_EQ(r.version, kCycleRecordingVersion);
+  EXPECT_EQ(r.origin.behaviours_hash, o.behaviours_hash);
+  EXPECT_EQ(r.origin.configuration, o.configuration);
+  EXPECT_EQ(r.origin.configuration_hash, o.configuration_hash);
+  EXPECT_EQ(r.origin.recorder, o.recorder);
+  EXPECT_EQ(r.origin.version, o.version);
+  EXPECT_EQ(r.origin.started, o.started);
+  EXPECT_EQ(r.origin.host, o.host);
+  ASSERT_EQ(r.cycles.size(), 3U);
+  const std::size_t origin_at = kRecordingHeaderBytes + kRobotNameBytes + 4;
+  std::uint32_t origin_size = 0;
+  std::memcpy(&origin_size, good.data() + origin_at, 4);
+  EXPECT_EQ(r.records_at, origin_at + 8 + origin_size);
+
+  // Version 2: the same without the origin.
+  std::vector<unsigned char> v2(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(origin_at));
+  v2.insert(v2.end(), good.begin() + static_cast<std::ptrdiff_t>(r.records_at), good.end());
+  const std::uint32_t two = kCycleRecordingVersion2;
+  std::memcpy(v2.data() + 8, &two, 4);
+  const Recording old = parse_recording(v2, "v2.rec");
+  ASSERT_EQ(old.error, "");
+  EXPECT_EQ(old.origin.behaviours_hash, o.behaviours_hash);
+  EXPECT_EQ(old.origin.configuration, "");
+  EXPECT_EQ(old.origin.configuration_hash, 0U);
+  ASSERT_EQ(old.cycles.size(), 3U);
+  std::vector<rt::RobotReport> new_robots;
+  std::vector<rt::RobotReport> old_robots;
+  for (std::size_t k = 0; k < 3; ++k) {
+    r.robots_of(r.cycles[k], new_robots);
+    old.robots_of(old.cycles[k], old_robots);
+    EXPECT_EQ(std::memcmp(&new_robots[0].command, &old_robots[0].command, sizeof new_robots[0].command), 0) << k;
+  }
+
+  // Damage: the whole origin is refused, with where and what.
+  const auto error_of = [](const std::vector<unsigned char>& b) { return parse_recording(b, "o.rec").error; };
+  const std::string at_origin = "o.rec: byte " + std::to_string(origin_at) + ": ";
+  {
+    const std::vector<unsigned char> cut(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(origin_at + 20));
+    EXPECT_NE(error_of(cut).find(at_origin + "truncated: the recording's origin of " + std::to_string(origin_size) +
+                                 " bytes ends at byte"),
+              std::string::npos)
+        << error_of(cut);
+    EXPECT_TRUE(parse_recording(cut, "o.rec").robots.empty());
+    auto flipped = good;
+    flipped[origin_at + 8 + 3] ^= 0x20;
+    EXPECT_EQ(error_of(flipped), at_origin + "the recording's origin is corrupt (CRC mismatch)");
+    auto huge = good;
+    const std::uint32_t size = 1U << 20;
+    std::memcpy(huge.data() + origin_at, &size, 4);
+    EXPECT_EQ(error_of(huge), at_origin + "the recording's origin says it has 1048576 bytes: at most 16384");
+  }
+  // Text whose CRC is right but which is not an origin (a bad writer, a crafted file); a key this
+  // version does not know is skipped.
+  const auto with_text = [&](const std::string& text) {
+    std::vector<unsigned char> b(good.begin(), good.begin() + static_cast<std::ptrdiff_t>(origin_at));
+    const std::uint32_t size = static_cast<std::uint32_t>(text.size());
+    const std::uint32_t crc = crc32(std::span<const unsigned char>(
+        reinterpret_cast<const unsigned char*>(text.data()), text.size()));
+    b.insert(b.end(), reinterpret_cast<const unsigned char*>(&size), reinterpret_cast<const unsigned char*>(&size) + 4);
+    b.insert(b.end(), reinterpret_cast<const unsigned char*>(&crc), reinterpret_cast<const unsigned char*>(&crc) + 4);
+    b.insert(b.end(), text.begin(), text.end());
+    b.insert(b.end(), good.begin() + static_cast<std::ptrdiff_t>(r.records_at), good.end());
+    return parse_recording(b, "o.rec");
+  };
+  const std::string at_text = "o.rec: byte " + std::to_string(origin_at + 8) + ": the recording's origin: ";
+  EXPECT_EQ(with_text("recorder=x\nno equals sign\n").error, at_text + "line 2 is not key=value");
+  EXPECT_EQ(with_text("recorder=x").error, at_text + "line 1 does not end");
+  for (const char* hash : {"xyz", "-1", " 1f", "0x1f", "", "10000000000000000"}) {
+    EXPECT_EQ(with_text(std::string("configuration-hash=") + hash + "\n").error,
+              at_text + "line 1: configuration-hash is not 1 to 16 hex digits")
+        << hash;
+  }
+  EXPECT_EQ(with_text("configuration-hash=00c0ffee\n").origin.configuration_hash, 0xc0ffeeU);
+  const Recording later = with_text("camera-calibration=2027-01\nrecorder=y\n");
+  EXPECT_EQ(later.error, "");
+  EXPECT_EQ(later.origin.recorder, "y");
+  EXPECT_EQ(later.cycles.size(), 3U);
+  const Recording empty = with_text("");
+  EXPECT_EQ(empty.error, "");
+  EXPECT_EQ(empty.cycles.size(), 3U);
+
+  // The writer takes no text that would break a line.
+  RecordingOrigin broken;
+  broken.recorder = "two\nlines";
+  EXPECT_THROW(RecordingWriter(t.path, {"a"}, broken), std::invalid_argument);
+  broken.recorder = std::string(kMaxOriginBytes, 'x');
+  EXPECT_THROW(RecordingWriter(t.path, {"a"}, broken), std::invalid_argument);
+}
+
 TEST(CycleRecording, TheWriterRefusesWhatDoesNotFit) {
   TempFile t;
-  RecordingWriter w(t.path, {"a", "b"}, 0);
+  RecordingWriter w(t.path, {"a", "b"}, {});
   EXPECT_FALSE(w.write(shm::WorldFrame{}));
   EXPECT_NE(w.error().find("takes cycles, not frames"), std::string::npos) << w.error();
-  RecordingWriter v(t.path, {"a", "b"}, 0);
+  RecordingWriter v(t.path, {"a", "b"}, {});
   rt::CycleReport r;
   r.header.cycle = 1;
   r.header.robot_count = 1;
@@ -544,9 +664,9 @@ TEST(CycleRecording, TheWriterRefusesWhatDoesNotFit) {
   EXPECT_NE(v.error().find("a cycle of 1 robots for a recording of 2 robots"), std::string::npos) << v.error();
   RecordingWriter frames(t.path);
   EXPECT_FALSE(frames.write(r, nullptr));
-  EXPECT_THROW(RecordingWriter(t.path, {std::string(40, 'x')}, 0), std::invalid_argument);
-  EXPECT_THROW(RecordingWriter(t.path, {""}, 0), std::invalid_argument);
-  EXPECT_THROW(RecordingWriter(t.path, std::vector<std::string>(17, "r"), 0), std::invalid_argument);
+  EXPECT_THROW(RecordingWriter(t.path, {std::string(40, 'x')}, {}), std::invalid_argument);
+  EXPECT_THROW(RecordingWriter(t.path, {""}, {}), std::invalid_argument);
+  EXPECT_THROW(RecordingWriter(t.path, std::vector<std::string>(17, "r"), {}), std::invalid_argument);
 }
 
 }  // namespace

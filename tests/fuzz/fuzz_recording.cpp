@@ -1,7 +1,7 @@
 // Fuzz target: the recording reader. Whatever it keeps must be exactly the input's intact records:
-// version 1, the frames at their places; version 2, the cycles, which written again (with the
-// frames they carried) give back the input's bytes up to where the reader stopped, and the source
-// hash of the behaviours that decided is the header's.
+// version 1, the frames at their places; versions 2 and 3, the cycles, which written again (with
+// the frames they carried) give back the input's bytes up to where the reader stopped, and the
+// source hash of the behaviours that decided is the header's.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -15,14 +15,19 @@ namespace {
 using namespace archangel;
 
 void check_cycles(const std::uint8_t* data, std::size_t size, const drivers::Recording& r) {
-  std::uint64_t behaviours = 0;  // a version 2 header is whole, or the version would be unknown
+  std::uint64_t behaviours = 0;  // a header of control cycles is whole, or the version would be unknown
   std::memcpy(&behaviours, data + 24, 8);
-  if (r.behaviours_hash != behaviours) std::abort();
-  if (r.cycles.empty() && !r.error.empty()) {  // refused in the header or the names: nothing kept
+  if (r.origin.behaviours_hash != behaviours) std::abort();
+  if (r.cycles.empty() && !r.error.empty()) {  // refused in the header, the names or the origin: nothing kept
     if (!r.frames.empty()) std::abort();
     return;
   }
-  const std::size_t start = drivers::kRecordingHeaderBytes + r.robots.size() * drivers::kRobotNameBytes + 4;
+  // The records start after the names (version 2) and the origin (version 3), which written again
+  // give back the input's bytes.
+  const std::size_t names_end = drivers::kRecordingHeaderBytes + r.robots.size() * drivers::kRobotNameBytes + 4;
+  const std::size_t start = r.records_at;
+  if (r.version == drivers::kCycleRecordingVersion2 ? start != names_end : start < names_end + 8) std::abort();
+  if (start > size) std::abort();
   std::vector<unsigned char> again;
   std::vector<rt::RobotReport> robots;
   rt::CycleReport report;
@@ -50,7 +55,7 @@ void check_cycles(const std::uint8_t* data, std::size_t size, const drivers::Rec
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace archangel::drivers;
   const Recording r = parse_recording(std::span<const unsigned char>(data, size), "fuzz.rec");
-  if (r.version == kCycleRecordingVersion) {
+  if (r.of_cycles()) {
     check_cycles(data, size, r);
     return 0;
   }

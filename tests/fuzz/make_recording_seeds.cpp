@@ -1,6 +1,6 @@
 // Writes seed recordings for fuzz_recording: world frames (an empty one, one frame, three frames)
-// and control cycles (none; four cycles of two robots, some carrying a frame, with candidates,
-// drawing and a mark).
+// and control cycles (none, with an origin that says only the behaviours; four cycles of two robots,
+// some carrying a frame, with candidates, drawing and a mark, and a whole origin).
 #include <cstdio>
 #include <string>
 
@@ -25,8 +25,17 @@ int main(int argc, char** argv) {
     if (!w.close()) return 1;
   }
   for (int n : {0, 4}) {
-    drivers::RecordingWriter w(dir + "/cycles" + std::to_string(n) + ".rec", {"striker", "keeper"},
-                                 0x5eed0000 + static_cast<std::uint64_t>(n));
+    drivers::RecordingOrigin origin;
+    origin.behaviours_hash = 0x5eed0000 + static_cast<std::uint64_t>(n);
+    if (n > 0) {  // one seed says all it can, the other nothing
+      origin.configuration = "config/challenges/goal_scoring.xml";
+      origin.configuration_hash = 0xc0f16000;
+      origin.recorder = "archangel sim --challenge goal_scoring --seed 1";
+      origin.version = "0.1.0";
+      origin.started = "2026-12-16T22:00:00Z";
+      origin.host = "control-pc";
+    }
+    drivers::RecordingWriter w(dir + "/cycles" + std::to_string(n) + ".rec", {"striker", "keeper"}, origin);
     rt::CycleReport r;
     shm::WorldFrame f;
     for (int i = 0; i < n; ++i) {

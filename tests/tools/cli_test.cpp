@@ -16,6 +16,7 @@
 
 #include "run_process.hpp"
 #include "test_paths.hpp"
+#include "text_files.hpp"
 
 namespace archangel::test {
 namespace {
@@ -251,6 +252,59 @@ TEST(Cli, SimRecordsItsRunAndTheReplayItSuggestsChecksIt) {
   const auto bad = cli({"sim", "--challenge", "goal_scoring", "--seconds", "1", "--record", "/nonexistent/dir/x.rec"});
   EXPECT_EQ(bad.status, 1);
   EXPECT_NE(bad.err.find("--record: cannot write recording /nonexistent/dir/x.rec"), std::string::npos) << bad.err;
+  fs::remove_all(dir);
+}
+
+// A recording names its configuration: replay takes it when --config is not given, and says when
+// it is given another. A lockstep run has no wall time, so the same command records the same bytes.
+TEST(Cli, AReplayTakesTheRecordedConfigurationAndSaysWhenItIsGivenAnother) {
+  const fs::path dir = fs::temp_directory_path() / ("archangel-origin-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string a = (dir / "a.rec").string();
+  const std::string b = (dir / "b.rec").string();
+  for (const auto& rec : {a, b}) {
+    const auto r = cli({"sim", "--challenge", "goal_scoring", "--seed", "4", "--seconds", "2", "--record", rec});
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  EXPECT_EQ(test::read_text(a), test::read_text(b)) << "the same lockstep run, the same file";
+
+  const std::string challenge = source_dir() + "/config/challenges/goal_scoring.xml";
+  const auto same = cli({"replay", a});
+  EXPECT_EQ(same.status, 0) << same.err << same.out;
+  EXPECT_NE(same.err.find("configuration " + challenge + ", as the recording says"), std::string::npos) << same.err;
+  EXPECT_NE(same.out.find("recorded by archangel sim --challenge goal_scoring --seed 4 --seconds 2 (archangel "),
+            std::string::npos)
+      << same.out;
+  EXPECT_NE(same.out.find("the same as recorded in all 200 cycles"), std::string::npos) << same.out;
+  EXPECT_EQ(same.err.find("note:"), std::string::npos) << same.err;
+
+  // The challenge with one setting changed, in a file of its own.
+  const std::string other = (dir / "other.xml").string();
+  std::ofstream(other) << "<archangel><include file=\"" << challenge
+                       << "\"/><task_manager hysteresis=\"0.5\"/></archangel>\n";
+  const auto changed = cli({"replay", a, "--config", other, "--json"});
+  EXPECT_NE(changed.err.find("note: " + a + " was recorded with the configuration " + challenge + " of source hash "),
+            std::string::npos)
+      << changed.err;
+  EXPECT_NE(changed.err.find(other + " (with what it includes) has "), std::string::npos) << changed.err;
+  EXPECT_EQ(changed.err.find("as the recording says"), std::string::npos) << "--config was given";
+  const auto j = nlohmann::json::parse(changed.out);
+  EXPECT_EQ(j["origin"]["configuration"], challenge);
+  EXPECT_EQ(j["configuration"]["file"], other);
+  EXPECT_NE(j["origin"]["configuration_hash"], j["configuration"]["source_hash"]);
+  EXPECT_EQ(j["origin"]["behaviours"], j["behaviours"]) << "the behaviours are the same";
+  EXPECT_TRUE(j["origin"]["started"].is_null()) << "a lockstep run has no wall time";
+
+  // Recorded from a configuration that is gone: the default, said so.
+  const std::string gone = (dir / "gone.xml").string();
+  fs::copy_file(other, gone);
+  const std::string c = (dir / "c.rec").string();
+  ASSERT_EQ(cli({"sim", "--challenge", gone, "--seconds", "1", "--record", c}).status, 0);
+  fs::remove(gone);
+  const auto fallback = cli({"replay", c});
+  EXPECT_NE(fallback.err.find("note: the recording's configuration " + gone + " is not here; replaying with "),
+            std::string::npos)
+      << fallback.err;
   fs::remove_all(dir);
 }
 

@@ -739,6 +739,21 @@ TEST_F(Daemon, ExternalRouDiNotRunningIsAClearErrorAtStart) {
             std::string::npos)
       << r.err;
   EXPECT_LT(rt::monotonic_ns() - t0, 5'000'000'000) << "at once, not after iceoryx's minute of waiting";
+  // Recording into a directory, as the systemd unit can: a start that fails leaves no file behind
+  // (systemd may retry every few seconds); a recording that cannot be made is said before anything
+  // starts.
+  const fs::path runs = dir_ / "runs";
+  fs::create_directories(runs);
+  const auto recorded = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--record", runs.string()});
+  EXPECT_EQ(recorded.status, 1) << recorded.err;
+  EXPECT_NE(recorded.err.find("no iceoryx RouDi is running"), std::string::npos) << recorded.err;
+  EXPECT_TRUE(fs::is_empty(runs)) << "an empty recording left behind";
+  const auto unwritable = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--record", "/nonexistent/x.rec"});
+  EXPECT_EQ(unwritable.status, 1);
+  EXPECT_EQ(unwritable.err.find("RouDi"), std::string::npos) << "the recording is checked first: " << unwritable.err;
+  EXPECT_NE(unwritable.err.find("archangel run: --record: cannot write recording /nonexistent/x.rec: "),
+            std::string::npos)
+      << unwritable.err;
 }
 
 TEST_F(Daemon, StatusWithoutADaemonSaysSo) {

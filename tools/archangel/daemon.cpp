@@ -7,6 +7,7 @@
 #include <csignal>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -181,6 +182,9 @@ int run_daemon(const ProcessArgs& a) {
   try {
     pc = std::make_unique<drivers::ControlPc>(cfg, table, options);
     warnings = pc->start();
+  } catch (const drivers::RecordingError& e) {
+    std::cerr << "archangel run: --record: " << e.what() << "\n";
+    return kExitInput;
   } catch (const std::exception& e) {
     std::cerr << "archangel run: " << file << ": " << e.what() << "\n";
     return kExitInput;
@@ -428,7 +432,7 @@ int run_replay_against(const ReplayArgs& a, const config::SystemConfig& cfg, con
     return kExitInput;
   }
   // A recording of control cycles names its cycles; a recording of frames has only their order.
-  const bool cycles = rec.version == drivers::kCycleRecordingVersion && d.cycle < rec.cycles.size();
+  const bool cycles = rec.of_cycles() && d.cycle < rec.cycles.size();
   const std::uint64_t cycle = cycles ? rec.cycles[d.cycle].header.cycle : d.cycle;
   if (a.json) {
     nlohmann::json j;
@@ -462,21 +466,63 @@ int run_replay_against(const ReplayArgs& a, const config::SystemConfig& cfg, con
 
 // The controller over a recording, deterministically: the same inputs give the same hash; a
 // recording of control cycles is checked cycle by cycle against what was recorded.
+// The configuration a replay runs: --config, else the one the recording names (when it is here),
+// else the default; said on stderr when it is not --config.
+std::string replay_config(const ReplayArgs& a, const drivers::RecordingOrigin& origin) {
+  if (!a.config.empty()) return a.config;
+  const std::string fallback = default_config(a.config_dir);
+  if (origin.configuration.empty()) return fallback;
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(origin.configuration, ec)) {
+    std::cerr << "archangel replay: configuration " << origin.configuration
+              << ", as the recording says (--config chooses another)\n";
+    return origin.configuration;
+  }
+  std::cerr << "archangel replay: note: the recording's configuration " << origin.configuration
+            << " is not here; replaying with " << fallback << " (--config chooses another)\n";
+  return fallback;
+}
+
+// What made the recording, in one line ("" when it does not say).
+std::string origin_line(const drivers::RecordingOrigin& o) {
+  if (o.recorder.empty()) return "";
+  std::string t = "recorded by " + o.recorder;
+  if (!o.version.empty()) t += " (archangel " + o.version + ")";
+  if (!o.started.empty()) t += ", started " + o.started + (o.host.empty() ? "" : " on " + o.host);
+  return t;
+}
+
+nlohmann::json origin_json(const drivers::RecordingOrigin& o) {
+  const auto text = [](const std::string& s) { return s.empty() ? nlohmann::json() : nlohmann::json(s); };
+  const auto hash = [](std::uint64_t h) { return h == 0 ? nlohmann::json() : nlohmann::json(hex64(h)); };
+  return {{"behaviours", hash(o.behaviours_hash)}, {"configuration", text(o.configuration)},
+          {"configuration_hash", hash(o.configuration_hash)}, {"recorder", text(o.recorder)},
+          {"version", text(o.version)}, {"started", text(o.started)}, {"host", text(o.host)}};
+}
+
 int run_replay(const ReplayArgs& a) {
-  const std::string file = a.config.empty() ? default_config(a.config_dir) : a.config;
+  const drivers::Recording rec = drivers::read_recording(a.recording);
+  if (!rec.error.empty()) std::cerr << "archangel replay: error: " << rec.error << "\n";
+  const bool cycles = rec.of_cycles();
+  if (cycles ? rec.cycles.empty() : rec.frames.empty()) return kExitInput;
+  const std::string file = replay_config(a, rec.origin);
   config::SystemConfig cfg;
   behaviours::Table table;
   if (const int rc = load("archangel replay", file, cfg, table, a.behaviours); rc != kExitOk) return rc;
-  const drivers::Recording rec = drivers::read_recording(a.recording);
-  if (!rec.error.empty()) std::cerr << "archangel replay: error: " << rec.error << "\n";
-  const bool cycles = rec.version == drivers::kCycleRecordingVersion;
-  if (cycles ? rec.cycles.empty() : rec.frames.empty()) return kExitInput;
-  // A recording says which behaviours decided it (since it says so at all): replayed with others,
-  // it cannot be the same, and the first difference would otherwise look like a fault.
-  const bool other_behaviours = rec.behaviours_hash != 0 && rec.behaviours_hash != table.source_hash;
-  if (other_behaviours && a.against.empty()) {
+  // A recording says which configuration and behaviours decided it (since it says so at all):
+  // replayed with others, it need not be the same, and the first difference would otherwise look
+  // like a fault.
+  const std::uint64_t recorded_cfg = rec.origin.configuration_hash;
+  if (recorded_cfg != 0 && recorded_cfg != cfg.source_hash) {
+    std::cerr << "archangel replay: note: " << a.recording << " was recorded with the configuration "
+              << (rec.origin.configuration.empty() ? std::string() : rec.origin.configuration + " ")
+              << "of source hash " << hex64(recorded_cfg) << ", " << file << " (with what it includes) has "
+              << hex64(cfg.source_hash) << ", so it may not replay the same\n";
+  }
+  const std::uint64_t recorded_behaviours = rec.origin.behaviours_hash;
+  if (recorded_behaviours != 0 && recorded_behaviours != table.source_hash && a.against.empty()) {
     std::cerr << "archangel replay: note: " << a.recording << " was decided by the behaviour set of source hash "
-              << hex64(rec.behaviours_hash) << ", these behaviours have " << hex64(table.source_hash)
+              << hex64(recorded_behaviours) << ", these behaviours have " << hex64(table.source_hash)
               << ", so it will not replay the same (--behaviours replays with others; --against compares two sets)\n";
   }
   if (!a.against.empty()) return run_replay_against(a, cfg, table, rec);
@@ -505,8 +551,10 @@ int run_replay(const ReplayArgs& a) {
     }
     if (cycles) {
       j["recorded_cycles"] = rec.cycles.size();
-      j["recorded_behaviours"] = rec.behaviours_hash != 0 ? nlohmann::json(hex64(rec.behaviours_hash)) : nlohmann::json();
+      j["recorded_behaviours"] = origin_json(rec.origin)["behaviours"];
       j["behaviours"] = hex64(table.source_hash);
+      j["origin"] = origin_json(rec.origin);
+      j["configuration"] = {{"file", file}, {"source_hash", hex64(cfg.source_hash)}};
       j["verified"] = r.verified;
       j["same_as_recorded"] = !r.mismatch && r.missing_cycles == 0 && r.verified == rec.cycles.size();
       if (r.mismatch) {
@@ -521,6 +569,7 @@ int run_replay(const ReplayArgs& a) {
   } else {
     std::cout << a.recording << ": " << r.frames << (cycles ? " control cycles, " : " frames, ") << r.stale_cycles
               << " safe stops, command hash " << hash << "\n";
+    if (const std::string origin = origin_line(rec.origin); !origin.empty()) std::cout << "  " << origin << "\n";
     if (r.future_frames != 0 || r.implausible_objects != 0) {
       std::cout << "  refused: " << r.future_frames << " frames dated after their cycle, " << r.implausible_objects
                 << " implausible objects (taken as not seen)\n";
@@ -596,7 +645,9 @@ void add_daemon(CLI::App& app, Runner& run) {
                   "it differs)");
     cmd->add_option("recording", a->recording, "a file made by `archangel run --record` or `archangel record`")
         ->required();
-    cmd->add_option("--config", a->config, "system configuration: robots, behaviours (default: config/control-pc-sim.xml)");
+    cmd->add_option("--config", a->config,
+                    "system configuration: robots, behaviours (default: the one a recording of control cycles "
+                    "names, when it is here; else config/control-pc-sim.xml)");
     cmd->add_option("--config-dir", a->config_dir, "where config/ lives (default: found from the binary)");
     cmd->add_option("--behaviours", a->behaviours,
                     "replay with these behaviours (files, directories or a table file) instead of the configuration's");

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -54,8 +55,24 @@ bool open_recording(const SimArgs& a, const config::SystemConfig& cfg, const beh
   std::vector<std::string> names;
   for (const auto& r : cfg.robots) names.push_back(r.name);
   path = drivers::recording_path(a.record, std::time(nullptr), ::getpid());
+  // The recorder is the command that makes the same run again; a lockstep run has no wall time,
+  // so the same command writes the same file, byte for byte.
+  std::string recorder = "archangel sim --challenge " + a.challenge + " --seed " + std::to_string(cfg.simulation.seed);
+  if (a.seconds > 0) {
+    std::ostringstream seconds;
+    seconds << a.seconds;
+    recorder += " --seconds " + seconds.str();
+  }
+  if (a.vision_hz != 0) recorder += " --vision-hz " + std::to_string(a.vision_hz);
+  if (!a.behaviours.empty()) {
+    recorder += " --behaviours";
+    for (const auto& b : a.behaviours) recorder += " " + b;
+  }
+  if (a.realtime) recorder += " --realtime";
+  drivers::RecordingOrigin origin = drivers::RecordingOrigin::of(cfg, table, recorder);
+  if (a.realtime) origin.stamp_wall_clock();
   try {
-    out = std::make_unique<drivers::RecordingWriter>(path, names, table.source_hash);
+    out = std::make_unique<drivers::RecordingWriter>(path, names, origin);
   } catch (const std::exception& e) {
     std::cerr << "archangel sim: --record: " << e.what() << "\n";
     return false;

@@ -49,6 +49,7 @@
 #include <vector>
 
 #include <archangel/config/diagnostics.hpp>
+#include <archangel/config/hash.hpp>
 #include <archangel/config/xml.hpp>
 
 #include "archangel/behaviours/ast.hpp"
@@ -70,6 +71,6 @@ struct SourceText {
 };
 [[nodiscard]] BehaviourSet parse_behaviour_set(std::span<const SourceText> sources, config::Diagnostics& diags);
 
-[[nodiscard]] std::uint64_t fnv1a64(std::string_view data, std::uint64_t seed = 14695981039346656037ull) noexcept;
+using config::fnv1a64;
 
 }  // namespace archangel::behaviours

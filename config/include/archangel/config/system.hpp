@@ -24,6 +24,7 @@
 #include <archangel/shm/messages.hpp>
 
 #include "archangel/config/diagnostics.hpp"
+#include "archangel/config/hash.hpp"
 
 namespace archangel::config {
 
@@ -245,6 +246,9 @@ struct SystemConfig {
   std::string table_file;
   std::optional<ChallengeConfig> challenge;
   std::vector<std::string> files;  // every file read, in order
+  // Over the content of every file read, in order (config::fnv1a64): names this configuration in
+  // recordings, so a replay can say when it is given another.
+  std::uint64_t source_hash = fnv1a64("archangel-configuration");
 
   [[nodiscard]] const RobotKindConfig* kind(const std::string& name) const noexcept;
 };

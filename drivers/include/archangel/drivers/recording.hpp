@@ -3,7 +3,7 @@
 //
 // - version 1, world frames: `archangel record` writes what the vision side publishes, and
 //   `archangel replay` runs the controller over it, one cycle per frame at its capture time;
-// - version 2, control cycles: `archangel run --record` writes every cycle the control thread
+// - versions 2 and 3, control cycles: `archangel run --record` writes every cycle the control thread
 //   ran, with its cycle time, the frame it used and every robot's command and decision (the
 //   cycle report), and `archangel replay` runs the controller over the same inputs and checks
 //   that it decides and commands the same, bit for bit, cycle by cycle.
@@ -25,6 +25,9 @@
 //                     `stopped` and 7 zero bytes, and its decision without the unused ends of its
 //                     arrays: the bytes up to the candidates, candidate_count candidates,
 //                     draw_count primitives, marked_count ids, then the two counters
+// Version 3 (what `run --record` and `sim --record` write): as version 2 with version 3, and
+//   between the robots and the records its origin: size, CRC-32, then that many bytes of text
+//   lines `key=value` (RecordingOrigin; a reader skips keys it does not know)
 //
 // Integers are in the writing machine's byte order; the mark says which (a recording from a
 // machine of the other order is refused). The reader checks everything and says where a file is
@@ -33,6 +36,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -45,10 +49,12 @@ namespace archangel::drivers {
 
 inline constexpr char kRecordingMagic[8] = {'A', 'R', 'C', 'H', 'R', 'E', 'C', '\0'};
 inline constexpr std::uint32_t kRecordingVersion = 1;       // world frames
-inline constexpr std::uint32_t kCycleRecordingVersion = 2;  // control cycles
+inline constexpr std::uint32_t kCycleRecordingVersion = 3;  // control cycles, with their origin
+inline constexpr std::uint32_t kCycleRecordingVersion2 = 2;  // control cycles (read, no longer written)
 inline constexpr std::size_t kRecordingHeaderBytes = 32;
 inline constexpr std::size_t kRecordBytes = 4 + sizeof(shm::WorldFrame);  // version 1
 inline constexpr std::size_t kRobotNameBytes = 32;                         // version 2
+inline constexpr std::size_t kMaxOriginBytes = 16 * 1024;                  // version 3
 
 [[nodiscard]] std::uint32_t crc32(std::span<const unsigned char> bytes) noexcept;
 
@@ -57,24 +63,48 @@ inline constexpr std::size_t kRobotNameBytes = 32;                         // ve
 // a daemon restarted after a failure does not overwrite the recording of the run that failed.
 [[nodiscard]] std::string recording_path(const std::string& given, std::int64_t unix_seconds, long pid);
 
-// Version 2: appends to `out` the record of one cycle (as RecordingWriter writes it).
+// Where a recording of control cycles comes from: what `replay` checks it is given the same inputs
+// with, and what a person who finds the file wants to know. Empty and 0 mean "not said".
+struct RecordingOrigin {
+  std::uint64_t behaviours_hash = 0;  // the behaviour set that decided (behaviours::Table::source_hash)
+  std::string configuration;          // its configuration file, as the recorder was given it
+  std::uint64_t configuration_hash = 0;  // config::SystemConfig::source_hash
+  std::string recorder;               // what recorded it: "archangel run", "archangel sim --challenge ..."
+  std::string version;                // the recorder's version (ARCHANGEL_VERSION)
+  std::string started;                // UTC, ISO 8601, for runs on the wall clock (not lockstep)
+  std::string host;                   // the machine, with `started`
+
+  // Of a run of this configuration and behaviour set (recorder, started and host left to the caller).
+  [[nodiscard]] static RecordingOrigin of(const config::SystemConfig& cfg, const behaviours::Table& table,
+                                          std::string recorder);
+  // Sets `started` (now, UTC) and `host`: for runs on the wall clock.
+  void stamp_wall_clock();
+};
+
+// Versions 2 and 3: appends to `out` the record of one cycle (as RecordingWriter writes it).
 void append_cycle_record(const rt::CycleReport& report, const shm::WorldFrame* frame, std::vector<unsigned char>& out);
+
+// What RecordingWriter throws when it cannot create or write its file (a std::runtime_error).
+class RecordingError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 class RecordingWriter {
  public:
   // Creates (truncates) `path` and writes the header: a recording of world frames (version 1).
-  // Throws std::runtime_error when it cannot.
+  // Throws RecordingError when it cannot.
   explicit RecordingWriter(const std::string& path);
-  // A recording of the control cycles of these robots (version 2; at most 255, names of at most
-  // 31 bytes), decided by the behaviour set of this source hash. Throws std::invalid_argument or
-  // std::runtime_error.
-  RecordingWriter(const std::string& path, const std::vector<std::string>& robots, std::uint64_t behaviours_hash);
+  // A recording of the control cycles of these robots (version 3; at most 16, names of 1 to 31
+  // bytes), from `origin` (its text without line breaks or NUL). Throws std::invalid_argument or
+  // RecordingError.
+  RecordingWriter(const std::string& path, const std::vector<std::string>& robots, const RecordingOrigin& origin);
   RecordingWriter(const RecordingWriter&) = delete;
   RecordingWriter& operator=(const RecordingWriter&) = delete;
   ~RecordingWriter();
   // Version 1: appends one frame; false (and error()) when the write failed.
   bool write(const shm::WorldFrame& frame);
-  // Version 2: appends one cycle; `frame` is the frame it carries (report.header.frame_attached),
+  // Control cycles: appends one cycle; `frame` is the frame it carries (report.header.frame_attached),
   // else null. Cycles are expected one after the other: a cycle number that jumps counts the
   // cycles in between as missing (the telemetry ring was full). A cycle run with reloaded
   // behaviours (another behaviours_generation than the first cycle's) ends the recording, since a
@@ -82,13 +112,15 @@ class RecordingWriter {
   bool write(const rt::CycleReport& report, const shm::WorldFrame* frame);
   // Flushes and closes; false when anything failed on the way.
   bool close();
+  // Closes and removes the file when it holds no frame and no cycle (a start-up that failed).
+  void discard_if_empty();
   [[nodiscard]] std::uint64_t frames() const noexcept { return frames_; }
   [[nodiscard]] std::uint64_t cycles() const noexcept { return cycles_; }
   [[nodiscard]] std::uint64_t missing_cycles() const noexcept { return missing_; }
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
 
  private:
-  void open(std::uint32_t version, const std::vector<std::string>& robots, std::uint64_t behaviours_hash);
+  void open(std::uint32_t version, const std::vector<std::string>& robots, const RecordingOrigin& origin);
   bool put(const void* data, std::size_t n);
 
   std::FILE* f_ = nullptr;
@@ -99,27 +131,29 @@ class RecordingWriter {
   std::uint64_t cycles_ = 0;
   std::uint64_t last_cycle_ = 0;
   std::uint64_t missing_ = 0;
-  int generation_ = -1;                 // version 2: the first cycle's behaviours_generation
-  std::vector<unsigned char> payload_;  // version 2: the record being written
+  int generation_ = -1;                 // control cycles: the first cycle's behaviours_generation
+  std::vector<unsigned char> payload_;  // control cycles: the record being written
   std::string error_;
 };
 
 struct Recording {
   std::uint32_t version = 0;
+  [[nodiscard]] bool of_cycles() const noexcept { return version >= kCycleRecordingVersion2; }
   std::vector<shm::WorldFrame> frames;  // every complete, intact frame, in order
-  // Version 2:
+  // Versions 2 and 3:
   struct Cycle {
     rt::CycleHeader header;
     std::int64_t frame = -1;   // index in `frames` of the frame the cycle used; -1: none had come
     std::size_t robots_at = 0;  // where its robots start in robot_bytes
   };
   std::vector<std::string> robots;         // the robots the cycles are of, in order
-  std::uint64_t behaviours_hash = 0;       // the source hash of the behaviours that decided; 0: not said
+  RecordingOrigin origin;                  // version 2: only behaviours_hash (0 in the first files)
+  std::size_t records_at = 0;              // the byte where the first cycle record starts
   std::vector<Cycle> cycles;               // every complete, intact cycle, in order
   std::vector<unsigned char> robot_bytes;  // the cycles' robots as recorded (checked)
   std::string error;                       // "" when the whole file is good; else where and what
 
-  // Version 2: a cycle's robots as they were reported (the unused ends of a decision's arrays 0).
+  // A cycle's robots as they were reported (the unused ends of a decision's arrays 0).
   void robots_of(const Cycle& c, std::vector<rt::RobotReport>& out) const;
 };
 
@@ -130,7 +164,7 @@ struct Recording {
 
 // The controller over a recording, every configured robot stepped (engine, motion, command
 // generator) as on the control PC: version 1, one control cycle per frame at its capture time;
-// version 2, the recorded cycles, each at its cycle time with the frame it used. The same
+// versions 2 and 3, the recorded cycles, each at its cycle time with the frame it used. The same
 // recording, configuration and behaviours give the same commands, bit for bit.
 struct CycleInput {
   const shm::WorldFrame* frame = nullptr;  // null: the cycle had no frame
@@ -154,7 +188,7 @@ struct DecisionView {
   std::vector<Candidate> candidates;
 };
 
-// Version 2: the first cycle where the replay does not decide or command what was recorded.
+// Control cycles: the first cycle where the replay does not decide or command what was recorded.
 struct ReplayMismatch {
   std::uint64_t index = 0;  // among the recording's cycles, from 0
   std::uint64_t cycle = 0;  // the control thread's cycle number
@@ -173,7 +207,7 @@ struct ReplayResult {
   std::uint64_t hash = 0;                  // FNV-1a 64 over every command's fields, in order
   std::vector<std::uint64_t> moving;       // per robot: velocity commands with some motion
   std::vector<std::uint64_t> kicks;        // per robot: commands with a kick
-  // Version 2: cycles checked and the same as recorded; the first that is not (the replay stops
+  // Control cycles: cycles checked and the same as recorded; the first that is not (the replay stops
   // there); and a jump in the cycle numbers (the daemon's telemetry ring was full), after which
   // the engine's state is unknown, so the replay stops there too.
   std::uint64_t verified = 0;
@@ -182,7 +216,7 @@ struct ReplayResult {
   std::uint64_t missing_cycles = 0;  // the gap's length (0: none)
   std::uint64_t missing_after = 0;   // the cycle number before it (0: the recording starts late)
 };
-// Throws std::runtime_error when the configuration does not fit the table, or (version 2) its
+// Throws std::runtime_error when the configuration does not fit the table, or (control cycles) its
 // robots are not the recording's.
 [[nodiscard]] ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,
                                   const Recording& recording);
