@@ -132,6 +132,75 @@ TEST(ChallengeAcceptance, PassingSixPassesIn300s) {
   }
 }
 
+// What `archangel sim --seeds` says of a set of runs: each seed that falls short, and why, in one
+// line; the runs together where the rule is an average; nothing when a run had another time limit.
+TEST(AcceptanceVerdict, SaysWhichSeedsFallShortAndWhy) {
+  const auto scores_of = [](const char* challenge, double seconds, std::vector<Score> v) {
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      v[i].challenge = challenge;
+      v[i].seed = i + 1;
+      v[i].seconds = seconds;
+    }
+    return v;
+  };
+  config::ChallengeConfig ch;
+  ch.kind = config::ChallengeKind::racetrack;
+  ch.seconds = 120;
+  Score good;
+  good.laps = 3;
+  Score cut = good;
+  cut.laps = 2;
+  cut.corner_cuts = 1;
+  auto v = judge(ch, scores_of("racetrack", 120, {good, cut, good}));
+  ASSERT_TRUE(v);
+  EXPECT_EQ(v->rule, "at least 3 laps in 120 s without a corner cut");
+  EXPECT_FALSE(v->met());
+  EXPECT_EQ(v->shortfalls, std::vector<std::string>{"seed 2: 2 laps, 1 corner cuts"});
+  EXPECT_TRUE(judge(ch, scores_of("racetrack", 120, {good, good}))->met());
+  EXPECT_FALSE(judge(ch, scores_of("racetrack", 60, {good}))) << "another time limit: not judged";
+  EXPECT_FALSE(judge(ch, {}));
+
+  ch.kind = config::ChallengeKind::treasure_hunt;
+  ch.seconds = 180;
+  Score found;
+  found.treasures = 5;
+  found.marked_after_dwell = 5;
+  Score early = found;
+  early.marked_after_dwell = 3;
+  early.premature_marks = 2;
+  v = judge(ch, scores_of("treasure_hunt", 180, {found, early}));
+  EXPECT_EQ(v->shortfalls,
+            std::vector<std::string>{"seed 2: 3 of 5 treasures marked after the dwell, 2 marked too early"});
+  EXPECT_FALSE(judge(ch, scores_of("treasure_hunt", 180, {Score{}}))->met()) << "a scenario without treasures";
+
+  ch.kind = config::ChallengeKind::obstacle_run;
+  ch.seconds = 120;
+  Score run6;
+  run6.crossings = 6;
+  run6.touches = 1;
+  Score touchy = run6;
+  touchy.touches = 2;
+  EXPECT_TRUE(judge(ch, scores_of("obstacle_run", 120, {run6, run6}))->met()) << "1 touch per run on average";
+  v = judge(ch, scores_of("obstacle_run", 120, {run6, touchy}));
+  EXPECT_EQ(v->shortfalls, std::vector<std::string>{"1.50 obstacle touches per run on average"});
+
+  ch.kind = config::ChallengeKind::goal_scoring;
+  ch.seconds = 300;
+  Score four;
+  four.goals = 4;
+  EXPECT_EQ(judge(ch, scores_of("goal_scoring", 300, {four}))->shortfalls,
+            std::vector<std::string>{"seed 1: 4 goals"});
+  ch.static_robots.emplace_back();
+  v = judge(ch, scores_of("goal_scoring", 300, {four}));
+  EXPECT_TRUE(v->met()) << "3 goals past a static goalkeeper";
+  EXPECT_EQ(v->rule, "at least 3 goals in 300 s past the static goalkeeper");
+
+  ch.kind = config::ChallengeKind::passing;
+  Score five;
+  five.passes = 5;
+  EXPECT_EQ(judge(ch, scores_of("passing", 300, {five}))->shortfalls, std::vector<std::string>{"seed 1: 5 passes"});
+}
+
 TEST(ChallengeAcceptance, HoldsAtSixtyFramesPerSecondToo) {
   RunOptions fast;
   fast.vision_hz = 60;

@@ -23,9 +23,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-ProcessResult cli(std::vector<std::string> args) {
-  args.insert(args.begin(), cli_path());
-  return run_process(args);
+ProcessResult cli(const std::vector<std::string>& args) {
+  std::vector<std::string> argv{cli_path()};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run_process(argv);
 }
 
 std::string lib(const std::string& sub = {}) { return sub.empty() ? library_dir() : library_dir() + "/" + sub; }
@@ -306,6 +307,51 @@ TEST(Cli, AReplayTakesTheRecordedConfigurationAndSaysWhenItIsGivenAnother) {
             std::string::npos)
       << fallback.err;
   fs::remove_all(dir);
+}
+
+// A behaviour author's check: a challenge over several seeds, and whether a changed set still
+// meets its acceptance (exit 1 when it does not).
+TEST(Cli, SimOverSeedsSaysWhetherTheChallengesAcceptanceIsMet) {
+  const auto good = cli({"sim", "--challenge", "obstacle_run", "--seeds", "3", "--seed", "5"});
+  EXPECT_EQ(good.status, 0) << good.err;
+  for (const char* seed : {"seed 5: obstacle run: ", "seed 6: ", "seed 7: "}) {
+    EXPECT_NE(good.out.find(seed), std::string::npos) << good.out;
+  }
+  EXPECT_NE(good.out.find("obstacle_run over 3 seeds (5 to 7): crossings min "), std::string::npos) << good.out;
+  EXPECT_NE(good.out.find("acceptance (at least 6 crossings in 120 s, at most 1 obstacle touch per run on average): "
+                          "met in all 3 seeds"),
+            std::string::npos)
+      << good.out;
+
+  // The treasure hunt with its dwell shortened: every mark comes too early.
+  const fs::path dir = fs::temp_directory_path() / ("archangel-seeds-" + std::to_string(::getpid()));
+  test::copy_edited(test::library_dir() + "/treasure_hunt", dir, [](const std::string&, std::string& text) {
+    text = test::replace_all(text, "minExecMicroSecs=\"5000000\"", "minExecMicroSecs=\"2000000\"");
+  });
+  std::vector<std::string> args{"sim", "--challenge", "treasure_hunt", "--seeds", "2", "--behaviours"};
+  for (const char* f : {"treasureHunt.xml", "treasureHuntTurn.xml", "treasureHuntChase.xml"}) {
+    args.push_back((dir / f).string());
+  }
+  const auto bad = cli(args);
+  EXPECT_EQ(bad.status, 1) << bad.err << bad.out;
+  EXPECT_NE(bad.out.find("NOT met\n  seed 1: 0 of 5 treasures marked after the dwell, 5 marked too early\n  seed 2: "),
+            std::string::npos)
+      << bad.out;
+  args.emplace_back("--json");
+  const auto as_json = cli(args);
+  const auto j = nlohmann::json::parse(as_json.out);
+  EXPECT_EQ(j["scores"].size(), 2U);
+  EXPECT_EQ(j["scores"][1]["seed"], 2);
+  EXPECT_FALSE(j["acceptance"]["met"].get<bool>());
+  EXPECT_EQ(j["acceptance"]["shortfalls"].size(), 2U);
+  fs::remove_all(dir);
+
+  const auto shorter = cli({"sim", "--challenge", "passing", "--seeds", "2", "--seconds", "20"});
+  EXPECT_EQ(shorter.status, 0) << shorter.err;
+  EXPECT_NE(shorter.out.find("acceptance: not judged (the runs' time limit is not the challenge's 300 s)"),
+            std::string::npos)
+      << shorter.out;
+  EXPECT_EQ(cli({"sim", "--seeds", "2", "--record", "/tmp/x.rec"}).status, 2);
 }
 
 TEST(Cli, SimRealtimeStopsEveryRobotOnSigterm) {

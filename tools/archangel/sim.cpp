@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -22,6 +24,7 @@
 #include <archangel/drivers/sim/challenge.hpp>
 #include <archangel/drivers/sim/realtime.hpp>
 #include <archangel/rt/process.hpp>
+#include <nlohmann/json.hpp>
 #include <archangel/rt/signals.hpp>
 
 #include "commands.hpp"
@@ -45,6 +48,7 @@ struct SimArgs {
   std::string record;
   std::uint32_t vision_hz = 0;
   bool realtime = false;
+  std::uint32_t seeds = 0;  // --seeds: that many runs, from --seed on
 };
 
 // --record: the writer of a recording of control cycles for the challenge's robots (null without
@@ -143,12 +147,85 @@ int run_realtime(const SimArgs& a, const std::string& file, config::SystemConfig
   return recorded ? kExitOk : kExitInput;
 }
 
+// --seeds: the challenge over seeds first..first+n-1, lockstep; each seed's score, the headline's
+// spread and whether the runs meet the challenge's acceptance. Exit 1 when they do not.
+int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
+  const std::uint64_t first = a.seed_given ? a.seed : 1;
+  std::vector<drivers::sim::Score> scores;
+  drivers::sim::RunOptions run;
+  run.seconds = a.seconds;
+  run.vision_hz = a.vision_hz;
+  config::SystemConfig cfg = loaded.cfg;
+  for (std::uint64_t seed = first; seed < first + a.seeds; ++seed) {
+    cfg.simulation.seed = seed;
+    try {
+      scores.push_back(drivers::sim::run_challenge(cfg, loaded.table, run));
+    } catch (const std::runtime_error& e) {
+      std::cerr << "archangel sim: " << loaded.file << ": " << e.what() << "\n";
+      return kExitInput;
+    }
+    if (!a.json) std::cout << "seed " << seed << ": " << scores.back().summary() << "\n" << std::flush;
+  }
+  double low = scores.front().headline();
+  double high = low;
+  double sum = 0;
+  for (const auto& s : scores) {
+    low = std::min(low, s.headline());
+    high = std::max(high, s.headline());
+    sum += s.headline();
+  }
+  const double mean = sum / static_cast<double>(scores.size());
+  const auto& ch = *loaded.cfg.challenge;
+  const auto verdict = drivers::sim::judge(ch, scores);
+  const std::string& name = scores.front().challenge;
+  static const std::map<std::string, std::string> kHeadline = {
+      {"racetrack", "laps"}, {"treasure_hunt", "treasures marked after the dwell"}, {"obstacle_run", "crossings"},
+      {"goal_scoring", "goals"}, {"passing", "passes"}};
+  const auto label = kHeadline.find(name);
+  if (a.json) {
+    nlohmann::json j;
+    j["challenge"] = name;
+    j["first_seed"] = first;
+    j["seeds"] = a.seeds;
+    j["scores"] = nlohmann::json::array();
+    for (const auto& s : scores) j["scores"].push_back(nlohmann::json::parse(s.json()));
+    j["headline"] = {{"what", label != kHeadline.end() ? label->second : ""}, {"min", low}, {"mean", mean},
+                     {"max", high}};
+    if (verdict) {
+      j["acceptance"] = {{"rule", verdict->rule}, {"met", verdict->met()}, {"shortfalls", verdict->shortfalls}};
+    } else {
+      j["acceptance"] = nullptr;
+    }
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  } else {
+    std::printf("%s over %u seeds (%llu to %llu): %s min %g, mean %.2f, max %g\n", name.c_str(), a.seeds,
+                static_cast<unsigned long long>(first), static_cast<unsigned long long>(first + a.seeds - 1),
+                label != kHeadline.end() ? label->second.c_str() : "score", low, mean, high);
+    if (!verdict) {
+      std::printf("acceptance: not judged (the runs' time limit is not the challenge's %.0f s)\n", ch.seconds);
+    } else if (verdict->met()) {
+      std::printf("acceptance (%s): met in all %u seeds\n", verdict->rule.c_str(), a.seeds);
+    } else {
+      std::printf("acceptance (%s): NOT met\n", verdict->rule.c_str());
+      for (const auto& why : verdict->shortfalls) std::printf("  %s\n", why.c_str());
+    }
+  }
+  return verdict && !verdict->met() ? kExitInput : kExitOk;
+}
+
 int run_sim(const SimArgs& a) {
   LoadedChallenge loaded;
   if (const int rc = load_challenge("archangel sim", a.challenge, a.config_dir, a.behaviours,
                                     a.seed_given ? std::optional<std::uint64_t>(a.seed) : std::nullopt, loaded);
       rc != kExitOk) {
     return rc;
+  }
+  if (a.seeds > 0) {
+    if (a.realtime || !a.record.empty() || !a.trace.empty()) {
+      std::cerr << "archangel sim: --seeds runs lockstep without --realtime, --record or --trace\n";
+      return kExitUsage;
+    }
+    return run_seeds(a, loaded);
   }
   const std::string& file = loaded.file;
   config::SystemConfig* cfg = &loaded.cfg;
@@ -219,6 +296,10 @@ void add_sim(CLI::App& app, Runner& run) {
     a->seed_given = true;
   });
   cmd->add_option("--seconds", a->seconds, "simulated seconds (default: the challenge's)")->check(positive_seconds());
+  cmd->add_option("--seeds", a->seeds,
+                  "run that many seeds (from --seed, default 1) and say whether they meet the challenge's acceptance "
+                  "(exit 1 when they do not)")
+      ->check(CLI::Range(1U, 10000U));
   cmd->add_option("--behaviours", a->behaviours, "behaviour files or directories to run instead of the shipped ones");
   cmd->add_option("--config-dir", a->config_dir, "where config/challenges lives (default: found from the binary)");
   cmd->add_option("--vision-hz", a->vision_hz, "camera frame rate (default: the configuration's, 30)")

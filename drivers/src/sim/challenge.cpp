@@ -226,4 +226,72 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
   return score;
 }
 
+std::optional<Acceptance> judge(const config::ChallengeConfig& ch, std::span<const Score> scores) {
+  if (scores.empty()) return std::nullopt;
+  for (const auto& s : scores) {
+    if (s.seconds != ch.seconds) return std::nullopt;
+  }
+  Acceptance a;
+  char limit[32];
+  std::snprintf(limit, sizeof limit, " in %.0f s", ch.seconds);
+  const auto fall_short = [&](const Score& s, const std::string& what) {  // one line per seed
+    const std::string seed = "seed " + std::to_string(s.seed) + ": ";
+    if (!a.shortfalls.empty() && a.shortfalls.back().starts_with(seed)) {
+      a.shortfalls.back() += ", " + what;
+    } else {
+      a.shortfalls.push_back(seed + what);
+    }
+  };
+  switch (ch.kind) {
+    case config::ChallengeKind::racetrack:
+      a.rule = std::string("at least 3 laps") + limit + " without a corner cut";
+      for (const auto& s : scores) {
+        if (s.laps < 3) fall_short(s, std::to_string(s.laps) + " laps");
+        if (s.corner_cuts > 0) fall_short(s, std::to_string(s.corner_cuts) + " corner cuts");
+      }
+      break;
+    case config::ChallengeKind::treasure_hunt:
+      a.rule = std::string("every treasure marked") + limit + ", each after the dwell on it, none too early";
+      for (const auto& s : scores) {
+        if (s.treasures == 0 || s.marked_after_dwell != s.treasures) {
+          fall_short(s, std::to_string(s.marked_after_dwell) + " of " + std::to_string(s.treasures) +
+                            " treasures marked after the dwell");
+        }
+        if (s.premature_marks > 0) fall_short(s, std::to_string(s.premature_marks) + " marked too early");
+      }
+      break;
+    case config::ChallengeKind::obstacle_run: {
+      a.rule = std::string("at least 6 crossings") + limit + ", at most 1 obstacle touch per run on average";
+      double touches = 0;
+      for (const auto& s : scores) {
+        if (s.crossings < 6) fall_short(s, std::to_string(s.crossings) + " crossings");
+        touches += s.touches;
+      }
+      const double mean = touches / static_cast<double>(scores.size());
+      if (mean > 1.0) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%.2f obstacle touches per run on average", mean);
+        a.shortfalls.emplace_back(buf);
+      }
+      break;
+    }
+    case config::ChallengeKind::goal_scoring: {
+      const bool keeper = !ch.static_robots.empty();
+      const std::uint32_t need = keeper ? 3 : 5;
+      a.rule = "at least " + std::to_string(need) + " goals" + limit + (keeper ? " past the static goalkeeper" : "");
+      for (const auto& s : scores) {
+        if (s.goals < need) fall_short(s, std::to_string(s.goals) + " goals");
+      }
+      break;
+    }
+    case config::ChallengeKind::passing:
+      a.rule = std::string("at least 6 passes") + limit;
+      for (const auto& s : scores) {
+        if (s.passes < 6) fall_short(s, std::to_string(s.passes) + " passes");
+      }
+      break;
+  }
+  return a;
+}
+
 }  // namespace archangel::drivers::sim

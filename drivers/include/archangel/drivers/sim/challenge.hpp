@@ -18,6 +18,8 @@
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -92,5 +94,22 @@ struct RunOptions {
 // clear message when the configuration and the table do not fit together (unknown root, ...).
 [[nodiscard]] Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& table,
                                   const RunOptions& options = {});
+
+// The acceptance the project holds a challenge to (the engine issue's thresholds, which
+// tests/drivers/challenge_test.cpp checks over 20 seeds), judged over any seeds: what `archangel
+// sim --seeds` reports, so a behaviour author sees whether a changed set still does the task.
+//   racetrack      >= 3 laps, no corner cut;
+//   treasure hunt  every treasure marked after the dwell, none too early;
+//   obstacle run   >= 6 crossings; at most 1 obstacle touch per run on average;
+//   goal scoring   >= 5 goals (>= 3 past a static goalkeeper);
+//   passing        >= 6 passes.
+struct Acceptance {
+  std::string rule;                     // what it asks, in words (with the challenge's time limit)
+  std::vector<std::string> shortfalls;  // "seed 7: 2 laps", or of all the runs together
+  [[nodiscard]] bool met() const noexcept { return shortfalls.empty(); }
+};
+// Judges runs of `ch` at its own time limit; nothing (not judged) when there are none or one ran
+// for another time.
+[[nodiscard]] std::optional<Acceptance> judge(const config::ChallengeConfig& ch, std::span<const Score> scores);
 
 }  // namespace archangel::drivers::sim
