@@ -15,6 +15,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include <archangel/drivers/ssl_vision.hpp>
@@ -721,6 +722,28 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
   EXPECT_TRUE(j["same_as_recorded"].get<bool>());
   EXPECT_EQ(j["recorded_cycles"].get<int>(), std::stoi(at[2].str()));
   EXPECT_EQ(j["recorded_cycles"].get<int>() + 1, reloaded_at);
+}
+
+// `archangel status --watch`: every status the daemon publishes (once a second), one JSON document
+// per line, until the daemon's last one.
+TEST_F(Daemon, StatusWatchFollowsTheDaemonUntilItStops) {
+  test::ProcessResult watch;
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--seconds", "3.5"},
+                                   {{700, [&](int) {
+                                       watch = test::run_process({ARCHANGEL_CLI, "status", "--watch", "--json"});
+                                     }}});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(watch.status, 0) << watch.err;
+  EXPECT_NE(watch.err.find("archangel status: the daemon (pid "), std::string::npos) << watch.err;
+  std::istringstream lines(watch.out);
+  std::vector<nlohmann::json> seen;
+  for (std::string line; std::getline(lines, line);) seen.push_back(nlohmann::json::parse(line));
+  ASSERT_GE(seen.size(), 3U) << watch.out;
+  for (std::size_t k = 1; k < seen.size(); ++k) {
+    EXPECT_GT(seen[k]["cycles"].get<std::uint64_t>(), seen[k - 1]["cycles"].get<std::uint64_t>()) << k;
+  }
+  EXPECT_TRUE(seen.front()["running"].get<bool>());
+  EXPECT_FALSE(seen.back()["running"].get<bool>()) << "it ends with the daemon's last status";
 }
 
 TEST_F(Daemon, ExternalRouDiNotRunningIsAClearErrorAtStart) {

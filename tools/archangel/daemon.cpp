@@ -279,7 +279,54 @@ int run_vision(const ProcessArgs& a) {
 struct StatusArgs {
   bool json = false;
   double timeout = 3;
+  bool watch = false;
 };
+
+// --watch: every new status as the daemon publishes it (once a second), until it stops, goes
+// quiet for the timeout (exit 1) or a signal ends the watch. On a terminal the text is redrawn in
+// place; otherwise (and with --json, one document per line) each status follows the last.
+int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& status_sub,
+                 shm::Subscriber<rt::CycleReport>& cycle_sub) {
+  rt::ShutdownSignals::block();
+  const bool terminal = !a.json && isatty(STDOUT_FILENO) != 0;
+  auto s = std::make_unique<drivers::StatusReport>();
+  auto c = std::make_unique<rt::CycleReport>();
+  std::uint32_t cycle_bytes = 0;
+  std::uint64_t last = 0;
+  bool shown = false;
+  const auto quiet_ns = static_cast<std::int64_t>(a.timeout * 1e9);
+  std::int64_t deadline = rt::monotonic_ns() + quiet_ns;
+  for (;;) {
+    if (rt::ShutdownSignals::wait(10'000'000) != 0) return kExitOk;
+    if (const auto n = cycle_sub.bytes().take_latest(c.get(), sizeof *c); n != 0) cycle_bytes = n;
+    const auto n = status_sub.bytes().take_latest(s.get(), sizeof *s);
+    const std::int64_t now = rt::monotonic_ns();
+    if (n == 0 || (shown && s->sequence == last)) {
+      if (now < deadline) continue;
+      std::cerr << "archangel status: no " << (shown ? "new " : "") << "status from a daemon within " << a.timeout
+                << " s" << (shown ? ": it is gone" : "") << "\n";
+      return kExitInput;
+    }
+    if (const std::string wrong = drivers::check_status(*s, n); !wrong.empty()) {
+      std::cerr << "archangel status: " << wrong << "\n";
+      return kExitInput;
+    }
+    const rt::CycleReport* cycle = cycle_bytes != 0 && drivers::check_cycle_report(*c, cycle_bytes) ? c.get() : nullptr;
+    if (terminal) {
+      std::cout << "\033[H\033[2J";
+    } else if (shown && !a.json) {
+      std::cout << "\n";
+    }
+    std::cout << (a.json ? drivers::status_json(*s, cycle) : drivers::status_text(*s, cycle)) << std::flush;
+    shown = true;
+    last = s->sequence;
+    deadline = now + quiet_ns;
+    if (s->running == 0) {
+      std::cerr << "archangel status: the daemon (pid " << s->pid << ") stopped\n";
+      return kExitOk;
+    }
+  }
+}
 
 int run_status(const StatusArgs& a) {
   if (!shm::Middleware::roudi_running()) {
@@ -301,6 +348,7 @@ int run_status(const StatusArgs& a) {
     std::cerr << "archangel status: " << e.what() << "\n";
     return kExitInput;
   }
+  if (a.watch) return watch_status(a, *status_sub, *cycle_sub);
   auto s = std::make_unique<drivers::StatusReport>();
   auto c = std::make_unique<rt::CycleReport>();
   std::uint32_t status_bytes = 0;  // of the newest of each
@@ -661,7 +709,11 @@ void add_daemon(CLI::App& app, Runner& run) {
     auto a = std::make_shared<StatusArgs>();
     auto* cmd = app.add_subcommand("status", "print the running daemon's statistics (read from shared memory)");
     cmd->add_flag("--json", a->json, "print them as JSON");
-    cmd->add_option("--timeout", a->timeout, "seconds to wait for the daemon's status")->check(positive_seconds());
+    cmd->add_option("--timeout", a->timeout, "seconds to wait for the daemon's status (--watch: for each new one)")
+        ->check(positive_seconds());
+    cmd->add_flag("--watch", a->watch,
+                  "show every new status as the daemon publishes it (once a second) until it stops; with --json, "
+                  "one JSON document per line");
     cmd->callback([a, &run] { run = [a] { return run_status(*a); }; });
   }
 }
