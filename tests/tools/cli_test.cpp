@@ -278,6 +278,16 @@ TEST(Cli, AReplayTakesTheRecordedConfigurationAndSaysWhenItIsGivenAnother) {
       << same.out;
   EXPECT_NE(same.out.find("the same as recorded in all 200 cycles"), std::string::npos) << same.out;
   EXPECT_EQ(same.err.find("note:"), std::string::npos) << same.err;
+  // What it holds and where it comes from, without a configuration or a replay.
+  const auto info = cli({"replay", a, "--info"});
+  EXPECT_EQ(info.status, 0) << info.err;
+  EXPECT_NE(info.out.find(a + ": control cycles (version 3): 200 cycles (1 to 200, "), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("robots striker\n  behaviours: source hash "), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("  configuration: " + challenge + ", source hash "), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("  recorded by archangel sim --challenge goal_scoring --seed 4 --seconds 2"),
+            std::string::npos)
+      << info.out;
+  EXPECT_NE(info.out.find("  whole: every record intact"), std::string::npos) << info.out;
 
   // The challenge with one setting changed, in a file of its own.
   const std::string other = (dir / "other.xml").string();

@@ -523,6 +523,14 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   EXPECT_EQ(ja["hash"], jb["hash"]);
   EXPECT_TRUE(ja["complete"].get<bool>());
   EXPECT_GT(ja["robots"][0]["moving"].get<std::uint64_t>(), 20U);
+  // What the file holds, without replaying it.
+  const auto info = test::run_process({ARCHANGEL_CLI, "replay", rec, "--info", "--json"});
+  ASSERT_EQ(info.status, 0) << info.err;
+  const auto ji = nlohmann::json::parse(info.out);
+  EXPECT_EQ(ji["kind"], "world frames");
+  EXPECT_EQ(ji["frames"], ja["frames"]);
+  EXPECT_GT(ji["span_s"].get<double>(), 1.5) << "2 s of frames";
+  EXPECT_GE(ji["last_frame"].get<std::uint64_t>(), ji["first_frame"].get<std::uint64_t>() + 40);
 
   // A behaviour author's replay: the shipped set against itself decides the same; against a copy
   // whose set-up point lies farther behind the ball, the first differing cycle is shown with both
@@ -558,6 +566,9 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   const auto jt = nlohmann::json::parse(t.out);
   EXPECT_EQ(jt["frames"].get<std::uint64_t>() + 1, ja["frames"].get<std::uint64_t>());
   EXPECT_FALSE(jt["complete"].get<bool>());
+  const auto damaged = test::run_process({ARCHANGEL_CLI, "replay", rec, "--info"});
+  EXPECT_EQ(damaged.status, 1);
+  EXPECT_NE(damaged.out.find("  damaged: " + rec + ": byte "), std::string::npos) << damaged.out;
 }
 
 // The flight recorder: `run --record` writes every control cycle of the real threads (cycle time,

@@ -432,6 +432,7 @@ struct ReplayArgs {
   std::vector<std::string> behaviours;  // instead of the configuration's
   std::vector<std::string> against;     // another behaviour set (files, directories, or a table file)
   bool json = false;
+  bool info = false;                    // say what the recording holds, without replaying it
 };
 
 nlohmann::json view_json(const drivers::DecisionView& v) {
@@ -548,8 +549,70 @@ nlohmann::json origin_json(const drivers::RecordingOrigin& o) {
           {"version", text(o.version)}, {"started", text(o.started)}, {"host", text(o.host)}};
 }
 
+// --info: what the recording holds and where it comes from, without a configuration. Exit 1 when
+// it is damaged (what is intact is still described).
+int recording_info(const ReplayArgs& a, const drivers::Recording& rec) {
+  const bool cycles = rec.of_cycles();
+  const std::size_t count = cycles ? rec.cycles.size() : rec.frames.size();
+  // The time the intact part spans: cycle times, or capture times of frames.
+  std::int64_t first_ns = 0;
+  std::int64_t last_ns = 0;
+  std::uint64_t first_n = 0;
+  std::uint64_t last_n = 0;
+  if (count != 0) {
+    first_ns = cycles ? rec.cycles.front().header.wake_ns : rec.frames.front().capture_time_ns;
+    last_ns = cycles ? rec.cycles.back().header.wake_ns : rec.frames.back().capture_time_ns;
+    first_n = cycles ? rec.cycles.front().header.cycle : rec.frames.front().frame_number;
+    last_n = cycles ? rec.cycles.back().header.cycle : rec.frames.back().frame_number;
+  }
+  const double span_s = static_cast<double>(last_ns - first_ns) * 1e-9;
+  const drivers::RecordingOrigin& o = rec.origin;
+  if (a.json) {
+    nlohmann::json j;
+    j["recording"] = a.recording;
+    j["version"] = rec.version;
+    j["kind"] = cycles ? "control cycles" : "world frames";
+    j["complete"] = rec.error.empty();
+    if (!rec.error.empty()) j["error"] = rec.error;
+    j["frames"] = rec.frames.size();
+    j["span_s"] = span_s;
+    if (cycles) {
+      j["cycles"] = rec.cycles.size();
+      j["first_cycle"] = first_n;
+      j["last_cycle"] = last_n;
+      j["robots"] = rec.robots;
+      j["origin"] = origin_json(o);
+    } else {
+      j["first_frame"] = first_n;
+      j["last_frame"] = last_n;
+    }
+    std::cout << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
+  } else if (cycles) {
+    std::string robots;
+    for (const auto& r : rec.robots) robots += (robots.empty() ? "" : ", ") + r;
+    std::printf("%s: control cycles (version %u): %zu cycles (%llu to %llu, %.3f s), %zu frames; robots %s\n",
+                a.recording.c_str(), rec.version, rec.cycles.size(), static_cast<unsigned long long>(first_n),
+                static_cast<unsigned long long>(last_n), span_s, rec.frames.size(), robots.c_str());
+    std::printf("  behaviours: %s\n",
+                o.behaviours_hash != 0 ? ("source hash " + hex64(o.behaviours_hash)).c_str() : "not said");
+    if (!o.configuration.empty() || o.configuration_hash != 0) {
+      std::printf("  configuration: %s%s\n", o.configuration.empty() ? "(file not said)" : o.configuration.c_str(),
+                  o.configuration_hash != 0 ? (", source hash " + hex64(o.configuration_hash)).c_str() : "");
+    }
+    if (const std::string line = origin_line(o); !line.empty()) std::printf("  %s\n", line.c_str());
+  } else {
+    std::printf("%s: world frames (version %u): %zu frames (frame numbers %llu to %llu, captured over %.3f s)\n",
+                a.recording.c_str(), rec.version, rec.frames.size(), static_cast<unsigned long long>(first_n),
+                static_cast<unsigned long long>(last_n), span_s);
+  }
+  if (!a.json) std::printf("  %s%s\n", rec.error.empty() ? "whole: every record intact" : "damaged: ", rec.error.c_str());
+  std::cout << std::flush;
+  return rec.error.empty() ? kExitOk : kExitInput;
+}
+
 int run_replay(const ReplayArgs& a) {
   const drivers::Recording rec = drivers::read_recording(a.recording);
+  if (a.info && rec.version != 0) return recording_info(a, rec);
   if (!rec.error.empty()) std::cerr << "archangel replay: error: " << rec.error << "\n";
   const bool cycles = rec.of_cycles();
   if (cycles ? rec.cycles.empty() : rec.frames.empty()) return kExitInput;
@@ -702,6 +765,9 @@ void add_daemon(CLI::App& app, Runner& run) {
     cmd->add_option("--against", a->against,
                     "another behaviour set (files, directories or a table file): print the first cycle where a "
                     "robot decides otherwise, with both sides' candidates (exit 1 when one does)");
+    cmd->add_flag("--info", a->info,
+                  "say what the recording holds (its kind, cycles or frames, robots, time span) and where it comes "
+                  "from, without replaying it (exit 1 when it is damaged)");
     cmd->add_flag("--json", a->json, "print the result as JSON");
     cmd->callback([a, &run] { run = [a] { return run_replay(*a); }; });
   }
