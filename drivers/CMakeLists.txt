@@ -27,6 +27,7 @@ add_library(archangel_drivers
   src/recording.cpp
   src/sim/simulator.cpp
   src/sim/challenge.cpp
+  src/sim/svg.cpp
   src/sim/realtime.cpp)
 add_library(archangel::drivers ALIAS archangel_drivers)
 target_include_directories(archangel_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

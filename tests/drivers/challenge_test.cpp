@@ -20,6 +20,7 @@
 #include <archangel/drivers/recording.hpp>
 #include <archangel/drivers/sim/challenge.hpp>
 #include <archangel/drivers/sim/simulator.hpp>
+#include <archangel/drivers/sim/svg.hpp>
 
 #include "test_paths.hpp"
 #include "text_files.hpp"
@@ -199,6 +200,51 @@ TEST(AcceptanceVerdict, SaysWhichSeedsFallShortAndWhy) {
   Score five;
   five.passes = 5;
   EXPECT_EQ(judge(ch, scores_of("passing", 300, {five}))->shortfalls, std::vector<std::string>{"seed 1: 5 passes"});
+}
+
+// `archangel sim --svg`: a well-formed picture of the run: the robot's path in stretches named by
+// the behaviour (and state) that drove them, the ball's path, what the behaviours drew.
+TEST(RunPicture, DrawsThePathsByBehaviourAndWhatTheBehavioursDrew) {
+  const auto l = load("racetrack");
+  SvgPlot plot(l.cfg, l.table);
+  RunOptions options;
+  options.seconds = 20;
+  options.on_cycle = [&](double t, const shm::WorldFrame&, const rt::Controller& c, const Simulator& w) {
+    plot.cycle(t, c, w);
+  };
+  const auto score = run(l, 2, options);
+  const std::string svg = plot.finish(score);
+  config::Diagnostics d;
+  const auto doc = config::parse_xml(svg, d.add_file("run.svg"), d);
+  ASSERT_TRUE(doc) << (d.sorted().empty() ? std::string() : config::format_gcc(d.sorted().front()));
+  EXPECT_EQ(doc->root().name, "svg");
+  std::size_t polylines = 0;
+  std::size_t primitives = 0;
+  std::vector<std::string> texts;
+  for (const auto& e : doc->elements) {
+    if (e.name == "text") texts.push_back(e.text);
+    if (e.name == "polyline") {
+      ++polylines;
+      // Every point on the field (with the goals' depth), in mm.
+      std::istringstream points(std::string(e.attribute("points")->value));
+      float x = 0;
+      float y = 0;
+      char comma = 0;
+      while (points >> x >> comma >> y) {
+        EXPECT_GE(x, -200.0F);
+        EXPECT_LE(x, l.cfg.field.length + 200);
+        EXPECT_GE(y, 0.0F);
+        EXPECT_LE(y, l.cfg.field.width);
+      }
+    }
+    if (e.name == "rect" && e.attribute("stroke-dasharray") != nullptr) ++primitives;
+  }
+  EXPECT_GE(polylines, 3U) << "the ball's path and the robot's in stretches of its states";
+  EXPECT_GE(primitives, 1U) << "the racetrack's behaviours draw their gates";
+  ASSERT_FALSE(texts.empty());
+  EXPECT_EQ(texts.front(), score.summary() + " (seed 2)");
+  EXPECT_TRUE(std::any_of(texts.begin(), texts.end(), [](const std::string& t) { return t.starts_with("raceTrack / "); }))
+      << "a stretch named by behaviour and state";
 }
 
 TEST(ChallengeAcceptance, HoldsAtSixtyFramesPerSecondToo) {

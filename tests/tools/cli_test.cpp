@@ -364,6 +364,24 @@ TEST(Cli, SimOverSeedsSaysWhetherTheChallengesAcceptanceIsMet) {
   EXPECT_EQ(cli({"sim", "--seeds", "2", "--record", "/tmp/x.rec"}).status, 2);
 }
 
+TEST(Cli, SimDrawsItsRunIntoAnSvgFile) {
+  const std::string svg = (fs::temp_directory_path() / ("archangel-run-" + std::to_string(::getpid()) + ".svg")).string();
+  const auto r = cli({"sim", "--challenge", "passing", "--seconds", "5", "--svg", svg});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("the run's picture is in " + svg), std::string::npos) << r.err;
+  const std::string text = test::read_text(svg);
+  EXPECT_TRUE(text.starts_with("<?xml")) << text.substr(0, 100);
+  EXPECT_NE(text.find("<title>passing: "), std::string::npos);
+  EXPECT_NE(text.find(">robot1 (blue): "), std::string::npos) << "both robots in the legend";
+  EXPECT_NE(text.find(">robot2 (blue): "), std::string::npos);
+  EXPECT_TRUE(text.ends_with("</svg>\n"));
+  fs::remove(svg);
+  EXPECT_EQ(cli({"sim", "--realtime", "--svg", svg}).status, 2);
+  const auto bad = cli({"sim", "--svg", "/nonexistent/dir/x.svg", "--seconds", "1"});
+  EXPECT_EQ(bad.status, 1);
+  EXPECT_NE(bad.err.find("cannot write /nonexistent/dir/x.svg"), std::string::npos) << bad.err;
+}
+
 TEST(Cli, SimRealtimeStopsEveryRobotOnSigterm) {
   const auto r = run_process({cli_path(), "sim", "--realtime", "--challenge", "passing", "--seconds", "60"}, {},
                              SIGTERM, 1500);

@@ -23,6 +23,7 @@
 #include <archangel/drivers/recording.hpp>
 #include <archangel/drivers/sim/challenge.hpp>
 #include <archangel/drivers/sim/realtime.hpp>
+#include <archangel/drivers/sim/svg.hpp>
 #include <archangel/rt/process.hpp>
 #include <nlohmann/json.hpp>
 #include <archangel/rt/signals.hpp>
@@ -45,6 +46,7 @@ struct SimArgs {
   std::vector<std::string> behaviours;
   std::string config_dir;
   std::string trace;
+  std::string svg;
   std::string record;
   std::uint32_t vision_hz = 0;
   bool realtime = false;
@@ -221,8 +223,8 @@ int run_sim(const SimArgs& a) {
     return rc;
   }
   if (a.seeds > 0) {
-    if (a.realtime || !a.record.empty() || !a.trace.empty()) {
-      std::cerr << "archangel sim: --seeds runs lockstep without --realtime, --record or --trace\n";
+    if (a.realtime || !a.record.empty() || !a.trace.empty() || !a.svg.empty()) {
+      std::cerr << "archangel sim: --seeds runs lockstep without --realtime, --record, --trace or --svg\n";
       return kExitUsage;
     }
     return run_seeds(a, loaded);
@@ -240,8 +242,9 @@ int run_sim(const SimArgs& a) {
     };
   }
   if (a.realtime) {
-    if (!a.trace.empty()) {
-      std::cerr << "archangel sim: --trace needs the lockstep run (without --realtime)\n";
+    if (!a.trace.empty() || !a.svg.empty()) {
+      std::cerr << "archangel sim: " << (a.trace.empty() ? "--svg" : "--trace")
+                << " needs the lockstep run (without --realtime)\n";
       return kExitUsage;
     }
     drivers::sim::RealtimeOptions run;
@@ -262,6 +265,19 @@ int run_sim(const SimArgs& a) {
     }
     run.trace = &trace;
   }
+  std::ofstream svg;
+  std::unique_ptr<drivers::sim::SvgPlot> plot;
+  if (!a.svg.empty()) {
+    svg.open(a.svg);
+    if (!svg) {
+      std::cerr << "archangel sim: cannot write " << a.svg << "\n";
+      return kExitInput;
+    }
+    plot = std::make_unique<drivers::sim::SvgPlot>(*cfg, *table);
+    run.on_cycle = [&plot](double t, const shm::WorldFrame&, const rt::Controller& c, const drivers::sim::Simulator& w) {
+      plot->cycle(t, c, w);
+    };
+  }
   std::unique_ptr<drivers::RecordingWriter> recording;
   std::string recording_path;
   if (!open_recording(a, *cfg, *table, recording, recording_path)) return kExitInput;
@@ -274,6 +290,15 @@ int run_sim(const SimArgs& a) {
     return kExitInput;
   }
   if (run.progress && terminal) std::fprintf(stderr, "\n");
+  if (plot) {
+    svg << plot->finish(score);
+    svg.close();
+    if (!svg) {
+      std::cerr << "archangel sim: cannot write " << a.svg << "\n";
+      return kExitInput;
+    }
+    std::cerr << "archangel sim: the run's picture is in " << a.svg << " (open it in a browser)\n";
+  }
   const bool recorded = close_recording(recording.get(), recording_path, a, file);
   if (a.json) {
     std::cout << score.json() << "\n";
@@ -306,6 +331,9 @@ void add_sim(CLI::App& app, Runner& run) {
       ->check(CLI::Range(1, 1000));
   cmd->add_flag("--json", a->json, "print the score as JSON");
   cmd->add_option("--trace", a->trace, "write a CSV line per robot per control cycle (pose, ball, path, state, intent)");
+  cmd->add_option("--svg", a->svg,
+                  "draw the run into this SVG file: the field, the ball's path, each robot's path coloured by the "
+                  "behaviour that drove it, and what the behaviours drew (draw_env)");
   cmd->add_option("--record", a->record,
                   "write every control cycle (its time, the frame it used, each robot's command and decision) into "
                   "this recording (a directory: a new file in it, archangel-YYYYMMDD-HHMMSS-PID.rec); it prints the "

@@ -1,0 +1,231 @@
+#include "archangel/drivers/sim/svg.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "archangel/drivers/sim/challenge.hpp"
+#include "archangel/drivers/sim/simulator.hpp"
+
+namespace archangel::drivers::sim {
+
+namespace {
+
+constexpr double kSampleSeconds = 0.1;
+
+// Ten colours told apart easily (and by most colour-blind readers), for behaviours in order.
+constexpr const char* kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
+                                    "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
+constexpr std::size_t kPaletteSize = sizeof kPalette / sizeof kPalette[0];
+
+// The Qt colours of <pen> in SVG.
+const char* svg_colour(behaviours::Colour c) {
+  using behaviours::Colour;
+  switch (c) {
+    case Colour::white: return "#ffffff";
+    case Colour::black: return "#000000";
+    case Colour::red: return "#ff0000";
+    case Colour::dark_red: return "#800000";
+    case Colour::green: return "#00ff00";
+    case Colour::dark_green: return "#008000";
+    case Colour::blue: return "#0000ff";
+    case Colour::dark_blue: return "#000080";
+    case Colour::cyan: return "#00ffff";
+    case Colour::dark_cyan: return "#008080";
+    case Colour::magenta: return "#ff00ff";
+    case Colour::dark_magenta: return "#800080";
+    case Colour::yellow: return "#ffff00";
+    case Colour::dark_yellow: return "#808000";
+    case Colour::gray: return "#a0a0a4";
+    case Colour::dark_gray: return "#808080";
+    case Colour::light_gray: return "#c0c0c0";
+  }
+  return "#000000";
+}
+
+std::string escaped(const std::string& text) {
+  std::string out;
+  for (const char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.0f", v);
+  return buf;
+}
+
+}  // namespace
+
+SvgPlot::SvgPlot(const config::SystemConfig& cfg, const behaviours::Table& table) : cfg_(cfg), table_(table) {}
+
+void SvgPlot::cycle(double t, const rt::Controller& controller, const Simulator& sim) {
+  if (!fixed_taken_) {
+    fixed_taken_ = true;
+    for (const auto& o : sim.obstacles()) obstacles_.push_back({{o.p.x, o.p.y}, o.radius, o.solid});
+    for (const auto& r : sim.robots()) {
+      if (r.is_static) obstacles_.push_back({{r.body.p.x, r.body.p.y}, r.body.radius, true});
+    }
+    for (std::size_t i = 0; i < controller.robot_count(); ++i) {
+      robots_.push_back({controller.robot(i).name, sim.robots()[i].team, {}, {}, 0});
+    }
+  }
+  const bool sample = t >= next_sample_;
+  if (sample) {
+    next_sample_ = t + kSampleSeconds;
+    const Point ball{sim.ball().p.x, sim.ball().p.y};
+    // Faster than any kick sends it (10 m/s): the ball was put elsewhere; the path breaks there.
+    const bool jumped = !ball_.empty() && std::hypot(ball.x - ball_.back().back().x, ball.y - ball_.back().back().y) >
+                                              10000.0F * static_cast<float>(kSampleSeconds);
+    if (ball_.empty() || jumped) ball_.emplace_back();
+    ball_.back().push_back(ball);
+  }
+  for (std::size_t i = 0; i < robots_.size() && i < controller.robot_count(); ++i) {
+    const auto& robot = controller.robot(i);
+    const auto& d = robot.decision;
+    std::string leaf = "(safe stop: no fresh frame)";
+    if (!robot.stopped && d.path_length == 0) leaf = "(nothing runs)";
+    if (!robot.stopped && d.path_length != 0) {
+      const std::size_t k = d.path_length - 1U;
+      leaf = std::string(table_.behaviour_name(d.path[k]));
+      if (d.state[k] != behaviours::kNoIndex) leaf += " / " + std::string(table_.state_name(d.state[k]));
+    }
+    const auto seen = std::find(behaviours_.begin(), behaviours_.end(), leaf);
+    const std::size_t b = static_cast<std::size_t>(seen - behaviours_.begin());
+    if (seen == behaviours_.end()) behaviours_.push_back(leaf);
+    Path& path = robots_[i];
+    const auto& body = sim.robots()[i].body;
+    const Point here{body.p.x, body.p.y};
+    if (path.segments.empty() || path.segments.back().behaviour != b) {
+      // A new stretch starts where the last one ended, so the path has no gaps.
+      Segment s{b, {}};
+      if (!path.segments.empty()) s.points.push_back(path.segments.back().points.back());
+      s.points.push_back(here);
+      path.segments.push_back(std::move(s));
+    } else if (sample) {
+      path.segments.back().points.push_back(here);
+    }
+    path.end = here;
+    path.end_theta = body.theta;
+    for (std::uint8_t k = 0; k < d.draw_count && k < d.draw.size(); ++k) {
+      const auto& p = d.draw[k];
+      const auto same = [&](const behaviours::DrawPrimitive& q) {
+        return q.kind == p.kind && q.colour == p.colour && q.a == p.a && q.b == p.b && q.c == p.c && q.d == p.d;
+      };
+      if (drawn_.size() < kMaxDrawn && std::none_of(drawn_.begin(), drawn_.end(), same)) drawn_.push_back(p);
+    }
+  }
+}
+
+std::string SvgPlot::finish(const Score& score) const {
+  const auto& f = cfg_.field;
+  const double margin = 250;
+  const double legend_h = 70.0 + 45.0 * static_cast<double>(behaviours_.size() + robots_.size());
+  const double w = static_cast<double>(f.length) + 2 * margin;
+  const double h = static_cast<double>(f.width) + 2 * margin + legend_h;
+  std::string s;
+  s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  s += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" viewBox=\"" + num(-margin) + " " + num(-margin) + " " +
+       num(w) + " " + num(h) + "\" width=\"" + num(w / 3) + "\" height=\"" + num(h / 3) + "\">\n";
+  const std::string title = score.summary() + " (seed " + std::to_string(score.seed) + ")";
+  s += "<title>" + escaped(title) + "</title>\n";
+  s += "<rect x=\"" + num(-margin) + "\" y=\"" + num(-margin) + "\" width=\"" + num(w) + "\" height=\"" + num(h) +
+       "\" fill=\"#ffffff\"/>\n";
+  s += "<text x=\"0\" y=\"" + num(-margin / 2) + "\" font-family=\"sans-serif\" font-size=\"60\">" + escaped(title) +
+       "</text>\n";
+  // The field in the behaviour frame (origin at a corner, y up): flipped onto the page.
+  s += "<g transform=\"matrix(1 0 0 -1 0 " + num(f.width) + ")\">\n";
+  s += "<rect x=\"0\" y=\"0\" width=\"" + num(f.length) + "\" height=\"" + num(f.width) +
+       "\" fill=\"#eef5ea\" stroke=\"#333333\" stroke-width=\"12\"/>\n";
+  s += "<line x1=\"" + num(f.length / 2) + "\" y1=\"0\" x2=\"" + num(f.length / 2) + "\" y2=\"" + num(f.width) +
+       "\" stroke=\"#bbbbbb\" stroke-width=\"6\"/>\n";
+  for (const double x : {-static_cast<double>(f.goal_depth), static_cast<double>(f.length)}) {
+    s += "<rect x=\"" + num(x) + "\" y=\"" + num(f.goal_low()) + "\" width=\"" + num(f.goal_depth) + "\" height=\"" +
+         num(f.goal_width) + "\" fill=\"" + (x > 0 ? "#ffe9a8" : "#cfe3ff") + "\" stroke=\"#333333\" stroke-width=\"8\"/>\n";
+  }
+  if (cfg_.challenge) {
+    const auto& ch = *cfg_.challenge;
+    for (const auto& r : ch.islands) {
+      s += "<rect x=\"" + num(r.x) + "\" y=\"" + num(r.y) + "\" width=\"" + num(r.width) + "\" height=\"" +
+           num(r.height) + "\" fill=\"#d9d9d9\" stroke=\"#999999\" stroke-width=\"6\"/>\n";
+    }
+    for (const auto& r : ch.zones) {
+      s += "<rect x=\"" + num(r.x) + "\" y=\"" + num(r.y) + "\" width=\"" + num(r.width) + "\" height=\"" +
+           num(r.height) + "\" fill=\"#dcecff\" stroke=\"#6f9fd8\" stroke-width=\"6\"/>\n";
+    }
+    for (const auto& c : ch.checkpoints) {
+      s += "<circle cx=\"" + num(c.x) + "\" cy=\"" + num(c.y) + "\" r=\"" + num(ch.checkpoint_radius) +
+           "\" fill=\"none\" stroke=\"#999999\" stroke-width=\"6\" stroke-dasharray=\"20 15\"/>\n";
+    }
+  }
+  for (const auto& o : obstacles_) {
+    s += "<circle cx=\"" + num(o.c.x) + "\" cy=\"" + num(o.c.y) + "\" r=\"" + num(o.r) + "\" fill=\"" +
+         (o.solid ? "#555555" : "#f2c744") + "\" fill-opacity=\"" + (o.solid ? "0.8" : "0.6") + "\"/>\n";
+  }
+  for (const auto& stretch : ball_) {
+    s += "<polyline fill=\"none\" stroke=\"#000000\" stroke-width=\"4\" stroke-opacity=\"0.45\" points=\"";
+    for (const auto& p : stretch) s += num(p.x) + "," + num(p.y) + " ";
+    s += "\"/>\n";
+  }
+  for (const auto& r : robots_) {
+    for (const auto& seg : r.segments) {
+      s += "<polyline fill=\"none\" stroke=\"" + std::string(kPalette[seg.behaviour % kPaletteSize]) +
+           "\" stroke-width=\"14\" stroke-linejoin=\"round\" points=\"";
+      for (const auto& p : seg.points) s += num(p.x) + "," + num(p.y) + " ";
+      s += "\"/>\n";
+    }
+    if (!r.segments.empty()) {
+      const Point start = r.segments.front().points.front();
+      s += "<circle cx=\"" + num(start.x) + "\" cy=\"" + num(start.y) + "\" r=\"" + num(f.robot_radius) +
+           "\" fill=\"none\" stroke=\"#333333\" stroke-width=\"8\" stroke-dasharray=\"15 10\"/>\n";
+    }
+    const char* team = r.team == shm::Team::blue ? "#2f6fd6" : "#e8c21a";
+    s += "<circle cx=\"" + num(r.end.x) + "\" cy=\"" + num(r.end.y) + "\" r=\"" + num(f.robot_radius) + "\" fill=\"" +
+         team + "\" stroke=\"#222222\" stroke-width=\"8\"/>\n";
+    s += "<line x1=\"" + num(r.end.x) + "\" y1=\"" + num(r.end.y) + "\" x2=\"" +
+         num(r.end.x + f.robot_radius * std::cos(r.end_theta)) + "\" y2=\"" +
+         num(r.end.y + f.robot_radius * std::sin(r.end_theta)) + "\" stroke=\"#222222\" stroke-width=\"12\"/>\n";
+  }
+  for (const auto& p : drawn_) {
+    const std::string pen = std::string("\" fill=\"none\" stroke=\"") + svg_colour(p.colour) +
+                            "\" stroke-width=\"6\" stroke-dasharray=\"12 8\"/>\n";
+    if (p.kind == behaviours::DrawKind::line) {
+      s += "<line x1=\"" + num(p.a) + "\" y1=\"" + num(p.b) + "\" x2=\"" + num(p.c) + "\" y2=\"" + num(p.d) + pen;
+    } else if (p.kind == behaviours::DrawKind::rect) {
+      s += "<rect x=\"" + num(p.a) + "\" y=\"" + num(p.b) + "\" width=\"" + num(p.c) + "\" height=\"" + num(p.d) + pen;
+    }
+  }
+  s += "</g>\n";
+  // The legend, below the field.
+  double y = static_cast<double>(f.width) + margin / 2 + 40;
+  const auto entry = [&](const std::string& swatch, const std::string& text) {
+    s += swatch;
+    s += "<text x=\"120\" y=\"" + num(y + 12) + "\" font-family=\"sans-serif\" font-size=\"40\">" + escaped(text) +
+         "</text>\n";
+    y += 45;
+  };
+  for (std::size_t b = 0; b < behaviours_.size(); ++b) {
+    entry("<line x1=\"0\" y1=\"" + num(y) + "\" x2=\"100\" y2=\"" + num(y) + "\" stroke=\"" +
+              kPalette[b % kPaletteSize] + "\" stroke-width=\"14\"/>\n",
+          behaviours_[b]);
+  }
+  for (const auto& r : robots_) {
+    entry("<circle cx=\"50\" cy=\"" + num(y) + "\" r=\"18\" fill=\"" +
+              (r.team == shm::Team::blue ? "#2f6fd6" : "#e8c21a") + "\"/>\n",
+          r.name + " (" + (r.team == shm::Team::blue ? "blue" : "yellow") +
+              "): dashed circle where it started, filled where it ended; the ball's path thin grey");
+  }
+  s += "</svg>\n";
+  return s;
+}
+
+}  // namespace archangel::drivers::sim
