@@ -513,8 +513,6 @@ int run_replay_against(const ReplayArgs& a, const config::SystemConfig& cfg, con
   return d.differs ? kExitInput : kExitOk;
 }
 
-// The controller over a recording, deterministically: the same inputs give the same hash; a
-// recording of control cycles is checked cycle by cycle against what was recorded.
 // The configuration a replay runs: --config, else the one the recording names (when it is here),
 // else the default; said on stderr when it is not --config.
 std::string replay_config(const ReplayArgs& a, const drivers::RecordingOrigin& origin) {
@@ -610,6 +608,8 @@ int recording_info(const ReplayArgs& a, const drivers::Recording& rec) {
   return rec.error.empty() ? kExitOk : kExitInput;
 }
 
+// The controller over a recording, deterministically: the same inputs give the same hash; a
+// recording of control cycles is checked cycle by cycle against what was recorded.
 int run_replay(const ReplayArgs& a) {
   const drivers::Recording rec = drivers::read_recording(a.recording);
   if (a.info && rec.version != 0) return recording_info(a, rec);

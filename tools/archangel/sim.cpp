@@ -11,8 +11,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,7 +25,6 @@
 #include <archangel/drivers/sim/realtime.hpp>
 #include <archangel/drivers/sim/svg.hpp>
 #include <archangel/rt/process.hpp>
-#include <nlohmann/json.hpp>
 #include <archangel/rt/signals.hpp>
 
 #include "commands.hpp"
@@ -158,7 +157,8 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
   run.seconds = a.seconds;
   run.vision_hz = a.vision_hz;
   config::SystemConfig cfg = loaded.cfg;
-  for (std::uint64_t seed = first; seed < first + a.seeds; ++seed) {
+  for (std::uint32_t k = 0; k < a.seeds; ++k) {
+    const std::uint64_t seed = first + k;  // wraps past the largest seed, as seeds do
     cfg.simulation.seed = seed;
     try {
       scores.push_back(drivers::sim::run_challenge(cfg, loaded.table, run));
@@ -180,10 +180,7 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
   const auto& ch = *loaded.cfg.challenge;
   const auto verdict = drivers::sim::judge(ch, scores);
   const std::string& name = scores.front().challenge;
-  static const std::map<std::string, std::string> kHeadline = {
-      {"racetrack", "laps"}, {"treasure_hunt", "treasures marked after the dwell"}, {"obstacle_run", "crossings"},
-      {"goal_scoring", "goals"}, {"passing", "passes"}};
-  const auto label = kHeadline.find(name);
+  const std::string what = scores.front().headline_name();
   if (a.json) {
     nlohmann::json j;
     j["challenge"] = name;
@@ -191,8 +188,7 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
     j["seeds"] = a.seeds;
     j["scores"] = nlohmann::json::array();
     for (const auto& s : scores) j["scores"].push_back(nlohmann::json::parse(s.json()));
-    j["headline"] = {{"what", label != kHeadline.end() ? label->second : ""}, {"min", low}, {"mean", mean},
-                     {"max", high}};
+    j["headline"] = {{"what", what}, {"min", low}, {"mean", mean}, {"max", high}};
     if (verdict) {
       j["acceptance"] = {{"rule", verdict->rule}, {"met", verdict->met()}, {"shortfalls", verdict->shortfalls}};
     } else {
@@ -202,7 +198,7 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
   } else {
     std::printf("%s over %u seeds (%llu to %llu): %s min %g, mean %.2f, max %g\n", name.c_str(), a.seeds,
                 static_cast<unsigned long long>(first), static_cast<unsigned long long>(first + a.seeds - 1),
-                label != kHeadline.end() ? label->second.c_str() : "score", low, mean, high);
+                what.c_str(), low, mean, high);
     if (!verdict) {
       std::printf("acceptance: not judged (the runs' time limit is not the challenge's %.0f s)\n", ch.seconds);
     } else if (verdict->met()) {

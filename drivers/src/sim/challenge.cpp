@@ -36,6 +36,15 @@ double Score::headline() const {
   return 0;
 }
 
+const char* Score::headline_name() const {
+  if (challenge == "racetrack") return "laps";
+  if (challenge == "treasure_hunt") return "treasures marked after the dwell";
+  if (challenge == "obstacle_run") return "crossings";
+  if (challenge == "goal_scoring") return "goals";
+  if (challenge == "passing") return "passes";
+  return "score";
+}
+
 std::string Score::summary() const {
   char buf[512];
   if (challenge == "racetrack") {

@@ -66,6 +66,7 @@ struct Score {
   // The challenge's headline figure (laps, treasures marked after the dwell, crossings, goals,
   // passes).
   [[nodiscard]] double headline() const;
+  [[nodiscard]] const char* headline_name() const;  // what headline() counts, in words
   [[nodiscard]] std::string summary() const;
   [[nodiscard]] std::string json() const;
 };
