@@ -213,7 +213,7 @@ TEST(RunPicture, DrawsThePathsByBehaviourAndWhatTheBehavioursDrew) {
     plot.cycle(t, c, w);
   };
   const auto score = run(l, 2, options);
-  const std::string svg = plot.finish(score);
+  const std::string svg = plot.finish(score.summary() + " (seed 2)");
   config::Diagnostics d;
   const auto doc = config::parse_xml(svg, d.add_file("run.svg"), d);
   ASSERT_TRUE(doc) << (d.sorted().empty() ? std::string() : config::format_gcc(d.sorted().front()));
@@ -245,6 +245,54 @@ TEST(RunPicture, DrawsThePathsByBehaviourAndWhatTheBehavioursDrew) {
   EXPECT_EQ(texts.front(), score.summary() + " (seed 2)");
   EXPECT_TRUE(std::any_of(texts.begin(), texts.end(), [](const std::string& t) { return t.starts_with("raceTrack / "); }))
       << "a stretch named by behaviour and state";
+}
+
+// `archangel replay FILE --svg`: a recording of the same run, drawn from what vision saw and what
+// was recorded to run, names the same behaviours in the same order, and the same robots.
+TEST(RunPicture, ARecordingIsDrawnAsItWasRecorded) {
+  const auto l = load("passing");
+  const std::string path = (fs::temp_directory_path() / ("archangel-picture-" + std::to_string(::getpid()) + ".rec")).string();
+  std::vector<std::string> names;
+  for (const auto& r : l.cfg.robots) names.push_back(r.name);
+  SvgPlot truth(l.cfg, l.table);
+  {
+    RecordingWriter writer(path, names, RecordingOrigin::of(l.cfg, l.table, "challenge_test"));
+    RunOptions options;
+    options.seconds = 20;
+    options.record = &writer;
+    options.on_cycle = [&](double t, const shm::WorldFrame&, const rt::Controller& c, const Simulator& w) {
+      truth.cycle(t, c, w);
+    };
+    (void)run(l, 1, options);
+    ASSERT_TRUE(writer.close()) << writer.error();
+  }
+  const Recording rec = read_recording(path);
+  fs::remove(path);
+  ASSERT_EQ(rec.error, "");
+  SvgPlot recorded(l.cfg, l.table);
+  recorded.recording(rec);
+  const auto texts_and_paths = [](const std::string& svg) {
+    config::Diagnostics d;
+    const auto doc = config::parse_xml(svg, d.add_file("run.svg"), d);
+    EXPECT_TRUE(doc);
+    std::vector<std::string> texts;
+    std::size_t polylines = 0;
+    if (doc) {
+      for (const auto& e : doc->elements) {
+        if (e.name == "text") texts.push_back(e.text);
+        if (e.name == "polyline") ++polylines;
+      }
+    }
+    return std::make_pair(texts, polylines);
+  };
+  const auto [truth_texts, truth_lines] = texts_and_paths(truth.finish("truth"));
+  const auto [rec_texts, rec_lines] = texts_and_paths(recorded.finish("recorded"));
+  ASSERT_GE(truth_texts.size(), 4U);
+  EXPECT_EQ(std::vector<std::string>(rec_texts.begin() + 1, rec_texts.end()),
+            std::vector<std::string>(truth_texts.begin() + 1, truth_texts.end()))
+      << "the same behaviours, in the same order, and the same robots";
+  EXPECT_GE(rec_lines, 3U);
+  EXPECT_GE(truth_lines, 3U);
 }
 
 TEST(ChallengeAcceptance, HoldsAtSixtyFramesPerSecondToo) {

@@ -288,6 +288,14 @@ TEST(Cli, AReplayTakesTheRecordedConfigurationAndSaysWhenItIsGivenAnother) {
             std::string::npos)
       << info.out;
   EXPECT_NE(info.out.find("  whole: every record intact"), std::string::npos) << info.out;
+  // Drawn as recorded, then replayed as ever.
+  const std::string picture = (dir / "a.svg").string();
+  const auto drawn = cli({"replay", a, "--svg", picture});
+  EXPECT_EQ(drawn.status, 0) << drawn.err;
+  EXPECT_NE(drawn.err.find("the recorded run's picture is in " + picture), std::string::npos) << drawn.err;
+  EXPECT_NE(drawn.out.find("the same as recorded in all 200 cycles"), std::string::npos) << drawn.out;
+  EXPECT_NE(test::read_text(picture).find("<title>" + a + ": 200 control cycles over 2.0 s; recorded by archangel sim"),
+            std::string::npos);
 
   // The challenge with one setting changed, in a file of its own.
   const std::string other = (dir / "other.xml").string();

@@ -531,6 +531,10 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   EXPECT_EQ(ji["frames"], ja["frames"]);
   EXPECT_GT(ji["span_s"].get<double>(), 1.5) << "2 s of frames";
   EXPECT_GE(ji["last_frame"].get<std::uint64_t>(), ji["first_frame"].get<std::uint64_t>() + 40);
+  const auto no_picture = test::run_process({ARCHANGEL_CLI, "replay", rec, "--svg", (dir_ / "scene.svg").string()});
+  EXPECT_EQ(no_picture.status, 1);
+  EXPECT_NE(no_picture.err.find("holds world frames; --svg draws a recording of control cycles"), std::string::npos)
+      << no_picture.err;
 
   // A behaviour author's replay: the shipped set against itself decides the same; against a copy
   // whose set-up point lies farther behind the ball, the first differing cycle is shown with both

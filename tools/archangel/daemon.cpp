@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -21,6 +22,7 @@
 #include <archangel/drivers/control_pc.hpp>
 #include <archangel/behaviours/dump.hpp>
 #include <archangel/drivers/recording.hpp>
+#include <archangel/drivers/sim/svg.hpp>
 #include <archangel/drivers/status.hpp>
 #include <archangel/drivers/vision_receiver.hpp>
 #include <archangel/rt/clock.hpp>
@@ -433,6 +435,7 @@ struct ReplayArgs {
   std::vector<std::string> against;     // another behaviour set (files, directories, or a table file)
   bool json = false;
   bool info = false;                    // say what the recording holds, without replaying it
+  std::string svg;                      // draw the recorded run into this file
 };
 
 nlohmann::json view_json(const drivers::DecisionView& v) {
@@ -608,6 +611,33 @@ int recording_info(const ReplayArgs& a, const drivers::Recording& rec) {
   return rec.error.empty() ? kExitOk : kExitInput;
 }
 
+// --svg: the recorded run drawn as it was recorded (what vision saw, what ran on each robot);
+// false when it cannot be (said on stderr).
+bool draw_recording(const ReplayArgs& a, const config::SystemConfig& cfg, const behaviours::Table& table,
+                    const drivers::Recording& rec) {
+  if (!rec.of_cycles()) {
+    std::cerr << "archangel replay: --svg: " << a.recording
+              << " holds world frames; --svg draws a recording of control cycles (run --record, sim --record)\n";
+    return false;
+  }
+  drivers::sim::SvgPlot plot(cfg, table);
+  plot.recording(rec);
+  const double seconds =
+      static_cast<double>(rec.cycles.back().header.wake_ns - rec.cycles.front().header.wake_ns) * 1e-9;
+  char span[96];
+  std::snprintf(span, sizeof span, ": %zu control cycles over %.1f s", rec.cycles.size(), seconds);
+  const std::string origin = origin_line(rec.origin);
+  std::ofstream out(a.svg);
+  out << plot.finish(a.recording + span + (origin.empty() ? "" : "\n" + origin));
+  out.close();
+  if (!out) {
+    std::cerr << "archangel replay: --svg: cannot write " << a.svg << "\n";
+    return false;
+  }
+  std::cerr << "archangel replay: the recorded run's picture is in " << a.svg << " (open it in a browser)\n";
+  return true;
+}
+
 // The controller over a recording, deterministically: the same inputs give the same hash; a
 // recording of control cycles is checked cycle by cycle against what was recorded.
 int run_replay(const ReplayArgs& a) {
@@ -636,6 +666,7 @@ int run_replay(const ReplayArgs& a) {
               << hex64(recorded_behaviours) << ", these behaviours have " << hex64(table.source_hash)
               << ", so it will not replay the same (--behaviours replays with others; --against compares two sets)\n";
   }
+  if (!a.svg.empty() && !draw_recording(a, cfg, table, rec)) return kExitInput;
   if (!a.against.empty()) return run_replay_against(a, cfg, table, rec);
   drivers::ReplayResult r;
   try {
@@ -765,6 +796,9 @@ void add_daemon(CLI::App& app, Runner& run) {
     cmd->add_option("--against", a->against,
                     "another behaviour set (files, directories or a table file): print the first cycle where a "
                     "robot decides otherwise, with both sides' candidates (exit 1 when one does)");
+    cmd->add_option("--svg", a->svg,
+                    "draw the recorded run into this SVG file (what vision saw, each robot's path coloured by the "
+                    "behaviour that ran, what the behaviours drew), then replay it");
     cmd->add_flag("--info", a->info,
                   "say what the recording holds (its kind, cycles or frames, robots, time span) and where it comes "
                   "from, without replaying it (exit 1 when it is damaged)");

@@ -287,7 +287,7 @@ int run_sim(const SimArgs& a) {
   }
   if (run.progress && terminal) std::fprintf(stderr, "\n");
   if (plot) {
-    svg << plot->finish(score);
+    svg << plot->finish(score.summary() + " (seed " + std::to_string(score.seed) + ")");
     svg.close();
     if (!svg) {
       std::cerr << "archangel sim: cannot write " << a.svg << "\n";

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "archangel/drivers/sim/challenge.hpp"
+#include "archangel/drivers/recording.hpp"
 #include "archangel/drivers/sim/simulator.hpp"
 
 namespace archangel::drivers::sim {
@@ -58,6 +58,13 @@ std::string escaped(const std::string& text) {
   return out;
 }
 
+// Appends `p` unless it is where the line already is (a robot or ball standing still).
+template <typename Point>
+void extend(std::vector<Point>& line, Point p) {
+  if (!line.empty() && std::fabs(line.back().x - p.x) < 1.0F && std::fabs(line.back().y - p.y) < 1.0F) return;
+  line.push_back(p);
+}
+
 std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.0f", v);
@@ -68,34 +75,56 @@ std::string num(double v) {
 
 SvgPlot::SvgPlot(const config::SystemConfig& cfg, const behaviours::Table& table) : cfg_(cfg), table_(table) {}
 
+void SvgPlot::fixed(const std::vector<Obstacle>& obstacles) { obstacles_ = obstacles; }
+
 void SvgPlot::cycle(double t, const rt::Controller& controller, const Simulator& sim) {
   if (!fixed_taken_) {
-    fixed_taken_ = true;
-    for (const auto& o : sim.obstacles()) obstacles_.push_back({{o.p.x, o.p.y}, o.radius, o.solid});
+    std::vector<Obstacle> fixed_parts;
+    for (const auto& o : sim.obstacles()) fixed_parts.push_back({o.p.x, o.p.y, o.radius, o.solid});
     for (const auto& r : sim.robots()) {
-      if (r.is_static) obstacles_.push_back({{r.body.p.x, r.body.p.y}, r.body.radius, true});
+      if (r.is_static) fixed_parts.push_back({r.body.p.x, r.body.p.y, r.body.radius, true});
     }
-    for (std::size_t i = 0; i < controller.robot_count(); ++i) {
-      robots_.push_back({controller.robot(i).name, sim.robots()[i].team, {}, {}, 0});
+    fixed(fixed_parts);
+  }
+  std::vector<RobotAt> robots;
+  for (std::size_t i = 0; i < controller.robot_count() && i < sim.robots().size(); ++i) {
+    const auto& body = sim.robots()[i].body;
+    robots.push_back({true, body.p.x, body.p.y, body.theta, controller.robot(i).stopped != 0,
+                      &controller.robot(i).decision});
+  }
+  moment(t, robots, true, sim.ball().p.x, sim.ball().p.y);
+}
+
+void SvgPlot::moment(double t, const std::vector<RobotAt>& robots, bool ball_seen, float ball_x, float ball_y) {
+  fixed_taken_ = true;
+  if (robots_.empty()) {  // named as the configuration names them, in its order
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      const bool named = i < cfg_.robots.size();
+      robots_.push_back({named ? cfg_.robots[i].name : "robot " + std::to_string(i),
+                         named ? cfg_.robots[i].team : shm::Team::blue, {}, {}, 0});
     }
   }
   const bool sample = t >= next_sample_;
   if (sample) {
     next_sample_ = t + kSampleSeconds;
-    const Point ball{sim.ball().p.x, sim.ball().p.y};
-    // Faster than any kick sends it (10 m/s): the ball was put elsewhere; the path breaks there.
-    const bool jumped = !ball_.empty() && std::hypot(ball.x - ball_.back().back().x, ball.y - ball_.back().back().y) >
-                                              10000.0F * static_cast<float>(kSampleSeconds);
-    if (ball_.empty() || jumped) ball_.emplace_back();
-    ball_.back().push_back(ball);
+    if (ball_seen) {
+      const Point ball{ball_x, ball_y};
+      // Faster than any kick sends it (10 m/s): the ball was put elsewhere (or lost from sight for
+      // a while); the path breaks there.
+      const bool jumped = !ball_.empty() && std::hypot(ball.x - ball_.back().back().x, ball.y - ball_.back().back().y) >
+                                                10000.0F * static_cast<float>(kSampleSeconds);
+      if (ball_.empty() || jumped) ball_.emplace_back();
+      extend(ball_.back(), ball);
+    }
   }
-  for (std::size_t i = 0; i < robots_.size() && i < controller.robot_count(); ++i) {
-    const auto& robot = controller.robot(i);
-    const auto& d = robot.decision;
+  for (std::size_t i = 0; i < robots_.size() && i < robots.size(); ++i) {
+    const RobotAt& at = robots[i];
+    if (at.decision == nullptr) continue;
+    const auto& d = *at.decision;
     std::string leaf = "(safe stop: no fresh frame)";
-    if (!robot.stopped && d.path_length == 0) leaf = "(nothing runs)";
-    if (!robot.stopped && d.path_length != 0) {
-      const std::size_t k = d.path_length - 1U;
+    if (!at.stopped && d.path_length == 0) leaf = "(nothing runs)";
+    if (!at.stopped && d.path_length != 0) {
+      const std::size_t k = std::min<std::size_t>(d.path_length, d.path.size()) - 1U;
       leaf = std::string(table_.behaviour_name(d.path[k]));
       if (d.state[k] != behaviours::kNoIndex) leaf += " / " + std::string(table_.state_name(d.state[k]));
     }
@@ -103,19 +132,20 @@ void SvgPlot::cycle(double t, const rt::Controller& controller, const Simulator&
     const std::size_t b = static_cast<std::size_t>(seen - behaviours_.begin());
     if (seen == behaviours_.end()) behaviours_.push_back(leaf);
     Path& path = robots_[i];
-    const auto& body = sim.robots()[i].body;
-    const Point here{body.p.x, body.p.y};
-    if (path.segments.empty() || path.segments.back().behaviour != b) {
-      // A new stretch starts where the last one ended, so the path has no gaps.
-      Segment s{b, {}};
-      if (!path.segments.empty()) s.points.push_back(path.segments.back().points.back());
-      s.points.push_back(here);
-      path.segments.push_back(std::move(s));
-    } else if (sample) {
-      path.segments.back().points.push_back(here);
+    if (at.seen) {
+      const Point here{at.x, at.y};
+      if (path.segments.empty() || path.segments.back().behaviour != b) {
+        // A new stretch starts where the last one ended, so the path has no gaps.
+        Segment seg{b, {}};
+        if (!path.segments.empty()) seg.points.push_back(path.segments.back().points.back());
+        seg.points.push_back(here);
+        path.segments.push_back(std::move(seg));
+      } else if (sample) {
+        extend(path.segments.back().points, here);
+      }
+      path.end = here;
+      path.end_theta = at.theta;
     }
-    path.end = here;
-    path.end_theta = body.theta;
     for (std::uint8_t k = 0; k < d.draw_count && k < d.draw.size(); ++k) {
       const auto& p = d.draw[k];
       const auto same = [&](const behaviours::DrawPrimitive& q) {
@@ -126,7 +156,48 @@ void SvgPlot::cycle(double t, const rt::Controller& controller, const Simulator&
   }
 }
 
-std::string SvgPlot::finish(const Score& score) const {
+void SvgPlot::recording(const Recording& rec) {
+  std::vector<const config::RobotConfig*> configured;  // the recording's robots, by name
+  for (const auto& name : rec.robots) {
+    const auto it = std::find_if(cfg_.robots.begin(), cfg_.robots.end(), [&](const auto& r) { return r.name == name; });
+    configured.push_back(it == cfg_.robots.end() ? nullptr : &*it);
+  }
+  robots_.clear();
+  for (std::size_t i = 0; i < rec.robots.size(); ++i) {
+    robots_.push_back({rec.robots[i], configured[i] != nullptr ? configured[i]->team : shm::Team::blue, {}, {}, 0});
+  }
+  bool fixed_done = false;
+  std::vector<rt::RobotReport> reports;
+  std::vector<RobotAt> robots;
+  const std::int64_t start = rec.cycles.empty() ? 0 : rec.cycles.front().header.wake_ns;
+  for (const auto& c : rec.cycles) {
+    const shm::WorldFrame* f =
+        c.frame >= 0 && static_cast<std::size_t>(c.frame) < rec.frames.size() ? &rec.frames[static_cast<std::size_t>(c.frame)]
+                                                                            : nullptr;
+    if (f != nullptr && !fixed_done) {
+      fixed_done = true;
+      std::vector<Obstacle> seen;
+      for (const auto& o : f->obstacles) {
+        if (o.found != 0) seen.push_back({o.x, o.y, cfg_.field.obstacle_radius, true});
+      }
+      fixed(seen);
+    }
+    rec.robots_of(c, reports);
+    robots.assign(reports.size(), RobotAt{});
+    for (std::size_t i = 0; i < reports.size(); ++i) {
+      robots[i].stopped = reports[i].stopped != 0;
+      robots[i].decision = &reports[i].decision;
+      const config::RobotConfig* rc = i < configured.size() ? configured[i] : nullptr;
+      if (f == nullptr || rc == nullptr || rc->id >= capacity::kRobotsPerTeam) continue;
+      const shm::ObjectState& o = f->team(rc->team)[rc->id];
+      robots[i] = {o.found != 0, o.x, o.y, o.theta, robots[i].stopped, robots[i].decision};
+    }
+    moment(static_cast<double>(c.header.wake_ns - start) * 1e-9, robots, f != nullptr && f->ball.found != 0,
+           f != nullptr ? f->ball.x : 0, f != nullptr ? f->ball.y : 0);
+  }
+}
+
+std::string SvgPlot::finish(const std::string& title) const {
   const auto& f = cfg_.field;
   const double margin = 250;
   const double legend_h = 70.0 + 45.0 * static_cast<double>(behaviours_.size() + robots_.size());
@@ -136,12 +207,21 @@ std::string SvgPlot::finish(const Score& score) const {
   s += "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
   s += "<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\" viewBox=\"" + num(-margin) + " " + num(-margin) + " " +
        num(w) + " " + num(h) + "\" width=\"" + num(w / 3) + "\" height=\"" + num(h / 3) + "\">\n";
-  const std::string title = score.summary() + " (seed " + std::to_string(score.seed) + ")";
-  s += "<title>" + escaped(title) + "</title>\n";
+  std::vector<std::string> lines;  // the title's lines: the first large, the rest smaller below it
+  for (std::size_t at = 0; at <= title.size();) {
+    const std::size_t end = std::min(title.find('\n', at), title.size());
+    lines.push_back(title.substr(at, end - at));
+    at = end + 1;
+  }
+  std::string joined;
+  for (const auto& l : lines) joined += (joined.empty() ? "" : "; ") + l;
+  s += "<title>" + escaped(joined) + "</title>\n";
   s += "<rect x=\"" + num(-margin) + "\" y=\"" + num(-margin) + "\" width=\"" + num(w) + "\" height=\"" + num(h) +
        "\" fill=\"#ffffff\"/>\n";
-  s += "<text x=\"0\" y=\"" + num(-margin / 2) + "\" font-family=\"sans-serif\" font-size=\"60\">" + escaped(title) +
-       "</text>\n";
+  for (std::size_t k = 0; k < lines.size() && k < 3; ++k) {
+    s += "<text x=\"0\" y=\"" + num(-margin + 80 + 55 * static_cast<double>(k)) +
+         "\" font-family=\"sans-serif\" font-size=\"" + (k == 0 ? "56" : "40") + "\">" + escaped(lines[k]) + "</text>\n";
+  }
   // The field in the behaviour frame (origin at a corner, y up): flipped onto the page.
   s += "<g transform=\"matrix(1 0 0 -1 0 " + num(f.width) + ")\">\n";
   s += "<rect x=\"0\" y=\"0\" width=\"" + num(f.length) + "\" height=\"" + num(f.width) +
@@ -168,7 +248,7 @@ std::string SvgPlot::finish(const Score& score) const {
     }
   }
   for (const auto& o : obstacles_) {
-    s += "<circle cx=\"" + num(o.c.x) + "\" cy=\"" + num(o.c.y) + "\" r=\"" + num(o.r) + "\" fill=\"" +
+    s += "<circle cx=\"" + num(o.x) + "\" cy=\"" + num(o.y) + "\" r=\"" + num(o.radius) + "\" fill=\"" +
          (o.solid ? "#555555" : "#f2c744") + "\" fill-opacity=\"" + (o.solid ? "0.8" : "0.6") + "\"/>\n";
   }
   for (const auto& stretch : ball_) {
@@ -183,11 +263,10 @@ std::string SvgPlot::finish(const Score& score) const {
       for (const auto& p : seg.points) s += num(p.x) + "," + num(p.y) + " ";
       s += "\"/>\n";
     }
-    if (!r.segments.empty()) {
-      const Point start = r.segments.front().points.front();
-      s += "<circle cx=\"" + num(start.x) + "\" cy=\"" + num(start.y) + "\" r=\"" + num(f.robot_radius) +
-           "\" fill=\"none\" stroke=\"#333333\" stroke-width=\"8\" stroke-dasharray=\"15 10\"/>\n";
-    }
+    if (r.segments.empty()) continue;  // never seen
+    const Point start = r.segments.front().points.front();
+    s += "<circle cx=\"" + num(start.x) + "\" cy=\"" + num(start.y) + "\" r=\"" + num(f.robot_radius) +
+         "\" fill=\"none\" stroke=\"#333333\" stroke-width=\"8\" stroke-dasharray=\"15 10\"/>\n";
     const char* team = r.team == shm::Team::blue ? "#2f6fd6" : "#e8c21a";
     s += "<circle cx=\"" + num(r.end.x) + "\" cy=\"" + num(r.end.y) + "\" r=\"" + num(f.robot_radius) + "\" fill=\"" +
          team + "\" stroke=\"#222222\" stroke-width=\"8\"/>\n";

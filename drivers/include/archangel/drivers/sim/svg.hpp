@@ -1,10 +1,12 @@
 #pragma once
-// A picture of a lockstep run (`archangel sim --svg FILE`), for behaviour authors: the field with
+// A picture of a run (`archangel sim --svg FILE`, `archangel replay FILE --svg PICTURE`), for
+// behaviour authors and for looking back at a run on the field: the field with
 // the challenge's fixed parts (goals, track islands and checkpoints, end zones, obstacles,
 // treasures, static robots), the ball's path, each robot's path coloured by the behaviour that
 // drove it (a legend names them), where each robot started and ended, and every debug primitive
-// the behaviours drew (draw_env) during the run. Positions are the simulator's truth, sampled
-// every 100 ms and at every change of behaviour. Plain SVG 1.1: any browser shows it.
+// the behaviours drew (draw_env) during the run. Positions are the simulator's truth (or, from a
+// recording, what vision saw), sampled every 100 ms and at every change of behaviour. Plain SVG
+// 1.1: any browser shows it.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -15,18 +17,47 @@
 #include <archangel/config/system.hpp>
 #include <archangel/rt/controller.hpp>
 
+namespace archangel::drivers {
+struct Recording;
+}
+
 namespace archangel::drivers::sim {
 
 class Simulator;
-struct Score;
 
 class SvgPlot {
  public:
   SvgPlot(const config::SystemConfig& cfg, const behaviours::Table& table);
-  // After each control cycle of the run (RunOptions::on_cycle).
+
+  // One moment of a run: where each robot is (not drawn while unseen), whether it was stopped
+  // for want of a fresh frame, its decision (what runs, what it drew); and the ball.
+  struct RobotAt {
+    bool seen = false;
+    float x = 0;
+    float y = 0;
+    float theta = 0;
+    bool stopped = false;
+    const behaviours::Decision* decision = nullptr;
+  };
+  struct Obstacle {
+    float x = 0;
+    float y = 0;
+    float radius = 0;
+    bool solid = true;  // treasures are not
+  };
+  // The obstacles, treasures and static robots, once, before the first moment.
+  void fixed(const std::vector<Obstacle>& obstacles);
+  // `robots` in the configuration's order (its names label them).
+  void moment(double t, const std::vector<RobotAt>& robots, bool ball_seen, float ball_x, float ball_y);
+
+  // A simulated run, after each control cycle (RunOptions::on_cycle): the simulator's truth.
   void cycle(double t, const rt::Controller& controller, const Simulator& sim);
-  // The picture, titled with the score.
-  [[nodiscard]] std::string finish(const Score& score) const;
+  // A recording of control cycles as it was recorded: what vision saw of each robot (found by the
+  // configuration's team and id for its name) and what ran on it; the obstacles of its first frame.
+  void recording(const Recording& rec);
+
+  // The picture, with its title.
+  [[nodiscard]] std::string finish(const std::string& title) const;
 
  private:
   struct Point {
@@ -52,12 +83,7 @@ class SvgPlot {
   std::vector<Path> robots_;
   std::vector<std::vector<Point>> ball_;  // broken where it was put elsewhere by hand (after a goal)
   std::vector<std::string> behaviours_;  // the leaf behaviours seen, in order of appearance
-  struct Circle {
-    Point c;
-    float r = 0;
-    bool solid = true;
-  };
-  std::vector<Circle> obstacles_;  // as placed at the start (treasures are not solid)
+  std::vector<Obstacle> obstacles_;
   std::vector<behaviours::DrawPrimitive> drawn_;  // every distinct primitive drawn, at most kMaxDrawn
   static constexpr std::size_t kMaxDrawn = 256;
 };
