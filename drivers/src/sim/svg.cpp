@@ -70,6 +70,7 @@ std::string num(double v) {
   std::snprintf(buf, sizeof buf, "%.0f", v);
   return buf;
 }
+std::string num(float v) { return num(static_cast<double>(v)); }
 
 }  // namespace
 
