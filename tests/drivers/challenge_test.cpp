@@ -295,6 +295,46 @@ TEST(RunPicture, ARecordingIsDrawnAsItWasRecorded) {
   EXPECT_GE(truth_lines, 3U);
 }
 
+// docs/authoring.md's example as written there: kicking only within 150 mm of the ball instead of
+// 200 mm, the goal scoring set scores no goal (the shipped one 51 at seed 1), and over a recording
+// of the shipped set's first 60 s the first cycle decided otherwise is cycle 108, where the shipped
+// set kicks (kickForward applicability 0.45) and the changed one does not (0).
+TEST(AuthoringGuide, TheExampleChangeDoesWhatTheGuideSays) {
+  const auto shipped = load("goal_scoring");
+  const auto changed = load("goal_scoring", {{"kickForward.xml", replace_all(library_file("goal_scoring/kickForward.xml"),
+                                                                             "<robot within=\"200\">",
+                                                                             "<robot within=\"150\">")}});
+  EXPECT_EQ(run(shipped, 1).goals, 51U);
+  EXPECT_EQ(run(changed, 1).goals, 0U);
+
+  const std::string path = (fs::temp_directory_path() / ("archangel-guide-" + std::to_string(::getpid()) + ".rec")).string();
+  {
+    RecordingWriter writer(path, {"striker"}, RecordingOrigin::of(shipped.cfg, shipped.table, "challenge_test"));
+    RunOptions options;
+    options.seconds = 60;
+    options.record = &writer;
+    (void)run(shipped, 1, options);
+    ASSERT_TRUE(writer.close()) << writer.error();
+  }
+  const Recording rec = read_recording(path);
+  fs::remove(path);
+  ASSERT_EQ(rec.error, "");
+  const ReplayDifference d = first_difference(shipped.cfg, shipped.table, changed.table, cycle_inputs(rec));
+  ASSERT_TRUE(d.differs);
+  ASSERT_LT(d.cycle, rec.cycles.size());
+  EXPECT_EQ(rec.cycles[d.cycle].header.cycle, 108U);
+  const auto kick = [](const DecisionView& v) {
+    for (const auto& c : v.candidates) {
+      if (c.behaviour == "kickForward") return c.applicability;
+    }
+    return -1.0F;
+  };
+  EXPECT_FLOAT_EQ(kick(d.a), 0.45F);
+  EXPECT_FLOAT_EQ(kick(d.b), 0.0F);
+  ASSERT_FALSE(d.a.path.empty());
+  EXPECT_EQ(d.a.path.back().substr(0, 11), "kickForward");
+}
+
 TEST(ChallengeAcceptance, HoldsAtSixtyFramesPerSecondToo) {
   RunOptions fast;
   fast.vision_hz = 60;
