@@ -284,6 +284,20 @@ struct StatusArgs {
   bool watch = false;
 };
 
+// Prints a status (after `before`) with the newest cycle report; false when the status is refused
+// (said on stderr). A cycle report that is not whole is left out: the status's own last commands
+// are shown.
+bool show_status(const StatusArgs& a, drivers::StatusReport& s, std::uint32_t status_bytes,
+                 const rt::CycleReport& c, std::uint32_t cycle_bytes, const char* before) {
+  if (const std::string wrong = drivers::check_status(s, status_bytes); !wrong.empty()) {
+    std::cerr << "archangel status: " << wrong << "\n";
+    return false;
+  }
+  const rt::CycleReport* cycle = cycle_bytes != 0 && drivers::check_cycle_report(c, cycle_bytes) ? &c : nullptr;
+  std::cout << before << (a.json ? drivers::status_json(s, cycle) : drivers::status_text(s, cycle)) << std::flush;
+  return true;
+}
+
 // --watch: every new status as the daemon publishes it (once a second), until it stops, goes
 // quiet for the timeout (exit 1) or a signal ends the watch. On a terminal the text is redrawn in
 // place; otherwise (and with --json, one document per line) each status follows the last.
@@ -309,17 +323,8 @@ int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& st
                 << " s" << (shown ? ": it is gone" : "") << "\n";
       return kExitInput;
     }
-    if (const std::string wrong = drivers::check_status(*s, n); !wrong.empty()) {
-      std::cerr << "archangel status: " << wrong << "\n";
-      return kExitInput;
-    }
-    const rt::CycleReport* cycle = cycle_bytes != 0 && drivers::check_cycle_report(*c, cycle_bytes) ? c.get() : nullptr;
-    if (terminal) {
-      std::cout << "\033[H\033[2J";
-    } else if (shown && !a.json) {
-      std::cout << "\n";
-    }
-    std::cout << (a.json ? drivers::status_json(*s, cycle) : drivers::status_text(*s, cycle)) << std::flush;
+    const char* before = terminal ? "\033[H\033[2J" : shown && !a.json ? "\n" : "";
+    if (!show_status(a, *s, n, *c, cycle_bytes, before)) return kExitInput;
     shown = true;
     last = s->sequence;
     deadline = now + quiet_ns;
@@ -365,14 +370,7 @@ int run_status(const StatusArgs& a) {
     std::cerr << "archangel status: no daemon published a status within " << a.timeout << " s\n";
     return kExitInput;
   }
-  if (const std::string wrong = drivers::check_status(*s, status_bytes); !wrong.empty()) {
-    std::cerr << "archangel status: " << wrong << "\n";
-    return kExitInput;
-  }
-  // A cycle report that is not whole is left out: the status's own last commands are shown.
-  const rt::CycleReport* cycle = cycle_bytes != 0 && drivers::check_cycle_report(*c, cycle_bytes) ? c.get() : nullptr;
-  std::cout << (a.json ? drivers::status_json(*s, cycle) : drivers::status_text(*s, cycle)) << std::flush;
-  return kExitOk;
+  return show_status(a, *s, status_bytes, *c, cycle_bytes, "") ? kExitOk : kExitInput;
 }
 
 struct RecordArgs {
@@ -693,9 +691,9 @@ int run_replay(const ReplayArgs& a) {
     }
     if (cycles) {
       j["recorded_cycles"] = rec.cycles.size();
-      j["recorded_behaviours"] = origin_json(rec.origin)["behaviours"];
-      j["behaviours"] = hex64(table.source_hash);
       j["origin"] = origin_json(rec.origin);
+      j["recorded_behaviours"] = j["origin"]["behaviours"];
+      j["behaviours"] = hex64(table.source_hash);
       j["configuration"] = {{"file", file}, {"source_hash", hex64(cfg.source_hash)}};
       j["verified"] = r.verified;
       j["same_as_recorded"] = !r.mismatch && r.missing_cycles == 0 && r.verified == rec.cycles.size();

@@ -87,13 +87,13 @@ void SvgPlot::cycle(double t, const rt::Controller& controller, const Simulator&
     }
     fixed(fixed_parts);
   }
-  std::vector<RobotAt> robots;
+  scratch_.clear();
   for (std::size_t i = 0; i < controller.robot_count() && i < sim.robots().size(); ++i) {
     const auto& body = sim.robots()[i].body;
-    robots.push_back({true, body.p.x, body.p.y, body.theta, controller.robot(i).stopped != 0,
-                      &controller.robot(i).decision});
+    scratch_.push_back({true, body.p.x, body.p.y, body.theta, controller.robot(i).stopped != 0,
+                        &controller.robot(i).decision});
   }
-  moment(t, robots, true, sim.ball().p.x, sim.ball().p.y);
+  moment(t, scratch_, true, sim.ball().p.x, sim.ball().p.y);
 }
 
 void SvgPlot::moment(double t, const std::vector<RobotAt>& robots, bool ball_seen, float ball_x, float ball_y) {

@@ -84,6 +84,7 @@ class SvgPlot {
   std::vector<std::vector<Point>> ball_;  // broken where it was put elsewhere by hand (after a goal)
   std::vector<std::string> behaviours_;  // the leaf behaviours seen, in order of appearance
   std::vector<Obstacle> obstacles_;
+  std::vector<RobotAt> scratch_;  // cycle()'s moment, kept so a run does not allocate one per cycle
   std::vector<behaviours::DrawPrimitive> drawn_;  // every distinct primitive drawn, at most kMaxDrawn
   static constexpr std::size_t kMaxDrawn = 256;
 };
