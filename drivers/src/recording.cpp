@@ -702,7 +702,8 @@ std::string mismatch(const rt::RobotReport& recorded, const rt::RobotReport& rep
 }
 
 ReplayResult run_replay(const config::SystemConfig& cfg, const behaviours::Table& table,
-                        const std::vector<CycleInput>& inputs, const Recording* recorded) {
+                        const std::vector<CycleInput>& inputs, const Recording* recorded,
+                        const ReplayObserver& observe) {
   if (recorded != nullptr) {
     std::vector<std::string> names;
     for (const auto& rc : cfg.robots) names.push_back(rc.name);
@@ -744,6 +745,7 @@ ReplayResult run_replay(const config::SystemConfig& cfg, const behaviours::Table
       if (c.kind == shm::CommandKind::velocity && (c.vx != 0 || c.vy != 0 || c.omega != 0)) ++r.moving[i];
       if (c.kick != shm::KickCommand::none || c.duration_us > 0) ++r.kicks[i];
     }
+    if (observe) observe(inputs[n], controller);
     if (rc == nullptr) continue;
     recorded->robots_of(*rc, robots);
     for (std::size_t i = 0; i < controller.robot_count() && !r.mismatch; ++i) {
@@ -792,14 +794,14 @@ std::vector<CycleInput> cycle_inputs(const Recording& r) {
   return v;
 }
 
-ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table, const Recording& recording) {
-  return run_replay(cfg, table, cycle_inputs(recording),
-                    recording.of_cycles() ? &recording : nullptr);
+ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table, const Recording& recording,
+                    const ReplayObserver& observe) {
+  return run_replay(cfg, table, cycle_inputs(recording), recording.of_cycles() ? &recording : nullptr, observe);
 }
 
 ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,
                     const std::vector<shm::WorldFrame>& frames) {
-  return run_replay(cfg, table, cycle_inputs(frames), nullptr);
+  return run_replay(cfg, table, cycle_inputs(frames), nullptr, {});
 }
 
 ReplayDifference first_difference(const config::SystemConfig& cfg, const behaviours::Table& a,

@@ -295,6 +295,68 @@ TEST(RunPicture, ARecordingIsDrawnAsItWasRecorded) {
   EXPECT_GE(truth_lines, 3U);
 }
 
+// `archangel replay FILE --svg` on world frames (`archangel record`): the replay's decisions drawn
+// on what vision saw. Over the frames of a simulated run the robot's path is the frames' (not the
+// simulator's truth), and its stretches are named by the behaviours the replay ran.
+TEST(RunPicture, WorldFramesAreDrawnAsTheReplayDecidesOnThem) {
+  const auto l = load("goal_scoring");
+  Recording rec;
+  rec.version = kRecordingVersion;
+  RunOptions options;
+  options.seconds = 20;
+  options.on_cycle = [&](double, const shm::WorldFrame& f, const rt::Controller&, const Simulator&) {
+    if (rec.frames.empty() || rec.frames.back().frame_number != f.frame_number) rec.frames.push_back(f);
+  };
+  (void)run(l, 3, options);
+  ASSERT_GT(rec.frames.size(), 500U) << "60 Hz for 20 s";
+  SvgPlot plot(l.cfg, l.table);
+  std::vector<std::string> ran;  // the leaf behaviours the replay ran, in order of appearance
+  std::uint64_t cycles = 0;
+  const auto r = replay(l.cfg, l.table, rec, [&](const CycleInput& in, const rt::Controller& c) {
+    ++cycles;
+    plot.replayed(static_cast<double>(in.now_ns - rec.frames.front().capture_time_ns) * 1e-9, c, in.frame);
+    const auto& d = c.robot(0).decision;
+    if (c.robot(0).stopped != 0 || d.path_length == 0) return;
+    std::string leaf(l.table.behaviour_name(d.path[d.path_length - 1U]));
+    if (d.state[d.path_length - 1U] != behaviours::kNoIndex) {
+      leaf += " / " + std::string(l.table.state_name(d.state[d.path_length - 1U]));
+    }
+    if (std::find(ran.begin(), ran.end(), leaf) == ran.end()) ran.push_back(leaf);
+  });
+  EXPECT_EQ(cycles, rec.frames.size()) << "one call for each replayed cycle";
+  EXPECT_EQ(r.frames, rec.frames.size());
+  EXPECT_EQ(r.hash, replay(l.cfg, l.table, rec).hash) << "watching the replay does not change it";
+  const std::string svg = plot.finish("frames");
+  config::Diagnostics d;
+  const auto doc = config::parse_xml(svg, d.add_file("run.svg"), d);
+  ASSERT_TRUE(doc);
+  std::vector<std::string> texts;
+  std::vector<std::string> robot_points;  // the points of the robot's stretches
+  for (const auto& e : doc->elements) {
+    if (e.name == "text") texts.push_back(e.text);
+    const auto* width = e.attribute("stroke-width");
+    if (e.name == "polyline" && width != nullptr && width->value == "14") {  // a robot's, not the ball's
+      robot_points.emplace_back(e.attribute("points")->value);
+    }
+  }
+  ASSERT_GE(ran.size(), 2U);
+  for (const auto& leaf : ran) {
+    EXPECT_NE(std::find(texts.begin(), texts.end(), leaf), texts.end()) << leaf << " is in the legend";
+  }
+  // The first point drawn is where vision first saw the robot.
+  const auto first_seen = std::find_if(rec.frames.begin(), rec.frames.end(), [](const shm::WorldFrame& f) {
+    return f.blue[0].found != 0;
+  });
+  ASSERT_NE(first_seen, rec.frames.end());
+  char first[64];
+  std::snprintf(first, sizeof first, "%.0f,%.0f", static_cast<double>(first_seen->blue[0].x),
+                static_cast<double>(first_seen->blue[0].y));
+  ASSERT_FALSE(robot_points.empty());
+  EXPECT_TRUE(std::any_of(robot_points.begin(), robot_points.end(),
+                          [&](const std::string& p) { return p.starts_with(first); }))
+      << first;
+}
+
 // docs/authoring.md's example as written there: kicking only within 150 mm of the ball instead of
 // 200 mm, the goal scoring set scores no goal (the shipped one 51 at seed 1), and over a recording
 // of the shipped set's first 60 s the first cycle decided otherwise is cycle 108, where the shipped

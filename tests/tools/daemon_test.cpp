@@ -531,10 +531,18 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   EXPECT_EQ(ji["frames"], ja["frames"]);
   EXPECT_GT(ji["span_s"].get<double>(), 1.5) << "2 s of frames";
   EXPECT_GE(ji["last_frame"].get<std::uint64_t>(), ji["first_frame"].get<std::uint64_t>() + 40);
-  const auto no_picture = test::run_process({ARCHANGEL_CLI, "replay", rec, "--svg", (dir_ / "scene.svg").string()});
-  EXPECT_EQ(no_picture.status, 1);
-  EXPECT_NE(no_picture.err.find("holds world frames; --svg draws a recording of control cycles"), std::string::npos)
-      << no_picture.err;
+  // Drawn as these behaviours decide on the frames, then replayed as ever (the same hash).
+  const std::string picture = (dir_ / "scene.svg").string();
+  const auto drawn = test::run_process({ARCHANGEL_CLI, "replay", rec, "--svg", picture, "--json"});
+  ASSERT_EQ(drawn.status, 0) << drawn.err;
+  EXPECT_NE(drawn.err.find("the replayed run's picture is in " + picture), std::string::npos) << drawn.err;
+  EXPECT_EQ(nlohmann::json::parse(drawn.out)["hash"], ja["hash"]);
+  const std::string svg = test::read_text(picture);
+  EXPECT_NE(svg.find("<title>" + rec + ": " + std::to_string(ja["frames"].get<std::uint64_t>()) + " world frames over "),
+            std::string::npos)
+      << svg.substr(0, 600);
+  EXPECT_NE(svg.find("striker"), std::string::npos) << "the robot's name in the legend";
+  EXPECT_NE(svg.find("moveBehindBallAndAim / "), std::string::npos) << "a stretch named by the behaviour that ran";
 
   // A behaviour author's replay: the shipped set against itself decides the same; against a copy
   // whose set-up point lies farther behind the ball, the first differing cycle is shown with both

@@ -609,21 +609,35 @@ int recording_info(const ReplayArgs& a, const drivers::Recording& rec) {
   return rec.error.empty() ? kExitOk : kExitInput;
 }
 
-// --svg: the recorded run drawn as it was recorded (what vision saw, what ran on each robot);
-// false when it cannot be (said on stderr).
+// --svg: a recording of control cycles drawn as it was recorded (what vision saw, what ran on each
+// robot); one of world frames drawn as these behaviours decide on it (what vision saw, what the
+// replay runs). False when it cannot be (said on stderr).
 bool draw_recording(const ReplayArgs& a, const config::SystemConfig& cfg, const behaviours::Table& table,
                     const drivers::Recording& rec) {
-  if (!rec.of_cycles()) {
-    std::cerr << "archangel replay: --svg: " << a.recording
-              << " holds world frames; --svg draws a recording of control cycles (run --record, sim --record)\n";
-    return false;
-  }
   drivers::sim::SvgPlot plot(cfg, table);
-  plot.recording(rec);
-  const double seconds =
-      static_cast<double>(rec.cycles.back().header.wake_ns - rec.cycles.front().header.wake_ns) * 1e-9;
-  char span[96];
-  std::snprintf(span, sizeof span, ": %zu control cycles over %.1f s", rec.cycles.size(), seconds);
+  std::int64_t first_ns = 0;
+  std::int64_t last_ns = 0;
+  char span[128];
+  if (rec.of_cycles()) {
+    plot.recording(rec);
+    first_ns = rec.cycles.front().header.wake_ns;
+    last_ns = rec.cycles.back().header.wake_ns;
+    std::snprintf(span, sizeof span, ": %zu control cycles over %.1f s", rec.cycles.size(),
+                  static_cast<double>(last_ns - first_ns) * 1e-9);
+  } else {
+    first_ns = rec.frames.front().capture_time_ns;
+    last_ns = rec.frames.back().capture_time_ns;
+    try {
+      (void)drivers::replay(cfg, table, rec, [&](const drivers::CycleInput& in, const rt::Controller& c) {
+        plot.replayed(static_cast<double>(in.now_ns - first_ns) * 1e-9, c, in.frame);
+      });
+    } catch (const std::exception& e) {
+      std::cerr << "archangel replay: --svg: " << e.what() << "\n";
+      return false;
+    }
+    std::snprintf(span, sizeof span, ": %zu world frames over %.1f s, replayed with the behaviours of source hash %s",
+                  rec.frames.size(), static_cast<double>(last_ns - first_ns) * 1e-9, hex64(table.source_hash).c_str());
+  }
   const std::string origin = origin_line(rec.origin);
   std::ofstream out(a.svg);
   out << plot.finish(a.recording + span + (origin.empty() ? "" : "\n" + origin));
@@ -632,7 +646,8 @@ bool draw_recording(const ReplayArgs& a, const config::SystemConfig& cfg, const 
     std::cerr << "archangel replay: --svg: cannot write " << a.svg << "\n";
     return false;
   }
-  std::cerr << "archangel replay: the recorded run's picture is in " << a.svg << " (open it in a browser)\n";
+  std::cerr << "archangel replay: the " << (rec.of_cycles() ? "recorded" : "replayed") << " run's picture is in "
+            << a.svg << " (open it in a browser)\n";
   return true;
 }
 
@@ -795,8 +810,9 @@ void add_daemon(CLI::App& app, Runner& run) {
                     "another behaviour set (files, directories or a table file): print the first cycle where a "
                     "robot decides otherwise, with both sides' candidates (exit 1 when one does)");
     cmd->add_option("--svg", a->svg,
-                    "draw the recorded run into this SVG file (what vision saw, each robot's path coloured by the "
-                    "behaviour that ran, what the behaviours drew), then replay it");
+                    "draw the run into this SVG file (what vision saw, each robot's path coloured by the behaviour "
+                    "that ran, what the behaviours drew): a recording of control cycles as it was recorded, one of "
+                    "world frames as these behaviours decide on it; then replay it");
     cmd->add_flag("--info", a->info,
                   "say what the recording holds (its kind, cycles or frames, robots, time span) and where it comes "
                   "from, without replaying it (exit 1 when it is damaged)");

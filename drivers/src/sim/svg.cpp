@@ -157,6 +157,30 @@ void SvgPlot::moment(double t, const std::vector<RobotAt>& robots, bool ball_see
   }
 }
 
+void SvgPlot::fixed_from(const shm::WorldFrame& f) {
+  if (fixed_from_frame_) return;
+  std::vector<Obstacle> seen;
+  for (const auto& o : f.obstacles) {
+    if (o.found != 0) seen.push_back({o.x, o.y, cfg_.field.obstacle_radius, true});
+  }
+  fixed(seen);
+  fixed_from_frame_ = true;
+}
+
+SvgPlot::RobotAt SvgPlot::seen_in(const shm::WorldFrame* f, const config::RobotConfig* robot, bool stopped,
+                                  const behaviours::Decision* decision) {
+  RobotAt at;
+  at.stopped = stopped;
+  at.decision = decision;
+  if (f == nullptr || robot == nullptr || robot->id >= capacity::kRobotsPerTeam) return at;
+  const shm::ObjectState& o = f->team(robot->team)[robot->id];
+  at.seen = o.found != 0;
+  at.x = o.x;
+  at.y = o.y;
+  at.theta = o.theta;
+  return at;
+}
+
 void SvgPlot::recording(const Recording& rec) {
   std::vector<const config::RobotConfig*> configured;  // the recording's robots, by name
   for (const auto& name : rec.robots) {
@@ -167,7 +191,6 @@ void SvgPlot::recording(const Recording& rec) {
   for (std::size_t i = 0; i < rec.robots.size(); ++i) {
     robots_.push_back({rec.robots[i], configured[i] != nullptr ? configured[i]->team : shm::Team::blue, {}, {}, 0});
   }
-  bool fixed_done = false;
   std::vector<rt::RobotReport> reports;
   std::vector<RobotAt> robots;
   const std::int64_t start = rec.cycles.empty() ? 0 : rec.cycles.front().header.wake_ns;
@@ -175,27 +198,27 @@ void SvgPlot::recording(const Recording& rec) {
     const shm::WorldFrame* f =
         c.frame >= 0 && static_cast<std::size_t>(c.frame) < rec.frames.size() ? &rec.frames[static_cast<std::size_t>(c.frame)]
                                                                             : nullptr;
-    if (f != nullptr && !fixed_done) {
-      fixed_done = true;
-      std::vector<Obstacle> seen;
-      for (const auto& o : f->obstacles) {
-        if (o.found != 0) seen.push_back({o.x, o.y, cfg_.field.obstacle_radius, true});
-      }
-      fixed(seen);
-    }
+    if (f != nullptr) fixed_from(*f);
     rec.robots_of(c, reports);
-    robots.assign(reports.size(), RobotAt{});
+    robots.clear();
     for (std::size_t i = 0; i < reports.size(); ++i) {
-      robots[i].stopped = reports[i].stopped != 0;
-      robots[i].decision = &reports[i].decision;
-      const config::RobotConfig* rc = i < configured.size() ? configured[i] : nullptr;
-      if (f == nullptr || rc == nullptr || rc->id >= capacity::kRobotsPerTeam) continue;
-      const shm::ObjectState& o = f->team(rc->team)[rc->id];
-      robots[i] = {o.found != 0, o.x, o.y, o.theta, robots[i].stopped, robots[i].decision};
+      robots.push_back(seen_in(f, i < configured.size() ? configured[i] : nullptr, reports[i].stopped != 0,
+                               &reports[i].decision));
     }
     moment(static_cast<double>(c.header.wake_ns - start) * 1e-9, robots, f != nullptr && f->ball.found != 0,
            f != nullptr ? f->ball.x : 0, f != nullptr ? f->ball.y : 0);
   }
+}
+
+void SvgPlot::replayed(double t, const rt::Controller& controller, const shm::WorldFrame* frame) {
+  if (frame != nullptr) fixed_from(*frame);
+  scratch_.clear();
+  for (std::size_t i = 0; i < controller.robot_count(); ++i) {
+    const rt::RobotClient& r = controller.robot(i);
+    scratch_.push_back(seen_in(frame, i < cfg_.robots.size() ? &cfg_.robots[i] : nullptr, r.stopped != 0, &r.decision));
+  }
+  moment(t, scratch_, frame != nullptr && frame->ball.found != 0, frame != nullptr ? frame->ball.x : 0,
+         frame != nullptr ? frame->ball.y : 0);
 }
 
 std::string SvgPlot::finish(const std::string& title) const {

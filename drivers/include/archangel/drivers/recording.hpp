@@ -35,6 +35,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <functional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -44,6 +45,10 @@
 #include <archangel/config/system.hpp>
 #include <archangel/rt/telemetry.hpp>
 #include <archangel/shm/messages.hpp>
+
+namespace archangel::rt {
+class Controller;
+}
 
 namespace archangel::drivers {
 
@@ -216,10 +221,13 @@ struct ReplayResult {
   std::uint64_t missing_cycles = 0;  // the gap's length (0: none)
   std::uint64_t missing_after = 0;   // the cycle number before it (0: the recording starts late)
 };
+// Called after each replayed cycle with its input and the controller that ran it (its robots'
+// decisions and commands): for a picture of the replay.
+using ReplayObserver = std::function<void(const CycleInput&, const rt::Controller&)>;
 // Throws std::runtime_error when the configuration does not fit the table, or (control cycles) its
 // robots are not the recording's.
 [[nodiscard]] ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,
-                                  const Recording& recording);
+                                  const Recording& recording, const ReplayObserver& observe = {});
 [[nodiscard]] ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,
                                   const std::vector<shm::WorldFrame>& frames);
 

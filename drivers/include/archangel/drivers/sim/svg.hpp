@@ -55,6 +55,10 @@ class SvgPlot {
   // A recording of control cycles as it was recorded: what vision saw of each robot (found by the
   // configuration's team and id for its name) and what ran on it; the obstacles of its first frame.
   void recording(const Recording& rec);
+  // A replay of world frames (`archangel record`), after each of its control cycles: what vision
+  // saw of each robot (the configuration's team and id) and what the replay's controller decided
+  // on it; the obstacles of the first frame.
+  void replayed(double t, const rt::Controller& controller, const shm::WorldFrame* frame);
 
   // The picture, with its title.
   [[nodiscard]] std::string finish(const std::string& title) const;
@@ -68,6 +72,10 @@ class SvgPlot {
     std::size_t behaviour = 0;  // index into behaviours_
     std::vector<Point> points;
   };
+  // The obstacles a frame shows, as the fixed parts (once); a robot as a frame shows it.
+  void fixed_from(const shm::WorldFrame& f);
+  static RobotAt seen_in(const shm::WorldFrame* f, const config::RobotConfig* robot, bool stopped,
+                         const behaviours::Decision* decision);
   struct Path {
     std::string name;
     shm::Team team = shm::Team::blue;
@@ -80,6 +88,7 @@ class SvgPlot {
   const behaviours::Table& table_;
   double next_sample_ = 0;
   bool fixed_taken_ = false;
+  bool fixed_from_frame_ = false;  // fixed_from() has drawn a frame's obstacles
   std::vector<Path> robots_;
   std::vector<std::vector<Point>> ball_;  // broken where it was put elsewhere by hand (after a goal)
   std::vector<std::string> behaviours_;  // the leaf behaviours seen, in order of appearance
