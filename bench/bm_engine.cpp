@@ -104,9 +104,9 @@ BENCHMARK(BM_HandWritten_GoalScoring);
 // every pass, so the engine's timers run on.
 void BM_ControlCycle_GoalScoring(benchmark::State& state) {
   const auto& rec = recorded("goal_scoring");
-  rt::Controller controller(rec.table, static_cast<std::int64_t>(rec.cfg.control.vision_timeout_us) * 1000);
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
-  drivers::add_robots(rec.cfg, rec.table, controller, generators);
+  const auto made = drivers::make_controller(rec.cfg, rec.table, generators);
+  rt::Controller& controller = *made;
   std::vector<shm::WorldFrame> frames = rec.frames;
   const std::int64_t pass = rec.times.back() - rec.times.front() + 10'000'000;
   std::int64_t offset = 0;

@@ -182,14 +182,15 @@ int main(int argc, char** argv) {
   }
 
   // The control side, as the runtime builds it.
-  rt::Controller controller(*table, static_cast<std::int64_t>(cfg->control.vision_timeout_us) * 1000);
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
+  std::unique_ptr<rt::Controller> made;
   try {
-    drivers::add_robots(*cfg, *table, controller, generators);  // the scenario's one robot
+    made = drivers::make_controller(*cfg, *table, generators);  // the scenario's one robot
   } catch (const std::runtime_error& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;
   }
+  rt::Controller& controller = *made;
   auto queue = std::make_unique<rt::RobotCommandQueue>();
   StampTransport transport;
   rt::Sender sender("bench", 1'000'000, {{0, queue.get(), &transport, rt::SequencerConfig{}}});

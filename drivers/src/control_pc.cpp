@@ -158,9 +158,7 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
   }
   source_ = std::make_unique<ShmVisionSource>();
 
-  controller_ = std::make_unique<rt::Controller>(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
-                                                 actuation_delay_ns(cfg));
-  add_robots(cfg, table, *controller_, generators_);
+  controller_ = make_controller(cfg, table, generators_);
   std::vector<rt::RobotLink> links;
   for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
     rt::Transport& t = simulated ? sim_->world->transport(i) : *transports_[i];

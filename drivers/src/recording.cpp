@@ -717,10 +717,9 @@ ReplayResult run_replay(const config::SystemConfig& cfg, const behaviours::Table
                                list(names) + "): replay it with the configuration it was recorded with");
     }
   }
-  rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
-                            actuation_delay_ns(cfg));
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
-  add_robots(cfg, table, controller, generators);
+  const auto made = make_controller(cfg, table, generators);
+  rt::Controller& controller = *made;
   ReplayResult r;
   r.moving.assign(controller.robot_count(), 0);
   r.kicks.assign(controller.robot_count(), 0);
@@ -806,13 +805,12 @@ ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& ta
 
 ReplayDifference first_difference(const config::SystemConfig& cfg, const behaviours::Table& a,
                                   const behaviours::Table& b, const std::vector<CycleInput>& cycles) {
-  const std::int64_t timeout = static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000;
-  rt::Controller ca(a, timeout, actuation_delay_ns(cfg));
-  rt::Controller cb(b, timeout, actuation_delay_ns(cfg));
   std::vector<std::unique_ptr<rt::CommandGenerator>> ga;
   std::vector<std::unique_ptr<rt::CommandGenerator>> gb;
-  add_robots(cfg, a, ca, ga);
-  add_robots(cfg, b, cb, gb);
+  const auto made_a = make_controller(cfg, a, ga);
+  const auto made_b = make_controller(cfg, b, gb);
+  rt::Controller& ca = *made_a;
+  rt::Controller& cb = *made_b;
   ReplayDifference r;
   for (const auto& in : cycles) {
     (void)ca.cycle(in.frame, in.now_ns);

@@ -137,15 +137,16 @@ int run_bench(const BenchArgs& a) {
   ReplayVision vision(frames);
   NullTransport null;
   const auto& cfg = loaded.cfg;
-  rt::Controller controller(loaded.table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000, period);
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
-  std::vector<rt::RobotLink> links;
+  std::unique_ptr<rt::Controller> made;
   try {
-    drivers::add_robots(cfg, loaded.table, controller, generators);
+    made = drivers::make_controller(cfg, loaded.table, generators, period);
   } catch (const std::runtime_error& e) {
     std::cerr << "archangel bench-loop: " << e.what() << "\n";
     return kExitInput;
   }
+  rt::Controller& controller = *made;
+  std::vector<rt::RobotLink> links;
   for (const auto& rc : cfg.robots) {
     links.push_back({&null, rt::SequencerConfig{rc.link.sequencing, 500'000'000, 1'000'000'000}, rc.link.sender,
                      static_cast<std::int64_t>(rc.link.interval_us) * 1000});

@@ -140,10 +140,9 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
   if (options.vision_hz != 0) run_cfg.simulation.vision_hz = options.vision_hz;
   Simulator sim(run_cfg);
   PerceptualFilter filter(cfg.perception);
-  rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
-                            actuation_delay_ns(cfg));
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
-  add_robots(cfg, table, controller, generators);
+  const auto made = make_controller(cfg, table, generators);
+  rt::Controller& controller = *made;
   std::vector<rt::CommandSequencer> sequencers;
   std::vector<std::int64_t> next_send;
   std::vector<std::int64_t> send_interval;

@@ -36,10 +36,9 @@ Score run_challenge_realtime(const config::SystemConfig& cfg, const behaviours::
   const double seconds = options.seconds > 0 ? options.seconds : cfg.challenge->seconds;
 
   auto world = std::make_unique<World>(cfg, score, cfg.robots.size());
-  rt::Controller controller(table, static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000,
-                            actuation_delay_ns(cfg));
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
-  add_robots(cfg, table, controller, generators);
+  const auto made = make_controller(cfg, table, generators);
+  rt::Controller& controller = *made;
   std::vector<rt::RobotLink> links;
   for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
     links.push_back(drivers::detail::robot_link(cfg.robots[i], world->transport(i)));
