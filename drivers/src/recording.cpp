@@ -211,7 +211,40 @@ void RecordingOrigin::stamp_wall_clock() {
   host = ::gethostname(name, sizeof name - 1) == 0 ? name : "";
 }
 
+namespace {
+
+void check_origin(const std::string& path, const RecordingOrigin& origin) {
+  for (const std::string* v : {&origin.configuration, &origin.recorder, &origin.version, &origin.started,
+                               &origin.host}) {
+    if (v->find_first_of(std::string_view("\n\0", 2)) != std::string::npos) {
+      throw std::invalid_argument("recording " + path + ": its origin '" + *v + "' has a line break or NUL");
+    }
+  }
+  if (origin_text(origin).size() > kMaxOriginBytes) {
+    throw std::invalid_argument("recording " + path + ": its origin is longer than " +
+                                std::to_string(kMaxOriginBytes) + " bytes");
+  }
+}
+
+// Versions 3 and 4: the origin's section (size, CRC-32, text).
+void append_origin(const RecordingOrigin& origin, std::vector<unsigned char>& out) {
+  const std::string text = origin_text(origin);
+  const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
+  unsigned char head[8];
+  put32(head, static_cast<std::uint32_t>(text.size()));
+  put32(head + 4, crc32(std::span<const unsigned char>(bytes, text.size())));
+  append(out, head, sizeof head);
+  append(out, bytes, text.size());
+}
+
+}  // namespace
+
 RecordingWriter::RecordingWriter(const std::string& path) : path_(path) { open(kRecordingVersion, {}, {}); }
+
+RecordingWriter::RecordingWriter(const std::string& path, const RecordingOrigin& origin) : path_(path) {
+  check_origin(path, origin);
+  open(kFrameRecordingVersion, {}, origin);
+}
 
 RecordingWriter::RecordingWriter(const std::string& path, const std::vector<std::string>& robots,
                                  const RecordingOrigin& origin)
@@ -226,16 +259,7 @@ RecordingWriter::RecordingWriter(const std::string& path, const std::vector<std:
                                   std::to_string(kRobotNameBytes - 1) + " bytes, without NUL");
     }
   }
-  for (const std::string* v : {&origin.configuration, &origin.recorder, &origin.version, &origin.started,
-                               &origin.host}) {
-    if (v->find_first_of(std::string_view("\n\0", 2)) != std::string::npos) {
-      throw std::invalid_argument("recording " + path + ": its origin '" + *v + "' has a line break or NUL");
-    }
-  }
-  if (origin_text(origin).size() > kMaxOriginBytes) {
-    throw std::invalid_argument("recording " + path + ": its origin is longer than " +
-                                std::to_string(kMaxOriginBytes) + " bytes");
-  }
+  check_origin(path, origin);
   open(kCycleRecordingVersion, robots, origin);
 }
 
@@ -260,14 +284,8 @@ void RecordingWriter::open(std::uint32_t version, const std::vector<std::string>
     }
     const std::size_t end = h.size() - 4;
     put32(h.data() + end, crc32(std::span<const unsigned char>(h.data() + names, end - names)));
-    const std::string text = origin_text(origin);
-    const auto* bytes = reinterpret_cast<const unsigned char*>(text.data());
-    unsigned char head[8];
-    put32(head, static_cast<std::uint32_t>(text.size()));
-    put32(head + 4, crc32(std::span<const unsigned char>(bytes, text.size())));
-    append(h, head, sizeof head);
-    append(h, bytes, text.size());
   }
+  if (version == kCycleRecordingVersion || version == kFrameRecordingVersion) append_origin(origin, h);
   if (std::fwrite(h.data(), 1, h.size(), f_) != h.size()) {
     const int err = errno;
     std::fclose(f_);
@@ -299,7 +317,7 @@ bool RecordingWriter::put(const void* data, std::size_t n) {
 
 bool RecordingWriter::write(const shm::WorldFrame& frame) {
   if (f_ == nullptr || !error_.empty()) return false;
-  if (version_ != kRecordingVersion) {
+  if (version_ != kRecordingVersion && version_ != kFrameRecordingVersion) {
     error_ = "recording " + path_ + ": a recording of control cycles takes cycles, not frames";
     return false;
   }
@@ -358,7 +376,7 @@ void RecordingWriter::discard_if_empty() {
 
 namespace {
 
-// Version 3: the origin at `offset`; false (r.error set) when it is cut or wrong.
+// Versions 3 and 4: the origin at `offset`; false (r.error set) when it is cut or wrong.
 bool parse_origin_at(std::span<const unsigned char> bytes, const std::string& name, std::size_t& offset,
                      Recording& r) {
   const auto at = [&](std::size_t o) { return name + ": byte " + std::to_string(o) + ": "; };
@@ -533,10 +551,12 @@ Recording parse_recording(std::span<const unsigned char> bytes, const std::strin
     r.error = name + ": byte 12: recorded on a machine of the other byte order (or corrupt): expected 0x01020304";
     return r;
   }
-  if (version != kRecordingVersion && version != kCycleRecordingVersion2 && version != kCycleRecordingVersion) {
+  if (version != kRecordingVersion && version != kFrameRecordingVersion && version != kCycleRecordingVersion2 &&
+      version != kCycleRecordingVersion) {
     r.error = name + ": byte 8: recording version " + std::to_string(version) + ": expected " +
-              std::to_string(kRecordingVersion) + " (world frames), " + std::to_string(kCycleRecordingVersion2) +
-              " or " + std::to_string(kCycleRecordingVersion) + " (control cycles)";
+              std::to_string(kRecordingVersion) + " or " + std::to_string(kFrameRecordingVersion) + " (world frames), " +
+              std::to_string(kCycleRecordingVersion2) + " or " + std::to_string(kCycleRecordingVersion) +
+              " (control cycles)";
     return r;
   }
   if (frame_bytes != sizeof(shm::WorldFrame)) {
@@ -549,12 +569,14 @@ Recording parse_recording(std::span<const unsigned char> bytes, const std::strin
     parse_cycles(bytes, name, r);
     return r;
   }
-  r.records_at = kRecordingHeaderBytes;
-  const std::size_t body = bytes.size() - kRecordingHeaderBytes;
+  std::size_t start = kRecordingHeaderBytes;
+  if (version == kFrameRecordingVersion && !parse_origin_at(bytes, name, start, r)) return r;
+  r.records_at = start;
+  const std::size_t body = bytes.size() - start;
   const std::size_t complete = body / kRecordBytes;
   r.frames.reserve(complete);
   for (std::size_t k = 0; k < complete; ++k) {
-    const std::size_t at = kRecordingHeaderBytes + k * kRecordBytes;
+    const std::size_t at = start + k * kRecordBytes;
     const unsigned char* p = bytes.data() + at;
     const std::span<const unsigned char> payload(p + 4, sizeof(shm::WorldFrame));
     if (crc32(payload) != get32(p)) {
@@ -567,7 +589,7 @@ Recording parse_recording(std::span<const unsigned char> bytes, const std::strin
     r.frames.push_back(f);
   }
   if (const std::size_t rest = body % kRecordBytes; rest != 0) {
-    r.error = name + ": byte " + std::to_string(kRecordingHeaderBytes + complete * kRecordBytes) +
+    r.error = name + ": byte " + std::to_string(start + complete * kRecordBytes) +
               ": truncated: the last frame has " + std::to_string(rest) + " of its " + std::to_string(kRecordBytes) +
               " bytes; the " + std::to_string(complete) + " complete frames before it are kept";
   }

@@ -115,7 +115,9 @@ TEST(Recording, HeadersThatAreNotOursAreRefused) {
     return parse_recording(b, "x.rec").error;
   };
   EXPECT_EQ(error_with(0, 'X'), "x.rec: not a recording (expected the magic \"ARCHREC\" at byte 0)");
-  EXPECT_NE(error_with(8, 9).find("x.rec: byte 8: recording version 9: expected 1"), std::string::npos);
+  EXPECT_NE(error_with(8, 9).find("x.rec: byte 8: recording version 9: expected 1 or 4 (world frames), 2 or 3 "
+                                  "(control cycles)"),
+            std::string::npos);
   EXPECT_NE(error_with(12, 0x05).find("byte 12: recorded on a machine of the other byte order"), std::string::npos);
   EXPECT_NE(error_with(16, 0x01).find("byte 16: frames of"), std::string::npos);
   EXPECT_NE(parse_recording(std::span<const unsigned char>(good.data(), 7), "x.rec").error.find("too short"),
@@ -124,6 +126,83 @@ TEST(Recording, HeadersThatAreNotOursAreRefused) {
             std::string::npos);
   EXPECT_EQ(read_recording("/tmp").error, "/tmp: not a regular file");
   EXPECT_THROW(RecordingWriter("/nonexistent/dir/x.rec"), std::runtime_error);
+}
+
+// `archangel record` writes version 4: the frames of version 1 after an origin that says what
+// recorded them, when and where. The frames are the same; damage in the origin or the frames is
+// located from where the records start.
+TEST(Recording, WorldFramesSayWhereTheyComeFrom) {
+  TempFile t;
+  RecordingOrigin o;
+  o.recorder = "archangel record";
+  o.version = "0.1.0";
+  o.started = "2026-12-17T01:00:00Z";
+  o.host = "control-pc";
+  {
+    RecordingWriter w(t.path, o);
+    for (std::uint64_t i = 0; i < 3; ++i) ASSERT_TRUE(w.write(frame(i))) << w.error();
+    ASSERT_TRUE(w.close());
+  }
+  {
+    TempFile other;
+    other.path += ".cycle";
+    RecordingWriter w(other.path, o);
+    EXPECT_FALSE(w.write(rt::CycleReport{}, nullptr)) << "a recording of world frames takes frames";
+    EXPECT_NE(w.error().find("for a recording of frames"), std::string::npos) << w.error();
+  }
+  const auto good = t.bytes();
+  const Recording r = parse_recording(good, "f.rec");
+  ASSERT_EQ(r.error, "");
+  EXPECT_EQ(r.version, kFrameRecordingVersion);
+  EXPECT_FALSE(r.of_cycles());
+  EXPECT_EQ(r.origin.recorder, o.recorder);
+  EXPECT_EQ(r.origin.version, o.version);
+  EXPECT_EQ(r.origin.started, o.started);
+  EXPECT_EQ(r.origin.host, o.host);
+  EXPECT_EQ(r.origin.behaviours_hash, 0U);
+  std::uint32_t origin_size = 0;
+  std::memcpy(&origin_size, good.data() + kRecordingHeaderBytes, 4);
+  EXPECT_EQ(r.records_at, kRecordingHeaderBytes + 8 + origin_size);
+  EXPECT_EQ(good.size(), r.records_at + 3 * kRecordBytes);
+  ASSERT_EQ(r.frames.size(), 3U);
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto want = frame(i);
+    EXPECT_EQ(std::memcmp(&r.frames[i], &want, sizeof want), 0) << i;
+  }
+  // The same frames replay the same as from a recording of version 1.
+  TempFile v1;
+  v1.path += ".v1";
+  {
+    RecordingWriter w(v1.path);
+    for (std::uint64_t i = 0; i < 3; ++i) ASSERT_TRUE(w.write(frame(i)));
+  }
+  const Recording old = read_recording(v1.path);
+  ASSERT_EQ(old.frames.size(), 3U);
+  EXPECT_EQ(old.origin.recorder, "");
+  EXPECT_EQ(std::memcmp(old.frames.data(), r.frames.data(), 3 * sizeof(shm::WorldFrame)), 0);
+
+  auto cut = good;
+  cut.resize(kRecordingHeaderBytes + 8 + origin_size / 2);
+  EXPECT_EQ(parse_recording(cut, "f.rec").error,
+            "f.rec: byte 32: truncated: the recording's origin of " + std::to_string(origin_size) +
+                " bytes ends at byte " + std::to_string(r.records_at) + ", the file at " + std::to_string(cut.size()));
+  auto bent = good;
+  bent[kRecordingHeaderBytes + 8] ^= 0x20;
+  EXPECT_EQ(parse_recording(bent, "f.rec").error, "f.rec: byte 32: the recording's origin is corrupt (CRC mismatch)");
+  auto tail = good;
+  tail.resize(tail.size() - 10);
+  const Recording short_tail = parse_recording(tail, "f.rec");
+  EXPECT_EQ(short_tail.frames.size(), 2U);
+  EXPECT_EQ(short_tail.error.substr(0, short_tail.error.find(':', 7)),
+            "f.rec: byte " + std::to_string(r.records_at + 2 * kRecordBytes));
+  auto broken = good;
+  broken[r.records_at + kRecordBytes + 100] ^= 0x10;
+  EXPECT_NE(parse_recording(broken, "f.rec")
+                .error.find("byte " + std::to_string(r.records_at + kRecordBytes) + ": frame 1 is corrupt"),
+            std::string::npos);
+  RecordingOrigin bad = o;
+  bad.host = "two\nlines";
+  EXPECT_THROW(RecordingWriter(t.path, bad), std::invalid_argument);
 }
 
 TEST(Recording, Crc32IsIeee) {

@@ -1,5 +1,5 @@
 // Fuzz target: the recording reader. Whatever it keeps must be exactly the input's intact records:
-// version 1, the frames at their places; versions 2 and 3, the cycles, which written again (with
+// versions 1 and 4, the frames at their places (after the origin in version 4); versions 2 and 3, the cycles, which written again (with
 // the frames they carried) give back the input's bytes up to where the reader stopped, and the
 // source hash of the behaviours that decided is the header's.
 #include <cstddef>
@@ -60,10 +60,17 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     return 0;
   }
   if (!r.cycles.empty()) std::abort();
+  if (r.records_at == 0) {  // refused in the header or (version 4) the origin: nothing kept
+    if (r.error.empty() || !r.frames.empty()) std::abort();
+    return 0;
+  }
+  // World frames: after the header (version 1) or after the header and the origin (version 4).
+  const std::size_t start = r.records_at;
+  if (r.version == kRecordingVersion ? start != kRecordingHeaderBytes : start < kRecordingHeaderBytes + 8) std::abort();
   for (std::size_t k = 0; k < r.frames.size(); ++k) {
-    const std::size_t at = kRecordingHeaderBytes + k * kRecordBytes + 4;
+    const std::size_t at = start + k * kRecordBytes + 4;
     if (at + sizeof(r.frames[k]) > size || std::memcmp(data + at, &r.frames[k], sizeof(r.frames[k])) != 0) std::abort();
   }
-  if (r.error.empty() && size != kRecordingHeaderBytes + r.frames.size() * kRecordBytes) std::abort();
+  if (r.error.empty() && size != start + r.frames.size() * kRecordBytes) std::abort();
   return 0;
 }

@@ -1,5 +1,5 @@
-// Writes seed recordings for fuzz_recording: world frames (an empty one, one frame, three frames)
-// and control cycles (none, with an origin that says only the behaviours; four cycles of two robots,
+// Writes seed recordings for fuzz_recording: world frames (an empty one, one frame, three frames;
+// and two frames with the origin `archangel record` writes) and control cycles (none, with an origin that says only the behaviours; four cycles of two robots,
 // some carrying a frame, with candidates, drawing and a mark, and a whole origin).
 #include <cstdio>
 #include <string>
@@ -20,6 +20,20 @@ int main(int argc, char** argv) {
       f.frame_number = static_cast<std::uint64_t>(i);
       f.ball.found = 1;
       f.ball.x = 100.0F * static_cast<float>(i);
+      if (!w.write(f)) return 1;
+    }
+    if (!w.close()) return 1;
+  }
+  {
+    drivers::RecordingOrigin origin;
+    origin.recorder = "archangel record";
+    origin.version = "0.1.0";
+    origin.started = "2026-12-17T01:00:00Z";
+    origin.host = "control-pc";
+    drivers::RecordingWriter w(dir + "/frames-origin.rec", origin);
+    for (int i = 0; i < 2; ++i) {
+      shm::WorldFrame f;
+      f.frame_number = static_cast<std::uint64_t>(i);
       if (!w.write(f)) return 1;
     }
     if (!w.close()) return 1;

@@ -531,6 +531,15 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   EXPECT_EQ(ji["frames"], ja["frames"]);
   EXPECT_GT(ji["span_s"].get<double>(), 1.5) << "2 s of frames";
   EXPECT_GE(ji["last_frame"].get<std::uint64_t>(), ji["first_frame"].get<std::uint64_t>() + 40);
+  // What recorded it, when and where (no configuration or behaviours decided world frames).
+  EXPECT_EQ(ji["version"], 4);
+  EXPECT_EQ(ji["origin"]["recorder"], "archangel record");
+  EXPECT_TRUE(ji["origin"]["started"].is_string());
+  EXPECT_TRUE(ji["origin"]["behaviours"].is_null());
+  EXPECT_EQ(ja["origin"], ji["origin"]) << "replay --json says the same";
+  const auto info_text = test::run_process({ARCHANGEL_CLI, "replay", rec, "--info"});
+  EXPECT_NE(info_text.out.find(": world frames (version 4): "), std::string::npos) << info_text.out;
+  EXPECT_NE(info_text.out.find("\n  recorded by archangel record (archangel "), std::string::npos) << info_text.out;
   // Drawn as these behaviours decide on the frames, then replayed as ever (the same hash).
   const std::string picture = (dir_ / "scene.svg").string();
   const auto drawn = test::run_process({ARCHANGEL_CLI, "replay", rec, "--svg", picture, "--json"});

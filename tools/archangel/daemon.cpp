@@ -395,7 +395,13 @@ int run_record(const RecordArgs& a) {
     middleware = std::make_unique<shm::Middleware>(
         shm::MiddlewareConfig{shm::RouDi::external, "archangel_record_" + std::to_string(::getpid())});
     sub = std::make_unique<shm::Subscriber<shm::WorldFrame>>(shm::kWorldFrameTopic);
-    writer = std::make_unique<drivers::RecordingWriter>(a.out);
+    // Where the frames come from: no configuration or behaviours decided them, so the origin says
+    // only what recorded them, when and where.
+    drivers::RecordingOrigin origin;
+    origin.recorder = "archangel record";
+    origin.version = ARCHANGEL_VERSION;
+    origin.stamp_wall_clock();
+    writer = std::make_unique<drivers::RecordingWriter>(a.out, origin);
   } catch (const std::exception& e) {
     std::cerr << "archangel record: " << e.what() << "\n";
     return kExitInput;
@@ -580,11 +586,11 @@ int recording_info(const ReplayArgs& a, const drivers::Recording& rec) {
       j["first_cycle"] = first_n;
       j["last_cycle"] = last_n;
       j["robots"] = rec.robots;
-      j["origin"] = origin_json(o);
     } else {
       j["first_frame"] = first_n;
       j["last_frame"] = last_n;
     }
+    j["origin"] = origin_json(o);  // all null for a recording of version 1, which says none
     std::cout << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else if (cycles) {
     std::string robots;
@@ -603,6 +609,7 @@ int recording_info(const ReplayArgs& a, const drivers::Recording& rec) {
     std::printf("%s: world frames (version %u): %zu frames (frame numbers %llu to %llu, captured over %.3f s)\n",
                 a.recording.c_str(), rec.version, rec.frames.size(), static_cast<unsigned long long>(first_n),
                 static_cast<unsigned long long>(last_n), span_s);
+    if (const std::string line = origin_line(o); !line.empty()) std::printf("  %s\n", line.c_str());
   }
   if (!a.json) std::printf("  %s%s\n", rec.error.empty() ? "whole: every record intact" : "damaged: ", rec.error.c_str());
   std::cout << std::flush;
@@ -704,9 +711,9 @@ int run_replay(const ReplayArgs& a) {
     for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
       j["robots"].push_back({{"name", cfg.robots[i].name}, {"moving", r.moving[i]}, {"kicks", r.kicks[i]}});
     }
+    j["origin"] = origin_json(rec.origin);
     if (cycles) {
       j["recorded_cycles"] = rec.cycles.size();
-      j["origin"] = origin_json(rec.origin);
       j["recorded_behaviours"] = j["origin"]["behaviours"];
       j["behaviours"] = hex64(table.source_hash);
       j["configuration"] = {{"file", file}, {"source_hash", hex64(cfg.source_hash)}};

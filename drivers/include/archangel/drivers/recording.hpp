@@ -1,7 +1,7 @@
 #pragma once
 // Recordings (DESIGN.md, determinism and replay), for CI and for behaviour authors:
 //
-// - version 1, world frames: `archangel record` writes what the vision side publishes, and
+// - versions 1 and 4, world frames: `archangel record` writes what the vision side publishes, and
 //   `archangel replay` runs the controller over it, one cycle per frame at its capture time;
 // - versions 2 and 3, control cycles: `archangel run --record` writes every cycle the control thread
 //   ran, with its cycle time, the frame it used and every robot's command and decision (the
@@ -28,6 +28,8 @@
 // Version 3 (what `run --record` and `sim --record` write): as version 2 with version 3, and
 //   between the robots and the records its origin: size, CRC-32, then that many bytes of text
 //   lines `key=value` (RecordingOrigin; a reader skips keys it does not know)
+// Version 4 (what `archangel record` writes): as version 1 with version 4, and between the header
+//   and the records the origin as in version 3 (its behaviours_hash not said: 0)
 //
 // Integers are in the writing machine's byte order; the mark says which (a recording from a
 // machine of the other order is refused). The reader checks everything and says where a file is
@@ -53,13 +55,14 @@ class Controller;
 namespace archangel::drivers {
 
 inline constexpr char kRecordingMagic[8] = {'A', 'R', 'C', 'H', 'R', 'E', 'C', '\0'};
-inline constexpr std::uint32_t kRecordingVersion = 1;       // world frames
+inline constexpr std::uint32_t kRecordingVersion = 1;       // world frames, no origin
+inline constexpr std::uint32_t kFrameRecordingVersion = 4;  // world frames, with their origin
 inline constexpr std::uint32_t kCycleRecordingVersion = 3;  // control cycles, with their origin
 inline constexpr std::uint32_t kCycleRecordingVersion2 = 2;  // control cycles (read, no longer written)
 inline constexpr std::size_t kRecordingHeaderBytes = 32;
-inline constexpr std::size_t kRecordBytes = 4 + sizeof(shm::WorldFrame);  // version 1
+inline constexpr std::size_t kRecordBytes = 4 + sizeof(shm::WorldFrame);  // versions 1 and 4
 inline constexpr std::size_t kRobotNameBytes = 32;                         // version 2
-inline constexpr std::size_t kMaxOriginBytes = 16 * 1024;                  // version 3
+inline constexpr std::size_t kMaxOriginBytes = 16 * 1024;                  // versions 3 and 4
 
 [[nodiscard]] std::uint32_t crc32(std::span<const unsigned char> bytes) noexcept;
 
@@ -68,8 +71,9 @@ inline constexpr std::size_t kMaxOriginBytes = 16 * 1024;                  // ve
 // a daemon restarted after a failure does not overwrite the recording of the run that failed.
 [[nodiscard]] std::string recording_path(const std::string& given, std::int64_t unix_seconds, long pid);
 
-// Where a recording of control cycles comes from: what `replay` checks it is given the same inputs
-// with, and what a person who finds the file wants to know. Empty and 0 mean "not said".
+// Where a recording comes from: what `replay` checks it is given the same inputs with (control
+// cycles), and what a person who finds the file wants to know. Empty and 0 mean "not said" (world
+// frames say only the recorder, its version, when and where).
 struct RecordingOrigin {
   std::uint64_t behaviours_hash = 0;  // the behaviour set that decided (behaviours::Table::source_hash)
   std::string configuration;          // its configuration file, as the recorder was given it
@@ -97,9 +101,12 @@ class RecordingError : public std::runtime_error {
 
 class RecordingWriter {
  public:
-  // Creates (truncates) `path` and writes the header: a recording of world frames (version 1).
-  // Throws RecordingError when it cannot.
+  // Creates (truncates) `path` and writes the header: a recording of world frames (version 1, no
+  // origin). Throws RecordingError when it cannot.
   explicit RecordingWriter(const std::string& path);
+  // A recording of world frames from `origin` (version 4; its behaviours_hash is not written).
+  // Throws std::invalid_argument (an origin with a line break or NUL, or too long) or RecordingError.
+  RecordingWriter(const std::string& path, const RecordingOrigin& origin);
   // A recording of the control cycles of these robots (version 3; at most 16, names of 1 to 31
   // bytes), from `origin` (its text without line breaks or NUL). Throws std::invalid_argument or
   // RecordingError.
@@ -107,7 +114,7 @@ class RecordingWriter {
   RecordingWriter(const RecordingWriter&) = delete;
   RecordingWriter& operator=(const RecordingWriter&) = delete;
   ~RecordingWriter();
-  // Version 1: appends one frame; false (and error()) when the write failed.
+  // World frames: appends one frame; false (and error()) when the write failed.
   bool write(const shm::WorldFrame& frame);
   // Control cycles: appends one cycle; `frame` is the frame it carries (report.header.frame_attached),
   // else null. Cycles are expected one after the other: a cycle number that jumps counts the
@@ -143,7 +150,9 @@ class RecordingWriter {
 
 struct Recording {
   std::uint32_t version = 0;
-  [[nodiscard]] bool of_cycles() const noexcept { return version >= kCycleRecordingVersion2; }
+  [[nodiscard]] bool of_cycles() const noexcept {
+    return version == kCycleRecordingVersion2 || version == kCycleRecordingVersion;
+  }
   std::vector<shm::WorldFrame> frames;  // every complete, intact frame, in order
   // Versions 2 and 3:
   struct Cycle {
@@ -152,7 +161,7 @@ struct Recording {
     std::size_t robots_at = 0;  // where its robots start in robot_bytes
   };
   std::vector<std::string> robots;         // the robots the cycles are of, in order
-  RecordingOrigin origin;                  // version 2: only behaviours_hash (0 in the first files)
+  RecordingOrigin origin;                  // version 1: none; 2: only behaviours_hash (0 in the first files)
   std::size_t records_at = 0;              // the byte where the first cycle record starts
   std::vector<Cycle> cycles;               // every complete, intact cycle, in order
   std::vector<unsigned char> robot_bytes;  // the cycles' robots as recorded (checked)
