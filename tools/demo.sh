@@ -41,4 +41,5 @@ echo "      $archangel sim --challenge treasure_hunt --seeds 20   (twenty seeds 
 echo "      $archangel sim --challenge passing --record /tmp/passing.rec   (a recording for a CI replay test; it prints the replay command)"
 echo "      $archangel record --out /tmp/scene.rec --seconds 5   (beside a running daemon), then $archangel replay /tmp/scene.rec"
 echo "      $archangel replay /tmp/scene.rec --against DIR   (where a changed behaviour set first decides otherwise, and why)"
+echo "      $archangel replay /tmp/scene.rec --svg /tmp/scene.svg   (the recorded scene drawn as these behaviours decide on it)"
 echo "      docs/authoring.md   (changing a behaviour set, step by step)"
