@@ -383,7 +383,7 @@ int main(int argc, char** argv) {
       std::printf("  floor: a sample needing only %.2f us of CPU 0 (the fastest publish) and then %.2f us of CPU 1 "
                   "(the fastest control path) takes over 10 us at %.2f %% of the probed moments%s\n",
                   static_cast<double>(publish_min) * 1e-3, static_cast<double>(path_summary.min_ns) * 1e-3, 100 * floor,
-                  floor >= 0.01 ? ": by the probe, p99 <= 10 us is out of the software's reach in these minutes" : "");
+                  floor >= 0.01 ? ": by this estimate, p99 <= 10 us is out of reach in these minutes" : "");
     }
     const auto share = [&](const rt::LatencyHistogram& h) {
       return h.count() > 0 ? 100.0 * static_cast<double>(h.count_above(kBound)) / static_cast<double>(h.count()) : 0.0;

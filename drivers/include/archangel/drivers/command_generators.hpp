@@ -51,7 +51,7 @@ void add_robots(const config::SystemConfig& cfg, const behaviours::Table& table,
                 std::vector<std::unique_ptr<rt::CommandGenerator>>& generators);
 
 // Start-up: the controller of a configuration as the daemon runs it (its vision timeout, its
-// actuation delay unless `actuation_delay_ns` says otherwise) with every configured robot added
+// actuation delay unless `actuation_delay` says otherwise) with every configured robot added
 // (add_robots; throws as that does).
 [[nodiscard]] std::unique_ptr<rt::Controller> make_controller(
     const config::SystemConfig& cfg, const behaviours::Table& table,
