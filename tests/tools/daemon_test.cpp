@@ -18,6 +18,7 @@
 #include <sstream>
 #include <thread>
 
+#include <archangel/drivers/recording.hpp>
 #include <archangel/drivers/ssl_vision.hpp>
 #include <archangel/drivers/udp.hpp>
 #include <archangel/rt/clock.hpp>
@@ -504,14 +505,26 @@ fs::path farther_behind(const fs::path& dir) {
 // frames still replayed.
 TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   const std::string rec = (dir_ / "scene.rec").string();
+  const fs::path sessions = dir_ / "sessions";
+  fs::create_directories(sessions);
   test::ProcessResult daemon;
-  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--seconds", "4"}); });
+  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--seconds", "5"}); });
   rt::sleep_until(rt::monotonic_ns() + 1'000'000'000);
   const auto r = test::run_process({ARCHANGEL_CLI, "record", "--out", rec, "--seconds", "2"});
+  // Given a directory, a new file in it named for the run.
+  const auto into_dir = test::run_process({ARCHANGEL_CLI, "record", "--out", sessions.string(), "--frames", "5"});
   runner.join();
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("frames into " + rec), std::string::npos) << r.err;
+  ASSERT_EQ(into_dir.status, 0) << into_dir.err;
+  std::vector<fs::path> made;
+  for (const auto& e : fs::directory_iterator(sessions)) made.push_back(e.path());
+  ASSERT_EQ(made.size(), 1U);
+  EXPECT_TRUE(std::regex_match(made[0].filename().string(), std::regex(R"(archangel-\d{8}-\d{6}-\d+\.rec)")))
+      << made[0];
+  EXPECT_NE(into_dir.err.find("5 frames into " + made[0].string()), std::string::npos) << into_dir.err;
+  EXPECT_EQ(drivers::read_recording(made[0].string()).frames.size(), 5U);
 
   const auto a = test::run_process({ARCHANGEL_CLI, "replay", rec, "--json"});
   const auto b = test::run_process({ARCHANGEL_CLI, "replay", rec, "--json"});

@@ -391,6 +391,8 @@ int run_record(const RecordArgs& a) {
   std::unique_ptr<shm::Middleware> middleware;
   std::unique_ptr<shm::Subscriber<shm::WorldFrame>> sub;
   std::unique_ptr<drivers::RecordingWriter> writer;
+  // A directory gets a new file named for the run, as `run --record` does.
+  const std::string path = drivers::recording_path(a.out, std::time(nullptr), ::getpid());
   try {
     middleware = std::make_unique<shm::Middleware>(
         shm::MiddlewareConfig{shm::RouDi::external, "archangel_record_" + std::to_string(::getpid())});
@@ -401,7 +403,7 @@ int run_record(const RecordArgs& a) {
     origin.recorder = "archangel record";
     origin.version = ARCHANGEL_VERSION;
     origin.stamp_wall_clock();
-    writer = std::make_unique<drivers::RecordingWriter>(a.out, origin);
+    writer = std::make_unique<drivers::RecordingWriter>(path, origin);
   } catch (const std::exception& e) {
     std::cerr << "archangel record: " << e.what() << "\n";
     return kExitInput;
@@ -423,7 +425,7 @@ int run_record(const RecordArgs& a) {
     std::cerr << "archangel record: " << writer->error() << "\n";
     return kExitInput;
   }
-  std::cerr << "archangel record: " << writer->frames() << " frames into " << a.out << "\n";
+  std::cerr << "archangel record: " << writer->frames() << " frames into " << path << "\n";
   if (sub->bytes().wrong_size() != 0) {
     std::cerr << "archangel record: " << sub->bytes().wrong_size() << " frames not recorded: not of this build's size ("
               << sizeof(shm::WorldFrame) << " bytes; a publisher of another version)\n";
@@ -793,7 +795,9 @@ void add_daemon(CLI::App& app, Runner& run) {
   {
     auto a = std::make_shared<RecordArgs>();
     auto* cmd = app.add_subcommand("record", "write the world frames published in shared memory into a recording");
-    cmd->add_option("--out", a->out, "the recording file to write")->required();
+    cmd->add_option("--out", a->out,
+                    "the recording file to write (a directory: a new file in it, archangel-YYYYMMDD-HHMMSS-PID.rec)")
+        ->required();
     cmd->add_option("--seconds", a->seconds, "stop after this long (default: until SIGINT/SIGTERM)")
         ->check(positive_seconds());
     cmd->add_option("--frames", a->frames, "stop after this many frames")->check(whole_number());
