@@ -46,8 +46,16 @@ std::vector<shm::WorldFrame> first_frames(std::uint64_t n) {
   return v;
 }
 
+// A file of its own for each TempFile, so two in one test do not share one.
+std::string temp_recording_path() {
+  static int made = 0;
+  return (fs::temp_directory_path() /
+          ("archangel-rec-" + std::to_string(::getpid()) + "-" + std::to_string(++made) + ".rec"))
+      .string();
+}
+
 struct TempFile {
-  std::string path = (fs::temp_directory_path() / ("archangel-rec-" + std::to_string(::getpid()) + ".rec")).string();
+  std::string path = temp_recording_path();
   ~TempFile() { fs::remove(path); }
   std::vector<unsigned char> bytes() const {
     std::ifstream in(path, std::ios::binary);
@@ -145,7 +153,6 @@ TEST(Recording, WorldFramesSayWhereTheyComeFrom) {
   }
   {
     TempFile other;
-    other.path += ".cycle";
     RecordingWriter w(other.path, o);
     EXPECT_FALSE(w.write(rt::CycleReport{}, nullptr)) << "a recording of world frames takes frames";
     EXPECT_NE(w.error().find("for a recording of frames"), std::string::npos) << w.error();
@@ -171,7 +178,6 @@ TEST(Recording, WorldFramesSayWhereTheyComeFrom) {
   }
   // The same frames replay the same as from a recording of version 1.
   TempFile v1;
-  v1.path += ".v1";
   {
     RecordingWriter w(v1.path);
     for (std::uint64_t i = 0; i < 3; ++i) ASSERT_TRUE(w.write(frame(i)));
