@@ -47,6 +47,30 @@ TEST(Cli, HelpAndUsageErrors) {
   EXPECT_EQ(cli({"flatten", lib()}).status, 2);  // needs -o or --dump
 }
 
+// Every command's help, and the error for a wrong choice, is plain text that names the choices
+// (an enum given to CLI11 printed its values as raw bytes: "{gcc->\0,json->\1}", cut at the NUL).
+TEST(Cli, HelpAndChoiceErrorsArePlainText) {
+  const auto plain = [](const std::string& text) {
+    return std::none_of(text.begin(), text.end(), [](char c) {
+      const auto u = static_cast<unsigned char>(c);
+      return u < 0x20 && c != '\n' && c != '\t';
+    });
+  };
+  for (const char* command : {"check", "flatten", "sim", "bench-loop", "run", "vision", "status", "record", "replay"}) {
+    const auto help = cli({command, "--help"});
+    EXPECT_EQ(help.status, 0) << command;
+    EXPECT_TRUE(plain(help.out)) << command << ":\n" << help.out;
+  }
+  EXPECT_NE(cli({"check", "--help"}).out.find("--format TEXT:{gcc,json}"), std::string::npos);
+  const auto wrong = cli({"check", "--format", "xml", lib()});
+  EXPECT_EQ(wrong.status, 2);
+  EXPECT_NE(wrong.err.find("--format: xml not in {gcc,json}"), std::string::npos) << wrong.err;
+  EXPECT_TRUE(plain(wrong.err)) << wrong.err;
+  const auto upper = cli({"check", "--format", "JSON", lib()});
+  EXPECT_EQ(upper.status, 0) << upper.err;
+  EXPECT_TRUE(nlohmann::json::parse(upper.out)["diagnostics"].is_array()) << "JSON is json";
+}
+
 // Numbers out of range are usage errors that say what is wanted (not CLI11's range of a double,
 // not a negative seed taken as 2^64 - 5).
 TEST(Cli, BadNumbersAreUsageErrorsThatSayWhatIsWanted) {

@@ -70,11 +70,11 @@ struct CheckArgs {
   std::vector<std::string> roots;
   bool werror = false;
   bool stats = false;
-  DiagnosticFormat format = DiagnosticFormat::gcc;
+  std::string format = "gcc";  // gcc or json (checked by the option)
 };
 
 int report(const Diagnostics& diags, const CheckArgs& a, const SetStats* stats) {
-  if (a.format == DiagnosticFormat::json) {
+  if (a.format == "json") {
     std::ostringstream s;
     config::write_diagnostics(s, diags, DiagnosticFormat::json);
     auto doc = nlohmann::json::parse(s.str());
@@ -96,10 +96,10 @@ void add_common(CLI::App* cmd, CheckArgs& a) {
   cmd->add_option("--root", a.roots,
                   "behaviour a robot starts from (repeatable; default: every behaviour no list refers to)");
   cmd->add_flag("--werror", a.werror, "treat warnings as errors (exit 1)");
-  const std::map<std::string, DiagnosticFormat> formats{{"gcc", DiagnosticFormat::gcc},
-                                                        {"json", DiagnosticFormat::json}};
+  // A string checked against its names: CLI11 would print an enum's values as raw bytes in the help
+  // and in the error for a wrong name.
   cmd->add_option("--format", a.format, "diagnostics format: gcc (file:line:col: ..., on stderr) or json (stdout)")
-      ->transform(CLI::CheckedTransformer(formats, CLI::ignore_case));
+      ->transform(CLI::IsMember({"gcc", "json"}, CLI::ignore_case));
 }
 
 }  // namespace
