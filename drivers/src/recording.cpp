@@ -554,7 +554,8 @@ Recording parse_recording(std::span<const unsigned char> bytes, const std::strin
   if (version != kRecordingVersion && version != kFrameRecordingVersion && version != kCycleRecordingVersion2 &&
       version != kCycleRecordingVersion) {
     r.error = name + ": byte 8: recording version " + std::to_string(version) + ": expected " +
-              std::to_string(kRecordingVersion) + " or " + std::to_string(kFrameRecordingVersion) + " (world frames), " +
+              std::to_string(kRecordingVersion) + " or " + std::to_string(kFrameRecordingVersion) +
+              " (world frames), " +
               std::to_string(kCycleRecordingVersion2) + " or " + std::to_string(kCycleRecordingVersion) +
               " (control cycles)";
     return r;

@@ -1,7 +1,7 @@
 // Fuzz target: the recording reader. Whatever it keeps must be exactly the input's intact records:
-// versions 1 and 4, the frames at their places (after the origin in version 4); versions 2 and 3, the cycles, which written again (with
-// the frames they carried) give back the input's bytes up to where the reader stopped, and the
-// source hash of the behaviours that decided is the header's.
+// versions 1 and 4, the frames at their places (after the origin in version 4); versions 2 and 3,
+// the cycles, which written again (with the frames they carried) give back the input's bytes up to
+// where the reader stopped, and the source hash of the behaviours that decided is the header's.
 #include <cstddef>
 #include <cstdint>
 #include <cstdlib>
@@ -66,7 +66,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   // World frames: after the header (version 1) or after the header and the origin (version 4).
   const std::size_t start = r.records_at;
-  if (r.version == kRecordingVersion ? start != kRecordingHeaderBytes : start < kRecordingHeaderBytes + 8) std::abort();
+  const bool placed =
+      r.version == kRecordingVersion ? start == kRecordingHeaderBytes : start >= kRecordingHeaderBytes + 8;
+  if (!placed) std::abort();
   for (std::size_t k = 0; k < r.frames.size(); ++k) {
     const std::size_t at = start + k * kRecordBytes + 4;
     if (at + sizeof(r.frames[k]) > size || std::memcmp(data + at, &r.frames[k], sizeof(r.frames[k])) != 0) std::abort();

@@ -1,6 +1,7 @@
 // Writes seed recordings for fuzz_recording: world frames (an empty one, one frame, three frames;
-// and two frames with the origin `archangel record` writes) and control cycles (none, with an origin that says only the behaviours; four cycles of two robots,
-// some carrying a frame, with candidates, drawing and a mark, and a whole origin).
+// and two frames with the origin `archangel record` writes) and control cycles (none, with an
+// origin that says only the behaviours; four cycles of two robots, some carrying a frame, with
+// candidates, drawing and a mark, and a whole origin).
 #include <cstdio>
 #include <string>
 

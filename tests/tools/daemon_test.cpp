@@ -560,8 +560,8 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   EXPECT_NE(drawn.err.find("the replayed run's picture is in " + picture), std::string::npos) << drawn.err;
   EXPECT_EQ(nlohmann::json::parse(drawn.out)["hash"], ja["hash"]);
   const std::string svg = test::read_text(picture);
-  EXPECT_NE(svg.find("<title>" + rec + ": " + std::to_string(ja["frames"].get<std::uint64_t>()) + " world frames over "),
-            std::string::npos)
+  const std::string frames = std::to_string(ja["frames"].get<std::uint64_t>());
+  EXPECT_NE(svg.find("<title>" + rec + ": " + frames + " world frames over "), std::string::npos)
       << svg.substr(0, 600);
   EXPECT_NE(svg.find("striker"), std::string::npos) << "the robot's name in the legend";
   EXPECT_NE(svg.find("moveBehindBallAndAim / "), std::string::npos) << "a stretch named by the behaviour that ran";
