@@ -103,10 +103,9 @@ void add_robots(const config::SystemConfig& cfg, const behaviours::Table& table,
 }
 
 std::unique_ptr<rt::Controller> make_controller(const config::SystemConfig& cfg, const behaviours::Table& table,
-                                                std::vector<std::unique_ptr<rt::CommandGenerator>>& generators,
-                                                std::optional<std::int64_t> actuation_delay) {
+                                                std::vector<std::unique_ptr<rt::CommandGenerator>>& generators) {
   const std::int64_t timeout = static_cast<std::int64_t>(cfg.control.vision_timeout_us) * 1000;
-  auto controller = std::make_unique<rt::Controller>(table, timeout, actuation_delay.value_or(actuation_delay_ns(cfg)));
+  auto controller = std::make_unique<rt::Controller>(table, timeout, actuation_delay_ns(cfg));
   add_robots(cfg, table, *controller, generators);
   return controller;
 }

@@ -140,7 +140,7 @@ int run_bench(const BenchArgs& a) {
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
   std::unique_ptr<rt::Controller> made;
   try {
-    made = drivers::make_controller(cfg, loaded.table, generators, period);
+    made = drivers::make_controller(cfg, loaded.table, generators);  // as the daemon runs it
   } catch (const std::runtime_error& e) {
     std::cerr << "archangel bench-loop: " << e.what() << "\n";
     return kExitInput;

@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <vector>
 
 #include <archangel/behaviours/table.hpp>
@@ -50,12 +49,11 @@ class KindCommandGenerator final : public rt::CommandGenerator {
 void add_robots(const config::SystemConfig& cfg, const behaviours::Table& table, rt::Controller& controller,
                 std::vector<std::unique_ptr<rt::CommandGenerator>>& generators);
 
-// Start-up: the controller of a configuration as the daemon runs it (its vision timeout, its
-// actuation delay unless `actuation_delay` says otherwise) with every configured robot added
-// (add_robots; throws as that does).
+// Start-up: the controller of a configuration as the daemon runs it (its vision timeout and
+// actuation delay) with every configured robot added (add_robots; throws as that does).
 [[nodiscard]] std::unique_ptr<rt::Controller> make_controller(
     const config::SystemConfig& cfg, const behaviours::Table& table,
-    std::vector<std::unique_ptr<rt::CommandGenerator>>& generators, std::optional<std::int64_t> actuation_delay = {});
+    std::vector<std::unique_ptr<rt::CommandGenerator>>& generators);
 
 // A reload: `table` with, for each configured robot in that order (a controller add_robots made
 // from `cfg`), its context in it and a fresh engine state, for rt::Controller::offer. Throws
