@@ -273,6 +273,14 @@ bool ControlPc::reload(std::unique_ptr<const behaviours::Table> table, std::stri
 void ControlPc::make_status(bool running) {
   StatusReport& s = status_;
   s.sequence++;
+  if (recorder_) {
+    s.recorder = recorder_->error().empty() ? StatusReport::kRecording : StatusReport::kRecorderStopped;
+    s.recorded_cycles = recorder_->cycles();
+    s.recorded_frames = recorder_->frames();
+    s.recording_missing = recorder_->missing_cycles();
+    copy_text(s.recording_path, options_.record_path);
+    copy_text(s.recorder_stopped, recorder_->error());
+  }
   s.time_ns = rt::monotonic_ns();
   s.running = running ? 1 : 0;
   s.control_fifo = control_fifo_ ? 1 : 0;

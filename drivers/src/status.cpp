@@ -87,6 +87,16 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle) {
   j["reports"] = {{"published", s.reports_published}, {"dropped", s.reports_dropped}};
   j["behaviours"] = {{"source_hash", behaviours::hex64(s.behaviours_hash)}, {"count", s.behaviours},
                      {"reloads", s.reloads}};
+  if (s.recorder != StatusReport::kNotRecording) {
+    j["recording"] = {{"path", std::string(s.recording_path.data())},
+                      {"cycles", s.recorded_cycles},
+                      {"frames", s.recorded_frames},
+                      {"missing_cycles", s.recording_missing},
+                      {"stopped", s.recorder == StatusReport::kRecorderStopped},
+                      {"why", std::string(s.recorder_stopped.data())}};
+  } else {
+    j["recording"] = nullptr;
+  }
   j["robots"] = nlohmann::json::array();
   for (std::size_t i = 0; i < s.robot_count && i < s.robots.size(); ++i) {
     const auto& r = s.robots[i];
@@ -123,6 +133,15 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle) {
           static_cast<double>(s.run_p99_ns) * 1e-3, static_cast<double>(s.run_max_ns) * 1e-3);
   appendf(out, "behaviours: %u, source hash %s, reloaded %u time%s\n", s.behaviours,
           behaviours::hex64(s.behaviours_hash).c_str(), s.reloads, s.reloads == 1 ? "" : "s");
+  if (s.recorder != StatusReport::kNotRecording) {
+    appendf(out, "recording: %llu cycles and %llu frames into %s", static_cast<ull>(s.recorded_cycles),
+            static_cast<ull>(s.recorded_frames), s.recording_path.data());
+    if (s.recording_missing != 0) {
+      appendf(out, ", %llu cycles missing (the telemetry ring was full)", static_cast<ull>(s.recording_missing));
+    }
+    if (s.recorder == StatusReport::kRecorderStopped) appendf(out, "; stopped: %s", s.recorder_stopped.data());
+    out += "\n";
+  }
   const std::int64_t age = cycle != nullptr ? cycle->header.frame_age_ns : s.frame_age_ns;
   appendf(out, "vision: %llu frames, %llu packets, %llu malformed, %llu oversized; newest frame age %s\n",
           static_cast<ull>(s.vision_frames), static_cast<ull>(s.vision_packets), static_cast<ull>(s.vision_malformed),

@@ -53,6 +53,36 @@ TEST(Status, AWholeStatusOfThisVersionIsShownAsTextAndJson) {
   EXPECT_EQ(b["reloads"], 1);
 }
 
+// The flight recorder's state: not said when the daemon does not record; what it has written
+// while it records; why it stopped when it did.
+TEST(Status, SaysWhatTheFlightRecorderHasWritten) {
+  auto s = status_with_robots(1);
+  EXPECT_EQ(status_text(*s, nullptr).find("recording"), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(status_json(*s, nullptr))["recording"].is_null());
+  s->recorder = StatusReport::kRecording;
+  s->recorded_cycles = 1200;
+  s->recorded_frames = 360;
+  std::snprintf(s->recording_path.data(), s->recording_path.size(), "/var/lib/archangel/run.rec");
+  EXPECT_NE(status_text(*s, nullptr).find("recording: 1200 cycles and 360 frames into /var/lib/archangel/run.rec\n"),
+            std::string::npos)
+      << status_text(*s, nullptr);
+  s->recorder = StatusReport::kRecorderStopped;
+  s->recording_missing = 7;
+  std::snprintf(s->recorder_stopped.data(), s->recorder_stopped.size(), "no space left on device");
+  EXPECT_NE(status_text(*s, nullptr)
+                .find("into /var/lib/archangel/run.rec, 7 cycles missing (the telemetry ring was full); stopped: "
+                      "no space left on device\n"),
+            std::string::npos)
+      << status_text(*s, nullptr);
+  const auto j = nlohmann::json::parse(status_json(*s, nullptr))["recording"];
+  EXPECT_EQ(j["path"], "/var/lib/archangel/run.rec");
+  EXPECT_EQ(j["cycles"], 1200);
+  EXPECT_EQ(j["frames"], 360);
+  EXPECT_EQ(j["missing_cycles"], 7);
+  EXPECT_TRUE(j["stopped"].get<bool>());
+  EXPECT_EQ(j["why"], "no space left on device");
+}
+
 TEST(Status, AnotherVersionOrSizeOrNoStatusAtAllIsRefusedWithWhatIsWrong) {
   auto s = status_with_robots(1);
   s->version = StatusReport::kVersion + 1;

@@ -756,6 +756,13 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
   std::smatch at;
   ASSERT_TRUE(std::regex_search(r.err, at, std::regex(R"(behaviours reloaded at cycle (\d+): the recording ends with cycle (\d+))")))
       << r.err;
+  // It also says the recording stopped at the reload, and where it went.
+  const auto& recording = js["recording"];
+  EXPECT_EQ(recording["path"], rec);
+  EXPECT_TRUE(recording["stopped"].get<bool>()) << status.out;
+  EXPECT_EQ(recording["cycles"].get<int>(), std::stoi(at[2].str()));
+  EXPECT_NE(recording["why"].get<std::string>().find("behaviours reloaded at cycle " + at[1].str()), std::string::npos)
+      << status.out;
   const int reloaded_at = std::stoi(at[1].str());
   EXPECT_GT(reloaded_at, 100) << "1.5 s in, at 100 Hz";
   EXPECT_LT(reloaded_at, 250);

@@ -45,7 +45,7 @@ struct StatusReport {
   static constexpr std::size_t kName = 32;
   static constexpr std::size_t kText = 64;
   static constexpr std::uint32_t kMagic = 0x54534141;  // "AAST" in memory
-  static constexpr std::uint32_t kVersion = 2;  // 2: the behaviours running and their reloads
+  static constexpr std::uint32_t kVersion = 3;  // 2: the behaviours running and their reloads; 3: the recorder
   std::uint32_t magic = kMagic;
   std::uint32_t version = kVersion;
   std::uint64_t sequence = 0;
@@ -72,6 +72,13 @@ struct StatusReport {
   std::uint64_t behaviours_hash = 0;  // source hash of the behaviour set the newest reports ran
   std::uint32_t behaviours = 0;       // its behaviours
   std::uint32_t reloads = 0;          // SIGHUP reloads in effect so far
+  // The flight recorder (`run --record`): where it writes and what it has written.
+  enum Recorder : std::uint8_t { kNotRecording = 0, kRecording = 1, kRecorderStopped = 2 };
+  std::uint8_t recorder = kNotRecording;
+  std::uint8_t reserved[7] = {};
+  std::uint64_t recorded_cycles = 0, recorded_frames = 0, recording_missing = 0;  // missing: the ring was full
+  std::array<char, 120> recording_path{};   // cut to fit
+  std::array<char, 96> recorder_stopped{};  // kRecorderStopped: why (cut to fit)
   struct Robot {
     std::array<char, kName> name{};
     std::array<char, kText> link{};
@@ -87,7 +94,7 @@ struct StatusReport {
 };
 static_assert(sizeof(StatusReport) + shm::kLoanPadding <= shm::kSmallChunkBytes,
               "the status travels in RouDi's small chunks");
-static_assert(sizeof(StatusReport) == 3808, "the status's layout changed: raise StatusReport::kVersion and this size");
+static_assert(sizeof(StatusReport) == 4056, "the status's layout changed: raise StatusReport::kVersion and this size");
 
 // The control thread's vision port: the newest WorldFrame from shared memory, never blocking.
 class ShmVisionSource final : public rt::VisionSource {
@@ -114,7 +121,7 @@ struct ControlPcOptions {
   std::string config_name;             // shown in the summary
   double sim_seconds = 0;              // <vision source="sim">: the scenario ends after this (0: its own)
   // When not empty: every control cycle (its time, the frame it used, each robot's command and
-  // decision) is written into this recording (version 2) by the service thread.
+  // decision) is written into this recording (version 3) by the service thread.
   std::string record_path;
   // rt::RuntimeConfig's hooks on the control and sender threads (tests count allocations there).
   std::function<void()> on_rt_thread_start;
