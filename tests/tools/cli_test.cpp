@@ -320,6 +320,13 @@ TEST(Cli, AReplayTakesTheRecordedConfigurationAndSaysWhenItIsGivenAnother) {
   EXPECT_NE(drawn.out.find("the same as recorded in all 200 cycles"), std::string::npos) << drawn.out;
   EXPECT_NE(test::read_text(picture).find("<title>" + a + ": 200 control cycles over 2.0 s; recorded by archangel sim"),
             std::string::npos);
+  // A picture that cannot be written is said before any work, with why, and nothing is replayed.
+  const std::string nowhere = (dir / "no-such-dir" / "a.svg").string();
+  const auto unwritable = cli({"replay", a, "--svg", nowhere});
+  EXPECT_EQ(unwritable.status, 1);
+  EXPECT_NE(unwritable.err.find("--svg: cannot write " + nowhere + ": No such file or directory"), std::string::npos)
+      << unwritable.err;
+  EXPECT_EQ(unwritable.out, "") << "nothing replayed";
 
   // The challenge with one setting changed, in a file of its own.
   const std::string other = (dir / "other.xml").string();

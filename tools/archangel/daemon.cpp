@@ -4,8 +4,10 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -618,11 +620,13 @@ int recording_info(const ReplayArgs& a, const drivers::Recording& rec) {
   return rec.error.empty() ? kExitOk : kExitInput;
 }
 
-// --svg: a recording of control cycles drawn as it was recorded (what vision saw, what ran on each
-// robot); one of world frames drawn as these behaviours decide on it (what vision saw, what the
-// replay runs). False when it cannot be (said on stderr).
+// --svg into `out` (opened before any work, so a path that cannot be written is said at once): a
+// recording of control cycles drawn as it was recorded (what vision saw, what ran on each robot);
+// one of world frames drawn as these behaviours decide on it (what vision saw, what the replay
+// runs), from the replay whose result goes into `replayed`, so it is not run twice. False when it
+// cannot be drawn (said on stderr).
 bool draw_recording(const ReplayArgs& a, const config::SystemConfig& cfg, const behaviours::Table& table,
-                    const drivers::Recording& rec) {
+                    const drivers::Recording& rec, std::ofstream& out, drivers::ReplayResult& replayed) {
   drivers::sim::SvgPlot plot(cfg, table);
   std::int64_t first_ns = 0;
   std::int64_t last_ns = 0;
@@ -637,7 +641,7 @@ bool draw_recording(const ReplayArgs& a, const config::SystemConfig& cfg, const 
     first_ns = rec.frames.front().capture_time_ns;
     last_ns = rec.frames.back().capture_time_ns;
     try {
-      (void)drivers::replay(cfg, table, rec, [&](const drivers::CycleInput& in, const rt::Controller& c) {
+      replayed = drivers::replay(cfg, table, rec, [&](const drivers::CycleInput& in, const rt::Controller& c) {
         plot.replayed(static_cast<double>(in.now_ns - first_ns) * 1e-9, c, in.frame);
       });
     } catch (const std::exception& e) {
@@ -648,7 +652,6 @@ bool draw_recording(const ReplayArgs& a, const config::SystemConfig& cfg, const 
                   rec.frames.size(), static_cast<double>(last_ns - first_ns) * 1e-9, hex64(table.source_hash).c_str());
   }
   const std::string origin = origin_line(rec.origin);
-  std::ofstream out(a.svg);
   out << plot.finish(a.recording + span + (origin.empty() ? "" : "\n" + origin));
   out.close();
   if (!out) {
@@ -688,11 +691,20 @@ int run_replay(const ReplayArgs& a) {
               << hex64(recorded_behaviours) << ", these behaviours have " << hex64(table.source_hash)
               << ", so it will not replay the same (--behaviours replays with others; --against compares two sets)\n";
   }
-  if (!a.svg.empty() && !draw_recording(a, cfg, table, rec)) return kExitInput;
-  if (!a.against.empty()) return run_replay_against(a, cfg, table, rec);
   drivers::ReplayResult r;
+  bool replayed = false;  // by the drawing, which replays a recording of world frames to draw it
+  if (!a.svg.empty()) {
+    std::ofstream svg(a.svg);
+    if (!svg) {
+      std::cerr << "archangel replay: --svg: cannot write " << a.svg << ": " << std::strerror(errno) << "\n";
+      return kExitInput;
+    }
+    if (!draw_recording(a, cfg, table, rec, svg, r)) return kExitInput;
+    replayed = !cycles;
+  }
+  if (!a.against.empty()) return run_replay_against(a, cfg, table, rec);
   try {
-    r = drivers::replay(cfg, table, rec);
+    if (!replayed) r = drivers::replay(cfg, table, rec);
   } catch (const std::exception& e) {
     std::cerr << "archangel replay: " << file << ": " << e.what() << "\n";
     return kExitInput;
