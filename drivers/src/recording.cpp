@@ -555,9 +555,8 @@ Recording parse_recording(std::span<const unsigned char> bytes, const std::strin
       version != kCycleRecordingVersion) {
     r.error = name + ": byte 8: recording version " + std::to_string(version) + ": expected " +
               std::to_string(kRecordingVersion) + " or " + std::to_string(kFrameRecordingVersion) +
-              " (world frames), " +
-              std::to_string(kCycleRecordingVersion2) + " or " + std::to_string(kCycleRecordingVersion) +
-              " (control cycles)";
+              " (world frames), " + std::to_string(kCycleRecordingVersion2) + " or " +
+              std::to_string(kCycleRecordingVersion) + " (control cycles)";
     return r;
   }
   if (frame_bytes != sizeof(shm::WorldFrame)) {
