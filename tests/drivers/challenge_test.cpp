@@ -566,6 +566,30 @@ TEST(ThesisChanges, ObstacleRunChange2PausesFiveSecondsInTheZone) {
   for (const auto& v : before_stays) EXPECT_LT(v.inside, 2.0) << "without the change the robot does not wait";
 }
 
+// Obstacle Run change No. 1 (Figures 4.18, 4.19): when obstacles keep the robot from zone 1's
+// target point (here one stands on it), the robot never gets within 50 mm of the point; the trigger
+// on the whole end zone still takes it on, where before it stayed there trying.
+TEST(ThesisChanges, ObstacleRunChange1TheWholeEndZoneCountsWhenItsPointCannotBeReached) {
+  std::string before = library_file("obstacle_run/obstacleRun.xml");
+  before = std::regex_replace(before, std::regex(R"(      <!-- trigger if reach end zone \d -->\n      <trigger_set>)"
+                                                 R"([\s\S]*?</trigger_set>\n)"),
+                              "");
+  ASSERT_EQ(before.find("<trigger_set>"), std::string::npos);
+  // Crossings over three seeds with an obstacle standing on zone 1's target point (no random ones).
+  const auto crossings = [](Loaded l) {
+    auto& ch = *l.cfg.challenge;
+    ch.random_obstacles.count = 0;
+    ch.obstacles = {{2640, 760}};
+    std::uint32_t total = 0;
+    for (int s = 1; s <= 3; ++s) total += run(l, s).crossings;
+    return total;
+  };
+  const auto with = crossings(load("obstacle_run"));
+  const auto without = crossings(load("obstacle_run", {{"obstacleRun.xml", before}}));
+  EXPECT_GE(with, 3U * 6U) << "the challenge's 6 crossings in each run";
+  EXPECT_LE(without, 3U) << "before the change: into zone 1 once, then stuck there trying to reach the point";
+}
+
 // Treasure Hunt change No. 1: with only TreasureHuntTurn running (the thesis's test), no treasure
 // is marked before the robot is on it.
 TEST(ThesisChanges, TreasureHuntChange1NoMarkBeforeTheRobotIsThere) {
@@ -671,6 +695,160 @@ TEST(ThesisChanges, PassingChange4AvoidBallKeepsTheRobotOffTheBall) {
   const auto with = setup_contacts(load("passing"));
   const auto without = setup_contacts(load("passing", {{"robot1.xml", r1}, {"robot2.xml", r2}}));
   EXPECT_LT(with * 4, without) << "contacts while setting up: " << with << " with avoidBall, " << without << " without";
+}
+
+// Passing change No. 2: the drill's own headHome state (a copy of robot<N>PassingGoBackHome) keeps
+// a robot on its half after its pass, so the drill works when it is tested on its own (each robot's
+// root the drill, the go-back-home behaviour not loaded); before, the robot went straight after
+// the ball it had passed, into the other robot's half.
+TEST(ThesisChanges, PassingChange2TheDrillOnItsOwnStaysOnItsHalf) {
+  const auto undo = [](std::string s) {
+    s = std::regex_replace(s, std::regex(R"(      <!-- Passing change No. 2[\s\S]*?      </state>\n)"), "");
+    s = replace_all(s, "<next_state name=\"headHome\">", "<next_state name=\"goBehindBallForDribble\">");
+    return replace_all(s, "targetName=\"headHome\"", "targetName=\"goBehindBallForDribble\"");
+  };
+  const std::string r1 = undo(library_file("passing/robot1.xml"));
+  const std::string r2 = undo(library_file("passing/robot2.xml"));
+  ASSERT_EQ(r1.find("\"headHome\""), std::string::npos);
+  ASSERT_EQ(r2.find("\"headHome\""), std::string::npos);
+  // Seconds each robot spent wholly in the other robot's half, and the passes, over three seeds.
+  struct Outcome {
+    double trespass = 0;
+    std::uint32_t passes = 0;
+  };
+  const auto drills_alone = [](Loaded l) {
+    l.cfg.robots[0].root = "robot1PassingDrill";
+    l.cfg.robots[1].root = "robot2PassingDrill";
+    Outcome out;
+    RunOptions o;
+    o.seconds = 120;
+    o.on_cycle = [&](double, const shm::WorldFrame&, const rt::Controller&, const Simulator& sim) {
+      const auto& robots = sim.robots();
+      if (robots[0].body.p.x > 1370 + robots[0].body.radius) out.trespass += 0.01;
+      if (robots[1].body.p.x < 1370 - robots[1].body.radius) out.trespass += 0.01;
+    };
+    for (int s = 1; s <= 3; ++s) out.passes += run(l, s, o).passes;
+    return out;
+  };
+  const auto with = drills_alone(load("passing"));
+  const auto without = drills_alone(load("passing", {{"robot1.xml", r1}, {"robot2.xml", r2}}));
+  EXPECT_LT(with.trespass * 5, without.trespass) << "seconds in the other half: " << with.trespass << " with headHome, "
+                                                 << without.trespass << " without";
+  EXPECT_GT(with.passes, without.passes) << "and the robots get in each other's way";
+}
+
+// The first robot of a challenge, decided by the engine alone, frame after frame (10 ms cycles).
+class Deciding {
+ public:
+  explicit Deciding(const Loaded& l) : l_(l), state_(l.table) {
+    std::string why;
+    EXPECT_TRUE(behaviours::make_context(l.table, l.cfg, l.cfg.robots[0], ctx_, why)) << why;
+  }
+  const behaviours::Decision& on(const shm::WorldFrame& f, int cycles = 1) {
+    for (int c = 0; c < cycles; ++c) behaviours::step(l_.table, ctx_, f, ++cycle_ * 10'000'000LL, state_, d_);
+    return d_;
+  }
+  [[nodiscard]] std::string leaf() const {
+    return d_.path_length < 2 ? "" : std::string(l_.table.behaviour_name(d_.path[d_.path_length - 1]));
+  }
+  [[nodiscard]] std::string state() const {
+    const auto s = d_.path_length == 0 ? behaviours::kNoIndex : d_.state[d_.path_length - 1];
+    return s == behaviours::kNoIndex ? "" : std::string(l_.table.state_name(s));
+  }
+  [[nodiscard]] float applicability(std::string_view name) const {
+    for (std::uint32_t k = 0; k < d_.candidate_count; ++k) {
+      if (l_.table.behaviour_name(d_.candidates[k].behaviour) == name) return d_.candidates[k].applicability;
+    }
+    return -1;
+  }
+
+ private:
+  const Loaded& l_;
+  behaviours::RobotContext ctx_;
+  behaviours::EngineState state_;
+  behaviours::Decision d_;
+  std::int64_t cycle_ = 0;
+};
+
+// Goal Scoring changes No. 1 and No. 2 (thesis 4.3.4), on the situations they were made for: the
+// ball found but off the field, and the ball not found. Change No. 1 keeps MoveBehindBall from
+// running there (it cannot get behind a ball whose place on the field is not known); change No. 2
+// sends the robot home instead, where before no behaviour ran and the robot stood wherever it was.
+TEST(ThesisChanges, GoalScoringChanges1And2SendTheRobotHomeWhenTheBallIsOffTheFieldOrLost) {
+  // Before change No. 1: MoveBehindBall's one condition, the ball not in the goal.
+  std::string before1 = library_file("goal_scoring/moveBehindBallAndAim.xml");
+  before1 = std::regex_replace(before1, std::regex(R"(      <ball isFound="true">\n        <within_rect[^\n]*\n)"
+                                                   R"(        <add value="0.3"/>\n      </ball>\n      <ball>\n)"
+                                                   R"(        (<not_within_rect[^\n]*\n))"),
+                               "      <ball>\n        $1        <add value=\"0.3\"/>\n");
+  ASSERT_EQ(before1.find("<within_rect"), std::string::npos);
+  // Before change No. 2: GoBackHome only when the ball is in the goal.
+  std::string before2 = library_file("goal_scoring/goBackHome.xml");
+  before2 = std::regex_replace(before2, std::regex(R"(    <!-- change No. 2[\s\S]*?    </condition>\n)"), "");
+  ASSERT_EQ(before2.find("isFound"), std::string::npos);
+
+  const auto shipped = load("goal_scoring");
+  const auto neither = load("goal_scoring", {{"moveBehindBallAndAim.xml", before1}, {"goBackHome.xml", before2}});
+  const auto only1 = load("goal_scoring", {{"goBackHome.xml", before2}});
+  shm::WorldFrame off_field;
+  off_field.blue[0] = {1, 0, 0, 0, 2000, 400, 0, 0, 0, 0};
+  off_field.ball = {1, 0, 0, 0, 1400, -150, 0, 0, 0, 0};  // over the wall: found, not on the field
+  shm::WorldFrame lost = off_field;
+  lost.ball = {};
+  for (const auto* f : {&off_field, &lost}) {
+    const char* what = f == &lost ? "ball not found" : "ball off the field";
+    Deciding robot(shipped);
+    const auto& d = robot.on(*f, 100);
+    EXPECT_EQ(robot.leaf(), "goBackHome") << what;
+    EXPECT_EQ(d.intent.motion, behaviours::Intent::Motion::go_to) << what;
+    EXPECT_FLOAT_EQ(d.intent.x, 1000);
+    EXPECT_FLOAT_EQ(d.intent.y, 760);
+    EXPECT_FLOAT_EQ(robot.applicability("moveBehindBallAndAim"), 0) << what;
+    // With change No. 1 but not No. 2, nothing runs: the robot waits where it is.
+    Deciding before(only1);
+    EXPECT_EQ(before.on(*f, 100).intent.motion, behaviours::Intent::Motion::hold) << what;
+    EXPECT_EQ(before.leaf(), "") << what;
+  }
+  // Before either change, MoveBehindBall runs on a ball off the field and drives the robot to a
+  // "behind the ball" point by the wall.
+  Deciding robot(neither);
+  const auto& d = robot.on(off_field, 100);
+  EXPECT_GT(robot.applicability("moveBehindBallAndAim"), 0);
+  EXPECT_EQ(robot.leaf(), "moveBehindBallAndAim");
+  EXPECT_EQ(d.intent.motion, behaviours::Intent::Motion::go_to);
+  EXPECT_LT(d.intent.y, 400) << "towards the ball over the wall";
+}
+
+// Goal Scoring change No. 5 (Figure 4.24): once the kick has put the ball in the goal, the robot
+// backs up (drives in reverse) out of the net, where the camera loses it; before, it drove on.
+TEST(ThesisChanges, GoalScoringChange5BacksUpOnceTheBallIsInTheGoal) {
+  std::string before = library_file("goal_scoring/kickForward.xml");
+  before = std::regex_replace(before, std::regex(R"(      <next_state name="backup">[\s\S]*?      </trigger_set>\n)"),
+                              "      <next_state name=\"kick\">\n        <condition met=\"1\"/>\n"
+                              "      </next_state>\n");
+  before = std::regex_replace(before, std::regex(R"(    <state name="backup"[\s\S]*?    </state>\n)"), "");
+  ASSERT_EQ(before.find("backup"), std::string::npos);
+  shm::WorldFrame lined_up;  // 160 mm behind the ball, facing the goal's centre
+  lined_up.blue[0] = {1, 0, 0, 0, 2400, 760, 0, 0, 0, 0};
+  lined_up.ball = {1, 0, 0, 0, 2560, 760, 0, 0, 0, 0};
+  shm::WorldFrame scored = lined_up;  // 100 ms later: the ball is in the goal
+  scored.blue[0].x = 2600;
+  scored.ball.x = 2800;
+  shm::WorldFrame hidden = lined_up;  // or the robot hides the ball from the camera
+  hidden.ball = {};
+  for (const auto* after_kick : {&scored, &hidden}) {
+    const char* what = after_kick == &scored ? "ball in the goal" : "ball not found";
+    const auto shipped = load("goal_scoring");
+    Deciding robot(shipped);
+    EXPECT_EQ(robot.on(lined_up, 10).intent.kick, behaviours::KickType::forward);
+    EXPECT_EQ(robot.leaf(), "kickForward");
+    EXPECT_EQ(robot.on(*after_kick).intent.kick, behaviours::KickType::reverse) << what;
+    EXPECT_EQ(robot.state(), "backup") << what;
+    const auto undone = load("goal_scoring", {{"kickForward.xml", before}});
+    Deciding old(undone);
+    (void)old.on(lined_up, 10);
+    EXPECT_EQ(old.on(*after_kick).intent.kick, behaviours::KickType::forward) << what << ": before, it drove on";
+  }
 }
 
 }  // namespace
