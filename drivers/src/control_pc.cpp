@@ -78,25 +78,44 @@ struct ControlPc::Sim final : sim::detail::FrameSink {
   }
 };
 
-ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& table, const ControlPcOptions& options)
-    : cfg_(cfg), table_(&table), options_(options) {
-  if (cfg.robots.empty()) throw std::runtime_error("the configuration has no <robot> to control");
+std::vector<ConfigurationProblem> configuration_problems(const config::SystemConfig& cfg,
+                                                        const behaviours::Table& table) {
+  std::vector<ConfigurationProblem> out;
+  if (cfg.robots.empty()) out.push_back({std::nullopt, "the configuration has no <robot> to control"});
   if (cfg.robots.size() > capacity::kRobotClients) {
-    throw std::runtime_error("the configuration has " + std::to_string(cfg.robots.size()) + " robots: at most " +
-                             std::to_string(capacity::kRobotClients) + " can be controlled");
+    out.push_back({std::nullopt, "the configuration has " + std::to_string(cfg.robots.size()) + " robots: at most " +
+                                     std::to_string(capacity::kRobotClients) + " can be controlled"});
   }
   const bool simulated = cfg.vision.source == config::VisionSource::sim;
   if (simulated && !cfg.challenge) {
-    throw std::runtime_error("<vision source=\"sim\"> runs the field simulator, which needs a <challenge> scenario");
+    out.push_back(
+        {cfg.vision.loc, "<vision source=\"sim\"> runs the field simulator, which needs a <challenge> scenario"});
   }
   for (const auto& r : cfg.robots) {
-    if ((r.link.type == config::LinkType::sim) != simulated) {
-      throw std::runtime_error("robot " + r.name + ": " +
-                               (simulated ? "with <vision source=\"sim\"> every robot's <link> is type=\"sim\""
-                                          : "a <link type=\"sim\"> needs <vision source=\"sim\">"));
+    if (r.link.type == config::LinkType::none) {
+      out.push_back({r.loc, "robot " + r.name + " has no <link>"});
+    } else if ((r.link.type == config::LinkType::sim) != simulated) {
+      out.push_back({r.loc, "robot " + r.name + ": " +
+                                (simulated ? "with <vision source=\"sim\"> every robot's <link> is type=\"sim\""
+                                           : "a <link type=\"sim\"> needs <vision source=\"sim\">")});
     }
-    if (r.link.type == config::LinkType::none) throw std::runtime_error("robot " + r.name + " has no <link>");
+    behaviours::RobotContext ctx;
+    std::string why;
+    if (!behaviours::make_context(table, cfg, r, ctx, why)) {
+      out.push_back({r.loc, why});
+    } else if (const std::string link = link_problem(r, *cfg.kind(r.kind)); !link.empty()) {
+      out.push_back({r.loc, link});
+    }
   }
+  return out;
+}
+
+ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& table, const ControlPcOptions& options)
+    : cfg_(cfg), table_(&table), options_(options) {
+  if (const auto problems = configuration_problems(cfg, table); !problems.empty()) {
+    throw std::runtime_error(problems.front().message);
+  }
+  const bool simulated = cfg.vision.source == config::VisionSource::sim;
   // The recording before anything starts: a file that cannot be written stops the start-up here.
   if (!options.record_path.empty()) {
     std::vector<std::string> names;

@@ -121,6 +121,67 @@ TEST(Cli, MissingPathIsAnInputError) {
   EXPECT_NE(r.err.find("/nonexistent/file.xml: error: no such file or directory"), std::string::npos) << r.err;
 }
 
+// check --config: a daemon configuration with its behaviours, as `archangel run` loads them, and
+// what the daemon would refuse at start-up, each at its element; nothing is opened (the shipped
+// IR configuration checks clean on a machine without its devices).
+TEST(Cli, CheckConfigSaysWhatTheDaemonWouldRefuseAndWhere) {
+  for (const char* shipped : {"control-pc.xml", "control-pc-lego.xml", "control-pc-sim.xml"}) {
+    const auto r = cli({"check", "--config", source_dir() + "/config/" + shipped, "--werror"});
+    EXPECT_EQ(r.status, 0) << shipped << ": " << r.err;
+    EXPECT_EQ(r.err, "") << shipped;
+  }
+  const fs::path dir = fs::temp_directory_path() / ("archangel-check-config-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string bad = (dir / "bad.xml").string();
+  std::ofstream(bad) << "<archangel>\n  <include file=\"" << source_dir() << "/config/control-pc.xml\"/>\n"
+                     << "  <robot name=\"ghost\" team=\"yellow\" id=\"3\" kind=\"lego\" root=\"noSuchBehaviour\">\n"
+                     << "    <link type=\"grsim\"/>\n  </robot>\n"
+                     << "  <robot name=\"pf\" team=\"yellow\" id=\"4\" kind=\"lego\" root=\"shooting\">\n"
+                     << "    <link type=\"power_functions\" device=\"/dev/lirc0\" channel=\"3\"/>\n  </robot>\n"
+                     << "  <robot name=\"odd\" team=\"yellow\" id=\"5\" kind=\"lego\" root=\"shooting\">\n"
+                     << "    <link type=\"sim\"/>\n  </robot>\n"
+                     << "</archangel>\n";
+  const auto r = cli({"check", "--config", bad});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(bad + ":3:3: error: robot 'ghost': root behaviour 'noSuchBehaviour' is not in the behaviour "
+                             "set [daemon-refuses]"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(bad + ":6:3: error: Power Functions link /dev/lirc0: channel 4 (and the next, for the second "
+                             "receiver of a four-motor robot)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(bad + ":9:3: error: robot odd: a <link type=\"sim\"> needs <vision source=\"sim\">"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("3 error(s), 0 warning(s)"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("<command line>"), std::string::npos) << "a missing root is said at its robot";
+  const auto j = nlohmann::json::parse(cli({"check", "--config", bad, "--format", "json"}).out);
+  EXPECT_EQ(j["errors"], 3);
+  EXPECT_EQ(j["diagnostics"][0]["code"], "daemon-refuses");
+  EXPECT_EQ(j["diagnostics"][0]["line"], 3);
+  // Other behaviours for the same configuration: its robots' root must be among them.
+  const auto other = cli({"check", "--config", source_dir() + "/config/control-pc.xml",
+                          source_dir() + "/behaviours/library/racetrack"});
+  EXPECT_EQ(other.status, 1);
+  EXPECT_NE(other.err.find("root behaviour 'shooting' is not in the behaviour set [daemon-refuses]"),
+            std::string::npos)
+      << other.err;
+  // A table file that is not whole is said at the table file.
+  const std::string table = (dir / "goal.atbl").string();
+  ASSERT_EQ(cli({"flatten", test::library_dir() + "/goal_scoring", "-o", table}).status, 0);
+  fs::resize_file(table, 100);
+  const std::string with_table = (dir / "table.xml").string();
+  std::ofstream(with_table) << "<archangel><include file=\"" << source_dir() << "/config/control-pc.xml\"/><table file=\""
+                            << table << "\"/></archangel>\n";
+  const auto cut = cli({"check", "--config", with_table});
+  EXPECT_EQ(cut.status, 1);
+  EXPECT_EQ(cut.err.rfind(table + ": error: truncated table file: ", 0), 0U) << cut.err;
+  // Neither a path nor a configuration: a usage error.
+  EXPECT_EQ(cli({"check"}).status, 2);
+  fs::remove_all(dir);
+}
+
 // Each bad file: exit 1 (with --werror, so warning-only files count) and the first diagnostic is
 // on the golden file's first line and column.
 TEST(Cli, EveryBadFileFailsWithALocatedDiagnostic) {

@@ -1,6 +1,8 @@
-// `archangel check` and `archangel flatten`: the offline tools of behaviour authors.
+// `archangel check` and `archangel flatten`: the offline tools of behaviour authors (and `check --config`,
+// of whoever deploys a configuration).
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -13,9 +15,12 @@
 #include <archangel/behaviours/dump.hpp>
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/behaviours/table_io.hpp>
+#include <archangel/config/system.hpp>
+#include <archangel/drivers/control_pc.hpp>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "paths.hpp"
 
 namespace archangel::cli {
 
@@ -67,6 +72,7 @@ nlohmann::json stats_json(const SetStats& s) {
 
 struct CheckArgs {
   std::vector<std::string> paths;
+  std::string config;  // check: a daemon configuration, with its behaviours (or `paths` instead)
   std::vector<std::string> roots;
   bool werror = false;
   bool stats = false;
@@ -102,16 +108,62 @@ void add_common(CLI::App* cmd, CheckArgs& a) {
       ->transform(CLI::IsMember({"gcc", "json"}, CLI::ignore_case));
 }
 
+// check --config: the configuration (and what it includes), its behaviours (or `paths` instead)
+// for its robots, and what the daemon would refuse at start-up, all as diagnostics; nothing is
+// started or opened.
+int check_configuration(const CheckArgs& a) {
+  Diagnostics diags;
+  const auto cfg = config::load_config(a.config, diags);
+  if (!cfg) return report(diags, a, nullptr);
+  const config::Location top{0, 0, 0};  // the configuration file: the first this Diagnostics read
+  std::optional<behaviours::Table> table;
+  behaviours::CheckResult checked;
+  if (a.paths.empty() && !cfg->table_file.empty()) {
+    std::string why;
+    table = behaviours::read_table_file(cfg->table_file, why);
+    if (!table) {
+      const std::string prefix = cfg->table_file + ": ";
+      if (why.rfind(prefix, 0) == 0) why.erase(0, prefix.size());
+      diags.error({diags.add_file(cfg->table_file), 0, 0}, "table-file", why);
+    }
+  } else if (a.paths.empty() && cfg->behaviour_paths.empty()) {
+    diags.error(top, "no-behaviours", "no behaviours: expected <behaviours path=\"...\"/> or <table file=\"...\"/>");
+  } else {
+    const auto set = behaviours::load_behaviour_set(a.paths.empty() ? cfg->behaviour_paths : a.paths, diags);
+    // A robot's root that is not in the set is said at its <robot> (below), not as the checker's
+    // unlocated root: the checker gets the roots that are there.
+    CheckOptions options = check_options(*cfg);
+    std::erase_if(options.roots, [&](const std::string& root) {
+      return std::none_of(set.behaviours.begin(), set.behaviours.end(), [&](const auto& b) { return b.name == root; });
+    });
+    options.roots.insert(options.roots.end(), a.roots.begin(), a.roots.end());
+    table = behaviours::compile(set, diags, options, &checked);
+  }
+  if (table) {
+    for (const auto& p : drivers::configuration_problems(*cfg, *table)) {
+      diags.error(p.where.value_or(top), "daemon-refuses", p.message);
+    }
+  }
+  return report(diags, a, a.stats && table && !checked.stats.roots.empty() ? &checked.stats : nullptr);
+}
+
 }  // namespace
 
 void add_check(CLI::App& app, Runner& run) {
   auto a = std::make_shared<CheckArgs>();
-  auto* cmd = app.add_subcommand("check", "check behaviour XML files and directories (all *.xml below)");
-  cmd->add_option("PATH", a->paths, "behaviour files or directories; together they form one set")->required();
+  auto* cmd = app.add_subcommand("check", "check behaviour XML files and directories (all *.xml below), or a "
+                                          "daemon configuration with its behaviours (--config)");
+  auto* paths = cmd->add_option("PATH", a->paths, "behaviour files or directories; together they form one set");
+  auto* config = cmd->add_option("--config", a->config,
+                                 "a system configuration: checked with what it includes and its behaviours (PATH "
+                                 "instead, when given) as `archangel run` would load them, and what the daemon "
+                                 "would refuse at start-up; no device, network or shared memory is touched");
   add_common(cmd, *a);
   cmd->add_flag("--stats", a->stats, "print the set's size and the bound on the work one cycle can do");
-  cmd->callback([a, &run] {
+  cmd->callback([a, &run, paths, config] {
+    if (paths->count() == 0 && config->count() == 0) throw CLI::RequiredError("PATH or --config");
     run = [a] {
+      if (!a->config.empty()) return check_configuration(*a);
       Diagnostics diags;
       const auto set = behaviours::load_behaviour_set(a->paths, diags);
       CheckOptions options;

@@ -46,15 +46,22 @@ std::string list_challenges(const std::string& explicit_dir) {
   return s;
 }
 
-std::optional<behaviours::Table> compile_behaviours(const config::SystemConfig& cfg,
-                                                   const std::vector<std::string>& paths) {
-  config::Diagnostics diags;
+behaviours::CheckOptions check_options(const config::SystemConfig& cfg) {
   behaviours::CheckOptions options;
   for (const auto& r : cfg.robots) {
     if (!r.root.empty()) options.roots.push_back(r.root);
   }
+  options.weight_applicability = cfg.task_manager.weight_applicability;
+  options.weight_reward = cfg.task_manager.weight_reward;
+  options.hysteresis = cfg.task_manager.hysteresis;
+  return options;
+}
+
+std::optional<behaviours::Table> compile_behaviours(const config::SystemConfig& cfg,
+                                                   const std::vector<std::string>& paths) {
+  config::Diagnostics diags;
   const auto set = behaviours::load_behaviour_set(paths, diags);
-  auto table = behaviours::compile(set, diags, options);
+  auto table = behaviours::compile(set, diags, check_options(cfg));
   config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);  // the errors, or the warnings
   return table;
 }

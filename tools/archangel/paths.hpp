@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include <archangel/behaviours/check.hpp>
 #include <archangel/behaviours/table.hpp>
 #include <archangel/config/system.hpp>
 
@@ -15,6 +16,10 @@ namespace archangel::cli {
 // A challenge file: a path as given, or config/challenges/NAME.xml. Empty when there is none.
 [[nodiscard]] std::string find_challenge(const std::string& name, const std::string& explicit_dir);
 [[nodiscard]] std::string list_challenges(const std::string& explicit_dir);
+
+// How the checker is to judge a set for this configuration: its robots' roots, and its task
+// manager's weights and hysteresis for the oscillation warning.
+[[nodiscard]] behaviours::CheckOptions check_options(const config::SystemConfig& cfg);
 
 // The configuration's behaviours from `paths` (files and directories, every *.xml below), checked
 // and flattened for its robots (their roots must be in the set). Prints every diagnostic on stderr,

@@ -160,9 +160,17 @@ rt::WriteStatus GrSimTransport::write(const shm::Command& command) noexcept {
 
 // ---- serial bridge -----------------------------------------------------------------------------------
 
+namespace {
+
+std::string baud_problem(const std::string& device, std::uint32_t baud) {
+  return supported_baud(baud) ? "" : "serial link " + device + ": unsupported baud rate " + std::to_string(baud);
+}
+
+}  // namespace
+
 SerialBridgeTransport::SerialBridgeTransport(const std::string& device, std::uint32_t baud, std::uint8_t robot_id)
     : port_(SerialSettings{device, baud, false, 5'000'000}), id_(robot_id) {
-  if (!supported_baud(baud)) throw std::runtime_error("serial link " + device + ": unsupported baud rate " + std::to_string(baud));
+  if (const std::string problem = baud_problem(device, baud); !problem.empty()) throw std::runtime_error(problem);
   describe_ = "serial " + device + " @" + std::to_string(baud) + " id " + std::to_string(robot_id);
   (void)port_.open();  // a missing device is reported by error() and retried from write()
 }
@@ -189,13 +197,22 @@ std::int64_t SerialBridgeTransport::airtime_ns() const noexcept {
 
 // ---- Power Functions over LIRC ------------------------------------------------------------------
 
+namespace {
+
+std::string pf_channel_problem(const std::string& device, std::uint32_t channel, bool four_motors) {
+  if (channel <= 3 && !(four_motors && channel > 2)) return "";
+  return "Power Functions link " + device + ": channel " + std::to_string(channel + 1) +
+         (four_motors ? " (and the next, for the second receiver of a four-motor robot)" : "") +
+         " is not one of the protocol's channels 1..4";
+}
+
+}  // namespace
+
 PowerFunctionsTransport::PowerFunctionsTransport(const std::string& device, std::uint8_t channel, bool four_motors,
                                                  std::size_t repeats)
     : device_(device), channel_(channel), four_(four_motors), repeats_(std::clamp<std::size_t>(repeats, 1, pf::kMaxRepeats)) {
-  if (channel > 3 || (four_motors && channel > 2)) {
-    throw std::runtime_error("Power Functions link " + device + ": channel " + std::to_string(channel + 1) +
-                             (four_motors ? " (and the next, for the second receiver of a four-motor robot)" : "") +
-                             " is not one of the protocol's channels 1..4");
+  if (const std::string problem = pf_channel_problem(device, channel, four_motors); !problem.empty()) {
+    throw std::runtime_error(problem);
   }
   describe_ = "Power Functions " + device + " channel " + std::to_string(channel + 1) +
               (four_motors ? "+" + std::to_string(channel + 2) : "");
@@ -334,14 +351,31 @@ std::int64_t RcxTransport::airtime_ns() const noexcept {
 
 // ---- factory -------------------------------------------------------------------------------------
 
+std::string link_problem(const config::RobotConfig& robot, const config::RobotKindConfig& kind) {
+  const auto& l = robot.link;
+  switch (l.type) {
+    case config::LinkType::serial:
+      if (robot.id > 255) return "robot " + robot.name + ": a serial bridge id is 0..255";
+      return baud_problem(l.device, l.baud);
+    case config::LinkType::power_functions:
+      return pf_channel_problem(l.device, l.channel, kind.drive == config::Drive::holonomic);
+    case config::LinkType::grsim:
+    case config::LinkType::rcx:
+    case config::LinkType::sim:
+    case config::LinkType::none:
+      return "";
+  }
+  return "";
+}
+
 std::unique_ptr<LinkTransport> make_link_transport(const config::RobotConfig& robot,
                                                    const config::RobotKindConfig& kind) {
+  if (const std::string problem = link_problem(robot, kind); !problem.empty()) throw std::runtime_error(problem);
   const auto& l = robot.link;
   switch (l.type) {
     case config::LinkType::grsim:
       return std::make_unique<GrSimTransport>(UdpEndpoint{l.address, l.port, "0.0.0.0"}, robot.team, robot.id);
     case config::LinkType::serial:
-      if (robot.id > 255) throw std::runtime_error("robot " + robot.name + ": a serial bridge id is 0..255");
       return std::make_unique<SerialBridgeTransport>(l.device, l.baud, static_cast<std::uint8_t>(robot.id));
     case config::LinkType::power_functions:
       return std::make_unique<PowerFunctionsTransport>(l.device, l.channel, kind.drive == config::Drive::holonomic);

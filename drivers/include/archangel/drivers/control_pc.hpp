@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -115,6 +116,19 @@ class ShmVisionSource final : public rt::VisionSource {
   shm::WorldFrame frame_{};
   bool have_ = false;
 };
+
+// What keeps a configuration from running as the daemon with these behaviours, each at the
+// element it is about when there is one (a robot's <robot>, <vision>): no robot or too many,
+// vision and links that do not fit together, a robot without a link, a robot kind or root that is
+// not there, a link its robot cannot use (link_problem). Empty: `archangel run` can start it
+// (devices, shared memory and the network are only tried then). `archangel check --config` lists
+// them; ControlPc's constructor refuses the first.
+struct ConfigurationProblem {
+  std::optional<config::Location> where;
+  std::string message;
+};
+[[nodiscard]] std::vector<ConfigurationProblem> configuration_problems(const config::SystemConfig& cfg,
+                                                                       const behaviours::Table& table);
 
 struct ControlPcOptions {
   bool fifo_allowed = false;           // rt::RealtimeReport::fifo_allowed

@@ -292,9 +292,14 @@ class RcxTransport final : public LinkTransport {
   std::array<unsigned char, rcx::kMaxMotorBytes> buffer_{};
 };
 
+// What keeps a robot's <link> from working with this robot and its kind, whatever the machine: a
+// serial bridge id over 255, a baud rate termios does not have, a Power Functions channel the
+// protocol has not (a four-motor robot needs two). "" when there is nothing.
+[[nodiscard]] std::string link_problem(const config::RobotConfig& robot, const config::RobotKindConfig& kind);
+
 // The transport a robot's <link> names (grsim, serial, power_functions, rcx). Start-up; throws
-// std::runtime_error for a configuration it cannot use at all (bad address, unsupported baud);
-// a missing device is not an exception (see error()).
+// std::runtime_error for a configuration it cannot use at all (link_problem, a bad address); a
+// missing device is not an exception (see error()).
 [[nodiscard]] std::unique_ptr<LinkTransport> make_link_transport(const config::RobotConfig& robot,
                                                                  const config::RobotKindConfig& kind);
 
