@@ -4,9 +4,9 @@
 # SCHED_FIFO control thread through shared memory exactly as a camera's would; commands go out
 # through the sender thread; `archangel status` reads the statistics from shared memory meanwhile,
 # and every control cycle is recorded, then replayed and checked command for command.
-# Before it, the shipped behaviour library is checked; after it, every thesis challenge runs
-# lockstep (as fast as the CPU allows, deterministic) and prints its score. Run through
-# `tools/setup.sh demo`, which builds first.
+# Before it, the shipped behaviour library and the daemon's configuration are checked; after it,
+# every thesis challenge runs lockstep (as fast as the CPU allows, deterministic) and prints its
+# score. Run through `tools/setup.sh demo`, which builds first.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$here"
@@ -14,6 +14,8 @@ archangel=build/release/archangel
 [ -x "$archangel" ] || { echo "demo: $archangel is missing; run tools/setup.sh demo" >&2; exit 1; }
 echo "== archangel check --werror behaviours/library"
 "$archangel" check --werror behaviours/library && echo "behaviour library: no errors, no warnings"
+echo "== archangel check --werror --config config/control-pc-sim.xml   (what the daemon below will load)"
+"$archangel" check --werror --config config/control-pc-sim.xml && echo "configuration: the daemon can start it"
 echo
 recording=build/demo-run.rec
 echo "== archangel run --seconds 20 --record $recording   (embedded default: config/control-pc-sim.xml, goal scoring)"
