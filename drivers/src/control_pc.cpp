@@ -110,6 +110,34 @@ std::vector<ConfigurationProblem> configuration_problems(const config::SystemCon
   return out;
 }
 
+std::vector<ConfigurationProblem> configuration_warnings(const config::SystemConfig& cfg) {
+  std::vector<ConfigurationProblem> out;
+  // A sender writes its robots one after the other: their links' time must fit its interval.
+  const auto& robots = cfg.robots;
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const auto& li = robots[i].link;
+    if (!li.sender.empty() && std::any_of(robots.begin(), robots.begin() + static_cast<std::ptrdiff_t>(i),
+                                          [&](const auto& r) { return r.link.sender == li.sender; })) {
+      continue;  // counted with the first robot of its sender
+    }
+    std::int64_t busy = 0;
+    std::string who;
+    for (std::size_t k = i; k < robots.size(); ++k) {
+      if (k != i && (li.sender.empty() || robots[k].link.sender != li.sender)) continue;
+      if (const auto* kind = cfg.kind(robots[k].kind); kind != nullptr) busy += link_airtime_ns(robots[k], *kind);
+      who += (who.empty() ? "" : ", ") + robots[k].name;
+    }
+    const std::int64_t interval = static_cast<std::int64_t>(li.interval_us) * 1000;
+    if (busy > interval) {
+      out.push_back({robots[i].loc, "sender " + (li.sender.empty() ? robots[i].name : li.sender) + " (" + who +
+                                        "): one round of writes can keep its links busy " + us(busy) +
+                                        ", longer than its " + us(interval) +
+                                        " interval: raise <link interval_ms> or give the robots separate senders"});
+    }
+  }
+  return out;
+}
+
 ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& table, const ControlPcOptions& options)
     : cfg_(cfg), table_(&table), options_(options) {
   if (const auto problems = configuration_problems(cfg, table); !problems.empty()) {
@@ -151,27 +179,7 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
       transports_.push_back(std::move(t));
     }
   }
-  // A sender writes its robots one after the other: their links' time must fit its interval.
-  for (std::size_t i = 0; i < transports_.size(); ++i) {
-    const auto& li = cfg.robots[i].link;
-    if (!li.sender.empty() && std::any_of(cfg.robots.begin(), cfg.robots.begin() + static_cast<std::ptrdiff_t>(i),
-                                          [&](const auto& r) { return r.link.sender == li.sender; })) {
-      continue;  // counted with the first robot of its sender
-    }
-    std::int64_t busy = 0;
-    std::string who;
-    for (std::size_t k = i; k < transports_.size(); ++k) {
-      if (k != i && (li.sender.empty() || cfg.robots[k].link.sender != li.sender)) continue;
-      busy += transports_[k]->airtime_ns();
-      who += (who.empty() ? "" : ", ") + cfg.robots[k].name;
-    }
-    const std::int64_t interval = static_cast<std::int64_t>(li.interval_us) * 1000;
-    if (busy > interval) {
-      link_errors_.push_back("sender " + (li.sender.empty() ? cfg.robots[i].name : li.sender) + " (" + who +
-                             "): one round of writes can keep its links busy " + us(busy) + ", longer than its " +
-                             us(interval) + " interval: raise <link interval_ms> or give the robots separate senders");
-    }
-  }
+  for (const auto& w : configuration_warnings(cfg)) link_errors_.push_back(w.message);
   if (cfg.vision.source == config::VisionSource::udp) {
     vision_ = std::make_unique<Vision>(vision_receiver_config(cfg));
   }

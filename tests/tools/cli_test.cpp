@@ -154,7 +154,11 @@ TEST(Cli, CheckConfigSaysWhatTheDaemonWouldRefuseAndWhere) {
   EXPECT_NE(r.err.find(bad + ":9:3: error: robot odd: a <link type=\"sim\"> needs <vision source=\"sim\">"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("3 error(s), 0 warning(s)"), std::string::npos) << r.err;
+  // The Power Functions robot's two receivers also take longer than its 20 ms interval: a warning.
+  EXPECT_NE(r.err.find(bad + ":6:3: warning: sender pf (pf): one round of writes can keep its links busy "),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("3 error(s), 1 warning(s)"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("<command line>"), std::string::npos) << "a missing root is said at its robot";
   const auto j = nlohmann::json::parse(cli({"check", "--config", bad, "--format", "json"}).out);
   EXPECT_EQ(j["errors"], 3);

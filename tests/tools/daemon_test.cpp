@@ -326,6 +326,15 @@ TEST_F(Daemon, WarnsWhenASendersLinksNeedMoreTimeThanItsInterval) {
                        "longer than its 20000 us interval"),
             std::string::npos)
       << r.err;
+  // Said by the offline check too, at a robot's element, without a device or shared memory.
+  const auto checked = test::run_process({ARCHANGEL_CLI, "check", "--config", path});
+  EXPECT_EQ(checked.status, 0) << checked.err;
+  EXPECT_NE(checked.err.find(": warning: sender ir (passer, receiver): one round of writes can keep its links busy "
+                             "54976 us, longer than its 20000 us interval"),
+            std::string::npos)
+      << checked.err;
+  EXPECT_NE(checked.err.find("[link-time]\n0 error(s), 1 warning(s)"), std::string::npos) << checked.err;
+  EXPECT_EQ(test::run_process({ARCHANGEL_CLI, "check", "--config", path, "--werror"}).status, 1);
 }
 
 TEST_F(Daemon, BadConfigurationsGetLocatedDiagnostics) {

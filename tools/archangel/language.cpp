@@ -144,6 +144,9 @@ int check_configuration(const CheckArgs& a) {
       diags.error(p.where.value_or(top), "daemon-refuses", p.message);
     }
   }
+  for (const auto& w : drivers::configuration_warnings(*cfg)) {
+    diags.warning(w.where.value_or(top), "link-time", w.message);
+  }
   return report(diags, a, a.stats && table && !checked.stats.roots.empty() ? &checked.stats : nullptr);
 }
 

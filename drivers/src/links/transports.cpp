@@ -190,10 +190,16 @@ rt::WriteStatus SerialBridgeTransport::write(const shm::Command& command) noexce
   return s;
 }
 
-std::int64_t SerialBridgeTransport::airtime_ns() const noexcept {
+namespace {
+
+std::int64_t serial_airtime_ns(std::uint32_t baud) noexcept {
   // 10 bits a byte (start, 8 data, stop).
-  return static_cast<std::int64_t>(kSerialFrameSize) * 10 * 1'000'000'000LL / port_.settings().baud;
+  return baud == 0 ? 0 : static_cast<std::int64_t>(kSerialFrameSize) * 10 * 1'000'000'000LL / baud;
 }
+
+}  // namespace
+
+std::int64_t SerialBridgeTransport::airtime_ns() const noexcept { return serial_airtime_ns(port_.settings().baud); }
 
 // ---- Power Functions over LIRC ------------------------------------------------------------------
 
@@ -300,11 +306,17 @@ rt::WriteStatus PowerFunctionsTransport::write(const shm::Command& c) noexcept {
   return s;
 }
 
-std::int64_t PowerFunctionsTransport::airtime_ns() const noexcept {
-  std::int64_t us = pf::worst_transmission_us(channel_, repeats_);
-  if (four_) us += pf::worst_transmission_us(static_cast<std::uint8_t>(channel_ + 1), repeats_);
+namespace {
+
+std::int64_t pf_airtime_ns(std::uint8_t channel, bool four_motors, std::size_t repeats) noexcept {
+  std::int64_t us = pf::worst_transmission_us(channel, repeats);
+  if (four_motors) us += pf::worst_transmission_us(static_cast<std::uint8_t>(channel + 1), repeats);
   return us * 1000;
 }
+
+}  // namespace
+
+std::int64_t PowerFunctionsTransport::airtime_ns() const noexcept { return pf_airtime_ns(channel_, four_, repeats_); }
 
 // ---- RCX tower -----------------------------------------------------------------------------------
 
@@ -341,13 +353,19 @@ rt::WriteStatus RcxTransport::write(const shm::Command& c) noexcept {
   return s;
 }
 
-std::int64_t RcxTransport::airtime_ns() const noexcept {
+namespace {
+
+std::int64_t rcx_airtime_ns() noexcept {
   // A full update (every motor changed), 11 bits a byte (start, 8 data, odd parity, stop).
   std::array<unsigned char, rcx::kMaxMotorBytes> scratch{};
   rcx::Toggle toggle;
   const std::size_t n = rcx::motor_messages({7, -7, 7}, {0, 0, 0}, false, toggle, scratch);
   return static_cast<std::int64_t>(n) * 11 * 1'000'000'000LL / rcx::kBaud;
 }
+
+}  // namespace
+
+std::int64_t RcxTransport::airtime_ns() const noexcept { return rcx_airtime_ns(); }
 
 // ---- factory -------------------------------------------------------------------------------------
 
@@ -366,6 +384,20 @@ std::string link_problem(const config::RobotConfig& robot, const config::RobotKi
       return "";
   }
   return "";
+}
+
+std::int64_t link_airtime_ns(const config::RobotConfig& robot, const config::RobotKindConfig& kind) noexcept {
+  const auto& l = robot.link;
+  switch (l.type) {
+    case config::LinkType::serial: return serial_airtime_ns(l.baud);
+    case config::LinkType::power_functions:
+      return pf_airtime_ns(static_cast<std::uint8_t>(l.channel), kind.drive == config::Drive::holonomic, 1);
+    case config::LinkType::rcx: return rcx_airtime_ns();
+    case config::LinkType::grsim:
+    case config::LinkType::sim:
+    case config::LinkType::none: return 0;
+  }
+  return 0;
 }
 
 std::unique_ptr<LinkTransport> make_link_transport(const config::RobotConfig& robot,

@@ -129,6 +129,9 @@ struct ConfigurationProblem {
 };
 [[nodiscard]] std::vector<ConfigurationProblem> configuration_problems(const config::SystemConfig& cfg,
                                                                        const behaviours::Table& table);
+// What the daemon would warn about at start-up from the configuration alone: a sender whose
+// robots' links need more time for one round of writes than its interval.
+[[nodiscard]] std::vector<ConfigurationProblem> configuration_warnings(const config::SystemConfig& cfg);
 
 struct ControlPcOptions {
   bool fifo_allowed = false;           // rt::RealtimeReport::fifo_allowed

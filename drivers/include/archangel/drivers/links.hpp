@@ -297,6 +297,11 @@ class RcxTransport final : public LinkTransport {
 // protocol has not (a four-motor robot needs two). "" when there is nothing.
 [[nodiscard]] std::string link_problem(const config::RobotConfig& robot, const config::RobotKindConfig& kind);
 
+// What the transport make_link_transport makes for this robot reports as airtime_ns(), from the
+// configuration alone (no device opened).
+[[nodiscard]] std::int64_t link_airtime_ns(const config::RobotConfig& robot,
+                                           const config::RobotKindConfig& kind) noexcept;
+
 // The transport a robot's <link> names (grsim, serial, power_functions, rcx). Start-up; throws
 // std::runtime_error for a configuration it cannot use at all (link_problem, a bad address); a
 // missing device is not an exception (see error()).
