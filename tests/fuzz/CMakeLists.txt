@@ -17,7 +17,7 @@ endfunction()
 
 archangel_fuzzer(fuzz_behaviour_xml archangel::behaviours)
 archangel_fuzzer(fuzz_table_file archangel::behaviours)
-archangel_fuzzer(fuzz_config_xml archangel::config)
+archangel_fuzzer(fuzz_config_xml archangel::drivers)
 archangel_fuzzer(fuzz_ssl_packet archangel::drivers)
 archangel_fuzzer(fuzz_link_frames archangel::drivers)
 archangel_fuzzer(fuzz_recording archangel::drivers)
@@ -63,7 +63,8 @@ add_test(NAME fuzz_table_file
   COMMAND fuzz_table_file ${common} -max_len=65536 ${corpus}/table_file ${corpus}/table_seeds)
 add_test(NAME fuzz_config_xml
   COMMAND fuzz_config_xml ${common} -max_len=65536 -dict=${CMAKE_CURRENT_SOURCE_DIR}/config.dict
-          ${corpus}/config_xml ${PROJECT_SOURCE_DIR}/config ${PROJECT_SOURCE_DIR}/config/challenges)
+          ${corpus}/config_xml ${PROJECT_SOURCE_DIR}/config ${PROJECT_SOURCE_DIR}/config/challenges
+          ${CMAKE_CURRENT_SOURCE_DIR}/seeds/config_xml)
 add_test(NAME fuzz_ssl_packet
   COMMAND fuzz_ssl_packet ${common} -max_len=4096 ${corpus}/ssl_packet ${corpus}/ssl_seeds)
 add_test(NAME fuzz_link_frames
