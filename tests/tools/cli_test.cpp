@@ -181,6 +181,16 @@ TEST(Cli, CheckConfigSaysWhatTheDaemonWouldRefuseAndWhere) {
   const auto cut = cli({"check", "--config", with_table});
   EXPECT_EQ(cut.status, 1);
   EXPECT_EQ(cut.err.rfind(table + ": error: truncated table file: ", 0), 0U) << cut.err;
+  // What is about the whole configuration is said at its file: no robot, no behaviours.
+  const std::string empty = (dir / "empty.xml").string();
+  std::ofstream(empty) << "<archangel><include file=\"" << source_dir() << "/config/defaults.xml\"/><behaviours path=\""
+                       << test::library_dir() << "/goal_scoring\"/></archangel>\n";
+  EXPECT_EQ(cli({"check", "--config", empty}).err.rfind(
+                empty + ": error: the configuration has no <robot> to control [daemon-refuses]\n", 0),
+            0U);
+  const std::string nothing = (dir / "nothing.xml").string();
+  std::ofstream(nothing) << "<archangel/>\n";
+  EXPECT_EQ(cli({"check", "--config", nothing}).err.rfind(nothing + ": error: no behaviours: expected ", 0), 0U);
   // Neither a path nor a configuration: a usage error.
   EXPECT_EQ(cli({"check"}).status, 2);
   fs::remove_all(dir);

@@ -113,11 +113,13 @@ void add_common(CLI::App* cmd, CheckArgs& a) {
 // started or opened.
 int check_configuration(const CheckArgs& a) {
   Diagnostics diags;
+  // The configuration file: the first file load_config registers (the reader reads it first).
+  const config::Location top{static_cast<std::uint32_t>(diags.file_count()), 0, 0};
   const auto cfg = config::load_config(a.config, diags);
   if (!cfg) return report(diags, a, nullptr);
-  const config::Location top{0, 0, 0};  // the configuration file: the first this Diagnostics read
   std::optional<behaviours::Table> table;
   behaviours::CheckResult checked;
+  bool from_xml = false;  // the checker ran: its statistics are there for --stats
   if (a.paths.empty() && !cfg->table_file.empty()) {
     std::string why;
     table = behaviours::read_table_file(cfg->table_file, why);
@@ -138,6 +140,7 @@ int check_configuration(const CheckArgs& a) {
     });
     options.roots.insert(options.roots.end(), a.roots.begin(), a.roots.end());
     table = behaviours::compile(set, diags, options, &checked);
+    from_xml = true;
   }
   if (table) {
     for (const auto& p : drivers::configuration_problems(*cfg, *table)) {
@@ -147,7 +150,7 @@ int check_configuration(const CheckArgs& a) {
   for (const auto& w : drivers::configuration_warnings(*cfg)) {
     diags.warning(w.where.value_or(top), "link-time", w.message);
   }
-  return report(diags, a, a.stats && table && !checked.stats.roots.empty() ? &checked.stats : nullptr);
+  return report(diags, a, a.stats && from_xml ? &checked.stats : nullptr);
 }
 
 }  // namespace
