@@ -51,9 +51,9 @@ behaviours::CheckOptions check_options(const config::SystemConfig& cfg) {
   for (const auto& r : cfg.robots) {
     if (!r.root.empty()) options.roots.push_back(r.root);
   }
-  options.weight_applicability = cfg.task_manager.weight_applicability;
-  options.weight_reward = cfg.task_manager.weight_reward;
-  options.hysteresis = cfg.task_manager.hysteresis;
+  options.weight_applicability = static_cast<double>(cfg.task_manager.weight_applicability);
+  options.weight_reward = static_cast<double>(cfg.task_manager.weight_reward);
+  options.hysteresis = static_cast<double>(cfg.task_manager.hysteresis);
   return options;
 }
 
