@@ -174,10 +174,19 @@ TEST(Cli, CheckConfigSaysWhatTheDaemonWouldRefuseAndWhere) {
   // A table file that is not whole is said at the table file.
   const std::string table = (dir / "goal.atbl").string();
   ASSERT_EQ(cli({"flatten", test::library_dir() + "/goal_scoring", "-o", table}).status, 0);
-  fs::resize_file(table, 100);
   const std::string with_table = (dir / "table.xml").string();
   std::ofstream(with_table) << "<archangel><include file=\"" << source_dir() << "/config/control-pc.xml\"/><table file=\""
                             << table << "\"/></archangel>\n";
+  // A whole one checks clean; --stats says where the statistics are (a table has none of its own).
+  const auto whole = cli({"check", "--config", with_table, "--stats"});
+  EXPECT_EQ(whole.status, 0) << whole.err;
+  EXPECT_EQ(whole.out, "");
+  EXPECT_EQ(whole.err.rfind(table + ": note: --stats: a table file has no statistics of its own: check the "
+                                    "behaviours it was flattened from (archangel check --stats DIR)",
+                            0),
+            0U)
+      << whole.err;
+  fs::resize_file(table, 100);
   const auto cut = cli({"check", "--config", with_table});
   EXPECT_EQ(cut.status, 1);
   EXPECT_EQ(cut.err.rfind(table + ": error: truncated table file: ", 0), 0U) << cut.err;

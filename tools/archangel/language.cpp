@@ -127,6 +127,11 @@ int check_configuration(const CheckArgs& a) {
       const std::string prefix = cfg->table_file + ": ";
       if (why.rfind(prefix, 0) == 0) why.erase(0, prefix.size());
       diags.error({diags.add_file(cfg->table_file), 0, 0}, "table-file", why);
+    } else if (a.stats) {
+      // The statistics and the work bound are the checker's, of the XML a table was made from.
+      diags.note({diags.add_file(cfg->table_file), 0, 0}, "no-stats",
+                 "--stats: a table file has no statistics of its own: check the behaviours it was flattened from "
+                 "(archangel check --stats DIR), or give them as PATH");
     }
   } else if (a.paths.empty() && cfg->behaviour_paths.empty()) {
     diags.error(top, "no-behaviours", "no behaviours: expected <behaviours path=\"...\"/> or <table file=\"...\"/>");
