@@ -96,7 +96,7 @@ void add_robots(const config::SystemConfig& cfg, const behaviours::Table& table,
     std::string why;
     if (!behaviours::make_context(table, cfg, rc, ctx, why)) throw std::runtime_error(why);
     const auto* kind = cfg.kind(rc.kind);
-    if (kind == nullptr) throw std::runtime_error("robot " + rc.name + ": no robot kind '" + rc.kind + "'");
+    if (kind == nullptr) throw std::runtime_error("robot '" + rc.name + "': no robot kind '" + rc.kind + "'");
     generators.push_back(make_command_generator(*kind));
     controller.add_robot(rc.name, ctx, behaviours::motion_params(*kind, cfg.field), *generators.back());
   }

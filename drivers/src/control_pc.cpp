@@ -93,9 +93,9 @@ std::vector<ConfigurationProblem> configuration_problems(const config::SystemCon
   }
   for (const auto& r : cfg.robots) {
     if (r.link.type == config::LinkType::none) {
-      out.push_back({r.loc, "robot " + r.name + " has no <link>"});
+      out.push_back({r.loc, "robot '" + r.name + "' has no <link>"});
     } else if ((r.link.type == config::LinkType::sim) != simulated) {
-      out.push_back({r.loc, "robot " + r.name + ": " +
+      out.push_back({r.loc, "robot '" + r.name + "': " +
                                 (simulated ? "with <vision source=\"sim\"> every robot's <link> is type=\"sim\""
                                            : "a <link type=\"sim\"> needs <vision source=\"sim\">")});
     }
@@ -174,7 +174,7 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
     for (const auto& r : cfg.robots) {
       auto t = make_link_transport(r, *cfg.kind(r.kind));
       if (const std::string e = t->error(); !e.empty()) {
-        link_errors_.push_back("robot " + r.name + ": " + e + " (not driven until it opens; retried every second)");
+        link_errors_.push_back("robot '" + r.name + "': " + e + " (not driven until it opens; retried every second)");
       }
       transports_.push_back(std::move(t));
     }
@@ -479,7 +479,7 @@ std::string ControlPc::statistics() const {
   for (std::size_t i = 0; i < transports_.size(); ++i) {
     const LinkTransport* link = transports_[i].get();
     if (link->failures() > 0) {
-      out += "robot " + cfg_.robots[i].name + ": " + std::to_string(link->failures()) + " failed writes on " +
+      out += "robot '" + cfg_.robots[i].name + "': " + std::to_string(link->failures()) + " failed writes on " +
              link->describe() + (link->error().empty() ? "" : " (" + link->error() + ")") + "\n";
     }
   }

@@ -501,7 +501,7 @@ void parse_cycles(std::span<const unsigned char> bytes, const std::string& name,
     }
     const unsigned char* const robots_start = p;
     for (std::uint32_t i = 0; wrong.empty() && i < robots; ++i) {
-      if (const std::string e = decode_robot(p, end, nullptr); !e.empty()) wrong = "robot " + r.robots[i] + ": " + e;
+      if (const std::string e = decode_robot(p, end, nullptr); !e.empty()) wrong = "robot '" + r.robots[i] + "': " + e;
     }
     if (wrong.empty() && p != end) wrong = "has " + std::to_string(end - p) + " bytes after its last robot";
     if (!wrong.empty()) {

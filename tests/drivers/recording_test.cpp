@@ -573,7 +573,7 @@ TEST(CycleRecording, DamageIsLocatedAndTheIntactCyclesKept) {
   report.header.frame_attached = 0;
   EXPECT_EQ(with(report, nullptr), "");
   report.robots[0].stopped = 2;
-  EXPECT_NE(with(report, nullptr).find("robot striker: a robot's safe-stop flag is 2"), std::string::npos);
+  EXPECT_NE(with(report, nullptr).find("robot 'striker': a robot's safe-stop flag is 2"), std::string::npos);
   report.robots[0].stopped = 0;
   report.robots[0].decision.candidate_count = 200;
   EXPECT_NE(with(report, nullptr).find("claims more than a report holds"), std::string::npos);

@@ -151,7 +151,7 @@ TEST(Cli, CheckConfigSaysWhatTheDaemonWouldRefuseAndWhere) {
                              "receiver of a four-motor robot)"),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find(bad + ":9:3: error: robot odd: a <link type=\"sim\"> needs <vision source=\"sim\">"),
+  EXPECT_NE(r.err.find(bad + ":9:3: error: robot 'odd': a <link type=\"sim\"> needs <vision source=\"sim\">"),
             std::string::npos)
       << r.err;
   // The Power Functions robot's two receivers also take longer than its 20 ms interval: a warning.

@@ -297,7 +297,7 @@ TEST_F(Daemon, MissingDeviceIsReportedAndTheOtherRobotRuns) {
 )";
   const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "1.5"});
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("warning: robot gone: cannot open serial device /dev/archangel-unplugged: No such file or "
+  EXPECT_NE(r.err.find("warning: robot 'gone': cannot open serial device /dev/archangel-unplugged: No such file or "
                        "directory (not driven until it opens; retried every second)"),
             std::string::npos)
       << r.err;

@@ -373,7 +373,7 @@ std::string link_problem(const config::RobotConfig& robot, const config::RobotKi
   const auto& l = robot.link;
   switch (l.type) {
     case config::LinkType::serial:
-      if (robot.id > 255) return "robot " + robot.name + ": a serial bridge id is 0..255";
+      if (robot.id > 255) return "robot '" + robot.name + "': a serial bridge id is 0..255";
       return baud_problem(l.device, l.baud);
     case config::LinkType::power_functions:
       return pf_channel_problem(l.device, l.channel, kind.drive == config::Drive::holonomic);
@@ -417,7 +417,7 @@ std::unique_ptr<LinkTransport> make_link_transport(const config::RobotConfig& ro
     case config::LinkType::none:
       break;
   }
-  throw std::runtime_error("robot " + robot.name + ": its <link> type has no hardware transport");
+  throw std::runtime_error("robot '" + robot.name + "': its <link> type has no hardware transport");
 }
 
 }  // namespace archangel::drivers
