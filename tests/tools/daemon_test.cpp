@@ -522,7 +522,30 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   const auto r = test::run_process({ARCHANGEL_CLI, "record", "--out", rec, "--seconds", "2"});
   // Given a directory, a new file in it named for the run.
   const auto into_dir = test::run_process({ARCHANGEL_CLI, "record", "--out", sessions.string(), "--frames", "5"});
+  // --config names the configuration the frames are for in the recording; replay then runs it. A
+  // configuration with errors is said where and what, and nothing is recorded.
+  const std::string named = (dir_ / "named.rec").string();
+  const std::string daemons = test::source_dir() + "/config/control-pc-sim.xml";
+  const auto with_config =
+      test::run_process({ARCHANGEL_CLI, "record", "--out", named, "--frames", "5", "--config", daemons});
+  const std::string broken = (dir_ / "broken.xml").string();
+  std::ofstream(broken) << "<archangel>\n  <robot name=\"x\"\n</archangel>\n";
+  const std::string unrecorded = (dir_ / "unrecorded.rec").string();
+  const auto bad_config =
+      test::run_process({ARCHANGEL_CLI, "record", "--out", unrecorded, "--frames", "5", "--config", broken});
   runner.join();
+  ASSERT_EQ(with_config.status, 0) << with_config.err;
+  const auto named_info =
+      nlohmann::json::parse(test::run_process({ARCHANGEL_CLI, "replay", named, "--info", "--json"}).out);
+  EXPECT_EQ(named_info["origin"]["configuration"], daemons);
+  EXPECT_TRUE(named_info["origin"]["configuration_hash"].is_string()) << named_info.dump();
+  const auto named_replay = test::run_process({ARCHANGEL_CLI, "replay", named});
+  EXPECT_EQ(named_replay.status, 0) << named_replay.err;
+  EXPECT_NE(named_replay.err.find("configuration " + daemons + ", as the recording says"), std::string::npos)
+      << named_replay.err;
+  EXPECT_EQ(bad_config.status, 1);
+  EXPECT_EQ(bad_config.err.rfind(broken + ":3:", 0), 0U) << bad_config.err;
+  EXPECT_FALSE(fs::exists(unrecorded));
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("frames into " + rec), std::string::npos) << r.err;
@@ -538,6 +561,8 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   const auto a = test::run_process({ARCHANGEL_CLI, "replay", rec, "--json"});
   const auto b = test::run_process({ARCHANGEL_CLI, "replay", rec, "--json"});
   ASSERT_EQ(a.status, 0) << a.err;
+  // Without --config the recording names no configuration: replay says it runs the default.
+  EXPECT_NE(a.err.find("control-pc-sim.xml, the default: the recording names none"), std::string::npos) << a.err;
   ASSERT_EQ(b.status, 0) << b.err;
   const auto ja = nlohmann::json::parse(a.out);
   const auto jb = nlohmann::json::parse(b.out);

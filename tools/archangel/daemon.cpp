@@ -377,6 +377,7 @@ int run_status(const StatusArgs& a) {
 
 struct RecordArgs {
   std::string out;
+  std::string config;  // the configuration the frames are for: named in the recording, for replay
   double seconds = 0;
   std::uint64_t frames = 0;
 };
@@ -389,6 +390,20 @@ int run_record(const RecordArgs& a) {
                  "(start `archangel run` or `archangel vision` first)\n";
     return kExitInput;
   }
+  // Where the frames come from: no behaviours decided them, so the origin says what recorded
+  // them, when and where, and (--config) the configuration they are for, which replay then runs.
+  drivers::RecordingOrigin origin;
+  if (!a.config.empty()) {
+    config::Diagnostics diags;
+    const auto cfg = config::load_config(a.config, diags);
+    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
+    if (!cfg) return kExitInput;
+    origin.configuration = a.config;
+    origin.configuration_hash = cfg->source_hash;
+  }
+  origin.recorder = "archangel record";
+  origin.version = ARCHANGEL_VERSION;
+  origin.stamp_wall_clock();
   rt::ShutdownSignals::block();
   std::unique_ptr<shm::Middleware> middleware;
   std::unique_ptr<shm::Subscriber<shm::WorldFrame>> sub;
@@ -399,12 +414,6 @@ int run_record(const RecordArgs& a) {
     middleware = std::make_unique<shm::Middleware>(
         shm::MiddlewareConfig{shm::RouDi::external, "archangel_record_" + std::to_string(::getpid())});
     sub = std::make_unique<shm::Subscriber<shm::WorldFrame>>(shm::kWorldFrameTopic);
-    // Where the frames come from: no configuration or behaviours decided them, so the origin says
-    // only what recorded them, when and where.
-    drivers::RecordingOrigin origin;
-    origin.recorder = "archangel record";
-    origin.version = ARCHANGEL_VERSION;
-    origin.stamp_wall_clock();
     writer = std::make_unique<drivers::RecordingWriter>(path, origin);
   } catch (const std::exception& e) {
     std::cerr << "archangel record: " << e.what() << "\n";
@@ -529,7 +538,13 @@ int run_replay_against(const ReplayArgs& a, const config::SystemConfig& cfg, con
 std::string replay_config(const ReplayArgs& a, const drivers::RecordingOrigin& origin) {
   if (!a.config.empty()) return a.config;
   const std::string fallback = default_config(a.config_dir);
-  if (origin.configuration.empty()) return fallback;
+  if (origin.configuration.empty()) {
+    if (!origin.recorder.empty()) {
+      std::cerr << "archangel replay: configuration " << fallback
+                << ", the default: the recording names none (--config chooses another; `record --config` names it)\n";
+    }
+    return fallback;
+  }
   std::error_code ec;
   if (std::filesystem::is_regular_file(origin.configuration, ec)) {
     std::cerr << "archangel replay: configuration " << origin.configuration
@@ -813,6 +828,8 @@ void add_daemon(CLI::App& app, Runner& run) {
     cmd->add_option("--seconds", a->seconds, "stop after this long (default: until SIGINT/SIGTERM)")
         ->check(positive_seconds());
     cmd->add_option("--frames", a->frames, "stop after this many frames")->check(whole_number());
+    cmd->add_option("--config", a->config,
+                    "the configuration the frames are for (the daemon's): named in the recording, `replay` runs it");
     cmd->callback([a, &run] { run = [a] { return run_record(*a); }; });
   }
   {
