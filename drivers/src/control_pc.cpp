@@ -270,6 +270,10 @@ bool ControlPc::service() {
   return !(sim_ && now >= end_ns_);
 }
 
+std::uint64_t ControlPc::cycles() const noexcept {
+  return controller_ ? controller_->cycles() : 0;
+}
+
 bool ControlPc::reload(std::unique_ptr<const behaviours::Table> table, std::string& why) {
   if (!started_) {
     why = "the daemon is not running";

@@ -771,8 +771,10 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
   const auto shipped = test::run_process({ARCHANGEL_CLI, "flatten", "--dump", "text", test::library_dir() + "/goal_scoring"});
   ASSERT_EQ(shipped.status, 0) << shipped.err;
   std::smatch m;
-  ASSERT_TRUE(std::regex_search(r.err, m, std::regex(R"(SIGHUP: behaviours reloaded \(4 behaviours, source hash ([0-9a-f]{16})\))")))
-      << r.err;
+  const std::regex reloaded(R"(SIGHUP: behaviours reloaded \(4 behaviours, source hash ([0-9a-f]{16})\): every )"
+                            R"(robot starts them afresh at the next control cycle \(after cycle (\d+)\))");
+  ASSERT_TRUE(std::regex_search(r.err, m, reloaded)) << r.err;
+  const int offered_after = std::stoi(m[2].str());
   EXPECT_EQ(shipped.out.find("source-hash " + m[1].str()), std::string::npos) << "the changed set, not the shipped one";
   EXPECT_NE(shipped.out.find("source-hash "), std::string::npos) << shipped.out;
   EXPECT_NE(r.err.find("kickForward.xml:"), std::string::npos) << "the broken set's errors, located: " << r.err;
@@ -797,8 +799,12 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
   EXPECT_EQ(recording["cycles"].get<int>(), std::stoi(at[2].str()));
   EXPECT_NE(recording["why"].get<std::string>().find("behaviours reloaded at cycle " + at[1].str()), std::string::npos)
       << status.out;
+  // At the first cycle boundary after the SIGHUP: later than the cycle the daemon had begun when
+  // it offered the set, and soon after (at 100 Hz, 10 cycles are 0.1 s), before the second SIGHUP.
   const int reloaded_at = std::stoi(at[1].str());
-  EXPECT_GT(reloaded_at, 100) << "1.5 s in, at 100 Hz";
+  EXPECT_GT(reloaded_at, offered_after) << r.err;
+  EXPECT_LE(reloaded_at, offered_after + 10) << r.err;
+  EXPECT_GT(offered_after, 0) << "the daemon was running its cycles";
   EXPECT_LT(reloaded_at, 250);
   // The recording: every cycle before the reload, checked with the set it was made with.
   const auto check = test::run_process(

@@ -116,12 +116,13 @@ void reload(drivers::ControlPc& pc, const std::string& file, const config::Syste
   const std::size_t behaviours = table->behaviours.size();
   const std::string hash = hex64(table->source_hash);
   std::string why;
+  const std::uint64_t ran = pc.cycles();  // read before the offer: the switch comes at a later cycle
   if (!pc.reload(std::move(table), why)) {
     std::cerr << who << ": SIGHUP: not reloaded: " << why << "; the running behaviours stay\n" << std::flush;
     return;
   }
   std::cerr << who << ": SIGHUP: behaviours reloaded (" << behaviours << " behaviours, source hash " << hash
-            << "): every robot starts them afresh at the next control cycle\n"
+            << "): every robot starts them afresh at the next control cycle (after cycle " << ran << ")\n"
             << std::flush;
 }
 

@@ -169,6 +169,9 @@ class ControlPc {
   bool reload(std::unique_ptr<const behaviours::Table> table, std::string& why);
   // Reloads in effect so far.
   [[nodiscard]] std::uint32_t reloads() const noexcept { return reloads_; }
+  // Control cycles begun so far (the number of the newest; 0 before the first): a reload offered
+  // now takes effect at a later one.
+  [[nodiscard]] std::uint64_t cycles() const noexcept;
 
   // What runs where, several lines (the start-up summary).
   [[nodiscard]] std::string summary() const;
