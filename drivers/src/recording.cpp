@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string_view>
@@ -189,11 +190,18 @@ std::string parse_origin(std::string_view text, RecordingOrigin& o) {
 
 }  // namespace
 
+std::string origin_path(const std::string& file) {
+  if (file.empty()) return file;
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(file, ec);
+  return ec ? file : absolute.lexically_normal().string();
+}
+
 RecordingOrigin RecordingOrigin::of(const config::SystemConfig& cfg, const behaviours::Table& table,
                                     std::string recorder) {
   RecordingOrigin o;
   o.behaviours_hash = table.source_hash;
-  o.configuration = cfg.files.empty() ? std::string() : cfg.files.front();
+  o.configuration = cfg.files.empty() ? std::string() : origin_path(cfg.files.front());
   o.configuration_hash = cfg.files.empty() ? 0 : cfg.source_hash;
   o.recorder = std::move(recorder);
   o.version = ARCHANGEL_VERSION;

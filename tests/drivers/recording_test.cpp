@@ -634,6 +634,18 @@ std::vector<unsigned char> three_cycles(const TempFile& t, const RecordingOrigin
 // A recording says where it comes from (version 3): the configuration and behaviours, the
 // command that made it; a version 2 file (which says only the behaviours) is still read; a damaged
 // origin is located, and a key of a later version is skipped.
+// A recording names its configuration absolute, so a replay from another directory finds it.
+TEST(CycleRecording, TheOriginNamesItsConfigurationAbsolute) {
+  EXPECT_EQ(origin_path(""), "");
+  EXPECT_EQ(origin_path("/etc/archangel/./include/../control-pc.xml"), "/etc/archangel/control-pc.xml");
+  EXPECT_EQ(origin_path("config/control-pc.xml"), (fs::current_path() / "config/control-pc.xml").string());
+  config::SystemConfig cfg;
+  cfg.files = {"config/challenges/passing.xml"};
+  behaviours::Table table;
+  EXPECT_EQ(RecordingOrigin::of(cfg, table, "recording_test").configuration,
+            (fs::current_path() / "config/challenges/passing.xml").string());
+}
+
 TEST(CycleRecording, TheOriginSaysWhereItComesFromAndVersion2IsStillRead) {
   TempFile t;
   RecordingOrigin o;

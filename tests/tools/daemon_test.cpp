@@ -526,8 +526,11 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   // configuration with errors is said where and what, and nothing is recorded.
   const std::string named = (dir_ / "named.rec").string();
   const std::string daemons = test::source_dir() + "/config/control-pc-sim.xml";
+  // Given relative to the working directory, it is named absolute: a replay from elsewhere finds it.
+  const std::string relative = fs::relative(daemons, fs::current_path()).string();
+  ASSERT_FALSE(fs::path(relative).is_absolute());
   const auto with_config =
-      test::run_process({ARCHANGEL_CLI, "record", "--out", named, "--frames", "5", "--config", daemons});
+      test::run_process({ARCHANGEL_CLI, "record", "--out", named, "--frames", "5", "--config", relative});
   const std::string broken = (dir_ / "broken.xml").string();
   std::ofstream(broken) << "<archangel>\n  <robot name=\"x\"\n</archangel>\n";
   const std::string unrecorded = (dir_ / "unrecorded.rec").string();
@@ -537,11 +540,13 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   ASSERT_EQ(with_config.status, 0) << with_config.err;
   const auto named_info =
       nlohmann::json::parse(test::run_process({ARCHANGEL_CLI, "replay", named, "--info", "--json"}).out);
-  EXPECT_EQ(named_info["origin"]["configuration"], daemons);
+  const std::string named_config = named_info["origin"]["configuration"].get<std::string>();
+  EXPECT_TRUE(fs::path(named_config).is_absolute()) << named_config;
+  EXPECT_TRUE(fs::equivalent(named_config, daemons)) << named_config;
   EXPECT_TRUE(named_info["origin"]["configuration_hash"].is_string()) << named_info.dump();
   const auto named_replay = test::run_process({ARCHANGEL_CLI, "replay", named});
   EXPECT_EQ(named_replay.status, 0) << named_replay.err;
-  EXPECT_NE(named_replay.err.find("configuration " + daemons + ", as the recording says"), std::string::npos)
+  EXPECT_NE(named_replay.err.find("configuration " + named_config + ", as the recording says"), std::string::npos)
       << named_replay.err;
   EXPECT_EQ(bad_config.status, 1);
   EXPECT_EQ(bad_config.err.rfind(broken + ":3:", 0), 0U) << bad_config.err;

@@ -399,7 +399,7 @@ int run_record(const RecordArgs& a) {
     const auto cfg = config::load_config(a.config, diags);
     config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
     if (!cfg) return kExitInput;
-    origin.configuration = a.config;
+    origin.configuration = drivers::origin_path(a.config);
     origin.configuration_hash = cfg->source_hash;
   }
   origin.recorder = "archangel record";

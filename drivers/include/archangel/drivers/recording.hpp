@@ -74,9 +74,13 @@ inline constexpr std::size_t kMaxOriginBytes = 16 * 1024;                  // ve
 // Where a recording comes from: what `replay` checks it is given the same inputs with (control
 // cycles), and what a person who finds the file wants to know. Empty and 0 mean "not said" (world
 // frames say only the recorder, its version, when and where).
+// A file as a recording's origin names it: absolute and normalised, so a replay from another
+// directory finds it; as given when it cannot be made absolute.
+[[nodiscard]] std::string origin_path(const std::string& file);
+
 struct RecordingOrigin {
   std::uint64_t behaviours_hash = 0;  // the behaviour set that decided (behaviours::Table::source_hash)
-  std::string configuration;          // its configuration file, as the recorder was given it
+  std::string configuration;          // its configuration file (origin_path of what the recorder was given)
   std::uint64_t configuration_hash = 0;  // config::SystemConfig::source_hash
   std::string recorder;               // what recorded it: "archangel run", "archangel sim --challenge ..."
   std::string version;                // the recorder's version (ARCHANGEL_VERSION)
