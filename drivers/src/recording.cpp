@@ -197,14 +197,19 @@ std::string origin_path(const std::string& file) {
   return ec ? file : absolute.lexically_normal().string();
 }
 
-RecordingOrigin RecordingOrigin::of(const config::SystemConfig& cfg, const behaviours::Table& table,
-                                    std::string recorder) {
+RecordingOrigin RecordingOrigin::of(const config::SystemConfig& cfg, std::string recorder) {
   RecordingOrigin o;
-  o.behaviours_hash = table.source_hash;
   o.configuration = cfg.files.empty() ? std::string() : origin_path(cfg.files.front());
   o.configuration_hash = cfg.files.empty() ? 0 : cfg.source_hash;
   o.recorder = std::move(recorder);
   o.version = ARCHANGEL_VERSION;
+  return o;
+}
+
+RecordingOrigin RecordingOrigin::of(const config::SystemConfig& cfg, const behaviours::Table& table,
+                                    std::string recorder) {
+  RecordingOrigin o = of(cfg, std::move(recorder));
+  o.behaviours_hash = table.source_hash;
   return o;
 }
 

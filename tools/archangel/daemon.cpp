@@ -393,17 +393,15 @@ int run_record(const RecordArgs& a) {
   }
   // Where the frames come from: no behaviours decided them, so the origin says what recorded
   // them, when and where, and (--config) the configuration they are for, which replay then runs.
-  drivers::RecordingOrigin origin;
+  config::SystemConfig cfg;  // none: files empty, so the origin names no configuration
   if (!a.config.empty()) {
     config::Diagnostics diags;
-    const auto cfg = config::load_config(a.config, diags);
+    auto loaded = config::load_config(a.config, diags);
     config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
-    if (!cfg) return kExitInput;
-    origin.configuration = drivers::origin_path(a.config);
-    origin.configuration_hash = cfg->source_hash;
+    if (!loaded) return kExitInput;
+    cfg = std::move(*loaded);
   }
-  origin.recorder = "archangel record";
-  origin.version = ARCHANGEL_VERSION;
+  drivers::RecordingOrigin origin = drivers::RecordingOrigin::of(cfg, "archangel record");
   origin.stamp_wall_clock();
   rt::ShutdownSignals::block();
   std::unique_ptr<shm::Middleware> middleware;

@@ -73,11 +73,8 @@ inline constexpr std::size_t kMaxOriginBytes = 16 * 1024;                  // ve
 
 // Where a recording comes from: what `replay` checks it is given the same inputs with (control
 // cycles), and what a person who finds the file wants to know. Empty and 0 mean "not said" (world
-// frames say only the recorder, its version, when and where).
-// A file as a recording's origin names it: absolute and normalised, so a replay from another
-// directory finds it; as given when it cannot be made absolute.
-[[nodiscard]] std::string origin_path(const std::string& file);
-
+// frames say only the recorder, its version, when and where, and the configuration they are for
+// when it was given).
 struct RecordingOrigin {
   std::uint64_t behaviours_hash = 0;  // the behaviour set that decided (behaviours::Table::source_hash)
   std::string configuration;          // its configuration file (origin_path of what the recorder was given)
@@ -90,9 +87,15 @@ struct RecordingOrigin {
   // Of a run of this configuration and behaviour set (recorder, started and host left to the caller).
   [[nodiscard]] static RecordingOrigin of(const config::SystemConfig& cfg, const behaviours::Table& table,
                                           std::string recorder);
+  // Of frames for this configuration, which no behaviours decided (behaviours_hash not said).
+  [[nodiscard]] static RecordingOrigin of(const config::SystemConfig& cfg, std::string recorder);
   // Sets `started` (now, UTC) and `host`: for runs on the wall clock.
   void stamp_wall_clock();
 };
+
+// A file as a recording's origin names it: absolute and normalised, so a replay from another
+// directory finds it; as given when it cannot be made absolute.
+[[nodiscard]] std::string origin_path(const std::string& file);
 
 // Versions 2 and 3: appends to `out` the record of one cycle (as RecordingWriter writes it).
 void append_cycle_record(const rt::CycleReport& report, const shm::WorldFrame* frame, std::vector<unsigned char>& out);
