@@ -201,6 +201,22 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
   runtime_ = std::make_unique<rt::Runtime>(*controller_, *source_, links, rc);
   report_pub_ = std::make_unique<shm::Publisher<rt::CycleReport>>(shm::kCycleReportTopic);
   status_pub_ = std::make_unique<shm::Publisher<StatusReport>>(kStatusTopic);
+  daemon_pub_ = std::make_unique<shm::Publisher<DaemonInfo>>(kDaemonTopic);
+  {
+    auto info = std::make_unique<DaemonInfo>();
+    info->pid = static_cast<std::int32_t>(::getpid());
+    copy_text(info->archangel, ARCHANGEL_VERSION);
+    if (!cfg.files.empty()) {
+      const std::string file = origin_path(cfg.files.front());
+      info->configuration_hash = cfg.source_hash;
+      if (file.size() < info->configuration.size()) {
+        copy_text(info->configuration, file);
+      } else {
+        info->configuration_cut = 1;
+      }
+    }
+    (void)daemon_pub_->publish(*info);
+  }
   report_ = std::make_unique<rt::CycleReport>();
   status_.pid = static_cast<std::int32_t>(::getpid());
   status_.vision_source = static_cast<std::uint8_t>(cfg.vision.source);

@@ -37,13 +37,35 @@ const shm::Command* command_of(const rt::CycleReport* cycle, std::size_t i) noex
   return cycle != nullptr && i < cycle->header.robot_count ? &cycle->robots[i].command : nullptr;
 }
 
+// The daemon's information when it is of the daemon whose status this is.
+const DaemonInfo* of_status(const StatusReport& s, const DaemonInfo* daemon) noexcept {
+  return daemon != nullptr && daemon->pid == s.pid ? daemon : nullptr;
+}
+
+std::string topic_name(const shm::Topic& t) { return std::string(t.service) + "/" + t.instance + "/" + t.event; }
+
 }  // namespace
+
+std::string check_daemon_info(DaemonInfo& d, std::uint32_t size) {
+  if (size < 2 * sizeof(std::uint32_t) || d.magic != DaemonInfo::kMagic) {
+    return "what was published on " + topic_name(kDaemonTopic) + " is not a daemon's information this archangel " +
+           "can read (" + std::to_string(size) + " bytes, no version mark): not an archangel of this kind";
+  }
+  if (d.version != DaemonInfo::kVersion || size != sizeof(DaemonInfo)) {
+    return "the daemon publishes its information in version " + std::to_string(d.version) + " (" +
+           std::to_string(size) + " bytes), this archangel reads version " + std::to_string(DaemonInfo::kVersion) +
+           " (" + std::to_string(sizeof(DaemonInfo)) + " bytes): a daemon of another archangel";
+  }
+  terminate_text(d.archangel);
+  terminate_text(d.configuration);
+  if (d.configuration_cut != 0) d.configuration[0] = '\0';
+  return {};
+}
 
 std::string check_status(StatusReport& s, std::uint32_t size) {
   if (size < 2 * sizeof(std::uint32_t) || s.magic != StatusReport::kMagic) {
-    return "what was published on " + std::string(kStatusTopic.service) + "/" + kStatusTopic.instance + "/" +
-           kStatusTopic.event + " is not a status this archangel can read (" + std::to_string(size) +
-           " bytes, no version mark): a daemon of an older archangel, or not an archangel at all";
+    return "what was published on " + topic_name(kStatusTopic) + " is not a status this archangel can read (" +
+           std::to_string(size) + " bytes, no version mark): a daemon of an older archangel, or not an archangel at all";
   }
   if (s.version != StatusReport::kVersion || size != sizeof(StatusReport)) {
     return "the daemon publishes a status of version " + std::to_string(s.version) + " (" + std::to_string(size) +
@@ -63,9 +85,17 @@ bool check_cycle_report(const rt::CycleReport& c, std::uint32_t size) noexcept {
   return size >= sizeof(rt::CycleHeader) && c.header.robot_count <= c.robots.size() && size == c.bytes();
 }
 
-std::string status_json(const StatusReport& s, const rt::CycleReport* cycle) {
+std::string status_json(const StatusReport& s, const rt::CycleReport* cycle, const DaemonInfo* daemon) {
   nlohmann::json j;
   j["pid"] = s.pid;
+  if (const DaemonInfo* d = of_status(s, daemon); d != nullptr) {
+    const bool file = d->configuration_hash != 0;
+    j["configuration"] = {{"file", d->configuration[0] != '\0' ? nlohmann::json(d->configuration.data()) : nullptr},
+                          {"source_hash", file ? nlohmann::json(behaviours::hex64(d->configuration_hash)) : nullptr},
+                          {"archangel", std::string(d->archangel.data())}};
+  } else {
+    j["configuration"] = nullptr;
+  }
   j["running"] = s.running != 0;
   j["uptime_s"] = uptime_s(s);
   j["control_fifo"] = s.control_fifo != 0;
@@ -119,11 +149,21 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle) {
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
 
-std::string status_text(const StatusReport& s, const rt::CycleReport* cycle) {
+std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, const DaemonInfo* daemon) {
   std::string out;
   const double up = uptime_s(s);
   appendf(out, "archangel run (pid %d): %s, up %.1f s, control thread %s\n", s.pid,
           s.running != 0 ? "running" : "stopped", up, s.control_fifo != 0 ? "SCHED_FIFO" : "best effort");
+  if (const DaemonInfo* d = of_status(s, daemon); d != nullptr) {
+    if (d->configuration_hash == 0) {
+      out += "configuration: none from a file";
+    } else {
+      out += "configuration: ";
+      out += d->configuration[0] != '\0' ? d->configuration.data() : "(its path is too long to publish)";
+      out += ", source hash " + behaviours::hex64(d->configuration_hash);
+    }
+    out += " (archangel " + std::string(d->archangel.data()) + ")\n";
+  }
   appendf(out, "cycles %llu, safe stops (stale vision) %llu, deadline misses %llu, overruns %llu\n",
           static_cast<ull>(s.cycles), static_cast<ull>(s.stale_cycles), static_cast<ull>(s.deadline_misses),
           static_cast<ull>(s.overruns));

@@ -143,5 +143,70 @@ TEST(Status, OnlyAWholeCycleReportGivesTheCommands) {
   EXPECT_EQ(j["robots"][1]["command"]["vx"], 0) << "the report has one robot: the second's is the status's own";
 }
 
+std::unique_ptr<DaemonInfo> daemon_info(std::int32_t pid, const char* configuration, std::uint64_t hash) {
+  auto d = std::make_unique<DaemonInfo>();
+  d->pid = pid;
+  d->configuration_hash = hash;
+  std::snprintf(d->configuration.data(), d->configuration.size(), "%s", configuration);
+  std::snprintf(d->archangel.data(), d->archangel.size(), "0.1.0");
+  return d;
+}
+
+// What the daemon runs comes on its own topic: shown with the status of the same daemon (pid), as
+// a configuration file and its source hash; not with another daemon's status; "none from a file"
+// for a configuration made in memory; a path that did not fit is not shown cut.
+TEST(Status, ShowsTheConfigurationTheDaemonRuns) {
+  auto s = status_with_robots(1);
+  auto d = daemon_info(42, "/etc/archangel/control-pc.xml", 0xf2a066252c7d2dbfULL);
+  ASSERT_EQ(check_daemon_info(*d, sizeof *d), "");
+  const std::string text = status_text(*s, nullptr, d.get());
+  EXPECT_NE(text.find("running, up 0.0 s, control thread best effort\nconfiguration: /etc/archangel/control-pc.xml, "
+                      "source hash f2a066252c7d2dbf (archangel 0.1.0)\n"),
+            std::string::npos)
+      << text;
+  const auto j = nlohmann::json::parse(status_json(*s, nullptr, d.get()))["configuration"];
+  EXPECT_EQ(j["file"], "/etc/archangel/control-pc.xml");
+  EXPECT_EQ(j["source_hash"], "f2a066252c7d2dbf");
+  EXPECT_EQ(j["archangel"], "0.1.0");
+
+  const auto other = daemon_info(43, "/elsewhere.xml", 1);
+  EXPECT_EQ(status_text(*s, nullptr, other.get()).find("configuration"), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(status_json(*s, nullptr, other.get()))["configuration"].is_null());
+  EXPECT_TRUE(nlohmann::json::parse(status_json(*s, nullptr))["configuration"].is_null());
+
+  const auto memory = daemon_info(42, "", 0);
+  EXPECT_NE(status_text(*s, nullptr, memory.get()).find("\nconfiguration: none from a file (archangel 0.1.0)\n"),
+            std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(status_json(*s, nullptr, memory.get()))["configuration"]["file"].is_null());
+
+  auto cut = daemon_info(42, "/a/path/that/was/cut", 7);
+  cut->configuration_cut = 1;
+  ASSERT_EQ(check_daemon_info(*cut, sizeof *cut), "");
+  EXPECT_EQ(cut->configuration[0], '\0');
+  EXPECT_NE(status_text(*s, nullptr, cut.get()).find("configuration: (its path is too long to publish), source hash "),
+            std::string::npos);
+}
+
+TEST(Status, ADaemonsInformationOfAnotherVersionOrSizeIsRefusedAndItsTextsStayInside) {
+  auto d = daemon_info(42, "/x.xml", 1);
+  d->version = DaemonInfo::kVersion + 1;
+  const std::string version = check_daemon_info(*d, sizeof *d);
+  EXPECT_NE(version.find("information in version " + std::to_string(DaemonInfo::kVersion + 1)), std::string::npos)
+      << version;
+  d = daemon_info(42, "/x.xml", 1);
+  EXPECT_NE(check_daemon_info(*d, sizeof *d - 4).find("(" + std::to_string(sizeof *d - 4) + " bytes)"),
+            std::string::npos);
+  d->magic = 0;
+  EXPECT_NE(check_daemon_info(*d, sizeof *d).find("is not a daemon's information"), std::string::npos);
+  EXPECT_NE(check_daemon_info(*d, 4), "");
+  d = daemon_info(42, "", 1);
+  std::memset(d->configuration.data(), 'c', d->configuration.size());
+  std::memset(d->archangel.data(), 'v', d->archangel.size());
+  ASSERT_EQ(check_daemon_info(*d, sizeof *d), "");
+  const auto j = nlohmann::json::parse(status_json(*status_with_robots(1), nullptr, d.get()))["configuration"];
+  EXPECT_EQ(j["file"].get<std::string>(), std::string(d->configuration.size() - 1, 'c'));
+  EXPECT_EQ(j["archangel"].get<std::string>(), std::string(d->archangel.size() - 1, 'v'));
+}
+
 }  // namespace
 }  // namespace archangel::drivers

@@ -2,7 +2,9 @@
 // status of this version behind its magic and version (or, when the first byte is 0xff, the whole
 // status, to reach the refusals), and the bytes left over are the newest cycle report. A status the
 // check lets through must show, as text and as JSON, without reading outside the messages, and its
-// JSON must parse with at most the capacity of robots.
+// JSON must parse with at most the capacity of robots. When the first byte is 0xfe (0xfd: whole)
+// the rest is, in the same way, what a daemon says it runs (DaemonInfo): what the check lets
+// through must show beside its daemon's status, its JSON naming a file exactly when one came whole.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -16,7 +18,38 @@
 
 using namespace archangel;
 
+namespace {
+
+// `whole`: the bytes are all of it (to reach the refusals), else they overwrite it behind its magic
+// and version, as a daemon of this version publishes it.
+int daemon_info(const std::uint8_t* data, std::size_t size, bool whole) {
+  static auto d = std::make_unique<drivers::DaemonInfo>();
+  static auto s = std::make_unique<drivers::StatusReport>();
+  *d = drivers::DaemonInfo{};
+  constexpr std::size_t kHead = offsetof(drivers::DaemonInfo, pid);
+  std::uint32_t bytes = sizeof *d;
+  if (whole) {
+    bytes = static_cast<std::uint32_t>(std::min(size, sizeof *d));
+    std::memcpy(d.get(), data, bytes);
+  } else {
+    std::memcpy(reinterpret_cast<unsigned char*>(d.get()) + kHead, data, std::min(size, sizeof *d - kHead));
+  }
+  if (!drivers::check_daemon_info(*d, bytes).empty()) return 0;
+  *s = drivers::StatusReport{};
+  s->pid = d->pid;
+  const std::string text = drivers::status_text(*s, nullptr, d.get());
+  if (text.find("\nconfiguration: ") == std::string::npos) std::abort();
+  const auto j = nlohmann::json::parse(drivers::status_json(*s, nullptr, d.get()), nullptr, false);
+  if (j.is_discarded() || !j["configuration"].is_object()) std::abort();
+  // A file is named exactly when one was published whole (its bytes need not be UTF-8: not compared).
+  if (j["configuration"]["file"].is_string() != (d->configuration[0] != '\0')) std::abort();
+  return 0;
+}
+
+}  // namespace
+
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  if (size > 0 && (data[0] == 0xfe || data[0] == 0xfd)) return daemon_info(data + 1, size - 1, data[0] == 0xfd);
   static auto s = std::make_unique<drivers::StatusReport>();
   static auto c = std::make_unique<rt::CycleReport>();
   *s = drivers::StatusReport{};

@@ -190,6 +190,9 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   EXPECT_EQ(j["vision"]["unpublished"].get<std::uint64_t>(), 0U);  // every frame found a chunk
   EXPECT_EQ(j["vision"]["wrong_size"].get<std::uint64_t>(), 0U);   // and was of this build's size
   ASSERT_EQ(j["robots"].size(), 1U);
+  // The configuration it runs, as it said at start-up.
+  EXPECT_TRUE(fs::equivalent(j["configuration"]["file"].get<std::string>(), config)) << status_json;
+  EXPECT_TRUE(j["configuration"]["source_hash"].is_string()) << status_json;
   EXPECT_EQ(j["robots"][0]["name"], "striker");
   EXPECT_NE(j["robots"][0]["link"].get<std::string>().find("grSim 127.0.0.1"), std::string::npos);
   EXPECT_NE(j["robots"][0]["behaviour"].get<std::string>().find("shooting"), std::string::npos);
@@ -440,6 +443,13 @@ TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
   {
     const IoxRoudi roudi(src + "/config/roudi.toml");
     ASSERT_TRUE(roudi.up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
+    // No daemon yet: a recording names no configuration, and says why.
+    const std::string empty = (dir_ / "nobody.rec").string();
+    const auto nobody = test::run_process({ARCHANGEL_CLI, "record", "--out", empty, "--seconds", "0.2"});
+    EXPECT_EQ(nobody.status, 0) << nobody.err;
+    EXPECT_NE(nobody.err.find("note: no daemon says what it runs"), std::string::npos) << nobody.err;
+    EXPECT_NE(nobody.err.find("0 frames into " + empty), std::string::npos) << nobody.err;
+    EXPECT_EQ(drivers::read_recording(empty).origin.configuration, "");
     const std::string path = external_sim_config(dir_, "archangel_ext");
     std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "4"}); });
     rt::sleep_until(rt::monotonic_ns() + 2'500'000'000);
@@ -454,6 +464,8 @@ TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
   const auto j = nlohmann::json::parse(status_json);
   EXPECT_TRUE(j["running"].get<bool>());
   EXPECT_GT(j["vision"]["frames"].get<std::uint64_t>(), 10U) << "simulated frames through iox-roudi's shared memory";
+  // What it runs, through iox-roudi's pools too.
+  EXPECT_TRUE(fs::equivalent(j["configuration"]["file"].get<std::string>(), dir_ / "archangel_ext.xml")) << status_json;
 }
 
 // A RouDi configured with pools too small for Archangel's messages: iceoryx itself would abort the
@@ -531,6 +543,10 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   ASSERT_FALSE(fs::path(relative).is_absolute());
   const auto with_config =
       test::run_process({ARCHANGEL_CLI, "record", "--out", named, "--frames", "5", "--config", relative});
+  // --config of another configuration than the daemon runs: named, and the difference said.
+  const std::string grsim_config = test::source_dir() + "/config/control-pc.xml";
+  const auto other_config = test::run_process(
+      {ARCHANGEL_CLI, "record", "--out", (dir_ / "other.rec").string(), "--frames", "2", "--config", grsim_config});
   const std::string broken = (dir_ / "broken.xml").string();
   std::ofstream(broken) << "<archangel>\n  <robot name=\"x\"\n</archangel>\n";
   const std::string unrecorded = (dir_ / "unrecorded.rec").string();
@@ -538,6 +554,11 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
       test::run_process({ARCHANGEL_CLI, "record", "--out", unrecorded, "--frames", "5", "--config", broken});
   runner.join();
   ASSERT_EQ(with_config.status, 0) << with_config.err;
+  EXPECT_EQ(with_config.err.find("note:"), std::string::npos) << "the daemon runs that one: " << with_config.err;
+  EXPECT_EQ(other_config.status, 0) << other_config.err;
+  EXPECT_NE(other_config.err.find("control-pc-sim.xml (source hash "), std::string::npos) << other_config.err;
+  EXPECT_NE(other_config.err.find(", not " + grsim_config + " ("), std::string::npos) << other_config.err;
+  EXPECT_NE(other_config.err.find("; the recording names " + grsim_config), std::string::npos) << other_config.err;
   const auto named_info =
       nlohmann::json::parse(test::run_process({ARCHANGEL_CLI, "replay", named, "--info", "--json"}).out);
   const std::string named_config = named_info["origin"]["configuration"].get<std::string>();
@@ -563,11 +584,17 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   EXPECT_NE(into_dir.err.find("5 frames into " + made[0].string()), std::string::npos) << into_dir.err;
   EXPECT_EQ(drivers::read_recording(made[0].string()).frames.size(), 5U);
 
+  // Without --config the recording names the configuration the daemon says it runs, absolute (the
+  // daemon ran its default); replay runs it.
+  EXPECT_NE(r.err.find("the frames are for the configuration of the daemon (pid "), std::string::npos) << r.err;
   const auto a = test::run_process({ARCHANGEL_CLI, "replay", rec, "--json"});
   const auto b = test::run_process({ARCHANGEL_CLI, "replay", rec, "--json"});
   ASSERT_EQ(a.status, 0) << a.err;
-  // Without --config the recording names no configuration: replay says it runs the default.
-  EXPECT_NE(a.err.find("control-pc-sim.xml, the default: the recording names none"), std::string::npos) << a.err;
+  const std::string daemon_config = nlohmann::json::parse(a.out)["origin"]["configuration"].get<std::string>();
+  EXPECT_TRUE(fs::path(daemon_config).is_absolute()) << daemon_config;
+  EXPECT_TRUE(fs::equivalent(daemon_config, daemons)) << daemon_config;
+  EXPECT_NE(a.err.find("configuration " + daemon_config + ", as the recording says"), std::string::npos) << a.err;
+  EXPECT_EQ(a.err.find("note:"), std::string::npos) << "the hash the daemon said is the file's: " << a.err;
   ASSERT_EQ(b.status, 0) << b.err;
   const auto ja = nlohmann::json::parse(a.out);
   const auto jb = nlohmann::json::parse(b.out);
@@ -588,6 +615,7 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   EXPECT_EQ(ji["origin"]["recorder"], "archangel record");
   EXPECT_TRUE(ji["origin"]["started"].is_string());
   EXPECT_TRUE(ji["origin"]["behaviours"].is_null());
+  EXPECT_EQ(ji["origin"]["configuration_hash"], named_info["origin"]["configuration_hash"]);
   EXPECT_EQ(ja["origin"], ji["origin"]) << "replay --json says the same";
   const auto info_text = test::run_process({ARCHANGEL_CLI, "replay", rec, "--info"});
   EXPECT_NE(info_text.out.find(": world frames (version 4): "), std::string::npos) << info_text.out;

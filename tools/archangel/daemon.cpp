@@ -281,6 +281,42 @@ int run_vision(const ProcessArgs& a) {
   return kExitOk;
 }
 
+// What the daemon on this machine runs (kDaemonTopic), as it published it at start-up: kept once
+// taken and checked; a daemon of another version is said once on stderr and not shown.
+class DaemonWatch {
+ public:
+  explicit DaemonWatch(const char* command) : command_(command), sub_(drivers::kDaemonTopic) {}
+  // Takes what arrived since the last call.
+  void poll() {
+    const auto n = sub_.bytes().take_latest(taken_.get(), sizeof *taken_);
+    if (n == 0) return;
+    if (std::string wrong = drivers::check_daemon_info(*taken_, n); !wrong.empty()) {
+      if (wrong != problem_) std::cerr << command_ << ": note: " << wrong << "\n";
+      problem_ = std::move(wrong);
+      have_ = false;
+      return;
+    }
+    *info_ = *taken_;
+    have_ = true;
+  }
+  // Polls until the information came, or none did within `ns`.
+  void wait(std::int64_t ns) {
+    const std::int64_t end = rt::monotonic_ns() + ns;
+    for (poll(); !have_ && problem_.empty() && rt::monotonic_ns() < end; poll()) {
+      rt::sleep_until(rt::monotonic_ns() + 10'000'000);
+    }
+  }
+  [[nodiscard]] const drivers::DaemonInfo* info() const noexcept { return have_ ? info_.get() : nullptr; }
+
+ private:
+  const char* command_;
+  shm::Subscriber<drivers::DaemonInfo> sub_;
+  std::unique_ptr<drivers::DaemonInfo> taken_ = std::make_unique<drivers::DaemonInfo>();
+  std::unique_ptr<drivers::DaemonInfo> info_ = std::make_unique<drivers::DaemonInfo>();
+  std::string problem_;
+  bool have_ = false;
+};
+
 struct StatusArgs {
   bool json = false;
   double timeout = 3;
@@ -291,13 +327,15 @@ struct StatusArgs {
 // (said on stderr). A cycle report that is not whole is left out: the status's own last commands
 // are shown.
 bool show_status(const StatusArgs& a, drivers::StatusReport& s, std::uint32_t status_bytes,
-                 const rt::CycleReport& c, std::uint32_t cycle_bytes, const char* before) {
+                 const rt::CycleReport& c, std::uint32_t cycle_bytes, const drivers::DaemonInfo* daemon,
+                 const char* before) {
   if (const std::string wrong = drivers::check_status(s, status_bytes); !wrong.empty()) {
     std::cerr << "archangel status: " << wrong << "\n";
     return false;
   }
   const rt::CycleReport* cycle = cycle_bytes != 0 && drivers::check_cycle_report(c, cycle_bytes) ? &c : nullptr;
-  std::cout << before << (a.json ? drivers::status_json(s, cycle) : drivers::status_text(s, cycle)) << std::flush;
+  std::cout << before << (a.json ? drivers::status_json(s, cycle, daemon) : drivers::status_text(s, cycle, daemon))
+            << std::flush;
   return true;
 }
 
@@ -305,7 +343,7 @@ bool show_status(const StatusArgs& a, drivers::StatusReport& s, std::uint32_t st
 // quiet for the timeout (exit 1) or a signal ends the watch. On a terminal the text is redrawn in
 // place; otherwise (and with --json, one document per line) each status follows the last.
 int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& status_sub,
-                 shm::Subscriber<rt::CycleReport>& cycle_sub) {
+                 shm::Subscriber<rt::CycleReport>& cycle_sub, DaemonWatch& daemon) {
   rt::ShutdownSignals::block();
   const bool terminal = !a.json && isatty(STDOUT_FILENO) != 0;
   auto s = std::make_unique<drivers::StatusReport>();
@@ -318,6 +356,7 @@ int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& st
   for (;;) {
     if (rt::ShutdownSignals::wait(10'000'000) != 0) return kExitOk;
     if (const auto n = cycle_sub.bytes().take_latest(c.get(), sizeof *c); n != 0) cycle_bytes = n;
+    daemon.poll();
     const auto n = status_sub.bytes().take_latest(s.get(), sizeof *s);
     const std::int64_t now = rt::monotonic_ns();
     if (n == 0 || (shown && s->sequence == last)) {
@@ -327,7 +366,7 @@ int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& st
       return kExitInput;
     }
     const char* before = terminal ? "\033[H\033[2J" : shown && !a.json ? "\n" : "";
-    if (!show_status(a, *s, n, *c, cycle_bytes, before)) return kExitInput;
+    if (!show_status(a, *s, n, *c, cycle_bytes, daemon.info(), before)) return kExitInput;
     shown = true;
     last = s->sequence;
     deadline = now + quiet_ns;
@@ -347,6 +386,7 @@ int run_status(const StatusArgs& a) {
   std::unique_ptr<shm::Middleware> middleware;
   std::unique_ptr<shm::Subscriber<drivers::StatusReport>> status_sub;
   std::unique_ptr<shm::Subscriber<rt::CycleReport>> cycle_sub;
+  std::unique_ptr<DaemonWatch> daemon;
   try {
     shm::MiddlewareConfig mc;
     mc.roudi = shm::RouDi::external;
@@ -354,11 +394,12 @@ int run_status(const StatusArgs& a) {
     middleware = std::make_unique<shm::Middleware>(mc);
     status_sub = std::make_unique<shm::Subscriber<drivers::StatusReport>>(drivers::kStatusTopic);
     cycle_sub = std::make_unique<shm::Subscriber<rt::CycleReport>>(shm::kCycleReportTopic);
+    daemon = std::make_unique<DaemonWatch>("archangel status");
   } catch (const std::exception& e) {
     std::cerr << "archangel status: " << e.what() << "\n";
     return kExitInput;
   }
-  if (a.watch) return watch_status(a, *status_sub, *cycle_sub);
+  if (a.watch) return watch_status(a, *status_sub, *cycle_sub, *daemon);
   auto s = std::make_unique<drivers::StatusReport>();
   auto c = std::make_unique<rt::CycleReport>();
   std::uint32_t status_bytes = 0;  // of the newest of each
@@ -367,13 +408,16 @@ int run_status(const StatusArgs& a) {
   while (rt::monotonic_ns() < end && (status_bytes == 0 || cycle_bytes == 0)) {
     if (const auto n = status_sub->bytes().take_latest(s.get(), sizeof *s); n != 0) status_bytes = n;
     if (const auto n = cycle_sub->bytes().take_latest(c.get(), sizeof *c); n != 0) cycle_bytes = n;
+    daemon->poll();
     rt::sleep_until(rt::monotonic_ns() + 10'000'000);
   }
   if (status_bytes == 0) {
     std::cerr << "archangel status: no daemon published a status within " << a.timeout << " s\n";
     return kExitInput;
   }
-  return show_status(a, *s, status_bytes, *c, cycle_bytes, "") ? kExitOk : kExitInput;
+  // Published once at the daemon's start, it comes with the status (a daemon without it: not shown).
+  if (daemon->info() == nullptr) daemon->wait(200'000'000);
+  return show_status(a, *s, status_bytes, *c, cycle_bytes, daemon->info(), "") ? kExitOk : kExitInput;
 }
 
 struct RecordArgs {
@@ -382,6 +426,34 @@ struct RecordArgs {
   double seconds = 0;
   std::uint64_t frames = 0;
 };
+
+// The configuration a recording of world frames names: --config's (a note when the daemon runs
+// another), else the daemon's; said on stderr either way.
+void name_daemon_configuration(const RecordArgs& a, const config::SystemConfig& cfg, const drivers::DaemonInfo* d,
+                               drivers::RecordingOrigin& origin) {
+  const std::string pid = d != nullptr ? " (pid " + std::to_string(d->pid) + ")" : "";
+  if (!a.config.empty()) {
+    if (d != nullptr && d->configuration_hash != cfg.source_hash) {
+      std::cerr << "archangel record: note: the daemon" << pid << " runs "
+                << (d->configuration[0] != '\0' ? std::string(d->configuration.data()) : "another configuration")
+                << " (source hash " << hex64(d->configuration_hash) << "), not " << a.config << " ("
+                << hex64(cfg.source_hash) << "); the recording names " << origin.configuration << "\n";
+    }
+    return;
+  }
+  if (d == nullptr) {
+    std::cerr << "archangel record: note: no daemon says what it runs (the frames may come from `archangel vision` "
+                 "alone), so the recording names no configuration (--config names one)\n";
+  } else if (d->configuration[0] != '\0') {
+    origin.configuration = d->configuration.data();
+    origin.configuration_hash = d->configuration_hash;
+    std::cerr << "archangel record: the frames are for the configuration of the daemon" << pid << ", "
+              << origin.configuration << ", which the recording names (replay runs it)\n";
+  } else if (d->configuration_hash != 0) {
+    std::cerr << "archangel record: note: the daemon" << pid << "'s configuration has a path too long to publish, "
+              << "so the recording names none (--config names it)\n";
+  }
+}
 
 // Writes the world frames published in shared memory (by `archangel run`, `archangel vision`)
 // into a recording until SIGINT/SIGTERM, --seconds or --frames.
@@ -392,7 +464,8 @@ int run_record(const RecordArgs& a) {
     return kExitInput;
   }
   // Where the frames come from: no behaviours decided them, so the origin says what recorded
-  // them, when and where, and (--config) the configuration they are for, which replay then runs.
+  // them, when and where, and the configuration they are for, which replay then runs: --config,
+  // else the one the daemon runs (it publishes it at start-up); none when no daemon says.
   config::SystemConfig cfg;  // none: files empty, so the origin names no configuration
   if (!a.config.empty()) {
     config::Diagnostics diags;
@@ -401,10 +474,9 @@ int run_record(const RecordArgs& a) {
     if (!loaded) return kExitInput;
     cfg = std::move(*loaded);
   }
-  drivers::RecordingOrigin origin = drivers::RecordingOrigin::of(cfg, "archangel record");
-  origin.stamp_wall_clock();
   rt::ShutdownSignals::block();
   std::unique_ptr<shm::Middleware> middleware;
+  std::unique_ptr<DaemonWatch> daemon;
   std::unique_ptr<shm::Subscriber<shm::WorldFrame>> sub;
   std::unique_ptr<drivers::RecordingWriter> writer;
   // A directory gets a new file named for the run, as `run --record` does.
@@ -412,6 +484,11 @@ int run_record(const RecordArgs& a) {
   try {
     middleware = std::make_unique<shm::Middleware>(
         shm::MiddlewareConfig{shm::RouDi::external, "archangel_record_" + std::to_string(::getpid())});
+    daemon = std::make_unique<DaemonWatch>("archangel record");
+    daemon->wait(500'000'000);
+    drivers::RecordingOrigin origin = drivers::RecordingOrigin::of(cfg, "archangel record");
+    origin.stamp_wall_clock();
+    name_daemon_configuration(a, cfg, daemon->info(), origin);
     sub = std::make_unique<shm::Subscriber<shm::WorldFrame>>(shm::kWorldFrameTopic);
     writer = std::make_unique<drivers::RecordingWriter>(path, origin);
   } catch (const std::exception& e) {
@@ -828,7 +905,8 @@ void add_daemon(CLI::App& app, Runner& run) {
         ->check(positive_seconds());
     cmd->add_option("--frames", a->frames, "stop after this many frames")->check(whole_number());
     cmd->add_option("--config", a->config,
-                    "the configuration the frames are for (the daemon's): named in the recording, `replay` runs it");
+                    "the configuration the frames are for (default: the one the daemon says it runs): named in the "
+                    "recording, `replay` runs it");
     cmd->callback([a, &run] { run = [a] { return run_record(*a); }; });
   }
   {

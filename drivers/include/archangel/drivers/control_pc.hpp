@@ -7,6 +7,7 @@
 //        |  <vision source="shm">: another process (archangel vision)  sender threads --> links
 //        |  <vision source="sim">: the field simulator as the world    (grSim, serial, LIRC, RCX, sim)
 //   cycle reports --RecordRing--> service thread --iceoryx CycleReport + Status topics--> archangel status
+//   what it runs (configuration) --iceoryx Daemon topic, kept for late subscribers--> status, record
 //                                                \--> recording of every cycle (--record)
 //
 // The control thread always takes its frames from shared memory, whichever process made them, so
@@ -96,6 +97,27 @@ struct StatusReport {
 static_assert(sizeof(StatusReport) + shm::kLoanPadding <= shm::kSmallChunkBytes,
               "the status travels in RouDi's small chunks");
 static_assert(sizeof(StatusReport) == 4056, "the status's layout changed: raise StatusReport::kVersion and this size");
+
+inline constexpr shm::Topic kDaemonTopic{"archangel", "control", "daemon"};
+
+// What the daemon runs, published once at start-up on kDaemonTopic and kept for subscribers that
+// connect later: `archangel record` names the daemon's configuration in its recording (which replay
+// then runs), `archangel status` shows it. Fixed size, no pointers; checked by check_daemon_info.
+struct DaemonInfo {
+  static constexpr std::uint32_t kMagic = 0x44414141;  // "AAAD" in memory
+  static constexpr std::uint32_t kVersion = 1;
+  std::uint32_t magic = kMagic;
+  std::uint32_t version = kVersion;
+  std::int32_t pid = 0;
+  std::uint8_t configuration_cut = 0;  // its path did not fit: configuration is empty
+  std::uint8_t reserved[3] = {};
+  std::uint64_t configuration_hash = 0;    // config::SystemConfig::source_hash; 0 with no file
+  std::array<char, 32> archangel{};        // the daemon's version (ARCHANGEL_VERSION)
+  std::array<char, 2048> configuration{};  // its configuration file (origin_path), "" when none
+};
+static_assert(sizeof(DaemonInfo) + shm::kLoanPadding <= shm::kSmallChunkBytes,
+              "the daemon's information travels in RouDi's small chunks");
+static_assert(sizeof(DaemonInfo) == 2104, "the layout changed: raise DaemonInfo::kVersion and this size");
 
 // The control thread's vision port: the newest WorldFrame from shared memory, never blocking.
 class ShmVisionSource final : public rt::VisionSource {
@@ -207,6 +229,7 @@ class ControlPc {
   std::unique_ptr<rt::Runtime> runtime_;
   std::unique_ptr<shm::Publisher<rt::CycleReport>> report_pub_;
   std::unique_ptr<shm::Publisher<StatusReport>> status_pub_;
+  std::unique_ptr<shm::Publisher<DaemonInfo>> daemon_pub_;
   std::unique_ptr<rt::CycleReport> report_;
   std::unique_ptr<shm::WorldFrame> report_frame_;  // the frame a report carries (record_path)
   std::unique_ptr<RecordingWriter> recorder_;

@@ -14,12 +14,18 @@ namespace archangel::drivers {
 // then its robot count is clamped to the capacity and its texts are terminated, so showing it reads
 // nothing outside it. Else what is wrong, said for the user.
 [[nodiscard]] std::string check_status(StatusReport& s, std::uint32_t size);
+// The same for what the daemon published on kDaemonTopic: empty when it is whole and of this
+// version (its texts then terminated, a configuration path that was cut emptied), else what is wrong.
+[[nodiscard]] std::string check_daemon_info(DaemonInfo& d, std::uint32_t size);
 // Whether `size` bytes of `c` are a whole cycle report: a header, at most the capacity of robots,
 // and every robot it counts.
 [[nodiscard]] bool check_cycle_report(const rt::CycleReport& c, std::uint32_t size) noexcept;
 
-// What `archangel status` prints; `cycle`: the newest cycle report (its commands), or null.
-[[nodiscard]] std::string status_text(const StatusReport& s, const rt::CycleReport* cycle);
-[[nodiscard]] std::string status_json(const StatusReport& s, const rt::CycleReport* cycle);
+// What `archangel status` prints; `cycle`: the newest cycle report (its commands), or null;
+// `daemon`: what the daemon runs (its configuration; shown when it is of the status's pid), or null.
+[[nodiscard]] std::string status_text(const StatusReport& s, const rt::CycleReport* cycle,
+                                      const DaemonInfo* daemon = nullptr);
+[[nodiscard]] std::string status_json(const StatusReport& s, const rt::CycleReport* cycle,
+                                      const DaemonInfo* daemon = nullptr);
 
 }  // namespace archangel::drivers
