@@ -85,17 +85,13 @@ bool Runtime::control_step(std::int64_t release, std::int64_t wake) noexcept {
   if (!cfg_.telemetry) return true;
   CycleReport& r = *report_;
   report_cycle(controller_, outcome, have ? &frame_ : nullptr, release, wake, r);
-  const bool attach =
-      cfg_.attach_frames && have && (!attached_any_ || std::memcmp(&frame_, &attached_, sizeof frame_) != 0);
+  const bool attach = cfg_.attach_frames && attacher_.wants(have ? &frame_ : nullptr);
   r.header.frame_attached = attach ? 1 : 0;
   r.header.step_end_ns = monotonic_ns();
   // Full: dropped and counted, the RT side never waits. A frame is remembered as carried only
   // when its report got in, so the next report carries it again otherwise.
   if (attach) {
-    if (ring_->try_push(&r, r.bytes(), &frame_, static_cast<std::uint32_t>(sizeof frame_))) {
-      attached_ = frame_;
-      attached_any_ = true;
-    }
+    if (ring_->try_push(&r, r.bytes(), &frame_, static_cast<std::uint32_t>(sizeof frame_))) attacher_.carried(frame_);
   } else {
     (void)ring_->try_push(&r, r.bytes());
   }

@@ -212,6 +212,25 @@ TEST(Runtime, WithAttachFramesEachFrameIsCarriedOnceByTheFirstCycleThatUsedIt) {
   EXPECT_GT(reused, 20u) << "after the cut every cycle uses the same frame";
 }
 
+// The rule behind it, and behind the lockstep recorder: no frame, nothing to carry; a frame until a
+// report carried it (one that was not kept, as when the ring is full, leaves it to the next); then
+// only another frame.
+TEST(FrameAttacher, WantsEachFrameUntilAReportCarriedIt) {
+  FrameAttacher a;
+  EXPECT_FALSE(a.wants(nullptr));
+  shm::WorldFrame f{};
+  f.frame_number = 1;
+  EXPECT_TRUE(a.wants(&f));
+  EXPECT_TRUE(a.wants(&f)) << "not carried yet: the next report carries it";
+  a.carried(f);
+  EXPECT_FALSE(a.wants(&f));
+  shm::WorldFrame g = f;
+  g.ball.x += 1;
+  EXPECT_TRUE(a.wants(&g)) << "any byte that differs is another frame";
+  a.carried(g);
+  EXPECT_TRUE(a.wants(&f));
+}
+
 TEST(Runtime, RefusesLinksThatDoNotFit) {
   Rig rig(2 * kMs, 200 * kMs);
   auto links = rig.links;

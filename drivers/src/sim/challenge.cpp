@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <memory>
 #include <ostream>
 #include <stdexcept>
@@ -101,7 +100,7 @@ class CycleRecorder {
   explicit CycleRecorder(RecordingWriter* writer)
       : writer_(writer),
         report_(writer != nullptr ? std::make_unique<rt::CycleReport>() : nullptr),
-        attached_(writer != nullptr ? std::make_unique<shm::WorldFrame>() : nullptr) {}
+        attacher_(writer != nullptr ? std::make_unique<rt::FrameAttacher>() : nullptr) {}
 
   void write(const rt::Controller& c, const rt::CycleOutcome& outcome, const shm::WorldFrame* frame,
              std::int64_t now) {
@@ -109,19 +108,15 @@ class CycleRecorder {
     rt::CycleReport& r = *report_;
     rt::report_cycle(c, outcome, frame, now, now, r);
     r.header.step_end_ns = now;  // simulated time stands still while the controller runs
-    const bool attach = frame != nullptr && (!attached_any_ || std::memcmp(frame, attached_.get(), sizeof *frame) != 0);
+    const bool attach = attacher_->wants(frame);
     r.header.frame_attached = attach ? 1 : 0;
-    if (writer_->write(r, attach ? frame : nullptr) && attach) {
-      *attached_ = *frame;
-      attached_any_ = true;
-    }
+    if (writer_->write(r, attach ? frame : nullptr) && attach) attacher_->carried(*frame);
   }
 
  private:
   RecordingWriter* writer_;
   std::unique_ptr<rt::CycleReport> report_;
-  std::unique_ptr<shm::WorldFrame> attached_;
-  bool attached_any_ = false;
+  std::unique_ptr<rt::FrameAttacher> attacher_;
 };
 
 }  // namespace

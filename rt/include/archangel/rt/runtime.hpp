@@ -99,8 +99,7 @@ class Runtime {
   std::unique_ptr<RecordRing<kTelemetryBytes>> ring_;
   std::unique_ptr<CycleReport> report_;  // the control thread's staging buffer
   shm::WorldFrame frame_{};              // the control thread's copy of the latest frame
-  shm::WorldFrame attached_{};           // attach_frames: the last frame a pushed report carried
-  bool attached_any_ = false;
+  FrameAttacher attacher_;               // attach_frames: which reports carry their frame
   std::unique_ptr<unsigned char[]> popped_;  // the consumer's staging: a report and a frame
   std::atomic<bool> control_stop_{false};
   std::atomic<bool> sender_stop_{false};

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include <archangel/behaviours/engine.hpp>
 #include <archangel/shm/capacities.hpp>
@@ -49,5 +50,23 @@ struct CycleReport {
   }
 };
 static_assert(offsetof(CycleReport, robots) == sizeof(CycleHeader), "a record is the header then the robots");
+
+// Which reports carry their cycle's frame (CycleHeader::frame_attached): the first one to use a
+// frame, so a recording has each frame once. A report that was not kept (a full ring, a failed
+// write) is not told carried(), so the next report carries its frame instead. Allocates nothing.
+class FrameAttacher {
+ public:
+  [[nodiscard]] bool wants(const shm::WorldFrame* frame) const noexcept {
+    return frame != nullptr && (!any_ || std::memcmp(frame, &last_, sizeof *frame) != 0);
+  }
+  void carried(const shm::WorldFrame& frame) noexcept {
+    last_ = frame;
+    any_ = true;
+  }
+
+ private:
+  shm::WorldFrame last_{};
+  bool any_ = false;
+};
 
 }  // namespace archangel::rt
