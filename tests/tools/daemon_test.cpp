@@ -776,6 +776,7 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
   <shm roudi="in_process" app_name="archangel_reload"/>
 </archangel>
 )";
+  const std::string configuration = test::read_text(cfg);
   const fs::path kick = behaviours / "kickForward.xml";
   const auto edit = [&](const std::string& from, const std::string& to) {
     std::string t = test::read_text(kick);
@@ -796,9 +797,33 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
        {2200, [&](int) { status = test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", "2"}); }},
        {2500, [&](int pid) {
           edit("</behaviour>", "</behaviour><behaviour name=\"half\"");
+          // The configuration itself edited too: SIGHUP does not apply that, and says so.
+          std::string c = test::read_text(cfg);
+          c.replace(c.find("interval_ms=\"10\""), 16, "interval_ms=\"20\"");
+          std::ofstream(cfg) << c;
+          ::kill(pid, SIGHUP);
+        }},
+       {3000, [&](int pid) {
+          std::string c = test::read_text(cfg);
+          c.replace(c.find("kind=\"lego\""), 11, "kind=lego");
+          std::ofstream(cfg) << c;
           ::kill(pid, SIGHUP);
         }}});
   ASSERT_EQ(r.status, 0) << r.err;
+  const std::string changed = "SIGHUP: note: " + cfg + " has changed since start-up (source hash ";
+  const auto said_changed = r.err.find(changed);
+  ASSERT_NE(said_changed, std::string::npos) << r.err;
+  EXPECT_GT(said_changed, r.err.find("SIGHUP: behaviours reloaded")) << "not before the edit: " << r.err;
+  EXPECT_NE(r.err.find("; SIGHUP reloads only the behaviours: restart the daemon to run the rest of it",
+                       said_changed),
+            std::string::npos)
+      << r.err;
+  // Edited into errors: said, with where and what, as a restart would refuse it.
+  EXPECT_NE(r.err.find(") and has errors now (below), which a restart would refuse; SIGHUP reloads only"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("\n" + cfg + ":4:"), std::string::npos) << r.err;
+  std::ofstream(cfg) << configuration;  // as the daemon ran it, for the replay below
   const auto dump = test::run_process({ARCHANGEL_CLI, "flatten", "--dump", "text", behaviours.string()});
   EXPECT_NE(dump.status, 0) << "the set is broken now";
   const auto shipped = test::run_process({ARCHANGEL_CLI, "flatten", "--dump", "text", test::library_dir() + "/goal_scoring"});

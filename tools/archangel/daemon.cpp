@@ -103,10 +103,27 @@ int load(const std::string& who, const std::string& file, config::SystemConfig& 
   return configured_behaviours(who, file, cfg, table);
 }
 
+// SIGHUP reloads only the behaviours (of the paths the daemon started with): when the
+// configuration (the file or what it includes) has changed since start-up, that is said, so an
+// edit of it does not seem applied; a change with errors is shown, as a restart would refuse it.
+void say_if_configuration_changed(const char* who, const std::string& file, const config::SystemConfig& cfg) {
+  if (cfg.files.empty()) return;
+  config::Diagnostics diags;
+  const auto now = config::load_config(file, diags);
+  if (now && now->source_hash == cfg.source_hash) return;
+  std::cerr << who << ": SIGHUP: note: " << file << " has changed since start-up (source hash "
+            << hex64(cfg.source_hash) << (now ? ", now " + hex64(now->source_hash) : std::string()) << ")"
+            << (now ? "" : " and has errors now (below), which a restart would refuse")
+            << "; SIGHUP reloads only the behaviours: restart the daemon to run the rest of it\n";
+  if (!now) config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
+  std::cerr << std::flush;
+}
+
 // SIGHUP: the configuration's behaviours read, checked and flattened again (on this, the main
 // thread) and swapped in at the next control cycle; with errors, the running ones stay.
 void reload(drivers::ControlPc& pc, const std::string& file, const config::SystemConfig& cfg) {
   const char* who = "archangel run";
+  say_if_configuration_changed(who, file, cfg);
   auto table = std::make_unique<behaviours::Table>();
   if (configured_behaviours(who, file, cfg, *table) != kExitOk) {
     std::cerr << who << ": SIGHUP: not reloaded: the behaviours have errors (above); the running ones stay\n"
