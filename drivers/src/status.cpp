@@ -89,9 +89,9 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle, con
   nlohmann::json j;
   j["pid"] = s.pid;
   if (const DaemonInfo* d = of_status(s, daemon); d != nullptr) {
-    const bool file = d->configuration_hash != 0;
+    const bool hashed = d->configuration_hash != 0;
     j["configuration"] = {{"file", d->configuration[0] != '\0' ? nlohmann::json(d->configuration.data()) : nullptr},
-                          {"source_hash", file ? nlohmann::json(behaviours::hex64(d->configuration_hash)) : nullptr},
+                          {"source_hash", hashed ? nlohmann::json(behaviours::hex64(d->configuration_hash)) : nullptr},
                           {"archangel", std::string(d->archangel.data())}};
   } else {
     j["configuration"] = nullptr;
@@ -155,12 +155,12 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
   appendf(out, "archangel run (pid %d): %s, up %.1f s, control thread %s\n", s.pid,
           s.running != 0 ? "running" : "stopped", up, s.control_fifo != 0 ? "SCHED_FIFO" : "best effort");
   if (const DaemonInfo* d = of_status(s, daemon); d != nullptr) {
-    if (d->configuration_hash == 0) {
+    if (d->configuration[0] == '\0' && d->configuration_hash == 0) {
       out += "configuration: none from a file";
     } else {
       out += "configuration: ";
       out += d->configuration[0] != '\0' ? d->configuration.data() : "(its path is too long to publish)";
-      out += ", source hash " + behaviours::hex64(d->configuration_hash);
+      if (d->configuration_hash != 0) out += ", source hash " + behaviours::hex64(d->configuration_hash);
     }
     out += " (archangel " + std::string(d->archangel.data()) + ")\n";
   }

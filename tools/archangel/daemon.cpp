@@ -469,6 +469,9 @@ void name_daemon_configuration(const RecordArgs& a, const config::SystemConfig& 
   } else if (d->configuration_hash != 0) {
     std::cerr << "archangel record: note: the daemon" << pid << "'s configuration has a path too long to publish, "
               << "so the recording names none (--config names it)\n";
+  } else {
+    std::cerr << "archangel record: note: the daemon" << pid << " runs a configuration from no file, so the "
+              << "recording names none (--config names one)\n";
   }
 }
 
