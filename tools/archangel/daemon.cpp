@@ -433,7 +433,7 @@ int run_status(const StatusArgs& a) {
     return kExitInput;
   }
   // Published once at the daemon's start, it comes with the status (a daemon without it: not shown).
-  if (daemon->info() == nullptr) daemon->wait(200'000'000);
+  if (daemon->info() == nullptr) daemon->wait(500'000'000);
   return show_status(a, *s, status_bytes, *c, cycle_bytes, daemon->info(), "") ? kExitOk : kExitInput;
 }
 
@@ -505,7 +505,7 @@ int run_record(const RecordArgs& a) {
     middleware = std::make_unique<shm::Middleware>(
         shm::MiddlewareConfig{shm::RouDi::external, "archangel_record_" + std::to_string(::getpid())});
     daemon = std::make_unique<DaemonWatch>("archangel record");
-    daemon->wait(500'000'000);
+    daemon->wait(1'000'000'000);  // it comes at once when a daemon runs (20 ms here)
     drivers::RecordingOrigin origin = drivers::RecordingOrigin::of(cfg, "archangel record");
     origin.stamp_wall_clock();
     name_daemon_configuration(a, cfg, daemon->info(), origin);
