@@ -787,6 +787,7 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
   };
   const std::string rec = (dir_ / "reload.rec").string();
   test::ProcessResult status;
+  test::ProcessResult edited_status;
   const auto r = test::run_process(
       {ARCHANGEL_CLI, "run", "--config", cfg, "--seconds", "4", "--record", rec},
       {{1500,
@@ -803,6 +804,7 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
           std::ofstream(cfg) << c;
           ::kill(pid, SIGHUP);
         }},
+       {2700, [&](int) { edited_status = test::run_process({ARCHANGEL_CLI, "status", "--timeout", "2"}); }},
        {3000, [&](int pid) {
           std::string c = test::read_text(cfg);
           c.replace(c.find("kind=\"lego\""), 11, "kind=lego");
@@ -824,6 +826,16 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
       << r.err;
   EXPECT_NE(r.err.find("\n" + cfg + ":4:"), std::string::npos) << r.err;
   std::ofstream(cfg) << configuration;  // as the daemon ran it, for the replay below
+  // `archangel status` says so too: the configuration it shows is not the file's any more.
+  ASSERT_EQ(edited_status.status, 0) << edited_status.err;
+  EXPECT_NE(edited_status.out.find("configuration: " + cfg + ", source hash "), std::string::npos)
+      << edited_status.out;
+  EXPECT_NE(edited_status.err.find("archangel status: note: " + cfg + " has changed since the daemon started (source "
+                                   "hash "),
+            std::string::npos)
+      << edited_status.err;
+  EXPECT_NE(edited_status.err.find("); restart the daemon to run it"), std::string::npos) << edited_status.err;
+  EXPECT_EQ(status.err.find("has changed"), std::string::npos) << "before the edit: " << status.err;
   const auto dump = test::run_process({ARCHANGEL_CLI, "flatten", "--dump", "text", behaviours.string()});
   EXPECT_NE(dump.status, 0) << "the set is broken now";
   const auto shipped = test::run_process({ARCHANGEL_CLI, "flatten", "--dump", "text", test::library_dir() + "/goal_scoring"});

@@ -103,27 +103,32 @@ int load(const std::string& who, const std::string& file, config::SystemConfig& 
   return configured_behaviours(who, file, cfg, table);
 }
 
-// SIGHUP reloads only the behaviours (of the paths the daemon started with): when the
-// configuration (the file or what it includes) has changed since start-up, that is said, so an
-// edit of it does not seem applied; a change with errors is shown, as a restart would refuse it.
-void say_if_configuration_changed(const char* who, const std::string& file, const config::SystemConfig& cfg) {
-  if (cfg.files.empty()) return;
+// Whether the configuration `file` (with what it includes) has changed since it had source hash
+// `hash`: then says so on stderr after `who` ("... has changed since <since> (source hash H, now
+// H2)", and `then`), with its diagnostics when it has errors now. The daemon reads it only at start.
+bool say_if_configuration_changed(const std::string& who, const std::string& file, std::uint64_t hash,
+                                  const char* since, const char* then) {
   config::Diagnostics diags;
   const auto now = config::load_config(file, diags);
-  if (now && now->source_hash == cfg.source_hash) return;
-  std::cerr << who << ": SIGHUP: note: " << file << " has changed since start-up (source hash "
-            << hex64(cfg.source_hash) << (now ? ", now " + hex64(now->source_hash) : std::string()) << ")"
-            << (now ? "" : " and has errors now (below), which a restart would refuse")
-            << "; SIGHUP reloads only the behaviours: restart the daemon to run the rest of it\n";
+  if (now && now->source_hash == hash) return false;
+  std::cerr << who << ": note: " << file << " has changed since " << since << " (source hash " << hex64(hash)
+            << (now ? ", now " + hex64(now->source_hash) : std::string()) << ")"
+            << (now ? "" : " and has errors now (below), which a restart would refuse") << "; " << then << "\n";
   if (!now) config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
   std::cerr << std::flush;
+  return true;
 }
 
 // SIGHUP: the configuration's behaviours read, checked and flattened again (on this, the main
 // thread) and swapped in at the next control cycle; with errors, the running ones stay.
 void reload(drivers::ControlPc& pc, const std::string& file, const config::SystemConfig& cfg) {
   const char* who = "archangel run";
-  say_if_configuration_changed(who, file, cfg);
+  // SIGHUP reloads only the behaviours (of the paths the daemon started with): an edit of the rest
+  // of the configuration is said, so it does not seem applied.
+  if (!cfg.files.empty()) {
+    (void)say_if_configuration_changed(std::string(who) + ": SIGHUP", file, cfg.source_hash, "start-up",
+                                       "SIGHUP reloads only the behaviours: restart the daemon to run the rest of it");
+  }
   auto table = std::make_unique<behaviours::Table>();
   if (configured_behaviours(who, file, cfg, *table) != kExitOk) {
     std::cerr << who << ": SIGHUP: not reloaded: the behaviours have errors (above); the running ones stay\n"
@@ -334,6 +339,13 @@ class DaemonWatch {
   bool have_ = false;
 };
 
+// The daemon reads its configuration only at start: one edited since is said (on stderr), for a restart.
+void say_if_daemon_configuration_changed(const drivers::StatusReport& s, const drivers::DaemonInfo* d) {
+  if (d == nullptr || d->pid != s.pid || d->configuration[0] == '\0' || s.running == 0) return;
+  (void)say_if_configuration_changed("archangel status", d->configuration.data(), d->configuration_hash,
+                                     "the daemon started", "restart the daemon to run it");
+}
+
 struct StatusArgs {
   bool json = false;
   double timeout = 3;
@@ -384,6 +396,7 @@ int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& st
     }
     const char* before = terminal ? "\033[H\033[2J" : shown && !a.json ? "\n" : "";
     if (!show_status(a, *s, n, *c, cycle_bytes, daemon.info(), before)) return kExitInput;
+    if (!shown) say_if_daemon_configuration_changed(*s, daemon.info());
     shown = true;
     last = s->sequence;
     deadline = now + quiet_ns;
@@ -434,7 +447,9 @@ int run_status(const StatusArgs& a) {
   }
   // Published once at the daemon's start, it comes with the status (a daemon without it: not shown).
   if (daemon->info() == nullptr) daemon->wait(500'000'000);
-  return show_status(a, *s, status_bytes, *c, cycle_bytes, daemon->info(), "") ? kExitOk : kExitInput;
+  if (!show_status(a, *s, status_bytes, *c, cycle_bytes, daemon->info(), "")) return kExitInput;
+  say_if_daemon_configuration_changed(*s, daemon->info());
+  return kExitOk;
 }
 
 struct RecordArgs {
