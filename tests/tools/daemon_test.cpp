@@ -821,7 +821,8 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
             std::string::npos)
       << r.err;
   // Edited into errors: said, with where and what, as a restart would refuse it.
-  EXPECT_NE(r.err.find(") and has errors now (below), which a restart would refuse; SIGHUP reloads only"),
+  EXPECT_NE(r.err.find("SIGHUP: note: " + cfg + ", as read at start-up (source hash "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("), does not load now (below), so a restart would refuse it; SIGHUP reloads only"),
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("\n" + cfg + ":4:"), std::string::npos) << r.err;
@@ -830,7 +831,7 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
   ASSERT_EQ(edited_status.status, 0) << edited_status.err;
   EXPECT_NE(edited_status.out.find("configuration: " + cfg + ", source hash "), std::string::npos)
       << edited_status.out;
-  EXPECT_NE(edited_status.err.find("archangel status: note: " + cfg + " has changed since the daemon started (source "
+  EXPECT_NE(edited_status.err.find("archangel status: note: " + cfg + " has changed since the daemon's start (source "
                                    "hash "),
             std::string::npos)
       << edited_status.err;

@@ -103,18 +103,23 @@ int load(const std::string& who, const std::string& file, config::SystemConfig& 
   return configured_behaviours(who, file, cfg, table);
 }
 
-// Whether the configuration `file` (with what it includes) has changed since it had source hash
-// `hash`: then says so on stderr after `who` ("... has changed since <since> (source hash H, now
-// H2)", and `then`), with its diagnostics when it has errors now. The daemon reads it only at start.
+// Whether the configuration `file` (with what it includes) is no longer what was read at `since`
+// with source hash `hash`: then says so on stderr after `who`, and `then`: "... has changed since
+// <since> (source hash H, now H2)", or, when it does not load now, that and its diagnostics (a
+// restart would refuse it). The daemon reads its configuration only at start.
 bool say_if_configuration_changed(const std::string& who, const std::string& file, std::uint64_t hash,
                                   const char* since, const char* then) {
   config::Diagnostics diags;
   const auto now = config::load_config(file, diags);
   if (now && now->source_hash == hash) return false;
-  std::cerr << who << ": note: " << file << " has changed since " << since << " (source hash " << hex64(hash)
-            << (now ? ", now " + hex64(now->source_hash) : std::string()) << ")"
-            << (now ? "" : " and has errors now (below), which a restart would refuse") << "; " << then << "\n";
-  if (!now) config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
+  if (now) {
+    std::cerr << who << ": note: " << file << " has changed since " << since << " (source hash " << hex64(hash)
+              << ", now " << hex64(now->source_hash) << "); " << then << "\n";
+  } else {
+    std::cerr << who << ": note: " << file << ", as read at " << since << " (source hash " << hex64(hash)
+              << "), does not load now (below), so a restart would refuse it; " << then << "\n";
+    config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
+  }
   std::cerr << std::flush;
   return true;
 }
@@ -343,7 +348,7 @@ class DaemonWatch {
 void say_if_daemon_configuration_changed(const drivers::StatusReport& s, const drivers::DaemonInfo* d) {
   if (d == nullptr || d->pid != s.pid || d->configuration[0] == '\0' || s.running == 0) return;
   (void)say_if_configuration_changed("archangel status", d->configuration.data(), d->configuration_hash,
-                                     "the daemon started", "restart the daemon to run it");
+                                     "the daemon's start", "restart the daemon to run it");
 }
 
 struct StatusArgs {
