@@ -41,7 +41,7 @@ echo "      $archangel sim --challenge goal_scoring --seed 7 --trace /tmp/trace.
 echo "      $archangel sim --challenge goal_scoring --svg /tmp/run.svg   (the run drawn: paths coloured by behaviour)"
 echo "      $archangel sim --challenge treasure_hunt --seeds 20   (twenty seeds judged against the challenge's acceptance)"
 echo "      $archangel sim --challenge passing --record /tmp/passing.rec   (a recording for a CI replay test; it prints the replay command)"
-echo "      $archangel record --out /tmp/scene.rec --seconds 5 --config config/control-pc.xml   (beside that daemon), then $archangel replay /tmp/scene.rec"
+echo "      $archangel record --out /tmp/scene.rec --seconds 5   (beside that daemon: the recording names its configuration), then $archangel replay /tmp/scene.rec"
 echo "      $archangel replay /tmp/scene.rec --against DIR   (where a changed behaviour set first decides otherwise, and why)"
 echo "      $archangel replay /tmp/scene.rec --svg /tmp/scene.svg   (the recorded scene drawn as these behaviours decide on it)"
 echo "      docs/authoring.md   (changing a behaviour set, step by step)"
