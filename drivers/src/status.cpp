@@ -65,7 +65,8 @@ std::string check_daemon_info(DaemonInfo& d, std::uint32_t size) {
 std::string check_status(StatusReport& s, std::uint32_t size) {
   if (size < 2 * sizeof(std::uint32_t) || s.magic != StatusReport::kMagic) {
     return "what was published on " + topic_name(kStatusTopic) + " is not a status this archangel can read (" +
-           std::to_string(size) + " bytes, no version mark): a daemon of an older archangel, or not an archangel at all";
+           std::to_string(size) +
+           " bytes, no version mark): a daemon of an older archangel, or not an archangel at all";
   }
   if (s.version != StatusReport::kVersion || size != sizeof(StatusReport)) {
     return "the daemon publishes a status of version " + std::to_string(s.version) + " (" + std::to_string(size) +

@@ -7,8 +7,8 @@
 //        |  <vision source="shm">: another process (archangel vision)  sender threads --> links
 //        |  <vision source="sim">: the field simulator as the world    (grSim, serial, LIRC, RCX, sim)
 //   cycle reports --RecordRing--> service thread --iceoryx CycleReport + Status topics--> archangel status
-//   what it runs (configuration) --iceoryx Daemon topic, kept for late subscribers--> status, record
 //                                                \--> recording of every cycle (--record)
+//   what it runs (DaemonInfo, at start-up) --iceoryx Daemon topic, kept for late subscribers--> status, record
 //
 // The control thread always takes its frames from shared memory, whichever process made them, so
 // the same daemon runs against a camera, grSim or the simulator. A link whose device is missing
