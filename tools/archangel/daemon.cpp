@@ -657,7 +657,8 @@ std::string replay_config(const ReplayArgs& a, const drivers::RecordingOrigin& o
   if (origin.configuration.empty()) {
     if (!origin.recorder.empty()) {
       std::cerr << "archangel replay: configuration " << fallback
-                << ", the default: the recording names none (--config chooses another; `record --config` names it)\n";
+                << ", the default: the recording names none (--config chooses another; `archangel record` beside a "
+                   "daemon, or with --config, names one)\n";
     }
     return fallback;
   }
