@@ -296,7 +296,8 @@ class Checker {
         if (i == Resolution::kNone) {
           d_.error({}, "unknown-behaviour",
                    "unknown root behaviour '" + r + "': expected the name of a behaviour in the set" +
-                       suggestion(r, names_));
+                       suggestion(r, names_) +
+                       (errors_before_ != 0 ? " (the set did not load whole: it may be in a file with errors)" : ""));
         } else if (std::find(res.roots.begin(), res.roots.end(), i) == res.roots.end()) {
           res.roots.push_back(i);
         }

@@ -1,6 +1,7 @@
 // The behaviour language front end: parsing into the AST, the checker's rules, and the work bound.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -230,6 +231,25 @@ TEST(Check, ExplicitRootsWarnAboutBehavioursNotReachedFromThem) {
   EXPECT_EQ(m->lines()[0],
             "<command line>: error: unknown root behaviour 'b': expected the name of a behaviour in the set; did you "
             "mean 'a'? [unknown-behaviour]");
+}
+
+// A root that is not found while a file of the set did not load may be in that file: said so.
+TEST(Check, AnUnknownRootSaysWhenTheSetDidNotLoadWhole) {
+  config::Diagnostics d;
+  const std::vector<std::string> paths{test::library_dir() + "/goal_scoring/goBackHome.xml", "/dev/zero"};
+  CheckOptions o;
+  o.roots = {"shooting"};
+  const auto r = check(load_behaviour_set(paths, d), d, o);
+  EXPECT_FALSE(r.ok);
+  const auto items = d.sorted();  // and a warning: goBackHome is not reached from a root
+  ASSERT_EQ(d.errors(), 2u);
+  ASSERT_GE(items.size(), 2u);
+  EXPECT_EQ(config::format_gcc(items[0]),
+            "<command line>: error: unknown root behaviour 'shooting': expected the name of a behaviour in the set "
+            "(the set did not load whole: it may be in a file with errors) [unknown-behaviour]");
+  EXPECT_TRUE(std::any_of(items.begin(), items.end(), [](const config::Diagnostic& x) {
+    return x.file == "/dev/zero" && x.code == "io" && x.severity == config::Severity::error;
+  }));
 }
 
 TEST(Check, ComplementaryApplicabilitiesDoNotWarnAboutOscillation) {

@@ -44,7 +44,9 @@ TEST(Cli, HelpAndUsageErrors) {
   EXPECT_EQ(cli({"check", "--format", "xml", lib()}).status, 2);
   EXPECT_EQ(cli({"check", "--no-such-option", lib()}).status, 2);
   EXPECT_EQ(cli({"frobnicate"}).status, 2);
-  EXPECT_EQ(cli({"flatten", lib()}).status, 2);  // needs -o or --dump
+  const auto no_output = cli({"flatten", lib()});
+  EXPECT_EQ(no_output.status, 2);
+  EXPECT_NE(no_output.err.find("flatten: -o FILE or --dump text|json is required"), std::string::npos) << no_output.err;
 }
 
 // Every command's help, and the error for a wrong choice, is plain text that names the choices
@@ -278,6 +280,15 @@ TEST(Cli, SimRunsAChallengeAndPrintsItsScore) {
   const auto bad = cli({"sim", "--challenge", "rugby"});
   EXPECT_EQ(bad.status, 2);
   EXPECT_NE(bad.err.find("no challenge 'rugby'; expected one of:"), std::string::npos) << bad.err;
+  // A path is loaded as given, and what is wrong with it is said there (not "no challenge").
+  const auto missing = cli({"sim", "--challenge", "/nonexistent/rugby.xml"});
+  EXPECT_EQ(missing.status, 1);
+  EXPECT_NE(missing.err.find("/nonexistent/rugby.xml: error: cannot open: No such file or directory"),
+            std::string::npos)
+      << missing.err;
+  const auto device = cli({"sim", "--challenge", "/dev/null"});
+  EXPECT_EQ(device.status, 1);
+  EXPECT_NE(device.err.find("/dev/null: error: not a regular file"), std::string::npos) << device.err;
   const auto trace = cli({"sim", "--realtime", "--trace", "/tmp/x.csv"});
   EXPECT_EQ(trace.status, 2);
   EXPECT_NE(trace.err.find("--trace needs the lockstep run"), std::string::npos) << trace.err;

@@ -199,11 +199,10 @@ void add_flatten(CLI::App& app, Runner& run) {
   cmd->add_option("--dump", a->dump, "print the table as text (stable, diffable) or json")
       ->check(CLI::IsMember({"text", "json"}));
   add_common(cmd, *a);
-  cmd->callback([a, &run, cmd] {
+  cmd->callback([a, &run] {
     if (a->output.empty() && a->dump.empty()) {
-      throw CLI::RequiredError("flatten needs -o FILE or --dump text|json");
+      throw CLI::RequiredError("flatten: -o FILE or --dump text|json");  // "... is required"
     }
-    (void)cmd;
     run = [a] {
       std::optional<behaviours::Table> table;
       // One table file with --dump: load it (checked like any untrusted input) instead of compiling.

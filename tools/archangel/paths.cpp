@@ -31,7 +31,10 @@ std::string find_challenge(const std::string& name, const std::string& explicit_
   std::error_code ec;
   if (fs::is_regular_file(name, ec)) return name;
   const fs::path p = fs::path(config_dir(explicit_dir)) / "challenges" / (name + ".xml");
-  return fs::is_regular_file(p, ec) ? p.string() : std::string();
+  if (fs::is_regular_file(p, ec)) return p.string();
+  // Not a shipped name, but a path: loading it says what is wrong with it (missing, a directory, ...).
+  const bool path_like = name.find('/') != std::string::npos || fs::path(name).extension() == ".xml";
+  return path_like ? name : std::string();
 }
 
 std::string list_challenges(const std::string& explicit_dir) {
