@@ -1,5 +1,7 @@
 #include "archangel/behaviours/table_io.hpp"
 
+#include <unistd.h>
+
 #include <array>
 #include <bit>
 #include <cerrno>
@@ -367,19 +369,23 @@ std::optional<Table> deserialize(std::span<const std::uint8_t> bytes, std::strin
 
 bool write_table_file(const std::string& path, const Table& table, std::string& error) {
   const auto bytes = serialize(table);
-  // Write to a temporary name and rename, so a reader never sees half a table.
-  const std::string tmp = path + ".tmp";
+  // Written under a temporary name beside it, flushed to the disk, then renamed: a reader (a control
+  // PC loading it, or after a power cut) sees the old table or the new one, never part of one.
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   std::unique_ptr<std::FILE, decltype(&std::fclose)> f(std::fopen(tmp.c_str(), "wb"), &std::fclose);
   if (!f) {
-    error = tmp + ": cannot create: " + std::strerror(errno);
+    error = path + ": cannot create (" + tmp + "): " + std::strerror(errno);
     return false;
   }
-  if (std::fwrite(bytes.data(), 1, bytes.size(), f.get()) != bytes.size() || std::fflush(f.get()) != 0) {
-    error = tmp + ": write failed: " + std::strerror(errno);
+  const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f.get()) == bytes.size() &&
+                       std::fflush(f.get()) == 0 && ::fsync(::fileno(f.get())) == 0;
+  const int write_errno = errno;
+  const bool closed = std::fclose(f.release()) == 0;
+  if (!written || !closed) {
+    error = path + ": write failed (" + tmp + "): " + std::strerror(written ? errno : write_errno);
     std::remove(tmp.c_str());
     return false;
   }
-  f.reset();
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     error = path + ": cannot rename into place: " + std::strerror(errno);
     std::remove(tmp.c_str());

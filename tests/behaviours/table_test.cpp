@@ -2,6 +2,8 @@
 // corrupted, oversized and crafted files.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -237,6 +239,24 @@ TEST(TableFile, WritesAtomicallyAndReadsBack) {
   EXPECT_EQ(*back, t);
   EXPECT_FALSE(read_table_file(path + ".missing", why));
   EXPECT_NE(why.find("cannot open"), std::string::npos);
+}
+
+// A table that cannot be written is said under the name asked for, and leaves nothing behind: the
+// old table stays whole, and no temporary file is left beside it.
+TEST(TableFile, AFailedWriteSaysTheFileAskedForAndLeavesNothingBehind) {
+  namespace fs = std::filesystem;
+  const Table t = library_table();
+  std::string why;
+  EXPECT_FALSE(write_table_file("/nonexistent/dir/x.atbl", t, why));
+  EXPECT_EQ(why.rfind("/nonexistent/dir/x.atbl: cannot create (", 0), 0U) << why;
+  EXPECT_NE(why.find("No such file or directory"), std::string::npos) << why;
+  const fs::path dir = fs::path(::testing::TempDir()) / "table-into-a-directory";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "x.atbl");
+  EXPECT_FALSE(write_table_file((dir / "x.atbl").string(), t, why));
+  EXPECT_EQ(why, (dir / "x.atbl").string() + ": cannot rename into place: Is a directory");
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1) << "only x.atbl/ is left";
+  fs::remove_all(dir);
 }
 
 TEST(Crc32, MatchesTheStandardCheckValue) {
