@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -62,15 +63,25 @@ iox::capro::IdString_t id(const char* s) { return iox::capro::IdString_t(iox::cx
 
 }  // namespace
 
-bool Middleware::roudi_running() noexcept {
+Middleware::Probe Middleware::probe_roudi() noexcept {
   const int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  if (fd < 0) return false;
+  if (fd < 0) return Probe::none;
   sockaddr_un addr{};
   addr.sun_family = AF_UNIX;
   std::strncpy(addr.sun_path, kRouDiSocket, sizeof addr.sun_path - 1);
   const bool ok = ::connect(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr) == 0;
+  const int why = errno;
   ::close(fd);
-  return ok;
+  if (ok) return Probe::answers;
+  // A socket that is there but may not be written to: a RouDi of another user. (No RouDi leaves
+  // no socket, ENOENT, or a stale one, ECONNREFUSED.)
+  return why == EACCES || why == EPERM ? Probe::not_permitted : Probe::none;
+}
+
+std::string Middleware::not_permitted_advice() {
+  return std::string("an iceoryx RouDi runs on this machine, but its socket ") + kRouDiSocket +
+         " refuses this user (permission denied): RouDi runs as another user and lets only that user "
+         "connect; run this as that user (the shipped services run as root: sudo)";
 }
 
 struct Middleware::Impl {
@@ -88,8 +99,10 @@ Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Imp
   try {
     iox::log::LogManager::GetLogManager().SetDefaultLogLevel(iox::log::LogLevel::kError, iox::log::LogLevelOutput::kHideLogLevel);
     const iox::RuntimeName_t name(iox::cxx::TruncateToCapacity, cfg.app_name.c_str());
+    const Probe probe = probe_roudi();
+    if (probe == Probe::not_permitted) throw std::runtime_error(not_permitted_advice());
     if (cfg.roudi == RouDi::external) {
-      if (!roudi_running()) {
+      if (probe == Probe::none) {
         throw std::runtime_error(
             "no iceoryx RouDi is running (nothing answers on /tmp/roudi): start it with `iox-roudi` (Debian package "
             "iceoryx), or as the service `systemctl start iox-roudi` (docs/deployment.md), or run with the in-process "
@@ -97,7 +110,7 @@ Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Imp
       }
       iox::runtime::PoshRuntime::initRuntime(name);
     } else {
-      if (roudi_running()) {
+      if (probe == Probe::answers) {
         throw std::runtime_error(
             "an iceoryx RouDi is already running on this machine (/tmp/roudi answers): connect to it (external RouDi) "
             "or stop it before starting one in this process");

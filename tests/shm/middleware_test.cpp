@@ -267,6 +267,32 @@ TEST(Middleware, ProcessesShareFramesThroughOneRouDiAndASecondRouDiIsRefused) {
   char c = 0;
   ASSERT_EQ(read(ready[0], &c, 1), 1);
   ASSERT_TRUE(Middleware::roudi_running());
+  EXPECT_EQ(Middleware::probe_roudi(), Middleware::Probe::answers);
+  // Another user (RouDi lets only its own connect): told so, not that no RouDi runs. Needs root to
+  // become that user.
+  if (::geteuid() == 0) {
+    const pid_t other = fork();
+    ASSERT_GE(other, 0);
+    if (other == 0) {
+      if (::setresgid(65534, 65534, 65534) != 0 || ::setresuid(65534, 65534, 65534) != 0) _exit(5);
+      if (Middleware::probe_roudi() != Middleware::Probe::not_permitted || !Middleware::roudi_running()) _exit(6);
+      for (const RouDi mode : {RouDi::external, RouDi::in_process}) {
+        try {
+          Middleware refused({mode, "archangel-test-other-user"});
+          _exit(7);
+        } catch (const std::runtime_error& e) {
+          if (std::string(e.what()).find("/tmp/roudi refuses this user (permission denied)") == std::string::npos) {
+            _exit(8);
+          }
+        }
+      }
+      _exit(0);
+    }
+    int other_status = 0;
+    waitpid(other, &other_status, 0);
+    EXPECT_TRUE(WIFEXITED(other_status) && WEXITSTATUS(other_status) == 0)
+        << "as user 65534: exit " << WEXITSTATUS(other_status);
+  }
   try {
     Middleware second({RouDi::in_process, "archangel-test"});
     ADD_FAILURE() << "a second RouDi was started";

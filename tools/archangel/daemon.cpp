@@ -344,6 +344,21 @@ class DaemonWatch {
   bool have_ = false;
 };
 
+// Whether a RouDi runs that this user may talk to; else says why not after `who`: none runs, so
+// `then`; or it refuses this user.
+bool roudi_answers(const char* who, const char* then) {
+  switch (shm::Middleware::probe_roudi()) {
+    case shm::Middleware::Probe::answers: return true;
+    case shm::Middleware::Probe::none:
+      std::cerr << who << ": no RouDi runs on this machine, so " << then << "\n";
+      break;
+    case shm::Middleware::Probe::not_permitted:
+      std::cerr << who << ": " << shm::Middleware::not_permitted_advice() << "\n";
+      break;
+  }
+  return false;
+}
+
 // The daemon reads its configuration only at start: one edited since is said (on stderr), for a restart.
 void say_if_daemon_configuration_changed(const drivers::StatusReport& s, const drivers::DaemonInfo* d) {
   if (d == nullptr || d->pid != s.pid || d->configuration[0] == '\0' || s.running == 0) return;
@@ -413,11 +428,7 @@ int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& st
 }
 
 int run_status(const StatusArgs& a) {
-  if (!shm::Middleware::roudi_running()) {
-    std::cerr << "archangel status: no RouDi runs on this machine, so no daemon does either "
-                 "(start one with `archangel run`)\n";
-    return kExitInput;
-  }
+  if (!roudi_answers("archangel status", "no daemon does either (start one with `archangel run`)")) return kExitInput;
   std::unique_ptr<shm::Middleware> middleware;
   std::unique_ptr<shm::Subscriber<drivers::StatusReport>> status_sub;
   std::unique_ptr<shm::Subscriber<rt::CycleReport>> cycle_sub;
@@ -498,9 +509,8 @@ void name_daemon_configuration(const RecordArgs& a, const config::SystemConfig& 
 // Writes the world frames published in shared memory (by `archangel run`, `archangel vision`)
 // into a recording until SIGINT/SIGTERM, --seconds or --frames.
 int run_record(const RecordArgs& a) {
-  if (!shm::Middleware::roudi_running()) {
-    std::cerr << "archangel record: no RouDi runs on this machine, so nothing publishes world frames "
-                 "(start `archangel run` or `archangel vision` first)\n";
+  if (!roudi_answers("archangel record",
+                     "nothing publishes world frames (start `archangel run` or `archangel vision` first)")) {
     return kExitInput;
   }
   // Where the frames come from: no behaviours decided them, so the origin says what recorded

@@ -53,8 +53,15 @@ class Middleware {
   ~Middleware();
 
   [[nodiscard]] RouDi roudi() const noexcept { return roudi_; }
-  // Whether a RouDi answers on this machine (its socket accepts a connection).
-  [[nodiscard]] static bool roudi_running() noexcept;
+  // Whether a RouDi runs on this machine: its socket accepts a connection (answers), or refuses
+  // this user (not_permitted: RouDi runs as another user, e.g. root as the shipped services do, and
+  // creates its socket and shared memory for its own user and group only), or there is none.
+  enum class Probe : std::uint8_t { none, answers, not_permitted };
+  [[nodiscard]] static Probe probe_roudi() noexcept;
+  // A RouDi runs (whether or not this user may talk to it).
+  [[nodiscard]] static bool roudi_running() noexcept { return probe_roudi() != Probe::none; }
+  // What to say when probe_roudi() is not_permitted: what refuses, and what to do.
+  [[nodiscard]] static std::string not_permitted_advice();
 
  private:
   struct Impl;
