@@ -450,6 +450,18 @@ TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
     EXPECT_NE(nobody.err.find("note: no daemon says what it runs"), std::string::npos) << nobody.err;
     EXPECT_NE(nobody.err.find("0 frames into " + empty), std::string::npos) << nobody.err;
     EXPECT_EQ(drivers::read_recording(empty).origin.configuration, "");
+    // A user other than RouDi's (root here) is refused by its socket: told so, not that none runs.
+    if (::geteuid() == 0 && ::access("/usr/bin/setpriv", X_OK) == 0) {
+      const auto other = test::run_process(
+          {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", ARCHANGEL_CLI, "status"});
+      if (other.status != 126 && other.status != 127) {  // else the build tree is closed to that user
+        EXPECT_EQ(other.status, 1) << other.err;
+        EXPECT_NE(other.err.find("archangel status: an iceoryx RouDi runs on this machine, but its socket /tmp/roudi "
+                                 "refuses this user (permission denied)"),
+                  std::string::npos)
+            << other.err;
+      }
+    }
     const std::string path = external_sim_config(dir_, "archangel_ext");
     std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "4"}); });
     rt::sleep_until(rt::monotonic_ns() + 2'500'000'000);
