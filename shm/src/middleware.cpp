@@ -79,9 +79,9 @@ Middleware::Probe Middleware::probe_roudi() noexcept {
 }
 
 std::string Middleware::not_permitted_advice() {
-  return std::string("an iceoryx RouDi runs on this machine, but its socket ") + kRouDiSocket +
-         " refuses this user (permission denied): RouDi runs as another user and lets only that user "
-         "connect; run this as that user (the shipped services run as root: sudo)";
+  return std::string("iceoryx's RouDi socket ") + kRouDiSocket +
+         " refuses this user (permission denied): a RouDi of another user runs (or ran, and left it), and "
+         "RouDi lets only its own user connect; run this as that user (the shipped services run as root: sudo)";
 }
 
 struct Middleware::Impl {

@@ -456,8 +456,8 @@ TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
           {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", ARCHANGEL_CLI, "status"});
       if (other.status != 126 && other.status != 127) {  // else the build tree is closed to that user
         EXPECT_EQ(other.status, 1) << other.err;
-        EXPECT_NE(other.err.find("archangel status: an iceoryx RouDi runs on this machine, but its socket /tmp/roudi "
-                                 "refuses this user (permission denied)"),
+        EXPECT_NE(other.err.find("archangel status: iceoryx's RouDi socket /tmp/roudi refuses this user (permission "
+                                 "denied): a RouDi of another user runs"),
                   std::string::npos)
             << other.err;
       }
