@@ -42,6 +42,11 @@ add_test(NAME library_validates_against_dtd_and_xsd
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/behaviours/validate_library.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(library_validates_against_dtd_and_xsd PROPERTIES LABELS integration)
 
+# docs/deployment.md's install commands give configurations the daemon would load.
+add_test(NAME deployment_install_gives_configurations_that_check
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/deployment_install.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:archangel>)
+set_tests_properties(deployment_install_gives_configurations_that_check PROPERTIES LABELS integration)
+
 # The daemon end to end: real processes, UDP on 127.0.0.1, an in-process iceoryx RouDi (one per
 # machine at a time).
 add_executable(daemon_tests tools/daemon_test.cpp)

@@ -171,6 +171,17 @@ class Loader {
     return (fs::path(base) / p).lexically_normal().string();
   }
 
+  // A path that is not there is said where it is named (loading it later says only the path), as a
+  // warning: a command given other behaviours instead does not need it.
+  void warn_if_missing(const XmlAttribute& given, const std::string& resolved, const char* what) {
+    std::error_code ec;
+    if (given.value.empty() || fs::exists(resolved, ec)) return;
+    const bool relative = !fs::path(given.value).is_absolute();
+    d_.warning(given.value_loc, "missing-path",
+               std::string(what) + " '" + given.value + "'" + (relative ? " is '" + resolved + "', which" : "") +
+                   " does not exist" + (relative ? " (a relative path is relative to the file that names it)" : ""));
+  }
+
   void no_text(const XmlElement& e) {
     if (!e.text.empty()) {
       d_.error(e.text_loc, "unexpected-text",
@@ -294,10 +305,16 @@ class Loader {
         bool replace = false;
         flag(a, "replace", replace);
         if (replace) cfg_.behaviour_paths.clear();
-        if (const auto* p = a.required("path")) cfg_.behaviour_paths.push_back(resolve(base, p->value));
+        if (const auto* p = a.required("path")) {
+          cfg_.behaviour_paths.push_back(resolve(base, p->value));
+          warn_if_missing(*p, cfg_.behaviour_paths.back(), "<behaviours path>");
+        }
         leaf(doc, e);
       } else if (e.name == "table") {
-        if (const auto* p = a.required("file")) cfg_.table_file = resolve(base, p->value);
+        if (const auto* p = a.required("file")) {
+          cfg_.table_file = resolve(base, p->value);
+          warn_if_missing(*p, cfg_.table_file, "<table file>");
+        }
         leaf(doc, e);
       } else if (e.name == "challenge") {
         challenge(doc, e, a);

@@ -297,6 +297,20 @@ TEST(SystemConfig, IncludesResolveRelativelyAndRefuseCyclesDepthAndMissingFiles)
   Diagnostics dm;
   EXPECT_FALSE(load_config(missing, dm));
   EXPECT_EQ(messages(dm).at(0), f.dir() + "/nope.xml: error: cannot open: No such file or directory [io]");
+
+  // Behaviours or a table that are not there are said where they are named, resolved, as warnings
+  // (a command given other behaviours instead runs without them); the ones that are there are not.
+  Diagnostics dw;
+  ASSERT_TRUE(load_config(top, dw));
+  EXPECT_EQ(messages(dw), (std::vector<std::string>{
+                              f.dir() + "/sub/part.xml:1:49: warning: <table file> 't.atbl' is '" + f.dir() +
+                              "/sub/t.atbl', which does not exist (a relative path is relative to the file that "
+                              "names it) [missing-path]"}));
+  const auto absolute = f.write("abs.xml", R"(<archangel><behaviours path="/nonexistent/beh"/></archangel>)");
+  Diagnostics da;
+  ASSERT_TRUE(load_config(absolute, da));
+  EXPECT_EQ(messages(da), (std::vector<std::string>{f.dir() + "/abs.xml:1:30: warning: <behaviours path> "
+                                                    "'/nonexistent/beh' does not exist [missing-path]"}));
 }
 
 // The source hash names the configuration as read: every file's content, in order, so an edit in
