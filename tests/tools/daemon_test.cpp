@@ -454,7 +454,9 @@ TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
     if (::geteuid() == 0 && ::access("/usr/bin/setpriv", X_OK) == 0) {
       const auto other = test::run_process(
           {"/usr/bin/setpriv", "--reuid=65534", "--regid=65534", "--clear-groups", ARCHANGEL_CLI, "status"});
-      if (other.status != 126 && other.status != 127) {  // else the build tree is closed to that user
+      if (other.status == 126 || other.status == 127) {
+        std::cerr << "note: archangel status as user 65534 not tried: the build tree is closed to that user\n";
+      } else {
         EXPECT_EQ(other.status, 1) << other.err;
         EXPECT_NE(other.err.find("archangel status: iceoryx's RouDi socket /tmp/roudi refuses this user (permission "
                                  "denied): a RouDi of another user runs"),
