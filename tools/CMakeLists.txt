@@ -6,8 +6,18 @@ add_executable(archangel
   archangel/paths.cpp
   archangel/sim.cpp
   archangel/bench_loop.cpp
-  archangel/daemon.cpp)
+  archangel/daemon.cpp
+  archangel/revision.cpp)
 target_compile_definitions(archangel PRIVATE ARCHANGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# The commit it is built from, for `archangel --version` (tools/revision.cmake, at every build).
+set(ARCHANGEL_REVISION_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/archangel_revision.hpp)
+add_custom_target(archangel_revision
+  COMMAND ${CMAKE_COMMAND} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${ARCHANGEL_REVISION_HEADER}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/revision.cmake
+  BYPRODUCTS ${ARCHANGEL_REVISION_HEADER}
+  COMMENT "archangel: the source revision")
+add_dependencies(archangel archangel_revision)
+target_include_directories(archangel PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(archangel PRIVATE
   archangel::drivers archangel::shm archangel::behaviours archangel::config CLI11::CLI11 nlohmann_json::nlohmann_json archangel_warnings)
 set_target_properties(archangel PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

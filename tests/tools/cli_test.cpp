@@ -39,6 +39,12 @@ TEST(Cli, HelpAndUsageErrors) {
   const auto check_help = cli({"check", "--help"});
   EXPECT_EQ(check_help.status, 0);
   EXPECT_NE(check_help.out.find("--werror"), std::string::npos);
+  // The release and the commit it was built from (or that there is none: not a checkout).
+  const auto version = cli({"--version"});
+  EXPECT_EQ(version.status, 0);
+  EXPECT_TRUE(std::regex_match(version.out, std::regex(R"(archangel \d+\.\d+\.\d+ \((git [0-9a-f]{7,}(-dirty)?|)"
+                                                       R"(revision unknown)\)\n)")))
+      << version.out;
   EXPECT_EQ(cli({}).status, 2);
   EXPECT_EQ(cli({"check"}).status, 2);
   EXPECT_EQ(cli({"check", "--format", "xml", lib()}).status, 2);

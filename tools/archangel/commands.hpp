@@ -21,4 +21,7 @@ void add_sim(CLI::App& app, Runner& run);
 void add_bench_loop(CLI::App& app, Runner& run);
 void add_daemon(CLI::App& app, Runner& run);
 
+// "archangel VERSION (git COMMIT)": the release and the commit it is built from (revision.cpp).
+[[nodiscard]] const char* version_line() noexcept;
+
 }  // namespace archangel::cli

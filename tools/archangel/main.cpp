@@ -15,7 +15,7 @@ int main(int argc, char** argv) {
       "Behaviours are XML (thesis appendix A); see docs/behaviour-language.md.",
       "archangel"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "archangel " ARCHANGEL_VERSION);
+  app.set_version_flag("--version", version_line());
   app.footer("Exit status: 0 success, 1 the input has errors, 2 usage error.\n"
              "Run 'archangel COMMAND --help' for one command's options.");
   Runner run;
