@@ -221,7 +221,7 @@ int run_daemon(const ProcessArgs& a) {
     std::cerr << "archangel run: " << file << ": " << e.what() << "\n";
     return kExitInput;
   }
-  std::cerr << "archangel run: started (pid " << ::getpid() << "; " << version_line() << ")\n" << pc->summary();
+  std::cerr << "archangel run: started (pid " << ::getpid() << "), " << version_line() << "\n" << pc->summary();
   for (const auto& w : warnings) std::cerr << "archangel run: warning: " << w << "\n";
   std::cerr << std::flush;
 
