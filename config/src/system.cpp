@@ -131,7 +131,8 @@ void ipv4_attr(AttributeReader& a, std::string_view n, std::string& out) {
 
 class Loader {
  public:
-  Loader(Diagnostics& diags, SystemConfig& cfg) : d_(diags), cfg_(cfg) {}
+  Loader(Diagnostics& diags, SystemConfig& cfg, const LoadOptions& options = {})
+      : d_(diags), cfg_(cfg), options_(options) {}
 
   void file(const std::string& path, std::uint32_t depth, Location from) {
     std::error_code ec;  // a path that cannot be resolved is reported when it is opened
@@ -172,10 +173,10 @@ class Loader {
   }
 
   // A path that is not there is said where it is named (loading it later says only the path), as a
-  // warning: a command given other behaviours instead does not need it.
+  // warning (a command given other behaviours instead does not need it, and says nothing).
   void warn_if_missing(const XmlAttribute& given, const std::string& resolved, const char* what) {
     std::error_code ec;
-    if (given.value.empty() || fs::exists(resolved, ec)) return;
+    if (!options_.behaviours || given.value.empty() || fs::exists(resolved, ec)) return;
     const bool relative = !fs::path(given.value).is_absolute();
     d_.warning(given.value_loc, "missing-path",
                std::string(what) + " '" + given.value + "'" + (relative ? " is '" + resolved + "', which" : "") +
@@ -548,6 +549,7 @@ class Loader {
 
   Diagnostics& d_;
   SystemConfig& cfg_;
+  LoadOptions options_;
   std::vector<std::string> stack_;
 };
 
@@ -592,10 +594,10 @@ void validate(SystemConfig& cfg, Diagnostics& d) {
 
 }  // namespace
 
-std::optional<SystemConfig> load_config(const std::string& path, Diagnostics& diags) {
+std::optional<SystemConfig> load_config(const std::string& path, Diagnostics& diags, const LoadOptions& options) {
   SystemConfig cfg;
   const std::size_t before = diags.errors();
-  Loader(diags, cfg).file(path, 0, {});
+  Loader(diags, cfg, options).file(path, 0, {});
   validate(cfg, diags);
   if (diags.errors() != before) return std::nullopt;
   return cfg;

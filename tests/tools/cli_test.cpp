@@ -205,6 +205,22 @@ TEST(Cli, CheckConfigSaysWhatTheDaemonWouldRefuseAndWhere) {
   EXPECT_EQ(cli({"check", "--config", empty}).err.rfind(
                 empty + ": error: the configuration has no <robot> to control [daemon-refuses]\n", 0),
             0U);
+  // Behaviours that are not there: said at the attribute that names them; not said when other
+  // behaviours are given instead (so a configuration for another machine checks with --werror).
+  const std::string elsewhere = (dir / "elsewhere.xml").string();
+  std::ofstream(elsewhere) << "<archangel><include file=\"" << source_dir()
+                           << "/config/control-pc.xml\"/><behaviours replace=\"true\" path=\"gone\"/></archangel>\n";
+  const auto gone = cli({"check", "--config", elsewhere});
+  EXPECT_EQ(gone.status, 1);
+  EXPECT_NE(gone.err.find(elsewhere + ":1:"), std::string::npos) << gone.err;
+  EXPECT_NE(gone.err.find(": warning: <behaviours path> 'gone' is '" + (dir / "gone").string() +
+                          "', which does not exist (a relative path is relative to the file that names it) "
+                          "[missing-path]"),
+            std::string::npos)
+      << gone.err;
+  const auto instead = cli({"check", "--config", elsewhere, test::library_dir() + "/goal_scoring", "--werror"});
+  EXPECT_EQ(instead.status, 0) << instead.err;
+  EXPECT_EQ(instead.err.find("missing-path"), std::string::npos) << instead.err;
   const std::string nothing = (dir / "nothing.xml").string();
   std::ofstream(nothing) << "<archangel/>\n";
   EXPECT_EQ(cli({"check", "--config", nothing}).err.rfind(nothing + ": error: no behaviours: expected ", 0), 0U);

@@ -95,7 +95,7 @@ int configured_behaviours(const std::string& who, const std::string& file, const
 int load(const std::string& who, const std::string& file, config::SystemConfig& cfg, behaviours::Table& table,
          const std::vector<std::string>& instead = {}) {
   config::Diagnostics diags;
-  auto loaded = config::load_config(file, diags);
+  auto loaded = config::load_config(file, diags, {.behaviours = instead.empty()});
   config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);  // the errors, or the warnings
   if (!loaded) return kExitInput;
   cfg = std::move(*loaded);
@@ -110,7 +110,7 @@ int load(const std::string& who, const std::string& file, config::SystemConfig& 
 bool say_if_configuration_changed(const std::string& who, const std::string& file, std::uint64_t hash,
                                   const char* since, const char* then) {
   config::Diagnostics diags;
-  const auto now = config::load_config(file, diags);
+  const auto now = config::load_config(file, diags, {.behaviours = false});  // only its hash, or its errors
   if (now && now->source_hash == hash) return false;
   if (now) {
     std::cerr << who << ": note: " << file << " has changed since " << since << " (source hash " << hex64(hash)
@@ -256,7 +256,7 @@ int run_vision(const ProcessArgs& a) {
   config::SystemConfig cfg;
   {
     config::Diagnostics diags;
-    auto loaded = config::load_config(a.config, diags);
+    auto loaded = config::load_config(a.config, diags, {.behaviours = false});
     config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
     if (!loaded) return kExitInput;
     cfg = std::move(*loaded);
@@ -519,7 +519,7 @@ int run_record(const RecordArgs& a) {
   config::SystemConfig cfg;  // none: files empty, so the origin names no configuration
   if (!a.config.empty()) {
     config::Diagnostics diags;
-    auto loaded = config::load_config(a.config, diags);
+    auto loaded = config::load_config(a.config, diags, {.behaviours = false});
     config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
     if (!loaded) return kExitInput;
     cfg = std::move(*loaded);

@@ -115,7 +115,7 @@ int check_configuration(const CheckArgs& a) {
   Diagnostics diags;
   // The configuration file: the first file load_config registers (the reader reads it first).
   const config::Location top{static_cast<std::uint32_t>(diags.file_count()), 0, 0};
-  const auto cfg = config::load_config(a.config, diags);
+  const auto cfg = config::load_config(a.config, diags, {.behaviours = a.paths.empty()});
   if (!cfg) return report(diags, a, nullptr);
   std::optional<behaviours::Table> table;
   behaviours::CheckResult checked;

@@ -78,7 +78,7 @@ int load_challenge(const std::string& who, const std::string& name, const std::s
     return kExitUsage;
   }
   config::Diagnostics diags;
-  auto cfg = config::load_config(out.file, diags);
+  auto cfg = config::load_config(out.file, diags, {.behaviours = behaviours.empty()});
   config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);  // the errors, or the warnings
   if (!cfg) return kExitInput;
   if (!cfg->challenge) {

@@ -254,7 +254,14 @@ struct SystemConfig {
 };
 
 // Loads a configuration file (and its includes). Returns nothing when it has errors (reported).
-[[nodiscard]] std::optional<SystemConfig> load_config(const std::string& path, Diagnostics& diags);
+struct LoadOptions {
+  // Whether the command loads the behaviours the configuration names (its <behaviours path>s or
+  // <table file>): then one that is not there is a warning at its attribute. False for a command
+  // given other behaviours instead, or needing none (vision, record).
+  bool behaviours = true;
+};
+[[nodiscard]] std::optional<SystemConfig> load_config(const std::string& path, Diagnostics& diags,
+                                                      const LoadOptions& options = {});
 // The same from text, for tests; includes resolve relative to `base_dir`.
 [[nodiscard]] std::optional<SystemConfig> parse_config(const std::string& name, const std::string& text,
                                                        const std::string& base_dir, Diagnostics& diags);
