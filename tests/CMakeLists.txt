@@ -47,6 +47,11 @@ add_test(NAME deployment_install_gives_configurations_that_check
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/deployment_install.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:archangel>)
 set_tests_properties(deployment_install_gives_configurations_that_check PROPERTIES LABELS integration)
 
+# The README's command line shows every subcommand and exactly the options each one has.
+add_test(NAME readme_command_line_matches_the_binary
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_cli.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:archangel>)
+set_tests_properties(readme_command_line_matches_the_binary PROPERTIES LABELS integration)
+
 # The daemon end to end: real processes, UDP on 127.0.0.1, an in-process iceoryx RouDi (one per
 # machine at a time).
 add_executable(daemon_tests tools/daemon_test.cpp)
