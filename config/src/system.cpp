@@ -299,7 +299,7 @@ class Loader {
       } else if (e.name == "robot_kind") {
         robot_kind(doc, e, a);
       } else if (e.name == "robot") {
-        robot(doc, e, a, cfg_.robots);
+        robot(doc, e, a, cfg_.robots, true);
       } else if (e.name == "behaviours") {
         // replace="true": instead of the paths named so far (by the files this one includes), as
         // a challenge variant runs a part of its base challenge's set.
@@ -428,7 +428,10 @@ class Loader {
     }
   }
 
-  void robot(const XmlDocument& doc, const XmlElement& e, AttributeReader& a, std::vector<RobotConfig>& list) {
+  // A robot the controller drives (<robot>), or one that only stands on the field (<static_robot>,
+  // controlled false), which has no behaviour root and no link.
+  void robot(const XmlDocument& doc, const XmlElement& e, AttributeReader& a, std::vector<RobotConfig>& list,
+             bool controlled) {
     const auto name = a.identifier("name", true);
     if (!name) return;
     auto it = std::find_if(list.begin(), list.end(), [&](const auto& r) { return r.name == *name; });
@@ -442,17 +445,20 @@ class Loader {
     choice(a, "team", r.team, kTeams);
     whole(a, "id", r.id, 0, capacity::kRobotsPerTeam - 1, "a robot id");
     str_attr(a, "kind", r.kind);
-    str_attr(a, "root", r.root);
+    if (controlled) str_attr(a, "root", r.root);
     num(a, "x", r.start.x, kCoordinate);
     num(a, "y", r.start.y, kCoordinate);
     angle(a, "orientation", r.start_orientation, kAngle);
     no_text(e);
     for (std::size_t i = 0; i < e.children.size(); ++i) {
       const XmlElement& c = doc.child(e, i);
-      if (c.name == "link") {
+      if (controlled && c.name == "link") {
         link(doc, c, r.link);
-      } else {
+      } else if (controlled) {
         unknown(c, e, "<link>");
+      } else {
+        d_.error(c.loc, "unknown-element",
+                 "unexpected element <" + c.name + "> in <" + e.name + ">: expected it empty (a static robot is not driven)");
       }
     }
   }
@@ -514,7 +520,7 @@ class Loader {
         rect(xa, r);
         c.zones.push_back(r);
       } else if (x.name == "static_robot") {
-        robot(doc, x, xa, c.static_robots);
+        robot(doc, x, xa, c.static_robots, false);
       } else if (x.name == "passing_side") {
         PassingSide s;
         str_attr(xa, "robot", s.robot);
@@ -566,8 +572,9 @@ void validate(SystemConfig& cfg, Diagnostics& d) {
               "robot '" + r.name + "': another robot already has team " +
                   (r.team == shm::Team::blue ? "blue" : "yellow") + " and id " + std::to_string(r.id));
     }
-    if (!controlled) return;
+    // A static robot without a kind has the field's robot_radius; one with a kind, that kind's radius.
     if (r.kind.empty()) {
+      if (!controlled) return;
       d.error(r.loc, "missing-attribute", "robot '" + r.name + "' needs 'kind' (a <robot_kind> name)");
     } else if (cfg.kind(r.kind) == nullptr) {
       std::string known;

@@ -10,12 +10,14 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include <archangel/config/system.hpp>
 
 #include "test_paths.hpp"
+#include "text_files.hpp"
 
 namespace archangel::config {
 namespace {
@@ -174,6 +176,112 @@ TEST(SystemConfig, UnknownElementsAndAttributesListWhatIsExpected) {
   EXPECT_NE(messages(d).at(0).find("expected <archangel>"), std::string::npos);
 }
 
+// What the loader takes of an element (given by its path from the root), as it says when given a
+// child and an attribute it does not know: so the test below needs no list of its own.
+struct Taken {
+  std::vector<std::string> children;
+  std::vector<std::string> attributes;
+};
+
+Taken taken(const std::vector<std::string>& path) {
+  // One element per line: the element asked about is on line path.size() + 1, its unknown child on
+  // the line after. A name, which some elements need to be read at all, on every line.
+  std::string text = "<archangel";
+  for (const auto& e : path) text += ">\n<" + e + " name=\"n\"";
+  text += " zz_unknown=\"1\">\n<zz_unknown/>\n";
+  for (auto e = path.rbegin(); e != path.rend(); ++e) text += "</" + *e + ">";
+  text += "</archangel>\n";
+  Diagnostics d;
+  (void)parse_config("c.xml", text, "", d);
+  const auto line = static_cast<std::uint32_t>(path.size() + 1);
+  const std::string self = path.empty() ? "archangel" : path.back();
+  const auto names_after = [](const std::string& message, const std::string& from, bool angled) {
+    std::vector<std::string> out;
+    const auto at = message.find(from);
+    if (at == std::string::npos) return out;
+    std::string rest = message.substr(at + from.size());
+    for (char& c : rest) {
+      if (c == ',' || c == '<' || c == '>') c = ' ';
+    }
+    std::istringstream words(rest);
+    for (std::string w; words >> w;) {
+      if (w != "or" && (!angled || message.find("<" + w + ">") != std::string::npos)) out.push_back(w);
+    }
+    return out;
+  };
+  Taken t;
+  for (const auto& x : d.sorted()) {
+    if (x.code == "unknown-attribute" && x.line == line && x.message.find("on <" + self + ">") != std::string::npos) {
+      t.attributes = names_after(x.message, "the attributes of <" + self + "> are ", false);
+    }
+    if (x.code == "unknown-element" && x.line == line + 1 && x.message.find("in <" + self + ">") != std::string::npos) {
+      t.children = names_after(x.message, ": expected <", true);
+    }
+  }
+  return t;
+}
+
+// Whether a section of docs/configuration.md documents attribute `a` of <e>: as `a` (a table's row)
+// or `a="..."`, or in the element's tag shown as code, `<e a="..."/>` or `<e x y width height/>`.
+bool documents(const std::string& text, const std::string& e, const std::string& a) {
+  if (text.find("`" + a + "`") != std::string::npos || text.find("`" + a + "=\"") != std::string::npos) return true;
+  for (auto at = text.find("<" + e); at != std::string::npos; at = text.find("<" + e, at + 1)) {
+    const auto from = at + 1 + e.size();
+    if (from >= text.size() || (text[from] != ' ' && text[from] != '\n')) continue;
+    std::string code = text.substr(from, text.find_first_of(">`", from) - from);
+    for (char& c : code) {
+      if (c == '=' || c == '/' || c == '"') c = ' ';
+    }
+    std::istringstream words(code);
+    for (std::string w; words >> w;) {
+      if (w == a) return true;
+    }
+  }
+  return false;
+}
+
+// docs/configuration.md documents every element and attribute the loader takes, each in the section
+// of the top-level element it belongs to (<include>, which has none, in "Rules").
+TEST(SystemConfig, TheReferenceDocumentsEveryElementAndAttributeTheLoaderTakes) {
+  const std::string doc = archangel::test::read_text(archangel::test::source_dir() + "/docs/configuration.md");
+  ASSERT_FALSE(doc.empty()) << "docs/configuration.md";
+  const auto section = [&](const std::string& top) {
+    std::size_t at = doc.find("\n## `<" + top + ">");
+    if (at == std::string::npos) at = doc.find("\n## `<" + top + " ");
+    if (at == std::string::npos) at = doc.find("\n## Rules");
+    const std::size_t end = doc.find("\n## ", at + 1);
+    return doc.substr(at, end == std::string::npos ? std::string::npos : end - at);
+  };
+  std::size_t elements = 0;
+  std::size_t attributes = 0;
+  std::vector<std::vector<std::string>> todo;
+  for (const auto& top : taken({}).children) todo.push_back({top});
+  ASSERT_GE(todo.size(), 10U) << "the loader did not list <archangel>'s elements";
+  while (!todo.empty()) {
+    const auto path = todo.back();
+    todo.pop_back();
+    ASSERT_LT(path.size(), 5U) << "elements nest deeper than the configuration does";
+    const std::string text = section(path.front());
+    const auto t = taken(path);
+    ++elements;
+    EXPECT_NE(text.find("<" + path.back()), std::string::npos)
+        << "docs/configuration.md's section of <" << path.front() << "> does not show <" << path.back() << ">";
+    for (const auto& a : t.attributes) {
+      ++attributes;
+      EXPECT_TRUE(documents(text, path.back(), a))
+          << "docs/configuration.md's section of <" << path.front() << "> does not document `" << a << "` of <"
+          << path.back() << ">";
+    }
+    for (const auto& c : t.children) {
+      auto child = path;
+      child.push_back(c);
+      todo.push_back(child);
+    }
+  }
+  EXPECT_GE(elements, 25U);
+  EXPECT_GE(attributes, 120U);
+}
+
 TEST(SystemConfig, VisionSharedMemoryAndSenderThreads) {
   Diagnostics d;
   const auto cfg = parse(R"(<vision source="udp" address="127.0.0.1" port="10020" scale="0" flip="true"/>
@@ -245,6 +353,26 @@ TEST(SystemConfig, CrossChecksNameTheRobot) {
   Diagnostics d;
   EXPECT_TRUE(parse(R"(<robot_kind name="k"/><robot name="a" kind="k" id="3"/><robot name="b" kind="k" id="3" team="yellow"/>)", d))
       << ::testing::PrintToString(messages(d));
+  // A static robot (it only stands on the field) has a kind only for its size: none is the field's
+  // robot_radius, a typo is an error. It is not driven, so a root or a link is refused, not ignored.
+  Diagnostics st;
+  const auto keeper = [&](const std::string& robot) {
+    return parse(R"(<robot_kind name="k" radius="75"/><challenge>)" + robot + "</challenge>", st);
+  };
+  const auto with_static = keeper(R"(<static_robot name="s" team="yellow" x="10" y="20"/>)");
+  ASSERT_TRUE(with_static) << ::testing::PrintToString(messages(st));
+  ASSERT_EQ(with_static->challenge->static_robots.size(), 1U);
+  EXPECT_EQ(with_static->challenge->static_robots[0].start.x, 10.0F);
+  EXPECT_NE(error_of(R"(<robot_kind name="k"/><challenge><static_robot name="s" kind="q"/></challenge>)")
+                .find("robot 's' has kind 'q', which no <robot_kind> defines (known: k)"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"(<challenge><static_robot name="s" root="shooting"/></challenge>)")
+                .find("unknown attribute 'root' on <static_robot>: the attributes of <static_robot> are name, team, id, "
+                      "kind, x, y, orientation"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"(<challenge><static_robot name="s"><link type="sim"/></static_robot></challenge>)")
+                .find("unexpected element <link> in <static_robot>: expected it empty (a static robot is not driven)"),
+            std::string::npos);
   // A setting that has no effect is a located warning, not an error.
   Diagnostics w;
   EXPECT_TRUE(parse(R"(<robot_kind name="h" drive="holonomic" min_turn_radius="50"/>)", w));
