@@ -193,6 +193,7 @@ class Parser {
 
  private:
   // Editors validating against the shipped XSD put these on the root element; they mean nothing here.
+  // (The DTD, which cannot say "on the root only", allows them on every <behaviours> and <behaviour>.)
   static void schema_attributes(AttributeReader& attrs) {
     (void)attrs.optional("xmlns:xsi");
     (void)attrs.optional("xsi:noNamespaceSchemaLocation");
@@ -223,7 +224,7 @@ class Parser {
     Behaviour b;
     b.loc = e.loc;
     AttributeReader attrs(e, diags_);
-    if (e.parent == XmlElement::kNoParent) schema_attributes(attrs);
+    schema_attributes(attrs);  // as the DTD has them: on a <behaviour> inside <behaviours> too
     const auto name = attrs.identifier("name", true);
     if (const auto* a = e.attribute("name")) b.name_loc = a->value_loc;
     b.min_exec_us = micros(attrs, "minExecMicroSecs");

@@ -2,6 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -9,6 +13,7 @@
 #include <archangel/behaviours/parse.hpp>
 
 #include "test_paths.hpp"
+#include "text_files.hpp"
 
 namespace archangel::behaviours {
 namespace {
@@ -148,6 +153,82 @@ TEST(Parse, DescriptiveAndNumericOffsetsAndProbabilities) {
   EXPECT_EQ(tests[1].position->focus_x, 2740.0);
   EXPECT_FALSE(tests[2].probability.is_level);
   EXPECT_EQ(tests[2].probability.value, 0.35);
+}
+
+// The parser and behaviours/archangel.dtd take the same attributes on every element, and
+// docs/behaviour-language.md documents each: a file that uses every element of the DTD
+// (every_element.xml, which validate_library.sh holds to the DTD and the XSD) is given an unknown
+// attribute on one element at a time, and the parser's answer (the attributes it takes) is compared
+// with the DTD's <!ATTLIST>.
+TEST(Parse, TheParserTheDtdAndTheReferenceAgreeOnEveryAttribute) {
+  std::string dtd = test::read_text(test::source_dir() + "/behaviours/archangel.dtd");
+  const std::string doc = test::read_text(test::source_dir() + "/docs/behaviour-language.md");
+  ASSERT_FALSE(dtd.empty());
+  ASSERT_FALSE(doc.empty());
+  for (auto c = dtd.find("<!--"); c != std::string::npos; c = dtd.find("<!--")) {
+    dtd.erase(c, dtd.find("-->", c) + 3 - c);
+  }
+  // Only %schema-hint; stands for attributes; the other entities are attribute types.
+  const std::regex hint(R"re(<!ENTITY % schema-hint "([^"]*)">)re");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(dtd, m, hint));
+  dtd = std::regex_replace(dtd, std::regex("%schema-hint;"), m[1].str());
+  std::map<std::string, std::set<std::string>> attributes;  // by element, every element of the DTD
+  const std::regex element(R"re(<!ELEMENT\s+(\S+))re");
+  for (std::sregex_iterator e(dtd.begin(), dtd.end(), element), end; e != end; ++e) attributes[(*e)[1]];
+  const std::regex attlist(R"re(<!ATTLIST\s+(\S+)((?:[^>"]|"[^"]*")*)>)re");
+  const std::regex token(R"re(\([^)]*\)|"[^"]*"|\S+)re");
+  for (std::sregex_iterator a(dtd.begin(), dtd.end(), attlist), end; a != end; ++a) {
+    const std::string body = (*a)[2];
+    std::vector<std::string> t;
+    for (std::sregex_iterator k(body.begin(), body.end(), token); k != end; ++k) t.push_back((*k)[0]);
+    for (std::size_t i = 0; i + 2 < t.size(); i += t[i + 2] == "#FIXED" ? 4 : 3) attributes[(*a)[1]].insert(t[i]);
+  }
+  ASSERT_GE(attributes.size(), 35U);
+
+  const std::string sink = test::read_text(test::source_dir() + "/tests/behaviours/every_element.xml");
+  ASSERT_FALSE(sink.empty());
+  const auto at_element = [&](const std::string& e) {  // where <e ...> first opens in the sink
+    for (auto at = sink.find("<" + e); at != std::string::npos; at = sink.find("<" + e, at + 1)) {
+      const char next = sink[at + 1 + e.size()];
+      if (next == ' ' || next == '>' || next == '/' || next == '\n') return at + 1 + e.size();
+    }
+    return std::string::npos;
+  };
+  {
+    config::Diagnostics d;
+    (void)parse_behaviour_set(std::vector<SourceText>{{"sink.xml", sink}}, d);
+    ASSERT_EQ(d.errors(), 0U) << "the file that uses every element does not parse: "
+                              << (d.sorted().empty() ? "" : config::format_gcc(d.sorted().front()));
+  }
+  const std::regex taken(R"re(the attributes of <[^>]+> are (.*))re");
+  for (const auto& [e, want] : attributes) {
+    const auto at = at_element(e);
+    ASSERT_NE(at, std::string::npos) << "the test's file does not use <" << e << ">, which the DTD has";
+    std::string text = sink;
+    text.insert(at, " zz_unknown=\"1\"");
+    config::Diagnostics d;
+    (void)parse_behaviour_set(std::vector<SourceText>{{"sink.xml", text}}, d);
+    std::set<std::string> got;
+    bool answered = false;
+    for (const auto& x : d.sorted()) {
+      if (x.code != "unknown-attribute" || x.message.find("on <" + e + ">") == std::string::npos) continue;
+      answered = true;
+      std::smatch list;
+      if (!std::regex_search(x.message, list, taken)) continue;  // "<e> takes no attributes"
+      std::string names = list[1];
+      std::replace(names.begin(), names.end(), ',', ' ');
+      std::istringstream words(names);
+      for (std::string w; words >> w;) got.insert(w);
+    }
+    EXPECT_TRUE(answered) << "the parser takes an unknown attribute on <" << e << "> without a word";
+    EXPECT_EQ(got, want) << "<" << e << ">: the parser's attributes (left) and the DTD's (right)";
+    for (const auto& a : want) {
+      if (a.find(':') != std::string::npos) continue;  // the schema hint, documented once
+      EXPECT_TRUE(test::documents_attribute(doc, e, a))
+          << "docs/behaviour-language.md does not document '" << a << "' of <" << e << ">";
+    }
+  }
 }
 
 TEST(Parse, NamesAreGlobalAcrossFiles) {

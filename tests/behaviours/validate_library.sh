@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The shipped DTD and XSD accept every library file, so editors and xmllint agree with
-# `archangel check` on the library (tests/behaviours/library_test.cpp checks the other side).
+# `archangel check` on the library (tests/behaviours/library_test.cpp checks the other side), and the
+# file that uses every element and attribute of the language (tests/behaviours/every_element.xml).
 set -euo pipefail
 src=$1
 status=0
@@ -9,5 +10,5 @@ while IFS= read -r f; do
   xmllint --noout --schema "$src/behaviours/archangel.xsd" "$f" 2>/dev/null || {
     xmllint --noout --schema "$src/behaviours/archangel.xsd" "$f" || true
     echo "XSD rejects $f"; status=1; }
-done < <(find "$src/behaviours/library" -name '*.xml' | sort)
+done < <(find "$src/behaviours/library" -name '*.xml' | sort; echo "$src/tests/behaviours/every_element.xml")
 exit $status

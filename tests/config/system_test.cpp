@@ -221,25 +221,6 @@ Taken taken(const std::vector<std::string>& path) {
   return t;
 }
 
-// Whether a section of docs/configuration.md documents attribute `a` of <e>: as `a` (a table's row)
-// or `a="..."`, or in the element's tag shown as code, `<e a="..."/>` or `<e x y width height/>`.
-bool documents(const std::string& text, const std::string& e, const std::string& a) {
-  if (text.find("`" + a + "`") != std::string::npos || text.find("`" + a + "=\"") != std::string::npos) return true;
-  for (auto at = text.find("<" + e); at != std::string::npos; at = text.find("<" + e, at + 1)) {
-    const auto from = at + 1 + e.size();
-    if (from >= text.size() || (text[from] != ' ' && text[from] != '\n')) continue;
-    std::string code = text.substr(from, text.find_first_of(">`", from) - from);
-    for (char& c : code) {
-      if (c == '=' || c == '/' || c == '"') c = ' ';
-    }
-    std::istringstream words(code);
-    for (std::string w; words >> w;) {
-      if (w == a) return true;
-    }
-  }
-  return false;
-}
-
 // docs/configuration.md documents every element and attribute the loader takes, each in the section
 // of the top-level element it belongs to (<include>, which has none, in "Rules").
 TEST(SystemConfig, TheReferenceDocumentsEveryElementAndAttributeTheLoaderTakes) {
@@ -268,7 +249,7 @@ TEST(SystemConfig, TheReferenceDocumentsEveryElementAndAttributeTheLoaderTakes) 
         << "docs/configuration.md's section of <" << path.front() << "> does not show <" << path.back() << ">";
     for (const auto& a : t.attributes) {
       ++attributes;
-      EXPECT_TRUE(documents(text, path.back(), a))
+      EXPECT_TRUE(archangel::test::documents_attribute(text, path.back(), a))
           << "docs/configuration.md's section of <" << path.front() << "> does not document `" << a << "` of <"
           << path.back() << ">";
     }

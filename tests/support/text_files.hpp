@@ -18,6 +18,30 @@ inline std::string read_text(const std::filesystem::path& path) {
   return s.str();
 }
 
+// Whether reference text documents attribute `a` of element <e>: as `a` (a table's row), `a="..."`
+// or @a (a grammar), or in the element's tag shown as code, `<e a="..."/>` or `<e x y width height/>`.
+inline bool documents_attribute(std::string_view text, std::string_view e, std::string_view a) {
+  const std::string name(a);
+  if (text.find("`" + name + "`") != std::string_view::npos || text.find("`" + name + "=\"") != std::string_view::npos ||
+      text.find("@" + name) != std::string_view::npos) {
+    return true;
+  }
+  const std::string open = "<" + std::string(e);
+  for (auto at = text.find(open); at != std::string_view::npos; at = text.find(open, at + 1)) {
+    const auto from = at + open.size();
+    if (from >= text.size() || (text[from] != ' ' && text[from] != '\n')) continue;
+    std::string tag(text.substr(from, text.find_first_of(">`", from) - from));
+    for (char& c : tag) {
+      if (c == '=' || c == '/' || c == '"') c = ' ';
+    }
+    std::istringstream words(tag);
+    for (std::string w; words >> w;) {
+      if (w == name) return true;
+    }
+  }
+  return false;
+}
+
 // `text` with every `from` replaced by `to`.
 inline std::string replace_all(std::string text, std::string_view from, std::string_view to) {
   for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {
