@@ -52,6 +52,11 @@ add_test(NAME readme_command_line_matches_the_binary
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/readme_cli.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:archangel>)
 set_tests_properties(readme_command_line_matches_the_binary PROPERTIES LABELS integration)
 
+# Every diagnostic code the sources report is in the reference's list, and the lists name no other.
+add_test(NAME diagnostic_codes_are_documented
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/diagnostic_codes.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(diagnostic_codes_are_documented PROPERTIES LABELS integration)
+
 # The daemon end to end: real processes, UDP on 127.0.0.1, an in-process iceoryx RouDi (one per
 # machine at a time).
 add_executable(daemon_tests tools/daemon_test.cpp)
