@@ -136,7 +136,7 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle, con
                            {"link", std::string(r.link.data())},
                            {"link_ok", r.link_ok != 0},
                            {"behaviour", std::string(r.behaviour.data())},
-                           {"command", {{"kind", static_cast<int>(cmd ? cmd->kind : static_cast<shm::CommandKind>(r.kind))},
+                           {"command", {{"kind", shm::name(cmd ? cmd->kind : static_cast<shm::CommandKind>(r.kind))},
                                         {"vx", cmd ? cmd->vx : r.vx},
                                         {"vy", cmd ? cmd->vy : r.vy},
                                         {"omega", cmd ? cmd->omega : r.omega}}},
@@ -205,9 +205,10 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
     const shm::Command* cmd = command_of(cycle, i);
     appendf(out, "  %-12s %-40s %s\n", r.name.data(), r.link.data(), r.link_ok != 0 ? "" : "LINK DOWN");
     appendf(out,
-            "    behaviour %s; command vx %.0f vy %.0f omega %.2f; writes %llu failed %llu keep-alives %llu "
+            "    behaviour %s; command %s vx %.0f vy %.0f omega %.2f; writes %llu failed %llu keep-alives %llu "
             "starvation stops %llu; path replans %llu\n",
-            r.behaviour.data(), static_cast<double>(cmd ? cmd->vx : r.vx), static_cast<double>(cmd ? cmd->vy : r.vy),
+            r.behaviour.data(), std::string(shm::name(cmd ? cmd->kind : static_cast<shm::CommandKind>(r.kind))).c_str(),
+            static_cast<double>(cmd ? cmd->vx : r.vx), static_cast<double>(cmd ? cmd->vy : r.vy),
             static_cast<double>(cmd ? cmd->omega : r.omega), static_cast<ull>(r.writes), static_cast<ull>(r.failed),
             static_cast<ull>(r.keep_alives), static_cast<ull>(r.starvation_stops), static_cast<ull>(r.replans));
   }

@@ -12,6 +12,9 @@
 
 #include <archangel/drivers/status.hpp>
 
+#include "test_paths.hpp"
+#include "text_files.hpp"
+
 namespace archangel::drivers {
 namespace {
 
@@ -55,6 +58,36 @@ TEST(Status, AWholeStatusOfThisVersionIsShownAsTextAndJson) {
 
 // The flight recorder's state: not said when the daemon does not record; what it has written
 // while it records; why it stopped when it did.
+// docs/deployment.md documents every field of `status --json`, nested ones too.
+TEST(Status, TheDeploymentGuideDocumentsEveryJsonField) {
+  const std::string guide = test::read_text(test::source_dir() + "/docs/deployment.md");
+  const auto at = guide.find("### What `archangel status --json` says");
+  ASSERT_NE(at, std::string::npos) << "docs/deployment.md has no section on status --json";
+  const std::string section = guide.substr(at, guide.find("\n#", at + 1) - at);
+  auto s = status_with_robots(1);
+  s->recorder = StatusReport::kRecording;
+  const auto d = std::make_unique<DaemonInfo>();
+  d->pid = s->pid;
+  d->configuration_hash = 1;
+  std::snprintf(d->configuration.data(), d->configuration.size(), "/etc/archangel/control-pc.xml");
+  const auto j = nlohmann::json::parse(status_json(*s, nullptr, d.get()));
+  std::size_t fields = 0;
+  const auto documented = [&](const std::string& where, const nlohmann::json& object) {
+    for (const auto& [key, value] : object.items()) {
+      ++fields;
+      EXPECT_NE(section.find("`" + key + "`"), std::string::npos) << where << key << " is not in docs/deployment.md";
+    }
+  };
+  documented("", j);
+  for (const auto& [key, value] : j.items()) {
+    if (value.is_object()) documented(key + ".", value);
+  }
+  ASSERT_EQ(j["robots"].size(), 1U);
+  documented("robots[].", j["robots"][0]);
+  documented("robots[].command.", j["robots"][0]["command"]);
+  EXPECT_GE(fields, 50U);
+}
+
 TEST(Status, SaysWhatTheFlightRecorderHasWritten) {
   auto s = status_with_robots(1);
   EXPECT_EQ(status_text(*s, nullptr).find("recording"), std::string::npos);
@@ -141,6 +174,17 @@ TEST(Status, OnlyAWholeCycleReportGivesTheCommands) {
   const auto j = nlohmann::json::parse(status_json(*s, c.get()));
   EXPECT_EQ(j["robots"][0]["command"]["vx"], 123);
   EXPECT_EQ(j["robots"][1]["command"]["vx"], 0) << "the report has one robot: the second's is the status's own";
+  // The command's kind by name, in the text too; a kind no build has (a faulty publisher) is "?".
+  c->robots[0].command.kind = shm::CommandKind::velocity;
+  s->robots[1].kind = static_cast<std::uint8_t>(shm::CommandKind::stop);
+  const auto named = nlohmann::json::parse(status_json(*s, c.get()));
+  EXPECT_EQ(named["robots"][0]["command"]["kind"], "velocity");
+  EXPECT_EQ(named["robots"][1]["command"]["kind"], "stop");
+  const std::string text = status_text(*s, c.get());
+  EXPECT_NE(text.find("; command velocity vx 123 vy 0 omega 0.00;"), std::string::npos) << text;
+  EXPECT_NE(text.find("; command stop vx 0 vy 0 omega 0.00;"), std::string::npos) << text;
+  s->robots[1].kind = 200;
+  EXPECT_EQ(nlohmann::json::parse(status_json(*s, c.get()))["robots"][1]["command"]["kind"], "?");
 }
 
 std::unique_ptr<DaemonInfo> daemon_info(std::int32_t pid, const char* configuration, std::uint64_t hash) {

@@ -586,8 +586,8 @@ nlohmann::json view_json(const drivers::DecisionView& v) {
   j["path"] = v.path;
   j["intent"] = v.intent;
   const shm::Command& c = v.command;
-  j["command"] = {{"kind", static_cast<int>(c.kind)}, {"vx", c.vx}, {"vy", c.vy}, {"omega", c.omega},
-                  {"kick", static_cast<int>(c.kick)}, {"kick_speed", c.kick_speed}, {"duration_us", c.duration_us}};
+  j["command"] = {{"kind", shm::name(c.kind)}, {"vx", c.vx}, {"vy", c.vy}, {"omega", c.omega},
+                  {"kick", shm::name(c.kick)}, {"kick_speed", c.kick_speed}, {"duration_us", c.duration_us}};
   j["candidates"] = nlohmann::json::array();
   for (const auto& k : v.candidates) {
     j["candidates"].push_back({{"behaviour", k.behaviour}, {"depth", k.depth}, {"applicability", k.applicability},
@@ -600,11 +600,9 @@ void print_view(const char* side, const drivers::DecisionView& v) {
   std::string path;
   for (const auto& p : v.path) path += (path.empty() ? "" : " > ") + p;
   const shm::Command& c = v.command;
-  const char* kind = c.kind == shm::CommandKind::velocity ? "velocity"
-                     : c.kind == shm::CommandKind::stop   ? "stop"
-                                                          : "keep-alive";
+  const std::string kind(shm::name(c.kind));
   std::printf("  %s: %s\n     %s; command %s vx %.1f vy %.1f omega %.3f%s\n", side,
-              path.empty() ? "(nothing runs)" : path.c_str(), v.intent.c_str(), kind, static_cast<double>(c.vx),
+              path.empty() ? "(nothing runs)" : path.c_str(), v.intent.c_str(), kind.c_str(), static_cast<double>(c.vx),
               static_cast<double>(c.vy), static_cast<double>(c.omega),
               c.kick != shm::KickCommand::none || c.duration_us > 0 ? ", kick" : "");
   for (const auto& k : v.candidates) {

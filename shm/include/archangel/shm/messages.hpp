@@ -5,6 +5,7 @@
 // corner, x towards their goal), after the vision driver's transform.
 #include <array>
 #include <cstdint>
+#include <string_view>
 #include <type_traits>
 
 #include "archangel/shm/capacities.hpp"
@@ -64,6 +65,24 @@ enum class CommandKind : std::uint8_t {
 };
 
 enum class KickCommand : std::uint8_t { none = 0, flat = 1, chip = 2 };
+
+// The names status, replay and their JSON show ("?" for a value no enumerator has).
+[[nodiscard]] constexpr std::string_view name(CommandKind k) noexcept {
+  switch (k) {
+    case CommandKind::velocity: return "velocity";
+    case CommandKind::stop: return "stop";
+    case CommandKind::keep_alive: return "keep-alive";
+  }
+  return "?";
+}
+[[nodiscard]] constexpr std::string_view name(KickCommand k) noexcept {
+  switch (k) {
+    case KickCommand::none: return "none";
+    case KickCommand::flat: return "flat";
+    case KickCommand::chip: return "chip";
+  }
+  return "?";
+}
 
 struct Command {
   std::uint64_t sequence = 0;    // per robot, increasing
