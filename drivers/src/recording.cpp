@@ -634,6 +634,29 @@ Recording read_recording(const std::string& path) {
 }
 
 
+template <typename T>
+void CommandHash::bytes(const T& v) noexcept {
+  char b[sizeof v];
+  std::memcpy(b, &v, sizeof v);
+  h_ = config::fnv1a64(std::string_view(b, sizeof b), h_);
+}
+
+// Field by field: the struct's padding is not part of the command.
+void CommandHash::add(const shm::Command& c) noexcept {
+  bytes(c.sequence);
+  bytes(c.created_ns);
+  bytes(c.robot);
+  bytes(c.kind);
+  bytes(c.kick);
+  bytes(c.dribble);
+  bytes(c.vx);
+  bytes(c.vy);
+  bytes(c.omega);
+  bytes(c.kick_speed);
+  bytes(c.duration_us);
+  bytes(c.motor);
+}
+
 namespace {
 
 std::string intent_text(const behaviours::Intent& in) {
@@ -695,33 +718,6 @@ bool same_command(const shm::Command& x, const shm::Command& y) {
          x.duration_us == y.duration_us && x.motor == y.motor;
 }
 
-struct Fnv {
-  std::uint64_t h = 1469598103934665603ULL;
-  template <typename T>
-  void add(const T& v) noexcept {
-    unsigned char b[sizeof v];
-    std::memcpy(b, &v, sizeof v);
-    for (unsigned char c : b) {
-      h ^= c;
-      h *= 1099511628211ULL;
-    }
-  }
-  // Field by field: the struct's padding is not part of the command.
-  void add_command(const shm::Command& c) noexcept {
-    add(c.sequence);
-    add(c.created_ns);
-    add(c.robot);
-    add(c.kind);
-    add(c.kick);
-    add(c.dribble);
-    add(c.vx);
-    add(c.vy);
-    add(c.omega);
-    add(c.kick_speed);
-    add(c.duration_us);
-    add(c.motor);
-  }
-};
 
 // Where a replayed robot differs from the recorded one; "" when it does not.
 std::string mismatch(const rt::RobotReport& recorded, const rt::RobotReport& replayed) {
@@ -758,7 +754,7 @@ ReplayResult run_replay(const config::SystemConfig& cfg, const behaviours::Table
   ReplayResult r;
   r.moving.assign(controller.robot_count(), 0);
   r.kicks.assign(controller.robot_count(), 0);
-  Fnv fnv;
+  CommandHash commands;
   std::vector<rt::RobotReport> robots;
   std::uint64_t last_cycle = 0;
   for (std::size_t n = 0; n < inputs.size(); ++n) {
@@ -775,7 +771,7 @@ ReplayResult run_replay(const config::SystemConfig& cfg, const behaviours::Table
     ++r.frames;
     for (std::size_t i = 0; i < controller.robot_count(); ++i) {
       const shm::Command& c = controller.robot(i).command;
-      fnv.add_command(c);
+      commands.add(c);
       if (c.kind == shm::CommandKind::velocity && (c.vx != 0 || c.vy != 0 || c.omega != 0)) ++r.moving[i];
       if (c.kick != shm::KickCommand::none || c.duration_us > 0) ++r.kicks[i];
     }
@@ -803,7 +799,7 @@ ReplayResult run_replay(const config::SystemConfig& cfg, const behaviours::Table
     if (r.mismatch) break;
     ++r.verified;
   }
-  r.hash = fnv.h;
+  r.hash = commands.value();
   r.future_frames = controller.future_frames();
   r.implausible_objects = controller.implausible_objects();
   return r;

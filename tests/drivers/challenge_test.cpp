@@ -490,6 +490,8 @@ TEST(ChallengeDeterminism, ALockstepRunRecordsEveryCycleAndReplayReproducesIt) {
                              << ": " << r.first_mismatch.what;
     EXPECT_EQ(r.verified, rec.cycles.size()) << c;
     EXPECT_EQ(r.stale_cycles, score.stale_cycles) << c;
+    // The run's command hash (sim --json) is the one replay gives its recording.
+    EXPECT_EQ(behaviours::hex64(r.hash), behaviours::hex64(score.command_hash)) << c;
     std::uint64_t marks = 0;
     std::vector<rt::RobotReport> robots;
     for (const auto& cycle : rec.cycles) {

@@ -6,6 +6,7 @@
 #include <ostream>
 #include <stdexcept>
 
+#include <archangel/behaviours/dump.hpp>
 #include <archangel/behaviours/engine.hpp>
 #include <archangel/behaviours/motion.hpp>
 #include <archangel/drivers/command_generators.hpp>
@@ -22,7 +23,6 @@
 namespace archangel::drivers::sim {
 
 using detail::at;
-using detail::fnv;
 using detail::kind_name;
 using detail::Scorer;
 
@@ -75,7 +75,7 @@ std::string Score::json() const {
                    {"headline", headline()},
                    {"cycles", cycles},
                    {"stale_cycles", stale_cycles},
-                   {"command_hash", command_hash},
+                   {"command_hash", behaviours::hex64(command_hash)},
                    {"events", events}};
   if (challenge == "racetrack") j.update({{"laps", laps}, {"corner_cuts", corner_cuts}, {"lap_seconds", lap_seconds}});
   if (challenge == "treasure_hunt") {
@@ -129,7 +129,8 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
   score.challenge = kind_name(ch.kind);
   score.seed = cfg.simulation.seed;
   score.seconds = options.seconds > 0 ? options.seconds : ch.seconds;
-  score.command_hash = 14695981039346656037ull;
+  CommandHash commands;  // the hash `replay` gives the recording of this run
+  score.command_hash = commands.value();
 
   config::SystemConfig run_cfg = cfg;
   if (options.vision_hz != 0) run_cfg.simulation.vision_hz = options.vision_hz;
@@ -200,7 +201,8 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
       if (options.on_cycle) options.on_cycle(static_cast<double>(now) * 1e-9, frame, controller, sim);
       for (std::size_t i = 0; i < controller.robot_count(); ++i) {
         const auto& r = controller.robot(i);
-        score.command_hash = fnv(&r.command, sizeof r.command, score.command_hash);
+        commands.add(r.command);
+        score.command_hash = commands.value();
         sequencers[i].push(r.command, now);
         for (std::uint8_t m = 0; m < r.decision.marked_count; ++m) {
           scorer.marked(r.decision.marked[m], static_cast<double>(now) * 1e-9);

@@ -216,14 +216,4 @@ class Scorer {
   int ball_side_ = -1;
 };
 
-inline std::uint64_t fnv(const void* data, std::size_t n, std::uint64_t h) {
-  const auto* p = static_cast<const unsigned char*>(data);
-  for (std::size_t i = 0; i < n; ++i) {
-    h ^= p[i];
-    h *= 1099511628211ull;
-  }
-  return h;
-}
-
-
 }  // namespace archangel::drivers::sim::detail

@@ -220,12 +220,26 @@ struct ReplayMismatch {
   DecisionView replayed;
 };
 
+// The hash of a command stream that `replay` prints and `sim --json` gives as command_hash: FNV-1a
+// 64 over every command's fields (not its padding), in the order the controller made them, so a
+// recorded seed's run and the replay of its recording hash the same.
+class CommandHash {
+ public:
+  void add(const shm::Command& c) noexcept;
+  [[nodiscard]] std::uint64_t value() const noexcept { return h_; }
+
+ private:
+  template <typename T>
+  void bytes(const T& v) noexcept;
+  std::uint64_t h_ = config::fnv1a64({});
+};
+
 struct ReplayResult {
   std::uint64_t frames = 0;                // cycles run (version 1: one per frame)
   std::uint64_t stale_cycles = 0;          // cycles whose robots got a safe stop
   std::uint64_t future_frames = 0;         // of those, frames dated after their cycle (rt::Controller)
   std::uint64_t implausible_objects = 0;   // found objects taken as not seen (rt::Controller)
-  std::uint64_t hash = 0;                  // FNV-1a 64 over every command's fields, in order
+  std::uint64_t hash = 0;                  // CommandHash of every command, in order
   std::vector<std::uint64_t> moving;       // per robot: velocity commands with some motion
   std::vector<std::uint64_t> kicks;        // per robot: commands with a kick
   // Control cycles: cycles checked and the same as recorded; the first that is not (the replay stops

@@ -40,7 +40,7 @@ struct Score {
   double seconds = 0;
   std::uint64_t cycles = 0;
   std::uint64_t stale_cycles = 0;
-  std::uint64_t command_hash = 0;  // FNV-1a over every command the controller produced
+  std::uint64_t command_hash = 0;  // CommandHash of every command the controller produced (replay's hash)
   // racetrack
   std::uint32_t laps = 0;
   std::uint32_t corner_cuts = 0;
