@@ -613,7 +613,8 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   const auto ja = nlohmann::json::parse(a.out);
   const auto jb = nlohmann::json::parse(b.out);
   EXPECT_GT(ja["frames"].get<std::uint64_t>(), 40U) << "30 Hz for 2 s";
-  EXPECT_EQ(ja["hash"], jb["hash"]);
+  EXPECT_EQ(ja["command_hash"].get<std::string>().size(), 16U) << ja.dump();
+  EXPECT_EQ(ja["command_hash"], jb["command_hash"]);
   EXPECT_TRUE(ja["complete"].get<bool>());
   EXPECT_GT(ja["robots"][0]["moving"].get<std::uint64_t>(), 20U);
   // What the file holds, without replaying it.
@@ -639,7 +640,7 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   const auto drawn = test::run_process({ARCHANGEL_CLI, "replay", rec, "--svg", picture, "--json"});
   ASSERT_EQ(drawn.status, 0) << drawn.err;
   EXPECT_NE(drawn.err.find("the replayed run's picture is in " + picture), std::string::npos) << drawn.err;
-  EXPECT_EQ(nlohmann::json::parse(drawn.out)["hash"], ja["hash"]);
+  EXPECT_EQ(nlohmann::json::parse(drawn.out)["command_hash"], ja["command_hash"]);
   const std::string svg = test::read_text(picture);
   const std::string frames = std::to_string(ja["frames"].get<std::uint64_t>());
   EXPECT_NE(svg.find("<title>" + rec + ": " + frames + " world frames over "), std::string::npos)

@@ -860,7 +860,7 @@ int run_replay(const ReplayArgs& a) {
     j["stale_cycles"] = r.stale_cycles;
     j["future_frames"] = r.future_frames;
     j["implausible_objects"] = r.implausible_objects;
-    j["hash"] = hash;
+    j["command_hash"] = hash;  // as sim --json names it
     j["robots"] = nlohmann::json::array();
     for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
       j["robots"].push_back({{"name", cfg.robots[i].name}, {"moving", r.moving[i]}, {"kicks", r.kicks[i]}});
