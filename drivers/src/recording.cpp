@@ -633,7 +633,6 @@ Recording read_recording(const std::string& path) {
   return parse_recording(bytes, path);
 }
 
-
 template <typename T>
 void CommandHash::bytes(const T& v) noexcept {
   char b[sizeof v];
@@ -717,7 +716,6 @@ bool same_command(const shm::Command& x, const shm::Command& y) {
          bits(x.vy) == bits(y.vy) && bits(x.omega) == bits(y.omega) && bits(x.kick_speed) == bits(y.kick_speed) &&
          x.duration_us == y.duration_us && x.motor == y.motor;
 }
-
 
 // Where a replayed robot differs from the recorded one; "" when it does not.
 std::string mismatch(const rt::RobotReport& recorded, const rt::RobotReport& replayed) {
