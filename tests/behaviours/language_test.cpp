@@ -155,8 +155,8 @@ TEST(Parse, DescriptiveAndNumericOffsetsAndProbabilities) {
   EXPECT_EQ(tests[2].probability.value, 0.35);
 }
 
-// The parser and behaviours/archangel.dtd take the same attributes on every element, and
-// docs/behaviour-language.md documents each: a file that uses every element of the DTD
+// The parser, behaviours/archangel.dtd and the grammar (parse.hpp, the same in the reference) take
+// the same attributes on every element, and docs/behaviour-language.md documents each: a file that uses every element of the DTD
 // (every_element.xml, which validate_library.sh holds to the DTD and the XSD) is given an unknown
 // attribute on one element at a time, and the parser's answer (the attributes it takes) is compared
 // with the DTD's <!ATTLIST>.
@@ -185,6 +185,56 @@ TEST(Parse, TheParserTheDtdAndTheReferenceAgreeOnEveryAttribute) {
     for (std::size_t i = 0; i + 2 < t.size(); i += t[i + 2] == "#FIXED" ? 4 : 3) attributes[(*a)[1]].insert(t[i]);
   }
   ASSERT_GE(attributes.size(), 35U);
+
+  // The grammar, in parse.hpp and in the reference alike, names the same attributes (@name).
+  const auto grammar_of = [](const std::string& text, const std::string& begin, const std::string& prefix) {
+    std::string g;
+    std::istringstream lines(text.substr(text.find(begin)));
+    bool in = false;
+    for (std::string line; std::getline(lines, line);) {
+      if (!in) {
+        in = line.rfind(prefix + "file ", 0) == 0;
+        if (!in) continue;
+      } else if (line.rfind(prefix, 0) != 0 || line.size() == prefix.size() || line.rfind("```", 0) == 0) {
+        break;
+      }
+      g += line.substr(prefix.size()) + "\n";
+    }
+    return g;
+  };
+  const std::string header = test::read_text(test::source_dir() + "/behaviours/include/archangel/behaviours/parse.hpp");
+  const std::string grammar = grammar_of(header, "// Behaviour XML", "//   ");
+  ASSERT_FALSE(grammar.empty()) << "parse.hpp has no grammar";
+  EXPECT_EQ(grammar_of(doc, "## Grammar", ""), grammar) << "docs/behaviour-language.md's grammar is not parse.hpp's";
+  std::map<std::string, std::set<std::string>> in_grammar;
+  std::vector<std::string> defined;
+  std::istringstream rules(grammar);
+  for (std::string line; std::getline(rules, line);) {
+    const auto is = line.find(":=");
+    if (is != std::string::npos) {
+      defined.clear();
+      std::string names = line.substr(0, is);
+      std::replace(names.begin(), names.end(), ',', ' ');
+      std::istringstream words(names);
+      for (std::string w; words >> w;) defined.push_back(w);
+    }
+    const std::regex attribute(R"re(@([A-Za-z0-9.]+))re");
+    for (std::sregex_iterator k(line.begin(), line.end(), attribute), end; k != end; ++k) {
+      for (const auto& d : defined) in_grammar[d].insert((*k)[1]);
+    }
+    for (const auto& d : defined) in_grammar[d];
+  }
+  for (const auto& [e, want] : attributes) {
+    ASSERT_TRUE(in_grammar.count(e)) << "the grammar has no rule for <" << e << ">";
+    std::set<std::string> dtd_own;  // the DTD's, without the schema hint an editor adds
+    for (const auto& a : want) {
+      if (a.find(':') == std::string::npos) dtd_own.insert(a);
+    }
+    EXPECT_EQ(in_grammar[e], dtd_own) << "<" << e << ">: the grammar's attributes (left) and the DTD's (right)";
+  }
+  for (const auto& [e, unused] : in_grammar) {
+    EXPECT_TRUE(e == "file" || e == "position" || attributes.count(e)) << "the grammar's <" << e << "> is not in the DTD";
+  }
 
   const std::string sink = test::read_text(test::source_dir() + "/tests/behaviours/every_element.xml");
   ASSERT_FALSE(sink.empty());
