@@ -236,7 +236,7 @@ TEST(Parse, TheParserTheDtdAndTheReferenceAgreeOnEveryAttribute) {
     EXPECT_TRUE(e == "file" || e == "position" || attributes.count(e)) << "the grammar's <" << e << "> is not in the DTD";
   }
 
-  const std::string sink = test::read_text(test::source_dir() + "/tests/behaviours/every_element.xml");
+  const std::string sink = test::read_text(test::source_dir() + "/tests/behaviours/good/every_element.xml");
   ASSERT_FALSE(sink.empty());
   const auto at_element = [&](const std::string& e) {  // where <e ...> first opens in the sink
     for (auto at = sink.find("<" + e); at != std::string::npos; at = sink.find("<" + e, at + 1)) {

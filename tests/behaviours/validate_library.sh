@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The shipped DTD and XSD accept every library file, so editors and xmllint agree with
 # `archangel check` on the library (tests/behaviours/library_test.cpp checks the other side), and the
-# file that uses every element and attribute of the language (tests/behaviours/every_element.xml).
+# file that uses every element and attribute of the language (tests/behaviours/good/every_element.xml).
 set -euo pipefail
 src=$1
 status=0
@@ -10,11 +10,11 @@ while IFS= read -r f; do
   xmllint --noout --schema "$src/behaviours/archangel.xsd" "$f" 2>/dev/null || {
     xmllint --noout --schema "$src/behaviours/archangel.xsd" "$f" || true
     echo "XSD rejects $f"; status=1; }
-done < <(find "$src/behaviours/library" -name '*.xml' | sort; echo "$src/tests/behaviours/every_element.xml")
+done < <(find "$src/behaviours/library" -name '*.xml' | sort; echo "$src/tests/behaviours/good/every_element.xml")
 
 # The other direction, element by element: an attribute neither names is refused by both (as the
 # parser refuses it: tests/behaviours/language_test.cpp), and facingGoal is checkFacingGoal's twin.
-every="$src/tests/behaviours/every_element.xml"
+every="$src/tests/behaviours/good/every_element.xml"
 scratch=$(mktemp -d)
 trap 'rm -rf "$scratch"' EXIT
 sed 's/checkFacingGoal=/facingGoal=/' "$every" >"$scratch/facing.xml"

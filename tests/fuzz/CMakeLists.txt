@@ -58,7 +58,8 @@ add_test(NAME fuzz_behaviour_xml
           ${corpus}/behaviour_xml
           ${PROJECT_SOURCE_DIR}/behaviours/library/racetrack ${PROJECT_SOURCE_DIR}/behaviours/library/treasure_hunt
           ${PROJECT_SOURCE_DIR}/behaviours/library/obstacle_run ${PROJECT_SOURCE_DIR}/behaviours/library/goal_scoring
-          ${PROJECT_SOURCE_DIR}/behaviours/library/passing ${PROJECT_SOURCE_DIR}/tests/behaviours/bad)
+          ${PROJECT_SOURCE_DIR}/behaviours/library/passing ${PROJECT_SOURCE_DIR}/tests/behaviours/bad
+          ${PROJECT_SOURCE_DIR}/tests/behaviours/good)
 add_test(NAME fuzz_table_file
   COMMAND fuzz_table_file ${common} -max_len=65536 ${corpus}/table_file ${corpus}/table_seeds)
 add_test(NAME fuzz_config_xml
