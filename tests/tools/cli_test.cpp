@@ -568,8 +568,30 @@ TEST(Cli, BenchLoopMeasuresTheControlLoopAndItsBaseline) {
   }
   EXPECT_LE(j["wakeup"]["p50_ns"].get<double>(), j["wakeup"]["p99_ns"].get<double>());
   EXPECT_GT(j["p99_ratio_to_baseline"].get<double>(), 0);
+  EXPECT_EQ(j["behaviours"], "shipped");
   const auto bad = cli({"bench-loop", "--period-us", "10"});
   EXPECT_EQ(bad.status, 2);
+
+  // A behaviour author's set instead of the shipped one (on the frames it makes the challenge
+  // produce); one that does not load is said, and nothing runs.
+  const fs::path dir = fs::temp_directory_path() / ("archangel-bench-set-" + std::to_string(::getpid()));
+  copy_edited(library_dir() + "/goal_scoring", dir / "mine", [](const std::string& name, std::string& text) {
+    if (name == "kickForward.xml") text = replace_all(text, "<robot within=\"200\">", "<robot within=\"150\">");
+  });
+  const auto mine = cli({"bench-loop", "--seconds", "0.5", "--json", "--behaviours", (dir / "mine").string()});
+  ASSERT_EQ(mine.status, 0) << mine.err;
+  const auto jm = nlohmann::json::parse(mine.out);
+  EXPECT_EQ(jm["behaviours"], nlohmann::json::array({(dir / "mine").string()}));
+  EXPECT_NE(jm["behaviours_hash"], j["behaviours_hash"]) << "the edited set ran, not the shipped one";
+  EXPECT_GT(jm["cycles"].get<int>(), 300);
+  copy_edited(library_dir() + "/goal_scoring", dir / "broken", [](const std::string& name, std::string& text) {
+    if (name == "kickForward.xml") text = replace_all(text, "<robot within=\"200\">", "<robot within=\"far\">");
+  });
+  const auto broken = cli({"bench-loop", "--seconds", "0.5", "--behaviours", (dir / "broken").string()});
+  EXPECT_EQ(broken.status, 1);
+  EXPECT_NE(broken.err.find("kickForward.xml:"), std::string::npos) << broken.err;
+  EXPECT_EQ(broken.out, "");
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include <archangel/behaviours/dump.hpp>
 #include <archangel/behaviours/motion.hpp>
 #include <archangel/drivers/command_generators.hpp>
 #include <archangel/drivers/sim/challenge.hpp>
@@ -38,6 +39,7 @@ struct BenchArgs {
   std::uint32_t period_us = 1000;
   double seconds = 60;
   std::string challenge = "goal_scoring";
+  std::vector<std::string> behaviours;  // instead of the challenge's shipped ones
   std::string config_dir;
   int priority = 80;
   int cpu = -1;
@@ -101,7 +103,7 @@ bool wait_for(double seconds, rt::Runtime* drain) {
 int run_bench(const BenchArgs& a) {
   rt::ShutdownSignals::block();
   LoadedChallenge loaded;
-  if (const int rc = load_challenge("archangel bench-loop", a.challenge, a.config_dir, {}, std::nullopt, loaded);
+  if (const int rc = load_challenge("archangel bench-loop", a.challenge, a.config_dir, a.behaviours, std::nullopt, loaded);
       rc != kExitOk) {
     return rc;
   }
@@ -128,8 +130,14 @@ int run_bench(const BenchArgs& a) {
 
   const std::int64_t period = static_cast<std::int64_t>(a.period_us) * 1000;
   const rt::ThreadPolicy policy{"archangel-ctl", a.priority, a.cpu};
-  nlohmann::json out{{"challenge", a.challenge},     {"period_us", a.period_us}, {"seconds", a.seconds},
-                     {"priority", a.priority},        {"cpu", a.cpu},             {"sched_fifo", report.fifo_allowed},
+  nlohmann::json out{{"challenge", a.challenge},
+                     {"behaviours", a.behaviours.empty() ? nlohmann::json("shipped") : nlohmann::json(a.behaviours)},
+                     {"behaviours_hash", behaviours::hex64(loaded.table.source_hash)},
+                     {"period_us", a.period_us},
+                     {"seconds", a.seconds},
+                     {"priority", a.priority},
+                     {"cpu", a.cpu},
+                     {"sched_fifo", report.fifo_allowed},
                      {"memory_locked", report.memory_locked}};
   std::string text;
   std::vector<std::string> warnings;
@@ -184,10 +192,15 @@ int run_bench(const BenchArgs& a) {
   out["runtime"] = to_json(run);
   out["robots"] = controller.robot_count();
   out["interrupted"] = signalled;
-  char head[256];
+  std::string set = a.challenge;
+  if (!a.behaviours.empty()) {
+    set += " with";
+    for (const auto& b : a.behaviours) set += " " + b;
+  }
+  char head[512];
   std::snprintf(head, sizeof head,
                 "control loop (%s, %zu robots, period %s): %llu cycles, %llu deadline misses, %llu overruns\n",
-                a.challenge.c_str(), controller.robot_count(), rt::format_ns(period).c_str(),
+                set.c_str(), controller.robot_count(), rt::format_ns(period).c_str(),
                 static_cast<unsigned long long>(s.cycles.load()),
                 static_cast<unsigned long long>(s.deadline_misses.load()),
                 static_cast<unsigned long long>(s.overruns.load()));
@@ -241,6 +254,8 @@ void add_bench_loop(CLI::App& app, Runner& run) {
       ->capture_default_str()
       ->check(positive_seconds());
   cmd->add_option("--challenge", a->challenge, "whose behaviours and frames to run")->capture_default_str();
+  cmd->add_option("--behaviours", a->behaviours,
+                  "behaviour files or directories to run instead of the challenge's (on frames they make it produce)");
   cmd->add_option("--config-dir", a->config_dir, "where config/challenges lives (default: found from the binary)");
   cmd->add_option("--priority", a->priority, "SCHED_FIFO priority of the control thread")
       ->capture_default_str()
