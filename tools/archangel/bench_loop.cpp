@@ -197,14 +197,13 @@ int run_bench(const BenchArgs& a) {
     set += " with";
     for (const auto& b : a.behaviours) set += " " + b;
   }
-  char head[512];
-  std::snprintf(head, sizeof head,
-                "control loop (%s, %zu robots, period %s): %llu cycles, %llu deadline misses, %llu overruns\n",
-                set.c_str(), controller.robot_count(), rt::format_ns(period).c_str(),
+  char head[256];  // the set's paths, of any length, go before it
+  std::snprintf(head, sizeof head, ", %zu robots, period %s): %llu cycles, %llu deadline misses, %llu overruns\n",
+                controller.robot_count(), rt::format_ns(period).c_str(),
                 static_cast<unsigned long long>(s.cycles.load()),
                 static_cast<unsigned long long>(s.deadline_misses.load()),
                 static_cast<unsigned long long>(s.overruns.load()));
-  text += head + line("  wake-up latency", wake) + line("  run time", run);
+  text += "control loop (" + set + head + line("  wake-up latency", wake) + line("  run time", run);
   // The run time's tail is mostly the path planner's grid searches: how many there were.
   std::uint64_t replans = 0;
   for (std::size_t i = 0; i < controller.robot_count(); ++i) replans += controller.robot(i).replans.load();
