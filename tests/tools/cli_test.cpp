@@ -508,6 +508,7 @@ TEST(Cli, SimOverSeedsSaysWhetherTheChallengesAcceptanceIsMet) {
   const auto j = nlohmann::json::parse(as_json.out);
   EXPECT_EQ(j["scores"].size(), 2U);
   EXPECT_EQ(j["scores"][1]["seed"], 2);
+  EXPECT_TRUE(j["acceptance"]["judged"].get<bool>());
   EXPECT_FALSE(j["acceptance"]["met"].get<bool>());
   EXPECT_EQ(j["acceptance"]["shortfalls"].size(), 2U);
   fs::remove_all(dir);
@@ -517,6 +518,10 @@ TEST(Cli, SimOverSeedsSaysWhetherTheChallengesAcceptanceIsMet) {
   EXPECT_NE(shorter.out.find("acceptance: not judged (the runs' time limit is not the challenge's 300 s)"),
             std::string::npos)
       << shorter.out;
+  const auto shorter_json = cli({"sim", "--challenge", "passing", "--seeds", "2", "--seconds", "20", "--json"});
+  const auto acceptance = nlohmann::json::parse(shorter_json.out)["acceptance"];
+  EXPECT_FALSE(acceptance["judged"].get<bool>());
+  EXPECT_EQ(acceptance["why"], "the runs' time limit is not the challenge's 300 s");
   EXPECT_EQ(cli({"sim", "--seeds", "2", "--record", "/tmp/x.rec"}).status, 2);
 }
 

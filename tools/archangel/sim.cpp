@@ -179,6 +179,9 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
   const double mean = sum / static_cast<double>(scores.size());
   const auto& ch = *loaded.cfg.challenge;
   const auto verdict = drivers::sim::judge(ch, scores);
+  char limit[96];
+  std::snprintf(limit, sizeof limit, "the runs' time limit is not the challenge's %.0f s", ch.seconds);
+  const std::string not_judged = limit;  // the one reason judge() gives none
   const std::string& name = scores.front().challenge;
   const std::string what = scores.front().headline_name();
   if (a.json) {
@@ -190,9 +193,10 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
     for (const auto& s : scores) j["scores"].push_back(nlohmann::json::parse(s.json()));
     j["headline"] = {{"what", what}, {"min", low}, {"mean", mean}, {"max", high}};
     if (verdict) {
-      j["acceptance"] = {{"rule", verdict->rule}, {"met", verdict->met()}, {"shortfalls", verdict->shortfalls}};
+      j["acceptance"] = {
+          {"judged", true}, {"rule", verdict->rule}, {"met", verdict->met()}, {"shortfalls", verdict->shortfalls}};
     } else {
-      j["acceptance"] = nullptr;
+      j["acceptance"] = {{"judged", false}, {"why", not_judged}};
     }
     std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
@@ -200,7 +204,7 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
                 static_cast<unsigned long long>(first), static_cast<unsigned long long>(first + a.seeds - 1),
                 what.c_str(), low, mean, high);
     if (!verdict) {
-      std::printf("acceptance: not judged (the runs' time limit is not the challenge's %.0f s)\n", ch.seconds);
+      std::printf("acceptance: not judged (%s)\n", not_judged.c_str());
     } else if (verdict->met()) {
       std::printf("acceptance (%s): met in all %u seeds\n", verdict->rule.c_str(), a.seeds);
     } else {
