@@ -209,6 +209,7 @@ TEST(Parse, TheParserTheDtdAndTheReferenceAgreeOnEveryAttribute) {
   std::map<std::string, std::set<std::string>> in_grammar;
   std::vector<std::string> defined;
   std::istringstream rules(grammar);
+  const std::regex attribute(R"re(@([A-Za-z0-9.]+))re");
   for (std::string line; std::getline(rules, line);) {
     const auto is = line.find(":=");
     if (is != std::string::npos) {
@@ -218,7 +219,6 @@ TEST(Parse, TheParserTheDtdAndTheReferenceAgreeOnEveryAttribute) {
       std::istringstream words(names);
       for (std::string w; words >> w;) defined.push_back(w);
     }
-    const std::regex attribute(R"re(@([A-Za-z0-9.]+))re");
     for (std::sregex_iterator k(line.begin(), line.end(), attribute), end; k != end; ++k) {
       for (const auto& d : defined) in_grammar[d].insert((*k)[1]);
     }
@@ -251,7 +251,6 @@ TEST(Parse, TheParserTheDtdAndTheReferenceAgreeOnEveryAttribute) {
     ASSERT_EQ(d.errors(), 0U) << "the file that uses every element does not parse: "
                               << (d.sorted().empty() ? "" : config::format_gcc(d.sorted().front()));
   }
-  const std::regex taken(R"re(the attributes of <[^>]+> are (.*))re");
   for (const auto& [e, want] : attributes) {
     const auto at = at_element(e);
     ASSERT_NE(at, std::string::npos) << "the test's file does not use <" << e << ">, which the DTD has";
@@ -263,13 +262,8 @@ TEST(Parse, TheParserTheDtdAndTheReferenceAgreeOnEveryAttribute) {
     bool answered = false;
     for (const auto& x : d.sorted()) {
       if (x.code != "unknown-attribute" || x.message.find("on <" + e + ">") == std::string::npos) continue;
-      answered = true;
-      std::smatch list;
-      if (!std::regex_search(x.message, list, taken)) continue;  // "<e> takes no attributes"
-      std::string names = list[1];
-      std::replace(names.begin(), names.end(), ',', ' ');
-      std::istringstream words(names);
-      for (std::string w; words >> w;) got.insert(w);
+      answered = true;  // "<e> takes no attributes" lists none
+      for (auto& a : test::listed_names(x.message, "the attributes of <" + e + "> are ")) got.insert(std::move(a));
     }
     EXPECT_TRUE(answered) << "the parser takes an unknown attribute on <" << e << "> without a word";
     EXPECT_EQ(got, want) << "<" << e << ">: the parser's attributes (left) and the DTD's (right)";

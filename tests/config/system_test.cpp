@@ -10,7 +10,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -195,27 +194,13 @@ Taken taken(const std::vector<std::string>& path) {
   (void)parse_config("c.xml", text, "", d);
   const auto line = static_cast<std::uint32_t>(path.size() + 1);
   const std::string self = path.empty() ? "archangel" : path.back();
-  const auto names_after = [](const std::string& message, const std::string& from, bool angled) {
-    std::vector<std::string> out;
-    const auto at = message.find(from);
-    if (at == std::string::npos) return out;
-    std::string rest = message.substr(at + from.size());
-    for (char& c : rest) {
-      if (c == ',' || c == '<' || c == '>') c = ' ';
-    }
-    std::istringstream words(rest);
-    for (std::string w; words >> w;) {
-      if (w != "or" && (!angled || message.find("<" + w + ">") != std::string::npos)) out.push_back(w);
-    }
-    return out;
-  };
   Taken t;
   for (const auto& x : d.sorted()) {
     if (x.code == "unknown-attribute" && x.line == line && x.message.find("on <" + self + ">") != std::string::npos) {
-      t.attributes = names_after(x.message, "the attributes of <" + self + "> are ", false);
+      t.attributes = archangel::test::listed_names(x.message, "the attributes of <" + self + "> are ");
     }
     if (x.code == "unknown-element" && x.line == line + 1 && x.message.find("in <" + self + ">") != std::string::npos) {
-      t.children = names_after(x.message, ": expected <", true);
+      t.children = archangel::test::listed_names(x.message, ": expected <");
     }
   }
   return t;

@@ -7,6 +7,7 @@
 #include <sstream>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace archangel::test {
 
@@ -40,6 +41,23 @@ inline bool documents_attribute(std::string_view text, std::string_view e, std::
     }
   }
   return false;
+}
+
+// The names a diagnostic lists after `after` ("... are a, b, c", "expected <a>, <b> or <c>"), in
+// order; none when it does not say `after`.
+inline std::vector<std::string> listed_names(const std::string& message, const std::string& after) {
+  std::vector<std::string> out;
+  const auto at = message.find(after);
+  if (at == std::string::npos) return out;
+  std::string rest = message.substr(at + after.size());
+  for (char& c : rest) {
+    if (c == ',' || c == '<' || c == '>') c = ' ';
+  }
+  std::istringstream words(rest);
+  for (std::string w; words >> w;) {
+    if (w != "or") out.push_back(w);
+  }
+  return out;
 }
 
 // `text` with every `from` replaced by `to`.

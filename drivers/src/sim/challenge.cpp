@@ -130,7 +130,6 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
   score.seed = cfg.simulation.seed;
   score.seconds = options.seconds > 0 ? options.seconds : ch.seconds;
   CommandHash commands;  // the hash `replay` gives the recording of this run
-  score.command_hash = commands.value();
 
   config::SystemConfig run_cfg = cfg;
   if (options.vision_hz != 0) run_cfg.simulation.vision_hz = options.vision_hz;
@@ -202,7 +201,6 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
       for (std::size_t i = 0; i < controller.robot_count(); ++i) {
         const auto& r = controller.robot(i);
         commands.add(r.command);
-        score.command_hash = commands.value();
         sequencers[i].push(r.command, now);
         for (std::uint8_t m = 0; m < r.decision.marked_count; ++m) {
           scorer.marked(r.decision.marked[m], static_cast<double>(now) * 1e-9);
@@ -222,12 +220,14 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
       // The score so far: its duration reads as the time simulated until now.
       const double total = score.seconds;
       score.seconds = static_cast<double>(sim.now_ns()) * 1e-9;
+      score.command_hash = commands.value();
       options.progress(score.seconds, score);
       score.seconds = total;
     }
   }
   score.cycles = controller.cycles();
   score.stale_cycles = controller.stale_cycles();
+  score.command_hash = commands.value();
   return score;
 }
 
