@@ -98,6 +98,29 @@ TEST(Cli, BadNumbersAreUsageErrorsThatSayWhatIsWanted) {
     EXPECT_NE(r.err.find("is not a whole number from 0 to 18446744073709551615"), std::string::npos) << r.err;
   }
   EXPECT_EQ(cli({"record", "--out", "x.rec", "--frames", "-3"}).status, 2);
+  // Durations whose nanoseconds would not fit the clock, and a simulated run longer than the day a
+  // challenge file may ask for.
+  const auto forever = cli({"run", "--seconds", "1e30"});
+  EXPECT_EQ(forever.status, 2);
+  EXPECT_NE(forever.err.find("--seconds: '1e30' is not a number of seconds greater than 0 and at most 1000000000"),
+            std::string::npos)
+      << forever.err;
+  const auto long_sim = cli({"sim", "--challenge", "passing", "--seconds", "86401"});
+  EXPECT_EQ(long_sim.status, 2);
+  EXPECT_NE(long_sim.err.find("'86401' is not a number of seconds greater than 0 and at most 86400"), std::string::npos)
+      << long_sim.err;
+  // A configuration folder that is not there is said as such, not as a challenge that is missing.
+  for (const char* command : {"sim", "bench-loop", "run", "replay"}) {
+    const auto r = command == std::string("replay") ? cli({command, "x.rec", "--config-dir", "/no/such/dir"})
+                                                    : cli({command, "--config-dir", "/no/such/dir"});
+    EXPECT_EQ(r.status, 2) << command;
+    EXPECT_NE(r.err.find("--config-dir: '/no/such/dir' is not a directory (no such file or directory)"),
+              std::string::npos)
+        << command << ": " << r.err;
+  }
+  const auto empty_dir = cli({"sim", "--config-dir", fs::temp_directory_path().string()});
+  EXPECT_EQ(empty_dir.status, 2);
+  EXPECT_NE(empty_dir.err.find("challenges holds no challenge files (*.xml)"), std::string::npos) << empty_dir.err;
 }
 
 TEST(Cli, LibraryChecksCleanWithWerror) {
@@ -205,6 +228,19 @@ TEST(Cli, CheckConfigSaysWhatTheDaemonWouldRefuseAndWhere) {
   EXPECT_EQ(cli({"check", "--config", empty}).err.rfind(
                 empty + ": error: the configuration has no <robot> to control [daemon-refuses]\n", 0),
             0U);
+  // `run` refuses the same, said the same way, before it connects to shared memory (no RouDi runs
+  // here) or opens a device.
+  const auto no_robot = cli({"run", "--config", empty, "--seconds", "1"});
+  EXPECT_EQ(no_robot.status, 1);
+  EXPECT_EQ(no_robot.err, empty + ": error: the configuration has no <robot> to control [daemon-refuses]\n");
+  const std::string refused = (dir / "refused.xml").string();
+  std::ofstream(refused) << "<archangel>\n  <include file=\"" << source_dir() << "/config/control-pc.xml\"/>\n"
+                         << "  <robot name=\"odd\" team=\"yellow\" id=\"5\" kind=\"lego\" root=\"shooting\">\n"
+                         << "    <link type=\"sim\"/>\n  </robot>\n</archangel>\n";
+  const auto run_refused = cli({"run", "--config", refused, "--seconds", "1"});
+  EXPECT_EQ(run_refused.status, 1);
+  EXPECT_EQ(run_refused.err, refused + ":3:3: error: robot 'odd': a <link type=\"sim\"> needs <vision source=\"sim\"> "
+                                       "[daemon-refuses]\n");
   // Behaviours that are not there: said at the attribute that names them; not said when other
   // behaviours are given instead (so a configuration for another machine checks with --werror).
   const std::string elsewhere = (dir / "elsewhere.xml").string();

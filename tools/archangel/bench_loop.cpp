@@ -255,7 +255,8 @@ void add_bench_loop(CLI::App& app, Runner& run) {
   cmd->add_option("--challenge", a->challenge, "whose behaviours and frames to run")->capture_default_str();
   cmd->add_option("--behaviours", a->behaviours,
                   "behaviour files or directories to run instead of the challenge's (on frames they make it produce)");
-  cmd->add_option("--config-dir", a->config_dir, "where config/challenges lives (default: found from the binary)");
+  cmd->add_option("--config-dir", a->config_dir, "where config/challenges lives (default: found from the binary)")
+      ->check(existing_directory());
   cmd->add_option("--priority", a->priority, "SCHED_FIFO priority of the control thread")
       ->capture_default_str()
       ->check(CLI::Range(1, 99));

@@ -93,14 +93,30 @@ int configured_behaviours(const std::string& who, const std::string& file, const
 // Loads the configuration and its behaviours (XML, or a flattened table), or `instead` of those
 // (files, directories, or a table file) when given. Prints what is wrong.
 int load(const std::string& who, const std::string& file, config::SystemConfig& cfg, behaviours::Table& table,
-         const std::vector<std::string>& instead = {}) {
+         const std::vector<std::string>& instead = {}, config::Diagnostics* files = nullptr) {
   config::Diagnostics diags;
   auto loaded = config::load_config(file, diags, {.behaviours = instead.empty()});
   config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);  // the errors, or the warnings
+  if (files != nullptr) *files = diags;
   if (!loaded) return kExitInput;
   cfg = std::move(*loaded);
   if (!instead.empty()) return load_behaviours(who, cfg, instead, table);
   return configured_behaviours(who, file, cfg, table);
+}
+
+// What the daemon refuses to start with (a robot without a link, a root or kind that is not there,
+// links that do not fit), each at its element as `archangel check --config` says it; `loaded` holds
+// the files the configuration was read from. True when there is nothing.
+bool says_no_refusals(const config::Diagnostics& loaded, const config::SystemConfig& cfg,
+                      const behaviours::Table& table) {
+  const auto problems = drivers::configuration_problems(cfg, table);
+  if (problems.empty()) return true;
+  config::Diagnostics diags;
+  for (std::uint32_t f = 1; f < loaded.file_count(); ++f) (void)diags.add_file(loaded.file_name(f));
+  const config::Location top{1, 0, 0};
+  for (const auto& p : problems) diags.error(p.where.value_or(top), "daemon-refuses", p.message);
+  config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
+  return false;
 }
 
 // Whether the configuration `file` (with what it includes) is no longer what was read at `since`
@@ -199,7 +215,9 @@ int run_daemon(const ProcessArgs& a) {
   const std::string file = a.config.empty() ? default_config(a.config_dir) : a.config;
   config::SystemConfig cfg;
   behaviours::Table table;
-  if (const int rc = load("archangel run", file, cfg, table); rc != kExitOk) return rc;
+  config::Diagnostics files;
+  if (const int rc = load("archangel run", file, cfg, table, {}, &files); rc != kExitOk) return rc;
+  if (!says_no_refusals(files, cfg, table)) return kExitInput;
 
   rt::ShutdownSignals::block();  // before any thread exists, so every thread inherits the mask
   const rt::RealtimeReport rt_report = rt::prepare_process({});
@@ -925,7 +943,8 @@ void add_daemon(CLI::App& app, Runner& run) {
                "(SIGINT/SIGTERM stop every robot and exit; SIGHUP reloads the behaviours)");
     cmd->add_option("--config", a->config,
                     "system configuration (default: config/control-pc-sim.xml, the simulator with an in-process RouDi)");
-    cmd->add_option("--config-dir", a->config_dir, "where config/ lives (default: found from the binary)");
+    cmd->add_option("--config-dir", a->config_dir, "where config/ lives (default: found from the binary)")
+        ->check(existing_directory());
     cmd->add_option("--seconds", a->seconds, "stop after this long (default: until SIGINT/SIGTERM)")
         ->check(positive_seconds());
     cmd->add_option("--record", a->record,
@@ -969,7 +988,8 @@ void add_daemon(CLI::App& app, Runner& run) {
     cmd->add_option("--config", a->config,
                     "system configuration: robots, behaviours (default: the one a recording of control cycles "
                     "names, when it is here; else config/control-pc-sim.xml)");
-    cmd->add_option("--config-dir", a->config_dir, "where config/ lives (default: found from the binary)");
+    cmd->add_option("--config-dir", a->config_dir, "where config/ lives (default: found from the binary)")
+        ->check(existing_directory());
     cmd->add_option("--behaviours", a->behaviours,
                     "replay with these behaviours (files, directories or a table file) instead of the configuration's");
     cmd->add_option("--against", a->against,

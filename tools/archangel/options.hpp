@@ -5,24 +5,40 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <exception>
 #include <string>
 
 namespace archangel::cli {
 
-// A finite number of seconds greater than 0.
-inline CLI::Validator positive_seconds() {
+// A number of seconds greater than 0 and at most `at_most` (by default about 31 years: the
+// nanoseconds of any such duration fit the monotonic clock's 64 bits).
+inline CLI::Validator positive_seconds(double at_most = 1e9) {
   return CLI::Validator(
-      [](std::string& s) -> std::string {
+      [at_most](std::string& s) -> std::string {
         try {
           std::size_t used = 0;
           const double parsed = std::stod(s, &used);
-          if (used == s.size() && std::isfinite(parsed) && parsed > 0) return {};
+          if (used == s.size() && std::isfinite(parsed) && parsed > 0 && parsed <= at_most) return {};
         } catch (const std::exception&) {
         }
-        return "'" + s + "' is not a number of seconds greater than 0";
+        char limit[32];
+        std::snprintf(limit, sizeof limit, "%.0f", at_most);
+        return "'" + s + "' is not a number of seconds greater than 0 and at most " + limit;
       },
       "POSITIVE");
+}
+
+// An existing directory (CLI11's ExistingDirectory says the same in its own words).
+inline CLI::Validator existing_directory() {
+  return CLI::Validator(
+      [](std::string& s) -> std::string {
+        std::error_code ec;
+        if (std::filesystem::is_directory(s, ec)) return {};
+        return "'" + s + "' is not a directory" + (std::filesystem::exists(s, ec) ? "" : " (no such file or directory)");
+      },
+      "DIR");
 }
 
 // A whole number 0 ... 2^64 - 1, digits only (seeds, counts).

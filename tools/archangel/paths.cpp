@@ -73,8 +73,15 @@ int load_challenge(const std::string& who, const std::string& name, const std::s
                    const std::vector<std::string>& behaviours, std::optional<std::uint64_t> seed, LoadedChallenge& out) {
   out.file = find_challenge(name, explicit_dir);
   if (out.file.empty()) {
-    std::cerr << who << ": no challenge '" << name << "'; expected one of: " << list_challenges(explicit_dir)
-              << " (or a path to a challenge file)\n";
+    const std::string shipped = list_challenges(explicit_dir);
+    if (shipped.empty()) {
+      std::cerr << who << ": no challenge '" << name << "': " << (fs::path(config_dir(explicit_dir)) / "challenges").string()
+                << " holds no challenge files (*.xml); give a path to a challenge file, or --config-dir the "
+                   "config/ folder that has them\n";
+    } else {
+      std::cerr << who << ": no challenge '" << name << "'; expected one of: " << shipped
+                << " (or a path to a challenge file)\n";
+    }
     return kExitUsage;
   }
   config::Diagnostics diags;

@@ -320,13 +320,15 @@ void add_sim(CLI::App& app, Runner& run) {
   cmd->add_option("--seed", a->seed, "random seed (placements, vision noise)")->check(whole_number())->each([a](const std::string&) {
     a->seed_given = true;
   });
-  cmd->add_option("--seconds", a->seconds, "simulated seconds (default: the challenge's)")->check(positive_seconds());
+  cmd->add_option("--seconds", a->seconds, "simulated seconds (default: the challenge's; at most a day, as in a challenge file)")
+      ->check(positive_seconds(86400));
   cmd->add_option("--seeds", a->seeds,
                   "run that many seeds (from --seed, default 1) and say whether they meet the challenge's acceptance "
                   "(exit 1 when they do not)")
       ->check(CLI::Range(1U, 10000U));
   cmd->add_option("--behaviours", a->behaviours, "behaviour files or directories to run instead of the shipped ones");
-  cmd->add_option("--config-dir", a->config_dir, "where config/challenges lives (default: found from the binary)");
+  cmd->add_option("--config-dir", a->config_dir, "where config/challenges lives (default: found from the binary)")
+      ->check(existing_directory());
   cmd->add_option("--vision-hz", a->vision_hz, "camera frame rate (default: the configuration's, 30)")
       ->check(CLI::Range(1, 1000));
   cmd->add_flag("--json", a->json, "print the score as JSON");
