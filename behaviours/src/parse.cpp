@@ -837,7 +837,18 @@ BehaviourSet load_behaviour_set(std::span<const std::string> paths, Diagnostics&
     }
     std::vector<std::string> found;
     for (fs::recursive_directory_iterator it(p, ec), end; !ec && it != end; it.increment(ec)) {
-      if (it->is_regular_file(ec) && it->path().extension() == ".xml") found.push_back(it->path().string());
+      if (it->path().extension() != ".xml") continue;
+      std::error_code entry_ec;  // about this entry only (a link to nothing has no status)
+      const fs::file_type type = it->status(entry_ec).type();
+      if (type == fs::file_type::regular) {
+        found.push_back(it->path().string());
+      } else if (type != fs::file_type::directory) {
+        // Said, not silently left out: a set without it may still check clean.
+        diags.warning({diags.add_file(it->path().string()), 0, 0}, "skipped-file",
+                      type == fs::file_type::not_found ? "not read: a symbolic link to nothing"
+                      : type == fs::file_type::unknown ? "not read: its type cannot be read: " + entry_ec.message()
+                                                       : "not read: not a regular file (a FIFO, socket or device)");
+      }
     }
     if (ec) {
       diags.error({diags.add_file(p), 0, 0}, "io", "cannot list directory: " + ec.message());

@@ -1,7 +1,11 @@
 // The behaviour language front end: parsing into the AST, the checker's rules, and the work bound.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <filesystem>
 #include <map>
 #include <regex>
 #include <set>
@@ -294,6 +298,30 @@ TEST(Parse, LoadsDirectoriesSortedAndReportsMissingPaths) {
   EXPECT_NE(set.files[3].path.find("shooting.xml"), std::string::npos);
   ASSERT_EQ(diags.errors(), 1u);
   EXPECT_EQ(config::format_gcc(diags.sorted()[0]), "/nonexistent/behaviours: error: no such file or directory [io]");
+}
+
+TEST(Parse, ADirectorysXmlEntriesThatAreNotFilesAreSaidNotLeftOut) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("archangel-skipped-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "sub");
+  fs::copy_file(test::library_dir() + "/racetrack/racetrack.xml", dir / "sub" / "racetrack.xml");
+  fs::create_symlink("/nonexistent/gone.xml", dir / "sub" / "dangling.xml");
+  ASSERT_EQ(::mkfifo((dir / "fifo.xml").c_str(), 0600), 0);
+  fs::create_symlink("..", dir / "sub" / "loop");  // a directory link is not followed (no loop)
+  config::Diagnostics diags;
+  const auto set = load_behaviour_set(std::vector<std::string>{dir.string()}, diags);
+  ASSERT_EQ(set.files.size(), 1u);
+  EXPECT_EQ(diags.errors(), 0u);
+  std::vector<std::string> said;
+  for (const auto& d : diags.sorted()) said.push_back(config::format_gcc(d));
+  std::sort(said.begin(), said.end());
+  EXPECT_EQ(said, (std::vector<std::string>{
+                      (dir / "fifo.xml").string() + ": warning: not read: not a regular file (a FIFO, socket or "
+                                                    "device) [skipped-file]",
+                      (dir / "sub" / "dangling.xml").string() + ": warning: not read: a symbolic link to nothing "
+                                                                "[skipped-file]"}));
+  fs::remove_all(dir);
 }
 
 TEST(Parse, SourceHashChangesWithContentAndOrder) {
