@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 
 #include <archangel/config/xml.hpp>
@@ -367,8 +368,31 @@ std::optional<Table> deserialize(std::span<const std::uint8_t> bytes, std::strin
   return t;
 }
 
-bool write_table_file(const std::string& path, const Table& table, std::string& error) {
+bool write_table_file(const std::string& given, const Table& table, std::string& error) {
+  namespace fs = std::filesystem;
   const auto bytes = serialize(table);
+  // A symbolic link is kept: the file it names is replaced. What is there must be a regular file
+  // (or nothing): the rename below would put the table in place of a device or a FIFO.
+  std::error_code ec;
+  fs::path resolved = given;
+  for (int links = 0; fs::is_symlink(resolved, ec); ++links) {
+    const fs::path target = fs::read_symlink(resolved, ec);
+    if (ec || links == 40) {
+      error = given + ": cannot follow the symbolic link: " + (ec ? ec.message() : "too many levels of links");
+      return false;
+    }
+    resolved = target.is_absolute() ? target : resolved.parent_path() / target;
+  }
+  const std::string path = resolved.string();
+  const fs::file_type type = fs::status(path, ec).type();
+  if (type == fs::file_type::directory) {
+    error = given + ": is a directory: expected the name of the table file to write";
+    return false;
+  }
+  if (type != fs::file_type::not_found && type != fs::file_type::regular) {
+    error = given + ": not a regular file (a device, FIFO or socket): a table file replaces only a regular file";
+    return false;
+  }
   // Written under a temporary name beside it, flushed to the disk, then renamed: a reader (a control
   // PC loading it, or after a power cut) sees the old table or the new one, never part of one.
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());

@@ -2,6 +2,8 @@
 // corrupted, oversized and crafted files.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
 #include <filesystem>
 #include <iterator>
 #include <sstream>
@@ -254,8 +256,25 @@ TEST(TableFile, AFailedWriteSaysTheFileAskedForAndLeavesNothingBehind) {
   fs::remove_all(dir);
   fs::create_directories(dir / "x.atbl");
   EXPECT_FALSE(write_table_file((dir / "x.atbl").string(), t, why));
-  EXPECT_EQ(why, (dir / "x.atbl").string() + ": cannot rename into place: Is a directory");
+  EXPECT_EQ(why, (dir / "x.atbl").string() + ": is a directory: expected the name of the table file to write");
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1) << "only x.atbl/ is left";
+  // A device or a FIFO is not replaced by the table (as root, the rename would put a file in the
+  // place of /dev/null).
+  ASSERT_EQ(::mkfifo((dir / "fifo").c_str(), 0600), 0);
+  EXPECT_FALSE(write_table_file((dir / "fifo").string(), t, why));
+  EXPECT_EQ(why, (dir / "fifo").string() + ": not a regular file (a device, FIFO or socket): a table file replaces "
+                                           "only a regular file");
+  EXPECT_TRUE(fs::is_fifo(dir / "fifo"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2) << "x.atbl/ and fifo";
+  // A symbolic link stays: the file it names gets the table, made when it is not there yet.
+  fs::create_symlink("target.atbl", dir / "link.atbl");
+  ASSERT_TRUE(write_table_file((dir / "link.atbl").string(), t, why)) << why;
+  EXPECT_TRUE(fs::is_symlink(dir / "link.atbl"));
+  ASSERT_TRUE(read_table_file((dir / "target.atbl").string(), why)) << why;
+  fs::create_symlink("loop_b", dir / "loop_a");
+  fs::create_symlink("loop_a", dir / "loop_b");
+  EXPECT_FALSE(write_table_file((dir / "loop_a").string(), t, why));
+  EXPECT_EQ(why, (dir / "loop_a").string() + ": cannot follow the symbolic link: too many levels of links");
   fs::remove_all(dir);
 }
 

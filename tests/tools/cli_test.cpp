@@ -123,6 +123,36 @@ TEST(Cli, BadNumbersAreUsageErrorsThatSayWhatIsWanted) {
   EXPECT_NE(empty_dir.err.find("challenges holds no challenge files (*.xml)"), std::string::npos) << empty_dir.err;
 }
 
+// A full disk (/dev/full: every write fails with ENOSPC) is an error, said, with exit 1: a cut
+// trace, picture or JSON report is not taken for a whole one.
+TEST(Cli, OutputThatCannotBeWrittenIsAnError) {
+  ASSERT_TRUE(fs::exists("/dev/full"));
+  const auto shell = [](const std::string& args) {
+    return run_process({"/bin/sh", "-c", "exec " + cli_path() + " " + args + " > /dev/full"});
+  };
+  const std::vector<std::string> commands{"check --format json " + lib("racetrack"),
+                                          "flatten --dump json " + lib("racetrack"),
+                                          "sim --challenge racetrack --seconds 1 --json"};
+  for (const auto& args : commands) {
+    const auto r = shell(args);
+    EXPECT_EQ(r.status, 1) << args;
+    EXPECT_NE(r.err.find("archangel: cannot write the standard output"), std::string::npos) << args << ": " << r.err;
+  }
+  const auto trace = cli({"sim", "--challenge", "racetrack", "--seconds", "1", "--trace", "/dev/full"});
+  EXPECT_EQ(trace.status, 1);
+  EXPECT_NE(trace.err.find("archangel sim: cannot write /dev/full: No space left on device"), std::string::npos)
+      << trace.err;
+  const auto svg = cli({"sim", "--challenge", "racetrack", "--seconds", "1", "--svg", "/dev/full"});
+  EXPECT_EQ(svg.status, 1);
+  EXPECT_NE(svg.err.find("archangel sim: cannot write /dev/full"), std::string::npos) << svg.err;
+  EXPECT_EQ(svg.err.find("the run's picture is in"), std::string::npos) << svg.err;
+  // flatten -o never puts the table in place of a device.
+  const auto table = cli({"flatten", lib("racetrack"), "-o", "/dev/full"});
+  EXPECT_EQ(table.status, 1);
+  EXPECT_NE(table.err.find("/dev/full: not a regular file (a device, FIFO or socket)"), std::string::npos) << table.err;
+  EXPECT_TRUE(fs::is_character_file("/dev/full"));
+}
+
 TEST(Cli, LibraryChecksCleanWithWerror) {
   const auto r = cli({"check", "--werror", lib()});
   EXPECT_EQ(r.status, 0) << r.err;

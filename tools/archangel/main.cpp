@@ -2,7 +2,9 @@
 // only builds the parser and maps CLI11's outcomes to the documented exit codes.
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 
@@ -36,11 +38,22 @@ int main(int argc, char** argv) {
     std::cerr << "archangel: " << e.what() << "\nRun 'archangel --help' for usage.\n";
     return kExitUsage;
   }
+  int status = kExitUsage;
   try {
-    return run ? run() : kExitUsage;
+    if (run) status = run();
   } catch (const std::exception& e) {
     // Our code is wrong, not the user's input: say so plainly.
     std::cerr << "archangel: internal error: " << e.what() << "\n";
     return 70;  // EX_SOFTWARE
   }
+  // What was printed must have reached its file: a full disk or a closed device is an error, not
+  // a silently cut report or table dump.
+  errno = 0;
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout) != 0) {
+    std::cerr << "archangel: cannot write the standard output" << (errno != 0 ? std::string(": ") + std::strerror(errno) : "")
+              << "\n";
+    if (status == kExitOk) status = kExitInput;
+  }
+  return status;
 }

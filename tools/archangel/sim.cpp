@@ -4,8 +4,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <functional>
 #include <filesystem>
@@ -215,6 +217,16 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
   return verdict && !verdict->met() ? kExitInput : kExitOk;
 }
 
+// Closes an output file; false (and says why) when any of it could not be written (a full disk).
+bool closed_whole(std::ofstream& out, const std::string& path) {
+  errno = 0;
+  out.close();
+  if (out) return true;
+  std::cerr << "archangel sim: cannot write " << path << (errno != 0 ? std::string(": ") + std::strerror(errno) : "")
+            << "\n";
+  return false;
+}
+
 int run_sim(const SimArgs& a) {
   LoadedChallenge loaded;
   if (const int rc = load_challenge("archangel sim", a.challenge, a.config_dir, a.behaviours,
@@ -290,14 +302,15 @@ int run_sim(const SimArgs& a) {
     return kExitInput;
   }
   if (run.progress && terminal) std::fprintf(stderr, "\n");
+  bool written = true;
+  if (!a.trace.empty() && !closed_whole(trace, a.trace)) written = false;
   if (plot) {
     svg << plot->finish(score.summary() + " (seed " + std::to_string(score.seed) + ")");
-    svg.close();
-    if (!svg) {
-      std::cerr << "archangel sim: cannot write " << a.svg << "\n";
-      return kExitInput;
+    if (closed_whole(svg, a.svg)) {
+      std::cerr << "archangel sim: the run's picture is in " << a.svg << " (open it in a browser)\n";
+    } else {
+      written = false;
     }
-    std::cerr << "archangel sim: the run's picture is in " << a.svg << " (open it in a browser)\n";
   }
   const bool recorded = close_recording(recording.get(), recording_path, a, file);
   if (a.json) {
@@ -305,7 +318,7 @@ int run_sim(const SimArgs& a) {
   } else {
     std::cout << score.summary() << "  (seed " << score.seed << ")\n";
   }
-  return recorded ? kExitOk : kExitInput;
+  return recorded && written ? kExitOk : kExitInput;
 }
 
 }  // namespace
