@@ -148,7 +148,11 @@ class Loader {
     }
     std::string content;
     auto doc = read_xml_file(path, d_, &content);
-    if (!doc) return;
+    if (!doc) {
+      // Which <include> named it: the file's own error says only its path.
+      if (depth > 0) d_.note(from, "included-from", "'" + path + "' is included here");
+      return;
+    }
     stack_.push_back(canonical);
     add_file(path, content);
     document(*doc, fs::path(path).parent_path().string(), depth);

@@ -390,7 +390,9 @@ TEST(SystemConfig, IncludesResolveRelativelyAndRefuseCyclesDepthAndMissingFiles)
   const auto missing = f.write("m.xml", R"(<archangel><include file="nope.xml"/></archangel>)");
   Diagnostics dm;
   EXPECT_FALSE(load_config(missing, dm));
-  EXPECT_EQ(messages(dm).at(0), f.dir() + "/nope.xml: error: cannot open: No such file or directory [io]");
+  EXPECT_EQ(messages(dm), (std::vector<std::string>{
+                             f.dir() + "/nope.xml: error: cannot open: No such file or directory [io]",
+                             f.dir() + "/m.xml:1:27: note: '" + f.dir() + "/nope.xml' is included here [included-from]"}));
 
   // Behaviours or a table that are not there are said where they are named, resolved, as warnings
   // (a command given other behaviours instead runs without them); the ones that are there are not.
