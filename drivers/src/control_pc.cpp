@@ -226,6 +226,12 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
     copy_text(status_.robots[i].link, links[i].transport->describe());
   }
   discard.started = true;
+  // Only a start-up that succeeded makes room for its recording (systemd may retry a failing one).
+  if (recorder_ && options.record_max_bytes != 0) {
+    recorder_->limit_space(options.record_max_bytes, options.record_directory.empty()
+                                                         ? std::vector<RecordingFile>{}
+                                                         : recordings_in(options.record_directory, options.record_path));
+  }
 }
 
 ControlPc::~ControlPc() { stop(); }
@@ -459,7 +465,15 @@ std::string ControlPc::summary() const {
     }
     out += "\n";
   }
-  if (recorder_) out += "recording: every control cycle into " + options_.record_path + " (`archangel replay` checks it)\n";
+  if (recorder_) {
+    out += "recording: every control cycle into " + options_.record_path + " (`archangel replay` checks it)";
+    if (options_.record_max_bytes != 0) {
+      out += ", " + std::string(options_.record_directory.empty() ? "at most " : "the recordings in " +
+                                                                                  options_.record_directory + " within ") +
+             std::to_string(options_.record_max_bytes / 1'000'000) + " MB (the oldest deleted first)";
+    }
+    out += "\n";
+  }
   out += "status: `archangel status` (topic " + std::string(kStatusTopic.service) + "/" + kStatusTopic.instance + "/" +
          kStatusTopic.event + ")\n";
   return out;

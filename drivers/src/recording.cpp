@@ -132,6 +132,26 @@ std::string recording_path(const std::string& given, std::int64_t unix_seconds, 
   return given + (given.back() == '/' ? "" : "/") + name;
 }
 
+std::vector<RecordingFile> recordings_in(const std::string& directory, const std::string& except) {
+  namespace fs = std::filesystem;
+  std::vector<RecordingFile> out;
+  std::error_code ec;
+  const fs::path skip = except.empty() ? fs::path() : fs::weakly_canonical(except, ec);
+  for (fs::directory_iterator it(directory, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    std::error_code entry_ec;
+    if (name.size() < 14 || name.rfind("archangel-", 0) != 0 || !name.ends_with(".rec") ||
+        !it->is_regular_file(entry_ec)) {
+      continue;
+    }
+    if (!skip.empty() && fs::weakly_canonical(it->path(), entry_ec) == skip) continue;
+    const std::uint64_t size = it->file_size(entry_ec);
+    out.push_back({it->path().string(), entry_ec ? 0 : size});
+  }
+  std::sort(out.begin(), out.end(), [](const RecordingFile& a, const RecordingFile& b) { return a.path < b.path; });
+  return out;
+}
+
 namespace {
 
 // The origin's text: one `key=value` line per field that is said (hashes in hex, as shown).
@@ -305,6 +325,49 @@ void RecordingWriter::open(std::uint32_t version, const std::vector<std::string>
     f_ = nullptr;
     throw RecordingError(rt::errno_message("cannot write recording " + path_, err));
   }
+  bytes_ = h.size();
+}
+
+void RecordingWriter::limit_space(std::uint64_t max_bytes, std::vector<RecordingFile> older) {
+  max_bytes_ = max_bytes;
+  older_ = std::move(older);
+  next_older_ = 0;
+  older_bytes_ = 0;
+  for (const auto& o : older_) older_bytes_ += o.bytes;
+  if (max_bytes_ != 0 && error_.empty()) (void)make_room(0);
+}
+
+bool RecordingWriter::make_room(std::uint64_t n) {
+  if (max_bytes_ == 0) return true;
+  namespace fs = std::filesystem;
+  const auto mb = [](std::uint64_t b) {  // 30 kB, 2.5 MB, 300 MB
+    char text[32];
+    if (b < 1'000'000) {
+      std::snprintf(text, sizeof text, "%llu kB", static_cast<unsigned long long>((b + 500) / 1000));
+    } else {
+      std::snprintf(text, sizeof text, b < 10'000'000 ? "%.1f MB" : "%.0f MB", static_cast<double>(b) / 1e6);
+    }
+    return std::string(text);
+  };
+  while (older_bytes_ + bytes_ + n > max_bytes_ && next_older_ < older_.size()) {
+    const RecordingFile& o = older_[next_older_++];
+    older_bytes_ -= o.bytes;
+    std::error_code ec;
+    if (fs::remove(o.path, ec) || !ec) {
+      deletions_.push_back("deleted the oldest recording " + o.path + " (" + mb(o.bytes) + ") to keep the recordings within " +
+                           mb(max_bytes_));
+    } else {
+      // It stays, and still takes its space: counted as if it were this recording's own.
+      bytes_ += o.bytes;
+      deletions_.push_back("cannot delete the old recording " + o.path + ": " + ec.message());
+    }
+  }
+  if (older_bytes_ + bytes_ + n <= max_bytes_) return true;
+  error_ = "recording " + path_ + ": the recordings reached their limit of " + mb(max_bytes_) +
+           " (--record-max-mb): this one ends " +
+           (version_ == kCycleRecordingVersion ? "with cycle " + std::to_string(last_cycle_)
+                                               : "after " + std::to_string(frames_) + " frames");
+  return false;
 }
 
 void append_cycle_record(const rt::CycleReport& report, const shm::WorldFrame* frame, std::vector<unsigned char>& out) {
@@ -323,7 +386,10 @@ void append_cycle_record(const rt::CycleReport& report, const shm::WorldFrame* f
 RecordingWriter::~RecordingWriter() { (void)close(); }
 
 bool RecordingWriter::put(const void* data, std::size_t n) {
-  if (std::fwrite(data, 1, n, f_) == n) return true;
+  if (std::fwrite(data, 1, n, f_) == n) {
+    bytes_ += n;
+    return true;
+  }
   error_ = rt::errno_message("cannot write recording " + path_, errno);
   return false;
 }
@@ -336,7 +402,7 @@ bool RecordingWriter::write(const shm::WorldFrame& frame) {
   }
   unsigned char crc[4];
   put32(crc, crc32(std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(&frame), sizeof frame)));
-  if (!put(crc, 4) || !put(&frame, sizeof frame)) return false;
+  if (!make_room(4 + sizeof frame) || !put(crc, 4) || !put(&frame, sizeof frame)) return false;
   ++frames_;
   return true;
 }
@@ -360,11 +426,12 @@ bool RecordingWriter::write(const rt::CycleReport& report, const shm::WorldFrame
              ": the recording ends with cycle " + std::to_string(last_cycle_) + " (a replay runs one behaviour set)";
     return false;
   }
+  payload_.clear();
+  append_cycle_record(report, frame, payload_);
+  if (!make_room(payload_.size())) return false;
   const std::uint64_t expected = last_cycle_ + 1;
   if (h.cycle > expected) missing_ += h.cycle - expected;
   last_cycle_ = h.cycle;
-  payload_.clear();
-  append_cycle_record(report, frame, payload_);
   if (!put(payload_.data(), payload_.size())) return false;
   ++cycles_;
   if (frame != nullptr) ++frames_;

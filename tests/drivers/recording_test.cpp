@@ -617,6 +617,64 @@ TEST(CycleRecording, ADirectoryGetsANewFilePerRun) {
   fs::remove_all(dir);
 }
 
+// --record DIR --record-max-mb N: the oldest earlier recordings go first, only as the new one
+// needs their room; nothing else in the directory is touched; when nothing is left to delete, the
+// recording ends whole, and reads back whole.
+TEST(CycleRecording, ASpaceLimitDeletesTheOldestRecordingsFirstThenEndsWhole) {
+  const fs::path dir = fs::temp_directory_path() / ("archangel-reclimit-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto old = [&](const std::string& name, std::size_t bytes) {
+    std::ofstream((dir / name).string(), std::ios::binary) << std::string(bytes, 'x');
+    return (dir / name).string();
+  };
+  const std::string oldest = old("archangel-20260101-000000-7.rec", 30'000);
+  const std::string older = old("archangel-20260102-000000-8.rec", 30'000);
+  const std::string newer = old("archangel-20260103-000000-9.rec", 30'000);
+  const std::string notes = old("notes.rec.txt", 50'000);
+  fs::create_directories(dir / "archangel-20250101-000000-1.rec");  // a directory: not a recording
+  const std::string path = recording_path(dir.string(), 1797449614, 4242);
+  auto found = recordings_in(dir.string(), path);
+  ASSERT_EQ(found.size(), 3U);
+  EXPECT_EQ(found[0].path, oldest);
+  EXPECT_EQ(found[0].bytes, 30'000U);
+  EXPECT_EQ(found[2].path, newer);
+
+  RecordingWriter w(path, {"a"}, RecordingOrigin{});
+  EXPECT_EQ(recordings_in(dir.string(), path).size(), 3U) << "its own file is not one of the others";
+  w.limit_space(100'000, std::move(found));
+  EXPECT_TRUE(w.deletions().empty()) << "90 kB of old recordings and a header fit in 100 kB";
+  rt::CycleReport r;
+  r.header.robot_count = 1;
+  std::uint64_t n = 0;
+  while (w.error().empty() && n < 100'000) {
+    r.header.cycle = ++n;
+    r.robots[0].command.vx = static_cast<float>(n);
+    if (!w.write(r, nullptr)) break;
+    EXPECT_LE(w.bytes() + (fs::exists(oldest) ? 30'000U : 0U) + (fs::exists(older) ? 30'000U : 0U) +
+                  (fs::exists(newer) ? 30'000U : 0U),
+              100'000U);
+  }
+  const std::uint64_t written = w.cycles();
+  ASSERT_EQ(n, written + 1) << "the cycle that did not fit is not written";
+  EXPECT_FALSE(fs::exists(oldest));
+  EXPECT_FALSE(fs::exists(older));
+  EXPECT_FALSE(fs::exists(newer));
+  EXPECT_TRUE(fs::exists(notes)) << "only archangel-*.rec files are recordings";
+  EXPECT_TRUE(fs::is_directory(dir / "archangel-20250101-000000-1.rec"));
+  ASSERT_EQ(w.deletions().size(), 3U);
+  EXPECT_EQ(w.deletions()[0], "deleted the oldest recording " + oldest + " (30 kB) to keep the recordings within 100 kB");
+  EXPECT_EQ(w.error(), "recording " + path + ": the recordings reached their limit of 100 kB (--record-max-mb): this "
+                                            "one ends with cycle " + std::to_string(written));
+  EXPECT_FALSE(w.write(r, nullptr)) << "it stays ended";
+  EXPECT_FALSE(w.close()) << "a recording that ended early is not whole";
+  EXPECT_LE(fs::file_size(path), 100'000U);
+  const Recording back = read_recording(path);
+  EXPECT_TRUE(back.error.empty()) << back.error;
+  EXPECT_EQ(back.cycles.size(), written);
+  fs::remove_all(dir);
+}
+
 // Three cycles of robot "a" from `origin`: the file's bytes.
 std::vector<unsigned char> three_cycles(const TempFile& t, const RecordingOrigin& origin) {
   RecordingWriter w(t.path, {"a"}, origin);

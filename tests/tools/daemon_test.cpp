@@ -957,6 +957,51 @@ TEST_F(Daemon, ExternalRouDiNotRunningIsAClearErrorAtStart) {
       << unwritable.err;
 }
 
+// --record DIR --record-max-mb N, as the systemd unit can run it: the recordings of earlier runs
+// are deleted, oldest first, only as this run needs their room; a start-up that fails deletes none.
+TEST_F(Daemon, TheFlightRecorderKeepsItsDirectoryWithinItsSpaceLimit) {
+  const fs::path runs = dir_ / "limited";
+  fs::create_directories(runs);
+  const auto old = [&](const std::string& name) {
+    std::ofstream((runs / name).string(), std::ios::binary) << std::string(600'000, 'x');
+    return (runs / name).string();
+  };
+  const std::string oldest = old("archangel-20260101-000000-11.rec");
+  const std::string older = old("archangel-20260102-000000-12.rec");
+  EXPECT_EQ(test::run_process({ARCHANGEL_CLI, "run", "--record-max-mb", "1"}).status, 2) << "it needs --record";
+
+  const std::string external = (dir_ / "external-limited.xml").string();
+  std::ofstream(external) << "<archangel>\n  <include file=\"" << test::source_dir()
+                          << "/config/control-pc.xml\"/>\n  <vision source=\"udp\" address=\"127.0.0.1\" port=\""
+                          << free_port() << "\"/>\n  <shm roudi=\"external\"/>\n</archangel>\n";
+  const auto failed =
+      test::run_process({ARCHANGEL_CLI, "run", "--config", external, "--record", runs.string(), "--record-max-mb", "1"});
+  EXPECT_EQ(failed.status, 1) << failed.err;
+  EXPECT_TRUE(fs::exists(oldest)) << "a start-up that failed deleted a recording";
+
+  const auto daemon = test::run_process(
+      {ARCHANGEL_CLI, "run", "--seconds", "2", "--record", runs.string(), "--record-max-mb", "1"});
+  ASSERT_EQ(daemon.status, 0) << daemon.err;
+  EXPECT_NE(daemon.err.find("the recordings in " + runs.string() + " within 1 MB (the oldest deleted first)"),
+            std::string::npos)
+      << daemon.err;
+  EXPECT_NE(daemon.err.find("archangel run: flight recorder: deleted the oldest recording " + oldest +
+                            " (600 kB) to keep the recordings within 1.0 MB\n"),
+            std::string::npos)
+      << daemon.err;
+  EXPECT_FALSE(fs::exists(oldest));
+  EXPECT_TRUE(fs::exists(older)) << "600 kB and two seconds of cycles fit in 1 MB";
+  const auto left = drivers::recordings_in(runs.string());
+  ASSERT_EQ(left.size(), 2U);
+  EXPECT_EQ(left[0].path, older);
+  std::uint64_t total = 0;
+  for (const auto& f : left) total += f.bytes;
+  EXPECT_LE(total, 1'000'000U);
+  const auto replayed = test::run_process({ARCHANGEL_CLI, "replay", left[1].path});
+  EXPECT_EQ(replayed.status, 0) << replayed.err << replayed.out;
+  EXPECT_NE(replayed.out.find("the same as recorded in all"), std::string::npos) << replayed.out;
+}
+
 TEST_F(Daemon, StatusWithoutADaemonSaysSo) {
   const auto r = test::run_process({ARCHANGEL_CLI, "status", "--timeout", "0.5"});
   EXPECT_EQ(r.status, 1);

@@ -174,6 +174,7 @@ struct ProcessArgs {
   std::string config;
   std::string config_dir;  // run only: where the embedded default lives
   std::string record;      // run only: a recording of every control cycle
+  std::uint64_t record_max_mb = 0;  // run only: the recordings' space (0: no limit)
   double seconds = 0;
 };
 
@@ -227,6 +228,8 @@ int run_daemon(const ProcessArgs& a) {
   options.config_name = file;
   options.sim_seconds = a.seconds;
   options.record_path = a.record.empty() ? a.record : drivers::recording_path(a.record, std::time(nullptr), ::getpid());
+  options.record_max_bytes = a.record_max_mb * 1'000'000;
+  if (options.record_path != a.record) options.record_directory = a.record;  // a directory: a file in it
   std::unique_ptr<drivers::ControlPc> pc;
   std::vector<std::string> warnings;
   try {
@@ -247,13 +250,23 @@ int run_daemon(const ProcessArgs& a) {
   RouDiWatch roudi(cfg.shm.roudi == config::RouDiMode::external, "archangel run");
   int signal = 0;
   bool said_recording = false;
-  while (signal == 0) {
-    if (!pc->service()) break;                       // a simulated scenario has run its time
-    if (const auto* rec = pc->recording(); rec != nullptr && !rec->error().empty() && !said_recording) {
+  std::size_t said_deletions = 0;
+  const auto say_recorder = [&] {
+    const auto* rec = pc->recording();
+    if (rec == nullptr) return;
+    for (; said_deletions < rec->deletions().size(); ++said_deletions) {
+      std::cerr << "archangel run: flight recorder: " << rec->deletions()[said_deletions] << "\n" << std::flush;
+    }
+    if (!rec->error().empty() && !said_recording) {
       said_recording = true;
       std::cerr << "archangel run: warning: " << rec->error() << ": recording stopped, the robots run on\n"
                 << std::flush;
     }
+  };
+  say_recorder();  // what the limit deleted at start-up
+  while (signal == 0) {
+    if (!pc->service()) break;                       // a simulated scenario has run its time
+    say_recorder();
     const std::int64_t now = rt::monotonic_ns();
     if (end != 0 && now >= end) break;
     roudi.check(now);
@@ -951,6 +964,12 @@ void add_daemon(CLI::App& app, Runner& run) {
                     "write every control cycle (its time, the frame it used, each robot's command and decision) "
                     "into this recording, for `archangel replay`; a directory gets a new file per run, "
                     "archangel-YYYYMMDD-HHMMSS-PID.rec");
+    cmd->add_option("--record-max-mb", a->record_max_mb,
+                    "the recordings take at most this many megabytes: this run's and, for a --record directory, "
+                    "the earlier runs' in it, the oldest deleted first; this run's recording ends when it alone "
+                    "would pass it (the robots run on)")
+        ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100'000'000}))
+        ->needs(cmd->get_option("--record"));
     cmd->callback([a, &run] { run = [a] { return run_daemon(*a); }; });
   }
   {

@@ -162,6 +162,10 @@ struct ControlPcOptions {
   // When not empty: every control cycle (its time, the frame it used, each robot's command and
   // decision) is written into this recording (version 3) by the service thread.
   std::string record_path;
+  // When not 0: the recordings take at most this much space, this one and, when `record_directory`
+  // is given (`--record DIR`), the others in it, the oldest deleted first (RecordingWriter::limit_space).
+  std::uint64_t record_max_bytes = 0;
+  std::string record_directory;
   // rt::RuntimeConfig's hooks on the control and sender threads (tests count allocations there).
   std::function<void()> on_rt_thread_start;
   std::function<void()> on_rt_thread_stop;

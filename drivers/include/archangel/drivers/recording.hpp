@@ -71,6 +71,14 @@ inline constexpr std::size_t kMaxOriginBytes = 16 * 1024;                  // ve
 // a daemon restarted after a failure does not overwrite the recording of the run that failed.
 [[nodiscard]] std::string recording_path(const std::string& given, std::int64_t unix_seconds, long pid);
 
+// The recordings a run made in `directory` (regular files named archangel-*.rec, as
+// recording_path names them) but `except`, oldest first (by name: their UTC time), with their sizes.
+struct RecordingFile {
+  std::string path;
+  std::uint64_t bytes = 0;
+};
+[[nodiscard]] std::vector<RecordingFile> recordings_in(const std::string& directory, const std::string& except = {});
+
 // Where a recording comes from: what `replay` checks it is given the same inputs with (control
 // cycles), and what a person who finds the file wants to know. Empty and 0 mean "not said" (world
 // frames say only the recorder, its version, when and where, and the configuration they are for
@@ -138,9 +146,23 @@ class RecordingWriter {
   [[nodiscard]] std::uint64_t missing_cycles() const noexcept { return missing_; }
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
 
+  // A limit on the space recordings take (`run --record DIR --record-max-mb N`): this recording and
+  // `older` (the other recordings in its directory, oldest first: recordings_in) together stay
+  // within `max_bytes`. The oldest of `older` are deleted as this one grows (now, and on later
+  // writes); when none is left and the next record would pass the limit, the recording ends there,
+  // whole (error() says so) and the robots run on.
+  void limit_space(std::uint64_t max_bytes, std::vector<RecordingFile> older);
+  // What the limit has done, one line for each recording deleted (or that could not be deleted), in
+  // order; only grows.
+  [[nodiscard]] const std::vector<std::string>& deletions() const noexcept { return deletions_; }
+  [[nodiscard]] std::uint64_t bytes() const noexcept { return bytes_; }
+
  private:
   void open(std::uint32_t version, const std::vector<std::string>& robots, const RecordingOrigin& origin);
   bool put(const void* data, std::size_t n);
+  // Room for `n` more bytes within the limit, deleting the oldest older recordings as needed;
+  // false (error() set) when there is none.
+  bool make_room(std::uint64_t n);
 
   std::FILE* f_ = nullptr;
   std::string path_;
@@ -153,6 +175,12 @@ class RecordingWriter {
   int generation_ = -1;                 // control cycles: the first cycle's behaviours_generation
   std::vector<unsigned char> payload_;  // control cycles: the record being written
   std::string error_;
+  std::uint64_t bytes_ = 0;      // written so far, header included
+  std::uint64_t max_bytes_ = 0;  // limit_space: 0, none
+  std::vector<RecordingFile> older_;  // limit_space: not deleted yet, oldest first
+  std::size_t next_older_ = 0;
+  std::uint64_t older_bytes_ = 0;
+  std::vector<std::string> deletions_;
 };
 
 struct Recording {
