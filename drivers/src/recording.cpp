@@ -338,6 +338,15 @@ void RecordingWriter::limit_space(std::uint64_t max_bytes, std::vector<Recording
 }
 
 bool RecordingWriter::make_room(std::uint64_t n) {
+  const auto ends = [&] {
+    return version_ == kCycleRecordingVersion ? "with cycle " + std::to_string(last_cycle_)
+                                              : "after " + std::to_string(frames_) + " frames";
+  };
+  if (bytes_ + n > kMaxFileBytes) {
+    // What read_recording takes: a longer file would be a recording no replay reads.
+    error_ = "recording " + path_ + ": it reached the 4 GiB a recording may have (what replay reads): it ends " + ends();
+    return false;
+  }
   if (max_bytes_ == 0) return true;
   namespace fs = std::filesystem;
   const auto mb = [](std::uint64_t b) {  // 30 kB, 2.5 MB, 300 MB
@@ -364,9 +373,7 @@ bool RecordingWriter::make_room(std::uint64_t n) {
   }
   if (older_bytes_ + bytes_ + n <= max_bytes_) return true;
   error_ = "recording " + path_ + ": the recordings reached their limit of " + mb(max_bytes_) +
-           " (--record-max-mb): this one ends " +
-           (version_ == kCycleRecordingVersion ? "with cycle " + std::to_string(last_cycle_)
-                                               : "after " + std::to_string(frames_) + " frames");
+           " (--record-max-mb): this one ends " + ends();
   return false;
 }
 

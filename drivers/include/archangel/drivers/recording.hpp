@@ -137,6 +137,7 @@ class RecordingWriter {
   // behaviours (another behaviours_generation than the first cycle's) ends the recording, since a
   // replay runs one behaviour set: error() says at which cycle. Not for a real-time thread.
   bool write(const rt::CycleReport& report, const shm::WorldFrame* frame);
+  // A recording ends, whole, before it would pass the 4 GiB read_recording takes (error() says so).
   // Flushes and closes; false when anything failed on the way.
   bool close();
   // Closes and removes the file when it holds no frame and no cycle (a start-up that failed).
@@ -160,8 +161,8 @@ class RecordingWriter {
  private:
   void open(std::uint32_t version, const std::vector<std::string>& robots, const RecordingOrigin& origin);
   bool put(const void* data, std::size_t n);
-  // Room for `n` more bytes within the limit, deleting the oldest older recordings as needed;
-  // false (error() set) when there is none.
+  // Room for `n` more bytes within the limit, deleting the oldest older recordings as needed, and
+  // within the 4 GiB read_recording takes; false (error() set) when there is none.
   bool make_room(std::uint64_t n);
 
   std::FILE* f_ = nullptr;
