@@ -25,6 +25,7 @@
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/config/system.hpp>
 #include <archangel/drivers/command_generators.hpp>
+#include <archangel/drivers/recording.hpp>
 #include <archangel/rt/controller.hpp>
 
 #include "reference_engine.hpp"
@@ -62,7 +63,7 @@ const std::vector<Setup>& setups() {
   return all;
 }
 
-// One run over the frames; the hash of every command (FNV-1a over its fields). A command a robot
+// One run over the frames; the hash of every command (the hash replay prints). A command a robot
 // would receive must be finite and of a known kind.
 std::uint64_t run(const Setup& s, const std::vector<archangel::shm::WorldFrame>& frames, bool hostile_times) {
   using namespace archangel;
@@ -70,13 +71,7 @@ std::uint64_t run(const Setup& s, const std::vector<archangel::shm::WorldFrame>&
                             static_cast<std::int64_t>(s.cfg.control.period_us) * 1000);
   std::vector<std::unique_ptr<rt::CommandGenerator>> generators;
   drivers::add_robots(s.cfg, s.table, controller, generators);
-  std::uint64_t h = 1469598103934665603ULL;
-  const auto add = [&h](const void* p, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) {
-      h ^= static_cast<const unsigned char*>(p)[i];
-      h *= 1099511628211ULL;
-    }
-  };
+  drivers::CommandHash h;
   std::int64_t now = 1'000'000'000;
   for (const auto& f : frames) {
     // As recorded (capture time = cycle time), or with the frame's own capture time against a
@@ -90,16 +85,10 @@ std::uint64_t run(const Setup& s, const std::vector<archangel::shm::WorldFrame>&
         std::abort();
       }
       if (static_cast<unsigned>(c.kind) > static_cast<unsigned>(shm::CommandKind::keep_alive)) std::abort();
-      add(&c.kind, sizeof c.kind);
-      add(&c.vx, sizeof c.vx);
-      add(&c.vy, sizeof c.vy);
-      add(&c.omega, sizeof c.omega);
-      add(&c.kick_speed, sizeof c.kick_speed);
-      add(&c.duration_us, sizeof c.duration_us);
-      add(c.motor.data(), c.motor.size());
+      h.add(c);
     }
   }
-  return h;
+  return h.value();
 }
 
 // Each robot's engine against the reference, frame by frame, on the raw frames (no plausibility
