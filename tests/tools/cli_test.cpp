@@ -109,6 +109,14 @@ TEST(Cli, BadNumbersAreUsageErrorsThatSayWhatIsWanted) {
   EXPECT_EQ(long_sim.status, 2);
   EXPECT_NE(long_sim.err.find("'86401' is not a number of seconds greater than 0 and at most 86400"), std::string::npos)
       << long_sim.err;
+  // A CPU this machine does not have: the measurement would not be the one asked for.
+  for (const char* cpu : {"9999", "-2", "one"}) {
+    const auto r = cli({"bench-loop", "--seconds", "1", "--cpu", cpu});
+    EXPECT_EQ(r.status, 2) << cpu;
+    EXPECT_NE(r.err.find("--cpu: '" + std::string(cpu) + "' is not -1 or a CPU of this machine (0 to "),
+              std::string::npos)
+        << r.err;
+  }
   // A configuration folder that is not there is said as such, not as a challenge that is missing.
   for (const char* command : {"sim", "bench-loop", "run", "replay"}) {
     const auto r = command == std::string("replay") ? cli({command, "x.rec", "--config-dir", "/no/such/dir"})

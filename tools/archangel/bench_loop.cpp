@@ -8,13 +8,17 @@
 // policy and run, so their p99 ratio is the cost of the work on the loop's timing.
 #include <CLI/CLI.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include <archangel/behaviours/dump.hpp>
@@ -260,7 +264,18 @@ void add_bench_loop(CLI::App& app, Runner& run) {
   cmd->add_option("--priority", a->priority, "SCHED_FIFO priority of the control thread")
       ->capture_default_str()
       ->check(CLI::Range(1, 99));
-  cmd->add_option("--cpu", a->cpu, "pin the control thread to this CPU (-1: none)")->capture_default_str();
+  cmd->add_option("--cpu", a->cpu, "pin the control thread to this CPU (-1: none)")
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            // A measurement pinned nowhere is not the one asked for: refused, not warned about.
+            const long cpus = ::sysconf(_SC_NPROCESSORS_CONF);
+            int v = 0;
+            const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+            if (ec == std::errc{} && end == s.data() + s.size() && v >= -1 && v < cpus) return {};
+            return "'" + s + "' is not -1 or a CPU of this machine (0 to " + std::to_string(cpus - 1) + ")";
+          },
+          "CPU"));
   cmd->add_flag("--baseline", a->baseline,
                 "alternate with empty cycles that only sleep (what cyclictest measures) and compare the p99s");
   cmd->add_flag("--histogram", a->histogram, "print the latency histograms");
