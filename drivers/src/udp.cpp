@@ -48,7 +48,12 @@ UdpReceiver::UdpReceiver(const UdpEndpoint& at) : at_(at) {
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&bind_to), sizeof bind_to) != 0) {
     const int err = errno;
     ::close(fd_);
-    throw std::runtime_error(rt::errno_message("cannot listen on UDP " + at.address + ":" + std::to_string(at.port), err));
+    std::string why = rt::errno_message("cannot listen on UDP " + at.address + ":" + std::to_string(at.port), err);
+    if (err == EADDRINUSE) {
+      why += " (another process has the port without sharing it: `ss -ulpn 'sport = :" + std::to_string(at.port) +
+             "'` names it)";
+    }
+    throw std::runtime_error(why);
   }
   if (multicast) {
     ip_mreq mreq{};

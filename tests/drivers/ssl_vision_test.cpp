@@ -3,6 +3,11 @@
 // receiver on a real UDP socket on 127.0.0.1, and cameras merged by the perceptual filter.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -208,6 +213,25 @@ TEST(Udp, MulticastIsRecognisedAndBadAddressesAreRefusedClearly) {
   UdpReceiver first({"127.0.0.1", 0, "0.0.0.0"});
   EXPECT_GT(first.port(), 0);
   EXPECT_NE(first.describe().find("UDP 127.0.0.1:"), std::string::npos);
+  // A port another process holds without sharing it: said, with how to find that process.
+  const int taken = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(taken, 0);
+  sockaddr_in at{};
+  at.sin_family = AF_INET;
+  at.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(taken, reinterpret_cast<const sockaddr*>(&at), sizeof at), 0);
+  socklen_t len = sizeof at;
+  ASSERT_EQ(::getsockname(taken, reinterpret_cast<sockaddr*>(&at), &len), 0);
+  const std::uint16_t port = ntohs(at.sin_port);
+  try {
+    UdpReceiver second({"127.0.0.1", port, "0.0.0.0"});
+    ADD_FAILURE() << "bound a port that is taken";
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot listen on UDP 127.0.0.1:" + std::to_string(port) +
+                                         ": Address already in use (another process has the port without sharing it: "
+                                         "`ss -ulpn 'sport = :" + std::to_string(port) + "'` names it)");
+  }
+  ::close(taken);
 }
 
 }  // namespace
