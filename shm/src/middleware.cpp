@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstddef>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -13,6 +15,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <iceoryx_hoofs/error_handling/error_handling.hpp>
 #include <iceoryx_hoofs/log/logmanager.hpp>
@@ -36,6 +39,63 @@ constexpr const char* kRouDiSocket = "/tmp/roudi";
 
 std::mutex made_mutex;
 bool made = false;  // one Middleware per process (iceoryx's runtime is a process singleton)
+
+// iceoryx 2.0 takes each application name once per RouDi, and a process that registers a name
+// another process has is ended by iceoryx (a FATAL error: abort) before it can say anything. So
+// each name is claimed first, as a listening UNIX socket in the abstract namespace: the kernel
+// gives each such address to one socket, lets go of it when the process ends however it ends, and
+// leaves no file behind; the claim is kept until the process exits, as iceoryx keeps the name
+// registered. Returns "" when claimed (or when no socket can be made: then iceoryx decides), else
+// what to say, with the process that has it (its pid from the socket's credentials).
+std::string claim_name(const std::string& name) {
+  static std::vector<std::string> claimed;  // by this process (one Middleware at a time: `made`)
+  if (std::find(claimed.begin(), claimed.end(), name) != claimed.end()) return {};
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::string key = "archangel-iceoryx-" + name;
+  if (key.size() > sizeof addr.sun_path - 2) {  // a long name: its start and a hash of all of it
+    std::uint64_t h = 14695981039346656037ULL;
+    for (const char c : name) h = (h ^ static_cast<unsigned char>(c)) * 1099511628211ULL;
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+    key = key.substr(0, sizeof addr.sun_path - 2 - 17) + "-" + hex;
+  }
+  std::memcpy(addr.sun_path + 1, key.data(), key.size());  // sun_path[0] == 0: abstract
+  const auto len = static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + key.size());
+  const auto* at = reinterpret_cast<const sockaddr*>(&addr);
+  const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return {};
+  if (::bind(fd, at, len) == 0 && ::listen(fd, SOMAXCONN) == 0) {
+    claimed.push_back(name);  // fd stays open: the address is this process's until it exits
+    return {};
+  }
+  const int why = errno;
+  ::close(fd);
+  if (why != EADDRINUSE) return {};
+  std::string who = "another process";
+  const int probe = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
+  if (probe >= 0) {
+    ucred cred{};
+    socklen_t size = sizeof cred;
+    if (::connect(probe, at, len) == 0 && ::getsockopt(probe, SOL_SOCKET, SO_PEERCRED, &cred, &size) == 0 &&
+        cred.pid > 0) {
+      const std::string pid = std::to_string(cred.pid);
+      std::string cmd;
+      if (std::FILE* f = std::fopen(("/proc/" + pid + "/cmdline").c_str(), "rb"); f != nullptr) {
+        char buf[256];
+        const std::size_t got = std::fread(buf, 1, sizeof buf - 1, f);
+        std::fclose(f);
+        for (std::size_t i = 0; i < got; ++i) cmd += buf[i] == '\0' ? ' ' : buf[i];
+        while (!cmd.empty() && cmd.back() == ' ') cmd.pop_back();
+      }
+      who += " (pid " + pid + (cmd.empty() ? "" : ", `" + cmd + "`") + ")";
+    }
+    ::close(probe);
+  }
+  return who + " is connected to RouDi as '" + name +
+         "': iceoryx takes each application name once; stop it first, or give this one another "
+         "<shm app_name> in its configuration";
+}
 
 // RouDi prints its start-up lines to stdout; a tool's stdout is its result (JSON, a score), so
 // they go to stderr for the while.
@@ -108,6 +168,7 @@ Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Imp
             "iceoryx), or as the service `systemctl start iox-roudi` (docs/deployment.md), or run with the in-process "
             "RouDi instead");
       }
+      if (const std::string taken = claim_name(name.c_str()); !taken.empty()) throw std::runtime_error(taken);
       iox::runtime::PoshRuntime::initRuntime(name);
     } else {
       if (probe == Probe::answers) {
@@ -115,6 +176,8 @@ Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Imp
             "an iceoryx RouDi is already running on this machine (/tmp/roudi answers): connect to it (external RouDi) "
             "or stop it before starting one in this process");
       }
+      // Its RouDi is this process's, but other processes connect to it, by their own names.
+      if (const std::string taken = claim_name(name.c_str()); !taken.empty()) throw std::runtime_error(taken);
       iox::RouDiConfig_t config;
       iox::mepoo::MePooConfig pools;
       pools.addMemPool({cfg.small_chunk_bytes, cfg.small_chunks});

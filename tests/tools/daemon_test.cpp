@@ -465,10 +465,20 @@ TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
       }
     }
     const std::string path = external_sim_config(dir_, "archangel_ext");
-    std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "4"}); });
+    std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "5"}); });
     rt::sleep_until(rt::monotonic_ns() + 2'500'000'000);
     const auto st = test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", "3"});
     status_json = st.status == 0 ? st.out : "";
+    // A second daemon of the same configuration, its iceoryx name taken: said, where iceoryx
+    // would end the process (abort) as it registered.
+    const auto twin = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "1"});
+    EXPECT_EQ(twin.status, 1) << twin.err;
+    EXPECT_NE(twin.err.find(") is connected to RouDi as 'archangel_ext': iceoryx takes each application name once; "
+                            "stop it first, or give this one another <shm app_name> in its configuration"),
+              std::string::npos)
+        << twin.err;
+    EXPECT_NE(twin.err.find("`" ARCHANGEL_CLI " run --config " + path + " --seconds 5`"), std::string::npos)
+        << "names the process that has the name: " << twin.err;
     runner.join();
   }
   ASSERT_EQ(daemon.status, 0) << daemon.err;
