@@ -6,15 +6,19 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
+#include <condition_variable>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <functional>
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <iceoryx_hoofs/error_handling/error_handling.hpp>
@@ -36,6 +40,8 @@ namespace {
 // iceoryx 2.0: RouDi listens on the UNIX datagram socket /tmp/roudi (IOX_UDS_SOCKET_PATH_PREFIX +
 // IPC_CHANNEL_ROUDI_NAME).
 constexpr const char* kRouDiSocket = "/tmp/roudi";
+// How long a registration with a running RouDi may take (milliseconds, when it works).
+constexpr int kRegistrationSeconds = 10;
 
 std::mutex made_mutex;
 bool made = false;  // one Middleware per process (iceoryx's runtime is a process singleton)
@@ -169,7 +175,30 @@ Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Imp
             "RouDi instead");
       }
       if (const std::string taken = claim_name(name.c_str()); !taken.empty()) throw std::runtime_error(taken);
+      // A RouDi that takes the message but does not answer (stopped, hung) keeps iceoryx waiting a
+      // minute and then ends the process (FATAL). Said sooner, and plainly: the process ends
+      // here, as it cannot take back a registration under way (nothing has started yet).
+      std::mutex m;
+      std::condition_variable cv;
+      bool registered = false;
+      std::thread watchdog([&] {
+        std::unique_lock<std::mutex> lock(m);
+        if (cv.wait_for(lock, std::chrono::seconds(kRegistrationSeconds), [&] { return registered; })) return;
+        std::fprintf(stderr,
+                     "%s: shm: iceoryx's RouDi (%s) takes messages but has not answered this process's "
+                     "registration as '%s' in %d s: it is stopped, hung or overloaded; restart it (systemctl "
+                     "restart iox-roudi) and then this process\n",
+                     program_invocation_short_name, kRouDiSocket, name.c_str(), kRegistrationSeconds);
+        std::fflush(stderr);
+        std::_Exit(1);
+      });
       iox::runtime::PoshRuntime::initRuntime(name);
+      {
+        std::lock_guard<std::mutex> lock(m);
+        registered = true;
+      }
+      cv.notify_one();
+      watchdog.join();
     } else {
       if (probe == Probe::answers) {
         throw std::runtime_error(

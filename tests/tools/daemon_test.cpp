@@ -418,6 +418,9 @@ class IoxRoudi {
     ::waitpid(pid_, &ws, 0);
   }
   [[nodiscard]] bool up() const { return up_; }
+  // Stopped (SIGSTOP) as a hung RouDi is: its socket takes messages, nothing answers them.
+  void pause() const { ::kill(pid_, SIGSTOP); }
+  void resume() const { ::kill(pid_, SIGCONT); }
   // As a crash would: no goodbye to its clients, its socket and shared memory left behind.
   void kill_now() {
     if (pid_ <= 0) return;
@@ -1010,6 +1013,29 @@ TEST_F(Daemon, TheFlightRecorderKeepsItsDirectoryWithinItsSpaceLimit) {
   const auto replayed = test::run_process({ARCHANGEL_CLI, "replay", left[1].path});
   EXPECT_EQ(replayed.status, 0) << replayed.err << replayed.out;
   EXPECT_NE(replayed.out.find("the same as recorded in all"), std::string::npos) << replayed.out;
+}
+
+// A RouDi that is there but does not answer (stopped, hung): said after 10 s, where iceoryx
+// waits a minute and then aborts the process.
+TEST_F(Daemon, ARouDiThatDoesNotAnswerIsSaidNotWaitedForAMinute) {
+  ASSERT_FALSE(shm::Middleware::roudi_running()) << "another RouDi runs on this machine";
+  const IoxRoudi roudi(test::source_dir() + "/config/roudi.toml");
+  ASSERT_TRUE(roudi.up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
+  roudi.pause();
+  const std::int64_t t0 = rt::monotonic_ns();
+  const auto r = test::run_process({ARCHANGEL_CLI, "status", "--timeout", "1"});
+  const std::int64_t took = rt::monotonic_ns() - t0;
+  roudi.resume();
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("archangel: shm: iceoryx's RouDi (/tmp/roudi) takes messages but has not answered this "
+                       "process's registration as 'archangel_status_"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("in 10 s: it is stopped, hung or overloaded; restart it"), std::string::npos) << r.err;
+  EXPECT_LT(took, 20'000'000'000) << "not iceoryx's minute";
+  // Answering again, it takes the next process.
+  EXPECT_NE(test::run_process({ARCHANGEL_CLI, "status", "--timeout", "1"}).err.find("no daemon published a status"),
+            std::string::npos);
 }
 
 TEST_F(Daemon, StatusWithoutADaemonSaysSo) {
