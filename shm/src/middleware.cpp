@@ -19,6 +19,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <iceoryx_hoofs/error_handling/error_handling.hpp>
@@ -103,6 +104,41 @@ std::string claim_name(const std::string& name) {
          "<shm app_name> in its configuration";
 }
 
+// Ends the process, saying why, when it is not destroyed within kRegistrationSeconds.
+class RegistrationWatchdog {
+ public:
+  explicit RegistrationWatchdog(std::string name) : name_(std::move(name)), thread_([this] { watch(); }) {}
+  RegistrationWatchdog(const RegistrationWatchdog&) = delete;
+  RegistrationWatchdog& operator=(const RegistrationWatchdog&) = delete;
+  ~RegistrationWatchdog() {
+    {
+      std::lock_guard<std::mutex> lock(m_);
+      done_ = true;
+    }
+    cv_.notify_one();
+    thread_.join();
+  }
+
+ private:
+  void watch() {
+    std::unique_lock<std::mutex> lock(m_);
+    if (cv_.wait_for(lock, std::chrono::seconds(kRegistrationSeconds), [this] { return done_; })) return;
+    std::fprintf(stderr,
+                 "%s: shm: iceoryx's RouDi (%s) takes messages but has not answered this process's registration as "
+                 "'%s' in %d s: it is stopped, hung or overloaded; restart it (systemctl restart iox-roudi) and then "
+                 "this process\n",
+                 program_invocation_short_name, kRouDiSocket, name_.c_str(), kRegistrationSeconds);
+    std::fflush(stderr);
+    std::_Exit(1);
+  }
+
+  std::string name_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool done_ = false;
+  std::thread thread_;  // last: started once the rest is made
+};
+
 // RouDi prints its start-up lines to stdout; a tool's stdout is its result (JSON, a score), so
 // they go to stderr for the while.
 class StdoutToStderr {
@@ -178,27 +214,8 @@ Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Imp
       // A RouDi that takes the message but does not answer (stopped, hung) keeps iceoryx waiting a
       // minute and then ends the process (FATAL). Said sooner, and plainly: the process ends
       // here, as it cannot take back a registration under way (nothing has started yet).
-      std::mutex m;
-      std::condition_variable cv;
-      bool registered = false;
-      std::thread watchdog([&] {
-        std::unique_lock<std::mutex> lock(m);
-        if (cv.wait_for(lock, std::chrono::seconds(kRegistrationSeconds), [&] { return registered; })) return;
-        std::fprintf(stderr,
-                     "%s: shm: iceoryx's RouDi (%s) takes messages but has not answered this process's "
-                     "registration as '%s' in %d s: it is stopped, hung or overloaded; restart it (systemctl "
-                     "restart iox-roudi) and then this process\n",
-                     program_invocation_short_name, kRouDiSocket, name.c_str(), kRegistrationSeconds);
-        std::fflush(stderr);
-        std::_Exit(1);
-      });
+      const RegistrationWatchdog watchdog(name.c_str());
       iox::runtime::PoshRuntime::initRuntime(name);
-      {
-        std::lock_guard<std::mutex> lock(m);
-        registered = true;
-      }
-      cv.notify_one();
-      watchdog.join();
     } else {
       if (probe == Probe::answers) {
         throw std::runtime_error(
