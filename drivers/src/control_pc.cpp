@@ -332,7 +332,12 @@ void ControlPc::make_status(bool running) {
     s.recorded_frames = recorder_->frames();
     s.recording_missing = recorder_->missing_cycles();
     copy_text(s.recording_path, options_.record_path);
-    copy_text(s.recorder_stopped, recorder_->error());
+    // The path is said beside it: the reason gets the room (the field holds 95 characters).
+    std::string why = recorder_->error();
+    if (const auto at = why.find(" " + options_.record_path); at != std::string::npos && !options_.record_path.empty()) {
+      why.erase(at, options_.record_path.size() + 1);
+    }
+    copy_text(s.recorder_stopped, why);
   }
   s.time_ns = rt::monotonic_ns();
   s.running = running ? 1 : 0;

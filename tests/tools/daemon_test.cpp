@@ -896,7 +896,11 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
   EXPECT_EQ(recording["path"], rec);
   EXPECT_TRUE(recording["stopped"].get<bool>()) << status.out;
   EXPECT_EQ(recording["cycles"].get<int>(), std::stoi(at[2].str()));
-  EXPECT_NE(recording["why"].get<std::string>().find("behaviours reloaded at cycle " + at[1].str()), std::string::npos)
+  // Without the path, which is beside it: the reason gets the field's room.
+  EXPECT_EQ(recording["why"].get<std::string>().rfind("recording: behaviours reloaded at cycle " + at[1].str() +
+                                                          ": the recording ends with cycle " + at[2].str(),
+                                                      0),
+            0U)
       << status.out;
   // At the first cycle boundary after the SIGHUP: later than the cycle the daemon had begun when
   // it offered the set, and soon after (at 100 Hz, 10 cycles are 0.1 s), before the second SIGHUP.
