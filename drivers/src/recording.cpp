@@ -333,6 +333,7 @@ void RecordingWriter::limit_space(std::uint64_t max_bytes, std::vector<Recording
   older_ = std::move(older);
   next_older_ = 0;
   older_bytes_ = 0;
+  kept_bytes_ = 0;
   for (const auto& o : older_) older_bytes_ += o.bytes;
   if (max_bytes_ != 0 && error_.empty()) (void)make_room(0);
 }
@@ -358,7 +359,7 @@ bool RecordingWriter::make_room(std::uint64_t n) {
     }
     return std::string(text);
   };
-  while (older_bytes_ + bytes_ + n > max_bytes_ && next_older_ < older_.size()) {
+  while (kept_bytes_ + older_bytes_ + bytes_ + n > max_bytes_ && next_older_ < older_.size()) {
     const RecordingFile& o = older_[next_older_++];
     older_bytes_ -= o.bytes;
     std::error_code ec;
@@ -366,12 +367,12 @@ bool RecordingWriter::make_room(std::uint64_t n) {
       deletions_.push_back("deleted the oldest recording " + o.path + " (" + mb(o.bytes) + ") to keep the recordings within " +
                            mb(max_bytes_));
     } else {
-      // It stays, and still takes its space: counted as if it were this recording's own.
-      bytes_ += o.bytes;
+      // It stays, and still takes its space.
+      kept_bytes_ += o.bytes;
       deletions_.push_back("cannot delete the old recording " + o.path + ": " + ec.message());
     }
   }
-  if (older_bytes_ + bytes_ + n <= max_bytes_) return true;
+  if (kept_bytes_ + older_bytes_ + bytes_ + n <= max_bytes_) return true;
   error_ = "recording " + path_ + ": the recordings reached their limit of " + mb(max_bytes_) +
            " (--record-max-mb): this one ends " + ends();
   return false;

@@ -672,6 +672,20 @@ TEST(CycleRecording, ASpaceLimitDeletesTheOldestRecordingsFirstThenEndsWhole) {
   const Recording back = read_recording(path);
   EXPECT_TRUE(back.error.empty()) << back.error;
   EXPECT_EQ(back.cycles.size(), written);
+
+  // One that cannot be deleted is said, and its space stays counted.
+  const std::string second = (dir / "second.rec").string();
+  RecordingWriter v(second, {"a"}, RecordingOrigin{});
+  const std::string stuck = notes + "/archangel-20260104-000000-1.rec";  // "below" a file: ENOTDIR
+  v.limit_space(60'000, {{stuck, 40'000}});
+  EXPECT_TRUE(v.deletions().empty()) << "40 kB and a header fit";
+  std::uint64_t m = 0;
+  r.header.cycle = 1;
+  while (v.write(r, nullptr)) r.header.cycle = ++m + 1;
+  ASSERT_EQ(v.deletions().size(), 1U);
+  EXPECT_EQ(v.deletions()[0], "cannot delete the old recording " + stuck + ": Not a directory");
+  EXPECT_LE(v.bytes(), 20'000U) << "the 40 kB it could not delete still count";
+  EXPECT_GT(v.bytes(), 15'000U);
   fs::remove_all(dir);
 }
 

@@ -181,6 +181,7 @@ class RecordingWriter {
   std::vector<RecordingFile> older_;  // limit_space: not deleted yet, oldest first
   std::size_t next_older_ = 0;
   std::uint64_t older_bytes_ = 0;
+  std::uint64_t kept_bytes_ = 0;  // older recordings that could not be deleted
   std::vector<std::string> deletions_;
 };
 
