@@ -165,6 +165,8 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
   shm::MiddlewareConfig mc;
   mc.roudi = cfg.shm.roudi == config::RouDiMode::external ? shm::RouDi::external : shm::RouDi::in_process;
   mc.app_name = cfg.shm.app_name;
+  // A RouDi that does not answer ends the process from another thread: no empty recording stays.
+  if (recorder_) mc.before_giving_up = [r = recorder_.get()] { r->discard_if_empty(); };
   middleware_ = std::make_unique<shm::Middleware>(mc);
 
   // Links first: their devices are opened (and their errors known) before anything runs.

@@ -107,7 +107,8 @@ std::string claim_name(const std::string& name) {
 // Ends the process, saying why, when it is not destroyed within kRegistrationSeconds.
 class RegistrationWatchdog {
  public:
-  explicit RegistrationWatchdog(std::string name) : name_(std::move(name)), thread_([this] { watch(); }) {}
+  RegistrationWatchdog(std::string name, std::function<void()> before_giving_up)
+      : name_(std::move(name)), before_giving_up_(std::move(before_giving_up)), thread_([this] { watch(); }) {}
   RegistrationWatchdog(const RegistrationWatchdog&) = delete;
   RegistrationWatchdog& operator=(const RegistrationWatchdog&) = delete;
   ~RegistrationWatchdog() {
@@ -129,10 +130,12 @@ class RegistrationWatchdog {
                  "this process\n",
                  program_invocation_short_name, kRouDiSocket, name_.c_str(), kRegistrationSeconds);
     std::fflush(stderr);
+    if (before_giving_up_) before_giving_up_();
     std::_Exit(1);
   }
 
   std::string name_;
+  std::function<void()> before_giving_up_;
   std::mutex m_;
   std::condition_variable cv_;
   bool done_ = false;
@@ -214,7 +217,7 @@ Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Imp
       // A RouDi that takes the message but does not answer (stopped, hung) keeps iceoryx waiting a
       // minute and then ends the process (FATAL). Said sooner, and plainly: the process ends
       // here, as it cannot take back a registration under way (nothing has started yet).
-      const RegistrationWatchdog watchdog(name.c_str());
+      const RegistrationWatchdog watchdog(name.c_str(), cfg.before_giving_up);
       iox::runtime::PoshRuntime::initRuntime(name);
     } else {
       if (probe == Probe::answers) {

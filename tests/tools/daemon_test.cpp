@@ -1037,6 +1037,19 @@ TEST_F(Daemon, ARouDiThatDoesNotAnswerIsSaidNotWaitedForAMinute) {
       << r.err;
   EXPECT_NE(r.err.find("in 10 s: it is stopped, hung or overloaded; restart it"), std::string::npos) << r.err;
   EXPECT_LT(took, 20'000'000'000) << "not iceoryx's minute";
+  // The daemon recording into a directory leaves no empty recording behind when it gives up.
+  const fs::path runs = dir_ / "unanswered";
+  fs::create_directories(runs);
+  roudi.pause();
+  const auto run = test::run_process({ARCHANGEL_CLI, "run", "--config", external_sim_config(dir_, "archangel_hung"),
+                                      "--record", runs.string()});
+  roudi.resume();
+  EXPECT_EQ(run.status, 1) << run.err;
+  EXPECT_NE(run.err.find("archangel: shm: iceoryx's RouDi (/tmp/roudi) takes messages but has not answered this "
+                         "process's registration as 'archangel_hung'"),
+            std::string::npos)
+      << run.err;
+  EXPECT_TRUE(fs::is_empty(runs)) << "an empty recording left behind";
   // Answering again, it takes the next process.
   EXPECT_NE(test::run_process({ARCHANGEL_CLI, "status", "--timeout", "1"}).err.find("no daemon published a status"),
             std::string::npos);

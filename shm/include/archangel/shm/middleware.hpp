@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <type_traits>
@@ -42,6 +43,9 @@ struct MiddlewareConfig {
   std::uint32_t small_chunks = 256;
   std::uint32_t large_chunk_bytes = 65536;
   std::uint32_t large_chunks = 64;
+  // Called (on another thread) just before the process ends because a running RouDi does not
+  // answer its registration: what must not be left behind (an empty recording) is removed here.
+  std::function<void()> before_giving_up = nullptr;
 };
 
 class Middleware {
