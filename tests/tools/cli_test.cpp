@@ -633,6 +633,38 @@ TEST(Cli, SimRealtimeStopsEveryRobotOnSigterm) {
   EXPECT_NE(r.out.find("passing: "), std::string::npos) << r.out;
 }
 
+// A lockstep run interrupted (Ctrl-C) ends at the next simulated second with the score so far
+// and its recording whole (the replay checks every cycle in it); exit 128 + the signal.
+TEST(Cli, SimLockstepStopsOnSigintWithTheScoreSoFarAndAWholeRecording) {
+  const std::string rec = (fs::temp_directory_path() / ("archangel-sigint-" + std::to_string(::getpid()) + ".rec")).string();
+  const auto r = run_process({cli_path(), "sim", "--challenge", "goal_scoring", "--seconds", "86400", "--json",
+                              "--record", rec},
+                             {}, SIGINT, 700);
+  EXPECT_EQ(r.status, 128 + SIGINT) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["stopped"].get<bool>());
+  const double seconds = j["seconds"].get<double>();
+  EXPECT_GT(seconds, 0);
+  EXPECT_LT(seconds, 86400);
+  char said[128];
+  std::snprintf(said, sizeof said, "archangel sim: SIGINT: stopped after %.0f of 86400 simulated seconds", seconds);
+  EXPECT_NE(r.err.find(said), std::string::npos) << r.err;
+  const auto replay = cli({"replay", rec, "--json"});
+  EXPECT_EQ(replay.status, 0) << replay.err;
+  const auto jr = nlohmann::json::parse(replay.out);
+  EXPECT_TRUE(jr["same_as_recorded"].get<bool>()) << replay.out;
+  EXPECT_EQ(jr["recorded_cycles"].get<std::uint64_t>(), j["cycles"].get<std::uint64_t>());
+  fs::remove(rec);
+  // Over seeds: the seeds run so far, not judged.
+  const auto seeds = run_process({cli_path(), "sim", "--challenge", "goal_scoring", "--seeds", "3", "--seconds", "86400"},
+                                 {}, SIGTERM, 700);
+  EXPECT_EQ(seeds.status, 128 + SIGTERM) << seeds.err;
+  EXPECT_NE(seeds.err.find("archangel sim: SIGTERM: stopped in seed 1, 1 of 3 seeds run; not judged"), std::string::npos)
+      << seeds.err;
+  EXPECT_NE(seeds.out.find("seed 1: goal scoring: "), std::string::npos) << seeds.out;
+  EXPECT_EQ(seeds.out.find("acceptance"), std::string::npos) << seeds.out;
+}
+
 TEST(Cli, BenchLoopMeasuresTheControlLoopAndItsBaseline) {
   const auto r = cli({"bench-loop", "--period-us", "2000", "--seconds", "1", "--baseline", "--json"});
   ASSERT_EQ(r.status, 0) << r.err;

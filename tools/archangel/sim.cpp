@@ -150,6 +150,23 @@ int run_realtime(const SimArgs& a, const std::string& file, config::SystemConfig
   return recorded ? kExitOk : kExitInput;
 }
 
+// A lockstep run ends at the next simulated second after SIGINT, SIGTERM or SIGHUP, with the score
+// so far and its recording whole; `signal` says which came (0: none).
+std::function<bool()> stop_on_signal(int& signal) {
+  rt::ShutdownSignals::block();  // no thread runs: the lockstep run is this one
+  return [&signal] {
+    if (signal == 0) signal = rt::ShutdownSignals::wait(0);
+    return signal != 0;
+  };
+}
+
+// What a run that a signal ended says, and its exit status (128 + the signal, as a shell's).
+int stopped_by(int signal, double seconds, double of) {
+  std::fprintf(stderr, "archangel sim: %s: stopped after %.0f of %.0f simulated seconds; the score is of those\n",
+               rt::ShutdownSignals::name(signal), seconds, of);
+  return 128 + signal;
+}
+
 // --seeds: the challenge over seeds first..first+n-1, lockstep; each seed's score, the headline's
 // spread and whether the runs meet the challenge's acceptance. Exit 1 when they do not.
 int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
@@ -158,6 +175,8 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
   drivers::sim::RunOptions run;
   run.seconds = a.seconds;
   run.vision_hz = a.vision_hz;
+  int signal = 0;
+  run.should_stop = stop_on_signal(signal);
   config::SystemConfig cfg = loaded.cfg;
   for (std::uint32_t k = 0; k < a.seeds; ++k) {
     const std::uint64_t seed = first + k;  // wraps past the largest seed, as seeds do
@@ -169,6 +188,19 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
       return kExitInput;
     }
     if (!a.json) std::cout << "seed " << seed << ": " << scores.back().summary() << "\n" << std::flush;
+    if (scores.back().stopped) {
+      // The seeds run so far, not judged: the last one did not run its time.
+      if (a.json) {
+        nlohmann::json j = nlohmann::json::array();
+        for (const auto& sc : scores) j.push_back(nlohmann::json::parse(sc.json()));
+        std::cout << nlohmann::json{{"stopped", true}, {"scores", j}}.dump(2, ' ', false,
+                                                                           nlohmann::json::error_handler_t::replace)
+                  << "\n";
+      }
+      std::fprintf(stderr, "archangel sim: %s: stopped in seed %llu, %u of %u seeds run; not judged\n",
+                   rt::ShutdownSignals::name(signal), static_cast<unsigned long long>(seed), k + 1, a.seeds);
+      return 128 + signal;
+    }
   }
   double low = scores.front().headline();
   double high = low;
@@ -268,6 +300,8 @@ int run_sim(const SimArgs& a) {
   run.seconds = a.seconds;
   run.vision_hz = a.vision_hz;
   run.progress = progress;
+  int signal = 0;
+  run.should_stop = stop_on_signal(signal);
   std::ofstream trace;
   if (!a.trace.empty()) {
     trace.open(a.trace);
@@ -317,6 +351,9 @@ int run_sim(const SimArgs& a) {
     std::cout << score.json() << "\n";
   } else {
     std::cout << score.summary() << "  (seed " << score.seed << ")\n";
+  }
+  if (score.stopped) {
+    return stopped_by(signal, score.seconds, a.seconds > 0 ? a.seconds : cfg->challenge->seconds);
   }
   return recorded && written ? kExitOk : kExitInput;
 }

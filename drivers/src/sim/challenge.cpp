@@ -77,6 +77,7 @@ std::string Score::json() const {
                    {"stale_cycles", stale_cycles},
                    {"command_hash", behaviours::hex64(command_hash)},
                    {"events", events}};
+  if (stopped) j["stopped"] = true;
   if (challenge == "racetrack") j.update({{"laps", laps}, {"corner_cuts", corner_cuts}, {"lap_seconds", lap_seconds}});
   if (challenge == "treasure_hunt") {
     j.update({{"treasures", treasures},
@@ -183,10 +184,19 @@ Score run_challenge(const config::SystemConfig& cfg, const behaviours::Table& ta
   const auto end = static_cast<std::int64_t>(score.seconds * 1e9);
   std::int64_t next_cycle = 0;
   std::int64_t next_progress = 10'000'000'000LL;
+  std::int64_t next_stop_check = 1'000'000'000LL;
   bool have_frame = false;
   RawDetection detection;
   while (sim.now_ns() < end) {
     const std::int64_t now = sim.now_ns();
+    if (options.should_stop && now >= next_stop_check) {
+      next_stop_check += 1'000'000'000LL;
+      if (options.should_stop()) {
+        score.stopped = true;
+        score.seconds = static_cast<double>(now) * 1e-9;
+        break;
+      }
+    }
     while (sim.poll_vision(detection)) {
       filter.add(detection);
       have_frame = true;

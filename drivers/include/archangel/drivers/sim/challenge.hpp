@@ -41,6 +41,7 @@ struct Score {
   std::uint64_t cycles = 0;
   std::uint64_t stale_cycles = 0;
   std::uint64_t command_hash = 0;  // CommandHash of every command the controller produced (replay's hash)
+  bool stopped = false;            // ended before its time (RunOptions::should_stop); `seconds`: the time run
   // racetrack
   std::uint32_t laps = 0;
   std::uint32_t corner_cuts = 0;
@@ -89,6 +90,9 @@ struct RunOptions {
   // so `archangel replay` can check the run bit for bit. A write error ends the recording (the
   // writer's error() says why); the run goes on.
   RecordingWriter* record = nullptr;
+  // Asked once a simulated second; true ends the run there (SIGINT): the score is then of the time
+  // simulated (its `seconds`), and `stopped` says so.
+  std::function<bool()> should_stop;
 };
 
 // Runs a challenge in lockstep. `cfg` must hold a <challenge>; throws std::runtime_error with a
