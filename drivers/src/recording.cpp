@@ -136,7 +136,7 @@ std::vector<RecordingFile> recordings_in(const std::string& directory, const std
   namespace fs = std::filesystem;
   std::vector<RecordingFile> out;
   std::error_code ec;
-  const fs::path skip = except.empty() ? fs::path() : fs::weakly_canonical(except, ec);
+  const fs::path skip_name = fs::path(except).filename();
   for (fs::directory_iterator it(directory, ec), end; !ec && it != end; it.increment(ec)) {
     const std::string name = it->path().filename().string();
     std::error_code entry_ec;
@@ -144,7 +144,7 @@ std::vector<RecordingFile> recordings_in(const std::string& directory, const std
         !it->is_regular_file(entry_ec)) {
       continue;
     }
-    if (!skip.empty() && fs::weakly_canonical(it->path(), entry_ec) == skip) continue;
+    if (!except.empty() && it->path().filename() == skip_name && fs::equivalent(it->path(), except, entry_ec)) continue;
     const std::uint64_t size = it->file_size(entry_ec);
     out.push_back({it->path().string(), entry_ec ? 0 : size});
   }

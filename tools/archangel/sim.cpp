@@ -177,6 +177,11 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
   run.vision_hz = a.vision_hz;
   int signal = 0;
   run.should_stop = stop_on_signal(signal);
+  const auto scores_json = [&scores] {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& s : scores) j.push_back(nlohmann::json::parse(s.json()));
+    return j;
+  };
   config::SystemConfig cfg = loaded.cfg;
   for (std::uint32_t k = 0; k < a.seeds; ++k) {
     const std::uint64_t seed = first + k;  // wraps past the largest seed, as seeds do
@@ -191,10 +196,8 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
     if (scores.back().stopped) {
       // The seeds run so far, not judged: the last one did not run its time.
       if (a.json) {
-        nlohmann::json j = nlohmann::json::array();
-        for (const auto& sc : scores) j.push_back(nlohmann::json::parse(sc.json()));
-        std::cout << nlohmann::json{{"stopped", true}, {"scores", j}}.dump(2, ' ', false,
-                                                                           nlohmann::json::error_handler_t::replace)
+        std::cout << nlohmann::json{{"stopped", true}, {"scores", scores_json()}}.dump(
+                         2, ' ', false, nlohmann::json::error_handler_t::replace)
                   << "\n";
       }
       std::fprintf(stderr, "archangel sim: %s: stopped in seed %llu, %u of %u seeds run; not judged\n",
@@ -223,8 +226,7 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
     j["challenge"] = name;
     j["first_seed"] = first;
     j["seeds"] = a.seeds;
-    j["scores"] = nlohmann::json::array();
-    for (const auto& s : scores) j["scores"].push_back(nlohmann::json::parse(s.json()));
+    j["scores"] = scores_json();
     j["headline"] = {{"what", what}, {"min", low}, {"mean", mean}, {"max", high}};
     if (verdict) {
       j["acceptance"] = {
