@@ -1,5 +1,6 @@
 #include "archangel/drivers/recording.hpp"
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -462,151 +463,353 @@ void RecordingWriter::discard_if_empty() {
   std::remove(path_.c_str());
 }
 
-namespace {
+RecordingReader::RecordingReader(std::span<const unsigned char> bytes, std::string name)
+    : name_(std::move(name)), memory_(bytes), size_(bytes.size()) {
+  read_head();
+}
 
-// Versions 3 and 4: the origin at `offset`; false (r.error set) when it is cut or wrong.
-bool parse_origin_at(std::span<const unsigned char> bytes, const std::string& name, std::size_t& offset,
-                     Recording& r) {
-  const auto at = [&](std::size_t o) { return name + ": byte " + std::to_string(o) + ": "; };
-  if (bytes.size() - offset < 8) {
-    r.error = at(offset) + "truncated: the recording's origin has " + std::to_string(bytes.size() - offset) +
-              " of its 8 header bytes";
+RecordingReader::RecordingReader(const std::string& path, std::uint64_t at_most, std::size_t read_ahead)
+    : name_(path), read_ahead_(read_ahead) {
+  done_ = true;  // until the head is read
+  struct stat st{};
+  if (::stat(path.c_str(), &st) != 0) {
+    error_ = rt::errno_message("cannot read recording " + path, errno);
+    return;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    error_ = path + ": not a regular file";
+    return;
+  }
+  // O_NONBLOCK: should the path have become a FIFO since, opening it does not wait for a writer.
+  fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd_ < 0 || ::fstat(fd_, &st) != 0) {
+    error_ = rt::errno_message("cannot read recording " + path, errno);
+    return;
+  }
+  if (!S_ISREG(st.st_mode)) {
+    error_ = path + ": not a regular file";
+    return;
+  }
+  if (static_cast<std::uint64_t>(st.st_size) > kMaxFileBytes) {
+    error_ = path + ": " + std::to_string(st.st_size) + " bytes: larger than the 4 GiB a recording may have";
+    return;
+  }
+  size_ = std::min(static_cast<std::uint64_t>(st.st_size), at_most);
+  read_head();
+}
+
+RecordingReader::~RecordingReader() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+std::string RecordingReader::at(std::uint64_t offset) const {
+  return name_ + ": byte " + std::to_string(offset) + ": ";
+}
+
+// `n` bytes at `offset` (within size_, which the callers check) into `out`: the memory itself, or
+// a file's bytes in buffer_, read ahead a window at a time (valid until the next fetch).
+bool RecordingReader::fetch(std::uint64_t offset, std::size_t n, std::span<const unsigned char>& out) {
+  if (fd_ < 0) {
+    out = memory_.subspan(static_cast<std::size_t>(offset), n);
+    return true;
+  }
+  if (offset < window_at_ || offset + n > window_at_ + buffer_.size()) {
+    const std::size_t want = static_cast<std::size_t>(std::min<std::uint64_t>(std::max(n, read_ahead_), size_ - offset));
+    buffer_.resize(want);
+    window_at_ = offset;
+    std::size_t got = 0;
+    while (got < want) {
+      const ssize_t k = ::pread(fd_, buffer_.data() + got, want - got, static_cast<off_t>(offset + got));
+      if (k < 0 && errno == EINTR) continue;
+      if (k < 0) {
+        error_ = rt::errno_message("cannot read recording " + name_ + " at byte " + std::to_string(offset + got), errno);
+        buffer_.clear();
+        return false;
+      }
+      if (k == 0) {
+        error_ = at(offset + got) + "the file ends here, not at byte " + std::to_string(size_) +
+                 " as when it was opened: it was cut while being read";
+        buffer_.clear();
+        return false;
+      }
+      got += static_cast<std::size_t>(k);
+    }
+  }
+  out = std::span<const unsigned char>(buffer_.data() + (offset - window_at_), n);
+  return true;
+}
+
+void RecordingReader::read_head() {
+  done_ = true;  // until the head is good
+  if (size_ < kRecordingHeaderBytes) {
+    error_ = name_ + ": " + std::to_string(size_) + " bytes: too short for a recording header (" +
+             std::to_string(kRecordingHeaderBytes) + " bytes)";
+    return;
+  }
+  std::span<const unsigned char> head;
+  if (!fetch(0, kRecordingHeaderBytes, head)) return;
+  if (std::memcmp(head.data(), kRecordingMagic, 8) != 0) {
+    error_ = name_ + ": not a recording (expected the magic \"ARCHREC\" at byte 0)";
+    return;
+  }
+  const std::uint32_t version = get32(head.data() + 8);
+  const std::uint32_t mark = get32(head.data() + 12);
+  const std::uint32_t frame_bytes = get32(head.data() + 16);
+  const std::uint32_t robots = get32(head.data() + 20);
+  if (mark != kByteOrderMark) {
+    error_ = name_ + ": byte 12: recorded on a machine of the other byte order (or corrupt): expected 0x01020304";
+    return;
+  }
+  if (version != kRecordingVersion && version != kFrameRecordingVersion && version != kCycleRecordingVersion2 &&
+      version != kCycleRecordingVersion) {
+    error_ = name_ + ": byte 8: recording version " + std::to_string(version) + ": expected " +
+             std::to_string(kRecordingVersion) + " or " + std::to_string(kFrameRecordingVersion) +
+             " (world frames), " + std::to_string(kCycleRecordingVersion2) + " or " +
+             std::to_string(kCycleRecordingVersion) + " (control cycles)";
+    return;
+  }
+  if (frame_bytes != sizeof(shm::WorldFrame)) {
+    error_ = name_ + ": byte 16: frames of " + std::to_string(frame_bytes) + " bytes: this build's WorldFrame has " +
+             std::to_string(sizeof(shm::WorldFrame));
+    return;
+  }
+  version_ = version;
+  std::uint64_t offset = kRecordingHeaderBytes;
+  if (of_cycles()) {
+    std::memcpy(&origin_.behaviours_hash, head.data() + 24, 8);
+    if (robots > capacity::kRobotClients) {
+      error_ = at(20) + std::to_string(robots) + " robots: a control cycle has at most " +
+               std::to_string(capacity::kRobotClients);
+      return;
+    }
+    const std::size_t names_end = kRecordingHeaderBytes + robots * kRobotNameBytes;
+    if (size_ < names_end + 4) {
+      error_ = at(kRecordingHeaderBytes) + "truncated: the names of the " + std::to_string(robots) +
+               " robots end at byte " + std::to_string(names_end + 4) + ", the file at " + std::to_string(size_);
+      return;
+    }
+    std::span<const unsigned char> names;
+    if (!fetch(kRecordingHeaderBytes, names_end + 4 - kRecordingHeaderBytes, names)) return;
+    if (crc32(names.first(names.size() - 4)) != get32(names.data() + names.size() - 4)) {
+      error_ = at(kRecordingHeaderBytes) + "the robots' names are corrupt (CRC mismatch)";
+      return;
+    }
+    for (std::uint32_t i = 0; i < robots; ++i) {
+      const auto* p = reinterpret_cast<const char*>(names.data() + i * kRobotNameBytes);
+      std::string robot(p, strnlen(p, kRobotNameBytes));
+      if (robot.size() == kRobotNameBytes || robot.empty()) {
+        error_ = at(kRecordingHeaderBytes + i * kRobotNameBytes) + "robot " + std::to_string(i) + "'s name is " +
+                 (robot.empty() ? "empty" : "not terminated");
+        robots_.clear();
+        return;
+      }
+      robots_.push_back(std::move(robot));
+    }
+    offset = names_end + 4;
+    if (version_ >= kCycleRecordingVersion && !read_origin(offset)) {
+      robots_.clear();
+      return;
+    }
+  } else if (version_ == kFrameRecordingVersion && !read_origin(offset)) {
+    return;
+  }
+  records_at_ = static_cast<std::size_t>(offset);
+  offset_ = offset;
+  done_ = false;
+}
+
+// Versions 3 and 4: the origin at `offset`, which it moves past it; false (error_ set) when it is
+// cut or wrong.
+bool RecordingReader::read_origin(std::uint64_t& offset) {
+  if (size_ - offset < 8) {
+    error_ = at(offset) + "truncated: the recording's origin has " + std::to_string(size_ - offset) +
+             " of its 8 header bytes";
     return false;
   }
-  const std::uint32_t size = get32(bytes.data() + offset);
+  std::span<const unsigned char> head;
+  if (!fetch(offset, 8, head)) return false;
+  const std::uint32_t size = get32(head.data());
+  const std::uint32_t crc = get32(head.data() + 4);
   if (size > kMaxOriginBytes) {
-    r.error = at(offset) + "the recording's origin says it has " + std::to_string(size) + " bytes: at most " +
-              std::to_string(kMaxOriginBytes);
+    error_ = at(offset) + "the recording's origin says it has " + std::to_string(size) + " bytes: at most " +
+             std::to_string(kMaxOriginBytes);
     return false;
   }
-  if (bytes.size() - offset - 8 < size) {
-    r.error = at(offset) + "truncated: the recording's origin of " + std::to_string(size) + " bytes ends at byte " +
-              std::to_string(offset + 8 + size) + ", the file at " + std::to_string(bytes.size());
+  if (size_ - offset - 8 < size) {
+    error_ = at(offset) + "truncated: the recording's origin of " + std::to_string(size) + " bytes ends at byte " +
+             std::to_string(offset + 8 + size) + ", the file at " + std::to_string(size_);
     return false;
   }
-  const auto text = bytes.subspan(offset + 8, size);
-  if (crc32(text) != get32(bytes.data() + offset + 4)) {
-    r.error = at(offset) + "the recording's origin is corrupt (CRC mismatch)";
+  std::span<const unsigned char> text;
+  if (!fetch(offset + 8, size, text)) return false;
+  if (crc32(text) != crc) {
+    error_ = at(offset) + "the recording's origin is corrupt (CRC mismatch)";
     return false;
   }
   const std::string why =
-      parse_origin(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()), r.origin);
+      parse_origin(std::string_view(reinterpret_cast<const char*>(text.data()), text.size()), origin_);
   if (!why.empty()) {
-    r.error = at(offset + 8) + "the recording's origin: " + why;
+    error_ = at(offset + 8) + "the recording's origin: " + why;
     return false;
   }
   offset += 8 + size;
   return true;
 }
 
-// Versions 2 and 3 after the common header checks.
-void parse_cycles(std::span<const unsigned char> bytes, const std::string& name, Recording& r) {
-  const auto at = [&](std::size_t offset) { return name + ": byte " + std::to_string(offset) + ": "; };
-  const std::uint32_t robots = get32(bytes.data() + 20);
-  std::memcpy(&r.origin.behaviours_hash, bytes.data() + 24, 8);
-  if (robots > capacity::kRobotClients) {
-    r.error = at(20) + std::to_string(robots) + " robots: a control cycle has at most " +
-              std::to_string(capacity::kRobotClients);
-    return;
+bool RecordingReader::next() {
+  if (done_) return false;
+  if (!(of_cycles() ? next_cycle() : next_frame())) {
+    done_ = true;
+    return false;
   }
-  const std::size_t names = kRecordingHeaderBytes;
-  const std::size_t names_end = names + robots * kRobotNameBytes;
-  if (bytes.size() < names_end + 4) {
-    r.error = at(names) + "truncated: the names of the " + std::to_string(robots) + " robots end at byte " +
-              std::to_string(names_end + 4) + ", the file at " + std::to_string(bytes.size());
-    return;
+  ++records_;
+  return true;
+}
+
+// Versions 1 and 4.
+bool RecordingReader::next_frame() {
+  const std::uint64_t rest = size_ - offset_;
+  if (rest == 0) return false;
+  if (rest < kRecordBytes) {
+    error_ = at(offset_) + "truncated: the last frame has " + std::to_string(rest) + " of its " +
+             std::to_string(kRecordBytes) + " bytes; the " + std::to_string(records_) +
+             " complete frames before it are kept";
+    return false;
   }
-  if (crc32(bytes.subspan(names, names_end - names)) != get32(bytes.data() + names_end)) {
-    r.error = at(names) + "the robots' names are corrupt (CRC mismatch)";
-    return;
+  std::span<const unsigned char> record;
+  if (!fetch(offset_, kRecordBytes, record)) return false;
+  if (crc32(record.subspan(4)) != get32(record.data())) {
+    error_ = at(offset_) + "frame " + std::to_string(records_) + " is corrupt (CRC mismatch); the " +
+             std::to_string(records_) + " frames before it are kept";
+    return false;
   }
-  for (std::uint32_t i = 0; i < robots; ++i) {
-    const auto* p = reinterpret_cast<const char*>(bytes.data() + names + i * kRobotNameBytes);
-    std::string robot(p, strnlen(p, kRobotNameBytes));
-    if (robot.size() == kRobotNameBytes || robot.empty()) {
-      r.error = at(names + i * kRobotNameBytes) + "robot " + std::to_string(i) + "'s name is " +
-                (robot.empty() ? "empty" : "not terminated");
-      r.robots.clear();
-      return;
-    }
-    r.robots.push_back(std::move(robot));
-  }
+  std::memcpy(&frame_, record.data() + 4, sizeof frame_);
+  have_frame_ = true;
+  ++frames_;
+  offset_ += kRecordBytes;
+  return true;
+}
+
+// Versions 2 and 3.
+bool RecordingReader::next_cycle() {
+  if (offset_ >= size_) return false;
+  const std::size_t robots = robots_.size();
   const std::size_t most = sizeof(rt::CycleHeader) + sizeof(shm::WorldFrame) + robots * kRobotMax;
-  std::size_t offset = names_end + 4;
-  if (r.version >= kCycleRecordingVersion && !parse_origin_at(bytes, name, offset, r)) {
-    r.robots.clear();
-    return;
+  const auto kept = [&] { return "; the " + std::to_string(records_) + " cycles before it are kept"; };
+  const std::string which = "cycle record " + std::to_string(records_);
+  if (size_ - offset_ < 8) {
+    error_ = at(offset_) + "truncated: " + which + " has " + std::to_string(size_ - offset_) +
+             " of its 8 header bytes" + kept();
+    return false;
   }
-  r.records_at = offset;
-  const auto kept = [&] { return "; the " + std::to_string(r.cycles.size()) + " cycles before it are kept"; };
-  while (offset < bytes.size()) {
-    const std::size_t k = r.cycles.size();
-    const std::string which = "cycle record " + std::to_string(k);
-    if (bytes.size() - offset < 8) {
-      r.error = at(offset) + "truncated: " + which + " has " + std::to_string(bytes.size() - offset) +
-                " of its 8 header bytes" + kept();
-      return;
+  std::span<const unsigned char> head;
+  if (!fetch(offset_, 8, head)) return false;
+  const std::uint32_t size = get32(head.data());
+  const std::uint32_t crc = get32(head.data() + 4);
+  if (size < sizeof(rt::CycleHeader) || size > most) {
+    error_ = at(offset_) + which + " says it has " + std::to_string(size) + " bytes: a cycle of " +
+             std::to_string(robots) + " robots has " + std::to_string(sizeof(rt::CycleHeader)) + " to " +
+             std::to_string(most) + kept();
+    return false;
+  }
+  if (size_ - offset_ - 8 < size) {
+    error_ = at(offset_) + "truncated: " + which + " has " + std::to_string(size_ - offset_ - 8) + " of its " +
+             std::to_string(size) + " bytes" + kept();
+    return false;
+  }
+  std::span<const unsigned char> payload;
+  if (!fetch(offset_ + 8, size, payload)) return false;
+  if (crc32(payload) != crc) {
+    error_ = at(offset_) + which + " is corrupt (CRC mismatch)" + kept();
+    return false;
+  }
+  rt::CycleHeader h;
+  std::memcpy(&h, payload.data(), sizeof h);
+  std::string wrong;
+  if (h.robot_count != robots) {
+    wrong = "has " + std::to_string(h.robot_count) + " robots, the recording " + std::to_string(robots);
+  } else if (h.have_frame > 1 || h.frame_attached > 1 || h.stale > 1 || (h.frame_attached != 0 && h.have_frame == 0)) {
+    wrong = "has impossible flags (frame " + std::to_string(h.have_frame) + ", attached " +
+            std::to_string(h.frame_attached) + ", stale " + std::to_string(h.stale) + ")";
+  } else if (h.have_frame != 0 && h.frame_attached == 0 && !have_frame_) {
+    wrong = "used a frame the recording does not hold (no earlier cycle carried one)";
+  }
+  const unsigned char* p = payload.data() + sizeof h;
+  const unsigned char* const end = payload.data() + payload.size();
+  const unsigned char* frame = nullptr;
+  if (wrong.empty() && h.frame_attached != 0) {
+    if (static_cast<std::size_t>(end - p) < sizeof(shm::WorldFrame)) {
+      wrong = "is cut short in its frame";
+    } else {
+      frame = p;
+      p += sizeof(shm::WorldFrame);
     }
-    const std::uint32_t size = get32(bytes.data() + offset);
-    if (size < sizeof(rt::CycleHeader) || size > most) {
-      r.error = at(offset) + which + " says it has " + std::to_string(size) + " bytes: a cycle of " +
-                std::to_string(robots) + " robots has " + std::to_string(sizeof(rt::CycleHeader)) + " to " +
-                std::to_string(most) + kept();
-      return;
-    }
-    if (bytes.size() - offset - 8 < size) {
-      r.error = at(offset) + "truncated: " + which + " has " + std::to_string(bytes.size() - offset - 8) + " of its " +
-                std::to_string(size) + " bytes" + kept();
-      return;
-    }
-    const std::span<const unsigned char> payload = bytes.subspan(offset + 8, size);
-    if (crc32(payload) != get32(bytes.data() + offset + 4)) {
-      r.error = at(offset) + which + " is corrupt (CRC mismatch)" + kept();
-      return;
+  }
+  const unsigned char* const robots_start = p;
+  for (std::size_t i = 0; wrong.empty() && i < robots; ++i) {
+    if (const std::string e = decode_robot(p, end, nullptr); !e.empty()) wrong = "robot '" + robots_[i] + "': " + e;
+  }
+  if (wrong.empty() && p != end) wrong = "has " + std::to_string(end - p) + " bytes after its last robot";
+  if (!wrong.empty()) {
+    error_ = at(offset_ + 8) + which + " (control cycle " + std::to_string(h.cycle) + ") " + wrong + kept();
+    return false;
+  }
+  header_ = h;
+  attached_ = frame != nullptr;
+  if (attached_) {
+    std::memcpy(&frame_, frame, sizeof frame_);
+    have_frame_ = true;
+    ++frames_;
+  }
+  robot_bytes_ = std::span<const unsigned char>(robots_start, end);
+  offset_ += 8 + size;
+  return true;
+}
+
+const shm::WorldFrame* RecordingReader::frame() const noexcept {
+  if (of_cycles()) return header_.have_frame != 0 ? &frame_ : nullptr;
+  return have_frame_ ? &frame_ : nullptr;
+}
+
+CycleInput RecordingReader::input() const noexcept {
+  return {frame(), of_cycles() ? header_.wake_ns : frame_.capture_time_ns};
+}
+
+void RecordingReader::robots(std::vector<rt::RobotReport>& out) const {
+  out.resize(robots_.size());
+  const unsigned char* p = robot_bytes_.data();
+  const unsigned char* const end = p + robot_bytes_.size();
+  for (auto& robot : out) {
+    robot = rt::RobotReport{};
+    (void)decode_robot(p, end, &robot);  // checked when read
+  }
+}
+
+namespace {
+
+// Every intact record a reader reads, held in memory.
+Recording collect(RecordingReader& reader) {
+  Recording r;
+  r.version = reader.version();
+  r.robots = reader.robots();
+  r.origin = reader.origin();
+  r.records_at = reader.records_at();
+  while (reader.next()) {
+    if (!r.of_cycles()) {
+      r.frames.push_back(*reader.frame());
+      continue;
     }
     Recording::Cycle c;
-    std::memcpy(&c.header, payload.data(), sizeof c.header);
-    const rt::CycleHeader& h = c.header;
-    std::string wrong;
-    if (h.robot_count != robots) {
-      wrong = "has " + std::to_string(h.robot_count) + " robots, the recording " + std::to_string(robots);
-    } else if (h.have_frame > 1 || h.frame_attached > 1 || h.stale > 1 || (h.frame_attached != 0 && h.have_frame == 0)) {
-      wrong = "has impossible flags (frame " + std::to_string(h.have_frame) + ", attached " +
-              std::to_string(h.frame_attached) + ", stale " + std::to_string(h.stale) + ")";
-    } else if (h.have_frame != 0 && h.frame_attached == 0 && r.frames.empty()) {
-      wrong = "used a frame the recording does not hold (no earlier cycle carried one)";
-    }
-    const unsigned char* p = payload.data() + sizeof h;
-    const unsigned char* const end = payload.data() + payload.size();
-    const unsigned char* frame = nullptr;
-    if (wrong.empty() && h.frame_attached != 0) {
-      if (static_cast<std::size_t>(end - p) < sizeof(shm::WorldFrame)) {
-        wrong = "is cut short in its frame";
-      } else {
-        frame = p;
-        p += sizeof(shm::WorldFrame);
-      }
-    }
-    const unsigned char* const robots_start = p;
-    for (std::uint32_t i = 0; wrong.empty() && i < robots; ++i) {
-      if (const std::string e = decode_robot(p, end, nullptr); !e.empty()) wrong = "robot '" + r.robots[i] + "': " + e;
-    }
-    if (wrong.empty() && p != end) wrong = "has " + std::to_string(end - p) + " bytes after its last robot";
-    if (!wrong.empty()) {
-      r.error = at(offset + 8) + which + " (control cycle " + std::to_string(h.cycle) + ") " + wrong + kept();
-      return;
-    }
-    if (frame != nullptr) {
-      shm::WorldFrame f;
-      std::memcpy(&f, frame, sizeof f);
-      r.frames.push_back(f);
-    }
-    if (h.have_frame != 0) c.frame = static_cast<std::int64_t>(r.frames.size()) - 1;
+    c.header = reader.header();
+    if (reader.frame_attached()) r.frames.push_back(*reader.frame());
+    if (c.header.have_frame != 0) c.frame = static_cast<std::int64_t>(r.frames.size()) - 1;
     c.robots_at = r.robot_bytes.size();
-    r.robot_bytes.insert(r.robot_bytes.end(), robots_start, end);
+    const auto robots = reader.robot_bytes();
+    r.robot_bytes.insert(r.robot_bytes.end(), robots.begin(), robots.end());
     r.cycles.push_back(c);
-    offset += 8 + size;
   }
+  r.error = reader.error();
+  return r;
 }
 
 }  // namespace
@@ -622,90 +825,38 @@ void Recording::robots_of(const Cycle& c, std::vector<rt::RobotReport>& out) con
 }
 
 Recording parse_recording(std::span<const unsigned char> bytes, const std::string& name) {
-  Recording r;
-  if (bytes.size() < kRecordingHeaderBytes) {
-    r.error = name + ": " + std::to_string(bytes.size()) + " bytes: too short for a recording header (" +
-              std::to_string(kRecordingHeaderBytes) + " bytes)";
-    return r;
-  }
-  if (std::memcmp(bytes.data(), kRecordingMagic, 8) != 0) {
-    r.error = name + ": not a recording (expected the magic \"ARCHREC\" at byte 0)";
-    return r;
-  }
-  const std::uint32_t version = get32(bytes.data() + 8);
-  const std::uint32_t mark = get32(bytes.data() + 12);
-  const std::uint32_t frame_bytes = get32(bytes.data() + 16);
-  if (mark != kByteOrderMark) {
-    r.error = name + ": byte 12: recorded on a machine of the other byte order (or corrupt): expected 0x01020304";
-    return r;
-  }
-  if (version != kRecordingVersion && version != kFrameRecordingVersion && version != kCycleRecordingVersion2 &&
-      version != kCycleRecordingVersion) {
-    r.error = name + ": byte 8: recording version " + std::to_string(version) + ": expected " +
-              std::to_string(kRecordingVersion) + " or " + std::to_string(kFrameRecordingVersion) +
-              " (world frames), " + std::to_string(kCycleRecordingVersion2) + " or " +
-              std::to_string(kCycleRecordingVersion) + " (control cycles)";
-    return r;
-  }
-  if (frame_bytes != sizeof(shm::WorldFrame)) {
-    r.error = name + ": byte 16: frames of " + std::to_string(frame_bytes) + " bytes: this build's WorldFrame has " +
-              std::to_string(sizeof(shm::WorldFrame));
-    return r;
-  }
-  r.version = version;
-  if (r.of_cycles()) {
-    parse_cycles(bytes, name, r);
-    return r;
-  }
-  std::size_t start = kRecordingHeaderBytes;
-  if (version == kFrameRecordingVersion && !parse_origin_at(bytes, name, start, r)) return r;
-  r.records_at = start;
-  const std::size_t body = bytes.size() - start;
-  const std::size_t complete = body / kRecordBytes;
-  r.frames.reserve(complete);
-  for (std::size_t k = 0; k < complete; ++k) {
-    const std::size_t at = start + k * kRecordBytes;
-    const unsigned char* p = bytes.data() + at;
-    const std::span<const unsigned char> payload(p + 4, sizeof(shm::WorldFrame));
-    if (crc32(payload) != get32(p)) {
-      r.error = name + ": byte " + std::to_string(at) + ": frame " + std::to_string(k) +
-                " is corrupt (CRC mismatch); the " + std::to_string(k) + " frames before it are kept";
-      return r;
-    }
-    shm::WorldFrame f;
-    std::memcpy(&f, payload.data(), sizeof f);
-    r.frames.push_back(f);
-  }
-  if (const std::size_t rest = body % kRecordBytes; rest != 0) {
-    r.error = name + ": byte " + std::to_string(start + complete * kRecordBytes) +
-              ": truncated: the last frame has " + std::to_string(rest) + " of its " + std::to_string(kRecordBytes) +
-              " bytes; the " + std::to_string(complete) + " complete frames before it are kept";
-  }
-  return r;
+  RecordingReader reader(bytes, name);
+  return collect(reader);
 }
 
 Recording read_recording(const std::string& path) {
-  Recording r;
-  struct stat st{};
-  if (::stat(path.c_str(), &st) != 0) {
-    r.error = rt::errno_message("cannot read recording " + path, errno);
-    return r;
+  RecordingReader reader(path);
+  return collect(reader);
+}
+
+RecordingSummary summarize_recording(const std::string& path) {
+  RecordingReader reader(path);
+  RecordingSummary s;
+  s.version = reader.version();
+  s.origin = reader.origin();
+  while (reader.next()) {
+    const CycleInput in = reader.input();
+    const std::int64_t t = in.now_ns;
+    std::uint64_t number = reader.header().cycle;
+    if (!reader.of_cycles() && in.frame != nullptr) number = in.frame->frame_number;
+    if (reader.records() == 1) {
+      s.first_ns = t;
+      s.first_number = number;
+    }
+    s.last_ns = t;
+    s.last_number = number;
   }
-  if (!S_ISREG(st.st_mode)) {
-    r.error = path + ": not a regular file";
-    return r;
-  }
-  if (static_cast<std::uint64_t>(st.st_size) > kMaxFileBytes) {
-    r.error = path + ": " + std::to_string(st.st_size) + " bytes: larger than the 4 GiB a recording may have";
-    return r;
-  }
-  std::ifstream in(path, std::ios::binary);
-  std::vector<unsigned char> bytes(static_cast<std::size_t>(st.st_size));
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()))) {
-    r.error = "cannot read recording " + path;
-    return r;
-  }
-  return parse_recording(bytes, path);
+  s.robots = reader.robots();
+  s.cycles = reader.of_cycles() ? reader.records() : 0;
+  s.frames = reader.frames();
+  s.bytes = reader.size();
+  s.error = reader.error();
+  return s;
 }
 
 template <typename T>
@@ -805,19 +956,59 @@ std::string mismatch(const rt::RobotReport& recorded, const rt::RobotReport& rep
   return decision && command ? "decision and command" : decision ? "decision" : command ? "command" : "";
 }
 
-ReplayResult run_replay(const config::SystemConfig& cfg, const behaviours::Table& table,
-                        const std::vector<CycleInput>& inputs, const Recording* recorded,
+// What a replay steps through: each cycle's input and, for recorded control cycles, what the
+// daemon recorded of it. Held in memory (a Recording, or frames), or read as it goes.
+class MemoryCycles {
+ public:
+  MemoryCycles(std::vector<CycleInput> inputs, const Recording* recorded)
+      : inputs_(std::move(inputs)), recorded_(recorded) {}
+  bool next() noexcept { return ++n_ <= inputs_.size(); }
+  [[nodiscard]] CycleInput input() const noexcept { return inputs_[n_ - 1]; }
+  // Null unless the recording is of control cycles.
+  [[nodiscard]] const std::vector<std::string>* recorded_robots() const noexcept {
+    return recorded_ != nullptr ? &recorded_->robots : nullptr;
+  }
+  [[nodiscard]] const rt::CycleHeader* header() const noexcept {
+    return recorded_ != nullptr ? &recorded_->cycles[n_ - 1].header : nullptr;
+  }
+  void robots(std::vector<rt::RobotReport>& out) const { recorded_->robots_of(recorded_->cycles[n_ - 1], out); }
+
+ private:
+  std::vector<CycleInput> inputs_;
+  const Recording* recorded_;
+  std::size_t n_ = 0;
+};
+
+class StreamedCycles {
+ public:
+  explicit StreamedCycles(RecordingReader& reader) : reader_(reader) {}
+  bool next() { return reader_.next(); }
+  [[nodiscard]] CycleInput input() const noexcept { return reader_.input(); }
+  [[nodiscard]] const std::vector<std::string>* recorded_robots() const noexcept {
+    return reader_.of_cycles() ? &reader_.robots() : nullptr;
+  }
+  [[nodiscard]] const rt::CycleHeader* header() const noexcept {
+    return reader_.of_cycles() ? &reader_.header() : nullptr;
+  }
+  void robots(std::vector<rt::RobotReport>& out) const { reader_.robots(out); }
+
+ private:
+  RecordingReader& reader_;
+};
+
+template <typename Cycles>
+ReplayResult run_replay(const config::SystemConfig& cfg, const behaviours::Table& table, Cycles& cycles,
                         const ReplayObserver& observe) {
-  if (recorded != nullptr) {
+  if (const std::vector<std::string>* recorded = cycles.recorded_robots(); recorded != nullptr) {
     std::vector<std::string> names;
     for (const auto& rc : cfg.robots) names.push_back(rc.name);
-    if (names != recorded->robots) {
+    if (names != *recorded) {
       const auto list = [](const std::vector<std::string>& v) {
         std::string t;
         for (const auto& n : v) t += (t.empty() ? "" : ", ") + n;
         return t.empty() ? std::string("none") : t;
       };
-      throw std::runtime_error("the recording's robots (" + list(recorded->robots) + ") are not the configuration's (" +
+      throw std::runtime_error("the recording's robots (" + list(*recorded) + ") are not the configuration's (" +
                                list(names) + "): replay it with the configuration it was recorded with");
     }
   }
@@ -830,16 +1021,17 @@ ReplayResult run_replay(const config::SystemConfig& cfg, const behaviours::Table
   CommandHash commands;
   std::vector<rt::RobotReport> robots;
   std::uint64_t last_cycle = 0;
-  for (std::size_t n = 0; n < inputs.size(); ++n) {
-    const Recording::Cycle* rc = recorded != nullptr ? &recorded->cycles[n] : nullptr;
-    if (rc != nullptr && rc->header.cycle != last_cycle + 1) {
+  for (std::uint64_t n = 0; cycles.next(); ++n) {
+    const rt::CycleHeader* rc = cycles.header();
+    if (rc != nullptr && rc->cycle != last_cycle + 1) {
       r.missing_after = last_cycle;
-      r.missing_cycles = rc->header.cycle > last_cycle ? rc->header.cycle - last_cycle - 1 : 0;
+      r.missing_cycles = rc->cycle > last_cycle ? rc->cycle - last_cycle - 1 : 0;
       if (r.missing_cycles == 0) r.missing_cycles = 1;  // a number that goes back: something is lost
       break;
     }
-    if (rc != nullptr) last_cycle = rc->header.cycle;
-    const auto outcome = controller.cycle(inputs[n].frame, inputs[n].now_ns);
+    if (rc != nullptr) last_cycle = rc->cycle;
+    const CycleInput in = cycles.input();
+    const auto outcome = controller.cycle(in.frame, in.now_ns);
     if (outcome.stale) ++r.stale_cycles;
     ++r.frames;
     for (std::size_t i = 0; i < controller.robot_count(); ++i) {
@@ -848,9 +1040,9 @@ ReplayResult run_replay(const config::SystemConfig& cfg, const behaviours::Table
       if (c.kind == shm::CommandKind::velocity && (c.vx != 0 || c.vy != 0 || c.omega != 0)) ++r.moving[i];
       if (c.kick != shm::KickCommand::none || c.duration_us > 0) ++r.kicks[i];
     }
-    if (observe) observe(inputs[n], controller);
+    if (observe) observe(in, controller);
     if (rc == nullptr) continue;
-    recorded->robots_of(*rc, robots);
+    cycles.robots(robots);
     for (std::size_t i = 0; i < controller.robot_count() && !r.mismatch; ++i) {
       const rt::RobotClient& client = controller.robot(i);
       rt::RobotReport replayed;
@@ -862,8 +1054,8 @@ ReplayResult run_replay(const config::SystemConfig& cfg, const behaviours::Table
       r.mismatch = true;
       ReplayMismatch& m = r.first_mismatch;
       m.index = n;
-      m.cycle = rc->header.cycle;
-      m.now_ns = inputs[n].now_ns;
+      m.cycle = rc->cycle;
+      m.now_ns = in.now_ns;
       m.robot = cfg.robots[i].name;
       m.what = what;
       m.recorded = view(table, robots[i].decision, robots[i].stopped, robots[i].command);
@@ -875,6 +1067,39 @@ ReplayResult run_replay(const config::SystemConfig& cfg, const behaviours::Table
   r.hash = commands.value();
   r.future_frames = controller.future_frames();
   r.implausible_objects = controller.implausible_objects();
+  return r;
+}
+
+template <typename Cycles>
+ReplayDifference run_first_difference(const config::SystemConfig& cfg, const behaviours::Table& a,
+                                      const behaviours::Table& b, Cycles& cycles) {
+  std::vector<std::unique_ptr<rt::CommandGenerator>> ga;
+  std::vector<std::unique_ptr<rt::CommandGenerator>> gb;
+  const auto made_a = make_controller(cfg, a, ga);
+  const auto made_b = make_controller(cfg, b, gb);
+  rt::Controller& ca = *made_a;
+  rt::Controller& cb = *made_b;
+  ReplayDifference r;
+  while (cycles.next()) {
+    const CycleInput in = cycles.input();
+    (void)ca.cycle(in.frame, in.now_ns);
+    (void)cb.cycle(in.frame, in.now_ns);
+    for (std::size_t i = 0; i < ca.robot_count(); ++i) {
+      DecisionView va = view(a, ca.robot(i));
+      DecisionView vb = view(b, cb.robot(i));
+      if (va.path == vb.path && same_command(va.command, vb.command)) continue;
+      r.differs = true;
+      r.cycle = r.frames;
+      r.capture_time_ns = in.now_ns;
+      if (const rt::CycleHeader* h = cycles.header(); h != nullptr) r.recorded_cycle = h->cycle;
+      r.robot = cfg.robots[i].name;
+      r.a = std::move(va);
+      r.b = std::move(vb);
+      ++r.frames;
+      return r;
+    }
+    ++r.frames;
+  }
   return r;
 }
 
@@ -899,42 +1124,32 @@ std::vector<CycleInput> cycle_inputs(const Recording& r) {
 
 ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table, const Recording& recording,
                     const ReplayObserver& observe) {
-  return run_replay(cfg, table, cycle_inputs(recording), recording.of_cycles() ? &recording : nullptr, observe);
+  MemoryCycles cycles(cycle_inputs(recording), recording.of_cycles() ? &recording : nullptr);
+  return run_replay(cfg, table, cycles, observe);
 }
 
 ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,
                     const std::vector<shm::WorldFrame>& frames) {
-  return run_replay(cfg, table, cycle_inputs(frames), nullptr, {});
+  MemoryCycles cycles(cycle_inputs(frames), nullptr);
+  return run_replay(cfg, table, cycles, {});
+}
+
+ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table, RecordingReader& reader,
+                    const ReplayObserver& observe) {
+  StreamedCycles cycles(reader);
+  return run_replay(cfg, table, cycles, observe);
 }
 
 ReplayDifference first_difference(const config::SystemConfig& cfg, const behaviours::Table& a,
-                                  const behaviours::Table& b, const std::vector<CycleInput>& cycles) {
-  std::vector<std::unique_ptr<rt::CommandGenerator>> ga;
-  std::vector<std::unique_ptr<rt::CommandGenerator>> gb;
-  const auto made_a = make_controller(cfg, a, ga);
-  const auto made_b = make_controller(cfg, b, gb);
-  rt::Controller& ca = *made_a;
-  rt::Controller& cb = *made_b;
-  ReplayDifference r;
-  for (const auto& in : cycles) {
-    (void)ca.cycle(in.frame, in.now_ns);
-    (void)cb.cycle(in.frame, in.now_ns);
-    for (std::size_t i = 0; i < ca.robot_count(); ++i) {
-      DecisionView va = view(a, ca.robot(i));
-      DecisionView vb = view(b, cb.robot(i));
-      if (va.path == vb.path && same_command(va.command, vb.command)) continue;
-      r.differs = true;
-      r.cycle = r.frames;
-      r.capture_time_ns = in.now_ns;
-      r.robot = cfg.robots[i].name;
-      r.a = std::move(va);
-      r.b = std::move(vb);
-      ++r.frames;
-      return r;
-    }
-    ++r.frames;
-  }
-  return r;
+                                  const behaviours::Table& b, const std::vector<CycleInput>& inputs) {
+  MemoryCycles cycles(inputs, nullptr);
+  return run_first_difference(cfg, a, b, cycles);
+}
+
+ReplayDifference first_difference(const config::SystemConfig& cfg, const behaviours::Table& a,
+                                  const behaviours::Table& b, RecordingReader& reader) {
+  StreamedCycles cycles(reader);
+  return run_first_difference(cfg, a, b, cycles);
 }
 
 }  // namespace archangel::drivers

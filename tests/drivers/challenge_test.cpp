@@ -266,11 +266,14 @@ TEST(RunPicture, ARecordingIsDrawnAsItWasRecorded) {
     (void)run(l, 1, options);
     ASSERT_TRUE(writer.close()) << writer.error();
   }
-  const Recording rec = read_recording(path);
-  fs::remove(path);
-  ASSERT_EQ(rec.error, "");
   SvgPlot recorded(l.cfg, l.table);
-  recorded.recording(rec);
+  {
+    RecordingReader reader(path);
+    recorded.recording(reader);
+    EXPECT_EQ(reader.error(), "");
+    EXPECT_GT(reader.records(), 0U);
+  }
+  fs::remove(path);
   const auto texts_and_paths = [](const std::string& svg) {
     config::Diagnostics d;
     const auto doc = config::parse_xml(svg, d.add_file("run.svg"), d);
@@ -379,12 +382,22 @@ TEST(AuthoringGuide, TheExampleChangeDoesWhatTheGuideSays) {
     ASSERT_TRUE(writer.close()) << writer.error();
   }
   const Recording rec = read_recording(path);
-  fs::remove(path);
   ASSERT_EQ(rec.error, "");
   const ReplayDifference d = first_difference(shipped.cfg, shipped.table, changed.table, cycle_inputs(rec));
   ASSERT_TRUE(d.differs);
   ASSERT_LT(d.cycle, rec.cycles.size());
   EXPECT_EQ(rec.cycles[d.cycle].header.cycle, 108U);
+  {
+    RecordingReader reader(path);  // streamed, as `replay --against` reads it: the same cycle
+    const ReplayDifference streamed = first_difference(shipped.cfg, shipped.table, changed.table, reader);
+    EXPECT_TRUE(streamed.differs);
+    EXPECT_EQ(streamed.cycle, d.cycle);
+    EXPECT_EQ(streamed.recorded_cycle, 108U);
+    EXPECT_EQ(streamed.robot, d.robot);
+    EXPECT_EQ(streamed.a.path, d.a.path);
+    EXPECT_EQ(streamed.b.path, d.b.path);
+  }
+  fs::remove(path);
   const auto kick = [](const DecisionView& v) {
     for (const auto& c : v.candidates) {
       if (c.behaviour == "kickForward") return c.applicability;

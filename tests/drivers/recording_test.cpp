@@ -468,6 +468,111 @@ TEST(CycleRecording, ReplayReproducesEveryCycleAndFindsTheFirstThatIsNotAsRecord
   EXPECT_EQ(d.capture_time_ns, c.first_mismatch.now_ns);
 }
 
+// What `archangel replay` does: stream a recording a record at a time. It reads what reading the
+// whole file into memory reads, replays the same, and says the same of damage.
+void expect_same_replay(const ReplayResult& a, const ReplayResult& b) {
+  EXPECT_EQ(a.frames, b.frames);
+  EXPECT_EQ(a.hash, b.hash);
+  EXPECT_EQ(a.verified, b.verified);
+  EXPECT_EQ(a.mismatch, b.mismatch);
+  EXPECT_EQ(a.first_mismatch.index, b.first_mismatch.index);
+  EXPECT_EQ(a.first_mismatch.what, b.first_mismatch.what);
+  EXPECT_EQ(a.missing_cycles, b.missing_cycles);
+  EXPECT_EQ(a.stale_cycles, b.stale_cycles);
+  EXPECT_EQ(a.kicks, b.kicks);
+}
+
+TEST(CycleRecording, AStreamedReplayIsTheReplayOfTheWholeFile) {
+  const GoalScoring g;
+  TempFile t;
+  record_cycles(g, t.path, 1500);
+  TempFile altered;
+  record_cycles(g, altered.path, 600, 0, 250);
+  TempFile gap;
+  record_cycles(g, gap.path, 100, 40);
+  TempFile frames;
+  record(frames, 300);
+  const auto changed = kicking_closer();
+  ASSERT_TRUE(changed);
+  // Whole, with a command other than replayed, with a gap, of world frames, and each cut short.
+  TempFile cut;
+  auto b = t.bytes();
+  b.resize(b.size() * 2 / 3);
+  cut.write(b);
+  TempFile cut_frames;
+  b = frames.bytes();
+  b.resize(b.size() - 100);
+  cut_frames.write(b);
+  for (const TempFile* f : {&t, &altered, &gap, &frames, &cut, &cut_frames}) {
+    SCOPED_TRACE(f->path);
+    const Recording whole = read_recording(f->path);
+    for (const behaviours::Table* table : {&*g.table, &*changed}) {
+      RecordingReader reader(f->path);
+      expect_same_replay(replay(*g.cfg, *table, reader), replay(*g.cfg, *table, whole));
+      if (whole.error.empty()) {
+        EXPECT_EQ(reader.error(), "");
+      }
+      RecordingReader again(f->path);
+      const ReplayDifference d = first_difference(*g.cfg, *g.table, *table, again);
+      const ReplayDifference e = first_difference(*g.cfg, *g.table, *table, cycle_inputs(whole));
+      EXPECT_EQ(d.differs, e.differs);
+      EXPECT_EQ(d.cycle, e.cycle);
+      EXPECT_EQ(d.frames, e.frames);
+      if (d.differs && whole.of_cycles()) {
+        EXPECT_EQ(d.recorded_cycle, whole.cycles[d.cycle].header.cycle);
+      }
+    }
+    const RecordingSummary s = summarize_recording(f->path);
+    EXPECT_EQ(s.version, whole.version);
+    EXPECT_EQ(s.error, whole.error);
+    EXPECT_EQ(s.robots, whole.robots);
+    EXPECT_EQ(s.cycles, whole.cycles.size());
+    EXPECT_EQ(s.frames, whole.frames.size());
+    EXPECT_EQ(s.bytes, fs::file_size(f->path));
+    EXPECT_EQ(s.first_ns, whole.of_cycles() ? whole.cycles.front().header.wake_ns : whole.frames.front().capture_time_ns);
+    EXPECT_EQ(s.last_number, whole.of_cycles() ? whole.cycles.back().header.cycle : whole.frames.back().frame_number);
+  }
+  EXPECT_NE(summarize_recording(cut.path).error.find("truncated: cycle record"), std::string::npos);
+  EXPECT_NE(summarize_recording(cut_frames.path).error.find("truncated: the last frame has"), std::string::npos);
+}
+
+TEST(CycleRecording, AReaderStopsAtWhatItWasToldAndSaysAFileCutUnderIt) {
+  const GoalScoring g;
+  TempFile t;
+  record_cycles(g, t.path, 3000);
+  const std::uint64_t size = fs::file_size(t.path);
+  ASSERT_GT(size, 1'000'000U) << "more than the reader reads ahead at a time";
+  const Recording whole = read_recording(t.path);
+  ASSERT_EQ(whole.error, "");
+  // A recording still being written: a pass told the size a first pass saw reads only that much.
+  {
+    const std::size_t k = 1000;
+    ASSERT_GT(whole.cycles.size(), k);
+    std::uint64_t end = whole.records_at;  // where cycle record k starts
+    const auto bytes = t.bytes();
+    for (std::size_t i = 0; i < k; ++i) {
+      std::uint32_t n = 0;
+      std::memcpy(&n, bytes.data() + end, 4);
+      end += 8 + n;
+    }
+    RecordingReader reader(t.path, end);
+    while (reader.next()) {
+    }
+    EXPECT_EQ(reader.error(), "");
+    EXPECT_EQ(reader.records(), k);
+  }
+  // Cut (truncated) while a reader reads it: said where, with what was read before it kept.
+  RecordingReader reader(t.path);
+  ASSERT_TRUE(reader.next());
+  fs::resize_file(t.path, size / 2);
+  std::uint64_t read = 1;
+  while (reader.next()) ++read;
+  EXPECT_LT(read, whole.cycles.size());
+  EXPECT_NE(reader.error().find("it was cut while being read"), std::string::npos) << reader.error();
+  EXPECT_EQ(reader.error().rfind(t.path + ": byte ", 0), 0U) << reader.error();
+  EXPECT_FALSE(reader.next()) << "nothing more after the damage";
+}
+
 TEST(CycleRecording, AGapStopsTheReplayWhereTheEngineStateBecomesUnknown) {
   const GoalScoring g;
   TempFile t;

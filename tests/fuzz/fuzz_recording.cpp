@@ -6,7 +6,11 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 #include <vector>
+
+#include <sys/mman.h>
+#include <unistd.h>
 
 #include <archangel/drivers/recording.hpp>
 
@@ -50,10 +54,48 @@ void check_cycles(const std::uint8_t* data, std::size_t size, const drivers::Rec
   if (r.error.empty() && start + again.size() != size) std::abort();
 }
 
+// Streamed from a file (a memfd), a few bytes at a time, the reader reads the same records and says
+// the same of the damage as when it parses the bytes in memory.
+void check_streamed(const std::uint8_t* data, std::size_t size) {
+  using namespace archangel::drivers;
+  static const int fd = ::memfd_create("fuzz.rec", MFD_CLOEXEC);
+  if (fd < 0 || ::ftruncate(fd, 0) != 0) std::abort();
+  if (size != 0 && ::pwrite(fd, data, size, 0) != static_cast<ssize_t>(size)) std::abort();
+  const std::string path = "/proc/self/fd/" + std::to_string(fd);
+  const Recording m = parse_recording(std::span<const unsigned char>(data, size), path);
+  RecordingReader reader(path, RecordingReader::kWhole, size == 0 ? 1 : 1 + data[size - 1] % 97);
+  if (reader.version() != m.version || reader.robots() != m.robots || reader.records_at() != m.records_at) std::abort();
+  std::size_t frames = 0;
+  std::size_t cycles = 0;
+  while (reader.next()) {
+    if (!m.of_cycles()) {
+      if (frames >= m.frames.size() || std::memcmp(reader.frame(), &m.frames[frames++], sizeof(shm::WorldFrame)) != 0) {
+        std::abort();
+      }
+      continue;
+    }
+    if (cycles >= m.cycles.size()) std::abort();
+    const Recording::Cycle& c = m.cycles[cycles++];
+    if (std::memcmp(&reader.header(), &c.header, sizeof c.header) != 0) std::abort();
+    const shm::WorldFrame* f = reader.frame();
+    if ((f == nullptr) != (c.frame < 0)) std::abort();
+    if (f != nullptr && std::memcmp(f, &m.frames[static_cast<std::size_t>(c.frame)], sizeof *f) != 0) std::abort();
+    const std::size_t end = cycles < m.cycles.size() ? m.cycles[cycles].robots_at : m.robot_bytes.size();
+    const auto robots = reader.robot_bytes();
+    if (robots.size() != end - c.robots_at ||
+        (!robots.empty() && std::memcmp(robots.data(), m.robot_bytes.data() + c.robots_at, robots.size()) != 0)) {
+      std::abort();
+    }
+  }
+  if (reader.error() != m.error || reader.records() != (m.of_cycles() ? m.cycles.size() : m.frames.size())) std::abort();
+  if (!m.of_cycles() && frames != m.frames.size()) std::abort();
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace archangel::drivers;
+  check_streamed(data, size);
   const Recording r = parse_recording(std::span<const unsigned char>(data, size), "fuzz.rec");
   if (r.of_cycles()) {
     check_cycles(data, size, r);

@@ -10,6 +10,7 @@ struct ProcessResult {
   int status = -1;  // exit code, or 128 + signal
   std::string out;
   std::string err;
+  long max_rss_kb = 0;  // its peak resident memory (getrusage's ru_maxrss)
 };
 
 // With `signal` != 0 the process is sent that signal once, `signal_after_ms` after it started.

@@ -471,6 +471,60 @@ TEST(Cli, SimRecordsItsRunAndTheReplayItSuggestsChecksIt) {
   fs::remove_all(dir);
 }
 
+// `replay` streams a recording: a run four times as long replays in about the memory of the short
+// one (it held the whole file, and the frames and cycles parsed from it, before: about 2.7 times the
+// file, some 40 MB more for the long run here). What a day's recording needs of the replaying machine.
+TEST(Cli, AReplayHoldsOneRecordAtATimeNotTheRecording) {
+  const fs::path dir = fs::temp_directory_path() / ("archangel-replay-rss-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::vector<long> rss;
+  std::vector<std::uintmax_t> sizes;
+  for (const char* seconds : {"60", "240"}) {
+    const std::string rec = (dir / (std::string(seconds) + ".rec")).string();
+    const auto made = cli({"sim", "--challenge", "goal_scoring", "--seconds", seconds, "--record", rec});
+    ASSERT_EQ(made.status, 0) << made.err;
+    sizes.push_back(fs::file_size(rec));
+    for (const bool svg : {false, true}) {
+      std::vector<std::string> args{"replay", rec};
+      if (svg) {
+        args.insert(args.end(), {"--svg", (dir / "run.svg").string()});
+      }
+      const auto r = cli(args);
+      ASSERT_EQ(r.status, 0) << r.err;
+      EXPECT_NE(r.out.find("the same as recorded in all "), std::string::npos) << r.out;
+      if (!svg) rss.push_back(r.max_rss_kb);
+    }
+    const auto info = cli({"replay", rec, "--info"});
+    EXPECT_EQ(info.status, 0) << info.err;
+    EXPECT_LT(info.max_rss_kb, rss.back() + 1024);
+  }
+  ASSERT_GT(sizes[1], 3 * sizes[0]) << "the long run's recording is some 15 MB larger";
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)  // their allocators keep freed memory
+  EXPECT_LT(rss[1], rss[0] + 4 * 1024) << "peak resident kB of the replays of " << sizes[0] << " and " << sizes[1]
+                                       << " bytes";
+#endif
+  // Cut short, and replayed with a set that decides otherwise before the cut: the damage is said
+  // up front, the difference found, and the pass that stops there is not taken for a file changed
+  // while it was read.
+  const std::string cut = (dir / "60.rec").string();
+  fs::resize_file(cut, sizes[0] - 100);
+  const fs::path closer = dir / "closer";
+  test::copy_edited(lib("goal_scoring"), closer, [](const std::string& name, std::string& text) {
+    if (name == "kickForward.xml") text = test::replace_all(text, "<robot within=\"200\">", "<robot within=\"150\">");
+  });
+  for (const char* how : {"--behaviours", "--against"}) {
+    const auto r = cli({"replay", cut, how, closer.string()});
+    EXPECT_EQ(r.status, 1) << r.err;
+    EXPECT_NE(r.err.find("archangel replay: error: " + cut + ": byte "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("truncated: cycle record"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("changed while being replayed"), std::string::npos) << r.err;
+    EXPECT_NE(r.out.find(std::string(how) == "--against" ? "first difference at cycle" : "differs from the recording at"),
+              std::string::npos)
+        << r.out;
+  }
+  fs::remove_all(dir);
+}
+
 // A recording names its configuration: replay takes it when --config is not given, and says when
 // it is given another. A lockstep run has no wall time, so the same command records the same bytes.
 TEST(Cli, AReplayTakesTheRecordedConfigurationAndSaysWhenItIsGivenAnother) {

@@ -642,22 +642,33 @@ void print_view(const char* side, const drivers::DecisionView& v) {
   }
 }
 
+// A pass after the summary's reads the same records (each reads the bytes the summary saw), up to
+// where it stops (a difference may end it early): false (said) when it met damage the summary did
+// not, the file having been changed or cut since.
+bool changed_while_read(const drivers::RecordingReader& reader, const drivers::RecordingSummary& rec) {
+  if (reader.error().empty() || reader.error() == rec.error) return true;
+  std::cerr << "archangel replay: error: " << reader.error() << " (the recording was changed while being replayed)\n";
+  return false;
+}
+
 // The recording replayed with the configuration's behaviours and with --against: the first cycle
 // where a robot's decision differs, and why. Exit 0 when none does, 1 when one does (as diff).
 int run_replay_against(const ReplayArgs& a, const config::SystemConfig& cfg, const behaviours::Table& table,
-                       const drivers::Recording& rec) {
+                       const drivers::RecordingSummary& rec) {
   behaviours::Table other;
   if (const int rc = load_behaviours("archangel replay", cfg, a.against, other); rc != kExitOk) return rc;
   drivers::ReplayDifference d;
+  drivers::RecordingReader reader(a.recording, rec.bytes);
   try {
-    d = drivers::first_difference(cfg, table, other, drivers::cycle_inputs(rec));
+    d = drivers::first_difference(cfg, table, other, reader);
   } catch (const std::exception& e) {
     std::cerr << "archangel replay: --against: " << e.what() << "\n";
     return kExitInput;
   }
+  if (!changed_while_read(reader, rec)) return kExitInput;
   // A recording of control cycles names its cycles; a recording of frames has only their order.
-  const bool cycles = rec.of_cycles() && d.cycle < rec.cycles.size();
-  const std::uint64_t cycle = cycles ? rec.cycles[d.cycle].header.cycle : d.cycle;
+  const bool cycles = rec.of_cycles();
+  const std::uint64_t cycle = cycles ? d.recorded_cycle : d.cycle;
   if (a.json) {
     nlohmann::json j;
     j["recording"] = a.recording;
@@ -731,20 +742,13 @@ nlohmann::json origin_json(const drivers::RecordingOrigin& o) {
 
 // --info: what the recording holds and where it comes from, without a configuration. Exit 1 when
 // it is damaged (what is intact is still described).
-int recording_info(const ReplayArgs& a, const drivers::Recording& rec) {
+int recording_info(const ReplayArgs& a, const drivers::RecordingSummary& rec) {
   const bool cycles = rec.of_cycles();
-  const std::size_t count = cycles ? rec.cycles.size() : rec.frames.size();
   // The time the intact part spans: cycle times, or capture times of frames.
-  std::int64_t first_ns = 0;
-  std::int64_t last_ns = 0;
-  std::uint64_t first_n = 0;
-  std::uint64_t last_n = 0;
-  if (count != 0) {
-    first_ns = cycles ? rec.cycles.front().header.wake_ns : rec.frames.front().capture_time_ns;
-    last_ns = cycles ? rec.cycles.back().header.wake_ns : rec.frames.back().capture_time_ns;
-    first_n = cycles ? rec.cycles.front().header.cycle : rec.frames.front().frame_number;
-    last_n = cycles ? rec.cycles.back().header.cycle : rec.frames.back().frame_number;
-  }
+  const std::int64_t first_ns = rec.first_ns;
+  const std::int64_t last_ns = rec.last_ns;
+  const std::uint64_t first_n = rec.first_number;
+  const std::uint64_t last_n = rec.last_number;
   const double span_s = static_cast<double>(last_ns - first_ns) * 1e-9;
   const drivers::RecordingOrigin& o = rec.origin;
   if (a.json) {
@@ -754,10 +758,10 @@ int recording_info(const ReplayArgs& a, const drivers::Recording& rec) {
     j["kind"] = cycles ? "control cycles" : "world frames";
     j["complete"] = rec.error.empty();
     if (!rec.error.empty()) j["error"] = rec.error;
-    j["frames"] = rec.frames.size();
+    j["frames"] = rec.frames;
     j["span_s"] = span_s;
     if (cycles) {
-      j["cycles"] = rec.cycles.size();
+      j["cycles"] = rec.cycles;
       j["first_cycle"] = first_n;
       j["last_cycle"] = last_n;
       j["robots"] = rec.robots;
@@ -770,9 +774,10 @@ int recording_info(const ReplayArgs& a, const drivers::Recording& rec) {
   } else if (cycles) {
     std::string robots;
     for (const auto& r : rec.robots) robots += (robots.empty() ? "" : ", ") + r;
-    std::printf("%s: control cycles (version %u): %zu cycles (%llu to %llu, %.3f s), %zu frames; robots %s\n",
-                a.recording.c_str(), rec.version, rec.cycles.size(), static_cast<unsigned long long>(first_n),
-                static_cast<unsigned long long>(last_n), span_s, rec.frames.size(), robots.c_str());
+    std::printf("%s: control cycles (version %u): %llu cycles (%llu to %llu, %.3f s), %llu frames; robots %s\n",
+                a.recording.c_str(), rec.version, static_cast<unsigned long long>(rec.cycles),
+                static_cast<unsigned long long>(first_n), static_cast<unsigned long long>(last_n), span_s,
+                static_cast<unsigned long long>(rec.frames), robots.c_str());
     std::printf("  behaviours: %s\n",
                 o.behaviours_hash != 0 ? ("source hash " + hex64(o.behaviours_hash)).c_str() : "not said");
     if (!o.configuration.empty() || o.configuration_hash != 0) {
@@ -781,9 +786,9 @@ int recording_info(const ReplayArgs& a, const drivers::Recording& rec) {
     }
     if (const std::string line = origin_line(o); !line.empty()) std::printf("  %s\n", line.c_str());
   } else {
-    std::printf("%s: world frames (version %u): %zu frames (frame numbers %llu to %llu, captured over %.3f s)\n",
-                a.recording.c_str(), rec.version, rec.frames.size(), static_cast<unsigned long long>(first_n),
-                static_cast<unsigned long long>(last_n), span_s);
+    std::printf("%s: world frames (version %u): %llu frames (frame numbers %llu to %llu, captured over %.3f s)\n",
+                a.recording.c_str(), rec.version, static_cast<unsigned long long>(rec.frames),
+                static_cast<unsigned long long>(first_n), static_cast<unsigned long long>(last_n), span_s);
     if (const std::string line = origin_line(o); !line.empty()) std::printf("  %s\n", line.c_str());
   }
   if (!a.json) std::printf("  %s%s\n", rec.error.empty() ? "whole: every record intact" : "damaged: ", rec.error.c_str());
@@ -797,31 +802,29 @@ int recording_info(const ReplayArgs& a, const drivers::Recording& rec) {
 // runs), from the replay whose result goes into `replayed`, so it is not run twice. False when it
 // cannot be drawn (said on stderr).
 bool draw_recording(const ReplayArgs& a, const config::SystemConfig& cfg, const behaviours::Table& table,
-                    const drivers::Recording& rec, std::ofstream& out, drivers::ReplayResult& replayed) {
+                    const drivers::RecordingSummary& rec, std::ofstream& out, drivers::ReplayResult& replayed) {
   drivers::sim::SvgPlot plot(cfg, table);
-  std::int64_t first_ns = 0;
-  std::int64_t last_ns = 0;
+  const std::int64_t first_ns = rec.first_ns;
+  const double span_s = static_cast<double>(rec.last_ns - first_ns) * 1e-9;
   char span[128];
+  drivers::RecordingReader reader(a.recording, rec.bytes);
   if (rec.of_cycles()) {
-    plot.recording(rec);
-    first_ns = rec.cycles.front().header.wake_ns;
-    last_ns = rec.cycles.back().header.wake_ns;
-    std::snprintf(span, sizeof span, ": %zu control cycles over %.1f s", rec.cycles.size(),
-                  static_cast<double>(last_ns - first_ns) * 1e-9);
+    plot.recording(reader);
+    std::snprintf(span, sizeof span, ": %llu control cycles over %.1f s", static_cast<unsigned long long>(rec.cycles),
+                  span_s);
   } else {
-    first_ns = rec.frames.front().capture_time_ns;
-    last_ns = rec.frames.back().capture_time_ns;
     try {
-      replayed = drivers::replay(cfg, table, rec, [&](const drivers::CycleInput& in, const rt::Controller& c) {
+      replayed = drivers::replay(cfg, table, reader, [&](const drivers::CycleInput& in, const rt::Controller& c) {
         plot.replayed(static_cast<double>(in.now_ns - first_ns) * 1e-9, c, in.frame);
       });
     } catch (const std::exception& e) {
       std::cerr << "archangel replay: --svg: " << e.what() << "\n";
       return false;
     }
-    std::snprintf(span, sizeof span, ": %zu world frames over %.1f s, replayed with the behaviours of source hash %s",
-                  rec.frames.size(), static_cast<double>(last_ns - first_ns) * 1e-9, hex64(table.source_hash).c_str());
+    std::snprintf(span, sizeof span, ": %llu world frames over %.1f s, replayed with the behaviours of source hash %s",
+                  static_cast<unsigned long long>(rec.frames), span_s, hex64(table.source_hash).c_str());
   }
+  if (!changed_while_read(reader, rec)) return false;
   const std::string origin = origin_line(rec.origin);
   out << plot.finish(a.recording + span + (origin.empty() ? "" : "\n" + origin));
   out.close();
@@ -837,11 +840,14 @@ bool draw_recording(const ReplayArgs& a, const config::SystemConfig& cfg, const 
 // The controller over a recording, deterministically: the same inputs give the same hash; a
 // recording of control cycles is checked cycle by cycle against what was recorded.
 int run_replay(const ReplayArgs& a) {
-  const drivers::Recording rec = drivers::read_recording(a.recording);
+  // A first pass says what the recording holds and where it is damaged before anything runs; each
+  // pass after it streams the same bytes, so a recording of any length replays in the memory of one
+  // record (and one still being written reads the same in every pass).
+  const drivers::RecordingSummary rec = drivers::summarize_recording(a.recording);
   if (a.info && rec.version != 0) return recording_info(a, rec);
   if (!rec.error.empty()) std::cerr << "archangel replay: error: " << rec.error << "\n";
   const bool cycles = rec.of_cycles();
-  if (cycles ? rec.cycles.empty() : rec.frames.empty()) return kExitInput;
+  if (cycles ? rec.cycles == 0 : rec.frames == 0) return kExitInput;
   const std::string file = replay_config(a, rec.origin);
   config::SystemConfig cfg;
   behaviours::Table table;
@@ -874,11 +880,15 @@ int run_replay(const ReplayArgs& a) {
     replayed = !cycles;
   }
   if (!a.against.empty()) return run_replay_against(a, cfg, table, rec);
-  try {
-    if (!replayed) r = drivers::replay(cfg, table, rec);
-  } catch (const std::exception& e) {
-    std::cerr << "archangel replay: " << file << ": " << e.what() << "\n";
-    return kExitInput;
+  if (!replayed) {
+    drivers::RecordingReader reader(a.recording, rec.bytes);
+    try {
+      r = drivers::replay(cfg, table, reader);
+    } catch (const std::exception& e) {
+      std::cerr << "archangel replay: " << file << ": " << e.what() << "\n";
+      return kExitInput;
+    }
+    if (!changed_while_read(reader, rec)) return kExitInput;
   }
   const std::string hash = hex64(r.hash);
   const drivers::ReplayMismatch& m = r.first_mismatch;
@@ -898,12 +908,12 @@ int run_replay(const ReplayArgs& a) {
     }
     j["origin"] = origin_json(rec.origin);
     if (cycles) {
-      j["recorded_cycles"] = rec.cycles.size();
+      j["recorded_cycles"] = rec.cycles;
       j["recorded_behaviours"] = j["origin"]["behaviours"];
       j["behaviours"] = hex64(table.source_hash);
       j["configuration"] = {{"file", file}, {"source_hash", hex64(cfg.source_hash)}};
       j["verified"] = r.verified;
-      j["same_as_recorded"] = !r.mismatch && r.missing_cycles == 0 && r.verified == rec.cycles.size();
+      j["same_as_recorded"] = !r.mismatch && r.missing_cycles == 0 && r.verified == rec.cycles;
       if (r.mismatch) {
         j["first_mismatch"] = {{"index", m.index},   {"cycle", m.cycle},
                                {"cycle_time_ns", m.now_ns}, {"robot", m.robot},

@@ -181,31 +181,31 @@ SvgPlot::RobotAt SvgPlot::seen_in(const shm::WorldFrame* f, const config::RobotC
   return at;
 }
 
-void SvgPlot::recording(const Recording& rec) {
+void SvgPlot::recording(RecordingReader& reader) {
+  const std::vector<std::string>& names = reader.robots();
   std::vector<const config::RobotConfig*> configured;  // the recording's robots, by name
-  for (const auto& name : rec.robots) {
+  for (const auto& name : names) {
     const auto it = std::find_if(cfg_.robots.begin(), cfg_.robots.end(), [&](const auto& r) { return r.name == name; });
     configured.push_back(it == cfg_.robots.end() ? nullptr : &*it);
   }
   robots_.clear();
-  for (std::size_t i = 0; i < rec.robots.size(); ++i) {
-    robots_.push_back({rec.robots[i], configured[i] != nullptr ? configured[i]->team : shm::Team::blue, {}, {}, 0});
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    robots_.push_back({names[i], configured[i] != nullptr ? configured[i]->team : shm::Team::blue, {}, {}, 0});
   }
   std::vector<rt::RobotReport> reports;
   std::vector<RobotAt> robots;
-  const std::int64_t start = rec.cycles.empty() ? 0 : rec.cycles.front().header.wake_ns;
-  for (const auto& c : rec.cycles) {
-    const shm::WorldFrame* f =
-        c.frame >= 0 && static_cast<std::size_t>(c.frame) < rec.frames.size() ? &rec.frames[static_cast<std::size_t>(c.frame)]
-                                                                            : nullptr;
+  std::int64_t start = 0;
+  while (reader.next()) {
+    if (reader.records() == 1) start = reader.header().wake_ns;
+    const shm::WorldFrame* f = reader.frame();
     if (f != nullptr) fixed_from(*f);
-    rec.robots_of(c, reports);
+    reader.robots(reports);
     robots.clear();
     for (std::size_t i = 0; i < reports.size(); ++i) {
       robots.push_back(seen_in(f, i < configured.size() ? configured[i] : nullptr, reports[i].stopped != 0,
                                &reports[i].decision));
     }
-    moment(static_cast<double>(c.header.wake_ns - start) * 1e-9, robots, f != nullptr && f->ball.found != 0,
+    moment(static_cast<double>(reader.header().wake_ns - start) * 1e-9, robots, f != nullptr && f->ball.found != 0,
            f != nullptr ? f->ball.x : 0, f != nullptr ? f->ball.y : 0);
   }
 }

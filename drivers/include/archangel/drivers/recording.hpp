@@ -208,11 +208,6 @@ struct Recording {
   void robots_of(const Cycle& c, std::vector<rt::RobotReport>& out) const;
 };
 
-// Parses a recording held in memory (`name` for messages). Never throws, never reads outside.
-[[nodiscard]] Recording parse_recording(std::span<const unsigned char> bytes, const std::string& name);
-// Reads a file (regular files only, at most 4 GiB).
-[[nodiscard]] Recording read_recording(const std::string& path);
-
 // The controller over a recording, every configured robot stepped (engine, motion, command
 // generator) as on the control PC: version 1, one control cycle per frame at its capture time;
 // versions 2 and 3, the recorded cycles, each at its cycle time with the frame it used. The same
@@ -221,6 +216,109 @@ struct CycleInput {
   const shm::WorldFrame* frame = nullptr;  // null: the cycle had no frame
   std::int64_t now_ns = 0;
 };
+
+// Reads a recording one record at a time, holding one record (a few kilobytes) whatever the size
+// of the file: what `replay` streams through, so a recording of a day's run replays in the memory
+// of a short one. It checks everything and says where a recording is wrong as Recording does (it
+// is what parse_recording and read_recording read with). Never throws, never reads outside.
+class RecordingReader {
+ public:
+  static constexpr std::uint64_t kWhole = ~std::uint64_t{0};
+  static constexpr std::size_t kReadAhead = 256 * 1024;
+  // A file: regular files only, at most 4 GiB; only its first `at_most` bytes when that is less (the
+  // size a first pass saw, so a recording still being written reads the same twice). It reads
+  // `read_ahead` bytes at a time (or a record, when that is more).
+  explicit RecordingReader(const std::string& path, std::uint64_t at_most = kWhole,
+                           std::size_t read_ahead = kReadAhead);
+  // Bytes in memory, which must outlive the reader (`name` for messages).
+  RecordingReader(std::span<const unsigned char> bytes, std::string name);
+  RecordingReader(const RecordingReader&) = delete;
+  RecordingReader& operator=(const RecordingReader&) = delete;
+  ~RecordingReader();
+
+  // The head: version 0 when the file is not a recording this build reads (error() says why).
+  [[nodiscard]] std::uint32_t version() const noexcept { return version_; }
+  [[nodiscard]] bool of_cycles() const noexcept {
+    return version_ == kCycleRecordingVersion2 || version_ == kCycleRecordingVersion;
+  }
+  [[nodiscard]] const std::vector<std::string>& robots() const noexcept { return robots_; }
+  [[nodiscard]] const RecordingOrigin& origin() const noexcept { return origin_; }
+  [[nodiscard]] std::size_t records_at() const noexcept { return records_at_; }
+  [[nodiscard]] std::uint64_t size() const noexcept { return size_; }  // the bytes it reads
+
+  // Reads the next record: true when it is intact; false at the end (error() empty: the recording
+  // is whole) or at the first record that is cut or wrong (error() says where and what), after
+  // which it reads no more.
+  bool next();
+  [[nodiscard]] const std::string& error() const noexcept { return error_; }
+  [[nodiscard]] std::uint64_t records() const noexcept { return records_; }  // intact records read
+  [[nodiscard]] std::uint64_t frames() const noexcept { return frames_; }    // the frames among them
+
+  // The record next() read. Versions 1 and 4: its frame. Versions 2 and 3: the cycle's header, the
+  // frame it used (null: none had come), whether the record carried that frame (its first use),
+  // and its robots as they were reported.
+  [[nodiscard]] const shm::WorldFrame* frame() const noexcept;
+  [[nodiscard]] const rt::CycleHeader& header() const noexcept { return header_; }
+  [[nodiscard]] bool frame_attached() const noexcept { return attached_; }
+  [[nodiscard]] std::span<const unsigned char> robot_bytes() const noexcept { return robot_bytes_; }
+  void robots(std::vector<rt::RobotReport>& out) const;
+  [[nodiscard]] CycleInput input() const noexcept;  // the frame (or none) and the time of the cycle
+
+ private:
+  bool fetch(std::uint64_t offset, std::size_t n, std::span<const unsigned char>& out);
+  void read_head();
+  bool read_origin(std::uint64_t& offset);
+  bool next_cycle();
+  bool next_frame();
+  [[nodiscard]] std::string at(std::uint64_t offset) const;
+
+  std::string name_;
+  int fd_ = -1;
+  std::span<const unsigned char> memory_;
+  std::vector<unsigned char> buffer_;  // a file's bytes from window_at_: the record being read, and ahead
+  std::uint64_t window_at_ = 0;
+  std::size_t read_ahead_ = kReadAhead;
+  std::uint64_t size_ = 0;
+  std::uint32_t version_ = 0;
+  std::vector<std::string> robots_;
+  RecordingOrigin origin_;
+  std::size_t records_at_ = 0;
+  std::uint64_t offset_ = 0;  // where the next record starts
+  std::uint64_t records_ = 0;
+  std::uint64_t frames_ = 0;
+  bool done_ = false;
+  std::string error_;
+  shm::WorldFrame frame_{};  // the last frame read (the one later cycles without their own use)
+  bool have_frame_ = false;  // frame_ holds one
+  rt::CycleHeader header_{};
+  bool attached_ = false;
+  std::span<const unsigned char> robot_bytes_;
+};
+
+// Parses a recording held in memory (`name` for messages). Never throws, never reads outside.
+[[nodiscard]] Recording parse_recording(std::span<const unsigned char> bytes, const std::string& name);
+// Reads a file (regular files only, at most 4 GiB) into memory: every frame and cycle.
+[[nodiscard]] Recording read_recording(const std::string& path);
+
+// What a recording holds, from one pass through it in the memory of one record: for `replay --info`
+// and for what a replay says before it runs.
+struct RecordingSummary {
+  std::uint32_t version = 0;  // 0: not a recording this build reads (error says why)
+  [[nodiscard]] bool of_cycles() const noexcept {
+    return version == kCycleRecordingVersion2 || version == kCycleRecordingVersion;
+  }
+  std::vector<std::string> robots;
+  RecordingOrigin origin;
+  std::uint64_t cycles = 0;  // intact cycle records (versions 2 and 3)
+  std::uint64_t frames = 0;  // intact frames
+  std::int64_t first_ns = 0;  // the first and last cycle times (capture times of frames)
+  std::int64_t last_ns = 0;
+  std::uint64_t first_number = 0;  // the first and last cycle numbers (frame numbers)
+  std::uint64_t last_number = 0;
+  std::uint64_t bytes = 0;  // the bytes it read: RecordingReader's at_most for the pass after
+  std::string error;        // "" when the whole file is good; else where and what
+};
+[[nodiscard]] RecordingSummary summarize_recording(const std::string& path);
 // The recording's cycles (pointing into it).
 [[nodiscard]] std::vector<CycleInput> cycle_inputs(const Recording& r);
 [[nodiscard]] std::vector<CycleInput> cycle_inputs(const std::vector<shm::WorldFrame>& frames);
@@ -290,6 +388,9 @@ using ReplayObserver = std::function<void(const CycleInput&, const rt::Controlle
                                   const Recording& recording, const ReplayObserver& observe = {});
 [[nodiscard]] ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,
                                   const std::vector<shm::WorldFrame>& frames);
+// The same, streamed from a reader fresh from its head (memory that does not grow with the recording).
+[[nodiscard]] ReplayResult replay(const config::SystemConfig& cfg, const behaviours::Table& table,
+                                  RecordingReader& reader, const ReplayObserver& observe = {});
 
 // Replays a recording with two behaviour sets (the same configuration: robots, roots, timing) and
 // finds the first cycle where a robot's decision differs: its running path (behaviours and
@@ -300,6 +401,7 @@ struct ReplayDifference {
   bool differs = false;
   std::uint64_t cycle = 0;        // the first that differs, counted from 0
   std::int64_t capture_time_ns = 0;  // its cycle time (version 1: the frame's capture time)
+  std::uint64_t recorded_cycle = 0;  // streamed from control cycles: the control thread's number of it
   std::string robot;
   DecisionView a;
   DecisionView b;
@@ -308,5 +410,7 @@ struct ReplayDifference {
 [[nodiscard]] ReplayDifference first_difference(const config::SystemConfig& cfg, const behaviours::Table& a,
                                                 const behaviours::Table& b,
                                                 const std::vector<CycleInput>& cycles);
+[[nodiscard]] ReplayDifference first_difference(const config::SystemConfig& cfg, const behaviours::Table& a,
+                                                const behaviours::Table& b, RecordingReader& reader);
 
 }  // namespace archangel::drivers

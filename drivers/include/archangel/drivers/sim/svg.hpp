@@ -18,7 +18,7 @@
 #include <archangel/rt/controller.hpp>
 
 namespace archangel::drivers {
-struct Recording;
+class RecordingReader;
 }
 
 namespace archangel::drivers::sim {
@@ -54,7 +54,8 @@ class SvgPlot {
   void cycle(double t, const rt::Controller& controller, const Simulator& sim);
   // A recording of control cycles as it was recorded: what vision saw of each robot (found by the
   // configuration's team and id for its name) and what ran on it; the obstacles of its first frame.
-  void recording(const Recording& rec);
+  // Streamed: the reader fresh from its head, read to its end (or its first damaged record).
+  void recording(RecordingReader& reader);
   // A replay of world frames (`archangel record`), after each of its control cycles: what vision
   // saw of each robot (the configuration's team and id) and what the replay's controller decided
   // on it; the obstacles of the first frame.
