@@ -329,8 +329,9 @@ void RecordingWriter::open(std::uint32_t version, const std::vector<std::string>
   bytes_ = h.size();
 }
 
-void RecordingWriter::limit_space(std::uint64_t max_bytes, std::vector<RecordingFile> older) {
+void RecordingWriter::limit_space(std::uint64_t max_bytes, std::vector<RecordingFile> older, std::string option) {
   max_bytes_ = max_bytes;
+  limit_option_ = std::move(option);
   older_ = std::move(older);
   next_older_ = 0;
   older_bytes_ = 0;
@@ -374,8 +375,9 @@ bool RecordingWriter::make_room(std::uint64_t n) {
     }
   }
   if (kept_bytes_ + older_bytes_ + bytes_ + n <= max_bytes_) return true;
-  error_ = "recording " + path_ + ": the recordings reached their limit of " + mb(max_bytes_) +
-           " (--record-max-mb): this one ends " + ends();
+  error_ = "recording " + path_ + ": the recordings reached their limit of " + mb(max_bytes_) + " (" + limit_option_ +
+           "): this one ends " + ends();
+  full_ = true;
   return false;
 }
 
@@ -450,7 +452,10 @@ bool RecordingWriter::write(const rt::CycleReport& report, const shm::WorldFrame
 bool RecordingWriter::close() {
   if (f_ == nullptr) return error_.empty();
   const bool ok = std::fflush(f_) == 0 && std::ferror(f_) == 0;
-  if (!ok && error_.empty()) error_ = rt::errno_message("cannot write recording " + path_, errno);
+  if (!ok && (error_.empty() || full_)) {  // a recording ended at its limit is whole only if all of it was written
+    error_ = rt::errno_message("cannot write recording " + path_, errno);
+    full_ = false;
+  }
   std::fclose(f_);
   f_ = nullptr;
   return ok && error_.empty();

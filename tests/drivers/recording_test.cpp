@@ -725,6 +725,28 @@ TEST(CycleRecording, ADirectoryGetsANewFilePerRun) {
 // --record DIR --record-max-mb N: the oldest earlier recordings go first, only as the new one
 // needs their room; nothing else in the directory is touched; when nothing is left to delete, the
 // recording ends whole, and reads back whole.
+// `archangel record --max-mb`: a recording of world frames ends, whole, at its limit, and says so in
+// the option's name.
+TEST(Recording, ASpaceLimitEndsARecordingOfFramesWhole) {
+  TempFile t;
+  RecordingWriter w(t.path, RecordingOrigin{});
+  w.limit_space(20'000, {}, "--max-mb");
+  std::uint64_t n = 0;
+  while (w.write(frame(n))) ++n;
+  EXPECT_TRUE(w.full());
+  EXPECT_GT(n, 5U) << w.error();
+  EXPECT_EQ(w.frames(), n);
+  EXPECT_EQ(w.error(), "recording " + t.path + ": the recordings reached their limit of 20 kB (--max-mb): this one ends "
+                                               "after " + std::to_string(n) + " frames");
+  EXPECT_FALSE(w.close()) << "it ended early";
+  EXPECT_TRUE(w.full()) << "and all it holds was written";
+  EXPECT_LE(fs::file_size(t.path), 20'000U);
+  EXPECT_GT(fs::file_size(t.path) + kRecordBytes, 20'000U) << "it ends at the frame that would not fit";
+  const Recording back = read_recording(t.path);
+  EXPECT_EQ(back.error, "");
+  EXPECT_EQ(back.frames.size(), n);
+}
+
 TEST(CycleRecording, ASpaceLimitDeletesTheOldestRecordingsFirstThenEndsWhole) {
   const fs::path dir = fs::temp_directory_path() / ("archangel-reclimit-" + std::to_string(::getpid()));
   fs::remove_all(dir);

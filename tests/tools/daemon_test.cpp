@@ -539,6 +539,12 @@ TEST_F(Daemon, ARouDiThatDiesLeavesTheDaemonDrivingAndSaysSo) {
   }
 }
 
+// A file in `dir` (an earlier run's recording, by its name, for a space limit to delete): its path.
+std::string file_of_600_kb(const fs::path& dir, const std::string& name) {
+  std::ofstream((dir / name).string(), std::ios::binary) << std::string(600'000, 'x');
+  return (dir / name).string();
+}
+
 // A copy of the goal-scoring set whose set-up point lies farther behind the ball.
 fs::path farther_behind(const fs::path& dir) {
   const fs::path farther = dir / "farther";
@@ -561,6 +567,15 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   const auto r = test::run_process({ARCHANGEL_CLI, "record", "--out", rec, "--seconds", "2"});
   // Given a directory, a new file in it named for the run.
   const auto into_dir = test::run_process({ARCHANGEL_CLI, "record", "--out", sessions.string(), "--frames", "5"});
+  // With --max-mb the earlier recordings in it are deleted, oldest first, to keep them all within the
+  // limit; nothing else in the directory is touched.
+  const fs::path limited = dir_ / "limited";
+  fs::create_directories(limited);
+  const std::string oldest = file_of_600_kb(limited, "archangel-20260101-000000-1.rec");
+  const std::string newer = file_of_600_kb(limited, "archangel-20260102-000000-1.rec");
+  const std::string notes = file_of_600_kb(limited, "notes.txt");
+  const auto within =
+      test::run_process({ARCHANGEL_CLI, "record", "--out", limited.string(), "--frames", "5", "--max-mb", "1"});
   // --config names the configuration the frames are for in the recording; replay then runs it. A
   // configuration with errors is said where and what, and nothing is recorded.
   const std::string named = (dir_ / "named.rec").string();
@@ -610,6 +625,18 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
       << made[0];
   EXPECT_NE(into_dir.err.find("5 frames into " + made[0].string()), std::string::npos) << into_dir.err;
   EXPECT_EQ(drivers::read_recording(made[0].string()).frames.size(), 5U);
+  ASSERT_EQ(within.status, 0) << within.err;
+  EXPECT_NE(within.err.find("archangel record: deleted the oldest recording " + oldest +
+                            " (600 kB) to keep the recordings within 1.0 MB\n"),
+            std::string::npos)
+      << within.err;
+  EXPECT_FALSE(fs::exists(oldest));
+  EXPECT_TRUE(fs::exists(newer)) << "600 kB and the new recording fit in 1 MB";
+  EXPECT_TRUE(fs::exists(notes)) << "only archangel-*.rec files are recordings";
+  std::smatch into;
+  ASSERT_TRUE(std::regex_search(within.err, into, std::regex(R"(5 frames into (\S+/archangel-\d{8}-\d{6}-\d+\.rec)\n)")))
+      << within.err;
+  EXPECT_EQ(drivers::read_recording(into[1].str()).error, "");
 
   // Without --config the recording names the configuration the daemon says it runs, absolute (the
   // daemon ran its default); replay runs it.
@@ -979,10 +1006,7 @@ TEST_F(Daemon, ExternalRouDiNotRunningIsAClearErrorAtStart) {
 TEST_F(Daemon, TheFlightRecorderKeepsItsDirectoryWithinItsSpaceLimit) {
   const fs::path runs = dir_ / "limited";
   fs::create_directories(runs);
-  const auto old = [&](const std::string& name) {
-    std::ofstream((runs / name).string(), std::ios::binary) << std::string(600'000, 'x');
-    return (runs / name).string();
-  };
+  const auto old = [&](const std::string& name) { return file_of_600_kb(runs, name); };
   const std::string oldest = old("archangel-20260101-000000-11.rec");
   const std::string older = old("archangel-20260102-000000-12.rec");
   EXPECT_EQ(test::run_process({ARCHANGEL_CLI, "run", "--record-max-mb", "1"}).status, 2) << "it needs --record";

@@ -504,6 +504,7 @@ struct RecordArgs {
   std::string config;  // the configuration the frames are for: named in the recording, for replay
   double seconds = 0;
   std::uint64_t frames = 0;
+  std::uint64_t max_mb = 0;  // the recordings' space (0: no limit)
 };
 
 // The configuration a recording of world frames names: --config's (a note when the daemon runs
@@ -576,20 +577,35 @@ int run_record(const RecordArgs& a) {
     std::cerr << "archangel record: " << e.what() << "\n";
     return kExitInput;
   }
+  // --max-mb: this recording and, given a directory, the earlier ones in it (the oldest deleted
+  // first, each said); at the limit this one ends, whole, as --frames ends it.
+  std::size_t said = 0;
+  const auto say_deletions = [&] {
+    for (; said < writer->deletions().size(); ++said) std::cerr << "archangel record: " << writer->deletions()[said] << "\n";
+  };
+  if (a.max_mb != 0) {
+    writer->limit_space(a.max_mb * 1'000'000,
+                        path != a.out ? drivers::recordings_in(a.out, path) : std::vector<drivers::RecordingFile>{},
+                        "--max-mb");
+    say_deletions();
+  }
   const std::int64_t start = rt::monotonic_ns();
   const std::int64_t end = a.seconds > 0 ? start + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
   auto frame = std::make_unique<shm::WorldFrame>();
   int signal = 0;
-  while (signal == 0 && (end == 0 || rt::monotonic_ns() < end) && (a.frames == 0 || writer->frames() < a.frames)) {
+  while (signal == 0 && !writer->full() && (end == 0 || rt::monotonic_ns() < end) &&
+         (a.frames == 0 || writer->frames() < a.frames)) {
     while (sub->take_latest_whole(*frame)) {
-      if (!writer->write(*frame)) {
-        std::cerr << "archangel record: " << writer->error() << "\n";
-        return kExitInput;
-      }
+      const bool written = writer->write(*frame);
+      say_deletions();
+      if (written) continue;
+      std::cerr << "archangel record: " << writer->error() << "\n";
+      if (!writer->full()) return kExitInput;
+      break;
     }
-    signal = rt::ShutdownSignals::wait(2'000'000);
+    if (!writer->full()) signal = rt::ShutdownSignals::wait(2'000'000);
   }
-  if (!writer->close()) {
+  if (!writer->close() && !writer->full()) {
     std::cerr << "archangel record: " << writer->error() << "\n";
     return kExitInput;
   }
@@ -1001,6 +1017,11 @@ void add_daemon(CLI::App& app, Runner& run) {
     cmd->add_option("--seconds", a->seconds, "stop after this long (default: until SIGINT/SIGTERM)")
         ->check(positive_seconds());
     cmd->add_option("--frames", a->frames, "stop after this many frames")->check(whole_number());
+    cmd->add_option("--max-mb", a->max_mb,
+                    "the recordings take at most this many megabytes: this one and, for an --out directory, the "
+                    "earlier ones in it (archangel-*.rec), the oldest deleted first; this one ends, whole, when it "
+                    "alone would pass it")
+        ->check(CLI::Range(std::uint64_t{1}, std::uint64_t{100'000'000}));
     cmd->add_option("--config", a->config,
                     "the configuration the frames are for (default: the one the daemon says it runs): named in the "
                     "recording, `replay` runs it");

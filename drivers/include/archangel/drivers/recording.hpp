@@ -138,7 +138,8 @@ class RecordingWriter {
   // replay runs one behaviour set: error() says at which cycle. Not for a real-time thread.
   bool write(const rt::CycleReport& report, const shm::WorldFrame* frame);
   // A recording ends, whole, before it would pass the 4 GiB read_recording takes (error() says so).
-  // Flushes and closes; false when anything failed on the way.
+  // Flushes and closes; false when anything failed on the way or the recording ended early (full()
+  // stays true only when it ended at its limit and all it holds was written).
   bool close();
   // Closes and removes the file when it holds no frame and no cycle (a start-up that failed).
   void discard_if_empty();
@@ -151,8 +152,11 @@ class RecordingWriter {
   // `older` (the other recordings in its directory, oldest first: recordings_in) together stay
   // within `max_bytes`. The oldest of `older` are deleted as this one grows (now, and on later
   // writes); when none is left and the next record would pass the limit, the recording ends there,
-  // whole (error() says so) and the robots run on.
-  void limit_space(std::uint64_t max_bytes, std::vector<RecordingFile> older);
+  // whole (error() says so, naming `option`, full() is true) and the robots run on.
+  void limit_space(std::uint64_t max_bytes, std::vector<RecordingFile> older,
+                   std::string option = "--record-max-mb");
+  // The recording ended, whole, at the limit of limit_space (what error() says).
+  [[nodiscard]] bool full() const noexcept { return full_; }
   // What the limit has done, one line for each recording deleted (or that could not be deleted), in
   // order; only grows.
   [[nodiscard]] const std::vector<std::string>& deletions() const noexcept { return deletions_; }
@@ -183,6 +187,8 @@ class RecordingWriter {
   std::uint64_t older_bytes_ = 0;
   std::uint64_t kept_bytes_ = 0;  // older recordings that could not be deleted
   std::vector<std::string> deletions_;
+  std::string limit_option_;
+  bool full_ = false;
 };
 
 struct Recording {
