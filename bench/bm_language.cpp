@@ -3,6 +3,7 @@
 // Also loading the flattened table, which is what a control PC does at start-up.
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -65,10 +66,44 @@ void BM_LoadTable_Library(benchmark::State& state) {
 }
 BENCHMARK(BM_LoadTable_Library)->Unit(benchmark::kMicrosecond);
 
+// The CRC-32 that checks every record of a recording (a replay reads each twice: the summary
+// pass and the replay) and a table file: slicing by 8, against the bit-at-a-time loop recordings
+// were read with before (the baseline), over 1 MiB.
+std::vector<std::uint8_t> crc_input() {
+  std::vector<std::uint8_t> data(1 << 20);
+  std::uint32_t x = 1;
+  for (auto& b : data) {
+    x = x * 1103515245u + 12345u;
+    b = static_cast<std::uint8_t>(x >> 16);
+  }
+  return data;
+}
+
+void BM_Crc32(benchmark::State& state) {
+  const auto data = crc_input();
+  for (auto _ : state) benchmark::DoNotOptimize(behaviours::crc32(data));
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * data.size()));
+}
+BENCHMARK(BM_Crc32)->Unit(benchmark::kMicrosecond);
+
+void BM_Crc32_Bitwise(benchmark::State& state) {
+  const auto data = crc_input();
+  for (auto _ : state) {
+    std::uint32_t crc = 0xFFFFFFFFu;
+    for (const std::uint8_t b : data) {
+      crc ^= b;
+      for (int i = 0; i < 8; ++i) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+    }
+    benchmark::DoNotOptimize(~crc);
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * data.size()));
+}
+BENCHMARK(BM_Crc32_Bitwise)->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
   return archangel::bench::run_and_compare(
-      argc, argv, {{"BM_CheckAndFlatten_Library", "BM_ReadXmlOnly_Library", 0}},
+      argc, argv, {{"BM_CheckAndFlatten_Library", "BM_ReadXmlOnly_Library", 0}, {"BM_Crc32", "BM_Crc32_Bitwise", 0.25}},
       {{"BM_CheckAndFlatten_Library", 50e6}});
 }

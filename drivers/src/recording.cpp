@@ -19,6 +19,7 @@
 #include <type_traits>
 
 #include <archangel/behaviours/dump.hpp>
+#include <archangel/behaviours/table_io.hpp>
 #include <archangel/rt/controller.hpp>
 #include <archangel/rt/posix.hpp>
 
@@ -110,14 +111,7 @@ std::string decode_robot(const unsigned char*& p, const unsigned char* end, rt::
 
 }  // namespace
 
-std::uint32_t crc32(std::span<const unsigned char> bytes) noexcept {
-  std::uint32_t crc = 0xFFFFFFFFu;
-  for (unsigned char b : bytes) {
-    crc ^= b;
-    for (int i = 0; i < 8; ++i) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
-  }
-  return ~crc;
-}
+std::uint32_t crc32(std::span<const unsigned char> bytes) noexcept { return behaviours::crc32(bytes); }
 
 std::string recording_path(const std::string& given, std::int64_t unix_seconds, long pid) {
   struct stat st{};

@@ -6,8 +6,10 @@
 
 #include <filesystem>
 #include <iterator>
+#include <span>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/dump.hpp>
@@ -281,6 +283,33 @@ TEST(TableFile, AFailedWriteSaysTheFileAskedForAndLeavesNothingBehind) {
 TEST(Crc32, MatchesTheStandardCheckValue) {
   const std::string s = "123456789";
   EXPECT_EQ(crc32({reinterpret_cast<const std::uint8_t*>(s.data()), s.size()}), 0xCBF43926u);
+}
+
+// Slicing by 8 is the bit-at-a-time definition, at every length, start and split into pieces.
+TEST(Crc32, EightBytesAtATimeIsTheBitwiseDefinition) {
+  const auto bitwise = [](std::span<const std::uint8_t> bytes, std::uint32_t previous) {
+    std::uint32_t crc = ~previous;
+    for (const std::uint8_t b : bytes) {
+      crc ^= b;
+      for (int i = 0; i < 8; ++i) crc = (crc >> 1) ^ (0xEDB88320u & (0u - (crc & 1u)));
+    }
+    return ~crc;
+  };
+  std::vector<std::uint8_t> data(300);
+  std::uint32_t x = 12345;
+  for (auto& b : data) {
+    x = x * 1103515245u + 12345u;
+    b = static_cast<std::uint8_t>(x >> 16);
+  }
+  const std::span<const std::uint8_t> all(data);
+  for (std::size_t start = 0; start < 9; ++start) {
+    for (std::size_t n = 0; start + n <= data.size(); n += (n < 40 ? 1 : 37)) {
+      const auto piece = all.subspan(start, n);
+      ASSERT_EQ(crc32(piece), bitwise(piece, 0)) << "start " << start << ", " << n << " bytes";
+      const std::size_t cut = n / 3;
+      EXPECT_EQ(crc32(piece.subspan(cut), crc32(piece.first(cut))), bitwise(piece, 0)) << "in two pieces";
+    }
+  }
 }
 
 }  // namespace

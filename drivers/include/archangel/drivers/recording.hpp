@@ -64,6 +64,7 @@ inline constexpr std::size_t kRecordBytes = 4 + sizeof(shm::WorldFrame);  // ver
 inline constexpr std::size_t kRobotNameBytes = 32;                         // version 2
 inline constexpr std::size_t kMaxOriginBytes = 16 * 1024;                  // versions 3 and 4
 
+// CRC-32 (IEEE 802.3), as behaviours::crc32 computes it (slicing by 8).
 [[nodiscard]] std::uint32_t crc32(std::span<const unsigned char> bytes) noexcept;
 
 // Where a run records: `given` itself, or, when it names a directory (one that exists, or any path
