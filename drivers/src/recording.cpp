@@ -467,7 +467,7 @@ RecordingReader::RecordingReader(std::span<const unsigned char> bytes, std::stri
   read_head();
 }
 
-RecordingReader::RecordingReader(const std::string& path, std::uint64_t at_most, std::size_t read_ahead)
+RecordingReader::RecordingReader(const std::string& path, std::size_t read_ahead)
     : name_(path), read_ahead_(read_ahead) {
   done_ = true;  // until the head is read
   struct stat st{};
@@ -493,7 +493,7 @@ RecordingReader::RecordingReader(const std::string& path, std::uint64_t at_most,
     error_ = path + ": " + std::to_string(st.st_size) + " bytes: larger than the 4 GiB a recording may have";
     return;
   }
-  size_ = std::min(static_cast<std::uint64_t>(st.st_size), at_most);
+  size_ = static_cast<std::uint64_t>(st.st_size);
   read_head();
 }
 
@@ -615,6 +615,20 @@ void RecordingReader::read_head() {
   records_at_ = static_cast<std::size_t>(offset);
   offset_ = offset;
   done_ = false;
+  head_ok_ = true;
+}
+
+void RecordingReader::rewind() {
+  if (!head_ok_) return;  // the head is wrong: error() says so, and there is nothing to read
+  offset_ = records_at_;
+  records_ = 0;
+  frames_ = 0;
+  done_ = false;
+  error_.clear();
+  have_frame_ = false;
+  header_ = rt::CycleHeader{};
+  attached_ = false;
+  robot_bytes_ = {};
 }
 
 // Versions 3 and 4: the origin at `offset`, which it moves past it; false (error_ set) when it is
@@ -835,6 +849,10 @@ Recording read_recording(const std::string& path) {
 
 RecordingSummary summarize_recording(const std::string& path) {
   RecordingReader reader(path);
+  return summarize_recording(reader);
+}
+
+RecordingSummary summarize_recording(RecordingReader& reader) {
   RecordingSummary s;
   s.version = reader.version();
   s.origin = reader.origin();

@@ -536,7 +536,7 @@ TEST(CycleRecording, AStreamedReplayIsTheReplayOfTheWholeFile) {
   EXPECT_NE(summarize_recording(cut_frames.path).error.find("truncated: the last frame has"), std::string::npos);
 }
 
-TEST(CycleRecording, AReaderStopsAtWhatItWasToldAndSaysAFileCutUnderIt) {
+TEST(CycleRecording, ARewoundReaderReadsTheSameAndSaysAFileCutUnderIt) {
   const GoalScoring g;
   TempFile t;
   record_cycles(g, t.path, 3000);
@@ -544,33 +544,43 @@ TEST(CycleRecording, AReaderStopsAtWhatItWasToldAndSaysAFileCutUnderIt) {
   ASSERT_GT(size, 1'000'000U) << "more than the reader reads ahead at a time";
   const Recording whole = read_recording(t.path);
   ASSERT_EQ(whole.error, "");
-  // A recording still being written: a pass told the size a first pass saw reads only that much.
-  {
-    const std::size_t k = 1000;
-    ASSERT_GT(whole.cycles.size(), k);
-    std::uint64_t end = whole.records_at;  // where cycle record k starts
-    const auto bytes = t.bytes();
-    for (std::size_t i = 0; i < k; ++i) {
-      std::uint32_t n = 0;
-      std::memcpy(&n, bytes.data() + end, 4);
-      end += 8 + n;
-    }
-    RecordingReader reader(t.path, end);
-    while (reader.next()) {
-    }
-    EXPECT_EQ(reader.error(), "");
-    EXPECT_EQ(reader.records(), k);
-  }
-  // Cut (truncated) while a reader reads it: said where, with what was read before it kept.
   RecordingReader reader(t.path);
-  ASSERT_TRUE(reader.next());
-  fs::resize_file(t.path, size / 2);
+  // A recording still being written, or replaced: a second pass reads the file and bytes the first read.
+  const RecordingSummary first = summarize_recording(reader);
+  EXPECT_EQ(first.cycles, whole.cycles.size());
+  EXPECT_EQ(first.error, "");
+  std::ofstream(t.path, std::ios::binary | std::ios::app) << std::string(5000, 'x');  // more is written
+  reader.rewind();
+  const RecordingSummary again = summarize_recording(reader);
+  EXPECT_EQ(again.cycles, first.cycles);
+  EXPECT_EQ(again.error, "") << "what was written after it was opened is not read";
+  TempFile other;
+  record_cycles(g, other.path, 10);
+  fs::rename(other.path, t.path);  // another recording takes its name
+  reader.rewind();
+  EXPECT_EQ(summarize_recording(reader).cycles, whole.cycles.size()) << "the file opened is still read";
+  EXPECT_EQ(summarize_recording(t.path).cycles, 10U);
+
+  // Cut (truncated) while a reader reads it: said where, with what was read before it kept.
+  record_cycles(g, t.path, 3000);
+  RecordingReader cut(t.path);
+  ASSERT_TRUE(cut.next());
+  fs::resize_file(t.path, fs::file_size(t.path) / 2);
   std::uint64_t read = 1;
-  while (reader.next()) ++read;
+  while (cut.next()) ++read;
   EXPECT_LT(read, whole.cycles.size());
-  EXPECT_NE(reader.error().find("it was cut while being read"), std::string::npos) << reader.error();
-  EXPECT_EQ(reader.error().rfind(t.path + ": byte ", 0), 0U) << reader.error();
-  EXPECT_FALSE(reader.next()) << "nothing more after the damage";
+  EXPECT_NE(cut.error().find("it was cut while being read"), std::string::npos) << cut.error();
+  EXPECT_EQ(cut.error().rfind(t.path + ": byte ", 0), 0U) << cut.error();
+  EXPECT_FALSE(cut.next()) << "nothing more after the damage";
+  // A reader of a file that is not a recording cannot be rewound into one.
+  TempFile junk;
+  junk.write(std::vector<unsigned char>(100, 7));
+  RecordingReader bad(junk.path);
+  const std::string why = bad.error();
+  EXPECT_NE(why.find("not a recording"), std::string::npos) << why;
+  bad.rewind();
+  EXPECT_FALSE(bad.next());
+  EXPECT_EQ(bad.error(), why);
 }
 
 TEST(CycleRecording, AGapStopsTheReplayWhereTheEngineStateBecomesUnknown) {

@@ -55,7 +55,7 @@ void check_cycles(const std::uint8_t* data, std::size_t size, const drivers::Rec
 }
 
 // Streamed from a file (a memfd), a few bytes at a time, the reader reads the same records and says
-// the same of the damage as when it parses the bytes in memory.
+// the same of the damage as when it parses the bytes in memory, and the same again rewound.
 void check_streamed(const std::uint8_t* data, std::size_t size) {
   using namespace archangel::drivers;
   static const int fd = ::memfd_create("fuzz.rec", MFD_CLOEXEC);
@@ -63,7 +63,7 @@ void check_streamed(const std::uint8_t* data, std::size_t size) {
   if (size != 0 && ::pwrite(fd, data, size, 0) != static_cast<ssize_t>(size)) std::abort();
   const std::string path = "/proc/self/fd/" + std::to_string(fd);
   const Recording m = parse_recording(std::span<const unsigned char>(data, size), path);
-  RecordingReader reader(path, RecordingReader::kWhole, size == 0 ? 1 : 1 + data[size - 1] % 97);
+  RecordingReader reader(path, size == 0 ? 1 : 1 + data[size - 1] % 97);
   if (reader.version() != m.version || reader.robots() != m.robots || reader.records_at() != m.records_at) std::abort();
   std::size_t frames = 0;
   std::size_t cycles = 0;
@@ -89,6 +89,10 @@ void check_streamed(const std::uint8_t* data, std::size_t size) {
   }
   if (reader.error() != m.error || reader.records() != (m.of_cycles() ? m.cycles.size() : m.frames.size())) std::abort();
   if (!m.of_cycles() && frames != m.frames.size()) std::abort();
+  // Rewound, it reads the same again.
+  reader.rewind();
+  const RecordingSummary again = summarize_recording(reader);
+  if (again.error != m.error || again.frames != m.frames.size() || again.cycles != m.cycles.size()) std::abort();
 }
 
 }  // namespace

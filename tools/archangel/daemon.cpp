@@ -658,9 +658,9 @@ void print_view(const char* side, const drivers::DecisionView& v) {
   }
 }
 
-// A pass after the summary's reads the same records (each reads the bytes the summary saw), up to
+// A pass after the summary's reads the same records (the same file and bytes, rewound), up to
 // where it stops (a difference may end it early): false (said) when it met damage the summary did
-// not, the file having been changed or cut since.
+// not, the file having been cut since.
 bool changed_while_read(const drivers::RecordingReader& reader, const drivers::RecordingSummary& rec) {
   if (reader.error().empty() || reader.error() == rec.error) return true;
   std::cerr << "archangel replay: error: " << reader.error() << " (the recording was changed while being replayed)\n";
@@ -670,11 +670,11 @@ bool changed_while_read(const drivers::RecordingReader& reader, const drivers::R
 // The recording replayed with the configuration's behaviours and with --against: the first cycle
 // where a robot's decision differs, and why. Exit 0 when none does, 1 when one does (as diff).
 int run_replay_against(const ReplayArgs& a, const config::SystemConfig& cfg, const behaviours::Table& table,
-                       const drivers::RecordingSummary& rec) {
+                       const drivers::RecordingSummary& rec, drivers::RecordingReader& reader) {
   behaviours::Table other;
   if (const int rc = load_behaviours("archangel replay", cfg, a.against, other); rc != kExitOk) return rc;
   drivers::ReplayDifference d;
-  drivers::RecordingReader reader(a.recording, rec.bytes);
+  reader.rewind();
   try {
     d = drivers::first_difference(cfg, table, other, reader);
   } catch (const std::exception& e) {
@@ -818,12 +818,13 @@ int recording_info(const ReplayArgs& a, const drivers::RecordingSummary& rec) {
 // runs), from the replay whose result goes into `replayed`, so it is not run twice. False when it
 // cannot be drawn (said on stderr).
 bool draw_recording(const ReplayArgs& a, const config::SystemConfig& cfg, const behaviours::Table& table,
-                    const drivers::RecordingSummary& rec, std::ofstream& out, drivers::ReplayResult& replayed) {
+                    const drivers::RecordingSummary& rec, drivers::RecordingReader& reader, std::ofstream& out,
+                    drivers::ReplayResult& replayed) {
   drivers::sim::SvgPlot plot(cfg, table);
   const std::int64_t first_ns = rec.first_ns;
   const double span_s = static_cast<double>(rec.last_ns - first_ns) * 1e-9;
   char span[128];
-  drivers::RecordingReader reader(a.recording, rec.bytes);
+  reader.rewind();
   if (rec.of_cycles()) {
     plot.recording(reader);
     std::snprintf(span, sizeof span, ": %llu control cycles over %.1f s", static_cast<unsigned long long>(rec.cycles),
@@ -857,9 +858,10 @@ bool draw_recording(const ReplayArgs& a, const config::SystemConfig& cfg, const 
 // recording of control cycles is checked cycle by cycle against what was recorded.
 int run_replay(const ReplayArgs& a) {
   // A first pass says what the recording holds and where it is damaged before anything runs; each
-  // pass after it streams the same bytes, so a recording of any length replays in the memory of one
-  // record (and one still being written reads the same in every pass).
-  const drivers::RecordingSummary rec = drivers::summarize_recording(a.recording);
+  // pass after it streams the same file again from its first record, so a recording of any length
+  // replays in the memory of one record (and one still being written reads the same in every pass).
+  drivers::RecordingReader reader(a.recording);
+  const drivers::RecordingSummary rec = drivers::summarize_recording(reader);
   if (a.info && rec.version != 0) return recording_info(a, rec);
   if (!rec.error.empty()) std::cerr << "archangel replay: error: " << rec.error << "\n";
   const bool cycles = rec.of_cycles();
@@ -892,12 +894,12 @@ int run_replay(const ReplayArgs& a) {
       std::cerr << "archangel replay: --svg: cannot write " << a.svg << ": " << std::strerror(errno) << "\n";
       return kExitInput;
     }
-    if (!draw_recording(a, cfg, table, rec, svg, r)) return kExitInput;
+    if (!draw_recording(a, cfg, table, rec, reader, svg, r)) return kExitInput;
     replayed = !cycles;
   }
-  if (!a.against.empty()) return run_replay_against(a, cfg, table, rec);
+  if (!a.against.empty()) return run_replay_against(a, cfg, table, rec, reader);
   if (!replayed) {
-    drivers::RecordingReader reader(a.recording, rec.bytes);
+    reader.rewind();
     try {
       r = drivers::replay(cfg, table, reader);
     } catch (const std::exception& e) {

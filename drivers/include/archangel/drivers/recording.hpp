@@ -230,13 +230,11 @@ struct CycleInput {
 // is what parse_recording and read_recording read with). Never throws, never reads outside.
 class RecordingReader {
  public:
-  static constexpr std::uint64_t kWhole = ~std::uint64_t{0};
   static constexpr std::size_t kReadAhead = 256 * 1024;
-  // A file: regular files only, at most 4 GiB; only its first `at_most` bytes when that is less (the
-  // size a first pass saw, so a recording still being written reads the same twice). It reads
-  // `read_ahead` bytes at a time (or a record, when that is more).
-  explicit RecordingReader(const std::string& path, std::uint64_t at_most = kWhole,
-                           std::size_t read_ahead = kReadAhead);
+  // A file: regular files only, at most 4 GiB; its size when opened is what it reads (so a
+  // recording still being written reads the same in every pass). It reads `read_ahead` bytes at a
+  // time (or a record, when that is more).
+  explicit RecordingReader(const std::string& path, std::size_t read_ahead = kReadAhead);
   // Bytes in memory, which must outlive the reader (`name` for messages).
   RecordingReader(std::span<const unsigned char> bytes, std::string name);
   RecordingReader(const RecordingReader&) = delete;
@@ -257,6 +255,9 @@ class RecordingReader {
   // is whole) or at the first record that is cut or wrong (error() says where and what), after
   // which it reads no more.
   bool next();
+  // Back to the first record, for another pass over the same file (the one opened: renamed over or
+  // deleted since, it is still what is read) and the same bytes.
+  void rewind();
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
   [[nodiscard]] std::uint64_t records() const noexcept { return records_; }  // intact records read
   [[nodiscard]] std::uint64_t frames() const noexcept { return frames_; }    // the frames among them
@@ -294,6 +295,7 @@ class RecordingReader {
   std::uint64_t records_ = 0;
   std::uint64_t frames_ = 0;
   bool done_ = false;
+  bool head_ok_ = false;  // the head was read and is good: rewind() can start again
   std::string error_;
   shm::WorldFrame frame_{};  // the last frame read (the one later cycles without their own use)
   bool have_frame_ = false;  // frame_ holds one
@@ -322,10 +324,13 @@ struct RecordingSummary {
   std::int64_t last_ns = 0;
   std::uint64_t first_number = 0;  // the first and last cycle numbers (frame numbers)
   std::uint64_t last_number = 0;
-  std::uint64_t bytes = 0;  // the bytes it read: RecordingReader's at_most for the pass after
+  std::uint64_t bytes = 0;  // the bytes it read (the file's size when it was opened)
   std::string error;        // "" when the whole file is good; else where and what
 };
 [[nodiscard]] RecordingSummary summarize_recording(const std::string& path);
+// The same from a reader fresh from its head (or rewound), which it reads to its end.
+[[nodiscard]] RecordingSummary summarize_recording(RecordingReader& reader);
+
 // The recording's cycles (pointing into it).
 [[nodiscard]] std::vector<CycleInput> cycle_inputs(const Recording& r);
 [[nodiscard]] std::vector<CycleInput> cycle_inputs(const std::vector<shm::WorldFrame>& frames);
@@ -408,7 +413,7 @@ struct ReplayDifference {
   bool differs = false;
   std::uint64_t cycle = 0;        // the first that differs, counted from 0
   std::int64_t capture_time_ns = 0;  // its cycle time (version 1: the frame's capture time)
-  std::uint64_t recorded_cycle = 0;  // streamed from control cycles: the control thread's number of it
+  std::uint64_t recorded_cycle = 0;  // control cycles from a RecordingReader: the control thread's number of it
   std::string robot;
   DecisionView a;
   DecisionView b;
