@@ -576,6 +576,17 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   const std::string notes = file_of_600_kb(limited, "notes.txt");
   const auto within =
       test::run_process({ARCHANGEL_CLI, "record", "--out", limited.string(), "--frames", "5", "--max-mb", "1"});
+  // An old recording that cannot be deleted (immutable, where the file system can say so) and takes
+  // the space already: said, nothing recorded, exit 1.
+  const fs::path stuck = dir_ / "stuck";
+  fs::create_directories(stuck);
+  const std::string immutable = file_of_600_kb(stuck, "archangel-20260101-000000-2.rec");
+  std::ofstream(immutable, std::ios::app) << std::string(600'000, 'y');
+  const bool can_pin = test::run_process({"/usr/bin/chattr", "+i", immutable}).status == 0;
+  const auto pinned = can_pin ? test::run_process({ARCHANGEL_CLI, "record", "--out", stuck.string(), "--frames",
+                                                   "5", "--max-mb", "1"})
+                              : test::ProcessResult{};
+  if (can_pin) (void)test::run_process({"/usr/bin/chattr", "-i", immutable});
   // --config names the configuration the frames are for in the recording; replay then runs it. A
   // configuration with errors is said where and what, and nothing is recorded.
   const std::string named = (dir_ / "named.rec").string();
@@ -637,6 +648,15 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   ASSERT_TRUE(std::regex_search(within.err, into, std::regex(R"(5 frames into (\S+/archangel-\d{8}-\d{6}-\d+\.rec)\n)")))
       << within.err;
   EXPECT_EQ(drivers::read_recording(into[1].str()).error, "");
+  if (can_pin) {
+    EXPECT_EQ(pinned.status, 1) << pinned.err;
+    EXPECT_NE(pinned.err.find("archangel record: cannot delete the old recording " + immutable + ": "), std::string::npos)
+        << pinned.err;
+    EXPECT_NE(pinned.err.find("the recordings reached their limit of 1.0 MB (--max-mb): this one ends after 0 frames"),
+              std::string::npos)
+        << pinned.err;
+    EXPECT_EQ(drivers::recordings_in(stuck.string()).size(), 1U) << "no empty recording is left beside it";
+  }
 
   // Without --config the recording names the configuration the daemon says it runs, absolute (the
   // daemon ran its default); replay runs it.

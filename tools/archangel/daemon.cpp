@@ -588,6 +588,11 @@ int run_record(const RecordArgs& a) {
                         path != a.out ? drivers::recordings_in(a.out, path) : std::vector<drivers::RecordingFile>{},
                         "--max-mb");
     say_deletions();
+    if (writer->full()) {  // old recordings it cannot delete take the space already: nothing is recorded
+      std::cerr << "archangel record: " << writer->error() << "\n";
+      writer->discard_if_empty();
+      return kExitInput;
+    }
   }
   const std::int64_t start = rt::monotonic_ns();
   const std::int64_t end = a.seconds > 0 ? start + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
