@@ -539,6 +539,11 @@ TEST_F(Daemon, ARouDiThatDiesLeavesTheDaemonDrivingAndSaysSo) {
   }
 }
 
+// The line a space limit of 1 MB says when it deletes one of those (after the command's prefix).
+std::string deleted_for_1_mb(const std::string& path) {
+  return "deleted the oldest recording " + path + " (600 kB) to keep the recordings within 1.0 MB\n";
+}
+
 // A file in `dir` (an earlier run's recording, by its name, for a space limit to delete): its path.
 std::string file_of_600_kb(const fs::path& dir, const std::string& name) {
   std::ofstream((dir / name).string(), std::ios::binary) << std::string(600'000, 'x');
@@ -637,10 +642,7 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   EXPECT_NE(into_dir.err.find("5 frames into " + made[0].string()), std::string::npos) << into_dir.err;
   EXPECT_EQ(drivers::read_recording(made[0].string()).frames.size(), 5U);
   ASSERT_EQ(within.status, 0) << within.err;
-  EXPECT_NE(within.err.find("archangel record: deleted the oldest recording " + oldest +
-                            " (600 kB) to keep the recordings within 1.0 MB\n"),
-            std::string::npos)
-      << within.err;
+  EXPECT_NE(within.err.find("archangel record: " + deleted_for_1_mb(oldest)), std::string::npos) << within.err;
   EXPECT_FALSE(fs::exists(oldest));
   EXPECT_TRUE(fs::exists(newer)) << "600 kB and the new recording fit in 1 MB";
   EXPECT_TRUE(fs::exists(notes)) << "only archangel-*.rec files are recordings";
@@ -1046,9 +1048,7 @@ TEST_F(Daemon, TheFlightRecorderKeepsItsDirectoryWithinItsSpaceLimit) {
   EXPECT_NE(daemon.err.find("the recordings in " + runs.string() + " within 1 MB (the oldest deleted first)"),
             std::string::npos)
       << daemon.err;
-  EXPECT_NE(daemon.err.find("archangel run: flight recorder: deleted the oldest recording " + oldest +
-                            " (600 kB) to keep the recordings within 1.0 MB\n"),
-            std::string::npos)
+  EXPECT_NE(daemon.err.find("archangel run: flight recorder: " + deleted_for_1_mb(oldest)), std::string::npos)
       << daemon.err;
   EXPECT_FALSE(fs::exists(oldest));
   EXPECT_TRUE(fs::exists(older)) << "600 kB and two seconds of cycles fit in 1 MB";

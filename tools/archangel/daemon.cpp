@@ -766,11 +766,9 @@ nlohmann::json origin_json(const drivers::RecordingOrigin& o) {
 int recording_info(const ReplayArgs& a, const drivers::RecordingSummary& rec) {
   const bool cycles = rec.of_cycles();
   // The time the intact part spans: cycle times, or capture times of frames.
-  const std::int64_t first_ns = rec.first_ns;
-  const std::int64_t last_ns = rec.last_ns;
+  const double span_s = static_cast<double>(rec.last_ns - rec.first_ns) * 1e-9;
   const std::uint64_t first_n = rec.first_number;
   const std::uint64_t last_n = rec.last_number;
-  const double span_s = static_cast<double>(last_ns - first_ns) * 1e-9;
   const drivers::RecordingOrigin& o = rec.origin;
   if (a.json) {
     nlohmann::json j;
