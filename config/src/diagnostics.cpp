@@ -21,12 +21,12 @@ std::string_view to_string(Severity s) noexcept {
 Diagnostics::Diagnostics() {
   // File id 0 is "no file" (command-line problems, whole-run notes).
   files_.emplace_back("<command line>");
-  per_file_errors_.push_back(0);
+  per_file_.push_back({});
 }
 
 std::uint32_t Diagnostics::add_file(std::string name) {
   files_.push_back(std::move(name));
-  per_file_errors_.push_back(0);
+  per_file_.push_back({});
   return static_cast<std::uint32_t>(files_.size() - 1);
 }
 
@@ -34,23 +34,38 @@ const std::string& Diagnostics::file_name(std::uint32_t id) const {
   return files_.at(id);
 }
 
+bool Diagnostics::shown(Severity severity, Location where) const noexcept {
+  const std::uint32_t file = where.file < files_.size() ? where.file : 0;
+  switch (severity) {
+    case Severity::error: return per_file_[file].errors < capacity::kDiagnosticsPerFile;
+    case Severity::warning: return per_file_[file].warnings < capacity::kDiagnosticsPerFile;
+    case Severity::note: return !last_dropped_;
+  }
+  return true;
+}
+
 void Diagnostics::report(Severity severity, Location where, std::string_view code, std::string message) {
   const std::uint32_t file = where.file < files_.size() ? where.file : 0;
-  if (severity == Severity::error) {
-    ++errors_;
-    // A binary or hostile file must not flood the terminal: cap errors per file, say so once.
-    auto& n = per_file_errors_[file];
+  if (severity == Severity::note) {
+    if (last_dropped_) return;  // it would explain a diagnostic that is not shown
+  } else {
+    // A binary or hostile file must not flood the terminal or the memory: cap errors and warnings
+    // per file (they are still counted), say so once for each.
+    const bool error = severity == Severity::error;
+    auto& n = error ? per_file_[file].errors : per_file_[file].warnings;
+    error ? ++errors_ : ++warnings_;
     ++n;
-    if (n > capacity::kDiagnosticsPerFile) {
+    last_dropped_ = n > capacity::kDiagnosticsPerFile;
+    if (last_dropped_) {
       if (n == capacity::kDiagnosticsPerFile + 1) {
-        items_.push_back({Severity::note, files_[file], where.line, where.column, "too-many-errors",
-                          "too many errors in this file; the rest are not shown"});
+        items_.push_back({Severity::note, files_[file], where.line, where.column,
+                          error ? "too-many-errors" : "too-many-warnings",
+                          error ? "too many errors in this file; the rest are not shown"
+                                : "too many warnings in this file; the rest are not shown"});
         keys_.push_back({file, where.line, where.column, static_cast<std::uint32_t>(keys_.size())});
       }
       return;
     }
-  } else if (severity == Severity::warning) {
-    ++warnings_;
   }
   items_.push_back({severity, files_[file], where.line, where.column, std::string(code), std::move(message)});
   // A note sorts with the diagnostic it explains.

@@ -30,22 +30,36 @@ class LineIndex {
       if (text[i] == '\n') starts_.push_back(i + 1);
     }
   }
+  // Columns count code points from the line's start. The parser asks in increasing order, so the
+  // count goes on from the last answer on the same line: a document on one long line (a
+  // generated or minified file) costs its length once, not once per element.
   [[nodiscard]] Location locate(std::uint32_t file, std::size_t offset) const {
     offset = std::min(offset, text_.size());
     auto it = std::upper_bound(starts_.begin(), starts_.end(), offset);
     const std::size_t line = static_cast<std::size_t>(it - starts_.begin());
     const std::size_t start = starts_[line - 1];
+    std::size_t from = start;
     std::uint32_t col = 1;
-    for (std::size_t i = start; i < offset; ++i) {
+    if (last_line_ == line && last_offset_ <= offset) {
+      from = last_offset_;
+      col = last_col_;
+    }
+    for (std::size_t i = from; i < offset; ++i) {
       // UTF-8 continuation bytes do not start a new code point.
       if ((static_cast<unsigned char>(text_[i]) & 0xC0u) != 0x80u) ++col;
     }
+    last_line_ = line;
+    last_offset_ = offset;
+    last_col_ = col;
     return {file, static_cast<std::uint32_t>(line), col};
   }
 
  private:
   std::string_view text_;
   std::vector<std::size_t> starts_;
+  mutable std::size_t last_line_ = 0;  // the last answer (no line is 0)
+  mutable std::size_t last_offset_ = 0;
+  mutable std::uint32_t last_col_ = 1;
 };
 
 std::string hex_byte(unsigned char b) {

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <sstream>
@@ -50,6 +51,30 @@ TEST(XmlReader, ElementsAndAttributesCarryLineAndColumn) {
   EXPECT_EQ(b.attributes[1].loc, (Location{1, 3, 6}));
   EXPECT_EQ(b.attributes[1].value_loc, (Location{1, 3, 10}));
   EXPECT_EQ(b.parent, 0u);
+}
+
+// A document on one line (generated or minified) is located element by element as well; the
+// count goes on from the last place asked for (it restarted at the line's start for each, so such
+// a file of 4 MB took minutes), and must land where counting from the start lands.
+TEST(XmlReader, ColumnsOnOneLongLineAreCountedOnFromTheLastPlace) {
+  constexpr std::uint32_t kElements = 30000;
+  std::string text = "<a>";
+  for (std::uint32_t i = 0; i < kElements; ++i) text += "<b x=\"\xC3\xA9\"/>";  // 10 code points, 11 bytes
+  const auto p = parse(text + "</a>");
+  ASSERT_TRUE(p->doc) << first_error(*p);
+  const auto& root = p->doc->root();
+  ASSERT_EQ(root.children.size(), kElements);
+  for (std::uint32_t i = 0; i < kElements; i += 997) {
+    const auto& b = p->doc->child(root, i);
+    EXPECT_EQ(b.loc, (Location{1, 1, 4 + 10 * i})) << i;
+    ASSERT_EQ(b.attributes.size(), 1u);
+    EXPECT_EQ(b.attributes[0].loc, (Location{1, 1, 4 + 10 * i + 3})) << i;
+    EXPECT_EQ(b.attributes[0].value_loc, (Location{1, 1, 4 + 10 * i + 6})) << i;
+  }
+  const auto last = parse(text + "<c/></a>\n<d/>");  // an error after it, on the next line
+  EXPECT_EQ(first_error(*last),
+            "t.xml:2:1: error: content after the root element: expected the end of the file (a file has exactly one "
+            "root element) [xml-malformed]");
 }
 
 TEST(XmlReader, ColumnsCountCodePointsNotBytes) {
@@ -260,6 +285,44 @@ TEST(Diagnostics, CapsErrorsPerFileAndSaysSo) {
   const auto all = d.sorted();
   EXPECT_EQ(all.size(), 101u);
   EXPECT_EQ(all.back().code, "too-many-errors");
+}
+
+// Warnings are capped as errors are (a checker can make millions), each counted; a note explains
+// the diagnostic before it, so one after a diagnostic that is not kept is not kept either.
+TEST(Diagnostics, CapsWarningsAndDropsTheNotesOfWhatIsNotKept) {
+  Diagnostics d;
+  const auto f = d.add_file("many.xml");
+  const auto g = d.add_file("other.xml");
+  for (int i = 0; i < 300; ++i) {
+    const Location at{f, static_cast<std::uint32_t>(i + 1), 1};
+    EXPECT_EQ(d.shown(Severity::warning, at), i < 100) << i;
+    d.warning(at, "w", "warning " + std::to_string(i));
+    EXPECT_EQ(d.shown(Severity::note, at), i < 100) << i;
+    d.note({f, 1, 1}, "n", "explains warning " + std::to_string(i));
+  }
+  for (int i = 0; i < 150; ++i) {
+    d.error({f, static_cast<std::uint32_t>(i + 1), 2}, "e", "error " + std::to_string(i));
+    d.note({f, 1, 1}, "n", "explains error " + std::to_string(i));
+  }
+  EXPECT_TRUE(d.shown(Severity::warning, {g, 1, 1}));  // the cap is per file
+  d.warning({g, 1, 1}, "w", "elsewhere");
+  EXPECT_EQ(d.warnings(), 301u);
+  EXPECT_EQ(d.errors(), 150u);
+  const auto all = d.sorted();
+  // 100 warnings and 100 errors with their notes, the two "not shown" notes, the other file's.
+  ASSERT_EQ(all.size(), 100u * 2 + 100u * 2 + 2 + 1);
+  std::size_t warnings = 0;
+  std::size_t notes = 0;
+  for (const auto& x : all) {
+    if (x.severity == Severity::warning) ++warnings;
+    if (x.code == "n") ++notes;
+    EXPECT_NE(x.message, "explains warning 100");
+    EXPECT_NE(x.message, "explains error 100");
+  }
+  EXPECT_EQ(warnings, 101u);
+  EXPECT_EQ(notes, 200u);
+  EXPECT_EQ(std::count_if(all.begin(), all.end(), [](const auto& x) { return x.code == "too-many-warnings"; }), 1);
+  EXPECT_EQ(std::count_if(all.begin(), all.end(), [](const auto& x) { return x.code == "too-many-errors"; }), 1);
 }
 
 TEST(Diagnostics, JsonCarriesEveryField) {

@@ -43,7 +43,12 @@ class Diagnostics {
   [[nodiscard]] const std::string& file_name(std::uint32_t id) const;
   [[nodiscard]] std::size_t file_count() const noexcept { return files_.size(); }
 
+  // Errors and warnings are counted, but at most capacity::kDiagnosticsPerFile of each are kept per
+  // file (then a note says the rest are not shown); a note after one that is not kept is dropped.
   void report(Severity severity, Location where, std::string_view code, std::string message);
+  // Whether a report of this severity here would be kept: a caller with many to make skips
+  // building the messages nobody will see (it still reports them, for the counts).
+  [[nodiscard]] bool shown(Severity severity, Location where) const noexcept;
   void error(Location where, std::string_view code, std::string message) {
     report(Severity::error, where, code, std::move(message));
   }
@@ -71,7 +76,12 @@ class Diagnostics {
     std::uint32_t seq;
   };
   std::vector<std::string> files_;
-  std::vector<std::size_t> per_file_errors_;
+  struct PerFile {
+    std::size_t errors = 0;
+    std::size_t warnings = 0;
+  };
+  std::vector<PerFile> per_file_;
+  bool last_dropped_ = false;  // the last error or warning was over its file's cap
   std::vector<Diagnostic> items_;
   std::vector<Entry> keys_;
   std::size_t errors_ = 0;
