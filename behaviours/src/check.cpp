@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <functional>
+#include <iterator>
 #include <set>
 #include <unordered_map>
 #include <unordered_set>
@@ -96,10 +96,11 @@ bool contradicts(const Test& a, const Test& b) {
     const bool b_needs_found = b.is_found == true || b.position || b.rect;
     if ((a.is_found == false && b_needs_found) || (b.is_found == false && a_needs_found)) return true;
   }
-  if (a.position && b.position && same_position(*a.position, *b.position)) {
-    if (a.within && b.farther_than && *b.farther_than >= *a.within) return true;
-    if (b.within && a.farther_than && *a.farther_than >= *b.within) return true;
-  }
+  // (The distances first: comparing positions formats their keys, and a checker may compare
+  // millions of pairs.)
+  const bool apart = (a.within && b.farther_than && *b.farther_than >= *a.within) ||
+                     (b.within && a.farther_than && *a.farther_than >= *b.within);
+  if (apart && a.position && b.position && same_position(*a.position, *b.position)) return true;
   if (a.rect && b.rect && same_rect(*a.rect, *b.rect) && a.rect->inside != b.rect->inside) return true;
   return false;
 }
@@ -146,6 +147,12 @@ class Checker {
     auto& res = result.resolution;
     res.children.assign(n_, {});
     index_names();
+    if (n_ > capacity::kBehaviours) {
+      d_.error(b(capacity::kBehaviours).name_loc, "too-many-behaviours",
+               "'" + b(capacity::kBehaviours).name + "' is behaviour " + std::to_string(capacity::kBehaviours + 1) +
+                   " of the set: a table holds at most " + std::to_string(capacity::kBehaviours) +
+                   " behaviours (the set has " + std::to_string(n_) + ")");
+    }
     for (std::uint32_t i = 0; i < n_; ++i) structure(i, res);
     find_cycles(res);
     find_roots(res);
@@ -153,7 +160,7 @@ class Checker {
     for (std::uint32_t i = 0; i < n_; ++i) fsa(i, res);
     applicability_ranges(res);
     target_lists(res);
-    siblings(res);
+    if (n_ <= capacity::kBehaviours) siblings(res);  // pairs: bounded by what a table can hold
     result.stats = stats(res);
     result.ok = d_.errors() == errors_before_;
     return result;
@@ -239,9 +246,12 @@ class Checker {
       }
       const std::uint32_t c = find(ref.name);
       if (c == Resolution::kNone) {
+        // (The suggestion compares the name with every name of the set: only for what is shown.)
         d_.error(ref.loc, "unknown-behaviour",
-                 "unknown behaviour '" + ref.name + "' in <behaviour_list> of '" + x.name +
-                     "': expected the name of a behaviour in the set" + suggestion(ref.name, names_));
+                 !d_.shown(config::Severity::error, ref.loc)
+                     ? std::string()
+                     : "unknown behaviour '" + ref.name + "' in <behaviour_list> of '" + x.name +
+                           "': expected the name of a behaviour in the set" + suggestion(ref.name, names_));
         continue;
       }
       if (c == i) {
@@ -255,37 +265,70 @@ class Checker {
     }
   }
 
+  // Depth-first from every behaviour in index order, children in list order, with its own stack
+  // (a hostile set may chain tens of thousands of behaviours). A back edge closes a cycle: it is
+  // reported and removed, so the graph is a DAG from here on, and `order_` lists every behaviour
+  // after all of its children (the order the bottom-up passes below take). Linear in the set: a
+  // cycle's text is built only when it is shown, and the behaviours on cycles are marked as the
+  // walk leaves them (a behaviour is on one when a back edge below it reaches its place or lower).
   void find_cycles(Resolution& res) {
-    // Colours: 0 unvisited, 1 on the stack, 2 done. A back edge closes a cycle.
+    // Colours: 0 unvisited, 1 on the stack, 2 done.
     std::vector<std::uint8_t> colour(n_, 0);
     std::vector<std::uint32_t> stack;
+    std::vector<std::size_t> place(n_, 0);  // where on the stack a behaviour coloured 1 is
+    constexpr std::size_t kNoCycle = static_cast<std::size_t>(-1);
+    struct Frame {
+      std::uint32_t v;
+      std::size_t next;  // the child to look at next
+      std::size_t low;   // the lowest place a back edge from here or below reached
+    };
+    std::vector<Frame> frames;
     cyclic_.assign(n_, false);
-    std::function<void(std::uint32_t)> visit = [&](std::uint32_t v) {
+    order_.clear();
+    order_.reserve(n_);
+    const auto enter = [&](std::uint32_t v) {
       colour[v] = 1;
+      place[v] = stack.size();
       stack.push_back(v);
-      auto& kids = res.children[v];
-      for (std::size_t k = 0; k < kids.size();) {
+      frames.push_back({v, 0, kNoCycle});
+    };
+    for (std::uint32_t i = 0; i < n_; ++i) {
+      if (colour[i] != 0) continue;
+      enter(i);
+      while (!frames.empty()) {
+        const std::uint32_t v = frames.back().v;
+        auto& kids = res.children[v];
+        const std::size_t k = frames.back().next;
+        if (k == kids.size()) {
+          const std::size_t low = frames.back().low;
+          const std::size_t here = stack.size() - 1;
+          if (low <= here) cyclic_[v] = true;
+          frames.pop_back();
+          stack.pop_back();
+          if (!frames.empty()) frames.back().low = std::min(frames.back().low, low);
+          colour[v] = 2;
+          order_.push_back(v);
+          continue;
+        }
         const std::uint32_t c = kids[k];
         if (colour[c] == 1) {
-          std::string path;
-          const auto from = std::find(stack.begin(), stack.end(), c);
-          for (auto it = from; it != stack.end(); ++it) path += b(*it).name + " -> ";
-          path += b(c).name;
-          const auto& ref = *std::find_if(b(v).children.begin(), b(v).children.end(),
-                                          [&](const BehaviourRef& r) { return r.name == b(c).name; });
-          d_.error(ref.loc, "behaviour-cycle", "cycle in behaviour lists: " + path);
-          for (auto it = from; it != stack.end(); ++it) cyclic_[*it] = true;
+          // (Its reference is in the behaviour's file: that file's cap decides whether it is shown.)
+          if (d_.shown(config::Severity::error, b(v).list_loc)) {
+            const auto& ref = *std::find_if(b(v).children.begin(), b(v).children.end(),
+                                            [&](const BehaviourRef& r) { return r.name == b(c).name; });
+            std::string path;
+            for (std::size_t at = place[c]; at < stack.size(); ++at) path += b(stack[at]).name + " -> ";
+            d_.error(ref.loc, "behaviour-cycle", "cycle in behaviour lists: " + path + b(c).name);
+          } else {
+            d_.error(b(v).list_loc, "behaviour-cycle", {});
+          }
+          frames.back().low = std::min(frames.back().low, place[c]);
           kids.erase(kids.begin() + static_cast<std::ptrdiff_t>(k));  // keep the graph a DAG from here on
           continue;
         }
-        if (colour[c] == 0) visit(c);
-        ++k;
+        ++frames.back().next;
+        if (colour[c] == 0) enter(c);
       }
-      stack.pop_back();
-      colour[v] = 2;
-    };
-    for (std::uint32_t i = 0; i < n_; ++i) {
-      if (colour[i] == 0) visit(i);
     }
   }
 
@@ -328,17 +371,14 @@ class Checker {
   }
 
   void depth_limit(const Resolution& res) {
-    std::vector<std::size_t> depth(n_, 0);
-    std::function<std::size_t(std::uint32_t)> height = [&](std::uint32_t v) -> std::size_t {
-      if (depth[v] != 0) return depth[v];
-      std::size_t h = 1;
-      for (auto c : res.children[v]) h = std::max(h, 1 + height(c));
-      return depth[v] = h;
-    };
+    height_.assign(n_, 1);
+    for (const auto v : order_) {
+      for (auto c : res.children[v]) height_[v] = std::max(height_[v], 1 + height_[c]);
+    }
     for (auto r : res.roots) {
-      if (height(r) > capacity::kBehaviourDepth) {
+      if (height_[r] > capacity::kBehaviourDepth) {
         d_.error(b(r).name_loc, "too-deep",
-                 "behaviour tree under '" + b(r).name + "' is " + std::to_string(height(r)) +
+                 "behaviour tree under '" + b(r).name + "' is " + std::to_string(height_[r]) +
                      " levels deep: expected at most " + std::to_string(capacity::kBehaviourDepth));
       }
     }
@@ -494,10 +534,13 @@ class Checker {
 
   void applicability_ranges(const Resolution& res) {
     range_.assign(n_, {});
-    std::vector<std::uint8_t> done(n_, 0);
-    std::function<void(std::uint32_t)> compute = [&](std::uint32_t i) {
-      if (done[i] != 0) return;
-      done[i] = 1;
+    const auto from_children = [&](std::uint32_t i) {
+      const Applicability& app = b(i).applicability;
+      return !app.value && app.conditions.empty() && b(i).has_list;
+    };
+    // A behaviour whose applicability is its children's is computed after them; the others
+    // on their own (their warnings come in the order a depth-first walk from each index meets them).
+    const auto compute = [&](std::uint32_t i) {
       const Behaviour& x = b(i);
       const Applicability& app = x.applicability;
       Range r;
@@ -506,7 +549,6 @@ class Checker {
           r.from_children = true;
           bool any = false;
           for (auto c : res.children[i]) {
-            compute(c);
             if (!any) {
               r.lo = range_[c].lo;
               r.hi = range_[c].hi;
@@ -572,7 +614,27 @@ class Checker {
       }
       range_[i] = r;
     };
-    for (std::uint32_t i = 0; i < n_; ++i) compute(i);
+    std::vector<std::uint8_t> done(n_, 0);
+    std::vector<std::pair<std::uint32_t, std::size_t>> stack;  // behaviour, the child to look at next
+    for (std::uint32_t i = 0; i < n_; ++i) {
+      if (done[i] != 0) continue;
+      done[i] = 1;
+      stack.emplace_back(i, 0);
+      while (!stack.empty()) {
+        const auto [v, k] = stack.back();
+        if (from_children(v) && k < res.children[v].size()) {
+          ++stack.back().second;
+          const std::uint32_t c = res.children[v][k];
+          if (done[c] == 0) {
+            done[c] = 1;
+            stack.emplace_back(c, 0);
+          }
+          continue;
+        }
+        compute(v);
+        stack.pop_back();
+      }
+    }
     for (std::uint32_t i = 0; i < n_; ++i) {
       if (range_[i].hi > 0 || is_duplicate(i) || cyclic_[i]) continue;
       if (std::find(res.roots.begin(), res.roots.end(), i) != res.roots.end()) continue;  // a root always runs
@@ -585,19 +647,40 @@ class Checker {
   // root's tree that must be a single list, and there must be one on every path.
   void target_lists(const Resolution& res) {
     std::vector<std::optional<Location>> use(n_);
-    for (std::uint32_t i = 0; i < n_; ++i) use[i] = first_closest_target_use(b(i));
+    bool any_use = false;
+    for (std::uint32_t i = 0; i < n_; ++i) {
+      use[i] = first_closest_target_use(b(i));
+      any_use = any_use || use[i].has_value();
+    }
+    if (!any_use) return;
+    // The walks below go only where a use can be reached, and each root's walk touches only what
+    // it reaches: a set of thousands of roots costs what it holds, not its square.
+    std::vector<bool> leads(n_, false);
+    for (const auto v : order_) {
+      leads[v] = use[v].has_value() ||
+                 std::any_of(res.children[v].begin(), res.children[v].end(), [&](std::uint32_t c) { return leads[c]; });
+    }
     std::vector<bool> reported(n_, false);
+    std::vector<std::set<std::uint32_t>> slots(n_);  // per behaviour: the lists above it under this root
+    std::vector<std::uint32_t> touched;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> todo;  // behaviour, the list of the path to it
     for (const auto root : res.roots) {
-      std::vector<std::set<std::uint32_t>> slots(n_);
-      std::function<void(std::uint32_t, std::uint32_t)> walk = [&](std::uint32_t v, std::uint32_t slot) {
+      if (!leads[root]) continue;
+      todo.emplace_back(root, Resolution::kNone);
+      while (!todo.empty()) {
+        auto [v, slot] = todo.back();
+        todo.pop_back();
         if (b(v).target_list) slot = v;
-        if (!slots[v].insert(slot).second) return;
-        for (auto c : res.children[v]) walk(c, slot);
-      };
-      walk(root, Resolution::kNone);
-      for (std::uint32_t i = 0; i < n_; ++i) {
+        if (slots[v].empty()) touched.push_back(v);
+        if (!slots[v].insert(slot).second) continue;
+        for (auto c : res.children[v]) {
+          if (leads[c]) todo.emplace_back(c, slot);
+        }
+      }
+      std::sort(touched.begin(), touched.end());
+      for (const std::uint32_t i : touched) {
         const auto& s = slots[i];
-        if (!use[i] || s.empty() || reported[i]) continue;
+        if (!use[i] || reported[i]) continue;
         if (s.count(Resolution::kNone) != 0) {
           d_.error(*use[i], "no-target-list",
                    "closestTarget needs a target list: expected <init><target_list src=\"World::videoObjects\"/></init> "
@@ -614,6 +697,8 @@ class Checker {
           reported[i] = true;
         }
       }
+      for (const std::uint32_t i : touched) slots[i].clear();
+      touched.clear();
     }
   }
 
@@ -660,9 +745,9 @@ class Checker {
     return out;
   }
 
-  bool exclusive(std::uint32_t a, std::uint32_t c) const {
-    const auto pa = positive_conditions(a);
-    const auto pc = positive_conditions(c);
+  using Positive = std::optional<std::vector<const Condition*>>;
+
+  static bool exclusive(const Positive& pa, const Positive& pc) {
     if (!pa || !pc) return false;
     for (const auto* x : *pa) {
       for (const auto* y : *pc) {
@@ -676,11 +761,24 @@ class Checker {
     return true;
   }
 
+  // Every pair of siblings is looked at (a list of thousands makes millions of pairs): what each
+  // pair needs is worked out once per behaviour, and a warning's text only when it is shown.
   void siblings(const Resolution& res) {
     const double A = opt_.weight_applicability;
     const double B = opt_.weight_reward;
+    std::vector<Positive> positive(n_);
+    std::vector<bool> known(n_, false);
+    const auto positive_of = [&](std::uint32_t i) -> const Positive& {
+      if (!known[i]) {
+        positive[i] = positive_conditions(i);
+        known[i] = true;
+      }
+      return positive[i];
+    };
+    std::unordered_map<std::string_view, const BehaviourRef*> refs;
     for (std::uint32_t p = 0; p < n_; ++p) {
       const auto& kids = res.children[p];
+      refs.clear();
       for (std::size_t x = 0; x < kids.size(); ++x) {
         for (std::size_t y = x + 1; y < kids.size(); ++y) {
           const std::uint32_t u = kids[x];
@@ -694,99 +792,184 @@ class Checker {
           const double lo_v = A * rv.lo_positive + B * b(v).reward.value_or(0.0);
           const double hi_v = A * rv.hi + B * b(v).reward.value_or(0.0);
           const bool overlap = lo_u <= hi_v + opt_.hysteresis && lo_v <= hi_u + opt_.hysteresis;
-          if (!overlap || exclusive(u, v)) continue;
-          const auto& ref = b(p).children[std::min(y, b(p).children.size() - 1)];
-          const auto* vref = &ref;
-          for (const auto& r : b(p).children) {
-            if (r.name == b(v).name) vref = &r;
+          if (!overlap || exclusive(positive_of(u), positive_of(v))) continue;
+          if (refs.empty()) {
+            for (const auto& r : b(p).children) refs[r.name] = &r;  // the last of a name, as listed
           }
-          d_.warning(vref->loc, "may-oscillate",
-                     "'" + b(u).name + "' and '" + b(v).name + "' in '" + b(p).name +
-                         "' can tie or oscillate: neither has minExecMicroSecs, both can be applicable at once, and "
-                         "their activations overlap within the hysteresis (" +
-                         range_text(lo_u, hi_u) + " vs " + range_text(lo_v, hi_v) +
-                         "); give one a minExecMicroSecs or make their applicability exclusive");
+          const auto it = refs.find(b(v).name);
+          const Location where = it != refs.end() ? it->second->loc : b(p).list_loc;
+          d_.warning(where, "may-oscillate",
+                     !d_.shown(config::Severity::warning, where)
+                         ? std::string()
+                         : "'" + b(u).name + "' and '" + b(v).name + "' in '" + b(p).name +
+                               "' can tie or oscillate: neither has minExecMicroSecs, both can be applicable at "
+                               "once, and their activations overlap within the hysteresis (" +
+                               range_text(lo_u, hi_u) + " vs " + range_text(lo_v, hi_v) +
+                               "); give one a minExecMicroSecs or make their applicability exclusive");
         }
       }
     }
   }
 
-  // Work along one path, as sets of distinct test and position keys (each is evaluated once).
+  // Work along one path, as sets of distinct test and position keys (each is evaluated once). The
+  // keys are numbered (`Keys`) and each set is kept sorted.
+  struct KeySet {
+    std::vector<std::uint32_t> tests;
+    std::vector<std::uint32_t> positions;
+    void normalise() {
+      for (auto* v : {&tests, &positions}) {
+        std::sort(v->begin(), v->end());
+        v->erase(std::unique(v->begin(), v->end()), v->end());
+      }
+    }
+    void unite(const KeySet& o) {
+      const auto one = [](std::vector<std::uint32_t>& a, const std::vector<std::uint32_t>& b) {
+        std::vector<std::uint32_t> out;
+        out.reserve(a.size() + b.size());
+        std::set_union(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+        a.swap(out);
+      };
+      one(tests, o.tests);
+      one(positions, o.positions);
+    }
+    // How many keys of `o` this set lacks.
+    [[nodiscard]] std::size_t lacks(const KeySet& o) const {
+      const auto one = [](const std::vector<std::uint32_t>& mine, const std::vector<std::uint32_t>& theirs) {
+        std::size_t n = 0;
+        auto m = mine.begin();
+        for (const auto k : theirs) {
+          while (m != mine.end() && *m < k) ++m;
+          if (m == mine.end() || *m != k) ++n;
+        }
+        return n;
+      };
+      return one(tests, o.tests) + one(positions, o.positions);
+    }
+    void clear() {
+      std::vector<std::uint32_t>().swap(tests);
+      std::vector<std::uint32_t>().swap(positions);
+    }
+  };
+
   struct Cost {
-    std::set<std::string> tests;
-    std::set<std::string> positions;
+    KeySet keys;
     std::size_t actions = 0;
     std::size_t candidates = 0;
-    std::vector<std::string> path;
-    [[nodiscard]] std::size_t weight() const { return tests.size() + positions.size() + actions; }
+    [[nodiscard]] std::size_t weight() const { return keys.tests.size() + keys.positions.size() + actions; }
+    // The weight of this path joined with `o`, without joining them.
+    [[nodiscard]] std::size_t weight_with(const Cost& o) const { return weight() + keys.lacks(o.keys) + o.actions; }
     void merge(const Cost& o) {
-      tests.insert(o.tests.begin(), o.tests.end());
-      positions.insert(o.positions.begin(), o.positions.end());
+      keys.unite(o.keys);
       actions += o.actions;
       candidates += o.candidates;
     }
   };
 
-  static void add_conditions(const std::vector<Condition>& cs, Cost& c) {
+  class Keys {
+   public:
+    std::uint32_t test(const Test& t) { return id(tests_, test_key(t)); }
+    std::uint32_t position(const Position& p) { return id(positions_, position_key(p)); }
+
+   private:
+    static std::uint32_t id(std::unordered_map<std::string, std::uint32_t>& m, std::string key) {
+      return m.emplace(std::move(key), static_cast<std::uint32_t>(m.size())).first->second;
+    }
+    std::unordered_map<std::string, std::uint32_t> tests_;
+    std::unordered_map<std::string, std::uint32_t> positions_;
+  };
+
+  static void add_conditions(const std::vector<Condition>& cs, KeySet& c, Keys& keys) {
     for (const auto& cond : cs) {
       for (const auto& t : cond.tests) {
-        c.tests.insert(test_key(t));
-        if (t.position) c.positions.insert(position_key(*t.position));
+        c.tests.push_back(keys.test(t));
+        if (t.position) c.positions.push_back(keys.position(*t.position));
       }
     }
   }
 
-  static void add_actions(const std::vector<Action>& as, Cost& c) {
+  static void add_actions(const std::vector<Action>& as, Cost& c, Keys& keys) {
     c.actions += as.size();
     for (const auto& a : as) {
-      if (a.kind == ActionKind::go_to || a.kind == ActionKind::turn) c.positions.insert(position_key(a.target));
+      if (a.kind == ActionKind::go_to || a.kind == ActionKind::turn) c.keys.positions.push_back(keys.position(a.target));
     }
   }
 
-  void applicability_tests(std::uint32_t i, const Resolution& res, Cost& c, int depth) const {
-    if (depth > static_cast<int>(capacity::kBehaviourDepth)) return;
-    add_conditions(b(i).applicability.conditions, c);
-    if (range_[i].from_children) {
-      for (auto k : res.children[i]) applicability_tests(k, res, c, depth + 1);
+  // The most expensive path of one cycle from each root: at every behaviour, its running state's
+  // transitions and actions (the most expensive state) or its direct actions, every child's
+  // applicability (selection evaluates them all), then the child whose path adds the most. Computed
+  // once per behaviour, children first (`order_`), each behaviour's sets freed once every parent
+  // has used them: a set whose children are shared by many parents costs what it holds, not the
+  // number of its paths. Only for a set the engine can run (no tree deeper than it descends).
+  void worst_paths(const Resolution& res, SetStats& s) const {
+    if (n_ > capacity::kBehaviours) {
+      s.worst.not_computed = "the set has more behaviours than a table holds";
+      return;
     }
-  }
-
-  Cost path_cost(std::uint32_t i, const Resolution& res, int depth) const {
-    Cost own;
-    own.path.push_back(b(i).name);
-    if (depth > static_cast<int>(capacity::kBehaviourDepth)) return own;
-    // The running state's transitions and actions (the most expensive state), or the direct actions.
-    Cost worst_state;
-    for (const auto& s : b(i).execute.states) {
-      Cost sc;
-      if (s.next) add_conditions(s.next->conditions, sc);
-      for (const auto& t : s.triggers) add_conditions(t.conditions, sc);
-      add_actions(s.actions, sc);
-      if (sc.weight() > worst_state.weight()) worst_state = sc;
+    for (auto r : res.roots) {
+      if (height_[r] > capacity::kBehaviourDepth) {
+        s.worst.not_computed = "the tree under '" + b(r).name + "' is deeper than the engine descends";
+        return;
+      }
     }
-    own.merge(worst_state);
-    add_actions(b(i).execute.actions, own);
-    if (!res.children[i].empty()) {
-      // Selection evaluates every child's applicability, then descends into one of them.
-      for (auto k : res.children[i]) {
-        applicability_tests(k, res, own, depth + 1);
+    Keys keys;
+    std::vector<KeySet> app(n_);  // the tests of a behaviour's applicability, its children's if it takes theirs
+    std::vector<Cost> cost(n_);
+    std::vector<std::uint32_t> next(n_, Resolution::kNone);  // the child the worst path goes on to
+    std::vector<std::uint32_t> parents_left(n_, 0);
+    std::vector<bool> is_root(n_, false);
+    for (auto r : res.roots) is_root[r] = true;
+    for (std::uint32_t v = 0; v < n_; ++v) {
+      if (!reachable_[v]) continue;
+      for (auto c : res.children[v]) ++parents_left[c];
+    }
+    for (const auto v : order_) {
+      if (!reachable_[v]) continue;
+      const Behaviour& x = b(v);
+      add_conditions(x.applicability.conditions, app[v], keys);
+      app[v].normalise();
+      if (range_[v].from_children) {
+        for (auto c : res.children[v]) app[v].unite(app[c]);
+      }
+      Cost& own = cost[v];
+      Cost worst_state;
+      for (const auto& st : x.execute.states) {
+        Cost sc;
+        if (st.next) add_conditions(st.next->conditions, sc.keys, keys);
+        for (const auto& t : st.triggers) add_conditions(t.conditions, sc.keys, keys);
+        add_actions(st.actions, sc, keys);
+        sc.keys.normalise();
+        if (sc.weight() > worst_state.weight()) worst_state = std::move(sc);
+      }
+      own.merge(worst_state);
+      add_actions(x.execute.actions, own, keys);
+      own.keys.normalise();
+      const auto& kids = res.children[v];
+      for (auto c : kids) {
+        own.keys.unite(app[c]);
         ++own.candidates;
       }
-      Cost best;
       std::size_t best_weight = 0;
-      for (auto k : res.children[i]) {
-        Cost ck = path_cost(k, res, depth + 1);
-        Cost joined = own;
-        joined.merge(ck);
-        if (best.path.empty() || joined.weight() > best_weight) {
-          best_weight = joined.weight();
-          best = std::move(ck);
+      for (auto c : kids) {
+        const std::size_t w = own.weight_with(cost[c]);
+        if (next[v] == Resolution::kNone || w > best_weight) {
+          best_weight = w;
+          next[v] = c;
         }
       }
-      own.merge(best);
-      own.path.insert(own.path.end(), best.path.begin(), best.path.end());
+      if (next[v] != Resolution::kNone) own.merge(cost[next[v]]);
+      for (auto c : kids) {
+        if (--parents_left[c] == 0 && !is_root[c]) {
+          app[c].clear();
+          cost[c] = Cost{};
+        }
+      }
     }
-    return own;
+    for (auto r : res.roots) {
+      const Cost& c = cost[r];
+      if (!s.worst.path.empty() && c.weight() <= s.worst.tests + s.worst.positions + s.worst.actions) continue;
+      s.worst = {c.keys.tests.size(), c.keys.positions.size(), c.actions, c.candidates, {}, {}};
+      for (std::uint32_t v = r; v != Resolution::kNone; v = next[v]) s.worst.path.push_back(b(v).name);
+    }
   }
 
   SetStats stats(const Resolution& res) const {
@@ -831,13 +1014,8 @@ class Checker {
     }
     s.distinct_tests = tests.size();
     s.distinct_positions = positions.size();
-    for (auto r : res.roots) {
-      s.roots.push_back(b(r).name);
-      const Cost c = path_cost(r, res, 1);
-      if (s.worst.path.empty() || c.weight() > s.worst.tests + s.worst.positions + s.worst.actions) {
-        s.worst = {c.tests.size(), c.positions.size(), c.actions, c.candidates, c.path};
-      }
-    }
+    for (auto r : res.roots) s.roots.push_back(b(r).name);
+    worst_paths(res, s);
     return s;
   }
 
@@ -850,6 +1028,8 @@ class Checker {
   std::vector<std::string> names_;
   std::unordered_map<std::uint32_t, std::size_t> referenced_;
   std::vector<bool> cyclic_;
+  std::vector<std::uint32_t> order_;  // every behaviour after its children (find_cycles)
+  std::vector<std::size_t> height_;   // levels of the tree from each behaviour down, itself included
   std::vector<bool> reachable_;
   std::vector<Range> range_;
 };

@@ -278,7 +278,13 @@ std::optional<Table> compile(const BehaviourSet& set, config::Diagnostics& diags
   std::optional<Table> table;
   if (checked.ok && !diags.has_errors()) {
     table = Flattener(set, checked.resolution).run();
-    if (auto problem = validate(*table)) {
+    if (auto size = over_capacity(*table)) {
+      // A set the checker passes may still be too large for one table (e.g. tens of thousands of
+      // tests): that is the input's fault, said as such, not a failure of the flattening.
+      const config::Location where{set.files.empty() ? 0U : set.files.front().file_id, 0, 0};
+      diags.error(where, "too-large", "the behaviour set does not fit one table: it makes " + *size);
+      table.reset();
+    } else if (auto problem = validate(*table)) {
       throw std::logic_error("compiled table failed validation: " + *problem);
     }
   }

@@ -75,7 +75,7 @@ bool utf8_ok(std::string_view s) {
 
 }  // namespace
 
-std::optional<std::string> validate(const Table& t) {
+std::optional<std::string> over_capacity(const Table& t) {
   namespace cap = capacity;
   const struct {
     std::string_view what;
@@ -100,6 +100,11 @@ std::optional<std::string> validate(const Table& t) {
   for (const auto& n : t.names) bytes += n.size();
   for (const auto& f : t.files) bytes += f.size();
   if (bytes > cap::kStringBytes) return "names and file names exceed " + std::to_string(cap::kStringBytes) + " bytes";
+  return std::nullopt;
+}
+
+std::optional<std::string> validate(const Table& t) {
+  if (auto problem = over_capacity(t)) return problem;
   for (std::size_t i = 0; i < t.names.size(); ++i) {
     if (!utf8_ok(t.names[i])) return at("name", i) + ": not UTF-8 (names are read from XML)";
   }

@@ -11,6 +11,7 @@
 #include <string>
 
 #include <archangel/behaviours/check.hpp>
+#include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/parse.hpp>
 
 #include "test_paths.hpp"
@@ -38,7 +39,7 @@ std::string diagnose(const std::string& name) {
   config::Diagnostics diags;
   const std::vector<SourceText> sources{{name, read_text(fs::path(bad_dir()) / name)}};
   const auto set = parse_behaviour_set(sources, diags);
-  (void)check(set, diags);
+  (void)compile(set, diags);  // as archangel check: the rules, then whether it fits a table
   std::string out;
   for (const auto& d : diags.sorted()) out += config::format_gcc(d) + "\n";
   return out;

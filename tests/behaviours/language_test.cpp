@@ -14,7 +14,9 @@
 #include <vector>
 
 #include <archangel/behaviours/check.hpp>
+#include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/parse.hpp>
+#include <archangel/shm/capacities.hpp>
 
 #include "test_paths.hpp"
 #include "text_files.hpp"
@@ -468,6 +470,140 @@ TEST(Check, WorkBoundOfGoalScoring) {
   EXPECT_EQ(r.stats.worst.positions, 2u);
   EXPECT_EQ(r.stats.worst.actions, 2u);  // the Aim state: goto (hold the set-up point) and turn
   EXPECT_EQ(r.stats.distinct_tests, 9u);
+}
+
+// ---- hostile sets: the checker's work grows with what a set holds, not with its paths --------
+
+// One behaviour: a list of `kids` (or a goto), applicability from a robot test `within` mm.
+std::string behaviour_xml(const std::string& name, const std::vector<std::string>& kids, int within,
+                          bool min_exec = true) {
+  std::string x = "<behaviour name=\"" + name + "\"" + (min_exec ? " minExecMicroSecs=\"1000\"" : "") + ">";
+  if (!kids.empty()) {
+    x += "<behaviour_list>";
+    for (const auto& k : kids) x += "<behaviour_ref name=\"" + k + "\"/>";
+    x += "</behaviour_list>";
+  }
+  x += "<applicability><condition><robot within=\"" + std::to_string(within) +
+       "\"><absolute_position x=\"1\" y=\"2\"/><add value=\"0.5\"/></robot></condition></applicability>";
+  x += kids.empty() ? "<execute><goto><absolute_position x=\"1000\" y=\"760\"/></goto></execute>"
+                    : "<execute useBehaviourList=\"true\"/>";
+  return x + "</behaviour>\n";
+}
+
+// Behaviours as files of at most `per_file` each (a file may hold 4 MB).
+std::vector<SourceText> as_files(const std::vector<std::string>& behaviours, std::size_t per_file) {
+  std::vector<SourceText> files;
+  for (std::size_t i = 0; i < behaviours.size(); i += per_file) {
+    std::string xml = "<behaviours>\n";
+    for (std::size_t k = i; k < std::min(behaviours.size(), i + per_file); ++k) xml += behaviours[k];
+    files.push_back({"f" + std::to_string(files.size()) + ".xml", xml + "</behaviours>\n"});
+  }
+  return files;
+}
+
+// A chain a hundred thousand long is said to be too deep and too many; walking it used to recurse
+// once per link and overflowed the stack (a crash of check, flatten, run and a SIGHUP reload).
+TEST(Check, AChainOfAHundredThousandBehavioursIsRefusedWithoutRecursion) {
+  constexpr int kLength = 100000;
+  std::vector<std::string> chain;
+  for (int i = 0; i < kLength; ++i) {
+    chain.push_back(behaviour_xml("b" + std::to_string(i), i + 1 < kLength ? std::vector<std::string>{"b" + std::to_string(i + 1)}
+                                                                        : std::vector<std::string>{},
+                                  1 + i % 1000));
+  }
+  const auto l = load(as_files(chain, 10000));
+  EXPECT_FALSE(l->result.ok);
+  const std::string t = l->text();
+  EXPECT_NE(t.find("f0.xml:2:18: error: behaviour tree under 'b0' is 100000 levels deep: expected at most 16 [too-deep]"),
+            std::string::npos)
+      << t.substr(0, 2000);
+  EXPECT_NE(t.find("error: 'b4096' is behaviour 4097 of the set: a table holds at most 4096 behaviours (the set has "
+                   "100000) [too-many-behaviours]"),
+            std::string::npos)
+      << t.substr(0, 2000);
+  EXPECT_EQ(l->diags.errors(), 2u);
+  EXPECT_EQ(l->result.stats.worst.not_computed, "the set has more behaviours than a table holds");
+  EXPECT_TRUE(l->result.stats.worst.path.empty());
+}
+
+// Fifteen levels of six behaviours, each listing all six of the next: 6^15 paths from the root. The
+// work bound took every path (it would run for days); it now takes each behaviour once, and says
+// what the engine would do along the worst path.
+TEST(Check, ALatticeOfSharedChildrenIsBoundedOncePerBehaviour) {
+  constexpr int kWidth = 6;
+  constexpr int kLevels = 15;
+  const auto level = [](int d) {
+    std::vector<std::string> names;
+    for (int i = 0; i < kWidth; ++i) names.push_back("L" + std::to_string(d) + "_" + std::to_string(i));
+    return names;
+  };
+  std::vector<std::string> set{behaviour_xml("root", level(1), 1)};
+  for (int d = 1; d <= kLevels; ++d) {
+    for (int i = 0; i < kWidth; ++i) {
+      set.push_back(behaviour_xml(level(d)[static_cast<std::size_t>(i)],
+                                  d < kLevels ? level(d + 1) : std::vector<std::string>{}, 10 * d + i + 2));
+    }
+  }
+  const auto l = load(as_files(set, set.size()));
+  ASSERT_TRUE(l->result.ok) << l->text();
+  EXPECT_EQ(l->text(), "");
+  const auto& w = l->result.stats.worst;
+  EXPECT_EQ(w.not_computed, "");
+  // Every level's six applicabilities are evaluated (distinct tests), the path takes the first of
+  // each level (ties keep the earlier child), and the leaf's goto is its one action.
+  EXPECT_EQ(w.candidates, static_cast<std::size_t>(kWidth * kLevels));
+  EXPECT_EQ(w.tests, static_cast<std::size_t>(kWidth * kLevels));
+  EXPECT_EQ(w.positions, 2u);  // the tests' point, the goto's target
+  EXPECT_EQ(w.actions, 1u);
+  ASSERT_EQ(w.path.size(), static_cast<std::size_t>(kLevels + 1));
+  EXPECT_EQ(w.path.front(), "root");
+  EXPECT_EQ(w.path.back(), "L15_0");
+}
+
+// Three thousand siblings that may all oscillate are 4.5 million warnings: all counted, a hundred
+// kept (the memory of all of them was gigabytes), and the rest said not to be shown.
+TEST(Check, AListOfThousandsOfSiblingsWarnsWithinAFilesCap) {
+  constexpr std::size_t kKids = 3000;
+  std::vector<std::string> kids;
+  for (std::size_t i = 0; i < kKids; ++i) kids.push_back("c" + std::to_string(i));
+  std::vector<std::string> set{behaviour_xml("root", kids, 1)};
+  for (const auto& k : kids) set.push_back(behaviour_xml(k, {}, 50, /*min_exec=*/false));
+  const auto l = load(as_files(set, set.size()));
+  EXPECT_TRUE(l->result.ok);
+  EXPECT_EQ(l->diags.warnings(), kKids * (kKids - 1) / 2);
+  const auto items = l->diags.sorted();
+  ASSERT_EQ(items.size(), capacity::kDiagnosticsPerFile + 1);
+  EXPECT_EQ(std::count_if(items.begin(), items.end(), [](const config::Diagnostic& d) { return d.code == "may-oscillate"; }),
+            static_cast<std::ptrdiff_t>(capacity::kDiagnosticsPerFile));
+  EXPECT_NE(l->text().find("warning: 'c0' and 'c1' in 'root' can tie or oscillate"), std::string::npos);
+  EXPECT_NE(l->text().find("note: too many warnings in this file; the rest are not shown [too-many-warnings]"),
+            std::string::npos);
+}
+
+// What does not fit one table is the set's error, said where it can be: the behaviour one over
+// the limit, or (for the table's other capacities) the set, by flatten and check alike.
+TEST(Check, ASetTooLargeForATableIsAnErrorOfTheSetNotOfTheProgram) {
+  std::vector<std::string> many;
+  for (std::size_t i = 0; i <= capacity::kBehaviours; ++i) many.push_back(behaviour_xml("b" + std::to_string(i), {}, 5));
+  const auto l = load(as_files(many, 2000));
+  EXPECT_FALSE(l->result.ok);
+  EXPECT_EQ(l->text(), "f2.xml:98:18: error: 'b4096' is behaviour 4097 of the set: a table holds at most 4096 behaviours "
+                       "(the set has 4097) [too-many-behaviours]\n");
+  config::Diagnostics d;
+  std::string lists = "<behaviours>\n";
+  for (std::size_t i = 0; i <= capacity::kTargetLists; ++i) {
+    lists += "<behaviour name=\"t" + std::to_string(i) +
+             "\"><init><target_list src=\"World::videoObjects\"/></init><applicability value=\"1\"/>"
+             "<execute><goto><reference_position reference=\"closestTarget\"/></goto></execute></behaviour>\n";
+  }
+  const auto set = parse_behaviour_set(std::vector<SourceText>{{"lists.xml", lists + "</behaviours>\n"}}, d);
+  std::optional<Table> table;
+  ASSERT_NO_THROW(table = compile(set, d));
+  EXPECT_FALSE(table.has_value());
+  ASSERT_EQ(d.sorted().size(), 1u);
+  EXPECT_EQ(config::format_gcc(d.sorted()[0]),
+            "lists.xml: error: the behaviour set does not fit one table: it makes 65 target lists: the limit is 64 "
+            "[too-large]");
 }
 
 }  // namespace

@@ -16,6 +16,7 @@ function(archangel_fuzzer name)
 endfunction()
 
 archangel_fuzzer(fuzz_behaviour_xml archangel::behaviours)
+archangel_fuzzer(fuzz_behaviour_graph archangel::behaviours)
 archangel_fuzzer(fuzz_table_file archangel::behaviours)
 archangel_fuzzer(fuzz_config_xml archangel::drivers)
 archangel_fuzzer(fuzz_ssl_packet archangel::drivers)
@@ -40,7 +41,7 @@ target_link_libraries(make_table_seeds PRIVATE archangel::behaviours)
 set(corpus ${CMAKE_CURRENT_BINARY_DIR}/corpus)
 add_test(NAME fuzz_prepare_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory ${corpus}/behaviour_xml ${corpus}/table_file ${corpus}/table_seeds
-          ${corpus}/config_xml ${corpus}/ssl_packet ${corpus}/ssl_seeds ${corpus}/link_frames
+          ${corpus}/behaviour_graph ${corpus}/config_xml ${corpus}/ssl_packet ${corpus}/ssl_seeds ${corpus}/link_frames
           ${corpus}/recording ${corpus}/recording_seeds ${corpus}/world_frames ${corpus}/frame_seeds
           ${corpus}/status_report)
 add_test(NAME fuzz_table_seeds
@@ -60,6 +61,10 @@ add_test(NAME fuzz_behaviour_xml
           ${PROJECT_SOURCE_DIR}/behaviours/library/obstacle_run ${PROJECT_SOURCE_DIR}/behaviours/library/goal_scoring
           ${PROJECT_SOURCE_DIR}/behaviours/library/passing ${PROJECT_SOURCE_DIR}/tests/behaviours/bad
           ${PROJECT_SOURCE_DIR}/tests/behaviours/good)
+# The shape of a set (fuzz_behaviour_graph.cpp): 96 behaviours and their lists fit in 512 bytes.
+add_test(NAME fuzz_behaviour_graph
+  COMMAND fuzz_behaviour_graph -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+          -max_len=512 ${corpus}/behaviour_graph)
 add_test(NAME fuzz_table_file
   COMMAND fuzz_table_file ${common} -max_len=65536 ${corpus}/table_file ${corpus}/table_seeds)
 add_test(NAME fuzz_config_xml
@@ -83,6 +88,6 @@ add_test(NAME fuzz_world_frames
 add_test(NAME fuzz_status_report
   COMMAND fuzz_status_report -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
           -max_len=12288 -len_control=0 ${corpus}/status_report)
-set_tests_properties(fuzz_behaviour_xml fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_recording
+set_tests_properties(fuzz_behaviour_xml fuzz_behaviour_graph fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_recording
                      fuzz_world_frames fuzz_status_report PROPERTIES
   FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT ${fuzz_timeout})

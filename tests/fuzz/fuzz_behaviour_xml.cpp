@@ -9,7 +9,6 @@
 
 #include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/parse.hpp>
-#include <archangel/behaviours/table_io.hpp>
 
 #include "run_engine.hpp"
 
@@ -19,11 +18,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::vector<SourceText> sources{{"fuzz.xml", std::string(reinterpret_cast<const char*>(data), size)}};
   const auto set = parse_behaviour_set(sources, diags);
   const auto table = compile(set, diags);
-  if (table) {
-    std::string why;
-    const auto back = deserialize(serialize(*table), why);
-    if (!back || !(*back == *table)) std::abort();
-    archangel::fuzz::run_engine(*table, size);
-  }
+  if (table) archangel::fuzz::round_trip_and_run(*table, size);
   return 0;
 }

@@ -13,6 +13,7 @@
 
 #include <archangel/behaviours/engine.hpp>
 #include <archangel/behaviours/motion.hpp>
+#include <archangel/behaviours/table_io.hpp>
 #include <archangel/config/system.hpp>
 
 #include "random_scene.hpp"
@@ -70,6 +71,14 @@ inline void run_engine(const behaviours::Table& table, std::uint64_t seed) {
       }
     }
   }
+}
+
+// A table compiled from XML must survive serialize -> deserialize unchanged, then run.
+inline void round_trip_and_run(const behaviours::Table& table, std::uint64_t seed) {
+  std::string why;
+  const auto back = behaviours::deserialize(behaviours::serialize(table), why);
+  if (!back || !(*back == table)) std::abort();
+  run_engine(table, seed);
 }
 
 }  // namespace archangel::fuzz

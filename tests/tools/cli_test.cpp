@@ -366,6 +366,40 @@ TEST(Cli, FlattenRefusesASetWithErrors) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// What flatten would refuse, check says too; a tree deeper than the engine descends has no work
+// bound, and --stats says so instead of printing one that means nothing.
+TEST(Cli, CheckSaysWhatFlattenWouldRefuseAndWhenThereIsNoWorkBound) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "cli-too-large";
+  fs::create_directories(dir);
+  std::string lists = "<behaviours>\n";
+  for (int i = 0; i < 65; ++i) {
+    lists += "<behaviour name=\"t" + std::to_string(i) +
+             "\"><init><target_list src=\"World::videoObjects\"/></init><applicability value=\"1\"/>"
+             "<execute><goto><reference_position reference=\"closestTarget\"/></goto></execute></behaviour>\n";
+  }
+  std::ofstream(dir / "lists.xml") << lists << "</behaviours>\n";
+  const std::string said =
+      (dir / "lists.xml").string() +
+      ": error: the behaviour set does not fit one table: it makes 65 target lists: the limit is 64 [too-large]";
+  const auto checked = cli({"check", (dir / "lists.xml").string()});
+  EXPECT_EQ(checked.status, 1);
+  EXPECT_NE(checked.err.find(said), std::string::npos) << checked.err;
+  const auto flattened = cli({"flatten", (dir / "lists.xml").string(), "-o", (dir / "t.atbl").string()});
+  EXPECT_EQ(flattened.status, 1) << flattened.err;  // was "internal error" (exit 70)
+  EXPECT_NE(flattened.err.find(said), std::string::npos) << flattened.err;
+  EXPECT_FALSE(fs::exists(dir / "t.atbl"));
+
+  const auto deep = cli({"check", "--stats", source_dir() + "/tests/behaviours/bad/tree_too_deep.xml"});
+  EXPECT_EQ(deep.status, 1);
+  EXPECT_NE(deep.out.find("worst case per robot per cycle: not computed: the tree under 'level0' is deeper than the "
+                          "engine descends\n"),
+            std::string::npos)
+      << deep.out;
+  const auto json = cli({"check", "--stats", "--format", "json", source_dir() + "/tests/behaviours/bad/tree_too_deep.xml"});
+  EXPECT_EQ(nlohmann::json::parse(json.out)["stats"]["worst_case"],
+            nlohmann::json({{"not_computed", "the tree under 'level0' is deeper than the engine descends"}}));
+}
+
 TEST(Cli, SimRunsAChallengeAndPrintsItsScore) {
   const auto r = cli({"sim", "--challenge", "racetrack", "--seconds", "40", "--json"});
   ASSERT_EQ(r.status, 0) << r.err;

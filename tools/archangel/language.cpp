@@ -45,12 +45,22 @@ void print_stats(std::ostream& out, const SetStats& s) {
   out << "roots:";
   for (const auto& r : s.roots) out << " " << r;
   out << "\n";
+  if (!s.worst.not_computed.empty()) {
+    out << "worst case per robot per cycle: not computed: " << s.worst.not_computed << "\n";
+    return;
+  }
   out << "worst case per robot per cycle: " << s.worst.tests << " tests, " << s.worst.positions << " positions, "
       << s.worst.actions << " actions, " << s.worst.candidates << " candidates (path " << path_text(s.worst.path)
       << ")\n";
 }
 
 nlohmann::json stats_json(const SetStats& s) {
+  nlohmann::json worst = {{"tests", s.worst.tests},
+                          {"positions", s.worst.positions},
+                          {"actions", s.worst.actions},
+                          {"candidates", s.worst.candidates},
+                          {"path", s.worst.path}};
+  if (!s.worst.not_computed.empty()) worst = {{"not_computed", s.worst.not_computed}};
   return {{"files", s.files},
           {"behaviours", s.behaviours},
           {"states", s.states},
@@ -62,12 +72,7 @@ nlohmann::json stats_json(const SetStats& s) {
           {"transitions", s.transitions},
           {"draw_primitives", s.draw_items},
           {"roots", s.roots},
-          {"worst_case",
-           {{"tests", s.worst.tests},
-            {"positions", s.worst.positions},
-            {"actions", s.worst.actions},
-            {"candidates", s.worst.candidates},
-            {"path", s.worst.path}}}};
+          {"worst_case", worst}};
 }
 
 struct CheckArgs {
@@ -179,7 +184,10 @@ void add_check(CLI::App& app, Runner& run) {
       const auto set = behaviours::load_behaviour_set(a->paths, diags);
       CheckOptions options;
       options.roots = a->roots;
-      const auto result = behaviours::check(set, diags, options);
+      // Flattened as well (and the table dropped): a set can pass every rule and still not fit
+      // one table, which flatten and run would refuse.
+      behaviours::CheckResult result;
+      (void)behaviours::compile(set, diags, options, &result);
       return report(diags, *a, a->stats ? &result.stats : nullptr);
     };
   });

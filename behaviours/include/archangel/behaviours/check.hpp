@@ -31,6 +31,7 @@ struct WorkBound {
   std::size_t actions = 0;
   std::size_t candidates = 0;
   std::vector<std::string> path;
+  std::string not_computed;  // why there is no bound (then the rest is empty): the set cannot run
 };
 
 struct SetStats {

@@ -207,5 +207,8 @@ struct Table {
 // Checks every index, span, enum and number of a table; a table from a file must pass before the
 // engine sees it. Returns what is wrong, or nothing.
 [[nodiscard]] std::optional<std::string> validate(const Table& t);
+// The part of validate() that a correct flattening of a large enough behaviour set can fail: a
+// size over its capacity (capacities.hpp). Says which, or nothing.
+[[nodiscard]] std::optional<std::string> over_capacity(const Table& t);
 
 }  // namespace archangel::behaviours
