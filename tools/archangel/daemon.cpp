@@ -13,6 +13,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -151,8 +152,17 @@ void reload(drivers::ControlPc& pc, const std::string& file, const config::Syste
                                        "SIGHUP reloads only the behaviours: restart the daemon to run the rest of it");
   }
   auto table = std::make_unique<behaviours::Table>();
-  if (configured_behaviours(who, file, cfg, *table) != kExitOk) {
-    std::cerr << who << ": SIGHUP: not reloaded: the behaviours have errors (above); the running ones stay\n"
+  try {
+    if (configured_behaviours(who, file, cfg, *table) != kExitOk) {
+      std::cerr << who << ": SIGHUP: not reloaded: the behaviours have errors (above); the running ones stay\n"
+                << std::flush;
+      return;
+    }
+  } catch (const std::exception& e) {
+    // Whatever goes wrong reading the new set (out of memory, say), the robots run on with the old.
+    const bool memory = dynamic_cast<const std::bad_alloc*>(&e) != nullptr;
+    std::cerr << who << ": SIGHUP: not reloaded: " << (memory ? "out of memory" : e.what())
+              << " while loading the behaviours; the running ones stay\n"
               << std::flush;
     return;
   }

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <exception>
 #include <iostream>
+#include <new>
 
 #include "commands.hpp"
 
@@ -41,6 +42,11 @@ int main(int argc, char** argv) {
   int status = kExitUsage;
   try {
     if (run) status = run();
+  } catch (const std::bad_alloc&) {
+    // Not a fault of the input or of the code: the process may not have the memory it asked for.
+    std::cerr << "archangel: out of memory: the command needed more memory than this process may use "
+                 "(see ulimit -v, or the service's MemoryMax)\n";
+    return 70;
   } catch (const std::exception& e) {
     // Our code is wrong, not the user's input: say so plainly.
     std::cerr << "archangel: internal error: " << e.what() << "\n";
