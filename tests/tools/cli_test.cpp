@@ -400,6 +400,34 @@ TEST(Cli, CheckSaysWhatFlattenWouldRefuseAndWhenThereIsNoWorkBound) {
             nlohmann::json({{"not_computed", "the tree under 'level0' is deeper than the engine descends"}}));
 }
 
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)  // they reserve terabytes of address space
+// A command that needs more memory than the process may have says so, and where the limit may
+// come from, instead of calling it a bug of ours.
+TEST(Cli, OutOfMemoryIsSaidAsSuchNotAsAnInternalError) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "cli-out-of-memory";
+  fs::create_directories(dir);
+  for (int f = 0; f < 4; ++f) {  // 32 000 behaviours, 8 MB: a check needs about 80 MB
+    std::ofstream out(dir / ("f" + std::to_string(f) + ".xml"));
+    out << "<behaviours>\n";
+    for (int i = 0; i < 8000; ++i) {
+      out << "<behaviour name=\"b" << f << "_" << i << "\"><reward value=\"1\"/><applicability><condition><ball "
+          << "isFound=\"true\"><add value=\"0.9\"/></ball></condition></applicability><execute><goto within=\"50\">"
+          << "<absolute_position x=\"1000\" y=\"760\" orientation=\"0\"/></goto></execute></behaviour>\n";
+    }
+    out << "</behaviours>\n";
+  }
+  // 40 MB of address space: a small set checks within it (the limit leaves room to start).
+  const auto small = run_process({"/bin/sh", "-c", "ulimit -v 40000 && exec \"$0\" check \"$1\"", cli_path(), lib("racetrack")});
+  EXPECT_EQ(small.status, 0) << small.err;
+  const auto r = run_process({"/bin/sh", "-c", "ulimit -v 40000 && exec \"$0\" check \"$1\"", cli_path(), dir.string()});
+  EXPECT_EQ(r.status, 70);
+  EXPECT_EQ(r.err,
+            "archangel: out of memory: the command needed more memory than this process may use (see ulimit -v, or the "
+            "service's MemoryMax)\n");
+  fs::remove_all(dir);
+}
+#endif
+
 TEST(Cli, SimRunsAChallengeAndPrintsItsScore) {
   const auto r = cli({"sim", "--challenge", "racetrack", "--seconds", "40", "--json"});
   ASSERT_EQ(r.status, 0) << r.err;
