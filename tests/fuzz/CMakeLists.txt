@@ -64,7 +64,7 @@ add_test(NAME fuzz_behaviour_xml
 # The shape of a set (fuzz_behaviour_graph.cpp): 96 behaviours and their lists fit in 512 bytes.
 add_test(NAME fuzz_behaviour_graph
   COMMAND fuzz_behaviour_graph -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
-          -max_len=512 ${corpus}/behaviour_graph)
+          -max_len=512 -len_control=0 ${corpus}/behaviour_graph)
 add_test(NAME fuzz_table_file
   COMMAND fuzz_table_file ${common} -max_len=65536 ${corpus}/table_file ${corpus}/table_seeds)
 add_test(NAME fuzz_config_xml
