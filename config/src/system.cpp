@@ -36,6 +36,9 @@ constexpr Range kAngle{-360, 360, "an angle in degrees"};
 constexpr Range kTolerance{0.1, 180, "an angle in degrees"};
 constexpr Range kSeconds{0.001, 86400, "a duration in seconds"};
 constexpr std::uint32_t kIncludeDepth = 8;
+// Files read for one configuration, counting a file included again each time: a file that
+// includes the next one ten times, eight deep, would be 10^8 reads.
+constexpr std::uint32_t kIncludeReads = 256;
 
 constexpr float deg(double d) { return static_cast<float>(d * std::numbers::pi / 180.0); }
 
@@ -144,6 +147,15 @@ class Loader {
     }
     if (depth > kIncludeDepth) {
       d_.error(from, "too-deep", "includes nested deeper than " + std::to_string(kIncludeDepth));
+      return;
+    }
+    if (++reads_ > kIncludeReads) {
+      if (reads_ == kIncludeReads + 1) {
+        d_.error(from, "too-many-includes",
+                 "more than " + std::to_string(kIncludeReads) +
+                     " files read for one configuration (a file included again is read again): expected fewer "
+                     "<include> elements");
+      }
       return;
     }
     std::string content;
@@ -561,6 +573,7 @@ class Loader {
   SystemConfig& cfg_;
   LoadOptions options_;
   std::vector<std::string> stack_;
+  std::uint32_t reads_ = 0;  // files read so far, the top one included
 };
 
 // Cross-checks once everything is read.

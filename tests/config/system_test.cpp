@@ -447,6 +447,19 @@ TEST(SystemConfig, HostileIncludesFailFastInsteadOfHanging) {
     ASSERT_EQ(d.errors(), 1u) << target;
     EXPECT_NE(messages(d)[0].find(target + ": error: "), std::string::npos) << messages(d)[0];
   }
+  // Each file includes the next ten times, eight deep: 10^8 reads (it ran for minutes; 5 s at six
+  // deep). Refused at the 257th read, once.
+  for (int k = 0; k <= 8; ++k) {
+    std::string xml = "<archangel>\n";
+    for (int i = 0; i < 10 && k < 8; ++i) xml += "<include file=\"c" + std::to_string(k + 1) + ".xml\"/>\n";
+    f.write("c" + std::to_string(k) + ".xml", xml + "</archangel>\n");
+  }
+  Diagnostics d;
+  EXPECT_FALSE(load_config(f.dir() + "/c0.xml", d));
+  ASSERT_EQ(d.errors(), 1u) << messages(d)[0];
+  EXPECT_EQ(messages(d)[0], f.dir() + "/c7.xml:6:16: error: more than 256 files read for one configuration (a file "
+                                       "included again is read again): expected fewer <include> elements "
+                                       "[too-many-includes]");
 }
 
 }  // namespace
