@@ -11,6 +11,7 @@ function(archangel_bench name)
 endfunction()
 
 archangel_bench(bm_language archangel::behaviours archangel::config)
+target_include_directories(bm_language PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
 archangel_bench(bm_engine archangel::behaviours archangel::drivers)
 target_sources(bm_engine PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)

@@ -1,6 +1,8 @@
 // Behaviour language: checking and flattening the shipped library (claim: <= 50 ms), against
 // reading the same XML files with the project's reader alone (the floor: file I/O + expat).
-// Also loading the flattened table, which is what a control PC does at start-up.
+// Also loading the flattened table, which is what a control PC does at start-up, the CRC-32 of
+// table files and recordings, and how the checker grows with the shape of a set (a chain, a
+// lattice of shared children): each against a smaller one of the same shape.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
@@ -13,6 +15,7 @@
 #include <archangel/behaviours/table_io.hpp>
 #include <archangel/config/xml.hpp>
 
+#include "behaviour_shapes.hpp"
 #include "support/compare.hpp"
 
 namespace {
@@ -100,10 +103,46 @@ void BM_Crc32_Bitwise(benchmark::State& state) {
 }
 BENCHMARK(BM_Crc32_Bitwise)->Unit(benchmark::kMicrosecond);
 
+// ---- the checker's growth: sets shaped to make a careless pass walk every path ----------------
+
+// Parses and compiles (what `archangel check` does) one in-memory set; errors are expected for a
+// chain (too deep), the work is all the checker's passes either way.
+void check_set(benchmark::State& state, const std::string& xml, std::size_t behaviours) {
+  const std::vector<behaviours::SourceText> sources{{"set.xml", xml}};
+  for (auto _ : state) {
+    config::Diagnostics diags;
+    const auto set = behaviours::parse_behaviour_set(sources, diags);
+    benchmark::DoNotOptimize(behaviours::compile(set, diags));
+  }
+  state.counters["behaviours"] = static_cast<double>(behaviours);
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * xml.size()));
+}
+
+// b0 lists b1, which lists b2, ...: N behaviours, N levels (refused as too deep; every pass runs).
+void BM_Check_Chain(benchmark::State& state) {
+  const auto n = static_cast<int>(state.range(0));
+  check_set(state, test::as_document(test::chain_behaviours(n)), static_cast<std::size_t>(n));
+}
+BENCHMARK(BM_Check_Chain)->Arg(1000)->Arg(4000)->Unit(benchmark::kMillisecond);
+
+// A root over 15 levels of W behaviours, each listing all W of the next: W^15 paths.
+void BM_Check_Lattice(benchmark::State& state) {
+  const auto w = static_cast<int>(state.range(0));
+  constexpr int kLevels = 15;
+  check_set(state, test::as_document(test::lattice_behaviours(w, kLevels)), static_cast<std::size_t>(1 + w * kLevels));
+}
+BENCHMARK(BM_Check_Lattice)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
   return archangel::bench::run_and_compare(
-      argc, argv, {{"BM_CheckAndFlatten_Library", "BM_ReadXmlOnly_Library", 0}, {"BM_Crc32", "BM_Crc32_Bitwise", 0.25}},
+      argc, argv,
+      {{"BM_CheckAndFlatten_Library", "BM_ReadXmlOnly_Library", 0},
+       {"BM_Crc32", "BM_Crc32_Bitwise", 0.25},
+       // 4x the behaviours: linear work is 4x (the passes that recursed or rescanned were 16x).
+       {"BM_Check_Chain/4000", "BM_Check_Chain/1000", 5},
+       // 2x the width: 4x the behaviour lists' entries; the paths are 2^15 times as many.
+       {"BM_Check_Lattice/8", "BM_Check_Lattice/4", 8}},
       {{"BM_CheckAndFlatten_Library", 50e6}});
 }

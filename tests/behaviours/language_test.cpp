@@ -18,6 +18,7 @@
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/shm/capacities.hpp>
 
+#include "behaviour_shapes.hpp"
 #include "test_paths.hpp"
 #include "text_files.hpp"
 
@@ -474,21 +475,7 @@ TEST(Check, WorkBoundOfGoalScoring) {
 
 // ---- hostile sets: the checker's work grows with what a set holds, not with its paths --------
 
-// One behaviour: a list of `kids` (or a goto), applicability from a robot test `within` mm.
-std::string behaviour_xml(const std::string& name, const std::vector<std::string>& kids, int within,
-                          bool min_exec = true) {
-  std::string x = "<behaviour name=\"" + name + "\"" + (min_exec ? " minExecMicroSecs=\"1000\"" : "") + ">";
-  if (!kids.empty()) {
-    x += "<behaviour_list>";
-    for (const auto& k : kids) x += "<behaviour_ref name=\"" + k + "\"/>";
-    x += "</behaviour_list>";
-  }
-  x += "<applicability><condition><robot within=\"" + std::to_string(within) +
-       "\"><absolute_position x=\"1\" y=\"2\"/><add value=\"0.5\"/></robot></condition></applicability>";
-  x += kids.empty() ? "<execute><goto><absolute_position x=\"1000\" y=\"760\"/></goto></execute>"
-                    : "<execute useBehaviourList=\"true\"/>";
-  return x + "</behaviour>\n";
-}
+using test::behaviour_xml;
 
 // Behaviours as files of at most `per_file` each (a file may hold 4 MB).
 std::vector<SourceText> as_files(const std::vector<std::string>& behaviours, std::size_t per_file) {
@@ -505,12 +492,7 @@ std::vector<SourceText> as_files(const std::vector<std::string>& behaviours, std
 // once per link and overflowed the stack (a crash of check, flatten, run and a SIGHUP reload).
 TEST(Check, AChainOfAHundredThousandBehavioursIsRefusedWithoutRecursion) {
   constexpr int kLength = 100000;
-  std::vector<std::string> chain;
-  for (int i = 0; i < kLength; ++i) {
-    chain.push_back(behaviour_xml("b" + std::to_string(i), i + 1 < kLength ? std::vector<std::string>{"b" + std::to_string(i + 1)}
-                                                                        : std::vector<std::string>{},
-                                  1 + i % 1000));
-  }
+  const auto chain = test::chain_behaviours(kLength);
   const auto l = load(as_files(chain, 10000));
   EXPECT_FALSE(l->result.ok);
   const std::string t = l->text();
@@ -532,18 +514,7 @@ TEST(Check, AChainOfAHundredThousandBehavioursIsRefusedWithoutRecursion) {
 TEST(Check, ALatticeOfSharedChildrenIsBoundedOncePerBehaviour) {
   constexpr int kWidth = 6;
   constexpr int kLevels = 15;
-  const auto level = [](int d) {
-    std::vector<std::string> names;
-    for (int i = 0; i < kWidth; ++i) names.push_back("L" + std::to_string(d) + "_" + std::to_string(i));
-    return names;
-  };
-  std::vector<std::string> set{behaviour_xml("root", level(1), 1)};
-  for (int d = 1; d <= kLevels; ++d) {
-    for (int i = 0; i < kWidth; ++i) {
-      set.push_back(behaviour_xml(level(d)[static_cast<std::size_t>(i)],
-                                  d < kLevels ? level(d + 1) : std::vector<std::string>{}, 10 * d + i + 2));
-    }
-  }
+  const auto set = test::lattice_behaviours(kWidth, kLevels);
   const auto l = load(as_files(set, set.size()));
   ASSERT_TRUE(l->result.ok) << l->text();
   EXPECT_EQ(l->text(), "");
