@@ -560,21 +560,16 @@ TEST(Check, ASetTooLargeForATableIsAnErrorOfTheSetNotOfTheProgram) {
   EXPECT_FALSE(l->result.ok);
   EXPECT_EQ(l->text(), "f2.xml:98:18: error: 'b4096' is behaviour 4097 of the set: a table holds at most 4096 behaviours "
                        "(the set has 4097) [too-many-behaviours]\n");
-  config::Diagnostics d;
-  std::string lists = "<behaviours>\n";
-  for (std::size_t i = 0; i <= capacity::kTargetLists; ++i) {
-    lists += "<behaviour name=\"t" + std::to_string(i) +
-             "\"><init><target_list src=\"World::videoObjects\"/></init><applicability value=\"1\"/>"
-             "<execute><goto><reference_position reference=\"closestTarget\"/></goto></execute></behaviour>\n";
-  }
-  const auto set = parse_behaviour_set(std::vector<SourceText>{{"lists.xml", lists + "</behaviours>\n"}}, d);
+  config::Diagnostics d;  // 65 target lists (the golden bad file): a table holds 64
+  const std::string lists = test::source_dir() + "/tests/behaviours/bad/target_lists_over_capacity.xml";
+  const auto set = load_behaviour_set(std::vector<std::string>{lists}, d);
   std::optional<Table> table;
   ASSERT_NO_THROW(table = compile(set, d));
   EXPECT_FALSE(table.has_value());
   ASSERT_EQ(d.sorted().size(), 1u);
   EXPECT_EQ(config::format_gcc(d.sorted()[0]),
-            "lists.xml: error: the behaviour set does not fit one table: it makes 65 target lists: the limit is 64 "
-            "[too-large]");
+            lists + ": error: the behaviour set does not fit one table: it makes 65 target lists: the limit is 64 "
+                    "[too-large]");
 }
 
 }  // namespace

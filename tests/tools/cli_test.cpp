@@ -371,20 +371,13 @@ TEST(Cli, FlattenRefusesASetWithErrors) {
 TEST(Cli, CheckSaysWhatFlattenWouldRefuseAndWhenThereIsNoWorkBound) {
   const fs::path dir = fs::path(::testing::TempDir()) / "cli-too-large";
   fs::create_directories(dir);
-  std::string lists = "<behaviours>\n";
-  for (int i = 0; i < 65; ++i) {
-    lists += "<behaviour name=\"t" + std::to_string(i) +
-             "\"><init><target_list src=\"World::videoObjects\"/></init><applicability value=\"1\"/>"
-             "<execute><goto><reference_position reference=\"closestTarget\"/></goto></execute></behaviour>\n";
-  }
-  std::ofstream(dir / "lists.xml") << lists << "</behaviours>\n";
+  const std::string lists = source_dir() + "/tests/behaviours/bad/target_lists_over_capacity.xml";  // 65 lists
   const std::string said =
-      (dir / "lists.xml").string() +
-      ": error: the behaviour set does not fit one table: it makes 65 target lists: the limit is 64 [too-large]";
-  const auto checked = cli({"check", (dir / "lists.xml").string()});
+      lists + ": error: the behaviour set does not fit one table: it makes 65 target lists: the limit is 64 [too-large]";
+  const auto checked = cli({"check", lists});
   EXPECT_EQ(checked.status, 1);
   EXPECT_NE(checked.err.find(said), std::string::npos) << checked.err;
-  const auto flattened = cli({"flatten", (dir / "lists.xml").string(), "-o", (dir / "t.atbl").string()});
+  const auto flattened = cli({"flatten", lists, "-o", (dir / "t.atbl").string()});
   EXPECT_EQ(flattened.status, 1) << flattened.err;  // was "internal error" (exit 70)
   EXPECT_NE(flattened.err.find(said), std::string::npos) << flattened.err;
   EXPECT_FALSE(fs::exists(dir / "t.atbl"));
