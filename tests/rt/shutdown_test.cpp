@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <poll.h>
+#include <sys/prctl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -130,6 +131,50 @@ TEST(Shutdown, SigtermStopsEveryRobotBeforeTheProcessExits) {
     EXPECT_EQ(commands[commands.size() - 2].kind, shm::CommandKind::velocity) << "robot " << robot;
     EXPECT_GT(commands.back().sequence, commands[commands.size() - 2].sequence);
   }
+}
+
+// Who sent a signal, as the daemon says it when it stops: another process by pid and name (one whose
+// name has "roudi" in it is RouDi, which ends its processes when it shuts down), or this process.
+TEST(Shutdown, ASignalSaysWhoSentIt) {
+  int fds[2];
+  ASSERT_EQ(pipe(fds), 0);
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {  // blocks the signals in a process of its own, not the test's
+    close(fds[0]);
+    ShutdownSignals::block();
+    std::string said;
+    const pid_t sender = fork();
+    if (sender == 0) {
+      prctl(PR_SET_NAME, "my-roudi", 0, 0, 0);
+      kill(getppid(), SIGTERM);
+      pause();  // runs on, as RouDi waits for the processes it ended, until it is killed
+      _exit(0);
+    }
+    const ReceivedSignal from_other = ShutdownSignals::receive(5'000 * kMs);
+    said += ShutdownSignals::describe(from_other) + "|" + (ShutdownSignals::from_roudi(from_other) ? "roudi" : "-") +
+            "|" + std::to_string(sender) + "\n";
+    kill(sender, SIGKILL);
+    waitpid(sender, nullptr, 0);
+    kill(getpid(), SIGHUP);
+    const ReceivedSignal from_self = ShutdownSignals::receive(5'000 * kMs);
+    said += ShutdownSignals::describe(from_self) + "|" + (ShutdownSignals::from_roudi(from_self) ? "roudi" : "-") + "\n";
+    said += std::to_string(ShutdownSignals::receive(0).number) + "\n";  // none left
+    (void)!write(fds[1], said.data(), said.size());
+    _exit(0);
+  }
+  close(fds[1]);
+  std::string got;
+  char buf[256];
+  for (ssize_t n = 0; (n = read(fds[0], buf, sizeof buf)) > 0;) got.append(buf, static_cast<std::size_t>(n));
+  close(fds[0]);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  const auto bar = got.find('|', got.find('|') + 1);
+  ASSERT_NE(bar, std::string::npos) << got;
+  const std::string sender = got.substr(bar + 1, got.find('\n') - bar - 1);
+  EXPECT_EQ(got, "SIGTERM from pid " + sender + " (my-roudi)|roudi|" + sender + "\nSIGHUP from this process|-\n0\n");
 }
 
 }  // namespace

@@ -146,7 +146,11 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
 
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   EXPECT_NE(daemon.err.find("vision: thread receiving SSL-Vision on"), std::string::npos) << daemon.err;
-  EXPECT_NE(daemon.err.find("SIGTERM: stopped every robot"), std::string::npos) << daemon.err;
+  // Who sent it: this test (the process that ran the daemon).
+  EXPECT_NE(daemon.err.find("archangel run: SIGTERM from pid " + std::to_string(::getpid()) + " ("),
+            std::string::npos)
+      << daemon.err;
+  EXPECT_NE(daemon.err.find("): stopped every robot\n"), std::string::npos) << daemon.err;
   EXPECT_NE(daemon.err.find("final stop written"), std::string::npos) << daemon.err;
   ASSERT_FALSE(commands.empty()) << daemon.err;
 
@@ -411,11 +415,15 @@ class IoxRoudi {
   }
   IoxRoudi(const IoxRoudi&) = delete;
   IoxRoudi& operator=(const IoxRoudi&) = delete;
-  ~IoxRoudi() {
+  ~IoxRoudi() { stop(); }
+  // As `systemctl stop` or a kill would: RouDi sends SIGTERM to every process connected to it and
+  // waits for them to go.
+  void stop() {
     if (pid_ <= 0) return;
     ::kill(pid_, SIGTERM);
     int ws = 0;
     ::waitpid(pid_, &ws, 0);
+    pid_ = -1;
   }
   [[nodiscard]] bool up() const { return up_; }
   // Stopped (SIGSTOP) as a hung RouDi is: its socket takes messages, nothing answers them.
@@ -537,6 +545,49 @@ TEST_F(Daemon, ARouDiThatDiesLeavesTheDaemonDrivingAndSaysSo) {
     const auto from = daemon.err.rfind(' ', at - 1) + 1;
     EXPECT_LT(std::stoul(daemon.err.substr(from, at - from)), 50UL) << daemon.err;
   }
+}
+
+// RouDi shutting down sends SIGTERM to every process connected to it. The daemon, a status watch
+// and a recorder each say that it was RouDi, not a stop somebody asked for, and exit 1 (so a
+// service's Restart=on-failure starts the daemon again); the daemon stops every robot first.
+TEST_F(Daemon, ARouDiShuttingDownIsSaidByEveryProcessItEndsAndIsNotAStopAskedFor) {
+  ASSERT_FALSE(shm::Middleware::roudi_running()) << "another RouDi runs on this machine";
+  test::ProcessResult daemon;
+  test::ProcessResult watch;
+  test::ProcessResult recorder;
+  {
+    IoxRoudi roudi(test::source_dir() + "/config/roudi.toml");
+    ASSERT_TRUE(roudi.up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
+    const std::string path = external_sim_config(dir_, "archangel_ended");
+    std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "20"}); });
+    rt::sleep_until(rt::monotonic_ns() + 1'500'000'000);
+    std::thread watcher([&] { watch = test::run_process({ARCHANGEL_CLI, "status", "--watch", "--json", "--timeout", "20"}); });
+    const std::string out = (dir_ / "ended.rec").string();
+    std::thread recording([&] { recorder = test::run_process({ARCHANGEL_CLI, "record", "--out", out, "--seconds", "20"}); });
+    rt::sleep_until(rt::monotonic_ns() + 2'000'000'000);
+    const std::int64_t stopped = rt::monotonic_ns();
+    roudi.stop();
+    runner.join();
+    watcher.join();
+    recording.join();
+    EXPECT_LT(rt::monotonic_ns() - stopped, 10'000'000'000) << "each ended soon after RouDi's SIGTERM";
+  }
+  const std::string said = ": RouDi is shutting down, which ends every process connected to it";
+  EXPECT_EQ(daemon.status, 1) << daemon.err;
+  EXPECT_NE(daemon.err.find("archangel run: SIGTERM from pid "), std::string::npos) << daemon.err;
+  EXPECT_NE(daemon.err.find(" (iox-roudi): stopped every robot" + said), std::string::npos) << daemon.err;
+  EXPECT_NE(daemon.err.find("(a service's Restart=on-failure does)"), std::string::npos) << daemon.err;
+  EXPECT_NE(daemon.err.find("final stop written"), std::string::npos) << daemon.err;
+  EXPECT_EQ(watch.status, 1) << watch.err;
+  EXPECT_NE(watch.err.find("archangel status: SIGTERM from pid "), std::string::npos) << watch.err;
+  EXPECT_NE(watch.err.find(" (iox-roudi)" + said + " (the daemon too)"), std::string::npos) << watch.err;
+  EXPECT_FALSE(watch.out.empty()) << "it showed the daemon's status before";
+  EXPECT_EQ(recorder.status, 1) << recorder.err;
+  EXPECT_NE(recorder.err.find(" (iox-roudi): stopped" + said), std::string::npos) << recorder.err;
+  EXPECT_NE(recorder.err.find(" frames into " + (dir_ / "ended.rec").string()), std::string::npos) << recorder.err;
+  // What it recorded before is whole.
+  const auto info = test::run_process({ARCHANGEL_CLI, "replay", (dir_ / "ended.rec").string(), "--info"});
+  EXPECT_EQ(info.status, 0) << info.err << info.out;
 }
 
 // The line a space limit of 1 MB says when it deletes one of those (after the command's prefix).

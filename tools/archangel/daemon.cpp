@@ -222,6 +222,22 @@ class RouDiWatch {
   std::int64_t next_ns_ = 0;
 };
 
+// The signal that ends a process connected to shared memory, as said: by whom, and whether it is
+// RouDi shutting down (it sends SIGTERM to every process connected to it), which is not a stop the
+// operator asked for: the process exits 1, so a service's Restart=on-failure starts it again.
+struct StopSignal {
+  StopSignal(const rt::ReceivedSignal& s, bool external)
+      : text(s ? rt::ShutdownSignals::describe(s) : ""), by_roudi(s && external && rt::ShutdownSignals::from_roudi(s)) {
+    if (by_roudi) {
+      roudi_note = ": RouDi is shutting down, which ends every process connected to it; start this one again once "
+                   "RouDi runs (a service's Restart=on-failure does)";
+    }
+  }
+  std::string text;
+  bool by_roudi;
+  std::string roudi_note;
+};
+
 int run_daemon(const ProcessArgs& a) {
   const std::string file = a.config.empty() ? default_config(a.config_dir) : a.config;
   config::SystemConfig cfg;
@@ -258,7 +274,7 @@ int run_daemon(const ProcessArgs& a) {
 
   const std::int64_t end = a.seconds > 0 ? rt::monotonic_ns() + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
   RouDiWatch roudi(cfg.shm.roudi == config::RouDiMode::external, "archangel run");
-  int signal = 0;
+  rt::ReceivedSignal signal;
   bool said_recording = false;
   std::size_t said_deletions = 0;
   const auto say_recorder = [&] {
@@ -274,22 +290,24 @@ int run_daemon(const ProcessArgs& a) {
     }
   };
   say_recorder();  // what the limit deleted at start-up
-  while (signal == 0) {
+  while (!signal) {
     if (!pc->service()) break;                       // a simulated scenario has run its time
     say_recorder();
     const std::int64_t now = rt::monotonic_ns();
     if (end != 0 && now >= end) break;
     roudi.check(now);
-    signal = rt::ShutdownSignals::wait(5'000'000);  // the main thread's pace: 5 ms
-    if (signal == SIGHUP) {
+    signal = rt::ShutdownSignals::receive(5'000'000);  // the main thread's pace: 5 ms
+    if (signal.number == SIGHUP) {
       reload(*pc, file, cfg);
-      signal = 0;
+      signal = {};
     }
   }
+  // Who sent it, asked while the sender still runs (RouDi waits for its processes to go).
+  const StopSignal stopped(signal, cfg.shm.roudi == config::RouDiMode::external);
   pc->stop();
-  if (signal != 0) std::cerr << "archangel run: " << rt::ShutdownSignals::name(signal) << ": stopped every robot\n";
+  if (signal) std::cerr << "archangel run: " << stopped.text << ": stopped every robot" << stopped.roudi_note << "\n";
   std::cerr << pc->statistics();
-  return kExitOk;
+  return stopped.by_roudi ? kExitInput : kExitOk;
 }
 
 // The vision receiver as its own process: UDP -> decoder -> perceptual filter -> shared memory.
@@ -325,14 +343,14 @@ int run_vision(const ProcessArgs& a) {
   const std::int64_t start = rt::monotonic_ns();
   const std::int64_t end = a.seconds > 0 ? start + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
   std::int64_t next_line = start + 10'000'000'000LL;
-  int signal = 0;
+  rt::ReceivedSignal signal;
   // Frames published, and not (no shared-memory chunk: RouDi's pools used up): the publisher counts.
   const auto published = [&] { return publisher->bytes().published(); };
   const auto unpublished = [&] { return publisher->bytes().failed(); };
   RouDiWatch roudi(middleware->roudi() == shm::RouDi::external, "archangel vision");
-  while (signal == 0 && (end == 0 || rt::monotonic_ns() < end)) {
+  while (!signal && (end == 0 || rt::monotonic_ns() < end)) {
     if (receiver->poll(20)) (void)publisher->publish(receiver->frame(rt::monotonic_ns()));
-    signal = rt::ShutdownSignals::wait(0);
+    signal = rt::ShutdownSignals::receive(0);
     roudi.check(rt::monotonic_ns());
     if (rt::monotonic_ns() >= next_line) {
       next_line += 10'000'000'000LL;
@@ -342,11 +360,13 @@ int run_vision(const ProcessArgs& a) {
                 << " not published\n";
     }
   }
+  const StopSignal stopped(signal, middleware->roudi() == shm::RouDi::external);
+  if (signal) std::cerr << "archangel vision: " << stopped.text << ": stopped" << stopped.roudi_note << "\n";
   const auto& s = receiver->stats();
   std::cerr << "archangel vision: " << s.ssl.packets << " packets, " << published() << " frames published, "
             << s.ssl.malformed << " malformed, " << s.oversized << " oversized dropped, " << unpublished()
             << " not published (no shared-memory chunk)\n";
-  return kExitOk;
+  return stopped.by_roudi ? kExitInput : kExitOk;
 }
 
 // What the daemon on this machine runs (kDaemonTopic), as it published it at start-up: kept once
@@ -434,7 +454,6 @@ bool show_status(const StatusArgs& a, drivers::StatusReport& s, std::uint32_t st
 // place; otherwise (and with --json, one document per line) each status follows the last.
 int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& status_sub,
                  shm::Subscriber<rt::CycleReport>& cycle_sub, DaemonWatch& daemon) {
-  rt::ShutdownSignals::block();
   const bool terminal = !a.json && isatty(STDOUT_FILENO) != 0;
   auto s = std::make_unique<drivers::StatusReport>();
   auto c = std::make_unique<rt::CycleReport>();
@@ -444,7 +463,13 @@ int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& st
   const auto quiet_ns = static_cast<std::int64_t>(a.timeout * 1e9);
   std::int64_t deadline = rt::monotonic_ns() + quiet_ns;
   for (;;) {
-    if (rt::ShutdownSignals::wait(10'000'000) != 0) return kExitOk;
+    if (const auto signal = rt::ShutdownSignals::receive(10'000'000)) {
+      // RouDi shutting down ends every process connected to it: the daemon too, so the watch ends.
+      if (!rt::ShutdownSignals::from_roudi(signal)) return kExitOk;
+      std::cerr << "archangel status: " << rt::ShutdownSignals::describe(signal)
+                << ": RouDi is shutting down, which ends every process connected to it (the daemon too)\n";
+      return kExitInput;
+    }
     if (const auto n = cycle_sub.bytes().take_latest(c.get(), sizeof *c); n != 0) cycle_bytes = n;
     daemon.poll();
     const auto n = status_sub.bytes().take_latest(s.get(), sizeof *s);
@@ -470,6 +495,9 @@ int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& st
 
 int run_status(const StatusArgs& a) {
   if (!roudi_answers("archangel status", "no daemon does either (start one with `archangel run`)")) return kExitInput;
+  // --watch ends on a signal: blocked before iceoryx's threads exist, so every thread inherits the
+  // mask and none is killed by one the watch waits for (a single status keeps the default action).
+  if (a.watch) rt::ShutdownSignals::block();
   std::unique_ptr<shm::Middleware> middleware;
   std::unique_ptr<shm::Subscriber<drivers::StatusReport>> status_sub;
   std::unique_ptr<shm::Subscriber<rt::CycleReport>> cycle_sub;
@@ -607,8 +635,8 @@ int run_record(const RecordArgs& a) {
   const std::int64_t start = rt::monotonic_ns();
   const std::int64_t end = a.seconds > 0 ? start + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
   auto frame = std::make_unique<shm::WorldFrame>();
-  int signal = 0;
-  while (signal == 0 && !writer->full() && (end == 0 || rt::monotonic_ns() < end) &&
+  rt::ReceivedSignal signal;
+  while (!signal && !writer->full() && (end == 0 || rt::monotonic_ns() < end) &&
          (a.frames == 0 || writer->frames() < a.frames)) {
     while (sub->take_latest_whole(*frame)) {
       const bool written = writer->write(*frame);
@@ -618,8 +646,10 @@ int run_record(const RecordArgs& a) {
       if (!writer->full()) return kExitInput;
       break;
     }
-    if (!writer->full()) signal = rt::ShutdownSignals::wait(2'000'000);
+    if (!writer->full()) signal = rt::ShutdownSignals::receive(2'000'000);
   }
+  const StopSignal stopped(signal, true);  // record connects to a running RouDi only
+  if (stopped.by_roudi) std::cerr << "archangel record: " << stopped.text << ": stopped" << stopped.roudi_note << "\n";
   if (!writer->close() && !writer->full()) {
     std::cerr << "archangel record: " << writer->error() << "\n";
     return kExitInput;
@@ -629,7 +659,7 @@ int run_record(const RecordArgs& a) {
     std::cerr << "archangel record: " << sub->bytes().wrong_size() << " frames not recorded: not of this build's size ("
               << sizeof(shm::WorldFrame) << " bytes; a publisher of another version)\n";
   }
-  return kExitOk;
+  return stopped.by_roudi ? kExitInput : kExitOk;  // whole, but shorter than asked
 }
 
 struct ReplayArgs {
