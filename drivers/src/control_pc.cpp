@@ -1,5 +1,7 @@
 #include "archangel/drivers/control_pc.hpp"
 
+#include <archangel/behaviours/table_io.hpp>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -296,6 +298,11 @@ bool ControlPc::service() {
 
 std::uint64_t ControlPc::cycles() const noexcept {
   return controller_ ? controller_->cycles() : 0;
+}
+
+bool ControlPc::runs(const behaviours::Table& table) const {
+  const behaviours::Table& running = next_table_ != nullptr ? *next_table_ : *table_;
+  return &running == &table || behaviours::serialize(running) == behaviours::serialize(table);
 }
 
 bool ControlPc::reload(std::unique_ptr<const behaviours::Table> table, std::string& why) {

@@ -918,7 +918,8 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
   test::ProcessResult edited_status;
   const auto r = test::run_process(
       {ARCHANGEL_CLI, "run", "--config", cfg, "--seconds", "4", "--record", rec},
-      {{1500,
+      {{1000, [&](int pid) { ::kill(pid, SIGHUP); }},  // nothing edited yet
+       {1500,
         [&](int pid) {
           edit("<robot within=\"200\">", "<robot within=\"150\">");
           ::kill(pid, SIGHUP);
@@ -940,6 +941,15 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
           ::kill(pid, SIGHUP);
         }}});
   ASSERT_EQ(r.status, 0) << r.err;
+  // The same set again changes nothing: no robot starts afresh, the recording goes on (it ends at
+  // the reload of the edited set, below, half a second later), and it is not counted as a reload
+  // (the status and the statistics below say 1).
+  const auto unchanged = r.err.find("SIGHUP: behaviours unchanged (4 behaviours, source hash ");
+  ASSERT_NE(unchanged, std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(", the same table): not swapped in, every robot runs on as it was\n", unchanged),
+            std::string::npos)
+      << r.err;
+  EXPECT_LT(unchanged, r.err.find("SIGHUP: behaviours reloaded")) << r.err;
   const std::string changed = "SIGHUP: note: " + cfg + " has changed since start-up (source hash ";
   const auto said_changed = r.err.find(changed);
   ASSERT_NE(said_changed, std::string::npos) << r.err;

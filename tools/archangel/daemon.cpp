@@ -168,6 +168,14 @@ void reload(drivers::ControlPc& pc, const std::string& file, const config::Syste
   }
   const std::size_t behaviours = table->behaviours.size();
   const std::string hash = hex64(table->source_hash);
+  // The same set again (a reload with nothing edited, as configuration management does): swapping
+  // it in would only start every robot's behaviours afresh and end the flight recording.
+  if (pc.runs(*table)) {
+    std::cerr << who << ": SIGHUP: behaviours unchanged (" << behaviours << " behaviours, source hash " << hash
+              << ", the same table): not swapped in, every robot runs on as it was\n"
+              << std::flush;
+    return;
+  }
   std::string why;
   const std::uint64_t ran = pc.cycles();  // read before the offer: the switch comes at a later cycle
   if (!pc.reload(std::move(table), why)) {

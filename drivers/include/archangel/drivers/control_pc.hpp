@@ -193,6 +193,9 @@ class ControlPc {
   // False, with `why`, when a robot's root is not in it or the last reload is not in effect yet.
   // A recording ends at the cycle before the switch (its replay needs one table).
   bool reload(std::unique_ptr<const behaviours::Table> table, std::string& why);
+  // Whether `table` is the set the robots run (or are about to: a reload not in effect yet), byte
+  // for byte as a table file: a reload of it would change nothing but start every robot afresh.
+  [[nodiscard]] bool runs(const behaviours::Table& table) const;
   // Reloads in effect so far.
   [[nodiscard]] std::uint32_t reloads() const noexcept { return reloads_; }
   // Control cycles begun so far (the number of the newest; 0 before the first): a reload offered
