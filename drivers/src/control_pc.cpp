@@ -5,12 +5,15 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
 
 #include <archangel/behaviours/dump.hpp>
 #include <archangel/drivers/links.hpp>
+#include <archangel/drivers/status.hpp>
 #include <archangel/drivers/vision_receiver.hpp>
 #include <archangel/rt/clock.hpp>
 
@@ -112,6 +115,60 @@ std::vector<ConfigurationProblem> configuration_problems(const config::SystemCon
   return out;
 }
 
+namespace {
+// A process that runs: there, and not a zombie (dead, its parent not told yet).
+bool process_runs(std::int32_t pid) {
+  if (pid <= 0 || (::kill(pid, 0) != 0 && errno == ESRCH)) return false;
+  std::FILE* f = std::fopen(("/proc/" + std::to_string(pid) + "/stat").c_str(), "r");
+  if (f == nullptr) return true;  // no /proc to ask: kill(2) said it is there
+  char buf[512];
+  const std::size_t n = std::fread(buf, 1, sizeof buf - 1, f);
+  std::fclose(f);
+  buf[n] = '\0';
+  const char* end = std::strrchr(buf, ')');  // "pid (comm) S ...": comm may hold anything
+  return end == nullptr || end[1] == '\0' || end[2] != 'Z';
+}
+}  // namespace
+
+std::string shared_memory_conflict(const shm::Middleware& middleware, bool check_daemon, bool publishes_frames) {
+  if (check_daemon && middleware.offered(kDaemonTopic)) {
+    // Who: its information, published at its start and kept for late subscribers.
+    shm::Subscriber<DaemonInfo> sub(kDaemonTopic);
+    auto info = std::make_unique<DaemonInfo>();
+    std::string who = "another daemon";
+    bool gone = false;
+    for (const std::int64_t end = rt::monotonic_ns() + 1'000'000'000; rt::monotonic_ns() < end;) {
+      const auto n = sub.bytes().take_latest(info.get(), sizeof *info);
+      if (n != 0) {
+        if (check_daemon_info(*info, n).empty()) {
+          gone = !process_runs(info->pid);
+          who += " (pid " + std::to_string(info->pid) +
+                 (info->configuration[0] != '\0' ? std::string(", configuration ") + info->configuration.data() : "") +
+                 ")";
+        }
+        break;
+      }
+      rt::sleep_until(rt::monotonic_ns() + 10'000'000);
+    }
+    if (!gone) {
+      return who + " runs on this RouDi: two daemons on one RouDi would take each other's world frames and publish "
+                   "into one status; stop it first (`systemctl status archangel` shows the service's pid)";
+    }
+    // A daemon that died (killed, crashed) and was restarted at once: RouDi removes what it
+    // published once it misses its keep-alives (1.5 s in iceoryx 2.0); its world frames with it.
+    for (const std::int64_t end = rt::monotonic_ns() + 5'000'000'000;
+         rt::monotonic_ns() < end && middleware.offered(kDaemonTopic);) {
+      rt::sleep_until(rt::monotonic_ns() + 100'000'000);
+    }
+  }
+  if (publishes_frames && middleware.offered(shm::kWorldFrameTopic)) {
+    return "another process publishes world frames on this RouDi (an `archangel vision`, or a daemon with its own "
+           "<vision source=\"udp\"> or \"sim\"): a controller takes the newest frame of either, so the two would "
+           "mix; stop it first, or have the daemon run on its frames (<vision source=\"shm\">)";
+  }
+  return {};
+}
+
 std::vector<ConfigurationProblem> configuration_warnings(const config::SystemConfig& cfg) {
   std::vector<ConfigurationProblem> out;
   // A sender writes its robots one after the other: their links' time must fit its interval.
@@ -170,6 +227,13 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
   // A RouDi that does not answer ends the process from another thread: no empty recording stays.
   if (recorder_) mc.before_giving_up = [r = recorder_.get()] { r->discard_if_empty(); };
   middleware_ = std::make_unique<shm::Middleware>(mc);
+  // Whatever else uses a RouDi of its own (the in-process one is new: nothing is there yet).
+  if (mc.roudi == shm::RouDi::external) {
+    if (std::string conflict = shared_memory_conflict(*middleware_, true, cfg.vision.source != config::VisionSource::shm);
+        !conflict.empty()) {
+      throw std::runtime_error(conflict);
+    }
+  }
 
   // Links first: their devices are opened (and their errors known) before anything runs.
   if (simulated) {

@@ -33,6 +33,7 @@
 #include <iceoryx_posh/roudi/iceoryx_roudi_components.hpp>
 #include <iceoryx_posh/runtime/posh_runtime.hpp>
 #include <iceoryx_posh/runtime/posh_runtime_single_process.hpp>
+#include <iceoryx_posh/runtime/service_discovery.hpp>
 
 namespace archangel::shm {
 
@@ -100,8 +101,7 @@ std::string claim_name(const std::string& name) {
     ::close(probe);
   }
   return who + " is connected to RouDi as '" + name +
-         "': iceoryx takes each application name once; stop it first, or give this one another "
-         "<shm app_name> in its configuration";
+         "': iceoryx takes each application name once; stop it first";
 }
 
 // Ends the process, saying why, when it is not destroyed within kRegistrationSeconds.
@@ -255,6 +255,28 @@ Middleware::~Middleware() {
   impl_->components.reset();
   std::lock_guard<std::mutex> lock(made_mutex);
   made = false;
+}
+
+bool Middleware::offered(const Topic& topic, std::int64_t wait_ns) const {
+  iox::runtime::ServiceDiscovery discovery;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::nanoseconds(wait_ns);
+  for (;;) {
+    // RouDi's registry always holds RouDi's own services (its introspection): empty means it has
+    // not come yet.
+    bool registry = false;
+    bool found = false;
+    discovery.findService(iox::cxx::nullopt, iox::cxx::nullopt, iox::cxx::nullopt,
+                          [&](const iox::capro::ServiceDescription&) { registry = true; },
+                          iox::popo::MessagingPattern::PUB_SUB);
+    if (registry) {
+      discovery.findService(id(topic.service), id(topic.instance), id(topic.event),
+                            [&](const iox::capro::ServiceDescription&) { found = true; },
+                            iox::popo::MessagingPattern::PUB_SUB);
+      return found;
+    }
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
 }
 
 struct BytePublisher::Impl {

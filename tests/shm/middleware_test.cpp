@@ -72,6 +72,28 @@ TEST(Middleware, APublisherThatGoesAwayLeavesSilenceAndOneThatComesBackIsPickedU
   EXPECT_GE(got.frame_number, 100u);
 }
 
+// What RouDi's service registry says: a topic nobody publishes is not offered, one with a
+// publisher is (once RouDi's discovery loop has registered it), and it is not once that one is gone.
+TEST(Middleware, SaysWhetherATopicHasAPublisher) {
+  Middleware mw({RouDi::in_process, "archangel-test"});
+  constexpr Topic kOther{"archangel", "test", "offered"};
+  EXPECT_FALSE(mw.offered(kOther));
+  EXPECT_FALSE(mw.offered(kWorldFrameTopic));
+  const auto becomes = [&](bool wanted) {
+    for (int i = 0; i < 100; ++i) {
+      if (mw.offered(kOther) == wanted) return true;
+      usleep(20'000);
+    }
+    return false;
+  };
+  {
+    Publisher<WorldFrame> pub(kOther);
+    EXPECT_TRUE(becomes(true));
+    EXPECT_FALSE(mw.offered(kWorldFrameTopic)) << "only the topic published";
+  }
+  EXPECT_TRUE(becomes(false));
+}
+
 // A message that is often sent shorter than it is (like a cycle report), in the large chunks.
 struct Big {
   std::uint32_t used;

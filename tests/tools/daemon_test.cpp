@@ -485,9 +485,24 @@ TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
     const auto twin = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "1"});
     EXPECT_EQ(twin.status, 1) << twin.err;
     EXPECT_NE(twin.err.find(") is connected to RouDi as 'archangel_ext': iceoryx takes each application name once; "
-                            "stop it first, or give this one another <shm app_name> in its configuration"),
+                            "stop it first\n"),
               std::string::npos)
         << twin.err;
+    // Under another name it would share the first one's topics: refused too, naming the first.
+    const std::string renamed_path = external_sim_config(dir_, "archangel_twin");
+    const auto other = test::run_process({ARCHANGEL_CLI, "run", "--config", renamed_path, "--seconds", "1"});
+    EXPECT_EQ(other.status, 1) << other.err;
+    EXPECT_NE(other.err.find("archangel run: " + renamed_path + ": another daemon (pid "), std::string::npos)
+        << other.err;
+    EXPECT_NE(other.err.find(", configuration " + path + ") runs on this RouDi: two daemons on one RouDi would take "
+                             "each other's world frames and publish into one status; stop it first"),
+              std::string::npos)
+        << other.err;
+    // A vision process beside a daemon with its own vision (the simulator's frames).
+    const auto vision = test::run_process({ARCHANGEL_CLI, "vision", "--config", renamed_path, "--seconds", "1"});
+    EXPECT_EQ(vision.status, 1) << vision.err;
+    EXPECT_NE(vision.err.find("another process publishes world frames on this RouDi"), std::string::npos)
+        << vision.err;
     EXPECT_NE(twin.err.find("`" ARCHANGEL_CLI " run --config " + path + " --seconds 5`"), std::string::npos)
         << "names the process that has the name: " << twin.err;
     runner.join();
@@ -545,6 +560,28 @@ TEST_F(Daemon, ARouDiThatDiesLeavesTheDaemonDrivingAndSaysSo) {
     const auto from = daemon.err.rfind(' ', at - 1) + 1;
     EXPECT_LT(std::stoul(daemon.err.substr(from, at - from)), 50UL) << daemon.err;
   }
+}
+
+// A daemon killed outright (SIGKILL, a crash) and started again at once, as a service's restart
+// does: what it published is still in RouDi's registry until RouDi misses its keep-alives. That is
+// not a second daemon: the new one waits for RouDi to clean up, then runs.
+TEST_F(Daemon, ADaemonStartedRightAfterOneWasKilledWaitsForRouDiToCleanUpInsteadOfRefusing) {
+  ASSERT_FALSE(shm::Middleware::roudi_running()) << "another RouDi runs on this machine";
+  test::ProcessResult again;
+  {
+    IoxRoudi roudi(test::source_dir() + "/config/roudi.toml");
+    ASSERT_TRUE(roudi.up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
+    const auto killed =
+        test::run_process({ARCHANGEL_CLI, "run", "--config", external_sim_config(dir_, "archangel_killed")}, "",
+                          SIGKILL, 1500);
+    ASSERT_EQ(killed.status, 128 + SIGKILL) << killed.err;
+    ASSERT_NE(killed.err.find("archangel run: started"), std::string::npos) << killed.err;
+    again = test::run_process({ARCHANGEL_CLI, "run", "--config", external_sim_config(dir_, "archangel_again"),
+                               "--seconds", "1"});
+  }
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(again.err.find("another daemon"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("final stop written"), std::string::npos) << again.err;
 }
 
 // RouDi shutting down sends SIGTERM to every process connected to it. The daemon, a status watch

@@ -119,6 +119,15 @@ static_assert(sizeof(DaemonInfo) + shm::kLoanPadding <= shm::kSmallChunkBytes,
               "the daemon's information travels in RouDi's small chunks");
 static_assert(sizeof(DaemonInfo) == 2104, "the layout changed: raise DaemonInfo::kVersion and this size");
 
+// What on this RouDi would mix with a process about to publish there: another daemon (its status,
+// cycle reports and, with its own vision, world frames; found by its kDaemonTopic) and, when this
+// process publishes world frames itself (a daemon with <vision source="udp|sim">, `archangel
+// vision`), another publisher of world frames: a controller takes the newest frame of any of them.
+// "" when there is none, else what is there and what to do. A daemon whose process has gone (RouDi
+// has not cleaned up after it yet) does not count. Start-up only: it waits for RouDi's registry.
+[[nodiscard]] std::string shared_memory_conflict(const shm::Middleware& middleware, bool check_daemon,
+                                                 bool publishes_frames);
+
 // The control thread's vision port: the newest WorldFrame from shared memory, never blocking.
 class ShmVisionSource final : public rt::VisionSource {
  public:

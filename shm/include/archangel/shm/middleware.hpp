@@ -48,6 +48,8 @@ struct MiddlewareConfig {
   std::function<void()> before_giving_up = nullptr;
 };
 
+struct Topic;
+
 class Middleware {
  public:
   // Start-up. Throws std::runtime_error saying what is wrong and what to do.
@@ -57,6 +59,11 @@ class Middleware {
   ~Middleware();
 
   [[nodiscard]] RouDi roudi() const noexcept { return roudi_; }
+  // Whether a publisher of `topic` is there on this RouDi (another process's, or this one's),
+  // as RouDi's service registry says. A process that has just connected has not got the registry
+  // yet (RouDi sends it within its discovery period, about 0.1 s): this waits for it, at most
+  // `wait_ns`, and then says false. Start-up only (it allocates).
+  [[nodiscard]] bool offered(const Topic& topic, std::int64_t wait_ns = 2'000'000'000) const;
   // Whether a RouDi runs on this machine: its socket accepts a connection (answers), or refuses
   // this user (not_permitted: RouDi runs as another user, e.g. root as the shipped services do, and
   // creates its socket and shared memory for its own user and group only), or there is none.
