@@ -1,7 +1,5 @@
 #include "archangel/drivers/control_pc.hpp"
 
-#include <archangel/behaviours/table_io.hpp>
-
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +10,7 @@
 #include <stdexcept>
 
 #include <archangel/behaviours/dump.hpp>
+#include <archangel/behaviours/table_io.hpp>
 #include <archangel/drivers/links.hpp>
 #include <archangel/drivers/status.hpp>
 #include <archangel/drivers/vision_receiver.hpp>
@@ -162,6 +161,12 @@ std::string shared_memory_conflict(const shm::Middleware& middleware, bool check
     }
   }
   if (publishes_frames && middleware.offered(shm::kWorldFrameTopic)) {
+    // A publisher that died (a vision process killed, and restarted at once) stays in the registry
+    // until RouDi misses its keep-alives (1.5 s); one that runs stays there.
+    for (const std::int64_t end = rt::monotonic_ns() + 2'500'000'000; rt::monotonic_ns() < end;) {
+      rt::sleep_until(rt::monotonic_ns() + 100'000'000);
+      if (!middleware.offered(shm::kWorldFrameTopic)) return {};
+    }
     return "another process publishes world frames on this RouDi (an `archangel vision`, or a daemon with its own "
            "<vision source=\"udp\"> or \"sim\"): a controller takes the newest frame of either, so the two would "
            "mix; stop it first, or have the daemon run on its frames (<vision source=\"shm\">)";

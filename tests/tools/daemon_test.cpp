@@ -476,7 +476,7 @@ TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
       }
     }
     const std::string path = external_sim_config(dir_, "archangel_ext");
-    std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "5"}); });
+    std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "8"}); });
     rt::sleep_until(rt::monotonic_ns() + 2'500'000'000);
     const auto st = test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", "3"});
     status_json = st.status == 0 ? st.out : "";
@@ -503,7 +503,7 @@ TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
     EXPECT_EQ(vision.status, 1) << vision.err;
     EXPECT_NE(vision.err.find("another process publishes world frames on this RouDi"), std::string::npos)
         << vision.err;
-    EXPECT_NE(twin.err.find("`" ARCHANGEL_CLI " run --config " + path + " --seconds 5`"), std::string::npos)
+    EXPECT_NE(twin.err.find("`" ARCHANGEL_CLI " run --config " + path + " --seconds 8`"), std::string::npos)
         << "names the process that has the name: " << twin.err;
     runner.join();
   }
@@ -582,6 +582,41 @@ TEST_F(Daemon, ADaemonStartedRightAfterOneWasKilledWaitsForRouDiToCleanUpInstead
   EXPECT_EQ(again.status, 0) << again.err;
   EXPECT_EQ(again.err.find("another daemon"), std::string::npos) << again.err;
   EXPECT_NE(again.err.find("final stop written"), std::string::npos) << again.err;
+}
+
+// The same for a vision process: killed and started again at once, it is not "another process
+// publishing world frames" to itself; a second one beside a running one is.
+TEST_F(Daemon, AVisionProcessIsRefusedBesideAnotherButNotAfterOneThatWasKilled) {
+  ASSERT_FALSE(shm::Middleware::roudi_running()) << "another RouDi runs on this machine";
+  const std::string config = (dir_ / "vision.xml").string();
+  std::ofstream(config) << R"(<archangel>
+  <include file=")" << test::source_dir() << R"(/config/defaults.xml"/>
+  <vision source="shm" address="127.0.0.1" port=")" << free_port() << R"("/>
+  <shm roudi="external" app_name="archangel_eye"/>
+</archangel>
+)";
+  test::ProcessResult killed, beside, again;
+  {
+    IoxRoudi roudi(test::source_dir() + "/config/roudi.toml");
+    ASSERT_TRUE(roudi.up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
+    std::thread first([&] { killed = test::run_process({ARCHANGEL_CLI, "vision", "--config", config}, "", SIGKILL, 6000); });
+    rt::sleep_until(rt::monotonic_ns() + 1'500'000'000);
+    std::string other = test::read_text(config);
+    other.replace(other.find("archangel_eye"), 13, "archangel_two");
+    std::ofstream((dir_ / "vision2.xml").string()) << other;
+    beside = test::run_process({ARCHANGEL_CLI, "vision", "--config", (dir_ / "vision2.xml").string(), "--seconds", "1"});
+    first.join();
+    again = test::run_process({ARCHANGEL_CLI, "vision", "--config", config, "--seconds", "1"});
+  }
+  ASSERT_EQ(killed.status, 128 + SIGKILL) << killed.err;
+  EXPECT_EQ(beside.status, 1) << beside.err;
+  EXPECT_NE(beside.err.find("archangel vision: " + (dir_ / "vision2.xml").string() +
+                            ": another process publishes world frames on this RouDi"),
+            std::string::npos)
+      << beside.err;
+  EXPECT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(again.err.find("another process"), std::string::npos) << again.err;
+  EXPECT_NE(again.err.find("archangel vision: receiving on "), std::string::npos) << again.err;
 }
 
 // RouDi shutting down sends SIGTERM to every process connected to it. The daemon, a status watch

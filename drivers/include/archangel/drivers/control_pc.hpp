@@ -123,8 +123,10 @@ static_assert(sizeof(DaemonInfo) == 2104, "the layout changed: raise DaemonInfo:
 // cycle reports and, with its own vision, world frames; found by its kDaemonTopic) and, when this
 // process publishes world frames itself (a daemon with <vision source="udp|sim">, `archangel
 // vision`), another publisher of world frames: a controller takes the newest frame of any of them.
-// "" when there is none, else what is there and what to do. A daemon whose process has gone (RouDi
-// has not cleaned up after it yet) does not count. Start-up only: it waits for RouDi's registry.
+// "" when there is none, else what is there and what to do. A daemon whose process has gone, or a
+// publisher of frames that goes from the registry within 2.5 s (one that died: RouDi had not
+// cleaned up after it yet), does not count. Start-up only: it waits for RouDi's registry, and
+// takes up to 2.5 s more to refuse a publisher of frames.
 [[nodiscard]] std::string shared_memory_conflict(const shm::Middleware& middleware, bool check_daemon,
                                                  bool publishes_frames);
 
