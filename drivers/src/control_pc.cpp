@@ -533,8 +533,12 @@ std::string ControlPc::summary() const {
   const auto fifo = [&](int prio) {
     return options_.fifo_allowed ? "SCHED_FIFO " + std::to_string(prio) : std::string("SCHED_OTHER (best effort)");
   };
-  out += "control thread: " + fifo(cfg_.control.priority) + ", cpu " +
-         (cfg_.control.cpu < 0 ? std::string("any") : std::to_string(cfg_.control.cpu)) + ", period " +
+  const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+  const std::string cpu = cfg_.control.cpu < 0 ? std::string("any")
+                          : cpus > 0 && cfg_.control.cpu >= cpus
+                              ? std::to_string(cfg_.control.cpu) + " (not on this machine: any)"
+                              : std::to_string(cfg_.control.cpu);
+  out += "control thread: " + fifo(cfg_.control.priority) + ", cpu " + cpu + ", period " +
          us(static_cast<std::int64_t>(cfg_.control.period_us) * 1000) + ", vision timeout " +
          us(static_cast<std::int64_t>(cfg_.control.vision_timeout_us) * 1000) + "\n";
   const int sender_prio = std::min(cfg_.control.sender_priority, std::max(cfg_.control.priority - 1, 1));

@@ -344,6 +344,35 @@ TEST_F(Daemon, WarnsWhenASendersLinksNeedMoreTimeThanItsInterval) {
   EXPECT_EQ(test::run_process({ARCHANGEL_CLI, "check", "--config", path, "--werror"}).status, 1);
 }
 
+// A CPU the machine does not have: the daemon runs the thread unpinned and says so (its summary
+// too); `check --config` on that machine warns before.
+TEST_F(Daemon, ACpuTheMachineDoesNotHaveIsSaidByTheCheckAndTheStartUp) {
+  const std::string path = (dir_ / "cpu.xml").string();
+  std::ofstream(path) << R"(<archangel>
+  <include file=")" << test::source_dir() << R"(/config/control-pc-sim.xml"/>
+  <shm roudi="in_process" app_name="archangel_cpu"/>
+  <control cpu="1000" sender_cpu="1001"/>
+</archangel>
+)";
+  const std::string last = std::to_string(sysconf(_SC_NPROCESSORS_ONLN) - 1);
+  const auto checked = test::run_process({ARCHANGEL_CLI, "check", "--config", path});
+  EXPECT_EQ(checked.status, 0) << checked.err;
+  EXPECT_NE(checked.err.find("warning: <control cpu=\"1000\">: this machine has CPUs 0.." + last +
+                             ": the daemon would run its control thread on any of them, unpinned [no-such-cpu]"),
+            std::string::npos)
+      << checked.err;
+  EXPECT_NE(checked.err.find("<control sender_cpu=\"1001\">: this machine has CPUs 0.." + last +
+                             ": the daemon would run its sender threads on any of them"),
+            std::string::npos)
+      << checked.err;
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "0.5"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find(", cpu 1000 (not on this machine: any), period "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("warning: thread 'archangel-ctl': not pinned to CPU 1000: this machine has CPUs 0.." + last),
+            std::string::npos)
+      << r.err;
+}
+
 TEST_F(Daemon, BadConfigurationsGetLocatedDiagnostics) {
   const std::string path = (dir_ / "bad.xml").string();
   std::ofstream(path) << "<archangel>\n  <vision source=\"camera\" port=\"70000\"/>\n</archangel>\n";

@@ -1,5 +1,7 @@
 // `archangel check` and `archangel flatten`: the offline tools of behaviour authors (and `check --config`,
 // of whoever deploys a configuration).
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -160,6 +162,17 @@ int check_configuration(const CheckArgs& a) {
   for (const auto& w : drivers::configuration_warnings(*cfg)) {
     diags.warning(w.where.value_or(top), "link-time", w.message);
   }
+  // A fact of the machine the check runs on (the control PC, before a restart): a CPU it does not
+  // have, where the daemon would run the thread unpinned.
+  const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+  const auto no_such_cpu = [&](const char* attribute, int cpu, const char* threads) {
+    if (cpus <= 0 || cpu < cpus) return;
+    diags.warning(top, "no-such-cpu",
+                  std::string("<control ") + attribute + "=\"" + std::to_string(cpu) + "\">: this machine has CPUs 0.." +
+                      std::to_string(cpus - 1) + ": the daemon would run its " + threads + " on any of them, unpinned");
+  };
+  no_such_cpu("cpu", cfg->control.cpu, "control thread");
+  no_such_cpu("sender_cpu", cfg->control.sender_cpu, "sender threads");
   return report(diags, a, a.stats && from_xml ? &checked.stats : nullptr);
 }
 
