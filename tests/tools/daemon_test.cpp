@@ -628,7 +628,7 @@ TEST_F(Daemon, AVisionProcessIsRefusedBesideAnotherButNotAfterOneThatWasKilled) 
   {
     IoxRoudi roudi(test::source_dir() + "/config/roudi.toml");
     ASSERT_TRUE(roudi.up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
-    std::thread first([&] { killed = test::run_process({ARCHANGEL_CLI, "vision", "--config", config}, "", SIGKILL, 6000); });
+    std::thread first([&] { killed = test::run_process({ARCHANGEL_CLI, "vision", "--config", config}, "", SIGKILL, 8000); });
     rt::sleep_until(rt::monotonic_ns() + 1'500'000'000);
     std::string other = test::read_text(config);
     other.replace(other.find("archangel_eye"), 13, "archangel_two");
