@@ -111,6 +111,25 @@ std::vector<ConfigurationProblem> configuration_problems(const config::SystemCon
       out.push_back({r.loc, link});
     }
   }
+  // Two robots on one receiver: each would take both robots' commands, one after the other.
+  std::vector<std::pair<std::string, const config::RobotConfig*>> taken;
+  for (const auto& r : cfg.robots) {
+    const auto* kind = cfg.kind(r.kind);
+    if (kind == nullptr) continue;  // said above
+    for (const auto& receiver : link_receivers(r, *kind)) {
+      const auto other = std::find_if(taken.begin(), taken.end(), [&](const auto& t) { return t.first == receiver; });
+      if (other != taken.end()) {
+        out.push_back({r.loc, "robot '" + r.name + "': its <link> drives " + receiver + ", as the link of robot '" +
+                                  other->second->name + "' does: each robot would take both robots' commands; give "
+                                  "each its own " +
+                                  (r.link.type == config::LinkType::rcx ? std::string("tower (an RCX takes every message in range)")
+                                   : r.link.type == config::LinkType::serial ? std::string("id or device")
+                                                                             : std::string("channel or transmitter"))});
+        break;
+      }
+      taken.emplace_back(receiver, &r);
+    }
+  }
   return out;
 }
 

@@ -303,6 +303,64 @@ TEST(Cli, CheckConfigSaysWhatTheDaemonWouldRefuseAndWhere) {
   fs::remove_all(dir);
 }
 
+// Two robots whose links drive one receiver (a Power Functions channel, a serial bridge id, an RCX
+// tower, which has no addressing): each would take both robots' commands. Refused by check and run
+// at the second robot, naming the first; one device under two names is one device.
+TEST(Cli, TwoRobotsOnOneReceiverAreRefused) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "cli-receivers";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream((dir / "tower").string()) << "";
+  fs::create_symlink(dir / "tower", dir / "tower-by-id");
+  const auto config = [&](const std::string& name, const std::string& link1, const std::string& link2,
+                          const std::string& attributes2) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << "<archangel>\n  <include file=\"" << source_dir() << "/config/control-pc-lego.xml\"/>\n"
+                        << "  <robot name=\"passer\">" << link1 << "</robot>\n"
+                        << "  <robot name=\"receiver\"" << attributes2 << ">" << link2 << "</robot>\n</archangel>\n";
+    return path;
+  };
+  struct Case {
+    std::string name, link1, link2, said, attributes2 = {};
+  };
+  const std::string tty = R"(<link type="serial" device="/dev/ttyUSB0"/>)";
+  const std::string lirc = R"(<link type="power_functions" device="/dev/lirc0" )";
+  const std::vector<Case> cases{
+      // lego robots are holonomic: channel 0 takes Power Functions channels 1 and 2.
+      {"pf.xml", lirc + R"(channel="0"/>)", lirc + R"(channel="1"/>)",
+       "drives Power Functions /dev/lirc0 channel 2, as the link of robot 'passer' does: each robot would take both "
+       "robots' commands; give each its own channel or transmitter"},
+      {"serial.xml", tty, tty, ""},  // ids 0 and 1: one bridge, two robots
+      {"serial_id.xml", tty, tty,
+       "drives serial bridge /dev/ttyUSB0 id 0, as the link of robot 'passer' does: each robot would take both "
+       "robots' commands; give each its own id or device",
+       R"( team="yellow" id="0")"},  // blue 0 and yellow 0: one bridge id
+      {"rcx.xml", R"(<link type="rcx" device=")" + (dir / "tower").string() + R"("/>)",
+       R"(<link type="rcx" device=")" + (dir / "tower-by-id").string() + R"("/>)",
+       "drives RCX tower " + fs::canonical(dir / "tower").string() +
+           ", as the link of robot 'passer' does: each robot would take both robots' commands; give each its own tower "
+           "(an RCX takes every message in range)"},
+  };
+  for (const auto& c : cases) {
+    const std::string path = config(c.name, c.link1, c.link2, c.attributes2);
+    const auto checked = cli({"check", "--config", path});
+    if (c.said.empty()) {
+      EXPECT_EQ(checked.status, 0) << c.name << ": " << checked.err;
+      continue;
+    }
+    EXPECT_EQ(checked.status, 1) << c.name;
+    EXPECT_NE(checked.err.find(path + ":4:3: error: robot 'receiver': its <link> " + c.said + " [daemon-refuses]\n"),
+              std::string::npos)
+        << checked.err;
+    const auto run = cli({"run", "--config", path, "--seconds", "1"});
+    EXPECT_EQ(run.status, 1);
+    EXPECT_NE(run.err.find("error: robot 'receiver': its <link> " + c.said), std::string::npos) << run.err;
+  }
+  // The shipped IR configuration: channels 1+2 and 3+4 of one transmitter.
+  EXPECT_EQ(cli({"check", "--config", source_dir() + "/config/control-pc-lego.xml"}).status, 0);
+  fs::remove_all(dir);
+}
+
 // Each bad file: exit 1 (with --werror, so warning-only files count) and the first diagnostic is
 // on the golden file's first line and column.
 TEST(Cli, EveryBadFileFailsWithALocatedDiagnostic) {

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 
 #include <archangel/rt/clock.hpp>
@@ -384,6 +385,29 @@ std::string link_problem(const config::RobotConfig& robot, const config::RobotKi
       return "";
   }
   return "";
+}
+
+std::vector<std::string> link_receivers(const config::RobotConfig& robot, const config::RobotKindConfig& kind) {
+  const auto& l = robot.link;
+  // One device under two names (a symbolic link of /dev/serial/by-id, say) is one device.
+  std::error_code ec;
+  const auto resolved = std::filesystem::canonical(l.device, ec);
+  const std::string device = ec ? l.device : resolved.string();
+  switch (l.type) {
+    case config::LinkType::serial: return {"serial bridge " + device + " id " + std::to_string(robot.id)};
+    case config::LinkType::power_functions: {
+      std::vector<std::string> out{"Power Functions " + device + " channel " + std::to_string(l.channel + 1)};
+      if (kind.drive == config::Drive::holonomic) {
+        out.push_back("Power Functions " + device + " channel " + std::to_string(l.channel + 2));
+      }
+      return out;
+    }
+    case config::LinkType::rcx: return {"RCX tower " + device};
+    case config::LinkType::grsim:
+    case config::LinkType::sim:
+    case config::LinkType::none: return {};
+  }
+  return {};
 }
 
 std::int64_t link_airtime_ns(const config::RobotConfig& robot, const config::RobotKindConfig& kind) noexcept {

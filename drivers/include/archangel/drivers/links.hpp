@@ -24,6 +24,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include <archangel/config/system.hpp>
 #include <archangel/drivers/udp.hpp>
@@ -296,6 +297,13 @@ class RcxTransport final : public LinkTransport {
 // serial bridge id over 255, a baud rate termios does not have, a Power Functions channel the
 // protocol has not (a four-motor robot needs two). "" when there is nothing.
 [[nodiscard]] std::string link_problem(const config::RobotConfig& robot, const config::RobotKindConfig& kind);
+// The receivers a robot's link drives, one text each ("Power Functions /dev/lirc0 channel 2"):
+// two robots whose links share one would each get both robots' commands. A serial bridge addresses
+// its robot by id; Power Functions by channel (a four-motor robot takes two); an RCX tower has no
+// addressing (every RCX in range takes every message); grSim and the simulator by team and id,
+// which are the robots' own. The device is named as given when it is not there to resolve.
+[[nodiscard]] std::vector<std::string> link_receivers(const config::RobotConfig& robot,
+                                                      const config::RobotKindConfig& kind);
 
 // What the transport make_link_transport makes for this robot reports as airtime_ns(), from the
 // configuration alone (no device opened).
