@@ -149,6 +149,7 @@ bool process_runs(std::int32_t pid) {
 }  // namespace
 
 std::string shared_memory_conflict(const shm::Middleware& middleware, bool check_daemon, bool publishes_frames) {
+  if (middleware.roudi() == shm::RouDi::in_process) return {};  // its own RouDi: nothing else is there yet
   if (check_daemon && middleware.offered(kDaemonTopic)) {
     // Who: its information, published at its start and kept for late subscribers.
     shm::Subscriber<DaemonInfo> sub(kDaemonTopic);
@@ -251,12 +252,9 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
   // A RouDi that does not answer ends the process from another thread: no empty recording stays.
   if (recorder_) mc.before_giving_up = [r = recorder_.get()] { r->discard_if_empty(); };
   middleware_ = std::make_unique<shm::Middleware>(mc);
-  // Whatever else uses a RouDi of its own (the in-process one is new: nothing is there yet).
-  if (mc.roudi == shm::RouDi::external) {
-    if (std::string conflict = shared_memory_conflict(*middleware_, true, cfg.vision.source != config::VisionSource::shm);
-        !conflict.empty()) {
-      throw std::runtime_error(conflict);
-    }
+  if (std::string conflict = shared_memory_conflict(*middleware_, true, cfg.vision.source != config::VisionSource::shm);
+      !conflict.empty()) {
+    throw std::runtime_error(conflict);
   }
 
   // Links first: their devices are opened (and their errors known) before anything runs.

@@ -341,10 +341,8 @@ int run_vision(const ProcessArgs& a) {
                    : shm::RouDi::external;
     mc.app_name = cfg.shm.app_name + "_vision";
     middleware = std::make_unique<shm::Middleware>(mc);
-    if (mc.roudi == shm::RouDi::external) {
-      if (std::string conflict = drivers::shared_memory_conflict(*middleware, false, true); !conflict.empty()) {
-        throw std::runtime_error(conflict);
-      }
+    if (std::string conflict = drivers::shared_memory_conflict(*middleware, false, true); !conflict.empty()) {
+      throw std::runtime_error(conflict);
     }
     receiver = std::make_unique<drivers::VisionReceiver>(drivers::vision_receiver_config(cfg));
     publisher = std::make_unique<shm::Publisher<shm::WorldFrame>>(shm::kWorldFrameTopic);

@@ -126,7 +126,8 @@ static_assert(sizeof(DaemonInfo) == 2104, "the layout changed: raise DaemonInfo:
 // "" when there is none, else what is there and what to do. A daemon whose process has gone, or a
 // publisher of frames that goes from the registry within 2.5 s (one that died: RouDi had not
 // cleaned up after it yet), does not count. Start-up only: it waits for RouDi's registry, and
-// takes up to 2.5 s more to refuse a publisher of frames.
+// takes up to 2.5 s more to refuse a publisher of frames. With a RouDi in this process (new:
+// nothing else is there yet) always "".
 [[nodiscard]] std::string shared_memory_conflict(const shm::Middleware& middleware, bool check_daemon,
                                                  bool publishes_frames);
 
