@@ -12,6 +12,8 @@
 <archangel>
   <include file="defaults.xml"/>
   <behaviours path="../behaviours/library/goal_scoring"/>
+  <!-- With a second field's vision on the same group and port, add sender="ADDRESS" (this field's vision PC);
+       without it the first sender heard is taken and any other is dropped with a warning. -->
   <vision source="udp" address="224.5.23.2" port="10020" interface="0.0.0.0" scale="0" flip="false"/>
   <!-- deployment: RouDi runs as a service (iox-roudi); the daemon connects to it -->
   <shm roudi="external" app_name="archangel"/>

@@ -286,6 +286,17 @@ class Loader {
         ipv4_attr(a, "address", v.address);
         whole(a, "port", v.port, 1, 65535, "a UDP port");
         ipv4_attr(a, "interface", v.interface);
+        ipv4_attr(a, "sender", v.sender);
+        if (const auto* x = a.optional("sender"); x != nullptr && !v.sender.empty()) {
+          in_addr addr{};
+          (void)inet_pton(AF_INET, v.sender.c_str(), &addr);
+          if (IN_MULTICAST(ntohl(addr.s_addr)) || addr.s_addr == 0) {
+            a.diagnostics().error(x->value_loc, "bad-value",
+                                  "'sender' of <vision> is " + quote(x->value) +
+                                      ": expected the vision system's own (unicast) address, such as 192.168.1.20");
+            v.sender.clear();
+          }
+        }
         num(a, "scale", v.scale, {0, 1000, "a scale (behaviour mm per vision mm, 0: fit)"});
         flag(a, "flip", v.flip);
         whole(a, "max_datagram", v.max_datagram, 512, 65536, "a size in bytes");

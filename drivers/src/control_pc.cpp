@@ -47,9 +47,15 @@ struct ControlPc::Vision {
   shm::Publisher<shm::WorldFrame> publisher;
   std::atomic<bool> stop{false};
   std::atomic<std::uint64_t> packets{0}, malformed{0}, oversized{0};  // frames: publisher's counts
+  std::atomic<std::uint64_t> foreign{0};                               // datagrams of other senders
+  std::atomic<std::uint32_t> sender{0}, other_sender{0};
+  const bool sender_configured;
   std::thread thread;
 
-  explicit Vision(const VisionReceiverConfig& c) : receiver(c), publisher(shm::kWorldFrameTopic) {}
+  explicit Vision(const VisionReceiverConfig& c)
+      : receiver(c), publisher(shm::kWorldFrameTopic), sender_configured(receiver.stats().sender_configured) {
+    sender.store(receiver.stats().sender);
+  }
   void run() {
     while (!stop.load(std::memory_order_acquire)) {
       if (receiver.poll(20)) {
@@ -60,6 +66,9 @@ struct ControlPc::Vision {
       packets.store(s.ssl.packets + s.oversized, std::memory_order_relaxed);
       malformed.store(s.ssl.malformed, std::memory_order_relaxed);
       oversized.store(s.oversized, std::memory_order_relaxed);
+      sender.store(s.sender, std::memory_order_relaxed);
+      other_sender.store(s.other_sender, std::memory_order_relaxed);
+      foreign.store(s.foreign, std::memory_order_release);  // after the sender it names
     }
   }
 };
@@ -457,6 +466,10 @@ void ControlPc::make_status(bool running) {
     s.vision_packets = vision_->packets.load(std::memory_order_relaxed);
     s.vision_malformed = vision_->malformed.load(std::memory_order_relaxed);
     s.vision_oversized = vision_->oversized.load(std::memory_order_relaxed);
+    s.vision_foreign = vision_->foreign.load(std::memory_order_acquire);
+    s.vision_sender = vision_->sender.load(std::memory_order_relaxed);
+    s.vision_other_sender = vision_->other_sender.load(std::memory_order_relaxed);
+    s.vision_sender_configured = vision_->sender_configured ? 1 : 0;
     s.vision_unpublished = vision_->publisher.bytes().failed();
   } else if (sim_) {
     s.vision_frames = sim_->publisher.bytes().published();
@@ -537,7 +550,9 @@ std::string ControlPc::summary() const {
     case config::VisionSource::udp:
       out += "vision: thread receiving SSL-Vision on " + vision_->receiver.describe() + ", scale " +
              (cfg_.vision.scale == 0 ? std::string("fitted") : number(cfg_.vision.scale)) +
-             (cfg_.vision.flip ? ", flipped" : "") + " -> shared memory\n";
+             (cfg_.vision.flip ? ", flipped" : "") + ", from " +
+             (cfg_.vision.sender.empty() ? std::string("the first sender heard") : cfg_.vision.sender + " only") +
+             " -> shared memory\n";
       break;
     case config::VisionSource::shm:
       out += "vision: from shared memory (another process publishes, e.g. `archangel vision`)\n";
@@ -583,12 +598,21 @@ std::string ControlPc::summary() const {
   return out;
 }
 
+std::string ControlPc::vision_warning() const {
+  if (!vision_) return {};
+  const std::uint64_t foreign = vision_->foreign.load(std::memory_order_acquire);
+  return describe_foreign(foreign, vision_->other_sender.load(std::memory_order_relaxed),
+                          vision_->sender.load(std::memory_order_relaxed), vision_->sender_configured);
+}
+
 std::string ControlPc::statistics() const {
   std::string out = runtime_->summary();
   if (vision_) {
     out += "vision: " + std::to_string(vision_->publisher.bytes().published()) + " frames from " +
            std::to_string(vision_->packets.load()) + " packets, " + std::to_string(vision_->malformed.load()) +
-           " malformed, " + std::to_string(vision_->oversized.load()) + " oversized\n";
+           " malformed, " + std::to_string(vision_->oversized.load()) + " oversized; sender " +
+           describe_sender(vision_->sender.load(), vision_->sender_configured) + "\n";
+    if (const std::string foreign = vision_warning(); !foreign.empty()) out += "vision: " + foreign + "\n";
   }
   const std::uint64_t unpublished = vision_ ? vision_->publisher.bytes().failed()
                                     : sim_    ? sim_->publisher.bytes().failed()

@@ -5,6 +5,8 @@
 #include <cstdio>
 
 #include <archangel/behaviours/dump.hpp>
+#include <archangel/drivers/udp.hpp>
+#include <archangel/drivers/vision_receiver.hpp>
 #include <nlohmann/json.hpp>
 
 namespace archangel::drivers {
@@ -113,6 +115,11 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle, con
                  {"oversized", s.vision_oversized},
                  {"unpublished", s.vision_unpublished},
                  {"wrong_size", s.vision_wrong_size},
+                 {"sender", s.vision_sender != 0 ? nlohmann::json(ipv4_text(s.vision_sender)) : nullptr},
+                 {"sender_configured", s.vision_sender_configured != 0},
+                 {"foreign", s.vision_foreign},
+                 {"other_sender",
+                  s.vision_foreign != 0 ? nlohmann::json(ipv4_text(s.vision_other_sender)) : nullptr},
                  {"future_frames", s.future_frames},
                  {"implausible_objects", s.implausible_objects}};
   j["reports"] = {{"published", s.reports_published}, {"dropped", s.reports_dropped}};
@@ -187,6 +194,14 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
   appendf(out, "vision: %llu frames, %llu packets, %llu malformed, %llu oversized; newest frame age %s\n",
           static_cast<ull>(s.vision_frames), static_cast<ull>(s.vision_packets), static_cast<ull>(s.vision_malformed),
           static_cast<ull>(s.vision_oversized), age < 0 ? "(none)" : (std::to_string(age / 1000) + " us").c_str());
+  if (s.vision_source == static_cast<std::uint8_t>(config::VisionSource::udp)) {
+    out += "vision sender: " + describe_sender(s.vision_sender, s.vision_sender_configured != 0) + "\n";
+    if (s.vision_foreign != 0) {
+      out += "warning: " +
+             describe_foreign(s.vision_foreign, s.vision_other_sender, s.vision_sender, s.vision_sender_configured != 0) +
+             "\n";
+    }
+  }
   if (s.vision_unpublished != 0) {
     appendf(out, "not published: %llu frames found no shared-memory chunk (RouDi's memory pools are used up)\n",
             static_cast<ull>(s.vision_unpublished));

@@ -16,7 +16,7 @@ namespace archangel::drivers {
 
 namespace {
 
-in_addr parse_ipv4(const std::string& s, const char* what) {
+in_addr ipv4_or_throw(const std::string& s, const char* what) {
   in_addr a{};
   if (inet_pton(AF_INET, s.c_str(), &a) != 1) {
     throw std::runtime_error(std::string(what) + " '" + s + "' is not an IPv4 address (expected a.b.c.d)");
@@ -26,6 +26,18 @@ in_addr parse_ipv4(const std::string& s, const char* what) {
 
 }  // namespace
 
+std::string ipv4_text(std::uint32_t address) {
+  return std::to_string(address >> 24) + "." + std::to_string((address >> 16) & 0xff) + "." +
+         std::to_string((address >> 8) & 0xff) + "." + std::to_string(address & 0xff);
+}
+
+bool parse_ipv4(const std::string& text, std::uint32_t& address) {
+  in_addr a{};
+  if (inet_pton(AF_INET, text.c_str(), &a) != 1) return false;
+  address = ntohl(a.s_addr);
+  return true;
+}
+
 bool is_multicast(const std::string& ipv4) {
   in_addr a{};
   if (inet_pton(AF_INET, ipv4.c_str(), &a) != 1) return false;
@@ -33,7 +45,7 @@ bool is_multicast(const std::string& ipv4) {
 }
 
 UdpReceiver::UdpReceiver(const UdpEndpoint& at) : at_(at) {
-  const in_addr group = parse_ipv4(at.address, "UDP address");
+  const in_addr group = ipv4_or_throw(at.address, "UDP address");
   const bool multicast = IN_MULTICAST(ntohl(group.s_addr));
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
   if (fd_ < 0) throw std::runtime_error(rt::errno_message("cannot open a UDP socket", errno));
@@ -58,7 +70,7 @@ UdpReceiver::UdpReceiver(const UdpEndpoint& at) : at_(at) {
   if (multicast) {
     ip_mreq mreq{};
     mreq.imr_multiaddr = group;
-    mreq.imr_interface = parse_ipv4(at.interface, "multicast interface");
+    mreq.imr_interface = ipv4_or_throw(at.interface, "multicast interface");
     if (::setsockopt(fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof mreq) != 0) {
       const int err = errno;
       ::close(fd_);
@@ -82,9 +94,18 @@ UdpReceiver::Datagram UdpReceiver::receive(void* buffer, std::size_t capacity, i
   pollfd p{fd_, POLLIN, 0};
   if (::poll(&p, 1, timeout_ms) <= 0) return d;
   // MSG_TRUNC: the return value is the datagram's real length, so an oversized one is recognised.
-  const ssize_t n = rt::retry_eintr([&] { return ::recv(fd_, buffer, capacity, MSG_TRUNC | MSG_DONTWAIT); });
+  sockaddr_in from{};
+  socklen_t from_size = sizeof from;
+  const ssize_t n = rt::retry_eintr([&] {
+    from_size = sizeof from;
+    return ::recvfrom(fd_, buffer, capacity, MSG_TRUNC | MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&from), &from_size);
+  });
   if (n < 0) return d;
   d.ready = true;
+  if (from_size >= sizeof from && from.sin_family == AF_INET) {
+    d.from = ntohl(from.sin_addr.s_addr);
+    d.from_port = ntohs(from.sin_port);
+  }
   d.truncated = static_cast<std::size_t>(n) > capacity;
   d.size = d.truncated ? capacity : static_cast<std::size_t>(n);
   return d;
@@ -98,7 +119,7 @@ UdpSender::UdpSender(const UdpEndpoint& to) : to_(to) {
   sockaddr_in a{};
   a.sin_family = AF_INET;
   a.sin_port = htons(to.port);
-  a.sin_addr = parse_ipv4(to.address, "UDP address");
+  a.sin_addr = ipv4_or_throw(to.address, "UDP address");
   static_assert(sizeof a <= sizeof addr_);
   std::memcpy(addr_, &a, sizeof a);
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
@@ -106,6 +127,16 @@ UdpSender::UdpSender(const UdpEndpoint& to) : to_(to) {
   if (IN_MULTICAST(ntohl(a.sin_addr.s_addr))) {
     const unsigned char ttl = 1;  // stay on the local network, as grSim does
     ::setsockopt(fd_, IPPROTO_IP, IP_MULTICAST_TTL, &ttl, sizeof ttl);
+  }
+  if (to.interface != "0.0.0.0" && !to.interface.empty()) {
+    sockaddr_in local{};
+    local.sin_family = AF_INET;
+    local.sin_addr = ipv4_or_throw(to.interface, "local address");
+    if (::bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
+      const int err = errno;
+      ::close(fd_);
+      throw std::runtime_error(rt::errno_message("cannot send from " + to.interface, err));
+    }
   }
 }
 

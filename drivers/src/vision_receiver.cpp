@@ -1,5 +1,7 @@
 #include "archangel/drivers/vision_receiver.hpp"
 
+#include <stdexcept>
+
 #include <archangel/rt/clock.hpp>
 
 namespace archangel::drivers {
@@ -10,11 +12,33 @@ VisionReceiverConfig vision_receiver_config(const config::SystemConfig& cfg) {
   vc.transform = {cfg.field.length, cfg.field.width, cfg.vision.scale, cfg.vision.flip};
   vc.perception = cfg.perception;
   vc.max_datagram = cfg.vision.max_datagram;
+  vc.sender = cfg.vision.sender;
   return vc;
 }
 
+std::string describe_sender(std::uint32_t sender, bool configured) {
+  if (sender == 0) return "none yet";
+  return ipv4_text(sender) + (configured ? " (configured)" : " (the first heard)");
+}
+
+std::string describe_foreign(std::uint64_t foreign, std::uint32_t other_sender, std::uint32_t sender,
+                             bool configured) {
+  if (foreign == 0) return {};
+  std::string out = std::to_string(foreign) + " datagram" + (foreign == 1 ? "" : "s") + " from another sender (" +
+                    ipv4_text(other_sender) + ") dropped: ";
+  if (configured) return out + "not the configured <vision sender=\"" + ipv4_text(sender) + "\">";
+  return out + "two vision systems send to this group and port, and the frames come from the first heard (" +
+         ipv4_text(sender) + "); say which is this field's with <vision sender=\"...\">";
+}
+
 VisionReceiver::VisionReceiver(const VisionReceiverConfig& cfg)
-    : socket_(cfg.endpoint), decoder_(cfg.transform), filter_(cfg.perception), buffer_(cfg.max_datagram) {}
+    : socket_(cfg.endpoint), decoder_(cfg.transform), filter_(cfg.perception), buffer_(cfg.max_datagram) {
+  if (!cfg.sender.empty() && !parse_ipv4(cfg.sender, configured_)) {
+    throw std::runtime_error("vision sender '" + cfg.sender + "' is not an IPv4 address (expected a.b.c.d)");
+  }
+  stats_.sender = configured_;
+  stats_.sender_configured = configured_ != 0;
+}
 
 bool VisionReceiver::poll(int timeout_ms) {
   bool news = false;
@@ -23,6 +47,11 @@ bool VisionReceiver::poll(int timeout_ms) {
     const auto d = socket_.receive(buffer_.data(), buffer_.size(), wait);
     if (!d.ready) break;
     wait = 0;  // after the first, only what is already waiting
+    if (stats_.sender != 0 && d.from != stats_.sender) {
+      ++stats_.foreign;
+      stats_.other_sender = d.from;
+      continue;
+    }
     const std::int64_t now = rt::monotonic_ns();
     stats_.last_packet_ns = now;
     if (d.truncated) {
@@ -30,7 +59,9 @@ bool VisionReceiver::poll(int timeout_ms) {
       continue;
     }
     RawDetection det;
-    if (decoder_.decode(buffer_.data(), d.size, now, det) == SslDecoder::Result::detection) {
+    const auto result = decoder_.decode(buffer_.data(), d.size, now, det);
+    if (result != SslDecoder::Result::malformed && stats_.sender == 0) stats_.sender = d.from;
+    if (result == SslDecoder::Result::detection) {
       filter_.add(det);
       ++stats_.frames;
       news = true;

@@ -250,13 +250,14 @@ TEST(SystemConfig, TheReferenceDocumentsEveryElementAndAttributeTheLoaderTakes) 
 
 TEST(SystemConfig, VisionSharedMemoryAndSenderThreads) {
   Diagnostics d;
-  const auto cfg = parse(R"(<vision source="udp" address="127.0.0.1" port="10020" scale="0" flip="true"/>
+  const auto cfg = parse(R"(<vision source="udp" address="127.0.0.1" port="10020" scale="0" flip="true" sender="10.1.2.3"/>
 <shm roudi="external" app_name="ctl_pc"/><control priority="85" sender_priority="75" sender_cpu="1"/>)",
                          d);
   ASSERT_TRUE(cfg) << ::testing::PrintToString(messages(d));
   EXPECT_EQ(cfg->vision.source, VisionSource::udp);
   EXPECT_EQ(cfg->vision.address, "127.0.0.1");
   EXPECT_EQ(cfg->vision.port, 10020);
+  EXPECT_EQ(cfg->vision.sender, "10.1.2.3");
   EXPECT_EQ(cfg->vision.scale, 0.0F);
   EXPECT_TRUE(cfg->vision.flip);
   EXPECT_EQ(cfg->shm.roudi, RouDiMode::external);
@@ -269,6 +270,7 @@ TEST(SystemConfig, VisionSharedMemoryAndSenderThreads) {
   ASSERT_TRUE(def);
   EXPECT_EQ(def->vision.address, "224.5.23.2");
   EXPECT_EQ(def->vision.port, 10006);
+  EXPECT_EQ(def->vision.sender, "");  // the first heard
   EXPECT_EQ(def->shm.roudi, RouDiMode::in_process);
 }
 
@@ -285,6 +287,13 @@ TEST(SystemConfig, BadVisionAndLinkAttributesAreLocated) {
   EXPECT_EQ(error_of(R"(<vision address="224.5.23"/>)"),
             "c.xml:2:18: error: 'address' of <vision> is '224.5.23': expected an IPv4 address such as 224.5.23.2 "
             "[bad-value]");
+  EXPECT_EQ(error_of(R"(<vision sender="224.5.23.2"/>)"),
+            "c.xml:2:17: error: 'sender' of <vision> is '224.5.23.2': expected the vision system's own (unicast) "
+            "address, such as 192.168.1.20 [bad-value]");
+  EXPECT_EQ(error_of(R"(<vision sender="0.0.0.0"/>)"),
+            "c.xml:2:17: error: 'sender' of <vision> is '0.0.0.0': expected the vision system's own (unicast) "
+            "address, such as 192.168.1.20 [bad-value]");
+  EXPECT_THAT(error_of(R"(<vision sender="vision-pc"/>)"), ::testing::HasSubstr("expected an IPv4 address"));
   EXPECT_THAT(error_of(R"(<vision source="camera"/>)"), StartsWith("c.xml:2:17: error: "));
   EXPECT_THAT(error_of(R"(<vision source="camera"/>)"), ::testing::HasSubstr("udp"));
   EXPECT_THAT(error_of(R"(<shm roudi="maybe"/>)"), StartsWith("c.xml:2:13: error: "));

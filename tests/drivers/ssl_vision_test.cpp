@@ -200,6 +200,95 @@ TEST(VisionReceiver, ReceivesOn127001MergesCamerasAndDropsWhatIsWrong) {
   EXPECT_EQ(robots, 1);
 }
 
+// Two vision systems on one group and port (two fields of one lab): the frames come from one
+// sender only, by address (a restarted ssl-vision sends from another port); the other's
+// datagrams are counted and dropped and its address kept. Loopback has all of 127/8, so the
+// senders are 127.0.0.2, .3 and .4, each sending to 127.0.0.1.
+TEST(VisionReceiver, TakesTheFramesOfOneVisionSystemAndDropsAnothersOnTheSameGroup) {
+  const auto scene = [](float ball_x, std::uint32_t frame = 1) {
+    SslScene s;
+    s.frame_number = frame;
+    s.t_capture = s.t_sent = frame;
+    s.balls.push_back({0, ball_x, 0, 0, 1});
+    return encode_ssl(s);
+  };
+  const auto drain = [](VisionReceiver& rx, std::uint64_t datagrams) {
+    for (int i = 0; i < 40; ++i) {
+      const auto& st = rx.stats();
+      if (st.ssl.packets + st.oversized + st.foreign >= datagrams) break;
+      (void)rx.poll(50);
+    }
+  };
+  VisionReceiverConfig cfg;
+  cfg.endpoint = {"127.0.0.1", 0, "0.0.0.0"};
+  {
+    VisionReceiver rx(cfg);
+    EXPECT_EQ(rx.stats().sender, 0u);
+    UdpSender garbage({"127.0.0.1", rx.port(), "127.0.0.3"});
+    UdpSender ours({"127.0.0.1", rx.port(), "127.0.0.2"});
+    UdpSender theirs({"127.0.0.1", rx.port(), "127.0.0.4"});
+    // Garbage first does not choose the sender; the first wrapper packet does.
+    ASSERT_TRUE(garbage.send("junk", 4));
+    drain(rx, 1);
+    EXPECT_EQ(rx.stats().ssl.malformed, 1u);
+    EXPECT_EQ(rx.stats().sender, 0u);
+    const std::string a = scene(100);
+    ASSERT_TRUE(ours.send(a.data(), a.size()));
+    drain(rx, 2);
+    EXPECT_EQ(rx.stats().sender, 0x7f000002u);
+    EXPECT_FALSE(rx.stats().sender_configured);
+    const std::string b = scene(-900);
+    for (int i = 0; i < 3; ++i) ASSERT_TRUE(theirs.send(b.data(), b.size()));
+    ASSERT_TRUE(garbage.send("junk", 4));
+    drain(rx, 6);
+    EXPECT_EQ(rx.stats().foreign, 4u);
+    EXPECT_EQ(rx.stats().other_sender, 0x7f000003u);  // the latest other sender
+    EXPECT_EQ(rx.stats().ssl.detections, 1u);           // theirs were not decoded
+    EXPECT_EQ(rx.stats().ssl.malformed, 1u);
+    EXPECT_NEAR(rx.frame(rt::monotonic_ns()).ball.x, 1370 + 100, 1);
+    // Ours restarted: another socket, another port, the same address: taken.
+    UdpSender restarted({"127.0.0.1", rx.port(), "127.0.0.2"});
+    const std::string c = scene(100, 2);
+    ASSERT_TRUE(restarted.send(c.data(), c.size()));
+    drain(rx, 7);
+    EXPECT_EQ(rx.stats().ssl.detections, 2u);
+    EXPECT_EQ(rx.stats().foreign, 4u);
+    EXPECT_EQ(describe_sender(rx.stats().sender, false), "127.0.0.2 (the first heard)");
+    EXPECT_EQ(describe_foreign(rx.stats().foreign, rx.stats().other_sender, rx.stats().sender, false),
+              "4 datagrams from another sender (127.0.0.3) dropped: two vision systems send to this group and "
+              "port, and the frames come from the first heard (127.0.0.2); say which is this field's with "
+              "<vision sender=\"...\">");
+  }
+  {
+    // The configured sender only, even when another is heard first.
+    cfg.sender = "127.0.0.4";
+    VisionReceiver rx(cfg);
+    EXPECT_EQ(rx.stats().sender, 0x7f000004u);
+    EXPECT_TRUE(rx.stats().sender_configured);
+    UdpSender ours({"127.0.0.1", rx.port(), "127.0.0.2"});
+    UdpSender theirs({"127.0.0.1", rx.port(), "127.0.0.4"});
+    const std::string a = scene(100);
+    const std::string b = scene(-900);
+    ASSERT_TRUE(ours.send(a.data(), a.size()));
+    ASSERT_TRUE(theirs.send(b.data(), b.size()));
+    drain(rx, 2);
+    EXPECT_EQ(rx.stats().foreign, 1u);
+    EXPECT_EQ(rx.stats().ssl.detections, 1u);
+    EXPECT_NEAR(rx.frame(rt::monotonic_ns()).ball.x, 1370 - 900, 1);
+    EXPECT_EQ(describe_foreign(1, 0x7f000002u, 0x7f000004u, true),
+              "1 datagram from another sender (127.0.0.2) dropped: not the configured <vision sender=\"127.0.0.4\">");
+  }
+  cfg.sender = "vision-pc";
+  EXPECT_THROW(VisionReceiver{cfg}, std::runtime_error);
+  EXPECT_EQ(describe_sender(0, false), "none yet");
+  try {
+    UdpSender nowhere({"127.0.0.1", 9, "192.0.2.1"});  // an address this machine does not have
+    ADD_FAILURE() << "bound to an address that is not this machine's";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot send from 192.0.2.1"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Udp, MulticastIsRecognisedAndBadAddressesAreRefusedClearly) {
   EXPECT_TRUE(is_multicast("224.5.23.2"));
   EXPECT_FALSE(is_multicast("127.0.0.1"));

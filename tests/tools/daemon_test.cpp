@@ -92,7 +92,10 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   //                with their goal at x = 2740, but 800 mm away;
   //   3.0 - 5.0 s  robot at (1365, 760), touching the ball: lined up and close;
   //   5.0 s -      no more packets.
+  // From 2.6 s a second vision system (another field of the lab, from 127.0.0.2) sends to the same
+  // port, its robot 3 elsewhere: its datagrams are dropped, said, and the robot still kicks.
   drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
+  drivers::UdpSender other_field(drivers::UdpEndpoint{"127.0.0.1", vision_port, "127.0.0.2"});
   std::vector<Command> commands;
   std::atomic<bool> listening{true};
   std::thread listener([&] {
@@ -131,6 +134,12 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
     s.balls.clear();
     const std::string b = drivers::encode_ssl(s);
     ASSERT_TRUE(vision.send(b.data(), b.size()));
+    if (t > 2.6) {
+      s.blue = {at(400, 300, 3.1F, 3)};
+      s.balls = {at(2000, 1200, 0)};
+      const std::string c = drivers::encode_ssl(s);
+      ASSERT_TRUE(other_field.send(c.data(), c.size()));
+    }
     if (!status_done && t > 2.5) {
       status_done = true;
       const auto st = test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", "3"});
@@ -153,6 +162,14 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   EXPECT_NE(daemon.err.find("): stopped every robot\n"), std::string::npos) << daemon.err;
   EXPECT_NE(daemon.err.find("final stop written"), std::string::npos) << daemon.err;
   ASSERT_FALSE(commands.empty()) << daemon.err;
+  EXPECT_NE(daemon.err.find(", from the first sender heard -> shared memory\n"), std::string::npos) << daemon.err;
+  EXPECT_NE(daemon.err.find("archangel run: warning: vision: "), std::string::npos) << daemon.err;
+  EXPECT_NE(daemon.err.find(" datagrams from another sender (127.0.0.2) dropped: two vision systems send to this group "
+                            "and port, and the frames come from the first heard (127.0.0.1); say which is this "
+                            "field's with <vision sender=\"...\">\n"),
+            std::string::npos)
+      << daemon.err;
+  EXPECT_NE(daemon.err.find("oversized; sender 127.0.0.1 (the first heard)\n"), std::string::npos) << daemon.err;
 
   // Phase 1: driven forwards, towards the ball, without kicking (too far, goal scoring change 4).
   int forward = 0, phase1 = 0, kicks_far = 0;
@@ -193,6 +210,8 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   EXPECT_GT(j["vision"]["frames"].get<std::uint64_t>(), 30U);
   EXPECT_EQ(j["vision"]["unpublished"].get<std::uint64_t>(), 0U);  // every frame found a chunk
   EXPECT_EQ(j["vision"]["wrong_size"].get<std::uint64_t>(), 0U);   // and was of this build's size
+  EXPECT_EQ(j["vision"]["sender"], "127.0.0.1");
+  EXPECT_FALSE(j["vision"]["sender_configured"].get<bool>());
   ASSERT_EQ(j["robots"].size(), 1U);
   // The configuration it runs, as it said at start-up.
   EXPECT_TRUE(fs::equivalent(j["configuration"]["file"].get<std::string>(), config)) << status_json;
@@ -221,6 +240,13 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
   </robot>
 </archangel>
 )";
+  // The second vision process is told its vision system's address.
+  const std::string config2 = (dir_ / "split2.xml").string();
+  std::ofstream(config2) << R"(<archangel>
+  <include file=")" << config << R"("/>
+  <vision sender="127.0.0.1"/>
+</archangel>
+)";
   const std::int64_t start = rt::monotonic_ns();
   const auto since = [&] { return static_cast<double>(rt::monotonic_ns() - start) * 1e-9; };
   test::ProcessResult daemon, vision1, vision2;
@@ -240,6 +266,7 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
     }
   });
   drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
+  drivers::UdpSender other_field(drivers::UdpEndpoint{"127.0.0.1", vision_port, "127.0.0.2"});
   std::uint32_t frame = 0;
   bool started1 = false, started2 = false;
   while (since() < 9.0) {
@@ -249,7 +276,7 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
     }
     if (!started2 && since() > 5.5) {  // vision process 2: about 5.5 s .. 9.0 s
       started2 = true;
-      v2 = std::thread([&] { vision2 = test::run_process({ARCHANGEL_CLI, "vision", "--config", config}, "", SIGTERM, 3500); });
+      v2 = std::thread([&] { vision2 = test::run_process({ARCHANGEL_CLI, "vision", "--config", config2}, "", SIGTERM, 3500); });
     }
     drivers::SslScene s;
     s.frame_number = ++frame;
@@ -259,6 +286,13 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
     s.blue.push_back(at(700, 760, 0, 3));
     const std::string bytes = drivers::encode_ssl(s);
     ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
+    // Another field's vision system on the same port, while each vision process runs.
+    if ((since() > 2.0 && since() < 3.5) || (since() > 6.5 && since() < 7.5)) {
+      s.blue = {at(400, 300, 3.1F, 3)};
+      s.balls = {at(2000, 1200, 0)};
+      const std::string other = drivers::encode_ssl(s);
+      ASSERT_TRUE(other_field.send(other.data(), other.size()));
+    }
     rt::sleep_until(start + static_cast<std::int64_t>(frame) * 16'666'667);
   }
   v1.join();
@@ -270,6 +304,21 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
   ASSERT_EQ(vision1.status, 0) << vision1.err;
   ASSERT_EQ(vision2.status, 0) << vision2.err;
   EXPECT_NE(daemon.err.find("vision: from shared memory"), std::string::npos) << daemon.err;
+  // The first took the first sender heard and said the other; the second only the configured one.
+  // (How many datagrams the warning counts depends on how many were waiting when it came.)
+  EXPECT_NE(vision1.err.find("archangel vision: warning: "), std::string::npos) << vision1.err;
+  EXPECT_NE(vision1.err.find(" from another sender (127.0.0.2) dropped: two vision systems send to this group and "
+                             "port, and the frames come from the first heard (127.0.0.1)"),
+            std::string::npos)
+      << vision1.err;
+  EXPECT_NE(vision1.err.find(" from another sender dropped; sender 127.0.0.1 (the first heard)\n"), std::string::npos)
+      << vision1.err;
+  EXPECT_NE(vision2.err.find(" from another sender (127.0.0.2) dropped: not the configured "
+                             "<vision sender=\"127.0.0.1\">\n"),
+            std::string::npos)
+      << vision2.err;
+  EXPECT_NE(vision2.err.find(" from another sender dropped; sender 127.0.0.1 (configured)\n"), std::string::npos)
+      << vision2.err;
 
   const auto moving_share = [&](double from, double to) {
     int n = 0, moving = 0;

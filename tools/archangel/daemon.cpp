@@ -298,9 +298,18 @@ int run_daemon(const ProcessArgs& a) {
     }
   };
   say_recorder();  // what the limit deleted at start-up
+  // Datagrams from a second vision system: said once for each other sender, when it first comes.
+  std::uint32_t said_sender = 0;
+  const auto say_vision = [&] {
+    const auto& st = pc->status();
+    if (st.vision_foreign == 0 || st.vision_other_sender == said_sender) return;
+    said_sender = st.vision_other_sender;
+    std::cerr << "archangel run: warning: vision: " << pc->vision_warning() << "\n" << std::flush;
+  };
   while (!signal) {
     if (!pc->service()) break;                       // a simulated scenario has run its time
     say_recorder();
+    say_vision();
     const std::int64_t now = rt::monotonic_ns();
     if (end != 0 && now >= end) break;
     roudi.check(now);
@@ -359,8 +368,19 @@ int run_vision(const ProcessArgs& a) {
   const auto published = [&] { return publisher->bytes().published(); };
   const auto unpublished = [&] { return publisher->bytes().failed(); };
   RouDiWatch roudi(middleware->roudi() == shm::RouDi::external, "archangel vision");
+  std::uint32_t said_sender = 0;  // the other vision sender last said
+  const auto sender_line = [&] {
+    const auto& s = receiver->stats();
+    return "sender " + drivers::describe_sender(s.sender, s.sender_configured);
+  };
   while (!signal && (end == 0 || rt::monotonic_ns() < end)) {
     if (receiver->poll(20)) (void)publisher->publish(receiver->frame(rt::monotonic_ns()));
+    if (const auto& s = receiver->stats(); s.foreign != 0 && s.other_sender != said_sender) {
+      said_sender = s.other_sender;
+      std::cerr << "archangel vision: warning: "
+                << drivers::describe_foreign(s.foreign, s.other_sender, s.sender, s.sender_configured) << "\n"
+                << std::flush;
+    }
     signal = rt::ShutdownSignals::receive(0);
     roudi.check(rt::monotonic_ns());
     if (rt::monotonic_ns() >= next_line) {
@@ -368,7 +388,7 @@ int run_vision(const ProcessArgs& a) {
       const auto& s = receiver->stats();
       std::cerr << "archangel vision: " << s.ssl.packets << " packets, " << published() << " frames, "
                 << s.ssl.malformed << " malformed, " << s.oversized << " oversized, " << unpublished()
-                << " not published\n";
+                << " not published, " << s.foreign << " from another sender; " << sender_line() << "\n";
     }
   }
   const StopSignal stopped(signal, middleware->roudi() == shm::RouDi::external);
@@ -376,7 +396,8 @@ int run_vision(const ProcessArgs& a) {
   const auto& s = receiver->stats();
   std::cerr << "archangel vision: " << s.ssl.packets << " packets, " << published() << " frames published, "
             << s.ssl.malformed << " malformed, " << s.oversized << " oversized dropped, " << unpublished()
-            << " not published (no shared-memory chunk)\n";
+            << " not published (no shared-memory chunk), " << s.foreign << " from another sender dropped; "
+            << sender_line() << "\n";
   return stopped.by_roudi ? kExitInput : kExitOk;
 }
 

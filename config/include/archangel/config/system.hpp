@@ -151,6 +151,9 @@ struct VisionConfig {
   std::string address = "224.5.23.2";  // ssl-vision's multicast group; 127.0.0.1 or a unicast address also work
   std::uint16_t port = 10006;          // ssl-vision 10006, grSim 10020
   std::string interface = "0.0.0.0";   // multicast: the interface's IPv4 address
+  // The vision system's address: datagrams from any other are dropped (counted). Empty: the first
+  // sender of a wrapper packet is taken and the others dropped (two fields on one group and port).
+  std::string sender;
   float scale = 1;                     // behaviour mm per vision mm; 0: fit the field from the geometry packets
   bool flip = false;                   // we attack towards the vision frame's -x
   std::uint32_t max_datagram = 65536;  // larger datagrams are dropped (counted)

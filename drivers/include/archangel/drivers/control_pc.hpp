@@ -47,7 +47,8 @@ struct StatusReport {
   static constexpr std::size_t kName = 32;
   static constexpr std::size_t kText = 64;
   static constexpr std::uint32_t kMagic = 0x54534141;  // "AAST" in memory
-  static constexpr std::uint32_t kVersion = 3;  // 2: the behaviours running and their reloads; 3: the recorder
+  // 2: the behaviours running and their reloads; 3: the recorder; 4: the vision sender
+  static constexpr std::uint32_t kVersion = 4;
   std::uint32_t magic = kMagic;
   std::uint32_t version = kVersion;
   std::uint64_t sequence = 0;
@@ -70,6 +71,11 @@ struct StatusReport {
   std::uint64_t implausible_objects = 0;  // found objects taken as not seen (non-finite or absurd numbers)
   std::uint64_t vision_unpublished = 0;   // frames that found no shared-memory chunk (RouDi's pools used up)
   std::uint64_t vision_wrong_size = 0;    // frames of another size than this build's (another version), dropped
+  std::uint64_t vision_foreign = 0;       // datagrams from another vision sender than the one used, dropped
+  std::uint32_t vision_sender = 0;        // IPv4 (host order) the frames come from, 0: none yet
+  std::uint32_t vision_other_sender = 0;  // the latest other sender, with vision_foreign
+  std::uint8_t vision_sender_configured = 0;  // vision_sender is <vision sender=> (else the first heard)
+  std::uint8_t reserved_vision[7] = {};
   std::uint64_t reports_published = 0, reports_dropped = 0;
   std::uint64_t behaviours_hash = 0;  // source hash of the behaviour set the newest reports ran
   std::uint32_t behaviours = 0;       // its behaviours
@@ -96,7 +102,7 @@ struct StatusReport {
 };
 static_assert(sizeof(StatusReport) + shm::kLoanPadding <= shm::kSmallChunkBytes,
               "the status travels in RouDi's small chunks");
-static_assert(sizeof(StatusReport) == 4056, "the status's layout changed: raise StatusReport::kVersion and this size");
+static_assert(sizeof(StatusReport) == 4080, "the status's layout changed: raise StatusReport::kVersion and this size");
 
 inline constexpr shm::Topic kDaemonTopic{"archangel", "control", "daemon"};
 
@@ -218,6 +224,9 @@ class ControlPc {
   [[nodiscard]] std::string summary() const;
   // Statistics for the end of the run, several lines.
   [[nodiscard]] std::string statistics() const;
+  // With <vision source="udp">: what was dropped from another vision sender, and how to choose
+  // (empty while nothing was).
+  [[nodiscard]] std::string vision_warning() const;
   [[nodiscard]] const StatusReport& status() const noexcept { return status_; }
   [[nodiscard]] rt::Runtime& runtime() noexcept { return *runtime_; }
   // The recording (record_path), null without one. Its error() is set once a write failed; the

@@ -11,10 +11,16 @@ namespace archangel::drivers {
 struct UdpEndpoint {
   std::string address = "127.0.0.1";  // IPv4; a multicast group (224.0.0.0/4) for receivers
   std::uint16_t port = 0;
-  std::string interface = "0.0.0.0";   // multicast: the interface to join on (its IPv4 address)
+  // Receivers of a multicast group: the interface to join on (its IPv4 address). Senders: the
+  // local address to send from (0.0.0.0: the one the route gives).
+  std::string interface = "0.0.0.0";
 };
 
 [[nodiscard]] bool is_multicast(const std::string& ipv4);
+// An IPv4 address (host byte order) as a.b.c.d.
+[[nodiscard]] std::string ipv4_text(std::uint32_t address);
+// a.b.c.d in host byte order; false when `text` is not one.
+[[nodiscard]] bool parse_ipv4(const std::string& text, std::uint32_t& address);
 
 class UdpReceiver {
  public:
@@ -28,6 +34,8 @@ class UdpReceiver {
     std::size_t size = 0;    // bytes stored in the buffer
     bool truncated = false;  // the datagram was larger than the buffer (the rest is lost)
     bool ready = false;      // false: timeout (or interrupted) with nothing received
+    std::uint32_t from = 0;  // the sender's IPv4 address, host byte order
+    std::uint16_t from_port = 0;
   };
   // Waits up to `timeout_ms` for one datagram.
   [[nodiscard]] Datagram receive(void* buffer, std::size_t capacity, int timeout_ms) noexcept;
@@ -42,7 +50,8 @@ class UdpReceiver {
 
 class UdpSender {
  public:
-  // A socket that sends to `to`. Throws when the address is not an IPv4 address.
+  // A socket that sends to `to` (from `to.interface` when that is not 0.0.0.0). Throws when an
+  // address is not an IPv4 address or the local one cannot be bound.
   explicit UdpSender(const UdpEndpoint& to);
   UdpSender(const UdpSender&) = delete;
   UdpSender& operator=(const UdpSender&) = delete;

@@ -5,8 +5,15 @@
 // oversized datagrams are counted and dropped; a quiet socket is not an error (frames simply stop,
 // and the controller stops the robots when the newest one is too old).
 //
+// One vision system: two on one group and port (two fields of one lab, each with its ssl-vision)
+// would mix their balls and robots in one world. Datagrams come from the configured sender only,
+// or, with none configured, from the first that sends a wrapper packet (garbage does not choose
+// it); the others' are dropped and counted, and the latest other sender is kept to be named. The
+// choice is by address, not port: a restarted ssl-vision sends from another port.
+//
 // Threading: one thread (a vision process or a thread of `archangel run`), not real-time.
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <archangel/config/system.hpp>
@@ -22,6 +29,7 @@ struct VisionReceiverConfig {
   VisionTransform transform;
   config::PerceptionConfig perception;
   std::size_t max_datagram = 65536;  // larger datagrams are dropped as oversized
+  std::string sender;                // IPv4 of the vision system; empty: the first that sends
 };
 
 // The receiver a system configuration asks for: its <vision> endpoint and transform, <field>,
@@ -32,8 +40,18 @@ struct VisionStats {
   SslStats ssl;
   std::uint64_t oversized = 0;
   std::uint64_t frames = 0;           // world frames produced
-  std::int64_t last_packet_ns = 0;    // CLOCK_MONOTONIC of the last datagram, 0: none yet
+  std::int64_t last_packet_ns = 0;    // CLOCK_MONOTONIC of the last datagram taken, 0: none yet
+  std::uint32_t sender = 0;           // IPv4 (host order) datagrams are taken from; 0: none yet
+  bool sender_configured = false;     // `sender` is the configured one (else the first heard)
+  std::uint64_t foreign = 0;          // datagrams from other senders, dropped
+  std::uint32_t other_sender = 0;     // the latest of those senders
 };
+
+// "10.0.0.5 (configured)", "10.0.0.5 (the first heard)", "none yet"; and, with datagrams from
+// another sender, what was dropped and how to choose: for logs and `archangel status`.
+[[nodiscard]] std::string describe_sender(std::uint32_t sender, bool configured);
+[[nodiscard]] std::string describe_foreign(std::uint64_t foreign, std::uint32_t other_sender, std::uint32_t sender,
+                                           bool configured);
 
 class VisionReceiver {
  public:
@@ -55,6 +73,7 @@ class VisionReceiver {
   PerceptualFilter filter_;
   std::vector<unsigned char> buffer_;
   VisionStats stats_;
+  std::uint32_t configured_ = 0;
 };
 
 }  // namespace archangel::drivers
