@@ -1,5 +1,6 @@
 #include "archangel/drivers/control_pc.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -142,6 +143,11 @@ std::vector<ConfigurationProblem> configuration_problems(const config::SystemCon
   return out;
 }
 
+std::uint64_t pid_namespace() noexcept {
+  struct stat st {};
+  return ::stat("/proc/self/ns/pid", &st) == 0 ? static_cast<std::uint64_t>(st.st_ino) : 0;
+}
+
 namespace {
 // A process that runs: there, and not a zombie (dead, its parent not told yet).
 bool process_runs(std::int32_t pid) {
@@ -157,6 +163,11 @@ bool process_runs(std::int32_t pid) {
 }
 }  // namespace
 
+bool daemon_gone(const DaemonInfo& d) {
+  const std::uint64_t ours = pid_namespace();
+  return ours != 0 && d.pid_namespace == ours && !process_runs(d.pid);
+}
+
 std::string shared_memory_conflict(const shm::Middleware& middleware, bool check_daemon, bool publishes_frames) {
   if (middleware.roudi() == shm::RouDi::in_process) return {};  // its own RouDi: nothing else is there yet
   if (check_daemon && middleware.offered(kDaemonTopic)) {
@@ -169,7 +180,7 @@ std::string shared_memory_conflict(const shm::Middleware& middleware, bool check
       const auto n = sub.bytes().take_latest(info.get(), sizeof *info);
       if (n != 0) {
         if (check_daemon_info(*info, n).empty()) {
-          gone = !process_runs(info->pid);
+          gone = daemon_gone(*info);
           who += " (pid " + std::to_string(info->pid) +
                  (info->configuration[0] != '\0' ? std::string(", configuration ") + info->configuration.data() : "") +
                  ")";
@@ -304,6 +315,7 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
   {
     auto info = std::make_unique<DaemonInfo>();
     info->pid = static_cast<std::int32_t>(::getpid());
+    info->pid_namespace = pid_namespace();
     copy_text(info->archangel, ARCHANGEL_VERSION);
     if (!cfg.files.empty()) {
       const std::string file = origin_path(cfg.files.front());

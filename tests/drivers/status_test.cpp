@@ -3,6 +3,9 @@
 // reads outside the messages.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -54,6 +57,30 @@ TEST(Status, AWholeStatusOfThisVersionIsShownAsTextAndJson) {
   const auto b = nlohmann::json::parse(status_json(*s, nullptr))["behaviours"];
   EXPECT_EQ(b["source_hash"], "7ec6a08ee61802dc");
   EXPECT_EQ(b["reloads"], 1);
+}
+
+// A daemon is gone when its pid is not there (or a zombie), asked only in its own pid namespace:
+// elsewhere the same number may be another process, or none.
+TEST(Status, ADaemonIsGoneOnlyWhenItsPidIsNotThereInItsOwnNamespace) {
+  ASSERT_NE(pid_namespace(), 0u) << "no /proc/self/ns/pid here";
+  DaemonInfo d;
+  d.pid = static_cast<std::int32_t>(::getpid());
+  d.pid_namespace = pid_namespace();
+  EXPECT_FALSE(daemon_gone(d));
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) ::_exit(0);
+  d.pid = child;
+  // Dead but not reaped: a zombie is gone too.
+  for (int i = 0; i < 200 && !daemon_gone(d); ++i) ::usleep(5000);
+  EXPECT_TRUE(daemon_gone(d));
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, 0), child);
+  EXPECT_TRUE(daemon_gone(d));
+  d.pid_namespace = pid_namespace() + 1;  // another namespace: its pids are not ours to ask
+  EXPECT_FALSE(daemon_gone(d));
+  d.pid_namespace = 0;  // a daemon that could not tell
+  EXPECT_FALSE(daemon_gone(d));
 }
 
 // The vision sender the daemon takes its frames from, and what it dropped from another.

@@ -654,6 +654,15 @@ TEST_F(Daemon, ADaemonStartedRightAfterOneWasKilledWaitsForRouDiToCleanUpInstead
                           SIGKILL, 1500);
     ASSERT_EQ(killed.status, 128 + SIGKILL) << killed.err;
     ASSERT_NE(killed.err.find("archangel run: started"), std::string::npos) << killed.err;
+    // Asked at once, RouDi still has its last status, which says running: said to be gone, exit 1
+    // (or, had RouDi already removed it, no status at all).
+    const auto status = test::run_process({ARCHANGEL_CLI, "status", "--timeout", "2"});
+    EXPECT_EQ(status.status, 1) << status.out << status.err;
+    const bool said_gone = status.err.find("archangel status: the daemon (pid ") != std::string::npos &&
+                           status.err.find(") is gone (killed or crashed): what is shown is its last status") !=
+                               std::string::npos;
+    EXPECT_TRUE(said_gone || status.err.find("no daemon published a status") != std::string::npos)
+        << status.out << status.err;
     again = test::run_process({ARCHANGEL_CLI, "run", "--config", external_sim_config(dir_, "archangel_again"),
                                "--seconds", "1"});
   }

@@ -459,6 +459,16 @@ void say_if_daemon_configuration_changed(const drivers::StatusReport& s, const d
                                      "the daemon's start", "restart the daemon to run it");
 }
 
+// A daemon killed or crashed a moment ago: RouDi still has its last status (until it misses the
+// daemon's keep-alives), which says running. Said on stderr; true when it is so.
+bool say_if_gone(const drivers::StatusReport& s, const drivers::DaemonInfo* d) {
+  if (d == nullptr || d->pid != s.pid || s.running == 0 || !drivers::daemon_gone(*d)) return false;
+  std::cerr << "archangel status: the daemon (pid " << s.pid << ") is gone (killed or crashed): what is shown is its "
+            << "last status, which RouDi keeps until it notices (a second or two); its robots get no more commands "
+            << "(a receiver that keeps the last one drives on): start it again\n";
+  return true;
+}
+
 struct StatusArgs {
   bool json = false;
   double timeout = 3;
@@ -507,6 +517,13 @@ int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& st
     const auto n = status_sub.bytes().take_latest(s.get(), sizeof *s);
     const std::int64_t now = rt::monotonic_ns();
     if (n == 0 || (shown && s->sequence == last)) {
+      const auto* d = daemon.info();
+      if (shown && d != nullptr && d->pid == s->pid && drivers::daemon_gone(*d)) {
+        std::cerr << "archangel status: the daemon (pid " << s->pid << ") is gone (killed or crashed) without its last "
+                  << "status; its robots get no more commands (a receiver that keeps the last one drives on): "
+                  << "start it again\n";
+        return kExitInput;
+      }
       if (now < deadline) continue;
       std::cerr << "archangel status: no " << (shown ? "new " : "") << "status from a daemon within " << a.timeout
                 << " s" << (shown ? ": it is gone" : "") << "\n";
@@ -514,6 +531,7 @@ int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& st
     }
     const char* before = terminal ? "\033[H\033[2J" : shown && !a.json ? "\n" : "";
     if (!show_status(a, *s, n, *c, cycle_bytes, daemon.info(), before)) return kExitInput;
+    if (say_if_gone(*s, daemon.info())) return kExitInput;
     if (!shown) say_if_daemon_configuration_changed(*s, daemon.info());
     shown = true;
     last = s->sequence;
@@ -565,6 +583,7 @@ int run_status(const StatusArgs& a) {
   // Published once at the daemon's start, it comes with the status (a daemon without it: not shown).
   if (daemon->info() == nullptr) daemon->wait(500'000'000);
   if (!show_status(a, *s, status_bytes, *c, cycle_bytes, daemon->info(), "")) return kExitInput;
+  if (say_if_gone(*s, daemon->info())) return kExitInput;
   say_if_daemon_configuration_changed(*s, daemon->info());
   return kExitOk;
 }

@@ -111,19 +111,29 @@ inline constexpr shm::Topic kDaemonTopic{"archangel", "control", "daemon"};
 // then runs), `archangel status` shows it. Fixed size, no pointers; checked by check_daemon_info.
 struct DaemonInfo {
   static constexpr std::uint32_t kMagic = 0x44414141;  // "AAAD" in memory
-  static constexpr std::uint32_t kVersion = 1;
+  static constexpr std::uint32_t kVersion = 2;  // 2: the pid namespace
   std::uint32_t magic = kMagic;
   std::uint32_t version = kVersion;
   std::int32_t pid = 0;
   std::uint8_t configuration_cut = 0;  // its path did not fit: configuration is empty
   std::uint8_t reserved[3] = {};
   std::uint64_t configuration_hash = 0;    // config::SystemConfig::source_hash; 0 with no file
+  std::uint64_t pid_namespace = 0;         // the namespace `pid` is in (pid_namespace()), 0: unknown
   std::array<char, 32> archangel{};        // the daemon's version (ARCHANGEL_VERSION)
   std::array<char, 2048> configuration{};  // its configuration file (origin_path), "" when none
 };
 static_assert(sizeof(DaemonInfo) + shm::kLoanPadding <= shm::kSmallChunkBytes,
               "the daemon's information travels in RouDi's small chunks");
-static_assert(sizeof(DaemonInfo) == 2104, "the layout changed: raise DaemonInfo::kVersion and this size");
+static_assert(sizeof(DaemonInfo) == 2112, "the layout changed: raise DaemonInfo::kVersion and this size");
+
+// This process's pid namespace (the inode of /proc/self/ns/pid), 0 when it cannot be told. A pid
+// means the same process to two processes only when they are in one namespace.
+[[nodiscard]] std::uint64_t pid_namespace() noexcept;
+// Whether the daemon `d` describes is known to be gone (killed, crashed: its pid is not there, or
+// a zombie), as seen from this process: only asked in the daemon's own pid namespace; false else.
+// RouDi removes a dead process's topics only once it misses its keep-alives, so what the daemon
+// published (its information, its last status) can still arrive for a second or two after.
+[[nodiscard]] bool daemon_gone(const DaemonInfo& d);
 
 // What on this RouDi would mix with a process about to publish there: another daemon (its status,
 // cycle reports and, with its own vision, world frames; found by its kDaemonTopic) and, when this
