@@ -16,6 +16,7 @@
 #include <archangel/drivers/status.hpp>
 #include <archangel/drivers/vision_receiver.hpp>
 #include <archangel/rt/clock.hpp>
+#include <archangel/rt/process.hpp>
 
 #include "assembly.hpp"
 #include "sim/world.hpp"
@@ -577,11 +578,10 @@ std::string ControlPc::summary() const {
   const auto fifo = [&](int prio) {
     return options_.fifo_allowed ? "SCHED_FIFO " + std::to_string(prio) : std::string("SCHED_OTHER (best effort)");
   };
-  const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
-  const std::string cpu = cfg_.control.cpu < 0 ? std::string("any")
-                          : cpus > 0 && cfg_.control.cpu >= cpus
-                              ? std::to_string(cfg_.control.cpu) + " (not on this machine: any)"
-                              : std::to_string(cfg_.control.cpu);
+  std::string cpu = cfg_.control.cpu < 0 ? std::string("any") : std::to_string(cfg_.control.cpu);
+  if (const auto problem = cfg_.control.cpu < 0 ? std::nullopt : rt::cpu_unusable(cfg_.control.cpu)) {
+    cpu += " (" + problem->label + ": any)";
+  }
   out += "control thread: " + fifo(cfg_.control.priority) + ", cpu " + cpu + ", period " +
          us(static_cast<std::int64_t>(cfg_.control.period_us) * 1000) + ", vision timeout " +
          us(static_cast<std::int64_t>(cfg_.control.vision_timeout_us) * 1000) + "\n";

@@ -120,6 +120,70 @@ RealtimeReport prepare_process(const ProcessConfig& cfg) {
   return r;
 }
 
+namespace {
+
+// Whether `cpu` is in a kernel CPU list such as "0-3,6,8-9".
+bool in_cpu_list(const std::string& list, int cpu) {
+  const char* at = list.c_str();
+  while (*at != '\0') {
+    char* end = nullptr;
+    const long first = std::strtol(at, &end, 10);
+    if (end == at) return false;
+    long last = first;
+    at = end;
+    if (*at == '-') {
+      last = std::strtol(at + 1, &end, 10);
+      at = end;
+    }
+    if (cpu >= first && cpu <= last) return true;
+    if (*at != ',') break;
+    ++at;
+  }
+  return false;
+}
+
+// A CPU set as a kernel CPU list.
+std::string cpu_list(const cpu_set_t& set) {
+  std::string out;
+  for (int c = 0; c < CPU_SETSIZE; ++c) {
+    if (!CPU_ISSET(c, &set)) continue;
+    int last = c;
+    while (last + 1 < CPU_SETSIZE && CPU_ISSET(last + 1, &set)) ++last;
+    out += (out.empty() ? "" : ",") + std::to_string(c) + (last > c ? "-" + std::to_string(last) : "");
+    c = last;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<CpuProblem> cpu_unusable(int cpu) {
+  const std::string n = std::to_string(cpu);
+  const long cpus = sysconf(_SC_NPROCESSORS_CONF);
+  if (cpu >= CPU_SETSIZE || (cpus > 0 && cpu >= cpus)) {
+    return CpuProblem{"not on this machine", "this machine has CPUs 0.." + std::to_string(cpus - 1)};
+  }
+  if (std::FILE* f = std::fopen("/sys/devices/system/cpu/online", "r"); f != nullptr) {
+    char buf[256] = {};
+    const bool read = std::fgets(buf, sizeof buf, f) != nullptr;
+    std::fclose(f);
+    std::string online = read ? buf : "";
+    while (!online.empty() && (online.back() == '\n' || online.back() == ' ')) online.pop_back();
+    if (!online.empty() && !in_cpu_list(online, cpu)) {
+      return CpuProblem{"offline", "CPU " + n + " is offline (online: " + online + "; `echo 1 > /sys/devices/system/cpu/cpu" +
+                                       n + "/online` brings it back)"};
+    }
+  }
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof allowed, &allowed) == 0 && !CPU_ISSET(static_cast<unsigned>(cpu), &allowed)) {
+    return CpuProblem{"not allowed to this process",
+                      "this process may not run on CPU " + n + " (only on " + cpu_list(allowed) +
+                          ": a cpuset, taskset or systemd CPUAffinity= leaves it out)"};
+  }
+  return std::nullopt;
+}
+
 std::vector<std::string> apply_thread_policy(const ThreadPolicy& p, bool fifo_allowed) {
   std::vector<std::string> warnings;
   if (!p.name.empty()) {
@@ -128,10 +192,8 @@ std::vector<std::string> apply_thread_policy(const ThreadPolicy& p, bool fifo_al
   }
   const std::string who = "thread '" + p.name + "'";
   if (p.cpu >= 0) {
-    const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
-    if (p.cpu >= cpus) {
-      warnings.push_back(who + ": not pinned to CPU " + std::to_string(p.cpu) + ": this machine has CPUs 0.." +
-                         std::to_string(cpus - 1));
+    if (const auto problem = cpu_unusable(p.cpu)) {
+      warnings.push_back(who + ": not pinned to CPU " + std::to_string(p.cpu) + ": " + problem->text);
     } else {
       cpu_set_t set;
       CPU_ZERO(&set);

@@ -9,6 +9,10 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include <archangel/rt/process.hpp>
 
@@ -48,6 +52,34 @@ TEST(ThreadPolicy, SaysWhatCouldNotBeApplied) {
             std::string::npos)
       << warnings[0];
   EXPECT_EQ(policy, SCHED_OTHER);
+}
+
+// A CPU a thread cannot be pinned to is told apart: one the machine does not have, and one this
+// process may not run on (its affinity: here a thread restricted to CPU 0, as taskset or a systemd
+// CPUAffinity= would restrict the process). (An offline CPU needs a CPU taken offline: not done.)
+TEST(ThreadPolicy, SaysWhyACpuCannotBeUsed) {
+  EXPECT_FALSE(cpu_unusable(0).has_value()) << cpu_unusable(0)->text;
+  const auto absent = cpu_unusable(4096);
+  ASSERT_TRUE(absent.has_value());
+  EXPECT_EQ(absent->label, "not on this machine");
+  EXPECT_EQ(absent->text.rfind("this machine has CPUs 0..", 0), 0u) << absent->text;
+  if (sysconf(_SC_NPROCESSORS_ONLN) < 2) GTEST_SKIP() << "needs a second CPU online";
+  std::optional<CpuProblem> restricted;
+  std::vector<std::string> warnings;
+  std::thread([&] {
+    cpu_set_t only0;
+    CPU_ZERO(&only0);
+    CPU_SET(0, &only0);
+    ASSERT_EQ(sched_setaffinity(0, sizeof only0, &only0), 0);
+    restricted = cpu_unusable(1);
+    warnings = apply_thread_policy({"archangel-test", 0, 1}, false);
+  }).join();
+  ASSERT_TRUE(restricted.has_value());
+  EXPECT_EQ(restricted->label, "not allowed to this process");
+  EXPECT_EQ(restricted->text,
+            "this process may not run on CPU 1 (only on 0: a cpuset, taskset or systemd CPUAffinity= leaves it out)");
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0], "thread 'archangel-test': not pinned to CPU 1: " + restricted->text);
 }
 
 TEST(PrepareProcess, AsRootEverythingIsInPlace) {

@@ -393,9 +393,9 @@ TEST_F(Daemon, WarnsWhenASendersLinksNeedMoreTimeThanItsInterval) {
   EXPECT_EQ(test::run_process({ARCHANGEL_CLI, "check", "--config", path, "--werror"}).status, 1);
 }
 
-// A CPU the machine does not have: the daemon runs the thread unpinned and says so (its summary
-// too); `check --config` on that machine warns before.
-TEST_F(Daemon, ACpuTheMachineDoesNotHaveIsSaidByTheCheckAndTheStartUp) {
+// A CPU the machine does not have, or one the process may not run on: the daemon runs the thread
+// unpinned and says so (its summary too); `check --config` on that machine warns before.
+TEST_F(Daemon, ACpuTheDaemonCannotUseIsSaidByTheCheckAndTheStartUp) {
   const std::string path = (dir_ / "cpu.xml").string();
   std::ofstream(path) << R"(<archangel>
   <include file=")" << test::source_dir() << R"(/config/control-pc-sim.xml"/>
@@ -403,15 +403,15 @@ TEST_F(Daemon, ACpuTheMachineDoesNotHaveIsSaidByTheCheckAndTheStartUp) {
   <control cpu="1000" sender_cpu="1001"/>
 </archangel>
 )";
-  const std::string last = std::to_string(sysconf(_SC_NPROCESSORS_ONLN) - 1);
+  const std::string last = std::to_string(sysconf(_SC_NPROCESSORS_CONF) - 1);
   const auto checked = test::run_process({ARCHANGEL_CLI, "check", "--config", path});
   EXPECT_EQ(checked.status, 0) << checked.err;
   EXPECT_NE(checked.err.find("warning: <control cpu=\"1000\">: this machine has CPUs 0.." + last +
-                             ": the daemon would run its control thread on any of them, unpinned [no-such-cpu]"),
+                             ": the daemon would run its control thread unpinned, on any CPU [no-such-cpu]"),
             std::string::npos)
       << checked.err;
   EXPECT_NE(checked.err.find("<control sender_cpu=\"1001\">: this machine has CPUs 0.." + last +
-                             ": the daemon would run its sender threads on any of them"),
+                             ": the daemon would run its sender threads unpinned"),
             std::string::npos)
       << checked.err;
   const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "0.5"});
@@ -420,6 +420,28 @@ TEST_F(Daemon, ACpuTheMachineDoesNotHaveIsSaidByTheCheckAndTheStartUp) {
   EXPECT_NE(r.err.find("warning: thread 'archangel-ctl': not pinned to CPU 1000: this machine has CPUs 0.." + last),
             std::string::npos)
       << r.err;
+  // A CPU the machine has but the process may not run on (a service's CPUAffinity=, taskset).
+  if (sysconf(_SC_NPROCESSORS_ONLN) < 2) GTEST_SKIP() << "needs a second CPU online";
+  std::ofstream(path) << R"(<archangel>
+  <include file=")" << test::source_dir() << R"(/config/control-pc-sim.xml"/>
+  <shm roudi="in_process" app_name="archangel_cpu"/>
+  <control cpu="1"/>
+</archangel>
+)";
+  const auto restricted = test::run_process({"/usr/bin/taskset", "-c", "0", ARCHANGEL_CLI, "check", "--config", path});
+  EXPECT_EQ(restricted.status, 0) << restricted.err;
+  EXPECT_NE(restricted.err.find("warning: <control cpu=\"1\">: this process may not run on CPU 1 (only on 0: a "
+                                "cpuset, taskset or systemd CPUAffinity= leaves it out): the daemon would run its "
+                                "control thread unpinned, on any CPU [no-such-cpu]"),
+            std::string::npos)
+      << restricted.err;
+  const auto pinned =
+      test::run_process({"/usr/bin/taskset", "-c", "0", ARCHANGEL_CLI, "run", "--config", path, "--seconds", "0.5"});
+  ASSERT_EQ(pinned.status, 0) << pinned.err;
+  EXPECT_NE(pinned.err.find(", cpu 1 (not allowed to this process: any), period "), std::string::npos) << pinned.err;
+  EXPECT_NE(pinned.err.find("warning: thread 'archangel-ctl': not pinned to CPU 1: this process may not run on CPU 1"),
+            std::string::npos)
+      << pinned.err;
 }
 
 TEST_F(Daemon, BadConfigurationsGetLocatedDiagnostics) {

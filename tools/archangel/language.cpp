@@ -1,7 +1,5 @@
 // `archangel check` and `archangel flatten`: the offline tools of behaviour authors (and `check --config`,
 // of whoever deploys a configuration).
-#include <unistd.h>
-
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -19,6 +17,7 @@
 #include <archangel/behaviours/table_io.hpp>
 #include <archangel/config/system.hpp>
 #include <archangel/drivers/control_pc.hpp>
+#include <archangel/rt/process.hpp>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -164,12 +163,12 @@ int check_configuration(const CheckArgs& a) {
   }
   // A fact of the machine the check runs on (the control PC, before a restart): a CPU it does not
   // have, where the daemon would run the thread unpinned.
-  const long cpus = sysconf(_SC_NPROCESSORS_ONLN);
   const auto no_such_cpu = [&](const char* attribute, int cpu, const char* threads) {
-    if (cpus <= 0 || cpu < cpus) return;
+    const auto problem = cpu < 0 ? std::nullopt : rt::cpu_unusable(cpu);
+    if (!problem) return;
     diags.warning(top, "no-such-cpu",
-                  std::string("<control ") + attribute + "=\"" + std::to_string(cpu) + "\">: this machine has CPUs 0.." +
-                      std::to_string(cpus - 1) + ": the daemon would run its " + threads + " on any of them, unpinned");
+                  std::string("<control ") + attribute + "=\"" + std::to_string(cpu) + "\">: " + problem->text +
+                      ": the daemon would run its " + threads + " unpinned, on any CPU");
   };
   no_such_cpu("cpu", cfg->control.cpu, "control thread");
   no_such_cpu("sender_cpu", cfg->control.sender_cpu, "sender threads");

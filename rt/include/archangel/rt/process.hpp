@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <thread>
 #include <utility>
@@ -40,6 +41,16 @@ struct ThreadPolicy {
   int priority = 0;  // SCHED_FIFO priority 1..99; 0: SCHED_OTHER
   int cpu = -1;      // pin to this CPU; -1: any
 };
+
+// Why a thread of this process cannot be pinned to `cpu` (>= 0), or nothing when it can: the
+// machine does not have it, it is offline, or this process may not run there (its affinity mask:
+// a cpuset, taskset, systemd CPUAffinity=). `label` is a few words for a summary, `text` the
+// sentence for a warning. Start-up only (reads /sys).
+struct CpuProblem {
+  std::string label;
+  std::string text;
+};
+[[nodiscard]] std::optional<CpuProblem> cpu_unusable(int cpu);
 
 // The calling thread, start-up only: name, affinity, scheduling class. Returns what could not be
 // applied (empty: all of it). With `fifo_allowed` false the FIFO request is not even tried (the
