@@ -108,6 +108,18 @@ EngineState::EngineState(const Table& table)
   for (std::size_t i = 0; i < memo_position_.size(); ++i) {
     memo_position_[i] = memo_position_[i] > 1 && !by_context(static_cast<std::uint32_t>(i)) ? 1 : 0;
   }
+  {
+    std::vector<std::uint8_t> listed(table.behaviours.size());  // as a child
+    std::vector<std::uint8_t> asked(table.behaviours.size());   // as a child or a root
+    for (const auto b : table.children) use(listed, b);
+    for (const auto b : table.children) use(asked, b);
+    for (const auto b : table.roots) use(asked, b);
+    for (std::size_t b = 0; b < table.behaviours.size(); ++b) {
+      const bool from_children = (table.behaviours[b].flags & flag::kFromChildren) != 0;
+      if (asked[b] > 1 || (from_children && listed[b] > 0)) remember_applicability_ = true;
+      if (from_children && asked[b] > 0) remember_if_roots_compete_ = true;
+    }
+  }
   // values_: the per-cycle slots and field references, the positions, then each constant point.
   position_slot_ = static_cast<std::uint32_t>(kFixedSlot + kReferenceNames.size());
   values_.resize(position_slot_ + table.positions.size());
@@ -308,9 +320,11 @@ float shot_probability(const RobotContext& ctx, Vec robot, float heading, Vec ba
 
 // ---- the step -----------------------------------------------------------------------------------
 
-// The evaluator. Hot-path notes: the table's and the state's arrays are reached through raw
+// The evaluator; kRemember: applicabilities are remembered for the stamp (see
+// EngineState::remember_applicability_; two instances, chosen once per step). Hot-path notes: the table's and the state's arrays are reached through raw
 // pointers held here; tests run as pre-decoded TestOps; only what the table uses more than once
 // is memoised; the decision's byte-sized counters are kept here and written once at the end.
+template <bool kRemember>
 class Stepper {
  public:
   Stepper(const Table& t, const RobotContext& ctx, const shm::WorldFrame& f, std::int64_t now, EngineState& s,
@@ -318,6 +332,9 @@ class Stepper {
       : t_(t), ctx_(ctx), f_(f), now_(now), s_(s), out_(out), b_(s.bound_) {}
 
   static bool bind(EngineState& s, const Table& t) noexcept { return s.bind(t); }
+  static bool remembers(const EngineState& s, const RobotContext& ctx) noexcept {
+    return s.remember_applicability_ || (ctx.root == kNoIndex && s.remember_if_roots_compete_);
+  }
 
   void run() noexcept {
     ++s_.cycle_;
@@ -679,8 +696,10 @@ class Stepper {
   float applicability(std::uint32_t b, std::uint32_t context, std::uint32_t depth) noexcept {
     const FlatBehaviour& fb = b_.behaviours[b];
     const std::uint32_t slot = slot_of(fb, context);
-    auto& m = b_.applicability[b];
-    if (m.key == key(slot)) return m.value;
+    if constexpr (kRemember) {
+      const auto& m = b_.applicability[b];
+      if (m.key == key(slot)) return m.value;
+    }
     float v = 0;
     if ((fb.flags & flag::kFromChildren) != 0) {
       if (depth < capacity::kBehaviourDepth) {
@@ -691,7 +710,7 @@ class Stepper {
     } else {
       v = std::clamp(conditions<false>(b_.applicability_program[b], slot, fb.base), 0.0F, 1.0F);
     }
-    m = {key(slot), v};
+    if constexpr (kRemember) b_.applicability[b] = {key(slot), v};
     return v;
   }
 
@@ -952,14 +971,18 @@ class Stepper {
 
 void step(const Table& table, const RobotContext& ctx, const shm::WorldFrame& frame, std::int64_t now_ns,
           EngineState& state, Decision& out) noexcept {
-  if (!Stepper::bind(state, table)) {  // not the table this state was made for: decide nothing
+  if (!Stepper<true>::bind(state, table)) {  // not the table this state was made for: decide nothing
     out.intent = Intent{};
     out.intent.unresolved = 1;
     out.path_length = out.candidate_count = out.draw_count = out.marked_count = out.transitions = out.truncated = 0;
     out.tests_evaluated = out.positions_evaluated = 0;
     return;
   }
-  Stepper(table, ctx, frame, now_ns, state, out).run();
+  if (Stepper<true>::remembers(state, ctx)) {
+    Stepper<true>(table, ctx, frame, now_ns, state, out).run();
+  } else {
+    Stepper<false>(table, ctx, frame, now_ns, state, out).run();
+  }
 }
 
 }  // namespace archangel::behaviours

@@ -723,6 +723,58 @@ TEST(EngineReport, MoreCandidatesThanTheReportHoldsAreTruncatedButStillCompete) 
   EXPECT_EQ(rig.leaf(), "c39");  // past the report's end, but the best
 }
 
+// An applicability is remembered for the cycle when it can be asked twice: a parent that takes
+// its applicability from its children asks them, and asks them again when it runs; a behaviour
+// listed twice on one path. Each child's test is then evaluated once a cycle. (Where no
+// applicability can be asked twice, none is remembered: the memo would cost more than it saves.)
+TEST(EngineEvaluation, AnApplicabilityAskedTwiceInACycleIsEvaluatedOnce) {
+  const std::string child = R"(<behaviour name="NAME"><applicability><condition><robot within="WITHIN"><absolute_position x="500" y="500"/><add value="VALUE"/></robot></condition></applicability>
+<execute><kick type="KICK"/></execute></behaviour>)";
+  const auto make = [&](const std::string& name, const char* within, const char* value, const char* kick) {
+    std::string x = child;
+    x.replace(x.find("NAME"), 4, name);
+    x.replace(x.find("WITHIN"), 6, within);
+    x.replace(x.find("VALUE"), 5, value);
+    x.replace(x.find("KICK"), 4, kick);
+    return x;
+  };
+  // From children: root lists p (applicability from a and b) and q.
+  Rig from_children(R"(<behaviours><behaviour name="root"><behaviour_list><behaviour_ref name="p"/><behaviour_ref name="q"/></behaviour_list>
+<applicability value="1"/><execute useBehaviourList="true"/></behaviour>
+<behaviour name="p"><behaviour_list><behaviour_ref name="a"/><behaviour_ref name="b"/></behaviour_list><applicability/><execute useBehaviourList="true"/></behaviour>)" +
+                        make("a", "100", "0.9", "forward") + make("b", "200", "0.5", "reverse") +
+                        make("q", "300", "0.2", "straight") + "</behaviours>",
+                    "root");
+  for (int i = 0; i < 3; ++i) {
+    const auto& d = from_children.step();
+    EXPECT_EQ(from_children.leaf(), "a");
+    EXPECT_EQ(d.tests_evaluated, 3u) << "a, b (asked for p, then below it) and q, once each";
+    EXPECT_EQ(d.candidate_count, 4u);
+  }
+  // The same parent as a root of its own, competing with another root (no root configured).
+  Rig competing(R"(<behaviours><behaviour name="p"><behaviour_list><behaviour_ref name="a"/><behaviour_ref name="b"/></behaviour_list><applicability/><execute useBehaviourList="true"/></behaviour>)" +
+                    make("a", "100", "0.9", "forward") + make("b", "200", "0.5", "reverse") +
+                    R"(<behaviour name="q"><applicability><condition><robot within="300"><absolute_position x="500" y="500"/><add value="0.2"/></robot></condition></applicability>
+<execute><kick type="straight"/></execute></behaviour></behaviours>)");
+  for (int i = 0; i < 3; ++i) {
+    const auto& d = competing.step();
+    EXPECT_EQ(competing.leaf(), "a");
+    EXPECT_EQ(d.tests_evaluated, 3u) << "a, b (asked for p, then below it) and q, once each";
+  }
+  // Listed twice: root lists a and p, p lists a again.
+  Rig shared(R"(<behaviours><behaviour name="root"><behaviour_list><behaviour_ref name="a"/><behaviour_ref name="p"/></behaviour_list>
+<applicability value="1"/><execute useBehaviourList="true"/></behaviour>
+<behaviour name="p"><behaviour_list><behaviour_ref name="a"/></behaviour_list><applicability value="1"/><execute useBehaviourList="true"/></behaviour>)" +
+                 make("a", "100", "0.5", "forward") + "</behaviours>",
+             "root");
+  for (int i = 0; i < 3; ++i) {
+    const auto& d = shared.step();
+    EXPECT_EQ(shared.leaf(), "a");
+    EXPECT_EQ(d.path_length, 3u) << "root, p, a";
+    EXPECT_EQ(d.tests_evaluated, 1u) << "a's test once, for both lists";
+  }
+}
+
 TEST(EngineEvaluation, ASharedTestOrPositionIsEvaluatedOncePerCycle) {
   // Both children test "the robot is within 100 of (600,500)"; the flattener keeps one test and
   // one position, and the engine evaluates each once a cycle for both.

@@ -145,6 +145,7 @@ class EngineState {
   [[nodiscard]] std::uint64_t cycles() const noexcept { return cycle_ - 1; }
 
  private:
+  template <bool kRemember>
   friend class Stepper;
   struct Run {
     std::int64_t entered_ns = 0;        // when it was last (re-)entered
@@ -210,6 +211,14 @@ class EngineState {
   static constexpr std::uint32_t kFixedSlot = 4;        // + Reference value
   std::vector<Run> runs_;
   std::vector<ValueMemo> applicability_;
+  // Whether a behaviour's applicability can be asked for more than once in a stamp: one is listed
+  // more than once (in two lists, twice in one, a root and listed), or one that takes its
+  // applicability from its children (which are then asked again below it) is listed (or is a root,
+  // when the roots compete: remember_if_roots_compete_). Only then are applicabilities remembered
+  // (applicability_): else evaluating one where it is asked costs less than the memo, and gives
+  // the same value (within a stamp it depends on nothing that changes).
+  bool remember_applicability_ = false;
+  bool remember_if_roots_compete_ = false;
   std::vector<TargetList> lists_;
   std::vector<TestOp> programs_;
   std::vector<Span> applicability_program_;  // into programs_, by behaviour
