@@ -321,8 +321,8 @@ float shot_probability(const RobotContext& ctx, Vec robot, float heading, Vec ba
 // ---- the step -----------------------------------------------------------------------------------
 
 // The evaluator; kRemember: applicabilities are remembered for the stamp (see
-// EngineState::remember_applicability_; two instances, chosen once per step). Hot-path notes: the table's and the state's arrays are reached through raw
-// pointers held here; tests run as pre-decoded TestOps; only what the table uses more than once
+// EngineState::remember_applicability_; two instances, chosen once per step). Hot-path notes: the
+// table's and the state's arrays are reached through raw pointers held here; tests run as pre-decoded TestOps; only what the table uses more than once
 // is memoised; the decision's byte-sized counters are kept here and written once at the end.
 template <bool kRemember>
 class Stepper {

@@ -158,10 +158,15 @@ std::string cpu_list(const cpu_set_t& set) {
 }  // namespace
 
 std::optional<CpuProblem> cpu_unusable(int cpu) {
+  if (cpu < 0) return std::nullopt;  // not pinned
   const std::string n = std::to_string(cpu);
   const long cpus = sysconf(_SC_NPROCESSORS_CONF);
-  if (cpu >= CPU_SETSIZE || (cpus > 0 && cpu >= cpus)) {
+  if (cpus > 0 && cpu >= cpus) {
     return CpuProblem{"not on this machine", "this machine has CPUs 0.." + std::to_string(cpus - 1)};
+  }
+  if (cpu >= CPU_SETSIZE) {
+    return CpuProblem{"not on this machine", "CPU " + n + " is beyond what a CPU set holds (" +
+                                                 std::to_string(CPU_SETSIZE) + ")"};
   }
   if (std::FILE* f = std::fopen("/sys/devices/system/cpu/online", "r"); f != nullptr) {
     char buf[256] = {};
