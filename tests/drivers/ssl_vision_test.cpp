@@ -278,6 +278,14 @@ TEST(VisionReceiver, TakesTheFramesOfOneVisionSystemAndDropsAnothersOnTheSameGro
     EXPECT_EQ(describe_foreign(1, 0x7f000002u, 0x7f000004u, true),
               "1 datagram from another sender (127.0.0.2) dropped: not the configured <vision sender=\"127.0.0.4\">");
   }
+  // Each other sender is warned about once, however their datagrams interleave.
+  ForeignSenders said;
+  EXPECT_TRUE(said.first_time(0x7f000003u));
+  EXPECT_TRUE(said.first_time(0x7f000004u));
+  EXPECT_FALSE(said.first_time(0x7f000003u));
+  EXPECT_FALSE(said.first_time(0x7f000004u));
+  for (std::uint32_t a = 10; a < 10 + ForeignSenders::kKept; ++a) (void)said.first_time(a);
+  EXPECT_FALSE(said.first_time(0x0a000001u)) << "past the kept ones, no more";
   cfg.sender = "vision-pc";
   EXPECT_THROW(VisionReceiver{cfg}, std::runtime_error);
   EXPECT_EQ(describe_sender(0, false), "none yet");

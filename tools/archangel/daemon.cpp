@@ -299,11 +299,10 @@ int run_daemon(const ProcessArgs& a) {
   };
   say_recorder();  // what the limit deleted at start-up
   // Datagrams from a second vision system: said once for each other sender, when it first comes.
-  std::uint32_t said_sender = 0;
+  drivers::ForeignSenders said_senders;
   const auto say_vision = [&] {
     const auto& st = pc->status();
-    if (st.vision_foreign == 0 || st.vision_other_sender == said_sender) return;
-    said_sender = st.vision_other_sender;
+    if (st.vision_foreign == 0 || !said_senders.first_time(st.vision_other_sender)) return;
     std::cerr << "archangel run: warning: vision: " << pc->vision_warning() << "\n" << std::flush;
   };
   while (!signal) {
@@ -368,15 +367,14 @@ int run_vision(const ProcessArgs& a) {
   const auto published = [&] { return publisher->bytes().published(); };
   const auto unpublished = [&] { return publisher->bytes().failed(); };
   RouDiWatch roudi(middleware->roudi() == shm::RouDi::external, "archangel vision");
-  std::uint32_t said_sender = 0;  // the other vision sender last said
+  drivers::ForeignSenders said_senders;
   const auto sender_line = [&] {
     const auto& s = receiver->stats();
     return "sender " + drivers::describe_sender(s.sender, s.sender_configured);
   };
   while (!signal && (end == 0 || rt::monotonic_ns() < end)) {
     if (receiver->poll(20)) (void)publisher->publish(receiver->frame(rt::monotonic_ns()));
-    if (const auto& s = receiver->stats(); s.foreign != 0 && s.other_sender != said_sender) {
-      said_sender = s.other_sender;
+    if (const auto& s = receiver->stats(); s.foreign != 0 && said_senders.first_time(s.other_sender)) {
       std::cerr << "archangel vision: warning: "
                 << drivers::describe_foreign(s.foreign, s.other_sender, s.sender, s.sender_configured) << "\n"
                 << std::flush;

@@ -12,6 +12,8 @@
 // choice is by address, not port: a restarted ssl-vision sends from another port.
 //
 // Threading: one thread (a vision process or a thread of `archangel run`), not real-time.
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -52,6 +54,26 @@ struct VisionStats {
 [[nodiscard]] std::string describe_sender(std::uint32_t sender, bool configured);
 [[nodiscard]] std::string describe_foreign(std::uint64_t foreign, std::uint32_t other_sender, std::uint32_t sender,
                                            bool configured);
+
+// The other senders already warned about, so each is said once however their datagrams
+// interleave (two other fields' visions alternate); past kKept of them no more are said.
+class ForeignSenders {
+ public:
+  static constexpr std::size_t kKept = 16;
+  // True the first time `address` is given.
+  bool first_time(std::uint32_t address) noexcept {
+    for (std::size_t i = 0; i < count_; ++i) {
+      if (said_[i] == address) return false;
+    }
+    if (count_ == kKept) return false;
+    said_[count_++] = address;
+    return true;
+  }
+
+ private:
+  std::array<std::uint32_t, kKept> said_{};
+  std::size_t count_ = 0;
+};
 
 class VisionReceiver {
  public:
