@@ -51,6 +51,7 @@ struct ControlPc::Vision {
   std::atomic<std::uint64_t> packets{0}, malformed{0}, oversized{0};  // frames: publisher's counts
   std::atomic<std::uint64_t> foreign{0};                               // datagrams of other senders
   std::atomic<std::uint32_t> sender{0}, other_sender{0};
+  std::atomic<std::uint32_t> cameras{0}, cameras_silent{0};
   const bool sender_configured;
   std::thread thread;
 
@@ -71,6 +72,8 @@ struct ControlPc::Vision {
       sender.store(s.sender, std::memory_order_relaxed);
       other_sender.store(s.other_sender, std::memory_order_relaxed);
       foreign.store(s.foreign, std::memory_order_release);  // after the sender it names
+      cameras.store(s.cameras, std::memory_order_relaxed);
+      cameras_silent.store(silent_cameras(s, rt::monotonic_ns()), std::memory_order_relaxed);
     }
   }
 };
@@ -483,6 +486,8 @@ void ControlPc::make_status(bool running) {
     s.vision_sender = vision_->sender.load(std::memory_order_relaxed);
     s.vision_other_sender = vision_->other_sender.load(std::memory_order_relaxed);
     s.vision_sender_configured = vision_->sender_configured ? 1 : 0;
+    s.vision_cameras = vision_->cameras.load(std::memory_order_relaxed);
+    s.vision_cameras_silent = vision_->cameras_silent.load(std::memory_order_relaxed);
     s.vision_unpublished = vision_->publisher.bytes().failed();
   } else if (sim_) {
     s.vision_frames = sim_->publisher.bytes().published();
@@ -625,6 +630,7 @@ std::string ControlPc::statistics() const {
            " malformed, " + std::to_string(vision_->oversized.load()) + " oversized; sender " +
            describe_sender(vision_->sender.load(), vision_->sender_configured) + "\n";
     if (const std::string foreign = vision_warning(); !foreign.empty()) out += "vision: " + foreign + "\n";
+    out += "vision: cameras " + camera_list(vision_->cameras.load()) + "\n";
   }
   const std::uint64_t unpublished = vision_ ? vision_->publisher.bytes().failed()
                                     : sim_    ? sim_->publisher.bytes().failed()

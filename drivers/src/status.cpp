@@ -44,6 +44,14 @@ const DaemonInfo* of_status(const StatusReport& s, const DaemonInfo* daemon) noe
   return daemon != nullptr && daemon->pid == s.pid ? daemon : nullptr;
 }
 
+nlohmann::json cameras_json(std::uint32_t mask) {
+  auto out = nlohmann::json::array();
+  for (std::uint32_t c = 0; c < 32; ++c) {
+    if ((mask & (1u << c)) != 0) out.push_back(c);
+  }
+  return out;
+}
+
 std::string topic_name(const shm::Topic& t) { return std::string(t.service) + "/" + t.instance + "/" + t.event; }
 
 }  // namespace
@@ -120,6 +128,8 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle, con
                  {"foreign", s.vision_foreign},
                  {"other_sender",
                   s.vision_foreign != 0 ? nlohmann::json(ipv4_text(s.vision_other_sender)) : nullptr},
+                 {"cameras", cameras_json(s.vision_cameras)},
+                 {"cameras_silent", cameras_json(s.vision_cameras_silent)},
                  {"future_frames", s.future_frames},
                  {"implausible_objects", s.implausible_objects}};
   j["reports"] = {{"published", s.reports_published}, {"dropped", s.reports_dropped}};
@@ -195,7 +205,10 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
           static_cast<ull>(s.vision_frames), static_cast<ull>(s.vision_packets), static_cast<ull>(s.vision_malformed),
           static_cast<ull>(s.vision_oversized), age < 0 ? "(none)" : (std::to_string(age / 1000) + " us").c_str());
   if (s.vision_source == static_cast<std::uint8_t>(config::VisionSource::udp)) {
-    out += "vision sender: " + describe_sender(s.vision_sender, s.vision_sender_configured != 0) + "\n";
+    out += "vision sender: " + describe_sender(s.vision_sender, s.vision_sender_configured != 0) + ", cameras " +
+           camera_list(s.vision_cameras) + "\n";
+    const std::uint32_t silent = s.vision_cameras_silent & s.vision_cameras;
+    if (silent != 0) out += "warning: " + describe_silent_cameras(silent, s.vision_cameras) + "\n";
     if (s.vision_foreign != 0) {
       out += "warning: " +
              describe_foreign(s.vision_foreign, s.vision_other_sender, s.vision_sender, s.vision_sender_configured != 0) +

@@ -31,6 +31,35 @@ std::string describe_foreign(std::uint64_t foreign, std::uint32_t other_sender, 
          ipv4_text(sender) + "); say which is this field's with <vision sender=\"...\">";
 }
 
+std::uint32_t silent_cameras(const VisionStats& s, std::int64_t now_ns) noexcept {
+  std::uint32_t out = 0;
+  for (std::uint32_t c = 0; c < s.camera_last_ns.size(); ++c) {
+    if ((s.cameras & (1u << c)) != 0 && now_ns - s.camera_last_ns[c] >= kCameraSilentNs) out |= 1u << c;
+  }
+  return out;
+}
+
+std::string camera_list(std::uint32_t mask) {
+  std::string out;
+  for (std::uint32_t c = 0; c < 32; ++c) {
+    if ((mask & (1u << c)) != 0) out += (out.empty() ? "" : " ") + std::to_string(c);
+  }
+  return out.empty() ? "none" : out;
+}
+
+std::string describe_silent_cameras(std::uint32_t silent, std::uint32_t seen) {
+  if (silent == 0) return {};
+  const bool one = (silent & (silent - 1)) == 0;
+  const std::string what = (one ? "camera " : "cameras ") + camera_list(silent);
+  if (silent == seen) {
+    return what + " silent for over 1 s: the vision system sends no detections (is ssl-vision running, its "
+                  "capture started?)";
+  }
+  return what + (one ? " has" : " have") + " sent no detection for over 1 s while the others send: " +
+         (one ? "its" : "their") + " part of the field is not seen (a camera stopped: its cable, its driver, "
+                                   "ssl-vision's capture of it)";
+}
+
 VisionReceiver::VisionReceiver(const VisionReceiverConfig& cfg)
     : socket_(cfg.endpoint), decoder_(cfg.transform), filter_(cfg.perception), buffer_(cfg.max_datagram) {
   if (!cfg.sender.empty() && !parse_ipv4(cfg.sender, configured_)) {
@@ -62,6 +91,10 @@ bool VisionReceiver::poll(int timeout_ms) {
     const auto result = decoder_.decode(buffer_.data(), d.size, now, det);
     if (result != SslDecoder::Result::malformed && stats_.sender == 0) stats_.sender = d.from;
     if (result == SslDecoder::Result::detection) {
+      if (det.camera < stats_.camera_last_ns.size()) {
+        stats_.cameras |= 1u << det.camera;
+        stats_.camera_last_ns[det.camera] = now;
+      }
       filter_.add(det);
       ++stats_.frames;
       news = true;

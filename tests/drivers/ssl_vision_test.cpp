@@ -297,6 +297,40 @@ TEST(VisionReceiver, TakesTheFramesOfOneVisionSystemAndDropsAnothersOnTheSameGro
   }
 }
 
+// A camera that stops while the others send is said, by id; so are all of them stopping.
+TEST(VisionReceiver, ACameraThatStopsSendingIsSaidByItsId) {
+  VisionReceiverConfig cfg;
+  cfg.endpoint = {"127.0.0.1", 0, "0.0.0.0"};
+  VisionReceiver rx(cfg);
+  UdpSender tx({"127.0.0.1", rx.port(), "0.0.0.0"});
+  for (std::uint32_t cam : {0u, 3u}) {
+    SslScene s;
+    s.camera_id = cam;
+    s.frame_number = 1;
+    s.t_capture = s.t_sent = 1.0;
+    const std::string bytes = encode_ssl(s);
+    ASSERT_TRUE(tx.send(bytes.data(), bytes.size()));
+  }
+  for (int i = 0; i < 20 && rx.stats().ssl.detections < 2; ++i) (void)rx.poll(50);
+  const std::int64_t now = rt::monotonic_ns();
+  EXPECT_EQ(rx.stats().cameras, 0b1001u);
+  EXPECT_EQ(silent_cameras(rx.stats(), now), 0u);
+  // Camera 3 last sent 1.5 s before camera 0.
+  VisionStats s = rx.stats();
+  s.camera_last_ns[0] = now;
+  s.camera_last_ns[3] = now - 1'500'000'000;
+  EXPECT_EQ(silent_cameras(s, now), 0b1000u);
+  EXPECT_EQ(describe_silent_cameras(0b1000u, s.cameras),
+            "camera 3 has sent no detection for over 1 s while the others send: its part of the field is not seen "
+            "(a camera stopped: its cable, its driver, ssl-vision's capture of it)");
+  EXPECT_EQ(silent_cameras(s, now + kCameraSilentNs), 0b1001u);
+  EXPECT_EQ(describe_silent_cameras(0b1001u, 0b1001u),
+            "cameras 0 3 silent for over 1 s: the vision system sends no detections (is ssl-vision running, its "
+            "capture started?)");
+  EXPECT_EQ(describe_silent_cameras(0, 0b1001u), "");
+  EXPECT_EQ(camera_list(0), "none");
+}
+
 TEST(Udp, MulticastIsRecognisedAndBadAddressesAreRefusedClearly) {
   EXPECT_TRUE(is_multicast("224.5.23.2"));
   EXPECT_FALSE(is_multicast("127.0.0.1"));

@@ -87,25 +87,34 @@ TEST(Status, ADaemonIsGoneOnlyWhenItsPidIsNotThereInItsOwnNamespace) {
 TEST(Status, SaysWhichVisionSenderTheFramesComeFromAndWhatAnotherSent) {
   auto s = status_with_robots(1);
   s->vision_source = static_cast<std::uint8_t>(config::VisionSource::udp);
-  EXPECT_NE(status_text(*s, nullptr).find("vision sender: none yet\n"), std::string::npos) << status_text(*s, nullptr);
+  EXPECT_NE(status_text(*s, nullptr).find("vision sender: none yet, cameras none\n"), std::string::npos)
+      << status_text(*s, nullptr);
   EXPECT_TRUE(nlohmann::json::parse(status_json(*s, nullptr))["vision"]["sender"].is_null());
   s->vision_sender = 0x0a000005;  // 10.0.0.5
   s->vision_foreign = 120;
   s->vision_other_sender = 0x0a000007;
   const std::string text = status_text(*s, nullptr);
-  EXPECT_NE(text.find("vision sender: 10.0.0.5 (the first heard)\n"
+  EXPECT_NE(text.find("vision sender: 10.0.0.5 (the first heard), cameras none\n"
                       "warning: 120 datagrams from another sender (10.0.0.7) dropped: two vision systems send to this "
                       "group and port, and the frames come from the first heard (10.0.0.5); say which is this "
                       "field's with <vision sender=\"...\">\n"),
             std::string::npos)
       << text;
   s->vision_sender_configured = 1;
-  EXPECT_NE(status_text(*s, nullptr).find("vision sender: 10.0.0.5 (configured)\n"), std::string::npos);
+  s->vision_cameras = 0b1111;
+  s->vision_cameras_silent = 0b0100;
+  const std::string cameras = status_text(*s, nullptr);
+  EXPECT_NE(cameras.find("vision sender: 10.0.0.5 (configured), cameras 0 1 2 3\n"
+                         "warning: camera 2 has sent no detection for over 1 s while the others send"),
+            std::string::npos)
+      << cameras;
   const auto j = nlohmann::json::parse(status_json(*s, nullptr))["vision"];
   EXPECT_EQ(j["sender"], "10.0.0.5");
   EXPECT_TRUE(j["sender_configured"].get<bool>());
   EXPECT_EQ(j["foreign"], 120);
   EXPECT_EQ(j["other_sender"], "10.0.0.7");
+  EXPECT_EQ(j["cameras"], nlohmann::json::parse("[0, 1, 2, 3]"));
+  EXPECT_EQ(j["cameras_silent"], nlohmann::json::parse("[2]"));
   // Frames from shared memory or the simulator: no sender to name.
   s->vision_source = static_cast<std::uint8_t>(config::VisionSource::shm);
   EXPECT_EQ(status_text(*s, nullptr).find("vision sender"), std::string::npos);

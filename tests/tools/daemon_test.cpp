@@ -91,7 +91,7 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   //   0.0 - 3.0 s  robot at (700, 760) facing +x, ball at (1500, 760): behind the ball, lined up
   //                with their goal at x = 2740, but 800 mm away;
   //   3.0 - 5.0 s  robot at (1365, 760), touching the ball: lined up and close;
-  //   5.0 s -      no more packets.
+  //   5.0 s -      no more packets (camera 1 stops at 3.5 s already).
   // From 2.6 s a second vision system (another field of the lab, from 127.0.0.2) sends to the same
   // port, its robot 3 elsewhere: its datagrams are dropped, said, and the robot still kicks.
   drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
@@ -133,7 +133,9 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
     s.camera_id = 1;
     s.balls.clear();
     const std::string b = drivers::encode_ssl(s);
-    ASSERT_TRUE(vision.send(b.data(), b.size()));
+    if (t < 3.5) {  // then camera 1 stops, 1.5 s before camera 0
+      ASSERT_TRUE(vision.send(b.data(), b.size()));
+    }
     if (t > 2.6) {
       s.blue = {at(400, 300, 3.1F, 3)};
       s.balls = {at(2000, 1200, 0)};
@@ -170,6 +172,16 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
             std::string::npos)
       << daemon.err;
   EXPECT_NE(daemon.err.find("oversized; sender 127.0.0.1 (the first heard)\n"), std::string::npos) << daemon.err;
+  // Camera 1 stopped at 3.5 s, camera 0 (and the whole scene) at 5 s: each said as it happened.
+  EXPECT_NE(daemon.err.find("archangel run: warning: vision: camera 1 has sent no detection for over 1 s while the "
+                            "others send: its part of the field is not seen"),
+            std::string::npos)
+      << daemon.err;
+  EXPECT_NE(daemon.err.find("archangel run: warning: vision: camera 0 silent for over 1 s: the vision system sends no "
+                            "detections"),
+            std::string::npos)
+      << daemon.err;
+  EXPECT_NE(daemon.err.find("vision: cameras 0 1\n"), std::string::npos) << daemon.err;
 
   // Phase 1: driven forwards, towards the ball, without kicking (too far, goal scoring change 4).
   int forward = 0, phase1 = 0, kicks_far = 0;

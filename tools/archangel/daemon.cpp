@@ -246,6 +246,21 @@ struct StopSignal {
   std::string roudi_note;
 };
 
+// A camera that stops or sends again, said when it happens (`said`: the silent ones last said).
+void say_cameras(const char* who, std::uint32_t silent, std::uint32_t seen, std::uint32_t& said) {
+  if (silent == said) return;
+  if (const std::uint32_t back = said & ~silent; back != 0) {
+    std::cerr << who << ": vision: camera" << ((back & (back - 1)) == 0 ? " " : "s ") << drivers::camera_list(back)
+              << " sending again\n";
+  }
+  if (const std::uint32_t stopped = silent & ~said; stopped != 0) {
+    std::cerr << who << ": warning: vision: " << drivers::describe_silent_cameras(stopped, seen & ~(said & silent))
+              << "\n";
+  }
+  std::cerr << std::flush;
+  said = silent;
+}
+
 int run_daemon(const ProcessArgs& a) {
   const std::string file = a.config.empty() ? default_config(a.config_dir) : a.config;
   config::SystemConfig cfg;
@@ -300,8 +315,10 @@ int run_daemon(const ProcessArgs& a) {
   say_recorder();  // what the limit deleted at start-up
   // Datagrams from a second vision system: said once for each other sender, when it first comes.
   drivers::ForeignSenders said_senders;
+  std::uint32_t said_silent = 0;  // the silent cameras last said
   const auto say_vision = [&] {
     const auto& st = pc->status();
+    say_cameras("archangel run", st.vision_cameras_silent & st.vision_cameras, st.vision_cameras, said_silent);
     if (st.vision_foreign == 0 || !said_senders.first_time(st.vision_other_sender)) return;
     std::cerr << "archangel run: warning: vision: " << pc->vision_warning() << "\n" << std::flush;
   };
@@ -368,12 +385,15 @@ int run_vision(const ProcessArgs& a) {
   const auto unpublished = [&] { return publisher->bytes().failed(); };
   RouDiWatch roudi(middleware->roudi() == shm::RouDi::external, "archangel vision");
   drivers::ForeignSenders said_senders;
+  std::uint32_t said_silent = 0;  // the silent cameras last said
   const auto sender_line = [&] {
     const auto& s = receiver->stats();
     return "sender " + drivers::describe_sender(s.sender, s.sender_configured);
   };
   while (!signal && (end == 0 || rt::monotonic_ns() < end)) {
     if (receiver->poll(20)) (void)publisher->publish(receiver->frame(rt::monotonic_ns()));
+    say_cameras("archangel vision", drivers::silent_cameras(receiver->stats(), rt::monotonic_ns()),
+                receiver->stats().cameras, said_silent);
     if (const auto& s = receiver->stats(); s.foreign != 0 && said_senders.first_time(s.other_sender)) {
       std::cerr << "archangel vision: warning: "
                 << drivers::describe_foreign(s.foreign, s.other_sender, s.sender, s.sender_configured) << "\n"

@@ -75,7 +75,10 @@ struct StatusReport {
   std::uint32_t vision_sender = 0;        // IPv4 (host order) the frames come from, 0: none yet
   std::uint32_t vision_other_sender = 0;  // the latest other sender, with vision_foreign
   std::uint8_t vision_sender_configured = 0;  // vision_sender is <vision sender=> (else the first heard)
-  std::uint8_t reserved_vision[7] = {};
+  std::uint8_t reserved_vision[3] = {};
+  std::uint32_t vision_cameras = 0;         // bit per camera id (< 32) that has sent a detection
+  std::uint32_t vision_cameras_silent = 0;  // of them, those silent for drivers::kCameraSilentNs
+  std::uint32_t reserved_cameras = 0;
   std::uint64_t reports_published = 0, reports_dropped = 0;
   std::uint64_t behaviours_hash = 0;  // source hash of the behaviour set the newest reports ran
   std::uint32_t behaviours = 0;       // its behaviours
@@ -102,7 +105,7 @@ struct StatusReport {
 };
 static_assert(sizeof(StatusReport) + shm::kLoanPadding <= shm::kSmallChunkBytes,
               "the status travels in RouDi's small chunks");
-static_assert(sizeof(StatusReport) == 4080, "the status's layout changed: raise StatusReport::kVersion and this size");
+static_assert(sizeof(StatusReport) == 4088, "the status's layout changed: raise StatusReport::kVersion and this size");
 
 inline constexpr shm::Topic kDaemonTopic{"archangel", "control", "daemon"};
 

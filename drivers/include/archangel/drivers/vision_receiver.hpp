@@ -47,7 +47,20 @@ struct VisionStats {
   bool sender_configured = false;     // `sender` is the configured one (else the first heard)
   std::uint64_t foreign = 0;          // datagrams from other senders, dropped
   std::uint32_t other_sender = 0;     // the latest of those senders
+  std::uint32_t cameras = 0;          // bit per camera id (< 32) that has sent a detection
+  std::array<std::int64_t, 32> camera_last_ns{};  // CLOCK_MONOTONIC of each camera's latest
 };
+
+// A camera that has sent detections and then none for this long is silent: it (its cable, its
+// driver) has stopped, and its part of the field is not seen. ssl-vision sends 30-75 a second.
+inline constexpr std::int64_t kCameraSilentNs = 1'000'000'000;
+// The cameras of `s` silent at `now_ns` (a bit per camera id).
+[[nodiscard]] std::uint32_t silent_cameras(const VisionStats& s, std::int64_t now_ns) noexcept;
+// "camera 2 silent for over 1 s ...", "cameras 1 and 3 silent ...", or empty: the warning for a
+// mask of silent cameras (of `seen`).
+[[nodiscard]] std::string describe_silent_cameras(std::uint32_t silent, std::uint32_t seen);
+// The camera ids of a mask, "0 1 3", or "none".
+[[nodiscard]] std::string camera_list(std::uint32_t mask);
 
 // "10.0.0.5 (configured)", "10.0.0.5 (the first heard)", "none yet"; and, with datagrams from
 // another sender, what was dropped and how to choose: for logs and `archangel status`.
