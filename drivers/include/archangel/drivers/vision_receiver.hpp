@@ -56,8 +56,9 @@ struct VisionStats {
 inline constexpr std::int64_t kCameraSilentNs = 1'000'000'000;
 // The cameras of `s` silent at `now_ns` (a bit per camera id).
 [[nodiscard]] std::uint32_t silent_cameras(const VisionStats& s, std::int64_t now_ns) noexcept;
-// "camera 2 silent for over 1 s ...", "cameras 1 and 3 silent ...", or empty: the warning for a
-// mask of silent cameras (of `seen`).
+// The warning for a mask of silent cameras (of those `seen`): "camera 2 has sent no detection for
+// over 1 s while the others send ...", "cameras 0 1 2 3 silent for over 1 s: the vision system
+// sends no detections ..." (all of `seen`), or empty.
 [[nodiscard]] std::string describe_silent_cameras(std::uint32_t silent, std::uint32_t seen);
 // The camera ids of a mask, "0 1 3", or "none".
 [[nodiscard]] std::string camera_list(std::uint32_t mask);
