@@ -110,9 +110,8 @@ EngineState::EngineState(const Table& table)
   }
   {
     std::vector<std::uint8_t> listed(table.behaviours.size());  // as a child
-    std::vector<std::uint8_t> asked(table.behaviours.size());   // as a child or a root
     for (const auto b : table.children) use(listed, b);
-    for (const auto b : table.children) use(asked, b);
+    std::vector<std::uint8_t> asked = listed;  // as a child or a root
     for (const auto b : table.roots) use(asked, b);
     for (std::size_t b = 0; b < table.behaviours.size(); ++b) {
       const bool from_children = (table.behaviours[b].flags & flag::kFromChildren) != 0;

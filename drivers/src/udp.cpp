@@ -102,10 +102,7 @@ UdpReceiver::Datagram UdpReceiver::receive(void* buffer, std::size_t capacity, i
   });
   if (n < 0) return d;
   d.ready = true;
-  if (from_size >= sizeof from && from.sin_family == AF_INET) {
-    d.from = ntohl(from.sin_addr.s_addr);
-    d.from_port = ntohs(from.sin_port);
-  }
+  if (from_size >= sizeof from && from.sin_family == AF_INET) d.from = ntohl(from.sin_addr.s_addr);
   d.truncated = static_cast<std::size_t>(n) > capacity;
   d.size = d.truncated ? capacity : static_cast<std::size_t>(n);
   return d;

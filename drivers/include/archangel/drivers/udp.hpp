@@ -35,7 +35,6 @@ class UdpReceiver {
     bool truncated = false;  // the datagram was larger than the buffer (the rest is lost)
     bool ready = false;      // false: timeout (or interrupted) with nothing received
     std::uint32_t from = 0;  // the sender's IPv4 address, host byte order
-    std::uint16_t from_port = 0;
   };
   // Waits up to `timeout_ms` for one datagram.
   [[nodiscard]] Datagram receive(void* buffer, std::size_t capacity, int timeout_ms) noexcept;
