@@ -6,7 +6,7 @@ add_library(archangel::messages ALIAS archangel_messages)
 target_include_directories(archangel_messages INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 find_package(iceoryx_posh CONFIG REQUIRED)
-add_library(archangel_shm src/middleware.cpp)
+add_library(archangel_shm src/middleware.cpp src/stderr_filter.cpp)
 add_library(archangel::shm ALIAS archangel_shm)
 target_include_directories(archangel_shm PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(archangel_shm

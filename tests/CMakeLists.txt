@@ -84,7 +84,7 @@ archangel_test(rt_tests unit rt/controller_test.cpp rt/histogram_test.cpp rt/sch
   rt/sender_test.cpp rt/process_test.cpp)
 target_link_libraries(rt_tests PRIVATE archangel::rt archangel::drivers)
 # Shared memory: a real iceoryx RouDi in the test process (or a forked child); one at a time.
-add_executable(shm_tests shm/middleware_test.cpp support/alloc_counter.cpp)
+add_executable(shm_tests shm/middleware_test.cpp shm/stderr_filter_test.cpp support/alloc_counter.cpp)
 target_link_libraries(shm_tests PRIVATE archangel::shm archangel_test_support archangel_warnings)
 gtest_discover_tests(shm_tests PROPERTIES LABELS threads RESOURCE_LOCK iceoryx DISCOVERY_TIMEOUT 60)
 archangel_test(rt_runtime_tests threads rt/runtime_test.cpp rt/shutdown_test.cpp)

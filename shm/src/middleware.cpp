@@ -1,4 +1,5 @@
 #include "archangel/shm/middleware.hpp"
+#include "archangel/shm/stderr_filter.hpp"
 
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -202,6 +203,7 @@ Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Imp
     made = true;
   }
   try {
+    (void)filter_repeated_iceoryx_errors();
     iox::log::LogManager::GetLogManager().SetDefaultLogLevel(iox::log::LogLevel::kError, iox::log::LogLevelOutput::kHideLogLevel);
     const iox::RuntimeName_t name(iox::cxx::TruncateToCapacity, cfg.app_name.c_str());
     const Probe probe = probe_roudi();
@@ -253,6 +255,7 @@ Middleware::~Middleware() {
   impl_->single.reset();
   impl_->roudi.reset();
   impl_->components.reset();
+  filter_repeated_iceoryx_errors().summarise();
   std::lock_guard<std::mutex> lock(made_mutex);
   made = false;
 }

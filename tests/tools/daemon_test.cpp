@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -17,12 +18,14 @@
 #include <regex>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <archangel/drivers/recording.hpp>
 #include <archangel/drivers/ssl_vision.hpp>
 #include <archangel/drivers/udp.hpp>
 #include <archangel/rt/clock.hpp>
 #include <archangel/shm/middleware.hpp>
+#include <archangel/shm/stderr_filter.hpp>
 
 #include "grsim_packet.pb.h"
 #include "run_process.hpp"
@@ -666,6 +669,17 @@ TEST_F(Daemon, ARouDiThatDiesLeavesTheDaemonDrivingAndSaysSo) {
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   EXPECT_NE(daemon.err.find("warning: RouDi stopped answering (/tmp/roudi)"), std::string::npos) << daemon.err;
   EXPECT_NE(daemon.err.find("final stop written"), std::string::npos) << daemon.err;
+  // Each failed keep-alive (every 300 ms for the 2.5 s after the kill) has iceoryx write two error
+  // lines: each distinct one is shown once, the repeats counted at the end.
+  std::istringstream lines(daemon.err);
+  std::vector<std::string> iceoryx;
+  for (std::string line; std::getline(lines, line);) {
+    if (shm::RepeatedErrorFilter::is_iceoryx_error(line)) iceoryx.push_back(line);
+  }
+  EXPECT_FALSE(iceoryx.empty()) << daemon.err;
+  std::sort(iceoryx.begin(), iceoryx.end());
+  EXPECT_EQ(std::adjacent_find(iceoryx.begin(), iceoryx.end()), iceoryx.end()) << daemon.err;
+  EXPECT_NE(daemon.err.find("more error lines in the last"), std::string::npos) << daemon.err;
   // 400 cycles; without frames after the kill, 250 of them would have none.
   const auto at = daemon.err.find(" cycles without a fresh frame");
   if (at != std::string::npos) {

@@ -1,0 +1,192 @@
+#include "archangel/shm/stderr_filter.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+
+namespace archangel::shm {
+
+namespace {
+
+constexpr std::string_view kPosixCall = " }  :::  [ ";         // iceoryx's posix_call.inl error line
+constexpr std::string_view kLogicError = "internal logic error in ";  // its IPC channels' (unix_domain_socket.cpp ...)
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// A line begun but not ended that may still turn out to be one of iceoryx's: held until its
+// newline. posix_call writes the file name first (an iceoryx source path), the channels their
+// `internal logic error in` first.
+bool may_be_iceoryx(std::string_view partial) noexcept {
+  if (partial.find("iceoryx") != std::string_view::npos) return true;
+  const std::size_t n = std::min(partial.size(), kLogicError.size());
+  return partial.substr(0, n) == kLogicError.substr(0, n);
+}
+
+}  // namespace
+
+RepeatedErrorFilter::RepeatedErrorFilter(std::streambuf* out, std::int64_t window_ns, Clock clock)
+    : out_(out), window_ns_(window_ns), clock_(clock != nullptr ? clock : &monotonic_ns) {}
+
+bool RepeatedErrorFilter::is_iceoryx_error(std::string_view line) noexcept {
+  return line.find(kPosixCall) != std::string_view::npos || line.substr(0, kLogicError.size()) == kLogicError;
+}
+
+std::int64_t RepeatedErrorFilter::now() const { return clock_(); }
+
+RepeatedErrorFilter::Pending& RepeatedErrorFilter::pending_of_this_thread() {
+  const auto me = std::this_thread::get_id();
+  for (auto& p : pending_) {
+    if (p.thread == me) return p;
+  }
+  // A thread that has ended leaves an empty entry: taken over, so the list stays as long as the
+  // number of threads that write at once.
+  for (auto& p : pending_) {
+    if (p.text.empty() && !p.passing) {
+      p.thread = me;
+      return p;
+    }
+  }
+  pending_.push_back({me, {}, false});
+  return pending_.back();
+}
+
+void RepeatedErrorFilter::emit(std::string_view s) {
+  if (s.empty()) return;
+  out_->sputn(s.data(), static_cast<std::streamsize>(s.size()));
+}
+
+void RepeatedErrorFilter::say_suppressed(std::int64_t at) {
+  if (suppressed_ == 0) return;
+  const double seconds = static_cast<double>(std::max<std::int64_t>(at - window_start_, 0)) / 1e9;
+  char text[200];
+  const int n = std::snprintf(text, sizeof text,
+                              "iceoryx: %llu more error lines in the last %.0f s, each a repeat of one above (not "
+                              "shown)\n",
+                              static_cast<unsigned long long>(suppressed_), std::max(seconds, 1.0));
+  if (n > 0) emit({text, static_cast<std::size_t>(std::min<int>(n, sizeof text - 1))});
+  suppressed_ = 0;
+}
+
+void RepeatedErrorFilter::write_line(const Pending& p, std::string_view line) {
+  if (passer_ != std::thread::id{} && passer_ != p.thread && queued_.size() < kQueueBytes) {
+    queued_.append(line);  // another thread is part-way through a line: after it
+    return;
+  }
+  emit(line);
+  out_->pubsync();
+}
+
+void RepeatedErrorFilter::release_queued() {
+  passer_ = std::thread::id{};
+  emit(queued_);
+  queued_.clear();
+  out_->pubsync();
+}
+
+void RepeatedErrorFilter::end_line(Pending& p) {
+  const std::string_view line(p.text);  // with its newline
+  const std::string_view bare = line.substr(0, line.size() - 1);
+  if (is_iceoryx_error(bare)) {
+    if (std::find(shown_.begin(), shown_.end(), bare) != shown_.end()) {
+      const std::int64_t at = now();
+      if (suppressed_ == 0) window_start_ = at;
+      ++suppressed_;
+      ++suppressed_total_;
+      if (at - window_start_ >= window_ns_) say_suppressed(at);
+      p.text.clear();
+      return;
+    }
+    if (shown_.size() < kRemembered) shown_.emplace_back(bare);
+  }
+  write_line(p, line);
+  p.text.clear();
+}
+
+void RepeatedErrorFilter::put(std::string_view s) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Pending& p = pending_of_this_thread();
+  while (!s.empty()) {
+    const std::size_t nl = s.find('\n');
+    const std::string_view piece = s.substr(0, nl == std::string_view::npos ? s.size() : nl + 1);
+    s.remove_prefix(piece.size());
+    if (p.passing) {
+      emit(piece);
+      if (piece.back() == '\n') {
+        p.passing = false;
+        release_queued();
+      }
+      continue;
+    }
+    p.text.append(piece);
+    if (piece.back() == '\n') end_line(p);
+  }
+}
+
+std::streamsize RepeatedErrorFilter::xsputn(const char* s, std::streamsize n) {
+  if (n > 0) put({s, static_cast<std::size_t>(n)});
+  return n;
+}
+
+RepeatedErrorFilter::int_type RepeatedErrorFilter::overflow(int_type c) {
+  if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+  const char ch = traits_type::to_char_type(c);
+  put({&ch, 1});
+  return c;
+}
+
+// std::cerr flushes after every insertion: a partial line that cannot be iceoryx's goes out now
+// (a prompt, a progress line), the rest of it as it comes, and the other threads' lines after it
+// (as long as no other thread is part-way through one: then at its newline).
+int RepeatedErrorFilter::sync() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Pending& p = pending_of_this_thread();
+  if (!p.passing && !p.text.empty() && passer_ == std::thread::id{} && !may_be_iceoryx(p.text)) {
+    emit(p.text);
+    p.text.clear();
+    p.passing = true;
+    passer_ = p.thread;
+  }
+  return out_->pubsync();
+}
+
+void RepeatedErrorFilter::summarise() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (auto& p : pending_) {
+    if (p.passing) {  // its line is ended here
+      emit("\n");
+      p.passing = false;
+    }
+  }
+  release_queued();
+  for (auto& p : pending_) {
+    if (!p.text.empty()) {
+      p.text.push_back('\n');
+      end_line(p);
+    }
+  }
+  say_suppressed(now());
+  out_->pubsync();
+}
+
+std::uint64_t RepeatedErrorFilter::suppressed_total() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return suppressed_total_;
+}
+
+RepeatedErrorFilter& filter_repeated_iceoryx_errors() {
+  // Never destroyed: iceoryx's threads and static destructors may write to std::cerr to the end.
+  static RepeatedErrorFilter* const filter = [] {
+    auto* f = new RepeatedErrorFilter(std::cerr.rdbuf());
+    std::cerr.rdbuf(f);
+    return f;
+  }();
+  return *filter;
+}
+
+}  // namespace archangel::shm
