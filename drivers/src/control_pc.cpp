@@ -622,6 +622,16 @@ std::string ControlPc::vision_warning() const {
                           vision_->sender.load(std::memory_order_relaxed), vision_->sender_configured);
 }
 
+ControlPc::VisionNow ControlPc::vision_now() const noexcept {
+  if (!vision_) return {};
+  VisionNow v;
+  v.foreign = vision_->foreign.load(std::memory_order_acquire);
+  v.other_sender = vision_->other_sender.load(std::memory_order_relaxed);
+  v.cameras = vision_->cameras.load(std::memory_order_relaxed);
+  v.cameras_silent = vision_->cameras_silent.load(std::memory_order_relaxed);
+  return v;
+}
+
 std::string ControlPc::statistics() const {
   std::string out = runtime_->summary();
   if (vision_) {

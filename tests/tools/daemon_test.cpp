@@ -86,9 +86,11 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   const std::uint16_t vision_port = free_port();
   const std::string config = write_config(vision_port, grsim.port());
 
-  // The daemon, until SIGTERM after 9 s.
+  // The daemon, until SIGTERM after 6.7 s: 0.7 s after camera 0 (below) has been silent for 1 s, so
+  // its warning must come as it happens (the status snapshot, once a second, would say it up to a
+  // second later).
   test::ProcessResult daemon;
-  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 9000); });
+  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 6700); });
 
   // The scene, at 60 frames a second, two cameras (the robot is seen by both, as near an axis):
   //   0.0 - 3.0 s  robot at (700, 760) facing +x, ball at (1500, 760): behind the ball, lined up

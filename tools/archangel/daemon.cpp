@@ -316,10 +316,10 @@ int run_daemon(const ProcessArgs& a) {
   // Datagrams from a second vision system: said once for each other sender, when it first comes.
   drivers::ForeignSenders said_senders;
   std::uint32_t said_silent = 0;  // the silent cameras last said
-  const auto say_vision = [&] {
-    const auto& st = pc->status();
-    say_cameras("archangel run", st.vision_cameras_silent & st.vision_cameras, st.vision_cameras, said_silent);
-    if (st.vision_foreign == 0 || !said_senders.first_time(st.vision_other_sender)) return;
+  const auto say_vision = [&] {  // as the vision thread sees it now, not the status's second-old snapshot
+    const auto v = pc->vision_now();
+    say_cameras("archangel run", v.cameras_silent & v.cameras, v.cameras, said_silent);
+    if (v.foreign == 0 || !said_senders.first_time(v.other_sender)) return;
     std::cerr << "archangel run: warning: vision: " << pc->vision_warning() << "\n" << std::flush;
   };
   while (!signal) {

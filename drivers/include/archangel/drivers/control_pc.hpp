@@ -240,6 +240,16 @@ class ControlPc {
   // With <vision source="udp">: what was dropped from another vision sender, and how to choose
   // (empty while nothing was).
   [[nodiscard]] std::string vision_warning() const;
+  // With <vision source="udp">: what its thread sees now (status() has it as of its last snapshot,
+  // up to a second old): the cameras heard, those silent for kCameraSilentNs, and datagrams from
+  // another sender. All zero without that thread.
+  struct VisionNow {
+    std::uint32_t cameras = 0;
+    std::uint32_t cameras_silent = 0;
+    std::uint64_t foreign = 0;
+    std::uint32_t other_sender = 0;
+  };
+  [[nodiscard]] VisionNow vision_now() const noexcept;
   [[nodiscard]] const StatusReport& status() const noexcept { return status_; }
   [[nodiscard]] rt::Runtime& runtime() noexcept { return *runtime_; }
   // The recording (record_path), null without one. Its error() is set once a write failed; the
