@@ -44,8 +44,8 @@ RepeatedErrorFilter::Pending& RepeatedErrorFilter::pending_of_this_thread() {
   for (auto& p : pending_) {
     if (p.thread == me) return p;
   }
-  // A thread that has ended leaves an empty entry: taken over, so the list stays as long as the
-  // number of threads that write at once.
+  // An entry with nothing pending (its thread may have ended) is taken over: the list stays as long
+  // as the number of threads part-way through a line at once.
   for (auto& p : pending_) {
     if (p.text.empty() && !p.passing) {
       p.thread = me;
@@ -61,7 +61,7 @@ void RepeatedErrorFilter::emit(std::string_view s) {
   out_->sputn(s.data(), static_cast<std::streamsize>(s.size()));
 }
 
-void RepeatedErrorFilter::say_suppressed(std::int64_t at) {
+void RepeatedErrorFilter::say_suppressed(std::thread::id by, std::int64_t at) {
   if (suppressed_ == 0) return;
   const double seconds = static_cast<double>(std::max<std::int64_t>(at - window_start_, 0)) / 1e9;
   char text[200];
@@ -69,12 +69,12 @@ void RepeatedErrorFilter::say_suppressed(std::int64_t at) {
                               "iceoryx: %llu more error lines in the last %.0f s, each a repeat of one above (not "
                               "shown)\n",
                               static_cast<unsigned long long>(suppressed_), std::max(seconds, 1.0));
-  if (n > 0) emit({text, static_cast<std::size_t>(std::min<int>(n, sizeof text - 1))});
+  if (n > 0) write_line(by, {text, static_cast<std::size_t>(std::min<int>(n, sizeof text - 1))});
   suppressed_ = 0;
 }
 
-void RepeatedErrorFilter::write_line(const Pending& p, std::string_view line) {
-  if (passer_ != std::thread::id{} && passer_ != p.thread && queued_.size() < kQueueBytes) {
+void RepeatedErrorFilter::write_line(std::thread::id by, std::string_view line) {
+  if (passer_ != std::thread::id{} && passer_ != by && queued_.size() < kQueueBytes) {
     queued_.append(line);  // another thread is part-way through a line: after it
     return;
   }
@@ -98,13 +98,13 @@ void RepeatedErrorFilter::end_line(Pending& p) {
       if (suppressed_ == 0) window_start_ = at;
       ++suppressed_;
       ++suppressed_total_;
-      if (at - window_start_ >= window_ns_) say_suppressed(at);
+      if (at - window_start_ >= window_ns_) say_suppressed(p.thread, at);
       p.text.clear();
       return;
     }
     if (shown_.size() < kRemembered) shown_.emplace_back(bare);
   }
-  write_line(p, line);
+  write_line(p.thread, line);
   p.text.clear();
 }
 
@@ -170,7 +170,7 @@ void RepeatedErrorFilter::summarise() {
       end_line(p);
     }
   }
-  say_suppressed(now());
+  say_suppressed(std::this_thread::get_id(), now());
   out_->pubsync();
 }
 

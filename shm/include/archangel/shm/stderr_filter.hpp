@@ -54,10 +54,10 @@ class RepeatedErrorFilter final : public std::streambuf {
   Pending& pending_of_this_thread();
   void put(std::string_view s);
   void end_line(Pending& p);
-  void write_line(const Pending& p, std::string_view line);
+  void write_line(std::thread::id by, std::string_view line);
   void release_queued();
   void emit(std::string_view s);
-  void say_suppressed(std::int64_t now);
+  void say_suppressed(std::thread::id by, std::int64_t now);
   [[nodiscard]] std::int64_t now() const;
 
   std::streambuf* out_;
