@@ -203,7 +203,7 @@ Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Imp
     made = true;
   }
   try {
-    (void)filter_repeated_iceoryx_errors();
+    (void)filter_iceoryx_output();
     iox::log::LogManager::GetLogManager().SetDefaultLogLevel(iox::log::LogLevel::kError, iox::log::LogLevelOutput::kHideLogLevel);
     const iox::RuntimeName_t name(iox::cxx::TruncateToCapacity, cfg.app_name.c_str());
     const Probe probe = probe_roudi();
@@ -255,7 +255,7 @@ Middleware::~Middleware() {
   impl_->single.reset();
   impl_->roudi.reset();
   impl_->components.reset();
-  filter_repeated_iceoryx_errors().summarise();
+  filter_iceoryx_output().summarise();
   std::lock_guard<std::mutex> lock(made_mutex);
   made = false;
 }

@@ -1,6 +1,7 @@
 #include "archangel/shm/stderr_filter.hpp"
 
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -30,11 +31,28 @@ bool may_be_iceoryx(std::string_view partial) noexcept {
 
 }  // namespace
 
-RepeatedErrorFilter::RepeatedErrorFilter(std::streambuf* out, std::int64_t window_ns, Clock clock)
-    : out_(out), window_ns_(window_ns), clock_(clock != nullptr ? clock : &monotonic_ns) {}
+RepeatedErrorFilter::RepeatedErrorFilter(std::streambuf* out, std::int64_t window_ns, Clock clock, bool plain)
+    : out_(out), window_ns_(window_ns), clock_(clock != nullptr ? clock : &monotonic_ns), plain_(plain) {}
 
 bool RepeatedErrorFilter::is_iceoryx_error(std::string_view line) noexcept {
   return line.find(kPosixCall) != std::string_view::npos || line.substr(0, kLogicError.size()) == kLogicError;
+}
+
+std::string RepeatedErrorFilter::without_colours(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\033' && i + 1 < text.size() && text[i + 1] == '[') {
+      std::size_t j = i + 2;
+      while (j < text.size() && ((text[j] >= '0' && text[j] <= '9') || text[j] == ';')) ++j;
+      if (j < text.size() && text[j] == 'm') {
+        i = j;
+        continue;
+      }
+    }
+    out.push_back(text[i]);
+  }
+  return out;
 }
 
 std::int64_t RepeatedErrorFilter::now() const { return clock_(); }
@@ -58,6 +76,11 @@ RepeatedErrorFilter::Pending& RepeatedErrorFilter::pending_of_this_thread() {
 
 void RepeatedErrorFilter::emit(std::string_view s) {
   if (s.empty()) return;
+  if (plain_ && s.find('\033') != std::string_view::npos) {
+    const std::string text = without_colours(s);
+    out_->sputn(text.data(), static_cast<std::streamsize>(text.size()));
+    return;
+  }
   out_->sputn(s.data(), static_cast<std::streamsize>(s.size()));
 }
 
@@ -179,11 +202,14 @@ std::uint64_t RepeatedErrorFilter::suppressed_total() const {
   return suppressed_total_;
 }
 
-RepeatedErrorFilter& filter_repeated_iceoryx_errors() {
-  // Never destroyed: iceoryx's threads and static destructors may write to std::cerr to the end.
+RepeatedErrorFilter& filter_iceoryx_output() {
+  // Never destroyed: iceoryx's threads and static destructors may write to the streams to the end.
   static RepeatedErrorFilter* const filter = [] {
     auto* f = new RepeatedErrorFilter(std::cerr.rdbuf());
     std::cerr.rdbuf(f);
+    if (::isatty(STDERR_FILENO) == 0) {
+      std::clog.rdbuf(new RepeatedErrorFilter(std::clog.rdbuf(), RepeatedErrorFilter::kWindowNs, nullptr, true));
+    }
     return f;
   }();
   return *filter;

@@ -124,6 +124,31 @@ TEST(RepeatedErrorFilter, SaysTheRepeatsOnceAWindowWhileTheyGoOn) {
   EXPECT_EQ(rig.filter.suppressed_total(), 100U);
 }
 
+// iceoryx's logger colours each line whether or not stderr is a terminal; in the journal the
+// escapes would show as `[0;90m`.
+TEST(RepeatedErrorFilter, TakesTheColoursOutOfIceoryxsLogLinesWhenAskedTo) {
+  const std::string coloured =
+      "\033[0;90m2026-12-18 09:00:13.336 \033[0;1;31;103m[ Error ]\033[m: Could not send request via RouDi IPC channel "
+      "interface.\n";
+  const std::string plain = "2026-12-18 09:00:13.336 [ Error ]: Could not send request via RouDi IPC channel interface.\n";
+  EXPECT_EQ(RepeatedErrorFilter::without_colours(coloured), plain);
+  EXPECT_EQ(RepeatedErrorFilter::without_colours("no colour [0;90m here\n"), "no colour [0;90m here\n");
+  EXPECT_EQ(RepeatedErrorFilter::without_colours("an escape \033[2J that is not a colour, and one cut \033[0;9"),
+            "an escape \033[2J that is not a colour, and one cut \033[0;9");
+  std::stringbuf out;
+  RepeatedErrorFilter filter(&out, RepeatedErrorFilter::kWindowNs, &fake_clock, true);
+  std::ostream log(&filter);  // std::clog: not unit-buffered
+  log << "\033[0;90m2026-12-18 09:00:13.336 " << "\033[0;1;31;103m[ Error ]\033[m: " << "Could not send request via "
+      << "RouDi IPC channel interface." << std::endl;
+  log << coloured << std::flush;
+  EXPECT_EQ(out.str(), plain + plain);
+  std::stringbuf kept;
+  RepeatedErrorFilter as_is(&kept, RepeatedErrorFilter::kWindowNs, &fake_clock);  // a terminal: colours stay
+  std::ostream tty(&as_is);
+  tty << coloured << std::flush;
+  EXPECT_EQ(kept.str(), coloured);
+}
+
 // iceoryx's keep-alive thread and the process's own lines at once, both written piece by piece:
 // no line of either is cut into the other (as std::cerr alone would), and the iceoryx line is
 // still recognised.

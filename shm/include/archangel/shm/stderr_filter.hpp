@@ -5,6 +5,8 @@
 // in the service's journal, hiding what the process itself says. This filter sits on std::cerr and
 // shows each distinct iceoryx error line once; a repeat is counted, and the count is said at most
 // once a window (and when the process's Middleware ends). Every other line passes as written.
+// iceoryx's logger writes to std::clog, in colour whether or not stderr is a terminal: on std::clog
+// a second filter takes the colours out when it is not (the journal, a log file).
 //
 // Threads: any thread may write to std::cerr through it (a mutex; the RT threads write nothing to
 // std::cerr). A line is held until its newline (iceoryx writes one line in many pieces, each
@@ -27,12 +29,16 @@ class RepeatedErrorFilter final : public std::streambuf {
   static constexpr std::int64_t kWindowNs = 60'000'000'000;
 
   // `out`: where the lines go (std::cerr's own buffer, when installed); not owned, not null.
-  explicit RepeatedErrorFilter(std::streambuf* out, std::int64_t window_ns = kWindowNs, Clock clock = nullptr);
+  // `plain`: every line loses its colour (ANSI SGR sequences, ESC [ ... m).
+  explicit RepeatedErrorFilter(std::streambuf* out, std::int64_t window_ns = kWindowNs, Clock clock = nullptr,
+                               bool plain = false);
 
   // A whole line (without its newline) that iceoryx writes for a failed call: its POSIX-call
   // wrapper's `FILE:LINE { FUNCTION -> CALL }  :::  [ ERRNO ]  TEXT`, or an `internal logic error
   // in ...` of its IPC channels.
   [[nodiscard]] static bool is_iceoryx_error(std::string_view line) noexcept;
+  // `text` without its ANSI SGR sequences.
+  [[nodiscard]] static std::string without_colours(std::string_view text);
 
   // Says how many repeats were not shown since it last said so (nothing when none), and writes out
   // what any thread left without a newline.
@@ -63,6 +69,7 @@ class RepeatedErrorFilter final : public std::streambuf {
   std::streambuf* out_;
   std::int64_t window_ns_;
   Clock clock_;
+  bool plain_;
   mutable std::mutex mutex_;
   std::vector<Pending> pending_;
   std::vector<std::string> shown_;  // iceoryx error lines shown once (at most kRemembered)
@@ -75,8 +82,9 @@ class RepeatedErrorFilter final : public std::streambuf {
   static constexpr std::size_t kQueueBytes = 8192;  // past it, written at once (a line never ended)
 };
 
-// Puts one RepeatedErrorFilter on std::cerr, once per process (later calls return the same one).
-// The Middleware does it before iceoryx's runtime starts, and summarises at its end.
-RepeatedErrorFilter& filter_repeated_iceoryx_errors();
+// Puts one RepeatedErrorFilter on std::cerr, and one on std::clog that takes colours out when
+// stderr is not a terminal, once per process (later calls return the same std::cerr one). The
+// Middleware does it before iceoryx's runtime starts, and summarises at its end.
+RepeatedErrorFilter& filter_iceoryx_output();
 
 }  // namespace archangel::shm
