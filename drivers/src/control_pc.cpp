@@ -482,12 +482,13 @@ void ControlPc::make_status(bool running) {
     s.vision_packets = vision_->packets.load(std::memory_order_relaxed);
     s.vision_malformed = vision_->malformed.load(std::memory_order_relaxed);
     s.vision_oversized = vision_->oversized.load(std::memory_order_relaxed);
-    s.vision_foreign = vision_->foreign.load(std::memory_order_acquire);
+    const VisionNow now = vision_now();
+    s.vision_foreign = now.foreign;
     s.vision_sender = vision_->sender.load(std::memory_order_relaxed);
-    s.vision_other_sender = vision_->other_sender.load(std::memory_order_relaxed);
+    s.vision_other_sender = now.other_sender;
     s.vision_sender_configured = vision_->sender_configured ? 1 : 0;
-    s.vision_cameras = vision_->cameras.load(std::memory_order_relaxed);
-    s.vision_cameras_silent = vision_->cameras_silent.load(std::memory_order_relaxed);
+    s.vision_cameras = now.cameras;
+    s.vision_cameras_silent = now.cameras_silent;
     s.vision_unpublished = vision_->publisher.bytes().failed();
   } else if (sim_) {
     s.vision_frames = sim_->publisher.bytes().published();
