@@ -86,9 +86,9 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   const std::uint16_t vision_port = free_port();
   const std::string config = write_config(vision_port, grsim.port());
 
-  // The daemon, until SIGTERM after 6.7 s: 0.7 s after camera 0 (below) has been silent for 1 s, so
-  // its warning must come as it happens (the status snapshot, once a second, would say it up to a
-  // second later).
+  // The daemon, until SIGTERM after 6.7 s: 0.7 s after camera 0 (below) has been silent for 1 s. The
+  // daemon says it from the vision thread's counters as they are, within its 5 ms pace (the status
+  // snapshot, taken once a second, could say it after the stop).
   test::ProcessResult daemon;
   std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 6700); });
 
