@@ -16,6 +16,7 @@
 #include <archangel/drivers/status.hpp>
 #include <archangel/drivers/vision_receiver.hpp>
 #include <archangel/rt/clock.hpp>
+#include <archangel/rt/histogram.hpp>
 #include <archangel/rt/process.hpp>
 
 #include "assembly.hpp"
@@ -633,6 +634,92 @@ ControlPc::VisionNow ControlPc::vision_now() const noexcept {
   return v;
 }
 
+ControlPc::VisionCounts ControlPc::vision_counts() const noexcept {
+  if (!vision_) return {};
+  VisionCounts c;
+  c.packets = vision_->packets.load(std::memory_order_relaxed);
+  c.bad = vision_->malformed.load(std::memory_order_relaxed) + vision_->oversized.load(std::memory_order_relaxed);
+  c.foreign = vision_->foreign.load(std::memory_order_relaxed);
+  c.unpublished = vision_->publisher.bytes().failed();
+  return c;
+}
+
+std::string ControlPc::standstill_news() {
+  if (!started_) return {};
+  const auto change = standstill_.update(controller_->cycles(), controller_->stale_cycles(), rt::monotonic_ns());
+  if (standstill_.fresh()) at_fresh_ = vision_counts();
+  switch (change) {
+    case StandstillWatch::Change::stopped:
+      return "warning: every robot stands: no fresh world frame " +
+             (standstill_.ever_fresh() ? "for " + rt::format_ns(standstill_.stood_ns())
+                                       : "in the " + rt::format_ns(standstill_.stood_ns()) + " since the start") +
+             ": " + why_no_fresh_frame();
+    case StandstillWatch::Change::driving:
+      return "vision: fresh world frames again after " + rt::format_ns(standstill_.stood_ns()) + ": the robots drive";
+    case StandstillWatch::Change::none:
+      break;
+  }
+  return {};
+}
+
+std::string ControlPc::why_no_fresh_frame() const {
+  const std::string timeout = rt::format_ns(static_cast<std::int64_t>(cfg_.control.vision_timeout_us) * 1000);
+  const std::int64_t age = status_.frame_age_ns;  // of the newest cycle report
+  const std::string newest = age < 0 ? std::string("no frame has reached the control thread")
+                                     : "the newest frame is " + rt::format_ns(age) + " old (the vision timeout is " +
+                                           timeout + ")";
+  if (vision_) {
+    const VisionCounts now = vision_counts();
+    const std::uint64_t packets = now.packets - at_fresh_.packets;  // since the last fresh frame
+    const std::string at = vision_->receiver.describe();
+    if (packets == 0 && now.foreign == at_fresh_.foreign) {
+      if (standstill_.ever_fresh()) {
+        return "nothing has come on " + at + " since the last fresh frame: the vision system (ssl-vision, grSim) "
+               "stopped sending, or the network between";
+      }
+      std::string out = "nothing has come on " + at +
+                        ": is grSim or ssl-vision sending there (grSim's vision port is 10020, ssl-vision's 10006)? "
+                        "The firewall must let UDP " + std::to_string(cfg_.vision.port) + " in";
+      if (is_multicast(cfg_.vision.address)) {
+        out += ", and a multicast group is joined on one network interface: <vision interface=\"...\"> names it "
+               "by its IPv4 address (now " + cfg_.vision.interface +
+               (cfg_.vision.interface == "0.0.0.0" ? ": the one the kernel's routes choose)" : ")");
+      }
+      return out;
+    }
+    if (packets == 0) return "only datagrams of another sender came on " + at + ": " + vision_warning();
+    if (now.bad - at_fresh_.bad >= packets) {
+      return "none of the " + std::to_string(packets) + " datagrams on " + at +
+             " was an SSL-Vision packet (malformed or oversized): is another program sending to this port?";
+    }
+    if (const std::uint64_t failed = now.unpublished - at_fresh_.unpublished; failed > 0) {
+      return std::to_string(failed) + " frames found no shared-memory chunk: RouDi's pools are used up (its "
+             "configuration: config/roudi.toml)";
+    }
+    const VisionNow cams = vision_now();
+    if (cams.cameras == 0) {
+      return std::to_string(packets) + " SSL-Vision packets came on " + at +
+             " but none with a detection (geometry only: is ssl-vision's capture running?)";
+    }
+    if ((cams.cameras_silent & cams.cameras) == cams.cameras) return describe_silent_cameras(cams.cameras, cams.cameras);
+    return newest;
+  }
+  if (sim_) return "the field simulator published no frame in time: " + newest;
+  if (const std::uint64_t wrong = source_->wrong_size(); wrong > 0) {
+    return "the world frames in shared memory are not of this build's size (" + std::to_string(wrong) +
+           " refused): the vision process is of another version; run this build's `archangel vision`";
+  }
+  if (const std::uint64_t future = controller_->future_frames(); future > 0 && age < 0) {
+    return "the world frames in shared memory are dated ahead of this machine's clock (" + std::to_string(future) +
+           " refused)";
+  }
+  if (age < 0) {
+    return "no world frame has been published in shared memory: start the vision process (`archangel vision "
+           "--config FILE`, or the service that runs it) on this RouDi";
+  }
+  return newest + ": the process that published world frames (`archangel vision`) has stopped, or its camera has";
+}
+
 std::string ControlPc::statistics() const {
   std::string out = runtime_->summary();
   if (vision_) {
@@ -675,6 +762,36 @@ std::string ControlPc::statistics() const {
     }
   }
   return out;
+}
+
+StandstillWatch::Change StandstillWatch::update(std::uint64_t cycles, std::uint64_t stale_cycles,
+                                                std::int64_t now_ns) noexcept {
+  if (!started_) {
+    started_ = true;
+    cycles_ = cycles;
+    stale_ = stale_cycles;
+    fresh_ns_ = now_ns;
+    return Change::none;
+  }
+  const bool fresh = cycles - cycles_ > stale_cycles - stale_;  // a cycle since the last update had a frame
+  const bool ran = cycles != cycles_;
+  cycles_ = cycles;
+  stale_ = stale_cycles;
+  fresh_ = fresh;
+  if (fresh) {
+    ever_fresh_ = true;
+    const bool was_said = said_;
+    said_ = false;
+    if (was_said) stood_ns_ = now_ns - fresh_ns_;
+    fresh_ns_ = now_ns;
+    return was_said ? Change::driving : Change::none;
+  }
+  if (ran && !said_ && now_ns - fresh_ns_ >= say_after_ns_) {
+    said_ = true;
+    stood_ns_ = now_ns - fresh_ns_;
+    return Change::stopped;
+  }
+  return Change::none;
 }
 
 }  // namespace archangel::drivers

@@ -239,9 +239,70 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   EXPECT_TRUE(j["robots"][0]["replans"].is_number_unsigned());  // counted by Controller.CountsEachRobotsPathReplans
 }
 
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
+// Robots that stand for want of vision are said, with why, once they have stood 2 s, and the frames
+// that set them driving again. Nothing at first (no sender on the port), then frames, then only
+// datagrams that are not SSL-Vision (another program on the port).
+TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
+  drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
+  const std::uint16_t vision_port = free_port();
+  const std::string config = write_config(vision_port, grsim.port());
+  test::ProcessResult daemon;
+  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 7000); });
+  drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
+  const std::int64_t start = rt::monotonic_ns();
+  std::uint32_t frame = 0;
+  for (double t = 0; t < 6.6; t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9) {
+    if (t > 3.0 && t < 4.0) {  //   3.0 - 4.0 s  a robot and the ball, seen
+      drivers::SslScene s;
+      s.frame_number = ++frame;
+      s.t_capture = t;
+      s.t_sent = t;
+      s.balls.push_back(at(1500, 760, 0));
+      s.blue.push_back(at(700, 760, 0, 3));
+      const std::string bytes = drivers::encode_ssl(s);
+      ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
+    } else if (t >= 4.0) {  //   4.0 s -      not SSL-Vision
+      const std::string junk = "this is not an SSL-Vision packet";
+      ASSERT_TRUE(vision.send(junk.data(), junk.size()));
+    }
+    rt::sleep_until(rt::monotonic_ns() + 16'666'667);
+  }
+  runner.join();
+  ASSERT_EQ(daemon.status, 0) << daemon.err;
+  const std::string port = "UDP 127.0.0.1:" + std::to_string(vision_port);
+  const std::string first = "archangel run: warning: every robot stands: no fresh world frame in the 2.0";
+  const std::string nothing = " s since the start: nothing has come on " + port +
+                              ": is grSim or ssl-vision sending there (grSim's vision port is 10020, ssl-vision's "
+                              "10006)? The firewall must let UDP " + std::to_string(vision_port) + " in\n";
+  const std::string again = "archangel run: vision: fresh world frames again after ";
+  const std::string junk = "archangel run: warning: every robot stands: no fresh world frame for 2.0";
+  const std::string why = " datagrams on " + port +
+                          " was an SSL-Vision packet (malformed or oversized): is another program sending to this "
+                          "port?\n";
+  EXPECT_EQ(occurrences(daemon.err, first), 1U) << daemon.err;
+  EXPECT_EQ(occurrences(daemon.err, nothing), 1U) << daemon.err;
+  EXPECT_EQ(daemon.err.find("multicast"), std::string::npos) << daemon.err;  // 127.0.0.1 is joined on no interface
+  EXPECT_EQ(occurrences(daemon.err, again), 1U) << daemon.err;
+  EXPECT_EQ(occurrences(daemon.err, junk), 1U) << daemon.err;
+  EXPECT_EQ(occurrences(daemon.err, why), 1U) << daemon.err;
+  EXPECT_LT(daemon.err.find(first), daemon.err.find(again)) << daemon.err;
+  EXPECT_LT(daemon.err.find(again), daemon.err.find(junk)) << daemon.err;
+  // They stood from the start until the first frame, about 3 s.
+  const auto after = daemon.err.find(again) + again.size();
+  const double stood = std::stod(daemon.err.substr(after));
+  EXPECT_GT(stood, 2.5) << daemon.err;
+  EXPECT_LT(stood, 3.5) << daemon.err;
+}
+
 // The deployment shape: vision in its own process (`archangel vision`) publishing into the
-// daemon's RouDi. The vision process goes away -> frames go stale -> the robot is stopped; a new
-// vision process is picked up -> the robot is driven again.
+// daemon's RouDi. The vision process goes away -> frames go stale -> the robot is stopped, and said
+// once it has stood 2 s; a new vision process is picked up -> the robot is driven again.
 TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPickedUp) {
   drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
   const std::uint16_t vision_port = free_port();
@@ -267,7 +328,7 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
   const std::int64_t start = rt::monotonic_ns();
   const auto since = [&] { return static_cast<double>(rt::monotonic_ns() - start) * 1e-9; };
   test::ProcessResult daemon, vision1, vision2;
-  std::thread d([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 9500); });
+  std::thread d([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 10500); });
   std::thread v1, v2;
   std::vector<Command> commands;
   std::atomic<bool> listening{true};
@@ -286,12 +347,12 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
   drivers::UdpSender other_field(drivers::UdpEndpoint{"127.0.0.1", vision_port, "127.0.0.2"});
   std::uint32_t frame = 0;
   bool started1 = false, started2 = false;
-  while (since() < 9.0) {
+  while (since() < 10.0) {
     if (!started1 && since() > 1.0) {  // vision process 1: about 1.0 s .. 4.0 s
       started1 = true;
       v1 = std::thread([&] { vision1 = test::run_process({ARCHANGEL_CLI, "vision", "--config", config}, "", SIGTERM, 3000); });
     }
-    if (!started2 && since() > 5.5) {  // vision process 2: about 5.5 s .. 9.0 s
+    if (!started2 && since() > 6.5) {  // vision process 2: about 6.5 s .. 10.0 s
       started2 = true;
       v2 = std::thread([&] { vision2 = test::run_process({ARCHANGEL_CLI, "vision", "--config", config2}, "", SIGTERM, 3500); });
     }
@@ -304,7 +365,7 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
     const std::string bytes = drivers::encode_ssl(s);
     ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
     // Another field's vision system on the same port, while each vision process runs.
-    if ((since() > 2.0 && since() < 3.5) || (since() > 6.5 && since() < 7.5)) {
+    if ((since() > 2.0 && since() < 3.5) || (since() > 7.5 && since() < 8.5)) {
       s.blue = {at(400, 300, 3.1F, 3)};
       s.balls = {at(2000, 1200, 0)};
       const std::string other = drivers::encode_ssl(s);
@@ -347,8 +408,17 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
     return n == 0 ? -1.0 : static_cast<double>(moving) / n;
   };
   EXPECT_GT(moving_share(2.5, 3.8), 0.9) << "driven while the first vision process publishes\n" << daemon.err;
-  EXPECT_EQ(moving_share(4.6, 5.4), 0.0) << "stopped once its frames went stale";
-  EXPECT_GT(moving_share(7.0, 8.8), 0.9) << "driven again with the second vision process";
+  EXPECT_EQ(moving_share(4.6, 6.4), 0.0) << "stopped once its frames went stale";
+  EXPECT_GT(moving_share(8.0, 9.8), 0.9) << "driven again with the second vision process";
+  // Standing from about 4 s to about 7 s: said at 6 s, with the newest frame's age, and its end.
+  const std::string stands = "archangel run: warning: every robot stands: no fresh world frame for 2.0";
+  const std::string why = " s old (the vision timeout is 200.00 ms): the process that published world frames "
+                          "(`archangel vision`) has stopped, or its camera has\n";
+  const std::string again = "archangel run: vision: fresh world frames again after ";
+  EXPECT_EQ(occurrences(daemon.err, stands), 1U) << daemon.err;
+  EXPECT_EQ(occurrences(daemon.err, why), 1U) << daemon.err;
+  EXPECT_EQ(occurrences(daemon.err, again), 1U) << daemon.err;
+  EXPECT_LT(daemon.err.find(stands), daemon.err.find(again)) << daemon.err;
 }
 
 TEST_F(Daemon, MissingDeviceIsReportedAndTheOtherRobotRuns) {

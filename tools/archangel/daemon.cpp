@@ -327,6 +327,9 @@ int run_daemon(const ProcessArgs& a) {
     say_recorder();
     say_vision();
     const std::int64_t now = rt::monotonic_ns();
+    if (const std::string news = pc->standstill_news(); !news.empty()) {
+      std::cerr << "archangel run: " << news << "\n" << std::flush;  // robots standing for want of vision, and why
+    }
     if (end != 0 && now >= end) break;
     roudi.check(now);
     signal = rt::ShutdownSignals::receive(5'000'000);  // the main thread's pace: 5 ms

@@ -202,6 +202,36 @@ struct ControlPcOptions {
   std::function<void()> on_rt_thread_stop;
 };
 
+// Every robot stopped for want of a fresh frame, and for how long: the daemon's main thread feeds it
+// the controller's counters (cycles, and of them those without a fresh frame) at its own pace, and
+// says `stopped` once no cycle has had a fresh frame for `say_after_ns` (since the start, or since
+// the last fresh one), then `driving` at the first fresh one after that. A safe stop shorter than
+// that (a camera's hiccup) is counted in the statistics but not said.
+class StandstillWatch {
+ public:
+  static constexpr std::int64_t kSayAfterNs = 2'000'000'000;
+  enum class Change : std::uint8_t { none, stopped, driving };
+  explicit StandstillWatch(std::int64_t say_after_ns = kSayAfterNs) noexcept : say_after_ns_(say_after_ns) {}
+  Change update(std::uint64_t cycles, std::uint64_t stale_cycles, std::int64_t now_ns) noexcept;
+  // How long the robots had stood, since the last fresh frame (or the first update, when none had
+  // come), at the last `stopped` or `driving`.
+  [[nodiscard]] std::int64_t stood_ns() const noexcept { return stood_ns_; }
+  // A cycle has had a fresh frame since the first update.
+  [[nodiscard]] bool ever_fresh() const noexcept { return ever_fresh_; }
+  // The last update saw a cycle with a fresh frame.
+  [[nodiscard]] bool fresh() const noexcept { return fresh_; }
+
+ private:
+  std::int64_t say_after_ns_;
+  bool started_ = false;
+  bool said_ = false;
+  bool ever_fresh_ = false;
+  bool fresh_ = false;
+  std::uint64_t cycles_ = 0, stale_ = 0;
+  std::int64_t fresh_ns_ = 0;  // the last update that saw a fresh cycle (or the first update)
+  std::int64_t stood_ns_ = 0;
+};
+
 class ControlPc {
  public:
   // Start-up: shared memory (in-process RouDi or the running iox-roudi), transports, controller,
@@ -250,6 +280,15 @@ class ControlPc {
     std::uint32_t other_sender = 0;
   };
   [[nodiscard]] VisionNow vision_now() const noexcept;
+  // The main thread, after service(): when every robot has stood for want of a fresh frame for
+  // StandstillWatch::kSayAfterNs, a warning that says so and why, as far as this process can tell
+  // ("warning: every robot stands: no fresh world frame for 2.00 s: nothing has come on UDP ...");
+  // when fresh frames come again, a line that says so; else empty. The why, from what came since
+  // the last fresh frame: with its own vision thread nothing on its address and port, only another
+  // sender's datagrams, none an SSL-Vision packet, no shared-memory chunk, no detections, the
+  // cameras silent; from shared memory no frame yet, frames of another build or dated ahead, or
+  // the newest one's age.
+  [[nodiscard]] std::string standstill_news();
   [[nodiscard]] const StatusReport& status() const noexcept { return status_; }
   [[nodiscard]] rt::Runtime& runtime() noexcept { return *runtime_; }
   // The recording (record_path), null without one. Its error() is set once a write failed; the
@@ -259,7 +298,13 @@ class ControlPc {
  private:
   struct Vision;
   struct Sim;
+  // What the vision thread has counted so far (all zero without it).
+  struct VisionCounts {
+    std::uint64_t packets = 0, bad = 0, foreign = 0, unpublished = 0;
+  };
   void make_status(bool running);
+  [[nodiscard]] VisionCounts vision_counts() const noexcept;
+  [[nodiscard]] std::string why_no_fresh_frame() const;
 
   const config::SystemConfig& cfg_;
   const behaviours::Table* table_;  // the behaviours the newest reports name
@@ -285,6 +330,8 @@ class ControlPc {
   std::unique_ptr<shm::WorldFrame> report_frame_;  // the frame a report carries (record_path)
   std::unique_ptr<RecordingWriter> recorder_;
   StatusReport status_;
+  StandstillWatch standstill_;
+  VisionCounts at_fresh_;  // as they were at the last fresh frame (or the start)
   std::int64_t next_status_ns_ = 0;
   std::int64_t end_ns_ = 0;
   bool started_ = false;

@@ -1,0 +1,82 @@
+// The daemon's watch on robots standing for want of vision: said once a standstill has lasted its
+// time (from the start, or from the last fresh frame), not for a shorter one, and its end said once.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <vector>
+
+#include <archangel/drivers/control_pc.hpp>
+
+namespace archangel::drivers {
+namespace {
+
+using Change = StandstillWatch::Change;
+constexpr std::int64_t kMs = 1'000'000;
+
+// Feeds the watch cycles of 10 ms from `from_ms` to `to_ms` (every 5 ms, as the daemon's main
+// thread), fresh or not; keeps each change with its time and how long the robots had stood.
+struct Feed {
+  StandstillWatch watch{2000 * kMs};
+  std::uint64_t cycles = 0, stale = 0;
+  struct Said {
+    std::int64_t at_ms;
+    Change change;
+    std::int64_t stood_ns;
+  };
+  std::vector<Said> changes;
+  void run(std::int64_t from_ms, std::int64_t to_ms, bool fresh) {
+    for (std::int64_t t = from_ms; t < to_ms; t += 5) {
+      if (t % 10 == 0) {
+        ++cycles;
+        if (!fresh) ++stale;
+      }
+      if (const Change c = watch.update(cycles, stale, t * kMs); c != Change::none) {
+        changes.push_back({t, c, watch.stood_ns()});
+      }
+    }
+  }
+};
+
+TEST(StandstillWatch, NoFrameSinceTheStartIsSaidOnceAfterItsTime) {
+  Feed f;
+  f.run(0, 5000, false);
+  ASSERT_EQ(f.changes.size(), 1U);
+  EXPECT_EQ(f.changes[0].at_ms, 2000);
+  EXPECT_EQ(f.changes[0].change, Change::stopped);
+  EXPECT_FALSE(f.watch.ever_fresh());
+  EXPECT_EQ(f.watch.stood_ns(), 2000 * kMs);
+}
+
+TEST(StandstillWatch, AShortStandstillIsNotSaidALongOneIsAndItsEndToo) {
+  Feed f;
+  f.run(0, 1000, true);
+  f.run(1000, 2900, false);  // 1.9 s: not said
+  f.run(2900, 3000, true);
+  EXPECT_TRUE(f.changes.empty());
+  f.run(3000, 6000, false);  // the last fresh cycle at 2990 ms: said 2 s later
+  f.run(6000, 6100, true);
+  ASSERT_EQ(f.changes.size(), 2U);
+  EXPECT_EQ(f.changes[0].at_ms, 4990);
+  EXPECT_EQ(f.changes[0].change, Change::stopped);
+  EXPECT_EQ(f.changes[0].stood_ns, 2000 * kMs);
+  EXPECT_EQ(f.changes[1].at_ms, 6000);
+  EXPECT_EQ(f.changes[1].change, Change::driving);
+  EXPECT_EQ(f.changes[1].stood_ns, (6000 - 2990) * kMs);  // how long they stood, at its end
+  EXPECT_EQ(f.watch.stood_ns(), (6000 - 2990) * kMs);    // until the next change
+  EXPECT_TRUE(f.watch.ever_fresh());
+}
+
+TEST(StandstillWatch, NothingIsSaidWhileNoCycleRuns) {
+  // The control thread not running (stopped, or not started yet) is not vision's fault.
+  StandstillWatch w(2000 * kMs);
+  EXPECT_EQ(w.update(5, 0, 0), Change::none);
+  EXPECT_EQ(w.update(5, 0, 10'000 * kMs), Change::none);
+  EXPECT_EQ(w.update(6, 1, 10'005 * kMs), Change::stopped);  // a stale cycle after 10 s
+  EXPECT_FALSE(w.fresh());
+  EXPECT_EQ(w.update(7, 2, 10'010 * kMs), Change::none);   // said once
+  EXPECT_EQ(w.update(8, 2, 10'015 * kMs), Change::driving);
+  EXPECT_EQ(w.update(9, 2, 10'020 * kMs), Change::none);
+}
+
+}  // namespace
+}  // namespace archangel::drivers
