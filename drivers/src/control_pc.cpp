@@ -677,15 +677,7 @@ std::string ControlPc::why_no_fresh_frame() const {
         return "nothing has come on " + at + " since the last fresh frame: the vision system (ssl-vision, grSim) "
                "stopped sending, or the network between";
       }
-      std::string out = "nothing has come on " + at +
-                        ": is grSim or ssl-vision sending there (grSim's vision port is 10020, ssl-vision's 10006)? "
-                        "The firewall must let UDP " + std::to_string(cfg_.vision.port) + " in";
-      if (is_multicast(cfg_.vision.address)) {
-        out += ", and a multicast group is joined on one network interface: <vision interface=\"...\"> names it "
-               "by its IPv4 address (now " + cfg_.vision.interface +
-               (cfg_.vision.interface == "0.0.0.0" ? ": the one the kernel's routes choose)" : ")");
-      }
-      return out;
+      return "nothing has come on " + at + ": " + describe_nothing_heard(cfg_.vision);
     }
     if (packets == 0) return "only datagrams of another sender came on " + at + ": " + vision_warning();
     if (now.bad - at_fresh_.bad >= packets) {

@@ -16,6 +16,17 @@ VisionReceiverConfig vision_receiver_config(const config::SystemConfig& cfg) {
   return vc;
 }
 
+std::string describe_nothing_heard(const config::VisionConfig& v) {
+  std::string out = "is grSim or ssl-vision sending there (grSim's vision port is 10020, ssl-vision's 10006)? The "
+                    "firewall must let UDP " + std::to_string(v.port) + " in";
+  if (is_multicast(v.address)) {
+    out += ", and a multicast group is joined on one network interface: <vision interface=\"...\"> names it by its "
+           "IPv4 address (now " + v.interface +
+           (v.interface == "0.0.0.0" ? ": the one the kernel's routes choose)" : ")");
+  }
+  return out;
+}
+
 std::string describe_sender(std::uint32_t sender, bool configured) {
   if (sender == 0) return "none yet";
   return ipv4_text(sender) + (configured ? " (configured)" : " (the first heard)");

@@ -300,6 +300,21 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
   EXPECT_LT(stood, 3.5) << daemon.err;
 }
 
+// A vision process that hears nothing on its port in its first 2 s says what to check.
+TEST_F(Daemon, AVisionProcessThatHearsNothingSaysWhatToCheck) {
+  const std::uint16_t vision_port = free_port();
+  const std::string config = write_config(vision_port, free_port());
+  const auto r = test::run_process({ARCHANGEL_CLI, "vision", "--config", config, "--seconds", "2.5"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(occurrences(r.err, "archangel vision: warning: nothing has come on UDP 127.0.0.1:" +
+                                   std::to_string(vision_port) +
+                                   " in the 2 s since the start: is grSim or ssl-vision sending there (grSim's "
+                                   "vision port is 10020, ssl-vision's 10006)? The firewall must let UDP " +
+                                   std::to_string(vision_port) + " in\n"),
+            1U)
+      << r.err;
+}
+
 // The deployment shape: vision in its own process (`archangel vision`) publishing into the
 // daemon's RouDi. The vision process goes away -> frames go stale -> the robot is stopped, and said
 // once it has stood 2 s; a new vision process is picked up -> the robot is driven again.
@@ -397,6 +412,8 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
       << vision2.err;
   EXPECT_NE(vision2.err.find(" from another sender dropped; sender 127.0.0.1 (configured)\n"), std::string::npos)
       << vision2.err;
+  EXPECT_EQ(vision1.err.find("nothing has come"), std::string::npos) << vision1.err;  // they heard the scene
+  EXPECT_EQ(vision2.err.find("nothing has come"), std::string::npos) << vision2.err;
 
   const auto moving_share = [&](double from, double to) {
     int n = 0, moving = 0;

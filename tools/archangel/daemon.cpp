@@ -393,8 +393,18 @@ int run_vision(const ProcessArgs& a) {
     const auto& s = receiver->stats();
     return "sender " + drivers::describe_sender(s.sender, s.sender_configured);
   };
+  bool said_nothing = false;  // nothing heard in the first kNothingHeardNs
+  constexpr std::int64_t kNothingHeardNs = 2'000'000'000;
   while (!signal && (end == 0 || rt::monotonic_ns() < end)) {
     if (receiver->poll(20)) (void)publisher->publish(receiver->frame(rt::monotonic_ns()));
+    if (const auto& s = receiver->stats(); !said_nothing && rt::monotonic_ns() - start >= kNothingHeardNs) {
+      said_nothing = true;
+      if (s.ssl.packets + s.oversized + s.foreign == 0) {
+        std::cerr << "archangel vision: warning: nothing has come on " << receiver->describe()
+                  << " in the 2 s since the start: " << drivers::describe_nothing_heard(cfg.vision) << "\n"
+                  << std::flush;
+      }
+    }
     say_cameras("archangel vision", drivers::silent_cameras(receiver->stats(), rt::monotonic_ns()),
                 receiver->stats().cameras, said_silent);
     if (const auto& s = receiver->stats(); s.foreign != 0 && said_senders.first_time(s.other_sender)) {

@@ -63,6 +63,10 @@ inline constexpr std::int64_t kCameraSilentNs = 1'000'000'000;
 // The camera ids of a mask, "0 1 3", or "none".
 [[nodiscard]] std::string camera_list(std::uint32_t mask);
 
+// Nothing has ever come on the vision's address and port: what to check, "is grSim or ssl-vision
+// sending there (...)? The firewall must let UDP PORT in" and, for a multicast group, its interface.
+[[nodiscard]] std::string describe_nothing_heard(const config::VisionConfig& v);
+
 // "10.0.0.5 (configured)", "10.0.0.5 (the first heard)", "none yet"; and, with datagrams from
 // another sender, what was dropped and how to choose: for logs and `archangel status`.
 [[nodiscard]] std::string describe_sender(std::uint32_t sender, bool configured);
