@@ -117,6 +117,7 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle, con
   j["wakeup_ns"] = {{"p50", s.wakeup_p50_ns}, {"p99", s.wakeup_p99_ns}, {"max", s.wakeup_max_ns}};
   j["run_ns"] = {{"p50", s.run_p50_ns}, {"p99", s.run_p99_ns}, {"max", s.run_max_ns}};
   j["frame_age_ns"] = cycle != nullptr ? cycle->header.frame_age_ns : s.frame_age_ns;
+  j["stale"] = cycle != nullptr ? nlohmann::json(cycle->header.stale != 0) : nullptr;
   j["vision"] = {{"frames", s.vision_frames},
                  {"packets", s.vision_packets},
                  {"malformed", s.vision_malformed},
@@ -204,6 +205,10 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
   appendf(out, "vision: %llu frames, %llu packets, %llu malformed, %llu oversized; newest frame age %s\n",
           static_cast<ull>(s.vision_frames), static_cast<ull>(s.vision_packets), static_cast<ull>(s.vision_malformed),
           static_cast<ull>(s.vision_oversized), age < 0 ? "(none)" : (std::to_string(age / 1000) + " us").c_str());
+  if (cycle != nullptr && cycle->header.stale != 0 && s.running != 0) {
+    out += "warning: every robot is stopped: the newest control cycle had no fresh world frame (the daemon's log "
+           "says why once it has lasted 2 s)\n";
+  }
   if (s.vision_source == static_cast<std::uint8_t>(config::VisionSource::udp)) {
     out += "vision sender: " + describe_sender(s.vision_sender, s.vision_sender_configured != 0) + ", cameras " +
            camera_list(s.vision_cameras) + "\n";

@@ -249,6 +249,16 @@ TEST(Status, OnlyAWholeCycleReportGivesTheCommands) {
   EXPECT_NE(text.find("; command stop vx 0 vy 0 omega 0.00;"), std::string::npos) << text;
   s->robots[1].kind = 200;
   EXPECT_EQ(nlohmann::json::parse(status_json(*s, c.get()))["robots"][1]["command"]["kind"], "?");
+  // A safe stop for want of vision in the newest cycle: said, in the text and the JSON; nothing to
+  // say without a cycle report.
+  const std::string stopped = "warning: every robot is stopped: the newest control cycle had no fresh world frame";
+  EXPECT_FALSE(named["stale"].get<bool>());
+  EXPECT_EQ(text.find(stopped), std::string::npos) << text;
+  c->header.stale = 1;
+  EXPECT_TRUE(nlohmann::json::parse(status_json(*s, c.get()))["stale"].get<bool>());
+  EXPECT_NE(status_text(*s, c.get()).find(stopped), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(status_json(*s, nullptr))["stale"].is_null());
+  EXPECT_EQ(status_text(*s, nullptr).find(stopped), std::string::npos);
 }
 
 std::unique_ptr<DaemonInfo> daemon_info(std::int32_t pid, const char* configuration, std::uint64_t hash) {
