@@ -71,10 +71,14 @@ TEST(StandstillWatch, NothingIsSaidWhileNoCycleRuns) {
   StandstillWatch w(2000 * kMs);
   EXPECT_EQ(w.update(5, 0, 0), Change::none);
   EXPECT_EQ(w.update(5, 0, 10'000 * kMs), Change::none);
+  EXPECT_FALSE(w.standing());
   EXPECT_EQ(w.update(6, 1, 10'005 * kMs), Change::stopped);  // a stale cycle after 10 s
   EXPECT_FALSE(w.fresh());
+  EXPECT_TRUE(w.standing());
   EXPECT_EQ(w.update(7, 2, 10'010 * kMs), Change::none);   // said once
+  EXPECT_TRUE(w.standing());
   EXPECT_EQ(w.update(8, 2, 10'015 * kMs), Change::driving);
+  EXPECT_FALSE(w.standing());
   EXPECT_EQ(w.update(9, 2, 10'020 * kMs), Change::none);
 }
 

@@ -777,6 +777,55 @@ TEST_F(Daemon, ARouDiThatDiesLeavesTheDaemonDrivingAndSaysSo) {
   }
 }
 
+// RouDi crashes and a new one starts (the service's Restart=on-failure) while the robots stand for
+// want of vision (here: no vision process at all). Whatever publishes frames now can reach only the
+// new RouDi, which the daemon cannot join: it stops every robot and exits 1, to be started again.
+TEST_F(Daemon, ANewRouDiWhileTheRobotsStandForWantOfVisionEndsTheDaemonToBeStartedAgain) {
+  ASSERT_FALSE(shm::Middleware::roudi_running()) << "another RouDi runs on this machine";
+  const std::string path = (dir_ / "split-external.xml").string();
+  const std::string src = test::source_dir();
+  std::ofstream(path) << R"(<archangel>
+  <include file=")" << src << R"(/config/defaults.xml"/>
+  <behaviours path=")" << src << R"(/behaviours/library/goal_scoring"/>
+  <vision source="shm"/>
+  <shm roudi="external" app_name="archangel_replaced"/>
+  <robot name="striker" team="blue" id="3" kind="ssl" root="shooting">
+    <link type="grsim" address="127.0.0.1" port=")" << free_port() << R"("/>
+  </robot>
+</archangel>
+)";
+  test::ProcessResult daemon;
+  std::int64_t ended = 0, second_up = 0;
+  {
+    auto first = std::make_unique<IoxRoudi>(test::source_dir() + "/config/roudi.toml");
+    ASSERT_TRUE(first->up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
+    std::thread runner([&] {
+      daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "12"});
+      ended = rt::monotonic_ns();
+    });
+    rt::sleep_until(rt::monotonic_ns() + 1'000'000'000);
+    first->kill_now();
+    rt::sleep_until(rt::monotonic_ns() + 2'000'000'000);
+    IoxRoudi second(test::source_dir() + "/config/roudi.toml");
+    second_up = rt::monotonic_ns();
+    ASSERT_TRUE(second.up());
+    runner.join();
+  }
+  EXPECT_EQ(daemon.status, 1) << daemon.err;
+  EXPECT_NE(daemon.err.find("warning: every robot stands: no fresh world frame in the 2.0"), std::string::npos)
+      << daemon.err;
+  EXPECT_NE(daemon.err.find("warning: a RouDi answers again, but a new one that does not know this process"),
+            std::string::npos)
+      << daemon.err;
+  EXPECT_NE(daemon.err.find("archangel run: a new RouDi runs and every robot stands for want of vision: stopped "
+                            "every robot, exit 1 to be started again on the new RouDi"),
+            std::string::npos)
+      << daemon.err;
+  EXPECT_NE(daemon.err.find("final stop written"), std::string::npos) << daemon.err;
+  // Within the RouDi watch's second of the new RouDi, not at --seconds.
+  EXPECT_LT(ended - second_up, 3'000'000'000) << daemon.err;
+}
+
 // A daemon killed outright (SIGKILL, a crash) and started again at once, as a service's restart
 // does: what it published is still in RouDi's registry until RouDi misses its keep-alives. That is
 // not a second daemon: the new one waits for RouDi to clean up, then runs.

@@ -201,7 +201,7 @@ struct ProcessArgs {
 // mapped, so the robots go on as long as those frames come; but nothing new can connect
 // (`archangel status`, a restarted vision process), and a RouDi started again is a new one that
 // knows nothing of the processes before it. Said once when it stops answering and once when one
-// answers again.
+// answers again (replaced()).
 class RouDiWatch {
  public:
   RouDiWatch(bool external, const char* who) : external_(external), who_(who) {}
@@ -217,16 +217,20 @@ class RouDiWatch {
                 << "restart this process once RouDi runs again\n"
                 << std::flush;
     } else {
+      replaced_ = true;
       std::cerr << who_ << ": warning: a RouDi answers again, but a new one that does not know this process "
                 << "(iceoryx cannot reconnect): restart it\n"
                 << std::flush;
     }
   }
+  // A RouDi answers that is not the one this process connected to.
+  [[nodiscard]] bool replaced() const noexcept { return replaced_ && up_; }
 
  private:
   bool external_;
   const char* who_;
   bool up_ = true;  // it answered at start, or the process would not have started
+  bool replaced_ = false;
   std::int64_t next_ns_ = 0;
 };
 
@@ -298,6 +302,7 @@ int run_daemon(const ProcessArgs& a) {
   const std::int64_t end = a.seconds > 0 ? rt::monotonic_ns() + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
   RouDiWatch roudi(cfg.shm.roudi == config::RouDiMode::external, "archangel run");
   rt::ReceivedSignal signal;
+  bool on_new_roudi = false;
   bool said_recording = false;
   std::size_t said_deletions = 0;
   const auto say_recorder = [&] {
@@ -332,6 +337,13 @@ int run_daemon(const ProcessArgs& a) {
     }
     if (end != 0 && now >= end) break;
     roudi.check(now);
+    // A new RouDi, and the robots stand for want of vision: whatever publishes frames now can only
+    // reach the new RouDi, which this process cannot join. Stopping costs nothing (every robot
+    // stands already); exit 1 so that the service's Restart=on-failure starts it on the new one.
+    if (roudi.replaced() && pc->robots_standing()) {
+      on_new_roudi = true;
+      break;
+    }
     signal = rt::ShutdownSignals::receive(5'000'000);  // the main thread's pace: 5 ms
     if (signal.number == SIGHUP) {
       reload(*pc, file, cfg);
@@ -342,8 +354,13 @@ int run_daemon(const ProcessArgs& a) {
   const StopSignal stopped(signal, cfg.shm.roudi == config::RouDiMode::external);
   pc->stop();
   if (signal) std::cerr << "archangel run: " << stopped.text << ": stopped every robot" << stopped.roudi_note << "\n";
+  if (on_new_roudi) {
+    std::cerr << "archangel run: a new RouDi runs and every robot stands for want of vision: stopped every robot, "
+                 "exit 1 to be started again on the new RouDi (a service's Restart=on-failure does it; iceoryx "
+                 "cannot reconnect)\n";
+  }
   std::cerr << pc->statistics();
-  return stopped.by_roudi ? kExitInput : kExitOk;
+  return stopped.by_roudi || on_new_roudi ? kExitInput : kExitOk;
 }
 
 // The vision receiver as its own process: UDP -> decoder -> perceptual filter -> shared memory.

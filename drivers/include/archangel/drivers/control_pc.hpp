@@ -220,6 +220,8 @@ class StandstillWatch {
   [[nodiscard]] bool ever_fresh() const noexcept { return ever_fresh_; }
   // The last update saw a cycle with a fresh frame.
   [[nodiscard]] bool fresh() const noexcept { return fresh_; }
+  // Between a `stopped` and the next `driving`.
+  [[nodiscard]] bool standing() const noexcept { return said_; }
 
  private:
   std::int64_t say_after_ns_;
@@ -289,6 +291,8 @@ class ControlPc {
   // cameras silent; from shared memory no frame yet, frames of another build or dated ahead, or
   // the newest one's age.
   [[nodiscard]] std::string standstill_news();
+  // Every robot has stood for want of vision since the last `stopped` of standstill_news().
+  [[nodiscard]] bool robots_standing() const noexcept { return standstill_.standing(); }
   [[nodiscard]] const StatusReport& status() const noexcept { return status_; }
   [[nodiscard]] rt::Runtime& runtime() noexcept { return *runtime_; }
   // The recording (record_path), null without one. Its error() is set once a write failed; the
