@@ -378,6 +378,8 @@ bool ControlPc::service() {
   bool any = false;
   while (runtime_->pop_report(r, report_frame_.get())) {
     any = true;
+    ++reported_cycles_;
+    if (r.header.stale != 0) ++reported_stale_;
     if (next_table_ != nullptr && r.header.behaviours_generation == next_generation_) {
       // The first report of the reloaded set: none of the set it replaced is left to name, so
       // that set (its table, the robots' old engine states) is freed here, off the RT threads.
@@ -646,7 +648,7 @@ ControlPc::VisionCounts ControlPc::vision_counts() const noexcept {
 
 std::string ControlPc::standstill_news() {
   if (!started_) return {};
-  const auto change = standstill_.update(controller_->cycles(), controller_->stale_cycles(), rt::monotonic_ns());
+  const auto change = standstill_.update(reported_cycles_, reported_stale_, rt::monotonic_ns());
   if (standstill_.fresh()) at_fresh_ = vision_counts();
   switch (change) {
     case StandstillWatch::Change::stopped:

@@ -239,6 +239,17 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   EXPECT_TRUE(j["robots"][0]["replans"].is_number_unsigned());  // counted by Controller.CountsEachRobotsPathReplans
 }
 
+// Frame `frame` at `t` s: the ball at (1500, 760), blue robot 3 behind it at (700, 760), facing +x.
+drivers::SslScene ball_and_striker(std::uint32_t frame, double t) {
+  drivers::SslScene s;
+  s.frame_number = frame;
+  s.t_capture = t;
+  s.t_sent = t;
+  s.balls.push_back(at(1500, 760, 0));
+  s.blue.push_back(at(700, 760, 0, 3));
+  return s;
+}
+
 std::size_t occurrences(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
@@ -259,13 +270,7 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
   std::uint32_t frame = 0;
   for (double t = 0; t < 6.6; t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9) {
     if (t > 3.0 && t < 4.0) {  //   3.0 - 4.0 s  a robot and the ball, seen
-      drivers::SslScene s;
-      s.frame_number = ++frame;
-      s.t_capture = t;
-      s.t_sent = t;
-      s.balls.push_back(at(1500, 760, 0));
-      s.blue.push_back(at(700, 760, 0, 3));
-      const std::string bytes = drivers::encode_ssl(s);
+      const std::string bytes = drivers::encode_ssl(ball_and_striker(++frame, t));
       ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
     } else if (t >= 4.0) {  //   4.0 s -      not SSL-Vision
       const std::string junk = "this is not an SSL-Vision packet";
@@ -371,12 +376,7 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
       started2 = true;
       v2 = std::thread([&] { vision2 = test::run_process({ARCHANGEL_CLI, "vision", "--config", config2}, "", SIGTERM, 3500); });
     }
-    drivers::SslScene s;
-    s.frame_number = ++frame;
-    s.t_capture = since();
-    s.t_sent = s.t_capture;
-    s.balls.push_back(at(1500, 760, 0));
-    s.blue.push_back(at(700, 760, 0, 3));
+    drivers::SslScene s = ball_and_striker(++frame, since());
     const std::string bytes = drivers::encode_ssl(s);
     ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
     // Another field's vision system on the same port, while each vision process runs.

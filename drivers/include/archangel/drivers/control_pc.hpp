@@ -203,7 +203,8 @@ struct ControlPcOptions {
 };
 
 // Every robot stopped for want of a fresh frame, and for how long: the daemon's main thread feeds it
-// the controller's counters (cycles, and of them those without a fresh frame) at its own pace, and
+// counts of cycles, and of them those without a fresh frame (from the cycle reports it takes), at
+// its own pace, and
 // says `stopped` once no cycle has had a fresh frame for `say_after_ns` (since the start, or since
 // the last fresh one), then `driving` at the first fresh one after that. A safe stop shorter than
 // that (a camera's hiccup) is counted in the statistics but not said.
@@ -334,6 +335,9 @@ class ControlPc {
   std::unique_ptr<shm::WorldFrame> report_frame_;  // the frame a report carries (record_path)
   std::unique_ptr<RecordingWriter> recorder_;
   StatusReport status_;
+  // The cycle reports service() has taken, and of them the safe stops: one thread's consistent
+  // pair (the controller's own two counters, read one after the other, need not be).
+  std::uint64_t reported_cycles_ = 0, reported_stale_ = 0;
   StandstillWatch standstill_;
   VisionCounts at_fresh_;  // as they were at the last fresh frame (or the start)
   std::int64_t next_status_ns_ = 0;
