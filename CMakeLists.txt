@@ -57,6 +57,12 @@ find_package(nlohmann_json REQUIRED)
 
 enable_testing()
 
+# `cmake --install build/release [--prefix P]`: P/bin/archangel and, beside it, what it runs with in
+# the repository's own shape (P/share/archangel/config, .../behaviours, .../systemd), so every
+# relative path in the shipped files holds there as it does here (docs/deployment.md).
+include(GNUInstallDirs)
+set(ARCHANGEL_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/archangel)
+
 add_subdirectory(shm)
 add_subdirectory(config)
 add_subdirectory(behaviours)

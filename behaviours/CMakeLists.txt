@@ -15,3 +15,7 @@ target_include_directories(archangel_behaviours PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(archangel_behaviours
   PUBLIC archangel::config archangel::messages
   PRIVATE nlohmann_json::nlohmann_json archangel_warnings)
+
+# The behaviour library with the DTD and schema its files name (../../archangel.dtd).
+install(FILES archangel.dtd archangel.xsd DESTINATION ${ARCHANGEL_INSTALL_DATADIR}/behaviours)
+install(DIRECTORY library DESTINATION ${ARCHANGEL_INSTALL_DATADIR}/behaviours FILES_MATCHING PATTERN "*.xml")

@@ -42,9 +42,11 @@ add_test(NAME library_validates_against_dtd_and_xsd
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/behaviours/validate_library.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(library_validates_against_dtd_and_xsd PROPERTIES LABELS integration)
 
-# docs/deployment.md's install commands give configurations the daemon would load.
+# docs/deployment.md's install commands (cmake --install, /etc/archangel) give a binary that runs
+# without the source tree and configurations the daemon would load.
 add_test(NAME deployment_install_gives_configurations_that_check
-  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/deployment_install.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:archangel>)
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/deployment_install.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}
+          ${CMAKE_COMMAND})
 set_tests_properties(deployment_install_gives_configurations_that_check PROPERTIES LABELS integration)
 
 # The README's command line shows every subcommand and exactly the options each one has.

@@ -1,35 +1,69 @@
 #!/usr/bin/env bash
-# docs/deployment.md section 1 as a user types it: its commands that fill /etc/archangel, run
-# twice (they are meant to be re-run) into a scratch directory instead, give configurations that
-# `archangel check --config --werror` accepts; and a file edited there stays as it is.
+# docs/deployment.md section 1 as a user types it, into a scratch directory instead of / : its
+# `cmake --install` and the commands that fill /etc/archangel, run twice (they are meant to be
+# re-run). Then the installed binary, away from the source tree, finds its own challenges and
+# embedded default; the installed units name it; the configurations copied to /etc/archangel pass
+# `archangel check --config --werror` and the challenges there run, as they are; and a file edited
+# there stays as it is.
 #
-#   tests/tools/deployment_install.sh SOURCE_DIR ARCHANGEL
+#   tests/tools/deployment_install.sh SOURCE_DIR BUILD_DIR CMAKE
 set -euo pipefail
 src=$1
-archangel=$2
+build=$2
+cmake=$3
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+prefix="$work/usr/local"
 etc="$work/etc/archangel"
+fail() { echo "$*" >&2; exit 1; }
 
-# The install block's lines that write /etc/archangel (not the build, the binary or iceoryx's file).
+# The install block's lines that install the build and write /etc (not the clone, the build or --version).
 sed -n '/^## 1\. Install/,/^## 2\./p' "$src/docs/deployment.md" |
   awk '/^```/ { inside = !inside; next } inside' |
-  grep -E '^(mkdir|cp|find) .*/etc/archangel' >"$work/install.sh" || true
-[ -s "$work/install.sh" ] || { echo "docs/deployment.md: no install commands for /etc/archangel found" >&2; exit 1; }
-sed -i "s#/etc/archangel#$etc#g" "$work/install.sh"
+  grep -E '^(cmake --install|install|mkdir|cp) ' >"$work/install.sh" || true
+grep -q '^cmake --install build/release' "$work/install.sh" ||
+  fail "docs/deployment.md: no 'cmake --install build/release' in its install commands"
+grep -q '/etc/archangel' "$work/install.sh" || fail "docs/deployment.md: no install commands for /etc/archangel found"
+sed -i -e "s#^cmake --install build/release#\"$cmake\" --install \"$build\" --prefix /usr/local#" \
+  -e "s#/usr/local#$prefix#g" -e "s#/etc/#$work/etc/#g" "$work/install.sh"
 echo "install commands from docs/deployment.md:"
 sed 's/^/  /' "$work/install.sh"
 
-(cd "$src" && bash "$work/install.sh")  # as typed: a cp -n that skips may exit 1 (coreutils 9.2+)
-echo '<!-- edited on the control PC -->' >>"$etc/control-pc.xml"
-(cd "$src" && bash "$work/install.sh")  # as typed: a cp -n that skips may exit 1 (coreutils 9.2+)
-grep -q 'edited on the control PC' "$etc/control-pc.xml" || { echo "a second install overwrote an edited file" >&2; exit 1; }
+(cd "$src" && bash "$work/install.sh" >/dev/null)  # a cp -n that skips may exit 1 (coreutils 9.2+): as typed
+[ -f "$etc/config/control-pc.xml" ] || fail "no $etc/config/control-pc.xml after the install commands"
+echo '<!-- edited on the control PC -->' >>"$etc/config/control-pc.xml"
+(cd "$src" && bash "$work/install.sh" >/dev/null)
+grep -q 'edited on the control PC' "$etc/config/control-pc.xml" || fail "a second install overwrote an edited file"
+[ -f "$work/etc/iceoryx/roudi_config.toml" ] || fail "RouDi's configuration was not installed"
+
+archangel="$prefix/bin/archangel"
+[ -x "$archangel" ] || fail "cmake --install put no binary in $prefix/bin"
+"$archangel" --version
+
+# Away from the source tree and the build: its challenges and its embedded default are the installed ones.
+cd "$work"
+out=$("$archangel" sim --challenge racetrack --seconds 2 --json 2>/dev/null) || fail "the installed binary's sim failed"
+grep -q "\"challenge_file\": \"$prefix/share/archangel/config/challenges/racetrack.xml\"" <<<"$out" ||
+  fail "the installed binary did not run its installed challenge: $out"
+"$archangel" check --config "$prefix/share/archangel/config/control-pc-sim.xml" --werror ||
+  fail "the installed embedded default does not pass check --config"
+
+for unit in archangel iox-roudi; do
+  [ -f "$prefix/share/archangel/systemd/$unit.service" ] || fail "no installed $unit.service"
+done
+grep -q "^ExecStart=$archangel run --config /etc/archangel/config/control-pc.xml\$" \
+  "$prefix/share/archangel/systemd/archangel.service" || fail "the installed archangel.service does not start $archangel
+$(grep ExecStart "$prefix/share/archangel/systemd/archangel.service")"
 
 status=0
 for c in control-pc control-pc-lego control-pc-sim; do
-  if ! "$archangel" check --config "$etc/$c.xml" --werror; then
-    echo "$etc/$c.xml, installed as docs/deployment.md says, does not pass check --config" >&2
+  if ! "$archangel" check --config "$etc/config/$c.xml" --werror; then
+    echo "$etc/config/$c.xml, installed as docs/deployment.md says, does not pass check --config" >&2
     status=1
   fi
+done
+# The copied challenges find their behaviours through the copies' relative paths.
+for c in "$etc"/config/challenges/*.xml; do
+  "$archangel" sim --challenge "$c" --seconds 1 >/dev/null || { echo "$c, copied as docs/deployment.md says, does not run" >&2; status=1; }
 done
 exit $status

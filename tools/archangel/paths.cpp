@@ -18,11 +18,16 @@ namespace fs = std::filesystem;
 
 std::string config_dir(const std::string& explicit_dir) {
   if (!explicit_dir.empty()) return explicit_dir;
-  // The build tree lives inside the source tree (build/<preset>/archangel): walk up from the binary.
   std::error_code ec;
-  fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  for (fs::path p = exe.parent_path(); !ec && !p.empty() && p != p.root_path(); p = p.parent_path()) {
-    if (fs::exists(p / "config" / "defaults.xml")) return (p / "config").string();
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    // Installed (cmake --install): PREFIX/bin/archangel and PREFIX/share/archangel/config.
+    const fs::path installed = (exe.parent_path() / ARCHANGEL_INSTALLED_CONFIG_DIR).lexically_normal();
+    if (fs::exists(installed / "defaults.xml", ec)) return installed.string();
+    // A build tree lives inside the source tree (build/<preset>/archangel): walk up from the binary.
+    for (fs::path p = exe.parent_path(); !p.empty() && p != p.root_path(); p = p.parent_path()) {
+      if (fs::exists(p / "config" / "defaults.xml", ec)) return (p / "config").string();
+    }
   }
   return ARCHANGEL_SOURCE_DIR "/config";
 }

@@ -11,7 +11,9 @@
 
 namespace archangel::cli {
 
-// The config/ directory: `explicit_dir` if given, else next to the binary's source tree.
+// The config/ directory: `explicit_dir` if given; else an installed binary's (PREFIX/share/archangel/
+// config beside PREFIX/bin), a build tree's (the source tree it is in), or the source tree it was
+// built from.
 [[nodiscard]] std::string config_dir(const std::string& explicit_dir);
 // A challenge file: a file as given, or config/challenges/NAME.xml, or a NAME that looks like a path
 // (a '/' or ".xml": loading it says why it cannot be read). Empty when there is none.

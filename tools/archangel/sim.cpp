@@ -110,6 +110,14 @@ bool close_recording(drivers::RecordingWriter* w, const std::string& path, const
   return true;
 }
 
+// One run's score as --json prints it, with the challenge file it ran (which copy of the shipped
+// files, or which file given: a score is only comparable with the same scenario).
+std::string with_file(const drivers::sim::Score& score, const std::string& file) {
+  nlohmann::json j = nlohmann::json::parse(score.json());
+  j["challenge_file"] = file;
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 // The real threads at real speed: the runtime against the simulated world. Signals end it cleanly.
 int run_realtime(const SimArgs& a, const std::string& file, config::SystemConfig& cfg, const behaviours::Table& table,
                  drivers::sim::RealtimeOptions& run) {
@@ -143,7 +151,7 @@ int run_realtime(const SimArgs& a, const std::string& file, config::SystemConfig
   std::cerr << thread_warnings << statistics;
   const bool recorded = close_recording(recording.get(), recording_path, a, file);
   if (a.json) {
-    std::cout << score.json() << "\n";
+    std::cout << with_file(score, file) << "\n";
   } else {
     std::cout << score.summary() << "  (seed " << score.seed << ", real time)\n";
   }
@@ -224,6 +232,7 @@ int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
   if (a.json) {
     nlohmann::json j;
     j["challenge"] = name;
+    j["challenge_file"] = loaded.file;
     j["first_seed"] = first;
     j["seeds"] = a.seeds;
     j["scores"] = scores_json();
@@ -350,7 +359,7 @@ int run_sim(const SimArgs& a) {
   }
   const bool recorded = close_recording(recording.get(), recording_path, a, file);
   if (a.json) {
-    std::cout << score.json() << "\n";
+    std::cout << with_file(score, file) << "\n";
   } else {
     std::cout << score.summary() << "  (seed " << score.seed << ")\n";
   }
