@@ -646,7 +646,7 @@ ControlPc::VisionCounts ControlPc::vision_counts() const noexcept {
   return c;
 }
 
-std::string ControlPc::standstill_news() {
+std::string ControlPc::standstill_news(const std::function<RouDiNow()>& roudi) {
   if (!started_) return {};
   const auto change = standstill_.update(reported_cycles_, reported_stale_, rt::monotonic_ns());
   if (standstill_.fresh()) at_fresh_ = vision_counts();
@@ -655,7 +655,7 @@ std::string ControlPc::standstill_news() {
       return "warning: every robot stands: no fresh world frame " +
              (standstill_.ever_fresh() ? "for " + rt::format_ns(standstill_.stood_ns())
                                        : "in the " + rt::format_ns(standstill_.stood_ns()) + " since the start") +
-             ": " + why_no_fresh_frame();
+             ": " + why_no_fresh_frame(roudi ? roudi() : RouDiNow::answers);
     case StandstillWatch::Change::driving:
       return "vision: fresh world frames again after " + rt::format_ns(standstill_.stood_ns()) + ": the robots drive";
     case StandstillWatch::Change::none:
@@ -664,7 +664,7 @@ std::string ControlPc::standstill_news() {
   return {};
 }
 
-std::string ControlPc::why_no_fresh_frame() const {
+std::string ControlPc::why_no_fresh_frame(RouDiNow roudi) const {
   const std::string timeout = rt::format_ns(static_cast<std::int64_t>(cfg_.control.vision_timeout_us) * 1000);
   const std::int64_t age = status_.frame_age_ns;  // of the newest cycle report
   const std::string newest = age < 0 ? std::string("no frame has reached the control thread")
@@ -699,6 +699,16 @@ std::string ControlPc::why_no_fresh_frame() const {
     return newest;
   }
   if (sim_) return "the field simulator published no frame in time: " + newest;
+  // From another process: through RouDi, which a vision process (re)started since cannot get past.
+  if (roudi == RouDiNow::gone) {
+    return newest + ", and RouDi stopped answering (/tmp/roudi): a vision process that stopped cannot start "
+                    "again until RouDi runs; start RouDi (the iox-roudi service), then the vision process; this "
+                    "daemon then ends by itself (exit 1) to be started again on the new RouDi";
+  }
+  if (roudi == RouDiNow::replaced) {
+    return newest + ", and a new RouDi runs, which this daemon cannot join (iceoryx cannot reconnect): a vision "
+                    "process started on it publishes there";
+  }
   if (const std::uint64_t wrong = source_->wrong_size(); wrong > 0) {
     return "the world frames in shared memory are not of this build's size (" + std::to_string(wrong) +
            " refused): the vision process is of another version; run this build's `archangel vision`";

@@ -812,8 +812,15 @@ TEST_F(Daemon, ANewRouDiWhileTheRobotsStandForWantOfVisionEndsTheDaemonToBeStart
     runner.join();
   }
   EXPECT_EQ(daemon.status, 1) << daemon.err;
+  // Said with the RouDi that is gone (killed at 1 s, before the robots had stood 2 s), not as if a
+  // vision process could be started on it.
   EXPECT_NE(daemon.err.find("warning: every robot stands: no fresh world frame in the 2.0"), std::string::npos)
       << daemon.err;
+  EXPECT_NE(daemon.err.find(": no frame has reached the control thread, and RouDi stopped answering (/tmp/roudi): a "
+                            "vision process that stopped cannot start again until RouDi runs"),
+            std::string::npos)
+      << daemon.err;
+  EXPECT_EQ(daemon.err.find("start the vision process (`archangel vision"), std::string::npos) << daemon.err;
   EXPECT_NE(daemon.err.find("warning: a RouDi answers again, but a new one that does not know this process"),
             std::string::npos)
       << daemon.err;

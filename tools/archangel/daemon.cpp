@@ -205,8 +205,9 @@ struct ProcessArgs {
 class RouDiWatch {
  public:
   RouDiWatch(bool external, const char* who) : external_(external), who_(who) {}
-  void check(std::int64_t now) {
-    if (!external_ || now < next_ns_) return;
+  // Asks RouDi at most once a second, or at once (`now_please`).
+  void check(std::int64_t now, bool now_please = false) {
+    if (!external_ || (now < next_ns_ && !now_please)) return;
     next_ns_ = now + 1'000'000'000;
     const bool up = shm::Middleware::roudi_running();
     if (up == up_) return;
@@ -225,6 +226,9 @@ class RouDiWatch {
   }
   // A RouDi answers that is not the one this process connected to.
   [[nodiscard]] bool replaced() const noexcept { return replaced_ && up_; }
+  [[nodiscard]] drivers::RouDiNow now() const noexcept {
+    return !up_ ? drivers::RouDiNow::gone : replaced_ ? drivers::RouDiNow::replaced : drivers::RouDiNow::answers;
+  }
 
  private:
   bool external_;
@@ -332,7 +336,11 @@ int run_daemon(const ProcessArgs& a) {
     say_recorder();
     say_vision();
     const std::int64_t now = rt::monotonic_ns();
-    if (const std::string news = pc->standstill_news(); !news.empty()) {
+    const auto roudi_now = [&] {  // looked at when the why is said, not up to a second before
+      roudi.check(now, true);
+      return roudi.now();
+    };
+    if (const std::string news = pc->standstill_news(roudi_now); !news.empty()) {
       std::cerr << "archangel run: " << news << "\n" << std::flush;  // robots standing for want of vision, and why
     }
     if (end != 0 && now >= end) break;

@@ -235,6 +235,11 @@ class StandstillWatch {
   std::int64_t stood_ns_ = 0;
 };
 
+// An external RouDi as the process's main thread last saw it: the one it connected to answers, none
+// answers (killed, crashed), or another one answers that does not know this process (iceoryx 2.0
+// cannot reconnect). An in-process RouDi always answers.
+enum class RouDiNow : std::uint8_t { answers, gone, replaced };
+
 class ControlPc {
  public:
   // Start-up: shared memory (in-process RouDi or the running iox-roudi), transports, controller,
@@ -290,8 +295,10 @@ class ControlPc {
   // the last fresh frame: with its own vision thread nothing on its address and port, only another
   // sender's datagrams, none an SSL-Vision packet, no shared-memory chunk, no detections, the
   // cameras silent; from shared memory no frame yet, frames of another build or dated ahead, or
-  // the newest one's age.
-  [[nodiscard]] std::string standstill_news();
+  // the newest one's age; and, from shared memory, an external RouDi that stopped answering or was
+  // replaced, which no vision process can get past (`roudi`, asked only when a why is said: the
+  // caller's watch of it, looked at then; none: it answers).
+  [[nodiscard]] std::string standstill_news(const std::function<RouDiNow()>& roudi = {});
   // Every robot has stood for want of vision since the last `stopped` of standstill_news().
   [[nodiscard]] bool robots_standing() const noexcept { return standstill_.standing(); }
   [[nodiscard]] const StatusReport& status() const noexcept { return status_; }
@@ -309,7 +316,7 @@ class ControlPc {
   };
   void make_status(bool running);
   [[nodiscard]] VisionCounts vision_counts() const noexcept;
-  [[nodiscard]] std::string why_no_fresh_frame() const;
+  [[nodiscard]] std::string why_no_fresh_frame(RouDiNow roudi) const;
 
   const config::SystemConfig& cfg_;
   const behaviours::Table* table_;  // the behaviours the newest reports name
