@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #include <archangel/behaviours/dump.hpp>
@@ -468,6 +469,8 @@ void ControlPc::make_status(bool running) {
   const rt::LoopStats& ls = runtime_->control_stats();
   s.cycles = ls.cycles.load(std::memory_order_relaxed);
   s.stale_cycles = controller_->stale_cycles();
+  s.standing_ms = static_cast<std::uint32_t>(
+      std::min<std::int64_t>(standstill_.standing_ns(s.time_ns) / 1'000'000, std::numeric_limits<std::uint32_t>::max()));
   s.future_frames = controller_->future_frames();
   s.implausible_objects = controller_->implausible_objects();
   s.deadline_misses = ls.deadline_misses.load(std::memory_order_relaxed);
@@ -782,6 +785,7 @@ StandstillWatch::Change StandstillWatch::update(std::uint64_t cycles, std::uint6
   cycles_ = cycles;
   stale_ = stale_cycles;
   fresh_ = fresh;
+  if (ran) stale_seen_ = !fresh;
   if (fresh) {
     ever_fresh_ = true;
     const bool was_said = said_;

@@ -118,6 +118,7 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle, con
   j["run_ns"] = {{"p50", s.run_p50_ns}, {"p99", s.run_p99_ns}, {"max", s.run_max_ns}};
   j["frame_age_ns"] = cycle != nullptr ? cycle->header.frame_age_ns : s.frame_age_ns;
   j["stale"] = cycle != nullptr ? nlohmann::json(cycle->header.stale != 0) : nullptr;
+  j["standing_s"] = static_cast<double>(s.standing_ms) / 1000.0;
   j["vision"] = {{"frames", s.vision_frames},
                  {"packets", s.vision_packets},
                  {"malformed", s.vision_malformed},
@@ -206,8 +207,13 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
           static_cast<ull>(s.vision_frames), static_cast<ull>(s.vision_packets), static_cast<ull>(s.vision_malformed),
           static_cast<ull>(s.vision_oversized), age < 0 ? "(none)" : (std::to_string(age / 1000) + " us").c_str());
   if (cycle != nullptr && cycle->header.stale != 0 && s.running != 0) {
-    out += "warning: every robot is stopped: the newest control cycle had no fresh world frame (the daemon's log "
-           "says why once it has lasted 2 s)\n";
+    // How long: as of the status (made once a second), which may not have seen this standstill yet.
+    if (s.standing_ms != 0) {
+      appendf(out, "warning: every robot is stopped: no fresh world frame for %.1f s", s.standing_ms / 1000.0);
+    } else {
+      out += "warning: every robot is stopped: the newest control cycle had no fresh world frame";
+    }
+    out += " (the daemon's log says why once it has lasted 2 s)\n";
   }
   if (s.vision_source == static_cast<std::uint8_t>(config::VisionSource::udp)) {
     out += "vision sender: " + describe_sender(s.vision_sender, s.vision_sender_configured != 0) + ", cameras " +

@@ -66,6 +66,27 @@ TEST(StandstillWatch, AShortStandstillIsNotSaidALongOneIsAndItsEndToo) {
   EXPECT_TRUE(f.watch.ever_fresh());
 }
 
+TEST(StandstillWatch, HowLongTheRobotsStandIsKnownBeforeItIsSaid) {
+  // What `archangel status` shows: from the last fresh frame, said or not yet; 0 while they drive,
+  // also between two cycles (the main thread looks every 5 ms, a cycle comes every 10 ms).
+  Feed f;
+  f.run(0, 1000, true);
+  EXPECT_EQ(f.watch.standing_ns(1000 * kMs), 0);
+  f.run(1000, 1500, false);  // the last fresh cycle at 990 ms
+  EXPECT_TRUE(f.changes.empty()) << "not said yet";
+  EXPECT_EQ(f.watch.standing_ns(1500 * kMs), (1500 - 990) * kMs);
+  f.run(1500, 4000, false);
+  EXPECT_EQ(f.watch.standing_ns(4000 * kMs), (4000 - 990) * kMs);
+  f.run(4000, 4005, true);  // one fresh cycle (at 4000 ms) ...
+  EXPECT_EQ(f.watch.standing_ns(4005 * kMs), 0);
+  f.run(4005, 4010, true);  // ... then an update with no cycle: they still drive
+  EXPECT_EQ(f.watch.standing_ns(4010 * kMs), 0);
+  // Since the start, when no fresh frame has come.
+  Feed never;
+  never.run(0, 700, false);
+  EXPECT_EQ(never.watch.standing_ns(700 * kMs), 700 * kMs);
+}
+
 TEST(StandstillWatch, NothingIsSaidWhileNoCycleRuns) {
   // The control thread not running (stopped, or not started yet) is not vision's fault.
   StandstillWatch w(2000 * kMs);

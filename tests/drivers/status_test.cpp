@@ -259,6 +259,17 @@ TEST(Status, OnlyAWholeCycleReportGivesTheCommands) {
   EXPECT_NE(status_text(*s, c.get()).find(stopped), std::string::npos);
   EXPECT_TRUE(nlohmann::json::parse(status_json(*s, nullptr))["stale"].is_null());
   EXPECT_EQ(status_text(*s, nullptr).find(stopped), std::string::npos);
+  // For how long, once the status has seen it (it is made once a second).
+  EXPECT_EQ(nlohmann::json::parse(status_json(*s, c.get()))["standing_s"].get<double>(), 0.0);
+  s->standing_ms = 12'345;
+  EXPECT_EQ(nlohmann::json::parse(status_json(*s, c.get()))["standing_s"].get<double>(), 12.345);
+  const std::string standing = status_text(*s, c.get());
+  EXPECT_NE(standing.find("warning: every robot is stopped: no fresh world frame for 12.3 s (the daemon's log says "
+                          "why once it has lasted 2 s)"),
+            std::string::npos)
+      << standing;
+  c->header.stale = 0;  // fresh again in the newest cycle: the status's second-old figure is not said
+  EXPECT_EQ(status_text(*s, c.get()).find("every robot is stopped"), std::string::npos);
 }
 
 std::unique_ptr<DaemonInfo> daemon_info(std::int32_t pid, const char* configuration, std::uint64_t hash) {

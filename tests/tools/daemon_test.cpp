@@ -268,7 +268,12 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
   drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
   const std::int64_t start = rt::monotonic_ns();
   std::uint32_t frame = 0;
+  test::ProcessResult status;  // asked while the robots stand, before anything came
+  std::thread asked;
   for (double t = 0; t < 6.6; t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9) {
+    if (t > 2.2 && !asked.joinable()) {
+      asked = std::thread([&] { status = test::run_process({ARCHANGEL_CLI, "status", "--json"}); });
+    }
     if (t > 3.0 && t < 4.0) {  //   3.0 - 4.0 s  a robot and the ball, seen
       const std::string bytes = drivers::encode_ssl(ball_and_striker(++frame, t));
       ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
@@ -279,7 +284,13 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
     rt::sleep_until(rt::monotonic_ns() + 16'666'667);
   }
   runner.join();
+  asked.join();
   ASSERT_EQ(daemon.status, 0) << daemon.err;
+  ASSERT_EQ(status.status, 0) << status.err;
+  // The status says for how long (as of its last second): since the start, about 2 s by then.
+  const auto js = nlohmann::json::parse(status.out);
+  EXPECT_GT(js["standing_s"].get<double>(), 0.5) << status.out;
+  EXPECT_LT(js["standing_s"].get<double>(), 3.0) << status.out;
   const std::string port = "UDP 127.0.0.1:" + std::to_string(vision_port);
   const std::string first = "archangel run: warning: every robot stands: no fresh world frame in the 2.0";
   const std::string nothing = " s since the start: nothing has come on " + port +

@@ -47,8 +47,8 @@ struct StatusReport {
   static constexpr std::size_t kName = 32;
   static constexpr std::size_t kText = 64;
   static constexpr std::uint32_t kMagic = 0x54534141;  // "AAST" in memory
-  // 2: the behaviours running and their reloads; 3: the recorder; 4: the vision sender
-  static constexpr std::uint32_t kVersion = 4;
+  // 2: the behaviours running and their reloads; 3: the recorder; 4: the vision sender; 5: standing_ms
+  static constexpr std::uint32_t kVersion = 5;
   std::uint32_t magic = kMagic;
   std::uint32_t version = kVersion;
   std::uint64_t sequence = 0;
@@ -78,7 +78,9 @@ struct StatusReport {
   std::uint8_t reserved_vision[3] = {};
   std::uint32_t vision_cameras = 0;         // bit per camera id (< 32) that has sent a detection
   std::uint32_t vision_cameras_silent = 0;  // of them, those silent for drivers::kCameraSilentNs
-  std::uint32_t reserved_cameras = 0;
+  // How long every robot has stood for want of a fresh frame, as the main thread last saw it (since
+  // the last fresh one, or the start; ms, at most UINT32_MAX); 0: the robots drive.
+  std::uint32_t standing_ms = 0;
   std::uint64_t reports_published = 0, reports_dropped = 0;
   std::uint64_t behaviours_hash = 0;  // source hash of the behaviour set the newest reports ran
   std::uint32_t behaviours = 0;       // its behaviours
@@ -223,6 +225,11 @@ class StandstillWatch {
   [[nodiscard]] bool fresh() const noexcept { return fresh_; }
   // Between a `stopped` and the next `driving`.
   [[nodiscard]] bool standing() const noexcept { return said_; }
+  // How long every robot has stood at `now_ns`, said or not yet: since the last fresh frame (or the
+  // first update) when the last cycles seen had none; else 0.
+  [[nodiscard]] std::int64_t standing_ns(std::int64_t now_ns) const noexcept {
+    return started_ && stale_seen_ ? now_ns - fresh_ns_ : 0;
+  }
 
  private:
   std::int64_t say_after_ns_;
@@ -230,6 +237,7 @@ class StandstillWatch {
   bool said_ = false;
   bool ever_fresh_ = false;
   bool fresh_ = false;
+  bool stale_seen_ = false;  // the last update that saw cycles saw none with a fresh frame
   std::uint64_t cycles_ = 0, stale_ = 0;
   std::int64_t fresh_ns_ = 0;  // the last update that saw a fresh cycle (or the first update)
   std::int64_t stood_ns_ = 0;
