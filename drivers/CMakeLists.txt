@@ -24,6 +24,7 @@ add_library(archangel_drivers
   src/links/transports.cpp
   src/control_pc.cpp
   src/status.cpp
+  src/service_notify.cpp
   src/recording.cpp
   src/sim/simulator.cpp
   src/sim/challenge.cpp

@@ -5,13 +5,18 @@
 // SIGTERM stops it with a stop for the robot.
 #include <gtest/gtest.h>
 
+#include <sys/socket.h>
+#include <sys/time.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -1412,6 +1417,65 @@ TEST_F(Daemon, StatusWatchFollowsTheDaemonUntilItStops) {
   }
   EXPECT_TRUE(seen.front()["running"].get<bool>());
   EXPECT_FALSE(seen.back()["running"].get<bool>()) << "it ends with the daemon's last status";
+}
+
+// Under systemd (Type=notify, WatchdogSec=): a datagram socket stands in for systemd's, named by
+// NOTIFY_SOCKET as systemd names it to the service's main process.
+TEST_F(Daemon, TellsSystemdWhenItRunsReloadsAndStopsAndPetsTheWatchdogWhileItCycles) {
+  const std::string path = (dir_ / "notify.sock").string();
+  const int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  ASSERT_LT(path.size(), sizeof addr.sun_path);
+  std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
+  ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0) << std::strerror(errno);
+  timeval tv{0, 100'000};
+  (void)::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  std::atomic<bool> done{false};
+  std::vector<std::string> told;
+  std::thread systemd([&] {
+    char buf[4096];
+    while (!done.load()) {
+      if (const ssize_t n = ::recv(fd, buf, sizeof buf, 0); n > 0) told.emplace_back(buf, static_cast<std::size_t>(n));
+    }
+  });
+  ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
+  ::setenv("WATCHDOG_USEC", "400000", 1);
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--seconds", "3"}, "", SIGHUP, 1500);
+  ::unsetenv("NOTIFY_SOCKET");
+  ::unsetenv("WATCHDOG_USEC");
+  rt::sleep_until(rt::monotonic_ns() + 200'000'000);
+  done = true;
+  systemd.join();
+  ::close(fd);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("cannot notify"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("watchdog"), std::string::npos) << "it cycled all along: " << r.err;
+  ASSERT_GE(told.size(), 4U);
+  EXPECT_EQ(told.front().rfind("READY=1\nSTATUS=running: 1 robot, configuration ", 0), 0U) << told.front();
+  EXPECT_EQ(told.back(), "STOPPING=1");
+  // Petted every 200 ms (half the interval) over the 3 s it ran.
+  const auto pets = std::count(told.begin(), told.end(), std::string("WATCHDOG=1"));
+  EXPECT_GE(pets, 8) << "petted " << pets << " times";
+  // SIGHUP: reloading, then ready again.
+  const auto reloading = std::find_if(told.begin(), told.end(), [](const std::string& m) {
+    return m.rfind("RELOADING=1\nMONOTONIC_USEC=", 0) == 0;
+  });
+  ASSERT_NE(reloading, told.end());
+  EXPECT_NE(std::find_if(reloading, told.end(), [](const std::string& m) { return m.rfind("READY=1\n", 0) == 0; }),
+            told.end());
+  EXPECT_NE(r.err.find("SIGHUP: behaviours unchanged"), std::string::npos) << r.err;
+
+  // A notification socket that is not there: said once, and the daemon runs as it would.
+  ::setenv("NOTIFY_SOCKET", (dir_ / "nobody.sock").c_str(), 1);
+  const auto lost = test::run_process({ARCHANGEL_CLI, "run", "--seconds", "1"});
+  ::unsetenv("NOTIFY_SOCKET");
+  EXPECT_EQ(lost.status, 0) << lost.err;
+  EXPECT_EQ(occurrences(lost.err, "archangel run: warning: cannot notify systemd at " + (dir_ / "nobody.sock").string() +
+                                      ": No such file or directory (said once; this process runs on)\n"),
+            1U)
+      << lost.err;
+  EXPECT_NE(lost.err.find("final stop written"), std::string::npos) << lost.err;
 }
 
 TEST_F(Daemon, ExternalRouDiNotRunningIsAClearErrorAtStart) {

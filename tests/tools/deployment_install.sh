@@ -55,6 +55,16 @@ grep -q "^ExecStart=$archangel run --config /etc/archangel/config/control-pc.xml
   "$prefix/share/archangel/systemd/archangel.service" || fail "the installed archangel.service does not start $archangel
 $(grep ExecStart "$prefix/share/archangel/systemd/archangel.service")"
 
+# The units as systemd reads them (every key known, the binaries there), where systemd is installed.
+if command -v systemd-analyze >/dev/null; then
+  # An unknown key is only a warning to it (exit 0): any word it says is a fault here.
+  said=$(cd "$prefix/share/archangel/systemd" && systemd-analyze verify ./archangel.service ./iox-roudi.service 2>&1) ||
+    fail "systemd-analyze verify refuses the installed units: $said"
+  [ -z "$said" ] || fail "systemd-analyze verify finds fault with the installed units: $said"
+else
+  echo "systemd-analyze is not installed here: the units' syntax is not checked"
+fi
+
 status=0
 for c in control-pc control-pc-lego control-pc-sim; do
   if ! "$archangel" check --config "$etc/config/$c.xml" --werror; then

@@ -25,6 +25,7 @@
 #include <archangel/drivers/control_pc.hpp>
 #include <archangel/behaviours/dump.hpp>
 #include <archangel/drivers/recording.hpp>
+#include <archangel/drivers/service_notify.hpp>
 #include <archangel/drivers/sim/svg.hpp>
 #include <archangel/drivers/status.hpp>
 #include <archangel/drivers/vision_receiver.hpp>
@@ -238,6 +239,48 @@ class RouDiWatch {
   std::int64_t next_ns_ = 0;
 };
 
+// The service manager (systemd, Type=notify; docs/deployment.md): told when the process runs,
+// reloads and stops, given a status line for `systemctl status`, and its watchdog (WatchdogSec=)
+// petted while `progress` goes up (the daemon's control cycles; the vision process's frames or
+// turns of its loop). Outside systemd every call does nothing.
+class ServiceManager {
+ public:
+  explicit ServiceManager(const char* who)
+      : who_(who), notifier_(drivers::ServiceNotifier::from_environment()), pacer_(notifier_.watchdog_ns()) {}
+  void tell(const std::string& message) {
+    if (notifier_.send(message) || said_error_) return;
+    said_error_ = true;  // once: the process runs on without it
+    std::cerr << who_ << ": warning: " << notifier_.error() << " (said once; this process runs on)\n" << std::flush;
+  }
+  void ready(const std::string& status) { tell("READY=1\nSTATUS=" + status); }
+  void status(const std::string& status) { tell("STATUS=" + status); }
+  void reloading() {
+    tell("RELOADING=1\nMONOTONIC_USEC=" + std::to_string(rt::monotonic_ns() / 1000));
+  }
+  void stopping() { tell("STOPPING=1"); }
+  // `what` names what did not go up ("the control thread has not cycled").
+  void pet(std::int64_t now, std::uint64_t progress, const char* what) {
+    if (!notifier_.active() || notifier_.watchdog_ns() == 0) return;
+    if (pacer_.due(now, progress)) {
+      tell("WATCHDOG=1");
+      said_stall_ = false;
+    } else if (pacer_.stalled() && !said_stall_) {
+      said_stall_ = true;
+      std::cerr << who_ << ": warning: " << what << " for " << rt::format_ns(notifier_.watchdog_ns() / 2)
+                << ": the service's watchdog is not petted, and systemd ends this process (WatchdogSec="
+                << rt::format_ns(notifier_.watchdog_ns()) << ") unless it goes on\n"
+                << std::flush;
+    }
+  }
+
+ private:
+  const char* who_;
+  drivers::ServiceNotifier notifier_;
+  drivers::WatchdogPacer pacer_;
+  bool said_error_ = false;
+  bool said_stall_ = false;
+};
+
 // The signal that ends a process connected to shared memory, as said: by whom, and whether it is
 // RouDi shutting down (it sends SIGTERM to every process connected to it), which is not a stop the
 // operator asked for: the process exits 1, so a service's Restart=on-failure starts it again.
@@ -302,6 +345,10 @@ int run_daemon(const ProcessArgs& a) {
   std::cerr << "archangel run: started (pid " << ::getpid() << "), " << version_line() << "\n" << pc->summary();
   for (const auto& w : warnings) std::cerr << "archangel run: warning: " << w << "\n";
   std::cerr << std::flush;
+  ServiceManager service("archangel run");
+  const std::string driving = "running: " + std::to_string(cfg.robots.size()) + " robot" +
+                              (cfg.robots.size() == 1 ? "" : "s") + ", configuration " + file;
+  service.ready(driving);
 
   const std::int64_t end = a.seconds > 0 ? rt::monotonic_ns() + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
   RouDiWatch roudi(cfg.shm.roudi == config::RouDiMode::external, "archangel run");
@@ -342,7 +389,9 @@ int run_daemon(const ProcessArgs& a) {
     };
     if (const std::string news = pc->standstill_news(roudi_now); !news.empty()) {
       std::cerr << "archangel run: " << news << "\n" << std::flush;  // robots standing for want of vision, and why
+      service.status(pc->robots_standing() ? news : driving);
     }
+    service.pet(now, pc->cycles(), "the control thread has not cycled");
     if (end != 0 && now >= end) break;
     roudi.check(now);
     // A new RouDi, and the robots stand for want of vision: whatever publishes frames now can only
@@ -354,12 +403,15 @@ int run_daemon(const ProcessArgs& a) {
     }
     signal = rt::ShutdownSignals::receive(5'000'000);  // the main thread's pace: 5 ms
     if (signal.number == SIGHUP) {
+      service.reloading();
       reload(*pc, file, cfg);
+      service.ready(pc->robots_standing() ? "every robot stands for want of vision" : driving);
       signal = {};
     }
   }
   // Who sent it, asked while the sender still runs (RouDi waits for its processes to go).
   const StopSignal stopped(signal, cfg.shm.roudi == config::RouDiMode::external);
+  service.stopping();
   pc->stop();
   if (signal) std::cerr << "archangel run: " << stopped.text << ": stopped every robot" << stopped.roudi_note << "\n";
   if (on_new_roudi) {
@@ -404,6 +456,9 @@ int run_vision(const ProcessArgs& a) {
     return kExitInput;
   }
   std::cerr << "archangel vision: receiving on " << receiver->describe() << ", publishing world frames to shared memory\n";
+  ServiceManager service("archangel vision");
+  service.ready("receiving on " + receiver->describe());
+  std::uint64_t turns = 0;  // of its loop, for the watchdog: it turns at least every 20 ms
   const std::int64_t start = rt::monotonic_ns();
   const std::int64_t end = a.seconds > 0 ? start + static_cast<std::int64_t>(a.seconds * 1e9) : 0;
   std::int64_t next_line = start + 10'000'000'000LL;
@@ -439,6 +494,7 @@ int run_vision(const ProcessArgs& a) {
     }
     signal = rt::ShutdownSignals::receive(0);
     roudi.check(rt::monotonic_ns());
+    service.pet(rt::monotonic_ns(), ++turns, "the vision loop has not turned");
     if (rt::monotonic_ns() >= next_line) {
       next_line += 10'000'000'000LL;
       const auto& s = receiver->stats();
@@ -448,6 +504,7 @@ int run_vision(const ProcessArgs& a) {
     }
   }
   const StopSignal stopped(signal, middleware->roudi() == shm::RouDi::external);
+  service.stopping();
   if (signal) std::cerr << "archangel vision: " << stopped.text << ": stopped" << stopped.roudi_note << "\n";
   const auto& s = receiver->stats();
   std::cerr << "archangel vision: " << s.ssl.packets << " packets, " << published() << " frames published, "
