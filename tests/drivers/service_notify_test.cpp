@@ -2,55 +2,22 @@
 // each message one datagram, to a path or an abstract name; what the environment says; a socket
 // that is not there said, never fatal; and when the watchdog is petted.
 #include <gtest/gtest.h>
-#include <sys/socket.h>
-#include <sys/time.h>
-#include <sys/un.h>
 #include <unistd.h>
 
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <string>
 
 #include <archangel/drivers/service_notify.hpp>
+
+#include "fake_systemd.hpp"
 
 namespace archangel::drivers {
 namespace {
 
 constexpr std::int64_t kMs = 1'000'000;
 
-// A bound datagram socket, as systemd's notification socket is: `name` a path, or "@name".
-class FakeSystemd {
- public:
-  explicit FakeSystemd(std::string name) : name_(std::move(name)) {
-    fd_ = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    sockaddr_un addr{};
-    addr.sun_family = AF_UNIX;
-    std::memcpy(addr.sun_path, name_.data(), name_.size());
-    if (name_[0] == '@') addr.sun_path[0] = '\0';
-    const auto len =
-        static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + name_.size() + (name_[0] == '/' ? 1 : 0));
-    bound_ = ::bind(fd_, reinterpret_cast<const sockaddr*>(&addr), len) == 0;
-    timeval tv{1, 0};
-    (void)::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  }
-  ~FakeSystemd() {
-    ::close(fd_);
-    if (name_[0] == '/') ::unlink(name_.c_str());
-  }
-  [[nodiscard]] bool bound() const { return bound_; }
-  // The next datagram, "" after a second without one.
-  std::string next() {
-    char buf[4096];
-    const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
-    return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string();
-  }
-
- private:
-  std::string name_;
-  int fd_ = -1;
-  bool bound_ = false;
-};
+using test::FakeSystemd;
 
 std::string scratch_socket(const char* tag) {
   return (std::filesystem::temp_directory_path() / ("archangel-notify-" + std::string(tag) + "-" +

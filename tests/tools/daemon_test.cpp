@@ -5,18 +5,13 @@
 // SIGTERM stops it with a stop for the robot.
 #include <gtest/gtest.h>
 
-#include <sys/socket.h>
-#include <sys/time.h>
-#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
-#include <cerrno>
 #include <cmath>
 #include <csignal>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -32,6 +27,7 @@
 #include <archangel/shm/middleware.hpp>
 #include <archangel/shm/stderr_filter.hpp>
 
+#include "fake_systemd.hpp"
 #include "grsim_packet.pb.h"
 #include "run_process.hpp"
 #include "test_paths.hpp"
@@ -1423,20 +1419,13 @@ TEST_F(Daemon, StatusWatchFollowsTheDaemonUntilItStops) {
 // NOTIFY_SOCKET as systemd names it to the service's main process.
 TEST_F(Daemon, TellsSystemdWhenItRunsReloadsAndStopsAndPetsTheWatchdogWhileItCycles) {
   const std::string path = (dir_ / "notify.sock").string();
-  const int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  sockaddr_un addr{};
-  addr.sun_family = AF_UNIX;
-  ASSERT_LT(path.size(), sizeof addr.sun_path);
-  std::memcpy(addr.sun_path, path.c_str(), path.size() + 1);
-  ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&addr), sizeof addr), 0) << std::strerror(errno);
-  timeval tv{0, 100'000};
-  (void)::setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  test::FakeSystemd fake(path, 100);
+  ASSERT_TRUE(fake.bound()) << path;
   std::atomic<bool> done{false};
   std::vector<std::string> told;
   std::thread systemd([&] {
-    char buf[4096];
     while (!done.load()) {
-      if (const ssize_t n = ::recv(fd, buf, sizeof buf, 0); n > 0) told.emplace_back(buf, static_cast<std::size_t>(n));
+      if (std::string m = fake.next(); !m.empty()) told.push_back(std::move(m));
     }
   });
   ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
@@ -1447,7 +1436,6 @@ TEST_F(Daemon, TellsSystemdWhenItRunsReloadsAndStopsAndPetsTheWatchdogWhileItCyc
   rt::sleep_until(rt::monotonic_ns() + 200'000'000);
   done = true;
   systemd.join();
-  ::close(fd);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err.find("cannot notify"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("watchdog"), std::string::npos) << "it cycled all along: " << r.err;
