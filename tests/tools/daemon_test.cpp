@@ -323,6 +323,13 @@ TEST_F(Daemon, AVisionProcessThatHearsNothingSaysWhatToCheck) {
   const std::string config = write_config(vision_port, free_port());
   const auto r = test::run_process({ARCHANGEL_CLI, "vision", "--config", config, "--seconds", "2.5"});
   ASSERT_EQ(r.status, 0) << r.err;
+  // The configuration is a daemon's with its own vision: said at its <vision>, and the process runs.
+  EXPECT_EQ(occurrences(r.err, config + ":4:3: warning: a daemon of this configuration (<vision source=\"udp\">, the "
+                                        "default) receives vision itself, and refuses to start while this process "
+                                        "publishes world frames (and this process beside it): the daemon that runs on "
+                                        "this process's frames has <vision source=\"shm\"> [vision-source]\n"),
+            1U)
+      << r.err;
   EXPECT_EQ(occurrences(r.err, "archangel vision: warning: nothing has come on UDP 127.0.0.1:" +
                                    std::to_string(vision_port) +
                                    " in the 2 s since the start: is grSim or ssl-vision sending there (grSim's "
@@ -409,6 +416,7 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
   ASSERT_EQ(vision1.status, 0) << vision1.err;
   ASSERT_EQ(vision2.status, 0) << vision2.err;
   EXPECT_NE(daemon.err.find("vision: from shared memory"), std::string::npos) << daemon.err;
+  EXPECT_EQ(vision1.err.find("[vision-source]"), std::string::npos) << "the daemon's is <vision source=\"shm\">: " << vision1.err;
   // The first took the first sender heard and said the other; the second only the configured one.
   // (How many datagrams the warning counts depends on how many were waiting when it came.)
   EXPECT_NE(vision1.err.find("archangel vision: warning: "), std::string::npos) << vision1.err;

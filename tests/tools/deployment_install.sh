@@ -48,17 +48,21 @@ grep -q "\"challenge_file\": \"$prefix/share/archangel/config/challenges/racetra
 "$archangel" check --config "$prefix/share/archangel/config/control-pc-sim.xml" --werror ||
   fail "the installed embedded default does not pass check --config"
 
-for unit in archangel iox-roudi; do
+for unit in archangel archangel-vision iox-roudi; do
   [ -f "$prefix/share/archangel/systemd/$unit.service" ] || fail "no installed $unit.service"
 done
-grep -q "^ExecStart=$archangel run --config /etc/archangel/config/control-pc.xml\$" \
-  "$prefix/share/archangel/systemd/archangel.service" || fail "the installed archangel.service does not start $archangel
-$(grep ExecStart "$prefix/share/archangel/systemd/archangel.service")"
+# The daemon and the vision process run the site configuration, with the installed binary.
+for unit in archangel:run archangel-vision:vision; do
+  file="$prefix/share/archangel/systemd/${unit%%:*}.service"
+  grep -q "^ExecStart=$archangel ${unit##*:} --config /etc/archangel/config/control-pc.xml\$" "$file" ||
+    fail "the installed ${unit%%:*}.service does not start $archangel ${unit##*:}
+$(grep ExecStart "$file")"
+done
 
 # The units as systemd reads them (every key known, the binaries there), where systemd is installed.
 if command -v systemd-analyze >/dev/null; then
   # An unknown key is only a warning to it (exit 0): any word it says is a fault here.
-  said=$(cd "$prefix/share/archangel/systemd" && systemd-analyze verify ./archangel.service ./iox-roudi.service 2>&1) ||
+  said=$(cd "$prefix/share/archangel/systemd" && systemd-analyze verify ./archangel.service ./archangel-vision.service ./iox-roudi.service 2>&1) ||
     fail "systemd-analyze verify refuses the installed units: $said"
   [ -z "$said" ] || fail "systemd-analyze verify finds fault with the installed units: $said"
 else
@@ -72,6 +76,14 @@ for c in control-pc control-pc-lego control-pc-sim; do
     status=1
   fi
 done
+# The site configuration edited for the vision service (docs/deployment.md, section 4): the daemon on
+# the vision process's frames.
+sed 's/<vision source="udp"/<vision source="shm"/' "$etc/config/control-pc.xml" > "$etc/config/control-pc-shm.xml"
+grep -q '<vision source="shm"' "$etc/config/control-pc-shm.xml" || { echo "control-pc.xml has no <vision source=\"udp\"" >&2; status=1; }
+if ! "$archangel" check --config "$etc/config/control-pc-shm.xml" --werror; then
+  echo "control-pc.xml with <vision source=\"shm\"> (for archangel-vision.service) does not pass check --config" >&2
+  status=1
+fi
 # The copied challenges find their behaviours through the copies' relative paths.
 for c in "$etc"/config/challenges/*.xml; do
   "$archangel" sim --challenge "$c" --seconds 1 >/dev/null || { echo "$c, copied as docs/deployment.md says, does not run" >&2; status=1; }

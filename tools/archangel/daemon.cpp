@@ -429,6 +429,18 @@ int run_vision(const ProcessArgs& a) {
   {
     config::Diagnostics diags;
     auto loaded = config::load_config(a.config, diags, {.behaviours = false});
+    // The file is the daemon's configuration too (the vision service and the daemon's run one
+    // file): a daemon that makes world frames itself refuses to start beside this process.
+    if (loaded && loaded->vision.source != config::VisionSource::shm) {
+      const bool said = loaded->vision.loc.line != 0;
+      diags.warning(said ? loaded->vision.loc : config::Location{1, 0, 0}, "vision-source",
+                    std::string(loaded->vision.source == config::VisionSource::sim
+                                    ? "a daemon of this configuration (<vision source=\"sim\">) runs its own simulator"
+                                    : "a daemon of this configuration (<vision source=\"udp\">, the default) "
+                                      "receives vision itself") +
+                        ", and refuses to start while this process publishes world frames (and this process "
+                        "beside it): the daemon that runs on this process's frames has <vision source=\"shm\">");
+    }
     config::write_diagnostics(std::cerr, diags, config::DiagnosticFormat::gcc);
     if (!loaded) return kExitInput;
     cfg = std::move(*loaded);
