@@ -22,17 +22,13 @@
 
 #include "assembly.hpp"
 #include "sim/world.hpp"
+#include "text.hpp"
 
 namespace archangel::drivers {
 
 namespace {
 
-template <std::size_t N>
-void copy_text(std::array<char, N>& out, std::string_view s) {
-  const std::size_t n = std::min(s.size(), N - 1);
-  std::memcpy(out.data(), s.data(), n);
-  out[n] = '\0';
-}
+using detail::copy_text;
 
 std::string number(float v) {
   char buf[32];
@@ -318,6 +314,9 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
   report_pub_ = std::make_unique<shm::Publisher<rt::CycleReport>>(shm::kCycleReportTopic);
   status_pub_ = std::make_unique<shm::Publisher<StatusReport>>(kStatusTopic);
   daemon_pub_ = std::make_unique<shm::Publisher<DaemonInfo>>(kDaemonTopic);
+  if (cfg.vision.source == config::VisionSource::shm) {
+    vision_process_sub_ = std::make_unique<shm::Subscriber<VisionProcessStatus>>(kVisionStatusTopic);
+  }
   {
     auto info = std::make_unique<DaemonInfo>();
     info->pid = static_cast<std::int32_t>(::getpid());
@@ -499,6 +498,23 @@ void ControlPc::make_status(bool running) {
   } else if (sim_) {
     s.vision_frames = sim_->publisher.bytes().published();
     s.vision_unpublished = sim_->publisher.bytes().failed();
+  } else if (vision_process_sub_) {  // what the vision process says it hears, or nothing
+    take_vision_process(s.time_ns);
+    const VisionProcessStatus* v = live_vision_process();
+    const VisionProcessStatus none{};
+    const VisionProcessStatus& p = v != nullptr ? *v : none;
+    s.vision_process_pid = v != nullptr ? v->pid : 0;
+    s.vision_frames = p.frames;
+    s.vision_packets = p.packets;
+    s.vision_malformed = p.malformed;
+    s.vision_oversized = p.oversized;
+    s.vision_foreign = p.foreign;
+    s.vision_sender = p.sender;
+    s.vision_other_sender = p.other_sender;
+    s.vision_sender_configured = p.sender_configured;
+    s.vision_cameras = p.cameras;
+    s.vision_cameras_silent = p.cameras_silent;
+    s.vision_unpublished = p.unpublished;
   }
   s.vision_wrong_size = source_->wrong_size();
   s.reports_published = report_pub_->bytes().published();
@@ -639,7 +655,21 @@ ControlPc::VisionNow ControlPc::vision_now() const noexcept {
   return v;
 }
 
+void ControlPc::take_vision_process(std::int64_t now_ns) noexcept {
+  if (!vision_process_sub_) return;
+  VisionProcessStatus v;
+  if (const auto n = vision_process_sub_->bytes().take_latest(&v, sizeof v); n != 0 && check_vision_status(v, n).empty()) {
+    vision_process_ = v;
+    vision_process_taken_ = true;
+  }
+  vision_process_live_ = vision_process_taken_ && vision_process_.running != 0 &&
+                         now_ns - vision_process_.time_ns < VisionProcessStatus::kLiveNs;
+}
+
 ControlPc::VisionCounts ControlPc::vision_counts() const noexcept {
+  if (const VisionProcessStatus* v = live_vision_process(); v != nullptr) {
+    return counts_of(*v);
+  }
   if (!vision_) return {};
   VisionCounts c;
   c.packets = vision_->packets.load(std::memory_order_relaxed);
@@ -651,7 +681,9 @@ ControlPc::VisionCounts ControlPc::vision_counts() const noexcept {
 
 std::string ControlPc::standstill_news(const std::function<RouDiNow()>& roudi) {
   if (!started_) return {};
-  const auto change = standstill_.update(reported_cycles_, reported_stale_, rt::monotonic_ns());
+  const std::int64_t now = rt::monotonic_ns();
+  take_vision_process(now);
+  const auto change = standstill_.update(reported_cycles_, reported_stale_, now);
   if (standstill_.fresh()) at_fresh_ = vision_counts();
   switch (change) {
     case StandstillWatch::Change::stopped:
@@ -674,32 +706,11 @@ std::string ControlPc::why_no_fresh_frame(RouDiNow roudi) const {
                                      : "the newest frame is " + rt::format_ns(age) + " old (the vision timeout is " +
                                            timeout + ")";
   if (vision_) {
-    const VisionCounts now = vision_counts();
-    const std::uint64_t packets = now.packets - at_fresh_.packets;  // since the last fresh frame
-    const std::string at = vision_->receiver.describe();
-    if (packets == 0 && now.foreign == at_fresh_.foreign) {
-      if (standstill_.ever_fresh()) {
-        return "nothing has come on " + at + " since the last fresh frame: the vision system (ssl-vision, grSim) "
-               "stopped sending, or the network between";
-      }
-      return "nothing has come on " + at + ": " + describe_nothing_heard(cfg_.vision);
-    }
-    if (packets == 0) return "only datagrams of another sender came on " + at + ": " + vision_warning();
-    if (now.bad - at_fresh_.bad >= packets) {
-      return "none of the " + std::to_string(packets) + " datagrams on " + at +
-             " was an SSL-Vision packet (malformed or oversized): is another program sending to this port?";
-    }
-    if (const std::uint64_t failed = now.unpublished - at_fresh_.unpublished; failed > 0) {
-      return std::to_string(failed) + " frames found no shared-memory chunk: RouDi's pools are used up (its "
-             "configuration: config/roudi.toml)";
-    }
     const VisionNow cams = vision_now();
-    if (cams.cameras == 0) {
-      return std::to_string(packets) + " SSL-Vision packets came on " + at +
-             " but none with a detection (geometry only: is ssl-vision's capture running?)";
-    }
-    if ((cams.cameras_silent & cams.cameras) == cams.cameras) return describe_silent_cameras(cams.cameras, cams.cameras);
-    return newest;
+    const std::string why = why_from_heard({vision_->receiver.describe(), vision_counts(), at_fresh_, cams.cameras,
+                                            cams.cameras_silent, vision_warning(), describe_nothing_heard(cfg_.vision)},
+                                           standstill_.ever_fresh());
+    return why.empty() ? newest : why;
   }
   if (sim_) return "the field simulator published no frame in time: " + newest;
   // From another process: through RouDi, which a vision process (re)started since cannot get past.
@@ -719,6 +730,14 @@ std::string ControlPc::why_no_fresh_frame(RouDiNow roudi) const {
   if (const std::uint64_t future = controller_->future_frames(); future > 0 && age < 0) {
     return "the world frames in shared memory are dated ahead of this machine's clock (" + std::to_string(future) +
            " refused)";
+  }
+  // What the vision process says it hears (since the last fresh frame, if it ran then).
+  if (const VisionProcessStatus* v = live_vision_process(); v != nullptr) {
+    const std::string why = why_from_heard(heard_from(*v, at_fresh_), standstill_.ever_fresh() && at_fresh_.pid == v->pid);
+    const std::string process = "the vision process (pid " + std::to_string(v->pid) + ")";
+    if (!why.empty()) return process + " runs: " + why;
+    return newest + ", though " + process + " hears SSL-Vision with detections and publishes (" +
+           std::to_string(v->frames) + " frames so far)";
   }
   if (age < 0) {
     return "no world frame has been published in shared memory: start the vision process (`archangel vision "

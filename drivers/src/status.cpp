@@ -92,6 +92,22 @@ std::string check_status(StatusReport& s, std::uint32_t size) {
   return {};
 }
 
+std::string check_vision_status(VisionProcessStatus& v, std::uint32_t size) {
+  if (size < 2 * sizeof(std::uint32_t) || v.magic != VisionProcessStatus::kMagic) {
+    return "what was published on " + topic_name(kVisionStatusTopic) + " is not a vision process's status this " +
+           "archangel can read (" + std::to_string(size) + " bytes, no version mark)";
+  }
+  if (v.version != VisionProcessStatus::kVersion || size != sizeof(VisionProcessStatus)) {
+    return "the vision process publishes its status in version " + std::to_string(v.version) + " (" +
+           std::to_string(size) + " bytes), this archangel reads version " +
+           std::to_string(VisionProcessStatus::kVersion) + " (" + std::to_string(sizeof(VisionProcessStatus)) +
+           " bytes): a vision process of another archangel";
+  }
+  terminate_text(v.endpoint);
+  terminate_text(v.nothing_heard);
+  return {};
+}
+
 bool check_cycle_report(const rt::CycleReport& c, std::uint32_t size) noexcept {
   return size >= sizeof(rt::CycleHeader) && c.header.robot_count <= c.robots.size() && size == c.bytes();
 }
@@ -133,7 +149,8 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle, con
                  {"cameras", cameras_json(s.vision_cameras)},
                  {"cameras_silent", cameras_json(s.vision_cameras_silent)},
                  {"future_frames", s.future_frames},
-                 {"implausible_objects", s.implausible_objects}};
+                 {"implausible_objects", s.implausible_objects},
+                 {"process_pid", s.vision_process_pid != 0 ? nlohmann::json(s.vision_process_pid) : nullptr}};
   j["reports"] = {{"published", s.reports_published}, {"dropped", s.reports_dropped}};
   j["behaviours"] = {{"source_hash", behaviours::hex64(s.behaviours_hash)}, {"count", s.behaviours},
                      {"reloads", s.reloads}};
@@ -215,8 +232,16 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
     }
     out += " (the daemon's log says why once it has lasted 2 s)\n";
   }
-  if (s.vision_source == static_cast<std::uint8_t>(config::VisionSource::udp)) {
-    out += "vision sender: " + describe_sender(s.vision_sender, s.vision_sender_configured != 0) + ", cameras " +
+  const bool from_process = s.vision_source == static_cast<std::uint8_t>(config::VisionSource::shm);
+  if (from_process && s.vision_process_pid == 0) {
+    out += "vision process: none says what it hears (none runs, or the frames come from another program than "
+           "`archangel vision`)\n";
+  }
+  if (s.vision_source == static_cast<std::uint8_t>(config::VisionSource::udp) ||
+      (from_process && s.vision_process_pid != 0)) {
+    if (from_process) appendf(out, "vision process (pid %d): ", s.vision_process_pid);
+    out += std::string(from_process ? "sender " : "vision sender: ") +
+           describe_sender(s.vision_sender, s.vision_sender_configured != 0) + ", cameras " +
            camera_list(s.vision_cameras) + "\n";
     const std::uint32_t silent = s.vision_cameras_silent & s.vision_cameras;
     if (silent != 0) out += "warning: " + describe_silent_cameras(silent, s.vision_cameras) + "\n";

@@ -2,7 +2,11 @@
 
 #include <stdexcept>
 
+#include <unistd.h>
+
 #include <archangel/rt/clock.hpp>
+
+#include "text.hpp"
 
 namespace archangel::drivers {
 
@@ -27,6 +31,28 @@ std::string describe_nothing_heard(const config::VisionConfig& v) {
   return out;
 }
 
+void fill_vision_status(VisionProcessStatus& out, const VisionReceiver& r, const config::VisionConfig& v,
+                        std::int64_t now_ns, std::uint64_t published, std::uint64_t unpublished) {
+  const VisionStats& s = r.stats();
+  out.pid = static_cast<std::int32_t>(::getpid());
+  out.time_ns = now_ns;
+  out.packets = s.ssl.packets;
+  out.malformed = s.ssl.malformed;
+  out.oversized = s.oversized;
+  out.frames = published;
+  out.unpublished = unpublished;
+  out.foreign = s.foreign;
+  out.sender = s.sender;
+  out.other_sender = s.other_sender;
+  out.sender_configured = s.sender_configured ? 1 : 0;
+  out.cameras = s.cameras;
+  out.cameras_silent = silent_cameras(s, now_ns);
+  if (out.endpoint[0] == '\0') {  // the same for the process's life
+    detail::copy_text(out.endpoint, r.describe());
+    detail::copy_text(out.nothing_heard, describe_nothing_heard(v));
+  }
+}
+
 std::string describe_sender(std::uint32_t sender, bool configured) {
   if (sender == 0) return "none yet";
   return ipv4_text(sender) + (configured ? " (configured)" : " (the first heard)");
@@ -40,6 +66,46 @@ std::string describe_foreign(std::uint64_t foreign, std::uint32_t other_sender, 
   if (configured) return out + "not the configured <vision sender=\"" + ipv4_text(sender) + "\">";
   return out + "two vision systems send to this group and port, and the frames come from the first heard (" +
          ipv4_text(sender) + "); say which is this field's with <vision sender=\"...\">";
+}
+
+std::string why_from_heard(const VisionHeard& h, bool ever_fresh) {
+  const std::uint64_t packets = h.now.packets - h.then.packets;
+  if (packets == 0 && h.now.foreign == h.then.foreign) {
+    if (ever_fresh) {
+      return "nothing has come on " + h.at + " since the last fresh frame: the vision system (ssl-vision, grSim) "
+             "stopped sending, or the network between";
+    }
+    return "nothing has come on " + h.at + ": " + h.nothing_heard;
+  }
+  if (packets == 0) return "only datagrams of another sender came on " + h.at + ": " + h.foreign;
+  if (h.now.bad - h.then.bad >= packets) {
+    return "none of the " + std::to_string(packets) + " datagrams on " + h.at +
+           " was an SSL-Vision packet (malformed or oversized): is another program sending to this port?";
+  }
+  if (const std::uint64_t failed = h.now.unpublished - h.then.unpublished; failed > 0) {
+    return std::to_string(failed) + " frames found no shared-memory chunk: RouDi's pools are used up (its "
+           "configuration: config/roudi.toml)";
+  }
+  if (h.cameras == 0) {
+    return std::to_string(packets) + " SSL-Vision packets came on " + h.at +
+           " but none with a detection (geometry only: is ssl-vision's capture running?)";
+  }
+  if ((h.cameras_silent & h.cameras) == h.cameras) return describe_silent_cameras(h.cameras, h.cameras);
+  return {};
+}
+
+VisionCounts counts_of(const VisionProcessStatus& v) noexcept {
+  return {v.pid, v.packets, v.malformed + v.oversized, v.foreign, v.unpublished};
+}
+
+VisionHeard heard_from(const VisionProcessStatus& v, const VisionCounts& then) {
+  return {v.endpoint.data(),
+          counts_of(v),
+          then.pid == v.pid ? then : VisionCounts{v.pid},
+          v.cameras,
+          v.cameras_silent,
+          describe_foreign(v.foreign, v.other_sender, v.sender, v.sender_configured != 0),
+          v.nothing_heard.data()};
 }
 
 std::uint32_t silent_cameras(const VisionStats& s, std::int64_t now_ns) noexcept {

@@ -120,6 +120,61 @@ TEST(Status, SaysWhichVisionSenderTheFramesComeFromAndWhatAnotherSent) {
   EXPECT_EQ(status_text(*s, nullptr).find("vision sender"), std::string::npos);
 }
 
+// With <vision source="shm"> the counters, sender and cameras are the vision process's, and it is
+// named; without one that says, that is said instead.
+TEST(Status, FramesFromAVisionProcessShowWhatItHearsAndWhichProcessItIs) {
+  auto s = status_with_robots(1);
+  s->vision_source = static_cast<std::uint8_t>(config::VisionSource::shm);
+  const std::string none = status_text(*s, nullptr);
+  EXPECT_NE(none.find("vision process: none says what it hears (none runs, or the frames come from another program "
+                      "than `archangel vision`)\n"),
+            std::string::npos)
+      << none;
+  EXPECT_TRUE(nlohmann::json::parse(status_json(*s, nullptr))["vision"]["process_pid"].is_null());
+  s->vision_process_pid = 4242;
+  s->vision_packets = 900;
+  s->vision_sender = 0x0a000005;
+  s->vision_cameras = 0b11;
+  s->vision_cameras_silent = 0b10;
+  s->vision_foreign = 3;
+  s->vision_other_sender = 0x0a000007;
+  const std::string text = status_text(*s, nullptr);
+  EXPECT_EQ(text.find("vision process: none"), std::string::npos) << text;
+  EXPECT_NE(text.find("vision: 0 frames, 900 packets"), std::string::npos) << text;
+  EXPECT_NE(text.find("vision process (pid 4242): sender 10.0.0.5 (the first heard), cameras 0 1\n"
+                      "warning: camera 1 has sent no detection for over 1 s while the others send"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("warning: 3 datagrams from another sender (10.0.0.7) dropped"), std::string::npos) << text;
+  const auto j = nlohmann::json::parse(status_json(*s, nullptr))["vision"];
+  EXPECT_EQ(j["process_pid"], 4242);
+  EXPECT_EQ(j["packets"], 900);
+  EXPECT_EQ(j["sender"], "10.0.0.5");
+  EXPECT_EQ(j["cameras_silent"], nlohmann::json::parse("[1]"));
+  // The daemon's own vision, or the simulator: no process to name.
+  s->vision_source = static_cast<std::uint8_t>(config::VisionSource::udp);
+  EXPECT_EQ(status_text(*s, nullptr).find("vision process"), std::string::npos);
+}
+
+// What a vision process publishes is read only when it is whole and of this version, its texts
+// terminated whatever came.
+TEST(Status, AVisionProcessStatusIsTakenOnlyWholeAndOfThisVersion) {
+  VisionProcessStatus v;
+  v.endpoint.fill('x');
+  v.nothing_heard.fill('y');
+  EXPECT_EQ(check_vision_status(v, sizeof v), "");
+  EXPECT_EQ(std::strlen(v.endpoint.data()), v.endpoint.size() - 1);
+  EXPECT_EQ(std::strlen(v.nothing_heard.data()), v.nothing_heard.size() - 1);
+  EXPECT_NE(check_vision_status(v, sizeof v - 8).find("the vision process publishes its status in version 1 (496 "
+                                                     "bytes), this archangel reads version 1 (504 bytes)"),
+            std::string::npos);
+  EXPECT_NE(check_vision_status(v, 4).find("no version mark"), std::string::npos);
+  v.version = 7;
+  EXPECT_NE(check_vision_status(v, sizeof v).find("a vision process of another archangel"), std::string::npos);
+  v.magic = 0;
+  EXPECT_NE(check_vision_status(v, sizeof v).find("is not a vision process's status"), std::string::npos);
+}
+
 // The flight recorder's state: not said when the daemon does not record; what it has written
 // while it records; why it stopped when it did.
 // docs/deployment.md documents every field of `status --json`, nested ones too.

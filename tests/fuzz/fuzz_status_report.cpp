@@ -5,6 +5,7 @@
 // JSON must parse with at most the capacity of robots. When the first byte is 0xfe (0xfd: whole)
 // the rest is, in the same way, what a daemon says it runs (DaemonInfo): what the check lets
 // through must show beside its daemon's status, its JSON naming a file exactly when one came whole.
+// When it is 0xfc (0xfb: whole), what a vision process says it hears (VisionProcessStatus).
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -46,10 +47,40 @@ int daemon_info(const std::uint8_t* data, std::size_t size, bool whole) {
   return 0;
 }
 
+// What a vision process says it hears, as a daemon on its frames reads it: what the check lets
+// through must give a why of a standstill, since its start and since a fresh frame, from its texts
+// and counters, reading nothing outside it.
+int vision_status(const std::uint8_t* data, std::size_t size, bool whole) {
+  static auto v = std::make_unique<drivers::VisionProcessStatus>();
+  *v = drivers::VisionProcessStatus{};
+  constexpr std::size_t kHead = offsetof(drivers::VisionProcessStatus, pid);
+  std::uint32_t bytes = sizeof *v;
+  if (whole) {
+    bytes = static_cast<std::uint32_t>(std::min(size, sizeof *v));
+    std::memcpy(v.get(), data, bytes);
+  } else {
+    std::memcpy(reinterpret_cast<unsigned char*>(v.get()) + kHead, data, std::min(size, sizeof *v - kHead));
+  }
+  if (!drivers::check_vision_status(*v, bytes).empty()) return 0;
+  const drivers::VisionHeard since_start = drivers::heard_from(*v, {});
+  const drivers::VisionCounts half{v->pid, v->packets / 2, v->malformed / 2, v->foreign / 2, v->unpublished / 2};
+  const drivers::VisionHeard since_fresh = drivers::heard_from(*v, half);
+  const std::string a = drivers::why_from_heard(since_start, false);
+  const std::string b = drivers::why_from_heard(since_fresh, true);
+  if (since_start.at.size() >= v->endpoint.size() || since_start.nothing_heard.size() >= v->nothing_heard.size()) {
+    std::abort();
+  }
+  // Nothing heard since the start is said with where it listens.
+  if (v->packets == 0 && v->foreign == 0 && a.find("nothing has come on " + since_start.at) != 0) std::abort();
+  (void)b;
+  return 0;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size > 0 && (data[0] == 0xfe || data[0] == 0xfd)) return daemon_info(data + 1, size - 1, data[0] == 0xfd);
+  if (size > 0 && (data[0] == 0xfc || data[0] == 0xfb)) return vision_status(data + 1, size - 1, data[0] == 0xfb);
   static auto s = std::make_unique<drivers::StatusReport>();
   static auto c = std::make_unique<rt::CycleReport>();
   *s = drivers::StatusReport{};

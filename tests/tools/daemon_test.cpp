@@ -74,6 +74,24 @@ class Daemon : public ::testing::Test {
     return path;
   }
 
+  // The deployment shape: the daemon on the frames of a vision process (`archangel vision`) that
+  // listens on vision_port, in the daemon's RouDi named app_name.
+  std::string write_split_config(std::uint16_t vision_port, std::uint16_t grsim_port, const std::string& app_name) {
+    const std::string src = test::source_dir();
+    const std::string path = (dir_ / "split.xml").string();
+    std::ofstream(path) << R"(<archangel>
+  <include file=")" << src << R"(/config/defaults.xml"/>
+  <behaviours path=")" << src << R"(/behaviours/library/goal_scoring"/>
+  <vision source="shm" address="127.0.0.1" port=")" << vision_port << R"("/>
+  <shm roudi="in_process" app_name=")" << app_name << R"("/>
+  <robot name="striker" team="blue" id="3" kind="ssl" root="shooting">
+    <link type="grsim" address="127.0.0.1" port=")" << grsim_port << R"(" interval_ms="10"/>
+  </robot>
+</archangel>
+)";
+    return path;
+  }
+
   fs::path dir_;
 };
 
@@ -339,24 +357,85 @@ TEST_F(Daemon, AVisionProcessThatHearsNothingSaysWhatToCheck) {
       << r.err;
 }
 
+// With the vision in its own process, the daemon knows what that process hears (its status on
+// archangel/vision/status): a standstill's why says it, and `archangel status` shows it and names
+// the process, until it stops.
+TEST_F(Daemon, RobotsStandingOnAVisionProcessAreSaidWithWhatThatProcessHears) {
+  drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
+  const std::uint16_t vision_port = free_port();
+  const std::string config = write_split_config(vision_port, grsim.port(), "archangel_heard");
+  test::ProcessResult daemon, vision_process, during, after;
+  std::thread d([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 8500); });
+  std::thread v, asked_during, asked_after;
+  drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
+  const std::int64_t start = rt::monotonic_ns();
+  std::uint32_t frame = 0;
+  for (double t = 0; t < 8.0; t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9) {
+    if (t > 1.0 && !v.joinable()) {  // the vision process: about 1.0 s .. 7.0 s
+      v = std::thread([&] { vision_process = test::run_process({ARCHANGEL_CLI, "vision", "--config", config}, "", SIGTERM, 6000); });
+    }
+    if (t > 2.8 && !asked_during.joinable()) {
+      asked_during = std::thread([&] { during = test::run_process({ARCHANGEL_CLI, "status", "--json"}); });
+    }
+    if (t > 7.5 && !asked_after.joinable()) {
+      asked_after = std::thread([&] { after = test::run_process({ARCHANGEL_CLI, "status", "--json"}); });
+    }
+    if (t > 3.5 && t < 4.0) {  // 3.5 - 4.0 s  a robot and the ball, seen
+      const std::string bytes = drivers::encode_ssl(ball_and_striker(++frame, t));
+      ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
+    } else if (t >= 4.0 && t < 7.0) {  // then not SSL-Vision
+      const std::string junk = "this is not an SSL-Vision packet";
+      ASSERT_TRUE(vision.send(junk.data(), junk.size()));
+    }
+    rt::sleep_until(rt::monotonic_ns() + 16'666'667);
+  }
+  v.join();
+  asked_during.join();
+  asked_after.join();
+  d.join();
+  ASSERT_EQ(daemon.status, 0) << daemon.err;
+  ASSERT_EQ(vision_process.status, 0) << vision_process.err;
+  const std::string port = "UDP 127.0.0.1:" + std::to_string(vision_port);
+  // Before anything came: the process runs, and nothing has come where it listens.
+  const std::string process = "s since the start: the vision process (pid ";
+  const auto at = daemon.err.find(process);
+  ASSERT_NE(at, std::string::npos) << daemon.err;
+  const int pid = std::stoi(daemon.err.substr(at + process.size()));
+  const std::string nothing = "archangel run: warning: every robot stands: no fresh world frame in the 2.0";
+  EXPECT_EQ(occurrences(daemon.err, nothing), 1U) << daemon.err;
+  EXPECT_EQ(occurrences(daemon.err, "the vision process (pid " + std::to_string(pid) + ") runs: nothing has come on " +
+                                        port + ": is grSim or ssl-vision sending there (grSim's vision port is "
+                                        "10020, ssl-vision's 10006)? The firewall must let UDP " +
+                                        std::to_string(vision_port) + " in\n"),
+            1U)
+      << daemon.err;
+  EXPECT_EQ(daemon.err.find("start the vision process"), std::string::npos) << "it runs: " << daemon.err;
+  // After the frames, only junk: said from the process's counts since the last fresh frame.
+  EXPECT_EQ(occurrences(daemon.err, "archangel run: vision: fresh world frames again after "), 1U) << daemon.err;
+  EXPECT_EQ(occurrences(daemon.err, "the vision process (pid " + std::to_string(pid) + ") runs: none of the "), 1U)
+      << daemon.err;
+  EXPECT_NE(daemon.err.find(" datagrams on " + port + " was an SSL-Vision packet (malformed or oversized)"),
+            std::string::npos)
+      << daemon.err;
+  // The status while it ran names it and shows what it heard; once it stopped, none.
+  ASSERT_EQ(during.status, 0) << during.err;
+  const auto j = nlohmann::json::parse(during.out)["vision"];
+  EXPECT_EQ(j["process_pid"], pid) << during.out;
+  EXPECT_EQ(j["packets"], 0) << during.out;
+  EXPECT_TRUE(j["sender"].is_null()) << during.out;
+  ASSERT_EQ(after.status, 0) << after.err;
+  const auto k = nlohmann::json::parse(after.out)["vision"];
+  EXPECT_TRUE(k["process_pid"].is_null()) << after.out;
+  EXPECT_EQ(k["packets"], 0) << after.out;
+}
+
 // The deployment shape: vision in its own process (`archangel vision`) publishing into the
 // daemon's RouDi. The vision process goes away -> frames go stale -> the robot is stopped, and said
 // once it has stood 2 s; a new vision process is picked up -> the robot is driven again.
 TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPickedUp) {
   drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
   const std::uint16_t vision_port = free_port();
-  const std::string src = test::source_dir();
-  const std::string config = (dir_ / "split.xml").string();
-  std::ofstream(config) << R"(<archangel>
-  <include file=")" << src << R"(/config/defaults.xml"/>
-  <behaviours path=")" << src << R"(/behaviours/library/goal_scoring"/>
-  <vision source="shm" address="127.0.0.1" port=")" << vision_port << R"("/>
-  <shm roudi="in_process" app_name="archangel_split"/>
-  <robot name="striker" team="blue" id="3" kind="ssl" root="shooting">
-    <link type="grsim" address="127.0.0.1" port=")" << grsim.port() << R"(" interval_ms="10"/>
-  </robot>
-</archangel>
-)";
+  const std::string config = write_split_config(vision_port, grsim.port(), "archangel_split");
   // The second vision process is told its vision system's address.
   const std::string config2 = (dir_ / "split2.xml").string();
   std::ofstream(config2) << R"(<archangel>

@@ -449,6 +449,7 @@ int run_vision(const ProcessArgs& a) {
   std::unique_ptr<shm::Middleware> middleware;
   std::unique_ptr<drivers::VisionReceiver> receiver;
   std::unique_ptr<shm::Publisher<shm::WorldFrame>> publisher;
+  std::unique_ptr<shm::Publisher<drivers::VisionProcessStatus>> status_pub;  // what it hears, for the daemon
   try {
     // Beside a running RouDi (the daemon's own, or iox-roudi) it connects; alone it starts one
     // only when the configuration asks for an in-process RouDi.
@@ -463,6 +464,7 @@ int run_vision(const ProcessArgs& a) {
     }
     receiver = std::make_unique<drivers::VisionReceiver>(drivers::vision_receiver_config(cfg));
     publisher = std::make_unique<shm::Publisher<shm::WorldFrame>>(shm::kWorldFrameTopic);
+    status_pub = std::make_unique<shm::Publisher<drivers::VisionProcessStatus>>(drivers::kVisionStatusTopic);
   } catch (const std::exception& e) {
     std::cerr << "archangel vision: " << a.config << ": " << e.what() << "\n";
     return kExitInput;
@@ -478,6 +480,13 @@ int run_vision(const ProcessArgs& a) {
   // Frames published, and not (no shared-memory chunk: RouDi's pools used up): the publisher counts.
   const auto published = [&] { return publisher->bytes().published(); };
   const auto unpublished = [&] { return publisher->bytes().failed(); };
+  drivers::VisionProcessStatus status;
+  std::int64_t next_status = start;  // once a second, from the start
+  const auto publish_status = [&](std::int64_t now, bool running) {
+    drivers::fill_vision_status(status, *receiver, cfg.vision, now, published(), unpublished());
+    status.running = running ? 1 : 0;
+    (void)status_pub->publish(status);
+  };
   RouDiWatch roudi(middleware->roudi() == shm::RouDi::external, "archangel vision");
   drivers::ForeignSenders said_senders;
   std::uint32_t said_silent = 0;  // the silent cameras last said
@@ -507,6 +516,10 @@ int run_vision(const ProcessArgs& a) {
     signal = rt::ShutdownSignals::receive(0);
     roudi.check(rt::monotonic_ns());
     service.pet(rt::monotonic_ns(), ++turns, "the vision loop has not turned");
+    if (const std::int64_t now = rt::monotonic_ns(); now >= next_status) {
+      next_status = now + 1'000'000'000;
+      publish_status(now, true);
+    }
     if (rt::monotonic_ns() >= next_line) {
       next_line += 10'000'000'000LL;
       const auto& s = receiver->stats();
@@ -517,6 +530,7 @@ int run_vision(const ProcessArgs& a) {
   }
   const StopSignal stopped(signal, middleware->roudi() == shm::RouDi::external);
   service.stopping();
+  publish_status(rt::monotonic_ns(), false);  // the daemon knows at once that it is gone
   if (signal) std::cerr << "archangel vision: " << stopped.text << ": stopped" << stopped.roudi_note << "\n";
   const auto& s = receiver->stats();
   std::cerr << "archangel vision: " << s.ssl.packets << " packets, " << published() << " frames published, "

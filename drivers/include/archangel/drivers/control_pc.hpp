@@ -29,6 +29,7 @@
 #include <archangel/behaviours/table.hpp>
 #include <archangel/config/system.hpp>
 #include <archangel/drivers/recording.hpp>
+#include <archangel/drivers/vision_receiver.hpp>
 #include <archangel/rt/ports.hpp>
 #include <archangel/rt/runtime.hpp>
 #include <archangel/rt/telemetry.hpp>
@@ -47,8 +48,9 @@ struct StatusReport {
   static constexpr std::size_t kName = 32;
   static constexpr std::size_t kText = 64;
   static constexpr std::uint32_t kMagic = 0x54534141;  // "AAST" in memory
-  // 2: the behaviours running and their reloads; 3: the recorder; 4: the vision sender; 5: standing_ms
-  static constexpr std::uint32_t kVersion = 5;
+  // 2: the behaviours running and their reloads; 3: the recorder; 4: the vision sender; 5: standing_ms;
+  // 6: vision_process_pid
+  static constexpr std::uint32_t kVersion = 6;
   std::uint32_t magic = kMagic;
   std::uint32_t version = kVersion;
   std::uint64_t sequence = 0;
@@ -88,7 +90,10 @@ struct StatusReport {
   // The flight recorder (`run --record`): where it writes and what it has written.
   enum Recorder : std::uint8_t { kNotRecording = 0, kRecording = 1, kRecorderStopped = 2 };
   std::uint8_t recorder = kNotRecording;
-  std::uint8_t reserved[7] = {};
+  std::uint8_t reserved[3] = {};
+  // <vision source="shm">: the pid of the `archangel vision` whose status the vision_* counters,
+  // sender and cameras are (its own, published on kVisionStatusTopic); 0: none runs that says.
+  std::int32_t vision_process_pid = 0;
   std::uint64_t recorded_cycles = 0, recorded_frames = 0, recording_missing = 0;  // missing: the ring was full
   std::array<char, 120> recording_path{};   // cut to fit
   std::array<char, 96> recorder_stopped{};  // kRecorderStopped: why (cut to fit)
@@ -302,8 +307,9 @@ class ControlPc {
   // when fresh frames come again, a line that says so; else empty. The why, from what came since
   // the last fresh frame: with its own vision thread nothing on its address and port, only another
   // sender's datagrams, none an SSL-Vision packet, no shared-memory chunk, no detections, the
-  // cameras silent; from shared memory no frame yet, frames of another build or dated ahead, or
-  // the newest one's age; and, from shared memory, an external RouDi that stopped answering or was
+  // cameras silent; from shared memory the same of what the vision process says it hears (while
+  // one runs that says), else no frame yet, frames of another build or dated ahead, or the newest
+  // one's age; and, from shared memory, an external RouDi that stopped answering or was
   // replaced, which no vision process can get past (`roudi`, asked only when a why is said: the
   // caller's watch of it, looked at then; none: it answers).
   [[nodiscard]] std::string standstill_news(const std::function<RouDiNow()>& roudi = {});
@@ -318,11 +324,15 @@ class ControlPc {
  private:
   struct Vision;
   struct Sim;
-  // What the vision thread has counted so far (all zero without it).
-  struct VisionCounts {
-    std::uint64_t packets = 0, bad = 0, foreign = 0, unpublished = 0;
-  };
+  using VisionCounts = drivers::VisionCounts;
   void make_status(bool running);
+  // <vision source="shm">: takes the vision process's newest status (a whole one of this version).
+  void take_vision_process(std::int64_t now_ns) noexcept;
+  // Its status as last taken, when it is of a process that runs: null when none has said, it
+  // stopped, or it has said nothing for VisionProcessStatus::kLiveNs (killed).
+  [[nodiscard]] const VisionProcessStatus* live_vision_process() const noexcept {
+    return vision_process_live_ ? &vision_process_ : nullptr;
+  }
   [[nodiscard]] VisionCounts vision_counts() const noexcept;
   [[nodiscard]] std::string why_no_fresh_frame(RouDiNow roudi) const;
 
@@ -346,6 +356,10 @@ class ControlPc {
   std::unique_ptr<shm::Publisher<rt::CycleReport>> report_pub_;
   std::unique_ptr<shm::Publisher<StatusReport>> status_pub_;
   std::unique_ptr<shm::Publisher<DaemonInfo>> daemon_pub_;
+  std::unique_ptr<shm::Subscriber<VisionProcessStatus>> vision_process_sub_;  // <vision source="shm">
+  VisionProcessStatus vision_process_;  // the newest taken
+  bool vision_process_taken_ = false;
+  bool vision_process_live_ = false;
   std::unique_ptr<rt::CycleReport> report_;
   std::unique_ptr<shm::WorldFrame> report_frame_;  // the frame a report carries (record_path)
   std::unique_ptr<RecordingWriter> recorder_;

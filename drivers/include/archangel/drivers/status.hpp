@@ -6,6 +6,7 @@
 #include <string>
 
 #include <archangel/drivers/control_pc.hpp>
+#include <archangel/drivers/vision_receiver.hpp>
 #include <archangel/rt/telemetry.hpp>
 
 namespace archangel::drivers {
@@ -17,6 +18,9 @@ namespace archangel::drivers {
 // The same for what the daemon published on kDaemonTopic: empty when it is whole and of this
 // version (its texts then terminated, a configuration path that was cut emptied), else what is wrong.
 [[nodiscard]] std::string check_daemon_info(DaemonInfo& d, std::uint32_t size);
+// The same for what a vision process published on kVisionStatusTopic: empty when it is whole and
+// of this version (its texts then terminated), else what is wrong.
+[[nodiscard]] std::string check_vision_status(VisionProcessStatus& v, std::uint32_t size);
 // Whether `size` bytes of `c` are a whole cycle report: a header, at most the capacity of robots,
 // and every robot it counts.
 [[nodiscard]] bool check_cycle_report(const rt::CycleReport& c, std::uint32_t size) noexcept;

@@ -23,6 +23,7 @@
 #include <archangel/drivers/ssl_vision.hpp>
 #include <archangel/drivers/udp.hpp>
 #include <archangel/shm/messages.hpp>
+#include <archangel/shm/middleware.hpp>
 
 namespace archangel::drivers {
 
@@ -92,6 +93,62 @@ class ForeignSenders {
   std::array<std::uint32_t, kKept> said_{};
   std::size_t count_ = 0;
 };
+
+inline constexpr shm::Topic kVisionStatusTopic{"archangel", "vision", "status"};
+
+// What `archangel vision` hears, published once a second (and at stop, with running 0) on
+// kVisionStatusTopic: a daemon on its frames (<vision source="shm">) shows it in its own status and
+// says from it why no frame comes. Fixed size, no pointers; another process reads it, checked
+// first (drivers/status.hpp: check_vision_status). A change of its layout raises kVersion.
+struct VisionProcessStatus {
+  static constexpr std::uint32_t kMagic = 0x56414141;  // "AAAV" in memory
+  static constexpr std::uint32_t kVersion = 1;
+  // A status older than this is of a vision process that is gone (killed: it said no last one).
+  static constexpr std::int64_t kLiveNs = 3'000'000'000;
+  std::uint32_t magic = kMagic;
+  std::uint32_t version = kVersion;
+  std::int32_t pid = 0;
+  std::uint8_t running = 1;            // 0: the last one, the process is stopping
+  std::uint8_t sender_configured = 0;  // `sender` is its <vision sender=> (else the first heard)
+  std::uint8_t reserved[2] = {};
+  std::int64_t time_ns = 0;            // CLOCK_MONOTONIC when made
+  std::uint64_t packets = 0, malformed = 0, oversized = 0;  // datagrams: SSL-Vision, dropped
+  std::uint64_t frames = 0, unpublished = 0;  // world frames published; not (no shared-memory chunk)
+  std::uint64_t foreign = 0;           // datagrams of another sender, dropped
+  std::uint32_t sender = 0, other_sender = 0;  // IPv4 (host order); 0: none yet
+  std::uint32_t cameras = 0, cameras_silent = 0;  // a bit per camera id: sent detections; of them silent
+  std::array<char, 96> endpoint{};        // where it listens, VisionReceiver::describe() (cut to fit)
+  std::array<char, 320> nothing_heard{};  // describe_nothing_heard() of its <vision> (cut to fit)
+};
+static_assert(sizeof(VisionProcessStatus) == 504, "the vision status's layout changed: raise its kVersion and this size");
+
+// What a receiver (a daemon's vision thread, or a vision process, `pid`) has counted so far.
+struct VisionCounts {
+  std::int32_t pid = 0;
+  std::uint64_t packets = 0, bad = 0, foreign = 0, unpublished = 0;  // bad: malformed or oversized
+};
+// What a receiver has heard, for the why of a standstill (every robot stopped for want of frames).
+struct VisionHeard {
+  std::string at;          // where it listens
+  VisionCounts now, then;  // its counts now, and at the last fresh frame
+  std::uint32_t cameras = 0, cameras_silent = 0;
+  std::string foreign;        // describe_foreign() of its other senders
+  std::string nothing_heard;  // describe_nothing_heard() of its <vision>
+};
+// The why from what came since `then` (the last fresh frame when `ever_fresh`, else the start):
+// nothing, only another sender's datagrams, no SSL-Vision packet, frames that found no
+// shared-memory chunk, no detection, every camera silent; empty when none of that explains it.
+[[nodiscard]] std::string why_from_heard(const VisionHeard& h, bool ever_fresh);
+// What a vision process's status says it heard, since `then` (of the same process: else since its start).
+[[nodiscard]] VisionHeard heard_from(const VisionProcessStatus& v, const VisionCounts& then);
+[[nodiscard]] VisionCounts counts_of(const VisionProcessStatus& v) noexcept;
+
+class VisionReceiver;
+// `out` as a vision process receiving with `r` (on its configuration's `v`) says it at `now_ns`,
+// its world frames published and not: the process's pid, the counters, the cameras silent now; the
+// texts (where it listens, what to check when nothing comes) the first time.
+void fill_vision_status(VisionProcessStatus& out, const VisionReceiver& r, const config::VisionConfig& v,
+                        std::int64_t now_ns, std::uint64_t published, std::uint64_t unpublished);
 
 class VisionReceiver {
  public:
