@@ -36,7 +36,7 @@ void fill_vision_status(VisionProcessStatus& out, const VisionReceiver& r, const
   const VisionStats& s = r.stats();
   out.pid = static_cast<std::int32_t>(::getpid());
   out.time_ns = now_ns;
-  out.packets = s.ssl.packets;
+  out.packets = s.ssl.packets + s.oversized;  // as a daemon's vision thread counts them
   out.malformed = s.ssl.malformed;
   out.oversized = s.oversized;
   out.frames = published;

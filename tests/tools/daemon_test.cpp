@@ -328,11 +328,18 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
   EXPECT_EQ(occurrences(daemon.err, why), 1U) << daemon.err;
   EXPECT_LT(daemon.err.find(first), daemon.err.find(again)) << daemon.err;
   EXPECT_LT(daemon.err.find(again), daemon.err.find(junk)) << daemon.err;
-  // They stood from the start until the first frame, about 3 s.
+  // They stood from the start until the first frame, 3 s after the daemon was launched less its
+  // start-up (longer under a sanitizer on a loaded machine): its control thread ran N cycles of
+  // 10 ms until the SIGTERM 7 s after the launch, so it started 7 - N / 100 s after it.
   const auto after = daemon.err.find(again) + again.size();
   const double stood = std::stod(daemon.err.substr(after));
-  EXPECT_GT(stood, 2.5) << daemon.err;
-  EXPECT_LT(stood, 3.5) << daemon.err;
+  const std::string control = "\ncontrol: ";
+  ASSERT_NE(daemon.err.find(control), std::string::npos) << daemon.err;
+  const double ran = std::stod(daemon.err.substr(daemon.err.find(control) + control.size())) * 0.01;
+  const double started = 7.0 - ran;
+  EXPECT_GT(started, 0.0) << daemon.err;
+  EXPECT_LT(started, 1.5) << daemon.err;
+  EXPECT_NEAR(stood, 3.0 - started, 0.25) << "started " << started << " s after the launch: " << daemon.err;
 }
 
 // A vision process that hears nothing on its port in its first 2 s says what to check.

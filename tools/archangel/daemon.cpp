@@ -481,7 +481,7 @@ int run_vision(const ProcessArgs& a) {
   const auto published = [&] { return publisher->bytes().published(); };
   const auto unpublished = [&] { return publisher->bytes().failed(); };
   drivers::VisionProcessStatus status;
-  std::int64_t next_status = start;  // once a second, from the start
+  std::int64_t next_status = start;  // every VisionProcessStatus::kPeriodNs, from the start
   const auto publish_status = [&](std::int64_t now, bool running) {
     drivers::fill_vision_status(status, *receiver, cfg.vision, now, published(), unpublished());
     status.running = running ? 1 : 0;
@@ -517,7 +517,7 @@ int run_vision(const ProcessArgs& a) {
     roudi.check(rt::monotonic_ns());
     service.pet(rt::monotonic_ns(), ++turns, "the vision loop has not turned");
     if (const std::int64_t now = rt::monotonic_ns(); now >= next_status) {
-      next_status = now + 1'000'000'000;
+      next_status = now + drivers::VisionProcessStatus::kPeriodNs;
       publish_status(now, true);
     }
     if (rt::monotonic_ns() >= next_line) {

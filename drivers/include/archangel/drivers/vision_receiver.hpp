@@ -96,15 +96,18 @@ class ForeignSenders {
 
 inline constexpr shm::Topic kVisionStatusTopic{"archangel", "vision", "status"};
 
-// What `archangel vision` hears, published once a second (and at stop, with running 0) on
+// What `archangel vision` hears, published every kPeriodNs (and at stop, with running 0) on
 // kVisionStatusTopic: a daemon on its frames (<vision source="shm">) shows it in its own status and
-// says from it why no frame comes. Fixed size, no pointers; another process reads it, checked
+// says from it why no frame comes (from what came since the last fresh frame: the daemon takes the
+// counts while its frames are fresh, which they stay for the vision timeout after the last one, so
+// the period is below any usual timeout). Fixed size, no pointers; another process reads it, checked
 // first (drivers/status.hpp: check_vision_status). A change of its layout raises kVersion.
 struct VisionProcessStatus {
   static constexpr std::uint32_t kMagic = 0x56414141;  // "AAAV" in memory
   static constexpr std::uint32_t kVersion = 1;
   // A status older than this is of a vision process that is gone (killed: it said no last one).
   static constexpr std::int64_t kLiveNs = 3'000'000'000;
+  static constexpr std::int64_t kPeriodNs = 100'000'000;
   std::uint32_t magic = kMagic;
   std::uint32_t version = kVersion;
   std::int32_t pid = 0;
@@ -112,7 +115,7 @@ struct VisionProcessStatus {
   std::uint8_t sender_configured = 0;  // `sender` is its <vision sender=> (else the first heard)
   std::uint8_t reserved[2] = {};
   std::int64_t time_ns = 0;            // CLOCK_MONOTONIC when made
-  std::uint64_t packets = 0, malformed = 0, oversized = 0;  // datagrams: SSL-Vision, dropped
+  std::uint64_t packets = 0, malformed = 0, oversized = 0;  // datagrams taken; of them dropped
   std::uint64_t frames = 0, unpublished = 0;  // world frames published; not (no shared-memory chunk)
   std::uint64_t foreign = 0;           // datagrams of another sender, dropped
   std::uint32_t sender = 0, other_sender = 0;  // IPv4 (host order); 0: none yet
