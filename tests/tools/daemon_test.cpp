@@ -417,6 +417,11 @@ TEST_F(Daemon, RobotsStandingOnAVisionProcessAreSaidWithWhatThatProcessHears) {
             1U)
       << daemon.err;
   EXPECT_EQ(daemon.err.find("start the vision process"), std::string::npos) << "it runs: " << daemon.err;
+  // The statistics at stop say what it said last (it stopped before the daemon).
+  EXPECT_NE(daemon.err.find("vision: the vision process (pid " + std::to_string(pid) + ", stopped) on " + port +
+                            " said last: "),
+            std::string::npos)
+      << daemon.err;
   // After the frames, only junk: said from the process's counts since the last fresh frame.
   EXPECT_EQ(occurrences(daemon.err, "archangel run: vision: fresh world frames again after "), 1U) << daemon.err;
   EXPECT_EQ(occurrences(daemon.err, "the vision process (pid " + std::to_string(pid) + ") runs: none of the "), 1U)
