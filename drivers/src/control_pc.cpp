@@ -757,12 +757,7 @@ std::string ControlPc::statistics() const {
     out += "vision: cameras " + camera_list(vision_->cameras.load()) + "\n";
   }
   if (vision_process_taken_) {  // <vision source="shm">: what the vision process said last
-    const VisionProcessStatus& v = vision_process_;
-    out += "vision: the vision process (pid " + std::to_string(v.pid) + (v.running != 0 ? "" : ", stopped") +
-           ") on " + v.endpoint.data() + " said last: " + std::to_string(v.frames) + " frames from " +
-           std::to_string(v.packets) + " packets, " + std::to_string(v.malformed) + " malformed, " +
-           std::to_string(v.oversized) + " oversized, " + std::to_string(v.unpublished) + " not published; sender " +
-           describe_sender(v.sender, v.sender_configured != 0) + "; cameras " + camera_list(v.cameras) + "\n";
+    out += "vision: as last said, " + describe_vision_process(vision_process_) + "\n";
   }
   const std::uint64_t unpublished = vision_ ? vision_->publisher.bytes().failed()
                                     : sim_    ? sim_->publisher.bytes().failed()

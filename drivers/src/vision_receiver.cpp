@@ -98,6 +98,14 @@ VisionCounts counts_of(const VisionProcessStatus& v) noexcept {
   return {v.pid, v.packets, v.malformed + v.oversized, v.foreign, v.unpublished};
 }
 
+std::string describe_vision_process(const VisionProcessStatus& v) {
+  return "the vision process (pid " + std::to_string(v.pid) + (v.running != 0 ? "" : ", stopped") + ") on " +
+         v.endpoint.data() + ": " + std::to_string(v.frames) + " frames from " + std::to_string(v.packets) +
+         " packets, " + std::to_string(v.malformed) + " malformed, " + std::to_string(v.oversized) + " oversized, " +
+         std::to_string(v.unpublished) + " not published; sender " + describe_sender(v.sender, v.sender_configured != 0) +
+         "; cameras " + camera_list(v.cameras);
+}
+
 VisionHeard heard_from(const VisionProcessStatus& v, const VisionCounts& then) {
   return {v.endpoint.data(),
           counts_of(v),

@@ -342,11 +342,25 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
   EXPECT_NEAR(stood, 3.0 - started, 0.25) << "started " << started << " s after the launch: " << daemon.err;
 }
 
-// A vision process that hears nothing on its port in its first 2 s says what to check.
+// A vision process that hears nothing on its port in its first 2 s says what to check; running
+// alone, `archangel status` says that no daemon runs, and what the vision process hears.
 TEST_F(Daemon, AVisionProcessThatHearsNothingSaysWhatToCheck) {
   const std::uint16_t vision_port = free_port();
   const std::string config = write_config(vision_port, free_port());
-  const auto r = test::run_process({ARCHANGEL_CLI, "vision", "--config", config, "--seconds", "2.5"});
+  test::ProcessResult r;
+  std::thread v([&] { r = test::run_process({ARCHANGEL_CLI, "vision", "--config", config, "--seconds", "3.5"}); });
+  rt::sleep_until(rt::monotonic_ns() + 1'500'000'000);  // its RouDi (in-process) runs by then
+  const auto status = test::run_process({ARCHANGEL_CLI, "status", "--timeout", "0.5"});
+  v.join();
+  EXPECT_EQ(status.status, 1) << status.err;
+  EXPECT_NE(status.err.find("archangel status: no daemon published a status within 0.5 s; the vision process (pid "),
+            std::string::npos)
+      << status.err;
+  EXPECT_NE(status.err.find(") on UDP 127.0.0.1:" + std::to_string(vision_port) +
+                            ": 0 frames from 0 packets, 0 malformed, 0 oversized, 0 not published; sender none yet; "
+                            "cameras none\n"),
+            std::string::npos)
+      << status.err;
   ASSERT_EQ(r.status, 0) << r.err;
   // The configuration is a daemon's with its own vision: said at its <vision>, and the process runs.
   EXPECT_EQ(occurrences(r.err, config + ":4:3: warning: a daemon of this configuration (<vision source=\"udp\">, the "
@@ -418,8 +432,8 @@ TEST_F(Daemon, RobotsStandingOnAVisionProcessAreSaidWithWhatThatProcessHears) {
       << daemon.err;
   EXPECT_EQ(daemon.err.find("start the vision process"), std::string::npos) << "it runs: " << daemon.err;
   // The statistics at stop say what it said last (it stopped before the daemon).
-  EXPECT_NE(daemon.err.find("vision: the vision process (pid " + std::to_string(pid) + ", stopped) on " + port +
-                            " said last: "),
+  EXPECT_NE(daemon.err.find("vision: as last said, the vision process (pid " + std::to_string(pid) + ", stopped) on " +
+                            port + ": "),
             std::string::npos)
       << daemon.err;
   // After the frames, only junk: said from the process's counts since the last fresh frame.

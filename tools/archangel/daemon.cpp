@@ -690,6 +690,7 @@ int run_status(const StatusArgs& a) {
   std::unique_ptr<shm::Middleware> middleware;
   std::unique_ptr<shm::Subscriber<drivers::StatusReport>> status_sub;
   std::unique_ptr<shm::Subscriber<rt::CycleReport>> cycle_sub;
+  std::unique_ptr<shm::Subscriber<drivers::VisionProcessStatus>> vision_sub;  // said when no daemon runs
   std::unique_ptr<DaemonWatch> daemon;
   try {
     shm::MiddlewareConfig mc;
@@ -698,6 +699,7 @@ int run_status(const StatusArgs& a) {
     middleware = std::make_unique<shm::Middleware>(mc);
     status_sub = std::make_unique<shm::Subscriber<drivers::StatusReport>>(drivers::kStatusTopic);
     cycle_sub = std::make_unique<shm::Subscriber<rt::CycleReport>>(shm::kCycleReportTopic);
+    if (!a.watch) vision_sub = std::make_unique<shm::Subscriber<drivers::VisionProcessStatus>>(drivers::kVisionStatusTopic);
     daemon = std::make_unique<DaemonWatch>("archangel status");
   } catch (const std::exception& e) {
     std::cerr << "archangel status: " << e.what() << "\n";
@@ -716,7 +718,13 @@ int run_status(const StatusArgs& a) {
     rt::sleep_until(rt::monotonic_ns() + 10'000'000);
   }
   if (status_bytes == 0) {
-    std::cerr << "archangel status: no daemon published a status within " << a.timeout << " s\n";
+    // A vision process may run alone (its service started first, or the daemon stopped): said.
+    drivers::VisionProcessStatus v;
+    const auto n = vision_sub->bytes().take_latest(&v, sizeof v);
+    const bool live = n != 0 && drivers::check_vision_status(v, n).empty() && v.running != 0 &&
+                      rt::monotonic_ns() - v.time_ns < drivers::VisionProcessStatus::kLiveNs;
+    std::cerr << "archangel status: no daemon published a status within " << a.timeout << " s"
+              << (live ? "; " + drivers::describe_vision_process(v) : std::string()) << "\n";
     return kExitInput;
   }
   // Published once at the daemon's start, it comes with the status (a daemon without it: not shown).

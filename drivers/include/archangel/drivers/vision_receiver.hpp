@@ -146,6 +146,10 @@ struct VisionHeard {
 [[nodiscard]] VisionHeard heard_from(const VisionProcessStatus& v, const VisionCounts& then);
 [[nodiscard]] VisionCounts counts_of(const VisionProcessStatus& v) noexcept;
 
+// "the vision process (pid N) on UDP ...: F frames from P packets, M malformed, O oversized, U not
+// published; sender ...; cameras ...", with ", stopped" after the pid when it said it was stopping.
+[[nodiscard]] std::string describe_vision_process(const VisionProcessStatus& v);
+
 class VisionReceiver;
 // `out` as a vision process receiving with `r` (on its configuration's `v`) says it at `now_ns`,
 // its world frames published and not: the process's pid, the counters, the cameras silent now; the
