@@ -106,7 +106,7 @@ struct VisionProcessStatus {
   static constexpr std::uint32_t kMagic = 0x56414141;  // "AAAV" in memory
   static constexpr std::uint32_t kVersion = 1;
   // A status older than this is of a vision process that is gone (killed: it said no last one).
-  static constexpr std::int64_t kLiveNs = 3'000'000'000;
+  static constexpr std::int64_t kLiveNs = 1'000'000'000;
   static constexpr std::int64_t kPeriodNs = 100'000'000;
   std::uint32_t magic = kMagic;
   std::uint32_t version = kVersion;
