@@ -21,20 +21,28 @@ using namespace archangel;
 
 namespace {
 
-// `whole`: the bytes are all of it (to reach the refusals), else they overwrite it behind its magic
-// and version, as a daemon of this version publishes it.
+// The input as a message: `whole`, the bytes are all of it (to reach the refusals); else they
+// overwrite a default one from `head` on, behind its magic and version, as this version publishes
+// it. Returns the size the message came in; `used`: the input bytes it took.
+template <typename T>
+std::uint32_t take(T& out, const std::uint8_t* data, std::size_t size, bool whole, std::size_t head,
+                   std::size_t& used) {
+  out = T{};
+  if (whole) {
+    used = std::min(size, sizeof out);
+    std::memcpy(&out, data, used);
+    return static_cast<std::uint32_t>(used);
+  }
+  used = std::min(size, sizeof out - head);
+  std::memcpy(reinterpret_cast<unsigned char*>(&out) + head, data, used);
+  return sizeof out;
+}
+
 int daemon_info(const std::uint8_t* data, std::size_t size, bool whole) {
   static auto d = std::make_unique<drivers::DaemonInfo>();
   static auto s = std::make_unique<drivers::StatusReport>();
-  *d = drivers::DaemonInfo{};
-  constexpr std::size_t kHead = offsetof(drivers::DaemonInfo, pid);
-  std::uint32_t bytes = sizeof *d;
-  if (whole) {
-    bytes = static_cast<std::uint32_t>(std::min(size, sizeof *d));
-    std::memcpy(d.get(), data, bytes);
-  } else {
-    std::memcpy(reinterpret_cast<unsigned char*>(d.get()) + kHead, data, std::min(size, sizeof *d - kHead));
-  }
+  std::size_t used = 0;
+  const std::uint32_t bytes = take(*d, data, size, whole, offsetof(drivers::DaemonInfo, pid), used);
   if (!drivers::check_daemon_info(*d, bytes).empty()) return 0;
   *s = drivers::StatusReport{};
   s->pid = d->pid;
@@ -52,27 +60,19 @@ int daemon_info(const std::uint8_t* data, std::size_t size, bool whole) {
 // and counters, reading nothing outside it.
 int vision_status(const std::uint8_t* data, std::size_t size, bool whole) {
   static auto v = std::make_unique<drivers::VisionProcessStatus>();
-  *v = drivers::VisionProcessStatus{};
-  constexpr std::size_t kHead = offsetof(drivers::VisionProcessStatus, pid);
-  std::uint32_t bytes = sizeof *v;
-  if (whole) {
-    bytes = static_cast<std::uint32_t>(std::min(size, sizeof *v));
-    std::memcpy(v.get(), data, bytes);
-  } else {
-    std::memcpy(reinterpret_cast<unsigned char*>(v.get()) + kHead, data, std::min(size, sizeof *v - kHead));
-  }
+  std::size_t used = 0;
+  const std::uint32_t bytes = take(*v, data, size, whole, offsetof(drivers::VisionProcessStatus, pid), used);
   if (!drivers::check_vision_status(*v, bytes).empty()) return 0;
   const drivers::VisionHeard since_start = drivers::heard_from(*v, {});
   const drivers::VisionCounts half{v->pid, v->packets / 2, v->malformed / 2, v->foreign / 2, v->unpublished / 2};
   const drivers::VisionHeard since_fresh = drivers::heard_from(*v, half);
   const std::string a = drivers::why_from_heard(since_start, false);
-  const std::string b = drivers::why_from_heard(since_fresh, true);
+  (void)drivers::why_from_heard(since_fresh, true);  // only reads inside it
   if (since_start.at.size() >= v->endpoint.size() || since_start.nothing_heard.size() >= v->nothing_heard.size()) {
     std::abort();
   }
   // Nothing heard since the start is said with where it listens.
   if (v->packets == 0 && v->foreign == 0 && a.find("nothing has come on " + since_start.at) != 0) std::abort();
-  (void)b;
   return 0;
 }
 
@@ -83,20 +83,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   if (size > 0 && (data[0] == 0xfc || data[0] == 0xfb)) return vision_status(data + 1, size - 1, data[0] == 0xfb);
   static auto s = std::make_unique<drivers::StatusReport>();
   static auto c = std::make_unique<rt::CycleReport>();
-  *s = drivers::StatusReport{};
   *c = rt::CycleReport{};
   constexpr std::size_t kHead = offsetof(drivers::StatusReport, sequence);
-  std::uint32_t status_bytes = sizeof *s;
   std::size_t used = 0;
-  if (size > 0 && data[0] == 0xff) {
-    used = std::min(size - 1, sizeof *s);
-    std::memcpy(s.get(), data + 1, used);
-    status_bytes = static_cast<std::uint32_t>(used);
-    ++used;
-  } else {
-    used = std::min(size, sizeof *s - kHead);
-    std::memcpy(reinterpret_cast<unsigned char*>(s.get()) + kHead, data, used);
-  }
+  const bool whole = size > 0 && data[0] == 0xff;
+  const std::uint32_t status_bytes = take(*s, data + (whole ? 1 : 0), size - (whole ? 1 : 0), whole, kHead, used);
+  if (whole) ++used;
   const std::size_t rest = std::min(size - used, sizeof *c);
   std::memcpy(c.get(), data + used, rest);
   if (!drivers::check_status(*s, status_bytes).empty()) return 0;
