@@ -343,24 +343,32 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
 }
 
 // A vision process that hears nothing on its port in its first 2 s says what to check; running
-// alone, `archangel status` says that no daemon runs, and what the vision process hears.
+// alone, `archangel status` (and `status --watch`) says that no daemon runs, and what the vision
+// process hears.
 TEST_F(Daemon, AVisionProcessThatHearsNothingSaysWhatToCheck) {
   const std::uint16_t vision_port = free_port();
   const std::string config = write_config(vision_port, free_port());
   test::ProcessResult r;
   std::thread v([&] { r = test::run_process({ARCHANGEL_CLI, "vision", "--config", config, "--seconds", "3.5"}); });
   rt::sleep_until(rt::monotonic_ns() + 1'500'000'000);  // its RouDi (in-process) runs by then
+  test::ProcessResult watch;  // --watch, at the same time, says it when no daemon's status comes
+  std::thread w([&] { watch = test::run_process({ARCHANGEL_CLI, "status", "--watch", "--timeout", "0.5"}); });
   const auto status = test::run_process({ARCHANGEL_CLI, "status", "--timeout", "0.5"});
+  w.join();
   v.join();
+  const std::string heard = ") on UDP 127.0.0.1:" + std::to_string(vision_port) +
+                            ": 0 frames from 0 packets, 0 malformed, 0 oversized, 0 not published; sender none yet; "
+                            "cameras none\n";
   EXPECT_EQ(status.status, 1) << status.err;
   EXPECT_NE(status.err.find("archangel status: no daemon published a status within 0.5 s; the vision process (pid "),
             std::string::npos)
       << status.err;
-  EXPECT_NE(status.err.find(") on UDP 127.0.0.1:" + std::to_string(vision_port) +
-                            ": 0 frames from 0 packets, 0 malformed, 0 oversized, 0 not published; sender none yet; "
-                            "cameras none\n"),
+  EXPECT_NE(status.err.find(heard), std::string::npos) << status.err;
+  EXPECT_EQ(watch.status, 1) << watch.err;
+  EXPECT_NE(watch.err.find("archangel status: no status from a daemon within 0.5 s; the vision process (pid "),
             std::string::npos)
-      << status.err;
+      << watch.err;
+  EXPECT_NE(watch.err.find(heard), std::string::npos) << watch.err;
   ASSERT_EQ(r.status, 0) << r.err;
   // The configuration is a daemon's with its own vision: said at its <vision>, and the process runs.
   EXPECT_EQ(occurrences(r.err, config + ":4:3: warning: a daemon of this configuration (<vision source=\"udp\">, the "

@@ -630,11 +630,22 @@ bool show_status(const StatusArgs& a, drivers::StatusReport& s, std::uint32_t st
   return true;
 }
 
+// What a vision process running alone (its service started first, or the daemon stopped) hears,
+// "; the vision process (pid N) on UDP ...: ...", or empty when none runs.
+std::string lone_vision_process(shm::Subscriber<drivers::VisionProcessStatus>& vision_sub) {
+  drivers::VisionProcessStatus v;
+  const auto n = vision_sub.bytes().take_latest(&v, sizeof v);
+  const bool live = n != 0 && drivers::check_vision_status(v, n).empty() && v.running != 0 &&
+                    rt::monotonic_ns() - v.time_ns < drivers::VisionProcessStatus::kLiveNs;
+  return live ? "; " + drivers::describe_vision_process(v) : std::string();
+}
+
 // --watch: every new status as the daemon publishes it (once a second), until it stops, goes
 // quiet for the timeout (exit 1) or a signal ends the watch. On a terminal the text is redrawn in
 // place; otherwise (and with --json, one document per line) each status follows the last.
 int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& status_sub,
-                 shm::Subscriber<rt::CycleReport>& cycle_sub, DaemonWatch& daemon) {
+                 shm::Subscriber<rt::CycleReport>& cycle_sub,
+                 shm::Subscriber<drivers::VisionProcessStatus>& vision_sub, DaemonWatch& daemon) {
   const bool terminal = !a.json && isatty(STDOUT_FILENO) != 0;
   auto s = std::make_unique<drivers::StatusReport>();
   auto c = std::make_unique<rt::CycleReport>();
@@ -665,7 +676,7 @@ int watch_status(const StatusArgs& a, shm::Subscriber<drivers::StatusReport>& st
       }
       if (now < deadline) continue;
       std::cerr << "archangel status: no " << (shown ? "new " : "") << "status from a daemon within " << a.timeout
-                << " s" << (shown ? ": it is gone" : "") << "\n";
+                << " s" << (shown ? ": it is gone" : lone_vision_process(vision_sub)) << "\n";
       return kExitInput;
     }
     const char* before = terminal ? "\033[H\033[2J" : shown && !a.json ? "\n" : "";
@@ -699,13 +710,13 @@ int run_status(const StatusArgs& a) {
     middleware = std::make_unique<shm::Middleware>(mc);
     status_sub = std::make_unique<shm::Subscriber<drivers::StatusReport>>(drivers::kStatusTopic);
     cycle_sub = std::make_unique<shm::Subscriber<rt::CycleReport>>(shm::kCycleReportTopic);
-    if (!a.watch) vision_sub = std::make_unique<shm::Subscriber<drivers::VisionProcessStatus>>(drivers::kVisionStatusTopic);
+    vision_sub = std::make_unique<shm::Subscriber<drivers::VisionProcessStatus>>(drivers::kVisionStatusTopic);
     daemon = std::make_unique<DaemonWatch>("archangel status");
   } catch (const std::exception& e) {
     std::cerr << "archangel status: " << e.what() << "\n";
     return kExitInput;
   }
-  if (a.watch) return watch_status(a, *status_sub, *cycle_sub, *daemon);
+  if (a.watch) return watch_status(a, *status_sub, *cycle_sub, *vision_sub, *daemon);
   auto s = std::make_unique<drivers::StatusReport>();
   auto c = std::make_unique<rt::CycleReport>();
   std::uint32_t status_bytes = 0;  // of the newest of each
@@ -718,13 +729,8 @@ int run_status(const StatusArgs& a) {
     rt::sleep_until(rt::monotonic_ns() + 10'000'000);
   }
   if (status_bytes == 0) {
-    // A vision process may run alone (its service started first, or the daemon stopped): said.
-    drivers::VisionProcessStatus v;
-    const auto n = vision_sub->bytes().take_latest(&v, sizeof v);
-    const bool live = n != 0 && drivers::check_vision_status(v, n).empty() && v.running != 0 &&
-                      rt::monotonic_ns() - v.time_ns < drivers::VisionProcessStatus::kLiveNs;
     std::cerr << "archangel status: no daemon published a status within " << a.timeout << " s"
-              << (live ? "; " + drivers::describe_vision_process(v) : std::string()) << "\n";
+              << lone_vision_process(*vision_sub) << "\n";
     return kExitInput;
   }
   // Published once at the daemon's start, it comes with the status (a daemon without it: not shown).
