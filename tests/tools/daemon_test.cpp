@@ -5,6 +5,8 @@
 // SIGTERM stops it with a stop for the robot.
 #include <gtest/gtest.h>
 
+#include <pthread.h>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -12,6 +14,7 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -1585,6 +1588,90 @@ TEST_F(Daemon, TellsSystemdWhenItRunsReloadsAndStopsAndPetsTheWatchdogWhileItCyc
             1U)
       << lost.err;
   EXPECT_NE(lost.err.find("final stop written"), std::string::npos) << lost.err;
+}
+
+// The watchdog's other half: a control thread that stops cycling is not covered for. A thread of
+// this test, SCHED_FIFO just above the daemon's control thread on its CPU, takes that CPU for
+// 1.2 s; the daemon's main thread (not real-time, free to run on the other CPU) pets no watchdog
+// meanwhile and says why, and pets it again once the control thread cycles again.
+TEST_F(Daemon, AControlThreadThatStopsCyclingIsNotCoveredForTheWatchdog) {
+  if (::geteuid() != 0) GTEST_SKIP() << "needs root for SCHED_FIFO";
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "needs a second CPU for the daemon's main thread";
+  const std::string src = test::source_dir();
+  const std::string config = (dir_ / "pinned.xml").string();
+  std::ofstream(config) << R"(<archangel>
+  <include file=")" << src << R"(/config/control-pc-sim.xml"/>
+  <shm roudi="in_process" app_name="archangel_stall"/>
+  <control priority="10" cpu="1" sender_priority="5" sender_cpu="1"/>
+</archangel>
+)";
+  const std::string path = (dir_ / "notify.sock").string();
+  test::FakeSystemd fake(path, 20);
+  ASSERT_TRUE(fake.bound()) << path;
+  std::atomic<bool> done{false};
+  std::atomic<std::int64_t> ready_ns{0};
+  std::vector<std::pair<std::int64_t, std::string>> told;  // when each came, and what
+  std::thread systemd([&] {
+    while (!done.load()) {
+      std::string m = fake.next();
+      if (m.empty()) continue;
+      const std::int64_t now = rt::monotonic_ns();
+      if (m.rfind("READY=1\n", 0) == 0 && ready_ns.load() == 0) ready_ns = now;
+      told.emplace_back(now, std::move(m));
+    }
+  });
+  std::int64_t hog_from = 0;
+  std::int64_t hog_to = 0;
+  std::string hog_error;
+  std::thread hog([&] {
+    while (ready_ns.load() == 0 && !done.load()) rt::sleep_until(rt::monotonic_ns() + 5'000'000);
+    if (done.load()) return;
+    rt::sleep_until(ready_ns.load() + 800'000'000);  // a few pets first
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(1, &one);
+    const sched_param above{11};
+    if (::sched_setaffinity(0, sizeof one, &one) != 0 || ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &above) != 0) {
+      hog_error = std::strerror(errno);
+      return;
+    }
+    hog_from = rt::monotonic_ns();
+    while (rt::monotonic_ns() - hog_from < 1'200'000'000) {
+    }
+    hog_to = rt::monotonic_ns();
+    const sched_param none{0};
+    (void)::pthread_setschedparam(::pthread_self(), SCHED_OTHER, &none);
+  });
+  ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
+  ::setenv("WATCHDOG_USEC", "400000", 1);
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", config, "--seconds", "4"});
+  ::unsetenv("NOTIFY_SOCKET");
+  ::unsetenv("WATCHDOG_USEC");
+  done = true;
+  hog.join();
+  systemd.join();
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_TRUE(hog_error.empty()) << "the test's thread could not take CPU 1: " << hog_error;
+  ASSERT_NE(hog_from, 0) << "the daemon never said READY=1: " << r.err;
+  EXPECT_NE(r.err.find(", cpu 1, period "), std::string::npos) << "pinned as configured: " << r.err;
+  EXPECT_EQ(occurrences(r.err, "archangel run: warning: the control thread has not cycled for 200.00 ms: the service's "
+                               "watchdog is not petted, and systemd ends this process (WatchdogSec=400.00 ms) unless "
+                               "it goes on\n"),
+            1U)
+      << r.err;
+  std::vector<std::int64_t> pets;
+  for (const auto& [when, m] : told) {
+    if (m == "WATCHDOG=1") pets.push_back(when);
+  }
+  // Before the CPU was taken and after it was given back, petted every 200 ms; while it was
+  // taken, not at all (the pacer's look may fall up to 200 ms after either edge).
+  const auto in = [&](std::int64_t from, std::int64_t to) {
+    return std::count_if(pets.begin(), pets.end(), [&](std::int64_t t) { return t >= from && t < to; });
+  };
+  EXPECT_GE(in(ready_ns.load(), hog_from), 2) << "before";
+  EXPECT_EQ(in(hog_from + 250'000'000, hog_to), 0) << "while the control thread could not run";
+  EXPECT_GE(in(hog_to, hog_to + 1'000'000'000), 3) << "after";
+  EXPECT_EQ(told.back().second, "STOPPING=1");
 }
 
 TEST_F(Daemon, ExternalRouDiNotRunningIsAClearErrorAtStart) {
