@@ -610,6 +610,7 @@ std::string ControlPc::summary() const {
   if (const auto problem = cfg_.control.cpu < 0 ? std::nullopt : rt::cpu_unusable(cfg_.control.cpu)) {
     cpu += " (" + problem->label + ": any)";
   }
+  out += "machine: " + rt::describe_machine(rt::read_machine(cfg_.control.cpu), cfg_.control.cpu) + "\n";
   out += "control thread: " + fifo(cfg_.control.priority) + ", cpu " + cpu + ", period " +
          us(static_cast<std::int64_t>(cfg_.control.period_us) * 1000) + ", vision timeout " +
          us(static_cast<std::int64_t>(cfg_.control.vision_timeout_us) * 1000) + "\n";

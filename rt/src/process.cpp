@@ -8,6 +8,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -155,7 +156,79 @@ std::string cpu_list(const cpu_set_t& set) {
   return out;
 }
 
+// The first line of a file, without its newline; "" when there is none.
+std::string first_line(const std::string& path) {
+  std::FILE* f = std::fopen(path.c_str(), "r");
+  if (f == nullptr) return {};
+  char buf[512] = {};
+  const bool read = std::fgets(buf, sizeof buf, f) != nullptr;
+  std::fclose(f);
+  std::string line = read ? buf : "";
+  while (!line.empty() && (line.back() == '\n' || line.back() == ' ')) line.pop_back();
+  return line;
+}
+
+// Whether `word` stands alone in `text` (between spaces or at its ends).
+bool has_word(const std::string& text, const std::string& word) {
+  for (auto at = text.find(word); at != std::string::npos; at = text.find(word, at + 1)) {
+    const auto end = at + word.size();
+    if ((at == 0 || text[at - 1] == ' ') && (end == text.size() || text[end] == ' ')) return true;
+  }
+  return false;
+}
+
 }  // namespace
+
+MachineFacts read_machine(int control_cpu, const std::string& root) {
+  MachineFacts m;
+  m.kernel = first_line(root + "/proc/sys/kernel/osrelease");
+  const std::string version = first_line(root + "/proc/sys/kernel/version");  // "#1 SMP PREEMPT_RT Debian ..."
+  for (const char* p : {"PREEMPT_RT", "PREEMPT_DYNAMIC", "PREEMPT"}) {
+    if (has_word(version, p)) {
+      m.preemption = p;
+      break;
+    }
+  }
+  m.preempt_rt = first_line(root + "/sys/kernel/realtime") == "1" || m.preemption == "PREEMPT_RT";
+  if (m.preempt_rt) m.preemption = "PREEMPT_RT";
+  m.isolated = first_line(root + "/sys/devices/system/cpu/isolated");
+  m.nohz_full = first_line(root + "/sys/devices/system/cpu/nohz_full");
+  if (m.nohz_full == "(null)") m.nohz_full.clear();  // a kernel that can have it, without it
+  m.cpuidle = first_line(root + "/sys/devices/system/cpu/cpuidle/current_driver");
+  m.governor = first_line(root + "/sys/devices/system/cpu/cpu" + std::to_string(std::max(control_cpu, 0)) +
+                          "/cpufreq/scaling_governor");
+  return m;
+}
+
+std::vector<std::string> machine_shortfalls(const MachineFacts& m, int control_cpu, const char* pin_with) {
+  std::vector<std::string> out;
+  if (!m.kernel.empty() && !m.preempt_rt) out.emplace_back("not PREEMPT_RT");
+  const std::string n = std::to_string(control_cpu);
+  if (control_cpu < 0) {
+    out.push_back(std::string("the control thread on no CPU of its own (") + pin_with + ")");
+  } else if (!in_cpu_list(m.isolated, control_cpu)) {
+    out.push_back("cpu " + n + " not isolated (isolcpus=" + n + ")");
+  } else if (!in_cpu_list(m.nohz_full, control_cpu)) {
+    out.push_back("cpu " + n + " not tickless (nohz_full=" + n + ")");
+  }
+  if (m.cpuidle == "none") out.emplace_back("cpuidle none: an idle CPU halts (idle=poll on a virtual machine)");
+  if (!m.governor.empty() && m.governor != "performance") out.push_back("governor " + m.governor + " (performance)");
+  return out;
+}
+
+std::string describe_machine(const MachineFacts& m, int control_cpu, const char* pin_with) {
+  std::string out = "kernel " + (m.kernel.empty() ? std::string("unknown") : m.kernel);
+  if (!m.preemption.empty()) out += " " + m.preemption;
+  out += ", isolated cpus " + (m.isolated.empty() ? std::string("none") : m.isolated);
+  if (!m.nohz_full.empty()) out += ", nohz_full " + m.nohz_full;
+  out += ", cpuidle " + (m.cpuidle.empty() ? std::string("unknown") : m.cpuidle);
+  out += m.governor.empty() ? std::string(", no frequency scaling") : ", governor " + m.governor;
+  const auto shortfalls = machine_shortfalls(m, control_cpu, pin_with);
+  for (std::size_t k = 0; k < shortfalls.size(); ++k) {
+    out += (k == 0 ? "; unlike a control PC (docs/deployment.md section 2): " : ", ") + shortfalls[k];
+  }
+  return out;
+}
 
 std::optional<CpuProblem> cpu_unusable(int cpu) {
   if (cpu < 0) return std::nullopt;  // not pinned
@@ -168,16 +241,10 @@ std::optional<CpuProblem> cpu_unusable(int cpu) {
     return CpuProblem{"not on this machine", "CPU " + n + " is beyond what a CPU set holds (" +
                                                  std::to_string(CPU_SETSIZE) + ")"};
   }
-  if (std::FILE* f = std::fopen("/sys/devices/system/cpu/online", "r"); f != nullptr) {
-    char buf[256] = {};
-    const bool read = std::fgets(buf, sizeof buf, f) != nullptr;
-    std::fclose(f);
-    std::string online = read ? buf : "";
-    while (!online.empty() && (online.back() == '\n' || online.back() == ' ')) online.pop_back();
-    if (!online.empty() && !in_cpu_list(online, cpu)) {
-      return CpuProblem{"offline", "CPU " + n + " is offline (online: " + online + "; `echo 1 > /sys/devices/system/cpu/cpu" +
-                                       n + "/online` brings it back)"};
-    }
+  if (const std::string online = first_line("/sys/devices/system/cpu/online");
+      !online.empty() && !in_cpu_list(online, cpu)) {
+    return CpuProblem{"offline", "CPU " + n + " is offline (online: " + online + "; `echo 1 > /sys/devices/system/cpu/cpu" +
+                                     n + "/online` brings it back)"};
   }
   cpu_set_t allowed;
   CPU_ZERO(&allowed);

@@ -5,10 +5,13 @@
 #include <grp.h>
 #include <pthread.h>
 #include <sched.h>
+#include <sys/utsname.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <thread>
@@ -128,6 +131,110 @@ TEST(PrepareProcess, UnprivilegedRunsBestEffortAndSaysSo) {
   EXPECT_NE(got.find("SCHED_FIFO not allowed"), std::string::npos) << got;
   EXPECT_NE(got.find("LimitRTPRIO=99"), std::string::npos) << got;
   EXPECT_NE(got.find("alloc ok"), std::string::npos) << got;
+}
+
+// A tree of /proc and /sys files below a directory of the test's own, as a machine would have them.
+class MachineTree {
+ public:
+  MachineTree() : root_(std::filesystem::temp_directory_path() / ("machine_" + std::to_string(::getpid()))) {
+    std::filesystem::remove_all(root_);
+  }
+  ~MachineTree() { std::filesystem::remove_all(root_); }
+  MachineTree(const MachineTree&) = delete;
+  MachineTree& operator=(const MachineTree&) = delete;
+  void write(const std::string& path, const std::string& text) {
+    const auto file = root_ / path;
+    std::filesystem::create_directories(file.parent_path());
+    std::ofstream(file) << text;
+  }
+  [[nodiscard]] std::string root() const { return root_.string(); }
+  // The files a machine has (an empty text: the file is not there).
+  struct Files {
+    std::string osrelease{}, version{}, realtime{}, isolated{}, nohz_full{}, cpuidle{};
+  };
+  void write(const Files& f) {
+    const std::pair<const char*, const std::string*> files[] = {
+        {"proc/sys/kernel/osrelease", &f.osrelease},
+        {"proc/sys/kernel/version", &f.version},
+        {"sys/kernel/realtime", &f.realtime},
+        {"sys/devices/system/cpu/isolated", &f.isolated},
+        {"sys/devices/system/cpu/nohz_full", &f.nohz_full},
+        {"sys/devices/system/cpu/cpuidle/current_driver", &f.cpuidle}};
+    for (const auto& [path, text] : files) {
+      if (!text->empty()) write(path, *text);
+    }
+  }
+
+ private:
+  std::filesystem::path root_;
+};
+
+TEST(Machine, AControlPcAsTheDeploymentGuideSetsItUpHasNoShortfall) {
+  MachineTree m;
+  m.write({.osrelease = "6.1.0-28-rt-amd64\n",
+           .version = "#1 SMP PREEMPT_RT Debian 6.1.119-1 (2024-11-22)\n",
+           .realtime = "1\n",
+           .isolated = "1\n",
+           .nohz_full = "1-3\n",
+           .cpuidle = "intel_idle\n"});
+  m.write("sys/devices/system/cpu/cpu1/cpufreq/scaling_governor", "performance\n");
+  m.write("sys/devices/system/cpu/cpu0/cpufreq/scaling_governor", "powersave\n");
+  const auto facts = read_machine(1, m.root());
+  EXPECT_TRUE(facts.preempt_rt);
+  EXPECT_TRUE(machine_shortfalls(facts, 1).empty()) << machine_shortfalls(facts, 1).front();
+  EXPECT_EQ(describe_machine(facts, 1),
+            "kernel 6.1.0-28-rt-amd64 PREEMPT_RT, isolated cpus 1, nohz_full 1-3, cpuidle intel_idle, governor "
+            "performance");
+  // The same machine with the control thread elsewhere: said, and CPU 0's governor is read.
+  EXPECT_EQ(describe_machine(read_machine(0, m.root()), 0),
+            "kernel 6.1.0-28-rt-amd64 PREEMPT_RT, isolated cpus 1, nohz_full 1-3, cpuidle intel_idle, governor "
+            "powersave; unlike a control PC (docs/deployment.md section 2): cpu 0 not isolated (isolcpus=0), "
+            "governor powersave (performance)");
+  EXPECT_EQ(machine_shortfalls(read_machine(-1, m.root()), -1),
+            std::vector<std::string>({"the control thread on no CPU of its own (<control cpu>)", "governor powersave (performance)"}));
+}
+
+TEST(Machine, ADesktopKernelOnAVirtualMachineIsSaidWithWhatDiffers) {
+  MachineTree m;
+  m.write({.osrelease = "6.18.44-generic\n",
+           .version = "#1 SMP PREEMPT_DYNAMIC @0\n",
+           .isolated = "\n",
+           .nohz_full = "(null)\n",
+           .cpuidle = "none\n"});
+  const auto facts = read_machine(1, m.root());
+  EXPECT_FALSE(facts.preempt_rt);
+  EXPECT_EQ(facts.preemption, "PREEMPT_DYNAMIC");
+  EXPECT_EQ(facts.nohz_full, "") << "(null) is a kernel without it";
+  EXPECT_EQ(describe_machine(facts, 1),
+            "kernel 6.18.44-generic PREEMPT_DYNAMIC, isolated cpus none, cpuidle none, no frequency scaling; unlike a "
+            "control PC (docs/deployment.md section 2): not PREEMPT_RT, cpu 1 not isolated (isolcpus=1), cpuidle "
+            "none: an idle CPU halts (idle=poll on a virtual machine)");
+  // Isolated but ticking; a version that only says PREEMPT (not a word inside another).
+  m.write("sys/devices/system/cpu/isolated", "0,2-3\n");
+  m.write("proc/sys/kernel/version", "#1 SMP PREEMPT Tue\n");
+  const auto isolated = read_machine(3, m.root());
+  EXPECT_EQ(isolated.preemption, "PREEMPT");
+  EXPECT_EQ(machine_shortfalls(isolated, 3),
+            std::vector<std::string>({"not PREEMPT_RT", "cpu 3 not tickless (nohz_full=3)",
+                                      "cpuidle none: an idle CPU halts (idle=poll on a virtual machine)"}));
+  m.write("proc/sys/kernel/version", "#1 SMP NOPREEMPT_X\n");
+  EXPECT_EQ(read_machine(3, m.root()).preemption, "");
+}
+
+TEST(Machine, AMachineThatSaysNothingIsNotJudged) {
+  MachineTree m;  // nothing below it
+  const auto facts = read_machine(1, m.root());
+  EXPECT_EQ(describe_machine(facts, 1),
+            "kernel unknown, isolated cpus none, cpuidle unknown, no frequency scaling; unlike a control PC "
+            "(docs/deployment.md section 2): cpu 1 not isolated (isolcpus=1)");
+}
+
+TEST(Machine, ThisMachineIsRead) {
+  utsname u{};
+  ASSERT_EQ(::uname(&u), 0);
+  const auto facts = read_machine(-1);
+  EXPECT_EQ(facts.kernel, u.release);
+  EXPECT_EQ(facts.preemption.empty(), std::string(u.version).find("PREEMPT") == std::string::npos) << u.version;
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include <signal.h>
+#include <sys/utsname.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -847,6 +848,22 @@ TEST(Cli, BenchLoopMeasuresTheControlLoopAndItsBaseline) {
   EXPECT_LE(j["wakeup"]["p50_ns"].get<double>(), j["wakeup"]["p99_ns"].get<double>());
   EXPECT_GT(j["p99_ratio_to_baseline"].get<double>(), 0);
   EXPECT_EQ(j["behaviours"], "shipped");
+  // What it was measured on, read from this machine (rt's Machine tests judge other machines).
+  utsname u{};
+  ASSERT_EQ(::uname(&u), 0);
+  EXPECT_EQ(j["machine"]["kernel"], u.release);
+  EXPECT_EQ(j["machine"]["preempt_rt"].get<bool>(), std::string(u.version).find("PREEMPT_RT") != std::string::npos);
+  EXPECT_EQ(j["machine"]["unlike_a_control_pc"][j["machine"]["preempt_rt"].get<bool>() ? 0 : 1],
+            "the control thread on no CPU of its own (--cpu)")
+      << j["machine"];
+  const auto shown = cli({"bench-loop", "--period-us", "2000", "--seconds", "0.2", "--cpu", "0"});
+  ASSERT_EQ(shown.status, 0) << shown.err;
+  EXPECT_EQ(shown.out.rfind(std::string("machine: kernel ") + u.release, 0), 0U) << shown.out;
+  std::string isolated;  // none on a machine set up as docs/deployment.md says (it isolates CPU 1)
+  std::getline(std::ifstream("/sys/devices/system/cpu/isolated"), isolated);
+  if (isolated.empty()) {
+    EXPECT_NE(shown.out.find("cpu 0 not isolated (isolcpus=0)"), std::string::npos) << shown.out;
+  }
   const auto bad = cli({"bench-loop", "--period-us", "10"});
   EXPECT_EQ(bad.status, 2);
 

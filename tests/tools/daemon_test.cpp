@@ -7,6 +7,7 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <sys/utsname.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -1654,6 +1655,10 @@ TEST_F(Daemon, AControlThreadThatStopsCyclingIsNotCoveredForTheWatchdog) {
   ASSERT_TRUE(hog_error.empty()) << "the test's thread could not take CPU 1: " << hog_error;
   ASSERT_NE(hog_from, 0) << "the daemon never said READY=1: " << r.err;
   EXPECT_NE(r.err.find(", cpu 1, period "), std::string::npos) << "pinned as configured: " << r.err;
+  // The start-up summary says what machine it runs on (rt's Machine tests judge other machines).
+  utsname u{};
+  ASSERT_EQ(::uname(&u), 0);
+  EXPECT_NE(r.err.find(std::string("\nmachine: kernel ") + u.release + " "), std::string::npos) << r.err;
   EXPECT_EQ(occurrences(r.err, "archangel run: warning: the control thread has not cycled for 200.00 ms: the service's "
                                "watchdog is not petted, and systemd ends this process (WatchdogSec=400.00 ms) unless "
                                "it goes on\n"),

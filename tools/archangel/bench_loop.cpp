@@ -143,7 +143,18 @@ int run_bench(const BenchArgs& a) {
                      {"cpu", a.cpu},
                      {"sched_fifo", report.fifo_allowed},
                      {"memory_locked", report.memory_locked}};
-  std::string text;
+  // What the figures were measured on: a laptop's are not a control PC's (docs/deployment.md section 2).
+  const rt::MachineFacts machine = rt::read_machine(a.cpu);
+  const auto said = [](const std::string& v) { return v.empty() ? nlohmann::json() : nlohmann::json(v); };
+  out["machine"] = {{"kernel", said(machine.kernel)},
+                    {"preemption", said(machine.preemption)},
+                    {"preempt_rt", machine.preempt_rt},
+                    {"isolated_cpus", said(machine.isolated)},
+                    {"nohz_full", said(machine.nohz_full)},
+                    {"cpuidle", said(machine.cpuidle)},
+                    {"governor", said(machine.governor)},
+                    {"unlike_a_control_pc", rt::machine_shortfalls(machine, a.cpu, "--cpu")}};
+  std::string text = "machine: " + rt::describe_machine(machine, a.cpu, "--cpu") + "\n";
   std::vector<std::string> warnings;
 
   ReplayVision vision(frames);

@@ -52,6 +52,30 @@ struct CpuProblem {
 };
 [[nodiscard]] std::optional<CpuProblem> cpu_unusable(int cpu);
 
+// The machine as docs/deployment.md section 2 sets a control PC up for real time, read from /proc
+// and /sys below `root` ("" : the machine's own; a test gives a directory of its own). Empty
+// strings are what the machine does not say. Start-up only.
+struct MachineFacts {
+  std::string kernel;       // the release, "6.1.0-28-rt-amd64"
+  std::string preemption;   // what the kernel's version names: "PREEMPT_RT", "PREEMPT_DYNAMIC", "PREEMPT"
+  bool preempt_rt = false;  // /sys/kernel/realtime is 1, or the version says PREEMPT_RT
+  std::string isolated;     // CPUs taken from the scheduler (isolcpus=), a kernel CPU list
+  std::string nohz_full;    // CPUs without the scheduler tick (nohz_full=)
+  std::string cpuidle;      // the cpuidle driver ("none": an idle CPU halts)
+  std::string governor;     // the frequency governor of the control CPU (CPU 0 when it is not pinned)
+};
+[[nodiscard]] MachineFacts read_machine(int control_cpu, const std::string& root = "");
+// What differs from a control PC as docs/deployment.md section 2 sets it up, a few words each
+// ("not PREEMPT_RT", "cpu 1 not isolated (isolcpus=1)"); empty when nothing does (or the machine
+// does not say).
+// `pin_with` names what pins the control thread (a daemon's <control cpu>, bench-loop's --cpu).
+[[nodiscard]] std::vector<std::string> machine_shortfalls(const MachineFacts& m, int control_cpu,
+                                                          const char* pin_with = "<control cpu>");
+// One line for a start-up summary: "kernel 6.1.0-28-rt-amd64 PREEMPT_RT, isolated cpus 1, nohz_full
+// 1, cpuidle intel_idle, governor performance", then "; unlike a control PC (docs/deployment.md
+// section 2): ..." with the shortfalls.
+[[nodiscard]] std::string describe_machine(const MachineFacts& m, int control_cpu, const char* pin_with = "<control cpu>");
+
 // The calling thread, start-up only: name, affinity, scheduling class. Returns what could not be
 // applied (empty: all of it). With `fifo_allowed` false the FIFO request is not even tried (the
 // process report has already said why).
