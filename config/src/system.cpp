@@ -273,6 +273,7 @@ class Loader {
         auto& c = cfg_.control;
         whole(a, "period_us", c.period_us, 100, 1'000'000, "a period in microseconds");
         millis(a, "vision_timeout_ms", c.vision_timeout_us, 1);
+        millis(a, "standstill_warning_ms", c.standstill_warning_us, 100);
         choice(a, "overrun", c.overrun, kOverrun);
         whole(a, "priority", c.priority, 1, 99, "a SCHED_FIFO priority");
         whole(a, "sender_priority", c.sender_priority, 1, 99, "a SCHED_FIFO priority");
@@ -300,6 +301,9 @@ class Loader {
         num(a, "scale", v.scale, {0, 1000, "a scale (behaviour mm per vision mm, 0: fit)"});
         flag(a, "flip", v.flip);
         whole(a, "max_datagram", v.max_datagram, 512, 65536, "a size in bytes");
+        std::uint64_t silent_ms = v.camera_silent_us / 1000;  // held in 16 bits by the vision process's status
+        whole(a, "camera_silent_ms", silent_ms, 100, 60'000, "a time in milliseconds");
+        v.camera_silent_us = static_cast<std::uint32_t>(silent_ms * 1000);
         leaf(doc, e);
       } else if (e.name == "shm") {
         choice(a, "roudi", cfg_.shm.roudi, kRouDi);

@@ -245,7 +245,10 @@ std::vector<ConfigurationProblem> configuration_warnings(const config::SystemCon
 }
 
 ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& table, const ControlPcOptions& options)
-    : cfg_(cfg), table_(&table), options_(options) {
+    : cfg_(cfg),
+      table_(&table),
+      options_(options),
+      standstill_(static_cast<std::int64_t>(cfg.control.standstill_warning_us) * 1000) {
   if (const auto problems = configuration_problems(cfg, table); !problems.empty()) {
     throw std::runtime_error(problems.front().message);
   }
@@ -494,6 +497,7 @@ void ControlPc::make_status(bool running) {
     s.vision_sender_configured = vision_->sender_configured ? 1 : 0;
     s.vision_cameras = now.cameras;
     s.vision_cameras_silent = now.cameras_silent;
+    s.vision_camera_silent_ms = static_cast<std::uint16_t>(cfg_.vision.camera_silent_us / 1000);
     s.vision_unpublished = vision_->publisher.bytes().failed();
   } else if (sim_) {
     s.vision_frames = sim_->publisher.bytes().published();
@@ -514,6 +518,7 @@ void ControlPc::make_status(bool running) {
     s.vision_sender_configured = p.sender_configured;
     s.vision_cameras = p.cameras;
     s.vision_cameras_silent = p.cameras_silent;
+    s.vision_camera_silent_ms = p.camera_silent_ms;  // the vision process's, which said which are silent
     s.vision_unpublished = p.unpublished;
   }
   s.vision_wrong_size = source_->wrong_size();
@@ -708,9 +713,10 @@ std::string ControlPc::why_no_fresh_frame(RouDiNow roudi) const {
                                            timeout + ")";
   if (vision_) {
     const VisionNow cams = vision_now();
-    const std::string why = why_from_heard({vision_->receiver.describe(), vision_counts(), at_fresh_, cams.cameras,
-                                            cams.cameras_silent, vision_warning(), describe_nothing_heard(cfg_.vision)},
-                                           standstill_.ever_fresh());
+    const std::string why =
+        why_from_heard({vision_->receiver.describe(), vision_counts(), at_fresh_, cams.cameras, cams.cameras_silent,
+                        cfg_.vision.camera_silent_us / 1000, vision_warning(), describe_nothing_heard(cfg_.vision)},
+                       standstill_.ever_fresh());
     return why.empty() ? newest : why;
   }
   if (sim_) return "the field simulator published no frame in time: " + newest;

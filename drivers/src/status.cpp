@@ -103,6 +103,10 @@ std::string check_vision_status(VisionProcessStatus& v, std::uint32_t size) {
            std::to_string(VisionProcessStatus::kVersion) + " (" + std::to_string(sizeof(VisionProcessStatus)) +
            " bytes): a vision process of another archangel";
   }
+  if (v.camera_silent_ms < 100 || v.camera_silent_ms > 60'000) {  // <vision camera_silent_ms>'s range
+    return "the vision process's status says a camera is silent after " + std::to_string(v.camera_silent_ms) +
+           " ms, outside 100..60000: not a status of a working archangel vision";
+  }
   terminate_text(v.endpoint);
   terminate_text(v.nothing_heard);
   return {};
@@ -148,6 +152,8 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle, con
                   s.vision_foreign != 0 ? nlohmann::json(ipv4_text(s.vision_other_sender)) : nullptr},
                  {"cameras", cameras_json(s.vision_cameras)},
                  {"cameras_silent", cameras_json(s.vision_cameras_silent)},
+                 {"camera_silent_ms",
+                  s.vision_camera_silent_ms != 0 ? nlohmann::json(s.vision_camera_silent_ms) : nullptr},
                  {"future_frames", s.future_frames},
                  {"implausible_objects", s.implausible_objects},
                  {"process_pid", s.vision_process_pid != 0 ? nlohmann::json(s.vision_process_pid) : nullptr}};
@@ -244,7 +250,9 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
            describe_sender(s.vision_sender, s.vision_sender_configured != 0) + ", cameras " +
            camera_list(s.vision_cameras) + "\n";
     const std::uint32_t silent = s.vision_cameras_silent & s.vision_cameras;
-    if (silent != 0) out += "warning: " + describe_silent_cameras(silent, s.vision_cameras) + "\n";
+    if (silent != 0) {
+      out += "warning: " + describe_silent_cameras(silent, s.vision_cameras, s.vision_camera_silent_ms) + "\n";
+    }
     if (s.vision_foreign != 0) {
       out += "warning: " +
              describe_foreign(s.vision_foreign, s.vision_other_sender, s.vision_sender, s.vision_sender_configured != 0) +

@@ -1,5 +1,6 @@
 #include "archangel/drivers/vision_receiver.hpp"
 
+#include <cstdio>
 #include <stdexcept>
 
 #include <unistd.h>
@@ -17,6 +18,7 @@ VisionReceiverConfig vision_receiver_config(const config::SystemConfig& cfg) {
   vc.perception = cfg.perception;
   vc.max_datagram = cfg.vision.max_datagram;
   vc.sender = cfg.vision.sender;
+  vc.camera_silent_ns = static_cast<std::int64_t>(cfg.vision.camera_silent_us) * 1000;
   return vc;
 }
 
@@ -47,6 +49,7 @@ void fill_vision_status(VisionProcessStatus& out, const VisionReceiver& r, const
   out.sender_configured = s.sender_configured ? 1 : 0;
   out.cameras = s.cameras;
   out.cameras_silent = silent_cameras(s, now_ns);
+  out.camera_silent_ms = static_cast<std::uint16_t>(s.camera_silent_ns / 1'000'000);
   if (out.endpoint[0] == '\0') {  // the same for the process's life
     detail::copy_text(out.endpoint, r.describe());
     detail::copy_text(out.nothing_heard, describe_nothing_heard(v));
@@ -90,7 +93,9 @@ std::string why_from_heard(const VisionHeard& h, bool ever_fresh) {
     return std::to_string(packets) + " SSL-Vision packets came on " + h.at +
            " but none with a detection (geometry only: is ssl-vision's capture running?)";
   }
-  if ((h.cameras_silent & h.cameras) == h.cameras) return describe_silent_cameras(h.cameras, h.cameras);
+  if ((h.cameras_silent & h.cameras) == h.cameras) {
+    return describe_silent_cameras(h.cameras, h.cameras, h.camera_silent_ms);
+  }
   return {};
 }
 
@@ -112,6 +117,7 @@ VisionHeard heard_from(const VisionProcessStatus& v, const VisionCounts& then) {
           then.pid == v.pid ? then : VisionCounts{v.pid},
           v.cameras,
           v.cameras_silent,
+          v.camera_silent_ms,
           describe_foreign(v.foreign, v.other_sender, v.sender, v.sender_configured != 0),
           v.nothing_heard.data()};
 }
@@ -119,7 +125,7 @@ VisionHeard heard_from(const VisionProcessStatus& v, const VisionCounts& then) {
 std::uint32_t silent_cameras(const VisionStats& s, std::int64_t now_ns) noexcept {
   std::uint32_t out = 0;
   for (std::uint32_t c = 0; c < s.camera_last_ns.size(); ++c) {
-    if ((s.cameras & (1u << c)) != 0 && now_ns - s.camera_last_ns[c] >= kCameraSilentNs) out |= 1u << c;
+    if ((s.cameras & (1u << c)) != 0 && now_ns - s.camera_last_ns[c] >= s.camera_silent_ns) out |= 1u << c;
   }
   return out;
 }
@@ -132,15 +138,17 @@ std::string camera_list(std::uint32_t mask) {
   return out.empty() ? "none" : out;
 }
 
-std::string describe_silent_cameras(std::uint32_t silent, std::uint32_t seen) {
+std::string describe_silent_cameras(std::uint32_t silent, std::uint32_t seen, std::uint32_t silent_ms) {
   if (silent == 0) return {};
   const bool one = (silent & (silent - 1)) == 0;
   const std::string what = (one ? "camera " : "cameras ") + camera_list(silent);
+  char over[32];  // "1 s", "0.5 s", "2.25 s"
+  std::snprintf(over, sizeof over, "%g s", static_cast<double>(silent_ms) / 1000.0);
   if (silent == seen) {
-    return what + " silent for over 1 s: the vision system sends no detections (is ssl-vision running, its "
+    return what + " silent for over " + over + ": the vision system sends no detections (is ssl-vision running, its "
                   "capture started?)";
   }
-  return what + (one ? " has" : " have") + " sent no detection for over 1 s while the others send: " +
+  return what + (one ? " has" : " have") + " sent no detection for over " + over + " while the others send: " +
          (one ? "its" : "their") + " part of the field is not seen (a camera stopped: its cable, its driver, "
                                    "ssl-vision's capture of it)";
 }
@@ -152,6 +160,7 @@ VisionReceiver::VisionReceiver(const VisionReceiverConfig& cfg)
   }
   stats_.sender = configured_;
   stats_.sender_configured = configured_ != 0;
+  stats_.camera_silent_ns = cfg.camera_silent_ns;
 }
 
 bool VisionReceiver::poll(int timeout_ms) {

@@ -118,7 +118,8 @@ TEST(SystemConfig, LaterElementsOverrideAttributeByAttribute) {
 
 TEST(SystemConfig, UnitsAreConvertedOnce) {
   Diagnostics d;
-  const auto cfg = parse(R"(<perception lost_timeout_ms="300" ball_hold_ms="0"/><control vision_timeout_ms="150"/>
+  const auto cfg = parse(R"(<perception lost_timeout_ms="300" ball_hold_ms="0"/><control vision_timeout_ms="150" standstill_warning_ms="500"/>
+<vision camera_silent_ms="2500"/>
 <simulation orientation_noise_deg="90"/><robot_kind name="k" kick_ms="120"><probability alignment_tolerance_deg="10"/></robot_kind>
 <robot name="r" kind="k" orientation="180"><link type="serial" device="/dev/ttyUSB0" interval_ms="15" keep_alive_ms="400" stop_after_ms="900"/></robot>)",
                          d);
@@ -126,6 +127,8 @@ TEST(SystemConfig, UnitsAreConvertedOnce) {
   EXPECT_EQ(cfg->perception.lost_timeout_us, 300'000u);
   EXPECT_EQ(cfg->perception.ball_hold_us, 0u);
   EXPECT_EQ(cfg->control.vision_timeout_us, 150'000u);
+  EXPECT_EQ(cfg->control.standstill_warning_us, 500'000u);
+  EXPECT_EQ(cfg->vision.camera_silent_us, 2'500'000u);
   EXPECT_NEAR(cfg->simulation.orientation_noise_rad, M_PI / 2, 1e-6);
   EXPECT_EQ(cfg->kind("k")->kick_duration_us, 120'000u);
   EXPECT_NEAR(cfg->kind("k")->alignment_tolerance_rad, 10 * M_PI / 180, 1e-6);
@@ -137,6 +140,11 @@ TEST(SystemConfig, UnitsAreConvertedOnce) {
 }
 
 TEST(SystemConfig, EveryBadValueIsLocatedAndSaysWhatWasExpected) {
+  EXPECT_EQ(error_of(R"(<control standstill_warning_ms="50"/>)"),
+            "c.xml:2:33: error: 'standstill_warning_ms' of <control> is 50: expected at least 100 [out-of-range]");
+  EXPECT_EQ(error_of(R"(<vision camera_silent_ms="60001"/>)"),
+            "c.xml:2:27: error: 'camera_silent_ms' of <vision> is 60001: expected a time in milliseconds of at most "
+            "60000 [out-of-range]");
   EXPECT_EQ(error_of(R"(<control priority="0"/>)"),
             "c.xml:2:20: error: 'priority' of <control> is 0: expected at least 1 [out-of-range]");
   EXPECT_EQ(error_of(R"(<control priority="100"/>)"),

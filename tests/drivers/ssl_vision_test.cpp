@@ -320,15 +320,36 @@ TEST(VisionReceiver, ACameraThatStopsSendingIsSaidByItsId) {
   s.camera_last_ns[0] = now;
   s.camera_last_ns[3] = now - 1'500'000'000;
   EXPECT_EQ(silent_cameras(s, now), 0b1000u);
-  EXPECT_EQ(describe_silent_cameras(0b1000u, s.cameras),
+  EXPECT_EQ(describe_silent_cameras(0b1000u, s.cameras, 1000),
             "camera 3 has sent no detection for over 1 s while the others send: its part of the field is not seen "
             "(a camera stopped: its cable, its driver, ssl-vision's capture of it)");
-  EXPECT_EQ(silent_cameras(s, now + kCameraSilentNs), 0b1001u);
-  EXPECT_EQ(describe_silent_cameras(0b1001u, 0b1001u),
+  EXPECT_EQ(silent_cameras(s, now + 1'000'000'000), 0b1001u);
+  EXPECT_EQ(describe_silent_cameras(0b1001u, 0b1001u, 1000),
             "cameras 0 3 silent for over 1 s: the vision system sends no detections (is ssl-vision running, its "
             "capture started?)");
-  EXPECT_EQ(describe_silent_cameras(0, 0b1001u), "");
+  EXPECT_EQ(describe_silent_cameras(0, 0b1001u, 1000), "");
   EXPECT_EQ(camera_list(0), "none");
+}
+
+// <vision camera_silent_ms> is what makes a camera silent, and what the warning says.
+TEST(VisionReceiver, ACameraIsSilentAfterTheConfiguredTime) {
+  config::SystemConfig sys;
+  sys.vision.address = "127.0.0.1";
+  sys.vision.port = 0;
+  sys.vision.camera_silent_us = 2'500'000;
+  VisionReceiver rx(vision_receiver_config(sys));
+  EXPECT_EQ(rx.stats().camera_silent_ns, 2'500'000'000);
+  VisionStats s = rx.stats();
+  s.cameras = 0b11u;
+  const std::int64_t now = 100'000'000'000;
+  s.camera_last_ns[0] = now;
+  s.camera_last_ns[1] = now - 2'000'000'000;  // silent after 1 s, not after 2.5 s
+  EXPECT_EQ(silent_cameras(s, now), 0u);
+  s.camera_last_ns[1] = now - 2'500'000'000;
+  EXPECT_EQ(silent_cameras(s, now), 0b10u);
+  EXPECT_EQ(describe_silent_cameras(0b10u, 0b11u, 2500).rfind("camera 1 has sent no detection for over 2.5 s while", 0),
+            0U);
+  EXPECT_EQ(describe_silent_cameras(0b11u, 0b11u, 500).rfind("cameras 0 1 silent for over 0.5 s: ", 0), 0U);
 }
 
 TEST(Udp, MulticastIsRecognisedAndBadAddressesAreRefusedClearly) {

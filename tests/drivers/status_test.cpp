@@ -103,6 +103,7 @@ TEST(Status, SaysWhichVisionSenderTheFramesComeFromAndWhatAnotherSent) {
   s->vision_sender_configured = 1;
   s->vision_cameras = 0b1111;
   s->vision_cameras_silent = 0b0100;
+  s->vision_camera_silent_ms = 1000;  // <vision camera_silent_ms>, as the daemon's vision thread takes it
   const std::string cameras = status_text(*s, nullptr);
   EXPECT_NE(cameras.find("vision sender: 10.0.0.5 (configured), cameras 0 1 2 3\n"
                          "warning: camera 2 has sent no detection for over 1 s while the others send"),
@@ -115,6 +116,10 @@ TEST(Status, SaysWhichVisionSenderTheFramesComeFromAndWhatAnotherSent) {
   EXPECT_EQ(j["other_sender"], "10.0.0.7");
   EXPECT_EQ(j["cameras"], nlohmann::json::parse("[0, 1, 2, 3]"));
   EXPECT_EQ(j["cameras_silent"], nlohmann::json::parse("[2]"));
+  EXPECT_EQ(j["camera_silent_ms"], 1000);
+  s->vision_camera_silent_ms = 2500;
+  EXPECT_NE(status_text(*s, nullptr).find("warning: camera 2 has sent no detection for over 2.5 s while"),
+            std::string::npos);
   // Frames from shared memory or the simulator: no sender to name.
   s->vision_source = static_cast<std::uint8_t>(config::VisionSource::shm);
   EXPECT_EQ(status_text(*s, nullptr).find("vision sender"), std::string::npos);
@@ -136,6 +141,7 @@ TEST(Status, FramesFromAVisionProcessShowWhatItHearsAndWhichProcessItIs) {
   s->vision_sender = 0x0a000005;
   s->vision_cameras = 0b11;
   s->vision_cameras_silent = 0b10;
+  s->vision_camera_silent_ms = 1000;  // the vision process's
   s->vision_foreign = 3;
   s->vision_other_sender = 0x0a000007;
   const std::string text = status_text(*s, nullptr);
@@ -165,9 +171,16 @@ TEST(Status, AVisionProcessStatusIsTakenOnlyWholeAndOfThisVersion) {
   EXPECT_EQ(check_vision_status(v, sizeof v), "");
   EXPECT_EQ(std::strlen(v.endpoint.data()), v.endpoint.size() - 1);
   EXPECT_EQ(std::strlen(v.nothing_heard.data()), v.nothing_heard.size() - 1);
-  EXPECT_NE(check_vision_status(v, sizeof v - 8).find("the vision process publishes its status in version 1 (496 "
-                                                     "bytes), this archangel reads version 1 (504 bytes)"),
+  EXPECT_NE(check_vision_status(v, sizeof v - 8).find("the vision process publishes its status in version 2 (496 "
+                                                     "bytes), this archangel reads version 2 (504 bytes)"),
             std::string::npos);
+  // What makes its cameras silent is a time <vision camera_silent_ms> allows, or it is not a status at all.
+  v.camera_silent_ms = 99;
+  EXPECT_EQ(check_vision_status(v, sizeof v),
+            "the vision process's status says a camera is silent after 99 ms, outside 100..60000: not a status of a "
+            "working archangel vision");
+  v.camera_silent_ms = 60'000;
+  EXPECT_EQ(check_vision_status(v, sizeof v), "");
   EXPECT_NE(check_vision_status(v, 4).find("no version mark"), std::string::npos);
   v.version = 7;
   EXPECT_NE(check_vision_status(v, sizeof v).find("a vision process of another archangel"), std::string::npos);

@@ -346,6 +346,27 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
   EXPECT_NEAR(stood, 3.0 - started, 0.25) << "started " << started << " s after the launch: " << daemon.err;
 }
 
+// <control standstill_warning_ms> is when every robot standing is said: here after 0.3 s, where the
+// default would say nothing in the 1.5 s the daemon runs.
+TEST_F(Daemon, RobotsStandingAreSaidAfterTheConfiguredTime) {
+  const std::uint16_t vision_port = free_port();
+  const std::string base = write_config(vision_port, free_port());
+  const std::string config = (dir_ / "soon.xml").string();
+  std::ofstream(config) << "<archangel>\n  <include file=\"" << base
+                        << "\"/>\n  <control standstill_warning_ms=\"300\"/>\n</archangel>\n";
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", config, "--seconds", "1.5"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string said = "archangel run: warning: every robot stands: no fresh world frame in the ";
+  ASSERT_EQ(occurrences(r.err, said), 1U) << r.err;
+  const std::string after = r.err.substr(r.err.find(said) + said.size());
+  const double stood = std::stod(after);
+  EXPECT_EQ(after.find(" ms since the start: nothing has come on UDP 127.0.0.1:" + std::to_string(vision_port)),
+            after.find(' '))
+      << after;
+  EXPECT_GE(stood, 300.0) << after;
+  EXPECT_LT(stood, 600.0) << "said within a few of the main thread's looks after 300 ms: " << after;
+}
+
 // A vision process that hears nothing on its port in its first 2 s says what to check; running
 // alone, `archangel status` (and `status --watch`) says that no daemon runs, and what the vision
 // process hears.

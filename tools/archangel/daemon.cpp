@@ -297,15 +297,18 @@ struct StopSignal {
   std::string roudi_note;
 };
 
-// A camera that stops or sends again, said when it happens (`said`: the silent ones last said).
-void say_cameras(const char* who, std::uint32_t silent, std::uint32_t seen, std::uint32_t& said) {
+// A camera that stops or sends again, said when it happens (`said`: the silent ones last said);
+// silent: none for the configuration's <vision camera_silent_ms>.
+void say_cameras(const char* who, const config::SystemConfig& cfg, std::uint32_t silent, std::uint32_t seen,
+                 std::uint32_t& said) {
   if (silent == said) return;
   if (const std::uint32_t back = said & ~silent; back != 0) {
     std::cerr << who << ": vision: camera" << ((back & (back - 1)) == 0 ? " " : "s ") << drivers::camera_list(back)
               << " sending again\n";
   }
   if (const std::uint32_t stopped = silent & ~said; stopped != 0) {
-    std::cerr << who << ": warning: vision: " << drivers::describe_silent_cameras(stopped, seen & ~(said & silent))
+    std::cerr << who << ": warning: vision: " << drivers::describe_silent_cameras(stopped, seen & ~(said & silent),
+                                                                             cfg.vision.camera_silent_us / 1000)
               << "\n";
   }
   std::cerr << std::flush;
@@ -374,7 +377,7 @@ int run_daemon(const ProcessArgs& a) {
   std::uint32_t said_silent = 0;  // the silent cameras last said
   const auto say_vision = [&] {  // as the vision thread sees it now, not the status's second-old snapshot
     const auto v = pc->vision_now();
-    say_cameras("archangel run", v.cameras_silent & v.cameras, v.cameras, said_silent);
+    say_cameras("archangel run", cfg, v.cameras_silent & v.cameras, v.cameras, said_silent);
     if (v.foreign == 0 || !said_senders.first_time(v.other_sender)) return;
     std::cerr << "archangel run: warning: vision: " << pc->vision_warning() << "\n" << std::flush;
   };
@@ -506,7 +509,7 @@ int run_vision(const ProcessArgs& a) {
                   << std::flush;
       }
     }
-    say_cameras("archangel vision", drivers::silent_cameras(receiver->stats(), rt::monotonic_ns()),
+    say_cameras("archangel vision", cfg, drivers::silent_cameras(receiver->stats(), rt::monotonic_ns()),
                 receiver->stats().cameras, said_silent);
     if (const auto& s = receiver->stats(); s.foreign != 0 && said_senders.first_time(s.other_sender)) {
       std::cerr << "archangel vision: warning: "

@@ -77,6 +77,8 @@ enum class OverrunPolicy : std::uint8_t { skip, resync };
 struct ControlConfig {
   std::uint32_t period_us = 10'000;          // control cycle
   std::uint32_t vision_timeout_us = 200'000;  // older newest frame: every robot is stopped
+  // Every robot stood this long for want of a fresh frame: said (with why), and again when frames return.
+  std::uint32_t standstill_warning_us = 2'000'000;
   OverrunPolicy overrun = OverrunPolicy::skip;
   int priority = 80;                          // SCHED_FIFO priority of the control thread
   int cpu = -1;                               // CPU to pin to, -1: none
@@ -157,6 +159,8 @@ struct VisionConfig {
   float scale = 1;                     // behaviour mm per vision mm; 0: fit the field from the geometry packets
   bool flip = false;                   // we attack towards the vision frame's -x
   std::uint32_t max_datagram = 65536;  // larger datagrams are dropped (counted)
+  // A camera that has sent detections and then none for this long is silent (said, and in the status).
+  std::uint32_t camera_silent_us = 1'000'000;
   Location loc;
 };
 

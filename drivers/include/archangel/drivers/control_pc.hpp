@@ -49,8 +49,8 @@ struct StatusReport {
   static constexpr std::size_t kText = 64;
   static constexpr std::uint32_t kMagic = 0x54534141;  // "AAST" in memory
   // 2: the behaviours running and their reloads; 3: the recorder; 4: the vision sender; 5: standing_ms;
-  // 6: vision_process_pid
-  static constexpr std::uint32_t kVersion = 6;
+  // 6: vision_process_pid; 7: vision_camera_silent_ms
+  static constexpr std::uint32_t kVersion = 7;
   std::uint32_t magic = kMagic;
   std::uint32_t version = kVersion;
   std::uint64_t sequence = 0;
@@ -77,9 +77,10 @@ struct StatusReport {
   std::uint32_t vision_sender = 0;        // IPv4 (host order) the frames come from, 0: none yet
   std::uint32_t vision_other_sender = 0;  // the latest other sender, with vision_foreign
   std::uint8_t vision_sender_configured = 0;  // vision_sender is <vision sender=> (else the first heard)
-  std::uint8_t reserved_vision[3] = {};
+  std::uint8_t reserved_vision = 0;
+  std::uint16_t vision_camera_silent_ms = 0;  // what makes a camera silent (<vision camera_silent_ms>)
   std::uint32_t vision_cameras = 0;         // bit per camera id (< 32) that has sent a detection
-  std::uint32_t vision_cameras_silent = 0;  // of them, those silent for drivers::kCameraSilentNs
+  std::uint32_t vision_cameras_silent = 0;  // of them, those that sent none for vision_camera_silent_ms
   // How long every robot has stood for want of a fresh frame, as the main thread last saw it (since
   // the last fresh one, or the start; ms, at most UINT32_MAX); 0: the robots drive.
   std::uint32_t standing_ms = 0;
@@ -292,8 +293,8 @@ class ControlPc {
   // (empty while nothing was).
   [[nodiscard]] std::string vision_warning() const;
   // With <vision source="udp">: what its thread sees now (status() has it as of its last snapshot,
-  // up to a second old): the cameras heard, those silent for kCameraSilentNs, and datagrams from
-  // another sender. All zero without that thread.
+  // up to a second old): the cameras heard, those silent for <vision camera_silent_ms>, and
+  // datagrams from another sender. All zero without that thread.
   struct VisionNow {
     std::uint32_t cameras = 0;
     std::uint32_t cameras_silent = 0;
@@ -302,7 +303,7 @@ class ControlPc {
   };
   [[nodiscard]] VisionNow vision_now() const noexcept;
   // The main thread, after service(): when every robot has stood for want of a fresh frame for
-  // StandstillWatch::kSayAfterNs, a warning that says so and why, as far as this process can tell
+  // <control standstill_warning_ms> (2 s), a warning that says so and why, as far as this process can tell
   // ("warning: every robot stands: no fresh world frame for 2.00 s: nothing has come on UDP ...");
   // when fresh frames come again, a line that says so; else empty. The why, from what came since
   // the last fresh frame: with its own vision thread nothing on its address and port, only another

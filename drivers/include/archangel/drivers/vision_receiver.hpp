@@ -33,6 +33,7 @@ struct VisionReceiverConfig {
   config::PerceptionConfig perception;
   std::size_t max_datagram = 65536;  // larger datagrams are dropped as oversized
   std::string sender;                // IPv4 of the vision system; empty: the first that sends
+  std::int64_t camera_silent_ns = 1'000'000'000;  // <vision camera_silent_ms>
 };
 
 // The receiver a system configuration asks for: its <vision> endpoint and transform, <field>,
@@ -50,17 +51,17 @@ struct VisionStats {
   std::uint32_t other_sender = 0;     // the latest of those senders
   std::uint32_t cameras = 0;          // bit per camera id (< 32) that has sent a detection
   std::array<std::int64_t, 32> camera_last_ns{};  // CLOCK_MONOTONIC of each camera's latest
+  // A camera that has sent detections and then none for this long is silent: it (its cable, its
+  // driver) has stopped, and its part of the field is not seen. ssl-vision sends 30-75 a second.
+  std::int64_t camera_silent_ns = 1'000'000'000;  // <vision camera_silent_ms>
 };
 
-// A camera that has sent detections and then none for this long is silent: it (its cable, its
-// driver) has stopped, and its part of the field is not seen. ssl-vision sends 30-75 a second.
-inline constexpr std::int64_t kCameraSilentNs = 1'000'000'000;
 // The cameras of `s` silent at `now_ns` (a bit per camera id).
 [[nodiscard]] std::uint32_t silent_cameras(const VisionStats& s, std::int64_t now_ns) noexcept;
-// The warning for a mask of silent cameras (of those `seen`): "camera 2 has sent no detection for
-// over 1 s while the others send ...", "cameras 0 1 2 3 silent for over 1 s: the vision system
-// sends no detections ..." (all of `seen`), or empty.
-[[nodiscard]] std::string describe_silent_cameras(std::uint32_t silent, std::uint32_t seen);
+// The warning for a mask of silent cameras (of those `seen`), each silent for `silent_ms`:
+// "camera 2 has sent no detection for over 1 s while the others send ...", "cameras 0 1 2 3 silent
+// for over 1 s: the vision system sends no detections ..." (all of `seen`), or empty.
+[[nodiscard]] std::string describe_silent_cameras(std::uint32_t silent, std::uint32_t seen, std::uint32_t silent_ms);
 // The camera ids of a mask, "0 1 3", or "none".
 [[nodiscard]] std::string camera_list(std::uint32_t mask);
 
@@ -104,7 +105,7 @@ inline constexpr shm::Topic kVisionStatusTopic{"archangel", "vision", "status"};
 // first (drivers/status.hpp: check_vision_status). A change of its layout raises kVersion.
 struct VisionProcessStatus {
   static constexpr std::uint32_t kMagic = 0x56414141;  // "AAAV" in memory
-  static constexpr std::uint32_t kVersion = 1;
+  static constexpr std::uint32_t kVersion = 2;
   // A status older than this is of a vision process that is gone (killed: it said no last one).
   static constexpr std::int64_t kLiveNs = 1'000'000'000;
   static constexpr std::int64_t kPeriodNs = 100'000'000;
@@ -113,7 +114,7 @@ struct VisionProcessStatus {
   std::int32_t pid = 0;
   std::uint8_t running = 1;            // 0: the last one, the process is stopping
   std::uint8_t sender_configured = 0;  // `sender` is its <vision sender=> (else the first heard)
-  std::uint8_t reserved[2] = {};
+  std::uint16_t camera_silent_ms = 1000;  // its <vision camera_silent_ms>: what `cameras_silent` means
   std::int64_t time_ns = 0;            // CLOCK_MONOTONIC when made
   std::uint64_t packets = 0, malformed = 0, oversized = 0;  // datagrams taken; of them dropped
   std::uint64_t frames = 0, unpublished = 0;  // world frames published; not (no shared-memory chunk)
@@ -135,6 +136,7 @@ struct VisionHeard {
   std::string at;          // where it listens
   VisionCounts now, then;  // its counts now, and at the last fresh frame
   std::uint32_t cameras = 0, cameras_silent = 0;
+  std::uint32_t camera_silent_ms = 1000;  // what makes a camera silent
   std::string foreign;        // describe_foreign() of its other senders
   std::string nothing_heard;  // describe_nothing_heard() of its <vision>
 };

@@ -8,7 +8,7 @@
   
   <task_manager weight_applicability="1" weight_reward="0.5" hysteresis="0.05"/>
   <perception lost_timeout_ms="250" ball_hold_ms="500" velocity_window="6"/>
-  <control period_us="10000" vision_timeout_ms="200" overrun="skip" priority="80"/>
+  <control period_us="10000" vision_timeout_ms="200" standstill_warning_ms="2000" overrun="skip" priority="80"/>
   
   <simulation physics_hz="1000" vision_hz="30" vision_latency_ms="30" position_noise_mm="2"
               orientation_noise_deg="0.5" dropout="0.02" occlusion="true"
@@ -37,7 +37,7 @@
   <robot_kind name="ssl" drive="holonomic" radius="90" max_speed="2000" max_accel="3000" max_omega="6"
               kicker="true" kick_speed="4000" kick_ms="100"/>
 
-  <vision source="udp" address="127.0.0.1" port="10020"/>
+  <vision source="udp" address="127.0.0.1" port="10020" camera_silent_ms="1000"/>
   <robot name="passer" team="blue" id="0" kind="lego" root="shooting">
     <link type="power_functions" device="/dev/lirc0" channel="0" interval_ms="20" sender="ir"/>
   </robot>
