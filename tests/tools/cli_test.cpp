@@ -536,6 +536,8 @@ TEST(Cli, SimRealtimeRunsTheRealThreadsForItsDuration) {
   EXPECT_GE(releases, 199) << r.err;
   EXPECT_LE(releases, 201) << r.err;
   EXPECT_NE(r.err.find("wake-up latency: min"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.err.rfind("machine: kernel ", 0) == 0 || r.err.find("\nmachine: kernel ") != std::string::npos)
+      << "what they were measured on, on a line of its own: " << r.err;
   EXPECT_NE(r.err.find("robot striker:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("final stop written"), std::string::npos) << r.err;
 }

@@ -148,7 +148,9 @@ int run_realtime(const SimArgs& a, const std::string& file, config::SystemConfig
   }
   if (isatty(STDERR_FILENO) != 0 && run.progress) std::fprintf(stderr, "\n");
   if (signal != 0) std::cerr << "archangel sim: " << rt::ShutdownSignals::name(signal) << ": stopped every robot\n";
-  std::cerr << thread_warnings << statistics;
+  // What the statistics were measured on, as `run` and `bench-loop` say it.
+  std::cerr << "machine: " << rt::describe_machine(rt::read_machine(cfg.control.cpu), cfg.control.cpu) << "\n"
+            << thread_warnings << statistics;
   const bool recorded = close_recording(recording.get(), recording_path, a, file);
   if (a.json) {
     std::cout << with_file(score, file) << "\n";
