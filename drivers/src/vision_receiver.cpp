@@ -138,12 +138,17 @@ std::string camera_list(std::uint32_t mask) {
   return out.empty() ? "none" : out;
 }
 
+std::string seconds_text(std::uint32_t ms) {
+  char out[32];
+  std::snprintf(out, sizeof out, "%g s", static_cast<double>(ms) / 1000.0);
+  return out;
+}
+
 std::string describe_silent_cameras(std::uint32_t silent, std::uint32_t seen, std::uint32_t silent_ms) {
   if (silent == 0) return {};
   const bool one = (silent & (silent - 1)) == 0;
   const std::string what = (one ? "camera " : "cameras ") + camera_list(silent);
-  char over[32];  // "1 s", "0.5 s", "2.25 s"
-  std::snprintf(over, sizeof over, "%g s", static_cast<double>(silent_ms) / 1000.0);
+  const std::string over = seconds_text(silent_ms);
   if (silent == seen) {
     return what + " silent for over " + over + ": the vision system sends no detections (is ssl-vision running, its "
                   "capture started?)";

@@ -350,6 +350,9 @@ TEST(VisionReceiver, ACameraIsSilentAfterTheConfiguredTime) {
   EXPECT_EQ(describe_silent_cameras(0b10u, 0b11u, 2500).rfind("camera 1 has sent no detection for over 2.5 s while", 0),
             0U);
   EXPECT_EQ(describe_silent_cameras(0b11u, 0b11u, 500).rfind("cameras 0 1 silent for over 0.5 s: ", 0), 0U);
+  EXPECT_EQ(seconds_text(2000), "2 s");
+  EXPECT_EQ(seconds_text(2250), "2.25 s");
+  EXPECT_EQ(seconds_text(60'000), "60 s");
 }
 
 TEST(Udp, MulticastIsRecognisedAndBadAddressesAreRefusedClearly) {

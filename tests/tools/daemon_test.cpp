@@ -347,7 +347,8 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
 }
 
 // <control standstill_warning_ms> is when every robot standing is said: here after 0.3 s, where the
-// default would say nothing in the 1.5 s the daemon runs.
+// default would say nothing in the 1.5 s the daemon runs; and when a vision process that has heard
+// nothing says what to check.
 TEST_F(Daemon, RobotsStandingAreSaidAfterTheConfiguredTime) {
   const std::uint16_t vision_port = free_port();
   const std::string base = write_config(vision_port, free_port());
@@ -365,6 +366,13 @@ TEST_F(Daemon, RobotsStandingAreSaidAfterTheConfiguredTime) {
       << after;
   EXPECT_GE(stood, 300.0) << after;
   EXPECT_LT(stood, 600.0) << "said within a few of the main thread's looks after 300 ms: " << after;
+  // A vision process of the same configuration says it has heard nothing after the same time.
+  const auto v = test::run_process({ARCHANGEL_CLI, "vision", "--config", config, "--seconds", "1"});
+  ASSERT_EQ(v.status, 0) << v.err;
+  EXPECT_EQ(occurrences(v.err, "archangel vision: warning: nothing has come on UDP 127.0.0.1:" +
+                                   std::to_string(vision_port) + " in the 0.3 s since the start: "),
+            1U)
+      << v.err;
 }
 
 // A vision process that hears nothing on its port in its first 2 s says what to check; running

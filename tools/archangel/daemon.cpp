@@ -497,15 +497,18 @@ int run_vision(const ProcessArgs& a) {
     const auto& s = receiver->stats();
     return "sender " + drivers::describe_sender(s.sender, s.sender_configured);
   };
-  bool said_nothing = false;  // nothing heard in the first kNothingHeardNs
-  constexpr std::int64_t kNothingHeardNs = 2'000'000'000;
+  // Nothing heard in the first <control standstill_warning_ms> (2 s): what the daemon on these
+  // frames would warn about then, said here with what to check.
+  bool said_nothing = false;
+  const std::int64_t nothing_heard_ns = static_cast<std::int64_t>(cfg.control.standstill_warning_us) * 1000;
   while (!signal && (end == 0 || rt::monotonic_ns() < end)) {
     if (receiver->poll(20)) (void)publisher->publish(receiver->frame(rt::monotonic_ns()));
-    if (const auto& s = receiver->stats(); !said_nothing && rt::monotonic_ns() - start >= kNothingHeardNs) {
+    if (const auto& s = receiver->stats(); !said_nothing && rt::monotonic_ns() - start >= nothing_heard_ns) {
       said_nothing = true;
       if (s.ssl.packets + s.oversized + s.foreign == 0) {
         std::cerr << "archangel vision: warning: nothing has come on " << receiver->describe()
-                  << " in the 2 s since the start: " << drivers::describe_nothing_heard(cfg.vision) << "\n"
+                  << " in the " << drivers::seconds_text(cfg.control.standstill_warning_us / 1000)
+                  << " since the start: " << drivers::describe_nothing_heard(cfg.vision) << "\n"
                   << std::flush;
       }
     }

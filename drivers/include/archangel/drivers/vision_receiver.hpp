@@ -62,6 +62,8 @@ struct VisionStats {
 // "camera 2 has sent no detection for over 1 s while the others send ...", "cameras 0 1 2 3 silent
 // for over 1 s: the vision system sends no detections ..." (all of `seen`), or empty.
 [[nodiscard]] std::string describe_silent_cameras(std::uint32_t silent, std::uint32_t seen, std::uint32_t silent_ms);
+// A time of a configuration in milliseconds as a warning says it: "1 s", "0.5 s", "2.25 s".
+[[nodiscard]] std::string seconds_text(std::uint32_t ms);
 // The camera ids of a mask, "0 1 3", or "none".
 [[nodiscard]] std::string camera_list(std::uint32_t mask);
 
