@@ -1661,8 +1661,12 @@ TEST_F(Daemon, AControlThreadThatStopsCyclingIsNotCoveredForTheWatchdog) {
     CPU_ZERO(&one);
     CPU_SET(1, &one);
     const sched_param above{11};
-    if (::sched_setaffinity(0, sizeof one, &one) != 0 || ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &above) != 0) {
-      hog_error = std::strerror(errno);
+    if (::sched_setaffinity(0, sizeof one, &one) != 0) {
+      hog_error = std::string("sched_setaffinity: ") + std::strerror(errno);
+      return;
+    }
+    if (const int err = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &above); err != 0) {
+      hog_error = std::string("SCHED_FIFO 11: ") + std::strerror(err);
       return;
     }
     hog_from = rt::monotonic_ns();
