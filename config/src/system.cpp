@@ -301,8 +301,9 @@ class Loader {
         num(a, "scale", v.scale, {0, 1000, "a scale (behaviour mm per vision mm, 0: fit)"});
         flag(a, "flip", v.flip);
         whole(a, "max_datagram", v.max_datagram, 512, 65536, "a size in bytes");
-        std::uint64_t silent_ms = v.camera_silent_us / 1000;  // held in 16 bits by the vision process's status
-        whole(a, "camera_silent_ms", silent_ms, 100, 60'000, "a time in milliseconds");
+        std::uint64_t silent_ms = v.camera_silent_us / 1000;
+        whole(a, "camera_silent_ms", silent_ms, VisionConfig::kCameraSilentMinMs,
+              VisionConfig::kCameraSilentMaxMs, "a time in milliseconds");
         v.camera_silent_us = static_cast<std::uint32_t>(silent_ms * 1000);
         leaf(doc, e);
       } else if (e.name == "shm") {

@@ -103,9 +103,11 @@ std::string check_vision_status(VisionProcessStatus& v, std::uint32_t size) {
            std::to_string(VisionProcessStatus::kVersion) + " (" + std::to_string(sizeof(VisionProcessStatus)) +
            " bytes): a vision process of another archangel";
   }
-  if (v.camera_silent_ms < 100 || v.camera_silent_ms > 60'000) {  // <vision camera_silent_ms>'s range
+  using config::VisionConfig;
+  if (v.camera_silent_ms < VisionConfig::kCameraSilentMinMs || v.camera_silent_ms > VisionConfig::kCameraSilentMaxMs) {
     return "the vision process's status says a camera is silent after " + std::to_string(v.camera_silent_ms) +
-           " ms, outside 100..60000: not a status of a working archangel vision";
+           " ms, outside " + std::to_string(VisionConfig::kCameraSilentMinMs) + ".." +
+           std::to_string(VisionConfig::kCameraSilentMaxMs) + ": not a status of a working archangel vision";
   }
   terminate_text(v.endpoint);
   terminate_text(v.nothing_heard);

@@ -160,6 +160,8 @@ struct VisionConfig {
   bool flip = false;                   // we attack towards the vision frame's -x
   std::uint32_t max_datagram = 65536;  // larger datagrams are dropped (counted)
   // A camera that has sent detections and then none for this long is silent (said, and in the status).
+  // Its range in ms fits the 16 bits the vision process's status holds it in.
+  static constexpr std::uint32_t kCameraSilentMinMs = 100, kCameraSilentMaxMs = 60'000;
   std::uint32_t camera_silent_us = 1'000'000;
   Location loc;
 };
