@@ -123,24 +123,32 @@ RealtimeReport prepare_process(const ProcessConfig& cfg) {
 
 namespace {
 
-// Whether `cpu` is in a kernel CPU list such as "0-3,6,8-9".
-bool in_cpu_list(const std::string& list, int cpu) {
+// The CPUs of a kernel CPU list such as "0-3,6,8-9" (what is past a malformed item, or past
+// CPU_SETSIZE, is left out).
+cpu_set_t parse_cpu_list(const std::string& list) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
   const char* at = list.c_str();
   while (*at != '\0') {
     char* end = nullptr;
     const long first = std::strtol(at, &end, 10);
-    if (end == at) return false;
+    if (end == at || first < 0) break;
     long last = first;
     at = end;
     if (*at == '-') {
       last = std::strtol(at + 1, &end, 10);
       at = end;
     }
-    if (cpu >= first && cpu <= last) return true;
+    for (long c = first; c <= last && c < CPU_SETSIZE; ++c) CPU_SET(static_cast<int>(c), &set);
     if (*at != ',') break;
     ++at;
   }
-  return false;
+  return set;
+}
+
+bool in_cpu_list(const std::string& list, int cpu) {
+  const cpu_set_t set = parse_cpu_list(list);
+  return cpu >= 0 && cpu < CPU_SETSIZE && CPU_ISSET(cpu, &set);
 }
 
 // A CPU set as a kernel CPU list.
@@ -195,8 +203,14 @@ MachineFacts read_machine(int control_cpu, const std::string& root) {
   m.nohz_full = first_line(root + "/sys/devices/system/cpu/nohz_full");
   if (m.nohz_full == "(null)") m.nohz_full.clear();  // a kernel that can have it, without it
   m.cpuidle = first_line(root + "/sys/devices/system/cpu/cpuidle/current_driver");
-  m.governor = first_line(root + "/sys/devices/system/cpu/cpu" + std::to_string(std::max(control_cpu, 0)) +
-                          "/cpufreq/scaling_governor");
+  const std::string cpu_dir = root + "/sys/devices/system/cpu/cpu" + std::to_string(std::max(control_cpu, 0));
+  m.governor = first_line(cpu_dir + "/cpufreq/scaling_governor");
+  if (control_cpu >= 0 && control_cpu < CPU_SETSIZE) {
+    // The other hardware threads of the control CPU's core (SMT, hyper-threading).
+    cpu_set_t siblings = parse_cpu_list(first_line(cpu_dir + "/topology/thread_siblings_list"));
+    CPU_CLR(control_cpu, &siblings);
+    m.smt_siblings = cpu_list(siblings);
+  }
   return m;
 }
 
@@ -211,18 +225,26 @@ std::vector<std::string> machine_shortfalls(const MachineFacts& m, int control_c
   } else if (!in_cpu_list(m.nohz_full, control_cpu)) {
     out.push_back("cpu " + n + " not tickless (nohz_full=" + n + ")");
   }
+  if (!m.smt_siblings.empty()) {
+    out.push_back("cpu " + n + " shares its core with cpu " + m.smt_siblings + " (nosmt, or SMT off in the firmware)");
+  }
   if (m.cpuidle == "none") out.emplace_back("cpuidle none: an idle CPU halts (idle=poll on a virtual machine)");
   if (!m.governor.empty() && m.governor != "performance") out.push_back("governor " + m.governor + " (performance)");
   return out;
 }
 
-std::string describe_machine(const MachineFacts& m, int control_cpu, const char* pin_with) {
+std::string describe_facts(const MachineFacts& m) {
   std::string out = "kernel " + (m.kernel.empty() ? std::string("unknown") : m.kernel);
   if (!m.preemption.empty()) out += " " + m.preemption;
   out += ", isolated cpus " + (m.isolated.empty() ? std::string("none") : m.isolated);
   if (!m.nohz_full.empty()) out += ", nohz_full " + m.nohz_full;
   out += ", cpuidle " + (m.cpuidle.empty() ? std::string("unknown") : m.cpuidle);
   out += m.governor.empty() ? std::string(", no frequency scaling") : ", governor " + m.governor;
+  return out;
+}
+
+std::string describe_machine(const MachineFacts& m, int control_cpu, const char* pin_with) {
+  std::string out = describe_facts(m);
   const auto shortfalls = machine_shortfalls(m, control_cpu, pin_with);
   for (std::size_t k = 0; k < shortfalls.size(); ++k) {
     out += (k == 0 ? "; unlike a control PC (docs/deployment.md section 2): " : ", ") + shortfalls[k];

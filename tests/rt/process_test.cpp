@@ -179,6 +179,7 @@ TEST(Machine, AControlPcAsTheDeploymentGuideSetsItUpHasNoShortfall) {
            .cpuidle = "intel_idle\n"});
   m.write("sys/devices/system/cpu/cpu1/cpufreq/scaling_governor", "performance\n");
   m.write("sys/devices/system/cpu/cpu0/cpufreq/scaling_governor", "powersave\n");
+  m.write("sys/devices/system/cpu/cpu1/topology/thread_siblings_list", "1\n");  // its core's only thread
   const auto facts = read_machine(1, m.root());
   EXPECT_TRUE(facts.preempt_rt);
   EXPECT_TRUE(machine_shortfalls(facts, 1).empty()) << machine_shortfalls(facts, 1).front();
@@ -219,6 +220,23 @@ TEST(Machine, ADesktopKernelOnAVirtualMachineIsSaidWithWhatDiffers) {
                                       "cpuidle none: an idle CPU halts (idle=poll on a virtual machine)"}));
   m.write("proc/sys/kernel/version", "#1 SMP NOPREEMPT_X\n");
   EXPECT_EQ(read_machine(3, m.root()).preemption, "");
+}
+
+// Section 2 asks for the control CPU's SMT sibling to be turned off: a core it shares is said.
+TEST(Machine, AControlCpuThatSharesItsCoreIsSaidWithItsSiblings) {
+  MachineTree m;
+  m.write({.osrelease = "6.1.0-28-rt-amd64\n", .realtime = "1\n", .isolated = "1-3\n", .nohz_full = "1-3\n"});
+  m.write("sys/devices/system/cpu/cpu1/topology/thread_siblings_list", "1,3\n");
+  m.write("sys/devices/system/cpu/cpu2/topology/thread_siblings_list", "0-3\n");
+  EXPECT_EQ(read_machine(1, m.root()).smt_siblings, "3");
+  EXPECT_EQ(machine_shortfalls(read_machine(1, m.root()), 1),
+            std::vector<std::string>({"cpu 1 shares its core with cpu 3 (nosmt, or SMT off in the firmware)"}));
+  EXPECT_EQ(read_machine(2, m.root()).smt_siblings, "0-1,3");
+  // Not pinned, or a CPU whose topology is not said: no sibling to speak of.
+  EXPECT_EQ(read_machine(-1, m.root()).smt_siblings, "");
+  EXPECT_EQ(read_machine(3, m.root()).smt_siblings, "");
+  m.write("sys/devices/system/cpu/cpu1/topology/thread_siblings_list", "garbage\n");
+  EXPECT_EQ(read_machine(1, m.root()).smt_siblings, "");
 }
 
 TEST(Machine, AMachineThatSaysNothingIsNotJudged) {

@@ -28,6 +28,7 @@
 #include <archangel/drivers/ssl_vision.hpp>
 #include <archangel/drivers/udp.hpp>
 #include <archangel/rt/clock.hpp>
+#include <archangel/rt/process.hpp>
 #include <archangel/shm/middleware.hpp>
 #include <archangel/shm/stderr_filter.hpp>
 
@@ -712,6 +713,56 @@ TEST_F(Daemon, ACpuTheDaemonCannotUseIsSaidByTheCheckAndTheStartUp) {
   EXPECT_NE(pinned.err.find("warning: thread 'archangel-ctl': not pinned to CPU 1: this process may not run on CPU 1"),
             std::string::npos)
       << pinned.err;
+}
+
+// `check --config --machine` on the control PC, before the robots: the machine's facts as a note
+// and each way it is unlike a control PC (docs/deployment.md section 2) as a warning, so that
+// `--werror` fails a machine not set up for real time. Without --machine the machine is not judged
+// (CI and laptops would warn on every run). rt's Machine tests judge machines of their own.
+TEST_F(Daemon, TheCheckJudgesThisMachineAsTheControlPcWhenAsked) {
+  const std::string path = (dir_ / "machine.xml").string();
+  std::ofstream(path) << R"(<archangel>
+  <include file=")" << test::source_dir() << R"(/config/control-pc-sim.xml"/>
+  <shm roudi="in_process" app_name="archangel_machine"/>
+  <control cpu="0" sender_cpu="0"/>
+</archangel>
+)";
+  const rt::MachineFacts facts = rt::read_machine(0);
+  const auto shortfalls = rt::machine_shortfalls(facts, 0);
+  const auto checked = test::run_process({ARCHANGEL_CLI, "check", "--config", path, "--machine"});
+  EXPECT_EQ(checked.status, 0) << checked.err;
+  EXPECT_NE(checked.err.find(path + ": note: this machine: " + rt::describe_facts(facts) + " [machine]\n"),
+            std::string::npos)
+      << checked.err;
+  for (const auto& s : shortfalls) {
+    EXPECT_NE(checked.err.find(path + ": warning: unlike a control PC (docs/deployment.md section 2): " + s +
+                               " [machine]\n"),
+              std::string::npos)
+        << s << "\n"
+        << checked.err;
+  }
+  EXPECT_NE(checked.err.find("0 error(s), " + std::to_string(shortfalls.size()) + " warning(s)"), std::string::npos)
+      << checked.err;
+  const auto strict = test::run_process({ARCHANGEL_CLI, "check", "--config", path, "--machine", "--werror"});
+  EXPECT_EQ(strict.status, shortfalls.empty() ? 0 : 1) << strict.err;
+  const auto json = test::run_process({ARCHANGEL_CLI, "check", "--config", path, "--machine", "--format", "json"});
+  ASSERT_EQ(json.status, 0) << json.err;
+  std::size_t notes = 0;
+  std::size_t warnings = 0;
+  const auto doc = nlohmann::json::parse(json.out);
+  for (const auto& d : doc["diagnostics"]) {
+    if (d["code"] != "machine") continue;
+    (d["severity"] == "note" ? notes : warnings) += 1;
+  }
+  EXPECT_EQ(notes, 1U) << json.out;
+  EXPECT_EQ(warnings, shortfalls.size()) << json.out;
+  // Not asked: not judged, and --werror passes the same configuration.
+  const auto plain = test::run_process({ARCHANGEL_CLI, "check", "--config", path, "--werror"});
+  EXPECT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(plain.err.find("[machine]"), std::string::npos) << plain.err;
+  // Behaviours alone have no control CPU to judge the machine for.
+  const std::string set = test::source_dir() + "/behaviours/library/racetrack";
+  EXPECT_EQ(test::run_process({ARCHANGEL_CLI, "check", set, "--machine"}).status, 2);
 }
 
 TEST_F(Daemon, BadConfigurationsGetLocatedDiagnostics) {

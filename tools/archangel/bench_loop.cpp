@@ -153,6 +153,7 @@ int run_bench(const BenchArgs& a) {
                     {"nohz_full", said(machine.nohz_full)},
                     {"cpuidle", said(machine.cpuidle)},
                     {"governor", said(machine.governor)},
+                    {"smt_siblings", said(machine.smt_siblings)},
                     {"unlike_a_control_pc", rt::machine_shortfalls(machine, a.cpu, "--cpu")}};
   std::string text = "machine: " + rt::describe_machine(machine, a.cpu, "--cpu") + "\n";
   std::vector<std::string> warnings;

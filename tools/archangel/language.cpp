@@ -82,6 +82,7 @@ struct CheckArgs {
   std::vector<std::string> roots;
   bool werror = false;
   bool stats = false;
+  bool machine = false;  // check --config: judge this machine as the configuration's control PC
   std::string format = "gcc";  // gcc or json (checked by the option)
 };
 
@@ -172,6 +173,15 @@ int check_configuration(const CheckArgs& a) {
   };
   no_such_cpu("cpu", cfg->control.cpu, "control thread");
   no_such_cpu("sender_cpu", cfg->control.sender_cpu, "sender threads");
+  if (a.machine) {
+    // The machine the check runs on, judged as this configuration's control PC: what the daemon's
+    // start-up summary would say, before the robots (docs/deployment.md section 2).
+    const rt::MachineFacts m = rt::read_machine(cfg->control.cpu);
+    diags.note(top, "machine", "this machine: " + rt::describe_facts(m));
+    for (const auto& s : rt::machine_shortfalls(m, cfg->control.cpu)) {
+      diags.warning(top, "machine", "unlike a control PC (docs/deployment.md section 2): " + s);
+    }
+  }
   return report(diags, a, a.stats && from_xml ? &checked.stats : nullptr);
 }
 
@@ -188,6 +198,10 @@ void add_check(CLI::App& app, Runner& run) {
                                  "would refuse at start-up; no device, network or shared memory is touched");
   add_common(cmd, *a);
   cmd->add_flag("--stats", a->stats, "print the set's size and the bound on the work one cycle can do");
+  cmd->add_flag("--machine", a->machine,
+                "with --config: judge the machine the check runs on as the configuration's control PC "
+                "(docs/deployment.md section 2): each way it differs is a warning")
+      ->needs(config);
   cmd->callback([a, &run, paths, config] {
     if (paths->count() == 0 && config->count() == 0) throw CLI::RequiredError("PATH or --config");
     run = [a] {
