@@ -146,6 +146,33 @@ cpu_set_t parse_cpu_list(const std::string& list) {
   return set;
 }
 
+// The CPUs of a kernel CPU mask in hex, 32-bit groups most significant first ("ff,00000003").
+cpu_set_t parse_cpu_mask(const std::string& mask) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  int cpu = 0;
+  for (auto it = mask.rbegin(); it != mask.rend() && cpu < CPU_SETSIZE; ++it) {
+    if (*it == ',') continue;
+    const char c = *it;
+    int v = 0;
+    if (c >= '0' && c <= '9') {
+      v = c - '0';
+    } else if (c >= 'a' && c <= 'f') {
+      v = c - 'a' + 10;
+    } else if (c >= 'A' && c <= 'F') {
+      v = c - 'A' + 10;
+    } else {
+      CPU_ZERO(&set);  // not a mask: say nothing rather than something wrong
+      return set;
+    }
+    for (int bit = 0; bit < 4 && cpu + bit < CPU_SETSIZE; ++bit) {
+      if (((v >> bit) & 1) != 0) CPU_SET(cpu + bit, &set);
+    }
+    cpu += 4;
+  }
+  return set;
+}
+
 bool in_cpu_list(const std::string& list, int cpu) {
   const cpu_set_t set = parse_cpu_list(list);
   return cpu >= 0 && cpu < CPU_SETSIZE && CPU_ISSET(cpu, &set);
@@ -211,6 +238,7 @@ MachineFacts read_machine(int control_cpu, const std::string& root) {
     CPU_CLR(control_cpu, &siblings);
     m.smt_siblings = cpu_list(siblings);
   }
+  m.irq_default = cpu_list(parse_cpu_mask(first_line(root + "/proc/irq/default_smp_affinity")));
   return m;
 }
 
@@ -225,6 +253,13 @@ std::vector<std::string> machine_shortfalls(const MachineFacts& m, int control_c
   } else if (!in_cpu_list(m.nohz_full, control_cpu)) {
     out.push_back("cpu " + n + " not tickless (nohz_full=" + n + ")");
   }
+  if (control_cpu >= 0 && in_cpu_list(m.irq_default, control_cpu)) {
+    cpu_set_t others = parse_cpu_list(m.irq_default);
+    CPU_CLR(control_cpu, &others);
+    const std::string rest = cpu_list(others);
+    out.push_back("interrupts on cpu " + n + " (irqaffinity=" + (rest.empty() ? std::string("another cpu") : rest) +
+                  ")");
+  }
   if (!m.smt_siblings.empty()) {
     out.push_back("cpu " + n + " shares its core with cpu " + m.smt_siblings + " (nosmt, or SMT off in the firmware)");
   }
@@ -238,6 +273,7 @@ std::string describe_facts(const MachineFacts& m) {
   if (!m.preemption.empty()) out += " " + m.preemption;
   out += ", isolated cpus " + (m.isolated.empty() ? std::string("none") : m.isolated);
   if (!m.nohz_full.empty()) out += ", nohz_full " + m.nohz_full;
+  if (!m.irq_default.empty()) out += ", interrupts on cpus " + m.irq_default;
   out += ", cpuidle " + (m.cpuidle.empty() ? std::string("unknown") : m.cpuidle);
   out += m.governor.empty() ? std::string(", no frequency scaling") : ", governor " + m.governor;
   return out;

@@ -180,17 +180,18 @@ TEST(Machine, AControlPcAsTheDeploymentGuideSetsItUpHasNoShortfall) {
   m.write("sys/devices/system/cpu/cpu1/cpufreq/scaling_governor", "performance\n");
   m.write("sys/devices/system/cpu/cpu0/cpufreq/scaling_governor", "powersave\n");
   m.write("sys/devices/system/cpu/cpu1/topology/thread_siblings_list", "1\n");  // its core's only thread
+  m.write("proc/irq/default_smp_affinity", "1\n");                               // irqaffinity=0
   const auto facts = read_machine(1, m.root());
   EXPECT_TRUE(facts.preempt_rt);
   EXPECT_TRUE(machine_shortfalls(facts, 1).empty()) << machine_shortfalls(facts, 1).front();
   EXPECT_EQ(describe_machine(facts, 1),
-            "kernel 6.1.0-28-rt-amd64 PREEMPT_RT, isolated cpus 1, nohz_full 1-3, cpuidle intel_idle, governor "
-            "performance");
+            "kernel 6.1.0-28-rt-amd64 PREEMPT_RT, isolated cpus 1, nohz_full 1-3, interrupts on cpus 0, cpuidle "
+            "intel_idle, governor performance");
   // The same machine with the control thread elsewhere: said, and CPU 0's governor is read.
   EXPECT_EQ(describe_machine(read_machine(0, m.root()), 0),
-            "kernel 6.1.0-28-rt-amd64 PREEMPT_RT, isolated cpus 1, nohz_full 1-3, cpuidle intel_idle, governor "
-            "powersave; unlike a control PC (docs/deployment.md section 2): cpu 0 not isolated (isolcpus=0), "
-            "governor powersave (performance)");
+            "kernel 6.1.0-28-rt-amd64 PREEMPT_RT, isolated cpus 1, nohz_full 1-3, interrupts on cpus 0, cpuidle "
+            "intel_idle, governor powersave; unlike a control PC (docs/deployment.md section 2): cpu 0 not isolated "
+            "(isolcpus=0), interrupts on cpu 0 (irqaffinity=another cpu), governor powersave (performance)");
   EXPECT_EQ(machine_shortfalls(read_machine(-1, m.root()), -1),
             std::vector<std::string>({"the control thread on no CPU of its own (<control cpu>)", "governor powersave (performance)"}));
 }
@@ -237,6 +238,25 @@ TEST(Machine, AControlCpuThatSharesItsCoreIsSaidWithItsSiblings) {
   EXPECT_EQ(read_machine(3, m.root()).smt_siblings, "");
   m.write("sys/devices/system/cpu/cpu1/topology/thread_siblings_list", "garbage\n");
   EXPECT_EQ(read_machine(1, m.root()).smt_siblings, "");
+}
+
+// Section 2 keeps interrupts off the control CPU (irqaffinity=): the CPUs new interrupts go to are
+// read from the kernel's hex mask, and the control CPU among them is said with the CPUs to give.
+TEST(Machine, InterruptsThatMayGoToTheControlCpuAreSaid) {
+  MachineTree m;
+  m.write({.osrelease = "6.1.0-28-rt-amd64\n", .realtime = "1\n", .isolated = "1\n", .nohz_full = "1\n"});
+  m.write("proc/irq/default_smp_affinity", "3\n");  // a kernel without irqaffinity= on two CPUs
+  EXPECT_EQ(read_machine(1, m.root()).irq_default, "0-1");
+  EXPECT_EQ(machine_shortfalls(read_machine(1, m.root()), 1),
+            std::vector<std::string>({"interrupts on cpu 1 (irqaffinity=0)"}));
+  EXPECT_TRUE(machine_shortfalls(read_machine(-1, m.root()), -1).size() == 1) << "only: the thread is not pinned";
+  m.write("proc/irq/default_smp_affinity", "00000000,00000000,00000000,0000000f\n");
+  EXPECT_EQ(read_machine(1, m.root()).irq_default, "0-3");
+  m.write("proc/irq/default_smp_affinity", "ffffffff,fffffffd\n");  // all 64 but cpu 1
+  EXPECT_EQ(read_machine(1, m.root()).irq_default, "0,2-63");
+  EXPECT_TRUE(machine_shortfalls(read_machine(1, m.root()), 1).empty());
+  m.write("proc/irq/default_smp_affinity", "0x3\n");  // not what the kernel writes: not judged
+  EXPECT_EQ(read_machine(1, m.root()).irq_default, "");
 }
 
 TEST(Machine, AMachineThatSaysNothingIsNotJudged) {

@@ -64,16 +64,17 @@ struct MachineFacts {
   std::string cpuidle;      // the cpuidle driver ("none": an idle CPU halts)
   std::string governor;     // the frequency governor of the control CPU (CPU 0 when it is not pinned)
   std::string smt_siblings;  // the control CPU's other hardware threads (SMT), a CPU list; "": none, or not pinned
+  std::string irq_default;   // the CPUs new interrupts go to (irqaffinity=; /proc/irq/default_smp_affinity)
 };
 [[nodiscard]] MachineFacts read_machine(int control_cpu, const std::string& root = "");
 // What differs from a control PC as docs/deployment.md section 2 sets it up, a few words each
-// ("not PREEMPT_RT", "cpu 1 not isolated (isolcpus=1)", "cpu 1 shares its core with cpu 3 ...");
+// ("not PREEMPT_RT", "cpu 1 not isolated (isolcpus=1)", "interrupts on cpu 1 (irqaffinity=0)");
 // empty when nothing does (or the machine does not say).
 // `pin_with` names what pins the control thread (a daemon's <control cpu>, bench-loop's --cpu).
 [[nodiscard]] std::vector<std::string> machine_shortfalls(const MachineFacts& m, int control_cpu,
                                                           const char* pin_with = "<control cpu>");
 // One line for a start-up summary: "kernel 6.1.0-28-rt-amd64 PREEMPT_RT, isolated cpus 1, nohz_full
-// 1, cpuidle intel_idle, governor performance", then "; unlike a control PC (docs/deployment.md
+// 1, interrupts on cpus 0, cpuidle intel_idle, governor performance", then "; unlike a control PC (docs/deployment.md
 // section 2): ..." with the shortfalls.
 [[nodiscard]] std::string describe_machine(const MachineFacts& m, int control_cpu, const char* pin_with = "<control cpu>");
 // The facts alone, without what differs: "kernel 6.1.0-28-rt-amd64 PREEMPT_RT, ..., governor performance".
