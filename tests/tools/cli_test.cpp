@@ -854,6 +854,11 @@ TEST(Cli, BenchLoopMeasuresTheControlLoopAndItsBaseline) {
   utsname u{};
   ASSERT_EQ(::uname(&u), 0);
   EXPECT_EQ(j["machine"]["kernel"], u.release);
+  std::string mask;  // where new interrupts go, a hex mask: 3 is CPUs 0-1
+  std::getline(std::ifstream("/proc/irq/default_smp_affinity"), mask);
+  if (mask == "3") {
+    EXPECT_EQ(j["machine"]["interrupts_on_cpus"], "0-1") << j["machine"];
+  }
   EXPECT_EQ(j["machine"]["preempt_rt"].get<bool>(), std::string(u.version).find("PREEMPT_RT") != std::string::npos);
   EXPECT_EQ(j["machine"]["unlike_a_control_pc"][j["machine"]["preempt_rt"].get<bool>() ? 0 : 1],
             "the control thread on no CPU of its own (--cpu)")

@@ -153,6 +153,7 @@ int run_bench(const BenchArgs& a) {
                     {"nohz_full", said(machine.nohz_full)},
                     {"cpuidle", said(machine.cpuidle)},
                     {"governor", said(machine.governor)},
+                    {"interrupts_on_cpus", said(machine.irq_default)},
                     {"smt_siblings", said(machine.smt_siblings)},
                     {"unlike_a_control_pc", rt::machine_shortfalls(machine, a.cpu, "--cpu")}};
   std::string text = "machine: " + rt::describe_machine(machine, a.cpu, "--cpu") + "\n";
