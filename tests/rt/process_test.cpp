@@ -249,7 +249,8 @@ TEST(Machine, InterruptsThatMayGoToTheControlCpuAreSaid) {
   EXPECT_EQ(read_machine(1, m.root()).irq_default, "0-1");
   EXPECT_EQ(machine_shortfalls(read_machine(1, m.root()), 1),
             std::vector<std::string>({"interrupts on cpu 1 (irqaffinity=0)"}));
-  EXPECT_TRUE(machine_shortfalls(read_machine(-1, m.root()), -1).size() == 1) << "only: the thread is not pinned";
+  EXPECT_EQ(machine_shortfalls(read_machine(-1, m.root()), -1),
+            std::vector<std::string>({"the control thread on no CPU of its own (<control cpu>)"}));
   m.write("proc/irq/default_smp_affinity", "00000000,00000000,00000000,0000000f\n");
   EXPECT_EQ(read_machine(1, m.root()).irq_default, "0-3");
   m.write("proc/irq/default_smp_affinity", "ffffffff,fffffffd\n");  // all 64 but cpu 1
