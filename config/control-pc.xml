@@ -2,7 +2,9 @@
 <!--
   A control PC driving SSL-style robots in grSim (or behind grSim's protocol): vision from grSim's
   multicast group on port 10020, commands as grSim_Packet to port 20011. For ssl-vision use port
-  10006; for a real robot team change each <link> (serial bridge, Power Functions IR over LIRC,
+  10006; for a simulator that takes only the SSL simulation protocol (the ER-Force simulator),
+  <link type="ssl_sim" address="..."/> sends RobotControl to its port 10301 (blue) or 10302
+  (yellow); for a real robot team change each <link> (serial bridge, Power Functions IR over LIRC,
   RCX tower; see config/control-pc-lego.xml and docs/deployment.md).
 
   grSim's field is 12 x 9 m (division A) with the origin at its centre: the transform maps it to

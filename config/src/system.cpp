@@ -91,12 +91,13 @@ void choice(AttributeReader& a, std::string_view n, E& out, const std::array<Enu
 constexpr std::array<EnumName<shm::Team>, 2> kTeams{{{"blue", shm::Team::blue}, {"yellow", shm::Team::yellow}}};
 constexpr std::array<EnumName<Drive>, 2> kDrives{{{"holonomic", Drive::holonomic}, {"differential", Drive::differential}}};
 constexpr std::array<EnumName<OverrunPolicy>, 2> kOverrun{{{"skip", OverrunPolicy::skip}, {"resync", OverrunPolicy::resync}}};
-constexpr std::array<EnumName<LinkType>, 6> kLinks{{{"none", LinkType::none},
+constexpr std::array<EnumName<LinkType>, 7> kLinks{{{"none", LinkType::none},
                                                     {"sim", LinkType::sim},
                                                     {"grsim", LinkType::grsim},
                                                     {"serial", LinkType::serial},
                                                     {"power_functions", LinkType::power_functions},
-                                                    {"rcx", LinkType::rcx}}};
+                                                    {"rcx", LinkType::rcx},
+                                                    {"ssl_sim", LinkType::ssl_sim}}};
 constexpr std::array<EnumName<ChallengeKind>, 5> kChallenges{{{"racetrack", ChallengeKind::racetrack},
                                                               {"treasure_hunt", ChallengeKind::treasure_hunt},
                                                               {"obstacle_run", ChallengeKind::obstacle_run},
@@ -427,6 +428,7 @@ class Loader {
     choice(a, "type", l.type, kLinks);
     str_attr(a, "device", l.device);
     ipv4_attr(a, "address", l.address);
+    if (e.attribute("port") != nullptr) l.port_set = true;
     whole(a, "port", l.port, 1, 65535, "a UDP port");
     whole(a, "baud", l.baud, 50, 4'000'000, "a baud rate");
     whole(a, "channel", l.channel, 0, 15, "a channel");

@@ -139,6 +139,22 @@ TEST(SystemConfig, UnitsAreConvertedOnce) {
   EXPECT_EQ(cfg->robots[0].link.stop_after_us, 900'000u);
 }
 
+// An SSL simulation link takes its team's port (10301, 10302) unless its <link port> says another:
+// the loader says whether the port was given.
+TEST(SystemConfig, AnSslSimulationLinkKnowsWhetherItsPortWasGiven) {
+  Diagnostics d;
+  const auto cfg = parse(R"(<robot_kind name="k"/><robot name="a" kind="k"><link type="ssl_sim"/></robot>
+<robot name="b" kind="k" team="yellow"><link type="ssl_sim" address="10.0.0.7" port="10400"/></robot>)",
+                         d);
+  ASSERT_TRUE(cfg) << ::testing::PrintToString(messages(d));
+  EXPECT_EQ(cfg->robots[0].link.type, LinkType::ssl_sim);
+  EXPECT_FALSE(cfg->robots[0].link.port_set);
+  EXPECT_EQ(cfg->robots[1].link.type, LinkType::ssl_sim);
+  EXPECT_TRUE(cfg->robots[1].link.port_set);
+  EXPECT_EQ(cfg->robots[1].link.port, 10400);
+  EXPECT_EQ(cfg->robots[1].link.address, "10.0.0.7");
+}
+
 TEST(SystemConfig, EveryBadValueIsLocatedAndSaysWhatWasExpected) {
   EXPECT_EQ(error_of(R"(<control standstill_warning_ms="50"/>)"),
             "c.xml:2:33: error: 'standstill_warning_ms' of <control> is 50: expected at least 100 [out-of-range]");

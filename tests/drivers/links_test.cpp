@@ -18,6 +18,7 @@
 
 #include "alloc_counter.hpp"
 #include "grsim_packet.pb.h"
+#include "ssl_simulation_robot_control.pb.h"
 
 namespace archangel::drivers {
 namespace {
@@ -34,6 +35,33 @@ shm::Command velocity(float vx, float vy, float omega) {
 }
 
 // ---- grSim -----------------------------------------------------------------------------------------
+
+// The encoder wrote the same bytes protobuf itself would write for the message it parsed into `p`.
+void expect_what_protobuf_writes(const google::protobuf::MessageLite& p, const unsigned char* bytes, std::size_t n) {
+  std::string reference;
+  ASSERT_TRUE(p.SerializeToString(&reference));
+  EXPECT_EQ(reference, std::string(reinterpret_cast<const char*>(bytes), n));
+}
+
+// A UDP link's transport: 100 commands (vx = 0..99 mm/s) written without allocating, each one
+// datagram at `rx` that parses as a `Packet` whose forward velocity `forward(p)` gives in m/s.
+template <typename Packet, typename Forward>
+void expect_a_datagram_per_command(LinkTransport& tx, UdpReceiver& rx, Forward forward) {
+  {
+    test::CountAllocations counting;
+    for (int i = 0; i < 100; ++i) ASSERT_EQ(tx.write(velocity(static_cast<float>(i), 0, 0)), rt::WriteStatus::ok);
+  }
+  EXPECT_EQ(test::AllocationCounter::count(), 0U);
+  test::AllocationCounter::reset();
+  for (int i = 0; i < 100; ++i) {
+    unsigned char buf[256];
+    const auto d = rx.receive(buf, sizeof buf, 1000);
+    ASSERT_TRUE(d.ready);
+    Packet p;
+    ASSERT_TRUE(p.ParseFromArray(buf, static_cast<int>(d.size)));
+    EXPECT_FLOAT_EQ(forward(p), static_cast<float>(i) * 1e-3F);
+  }
+}
 
 TEST(GrSim, EncodesABodyFrameCommandThatProtobufParses) {
   shm::Command c = velocity(800, -250, 1.5F);
@@ -58,10 +86,7 @@ TEST(GrSim, EncodesABodyFrameCommandThatProtobufParses) {
   EXPECT_FLOAT_EQ(r.kickspeedz(), 0.0F);
   EXPECT_TRUE(r.spinner());
   EXPECT_FALSE(r.wheelsspeed());
-  // The same bytes protobuf itself would write.
-  std::string reference;
-  ASSERT_TRUE(p.SerializeToString(&reference));
-  EXPECT_EQ(reference, std::string(reinterpret_cast<const char*>(buf.data()), n));
+  expect_what_protobuf_writes(p, buf.data(), n);
 }
 
 TEST(GrSim, ChipSplitsTheSpeedAndStopIsAllZero) {
@@ -99,20 +124,73 @@ TEST(GrSim, TransportSendsOnePacketPerCommandOverUdp) {
   UdpReceiver rx(UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
   GrSimTransport tx(UdpEndpoint{"127.0.0.1", rx.port(), "0.0.0.0"}, shm::Team::blue, 4);
   EXPECT_NE(std::string(tx.describe()).find("blue 4"), std::string::npos);
-  {
-    test::CountAllocations counting;
-    for (int i = 0; i < 100; ++i) ASSERT_EQ(tx.write(velocity(static_cast<float>(i), 0, 0)), rt::WriteStatus::ok);
-  }
-  EXPECT_EQ(test::AllocationCounter::count(), 0U);
-  test::AllocationCounter::reset();
-  for (int i = 0; i < 100; ++i) {
-    unsigned char buf[256];
-    const auto d = rx.receive(buf, sizeof buf, 1000);
-    ASSERT_TRUE(d.ready);
-    grsim::grSim_Packet p;
-    ASSERT_TRUE(p.ParseFromArray(buf, static_cast<int>(d.size)));
-    EXPECT_FLOAT_EQ(p.commands().robot_commands(0).veltangent(), static_cast<float>(i) * 1e-3F);
-  }
+  expect_a_datagram_per_command<grsim::grSim_Packet>(
+      tx, rx, [](const grsim::grSim_Packet& p) { return p.commands().robot_commands(0).veltangent(); });
+}
+
+// ---- SSL simulation protocol ------------------------------------------------------------------------
+
+TEST(SslSim, EncodesALocalVelocityCommandThatProtobufParses) {
+  shm::Command c = velocity(800, -250, 1.5F);
+  c.kick = shm::KickCommand::flat;
+  c.kick_speed = 4000;
+  c.dribble = 1;
+  std::array<unsigned char, kSslSimPacketMax> buf{};
+  const std::size_t n = encode_ssl_sim(c, 3, buf);
+  sslsim::RobotControl p;
+  ASSERT_TRUE(p.ParseFromArray(buf.data(), static_cast<int>(n)));
+  ASSERT_TRUE(p.IsInitialized()) << "every required field is present";
+  ASSERT_EQ(p.robot_commands_size(), 1);
+  const auto& r = p.robot_commands(0);
+  EXPECT_EQ(r.id(), 3U);
+  ASSERT_TRUE(r.move_command().has_local_velocity());
+  EXPECT_FLOAT_EQ(r.move_command().local_velocity().forward(), 0.8F);  // m/s
+  EXPECT_FLOAT_EQ(r.move_command().local_velocity().left(), -0.25F);
+  EXPECT_FLOAT_EQ(r.move_command().local_velocity().angular(), 1.5F);
+  EXPECT_FLOAT_EQ(r.kick_speed(), 4.0F);
+  EXPECT_FLOAT_EQ(r.kick_angle(), 0.0F);  // flat
+  EXPECT_FLOAT_EQ(r.dribbler_speed(), kSslSimDribblerRpm);
+  expect_what_protobuf_writes(p, buf.data(), n);
+}
+
+TEST(SslSim, AChipIsAt45DegreesAndAStopIsAllZero) {
+  shm::Command c = velocity(500, 0, 0);
+  c.kick = shm::KickCommand::chip;
+  c.kick_speed = 2000;
+  std::array<unsigned char, kSslSimPacketMax> buf{};
+  sslsim::RobotControl p;
+  ASSERT_TRUE(p.ParseFromArray(buf.data(), static_cast<int>(encode_ssl_sim(c, 0, buf))));
+  EXPECT_FLOAT_EQ(p.robot_commands(0).kick_speed(), 2.0F);
+  EXPECT_FLOAT_EQ(p.robot_commands(0).kick_angle(), 45.0F);
+  EXPECT_FLOAT_EQ(p.robot_commands(0).dribbler_speed(), 0.0F);
+
+  c.kind = shm::CommandKind::stop;
+  c.dribble = 1;
+  ASSERT_TRUE(p.ParseFromArray(buf.data(), static_cast<int>(encode_ssl_sim(c, 4'000'000'000U, buf))));
+  const auto& r = p.robot_commands(0);
+  EXPECT_EQ(r.id(), 4'000'000'000U);  // the largest id varint fits
+  EXPECT_EQ(r.move_command().local_velocity().forward(), 0.0F);
+  EXPECT_EQ(r.move_command().local_velocity().angular(), 0.0F);
+  EXPECT_EQ(r.kick_speed(), 0.0F);
+  EXPECT_EQ(r.dribbler_speed(), 0.0F);
+
+  shm::Command bad = velocity(std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 1);
+  bad.kick = shm::KickCommand::flat;
+  bad.kick_speed = -std::numeric_limits<float>::infinity();
+  ASSERT_TRUE(p.ParseFromArray(buf.data(), static_cast<int>(encode_ssl_sim(bad, 1, buf))));
+  EXPECT_EQ(p.robot_commands(0).move_command().local_velocity().forward(), 0.0F);
+  EXPECT_EQ(p.robot_commands(0).move_command().local_velocity().left(), 0.0F);
+  EXPECT_EQ(p.robot_commands(0).kick_speed(), 0.0F);
+}
+
+TEST(SslSim, TransportSendsOnePacketPerCommandOverUdpWithoutAllocating) {
+  UdpReceiver rx(UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
+  SslSimTransport tx(UdpEndpoint{"127.0.0.1", rx.port(), "0.0.0.0"}, shm::Team::yellow, 5);
+  EXPECT_EQ(std::string(tx.describe()), "SSL simulation 127.0.0.1:" + std::to_string(rx.port()) + " yellow 5");
+  expect_a_datagram_per_command<sslsim::RobotControl>(tx, rx, [](const sslsim::RobotControl& p) {
+    EXPECT_EQ(p.robot_commands(0).id(), 5U);
+    return p.robot_commands(0).move_command().local_velocity().forward();
+  });
 }
 
 // ---- serial bridge -----------------------------------------------------------------------------------
@@ -514,6 +592,14 @@ TEST(LinkFactory, MakesTheConfiguredTransport) {
   r.link.type = config::LinkType::grsim;
   r.link.address = "not-an-address";
   EXPECT_THROW((void)make_link_transport(r, kind), std::runtime_error);
+  // The SSL simulation protocol: the team's port unless <link port> says another.
+  r.link.type = config::LinkType::ssl_sim;
+  r.link.address = "127.0.0.1";
+  EXPECT_EQ(std::string(make_link_transport(r, kind)->describe()), "SSL simulation 127.0.0.1:10301 blue 2");
+  r.team = shm::Team::yellow;
+  EXPECT_EQ(std::string(make_link_transport(r, kind)->describe()), "SSL simulation 127.0.0.1:10302 yellow 2");
+  r.link.port_set = true;
+  EXPECT_EQ(std::string(make_link_transport(r, kind)->describe()), "SSL simulation 127.0.0.1:20011 yellow 2");
 }
 
 }  // namespace

@@ -34,6 +34,7 @@
 
 #include "fake_systemd.hpp"
 #include "grsim_packet.pb.h"
+#include "ssl_simulation_robot_control.pb.h"
 #include "run_process.hpp"
 #include "test_paths.hpp"
 #include "text_files.hpp"
@@ -632,6 +633,65 @@ TEST_F(Daemon, MissingDeviceIsReportedAndTheOtherRobotRuns) {
   unsigned char buf[256];
   while (grsim.receive(buf, sizeof buf, 100).ready) ++packets;
   EXPECT_GT(packets, 20) << "the other robot got its (stop) commands all along";
+}
+
+// A robot on the SSL simulation protocol (<link type="ssl_sim">): the daemon, on SSL-Vision frames,
+// sends it RobotControl datagrams that drive it towards the ball, and a stop when it ends.
+TEST_F(Daemon, DrivesARobotOverTheSslSimulationProtocol) {
+  drivers::UdpReceiver simulator(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
+  const std::uint16_t vision_port = free_port();
+  const std::string src = test::source_dir();
+  const std::string path = (dir_ / "ssl_sim.xml").string();
+  std::ofstream(path) << R"(<archangel>
+  <include file=")" << src << R"(/config/defaults.xml"/>
+  <behaviours path=")" << src << R"(/behaviours/library/goal_scoring"/>
+  <vision source="udp" address="127.0.0.1" port=")" << vision_port << R"(" scale="1"/>
+  <shm roudi="in_process" app_name="archangel_sslsim"/>
+  <robot name="striker" team="blue" id="2" kind="ssl" root="shooting">
+    <link type="ssl_sim" address="127.0.0.1" port=")" << simulator.port() << R"(" interval_ms="10"/>
+  </robot>
+</archangel>
+)";
+  std::atomic<bool> sending{true};
+  std::thread camera([&] {  // the robot 800 mm behind the ball, at 60 frames a second
+    drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
+    const std::int64_t start = rt::monotonic_ns();
+    for (std::uint32_t frame = 1; sending.load(); ++frame) {
+      drivers::SslScene s;
+      s.frame_number = frame;
+      s.t_capture = s.t_sent = static_cast<double>(rt::monotonic_ns() - start) * 1e-9;
+      s.balls.push_back(at(1500, 760, 0));
+      s.blue.push_back(at(700, 760, 0, 2));
+      const std::string a = drivers::encode_ssl(s);
+      (void)vision.send(a.data(), a.size());
+      std::this_thread::sleep_for(std::chrono::milliseconds(16));
+    }
+  });
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "2"});
+  sending = false;
+  camera.join();
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("SSL simulation 127.0.0.1:" + std::to_string(simulator.port()) + " blue 2"), std::string::npos)
+      << r.err;
+  int packets = 0;
+  float fastest = 0;
+  sslsim::RobotControl last;
+  unsigned char buf[256];
+  for (auto d = simulator.receive(buf, sizeof buf, 100); d.ready; d = simulator.receive(buf, sizeof buf, 100)) {
+    ASSERT_TRUE(last.ParseFromArray(buf, static_cast<int>(d.size)));
+    ASSERT_EQ(last.robot_commands_size(), 1);
+    EXPECT_EQ(last.robot_commands(0).id(), 2U);
+    ASSERT_TRUE(last.robot_commands(0).move_command().has_local_velocity());
+    fastest = std::max(fastest, last.robot_commands(0).move_command().local_velocity().forward());
+    ++packets;
+  }
+  EXPECT_GT(packets, 50) << "a command every 10 ms for about 2 s";
+  EXPECT_GT(fastest, 0.2F) << "the robot was driven towards the ball, m/s";
+  ASSERT_GT(packets, 0);
+  const auto& v = last.robot_commands(0).move_command().local_velocity();
+  EXPECT_EQ(v.forward(), 0.0F) << "the last command is a stop";
+  EXPECT_EQ(v.left(), 0.0F);
+  EXPECT_EQ(v.angular(), 0.0F);
 }
 
 // Two holonomic Lego robots on one IR transmitter: two Combo PWM messages each, up to 55 ms of

@@ -106,6 +106,34 @@ std::size_t encode_grsim(const shm::Command& c, shm::Team team, std::uint32_t id
   return p.size();
 }
 
+// ---- SSL simulation protocol ------------------------------------------------------------------------
+
+std::size_t encode_ssl_sim(const shm::Command& c, std::uint32_t id,
+                           std::span<unsigned char, kSslSimPacketMax> out) noexcept {
+  const bool moving = c.kind != shm::CommandKind::stop;
+  unsigned char local[15];  // MoveLocalVelocity: three floats
+  ProtoWriter l(local);
+  l.float_field(1, moving ? finite_or_zero(c.vx) * 1e-3F : 0.0F);
+  l.float_field(2, moving ? finite_or_zero(c.vy) * 1e-3F : 0.0F);
+  l.float_field(3, moving ? finite_or_zero(c.omega) : 0.0F);
+  unsigned char move[17];  // RobotMoveCommand: local_velocity
+  ProtoWriter m(move);
+  m.bytes_field(2, local, l.size());
+
+  const bool kicks = moving && c.kick != shm::KickCommand::none;
+  unsigned char robot[44];
+  ProtoWriter r(robot);
+  r.uint_field(1, id);
+  r.bytes_field(2, move, m.size());
+  r.float_field(3, kicks ? std::max(finite_or_zero(c.kick_speed) * 1e-3F, 0.0F) : 0.0F);
+  r.float_field(4, kicks && c.kick == shm::KickCommand::chip ? 45.0F : 0.0F);
+  r.float_field(5, moving && c.dribble != 0 ? kSslSimDribblerRpm : 0.0F);
+
+  ProtoWriter p(out.data());
+  p.bytes_field(1, robot, r.size());
+  return p.size();
+}
+
 // ---- serial bridge -----------------------------------------------------------------------------------
 
 std::uint8_t crc8(std::span<const unsigned char> bytes) noexcept {

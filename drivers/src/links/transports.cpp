@@ -144,17 +144,16 @@ rt::WriteStatus SerialPort::write_all(const unsigned char* bytes, std::size_t si
   return done == 0 ? rt::WriteStatus::would_block : rt::WriteStatus::failed;
 }
 
-// ---- grSim ---------------------------------------------------------------------------------------
+// ---- grSim and the SSL simulation protocol -----------------------------------------------------------
 
-GrSimTransport::GrSimTransport(const UdpEndpoint& to, shm::Team team, std::uint32_t id)
-    : socket_(to), team_(team), id_(id) {
-  describe_ = "grSim " + to.address + ":" + std::to_string(to.port) + " " +
+UdpLinkTransport::UdpLinkTransport(const char* protocol, const UdpEndpoint& to, shm::Team team, std::uint32_t id)
+    : team_(team), id_(id), socket_(to) {
+  describe_ = std::string(protocol) + " " + to.address + ":" + std::to_string(to.port) + " " +
               (team == shm::Team::blue ? "blue " : "yellow ") + std::to_string(id);
 }
 
-rt::WriteStatus GrSimTransport::write(const shm::Command& command) noexcept {
-  const std::size_t n = encode_grsim(command, team_, id_, buffer_);
-  if (socket_.send(buffer_.data(), n)) return rt::WriteStatus::ok;
+rt::WriteStatus UdpLinkTransport::send(const unsigned char* bytes, std::size_t size) noexcept {
+  if (socket_.send(bytes, size)) return rt::WriteStatus::ok;
   count_failure();
   return errno == EAGAIN || errno == ENOBUFS ? rt::WriteStatus::would_block : rt::WriteStatus::failed;
 }
@@ -379,6 +378,7 @@ std::string link_problem(const config::RobotConfig& robot, const config::RobotKi
     case config::LinkType::power_functions:
       return pf_channel_problem(l.device, l.channel, kind.drive == config::Drive::holonomic);
     case config::LinkType::grsim:
+    case config::LinkType::ssl_sim:
     case config::LinkType::rcx:
     case config::LinkType::sim:
     case config::LinkType::none:
@@ -404,6 +404,7 @@ std::vector<std::string> link_receivers(const config::RobotConfig& robot, const 
     }
     case config::LinkType::rcx: return {"RCX tower " + device};
     case config::LinkType::grsim:
+    case config::LinkType::ssl_sim:
     case config::LinkType::sim:
     case config::LinkType::none: return {};
   }
@@ -418,6 +419,7 @@ std::int64_t link_airtime_ns(const config::RobotConfig& robot, const config::Rob
       return pf_airtime_ns(static_cast<std::uint8_t>(l.channel), kind.drive == config::Drive::holonomic, 1);
     case config::LinkType::rcx: return rcx_airtime_ns();
     case config::LinkType::grsim:
+    case config::LinkType::ssl_sim:
     case config::LinkType::sim:
     case config::LinkType::none: return 0;
   }
@@ -431,6 +433,11 @@ std::unique_ptr<LinkTransport> make_link_transport(const config::RobotConfig& ro
   switch (l.type) {
     case config::LinkType::grsim:
       return std::make_unique<GrSimTransport>(UdpEndpoint{l.address, l.port, "0.0.0.0"}, robot.team, robot.id);
+    case config::LinkType::ssl_sim: {
+      const std::uint16_t team_port = robot.team == shm::Team::blue ? kSslSimBluePort : kSslSimYellowPort;
+      return std::make_unique<SslSimTransport>(UdpEndpoint{l.address, l.port_set ? l.port : team_port, "0.0.0.0"},
+                                               robot.team, robot.id);
+    }
     case config::LinkType::serial:
       return std::make_unique<SerialBridgeTransport>(l.device, l.baud, static_cast<std::uint8_t>(robot.id));
     case config::LinkType::power_functions:

@@ -126,13 +126,14 @@ struct RobotKindConfig {
   Location loc;  // the last <robot_kind> element that set it
 };
 
-enum class LinkType : std::uint8_t { none, sim, grsim, serial, power_functions, rcx };
+enum class LinkType : std::uint8_t { none, sim, grsim, serial, power_functions, rcx, ssl_sim };
 
 struct LinkConfig {
   LinkType type = LinkType::none;
   std::string device;       // tty or LIRC device
   std::string address = "127.0.0.1";
-  std::uint16_t port = 20011;
+  std::uint16_t port = 20011;              // grsim; ssl_sim: 10301 blue, 10302 yellow unless port_set
+  bool port_set = false;                    // <link port> was given
   std::uint32_t baud = 115200;
   std::uint8_t channel = 0;                 // Power Functions / RCX channel
   std::uint32_t sequencing = 0;             // queued commands a sender runs in order; 0 = latest only

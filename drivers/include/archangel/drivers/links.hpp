@@ -5,6 +5,9 @@
 //
 //   grSim            grSim_Packet (the project's grsim_packet.proto, proto2 wire format written by
 //                    hand so the sender allocates nothing) over UDP, one packet per command
+//   SSL simulation   RobotControl of the SSL simulation protocol (the project's
+//                    ssl_simulation_robot_control.proto, written by hand like grSim's) over UDP,
+//                    the port of the robot's team (grSim and the ER-Force simulator take it)
 //   serial bridge    a small framed protocol (below) over a termios tty at a configured baud
 //   Power Functions  the LEGO Power Functions RC protocol v1.20 (Combo PWM mode), as pulse/space
 //                    timings for a Linux LIRC device (/dev/lircN, LIRC_MODE_PULSE, 38 kHz)
@@ -44,6 +47,23 @@ inline constexpr std::size_t kGrSimPacketMax = 64;
 // Returns the size written into `out`.
 [[nodiscard]] std::size_t encode_grsim(const shm::Command& c, shm::Team team, std::uint32_t id,
                                        std::span<unsigned char, kGrSimPacketMax> out) noexcept;
+
+// ---- SSL simulation protocol ------------------------------------------------------------------------
+
+// Bytes a RobotControl with one robot command takes at most.
+inline constexpr std::size_t kSslSimPacketMax = 48;
+// The dribbler speed sent while a command dribbles (the protocol's rpm; grSim only asks for > 0).
+inline constexpr float kSslSimDribblerRpm = 1000;
+// The simulator's robot-control ports, by team (ssl-simulation-protocol).
+inline constexpr std::uint16_t kSslSimBluePort = 10301;
+inline constexpr std::uint16_t kSslSimYellowPort = 10302;
+
+// Encodes `c` as a RobotControl for robot `id`: a local velocity (forward = vx, left = vy in m/s,
+// angular = omega in rad/s), a flat kick at angle 0 and a chip at 45 degrees with the kick speed
+// (m/s), kSslSimDribblerRpm while it dribbles; a stop as zero velocity, no kick, no dribbler.
+// Returns the size written into `out`.
+[[nodiscard]] std::size_t encode_ssl_sim(const shm::Command& c, std::uint32_t id,
+                                         std::span<unsigned char, kSslSimPacketMax> out) noexcept;
 
 // ---- serial bridge ----------------------------------------------------------------------------------
 //
@@ -218,19 +238,48 @@ class LinkTransport : public rt::Transport {
   [[nodiscard]] bool reopen_due() noexcept;
 };
 
-class GrSimTransport final : public LinkTransport {
+// A simulator's command input: one datagram per command to robot `id` of `team`, described as
+// "<protocol> ADDRESS:PORT blue|yellow ID". A socket has no device to lose: error() is "".
+class UdpLinkTransport : public LinkTransport {
  public:
-  GrSimTransport(const UdpEndpoint& to, shm::Team team, std::uint32_t id);
-  rt::WriteStatus write(const shm::Command& command) noexcept override;
   [[nodiscard]] const char* describe() const noexcept override { return describe_.c_str(); }
   [[nodiscard]] std::string error() const override { return ""; }
 
- private:
-  UdpSender socket_;
+ protected:
+  UdpLinkTransport(const char* protocol, const UdpEndpoint& to, shm::Team team, std::uint32_t id);
+  // Sends one datagram; a failure is counted, and would_block when the socket is only full.
+  rt::WriteStatus send(const unsigned char* bytes, std::size_t size) noexcept;
   shm::Team team_;
   std::uint32_t id_;
+
+ private:
+  UdpSender socket_;
   std::string describe_;
+};
+
+class GrSimTransport final : public UdpLinkTransport {
+ public:
+  GrSimTransport(const UdpEndpoint& to, shm::Team team, std::uint32_t id) : UdpLinkTransport("grSim", to, team, id) {}
+  rt::WriteStatus write(const shm::Command& command) noexcept override {
+    return send(buffer_.data(), encode_grsim(command, team_, id_, buffer_));
+  }
+
+ private:
   std::array<unsigned char, kGrSimPacketMax> buffer_{};
+};
+
+// The SSL simulation protocol's robot control: one RobotControl datagram per command. What the
+// simulator answers (RobotControlResponse) is not read.
+class SslSimTransport final : public UdpLinkTransport {
+ public:
+  SslSimTransport(const UdpEndpoint& to, shm::Team team, std::uint32_t id)
+      : UdpLinkTransport("SSL simulation", to, team, id) {}
+  rt::WriteStatus write(const shm::Command& command) noexcept override {
+    return send(buffer_.data(), encode_ssl_sim(command, id_, buffer_));
+  }
+
+ private:
+  std::array<unsigned char, kSslSimPacketMax> buffer_{};
 };
 
 class SerialBridgeTransport final : public LinkTransport {
