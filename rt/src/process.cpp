@@ -253,8 +253,9 @@ std::vector<std::string> machine_shortfalls(const MachineFacts& m, int control_c
   } else if (!in_cpu_list(m.nohz_full, control_cpu)) {
     out.push_back("cpu " + n + " not tickless (nohz_full=" + n + ")");
   }
-  if (control_cpu >= 0 && in_cpu_list(m.irq_default, control_cpu)) {
-    cpu_set_t others = parse_cpu_list(m.irq_default);
+  // The CPUs new interrupts go to, parsed once: is the control CPU among them, and which are the others.
+  cpu_set_t others = parse_cpu_list(m.irq_default);
+  if (control_cpu >= 0 && control_cpu < CPU_SETSIZE && CPU_ISSET(control_cpu, &others)) {
     CPU_CLR(control_cpu, &others);
     const std::string rest = cpu_list(others);
     out.push_back("interrupts on cpu " + n + " (irqaffinity=" + (rest.empty() ? std::string("another cpu") : rest) +
