@@ -68,7 +68,7 @@ add_dependencies(daemon_tests archangel)
 gtest_discover_tests(daemon_tests PROPERTIES LABELS threads RESOURCE_LOCK iceoryx DISCOVERY_TIMEOUT 60)
 # Its own binary: it replaces the global allocator to count allocations.
 add_executable(daemon_alloc_tests tools/daemon_alloc_test.cpp support/alloc_counter.cpp)
-target_link_libraries(daemon_alloc_tests PRIVATE archangel_test_support archangel_warnings archangel::drivers)
+target_link_libraries(daemon_alloc_tests PRIVATE archangel_test_support archangel_warnings archangel::drivers archangel_protocols)
 gtest_discover_tests(daemon_alloc_tests PROPERTIES LABELS threads RESOURCE_LOCK iceoryx DISCOVERY_TIMEOUT 60)
 
 archangel_test(challenge_tests integration drivers/challenge_test.cpp)

@@ -36,6 +36,10 @@ std::string number(float v) {
   return buf;
 }
 
+std::uint32_t at_most_u32(std::uint64_t n) noexcept {
+  return static_cast<std::uint32_t>(std::min<std::uint64_t>(n, std::numeric_limits<std::uint32_t>::max()));
+}
+
 std::string us(std::int64_t ns) { return std::to_string((ns + 500) / 1000) + " us"; }
 
 }  // namespace
@@ -344,6 +348,8 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
     copy_text(status_.robots[i].name, cfg.robots[i].name);
     copy_text(status_.robots[i].link, links[i].transport->describe());
   }
+  answer_watches_.assign(transports_.size(), AnswerWatch(static_cast<std::int64_t>(cfg.control.standstill_warning_us) * 1000));
+  said_news_.resize(transports_.size());
   discard.started = true;
   // Only a start-up that succeeded makes room for its recording (systemd may retry a failing one).
   if (recorder_ && options.record_max_bytes != 0) {
@@ -547,22 +553,99 @@ void ControlPc::make_status(bool running) {
       out.kind = static_cast<std::uint8_t>(r.robots[i].command.kind);
     }
     if (i < controller_->robot_count()) out.replans = controller_->robot(i).replans.load(std::memory_order_relaxed);
-    for (const auto& sender : runtime_->senders()) {
-      for (std::size_t k = 0; k < sender->robot_count(); ++k) {
-        if (sender->robot(k) != i) continue;
-        const auto& st = sender->stats(k);
-        out.writes = st.writes.load(std::memory_order_relaxed);
-        out.failed = st.failed.load(std::memory_order_relaxed);
-        out.would_block = st.would_block.load(std::memory_order_relaxed);
-        out.keep_alives = st.keep_alives.load(std::memory_order_relaxed);
-        out.starvation_stops = st.starvation_stops.load(std::memory_order_relaxed);
-      }
+    if (const rt::SenderStats* st = sender_stats(i); st != nullptr) {
+      out.writes = st->writes.load(std::memory_order_relaxed);
+      out.failed = st->failed.load(std::memory_order_relaxed);
+      out.would_block = st->would_block.load(std::memory_order_relaxed);
+      out.keep_alives = at_most_u32(st->keep_alives.load(std::memory_order_relaxed));
+      out.starvation_stops = at_most_u32(st->starvation_stops.load(std::memory_order_relaxed));
     }
     out.link_ok = 1;
     if (!transports_.empty()) {
       out.link_ok = transports_[i]->error().empty() ? 1 : 0;
+      const LinkAnswers a = transports_[i]->answers();
+      out.link_answers = a.answers_back ? 1 : 0;
+      out.ball_contact = static_cast<std::uint8_t>(a.ball_contact);
+      out.answers = at_most_u32(a.answers);
+      out.answer_errors = at_most_u32(a.errors);
     }
   }
+}
+
+const rt::SenderStats* ControlPc::sender_stats(std::size_t robot) const noexcept {
+  for (const auto& sender : runtime_->senders()) {
+    for (std::size_t k = 0; k < sender->robot_count(); ++k) {
+      if (sender->robot(k) == robot) return &sender->stats(k);
+    }
+  }
+  return nullptr;
+}
+
+std::vector<std::string> ControlPc::link_news() {
+  std::vector<std::string> out;
+  if (!started_) return out;
+  const std::int64_t now = rt::monotonic_ns();
+  for (std::size_t i = 0; i < transports_.size(); ++i) {
+    LinkTransport& link = *transports_[i];
+    const std::string robot = "robot '" + cfg_.robots[i].name + "' (" + link.describe() + ")";
+    if (std::string news = link.take_news(); !news.empty()) {
+      auto& said = said_news_[i];
+      if (said.size() < kSaidPerLink && std::find(said.begin(), said.end(), news) == said.end()) {
+        out.push_back("warning: " + robot + ": the simulator answers: " + news);
+        said.push_back(std::move(news));
+      }
+    }
+    const LinkAnswers a = link.answers();
+    const rt::SenderStats* st = sender_stats(i);
+    if (!a.answers_back || st == nullptr) continue;
+    AnswerWatch& watch = answer_watches_[i];
+    switch (watch.update(st->writes.load(std::memory_order_relaxed), a.answers, now)) {
+      case AnswerWatch::Change::silent:
+        out.push_back("warning: " + robot + ": no answer from the simulator to " + std::to_string(watch.unanswered()) +
+                      " commands in " + rt::format_ns(watch.quiet_ns()) +
+                      " (grSim and the ER-Force simulator answer every one): is it running, at that address and port?" +
+                      (a.foreign > 0 ? " " + std::to_string(a.foreign) +
+                                           " datagrams came from another address or port, and were dropped"
+                                     : ""));
+        break;
+      case AnswerWatch::Change::answers:
+        out.push_back(robot + ": the simulator answers again, after " + rt::format_ns(watch.quiet_ns()));
+        break;
+      case AnswerWatch::Change::none:
+        break;
+    }
+  }
+  return out;
+}
+
+AnswerWatch::Change AnswerWatch::update(std::uint64_t writes, std::uint64_t answers, std::int64_t now_ns) noexcept {
+  if (!started_) {
+    started_ = true;
+    answers_ = answers;
+    writes_at_answer_ = writes;
+    return Change::none;
+  }
+  if (answers != answers_) {
+    answers_ = answers;
+    writes_at_answer_ = writes;
+    const bool was_said = said_;
+    said_ = false;
+    if (was_said) quiet_ns_ = now_ns - unanswered_ns_;
+    waiting_ = false;
+    return was_said ? Change::answers : Change::none;
+  }
+  if (writes == writes_at_answer_) return Change::none;
+  if (!waiting_) {  // the first write not answered
+    waiting_ = true;
+    unanswered_ns_ = now_ns;
+  }
+  if (!said_ && now_ns - unanswered_ns_ >= say_after_ns_) {
+    said_ = true;
+    unanswered_ = writes - writes_at_answer_;
+    quiet_ns_ = now_ns - unanswered_ns_;
+    return Change::silent;
+  }
+  return Change::none;
 }
 
 void ControlPc::stop() {
@@ -795,6 +878,12 @@ std::string ControlPc::statistics() const {
     if (link->failures() > 0) {
       out += "robot '" + cfg_.robots[i].name + "': " + std::to_string(link->failures()) + " failed writes on " +
              link->describe() + (link->error().empty() ? "" : " (" + link->error() + ")") + "\n";
+    }
+    if (const LinkAnswers a = link->answers(); a.answers_back) {
+      out += "robot '" + cfg_.robots[i].name + "': " + std::to_string(a.answers) + " answers from the simulator on " +
+             link->describe() + ", " + std::to_string(a.errors) + " errors, " + std::to_string(a.malformed) +
+             " malformed" + (a.foreign > 0 ? ", " + std::to_string(a.foreign) + " datagrams from elsewhere dropped" : "") +
+             "\n";
     }
   }
   return out;

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include <archangel/behaviours/dump.hpp>
+#include <archangel/drivers/links.hpp>
 #include <archangel/drivers/udp.hpp>
 #include <archangel/drivers/vision_receiver.hpp>
 #include <nlohmann/json.hpp>
@@ -42,6 +43,24 @@ const shm::Command* command_of(const rt::CycleReport* cycle, std::size_t i) noex
 // The daemon's information when it is of the daemon whose status this is.
 const DaemonInfo* of_status(const StatusReport& s, const DaemonInfo* daemon) noexcept {
   return daemon != nullptr && daemon->pid == s.pid ? daemon : nullptr;
+}
+
+// A robot's ball contact as its link's far end said it last (BallContact).
+const char* contact_text(std::uint8_t c) noexcept {
+  return c == static_cast<std::uint8_t>(BallContact::yes)  ? "yes"
+         : c == static_cast<std::uint8_t>(BallContact::no) ? "no"
+                                                           : "unknown";
+}
+
+// What a robot's link has heard back from its far end; null for a link that only sends.
+nlohmann::json link_answers_json(const StatusReport::Robot& r) {
+  if (r.link_answers == 0) return nullptr;
+  const auto contact = static_cast<BallContact>(r.ball_contact);
+  return {{"answers", r.answers},
+          {"errors", r.answer_errors},
+          {"ball_contact", contact == BallContact::yes  ? nlohmann::json(true)
+                           : contact == BallContact::no ? nlohmann::json(false)
+                                                        : nlohmann::json(nullptr)}};
 }
 
 nlohmann::json cameras_json(std::uint32_t mask) {
@@ -189,7 +208,8 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle, con
                            {"would_block", r.would_block},
                            {"keep_alives", r.keep_alives},
                            {"starvation_stops", r.starvation_stops},
-                           {"replans", r.replans}});
+                           {"replans", r.replans},
+                           {"link_answers", link_answers_json(r)}});
   }
   return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
 }
@@ -285,6 +305,10 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
             static_cast<double>(cmd ? cmd->vx : r.vx), static_cast<double>(cmd ? cmd->vy : r.vy),
             static_cast<double>(cmd ? cmd->omega : r.omega), static_cast<ull>(r.writes), static_cast<ull>(r.failed),
             static_cast<ull>(r.keep_alives), static_cast<ull>(r.starvation_stops), static_cast<ull>(r.replans));
+    if (r.link_answers != 0) {
+      appendf(out, "    link answers %llu, errors %llu; ball contact %s\n", static_cast<ull>(r.answers),
+              static_cast<ull>(r.answer_errors), contact_text(r.ball_contact));
+    }
   }
   return out;
 }

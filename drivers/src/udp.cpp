@@ -24,6 +24,27 @@ in_addr ipv4_or_throw(const std::string& s, const char* what) {
   return a;
 }
 
+// A datagram waiting on `fd`, if there is one (never waits). MSG_TRUNC: the return value is the
+// datagram's real length, so an oversized one is recognised.
+UdpReceiver::Datagram datagram_now(int fd, void* buffer, std::size_t capacity) noexcept {
+  UdpReceiver::Datagram d;
+  sockaddr_in from{};
+  socklen_t from_size = sizeof from;
+  const ssize_t n = rt::retry_eintr([&] {
+    from_size = sizeof from;
+    return ::recvfrom(fd, buffer, capacity, MSG_TRUNC | MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&from), &from_size);
+  });
+  if (n < 0) return d;
+  d.ready = true;
+  if (from_size >= sizeof from && from.sin_family == AF_INET) {
+    d.from = ntohl(from.sin_addr.s_addr);
+    d.from_port = ntohs(from.sin_port);
+  }
+  d.truncated = static_cast<std::size_t>(n) > capacity;
+  d.size = d.truncated ? capacity : static_cast<std::size_t>(n);
+  return d;
+}
+
 }  // namespace
 
 std::string ipv4_text(std::uint32_t address) {
@@ -90,22 +111,9 @@ UdpReceiver::~UdpReceiver() {
 }
 
 UdpReceiver::Datagram UdpReceiver::receive(void* buffer, std::size_t capacity, int timeout_ms) noexcept {
-  Datagram d;
   pollfd p{fd_, POLLIN, 0};
-  if (::poll(&p, 1, timeout_ms) <= 0) return d;
-  // MSG_TRUNC: the return value is the datagram's real length, so an oversized one is recognised.
-  sockaddr_in from{};
-  socklen_t from_size = sizeof from;
-  const ssize_t n = rt::retry_eintr([&] {
-    from_size = sizeof from;
-    return ::recvfrom(fd_, buffer, capacity, MSG_TRUNC | MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&from), &from_size);
-  });
-  if (n < 0) return d;
-  d.ready = true;
-  if (from_size >= sizeof from && from.sin_family == AF_INET) d.from = ntohl(from.sin_addr.s_addr);
-  d.truncated = static_cast<std::size_t>(n) > capacity;
-  d.size = d.truncated ? capacity : static_cast<std::size_t>(n);
-  return d;
+  if (::poll(&p, 1, timeout_ms) <= 0) return {};
+  return datagram_now(fd_, buffer, capacity);
 }
 
 std::string UdpReceiver::describe() const {
@@ -146,6 +154,16 @@ bool UdpSender::send(const void* data, std::size_t size) noexcept {
     return ::sendto(fd_, data, size, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(addr_), sizeof(sockaddr_in));
   });
   return n == static_cast<ssize_t>(size);
+}
+
+UdpReceiver::Datagram UdpSender::receive_now(void* buffer, std::size_t capacity) noexcept {
+  return datagram_now(fd_, buffer, capacity);
+}
+
+std::uint32_t UdpSender::to_address() const noexcept {
+  sockaddr_in a{};
+  std::memcpy(&a, addr_, sizeof a);
+  return ntohl(a.sin_addr.s_addr);
 }
 
 std::string UdpSender::describe() const { return "UDP to " + to_.address + ":" + std::to_string(to_.port); }

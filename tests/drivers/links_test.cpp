@@ -9,6 +9,7 @@
 
 #include <atomic>
 #include <numeric>
+#include <thread>
 #include <vector>
 
 #include <archangel/drivers/links.hpp>
@@ -17,6 +18,7 @@
 #include <archangel/rt/sender.hpp>
 
 #include "alloc_counter.hpp"
+#include "udp_peer.hpp"
 #include "grsim_packet.pb.h"
 #include "ssl_simulation_robot_control.pb.h"
 
@@ -191,6 +193,150 @@ TEST(SslSim, TransportSendsOnePacketPerCommandOverUdpWithoutAllocating) {
     EXPECT_EQ(p.robot_commands(0).id(), 5U);
     return p.robot_commands(0).move_command().local_velocity().forward();
   });
+}
+
+// The simulator's answer as protobuf writes it: `errors` SimulatorErrors (the first with `code`
+// and `message`), and feedback for robots 1..4, robot 2 with the ball.
+std::string an_answer(int errors, const std::string& code = "", const std::string& message = "") {
+  sslsim::RobotControlResponse r;
+  for (int e = 0; e < errors; ++e) {
+    auto* err = r.add_errors();
+    err->set_code(e == 0 ? code : "OTHER");
+    if (e == 0) err->set_message(message);
+  }
+  for (std::uint32_t id = 1; id <= 4; ++id) {
+    auto* f = r.add_feedback();
+    f->set_id(id);
+    f->set_dribbler_ball_contact(id == 2);
+    if (id == 3) f->set_custom(std::string("\x0a\x03t/x\x12\x01\x00", 8));
+  }
+  return r.SerializeAsString();
+}
+
+SslSimAnswer decode_answer(const std::string& bytes, std::uint32_t id, AnswerDecode& d) {
+  SslSimAnswer a;
+  d = decode_ssl_sim_answer({reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()}, id, a);
+  return a;
+}
+
+TEST(SslSim, ReadsTheSimulatorsAnswerAsProtobufWritesIt) {
+  AnswerDecode d;
+  SslSimAnswer a = decode_answer(an_answer(2, "UNKNOWN_ROBOT", "no robot 9 on the field"), 2, d);
+  ASSERT_EQ(d.error, AnswerError::none) << d.offset;
+  EXPECT_EQ(a.errors, 2U);
+  EXPECT_EQ(printable(a.code, a.code_size), "UNKNOWN_ROBOT") << "the first error's";
+  EXPECT_EQ(printable(a.message, a.message_size), "no robot 9 on the field");
+  EXPECT_TRUE(a.feedback);
+  EXPECT_TRUE(a.ball_contact);
+
+  a = decode_answer(an_answer(0), 3, d);  // robot 3: feedback with its custom part, no ball
+  ASSERT_EQ(d.error, AnswerError::none);
+  EXPECT_EQ(a.errors, 0U);
+  EXPECT_TRUE(a.feedback);
+  EXPECT_FALSE(a.ball_contact);
+  a = decode_answer(an_answer(0), 7, d);  // no feedback for robot 7
+  ASSERT_EQ(d.error, AnswerError::none);
+  EXPECT_FALSE(a.feedback);
+  a = decode_answer("", 7, d);  // an empty answer is a valid one
+  EXPECT_EQ(d.error, AnswerError::none);
+
+  // Fields the protocol may grow (another number, another wire type) are skipped, as protobuf does;
+  // a message longer than is kept is cut, and what another program sent is shown safely.
+  std::string grown = an_answer(1, "C", std::string(200, 'm') + "\x1b[2J") + std::string("\x18\x05\x25\0\0\0\0", 7);
+  a = decode_answer(grown, 2, d);
+  ASSERT_EQ(d.error, AnswerError::none) << d.offset;
+  EXPECT_EQ(a.message_size, 204U);
+  EXPECT_EQ(printable(a.message, a.message_size), std::string(SslSimAnswer::kMessage, 'm') + " (cut)");
+  EXPECT_EQ(printable(std::array<char, 4>{'a', '\n', '\x1b', 'z'}, 4), "a??z");
+}
+
+TEST(SslSim, AMalformedAnswerIsRefusedWithTheByteWhereItGoesWrong) {
+  const auto refused = [](const std::string& bytes) {
+    AnswerDecode d;
+    (void)decode_answer(bytes, 1, d);
+    return std::pair(d.error, d.offset);
+  };
+  const std::string good = an_answer(1, "CODE", "message");
+  EXPECT_EQ(refused(good.substr(0, good.size() - 1)).first, AnswerError::bad_length) << "the last feedback cut";
+  EXPECT_EQ(refused(std::string("\x0a\x04\x0a\x03" "ab", 6)), std::pair(AnswerError::bad_length, std::size_t{3}))
+      << "a code longer than its error";
+  EXPECT_EQ(refused(std::string("\x08\x80", 2)), std::pair(AnswerError::truncated, std::size_t{1}));
+  EXPECT_EQ(refused("\x08" + std::string(10, '\xff') + "\x01"), std::pair(AnswerError::bad_varint, std::size_t{1}));
+  EXPECT_EQ(refused(std::string("\x00", 1)), std::pair(AnswerError::bad_field_number, std::size_t{0}));
+  EXPECT_EQ(refused(std::string("\x0a\x80\x80\x80\x80\x80\x00", 7)), std::pair(AnswerError::bad_length, std::size_t{1}))
+      << "a length in more than 5 bytes, which protobuf refuses (the fuzz target found it)";
+  EXPECT_EQ(refused(std::string("\x0c", 1)).first, AnswerError::bad_wire_type) << "an end-group outside a group";
+  EXPECT_EQ(refused(std::string("\x0e", 1)).first, AnswerError::bad_wire_type) << "wire type 6";
+  EXPECT_EQ(refused(std::string("\x12\x02\x10\x01", 4)), std::pair(AnswerError::missing_id, std::size_t{2}))
+      << "a robot's feedback without its (required) id";
+  // Groups (of a field the protocol does not have) are skipped up to protobuf's depth of 100.
+  EXPECT_EQ(refused(std::string(100, '\x2b') + std::string(100, '\x2c')).first, AnswerError::none);
+  EXPECT_EQ(refused(std::string(101, '\x2b') + std::string(101, '\x2c')), std::pair(AnswerError::too_deep, std::size_t{100}));
+  EXPECT_EQ(refused(std::string("\x2b\x34", 2)).first, AnswerError::bad_wire_type) << "a group ended by another";
+  EXPECT_EQ(refused(std::string("\x2b", 1)).first, AnswerError::truncated) << "a group never ended";
+  for (std::size_t n = 0; n < good.size(); ++n) {
+    const auto [error, offset] = refused(good.substr(0, n));
+    EXPECT_LE(offset, n);
+    sslsim::RobotControlResponse p;
+    EXPECT_EQ(error == AnswerError::none, p.ParseFromString(good.substr(0, n))) << "cut at " << n << ", as protobuf";
+  }
+}
+
+// A simulator on 127.0.0.1 that answers every command it receives with `answer`.
+void answer_every_command(test::UdpPeer& sim, std::atomic<bool>& running, const std::string& answer) {
+  while (running.load()) {
+    if (sim.receive(20)) sim.answer(answer);
+  }
+}
+
+TEST(SslSim, TransportReadsTheSimulatorsAnswersWithoutAllocating) {
+  test::UdpPeer sim;
+  SslSimTransport tx(UdpEndpoint{"127.0.0.1", sim.port(), "0.0.0.0"}, shm::Team::blue, 2);
+  EXPECT_TRUE(tx.answers().answers_back);
+  EXPECT_EQ(tx.answers().ball_contact, BallContact::unknown);
+  EXPECT_EQ(tx.take_news(), "");
+  std::atomic<bool> running{true};
+  std::thread simulator(answer_every_command, std::ref(sim), std::ref(running),
+                        an_answer(2, "UNKNOWN_ROBOT", "robot 9 is not on the field\n"));
+  {
+    test::CountAllocations counting;
+    for (int i = 0; i < 1000 && tx.answers().answers < 100; ++i) {
+      ASSERT_EQ(tx.write(velocity(100, 0, 0)), rt::WriteStatus::ok);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  running = false;
+  simulator.join();
+  EXPECT_EQ(test::AllocationCounter::count(), 0U) << "the sender thread reads answers without allocating";
+  test::AllocationCounter::reset();
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(tx.write(velocity(0, 0, 0)), rt::WriteStatus::ok);  // reads the answers still on their way
+  const LinkAnswers a = tx.answers();
+  EXPECT_GE(a.answers, 100U);
+  EXPECT_EQ(a.errors, 2 * a.answers);
+  EXPECT_EQ(a.malformed, 0U);
+  EXPECT_EQ(a.foreign, 0U);
+  EXPECT_EQ(a.ball_contact, BallContact::yes) << "robot 2's feedback";
+  EXPECT_EQ(tx.take_news(), "error UNKNOWN_ROBOT: robot 9 is not on the field? (and 1 more in the same answer)");
+  EXPECT_EQ(tx.take_news(), "") << "taken once";
+
+  // Another program's datagrams to the link's port are dropped and counted; a malformed answer of
+  // the simulator is counted and said.
+  while (sim.receive(50)) {
+  }
+  ASSERT_EQ(tx.write(velocity(0, 0, 0)), rt::WriteStatus::ok);
+  ASSERT_TRUE(sim.receive(1000));  // the port the link sends from
+  UdpSender intruder(UdpEndpoint{"127.0.0.1", sim.from_port(), "0.0.0.0"});
+  const std::string foreign = an_answer(1, "X", "");
+  ASSERT_TRUE(intruder.send(foreign.data(), foreign.size()));
+  sim.answer(std::string("\x0a\x09", 2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_EQ(tx.write(velocity(0, 0, 0)), rt::WriteStatus::ok);
+  const LinkAnswers b = tx.answers();
+  EXPECT_EQ(b.foreign, 1U);
+  EXPECT_EQ(b.malformed, 1U);
+  EXPECT_EQ(b.answers, a.answers + 1);
+  EXPECT_EQ(tx.take_news(), "an answer that is not a RobotControlResponse (2 bytes; byte 1: a length past the end), dropped");
 }
 
 // ---- serial bridge -----------------------------------------------------------------------------------

@@ -103,5 +103,69 @@ TEST(StandstillWatch, NothingIsSaidWhileNoCycleRuns) {
   EXPECT_EQ(w.update(9, 2, 10'020 * kMs), Change::none);
 }
 
+// The watch on a link whose far end answers every command: a write every 10 ms, answered or not,
+// fed every 5 ms; each change with its time, the writes unanswered and how long it was quiet.
+struct AnswerFeed {
+  AnswerWatch watch{2000 * kMs};
+  std::uint64_t writes = 0, answers = 0;
+  struct Said {
+    std::int64_t at_ms;
+    AnswerWatch::Change change;
+    std::uint64_t unanswered;
+    std::int64_t quiet_ns;
+  };
+  std::vector<Said> changes;
+  void run(std::int64_t from_ms, std::int64_t to_ms, bool answered) {
+    for (std::int64_t t = from_ms; t < to_ms; t += 5) {
+      if (t % 10 == 0) {
+        ++writes;
+        if (answered) ++answers;
+      }
+      if (const auto c = watch.update(writes, answers, t * kMs); c != AnswerWatch::Change::none) {
+        changes.push_back({t, c, watch.unanswered(), watch.quiet_ns()});
+      }
+    }
+  }
+};
+
+TEST(AnswerWatch, AFarEndThatNeverAnswersIsSaidOnceAfterItsTime) {
+  AnswerFeed f;
+  f.run(0, 10'000, false);
+  ASSERT_EQ(f.changes.size(), 1U);
+  EXPECT_EQ(f.changes[0].at_ms, 2010) << "2 s after the first write after the first update";
+  EXPECT_EQ(f.changes[0].change, AnswerWatch::Change::silent);
+  EXPECT_EQ(f.changes[0].unanswered, 201U) << "the writes since the first update";
+  EXPECT_EQ(f.changes[0].quiet_ns, 2000 * kMs);
+  EXPECT_TRUE(f.watch.silent());
+}
+
+TEST(AnswerWatch, AShortSilenceIsNotSaidALongOneIsAndItsEndToo) {
+  AnswerFeed f;
+  f.run(0, 1000, true);
+  f.run(1000, 2500, false);  // 1.5 s without an answer: not said
+  f.run(2500, 3000, true);
+  EXPECT_TRUE(f.changes.empty());
+  f.run(3000, 6000, false);
+  f.run(6000, 6100, true);
+  ASSERT_EQ(f.changes.size(), 2U);
+  EXPECT_EQ(f.changes[0].change, AnswerWatch::Change::silent);
+  EXPECT_EQ(f.changes[0].at_ms, 5000) << "2 s after the first write not answered, at 3000 ms";
+  EXPECT_EQ(f.changes[0].unanswered, 201U);
+  EXPECT_EQ(f.changes[1].change, AnswerWatch::Change::answers);
+  EXPECT_EQ(f.changes[1].at_ms, 6000);
+  EXPECT_EQ(f.changes[1].quiet_ns, 3000 * kMs);
+  EXPECT_FALSE(f.watch.silent());
+}
+
+TEST(AnswerWatch, NothingIsSaidWhileNothingIsSent) {
+  AnswerWatch w{2000 * kMs};
+  EXPECT_EQ(w.update(5, 5, 0), AnswerWatch::Change::none);
+  EXPECT_EQ(w.update(5, 5, 10'000 * kMs), AnswerWatch::Change::none) << "no write since the last answer";
+  EXPECT_EQ(w.update(6, 5, 10'005 * kMs), AnswerWatch::Change::none) << "a write, long after the last answer";
+  EXPECT_EQ(w.update(9, 5, 12'000 * kMs), AnswerWatch::Change::none);
+  EXPECT_EQ(w.update(9, 5, 12'005 * kMs), AnswerWatch::Change::silent) << "2 s after that write";
+  EXPECT_EQ(w.unanswered(), 4U);
+}
+
 }  // namespace
 }  // namespace archangel::drivers

@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <archangel/drivers/links.hpp>
 #include <archangel/drivers/status.hpp>
 
 #include "test_paths.hpp"
@@ -188,6 +189,29 @@ TEST(Status, AVisionProcessStatusIsTakenOnlyWholeAndOfThisVersion) {
   EXPECT_NE(check_vision_status(v, sizeof v).find("is not a vision process's status"), std::string::npos);
 }
 
+// What a robot's link hears back: nothing for a link that only sends; the answers, their errors and
+// the ball contact for one whose far end answers (the SSL simulation protocol's simulator).
+TEST(Status, SaysWhatARobotsLinkHearsBack) {
+  auto s = status_with_robots(2);
+  EXPECT_EQ(status_text(*s, nullptr).find("link answers"), std::string::npos);
+  auto j = nlohmann::json::parse(status_json(*s, nullptr));
+  EXPECT_TRUE(j["robots"][0]["link_answers"].is_null()) << "a link that only sends";
+  s->robots[1].link_answers = 1;
+  s->robots[1].answers = 1200;
+  s->robots[1].answer_errors = 3;
+  s->robots[1].ball_contact = static_cast<std::uint8_t>(BallContact::yes);
+  const std::string text = status_text(*s, nullptr);
+  EXPECT_NE(text.find("    link answers 1200, errors 3; ball contact yes\n"), std::string::npos) << text;
+  EXPECT_EQ(text.find("link answers"), text.rfind("link answers")) << "robot-0's link only sends";
+  j = nlohmann::json::parse(status_json(*s, nullptr));
+  EXPECT_EQ(j["robots"][1]["link_answers"], nlohmann::json::parse(R"({"answers":1200,"errors":3,"ball_contact":true})"));
+  s->robots[1].ball_contact = static_cast<std::uint8_t>(BallContact::no);
+  EXPECT_EQ(nlohmann::json::parse(status_json(*s, nullptr))["robots"][1]["link_answers"]["ball_contact"], false);
+  s->robots[1].ball_contact = static_cast<std::uint8_t>(BallContact::unknown);
+  EXPECT_TRUE(nlohmann::json::parse(status_json(*s, nullptr))["robots"][1]["link_answers"]["ball_contact"].is_null());
+  EXPECT_NE(status_text(*s, nullptr).find("ball contact unknown"), std::string::npos);
+}
+
 // The flight recorder's state: not said when the daemon does not record; what it has written
 // while it records; why it stopped when it did.
 // docs/deployment.md documents every field of `status --json`, nested ones too.
@@ -198,6 +222,7 @@ TEST(Status, TheDeploymentGuideDocumentsEveryJsonField) {
   const std::string section = guide.substr(at, guide.find("\n#", at + 1) - at);
   auto s = status_with_robots(1);
   s->recorder = StatusReport::kRecording;
+  s->robots[0].link_answers = 1;
   const auto d = std::make_unique<DaemonInfo>();
   d->pid = s->pid;
   d->configuration_hash = 1;
@@ -217,6 +242,7 @@ TEST(Status, TheDeploymentGuideDocumentsEveryJsonField) {
   ASSERT_EQ(j["robots"].size(), 1U);
   documented("robots[].", j["robots"][0]);
   documented("robots[].command.", j["robots"][0]["command"]);
+  documented("robots[].link_answers.", j["robots"][0]["link_answers"]);
   EXPECT_GE(fields, 50U);
 }
 

@@ -21,6 +21,7 @@ archangel_fuzzer(fuzz_table_file archangel::behaviours)
 archangel_fuzzer(fuzz_config_xml archangel::drivers)
 archangel_fuzzer(fuzz_ssl_packet archangel::drivers)
 archangel_fuzzer(fuzz_link_frames archangel::drivers)
+archangel_fuzzer(fuzz_sim_answer archangel::drivers archangel_protocols)
 archangel_fuzzer(fuzz_recording archangel::drivers)
 archangel_fuzzer(fuzz_world_frames archangel::drivers)
 archangel_fuzzer(fuzz_status_report archangel::drivers nlohmann_json::nlohmann_json)
@@ -35,6 +36,9 @@ target_link_libraries(make_recording_seeds PRIVATE archangel::drivers)
 add_executable(make_frame_seeds make_frame_seeds.cpp)
 target_link_libraries(make_frame_seeds PRIVATE archangel::drivers)
 
+add_executable(make_answer_seeds make_answer_seeds.cpp)
+target_link_libraries(make_answer_seeds PRIVATE archangel_protocols)
+
 add_executable(make_table_seeds make_table_seeds.cpp)
 target_link_libraries(make_table_seeds PRIVATE archangel::behaviours)
 
@@ -43,14 +47,15 @@ add_test(NAME fuzz_prepare_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory ${corpus}/behaviour_xml ${corpus}/table_file ${corpus}/table_seeds
           ${corpus}/behaviour_graph ${corpus}/config_xml ${corpus}/ssl_packet ${corpus}/ssl_seeds ${corpus}/link_frames
           ${corpus}/recording ${corpus}/recording_seeds ${corpus}/world_frames ${corpus}/frame_seeds
-          ${corpus}/status_report)
+          ${corpus}/status_report ${corpus}/sim_answer ${corpus}/answer_seeds)
 add_test(NAME fuzz_table_seeds
   COMMAND make_table_seeds ${PROJECT_SOURCE_DIR}/behaviours/library ${corpus}/table_seeds)
 add_test(NAME fuzz_ssl_seeds COMMAND make_ssl_seeds ${corpus}/ssl_seeds)
 add_test(NAME fuzz_recording_seeds COMMAND make_recording_seeds ${corpus}/recording_seeds)
 add_test(NAME fuzz_frame_seeds COMMAND make_frame_seeds ${PROJECT_SOURCE_DIR} ${corpus}/frame_seeds)
+add_test(NAME fuzz_answer_seeds COMMAND make_answer_seeds ${corpus}/answer_seeds)
 set_tests_properties(fuzz_prepare_corpus PROPERTIES FIXTURES_SETUP fuzz_corpus)
-set_tests_properties(fuzz_table_seeds fuzz_ssl_seeds fuzz_recording_seeds fuzz_frame_seeds PROPERTIES FIXTURES_SETUP fuzz_corpus DEPENDS fuzz_prepare_corpus)
+set_tests_properties(fuzz_table_seeds fuzz_ssl_seeds fuzz_recording_seeds fuzz_frame_seeds fuzz_answer_seeds PROPERTIES FIXTURES_SETUP fuzz_corpus DEPENDS fuzz_prepare_corpus)
 
 # Seed directories are read-only inputs; libFuzzer adds what it finds to the first directory.
 set(common -max_total_time=${ARCHANGEL_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1)
@@ -76,6 +81,10 @@ add_test(NAME fuzz_ssl_packet
 add_test(NAME fuzz_link_frames
   COMMAND fuzz_link_frames -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=64
           ${corpus}/link_frames)
+# The simulator's answers to the SSL simulation link, against protobuf's parser.
+add_test(NAME fuzz_sim_answer
+  COMMAND fuzz_sim_answer -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=2048
+          ${corpus}/sim_answer ${corpus}/answer_seeds)
 add_test(NAME fuzz_recording
   COMMAND fuzz_recording -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=8192
           ${corpus}/recording ${corpus}/recording_seeds)
@@ -88,6 +97,6 @@ add_test(NAME fuzz_world_frames
 add_test(NAME fuzz_status_report
   COMMAND fuzz_status_report -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
           -max_len=12288 -len_control=0 ${corpus}/status_report)
-set_tests_properties(fuzz_behaviour_xml fuzz_behaviour_graph fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_recording
+set_tests_properties(fuzz_behaviour_xml fuzz_behaviour_graph fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_sim_answer fuzz_recording
                      fuzz_world_frames fuzz_status_report PROPERTIES
   FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT ${fuzz_timeout})

@@ -38,6 +38,7 @@
 #include "run_process.hpp"
 #include "test_paths.hpp"
 #include "text_files.hpp"
+#include "udp_peer.hpp"
 
 namespace archangel {
 namespace {
@@ -637,21 +638,31 @@ TEST_F(Daemon, MissingDeviceIsReportedAndTheOtherRobotRuns) {
 
 // A robot on the SSL simulation protocol (<link type="ssl_sim">): the daemon, on SSL-Vision frames,
 // sends it RobotControl datagrams that drive it towards the ball, and a stop when it ends.
-TEST_F(Daemon, DrivesARobotOverTheSslSimulationProtocol) {
-  drivers::UdpReceiver simulator(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
-  const std::uint16_t vision_port = free_port();
+// A configuration with one robot, 'striker' (blue 2, goal scoring), driven over the SSL simulation
+// protocol to 127.0.0.1:`sim_port`, vision from 127.0.0.1:`vision_port`; `control` is more of it.
+std::string ssl_sim_config(const std::filesystem::path& dir, std::uint16_t sim_port, std::uint16_t vision_port,
+                           const std::string& control = "") {
   const std::string src = test::source_dir();
-  const std::string path = (dir_ / "ssl_sim.xml").string();
+  const std::string path = (dir / "ssl_sim.xml").string();
   std::ofstream(path) << R"(<archangel>
   <include file=")" << src << R"(/config/defaults.xml"/>
   <behaviours path=")" << src << R"(/behaviours/library/goal_scoring"/>
   <vision source="udp" address="127.0.0.1" port=")" << vision_port << R"(" scale="1"/>
   <shm roudi="in_process" app_name="archangel_sslsim"/>
   <robot name="striker" team="blue" id="2" kind="ssl" root="shooting">
-    <link type="ssl_sim" address="127.0.0.1" port=")" << simulator.port() << R"(" interval_ms="10"/>
+    <link type="ssl_sim" address="127.0.0.1" port=")" << sim_port << R"(" interval_ms="10"/>
   </robot>
-</archangel>
+)" << control << R"(</archangel>
 )";
+  return path;
+}
+
+// The simulator answers every command: its first 20 answers with an error (the robot is not on
+// its field), then with the robot's feedback. The daemon says the error once and counts it all.
+TEST_F(Daemon, DrivesARobotOverTheSslSimulationProtocol) {
+  test::UdpPeer simulator;
+  const std::uint16_t vision_port = free_port();
+  const std::string path = ssl_sim_config(dir_, simulator.port(), vision_port);
   std::atomic<bool> sending{true};
   std::thread camera([&] {  // the robot 800 mm behind the ball, at 60 frames a second
     drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
@@ -667,31 +678,75 @@ TEST_F(Daemon, DrivesARobotOverTheSslSimulationProtocol) {
       std::this_thread::sleep_for(std::chrono::milliseconds(16));
     }
   });
+  sslsim::RobotControlResponse not_there;
+  not_there.add_errors()->set_code("UNKNOWN_ROBOT");
+  not_there.mutable_errors(0)->set_message("robot 2 of team blue is not on the field");
+  sslsim::RobotControlResponse feedback;
+  feedback.add_feedback()->set_id(2);
+  feedback.mutable_feedback(0)->set_dribbler_ball_contact(true);
+  std::vector<std::string> commands;
+  std::thread sim([&] {
+    while (sending.load()) {
+      const auto c = simulator.receive(20);
+      if (!c) continue;
+      simulator.answer((commands.size() < 20 ? not_there : feedback).SerializeAsString());
+      commands.push_back(*c);
+    }
+  });
   const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "2"});
   sending = false;
   camera.join();
+  sim.join();
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_NE(r.err.find("SSL simulation 127.0.0.1:" + std::to_string(simulator.port()) + " blue 2"), std::string::npos)
-      << r.err;
-  int packets = 0;
+  const std::string link = "SSL simulation 127.0.0.1:" + std::to_string(simulator.port()) + " blue 2";
+  EXPECT_NE(r.err.find(link), std::string::npos) << r.err;
+  const std::string said = "warning: robot 'striker' (" + link +
+                           "): the simulator answers: error UNKNOWN_ROBOT: robot 2 of team blue is not on the field\n";
+  EXPECT_NE(r.err.find(said), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find(said), r.err.rfind(said)) << "said once: " << r.err;
+  EXPECT_EQ(r.err.find("no answer from the simulator"), std::string::npos) << r.err;
+  const std::regex counted("robot 'striker': ([0-9]+) answers from the simulator on " + link +
+                           ", 20 errors, 0 malformed\n");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.err, m, counted)) << r.err;
+  EXPECT_GT(std::stoul(m[1]), 50U);
+
   float fastest = 0;
   sslsim::RobotControl last;
-  unsigned char buf[256];
-  for (auto d = simulator.receive(buf, sizeof buf, 100); d.ready; d = simulator.receive(buf, sizeof buf, 100)) {
-    ASSERT_TRUE(last.ParseFromArray(buf, static_cast<int>(d.size)));
+  for (const std::string& c : commands) {
+    ASSERT_TRUE(last.ParseFromString(c));
     ASSERT_EQ(last.robot_commands_size(), 1);
     EXPECT_EQ(last.robot_commands(0).id(), 2U);
     ASSERT_TRUE(last.robot_commands(0).move_command().has_local_velocity());
     fastest = std::max(fastest, last.robot_commands(0).move_command().local_velocity().forward());
-    ++packets;
   }
-  EXPECT_GT(packets, 50) << "a command every 10 ms for about 2 s";
+  EXPECT_GT(commands.size(), 50U) << "a command every 10 ms for about 2 s";
   EXPECT_GT(fastest, 0.2F) << "the robot was driven towards the ball, m/s";
-  ASSERT_GT(packets, 0);
+  ASSERT_FALSE(commands.empty());
   const auto& v = last.robot_commands(0).move_command().local_velocity();
   EXPECT_EQ(v.forward(), 0.0F) << "the last command is a stop";
   EXPECT_EQ(v.left(), 0.0F);
   EXPECT_EQ(v.angular(), 0.0F);
+}
+
+// Nothing answers at the link's address and port (no simulator runs there): said after
+// <control standstill_warning_ms>, with the commands that went unanswered.
+TEST_F(Daemon, SaysWhenTheSimulatorDoesNotAnswer) {
+  drivers::UdpReceiver nobody(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});  // takes them, answers nothing
+  const std::string path =
+      ssl_sim_config(dir_, nobody.port(), free_port(), "  <control standstill_warning_ms=\"300\"/>\n");
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "1"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string link = "SSL simulation 127.0.0.1:" + std::to_string(nobody.port()) + " blue 2";
+  const std::regex silent("warning: robot 'striker' \\(" + std::regex_replace(link, std::regex("\\."), "\\.") +
+                          "\\): no answer from the simulator to ([0-9]+) commands in 3[0-9][0-9]\\.[0-9]+ ms \\(grSim and the "
+                          "ER-Force simulator answer every one\\): is it running, at that address and port\\?\n");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.err, m, silent)) << r.err;
+  EXPECT_GE(std::stoul(m[1]), 20U) << "a command every 10 ms for 0.3 s";
+  EXPECT_NE(r.err.find("robot 'striker': 0 answers from the simulator on " + link + ", 0 errors, 0 malformed\n"),
+            std::string::npos)
+      << r.err;
 }
 
 // Two holonomic Lego robots on one IR transmitter: two Combo PWM messages each, up to 55 ms of

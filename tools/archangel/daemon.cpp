@@ -385,6 +385,7 @@ int run_daemon(const ProcessArgs& a) {
     if (!pc->service()) break;                       // a simulated scenario has run its time
     say_recorder();
     say_vision();
+    for (const std::string& news : pc->link_news()) std::cerr << "archangel run: " << news << "\n" << std::flush;
     const std::int64_t now = rt::monotonic_ns();
     const auto roudi_now = [&] {  // looked at when the why is said, not up to a second before
       roudi.check(now, true);

@@ -134,6 +134,176 @@ std::size_t encode_ssl_sim(const shm::Command& c, std::uint32_t id,
   return p.size();
 }
 
+// The simulator's answer: a proto2 reader for the three messages of a RobotControlResponse.
+namespace {
+
+class ProtoReader {
+ public:
+  explicit ProtoReader(const unsigned char* begin) noexcept : begin_(begin) {}
+  struct Field {
+    std::uint32_t number = 0;
+    std::uint32_t wire = 0;
+    std::uint64_t varint = 0;            // wire type 0
+    const unsigned char* data = nullptr;  // wire type 2: the bytes, `varint` of them
+  };
+  // The fields of the message in [p, end) in turn, each to `on(field)`; groups are skipped
+  // (protobuf keeps them as unknown fields). False with error() on the first malformed byte.
+  // `depth`: how deep the message is nested (0: the datagram's), which protobuf limits with its
+  // groups to 100.
+  template <typename On>
+  bool message(const unsigned char* p, const unsigned char* end, int depth, On&& on) noexcept {
+    while (p < end) {
+      Field f;
+      if (!field(p, end, f, depth)) return false;
+      if (!on(f)) return false;
+    }
+    return true;
+  }
+  bool fail(AnswerError e, const unsigned char* at) noexcept {
+    if (error_.error == AnswerError::none) error_ = {e, static_cast<std::size_t>(at - begin_)};
+    return false;
+  }
+  [[nodiscard]] AnswerDecode error() const noexcept { return error_; }
+
+ private:
+  static constexpr int kMaxDepth = 100;  // protobuf's default recursion limit
+  bool varint(const unsigned char*& p, const unsigned char* end, std::uint64_t& v, int max_bytes) noexcept {
+    const unsigned char* at = p;
+    v = 0;
+    for (int i = 0; i < max_bytes; ++i) {
+      if (p == end) return fail(AnswerError::truncated, at);
+      const unsigned char b = *p++;
+      v |= static_cast<std::uint64_t>(b & 0x7FU) << (7 * i);
+      if ((b & 0x80U) == 0) return true;
+    }
+    return fail(AnswerError::bad_varint, at);
+  }
+  // One field at p (a group's fields inside it at `depth`); p moves past it.
+  bool field(const unsigned char*& p, const unsigned char* end, Field& f, int depth) noexcept {
+    const unsigned char* at = p;
+    std::uint64_t tag = 0;
+    if (!varint(p, end, tag, 5)) return false;
+    tag &= 0xFFFF'FFFFU;
+    f.number = static_cast<std::uint32_t>(tag >> 3);
+    f.wire = static_cast<std::uint32_t>(tag & 7U);
+    if (f.number == 0) return fail(AnswerError::bad_field_number, at);
+    switch (f.wire) {
+      case 0:
+        return varint(p, end, f.varint, 10);
+      case 1:
+      case 5: {
+        const std::size_t n = f.wire == 1 ? 8 : 4;
+        if (static_cast<std::size_t>(end - p) < n) return fail(AnswerError::truncated, p);
+        p += n;
+        return true;
+      }
+      case 2: {  // a length is at most 5 bytes, as protobuf reads it (below 2 GiB)
+        const unsigned char* length_at = p;
+        if (!varint(p, end, f.varint, 5)) {
+          if (error_.error == AnswerError::bad_varint) error_.error = AnswerError::bad_length;
+          return false;
+        }
+        if (f.varint > static_cast<std::uint64_t>(end - p)) return fail(AnswerError::bad_length, length_at);
+        f.data = p;
+        p += f.varint;
+        return true;
+      }
+      case 3: {  // a group: its fields up to the end-group tag of the same number
+        if (depth >= kMaxDepth) return fail(AnswerError::too_deep, at);
+        for (;;) {
+          if (p == end) return fail(AnswerError::truncated, p);
+          const unsigned char* inner_at = p;
+          std::uint64_t inner = 0;
+          if (!varint(p, end, inner, 5)) return false;
+          inner &= 0xFFFF'FFFFU;
+          if ((inner & 7U) == 4) {
+            if ((inner >> 3) != f.number) return fail(AnswerError::bad_wire_type, inner_at);
+            return true;
+          }
+          p = inner_at;
+          Field g;
+          if (!field(p, end, g, depth + 1)) return false;
+        }
+      }
+      default:  // 4 (an end-group tag outside its group), 6, 7
+        return fail(AnswerError::bad_wire_type, at);
+    }
+  }
+  const unsigned char* begin_;
+  AnswerDecode error_;
+};
+
+template <std::size_t N>
+void keep_text(const ProtoReader::Field& f, std::array<char, N>& out, std::size_t& size) noexcept {
+  size = static_cast<std::size_t>(f.varint);
+  std::memcpy(out.data(), f.data, std::min(size, N));
+}
+
+}  // namespace
+
+const char* answer_error_name(AnswerError e) noexcept {
+  switch (e) {
+    case AnswerError::none: return "none";
+    case AnswerError::truncated: return "truncated";
+    case AnswerError::bad_varint: return "a varint longer than 10 bytes";
+    case AnswerError::bad_length: return "a length past the end";
+    case AnswerError::bad_wire_type: return "a wire type out of place";
+    case AnswerError::bad_field_number: return "field number 0";
+    case AnswerError::missing_id: return "a robot's feedback without its id";
+    case AnswerError::too_deep: return "groups nested more than 100 deep";
+  }
+  return "?";
+}
+
+AnswerDecode decode_ssl_sim_answer(std::span<const unsigned char> in, std::uint32_t id, SslSimAnswer& out) noexcept {
+  out = SslSimAnswer{};
+  const unsigned char* begin = in.data();
+  const unsigned char* end = begin + in.size();
+  ProtoReader r(begin);
+  const bool ok = r.message(begin, end, 0, [&](const ProtoReader::Field& f) {
+    if (f.wire != 2 || (f.number != 1 && f.number != 2)) return true;  // not the protocol's: skipped
+    const unsigned char* sub_end = f.data + f.varint;
+    if (f.number == 1) {  // SimulatorError: the first one is kept
+      const bool first = out.errors++ == 0;
+      return r.message(f.data, sub_end, 1, [&](const ProtoReader::Field& e) {
+        if (first && e.wire == 2 && e.number == 1) keep_text(e, out.code, out.code_size);
+        if (first && e.wire == 2 && e.number == 2) keep_text(e, out.message, out.message_size);
+        return true;
+      });
+    }
+    bool has_id = false;  // RobotFeedback: id is required
+    std::uint32_t robot = 0;
+    bool contact = false;
+    if (!r.message(f.data, sub_end, 1, [&](const ProtoReader::Field& b) {
+          if (b.wire == 0 && b.number == 1) {
+            has_id = true;
+            robot = static_cast<std::uint32_t>(b.varint);
+          }
+          if (b.wire == 0 && b.number == 2) contact = b.varint != 0;
+          return true;
+        })) {
+      return false;
+    }
+    if (!has_id) return r.fail(AnswerError::missing_id, f.data);
+    if (robot == id) {
+      out.feedback = true;
+      out.ball_contact = contact;
+    }
+    return true;
+  });
+  return ok ? AnswerDecode{} : r.error();
+}
+
+std::string printable(std::span<const char> kept, std::size_t whole) {
+  std::string s;
+  for (std::size_t i = 0; i < kept.size() && i < whole; ++i) {
+    const char c = kept[i];
+    s += c >= 0x20 && c < 0x7F ? c : '?';
+  }
+  if (whole > kept.size()) s += " (cut)";
+  return s;
+}
+
 // ---- serial bridge -----------------------------------------------------------------------------------
 
 std::uint8_t crc8(std::span<const unsigned char> bytes) noexcept {

@@ -158,6 +158,67 @@ rt::WriteStatus UdpLinkTransport::send(const unsigned char* bytes, std::size_t s
   return errno == EAGAIN || errno == ENOBUFS ? rt::WriteStatus::would_block : rt::WriteStatus::failed;
 }
 
+namespace {
+void bump(std::atomic<std::uint64_t>& n) noexcept { n.store(n.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed); }
+}  // namespace
+
+void SslSimTransport::read_answers() noexcept {
+  UdpSender& s = socket();
+  for (int k = 0; k < kAnswersPerWrite; ++k) {
+    const UdpReceiver::Datagram d = s.receive_now(answer_.data(), answer_.size());
+    if (!d.ready) return;
+    if (d.from != s.to_address() || d.from_port != s.to_port()) {
+      bump(foreign_);
+      continue;
+    }
+    bump(answers_);
+    const AnswerDecode r = d.truncated ? AnswerDecode{AnswerError::bad_length, answer_.size()}
+                                       : decode_ssl_sim_answer({answer_.data(), d.size}, id_, decoded_);
+    if (r.error != AnswerError::none) {
+      bump(malformed_);
+    } else {
+      errors_.store(errors_.load(std::memory_order_relaxed) + decoded_.errors, std::memory_order_relaxed);
+      if (decoded_.feedback) contact_.store(decoded_.ball_contact ? BallContact::yes : BallContact::no, std::memory_order_relaxed);
+    }
+    if ((r.error != AnswerError::none || decoded_.errors > 0) && !news_full_.load(std::memory_order_acquire)) {
+      news_.malformed = r;
+      news_.size = d.truncated ? answer_.size() + 1 : d.size;
+      if (r.error == AnswerError::none) news_.answer = decoded_;
+      news_full_.store(true, std::memory_order_release);
+    }
+  }
+}
+
+LinkAnswers SslSimTransport::answers() const noexcept {
+  LinkAnswers a;
+  a.answers_back = true;
+  a.answers = answers_.load(std::memory_order_relaxed);
+  a.errors = errors_.load(std::memory_order_relaxed);
+  a.malformed = malformed_.load(std::memory_order_relaxed);
+  a.foreign = foreign_.load(std::memory_order_relaxed);
+  a.ball_contact = contact_.load(std::memory_order_relaxed);
+  return a;
+}
+
+std::string SslSimTransport::take_news() {
+  if (!news_full_.load(std::memory_order_acquire)) return "";
+  std::string out;
+  if (news_.malformed.error != AnswerError::none) {
+    out = news_.size > kSslSimAnswerMax
+              ? "an answer longer than " + std::to_string(kSslSimAnswerMax) + " bytes, dropped"
+              : "an answer that is not a RobotControlResponse (" + std::to_string(news_.size) + " bytes; byte " +
+                    std::to_string(news_.malformed.offset) + ": " + answer_error_name(news_.malformed.error) +
+                    "), dropped";
+  } else {
+    const SslSimAnswer& a = news_.answer;
+    out = "error " + (a.code_size > 0 ? printable(a.code, a.code_size) : std::string("(no code)"));
+    if (a.message_size > 0) out += ": " + printable(a.message, a.message_size);
+    if (a.errors > 1) out += " (and " + std::to_string(a.errors - 1) + " more in the same answer)";
+  }
+  news_full_.store(false, std::memory_order_release);
+  return out;
+}
+
 // ---- serial bridge -----------------------------------------------------------------------------------
 
 namespace {

@@ -49,8 +49,8 @@ struct StatusReport {
   static constexpr std::size_t kText = 64;
   static constexpr std::uint32_t kMagic = 0x54534141;  // "AAST" in memory
   // 2: the behaviours running and their reloads; 3: the recorder; 4: the vision sender; 5: standing_ms;
-  // 6: vision_process_pid; 7: vision_camera_silent_ms
-  static constexpr std::uint32_t kVersion = 7;
+  // 6: vision_process_pid; 7: vision_camera_silent_ms; 8: what the robots' links answer
+  static constexpr std::uint32_t kVersion = 8;
   std::uint32_t magic = kMagic;
   std::uint32_t version = kVersion;
   std::uint64_t sequence = 0;
@@ -105,8 +105,11 @@ struct StatusReport {
     float vx = 0, vy = 0, omega = 0;      // last command
     std::uint8_t kind = 0;                // shm::CommandKind of the last command
     std::uint8_t link_ok = 1;             // 0: its device failed or is missing
-    std::uint8_t reserved[2] = {};
-    std::uint64_t writes = 0, failed = 0, would_block = 0, keep_alives = 0, starvation_stops = 0;
+    std::uint8_t link_answers = 0;        // 1: its link reads what the far end answers (LinkAnswers)
+    std::uint8_t ball_contact = 0;        // BallContact: the newest feedback of the far end
+    std::uint64_t writes = 0, failed = 0, would_block = 0;
+    std::uint32_t keep_alives = 0, starvation_stops = 0;  // at most UINT32_MAX
+    std::uint32_t answers = 0, answer_errors = 0;  // LinkAnswers' answers and errors, at most UINT32_MAX
     std::uint64_t replans = 0;  // its path planner's grid searches so far
   };
   std::array<Robot, capacity::kRobotClients> robots{};
@@ -249,6 +252,36 @@ class StandstillWatch {
   std::int64_t stood_ns_ = 0;
 };
 
+// Whether a link whose far end answers every command (LinkAnswers::answers_back) has stopped
+// answering: the daemon's main thread feeds it the link's writes and answers so far, at its own
+// pace; it says `silent` once commands have gone out for `say_after_ns` with no answer (from the
+// first update that saw a write after the last answer, or after the start), then `answers` at the
+// next answer.
+class AnswerWatch {
+ public:
+  enum class Change : std::uint8_t { none, silent, answers };
+  explicit AnswerWatch(std::int64_t say_after_ns) noexcept : say_after_ns_(say_after_ns) {}
+  Change update(std::uint64_t writes, std::uint64_t answers, std::int64_t now_ns) noexcept;
+  // At a `silent`: the writes since the last answer (or the start); at an `answers`: the same as
+  // at the `silent` before it.
+  [[nodiscard]] std::uint64_t unanswered() const noexcept { return unanswered_; }
+  // At a `silent` or `answers`: how long the far end had not answered the writes since the last
+  // answer (from the first of them).
+  [[nodiscard]] std::int64_t quiet_ns() const noexcept { return quiet_ns_; }
+  [[nodiscard]] bool silent() const noexcept { return said_; }
+
+ private:
+  std::int64_t say_after_ns_;
+  bool started_ = false;
+  bool said_ = false;
+  std::uint64_t answers_ = 0;
+  std::uint64_t writes_at_answer_ = 0;
+  bool waiting_ = false;           // writes have gone out since the last answer (or the start)
+  std::int64_t unanswered_ns_ = 0;  // the update that saw the first of them
+  std::uint64_t unanswered_ = 0;
+  std::int64_t quiet_ns_ = 0;
+};
+
 // An external RouDi as the process's main thread last saw it: the one it connected to answers, none
 // answers (killed, crashed), or another one answers that does not know this process (iceoryx 2.0
 // cannot reconnect). An in-process RouDi always answers.
@@ -314,6 +347,11 @@ class ControlPc {
   // replaced, which no vision process can get past (`roudi`, asked only when a why is said: the
   // caller's watch of it, looked at then; none: it answers).
   [[nodiscard]] std::string standstill_news(const std::function<RouDiNow()>& roudi = {});
+  // The main thread, after service(): what the robots' links have heard from their far ends since
+  // the last call, one line each: an error the simulator answers (each text once a run), an answer
+  // that is not one, and, for links whose far end answers every command, that it stopped answering
+  // (for <control standstill_warning_ms>) or answers again.
+  [[nodiscard]] std::vector<std::string> link_news();
   // Every robot has stood for want of vision since the last `stopped` of standstill_news().
   [[nodiscard]] bool robots_standing() const noexcept { return standstill_.standing(); }
   [[nodiscard]] const StatusReport& status() const noexcept { return status_; }
@@ -336,6 +374,8 @@ class ControlPc {
   }
   [[nodiscard]] VisionCounts vision_counts() const noexcept;
   [[nodiscard]] std::string why_no_fresh_frame(RouDiNow roudi) const;
+  // The counters of the sender that serves `robot`; null when none does.
+  [[nodiscard]] const rt::SenderStats* sender_stats(std::size_t robot) const noexcept;
 
   const config::SystemConfig& cfg_;
   const behaviours::Table* table_;  // the behaviours the newest reports name
@@ -348,6 +388,10 @@ class ControlPc {
   std::unique_ptr<shm::Middleware> middleware_;
   std::vector<std::unique_ptr<LinkTransport>> transports_;
   std::vector<std::string> link_errors_;
+  // link_news(): per robot, its far end's silence, and the texts said (at most kSaidPerLink).
+  static constexpr std::size_t kSaidPerLink = 32;
+  std::vector<AnswerWatch> answer_watches_;
+  std::vector<std::vector<std::string>> said_news_;
   std::unique_ptr<Sim> sim_;
   std::unique_ptr<Vision> vision_;
   std::unique_ptr<ShmVisionSource> source_;

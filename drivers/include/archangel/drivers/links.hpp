@@ -7,7 +7,8 @@
 //                    hand so the sender allocates nothing) over UDP, one packet per command
 //   SSL simulation   RobotControl of the SSL simulation protocol (the project's
 //                    ssl_simulation_robot_control.proto, written by hand like grSim's) over UDP,
-//                    the port of the robot's team (grSim and the ER-Force simulator take it)
+//                    the port of the robot's team (grSim and the ER-Force simulator take it); the
+//                    simulator's answers (RobotControlResponse) read back without waiting
 //   serial bridge    a small framed protocol (below) over a termios tty at a configured baud
 //   Power Functions  the LEGO Power Functions RC protocol v1.20 (Combo PWM mode), as pulse/space
 //                    timings for a Linux LIRC device (/dev/lircN, LIRC_MODE_PULSE, 38 kHz)
@@ -19,7 +20,8 @@
 // from its sender thread; the other robots keep running.
 //
 // Threading: construct on the start-up thread (opens the device); write() on the one sender thread
-// that serves the robot; error()/describe() from any thread while no write runs (start-up, end).
+// that serves the robot; error()/describe() from any thread while no write runs (start-up, end);
+// answers() from any thread, take_news() from one other thread, at any time.
 #include <array>
 #include <atomic>
 #include <cstddef>
@@ -64,6 +66,40 @@ inline constexpr std::uint16_t kSslSimYellowPort = 10302;
 // Returns the size written into `out`.
 [[nodiscard]] std::size_t encode_ssl_sim(const shm::Command& c, std::uint32_t id,
                                          std::span<unsigned char, kSslSimPacketMax> out) noexcept;
+
+// What the simulator answers a RobotControl with (RobotControlResponse, to the address and port it
+// came from): the errors it found in it (SimulatorError: a code and a message) and each robot's
+// feedback (RobotFeedback: id, dribbler_ball_contact). Read by hand from the proto2 wire format,
+// like the commands are written, so that the sender reads it without allocating.
+inline constexpr std::size_t kSslSimAnswerMax = 2048;  // a longer datagram is counted as malformed
+struct SslSimAnswer {
+  static constexpr std::size_t kCode = 48;
+  static constexpr std::size_t kMessage = 160;
+  std::uint32_t errors = 0;  // SimulatorError messages in the answer
+  // The first error's code and message as sent (not terminated; cut to fit, `*_size` the whole
+  // length): text from another program, to be made printable before it is shown (printable()).
+  std::array<char, kCode> code{};
+  std::array<char, kMessage> message{};
+  std::size_t code_size = 0, message_size = 0;
+  bool feedback = false;      // the answer has feedback for the robot asked about
+  bool ball_contact = false;  // its dribbler_ball_contact (the last, if it has several)
+};
+enum class AnswerError : std::uint8_t { none, truncated, bad_varint, bad_length, bad_wire_type, bad_field_number,
+                                       missing_id, too_deep };
+[[nodiscard]] const char* answer_error_name(AnswerError e) noexcept;
+struct AnswerDecode {
+  AnswerError error = AnswerError::none;
+  std::size_t offset = 0;  // the byte where it goes wrong
+};
+// Decodes one RobotControlResponse from `in`, with the feedback of robot `id`, into `out`. As
+// protobuf does, fields it does not know (or of another wire type than the protocol's) are skipped,
+// groups included (with the messages, nested at most 100 deep); a message protobuf would refuse is refused, with the
+// byte where it goes wrong.
+[[nodiscard]] AnswerDecode decode_ssl_sim_answer(std::span<const unsigned char> in, std::uint32_t id,
+                                                 SslSimAnswer& out) noexcept;
+// Text another program sent, cut and shown safely: every byte outside printable ASCII as '?', and
+// " (cut)" when `whole` was longer than `kept`. Not on the sender thread (builds a string).
+[[nodiscard]] std::string printable(std::span<const char> kept, std::size_t whole);
 
 // ---- serial bridge ----------------------------------------------------------------------------------
 //
@@ -216,9 +252,27 @@ class SerialPort {
 // Whether `baud` is one termios supports (50 .. 4000000).
 [[nodiscard]] bool supported_baud(std::uint32_t baud) noexcept;
 
+// What a link's far end has answered so far: the SSL simulation protocol's simulator answers every
+// RobotControl; the other links only send (answers_back false, the rest 0).
+enum class BallContact : std::uint8_t { unknown = 0, no = 1, yes = 2 };
+struct LinkAnswers {
+  bool answers_back = false;    // the link reads what its far end answers
+  std::uint64_t answers = 0;    // answers read
+  std::uint64_t errors = 0;     // errors they reported (SimulatorError messages)
+  std::uint64_t malformed = 0;  // datagrams from the far end that were not an answer (or too long)
+  std::uint64_t foreign = 0;    // datagrams to the link's socket from another address or port, dropped
+  BallContact ball_contact = BallContact::unknown;  // the newest feedback for the robot
+};
+
 // What every link transport offers besides rt::Transport.
 class LinkTransport : public rt::Transport {
  public:
+  // What the far end has answered (any thread).
+  [[nodiscard]] virtual LinkAnswers answers() const noexcept { return {}; }
+  // What the far end said last that a person should read, once it is there to take ("error CODE:
+  // MESSAGE", "an answer that is not a RobotControlResponse: ..."); "" when nothing came since the
+  // last call. Builds a string: one thread other than the sender takes it (the daemon's main thread).
+  [[nodiscard]] virtual std::string take_news() { return ""; }
   // The last open error (device missing, not a LIRC device), "" when the device is open. Builds a
   // string: not on the sender thread.
   [[nodiscard]] virtual std::string error() const = 0;
@@ -249,6 +303,7 @@ class UdpLinkTransport : public LinkTransport {
   UdpLinkTransport(const char* protocol, const UdpEndpoint& to, shm::Team team, std::uint32_t id);
   // Sends one datagram; a failure is counted, and would_block when the socket is only full.
   rt::WriteStatus send(const unsigned char* bytes, std::size_t size) noexcept;
+  [[nodiscard]] UdpSender& socket() noexcept { return socket_; }
   shm::Team team_;
   std::uint32_t id_;
 
@@ -268,18 +323,41 @@ class GrSimTransport final : public UdpLinkTransport {
   std::array<unsigned char, kGrSimPacketMax> buffer_{};
 };
 
-// The SSL simulation protocol's robot control: one RobotControl datagram per command. What the
-// simulator answers (RobotControlResponse) is not read.
+// The SSL simulation protocol's robot control: one RobotControl datagram per command. After each
+// write the sender reads what the simulator has answered since (RobotControlResponse, to the socket
+// the commands leave from; from the simulator's address and port only), without waiting: its
+// errors and this robot's dribbler contact (answers(), take_news()).
 class SslSimTransport final : public UdpLinkTransport {
  public:
   SslSimTransport(const UdpEndpoint& to, shm::Team team, std::uint32_t id)
       : UdpLinkTransport("SSL simulation", to, team, id) {}
   rt::WriteStatus write(const shm::Command& command) noexcept override {
-    return send(buffer_.data(), encode_ssl_sim(command, id_, buffer_));
+    const rt::WriteStatus s = send(buffer_.data(), encode_ssl_sim(command, id_, buffer_));
+    read_answers();
+    return s;
   }
+  [[nodiscard]] LinkAnswers answers() const noexcept override;
+  [[nodiscard]] std::string take_news() override;
 
  private:
+  // Answers read after one write at most: more wait for the next (the socket keeps them).
+  static constexpr int kAnswersPerWrite = 4;
+  void read_answers() noexcept;
   std::array<unsigned char, kSslSimPacketMax> buffer_{};
+  std::array<unsigned char, kSslSimAnswerMax> answer_{};
+  SslSimAnswer decoded_;
+  // Counters: the sender thread writes, any thread reads.
+  std::atomic<std::uint64_t> answers_{0}, errors_{0}, malformed_{0}, foreign_{0};
+  std::atomic<BallContact> contact_{BallContact::unknown};
+  // What to say: the sender thread fills it while news_full_ is false, then sets it; take_news()
+  // reads it while it is true, then clears it (one slot handed between two threads, no lock).
+  struct News {
+    SslSimAnswer answer;  // an answer with errors (the first one's code and message)
+    AnswerDecode malformed;
+    std::size_t size = 0;  // a malformed datagram's length; over kSslSimAnswerMax: too long
+  };
+  News news_;
+  std::atomic<bool> news_full_{false};
 };
 
 class SerialBridgeTransport final : public LinkTransport {

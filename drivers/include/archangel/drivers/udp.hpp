@@ -35,6 +35,7 @@ class UdpReceiver {
     bool truncated = false;  // the datagram was larger than the buffer (the rest is lost)
     bool ready = false;      // false: timeout (or interrupted) with nothing received
     std::uint32_t from = 0;  // the sender's IPv4 address, host byte order
+    std::uint16_t from_port = 0;
   };
   // Waits up to `timeout_ms` for one datagram.
   [[nodiscard]] Datagram receive(void* buffer, std::size_t capacity, int timeout_ms) noexcept;
@@ -57,6 +58,12 @@ class UdpSender {
   ~UdpSender();
   // One datagram; false when the system refused it (errno kept for the caller's counters).
   [[nodiscard]] bool send(const void* data, std::size_t size) noexcept;
+  // A datagram sent back to this socket (to the address and port it sends from), if one is there
+  // now: never waits. Anyone may send one: `from` and `from_port` say who did.
+  [[nodiscard]] UdpReceiver::Datagram receive_now(void* buffer, std::size_t capacity) noexcept;
+  // The address and port it sends to (host byte order).
+  [[nodiscard]] std::uint32_t to_address() const noexcept;
+  [[nodiscard]] std::uint16_t to_port() const noexcept { return to_.port; }
   [[nodiscard]] std::string describe() const;
 
  private:
