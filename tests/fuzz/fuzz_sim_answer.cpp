@@ -33,7 +33,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   (void)drivers::printable(ours.message, ours.message_size);
 
   archangel::sslsim::RobotControlResponse theirs;
-  const bool parsed = theirs.ParseFromArray(data, static_cast<int>(size));
+  // ParseFromArray without its log line for a missing required field.
+  const bool parsed = theirs.ParsePartialFromArray(data, static_cast<int>(size)) && theirs.IsInitialized();
   if (parsed != (d.error == drivers::AnswerError::none)) std::abort();
   if (!parsed) return 0;
   if (static_cast<int>(ours.errors) != theirs.errors_size()) std::abort();
