@@ -93,8 +93,8 @@ struct AnswerDecode {
 };
 // Decodes one RobotControlResponse from `in`, with the feedback of robot `id`, into `out`. As
 // protobuf does, fields it does not know (or of another wire type than the protocol's) are skipped,
-// groups included (with the messages, nested at most 100 deep); a message protobuf would refuse is refused, with the
-// byte where it goes wrong.
+// groups included (nested with the messages at most 100 deep); a message protobuf would refuse is
+// refused, with the byte where it goes wrong (fuzz_sim_answer holds it to protobuf's parser).
 [[nodiscard]] AnswerDecode decode_ssl_sim_answer(std::span<const unsigned char> in, std::uint32_t id,
                                                  SslSimAnswer& out) noexcept;
 // Text another program sent, cut and shown safely: every byte outside printable ASCII as '?', and
