@@ -430,6 +430,8 @@ class Loader {
     ipv4_attr(a, "address", l.address);
     if (e.attribute("port") != nullptr) l.port_set = true;
     whole(a, "port", l.port, 1, 65535, "a UDP port");
+    if (e.attribute("status_port") != nullptr) l.status_port_set = true;
+    whole(a, "status_port", l.status_port, 0, 65535, "a UDP port (0: not read)");
     whole(a, "baud", l.baud, 50, 4'000'000, "a baud rate");
     whole(a, "channel", l.channel, 0, 15, "a channel");
     whole(a, "sequencing", l.sequencing, 0, 64, "a queue length");

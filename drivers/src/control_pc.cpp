@@ -297,6 +297,7 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
       }
       transports_.push_back(std::move(t));
     }
+    open_grsim_status(cfg);
   }
   for (const auto& w : configuration_warnings(cfg)) link_errors_.push_back(w.message);
   if (cfg.vision.source == config::VisionSource::udp) {
@@ -410,6 +411,7 @@ bool ControlPc::service() {
     }
   }
   if (any) status_.frame_age_ns = r.header.frame_age_ns;
+  for (auto& status : grsim_status_) status->poll();  // grSim's robot status (never waits)
   const std::int64_t now = rt::monotonic_ns();
   if (now >= next_status_ns_) {
     next_status_ns_ = now + 1'000'000'000;
@@ -569,6 +571,47 @@ void ControlPc::make_status(bool running) {
       out.answers = at_most_u32(a.answers);
       out.answer_errors = at_most_u32(a.errors);
     }
+    if (const GrSimStatusReceiver::Robot* g = grsim_status_of(i); g != nullptr) {
+      out.link_answers = 1;
+      out.answers = at_most_u32(g->messages);
+      out.answer_errors = 0;
+      out.ball_contact = static_cast<std::uint8_t>(!g->said ? BallContact::unknown
+                                                   : g->infrared ? BallContact::yes
+                                                                 : BallContact::no);
+    }
+  }
+}
+
+namespace {
+
+// Where grSim says a robot's status: 0 for no grsim link, or <link status_port="0">.
+std::uint16_t grsim_status_port(const config::RobotConfig& r) noexcept {
+  if (r.link.type != config::LinkType::grsim) return 0;
+  if (r.link.status_port_set) return r.link.status_port;
+  return r.team == shm::Team::blue ? kGrSimBlueStatusPort : kGrSimYellowStatusPort;
+}
+
+}  // namespace
+
+void ControlPc::open_grsim_status(const config::SystemConfig& cfg) {
+  robot_status_.assign(cfg.robots.size(), -1);
+  for (std::size_t i = 0; i < cfg.robots.size(); ++i) {
+    const std::uint16_t port = grsim_status_port(cfg.robots[i]);
+    if (port == 0) continue;
+    for (std::size_t k = 0; k < i && robot_status_[i] < 0; ++k) {  // a team's robots share one
+      if (robot_status_[k] >= 0 && grsim_status_port(cfg.robots[k]) == port &&
+          cfg.robots[k].link.address == cfg.robots[i].link.address) {
+        robot_status_[i] = robot_status_[k];
+      }
+    }
+    if (robot_status_[i] >= 0) continue;
+    try {
+      grsim_status_.push_back(std::make_unique<GrSimStatusReceiver>(port, cfg.robots[i].link.address));
+      robot_status_[i] = static_cast<int>(grsim_status_.size() - 1);
+    } catch (const std::exception& e) {
+      link_errors_.push_back("robot '" + cfg.robots[i].name + "': grSim's robot status is not read (" + e.what() +
+                             "): its ball contact and kicks are not shown (<link status_port>)");
+    }
   }
 }
 
@@ -585,6 +628,11 @@ std::vector<std::string> ControlPc::link_news() {
   std::vector<std::string> out;
   if (!started_) return out;
   const std::int64_t now = rt::monotonic_ns();
+  for (auto& status : grsim_status_) {
+    if (const std::string news = status->take_news(); !news.empty()) {
+      out.push_back("warning: grSim's robot status on UDP port " + std::to_string(status->port()) + ": " + news);
+    }
+  }
   for (std::size_t i = 0; i < transports_.size(); ++i) {
     LinkTransport& link = *transports_[i];
     const std::string robot = "robot '" + cfg_.robots[i].name + "' (" + link.describe() + ")";
@@ -646,6 +694,12 @@ AnswerWatch::Change AnswerWatch::update(std::uint64_t writes, std::uint64_t answ
     return Change::silent;
   }
   return Change::none;
+}
+
+const GrSimStatusReceiver::Robot* ControlPc::grsim_status_of(std::size_t robot) const noexcept {
+  if (robot >= robot_status_.size() || robot_status_[robot] < 0) return nullptr;
+  const auto& receiver = *grsim_status_[static_cast<std::size_t>(robot_status_[robot])];
+  return &receiver.robot(cfg_.robots[robot].id);
 }
 
 void ControlPc::stop() {
@@ -710,6 +764,13 @@ std::string ControlPc::summary() const {
       out += std::string(k == 0 ? " " : ", ") + cfg_.robots[i].name + " (" +
              (cfg_.robots[i].team == shm::Team::blue ? "blue " : "yellow ") + std::to_string(cfg_.robots[i].id) + ", " +
              cfg_.robots[i].kind + ", root " + cfg_.robots[i].root + ") -> " + status_.robots[i].link.data();
+    }
+    out += "\n";
+  }
+  for (std::size_t r = 0; r < grsim_status_.size(); ++r) {
+    out += "grSim robot status: UDP port " + std::to_string(grsim_status_[r]->port()) + " for";
+    for (std::size_t i = 0; i < robot_status_.size(); ++i) {
+      if (robot_status_[i] == static_cast<int>(r)) out += " " + cfg_.robots[i].name;
     }
     out += "\n";
   }
@@ -873,11 +934,24 @@ std::string ControlPc::statistics() const {
     }
     out += recorder_->error().empty() ? "\n" : "; stopped: " + recorder_->error() + "\n";
   }
+  for (const auto& status : grsim_status_) {
+    if (status->malformed() > 0 || status->foreign() > 0) {
+      out += "grSim robot status on UDP port " + std::to_string(status->port()) + ": " +
+             std::to_string(status->datagrams()) + " datagrams from grSim, " + std::to_string(status->malformed()) +
+             " of them malformed; " + std::to_string(status->foreign()) + " from another sender dropped\n";
+    }
+  }
   for (std::size_t i = 0; i < transports_.size(); ++i) {
     const LinkTransport* link = transports_[i].get();
     if (link->failures() > 0) {
       out += "robot '" + cfg_.robots[i].name + "': " + std::to_string(link->failures()) + " failed writes on " +
              link->describe() + (link->error().empty() ? "" : " (" + link->error() + ")") + "\n";
+    }
+    if (const GrSimStatusReceiver::Robot* g = grsim_status_of(i); g != nullptr) {
+      out += "robot '" + cfg_.robots[i].name + "': grSim said its status " + std::to_string(g->messages) +
+             " times on UDP port " + std::to_string(grsim_status_[static_cast<std::size_t>(robot_status_[i])]->port()) +
+             " (flat kicks " + std::to_string(g->flat_kicks) + ", chips " + std::to_string(g->chip_kicks) +
+             (g->said ? std::string("; ball contact ") + (g->infrared ? "yes" : "no") + " last" : "") + ")\n";
     }
     if (const LinkAnswers a = link->answers(); a.answers_back) {
       out += "robot '" + cfg_.robots[i].name + "': " + std::to_string(a.answers) + " answers from the simulator on " +

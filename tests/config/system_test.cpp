@@ -155,6 +155,23 @@ TEST(SystemConfig, AnSslSimulationLinkKnowsWhetherItsPortWasGiven) {
   EXPECT_EQ(cfg->robots[1].link.address, "10.0.0.7");
 }
 
+TEST(SystemConfig, AGrSimLinkKnowsWhetherItsStatusPortWasGiven) {
+  Diagnostics d;
+  const auto cfg = parse(R"(<robot_kind name="k"/><robot name="a" kind="k"><link type="grsim"/></robot>
+<robot name="b" kind="k" id="1"><link type="grsim" status_port="40011"/></robot>
+<robot name="c" kind="k" id="2"><link type="grsim" status_port="0"/></robot>)",
+                         d);
+  ASSERT_TRUE(cfg) << ::testing::PrintToString(messages(d));
+  EXPECT_FALSE(cfg->robots[0].link.status_port_set);
+  EXPECT_TRUE(cfg->robots[1].link.status_port_set);
+  EXPECT_EQ(cfg->robots[1].link.status_port, 40011);
+  EXPECT_TRUE(cfg->robots[2].link.status_port_set);
+  EXPECT_EQ(cfg->robots[2].link.status_port, 0) << "not read";
+  EXPECT_NE(error_of(R"(<robot_kind name="k"/><robot name="a" kind="k"><link status_port="65536"/></robot>)")
+                .find("'status_port' of <link> is 65536: expected a UDP port (0: not read) of at most 65535"),
+            std::string::npos);
+}
+
 TEST(SystemConfig, EveryBadValueIsLocatedAndSaysWhatWasExpected) {
   EXPECT_EQ(error_of(R"(<control standstill_warning_ms="50"/>)"),
             "c.xml:2:33: error: 'standstill_warning_ms' of <control> is 50: expected at least 100 [out-of-range]");

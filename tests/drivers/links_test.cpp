@@ -339,6 +339,74 @@ TEST(SslSim, TransportReadsTheSimulatorsAnswersWithoutAllocating) {
   EXPECT_EQ(tx.take_news(), "an answer that is not a RobotControlResponse (2 bytes; byte 1: a length past the end), dropped");
 }
 
+// ---- grSim's robot status ------------------------------------------------------------------------
+
+std::string robots_status(std::initializer_list<std::array<int, 4>> robots) {
+  grsim::Robots_Status st;
+  for (const auto& r : robots) {
+    auto* s = st.add_robots_status();
+    s->set_robot_id(r[0]);
+    s->set_infrared(r[1] != 0);
+    s->set_flat_kick(r[2] != 0);
+    s->set_chip_kick(r[3] != 0);
+  }
+  return st.SerializeAsString();
+}
+
+TEST(GrSimStatus, ReadsARobotsStatusAsProtobufWritesIt) {
+  const std::string bytes = robots_status({{3, 1, 1, 0}, {5, 0, 0, 1}, {-2, 1, 0, 0}});
+  GrSimStatus st;
+  const AnswerDecode d = decode_grsim_status({reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()}, st);
+  ASSERT_EQ(d.error, AnswerError::none) << d.offset;
+  ASSERT_EQ(st.count, 3U);
+  EXPECT_EQ(st.robots[0].robot_id, 3);
+  EXPECT_TRUE(st.robots[0].infrared);
+  EXPECT_TRUE(st.robots[0].flat_kick);
+  EXPECT_FALSE(st.robots[0].chip_kick);
+  EXPECT_EQ(st.robots[1].robot_id, 5);
+  EXPECT_TRUE(st.robots[1].chip_kick);
+  EXPECT_EQ(st.robots[2].robot_id, -2) << "an int32, as the protocol has it";
+  // Every field of a robot's status is required, as protobuf holds it.
+  const std::string partial("\x0a\x04\x08\x03\x10\x01", 6);
+  EXPECT_EQ(decode_grsim_status({reinterpret_cast<const unsigned char*>(partial.data()), partial.size()}, st).error,
+            AnswerError::missing_field);
+  grsim::Robots_Status p;
+  EXPECT_FALSE(p.ParseFromString(partial));
+}
+
+TEST(GrSimStatus, TheReceiverTakesGrSimsStatusAndDropsAnotherSenders) {
+  GrSimStatusReceiver rx(0, "127.0.0.1");
+  UdpSender grsim(UdpEndpoint{"127.0.0.1", rx.port(), "0.0.0.0"});
+  UdpSender other(UdpEndpoint{"127.0.0.1", rx.port(), "127.0.0.2"});
+  EXPECT_FALSE(rx.robot(3).said);
+  const std::string kick = robots_status({{3, 1, 1, 0}});
+  const std::string held = robots_status({{3, 1, 0, 0}, {20, 1, 1, 1}});  // 20: no such robot, skipped
+  const std::string lost = robots_status({{3, 0, 0, 1}});
+  for (const std::string* d : {&kick, &held, &lost}) ASSERT_TRUE(grsim.send(d->data(), d->size()));
+  ASSERT_TRUE(other.send(kick.data(), kick.size()));
+  ASSERT_TRUE(grsim.send("\x0a\x09", 2));
+  rx.poll();
+  const auto& r = rx.robot(3);
+  EXPECT_TRUE(r.said);
+  EXPECT_EQ(r.messages, 3U);
+  EXPECT_EQ(r.flat_kicks, 1U);
+  EXPECT_EQ(r.chip_kicks, 1U);
+  EXPECT_FALSE(r.infrared) << "the newest says it lost the ball";
+  EXPECT_FALSE(rx.robot(20).said);
+  EXPECT_EQ(rx.datagrams(), 4U);
+  EXPECT_EQ(rx.malformed(), 1U);
+  EXPECT_EQ(rx.foreign(), 1U);
+  EXPECT_EQ(rx.take_news(), "a datagram that is not a Robots_Status (2 bytes; byte 1: a length past the end), dropped");
+  EXPECT_EQ(rx.take_news(), "");
+  ASSERT_TRUE(grsim.send("\x0a\x09", 2));
+  rx.poll();
+  EXPECT_EQ(rx.malformed(), 2U);
+  EXPECT_EQ(rx.take_news(), "") << "said once";
+  test::UdpPeer holder;  // has its port without sharing it
+  EXPECT_THROW(GrSimStatusReceiver(holder.port(), "127.0.0.1"), std::runtime_error);
+  EXPECT_THROW(GrSimStatusReceiver(0, "grsim.local"), std::runtime_error) << "not an IPv4 address";
+}
+
 // ---- serial bridge -----------------------------------------------------------------------------------
 
 TEST(SerialFrame, RoundTripsAndSaturates) {

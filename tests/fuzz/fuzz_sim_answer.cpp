@@ -1,6 +1,7 @@
-// Fuzz target: the SSL simulation link's reader of the simulator's answers (decode_ssl_sim_answer),
-// held to protobuf's own parser of the same message: whatever one takes the other takes, with the
-// same errors (their count, the first one's code and message) and the same feedback for a robot.
+// Fuzz target: the readers of what the simulators say back to the links, held to protobuf's own
+// parser of the same bytes: whatever one takes the other takes, with the same contents. The SSL
+// simulation protocol's answers (decode_ssl_sim_answer: the errors' count, the first one's code and
+// message, the feedback for a robot) and grSim's robot status (decode_grsim_status).
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -10,6 +11,7 @@
 
 #include <archangel/drivers/links.hpp>
 
+#include "grsim_packet.pb.h"
 #include "ssl_simulation_robot_control.pb.h"
 
 using namespace archangel;
@@ -20,9 +22,30 @@ bool same_text(const std::string& whole, const char* kept, std::size_t capacity,
   return whole.size() == size && std::memcmp(whole.data(), kept, std::min(size, capacity)) == 0;
 }
 
+// grSim's Robots_Status: the same robots, in order, with the same flags.
+void check_grsim_status(const std::uint8_t* data, std::size_t size) {
+  drivers::GrSimStatus ours;
+  const drivers::AnswerDecode d = drivers::decode_grsim_status({data, size}, ours);
+  if (d.error != drivers::AnswerError::none && d.offset > size) std::abort();
+  archangel::grsim::Robots_Status theirs;
+  const bool parsed = theirs.ParsePartialFromArray(data, static_cast<int>(size)) && theirs.IsInitialized();
+  if (parsed != (d.error == drivers::AnswerError::none)) std::abort();
+  if (!parsed) return;
+  if (static_cast<int>(ours.count) != theirs.robots_status_size()) std::abort();
+  for (std::size_t i = 0; i < ours.count && i < ours.robots.size(); ++i) {
+    const auto& t = theirs.robots_status(static_cast<int>(i));
+    const auto& o = ours.robots[i];
+    if (o.robot_id != t.robot_id() || o.infrared != t.infrared() || o.flat_kick != t.flat_kick() ||
+        o.chip_kick != t.chip_kick()) {
+      std::abort();
+    }
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  check_grsim_status(data, size);
   // The robot asked about: the first byte, so that inputs find both its feedback and others'.
   const std::uint32_t id = size > 0 ? data[0] % 8 : 0;
   const std::span<const unsigned char> in(data, size);

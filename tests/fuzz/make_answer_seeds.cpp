@@ -1,10 +1,11 @@
 // Writes a seed corpus for fuzz_sim_answer: answers as a simulator sends them (feedback for a team's
 // robots, with and without the ball; errors with a code and a message; the custom feedback), built
-// with protobuf.
+// with protobuf; and grSim's robot status for a team.
 #include <cstdio>
 #include <fstream>
 #include <string>
 
+#include "grsim_packet.pb.h"
 #include "ssl_simulation_robot_control.pb.h"
 
 int main(int argc, char** argv) {
@@ -34,5 +35,15 @@ int main(int argc, char** argv) {
   write(r);
   r.clear_feedback();
   write(r);
+  archangel::grsim::Robots_Status status;
+  for (std::int32_t id = 0; id < 6; ++id) {
+    auto* st = status.add_robots_status();
+    st->set_robot_id(id);
+    st->set_infrared(id % 2 == 0);
+    st->set_flat_kick(id == 1);
+    st->set_chip_kick(id == 4);
+    std::ofstream(std::string(argv[1]) + "/status-" + std::to_string(id) + ".bin", std::ios::binary)
+        << status.SerializeAsString();
+  }
   return 0;
 }

@@ -64,7 +64,8 @@ class Daemon : public ::testing::Test {
   }
   void TearDown() override { fs::remove_all(dir_); }
 
-  std::string write_config(std::uint16_t vision_port, std::uint16_t grsim_port) {
+  // status_port: where grSim would say the robot's status (0: not read).
+  std::string write_config(std::uint16_t vision_port, std::uint16_t grsim_port, std::uint16_t status_port = 0) {
     const std::string src = test::source_dir();
     const std::string path = (dir_ / "control-pc.xml").string();
     std::ofstream(path) << R"(<archangel>
@@ -74,7 +75,8 @@ class Daemon : public ::testing::Test {
   <shm roudi="in_process" app_name="archangel_e2e"/>
   <control period_us="10000" vision_timeout_ms="200"/>
   <robot name="striker" team="blue" id="3" kind="ssl" root="shooting">
-    <link type="grsim" address="127.0.0.1" port=")" << grsim_port << R"(" interval_ms="10" keep_alive_ms="100" stop_after_ms="500"/>
+    <link type="grsim" address="127.0.0.1" port=")" << grsim_port << R"(" status_port=")" << status_port
+                        << R"(" interval_ms="10" keep_alive_ms="100" stop_after_ms="500"/>
   </robot>
 </archangel>
 )";
@@ -110,7 +112,8 @@ drivers::SslObject at(float bx, float by, float orientation, std::uint32_t id = 
 TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
   const std::uint16_t vision_port = free_port();
-  const std::string config = write_config(vision_port, grsim.port());
+  const std::uint16_t status_port = free_port();
+  const std::string config = write_config(vision_port, grsim.port(), status_port);
 
   // The daemon, until SIGTERM after 6.7 s: 0.7 s after camera 0 (below) has been silent for 1 s. The
   // daemon says it from the vision thread's counters as they are, within its 5 ms pace (the status
@@ -127,6 +130,20 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   // port, its robot 3 elsewhere: its datagrams are dropped, said, and the robot still kicks.
   drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
   drivers::UdpSender other_field(drivers::UdpEndpoint{"127.0.0.1", vision_port, "127.0.0.2"});
+  // grSim's robot status (from 127.0.0.1, the link's address): at 0.5 s robot 3 touches the ball
+  // and kicks; at 1 s it still touches it. Another program's (from 127.0.0.2) is dropped.
+  drivers::UdpSender grsim_status(drivers::UdpEndpoint{"127.0.0.1", status_port, "0.0.0.0"});
+  drivers::UdpSender other_status(drivers::UdpEndpoint{"127.0.0.1", status_port, "127.0.0.2"});
+  const auto robot_status = [](bool kick) {
+    grsim::Robots_Status st;
+    auto* r = st.add_robots_status();
+    r->set_robot_id(3);
+    r->set_infrared(true);
+    r->set_flat_kick(kick);
+    r->set_chip_kick(false);
+    return st.SerializeAsString();
+  };
+  int statuses_sent = 0;
   std::vector<Command> commands;
   std::atomic<bool> listening{true};
   std::thread listener([&] {
@@ -172,6 +189,12 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
       s.balls = {at(2000, 1200, 0)};
       const std::string c = drivers::encode_ssl(s);
       ASSERT_TRUE(other_field.send(c.data(), c.size()));
+    }
+    if ((statuses_sent == 0 && t > 0.5) || (statuses_sent == 1 && t > 1.0)) {
+      const std::string st = robot_status(statuses_sent == 0);
+      ASSERT_TRUE(grsim_status.send(st.data(), st.size()));
+      ASSERT_TRUE(other_status.send(st.data(), st.size()));
+      ++statuses_sent;
     }
     if (!status_done && t > 2.5) {
       status_done = true;
@@ -263,6 +286,19 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   EXPECT_NE(j["robots"][0]["link"].get<std::string>().find("grSim 127.0.0.1"), std::string::npos);
   EXPECT_NE(j["robots"][0]["behaviour"].get<std::string>().find("shooting"), std::string::npos);
   EXPECT_TRUE(j["robots"][0]["replans"].is_number_unsigned());  // counted by Controller.CountsEachRobotsPathReplans
+  EXPECT_EQ(j["robots"][0]["link_answers"], nlohmann::json::parse(R"({"answers":2,"errors":0,"ball_contact":true})"))
+      << "grSim's robot status, its own two (the other program's dropped): " << status_json;
+  EXPECT_NE(daemon.err.find("grSim robot status: UDP port " + std::to_string(status_port) + " for striker\n"),
+            std::string::npos)
+      << daemon.err;
+  EXPECT_NE(daemon.err.find("robot 'striker': grSim said its status 2 times on UDP port " + std::to_string(status_port) +
+                            " (flat kicks 1, chips 0; ball contact yes last)\n"),
+            std::string::npos)
+      << daemon.err;
+  EXPECT_NE(daemon.err.find("grSim robot status on UDP port " + std::to_string(status_port) +
+                            ": 2 datagrams from grSim, 0 of them malformed; 2 from another sender dropped\n"),
+            std::string::npos)
+      << daemon.err;
 }
 
 // Frame `frame` at `t` s: the ball at (1500, 760), blue robot 3 behind it at (700, 760), facing +x.

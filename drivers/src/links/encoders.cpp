@@ -251,6 +251,7 @@ const char* answer_error_name(AnswerError e) noexcept {
     case AnswerError::bad_field_number: return "field number 0";
     case AnswerError::missing_id: return "a robot's feedback without its id";
     case AnswerError::too_deep: return "groups nested more than 100 deep";
+    case AnswerError::missing_field: return "a robot's status without one of its fields";
   }
   return "?";
 }
@@ -289,6 +290,33 @@ AnswerDecode decode_ssl_sim_answer(std::span<const unsigned char> in, std::uint3
       out.feedback = true;
       out.ball_contact = contact;
     }
+    return true;
+  });
+  return ok ? AnswerDecode{} : r.error();
+}
+
+AnswerDecode decode_grsim_status(std::span<const unsigned char> in, GrSimStatus& out) noexcept {
+  out = GrSimStatus{};
+  const unsigned char* begin = in.data();
+  ProtoReader r(begin);
+  const bool ok = r.message(begin, begin + in.size(), 0, [&](const ProtoReader::Field& f) {
+    if (f.wire != 2 || f.number != 1) return true;  // not the protocol's: skipped
+    GrSimRobotStatus st;
+    unsigned seen = 0;  // bit per required field
+    if (!r.message(f.data, f.data + f.varint, 1, [&](const ProtoReader::Field& b) {
+          if (b.wire != 0 || b.number < 1 || b.number > 4) return true;
+          seen |= 1U << (b.number - 1);
+          if (b.number == 1) st.robot_id = static_cast<std::int32_t>(static_cast<std::uint32_t>(b.varint));
+          if (b.number == 2) st.infrared = b.varint != 0;
+          if (b.number == 3) st.flat_kick = b.varint != 0;
+          if (b.number == 4) st.chip_kick = b.varint != 0;
+          return true;
+        })) {
+      return false;
+    }
+    if (seen != 0xFU) return r.fail(AnswerError::missing_field, f.data);
+    if (out.count < out.robots.size()) out.robots[out.count] = st;
+    ++out.count;
     return true;
   });
   return ok ? AnswerDecode{} : r.error();

@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 #include <archangel/rt/clock.hpp>
 #include <archangel/rt/posix.hpp>
@@ -160,6 +161,15 @@ rt::WriteStatus UdpLinkTransport::send(const unsigned char* bytes, std::size_t s
 
 namespace {
 void bump(std::atomic<std::uint64_t>& n) noexcept { n.store(n.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed); }
+
+// A datagram of `size` bytes that is not the `message` it should be ("an answer", "a datagram"):
+// over `capacity`, too long; else where its decoding went wrong.
+std::string refused(const char* what, const char* message, std::size_t size, std::size_t capacity,
+                    const AnswerDecode& d) {
+  if (size > capacity) return std::string(what) + " longer than " + std::to_string(capacity) + " bytes, dropped";
+  return std::string(what) + " that is not a " + message + " (" + std::to_string(size) + " bytes; byte " +
+         std::to_string(d.offset) + ": " + answer_error_name(d.error) + "), dropped";
+}
 }  // namespace
 
 void SslSimTransport::read_answers() noexcept {
@@ -204,11 +214,7 @@ std::string SslSimTransport::take_news() {
   if (!news_full_.load(std::memory_order_acquire)) return "";
   std::string out;
   if (news_.malformed.error != AnswerError::none) {
-    out = news_.size > kSslSimAnswerMax
-              ? "an answer longer than " + std::to_string(kSslSimAnswerMax) + " bytes, dropped"
-              : "an answer that is not a RobotControlResponse (" + std::to_string(news_.size) + " bytes; byte " +
-                    std::to_string(news_.malformed.offset) + ": " + answer_error_name(news_.malformed.error) +
-                    "), dropped";
+    out = refused("an answer", "RobotControlResponse", news_.size, kSslSimAnswerMax, news_.malformed);
   } else {
     const SslSimAnswer& a = news_.answer;
     out = "error " + (a.code_size > 0 ? printable(a.code, a.code_size) : std::string("(no code)"));
@@ -218,6 +224,50 @@ std::string SslSimTransport::take_news() {
   news_full_.store(false, std::memory_order_release);
   return out;
 }
+
+GrSimStatusReceiver::GrSimStatusReceiver(std::uint16_t port, const std::string& grsim_address)
+    : rx_(UdpEndpoint{"0.0.0.0", port, "0.0.0.0"}) {
+  if (!parse_ipv4(grsim_address, grsim_)) throw std::runtime_error("grSim's address " + grsim_address + " is not IPv4");
+}
+
+void GrSimStatusReceiver::poll() {
+  for (;;) {
+    const UdpReceiver::Datagram d = rx_.receive(buffer_.data(), buffer_.size(), 0);
+    if (!d.ready) return;
+    if (d.from != grsim_) {
+      ++foreign_;
+      continue;
+    }
+    ++datagrams_;
+    const AnswerDecode r = d.truncated ? AnswerDecode{AnswerError::bad_length, buffer_.size()}
+                                       : decode_grsim_status({buffer_.data(), d.size}, status_);
+    if (r.error != AnswerError::none) {
+      ++malformed_;
+      if (!said_malformed_) {
+        said_malformed_ = true;
+        news_ = refused("a datagram", "Robots_Status", d.truncated ? buffer_.size() + 1 : d.size, buffer_.size(), r);
+      }
+      continue;
+    }
+    for (std::size_t i = 0; i < status_.count && i < status_.robots.size(); ++i) {
+      const GrSimRobotStatus& st = status_.robots[i];
+      if (st.robot_id < 0 || static_cast<std::size_t>(st.robot_id) >= robots_.size()) continue;
+      Robot& robot = robots_[static_cast<std::size_t>(st.robot_id)];
+      ++robot.messages;
+      robot.said = true;
+      robot.infrared = st.infrared;
+      if (st.flat_kick) ++robot.flat_kicks;
+      if (st.chip_kick) ++robot.chip_kicks;
+    }
+  }
+}
+
+const GrSimStatusReceiver::Robot& GrSimStatusReceiver::robot(std::uint32_t id) const noexcept {
+  static const Robot kNone{};
+  return id < robots_.size() ? robots_[id] : kNone;
+}
+
+std::string GrSimStatusReceiver::take_news() { return std::exchange(news_, std::string()); }
 
 // ---- serial bridge -----------------------------------------------------------------------------------
 

@@ -134,6 +134,10 @@ struct LinkConfig {
   std::string address = "127.0.0.1";
   std::uint16_t port = 20011;              // grsim; ssl_sim: 10301 blue, 10302 yellow unless port_set
   bool port_set = false;                    // <link port> was given
+  // grsim: where grSim says the team's robots' status (ball contact, kicks): 30011 blue, 30012
+  // yellow unless status_port_set; 0 (<link status_port="0">): not read.
+  std::uint16_t status_port = 0;
+  bool status_port_set = false;
   std::uint32_t baud = 115200;
   std::uint8_t channel = 0;                 // Power Functions / RCX channel
   std::uint32_t sequencing = 0;             // queued commands a sender runs in order; 0 = latest only

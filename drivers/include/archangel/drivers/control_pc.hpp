@@ -28,6 +28,7 @@
 
 #include <archangel/behaviours/table.hpp>
 #include <archangel/config/system.hpp>
+#include <archangel/drivers/links.hpp>
 #include <archangel/drivers/recording.hpp>
 #include <archangel/drivers/vision_receiver.hpp>
 #include <archangel/rt/ports.hpp>
@@ -299,8 +300,8 @@ class ControlPc {
   // Starts vision, the senders and the control thread; returns what could not be applied of the
   // thread policies and the links' errors (one line each).
   std::vector<std::string> start();
-  // The main thread, every few milliseconds: publishes the cycle reports and, once a second, the
-  // status. Returns false once a simulated scenario has run its time.
+  // The main thread, every few milliseconds: publishes the cycle reports, takes grSim's robot
+  // status and, once a second, publishes the status. Returns false once a simulated scenario has run its time.
   bool service();
   // Stops the control thread, then the senders (each robot's stop written), then vision.
   void stop();
@@ -350,7 +351,8 @@ class ControlPc {
   // The main thread, after service(): what the robots' links have heard from their far ends since
   // the last call, one line each: an error the simulator answers (each text once a run), an answer
   // that is not one, and, for links whose far end answers every command, that it stopped answering
-  // (for <control standstill_warning_ms>) or answers again.
+  // (for <control standstill_warning_ms>) or answers again; the first datagram on a grSim status
+  // port that is not a Robots_Status.
   [[nodiscard]] std::vector<std::string> link_news();
   // Every robot has stood for want of vision since the last `stopped` of standstill_news().
   [[nodiscard]] bool robots_standing() const noexcept { return standstill_.standing(); }
@@ -374,6 +376,10 @@ class ControlPc {
   }
   [[nodiscard]] VisionCounts vision_counts() const noexcept;
   [[nodiscard]] std::string why_no_fresh_frame(RouDiNow roudi) const;
+  // grSim's robot status, one receiver per status port (a team's robots share it); per robot the
+  // receiver's index, -1 when its link is not grsim, status_port is 0 or the port cannot be bound.
+  void open_grsim_status(const config::SystemConfig& cfg);
+  [[nodiscard]] const GrSimStatusReceiver::Robot* grsim_status_of(std::size_t robot) const noexcept;
   // The counters of the sender that serves `robot`; null when none does.
   [[nodiscard]] const rt::SenderStats* sender_stats(std::size_t robot) const noexcept;
 
@@ -392,6 +398,8 @@ class ControlPc {
   static constexpr std::size_t kSaidPerLink = 32;
   std::vector<AnswerWatch> answer_watches_;
   std::vector<std::vector<std::string>> said_news_;
+  std::vector<std::unique_ptr<GrSimStatusReceiver>> grsim_status_;
+  std::vector<int> robot_status_;
   std::unique_ptr<Sim> sim_;
   std::unique_ptr<Vision> vision_;
   std::unique_ptr<ShmVisionSource> source_;

@@ -34,6 +34,7 @@
 #include <archangel/config/system.hpp>
 #include <archangel/drivers/udp.hpp>
 #include <archangel/rt/ports.hpp>
+#include <archangel/shm/capacities.hpp>
 #include <archangel/shm/messages.hpp>
 
 namespace archangel::drivers {
@@ -85,7 +86,7 @@ struct SslSimAnswer {
   bool ball_contact = false;  // its dribbler_ball_contact (the last, if it has several)
 };
 enum class AnswerError : std::uint8_t { none, truncated, bad_varint, bad_length, bad_wire_type, bad_field_number,
-                                       missing_id, too_deep };
+                                       missing_id, too_deep, missing_field };
 [[nodiscard]] const char* answer_error_name(AnswerError e) noexcept;
 struct AnswerDecode {
   AnswerError error = AnswerError::none;
@@ -100,6 +101,25 @@ struct AnswerDecode {
 // Text another program sent, cut and shown safely: every byte outside printable ASCII as '?', and
 // " (cut)" when `whole` was longer than `kept`. Not on the sender thread (builds a string).
 [[nodiscard]] std::string printable(std::span<const char> kept, std::size_t whole);
+
+// What grSim says of a team's robots (Robots_Status, to the address the commands come from at the
+// team's status port, only when it changes): whether each touches the ball (infrared) and whether
+// it kicked, flat or chipped, since grSim last said.
+inline constexpr std::uint16_t kGrSimBlueStatusPort = 30011;
+inline constexpr std::uint16_t kGrSimYellowStatusPort = 30012;
+struct GrSimRobotStatus {
+  std::int32_t robot_id = 0;
+  bool infrared = false, flat_kick = false, chip_kick = false;
+};
+struct GrSimStatus {
+  static constexpr std::size_t kKept = 32;  // the robots kept of one message (a team has at most 16)
+  std::size_t count = 0;                    // Robot_Status messages in it (the first kKept kept)
+  std::array<GrSimRobotStatus, kKept> robots{};
+};
+// Decodes one Robots_Status from `in` into `out`, read as protobuf reads it (every field of a
+// Robot_Status is required); a message protobuf would refuse is refused, with the byte where it
+// goes wrong (fuzz_sim_answer holds it to protobuf's parser).
+[[nodiscard]] AnswerDecode decode_grsim_status(std::span<const unsigned char> in, GrSimStatus& out) noexcept;
 
 // ---- serial bridge ----------------------------------------------------------------------------------
 //
@@ -358,6 +378,41 @@ class SslSimTransport final : public UdpLinkTransport {
   };
   News news_;
   std::atomic<bool> news_full_{false};
+};
+
+// grSim's robot status for one team (Robots_Status on the team's status port), taken on one thread
+// that is not real-time (the daemon's main thread): binds the UDP port on every interface and reads
+// the datagrams from grSim's address only (the others are counted and dropped).
+class GrSimStatusReceiver {
+ public:
+  struct Robot {
+    std::uint64_t messages = 0;  // statuses of it grSim has sent (one each time it changes)
+    std::uint64_t flat_kicks = 0, chip_kicks = 0;
+    bool said = false;     // a status of it has come
+    bool infrared = false;  // the newest: it touches the ball
+  };
+  // Throws std::runtime_error when the port cannot be bound (taken, not allowed) or the address is
+  // not an IPv4 address.
+  GrSimStatusReceiver(std::uint16_t port, const std::string& grsim_address);
+  // Takes every datagram waiting; never waits.
+  void poll();
+  [[nodiscard]] const Robot& robot(std::uint32_t id) const noexcept;
+  [[nodiscard]] std::uint64_t datagrams() const noexcept { return datagrams_; }  // grSim's, read
+  [[nodiscard]] std::uint64_t malformed() const noexcept { return malformed_; }
+  [[nodiscard]] std::uint64_t foreign() const noexcept { return foreign_; }  // another sender's
+  // The first malformed datagram, said once ("" else): its size, the byte and what is wrong.
+  [[nodiscard]] std::string take_news();
+  [[nodiscard]] std::uint16_t port() const noexcept { return rx_.port(); }
+
+ private:
+  UdpReceiver rx_;
+  std::uint32_t grsim_ = 0;
+  std::array<Robot, capacity::kRobotsPerTeam> robots_{};
+  std::array<unsigned char, kSslSimAnswerMax> buffer_{};
+  GrSimStatus status_;
+  std::uint64_t datagrams_ = 0, malformed_ = 0, foreign_ = 0;
+  std::string news_;
+  bool said_malformed_ = false;
 };
 
 class SerialBridgeTransport final : public LinkTransport {
