@@ -1,4 +1,5 @@
-// Wire encoders of the robot links: pure functions into caller-owned buffers.
+// Wire encoders of the robot links: pure functions into caller-owned buffers; and the decoders of
+// what the simulators say back.
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -134,7 +135,8 @@ std::size_t encode_ssl_sim(const shm::Command& c, std::uint32_t id,
   return p.size();
 }
 
-// The simulator's answer: a proto2 reader for the three messages of a RobotControlResponse.
+// What the simulators say back: a proto2 reader for a RobotControlResponse's messages and grSim's
+// Robots_Status, into fixed storage (the SSL simulation link reads on its sender thread).
 namespace {
 
 class ProtoReader {

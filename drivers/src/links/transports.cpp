@@ -1,4 +1,5 @@
-// Link transports: UDP to grSim, termios serial (bridge and RCX tower), LIRC for Power Functions.
+// Link transports: UDP to grSim and to the SSL simulation protocol's simulator (reading its answers),
+// grSim's robot status, termios serial (bridge and RCX tower), LIRC for Power Functions.
 #include <fcntl.h>
 #include <linux/lirc.h>
 #include <poll.h>
