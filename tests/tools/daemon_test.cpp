@@ -765,6 +765,23 @@ TEST_F(Daemon, DrivesARobotOverTheSslSimulationProtocol) {
   EXPECT_EQ(v.angular(), 0.0F);
 }
 
+// grSim's status port held by another program: said at start, and the robot is driven all the same.
+TEST_F(Daemon, AGrSimStatusPortThatIsTakenIsAWarningNotAnError) {
+  test::UdpPeer holder;  // has the port without sharing it
+  drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
+  const std::string config = write_config(free_port(), grsim.port(), holder.port());
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", config, "--seconds", "0.5"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("archangel run: warning: robot 'striker': grSim's robot status is not read (cannot listen on "
+                       "UDP 0.0.0.0:" +
+                       std::to_string(holder.port()) + ": Address already in use"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("grSim robot status: UDP port"), std::string::npos) << "no port is read: " << r.err;
+  unsigned char buf[256];
+  EXPECT_TRUE(grsim.receive(buf, sizeof buf, 1000).ready) << "the robot's commands still go out";
+}
+
 // Nothing answers at the link's address and port (no simulator runs there): said after
 // <control standstill_warning_ms>, with the commands that went unanswered.
 TEST_F(Daemon, SaysWhenTheSimulatorDoesNotAnswer) {
