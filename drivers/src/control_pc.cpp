@@ -635,11 +635,11 @@ std::vector<std::string> ControlPc::link_news() {
   }
   for (std::size_t i = 0; i < transports_.size(); ++i) {
     LinkTransport& link = *transports_[i];
-    const std::string robot = "robot '" + cfg_.robots[i].name + "' (" + link.describe() + ")";
+    const auto robot = [&] { return "robot '" + cfg_.robots[i].name + "' (" + link.describe() + ")"; };
     if (std::string news = link.take_news(); !news.empty()) {
       auto& said = said_news_[i];
       if (said.size() < kSaidPerLink && std::find(said.begin(), said.end(), news) == said.end()) {
-        out.push_back("warning: " + robot + ": the simulator answers: " + news);
+        out.push_back("warning: " + robot() + ": the simulator answers: " + news);
         said.push_back(std::move(news));
       }
     }
@@ -649,7 +649,7 @@ std::vector<std::string> ControlPc::link_news() {
     AnswerWatch& watch = answer_watches_[i];
     switch (watch.update(st->writes.load(std::memory_order_relaxed), a.answers, now)) {
       case AnswerWatch::Change::silent:
-        out.push_back("warning: " + robot + ": no answer from the simulator to " + std::to_string(watch.unanswered()) +
+        out.push_back("warning: " + robot() + ": no answer from the simulator to " + std::to_string(watch.unanswered()) +
                       " commands in " + rt::format_ns(watch.quiet_ns()) +
                       " (grSim and the ER-Force simulator answer every one): is it running, at that address and port?" +
                       (a.foreign > 0 ? " " + std::to_string(a.foreign) +
@@ -657,7 +657,7 @@ std::vector<std::string> ControlPc::link_news() {
                                      : ""));
         break;
       case AnswerWatch::Change::answers:
-        out.push_back(robot + ": the simulator answers again, after " + rt::format_ns(watch.quiet_ns()));
+        out.push_back(robot() + ": the simulator answers again, after " + rt::format_ns(watch.quiet_ns()));
         break;
       case AnswerWatch::Change::none:
         break;

@@ -672,8 +672,6 @@ TEST_F(Daemon, MissingDeviceIsReportedAndTheOtherRobotRuns) {
   EXPECT_GT(packets, 20) << "the other robot got its (stop) commands all along";
 }
 
-// A robot on the SSL simulation protocol (<link type="ssl_sim">): the daemon, on SSL-Vision frames,
-// sends it RobotControl datagrams that drive it towards the ball, and a stop when it ends.
 // A configuration with one robot, 'striker' (blue 2, goal scoring), driven over the SSL simulation
 // protocol to 127.0.0.1:`sim_port`, vision from 127.0.0.1:`vision_port`; `control` is more of it.
 std::string ssl_sim_config(const std::filesystem::path& dir, std::uint16_t sim_port, std::uint16_t vision_port,
@@ -693,8 +691,10 @@ std::string ssl_sim_config(const std::filesystem::path& dir, std::uint16_t sim_p
   return path;
 }
 
-// The simulator answers every command: its first 20 answers with an error (the robot is not on
-// its field), then with the robot's feedback. The daemon says the error once and counts it all.
+// A robot on the SSL simulation protocol (<link type="ssl_sim">): the daemon, on SSL-Vision frames,
+// sends it RobotControl datagrams that drive it towards the ball, and a stop when it ends. The
+// simulator answers every command: its first 20 answers with an error (the robot is not on its
+// field), then with the robot's feedback. The daemon says the error once and counts it all.
 TEST_F(Daemon, DrivesARobotOverTheSslSimulationProtocol) {
   test::UdpPeer simulator;
   const std::uint16_t vision_port = free_port();
