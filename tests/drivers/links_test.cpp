@@ -407,6 +407,19 @@ TEST(GrSimStatus, TheReceiverTakesGrSimsStatusAndDropsAnotherSenders) {
   EXPECT_THROW(GrSimStatusReceiver(0, "grsim.local"), std::runtime_error) << "not an IPv4 address";
 }
 
+// A flood on the status port cannot hold the daemon's main thread: one poll takes at most kPerPoll.
+TEST(GrSimStatus, OnePollTakesABoundedNumberOfDatagrams) {
+  GrSimStatusReceiver rx(0, "127.0.0.1");
+  UdpSender grsim(UdpEndpoint{"127.0.0.1", rx.port(), "0.0.0.0"});
+  const std::string st = robots_status({{1, 1, 0, 0}});
+  for (int i = 0; i < 100; ++i) ASSERT_TRUE(grsim.send(st.data(), st.size()));
+  rx.poll();
+  EXPECT_EQ(rx.datagrams(), static_cast<std::uint64_t>(GrSimStatusReceiver::kPerPoll));
+  rx.poll();
+  EXPECT_EQ(rx.datagrams(), 100U) << "the rest at the next poll";
+  EXPECT_EQ(rx.robot(1).messages, 100U);
+}
+
 // ---- serial bridge -----------------------------------------------------------------------------------
 
 TEST(SerialFrame, RoundTripsAndSaturates) {

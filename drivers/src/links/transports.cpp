@@ -232,7 +232,7 @@ GrSimStatusReceiver::GrSimStatusReceiver(std::uint16_t port, const std::string& 
 }
 
 void GrSimStatusReceiver::poll() {
-  for (;;) {
+  for (int k = 0; k < kPerPoll; ++k) {
     const UdpReceiver::Datagram d = rx_.receive(buffer_.data(), buffer_.size(), 0);
     if (!d.ready) return;
     if (d.from != grsim_) {

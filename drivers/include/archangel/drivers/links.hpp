@@ -394,7 +394,9 @@ class GrSimStatusReceiver {
   // Throws std::runtime_error when the port cannot be bound (taken, not allowed) or the address is
   // not an IPv4 address.
   GrSimStatusReceiver(std::uint16_t port, const std::string& grsim_address);
-  // Takes every datagram waiting; never waits.
+  // Takes the datagrams waiting, at most kPerPoll (a flood of them cannot hold the caller: the rest
+  // wait for the next call); never waits.
+  static constexpr int kPerPoll = 64;
   void poll();
   [[nodiscard]] const Robot& robot(std::uint32_t id) const noexcept;
   [[nodiscard]] std::uint64_t datagrams() const noexcept { return datagrams_; }  // grSim's, read
