@@ -32,37 +32,6 @@ std::string range_text(double lo, double hi) {
   return buf;
 }
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
-                        std::tolower(static_cast<unsigned char>(b[j - 1]));
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (same ? 0 : 1)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-template <typename Names>
-std::string suggestion(std::string_view wanted, const Names& names) {
-  std::string best;
-  std::size_t best_d = std::max<std::size_t>(2, wanted.size() / 3) + 1;
-  for (const auto& n : names) {
-    const std::size_t d = edit_distance(wanted, n);
-    if (d < best_d) {
-      best_d = d;
-      best = n;
-    }
-  }
-  return best.empty() ? std::string() : "; did you mean '" + best + "'?";
-}
-
 bool same_position(const Position& a, const Position& b) { return position_key(a) == position_key(b); }
 
 bool same_rect(const Rect& a, const Rect& b) {
@@ -251,7 +220,8 @@ class Checker {
                  !d_.shown(config::Severity::error, ref.loc)
                      ? std::string()
                      : "unknown behaviour '" + ref.name + "' in <behaviour_list> of '" + x.name +
-                           "': expected the name of a behaviour in the set" + suggestion(ref.name, names_));
+                           "': expected the name of a behaviour in the set" +
+                           d_.did_you_mean(ref.loc, ref.name, names_));
         continue;
       }
       if (c == i) {
@@ -339,7 +309,7 @@ class Checker {
         if (i == Resolution::kNone) {
           d_.error({}, "unknown-behaviour",
                    "unknown root behaviour '" + r + "': expected the name of a behaviour in the set" +
-                       suggestion(r, names_) +
+                       d_.did_you_mean({}, r, names_) +
                        (errors_before_ != 0 ? " (the set did not load whole: it may be in a file with errors)" : ""));
         } else if (std::find(res.roots.begin(), res.roots.end(), i) == res.roots.end()) {
           res.roots.push_back(i);
@@ -438,7 +408,7 @@ class Checker {
       if (it == by_name.end()) {
         d_.error(x.execute.initial_loc, "unknown-state",
                  "initialState '" + *x.execute.initial_state + "' is not a state of '" + x.name + "'" +
-                     suggestion(*x.execute.initial_state, state_names));
+                     d_.did_you_mean(x.execute.initial_loc, *x.execute.initial_state, state_names));
         unresolved = true;
       } else {
         initial = it->second;
@@ -448,7 +418,8 @@ class Checker {
       const auto it = by_name.find(t.target);
       if (it != by_name.end()) return it->second;
       d_.error(t.target_loc, "unknown-state",
-               "'" + t.target + "' is not a state of '" + x.name + "'" + suggestion(t.target, state_names));
+               "'" + t.target + "' is not a state of '" + x.name + "'" +
+                   d_.did_you_mean(t.target_loc, t.target, state_names));
       unresolved = true;
       return std::nullopt;
     };
@@ -487,7 +458,7 @@ class Checker {
             for (auto kid : kids) kid_names.push_back(b(kid).name);
             d_.error(t.target_loc, "unknown-behaviour",
                      "trigger_child_behaviour target '" + t.target + "' is not in the <behaviour_list> of '" +
-                         x.name + "'" + suggestion(t.target, kid_names));
+                         x.name + "'" + d_.did_you_mean(t.target_loc, t.target, kid_names));
           }
           continue;
         }

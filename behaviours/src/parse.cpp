@@ -107,7 +107,9 @@ class Sequence {
       }
       diags_.error(child.loc, "unknown-element",
                    "unknown element <" + child.name + "> in <" + parent_.name + ">: " +
-                       (all.empty() ? std::string("expected no child elements") : "expected " + join_names(all)));
+                       (all.empty() ? std::string("expected no child elements")
+                                    : "expected " + join_names(all) +
+                                          diags_.did_you_mean(child.loc, child.name, all, config::Spelling::element)));
       return -1;
     }
     const auto idx = static_cast<std::size_t>(s);
@@ -174,7 +176,10 @@ class Parser {
     }
     if (root.name != "behaviours") {
       diags_.error(root.loc, "unknown-element",
-                   "unexpected root element <" + root.name + ">: expected <behaviour> or <behaviours>");
+                   "unexpected root element <" + root.name + ">: expected <behaviour> or <behaviours>" +
+                       diags_.did_you_mean(root.loc, root.name,
+                                           std::array<std::string_view, 2>{"behaviour", "behaviours"},
+                                           config::Spelling::element));
       return;
     }
     AttributeReader attrs(root, diags_);
@@ -757,7 +762,8 @@ class Parser {
         diags_.error(c.loc, "unknown-element",
                      "unknown element <" + c.name + "> in <" + e.name + ">: expected " +
                          join_names(kPositionNames) +
-                         (act.kind == ActionKind::go_to ? std::string(" and optionally <control_command>") : ""));
+                         (act.kind == ActionKind::go_to ? std::string(" and optionally <control_command>") : "") +
+                         diags_.did_you_mean(c.loc, c.name, kPositionNames, config::Spelling::element));
       }
     }
     if (!have_position) {

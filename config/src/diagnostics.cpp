@@ -1,6 +1,7 @@
 #include "archangel/config/diagnostics.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <numeric>
 #include <ostream>
 
@@ -8,6 +9,23 @@
 #include <nlohmann/json.hpp>
 
 namespace archangel::config {
+
+std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      const bool same = std::tolower(static_cast<unsigned char>(a[i - 1])) ==
+                        std::tolower(static_cast<unsigned char>(b[j - 1]));
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (same ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
 
 std::string_view to_string(Severity s) noexcept {
   switch (s) {

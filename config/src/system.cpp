@@ -207,9 +207,17 @@ class Loader {
     }
   }
 
+  // `expected` names the elements that may be there, each as <name>.
   void unknown(const XmlElement& c, const XmlElement& parent, std::string_view expected) {
+    std::vector<std::string_view> names;
+    for (std::size_t open = expected.find('<'); open != std::string_view::npos; open = expected.find('<', open + 1)) {
+      const std::size_t close = expected.find('>', open);
+      if (close == std::string_view::npos) break;
+      names.push_back(expected.substr(open + 1, close - open - 1));
+    }
     d_.error(c.loc, "unknown-element",
-             "unknown element <" + c.name + "> in <" + parent.name + ">: expected " + std::string(expected));
+             "unknown element <" + c.name + "> in <" + parent.name + ">: expected " + std::string(expected) +
+                 d_.did_you_mean(c.loc, c.name, names, Spelling::element));
   }
 
   void leaf(const XmlDocument& doc, const XmlElement& e) {

@@ -694,10 +694,13 @@ void AttributeReader::finish() {
       if (!allowed.empty()) allowed += ", ";
       allowed += known_[i];
     }
+    const bool one = !allowed.empty() && allowed.find(',') == std::string::npos;
     diags_.error(a.loc, "unknown-attribute",
                  "unknown attribute '" + a.name + "' on <" + element_.name + ">: " +
                      (allowed.empty() ? std::string("<" + element_.name + "> takes no attributes")
-                                      : "the attributes of <" + element_.name + "> are " + allowed));
+                      : one           ? "the only attribute of <" + element_.name + "> is " + allowed
+                                      : "the attributes of <" + element_.name + "> are " + allowed) +
+                     diags_.did_you_mean(a.loc, a.name, known_));
   }
 }
 

@@ -270,7 +270,7 @@ TEST(Parse, TheParserTheDtdAndTheReferenceAgreeOnEveryAttribute) {
     for (const auto& x : d.sorted()) {
       if (x.code != "unknown-attribute" || x.message.find("on <" + e + ">") == std::string::npos) continue;
       answered = true;  // "<e> takes no attributes" lists none
-      for (auto& a : test::listed_names(x.message, "the attributes of <" + e + "> are ")) got.insert(std::move(a));
+      for (auto& a : test::listed_attributes(x.message, e)) got.insert(std::move(a));
     }
     EXPECT_TRUE(answered) << "the parser takes an unknown attribute on <" << e << "> without a word";
     EXPECT_EQ(got, want) << "<" << e << ">: the parser's attributes (left) and the DTD's (right)";
@@ -381,12 +381,18 @@ TEST(Check, ExplicitRootsWarnAboutBehavioursNotReachedFromThem) {
   EXPECT_TRUE(l->result.ok);
   EXPECT_EQ(l->text(), "t.xml:3:20: warning: behaviour 'stray' is never referenced from a root (a) [unreferenced-behaviour]\n");
   CheckOptions unknown;
-  unknown.roots = {"b"};
+  unknown.roots = {"aa"};
   const auto m = load(R"(<behaviour name="a"><applicability value="1"/><execute/></behaviour>)", unknown);
   EXPECT_FALSE(m->result.ok);
   EXPECT_EQ(m->lines()[0],
-            "<command line>: error: unknown root behaviour 'b': expected the name of a behaviour in the set; did you "
+            "<command line>: error: unknown root behaviour 'aa': expected the name of a behaviour in the set; did you "
             "mean 'a'? [unknown-behaviour]");
+  // A name with every letter different is no near miss, and gets no guess.
+  unknown.roots = {"b"};
+  const auto n = load(R"(<behaviour name="a"><applicability value="1"/><execute/></behaviour>)", unknown);
+  EXPECT_EQ(n->lines()[0],
+            "<command line>: error: unknown root behaviour 'b': expected the name of a behaviour in the set "
+            "[unknown-behaviour]");
 }
 
 // A root that is not found while a file of the set did not load may be in that file: said so.

@@ -211,6 +211,13 @@ TEST(SystemConfig, UnknownElementsAndAttributesListWhatIsExpected) {
             std::string::npos);
   EXPECT_NE(error_of(R"(<field><x/></field>)").find("expected it empty"), std::string::npos);
   EXPECT_NE(error_of(R"(<field>text</field>)").find("unexpected text"), std::string::npos);
+  // A misspelling is answered with the nearest name there is.
+  EXPECT_NE(e.find("<challenge>; did you mean <field>?"), std::string::npos) << e;
+  EXPECT_NE(error_of(R"(<field lenght="1"/>)").find("; did you mean 'length'?"), std::string::npos);
+  EXPECT_NE(error_of(R"(<robot_kind name="k"><offset behind="1"/></robot_kind>)").find("; did you mean <offsets>?"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"(<robot_knd name="k"/>)").find("; did you mean <robot_kind>?"), std::string::npos);
+  EXPECT_EQ(error_of(R"(<camera/>)").find("did you mean"), std::string::npos);
   Diagnostics d;
   EXPECT_FALSE(parse_config("c.xml", "<config/>", "", d));
   EXPECT_NE(messages(d).at(0).find("expected <archangel>"), std::string::npos);
@@ -238,7 +245,7 @@ Taken taken(const std::vector<std::string>& path) {
   Taken t;
   for (const auto& x : d.sorted()) {
     if (x.code == "unknown-attribute" && x.line == line && x.message.find("on <" + self + ">") != std::string::npos) {
-      t.attributes = archangel::test::listed_names(x.message, "the attributes of <" + self + "> are ");
+      t.attributes = archangel::test::listed_attributes(x.message, self);
     }
     if (x.code == "unknown-element" && x.line == line + 1 && x.message.find("in <" + self + ">") != std::string::npos) {
       t.children = archangel::test::listed_names(x.message, ": expected <");

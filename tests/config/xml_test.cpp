@@ -12,6 +12,7 @@
 #include <string>
 
 #include <archangel/config/diagnostics.hpp>
+#include <archangel/shm/capacities.hpp>
 #include <archangel/config/xml.hpp>
 #include <nlohmann/json.hpp>
 
@@ -257,6 +258,109 @@ TEST(AttributeReader, ReportsMissingUnknownMalformedAndOutOfRange) {
   EXPECT_EQ(lines[4],
             "t.xml:1:32: error: unknown attribute 'zz' on <e>: the attributes of <e> are a, b, c, d, missing "
             "[unknown-attribute]");
+}
+
+TEST(AttributeReader, AMisspelledNameOrValueGetsTheNearestKnownOne) {
+  const auto p = parse("<e fartherthan='1' farther_than='2' withn='3' colour='gren' kind='purple' zzzz='4'/>");
+  ASSERT_TRUE(p->doc);
+  Diagnostics& d = p->diags;
+  AttributeReader r(p->doc->root(), d);
+  (void)r.optional("within");
+  (void)r.optional("fartherThan");
+  enum class Colour : std::uint8_t { green, grey };
+  static constexpr EnumName<Colour> kColours[] = {{"green", Colour::green}, {"grey", Colour::grey}};
+  EXPECT_FALSE(r.enumeration<Colour>("colour", false, kColours));
+  EXPECT_FALSE(r.enumeration<Colour>("kind", false, kColours));
+  r.finish();
+  std::vector<std::string> lines;
+  for (const auto& x : d.sorted()) lines.push_back(x.message);
+  ASSERT_EQ(lines.size(), 6u);
+  // Case does not count as a difference, so the other case is the nearest of all.
+  EXPECT_EQ(lines[0],
+            "unknown attribute 'fartherthan' on <e>: the attributes of <e> are within, fartherThan, colour, kind; "
+            "did you mean 'fartherThan'?");
+  EXPECT_EQ(lines[1],
+            "unknown attribute 'farther_than' on <e>: the attributes of <e> are within, fartherThan, colour, kind; "
+            "did you mean 'fartherThan'?");
+  EXPECT_EQ(lines[2],
+            "unknown attribute 'withn' on <e>: the attributes of <e> are within, fartherThan, colour, kind; "
+            "did you mean 'within'?");
+  EXPECT_EQ(lines[3], "invalid value 'gren' for attribute 'colour' of <e>: expected green or grey; did you mean 'green'?");
+  // Nothing near: nothing guessed.
+  EXPECT_EQ(lines[4], "invalid value 'purple' for attribute 'kind' of <e>: expected green or grey");
+  EXPECT_EQ(lines[5], "unknown attribute 'zzzz' on <e>: the attributes of <e> are within, fartherThan, colour, kind");
+}
+
+TEST(AttributeReader, AnElementWithOneAttributeSaysItIsTheOnlyOne) {
+  const auto p = parse("<e mett='1'/>");
+  ASSERT_TRUE(p->doc);
+  AttributeReader r(p->doc->root(), p->diags);
+  (void)r.optional("met");
+  r.finish();
+  ASSERT_EQ(p->diags.sorted().size(), 1u);
+  EXPECT_EQ(p->diags.sorted().front().message,
+            "unknown attribute 'mett' on <e>: the only attribute of <e> is met; did you mean 'met'?");
+}
+
+TEST(Diagnostics, TheNearestNameIsWithinAThirdOfItsLength) {
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+  EXPECT_EQ(edit_distance("Ball", "ball"), 0u);
+  EXPECT_EQ(edit_distance("", "abc"), 3u);
+  Diagnostics d;
+  const Location at{d.add_file("t.xml"), 1, 1};
+  const std::vector<std::string_view> names{"robot_kind", "robot", "field"};
+  EXPECT_EQ(d.did_you_mean(at, "robot_knd", names), "; did you mean 'robot_kind'?");
+  EXPECT_EQ(d.did_you_mean(at, "robt", names), "; did you mean 'robot'?");
+  EXPECT_EQ(d.did_you_mean(at, "fild", names), "; did you mean 'field'?");
+  EXPECT_EQ(d.did_you_mean(at, "robt", names, Spelling::element), "; did you mean <robot>?");
+  // Short names allow 2 edits; a 9-letter one 3; beyond that nothing is guessed.
+  EXPECT_EQ(d.did_you_mean(at, "fxxld", names), "; did you mean 'field'?");
+  EXPECT_EQ(d.did_you_mean(at, "fxxxd", names), "");
+  EXPECT_EQ(d.did_you_mean(at, "robot_xxxx", names), "");
+  // A name all of whose letters would change is no near miss.
+  EXPECT_EQ(d.did_you_mean(at, "zz", std::vector<std::string_view>{"a", "b"}), "");
+  EXPECT_EQ(d.did_you_mean(at, "c", std::vector<std::string_view>{"a"}), "");
+  // A name itself is not suggested for itself.
+  EXPECT_EQ(d.did_you_mean(at, "robot", std::vector<std::string_view>{"robot"}), "");
+}
+
+TEST(Diagnostics, NoNameIsSearchedForAnErrorThatIsNotShown) {
+  Diagnostics d;
+  const Location at{d.add_file("t.xml"), 1, 1};
+  const std::vector<std::string_view> names{"robot"};
+  for (std::size_t i = 0; i < capacity::kDiagnosticsPerFile; ++i) {
+    EXPECT_EQ(d.did_you_mean(at, "robt", names), "; did you mean 'robot'?");
+    d.error(at, "unknown-element", "x");
+  }
+  EXPECT_EQ(d.did_you_mean(at, "robt", names), "");
+  const Location other{d.add_file("u.xml"), 1, 1};
+  EXPECT_EQ(d.did_you_mean(other, "robt", names), "; did you mean 'robot'?");
+}
+
+// Thousands of long names, each asked for against thousands of others (a hostile set), cost at
+// most Diagnostics::kSuggestionCells letter pairs in all: then nothing more is guessed.
+TEST(Diagnostics, TheSearchForNearNamesHasABudgetPerRun) {
+  std::vector<std::string> names;
+  for (int i = 0; i < 4096; ++i) {
+    std::string n(128, 'a');
+    for (int k = 0; k < 12; ++k) n[static_cast<std::size_t>(k * 10)] = static_cast<char>('a' + (i >> (k % 12)) % 26);
+    names.push_back(n);
+  }
+  std::string wanted = names.back();
+  wanted[127] = 'z';
+  const std::size_t per_search = 4096 * 129 * 129;
+  ASSERT_LT(per_search, Diagnostics::kSuggestionCells);
+  ASSERT_GT(2 * per_search, Diagnostics::kSuggestionCells);
+  Diagnostics d;
+  const Location at{d.add_file("t.xml"), 1, 1};
+  EXPECT_EQ(d.did_you_mean(at, wanted, names), "; did you mean '" + names.back() + "'?");
+  // The second whole search does not fit in what is left; nor does anything after it.
+  EXPECT_EQ(d.did_you_mean(at, wanted, names), "");
+  EXPECT_EQ(d.did_you_mean(at, "robt", std::vector<std::string_view>{"robot"}), "");
+  // Another run has its own.
+  Diagnostics e;
+  EXPECT_EQ(e.did_you_mean(Location{e.add_file("t.xml"), 1, 1}, "robt", std::vector<std::string_view>{"robot"}),
+            "; did you mean 'robot'?");
 }
 
 TEST(Diagnostics, SortedByPlaceWithNotesAfterTheirError) {

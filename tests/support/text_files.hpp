@@ -60,6 +60,15 @@ inline std::vector<std::string> listed_names(const std::string& message, const s
   return out;
 }
 
+// The attributes an unknown-attribute message says <element> takes ("the attributes of <e> are a, b"
+// or "the only attribute of <e> is a"), without the "did you mean" that may end it.
+inline std::vector<std::string> listed_attributes(std::string message, const std::string& element) {
+  message = message.substr(0, message.find("; did you mean"));
+  auto out = listed_names(message, "the attributes of <" + element + "> are ");
+  for (auto& a : listed_names(message, "the only attribute of <" + element + "> is ")) out.push_back(std::move(a));
+  return out;
+}
+
 // `text` with every `from` replaced by `to`.
 inline std::string replace_all(std::string text, std::string_view from, std::string_view to) {
   for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) {

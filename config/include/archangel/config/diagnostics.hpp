@@ -4,6 +4,7 @@
 //
 // Two kinds of failure are kept apart (STYLE 3): a Diagnostic says "your file is wrong" and
 // always carries where and what was expected; a bug in our own code is an exception or an assert.
+#include <algorithm>
 #include <cstdint>
 #include <iosfwd>
 #include <string>
@@ -33,6 +34,12 @@ struct Diagnostic {
   std::string message;  // says what is wrong and what was expected
 };
 
+// Edit distance between two names, letters compared without regard to case.
+[[nodiscard]] std::size_t edit_distance(std::string_view a, std::string_view b);
+
+// How a suggested name is written: 'name', or <name> for an element.
+enum class Spelling : std::uint8_t { name, element };
+
 // Collects diagnostics for a run. Not thread-safe; used by the offline tools and at start-up only.
 class Diagnostics {
  public:
@@ -60,6 +67,39 @@ class Diagnostics {
     report(Severity::note, where, code, std::move(message));
   }
 
+  // For a name nobody knows, in an error at `where`: the closest of `names` (at most 2 edits, or a
+  // third of its length, and never all of it changed), said as "; did you mean 'NAME'?" (or <NAME>)
+  // to end the message with. "" when none is that close, when the error will not be shown, or when
+  // the run has spent what it allows for these searches (kSuggestionCells letter pairs compared:
+  // a hostile set of thousands of long unknown names must not take minutes to check).
+  template <typename Names>
+  [[nodiscard]] std::string did_you_mean(Location where, std::string_view wanted, const Names& names,
+                                         Spelling spelling = Spelling::name) {
+    if (!shown(Severity::error, where)) return {};
+    std::string_view best;
+    std::size_t best_d = std::max<std::size_t>(2, wanted.size() / 3) + 1;
+    for (const auto& n : names) {
+      const std::string_view name(n);
+      const std::size_t longer = std::max(name.size(), wanted.size());
+      if (longer - std::min(name.size(), wanted.size()) >= best_d) continue;  // the distance is at least that
+      const std::size_t cells = (wanted.size() + 1) * (name.size() + 1);
+      if (cells > suggestion_cells_left_) {
+        suggestion_cells_left_ = 0;
+        return {};
+      }
+      suggestion_cells_left_ -= cells;
+      const std::size_t d = edit_distance(wanted, name);
+      if (d < best_d && d < wanted.size() && name != wanted) {
+        best_d = d;
+        best = name;
+      }
+    }
+    if (best.empty()) return {};
+    return spelling == Spelling::element ? "; did you mean <" + std::string(best) + ">?"
+                                         : "; did you mean '" + std::string(best) + "'?";
+  }
+  static constexpr std::size_t kSuggestionCells = 100'000'000;
+
   [[nodiscard]] std::size_t errors() const noexcept { return errors_; }
   [[nodiscard]] std::size_t warnings() const noexcept { return warnings_; }
   [[nodiscard]] bool has_errors() const noexcept { return errors_ != 0; }
@@ -86,6 +126,7 @@ class Diagnostics {
   std::vector<Entry> keys_;
   std::size_t errors_ = 0;
   std::size_t warnings_ = 0;
+  std::size_t suggestion_cells_left_ = kSuggestionCells;
 };
 
 enum class DiagnosticFormat : std::uint8_t { gcc, json };

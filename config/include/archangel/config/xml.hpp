@@ -130,13 +130,15 @@ class AttributeReader {
       if (n.name == a->value) return n.value;
     }
     std::string allowed;
+    std::vector<std::string_view> spellings;
     for (std::size_t i = 0; i < names.size(); ++i) {
       if (i != 0) allowed += i + 1 == names.size() ? " or " : ", ";
       allowed += names[i].name;
+      spellings.emplace_back(names[i].name);
     }
     diags_.error(a->value_loc, "bad-enum",
                  "invalid value " + quote(a->value) + " for attribute '" + std::string(name) + "' of <" +
-                     element_.name + ">: expected " + allowed);
+                     element_.name + ">: expected " + allowed + diags_.did_you_mean(a->value_loc, a->value, spellings));
     return std::nullopt;
   }
 
