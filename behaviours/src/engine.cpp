@@ -4,12 +4,19 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <string_view>
+#include <vector>
+
+#include <archangel/config/diagnostics.hpp>
 
 namespace archangel::behaviours {
 
 namespace {
 
 constexpr float kEpsilon = 1e-3F;
+// What start-up may spend looking for the behaviour a misspelt root meant, per robot (letter pairs
+// compared: a set of 4096 behaviours of 128-letter names would be 68 M).
+constexpr std::size_t kRootSuggestionCells = 4'000'000;
 
 bool is_in_front(OffsetLevel l) noexcept {
   return l == OffsetLevel::close_in_front || l == OffsetLevel::in_front || l == OffsetLevel::far_in_front;
@@ -71,7 +78,11 @@ bool make_context(const Table& table, const config::SystemConfig& cfg, const con
   if (!robot.root.empty()) {
     out.root = table.find_behaviour(robot.root);
     if (out.root == kNoIndex) {
-      why = "robot '" + robot.name + "': root behaviour '" + robot.root + "' is not in the behaviour set";
+      std::vector<std::string_view> names;
+      for (std::uint32_t b = 0; b < table.behaviours.size(); ++b) names.push_back(table.behaviour_name(b));
+      std::size_t budget = kRootSuggestionCells;
+      why = "robot '" + robot.name + "': root behaviour '" + robot.root + "' is not in the behaviour set" +
+            config::did_you_mean_text(config::nearest_name(robot.root, names, budget));
       return false;
     }
   }

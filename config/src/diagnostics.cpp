@@ -27,6 +27,12 @@ std::size_t edit_distance(std::string_view a, std::string_view b) {
   return row[b.size()];
 }
 
+std::string did_you_mean_text(std::string_view name, Spelling spelling) {
+  if (name.empty()) return {};
+  return spelling == Spelling::element ? "; did you mean <" + std::string(name) + ">?"
+                                       : "; did you mean '" + std::string(name) + "'?";
+}
+
 std::string_view to_string(Severity s) noexcept {
   switch (s) {
     case Severity::note: return "note";

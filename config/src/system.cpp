@@ -623,10 +623,14 @@ void validate(SystemConfig& cfg, Diagnostics& d) {
       d.error(r.loc, "missing-attribute", "robot '" + r.name + "' needs 'kind' (a <robot_kind> name)");
     } else if (cfg.kind(r.kind) == nullptr) {
       std::string known;
-      for (const auto& k : cfg.kinds) known += (known.empty() ? "" : ", ") + k.name;
+      std::vector<std::string_view> names;
+      for (const auto& k : cfg.kinds) {
+        known += (known.empty() ? "" : ", ") + k.name;
+        names.emplace_back(k.name);
+      }
       d.error(r.loc, "unknown-kind",
               "robot '" + r.name + "' has kind '" + r.kind + "', which no <robot_kind> defines (known: " +
-                  (known.empty() ? std::string("none") : known) + ")");
+                  (known.empty() ? std::string("none") : known) + ")" + d.did_you_mean(r.loc, r.kind, names));
     }
   };
   for (const auto& r : cfg.robots) check_robot(r, true);
@@ -634,7 +638,13 @@ void validate(SystemConfig& cfg, Diagnostics& d) {
     for (const auto& r : cfg.challenge->static_robots) check_robot(r, false);
     for (const auto& s : cfg.challenge->passing) {
       const bool known = std::any_of(cfg.robots.begin(), cfg.robots.end(), [&](const auto& r) { return r.name == s.robot; });
-      if (!known) d.error(cfg.challenge->loc, "unknown-robot", "<passing_side> names robot '" + s.robot + "', which is not configured");
+      if (!known) {
+        std::vector<std::string_view> names;
+        for (const auto& r : cfg.robots) names.emplace_back(r.name);
+        d.error(cfg.challenge->loc, "unknown-robot",
+                "<passing_side> names robot '" + s.robot + "', which is not configured" +
+                    d.did_you_mean(cfg.challenge->loc, s.robot, names));
+      }
     }
   }
   for (const auto& k : cfg.kinds) {

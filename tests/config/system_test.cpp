@@ -372,6 +372,15 @@ TEST(SystemConfig, CrossChecksNameTheRobot) {
                 .find("robot 'a' has kind 'q', which no <robot_kind> defines (known: k)"),
             std::string::npos);
   EXPECT_NE(error_of(R"(<robot name="a"/>)").find("robot 'a' needs 'kind'"), std::string::npos);
+  // A near miss of a name there is ends with it.
+  EXPECT_NE(error_of(R"(<robot_kind name="holonomic"/><robot name="a" kind="holonomc"/>)")
+                .find("which no <robot_kind> defines (known: holonomic); did you mean 'holonomic'?"),
+            std::string::npos);
+  EXPECT_NE(error_of(R"(<robot_kind name="k"/><robot name="striker" kind="k"/><challenge><passing_side robot="striker2">)"
+                     R"(<half x="0" y="0" width="1" height="1"/><dribble_quadrant x="0" y="0" width="1" height="1"/>)"
+                     R"(</passing_side></challenge>)")
+                .find("<passing_side> names robot 'striker2', which is not configured; did you mean 'striker'?"),
+            std::string::npos);
   // Same id in the other team is another robot.
   Diagnostics d;
   EXPECT_TRUE(parse(R"(<robot_kind name="k"/><robot name="a" kind="k" id="3"/><robot name="b" kind="k" id="3" team="yellow"/>)", d))

@@ -210,6 +210,8 @@ TEST(Cli, CheckConfigSaysWhatTheDaemonWouldRefuseAndWhere) {
                      << "    <link type=\"power_functions\" device=\"/dev/lirc0\" channel=\"3\"/>\n  </robot>\n"
                      << "  <robot name=\"odd\" team=\"yellow\" id=\"5\" kind=\"lego\" root=\"shooting\">\n"
                      << "    <link type=\"sim\"/>\n  </robot>\n"
+                     << "  <robot name=\"typo\" team=\"yellow\" id=\"6\" kind=\"lego\" root=\"shootng\">\n"
+                     << "    <link type=\"grsim\"/>\n  </robot>\n"
                      << "</archangel>\n";
   const auto r = cli({"check", "--config", bad});
   EXPECT_EQ(r.status, 1);
@@ -224,14 +226,19 @@ TEST(Cli, CheckConfigSaysWhatTheDaemonWouldRefuseAndWhere) {
   EXPECT_NE(r.err.find(bad + ":9:3: error: robot 'odd': a <link type=\"sim\"> needs <vision source=\"sim\">"),
             std::string::npos)
       << r.err;
+  // A root that is a near miss of a behaviour of the set is answered with it.
+  EXPECT_NE(r.err.find(bad + ":12:3: error: robot 'typo': root behaviour 'shootng' is not in the behaviour set; did "
+                             "you mean 'shooting'? [daemon-refuses]"),
+            std::string::npos)
+      << r.err;
   // The Power Functions robot's two receivers also take longer than its 20 ms interval: a warning.
   EXPECT_NE(r.err.find(bad + ":6:3: warning: sender pf (pf): one round of writes can keep its links busy "),
             std::string::npos)
       << r.err;
-  EXPECT_NE(r.err.find("3 error(s), 1 warning(s)"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("4 error(s), 1 warning(s)"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("<command line>"), std::string::npos) << "a missing root is said at its robot";
   const auto j = nlohmann::json::parse(cli({"check", "--config", bad, "--format", "json"}).out);
-  EXPECT_EQ(j["errors"], 3);
+  EXPECT_EQ(j["errors"], 4);
   EXPECT_EQ(j["diagnostics"][0]["code"], "daemon-refuses");
   EXPECT_EQ(j["diagnostics"][0]["line"], 3);
   // Other behaviours for the same configuration: its robots' root must be among them.

@@ -37,8 +37,38 @@ struct Diagnostic {
 // Edit distance between two names, letters compared without regard to case.
 [[nodiscard]] std::size_t edit_distance(std::string_view a, std::string_view b);
 
+// The closest of `names` to `wanted`, a name nobody knows: at most 2 edits away, or a third of its
+// length, and never all of it changed; "" when none is that close. Each name compared costs the
+// letter pairs it compares out of `budget`; when the budget cannot pay for one, "" (a hostile input
+// of thousands of long names must not take minutes).
+template <typename Names>
+[[nodiscard]] std::string nearest_name(std::string_view wanted, const Names& names, std::size_t& budget) {
+  std::string_view best;
+  std::size_t best_d = std::max<std::size_t>(2, wanted.size() / 3) + 1;
+  for (const auto& n : names) {
+    const std::string_view name(n);
+    const std::size_t longer = std::max(name.size(), wanted.size());
+    if (longer - std::min(name.size(), wanted.size()) >= best_d) continue;  // the distance is at least that
+    const std::size_t cells = (wanted.size() + 1) * (name.size() + 1);
+    if (cells > budget) {
+      budget = 0;
+      return {};
+    }
+    budget -= cells;
+    const std::size_t d = edit_distance(wanted, name);
+    if (d < best_d && d < wanted.size() && name != wanted) {
+      best_d = d;
+      best = name;
+    }
+  }
+  return std::string(best);
+}
+
 // How a suggested name is written: 'name', or <name> for an element.
 enum class Spelling : std::uint8_t { name, element };
+
+// "; did you mean 'NAME'?" (or <NAME>), to end a message with; "" for no name.
+[[nodiscard]] std::string did_you_mean_text(std::string_view name, Spelling spelling = Spelling::name);
 
 // Collects diagnostics for a run. Not thread-safe; used by the offline tools and at start-up only.
 class Diagnostics {
@@ -67,36 +97,14 @@ class Diagnostics {
     report(Severity::note, where, code, std::move(message));
   }
 
-  // For a name nobody knows, in an error at `where`: the closest of `names` (at most 2 edits, or a
-  // third of its length, and never all of it changed), said as "; did you mean 'NAME'?" (or <NAME>)
-  // to end the message with. "" when none is that close, when the error will not be shown, or when
-  // the run has spent what it allows for these searches (kSuggestionCells letter pairs compared:
-  // a hostile set of thousands of long unknown names must not take minutes to check).
+  // For a name nobody knows, in an error at `where`: nearest_name() said by did_you_mean_text(), to
+  // end the message with. "" when no name is near, when the error will not be shown, or when the run
+  // has spent what it allows for these searches (kSuggestionCells letter pairs compared).
   template <typename Names>
   [[nodiscard]] std::string did_you_mean(Location where, std::string_view wanted, const Names& names,
                                          Spelling spelling = Spelling::name) {
     if (!shown(Severity::error, where)) return {};
-    std::string_view best;
-    std::size_t best_d = std::max<std::size_t>(2, wanted.size() / 3) + 1;
-    for (const auto& n : names) {
-      const std::string_view name(n);
-      const std::size_t longer = std::max(name.size(), wanted.size());
-      if (longer - std::min(name.size(), wanted.size()) >= best_d) continue;  // the distance is at least that
-      const std::size_t cells = (wanted.size() + 1) * (name.size() + 1);
-      if (cells > suggestion_cells_left_) {
-        suggestion_cells_left_ = 0;
-        return {};
-      }
-      suggestion_cells_left_ -= cells;
-      const std::size_t d = edit_distance(wanted, name);
-      if (d < best_d && d < wanted.size() && name != wanted) {
-        best_d = d;
-        best = name;
-      }
-    }
-    if (best.empty()) return {};
-    return spelling == Spelling::element ? "; did you mean <" + std::string(best) + ">?"
-                                         : "; did you mean '" + std::string(best) + "'?";
+    return did_you_mean_text(nearest_name(wanted, names, suggestion_cells_left_), spelling);
   }
   static constexpr std::size_t kSuggestionCells = 100'000'000;
 
