@@ -56,6 +56,40 @@ TEST(Cli, HelpAndUsageErrors) {
   EXPECT_NE(no_output.err.find("flatten: -o FILE or --dump text|json is required"), std::string::npos) << no_output.err;
 }
 
+// A mistyped command or option is a usage error (exit 2) that names the command it is in, the
+// nearest name there is, and that command's help.
+TEST(Cli, AMistypedCommandOrOptionIsAnsweredWithTheNearestOne) {
+  const auto command = cli({"stauts"});
+  EXPECT_EQ(command.status, 2);
+  EXPECT_NE(command.err.find("archangel: unknown command 'stauts': expected check, flatten, sim, bench-loop, run, "
+                             "vision, record, replay or status; did you mean 'status'?\nRun 'archangel --help'"),
+            std::string::npos)
+      << command.err;
+  const auto option = cli({"sim", "--sed", "3"});
+  EXPECT_EQ(option.status, 2);
+  EXPECT_EQ(option.err,
+            "archangel sim: unknown option '--sed'; did you mean '--seed'?\nRun 'archangel sim --help' for its "
+            "options.\n");
+  // --name=value is the option --name; a prefix of only one option is taken as meant.
+  EXPECT_NE(cli({"sim", "--sede=4"}).err.find("unknown option '--sede'; did you mean '--seed'?"), std::string::npos);
+  EXPECT_NE(cli({"bench-loop", "--cpu", "-1", "--sec", "2"}).err.find("unknown option '--sec'; did you mean '--seconds'?"),
+            std::string::npos);
+  // Nothing near: nothing guessed, and a one-letter option is not near another.
+  EXPECT_EQ(cli({"status", "-j"}).err,
+            "archangel status: unknown option '-j'\nRun 'archangel status --help' for its options.\n");
+  EXPECT_NE(cli({"--verison"}).err.find("archangel: unknown option '--verison'; did you mean '--version'?"),
+            std::string::npos);
+  EXPECT_NE(cli({"--json", "status"}).err.find("unknown option '--json': a command's options follow its name"),
+            std::string::npos);
+  // Other usage errors name their command and its help.
+  const auto missing = cli({"run", "--config"});
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("archangel run: --config: 1 required TEXT missing\nRun 'archangel run --help' for its "
+                             "options."),
+            std::string::npos)
+      << missing.err;
+}
+
 // Every command's help, and the error for a wrong choice, is plain text that names the choices
 // (an enum given to CLI11 printed its values as raw bytes: "{gcc->\0,json->\1}", cut at the NUL).
 TEST(Cli, HelpAndChoiceErrorsArePlainText) {
