@@ -220,6 +220,17 @@ std::string shared_memory_conflict(const shm::Middleware& middleware, bool check
   return {};
 }
 
+namespace {
+
+// Where grSim says a robot's status: 0 for no grsim link, or <link status_port="0">.
+std::uint16_t grsim_status_port(const config::RobotConfig& r) noexcept {
+  if (r.link.type != config::LinkType::grsim) return 0;
+  if (r.link.status_port_set) return r.link.status_port;
+  return r.team == shm::Team::blue ? kGrSimBlueStatusPort : kGrSimYellowStatusPort;
+}
+
+}  // namespace
+
 std::vector<ConfigurationProblem> configuration_warnings(const config::SystemConfig& cfg) {
   std::vector<ConfigurationProblem> out;
   // A sender writes its robots one after the other: their links' time must fit its interval.
@@ -243,6 +254,24 @@ std::vector<ConfigurationProblem> configuration_warnings(const config::SystemCon
                                         "): one round of writes can keep its links busy " + us(busy) +
                                         ", longer than its " + us(interval) +
                                         " interval: raise <link interval_ms> or give the robots separate senders"});
+    }
+  }
+  // Each grSim address with its status port has a socket of its own (open_grsim_status), bound with
+  // SO_REUSEADDR. Linux gives every unicast datagram to the one bound last, which drops what comes
+  // from the other grSim as foreign.
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    const std::uint16_t port = grsim_status_port(robots[i]);
+    if (port == 0) continue;
+    for (std::size_t k = 0; k < i; ++k) {
+      if (grsim_status_port(robots[k]) != port || robots[k].link.address == robots[i].link.address) continue;
+      out.push_back({robots[i].loc,
+                     "robot '" + robots[i].name + "': grSim's robot status comes to UDP port " + std::to_string(port) +
+                         " from " + robots[i].link.address + ", as it does for robot '" + robots[k].name +
+                         "' from another grSim at " + robots[k].link.address +
+                         ": only one socket gets the port's datagrams (the one opened last), so one grSim's status is "
+                         "not read; give each grSim its own status port (<link status_port>)",
+                     ConfigurationProblem::Warning::status_port_shared});
+      break;
     }
   }
   return out;
@@ -581,17 +610,6 @@ void ControlPc::make_status(bool running) {
     }
   }
 }
-
-namespace {
-
-// Where grSim says a robot's status: 0 for no grsim link, or <link status_port="0">.
-std::uint16_t grsim_status_port(const config::RobotConfig& r) noexcept {
-  if (r.link.type != config::LinkType::grsim) return 0;
-  if (r.link.status_port_set) return r.link.status_port;
-  return r.team == shm::Team::blue ? kGrSimBlueStatusPort : kGrSimYellowStatusPort;
-}
-
-}  // namespace
 
 void ControlPc::open_grsim_status(const config::SystemConfig& cfg) {
   robot_status_.assign(cfg.robots.size(), -1);

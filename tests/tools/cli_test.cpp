@@ -403,6 +403,39 @@ TEST(Cli, TwoRobotsOnOneReceiverAreRefused) {
   fs::remove_all(dir);
 }
 
+// Robots of two grSims whose robot status comes to one port: only one socket gets the port's
+// datagrams, so check --config warns at the second robot. One grSim, or two on their own ports, do not.
+TEST(Cli, TwoGrSimsOnOneStatusPortAreWarnedAbout) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "cli-status-port";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const auto config = [&](const std::string& name, const std::string& link) {
+    const std::string path = (dir / name).string();
+    std::ofstream(path) << "<archangel>\n  <include file=\"" << source_dir() << "/config/control-pc.xml\"/>\n"
+                        << "  <robot name=\"keeper\" team=\"blue\" id=\"1\" kind=\"ssl\" root=\"shooting\">\n"
+                        << "    " << link << "\n  </robot>\n</archangel>\n";
+    return path;
+  };
+  const std::string shared = config("shared.xml", R"(<link type="grsim" address="127.0.0.2" port="20011"/>)");
+  const auto checked = cli({"check", "--config", shared});
+  EXPECT_EQ(checked.status, 0) << checked.err;
+  EXPECT_NE(checked.err.find(shared + ":3:3: warning: robot 'keeper': grSim's robot status comes to UDP port 30011 "
+                                      "from 127.0.0.2, as it does for robot 'striker' from another grSim at 127.0.0.1: "
+                                      "only one socket gets the port's datagrams (the one opened last), so one "
+                                      "grSim's status is not read; give each grSim its own status port (<link "
+                                      "status_port>) [status-port-shared]"),
+            std::string::npos)
+      << checked.err;
+  EXPECT_EQ(cli({"check", "--werror", "--config", shared}).status, 1);
+  for (const std::string& fine : {std::string(R"(<link type="grsim" address="127.0.0.1" port="20011"/>)"),
+                                  std::string(R"(<link type="grsim" address="127.0.0.2" status_port="30013"/>)"),
+                                  std::string(R"(<link type="grsim" address="127.0.0.2" status_port="0"/>)")}) {
+    const auto ok = cli({"check", "--werror", "--config", config("fine.xml", fine)});
+    EXPECT_EQ(ok.status, 0) << fine << "\n" << ok.err;
+  }
+  fs::remove_all(dir);
+}
+
 // Each bad file: exit 1 (with --werror, so warning-only files count) and the first diagnostic is
 // on the golden file's first line and column.
 TEST(Cli, EveryBadFileFailsWithALocatedDiagnostic) {

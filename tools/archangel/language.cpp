@@ -160,7 +160,11 @@ int check_configuration(const CheckArgs& a) {
     }
   }
   for (const auto& w : drivers::configuration_warnings(*cfg)) {
-    diags.warning(w.where.value_or(top), "link-time", w.message);
+    if (w.warning == drivers::ConfigurationProblem::Warning::status_port_shared) {
+      diags.warning(w.where.value_or(top), "status-port-shared", w.message);
+    } else {
+      diags.warning(w.where.value_or(top), "link-time", w.message);
+    }
   }
   // A fact of the machine the check runs on (the control PC, before a restart): a CPU it does not
   // have, where the daemon would run the thread unpinned.

@@ -191,11 +191,15 @@ class ShmVisionSource final : public rt::VisionSource {
 struct ConfigurationProblem {
   std::optional<config::Location> where;
   std::string message;
+  // Of a warning (configuration_warnings): which of docs/configuration.md's codes it is said with.
+  enum class Warning : std::uint8_t { link_time, status_port_shared };
+  Warning warning = Warning::link_time;
 };
 [[nodiscard]] std::vector<ConfigurationProblem> configuration_problems(const config::SystemConfig& cfg,
                                                                        const behaviours::Table& table);
 // What the daemon would warn about at start-up from the configuration alone: a sender whose
-// robots' links need more time for one round of writes than its interval.
+// robots' links need more time for one round of writes than its interval (link-time); robots of
+// two grSims whose status comes to one port (status-port-shared).
 [[nodiscard]] std::vector<ConfigurationProblem> configuration_warnings(const config::SystemConfig& cfg);
 
 struct ControlPcOptions {
