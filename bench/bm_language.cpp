@@ -2,7 +2,8 @@
 // reading the same XML files with the project's reader alone (the floor: file I/O + expat).
 // Also loading the flattened table, which is what a control PC does at start-up, the CRC-32 of
 // table files and recordings, and how the checker grows with the shape of a set (a chain, a
-// lattice of shared children): each against a smaller one of the same shape.
+// lattice of shared children; near misses of long names): each against a smaller one of the same
+// shape, or the same set without the misses.
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
@@ -133,6 +134,19 @@ void BM_Check_Lattice(benchmark::State& state) {
 }
 BENCHMARK(BM_Check_Lattice)->Arg(4)->Arg(8)->Unit(benchmark::kMillisecond);
 
+// A root listing 4000 behaviours of 120-letter names, every reference a near miss: each error
+// shown looks for the name meant among all 4000, within Diagnostics' budget for a run. The
+// baseline is the same set with every reference right.
+void BM_Check_MisspeltLongNames(benchmark::State& state) {
+  check_set(state, test::as_document(test::long_named_behaviours(4000, true)), 4001);
+}
+BENCHMARK(BM_Check_MisspeltLongNames)->Unit(benchmark::kMillisecond);
+
+void BM_Check_LongNames(benchmark::State& state) {
+  check_set(state, test::as_document(test::long_named_behaviours(4000, false)), 4001);
+}
+BENCHMARK(BM_Check_LongNames)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -143,6 +157,9 @@ int main(int argc, char** argv) {
        // 4x the behaviours: linear work is 4x (the passes that recursed or rescanned were 16x).
        {"BM_Check_Chain/4000", "BM_Check_Chain/1000", 5},
        // 2x the width: 4x the behaviour lists' entries; the paths are 2^15 times as many.
-       {"BM_Check_Lattice/8", "BM_Check_Lattice/4", 8}},
+       {"BM_Check_Lattice/8", "BM_Check_Lattice/4", 8},
+       // 4000 near misses of 120-letter names: the search for the names meant is budgeted (it was
+       // 100 shown errors x 4000 names x 121^2 letter pairs, seconds, before).
+       {"BM_Check_MisspeltLongNames", "BM_Check_LongNames", 3}},
       {{"BM_CheckAndFlatten_Library", 50e6}});
 }

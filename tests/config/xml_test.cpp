@@ -337,18 +337,18 @@ TEST(Diagnostics, NoNameIsSearchedForAnErrorThatIsNotShown) {
   EXPECT_EQ(d.did_you_mean(other, "robt", names), "; did you mean 'robot'?");
 }
 
-// Thousands of long names, each asked for against thousands of others (a hostile set), cost at
-// most Diagnostics::kSuggestionCells letter pairs in all: then nothing more is guessed.
+// Hundreds of long names, each asked for against a thousand others (a hostile set), cost at most
+// Diagnostics::kSuggestionCells letter pairs in all: then nothing more is guessed.
 TEST(Diagnostics, TheSearchForNearNamesHasABudgetPerRun) {
   std::vector<std::string> names;
-  for (int i = 0; i < 4096; ++i) {
+  for (int i = 0; i < 1000; ++i) {
     std::string n(128, 'a');
     for (int k = 0; k < 12; ++k) n[static_cast<std::size_t>(k * 10)] = static_cast<char>('a' + (i >> (k % 12)) % 26);
     names.push_back(n);
   }
   std::string wanted = names.back();
   wanted[127] = 'z';
-  const std::size_t per_search = 4096 * 129 * 129;
+  const std::size_t per_search = 1000 * 129 * 129;
   ASSERT_LT(per_search, Diagnostics::kSuggestionCells);
   ASSERT_GT(2 * per_search, Diagnostics::kSuggestionCells);
   Diagnostics d;

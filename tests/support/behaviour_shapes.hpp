@@ -1,6 +1,6 @@
 #pragma once
 // Behaviour sets of a given shape, as XML text, for the tests and benchmarks of how the checker
-// grows with a set (chains, lattices of shared children, long lists of siblings).
+// grows with a set (chains, lattices of shared children, long lists of siblings, long names).
 #include <string>
 #include <vector>
 
@@ -54,6 +54,24 @@ inline std::vector<std::string> lattice_behaviours(int width, int levels) {
                                   10 * d + i + 2));
     }
   }
+  return out;
+}
+
+// A root listing `count` behaviours whose names are 120 letters long and differ only in their
+// first few; with `misspelt`, every reference has its last letter wrong (a near miss of one name,
+// and of the same length as all of them: the dearest search for the name it meant).
+inline std::vector<std::string> long_named_behaviours(int count, bool misspelt) {
+  const auto name = [](int i) {
+    std::string n = "b" + std::to_string(i);
+    return n + std::string(120 - n.size(), 'a');
+  };
+  std::vector<std::string> refs;
+  for (int i = 0; i < count; ++i) {
+    refs.push_back(name(i));
+    if (misspelt) refs.back().back() = 'z';
+  }
+  std::vector<std::string> out{behaviour_xml("root", refs, 1)};
+  for (int i = 0; i < count; ++i) out.push_back(behaviour_xml(name(i), {}, 2 + i % 1000));
   return out;
 }
 

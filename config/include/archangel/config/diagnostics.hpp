@@ -106,7 +106,7 @@ class Diagnostics {
     if (!shown(Severity::error, where)) return {};
     return did_you_mean_text(nearest_name(wanted, names, suggestion_cells_left_), spelling);
   }
-  static constexpr std::size_t kSuggestionCells = 100'000'000;
+  static constexpr std::size_t kSuggestionCells = 20'000'000;
 
   [[nodiscard]] std::size_t errors() const noexcept { return errors_; }
   [[nodiscard]] std::size_t warnings() const noexcept { return warnings_; }
