@@ -834,7 +834,7 @@ BehaviourSet load_behaviour_set(std::span<const std::string> paths, Diagnostics&
     std::error_code ec;
     const auto status = fs::status(p, ec);
     if (ec || !fs::exists(status)) {
-      diags.error({diags.add_file(p), 0, 0}, "io", "no such file or directory");
+      diags.error({diags.add_file(p), 0, 0}, "io", "no such file or directory" + config::missing_path_hint(p));
       continue;
     }
     if (!fs::is_directory(status)) {

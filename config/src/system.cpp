@@ -197,7 +197,8 @@ class Loader {
     const bool relative = !fs::path(given.value).is_absolute();
     d_.warning(given.value_loc, "missing-path",
                std::string(what) + " '" + given.value + "'" + (relative ? " is '" + resolved + "', which" : "") +
-                   " does not exist" + (relative ? " (a relative path is relative to the file that names it)" : ""));
+                   " does not exist" + (relative ? " (a relative path is relative to the file that names it)" : "") +
+                   missing_path_hint(resolved));
   }
 
   void no_text(const XmlElement& e) {

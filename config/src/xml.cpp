@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <iterator>
 #include <memory>
 
 #include <archangel/shm/capacities.hpp>
@@ -401,6 +403,36 @@ std::optional<XmlDocument> parse_xml(std::string_view text, std::uint32_t file, 
   return std::move(ctx.doc);
 }
 
+std::string missing_path_hint(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path whole(path);
+  fs::path there;  // the longest part of `path` that is there
+  for (auto part = whole.begin(); part != whole.end(); ++part) {
+    const fs::path next = there.empty() ? *part : there / *part;
+    if (fs::exists(next, ec)) {
+      there = next;
+      continue;
+    }
+    // Names with the missing part's extension, compared without it ("nope.xml" is not near "more.xml").
+    const std::string extension = part->extension().string();
+    std::vector<std::string> stems;
+    std::size_t listed = 0;
+    for (fs::directory_iterator it(there.empty() ? fs::path(".") : there, ec), end;
+         !ec && it != end && listed < kPathHintEntries; it.increment(ec), ++listed) {
+      const fs::path name = it->path().filename();
+      if (name.extension().string() == extension) stems.push_back(name.stem().string());
+    }
+    std::size_t budget = 1'000'000;  // letter pairs: a directory's names, a few thousand at most
+    const std::string near = nearest_name(part->stem().string(), stems, budget);
+    if (near.empty()) return {};
+    fs::path meant = there.empty() ? fs::path(near + extension) : there / (near + extension);
+    for (auto rest = std::next(part); rest != whole.end(); ++rest) meant /= *rest;
+    return fs::exists(meant, ec) ? did_you_mean_text(meant.string()) : std::string();
+  }
+  return {};
+}
+
 namespace {
 
 // An open regular file, or why not. Opened without blocking so a FIFO or a device named by a
@@ -409,7 +441,8 @@ class InputFile {
  public:
   explicit InputFile(const std::string& path) : fd_(::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC)) {
     if (fd_ < 0) {
-      why_ = std::string("cannot open: ") + std::strerror(errno);
+      const int error = errno;
+      why_ = std::string("cannot open: ") + std::strerror(error) + (error == ENOENT ? missing_path_hint(path) : "");
       return;
     }
     struct stat st {};

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <string>
 
@@ -170,6 +172,36 @@ TEST(XmlReader, ReadsFilesAndReportsMissingOnes) {
             "/nonexistent/dir/file.xml: error: cannot open: No such file or directory [io]");
 }
 
+// A path with one misspelt part is answered with the path that is there.
+TEST(XmlReader, AMissingPathWithOneMisspeltPartIsAnsweredWithThePathThatIsThere) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "xml-path-hint";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "library" / "goal_scoring");
+  std::ofstream((dir / "library" / "goal_scoring" / "kickForward.xml").string()) << "<behaviour/>";
+  const std::string d = dir.string();
+  const std::string meant = d + "/library/goal_scoring/kickForward.xml";
+  EXPECT_EQ(missing_path_hint(d + "/libary/goal_scoring/kickForward.xml"), "; did you mean '" + meant + "'?");
+  EXPECT_EQ(missing_path_hint(d + "/library/goal_scorin/kickForward.xml"), "; did you mean '" + meant + "'?");
+  EXPECT_EQ(missing_path_hint(d + "/library/goal_scoring/kickforwad.xml"), "; did you mean '" + meant + "'?");
+  EXPECT_EQ(missing_path_hint(d + "/library/goal_scorin"), "; did you mean '" + d + "/library/goal_scoring'?");
+  // Two parts wrong, a part near nothing, a path that is there: nothing guessed.
+  EXPECT_EQ(missing_path_hint(d + "/libary/goal_scorin/kickForward.xml"), "");
+  EXPECT_EQ(missing_path_hint(d + "/library/passing"), "");
+  // A file's extension is not part of its likeness: "nope.xml" is not near "more.xml".
+  std::ofstream((dir / "more.xml").string()) << "<archangel/>";
+  EXPECT_EQ(missing_path_hint(d + "/nope.xml"), "");
+  EXPECT_EQ(missing_path_hint(d + "/moer.xml"), "; did you mean '" + d + "/more.xml'?");
+  EXPECT_EQ(missing_path_hint(d + "/more.xm"), "");
+  EXPECT_EQ(missing_path_hint(meant), "");
+  // The readers say it where a file is not there.
+  Diagnostics diags;
+  EXPECT_FALSE(read_xml_file(d + "/library/goal_scoring/kickForwad.xml", diags));
+  ASSERT_EQ(diags.errors(), 1u);
+  EXPECT_EQ(diags.sorted()[0].message, "cannot open: No such file or directory; did you mean '" + meant + "'?");
+  fs::remove_all(dir);
+}
+
 TEST(XmlReader, RefusesWhatIsNotARegularFileWithoutBlocking) {
   // A FIFO nobody writes to would block a plain open() forever; a device never ends.
   char dir[] = "/tmp/archangel-xml-XXXXXX";
@@ -306,6 +338,9 @@ TEST(Diagnostics, TheNearestNameIsWithinAThirdOfItsLength) {
   EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
   EXPECT_EQ(edit_distance("Ball", "ball"), 0u);
   EXPECT_EQ(edit_distance("", "abc"), 3u);
+  EXPECT_EQ(edit_distance("sede", "seed"), 1u) << "two neighbours swapped are one edit";
+  EXPECT_EQ(edit_distance("verison", "version"), 1u);
+  EXPECT_EQ(edit_distance("ca", "abc"), 3u) << "a swapped pair is not edited again";
   Diagnostics d;
   const Location at{d.add_file("t.xml"), 1, 1};
   const std::vector<std::string_view> names{"robot_kind", "robot", "field"};
@@ -313,10 +348,14 @@ TEST(Diagnostics, TheNearestNameIsWithinAThirdOfItsLength) {
   EXPECT_EQ(d.did_you_mean(at, "robt", names), "; did you mean 'robot'?");
   EXPECT_EQ(d.did_you_mean(at, "fild", names), "; did you mean 'field'?");
   EXPECT_EQ(d.did_you_mean(at, "robt", names, Spelling::element), "; did you mean <robot>?");
-  // Short names allow 2 edits; a 9-letter one 3; beyond that nothing is guessed.
-  EXPECT_EQ(d.did_you_mean(at, "fxxld", names), "; did you mean 'field'?");
-  EXPECT_EQ(d.did_you_mean(at, "fxxxd", names), "");
+  // Names of up to 5 letters allow 1 edit, a 9-letter one 3; beyond that nothing is guessed.
+  EXPECT_EQ(d.did_you_mean(at, "fiild", names), "; did you mean 'field'?");
+  EXPECT_EQ(d.did_you_mean(at, "fxxld", names), "");
+  EXPECT_EQ(d.did_you_mean(at, "nope", std::vector<std::string_view>{"more"}), "");
+  EXPECT_EQ(d.did_you_mean(at, "robot_kxxx", names), "; did you mean 'robot_kind'?");
   EXPECT_EQ(d.did_you_mean(at, "robot_xxxx", names), "");
+  EXPECT_EQ(d.did_you_mean(at, "rbot_kind", names), "; did you mean 'robot_kind'?");
+  EXPECT_EQ(d.did_you_mean(at, "robto", names), "; did you mean 'robot'?") << "a swap";
   // A name all of whose letters would change is no near miss.
   EXPECT_EQ(d.did_you_mean(at, "zz", std::vector<std::string_view>{"a", "b"}), "");
   EXPECT_EQ(d.did_you_mean(at, "c", std::vector<std::string_view>{"a"}), "");

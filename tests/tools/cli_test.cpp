@@ -223,6 +223,14 @@ TEST(Cli, MissingPathIsAnInputError) {
   const auto r = cli({"check", "/nonexistent/file.xml"});
   EXPECT_EQ(r.status, 1);
   EXPECT_NE(r.err.find("/nonexistent/file.xml: error: no such file or directory"), std::string::npos) << r.err;
+  // One part misspelt: the path that is there.
+  const std::string typo = source_dir() + "/behaviours/libary/goal_scoring";
+  const auto near = cli({"check", typo});
+  EXPECT_EQ(near.status, 1);
+  EXPECT_NE(near.err.find(typo + ": error: no such file or directory; did you mean '" + source_dir() +
+                          "/behaviours/library/goal_scoring'? [io]"),
+            std::string::npos)
+      << near.err;
 }
 
 // check --config: a daemon configuration with its behaviours, as `archangel run` loads them, and

@@ -34,17 +34,18 @@ struct Diagnostic {
   std::string message;  // says what is wrong and what was expected
 };
 
-// Edit distance between two names, letters compared without regard to case.
+// Edit distance between two names (a swap of two neighbouring letters is one edit), letters
+// compared without regard to case.
 [[nodiscard]] std::size_t edit_distance(std::string_view a, std::string_view b);
 
-// The closest of `names` to `wanted`, a name nobody knows: at most 2 edits away, or a third of its
-// length, and never all of it changed; "" when none is that close. Each name compared costs the
+// The closest of `names` to `wanted`, a name nobody knows: at most a third of its length away (and
+// 1 edit for a name of up to 5 letters), never all of it changed; "" when none is that close. Each name compared costs the
 // letter pairs it compares out of `budget`; when the budget cannot pay for one, "" (a hostile input
 // of thousands of long names must not take minutes).
 template <typename Names>
 [[nodiscard]] std::string nearest_name(std::string_view wanted, const Names& names, std::size_t& budget) {
   std::string_view best;
-  std::size_t best_d = std::max<std::size_t>(2, wanted.size() / 3) + 1;
+  std::size_t best_d = std::max<std::size_t>(1, wanted.size() / 3) + 1;
   for (const auto& n : names) {
     const std::string_view name(n);
     const std::size_t longer = std::max(name.size(), wanted.size());

@@ -72,6 +72,11 @@ struct XmlLimits {
 
 // Reads at most the first `bytes` bytes of a file (to sniff its format).
 [[nodiscard]] std::optional<std::string> read_file_head(const std::string& path, std::size_t bytes, std::string& why);
+// For a path that is not there: "; did you mean 'PATH'?", PATH being `path` with its first missing
+// part replaced by the nearest name in that directory (of the first kPathHintEntries it lists), when
+// the whole of PATH is there; "" otherwise. Said by the readers here when a file is not there.
+[[nodiscard]] std::string missing_path_hint(const std::string& path);
+inline constexpr std::size_t kPathHintEntries = 4096;
 
 // Reads a file into memory with a size bound; on failure returns nullopt and sets `why`.
 [[nodiscard]] std::optional<std::string> read_file_bounded(const std::string& path, std::size_t max_bytes,
