@@ -10,21 +10,29 @@
 
 namespace archangel::config {
 
-std::size_t edit_distance(std::string_view a, std::string_view b) {
+std::size_t edit_distance(std::string_view a_text, std::string_view b_text) {
   // Optimal string alignment: insertions, deletions, substitutions and swaps of two neighbours
   // ("sede" for "seed"), each one edit; three rows of the table.
-  const auto same = [&](std::size_t i, std::size_t j) {
-    return std::tolower(static_cast<unsigned char>(a[i])) == std::tolower(static_cast<unsigned char>(b[j]));
+  const auto lower = [](std::string_view text) {
+    std::string out(text);
+    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return out;
   };
+  const std::string a = lower(a_text);
+  const std::string b = lower(b_text);
   std::vector<std::size_t> before(b.size() + 1);
   std::vector<std::size_t> last(b.size() + 1);
   std::vector<std::size_t> row(b.size() + 1);
   for (std::size_t j = 0; j <= b.size(); ++j) last[j] = j;
   for (std::size_t i = 1; i <= a.size(); ++i) {
+    const char here = a[i - 1];
+    const char previous = i > 1 ? a[i - 2] : '\0';
     row[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      row[j] = std::min({last[j] + 1, row[j - 1] + 1, last[j - 1] + (same(i - 1, j - 1) ? 0 : 1)});
-      if (i > 1 && j > 1 && same(i - 1, j - 2) && same(i - 2, j - 1)) row[j] = std::min(row[j], before[j - 2] + 1);
+      std::size_t v = std::min(last[j], row[j - 1]) + 1;
+      v = std::min(v, last[j - 1] + (here == b[j - 1] ? 0 : 1));
+      if (i > 1 && j > 1 && here == b[j - 2] && previous == b[j - 1]) v = std::min(v, before[j - 2] + 1);
+      row[j] = v;
     }
     std::swap(before, last);
     std::swap(last, row);
