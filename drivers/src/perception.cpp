@@ -20,6 +20,14 @@ void PerceptualFilter::reset() noexcept {
 }
 
 void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, float max_speed) noexcept {
+  if (tr.count > 0 && t - tr.last_seen_ns > static_cast<std::int64_t>(cfg_.lost_timeout_us) * 1000) {
+    // Seen again after it was lost: what it did meanwhile is not known, so its velocity and turn
+    // rate are fitted to what is seen from now on (a line through the samples before the gap
+    // would give a robot carried across the field, or standing where it stopped, the mean
+    // velocity of the gap).
+    tr.count = 0;
+    tr.omega = 0;
+  }
   if (tr.count > 0 && t - tr.t[(tr.head + kHistory - 1) % kHistory] < kSameInstantNs) {
     // A second camera's view of the same instant (cameras that are not synchronised capture a
     // little apart; as separate samples, a few mm between their views over microseconds would
@@ -35,8 +43,10 @@ void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, fl
     const double dt = static_cast<double>(t - tr.t[last]) * 1e-9;
     const double jump = static_cast<double>(std::hypot(o.x - tr.x[last], o.y - tr.y[last]));
     // A jump faster than anything can move is a new object (a ball put back by hand): start over.
-    if (dt > 0 && jump > static_cast<double>(max_speed) * dt + 50.0) tr.count = 0;
-    if (o.has_theta != 0 && dt > 0 && dt < 1.0) {
+    if (dt > 0 && jump > static_cast<double>(max_speed) * dt + 50.0) {
+      tr.count = 0;
+      tr.omega = 0;
+    } else if (o.has_theta != 0 && dt > 0 && dt < 1.0) {
       tr.omega = static_cast<float>(static_cast<double>(behaviours::wrap_angle(o.theta - tr.theta)) / dt);
     }
   }

@@ -117,6 +117,66 @@ TEST(Perception, ABallPutBackByHandStartsANewTrack) {
   const auto w = f.frame(5 * 33 * kMs);
   EXPECT_FLOAT_EQ(w.ball.x, 200);
   EXPECT_FLOAT_EQ(w.ball.vx, 0);  // one sample: no velocity yet
+  // A robot put down elsewhere, and turned, has no turn rate from where it was picked up.
+  PerceptualFilter g(config::PerceptionConfig{});
+  for (int i = 0; i < 6; ++i) {
+    auto d = frame(i * 33 * kMs);
+    d.blue[0] = {i < 5 ? 1000.0F : 2000.0F, 300, i < 5 ? 0.0F : 1.5F, 1, 2, 1};  // 1 m in 33 ms
+    d.blue_count = 1;
+    g.add(d);
+  }
+  const auto r = g.frame(5 * 33 * kMs);
+  EXPECT_FLOAT_EQ(r.blue[2].x, 2000);
+  EXPECT_FLOAT_EQ(r.blue[2].vx, 0);
+  EXPECT_FLOAT_EQ(r.blue[2].omega, 0);
+}
+
+// An object lost and seen again has a new track: no velocity or turn rate from the line through
+// the samples before the gap (here, a robot that stood at x = 1000 and is seen 300 mm on, turned,
+// after 0.6 s out of sight: that line would say 418 mm/s, and 0.79 rad/s from the turn).
+TEST(Perception, AnObjectSeenAgainAfterItWasLostIsFittedOnlyToWhatIsSeenSince) {
+  config::PerceptionConfig cfg;
+  cfg.lost_timeout_us = 250'000;
+  cfg.ball_hold_us = 500'000;
+  PerceptualFilter f(cfg);
+  std::int64_t t = 0;
+  const auto see = [&](float x, float theta, float ball_x) {
+    auto d = frame(t, ball_x, 500);
+    d.blue[0] = {x, 300, theta, 1, 4, 1};
+    d.blue_count = 1;
+    f.add(d);
+  };
+  for (int i = 0; i < 6; ++i, t += 33 * kMs) see(1000, 0, 1500);
+  t += 600 * kMs;
+  see(1300, 0.5F, 1800);
+  auto w = f.frame(t);
+  ASSERT_EQ(w.blue[4].found, 1);
+  EXPECT_FLOAT_EQ(w.blue[4].x, 1300);
+  EXPECT_FLOAT_EQ(w.blue[4].vx, 0);  // one sample since: no velocity yet
+  EXPECT_FLOAT_EQ(w.blue[4].omega, 0);
+  EXPECT_FLOAT_EQ(w.ball.vx, 0);
+  // From the second sample on it moves as it is seen to.
+  t += 33 * kMs;
+  see(1300.0F + 0.4F * 33.0F, 0.5F, 1800);
+  w = f.frame(t);
+  EXPECT_NEAR(w.blue[4].vx, 400, 1);
+  EXPECT_FLOAT_EQ(w.blue[4].omega, 0);
+  EXPECT_NEAR(w.ball.vx, 0, 1);
+  // Out of sight for less than the timeout the track goes on: the line spans the gap.
+  PerceptualFilter g(cfg);
+  t = 0;
+  for (int i = 0; i < 4; ++i, t += 33 * kMs) {
+    auto d = frame(t);
+    d.blue[0] = {1000.0F + 0.5F * static_cast<float>(t / kMs), 300, 0, 1, 4, 1};  // 500 mm/s
+    d.blue_count = 1;
+    g.add(d);
+  }
+  t += 200 * kMs;
+  auto d = frame(t);
+  d.blue[0] = {1000.0F + 0.5F * static_cast<float>(t / kMs), 300, 0, 1, 4, 1};
+  d.blue_count = 1;
+  g.add(d);
+  EXPECT_NEAR(g.frame(t).blue[4].vx, 500, 1);
 }
 
 }  // namespace

@@ -2,7 +2,8 @@
 // Perceptual processing (thesis 3.2.2): raw detections from one or more cameras -> the world
 // model as a WorldFrame. Per object: found while seen within the lost timeout; the ball, when it
 // disappears (occluded by a robot under an angled camera, thesis 4.2), is held at its last place
-// for the hold time; velocities come from a least-squares line fit over the last samples.
+// for the hold time; velocities come from a least-squares line fit over the last samples (of
+// the object's track: one lost and seen again starts a new one).
 // Several cameras may see the same object in one frame (grSim: four overlapping cameras): robots
 // merge by team and id, balls by nearness to the tracked ball.
 //
