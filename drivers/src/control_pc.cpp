@@ -830,8 +830,13 @@ void ControlPc::take_vision_process(std::int64_t now_ns) noexcept {
     vision_process_ = v;
     vision_process_taken_ = true;
   }
-  vision_process_live_ = vision_process_taken_ && vision_process_.running != 0 &&
-                         now_ns - vision_process_.time_ns < VisionProcessStatus::kLiveNs;
+  const bool live = vision_process_taken_ && vision_process_.running != 0 &&
+                    now_ns - vision_process_.time_ns < VisionProcessStatus::kLiveNs;
+  // A vision process that starts, stops or is another is in `archangel status` at once, not at
+  // the next second's status.
+  if (live != vision_process_live_ || (live && vision_process_.pid != vision_process_pid_)) next_status_ns_ = 0;
+  vision_process_live_ = live;
+  vision_process_pid_ = live ? vision_process_.pid : 0;
 }
 
 ControlPc::VisionCounts ControlPc::vision_counts() const noexcept {

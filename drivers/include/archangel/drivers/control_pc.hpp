@@ -417,6 +417,7 @@ class ControlPc {
   VisionProcessStatus vision_process_;  // the newest taken
   bool vision_process_taken_ = false;
   bool vision_process_live_ = false;
+  std::int32_t vision_process_pid_ = 0;  // of the live one, 0: none
   std::unique_ptr<rt::CycleReport> report_;
   std::unique_ptr<shm::WorldFrame> report_frame_;  // the frame a report carries (record_path)
   std::unique_ptr<RecordingWriter> recorder_;
