@@ -104,11 +104,13 @@ void PerceptualFilter::add(const RawDetection& d) noexcept {
     const auto& o = d.obstacles[i];
     if (o.id < obstacles_.size()) observe(obstacles_[o.id], o, d.capture_ns, cfg_.max_robot_speed);
   }
-  // The ball: the detection nearest the tracked one (or the most confident when there is none).
+  // The ball: the detection nearest the tracked one (or the most confident when there is none:
+  // none seen yet, or the ball lost, its hold past, so that where it was no longer counts).
   if (d.ball_count > 0) {
     std::size_t best = 0;
     float best_score = 0;
-    const bool tracked = ball_.count > 0;
+    const std::int64_t hold_ns = static_cast<std::int64_t>(std::max(cfg_.lost_timeout_us, cfg_.ball_hold_us)) * 1000;
+    const bool tracked = ball_.count > 0 && d.capture_ns - ball_.last_seen_ns <= hold_ns;
     const std::uint32_t last = (ball_.head + kHistory - 1) % kHistory;
     for (std::size_t i = 0; i < d.ball_count && i < d.balls.size(); ++i) {
       const auto& b = d.balls[i];

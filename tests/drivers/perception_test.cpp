@@ -131,6 +131,29 @@ TEST(Perception, ABallPutBackByHandStartsANewTrack) {
   EXPECT_FLOAT_EQ(r.blue[2].omega, 0);
 }
 
+// Of several balls seen at once, the one nearest the tracked ball is the ball while it is tracked
+// or held; once it is lost, where it was no longer counts, and the most confident is taken.
+TEST(Perception, ABallLostPastItsHoldIsTakenAgainByConfidenceNotByWhereItWas) {
+  config::PerceptionConfig cfg;
+  cfg.lost_timeout_us = 250'000;
+  cfg.ball_hold_us = 500'000;
+  const auto two_balls = [](std::int64_t t) {
+    auto d = frame(t);
+    d.balls[0] = {1100, 500, 0, 0.3F, 0, 0};  // near where the ball was, not confident (a shirt)
+    d.balls[1] = {2500, 1200, 0, 0.9F, 0, 0};
+    d.ball_count = 2;
+    return d;
+  };
+  PerceptualFilter held(cfg);
+  held.add(frame(0, 1000, 500));
+  held.add(two_balls(400 * kMs));  // within the hold
+  EXPECT_FLOAT_EQ(held.frame(400 * kMs).ball.x, 1100);
+  PerceptualFilter lost(cfg);
+  lost.add(frame(0, 1000, 500));
+  lost.add(two_balls(2000 * kMs));
+  EXPECT_FLOAT_EQ(lost.frame(2000 * kMs).ball.x, 2500);
+}
+
 // An object lost and seen again has a new track: no velocity or turn rate from the line through
 // the samples before the gap (here, a robot that stood at x = 1000 and is seen 300 mm on, turned,
 // after 0.6 s out of sight: that line would say 418 mm/s, and 0.79 rad/s from the turn).
