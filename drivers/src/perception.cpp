@@ -28,15 +28,23 @@ void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, fl
     tr.count = 0;
     tr.omega = 0;
   }
-  if (tr.count > 0 && t - tr.t[(tr.head + kHistory - 1) % kHistory] < kSameInstantNs) {
-    // A second camera's view of the same instant (cameras that are not synchronised capture a
-    // little apart; as separate samples, a few mm between their views over microseconds would
-    // be a velocity of km/s): average into the latest sample.
+  if (tr.count > 0) {
     const std::uint32_t last = (tr.head + kHistory - 1) % kHistory;
-    tr.x[last] = 0.5F * (tr.x[last] + o.x);
-    tr.y[last] = 0.5F * (tr.y[last] + o.y);
-    fit(tr);  // the merged sample moves the line
-    return;
+    const std::int64_t since = t - tr.t[last];
+    // A view older than the track's newest sample (a camera whose frames come later than the
+    // others'): what it says of the past is not where the object is now, so it is left out.
+    if (since <= -kSameInstantNs) return;
+    if (since < kSameInstantNs) {
+      // Another camera's view of the same instant (cameras that are not synchronised capture a
+      // little apart; as separate samples, a few mm between their views over microseconds would
+      // be a velocity of km/s): the sample is the mean of the views.
+      const float n = static_cast<float>(tr.views);
+      tr.x[last] = (tr.x[last] * n + o.x) / (n + 1);
+      tr.y[last] = (tr.y[last] * n + o.y) / (n + 1);
+      if (tr.views < 255) ++tr.views;
+      fit(tr);  // the merged sample moves the line
+      return;
+    }
   }
   if (tr.count > 0) {
     const std::uint32_t last = (tr.head + kHistory - 1) % kHistory;
@@ -56,6 +64,7 @@ void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, fl
   tr.x[tr.head] = o.x;
   tr.y[tr.head] = o.y;
   tr.head = (tr.head + 1) % kHistory;
+  tr.views = 1;
   if (tr.count < kHistory) ++tr.count;
   tr.last_seen_ns = t;
   fit(tr);

@@ -62,6 +62,32 @@ TEST(Perception, TwoCamerasSeeingOneRobotAtOnceAreMerged) {
   f.add(a);
   f.add(b);
   EXPECT_FLOAT_EQ(f.frame(0).blue[1].x, 105);
+  // A third camera's view counts as much as each of the others: the mean of the three.
+  auto c = a;
+  c.camera = 2;
+  c.blue[0].x = 120;
+  f.add(c);
+  EXPECT_FLOAT_EQ(f.frame(0).blue[1].x, 110);
+}
+
+// A camera whose frames come later than the others' (its own delay is longer) says where the
+// robot was, not where it is: a view older than the newest sample is left out.
+TEST(Perception, AViewOlderThanTheNewestSampleIsLeftOut) {
+  PerceptualFilter f(config::PerceptionConfig{});
+  for (int i = 0; i < 4; ++i) {
+    auto a = frame(i * 33 * kMs);
+    a.blue[0] = {1000.0F + 0.5F * 33.0F * static_cast<float>(i), 100, 0, 1, 1, 1};  // 500 mm/s
+    a.blue_count = 1;
+    f.add(a);
+  }
+  auto late = frame(3 * 33 * kMs - 5 * kMs);  // captured 5 ms before the newest, arriving after it
+  late.camera = 1;
+  late.blue[0] = {1000.0F + 0.5F * 94.0F, 100, 0, 1, 1, 1};
+  late.blue_count = 1;
+  f.add(late);
+  const auto w = f.frame(3 * 33 * kMs);
+  EXPECT_FLOAT_EQ(w.blue[1].x, 1049.5F);
+  EXPECT_NEAR(w.blue[1].vx, 500, 1);
 }
 
 // Cameras that are not synchronised capture one frame a little apart: their two views of a robot

@@ -5,7 +5,8 @@
 // for the hold time; velocities come from a least-squares line fit over the last samples (of
 // the object's track: one lost and seen again starts a new one).
 // Several cameras may see the same object in one frame (grSim: four overlapping cameras): robots
-// merge by team and id, balls by nearness to the tracked ball.
+// merge by team and id, balls by nearness to the tracked ball, into the mean of the views of one
+// instant; a view older than the object's newest sample (a camera whose frames come late) is left out.
 //
 // Threading: one filter per vision thread; add() and frame() do not allocate.
 #include <array>
@@ -61,6 +62,7 @@ class PerceptualFilter {
     float vx = 0;
     float vy = 0;
     std::uint32_t count = 0;  // samples in history
+    std::uint8_t views = 0;  // cameras' views of one instant merged into the newest sample
     std::uint32_t head = 0;
     std::array<std::int64_t, kHistory> t{};
     std::array<float, kHistory> x{};
