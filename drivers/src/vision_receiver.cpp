@@ -171,7 +171,7 @@ VisionReceiver::VisionReceiver(const VisionReceiverConfig& cfg)
 bool VisionReceiver::poll(int timeout_ms) {
   bool news = false;
   int wait = timeout_ms;
-  while (true) {
+  for (int k = 0; k < kPerPoll; ++k) {
     const auto d = socket_.receive(buffer_.data(), buffer_.size(), wait);
     if (!d.ready) break;
     wait = 0;  // after the first, only what is already waiting

@@ -200,6 +200,30 @@ TEST(VisionReceiver, ReceivesOn127001MergesCamerasAndDropsWhatIsWrong) {
   EXPECT_EQ(robots, 1);
 }
 
+// A flood on the vision port cannot hold the vision thread (its frames, its stop): one poll takes
+// at most kPerPoll datagrams, and the rest wait for the next. Before, a sender faster than the
+// decoding kept one poll from ever returning.
+TEST(VisionReceiver, OnePollTakesABoundedNumberOfDatagrams) {
+  VisionReceiverConfig cfg;
+  cfg.endpoint = {"127.0.0.1", 0, "0.0.0.0"};
+  VisionReceiver rx(cfg);
+  UdpSender tx({"127.0.0.1", rx.port(), "0.0.0.0"});
+  SslScene s;
+  s.t_capture = 10.0;
+  s.t_sent = 10.002;
+  s.balls.push_back({0, 500, 200, 0, 0.95F});
+  for (int i = 0; i < 100; ++i) {
+    s.frame_number = static_cast<std::uint32_t>(i);
+    const std::string bytes = encode_ssl(s);
+    ASSERT_TRUE(tx.send(bytes.data(), bytes.size()));
+  }
+  EXPECT_TRUE(rx.poll(0));
+  EXPECT_EQ(rx.stats().ssl.packets, static_cast<std::uint64_t>(VisionReceiver::kPerPoll));
+  EXPECT_TRUE(rx.poll(0));
+  EXPECT_EQ(rx.stats().ssl.packets, 100U) << "the rest at the next poll";
+  EXPECT_FALSE(rx.poll(0));
+}
+
 // Two vision systems on one group and port (two fields of one lab): the frames come from one
 // sender only, by address (a restarted ssl-vision sends from another port); the other's
 // datagrams are counted and dropped and its address kept. Loopback has all of 127/8, so the

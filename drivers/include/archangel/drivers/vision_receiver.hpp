@@ -165,8 +165,10 @@ class VisionReceiver {
  public:
   explicit VisionReceiver(const VisionReceiverConfig& cfg);  // binds; throws when it cannot
 
-  // Handles what arrives within `timeout_ms` (everything already waiting, then returns). True when
-  // at least one detection came: frame() has news.
+  // Handles what arrives within `timeout_ms`: what is waiting then, at most kPerPoll datagrams (a
+  // flood cannot hold the caller: the rest wait for the next poll). True when at least one
+  // detection came: frame() has news.
+  static constexpr int kPerPoll = 64;
   bool poll(int timeout_ms);
   // The world model now (CLOCK_MONOTONIC `now_ns`).
   [[nodiscard]] shm::WorldFrame frame(std::int64_t now_ns) const noexcept { return filter_.frame(now_ns); }
