@@ -392,12 +392,15 @@ ByteSubscriber::~ByteSubscriber() = default;
 
 namespace {
 
-// Takes every sample that arrived, oldest first (with a queue of one this is at most one, but a
+// Takes the samples that arrived, oldest first (with a queue of one this is at most one, but a
 // history delivery may add one), handing each payload and its size to `use`, then releasing it.
+// At most kMaxTakes a call: a publisher that publishes as fast as this takes cannot hold the
+// caller (the control thread) in the loop; what is left is taken at the next call.
+constexpr std::uint64_t kMaxTakes = 4;
 template <typename Use>
 std::uint64_t drain(iox::popo::UntypedSubscriber& subscriber, Use&& use) noexcept {
   std::uint64_t taken = 0;
-  while (true) {
+  while (taken < kMaxTakes) {
     bool took = false;
     subscriber.take()
         .and_then([&](const void* payload) {
@@ -409,6 +412,7 @@ std::uint64_t drain(iox::popo::UntypedSubscriber& subscriber, Use&& use) noexcep
     if (!took) return taken;
     ++taken;
   }
+  return taken;
 }
 
 }  // namespace

@@ -9,9 +9,13 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cstring>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <archangel/shm/messages.hpp>
@@ -74,6 +78,37 @@ TEST(Middleware, APublisherThatGoesAwayLeavesSilenceAndOneThatComesBackIsPickedU
 
 // What RouDi's service registry says: a topic nobody publishes is not offered, one with a
 // publisher is (once RouDi's discovery loop has registered it), and it is not once that one is gone.
+// A publisher that publishes as fast as the subscriber takes cannot hold the taker (the control
+// thread) in one take_latest: each takes at most a few samples, the newest of them.
+TEST(Middleware, APublisherAsFastAsTheTakerCannotHoldItInOneTake) {
+  Middleware mw({RouDi::in_process, "archangel-test"});
+  Publisher<WorldFrame> pub(kWorldFrameTopic);
+  Subscriber<WorldFrame> sub(kWorldFrameTopic);
+  std::atomic<bool> stop{false};
+  std::atomic<std::uint64_t> published{0};
+  std::thread flood([&] {
+    for (std::uint64_t n = 1; !stop.load(std::memory_order_relaxed); ++n) {
+      if (pub.publish(frame(n))) published.store(n, std::memory_order_relaxed);
+    }
+  });
+  while (published.load() == 0) std::this_thread::yield();
+  WorldFrame got;
+  std::uint64_t most = 0;
+  std::uint64_t calls = 0;
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+  while (std::chrono::steady_clock::now() < until) {
+    const std::uint64_t before = sub.bytes().received();
+    (void)sub.take_latest(got);
+    most = std::max(most, sub.bytes().received() - before);
+    ++calls;
+  }
+  stop = true;
+  flood.join();
+  EXPECT_GT(calls, 100U);
+  EXPECT_LE(most, 4U) << "samples taken in one call";
+  EXPECT_GT(got.frame_number, 0U);
+}
+
 TEST(Middleware, SaysWhetherATopicHasAPublisher) {
   Middleware mw({RouDi::in_process, "archangel-test"});
   constexpr Topic kOther{"archangel", "test", "offered"};
