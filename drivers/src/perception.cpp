@@ -35,6 +35,30 @@ void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, fl
     // others'): what it says of the past is not where the object is now, so it is left out.
     if (since <= -kSameInstantNs) return;
     if (since < kSameInstantNs) {
+      if (std::hypot(o.x - tr.x[last], o.y - tr.y[last]) > kOneObjectMm) {
+        // Views of one instant too far apart to be one object (two robots wearing one pattern, a
+        // false ball): not their mean, a place where neither is, but the one nearer where the
+        // object was before (the first view when there is no before). The sample before is in
+        // the ring also when the first view's jump from it started a new track.
+        const bool after_jump = tr.count == 1 && tr.count_before_jump > 0;
+        if (tr.count < 2 && !after_jump) return;
+        const std::uint32_t before = (tr.head + kHistory - 2) % kHistory;
+        if (std::hypot(o.x - tr.x[before], o.y - tr.y[before]) >=
+            std::hypot(tr.x[last] - tr.x[before], tr.y[last] - tr.y[before])) {
+          return;
+        }
+        tr.x[last] = o.x;
+        tr.y[last] = o.y;
+        tr.views = 1;
+        tr.id = o.id;
+        if (o.has_theta != 0) tr.theta = o.theta;
+        if (after_jump) {  // the jump was the other view's: the track goes on
+          tr.count = std::min<std::uint32_t>(tr.count_before_jump + 1, kHistory);
+          tr.count_before_jump = 0;
+        }
+        fit(tr);
+        return;
+      }
       // Another camera's view of the same instant (cameras that are not synchronised capture a
       // little apart; as separate samples, a few mm between their views over microseconds would
       // be a velocity of km/s): the sample is the mean of the views.
@@ -46,12 +70,14 @@ void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, fl
       return;
     }
   }
+  tr.count_before_jump = 0;
   if (tr.count > 0) {
     const std::uint32_t last = (tr.head + kHistory - 1) % kHistory;
     const double dt = static_cast<double>(t - tr.t[last]) * 1e-9;
     const double jump = static_cast<double>(std::hypot(o.x - tr.x[last], o.y - tr.y[last]));
     // A jump faster than anything can move is a new object (a ball put back by hand): start over.
     if (dt > 0 && jump > static_cast<double>(max_speed) * dt + 50.0) {
+      tr.count_before_jump = tr.count;
       tr.count = 0;
       tr.omega = 0;
     } else if (o.has_theta != 0 && dt > 0 && dt < 1.0) {

@@ -70,6 +70,44 @@ TEST(Perception, TwoCamerasSeeingOneRobotAtOnceAreMerged) {
   EXPECT_FLOAT_EQ(f.frame(0).blue[1].x, 110);
 }
 
+// Two views of one instant a metre apart are not one robot (two robots wearing one pattern): the
+// robot is where the view nearer its track says, not halfway between them; the first view stands
+// when there is no track to go by.
+TEST(Perception, ViewsOfOneInstantTooFarApartAreNotAveragedIntoAPlaceWhereNeitherIs) {
+  PerceptualFilter f(config::PerceptionConfig{});
+  std::int64_t t = 0;
+  const auto see = [&](std::uint32_t camera, float x) {
+    auto d = frame(t);
+    d.camera = camera;
+    d.blue[0] = {x, 300, 0, 1, 5, 1};
+    d.blue_count = 1;
+    f.add(d);
+  };
+  see(0, 1000);  // the first instant: the first view stands
+  see(1, 2000);
+  EXPECT_FLOAT_EQ(f.frame(t).blue[5].x, 1000);
+  for (int i = 0; i < 3; ++i) {  // the track, standing at x = 1000
+    t += 33 * kMs;
+    see(0, 1000);
+  }
+  t += 33 * kMs;
+  see(0, 2000);  // the impostor first, then the robot
+  see(1, 1004);
+  auto w = f.frame(t);
+  EXPECT_FLOAT_EQ(w.blue[5].x, 1004);
+  EXPECT_NEAR(w.blue[5].vx, 0, 50);
+  t += 33 * kMs;
+  see(0, 1002);  // the robot first, then the impostor
+  see(1, 2000);
+  w = f.frame(t);
+  EXPECT_FLOAT_EQ(w.blue[5].x, 1002);
+  // Views a few cm apart, as overlapping cameras give, are still one.
+  t += 33 * kMs;
+  see(0, 1000);
+  see(1, 1100);
+  EXPECT_FLOAT_EQ(f.frame(t).blue[5].x, 1050);
+}
+
 // A camera whose frames come later than the others' (its own delay is longer) says where the
 // robot was, not where it is: a view older than the newest sample is left out.
 TEST(Perception, AViewOlderThanTheNewestSampleIsLeftOut) {

@@ -6,7 +6,8 @@
 // the object's track: one lost and seen again starts a new one).
 // Several cameras may see the same object in one frame (grSim: four overlapping cameras): robots
 // merge by team and id, balls by nearness to the tracked ball, into the mean of the views of one
-// instant; a view older than the object's newest sample (a camera whose frames come late) is left out.
+// instant; a view older than the object's newest sample (a camera whose frames come late) is left
+// out, and of views of one instant too far apart to be one object, the one nearer where it was kept.
 //
 // Threading: one filter per vision thread; add() and frame() do not allocate.
 #include <array>
@@ -54,6 +55,9 @@ class PerceptualFilter {
   static constexpr std::size_t kHistory = 64;
   // Detections of one object less than this apart are one sample (cameras of one frame).
   static constexpr std::int64_t kSameInstantNs = 1'000'000;
+  // Views of one instant farther apart than this are not one object (cameras' calibrations differ
+  // by a few cm where they overlap; two robots side by side are a robot's diameter apart).
+  static constexpr float kOneObjectMm = 150;
   struct Track {
     std::int64_t last_seen_ns = INT64_MIN;
     std::uint32_t id = 0;
@@ -63,6 +67,7 @@ class PerceptualFilter {
     float vy = 0;
     std::uint32_t count = 0;  // samples in history
     std::uint8_t views = 0;  // cameras' views of one instant merged into the newest sample
+    std::uint32_t count_before_jump = 0;  // the newest sample's jump started a new track: what it had
     std::uint32_t head = 0;
     std::array<std::int64_t, kHistory> t{};
     std::array<float, kHistory> x{};
