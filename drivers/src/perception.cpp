@@ -19,6 +19,14 @@ void PerceptualFilter::reset() noexcept {
   latest_capture_ns_ = 0;
 }
 
+namespace {
+// Whether an object seen at `from_ns` can have moved `distance` mm by `to_ns` (50 mm for noise).
+bool moves_on(std::int64_t from_ns, std::int64_t to_ns, float distance, float max_speed) noexcept {
+  const double dt = static_cast<double>(to_ns - from_ns) * 1e-9;
+  return !(dt > 0 && static_cast<double>(distance) > static_cast<double>(max_speed) * dt + 50.0);
+}
+}  // namespace
+
 void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, float max_speed) noexcept {
   if (tr.count > 0 && t - tr.last_seen_ns > static_cast<std::int64_t>(cfg_.lost_timeout_us) * 1000) {
     // Seen again after it was lost: what it did meanwhile is not known, so its velocity and turn
@@ -43,10 +51,10 @@ void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, fl
         const bool after_jump = tr.count == 1 && tr.count_before_jump > 0;
         if (tr.count < 2 && !after_jump) return;
         const std::uint32_t before = (tr.head + kHistory - 2) % kHistory;
-        if (std::hypot(o.x - tr.x[before], o.y - tr.y[before]) >=
-            std::hypot(tr.x[last] - tr.x[before], tr.y[last] - tr.y[before])) {
-          return;
-        }
+        const float from_before = std::hypot(o.x - tr.x[before], o.y - tr.y[before]);
+        if (from_before >= std::hypot(tr.x[last] - tr.x[before], tr.y[last] - tr.y[before])) return;
+        // After a jump, this view goes on from the sample before only if it could have moved there.
+        if (after_jump && !moves_on(tr.t[before], t, from_before, max_speed)) return;
         tr.x[last] = o.x;
         tr.y[last] = o.y;
         tr.views = 1;
@@ -74,9 +82,8 @@ void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, fl
   if (tr.count > 0) {
     const std::uint32_t last = (tr.head + kHistory - 1) % kHistory;
     const double dt = static_cast<double>(t - tr.t[last]) * 1e-9;
-    const double jump = static_cast<double>(std::hypot(o.x - tr.x[last], o.y - tr.y[last]));
     // A jump faster than anything can move is a new object (a ball put back by hand): start over.
-    if (dt > 0 && jump > static_cast<double>(max_speed) * dt + 50.0) {
+    if (!moves_on(tr.t[last], t, std::hypot(o.x - tr.x[last], o.y - tr.y[last]), max_speed)) {
       tr.count_before_jump = tr.count;
       tr.count = 0;
       tr.omega = 0;

@@ -106,6 +106,11 @@ TEST(Perception, ViewsOfOneInstantTooFarApartAreNotAveragedIntoAPlaceWhereNeithe
   see(0, 1000);
   see(1, 1100);
   EXPECT_FLOAT_EQ(f.frame(t).blue[5].x, 1050);
+  // Nearer where it was, but farther than it can have gone since: no better than the first.
+  t += 33 * kMs;
+  see(0, 3000);
+  see(1, 1700);
+  EXPECT_FLOAT_EQ(f.frame(t).blue[5].x, 3000);
 }
 
 // A camera whose frames come later than the others' (its own delay is longer) says where the

@@ -24,6 +24,7 @@ archangel_fuzzer(fuzz_link_frames archangel::drivers)
 archangel_fuzzer(fuzz_sim_answer archangel::drivers archangel_protocols)
 archangel_fuzzer(fuzz_recording archangel::drivers)
 archangel_fuzzer(fuzz_world_frames archangel::drivers)
+archangel_fuzzer(fuzz_perception archangel::drivers)
 archangel_fuzzer(fuzz_status_report archangel::drivers nlohmann_json::nlohmann_json)
 target_compile_definitions(fuzz_world_frames PRIVATE ARCHANGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
@@ -47,7 +48,7 @@ add_test(NAME fuzz_prepare_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory ${corpus}/behaviour_xml ${corpus}/table_file ${corpus}/table_seeds
           ${corpus}/behaviour_graph ${corpus}/config_xml ${corpus}/ssl_packet ${corpus}/ssl_seeds ${corpus}/link_frames
           ${corpus}/recording ${corpus}/recording_seeds ${corpus}/world_frames ${corpus}/frame_seeds
-          ${corpus}/status_report ${corpus}/sim_answer ${corpus}/answer_seeds)
+          ${corpus}/status_report ${corpus}/sim_answer ${corpus}/answer_seeds ${corpus}/perception)
 add_test(NAME fuzz_table_seeds
   COMMAND make_table_seeds ${PROJECT_SOURCE_DIR}/behaviours/library ${corpus}/table_seeds)
 add_test(NAME fuzz_ssl_seeds COMMAND make_ssl_seeds ${corpus}/ssl_seeds)
@@ -93,10 +94,14 @@ set(world_frames_max_len 16384)
 add_test(NAME fuzz_world_frames
   COMMAND fuzz_world_frames -max_total_time=${ARCHANGEL_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
           -max_len=${world_frames_max_len} ${corpus}/world_frames ${corpus}/frame_seeds)
+# Camera views into the perceptual filter: 400 views of 12 bytes after 6 bytes of settings.
+add_test(NAME fuzz_perception
+  COMMAND fuzz_perception -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+          -max_len=4806 ${corpus}/perception)
 # A status and a cycle report with a few robots (each RobotReport is ~1 KiB).
 add_test(NAME fuzz_status_report
   COMMAND fuzz_status_report -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
           -max_len=12288 -len_control=0 ${corpus}/status_report)
 set_tests_properties(fuzz_behaviour_xml fuzz_behaviour_graph fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_sim_answer fuzz_recording
-                     fuzz_world_frames fuzz_status_report PROPERTIES
+                     fuzz_world_frames fuzz_perception fuzz_status_report PROPERTIES
   FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT ${fuzz_timeout})
