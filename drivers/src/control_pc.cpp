@@ -54,6 +54,8 @@ struct ControlPc::Vision {
   std::atomic<std::uint64_t> foreign{0};                               // datagrams of other senders
   std::atomic<std::uint32_t> sender{0}, other_sender{0};
   std::atomic<std::uint32_t> cameras{0}, cameras_silent{0};
+  std::array<std::atomic<float>, DoubledViews::kObjects> doubled_apart_mm{};  // each written once, before its bit
+  std::atomic<std::uint64_t> doubled_seen{0};
   const bool sender_configured;
   std::thread thread;
 
@@ -76,6 +78,12 @@ struct ControlPc::Vision {
       foreign.store(s.foreign, std::memory_order_release);  // after the sender it names
       cameras.store(s.cameras, std::memory_order_relaxed);
       cameras_silent.store(silent_cameras(s, rt::monotonic_ns()), std::memory_order_relaxed);
+      if (const std::uint64_t fresh = s.doubled.seen & ~doubled_seen.load(std::memory_order_relaxed); fresh != 0) {
+        for (unsigned b = 0; b < DoubledViews::kObjects; ++b) {
+          if (((fresh >> b) & 1U) != 0) doubled_apart_mm[b].store(s.doubled.apart_mm[b], std::memory_order_relaxed);
+        }
+        doubled_seen.store(s.doubled.seen, std::memory_order_release);
+      }
     }
   }
 };
@@ -820,6 +828,10 @@ ControlPc::VisionNow ControlPc::vision_now() const noexcept {
   v.other_sender = vision_->other_sender.load(std::memory_order_relaxed);
   v.cameras = vision_->cameras.load(std::memory_order_relaxed);
   v.cameras_silent = vision_->cameras_silent.load(std::memory_order_relaxed);
+  v.doubled_seen = vision_->doubled_seen.load(std::memory_order_acquire);
+  for (unsigned b = 0; b < DoubledViews::kObjects; ++b) {
+    if (((v.doubled_seen >> b) & 1U) != 0) v.doubled_apart_mm[b] = vision_->doubled_apart_mm[b].load(std::memory_order_relaxed);
+  }
   return v;
 }
 

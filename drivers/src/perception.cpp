@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <cmath>
+#include <cstdio>
 
 #include <archangel/behaviours/geometry.hpp>
 
@@ -17,6 +18,7 @@ void PerceptualFilter::reset() noexcept {
   obstacles_.fill(Track{});
   frames_ = 0;
   latest_capture_ns_ = 0;
+  doubled_ = DoubledViews{};
 }
 
 namespace {
@@ -27,7 +29,7 @@ bool moves_on(std::int64_t from_ns, std::int64_t to_ns, float distance, float ma
 }
 }  // namespace
 
-void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, float max_speed) noexcept {
+float PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, float max_speed) noexcept {
   if (tr.count > 0 && t - tr.last_seen_ns > static_cast<std::int64_t>(cfg_.lost_timeout_us) * 1000) {
     // Seen again after it was lost: what it did meanwhile is not known, so its velocity and turn
     // rate are fitted to what is seen from now on (a line through the samples before the gap
@@ -41,20 +43,20 @@ void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, fl
     const std::int64_t since = t - tr.t[last];
     // A view older than the track's newest sample (a camera whose frames come later than the
     // others'): what it says of the past is not where the object is now, so it is left out.
-    if (since <= -kSameInstantNs) return;
+    if (since <= -kSameInstantNs) return 0;
     if (since < kSameInstantNs) {
-      if (std::hypot(o.x - tr.x[last], o.y - tr.y[last]) > kOneObjectMm) {
+      if (const float apart = std::hypot(o.x - tr.x[last], o.y - tr.y[last]); apart > kOneObjectMm) {
         // Views of one instant too far apart to be one object (two robots wearing one pattern, a
         // false ball): not their mean, a place where neither is, but the one nearer where the
         // object was before (the first view when there is no before). The sample before is in
         // the ring also when the first view's jump from it started a new track.
         const bool after_jump = tr.count == 1 && tr.count_before_jump > 0;
-        if (tr.count < 2 && !after_jump) return;
+        if (tr.count < 2 && !after_jump) return apart;
         const std::uint32_t before = (tr.head + kHistory - 2) % kHistory;
         const float from_before = std::hypot(o.x - tr.x[before], o.y - tr.y[before]);
-        if (from_before >= std::hypot(tr.x[last] - tr.x[before], tr.y[last] - tr.y[before])) return;
+        if (from_before >= std::hypot(tr.x[last] - tr.x[before], tr.y[last] - tr.y[before])) return apart;
         // After a jump, this view goes on from the sample before only if it could have moved there.
-        if (after_jump && !moves_on(tr.t[before], t, from_before, max_speed)) return;
+        if (after_jump && !moves_on(tr.t[before], t, from_before, max_speed)) return apart;
         tr.x[last] = o.x;
         tr.y[last] = o.y;
         tr.views = 1;
@@ -65,7 +67,7 @@ void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, fl
           tr.count_before_jump = 0;
         }
         fit(tr);
-        return;
+        return apart;
       }
       // Another camera's view of the same instant (cameras that are not synchronised capture a
       // little apart; as separate samples, a few mm between their views over microseconds would
@@ -75,7 +77,7 @@ void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, fl
       tr.y[last] = (tr.y[last] * n + o.y) / (n + 1);
       if (tr.views < 255) ++tr.views;
       fit(tr);  // the merged sample moves the line
-      return;
+      return 0;
     }
   }
   tr.count_before_jump = 0;
@@ -101,6 +103,46 @@ void PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, fl
   if (tr.count < kHistory) ++tr.count;
   tr.last_seen_ns = t;
   fit(tr);
+  return 0;
+}
+
+void PerceptualFilter::doubled(DoubledViews::Object object, std::uint32_t id, float apart_mm) noexcept {
+  ++doubled_.count;
+  const std::uint64_t bit = DoubledViews::bit(object, id);
+  if ((doubled_.seen & bit) != 0) return;
+  doubled_.apart_mm[DoubledViews::index(object, id)] = apart_mm;
+  doubled_.seen |= bit;
+}
+
+std::string describe_doubled(DoubledViews::Object object, std::uint32_t id, float apart_mm) {
+  char apart[40] = "";
+  if (apart_mm > 0) std::snprintf(apart, sizeof apart, " (%.2f m apart)", static_cast<double>(apart_mm) / 1000.0);
+  const std::string twice = std::string(" seen in two places at once") + apart + ": ";
+  const std::string n = std::to_string(id);
+  switch (object) {
+    case DoubledViews::blue:
+    case DoubledViews::yellow:
+      return std::string(object == DoubledViews::blue ? "blue" : "yellow") + " robot " + n + twice +
+             "do two robots wear its pattern? The view nearer where it was is taken";
+    case DoubledViews::obstacle:
+      return "obstacle " + n + twice + "the view nearer where it was is taken";
+    case DoubledViews::ball: break;
+  }
+  return "the ball" + twice + "something on or near the field looks like a ball to a camera; the view nearer where "
+         "it was is taken";
+}
+
+std::vector<std::string> doubled_news(std::uint64_t seen, const float* apart_mm, std::uint64_t& said) {
+  std::vector<std::string> out;
+  const std::uint64_t fresh = seen & ~said;
+  if (fresh == 0) return out;
+  for (unsigned b = 0; b < DoubledViews::kObjects; ++b) {
+    if (((fresh >> b) & 1U) == 0) continue;
+    const auto object = b == 0 ? DoubledViews::ball : static_cast<DoubledViews::Object>(1U + (b - 1U) / 16U);
+    out.push_back(describe_doubled(object, b == 0 ? 0U : (b - 1U) % 16U, apart_mm[b]));
+  }
+  said |= fresh;
+  return out;
 }
 
 // Velocity: slope of the least-squares line through the last samples (x and y against time).
@@ -135,17 +177,18 @@ void PerceptualFilter::add(const RawDetection& d) noexcept {
   ++frames_;
   if (d.capture_ns > latest_capture_ns_) latest_capture_ns_ = d.capture_ns;
   // Robots by team and id.
-  const auto robots = [&](const auto& list, std::uint8_t count, auto& tracks) {
+  const auto objects = [&](const auto& list, std::uint8_t count, auto& tracks, DoubledViews::Object kind) {
     for (std::uint8_t i = 0; i < count && i < list.size(); ++i) {
-      if (list[i].id < tracks.size()) observe(tracks[list[i].id], list[i], d.capture_ns, cfg_.max_robot_speed);
+      const RawObject& o = list[i];
+      if (o.id >= tracks.size()) continue;
+      if (const float apart = observe(tracks[o.id], o, d.capture_ns, cfg_.max_robot_speed); apart > 0) {
+        doubled(kind, o.id, apart);
+      }
     }
   };
-  robots(d.blue, d.blue_count, blue_);
-  robots(d.yellow, d.yellow_count, yellow_);
-  for (std::uint8_t i = 0; i < d.obstacle_count && i < d.obstacles.size(); ++i) {
-    const auto& o = d.obstacles[i];
-    if (o.id < obstacles_.size()) observe(obstacles_[o.id], o, d.capture_ns, cfg_.max_robot_speed);
-  }
+  objects(d.blue, d.blue_count, blue_, DoubledViews::blue);
+  objects(d.yellow, d.yellow_count, yellow_, DoubledViews::yellow);
+  objects(d.obstacles, d.obstacle_count, obstacles_, DoubledViews::obstacle);
   // The ball: the detection nearest the tracked one (or the most confident when there is none:
   // none seen yet, or the ball lost, its hold past, so that where it was no longer counts).
   if (d.ball_count > 0) {
@@ -162,7 +205,9 @@ void PerceptualFilter::add(const RawDetection& d) noexcept {
         best_score = score;
       }
     }
-    observe(ball_, d.balls[best], d.capture_ns, cfg_.max_ball_speed);
+    if (const float apart = observe(ball_, d.balls[best], d.capture_ns, cfg_.max_ball_speed); apart > 0) {
+      doubled(DoubledViews::ball, 0, apart);
+    }
   }
 }
 

@@ -201,6 +201,7 @@ bool VisionReceiver::poll(int timeout_ms) {
   }
   stats_.ssl = decoder_.stats();
   stats_.ssl.oversized = stats_.oversized;
+  stats_.doubled = filter_.doubled();
   return news;
 }
 

@@ -86,6 +86,9 @@ TEST(Perception, ViewsOfOneInstantTooFarApartAreNotAveragedIntoAPlaceWhereNeithe
   see(0, 1000);  // the first instant: the first view stands
   see(1, 2000);
   EXPECT_FLOAT_EQ(f.frame(t).blue[5].x, 1000);
+  EXPECT_EQ(f.doubled().count, 1U);  // and it is counted, for the warning that says so
+  EXPECT_EQ(f.doubled().seen, DoubledViews::bit(DoubledViews::blue, 5));
+  EXPECT_FLOAT_EQ(f.doubled().apart_mm[DoubledViews::index(DoubledViews::blue, 5)], 1000);
   for (int i = 0; i < 3; ++i) {  // the track, standing at x = 1000
     t += 33 * kMs;
     see(0, 1000);
@@ -106,11 +109,35 @@ TEST(Perception, ViewsOfOneInstantTooFarApartAreNotAveragedIntoAPlaceWhereNeithe
   see(0, 1000);
   see(1, 1100);
   EXPECT_FLOAT_EQ(f.frame(t).blue[5].x, 1050);
+  EXPECT_EQ(f.doubled().count, 3U) << "two more doubled instants, not this one";
   // Nearer where it was, but farther than it can have gone since: no better than the first.
   t += 33 * kMs;
   see(0, 3000);
   see(1, 1700);
   EXPECT_FLOAT_EQ(f.frame(t).blue[5].x, 3000);
+}
+
+// Each object seen in two places is said once, with how far apart its views were (the ball's
+// distance not known here: not said).
+TEST(Perception, ObjectsSeenInTwoPlacesAreEachSaidOnce) {
+  std::uint64_t said = 0;
+  std::array<float, DoubledViews::kObjects> apart{};
+  apart[DoubledViews::index(DoubledViews::yellow, 15)] = 1234;
+  apart[DoubledViews::index(DoubledViews::obstacle, 0)] = 400;
+  const std::uint64_t seen = DoubledViews::bit(DoubledViews::yellow, 15) | DoubledViews::bit(DoubledViews::ball, 0);
+  const auto lines = doubled_news(seen, apart.data(), said);
+  ASSERT_EQ(lines.size(), 2U);
+  EXPECT_EQ(lines[0], "the ball seen in two places at once: something on or near the field looks like a ball to a "
+                      "camera; the view nearer where it was is taken");
+  EXPECT_EQ(lines[1], "yellow robot 15 seen in two places at once (1.23 m apart): do two robots wear its pattern? "
+                      "The view nearer where it was is taken");
+  EXPECT_EQ(said, seen);
+  EXPECT_TRUE(doubled_news(seen, apart.data(), said).empty()) << "said once";
+  const auto more = doubled_news(seen | DoubledViews::bit(DoubledViews::obstacle, 0), apart.data(), said);
+  ASSERT_EQ(more.size(), 1U);
+  EXPECT_EQ(more[0], "obstacle 0 seen in two places at once (0.40 m apart): the view nearer where it was is taken");
+  EXPECT_NE(DoubledViews::bit(DoubledViews::blue, 15), DoubledViews::bit(DoubledViews::yellow, 0));
+  EXPECT_EQ(DoubledViews::bit(DoubledViews::obstacle, 15), std::uint64_t{1} << 48);
 }
 
 // A camera whose frames come later than the others' (its own delay is longer) says where the

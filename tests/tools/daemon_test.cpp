@@ -458,6 +458,42 @@ TEST_F(Daemon, AVisionProcessThatHearsNothingSaysWhatToCheck) {
       << r.err;
 }
 
+// Two cameras see blue robot 3 a metre apart at one instant (two robots wearing its pattern), and
+// the ball in two places: each is said once, and the robot is driven on the view nearer its track.
+TEST_F(Daemon, AnObjectSeenInTwoPlacesAtOnceIsSaidOnce) {
+  drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
+  const std::uint16_t vision_port = free_port();
+  const std::string config = write_config(vision_port, grsim.port());
+  test::ProcessResult daemon;
+  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 2500); });
+  drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
+  const std::int64_t start = rt::monotonic_ns();
+  std::uint32_t frame = 0;
+  for (double t = 0; t < 2.0; t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9) {
+    if (t > 0.8) {
+      drivers::SslScene a = ball_and_striker(++frame, t);
+      drivers::SslScene b = a;
+      b.camera_id = 1;
+      b.blue[0] = at(1700, 760, 0, 3);
+      b.balls[0] = at(2300, 300, 0);
+      for (const auto& s : {a, b}) {
+        const std::string bytes = drivers::encode_ssl(s);
+        ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
+      }
+    }
+    rt::sleep_until(rt::monotonic_ns() + 16'666'667);
+  }
+  runner.join();
+  ASSERT_EQ(daemon.status, 0) << daemon.err;
+  EXPECT_EQ(occurrences(daemon.err, "archangel run: warning: vision: blue robot 3 seen in two places at once (1.00 m "
+                                    "apart): do two robots wear its pattern? The view nearer where it was is taken\n"),
+            1U)
+      << daemon.err;
+  EXPECT_EQ(occurrences(daemon.err, "archangel run: warning: vision: the ball seen in two places at once"), 1U)
+      << daemon.err;
+  EXPECT_EQ(occurrences(daemon.err, "seen in two places at once"), 2U) << daemon.err;
+}
+
 // With the vision in its own process, the daemon knows what that process hears (its status on
 // archangel/vision/status): a standstill's why says it, and `archangel status` shows it and names
 // the process, until it stops.

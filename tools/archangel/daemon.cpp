@@ -375,9 +375,13 @@ int run_daemon(const ProcessArgs& a) {
   // Datagrams from a second vision system: said once for each other sender, when it first comes.
   drivers::ForeignSenders said_senders;
   std::uint32_t said_silent = 0;  // the silent cameras last said
+  std::uint64_t said_doubled = 0;  // objects said to be seen in two places at once
   const auto say_vision = [&] {  // as the vision thread sees it now, not the status's second-old snapshot
     const auto v = pc->vision_now();
     say_cameras("archangel run", cfg, v.cameras_silent & v.cameras, v.cameras, said_silent);
+    for (const auto& line : drivers::doubled_news(v.doubled_seen, v.doubled_apart_mm.data(), said_doubled)) {
+      std::cerr << "archangel run: warning: vision: " << line << "\n" << std::flush;
+    }
     if (v.foreign == 0 || !said_senders.first_time(v.other_sender)) return;
     std::cerr << "archangel run: warning: vision: " << pc->vision_warning() << "\n" << std::flush;
   };
@@ -501,6 +505,7 @@ int run_vision(const ProcessArgs& a) {
   // Nothing heard in the first <control standstill_warning_ms> (2 s): what the daemon on these
   // frames would warn about then, said here with what to check.
   bool said_nothing = false;
+  std::uint64_t said_doubled = 0;  // objects said to be seen in two places at once
   const std::int64_t nothing_heard_ns = static_cast<std::int64_t>(cfg.control.standstill_warning_us) * 1000;
   while (!signal && (end == 0 || rt::monotonic_ns() < end)) {
     if (receiver->poll(20)) (void)publisher->publish(receiver->frame(rt::monotonic_ns()));
@@ -515,6 +520,10 @@ int run_vision(const ProcessArgs& a) {
     }
     say_cameras("archangel vision", cfg, drivers::silent_cameras(receiver->stats(), rt::monotonic_ns()),
                 receiver->stats().cameras, said_silent);
+    const drivers::DoubledViews& doubled = receiver->stats().doubled;
+    for (const auto& line : drivers::doubled_news(doubled.seen, doubled.apart_mm.data(), said_doubled)) {
+      std::cerr << "archangel vision: warning: vision: " << line << "\n" << std::flush;
+    }
     if (const auto& s = receiver->stats(); s.foreign != 0 && said_senders.first_time(s.other_sender)) {
       std::cerr << "archangel vision: warning: "
                 << drivers::describe_foreign(s.foreign, s.other_sender, s.sender, s.sender_configured) << "\n"

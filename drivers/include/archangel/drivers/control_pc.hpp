@@ -338,6 +338,9 @@ class ControlPc {
     std::uint32_t cameras_silent = 0;
     std::uint64_t foreign = 0;
     std::uint32_t other_sender = 0;
+    // Objects seen in two places at once (DoubledViews: seen, apart_mm).
+    std::uint64_t doubled_seen = 0;
+    std::array<float, DoubledViews::kObjects> doubled_apart_mm{};
   };
   [[nodiscard]] VisionNow vision_now() const noexcept;
   // The main thread, after service(): when every robot has stood for want of a fresh frame for

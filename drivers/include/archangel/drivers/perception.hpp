@@ -12,6 +12,8 @@
 // Threading: one filter per vision thread; add() and frame() do not allocate.
 #include <array>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include <archangel/config/system.hpp>
 #include <archangel/shm/messages.hpp>
@@ -42,6 +44,26 @@ struct RawDetection {
   std::array<RawObject, capacity::kObstacles> obstacles{};
 };
 
+// Objects seen in two places at once (views of one instant more than kOneObjectMm apart): two
+// robots wearing one pattern, a false ball. A bit per object (bit()): the ball 0, blue robots
+// 1 + id, yellow 17 + id, obstacles 33 + id; `apart_mm` of each, as first seen doubled.
+struct DoubledViews {
+  enum Object : std::uint8_t { ball = 0, blue = 1, yellow = 2, obstacle = 3 };
+  static constexpr unsigned kObjects = 49;
+  std::uint64_t count = 0;  // doubled instants so far
+  std::uint64_t seen = 0;
+  std::array<float, kObjects> apart_mm{};
+  [[nodiscard]] static unsigned index(Object o, std::uint32_t id) noexcept {
+    return o == ball ? 0U : 1U + 16U * (static_cast<unsigned>(o) - 1U) + id % 16U;
+  }
+  [[nodiscard]] static std::uint64_t bit(Object o, std::uint32_t id) noexcept { return std::uint64_t{1} << index(o, id); }
+};
+// "blue robot 3 seen in two places at once (1.21 m apart): do two robots wear its pattern? ..."
+[[nodiscard]] std::string describe_doubled(DoubledViews::Object object, std::uint32_t id, float apart_mm);
+// One line each for the objects of `seen` not in `said` (which then has them), with how far apart
+// `apart_mm` says its views were (0: not said).
+[[nodiscard]] std::vector<std::string> doubled_news(std::uint64_t seen, const float* apart_mm, std::uint64_t& said);
+
 class PerceptualFilter {
  public:
   explicit PerceptualFilter(const config::PerceptionConfig& cfg) noexcept;
@@ -50,6 +72,7 @@ class PerceptualFilter {
   // The world model at `now_ns` (objects not seen for too long are lost).
   [[nodiscard]] shm::WorldFrame frame(std::int64_t now_ns) const noexcept;
   void reset() noexcept;
+  [[nodiscard]] const DoubledViews& doubled() const noexcept { return doubled_; }
 
  private:
   static constexpr std::size_t kHistory = 64;
@@ -73,7 +96,9 @@ class PerceptualFilter {
     std::array<float, kHistory> x{};
     std::array<float, kHistory> y{};
   };
-  void observe(Track& tr, const RawObject& o, std::int64_t t, float max_speed) noexcept;
+  // Returns how far apart two views of one instant were when they were too far to be one object, else 0.
+  float observe(Track& tr, const RawObject& o, std::int64_t t, float max_speed) noexcept;
+  void doubled(DoubledViews::Object object, std::uint32_t id, float apart_mm) noexcept;
   void fit(Track& tr) const noexcept;
   void fill(shm::ObjectState& out, const Track& tr, std::int64_t now, std::uint32_t lost_us) const noexcept;
 
@@ -84,6 +109,7 @@ class PerceptualFilter {
   std::array<Track, capacity::kObstacles> obstacles_{};
   std::uint64_t frames_ = 0;
   std::int64_t latest_capture_ns_ = 0;
+  DoubledViews doubled_;
 };
 
 }  // namespace archangel::drivers

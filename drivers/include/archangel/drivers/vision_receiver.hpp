@@ -54,6 +54,7 @@ struct VisionStats {
   // A camera that has sent detections and then none for this long is silent: it (its cable, its
   // driver) has stopped, and its part of the field is not seen. ssl-vision sends 30-75 a second.
   std::int64_t camera_silent_ns = 1'000'000'000;  // <vision camera_silent_ms>
+  DoubledViews doubled;  // objects seen in two places at once
 };
 
 // The cameras of `s` silent at `now_ns` (a bit per camera id).
