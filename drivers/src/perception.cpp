@@ -176,7 +176,7 @@ void PerceptualFilter::fit(Track& tr) const noexcept {
 void PerceptualFilter::add(const RawDetection& d) noexcept {
   ++frames_;
   if (d.capture_ns > latest_capture_ns_) latest_capture_ns_ = d.capture_ns;
-  // Robots by team and id.
+  // Robots by team and id, obstacles by id.
   const auto objects = [&](const auto& list, std::uint8_t count, auto& tracks, DoubledViews::Object kind) {
     for (std::uint8_t i = 0; i < count && i < list.size(); ++i) {
       const RawObject& o = list[i];

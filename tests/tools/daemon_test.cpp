@@ -131,7 +131,9 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
   drivers::UdpSender other_field(drivers::UdpEndpoint{"127.0.0.1", vision_port, "127.0.0.2"});
   // grSim's robot status (from 127.0.0.1, the link's address): at 0.5 s robot 3 touches the ball
-  // and kicks; at 1 s it still touches it. Another program's (from 127.0.0.2) is dropped.
+  // and kicks; half a second later it still touches it. Another program's (from 127.0.0.2) is
+  // dropped. The first is sent once the daemon has sent a command (its status port is open by
+  // then): a daemon slow to start (a sanitizer on a loaded machine) missed one sent at 0.5 s.
   drivers::UdpSender grsim_status(drivers::UdpEndpoint{"127.0.0.1", status_port, "0.0.0.0"});
   drivers::UdpSender other_status(drivers::UdpEndpoint{"127.0.0.1", status_port, "127.0.0.2"});
   const auto robot_status = [](bool kick) {
@@ -144,7 +146,9 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
     return st.SerializeAsString();
   };
   int statuses_sent = 0;
+  double first_status_t = 0;
   std::vector<Command> commands;
+  std::atomic<int> commands_heard{0};
   std::atomic<bool> listening{true};
   std::thread listener([&] {
     unsigned char buf[512];
@@ -158,6 +162,7 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
       if (r.id() != 3 || p.commands().isteamyellow()) continue;
       commands.push_back({static_cast<double>(rt::monotonic_ns() - t0) * 1e-9, r.veltangent(), r.velnormal(),
                           r.velangular(), r.kickspeedx()});
+      commands_heard.store(1, std::memory_order_release);
     }
   });
 
@@ -190,10 +195,12 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
       const std::string c = drivers::encode_ssl(s);
       ASSERT_TRUE(other_field.send(c.data(), c.size()));
     }
-    if ((statuses_sent == 0 && t > 0.5) || (statuses_sent == 1 && t > 1.0)) {
+    if ((statuses_sent == 0 && t > 0.5 && commands_heard.load(std::memory_order_acquire) != 0) ||
+        (statuses_sent == 1 && t > first_status_t + 0.5)) {
       const std::string st = robot_status(statuses_sent == 0);
       ASSERT_TRUE(grsim_status.send(st.data(), st.size()));
       ASSERT_TRUE(other_status.send(st.data(), st.size()));
+      if (statuses_sent == 0) first_status_t = t;
       ++statuses_sent;
     }
     if (!status_done && t > 2.5) {
