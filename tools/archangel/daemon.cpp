@@ -315,6 +315,13 @@ void say_cameras(const char* who, const config::SystemConfig& cfg, std::uint32_t
   said = silent;
 }
 
+// Each object the vision has seen in two places at once, said once, when it first is (`said`: those said).
+void say_doubled(const char* who, std::uint64_t seen, const float* apart_mm, std::uint64_t& said) {
+  for (const auto& line : drivers::doubled_news(seen, apart_mm, said)) {
+    std::cerr << who << ": warning: vision: " << line << "\n" << std::flush;
+  }
+}
+
 int run_daemon(const ProcessArgs& a) {
   const std::string file = a.config.empty() ? default_config(a.config_dir) : a.config;
   config::SystemConfig cfg;
@@ -379,9 +386,7 @@ int run_daemon(const ProcessArgs& a) {
   const auto say_vision = [&] {  // as the vision thread sees it now, not the status's second-old snapshot
     const auto v = pc->vision_now();
     say_cameras("archangel run", cfg, v.cameras_silent & v.cameras, v.cameras, said_silent);
-    for (const auto& line : drivers::doubled_news(v.doubled_seen, v.doubled_apart_mm.data(), said_doubled)) {
-      std::cerr << "archangel run: warning: vision: " << line << "\n" << std::flush;
-    }
+    say_doubled("archangel run", v.doubled_seen, v.doubled_apart_mm.data(), said_doubled);
     if (v.foreign == 0 || !said_senders.first_time(v.other_sender)) return;
     std::cerr << "archangel run: warning: vision: " << pc->vision_warning() << "\n" << std::flush;
   };
@@ -520,10 +525,8 @@ int run_vision(const ProcessArgs& a) {
     }
     say_cameras("archangel vision", cfg, drivers::silent_cameras(receiver->stats(), rt::monotonic_ns()),
                 receiver->stats().cameras, said_silent);
-    const drivers::DoubledViews& doubled = receiver->stats().doubled;
-    for (const auto& line : drivers::doubled_news(doubled.seen, doubled.apart_mm.data(), said_doubled)) {
-      std::cerr << "archangel vision: warning: vision: " << line << "\n" << std::flush;
-    }
+    say_doubled("archangel vision", receiver->stats().doubled.seen, receiver->stats().doubled.apart_mm.data(),
+                said_doubled);
     if (const auto& s = receiver->stats(); s.foreign != 0 && said_senders.first_time(s.other_sender)) {
       std::cerr << "archangel vision: warning: "
                 << drivers::describe_foreign(s.foreign, s.other_sender, s.sender, s.sender_configured) << "\n"
