@@ -36,7 +36,6 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, f
     // would give a robot carried across the field, or standing where it stopped, the mean
     // velocity of the gap).
     tr.count = 0;
-    tr.omega = 0;
   }
   if (tr.count > 0) {
     const std::uint32_t last = (tr.head + kHistory - 1) % kHistory;
@@ -61,7 +60,8 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, f
         tr.y[last] = o.y;
         tr.views = 1;
         tr.id = o.id;
-        if (o.has_theta != 0) tr.theta = o.theta;
+        if (o.has_theta != 0) tr.th[last] = tr.theta = o.theta;
+        tr.theta_views = o.has_theta != 0 ? 1 : 0;
         if (after_jump) {  // the jump was the other view's: the track goes on
           tr.count = std::min<std::uint32_t>(tr.count_before_jump + 1, kHistory);
           tr.count_before_jump = 0;
@@ -76,6 +76,15 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, f
       tr.x[last] = (tr.x[last] * n + o.x) / (n + 1);
       tr.y[last] = (tr.y[last] * n + o.y) / (n + 1);
       if (tr.views < 255) ++tr.views;
+      if (o.has_theta != 0) {
+        // The orientations' mean on the circle (3.1 and -3.1 rad are 0.08 apart, not 6.2).
+        const float m = static_cast<float>(tr.theta_views);
+        tr.th[last] = tr.theta_views == 0 ? o.theta
+                                          : behaviours::wrap_angle(tr.th[last] +
+                                                                   behaviours::wrap_angle(o.theta - tr.th[last]) / (m + 1));
+        tr.theta = tr.th[last];
+        if (tr.theta_views < 255) ++tr.theta_views;
+      }
       fit(tr);  // the merged sample moves the line
       return 0;
     }
@@ -83,14 +92,10 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, f
   tr.count_before_jump = 0;
   if (tr.count > 0) {
     const std::uint32_t last = (tr.head + kHistory - 1) % kHistory;
-    const double dt = static_cast<double>(t - tr.t[last]) * 1e-9;
     // A jump faster than anything can move is a new object (a ball put back by hand): start over.
     if (!moves_on(tr.t[last], t, std::hypot(o.x - tr.x[last], o.y - tr.y[last]), max_speed)) {
       tr.count_before_jump = tr.count;
       tr.count = 0;
-      tr.omega = 0;
-    } else if (o.has_theta != 0 && dt > 0 && dt < 1.0) {
-      tr.omega = static_cast<float>(static_cast<double>(behaviours::wrap_angle(o.theta - tr.theta)) / dt);
     }
   }
   tr.id = o.id;
@@ -98,8 +103,10 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, f
   tr.t[tr.head] = t;
   tr.x[tr.head] = o.x;
   tr.y[tr.head] = o.y;
+  tr.th[tr.head] = tr.theta;  // a view without an orientation: the last one's (no turn)
   tr.head = (tr.head + 1) % kHistory;
   tr.views = 1;
+  tr.theta_views = o.has_theta != 0 ? 1 : 0;
   if (tr.count < kHistory) ++tr.count;
   tr.last_seen_ns = t;
   fit(tr);
@@ -145,32 +152,46 @@ std::vector<std::string> doubled_news(std::uint64_t seen, const float* apart_mm,
   return out;
 }
 
-// Velocity: slope of the least-squares line through the last samples (x and y against time).
+// Velocity and turn rate: slopes of the least-squares lines through the last samples (x, y and
+// the orientation against time). The orientation is unwrapped from the newest sample back, a
+// step at a time, so a robot turning through pi is not seen to spin the other way (and the
+// numbers stay small however long it has turned); a step of more than pi between two samples is
+// taken the short way. The turn rate of one sample to the next would be the orientation's noise
+// times the frame rate: 0.01 rad at 30 Hz is 0.4 rad/s, which the motion's latency look-ahead
+// then turns into a heading error several times the noise.
 void PerceptualFilter::fit(Track& tr) const noexcept {
   const std::uint32_t n = std::min<std::uint32_t>(tr.count, std::min<std::uint32_t>(cfg_.velocity_window, kHistory));
   if (n < 2) {
-    tr.vx = tr.vy = 0;
+    tr.vx = tr.vy = tr.omega = 0;
     return;
   }
   const std::uint32_t newest = (tr.head + kHistory - 1) % kHistory;
   Eigen::Matrix2d ata = Eigen::Matrix2d::Zero();
   Eigen::Vector2d atx = Eigen::Vector2d::Zero();
   Eigen::Vector2d aty = Eigen::Vector2d::Zero();
+  Eigen::Vector2d atth = Eigen::Vector2d::Zero();
+  double turned = 0;  // the orientation of sample i less the newest's, unwrapped
   for (std::uint32_t k = 0; k < n; ++k) {
     const std::uint32_t i = (newest + kHistory - k) % kHistory;
+    if (k > 0) {
+      const std::uint32_t later = (i + 1) % kHistory;
+      turned += static_cast<double>(behaviours::wrap_angle(tr.th[i] - tr.th[later]));
+    }
     const double dt = static_cast<double>(tr.t[i] - tr.t[newest]) * 1e-9;
     const Eigen::Vector2d row(1.0, dt);
     ata += row * row.transpose();
     atx += row * tr.x[i];
     aty += row * tr.y[i];
+    atth += row * turned;
   }
   if (std::fabs(ata.determinant()) < 1e-12) {
-    tr.vx = tr.vy = 0;
+    tr.vx = tr.vy = tr.omega = 0;
     return;
   }
   const Eigen::Matrix2d inv = ata.inverse();
   tr.vx = static_cast<float>((inv * atx)(1));
   tr.vy = static_cast<float>((inv * aty)(1));
+  tr.omega = static_cast<float>((inv * atth)(1));
 }
 
 void PerceptualFilter::add(const RawDetection& d) noexcept {

@@ -361,7 +361,7 @@ TEST(RunPicture, WorldFramesAreDrawnAsTheReplayDecidesOnThem) {
 }
 
 // docs/authoring.md's example as written there: kicking only within 150 mm of the ball instead of
-// 200 mm, the goal scoring set scores no goal (the shipped one 51 at seed 1), and over a recording
+// 200 mm, the goal scoring set scores no goal (the shipped one 49 at seed 1), and over a recording
 // of the shipped set's first 60 s the first cycle decided otherwise is cycle 108, where the shipped
 // set kicks (kickForward applicability 0.45) and the changed one does not (0).
 TEST(AuthoringGuide, TheExampleChangeDoesWhatTheGuideSays) {
@@ -369,7 +369,7 @@ TEST(AuthoringGuide, TheExampleChangeDoesWhatTheGuideSays) {
   const auto changed = load("goal_scoring", {{"kickForward.xml", replace_all(library_file("goal_scoring/kickForward.xml"),
                                                                              "<robot within=\"200\">",
                                                                              "<robot within=\"150\">")}});
-  EXPECT_EQ(run(shipped, 1).goals, 51U);
+  EXPECT_EQ(run(shipped, 1).goals, 49U);
   EXPECT_EQ(run(changed, 1).goals, 0U);
 
   const std::string path = (fs::temp_directory_path() / ("archangel-guide-" + std::to_string(::getpid()) + ".rec")).string();
@@ -726,7 +726,9 @@ TEST(ThesisChanges, PassingChange2TheDrillOnItsOwnStaysOnItsHalf) {
   const std::string r2 = undo(library_file("passing/robot2.xml"));
   ASSERT_EQ(r1.find("\"headHome\""), std::string::npos);
   ASSERT_EQ(r2.find("\"headHome\""), std::string::npos);
-  // Seconds each robot spent wholly in the other robot's half, and the passes, over three seeds.
+  // Seconds each robot spent wholly in the other robot's half, and the passes, over twelve seeds.
+  // Without headHome, whether the robots jam each other is a matter of the seed (1 pass in 120 s
+  // in some, 25 in others), so a few seeds say little; with it, each seed makes 13 or 14.
   struct Outcome {
     double trespass = 0;
     std::uint32_t passes = 0;
@@ -742,7 +744,7 @@ TEST(ThesisChanges, PassingChange2TheDrillOnItsOwnStaysOnItsHalf) {
       if (robots[0].body.p.x > 1370 + robots[0].body.radius) out.trespass += 0.01;
       if (robots[1].body.p.x < 1370 - robots[1].body.radius) out.trespass += 0.01;
     };
-    for (int s = 1; s <= 3; ++s) out.passes += run(l, s, o).passes;
+    for (int s = 1; s <= 12; ++s) out.passes += run(l, s, o).passes;
     return out;
   };
   const auto with = drills_alone(load("passing"));

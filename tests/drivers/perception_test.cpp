@@ -1,6 +1,10 @@
 // The perceptual filter: found and lost, multi-camera merge, velocity fit, the held occluded ball.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
+
+#include <archangel/behaviours/geometry.hpp>
 #include <archangel/drivers/perception.hpp>
 
 namespace archangel::drivers {
@@ -68,6 +72,56 @@ TEST(Perception, TwoCamerasSeeingOneRobotAtOnceAreMerged) {
   c.blue[0].x = 120;
   f.add(c);
   EXPECT_FLOAT_EQ(f.frame(0).blue[1].x, 110);
+  // Their orientations are averaged too, on the circle: 3.1 and -3.1 rad are 0.08 apart, and their
+  // mean is pi, not 0. A view without an orientation does not count towards it.
+  PerceptualFilter g(config::PerceptionConfig{});
+  a.blue[0].theta = 3.1F;
+  b.blue[0].theta = -3.1F;
+  c.blue[0].theta = 0;
+  c.blue[0].has_theta = 0;
+  g.add(a);
+  g.add(c);
+  g.add(b);
+  EXPECT_NEAR(std::fabs(g.frame(0).blue[1].theta), std::numbers::pi, 1e-4);
+  PerceptualFilter h(config::PerceptionConfig{});
+  a.blue[0].theta = 0.2F;
+  b.blue[0].theta = 0.4F;
+  c.blue[0] = a.blue[0];
+  c.blue[0].theta = 0.6F;
+  h.add(a);
+  h.add(b);
+  h.add(c);
+  EXPECT_NEAR(h.frame(0).blue[1].theta, 0.4, 1e-5);
+}
+
+// A turning robot's rate is the slope of the line through its orientations over the velocity
+// window, as its velocity is. From one sample to the next it would be the orientation's noise
+// times the frame rate: here, noise of +-0.01 rad at 30 Hz would make 1 rad/s read 0.4 or 1.6.
+// Turning through pi, it still turns the way it does.
+TEST(Perception, ATurnRateIsFittedOverTheWindowAndUnwrappedThroughPi) {
+  PerceptualFilter f(config::PerceptionConfig{});
+  float worst = 0;
+  for (int i = 0; i < 60; ++i) {
+    auto d = frame(i * 33 * kMs);
+    const double truth = 2.5 + 1.0 * 0.033 * i + (i % 2 == 0 ? 0.01 : -0.01);  // 1 rad/s, from 2.5 rad on
+    d.blue[0] = {1000, 300, behaviours::wrap_angle(static_cast<float>(truth)), 1, 5, 1};
+    d.blue_count = 1;
+    f.add(d);
+    if (i >= 6) worst = std::max(worst, std::fabs(f.frame(i * 33 * kMs).blue[5].omega - 1.0F));
+  }
+  EXPECT_LT(worst, 0.15F);
+  // The same the other way, and a robot that does not turn, whose orientation jitters across pi.
+  PerceptualFilter g(config::PerceptionConfig{});
+  for (int i = 0; i < 12; ++i) {
+    auto d = frame(i * 33 * kMs);
+    d.blue[0] = {1000, 300, behaviours::wrap_angle(static_cast<float>(-2.9 - 0.033 * 2.0 * i)), 1, 5, 1};
+    d.yellow[0] = {2000, 300, i % 2 == 0 ? 3.13F : -3.13F, 1, 5, 1};
+    d.blue_count = d.yellow_count = 1;
+    g.add(d);
+  }
+  const auto w = g.frame(11 * 33 * kMs);
+  EXPECT_NEAR(w.blue[5].omega, -2.0, 0.01);
+  EXPECT_NEAR(w.yellow[5].omega, 0, 0.1);
 }
 
 // Two views of one instant a metre apart are not one robot (two robots wearing one pattern): the

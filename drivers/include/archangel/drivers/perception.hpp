@@ -2,12 +2,13 @@
 // Perceptual processing (thesis 3.2.2): raw detections from one or more cameras -> the world
 // model as a WorldFrame. Per object: found while seen within the lost timeout; the ball, when it
 // disappears (occluded by a robot under an angled camera, thesis 4.2), is held at its last place
-// for the hold time; velocities come from a least-squares line fit over the last samples (of
-// the object's track: one lost and seen again starts a new one).
+// for the hold time; velocities and turn rates come from a least-squares line fit over the last
+// samples (of the object's track: one lost and seen again starts a new one).
 // Several cameras may see the same object in one frame (grSim: four overlapping cameras): robots
 // merge by team and id, balls by nearness to the tracked ball, into the mean of the views of one
-// instant; a view older than the object's newest sample (a camera whose frames come late) is left
-// out, and of views of one instant too far apart to be one object, the one nearer where it was kept.
+// instant (of their orientations, the mean on the circle); a view older than the object's newest
+// sample (a camera whose frames come late) is left out, and of views of one instant too far
+// apart to be one object, the one nearer where it was kept.
 //
 // Threading: one filter per vision thread; add() and frame() do not allocate.
 #include <array>
@@ -90,11 +91,13 @@ class PerceptualFilter {
     float vy = 0;
     std::uint32_t count = 0;  // samples in history
     std::uint8_t views = 0;  // cameras' views of one instant merged into the newest sample
+    std::uint8_t theta_views = 0;  // of them, the views with an orientation
     std::uint32_t count_before_jump = 0;  // the newest sample's jump started a new track: what it had
     std::uint32_t head = 0;
     std::array<std::int64_t, kHistory> t{};
     std::array<float, kHistory> x{};
     std::array<float, kHistory> y{};
+    std::array<float, kHistory> th{};  // orientation (wrapped; the last one's when a view had none)
   };
   // Returns how far apart two views of one instant were when they were too far to be one object, else 0.
   float observe(Track& tr, const RawObject& o, std::int64_t t, float max_speed) noexcept;
