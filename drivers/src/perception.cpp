@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -47,21 +48,29 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, f
       if (const float apart = std::hypot(o.x - tr.x[last], o.y - tr.y[last]); apart > kOneObjectMm) {
         // Views of one instant too far apart to be one object (two robots wearing one pattern, a
         // false ball): not their mean, a place where neither is, but the one nearer where the
-        // object was before (the first view when there is no before). The sample before is in
-        // the ring also when the first view's jump from it started a new track.
+        // object was before (when there is no before, the more confident: a false pattern is
+        // mostly a poor fit; the first of equals). The sample before is in the ring also when the
+        // first view's jump from it started a new track.
         const bool after_jump = tr.count == 1 && tr.count_before_jump > 0;
-        if (tr.count < 2 && !after_jump) return apart;
+        const auto take = [&] {
+          tr.x[last] = o.x;
+          tr.y[last] = o.y;
+          tr.views = 1;
+          tr.id = o.id;
+          tr.confidence = o.confidence;
+          if (o.has_theta != 0) tr.th[last] = tr.theta = o.theta;
+          tr.theta_views = o.has_theta != 0 ? 1 : 0;
+        };
+        if (tr.count < 2 && !after_jump) {
+          if (o.confidence > tr.confidence) take();
+          return apart;
+        }
         const std::uint32_t before = (tr.head + kHistory - 2) % kHistory;
         const float from_before = std::hypot(o.x - tr.x[before], o.y - tr.y[before]);
         if (from_before >= std::hypot(tr.x[last] - tr.x[before], tr.y[last] - tr.y[before])) return apart;
         // After a jump, this view goes on from the sample before only if it could have moved there.
         if (after_jump && !moves_on(tr.t[before], t, from_before, max_speed)) return apart;
-        tr.x[last] = o.x;
-        tr.y[last] = o.y;
-        tr.views = 1;
-        tr.id = o.id;
-        if (o.has_theta != 0) tr.th[last] = tr.theta = o.theta;
-        tr.theta_views = o.has_theta != 0 ? 1 : 0;
+        take();
         if (after_jump) {  // the jump was the other view's: the track goes on
           tr.count = std::min<std::uint32_t>(tr.count_before_jump + 1, kHistory);
           tr.count_before_jump = 0;
@@ -76,6 +85,7 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, f
       tr.x[last] = (tr.x[last] * n + o.x) / (n + 1);
       tr.y[last] = (tr.y[last] * n + o.y) / (n + 1);
       if (tr.views < 255) ++tr.views;
+      tr.confidence = std::max(tr.confidence, o.confidence);
       if (o.has_theta != 0) {
         // The orientations' mean on the circle (3.1 and -3.1 rad are 0.08 apart, not 6.2).
         const float m = static_cast<float>(tr.theta_views);
@@ -107,6 +117,7 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, f
   tr.head = (tr.head + 1) % kHistory;
   tr.views = 1;
   tr.theta_views = o.has_theta != 0 ? 1 : 0;
+  tr.confidence = o.confidence;
   if (tr.count < kHistory) ++tr.count;
   tr.last_seen_ns = t;
   fit(tr);
@@ -130,13 +141,14 @@ std::string describe_doubled(DoubledViews::Object object, std::uint32_t id, floa
     case DoubledViews::blue:
     case DoubledViews::yellow:
       return std::string(object == DoubledViews::blue ? "blue" : "yellow") + " robot " + n + twice +
-             "do two robots wear its pattern? The view nearer where it was is taken";
+             "do two robots wear its pattern? The view nearer where it was is taken (at first sight, the more "
+             "confident)";
     case DoubledViews::obstacle:
-      return "obstacle " + n + twice + "the view nearer where it was is taken";
+      return "obstacle " + n + twice + "the view nearer where it was is taken (at first sight, the more confident)";
     case DoubledViews::ball: break;
   }
   return "the ball" + twice + "something on or near the field looks like a ball to a camera; the view nearer where "
-         "it was is taken";
+         "it was is taken (at first sight, the more confident)";
 }
 
 std::vector<std::string> doubled_news(std::uint64_t seen, const float* apart_mm, std::uint64_t& said) {

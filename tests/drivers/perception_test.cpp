@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include <archangel/behaviours/geometry.hpp>
 #include <archangel/drivers/perception.hpp>
@@ -20,6 +21,16 @@ RawDetection frame(std::int64_t t, float ball_x = -1, float ball_y = 0) {
     d.ball_count = 1;
   }
   return d;
+}
+
+// One blue robot as cameras 0 and 1 see it at one instant.
+std::pair<RawDetection, RawDetection> two_views(std::int64_t t, const RawObject& first, const RawObject& second) {
+  std::pair<RawDetection, RawDetection> out{frame(t), frame(t)};
+  out.first.blue[0] = first;
+  out.second.blue[0] = second;
+  out.first.blue_count = out.second.blue_count = 1;
+  out.second.camera = 1;
+  return out;
 }
 
 TEST(Perception, ObjectsAreFoundWhileSeenAndLostAfterTheTimeout) {
@@ -57,12 +68,7 @@ TEST(Perception, VelocityIsTheSlopeOfTheFit) {
 
 TEST(Perception, TwoCamerasSeeingOneRobotAtOnceAreMerged) {
   PerceptualFilter f(config::PerceptionConfig{});
-  auto a = frame(0);
-  a.blue[0] = {100, 100, 0, 1, 1, 1};
-  a.blue_count = 1;
-  auto b = a;
-  b.camera = 1;
-  b.blue[0].x = 110;
+  auto [a, b] = two_views(0, {100, 100, 0, 1, 1, 1}, {110, 100, 0, 1, 1, 1});
   f.add(a);
   f.add(b);
   EXPECT_FLOAT_EQ(f.frame(0).blue[1].x, 105);
@@ -125,8 +131,8 @@ TEST(Perception, ATurnRateIsFittedOverTheWindowAndUnwrappedThroughPi) {
 }
 
 // Two views of one instant a metre apart are not one robot (two robots wearing one pattern): the
-// robot is where the view nearer its track says, not halfway between them; the first view stands
-// when there is no track to go by.
+// robot is where the view nearer its track says, not halfway between them; when there is no track
+// to go by, the more confident view stands (the first of equals).
 TEST(Perception, ViewsOfOneInstantTooFarApartAreNotAveragedIntoAPlaceWhereNeitherIs) {
   PerceptualFilter f(config::PerceptionConfig{});
   std::int64_t t = 0;
@@ -169,6 +175,22 @@ TEST(Perception, ViewsOfOneInstantTooFarApartAreNotAveragedIntoAPlaceWhereNeithe
   see(0, 3000);
   see(1, 1700);
   EXPECT_FLOAT_EQ(f.frame(t).blue[5].x, 3000);
+  // No track yet: a poor fit (a false pattern) seen first gives way to a confident view, in any
+  // order of the cameras; once tracked, nearness decides, however confident the impostor.
+  for (const bool poor_first : {true, false}) {
+    PerceptualFilter g(config::PerceptionConfig{});
+    auto [a, b] = two_views(0, {1000, 300, 0.5F, 0.4F, 6, 1}, {2500, -400, -1.0F, 0.9F, 6, 1});
+    g.add(poor_first ? a : b);
+    g.add(poor_first ? b : a);
+    EXPECT_FLOAT_EQ(g.frame(0).blue[6].x, 2500) << poor_first;
+    EXPECT_FLOAT_EQ(g.frame(0).blue[6].theta, -1.0F) << poor_first;
+    a.capture_ns = b.capture_ns = 33 * kMs;
+    a.blue[0] = {2505, -400, -1.0F, 0.4F, 6, 1};
+    b.blue[0] = {1000, 300, 0.5F, 1.0F, 6, 1};
+    g.add(a);
+    g.add(b);
+    EXPECT_FLOAT_EQ(g.frame(33 * kMs).blue[6].x, 2505) << poor_first;
+  }
 }
 
 // Each object seen in two places is said once, with how far apart its views were (the ball's
@@ -182,14 +204,15 @@ TEST(Perception, ObjectsSeenInTwoPlacesAreEachSaidOnce) {
   const auto lines = doubled_news(seen, apart.data(), said);
   ASSERT_EQ(lines.size(), 2U);
   EXPECT_EQ(lines[0], "the ball seen in two places at once: something on or near the field looks like a ball to a "
-                      "camera; the view nearer where it was is taken");
+                      "camera; the view nearer where it was is taken (at first sight, the more confident)");
   EXPECT_EQ(lines[1], "yellow robot 15 seen in two places at once (1.23 m apart): do two robots wear its pattern? "
-                      "The view nearer where it was is taken");
+                      "The view nearer where it was is taken (at first sight, the more confident)");
   EXPECT_EQ(said, seen);
   EXPECT_TRUE(doubled_news(seen, apart.data(), said).empty()) << "said once";
   const auto more = doubled_news(seen | DoubledViews::bit(DoubledViews::obstacle, 0), apart.data(), said);
   ASSERT_EQ(more.size(), 1U);
-  EXPECT_EQ(more[0], "obstacle 0 seen in two places at once (0.40 m apart): the view nearer where it was is taken");
+  EXPECT_EQ(more[0], "obstacle 0 seen in two places at once (0.40 m apart): the view nearer where it was is taken "
+                     "(at first sight, the more confident)");
   EXPECT_NE(DoubledViews::bit(DoubledViews::blue, 15), DoubledViews::bit(DoubledViews::yellow, 0));
   EXPECT_EQ(DoubledViews::bit(DoubledViews::obstacle, 15), std::uint64_t{1} << 48);
 }

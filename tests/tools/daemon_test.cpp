@@ -493,7 +493,8 @@ TEST_F(Daemon, AnObjectSeenInTwoPlacesAtOnceIsSaidOnce) {
   runner.join();
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   EXPECT_EQ(occurrences(daemon.err, "archangel run: warning: vision: blue robot 3 seen in two places at once (1.00 m "
-                                    "apart): do two robots wear its pattern? The view nearer where it was is taken\n"),
+                                    "apart): do two robots wear its pattern? The view nearer where it was is taken "
+                                    "(at first sight, the more confident)\n"),
             1U)
       << daemon.err;
   EXPECT_EQ(occurrences(daemon.err, "archangel run: warning: vision: the ball seen in two places at once"), 1U)

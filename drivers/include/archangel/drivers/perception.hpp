@@ -8,7 +8,8 @@
 // merge by team and id, balls by nearness to the tracked ball, into the mean of the views of one
 // instant (of their orientations, the mean on the circle); a view older than the object's newest
 // sample (a camera whose frames come late) is left out, and of views of one instant too far
-// apart to be one object, the one nearer where it was kept.
+// apart to be one object, the one nearer where it was kept (the more confident when it was
+// nowhere before).
 //
 // Threading: one filter per vision thread; add() and frame() do not allocate.
 #include <array>
@@ -92,6 +93,7 @@ class PerceptualFilter {
     std::uint32_t count = 0;  // samples in history
     std::uint8_t views = 0;  // cameras' views of one instant merged into the newest sample
     std::uint8_t theta_views = 0;  // of them, the views with an orientation
+    float confidence = 0;  // the newest sample's (of merged views, the most confident's)
     std::uint32_t count_before_jump = 0;  // the newest sample's jump started a new track: what it had
     std::uint32_t head = 0;
     std::array<std::int64_t, kHistory> t{};
