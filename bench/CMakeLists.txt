@@ -17,6 +17,9 @@ archangel_bench(bm_engine archangel::behaviours archangel::drivers)
 target_sources(bm_engine PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
 target_include_directories(bm_engine PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 archangel_bench(bm_queues archangel::rt)
+archangel_bench(bm_vision archangel::drivers)
+target_sources(bm_vision PRIVATE ${PROJECT_SOURCE_DIR}/tests/support/alloc_counter.cpp)
+target_include_directories(bm_vision PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 
 # Not a Google Benchmark: a latency distribution across two threads (p50/p99), its baseline
 # (iceoryx alone) alternating with it in the same run.

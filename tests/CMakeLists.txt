@@ -75,7 +75,8 @@ archangel_test(challenge_tests integration drivers/challenge_test.cpp)
 target_link_libraries(challenge_tests PRIVATE archangel::drivers)
 
 archangel_test(drivers_tests unit drivers/perception_test.cpp drivers/simulator_test.cpp drivers/ssl_vision_test.cpp
-  drivers/recording_test.cpp drivers/status_test.cpp drivers/standstill_test.cpp drivers/service_notify_test.cpp)
+  drivers/recording_test.cpp drivers/status_test.cpp drivers/standstill_test.cpp drivers/service_notify_test.cpp
+  support/alloc_counter.cpp)
 target_link_libraries(drivers_tests PRIVATE archangel::drivers nlohmann_json::nlohmann_json)
 
 # Robot links against real UDP and pty pairs; counts allocations of the writes.

@@ -113,8 +113,14 @@ SslDecoder::Result SslDecoder::decode(const void* data, std::size_t size, std::i
     order[nb++] = {b.confidence(), i};
   }
   if (static_cast<std::size_t>(d.balls_size()) > nb) stats_.dropped_objects += static_cast<std::size_t>(d.balls_size()) - nb;
-  std::stable_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(nb),
-                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  // Insertion sort, stable (equals keep the sender's order): std::stable_sort takes a heap buffer
+  // for every packet with a ball, and a few balls need no more than this.
+  for (std::size_t k = 1; k < nb; ++k) {
+    const auto item = order[k];
+    std::size_t j = k;
+    for (; j > 0 && order[j - 1].first < item.first; --j) order[j] = order[j - 1];
+    order[j] = item;
+  }
   for (std::size_t k = 0; k < nb; ++k) {
     if (out.ball_count >= out.balls.size()) {
       stats_.dropped_objects += nb - k;

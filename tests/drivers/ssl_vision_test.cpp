@@ -12,11 +12,15 @@
 #include <limits>
 #include <numbers>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <archangel/drivers/ssl_vision.hpp>
 #include <archangel/drivers/udp.hpp>
 #include <archangel/drivers/vision_receiver.hpp>
 #include <archangel/rt/clock.hpp>
+
+#include "alloc_counter.hpp"
 
 namespace archangel::drivers {
 namespace {
@@ -103,10 +107,58 @@ TEST(SslDecoder, KeepsWhatADetectionCanHoldAndCountsTheRest) {
   RawDetection d;
   ASSERT_EQ(dec.decode(bytes.data(), bytes.size(), kSecond, d), SslDecoder::Result::detection);
   ASSERT_EQ(d.ball_count, 8);
-  EXPECT_NEAR(d.balls[0].confidence, 0.55, 1e-6);  // the most confident first
+  for (int k = 0; k < 8; ++k) {  // the most confident first
+    EXPECT_NEAR(d.balls[k].confidence, 0.05 * (11 - k), 1e-6) << k;
+  }
   EXPECT_EQ(d.blue_count, 1);
   EXPECT_EQ(d.yellow_count, 1);
   EXPECT_EQ(dec.stats().dropped_objects, 4u + 1u);
+  // Balls of equal confidence keep the sender's order.
+  SslScene same;
+  for (int i = 0; i < 5; ++i) same.balls.push_back({0, 100.0F * static_cast<float>(i), 0, 0, i == 3 ? 0.9F : 0.5F});
+  const std::string same_bytes = encode_ssl(same);
+  ASSERT_EQ(dec.decode(same_bytes.data(), same_bytes.size(), kSecond, d), SslDecoder::Result::detection);
+  ASSERT_EQ(d.ball_count, 5);
+  const float order[] = {300, 0, 100, 200, 400};
+  const float half = 2740.0F / 2;  // the behaviour frame's origin is at a corner
+  for (int k = 0; k < 5; ++k) EXPECT_FLOAT_EQ(d.balls[k].x - half, order[k]) << k;
+}
+
+// The vision thread is not real-time, yet nothing on its way need allocate once protobuf's reused
+// message has grown to what the packets hold: not the decode (std::stable_sort of the balls took
+// a heap buffer for every packet with a ball), not the perceptual filter.
+TEST(SslDecoder, AStreamOfPacketsAllocatesNothingOnceTheMessageHasGrown) {
+  std::vector<std::string> packets;
+  for (int f = 0; f < 60; ++f) {
+    SslScene s;
+    s.camera_id = static_cast<std::uint32_t>(f % 4);
+    s.t_capture = f / 60.0;
+    s.t_sent = s.t_capture + 0.004;
+    for (int b = 0; b < f % 4; ++b) s.balls.push_back({0, 10.0F * static_cast<float>(f + b), 0, 0, 0.2F * static_cast<float>(b + 1)});
+    for (std::uint32_t id = 0; id < static_cast<std::uint32_t>(f % 9); ++id) {
+      s.blue.push_back({id, 100.0F * static_cast<float>(id), 5.0F * static_cast<float>(f), 0.1F * static_cast<float>(f), 1});
+      s.yellow.push_back({id, -100.0F * static_cast<float>(id), 5.0F * static_cast<float>(f), 0, 0.8F});
+    }
+    packets.push_back(encode_ssl(s));
+  }
+  SslDecoder dec({});
+  PerceptualFilter filter{config::PerceptionConfig{}};
+  RawDetection d;
+  const auto stream = [&](std::int64_t from_ns) {
+    for (std::size_t i = 0; i < packets.size(); ++i) {
+      const std::int64_t now = from_ns + static_cast<std::int64_t>(i) * kSecond / 60;
+      if (dec.decode(packets[i].data(), packets[i].size(), now, d) == SslDecoder::Result::detection) filter.add(d);
+      const shm::WorldFrame w = filter.frame(now);
+      ASSERT_LE(w.frame_number, 2 * packets.size());
+    }
+  };
+  stream(kSecond);  // the message grows
+  test::AllocationCounter::reset();
+  {
+    test::CountAllocations counting;
+    stream(3 * kSecond);
+  }
+  EXPECT_EQ(test::AllocationCounter::count(), 0U);
 }
 
 // Finite numbers in a packet can still be no place on a field: a geometry packet that says the
