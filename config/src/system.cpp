@@ -278,6 +278,7 @@ class Loader {
         whole(a, "velocity_window", p.velocity_window, 2, 64, "a number of samples");
         num(a, "max_ball_speed", p.max_ball_speed, kSpeed);
         num(a, "max_robot_speed", p.max_robot_speed, kSpeed);
+        flag(a, "align_cameras", p.align_cameras);
         leaf(doc, e);
       } else if (e.name == "control") {
         auto& c = cfg_.control;
@@ -333,6 +334,15 @@ class Loader {
         num(a, "camera_x", s.camera_x, kCoordinate);
         num(a, "camera_y", s.camera_y, kCoordinate);
         num(a, "camera_height", s.camera_height, kPositiveLength);
+        whole(a, "cameras", s.cameras, 1, 8, "a number of cameras");
+        if (s.cameras != 1 && s.cameras % 2 != 0) {
+          a.diagnostics().error(a.element().attribute("cameras")->value_loc, "bad-value",
+                                "'cameras' of <simulation> is " + std::to_string(s.cameras) +
+                                    ": expected 1 (one angled camera) or 2, 4, 6 or 8 (overhead cameras in a grid)");
+          s.cameras = 1;
+        }
+        num(a, "camera_overlap_mm", s.camera_overlap_mm, kLength);
+        num(a, "camera_calibration_mm", s.camera_calibration_mm, {0, 1000, "a length in mm"});
         num(a, "robot_height", s.robot_height, kPositiveLength);
         num(a, "ball_rolling_friction", s.ball_rolling_friction, {0, 1e5, "a deceleration in mm/s^2"});
         num(a, "ball_restitution", s.ball_restitution, kUnit);

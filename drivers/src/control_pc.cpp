@@ -56,6 +56,11 @@ struct ControlPc::Vision {
   std::atomic<std::uint32_t> cameras{0}, cameras_silent{0};
   std::array<std::atomic<float>, DoubledViews::kObjects> doubled_apart_mm{};  // each written once, before its bit
   std::atomic<std::uint64_t> doubled_seen{0};
+  struct Offset {
+    std::atomic<float> x{0}, y{0};
+    std::atomic<std::uint64_t> pairs{0};
+  };
+  std::array<Offset, PerceptualFilter::kAlignedCameras> offsets{};  // the filter's, as of its last poll
   const bool sender_configured;
   std::thread thread;
 
@@ -84,7 +89,21 @@ struct ControlPc::Vision {
         }
         doubled_seen.store(s.doubled.seen, std::memory_order_release);
       }
+      const auto& learnt = receiver.camera_offsets();
+      for (std::size_t k = 0; k < learnt.size(); ++k) {
+        offsets[k].x.store(learnt[k].x, std::memory_order_relaxed);
+        offsets[k].y.store(learnt[k].y, std::memory_order_relaxed);
+        offsets[k].pairs.store(learnt[k].pairs, std::memory_order_relaxed);
+      }
     }
+  }
+  [[nodiscard]] CameraOffsets camera_offsets() const noexcept {
+    CameraOffsets out{};
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      out[k] = {offsets[k].x.load(std::memory_order_relaxed), offsets[k].y.load(std::memory_order_relaxed),
+                offsets[k].pairs.load(std::memory_order_relaxed)};
+    }
+    return out;
   }
 };
 
@@ -832,6 +851,7 @@ ControlPc::VisionNow ControlPc::vision_now() const noexcept {
   for (unsigned b = 0; b < DoubledViews::kObjects; ++b) {
     if (((v.doubled_seen >> b) & 1U) != 0) v.doubled_apart_mm[b] = vision_->doubled_apart_mm[b].load(std::memory_order_relaxed);
   }
+  v.camera_offsets = vision_->camera_offsets();
   return v;
 }
 
@@ -941,6 +961,9 @@ std::string ControlPc::statistics() const {
            describe_sender(vision_->sender.load(), vision_->sender_configured) + "\n";
     if (const std::string foreign = vision_warning(); !foreign.empty()) out += "vision: " + foreign + "\n";
     out += "vision: cameras " + camera_list(vision_->cameras.load()) + "\n";
+    if (const std::string offsets = describe_camera_offsets(vision_->camera_offsets()); !offsets.empty()) {
+      out += "vision: cameras' offsets " + offsets + "\n";
+    }
   }
   if (vision_process_taken_) {  // <vision source="shm">: what the vision process said last
     out += "vision: as last said, " + describe_vision_process(vision_process_) + "\n";

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdio>
 
@@ -20,6 +21,9 @@ void PerceptualFilter::reset() noexcept {
   frames_ = 0;
   latest_capture_ns_ = 0;
   doubled_ = DoubledViews{};
+  offsets_.fill(CameraOffset{});
+  learnt_.fill(0);
+  cameras_seen_ = 0;
 }
 
 namespace {
@@ -30,7 +34,9 @@ bool moves_on(std::int64_t from_ns, std::int64_t to_ns, float distance, float ma
 }
 }  // namespace
 
-float PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, float max_speed) noexcept {
+float PerceptualFilter::observe(Track& tr, const RawObject& o, std::uint32_t camera, std::int64_t t,
+                                float max_speed) noexcept {
+  const std::uint32_t camera_bit = camera < kAlignedCameras ? 1U << camera : 0U;
   if (tr.count > 0 && t - tr.last_seen_ns > static_cast<std::int64_t>(cfg_.lost_timeout_us) * 1000) {
     // Seen again after it was lost: what it did meanwhile is not known, so its velocity and turn
     // rate are fitted to what is seen from now on (a line through the samples before the gap
@@ -58,6 +64,7 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, f
           tr.views = 1;
           tr.id = o.id;
           tr.confidence = o.confidence;
+          tr.cameras = camera_bit;
           if (o.has_theta != 0) tr.th[last] = tr.theta = o.theta;
           tr.theta_views = o.has_theta != 0 ? 1 : 0;
         };
@@ -80,7 +87,12 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, f
       }
       // Another camera's view of the same instant (cameras that are not synchronised capture a
       // little apart; as separate samples, a few mm between their views over microseconds would
-      // be a velocity of km/s): the sample is the mean of the views.
+      // be a velocity of km/s): the sample is the mean of the views. A camera's first view of this
+      // sample against the others' mean says how far its calibration is off theirs.
+      if (cfg_.align_cameras && camera_bit != 0 && tr.cameras != 0 && (tr.cameras & camera_bit) == 0) {
+        learn_offset(camera, tr.cameras, o.x - tr.x[last], o.y - tr.y[last]);
+      }
+      tr.cameras |= camera_bit;
       const float n = static_cast<float>(tr.views);
       tr.x[last] = (tr.x[last] * n + o.x) / (n + 1);
       tr.y[last] = (tr.y[last] * n + o.y) / (n + 1);
@@ -118,10 +130,42 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::int64_t t, f
   tr.views = 1;
   tr.theta_views = o.has_theta != 0 ? 1 : 0;
   tr.confidence = o.confidence;
+  tr.cameras = camera_bit;
   if (tr.count < kHistory) ++tr.count;
   tr.last_seen_ns = t;
   fit(tr);
   return 0;
+}
+
+// The offset goes a share of the way to what this view says: at first the mean of what the views
+// have said, as if ten had said 0 before them (so that one odd view, two robots of one pattern
+// side by side, moves it little), later 2 % a view, so that it follows a camera that is knocked
+// (in a few seconds of views in the overlaps) and averages noise of a few mm away. The mean of
+// the cameras' offsets is then taken off them all.
+void PerceptualFilter::learn_offset(std::uint32_t camera, std::uint32_t others, float dx, float dy) noexcept {
+  CameraOffset& c = offsets_[camera];
+  const float gain = std::max(1.0F / static_cast<float>(learnt_[camera] + 11), 0.02F);
+  c.x = std::clamp(c.x + gain * dx, -kOneObjectMm, kOneObjectMm);
+  c.y = std::clamp(c.y + gain * dy, -kOneObjectMm, kOneObjectMm);
+  ++learnt_[camera];
+  ++c.pairs;
+  for (std::uint32_t m = others; m != 0; m &= m - 1) ++offsets_[static_cast<unsigned>(std::countr_zero(m))].pairs;
+  float mx = 0;
+  float my = 0;
+  for (std::uint32_t m = cameras_seen_; m != 0; m &= m - 1) {
+    const CameraOffset& k = offsets_[static_cast<unsigned>(std::countr_zero(m))];
+    mx += k.x;
+    my += k.y;
+  }
+  const int n = std::popcount(cameras_seen_);
+  if (n < 2) return;
+  mx /= static_cast<float>(n);
+  my /= static_cast<float>(n);
+  for (std::uint32_t m = cameras_seen_; m != 0; m &= m - 1) {
+    CameraOffset& k = offsets_[static_cast<unsigned>(std::countr_zero(m))];
+    k.x -= mx;
+    k.y -= my;
+  }
 }
 
 void PerceptualFilter::doubled(DoubledViews::Object object, std::uint32_t id, float apart_mm) noexcept {
@@ -161,6 +205,38 @@ std::vector<std::string> doubled_news(std::uint64_t seen, const float* apart_mm,
     out.push_back(describe_doubled(object, b == 0 ? 0U : (b - 1U) % 16U, apart_mm[b]));
   }
   said |= fresh;
+  return out;
+}
+
+std::string describe_camera_offsets(const CameraOffsets& offsets) {
+  std::string out;
+  for (std::uint32_t k = 0; k < offsets.size(); ++k) {
+    if (offsets[k].pairs == 0) continue;
+    char one[96];
+    std::snprintf(one, sizeof one, "camera %u %+.0f/%+.0f mm from %llu views", k, static_cast<double>(offsets[k].x),
+                  static_cast<double>(offsets[k].y), static_cast<unsigned long long>(offsets[k].pairs));
+    out += (out.empty() ? "" : ", ") + std::string(one);
+  }
+  if (out.empty()) return {};
+  return out + " (x/y, learnt from what two cameras see at once; taken off their views)";
+}
+
+std::vector<std::string> camera_offset_news(const CameraOffsets& offsets, std::uint32_t& said) {
+  std::vector<std::string> out;
+  for (std::uint32_t k = 0; k < offsets.size(); ++k) {
+    const auto& o = offsets[k];
+    const float off = std::hypot(o.x, o.y);
+    if ((said >> k & 1U) != 0 || o.pairs < kSettledPairs || off <= kFarCameraOffsetMm) continue;
+    said |= 1U << k;
+    char line[320];
+    std::snprintf(line, sizeof line,
+                  "camera %u's calibration is %.0f mm off the cameras' mean (x %+.0f, y %+.0f mm, from %llu views "
+                  "seen by two cameras at once): calibrate it again; meanwhile the offset is taken off its views "
+                  "(a shift only: a camera turned against the others stays off away from where they overlap)",
+                  k, static_cast<double>(off), static_cast<double>(o.x), static_cast<double>(o.y),
+                  static_cast<unsigned long long>(o.pairs));
+    out.emplace_back(line);
+  }
   return out;
 }
 
@@ -209,12 +285,22 @@ void PerceptualFilter::fit(Track& tr) const noexcept {
 void PerceptualFilter::add(const RawDetection& d) noexcept {
   ++frames_;
   if (d.capture_ns > latest_capture_ns_) latest_capture_ns_ = d.capture_ns;
+  // This camera's views, its learnt offset taken off.
+  const bool aligned = cfg_.align_cameras && d.camera < kAlignedCameras;
+  if (d.camera < kAlignedCameras) cameras_seen_ |= 1U << d.camera;
+  const float ox = aligned ? offsets_[d.camera].x : 0.0F;
+  const float oy = aligned ? offsets_[d.camera].y : 0.0F;
+  const auto view = [&](RawObject o) {
+    o.x -= ox;
+    o.y -= oy;
+    return o;
+  };
   // Robots by team and id, obstacles by id.
   const auto objects = [&](const auto& list, std::uint8_t count, auto& tracks, DoubledViews::Object kind) {
     for (std::uint8_t i = 0; i < count && i < list.size(); ++i) {
-      const RawObject& o = list[i];
+      const RawObject o = view(list[i]);
       if (o.id >= tracks.size()) continue;
-      if (const float apart = observe(tracks[o.id], o, d.capture_ns, cfg_.max_robot_speed); apart > 0) {
+      if (const float apart = observe(tracks[o.id], o, d.camera, d.capture_ns, cfg_.max_robot_speed); apart > 0) {
         doubled(kind, o.id, apart);
       }
     }
@@ -231,14 +317,15 @@ void PerceptualFilter::add(const RawDetection& d) noexcept {
     const bool tracked = ball_.count > 0 && d.capture_ns - ball_.last_seen_ns <= hold_ns;
     const std::uint32_t last = (ball_.head + kHistory - 1) % kHistory;
     for (std::size_t i = 0; i < d.ball_count && i < d.balls.size(); ++i) {
-      const auto& b = d.balls[i];
+      const RawObject b = view(d.balls[i]);
       const float score = tracked ? -std::hypot(b.x - ball_.x[last], b.y - ball_.y[last]) : b.confidence;
       if (i == 0 || score > best_score) {
         best = i;
         best_score = score;
       }
     }
-    if (const float apart = observe(ball_, d.balls[best], d.capture_ns, cfg_.max_ball_speed); apart > 0) {
+    if (const float apart = observe(ball_, view(d.balls[best]), d.camera, d.capture_ns, cfg_.max_ball_speed);
+        apart > 0) {
       doubled(DoubledViews::ball, 0, apart);
     }
   }

@@ -329,6 +329,24 @@ std::vector<std::string> errors_of(const std::string& text) {
   return messages(d);
 }
 
+TEST(SystemConfig, SimulatedCamerasAreOneOrAGrid) {
+  Diagnostics d;
+  const auto cfg = parse(R"(<simulation cameras="8" camera_overlap_mm="250" camera_calibration_mm="15"/>
+<perception align_cameras="false"/>)",
+                         d);
+  ASSERT_TRUE(cfg) << ::testing::PrintToString(messages(d));
+  EXPECT_EQ(cfg->simulation.cameras, 8U);
+  EXPECT_FLOAT_EQ(cfg->simulation.camera_overlap_mm, 250);
+  EXPECT_FLOAT_EQ(cfg->simulation.camera_calibration_mm, 15);
+  EXPECT_FALSE(cfg->perception.align_cameras);
+  EXPECT_TRUE(config::SystemConfig{}.perception.align_cameras);
+  EXPECT_EQ(error_of(R"(<simulation cameras="3"/>)"),
+            "c.xml:2:22: error: 'cameras' of <simulation> is 3: expected 1 (one angled camera) or 2, 4, 6 or 8 "
+            "(overhead cameras in a grid) [bad-value]");
+  EXPECT_THAT(error_of(R"(<simulation cameras="9"/>)"), ::testing::HasSubstr("[out-of-range]"));
+  EXPECT_THAT(error_of(R"(<simulation cameras="0"/>)"), ::testing::HasSubstr("expected at least 1"));
+}
+
 TEST(SystemConfig, BadVisionAndLinkAttributesAreLocated) {
   using ::testing::Contains;
   using ::testing::StartsWith;

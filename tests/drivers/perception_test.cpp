@@ -100,6 +100,72 @@ TEST(Perception, TwoCamerasSeeingOneRobotAtOnceAreMerged) {
   EXPECT_NEAR(h.frame(0).blue[1].theta, 0.4, 1e-5);
 }
 
+// Two cameras whose calibrations disagree by 40 mm in x (camera 0 sees everything 20 mm too far
+// on, camera 1 20 mm too short), overlapping between x = 1400 and 1600. A robot standing in the
+// overlap teaches the filter their offsets; a robot then driving at 500 mm/s from camera 0's part
+// into camera 1's is where it is, and as fast, all the way (unaligned, it steps by 20 mm twice,
+// and its velocity jumps with each step).
+TEST(Perception, CamerasWhoseCalibrationsDisagreeAreAlignedFromWhatTheyBothSee) {
+  const auto drive = [](bool align, float& worst_x, float& worst_vx) {
+    config::PerceptionConfig cfg;
+    cfg.align_cameras = align;
+    PerceptualFilter f(cfg);
+    worst_x = worst_vx = 0;
+    for (int i = 0; i < 360; ++i) {  // 6 s at 60 Hz
+      const std::int64_t t = i * 16'666'667LL;
+      const float x = i < 120 ? -1 : 500.0F + 500.0F * static_cast<float>(i - 120) / 60.0F;  // from 2 s on
+      for (std::uint32_t camera = 0; camera < 2; ++camera) {
+        auto d = frame(t);
+        d.camera = camera;
+        const float error = camera == 0 ? 20.0F : -20.0F;
+        d.yellow[d.yellow_count++] = {1500 + error, 700, 0, 1, 1, 1};  // standing in the overlap
+        if (x >= 0 && (camera == 0 ? x < 1600 : x > 1400)) d.blue[d.blue_count++] = {x + error, 300, 0, 1, 2, 1};
+        f.add(d);
+      }
+      if (x < 0 || i < 130) continue;
+      const auto w = f.frame(t);
+      worst_x = std::max(worst_x, std::fabs(w.blue[2].x - x));
+      worst_vx = std::max(worst_vx, std::fabs(w.blue[2].vx - 500));
+      EXPECT_NEAR(w.yellow[1].x, 1500, align ? 1.0 : 0.01);  // seen by both: the mean, either way
+    }
+    return f.camera_offsets();
+  };
+  float worst_x = 0;
+  float worst_vx = 0;
+  const auto offsets = drive(true, worst_x, worst_vx);
+  EXPECT_NEAR(offsets[0].x, 20, 1);
+  EXPECT_NEAR(offsets[1].x, -20, 1);
+  EXPECT_NEAR(offsets[0].y, 0, 0.01);
+  EXPECT_GT(offsets[1].pairs, 300U);
+  EXPECT_LT(worst_x, 2.0F);
+  EXPECT_LT(worst_vx, 10.0F);
+  const auto none = drive(false, worst_x, worst_vx);
+  EXPECT_EQ(none[1].pairs, 0U);
+  EXPECT_GT(worst_x, 19.0F);
+  EXPECT_GT(worst_vx, 100.0F);
+}
+
+// What is said of the offsets: each camera's, and a warning once for each camera far off the
+// cameras' mean, but only once it has been learnt from enough views.
+TEST(Perception, CamerasFarOffTheOthersAreSaidOnceTheirOffsetIsLearnt) {
+  CameraOffsets offsets{};
+  EXPECT_EQ(describe_camera_offsets(offsets), "") << "one camera, or none overlapping";
+  offsets[0] = {-8, 3, 400};
+  offsets[2] = {40.4F, -2, 90};
+  EXPECT_EQ(describe_camera_offsets(offsets), "camera 0 -8/+3 mm from 400 views, camera 2 +40/-2 mm from 90 views "
+                                              "(x/y, learnt from what two cameras see at once; taken off their views)");
+  std::uint32_t said = 0;
+  EXPECT_TRUE(camera_offset_news(offsets, said).empty()) << "camera 2: too few views yet; camera 0: near enough";
+  offsets[2].pairs = kSettledPairs;
+  const auto lines = camera_offset_news(offsets, said);
+  ASSERT_EQ(lines.size(), 1U);
+  EXPECT_EQ(lines[0], "camera 2's calibration is 40 mm off the cameras' mean (x +40, y -2 mm, from 100 views seen by "
+                      "two cameras at once): calibrate it again; meanwhile the offset is taken off its views (a shift "
+                      "only: a camera turned against the others stays off away from where they overlap)");
+  EXPECT_EQ(said, 1U << 2);
+  EXPECT_TRUE(camera_offset_news(offsets, said).empty()) << "said once";
+}
+
 // A turning robot's rate is the slope of the line through its orientations over the velocity
 // window, as its velocity is. From one sample to the next it would be the orientation's noise
 // times the frame rate: here, noise of +-0.01 rad at 30 Hz would make 1 rad/s read 0.4 or 1.6.
@@ -132,9 +198,12 @@ TEST(Perception, ATurnRateIsFittedOverTheWindowAndUnwrappedThroughPi) {
 
 // Two views of one instant a metre apart are not one robot (two robots wearing one pattern): the
 // robot is where the view nearer its track says, not halfway between them; when there is no track
-// to go by, the more confident view stands (the first of equals).
+// to go by, the more confident view stands (the first of equals). (The cameras are not aligned
+// here: the views a few cm apart would teach the filter camera 1's offset.)
 TEST(Perception, ViewsOfOneInstantTooFarApartAreNotAveragedIntoAPlaceWhereNeitherIs) {
-  PerceptualFilter f(config::PerceptionConfig{});
+  config::PerceptionConfig unaligned;
+  unaligned.align_cameras = false;
+  PerceptualFilter f(unaligned);
   std::int64_t t = 0;
   const auto see = [&](std::uint32_t camera, float x) {
     auto d = frame(t);

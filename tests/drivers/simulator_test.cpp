@@ -152,6 +152,58 @@ TEST(Simulator, ARobotBetweenTheCameraAndTheBallHidesIt) {
   EXPECT_EQ(d.ball_count, 1);
 }
 
+// Four overhead cameras over the 2740 x 1520 field, each a quarter and 300 mm into its
+// neighbours': a robot at the centre is in every camera's detection, one in a corner in one; each
+// camera has its own calibration error (the same for a seed), and the placements of a seed do not
+// depend on the cameras.
+TEST(Simulator, OverheadCamerasEachSeeTheirCellAndTheOverlap) {
+  auto cfg = world();
+  cfg.robots[0].start = {1370, 760};  // the centre
+  config::RobotConfig corner = cfg.robots[0];
+  corner.name = "corner";
+  corner.id = 1;
+  corner.start = {2600, 1400};  // camera 3's corner (x and y beyond both middle lines)
+  cfg.robots.push_back(corner);
+  cfg.simulation.cameras = 4;
+  cfg.simulation.camera_calibration_mm = 20;
+  cfg.challenge->random_obstacles = {3, {500, 200, 1700, 1100}, 400};
+  Simulator sim(cfg);
+  sim.place_ball({1500, 700});  // within 300 mm of both middle lines: all four see it
+  RawDetection d;
+  while (!sim.poll_vision(d)) sim.step();
+  std::vector<RawDetection> one_instant{d};
+  while (sim.poll_vision(d)) one_instant.push_back(d);
+  ASSERT_EQ(one_instant.size(), 4U);
+  std::vector<float> centre_x;
+  for (std::uint32_t k = 0; k < 4; ++k) {
+    const RawDetection& c = one_instant[k];
+    EXPECT_EQ(c.camera, k);
+    EXPECT_EQ(c.capture_ns, one_instant[0].capture_ns);
+    EXPECT_EQ(c.ball_count, 1) << k;
+    ASSERT_GE(c.blue_count, 1) << k;
+    EXPECT_EQ(c.blue[0].id, 0U);
+    centre_x.push_back(c.blue[0].x);
+    EXPECT_EQ(c.blue_count, k == 3 ? 2 : 1) << "the corner robot only in camera 3's";
+  }
+  // No noise here: what differs between the cameras' views is their calibration.
+  float spread = 0;
+  for (float x : centre_x) spread = std::max(spread, std::fabs(x - centre_x[0]));
+  EXPECT_GT(spread, 1.0F);
+  EXPECT_LT(spread, 200.0F);
+  // The same seed, the same errors; the obstacles as with the one camera.
+  Simulator again(cfg);
+  again.place_ball({1500, 700});
+  while (!again.poll_vision(d)) again.step();
+  EXPECT_FLOAT_EQ(d.blue[0].x, one_instant[0].blue[0].x);
+  auto one_camera = cfg;
+  one_camera.simulation.cameras = 1;
+  Simulator single(one_camera);
+  ASSERT_EQ(single.obstacles().size(), sim.obstacles().size());
+  for (std::size_t i = 0; i < sim.obstacles().size(); ++i) {
+    EXPECT_FLOAT_EQ(single.obstacles()[i].p.x, sim.obstacles()[i].p.x);
+  }
+}
+
 TEST(Simulator, TheSameSeedPlacesTheSameObstacles) {
   auto cfg = world();
   cfg.challenge->random_obstacles = {6, {500, 200, 1700, 1100}, 400};

@@ -2,7 +2,8 @@
 // views, as the vision thread feeds it from decoded SSL-Vision packets: capture times that go
 // back, stand still or leap (cameras that are not synchronised, late or out of order, a clock
 // that jumps), views of one instant far apart, ids beyond the teams' capacity, several balls at
-// once, any perception settings the configuration allows. The input is a few settings bytes, then
+// once, any perception settings the configuration allows (the cameras aligned or not, camera
+// ids beyond those whose offsets are learnt). The input is a few settings bytes, then
 // 12-byte views. Must never crash, read out of bounds or do anything undefined, and every object
 // of every frame it makes must be plausible (shm::plausible: finite, within 10^6), as the decoder's
 // views are: a velocity or turn rate beyond that would make the controller take the robot as not
@@ -40,6 +41,7 @@ std::uint64_t run(const std::uint8_t* data, std::size_t size, bool check) {
   cfg.velocity_window = 2U + data[2] % 63U;                   // 2 .. 64
   cfg.max_ball_speed = 100.0F * static_cast<float>(1 + data[3]);
   cfg.max_robot_speed = 50.0F * static_cast<float>(1 + data[4]);
+  cfg.align_cameras = (data[5] & 0x80U) == 0;
   PerceptualFilter filter(cfg);
   std::int64_t t = 1'000'000'000;
   std::uint64_t digest = 0;
@@ -76,7 +78,7 @@ std::uint64_t run(const std::uint8_t* data, std::size_t size, bool check) {
       if (pending) frame();
       t += static_cast<std::int64_t>(i16(v)) * 100'000;  // -3.3 s .. +3.3 s, in 0.1 ms steps
       d.capture_ns = t;
-      d.camera = v[2] & 0x07U;
+      d.camera = (v[2] & 0x40U) != 0 ? 32U + (v[2] & 0x07U) : v[2] & 0x07U;  // also ids the offsets do not keep
     }
     pending = true;
     RawObject o;

@@ -467,22 +467,24 @@ TEST_F(Daemon, AVisionProcessThatHearsNothingSaysWhatToCheck) {
 
 // Two cameras see blue robot 3 a metre apart at one instant (two robots wearing its pattern), and
 // the ball in two places: each is said once, and the robot is driven on the view nearer its track.
-TEST_F(Daemon, AnObjectSeenInTwoPlacesAtOnceIsSaidOnce) {
+TEST_F(Daemon, AnObjectSeenInTwoPlacesAtOnceAndCamerasFarApartAreSaidOnce) {
   drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
   const std::uint16_t vision_port = free_port();
   const std::string config = write_config(vision_port, grsim.port());
   test::ProcessResult daemon;
-  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 2500); });
+  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 3500); });
   drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
   const std::int64_t start = rt::monotonic_ns();
   std::uint32_t frame = 0;
-  for (double t = 0; t < 2.0; t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9) {
+  for (double t = 0; t < 3.0; t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9) {
     if (t > 0.8) {
       drivers::SslScene a = ball_and_striker(++frame, t);
+      a.yellow.push_back(at(1000, 400, 0, 5));  // a robot both cameras see, 70 mm apart in x
       drivers::SslScene b = a;
       b.camera_id = 1;
       b.blue[0] = at(1700, 760, 0, 3);
       b.balls[0] = at(2300, 300, 0);
+      b.yellow[0] = at(1070, 400, 0, 5);
       for (const auto& s : {a, b}) {
         const std::string bytes = drivers::encode_ssl(s);
         ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
@@ -500,6 +502,20 @@ TEST_F(Daemon, AnObjectSeenInTwoPlacesAtOnceIsSaidOnce) {
   EXPECT_EQ(occurrences(daemon.err, "archangel run: warning: vision: the ball seen in two places at once"), 1U)
       << daemon.err;
   EXPECT_EQ(occurrences(daemon.err, "seen in two places at once"), 2U) << daemon.err;
+  // Of two cameras 70 mm apart, each is 35 mm off their mean: both are said, once (as soon as 100
+  // views have been seen by both, when most of the 35 mm is learnt), and at the stop the
+  // statistics say what was learnt.
+  for (const char* camera : {"camera 0's calibration is 3", "camera 1's calibration is 3"}) {
+    EXPECT_EQ(occurrences(daemon.err, std::string("archangel run: warning: vision: ") + camera), 1U) << daemon.err;
+  }
+  EXPECT_TRUE(std::regex_search(daemon.err, std::regex("camera 0's calibration is 3[0-5] mm off the cameras' mean "
+                                                       "\\(x -3[0-5], y \\+0 mm, from 1[0-9][0-9] views seen by two "
+                                                       "cameras at once\\): calibrate it again")))
+      << daemon.err;
+  EXPECT_TRUE(std::regex_search(daemon.err, std::regex("\nvision: cameras' offsets camera 0 -3[3-5]/\\+0 mm from "
+                                                       "[0-9]+ views, camera 1 \\+3[3-5]/\\+0 mm from [0-9]+ views "
+                                                       "\\(x/y, learnt from what two cameras see at once")))
+      << daemon.err;
 }
 
 // With the vision in its own process, the daemon knows what that process hears (its status on

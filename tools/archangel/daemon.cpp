@@ -322,6 +322,14 @@ void say_doubled(const char* who, std::uint64_t seen, const float* apart_mm, std
   }
 }
 
+// Each camera whose calibration is far off the others', said once, when the filter has learnt it
+// (`said`: the cameras said).
+void say_offsets(const char* who, const drivers::CameraOffsets& offsets, std::uint32_t& said) {
+  for (const auto& line : drivers::camera_offset_news(offsets, said)) {
+    std::cerr << who << ": warning: vision: " << line << "\n" << std::flush;
+  }
+}
+
 int run_daemon(const ProcessArgs& a) {
   const std::string file = a.config.empty() ? default_config(a.config_dir) : a.config;
   config::SystemConfig cfg;
@@ -383,10 +391,12 @@ int run_daemon(const ProcessArgs& a) {
   drivers::ForeignSenders said_senders;
   std::uint32_t said_silent = 0;  // the silent cameras last said
   std::uint64_t said_doubled = 0;  // objects said to be seen in two places at once
+  std::uint32_t said_offsets = 0;  // cameras said to be far off the others
   const auto say_vision = [&] {  // as the vision thread sees it now, not the status's second-old snapshot
     const auto v = pc->vision_now();
     say_cameras("archangel run", cfg, v.cameras_silent & v.cameras, v.cameras, said_silent);
     say_doubled("archangel run", v.doubled_seen, v.doubled_apart_mm.data(), said_doubled);
+    say_offsets("archangel run", v.camera_offsets, said_offsets);
     if (v.foreign == 0 || !said_senders.first_time(v.other_sender)) return;
     std::cerr << "archangel run: warning: vision: " << pc->vision_warning() << "\n" << std::flush;
   };
@@ -511,6 +521,7 @@ int run_vision(const ProcessArgs& a) {
   // frames would warn about then, said here with what to check.
   bool said_nothing = false;
   std::uint64_t said_doubled = 0;  // objects said to be seen in two places at once
+  std::uint32_t said_offsets = 0;  // cameras said to be far off the others
   const std::int64_t nothing_heard_ns = static_cast<std::int64_t>(cfg.control.standstill_warning_us) * 1000;
   while (!signal && (end == 0 || rt::monotonic_ns() < end)) {
     if (receiver->poll(20)) (void)publisher->publish(receiver->frame(rt::monotonic_ns()));
@@ -527,6 +538,7 @@ int run_vision(const ProcessArgs& a) {
                 receiver->stats().cameras, said_silent);
     say_doubled("archangel vision", receiver->stats().doubled.seen, receiver->stats().doubled.apart_mm.data(),
                 said_doubled);
+    say_offsets("archangel vision", receiver->camera_offsets(), said_offsets);
     if (const auto& s = receiver->stats(); s.foreign != 0 && said_senders.first_time(s.other_sender)) {
       std::cerr << "archangel vision: warning: "
                 << drivers::describe_foreign(s.foreign, s.other_sender, s.sender, s.sender_configured) << "\n"
@@ -556,6 +568,9 @@ int run_vision(const ProcessArgs& a) {
             << s.ssl.malformed << " malformed, " << s.oversized << " oversized dropped, " << unpublished()
             << " not published (no shared-memory chunk), " << s.foreign << " from another sender dropped; "
             << sender_line() << "\n";
+  if (const std::string offsets = drivers::describe_camera_offsets(receiver->camera_offsets()); !offsets.empty()) {
+    std::cerr << "archangel vision: cameras' offsets " << offsets << "\n";
+  }
   return stopped.by_roudi ? kExitInput : kExitOk;
 }
 

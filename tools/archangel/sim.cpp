@@ -50,6 +50,7 @@ struct SimArgs {
   std::string svg;
   std::string record;
   std::uint32_t vision_hz = 0;
+  std::uint32_t cameras = 0;  // 0: the configuration's
   bool realtime = false;
   std::uint32_t seeds = 0;  // --seeds: that many runs, from --seed on
 };
@@ -71,6 +72,7 @@ bool open_recording(const SimArgs& a, const config::SystemConfig& cfg, const beh
     recorder += " --seconds " + seconds.str();
   }
   if (a.vision_hz != 0) recorder += " --vision-hz " + std::to_string(a.vision_hz);
+  if (a.cameras != 0) recorder += " --cameras " + std::to_string(a.cameras);
   if (!a.behaviours.empty()) {
     recorder += " --behaviours";
     for (const auto& b : a.behaviours) recorder += " " + b;
@@ -279,6 +281,7 @@ int run_sim(const SimArgs& a) {
       rc != kExitOk) {
     return rc;
   }
+  if (a.cameras != 0) loaded.cfg.simulation.cameras = a.cameras;
   if (a.seeds > 0) {
     if (a.realtime || !a.record.empty() || !a.trace.empty() || !a.svg.empty()) {
       std::cerr << "archangel sim: --seeds runs lockstep without --realtime, --record, --trace or --svg\n";
@@ -394,6 +397,10 @@ void add_sim(CLI::App& app, Runner& run) {
       ->check(existing_directory());
   cmd->add_option("--vision-hz", a->vision_hz, "camera frame rate (default: the configuration's, 30)")
       ->check(CLI::Range(1, 1000));
+  cmd->add_option("--cameras", a->cameras,
+                  "1: the one angled camera; 2, 4, 6 or 8: overhead cameras in a grid over the field, each seeing "
+                  "into its neighbours' cells, their views merged as SSL-Vision's are (default: the configuration's, 1)")
+      ->check(CLI::IsMember({1U, 2U, 4U, 6U, 8U}));
   cmd->add_flag("--json", a->json, "print the score as JSON");
   cmd->add_option("--trace", a->trace, "write a CSV line per robot per control cycle (pose, ball, path, state, intent)");
   cmd->add_option("--svg", a->svg,

@@ -67,6 +67,40 @@ Simulator::Simulator(const config::SystemConfig& cfg) : cfg_(cfg), random_(cfg.s
   }
   ball_.radius = cfg_.field.ball_radius;
   touching_.assign(robots_.size(), std::vector<std::uint8_t>(obstacles_.size(), 0));
+  place_cameras();
+}
+
+void Simulator::place_cameras() {
+  const auto& s = cfg_.simulation;
+  constexpr float kEverywhere = 1e30F;
+  if (s.cameras <= 1) {
+    cameras_[0] = {{s.camera_x, s.camera_y}, s.camera_height, -kEverywhere, kEverywhere, -kEverywhere, kEverywhere, {}};
+    camera_count_ = 1;
+    return;
+  }
+  // Cells: columns along the field's length, two rows (one for two cameras).
+  const std::uint32_t n = std::min<std::uint32_t>(s.cameras, static_cast<std::uint32_t>(cameras_.size()));
+  const std::uint32_t rows = n == 2 ? 1 : 2;
+  const std::uint32_t cols = n / rows;
+  const float w = cfg_.field.length / static_cast<float>(cols);
+  const float h = cfg_.field.width / static_cast<float>(rows);
+  // The calibration errors come from their own stream of the seed, so the placements and the
+  // noise of a seed do not depend on them.
+  Random errors(s.seed ^ 0xCA11B2A7E0000000ULL);
+  camera_count_ = n;
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t c = k % cols;
+    const std::uint32_t r = k / cols;
+    Camera& cam = cameras_[k];
+    cam.at = {w * (static_cast<float>(c) + 0.5F), h * (static_cast<float>(r) + 0.5F)};
+    cam.height = s.camera_height;
+    cam.x0 = c == 0 ? -kEverywhere : w * static_cast<float>(c) - s.camera_overlap_mm;
+    cam.x1 = c + 1 == cols ? kEverywhere : w * static_cast<float>(c + 1) + s.camera_overlap_mm;
+    cam.y0 = r == 0 ? -kEverywhere : h * static_cast<float>(r) - s.camera_overlap_mm;
+    cam.y1 = r + 1 == rows ? kEverywhere : h * static_cast<float>(r + 1) + s.camera_overlap_mm;
+    const auto sigma = static_cast<double>(s.camera_calibration_mm);
+    cam.error = {static_cast<float>(errors.normal() * sigma), static_cast<float>(errors.normal() * sigma)};
+  }
 }
 
 Vec Simulator::free_point(const config::Rect& r, float clearance) noexcept {
@@ -315,10 +349,10 @@ void Simulator::step_ball(float dt) noexcept {
   if (v > kMaxBallSpeed) b.v = b.v * (kMaxBallSpeed / v);
 }
 
-bool Simulator::ball_hidden() const noexcept {
+bool Simulator::ball_hidden(const Camera& camera) const noexcept {
   const auto& s = cfg_.simulation;
-  const Vec cam{s.camera_x, s.camera_y};
-  const float rise = s.camera_height - ball_.radius;
+  const Vec cam = camera.at;
+  const float rise = camera.height - ball_.radius;
   if (rise <= 0) return false;
   const float share = std::clamp((s.robot_height - ball_.radius) / rise, 0.0F, 1.0F);
   const Vec top = ball_.p + (cam - ball_.p) * share;  // where the line of sight leaves robot height
@@ -330,35 +364,51 @@ bool Simulator::ball_hidden() const noexcept {
 
 void Simulator::capture() noexcept {
   const auto& s = cfg_.simulation;
-  RawDetection d;
-  d.capture_ns = now_ns_;
-  d.frame_number = ++frame_number_;
+  ++frame_number_;
   const auto seen = [&]() { return random_.uniform() >= static_cast<double>(s.dropout); };
   const auto noisy = [&](float v, float sigma) { return v + static_cast<float>(random_.normal() * static_cast<double>(sigma)); };
-  if (ball_present_ && seen() && !(s.occlusion && ball_hidden())) {
-    d.balls[0] = {noisy(ball_.p.x, s.position_noise_mm), noisy(ball_.p.y, s.position_noise_mm), 0, 0.95F, 0, 0};
-    d.ball_count = 1;
+  // Every camera at the same instant (they are synchronised), each its own detection, in camera order.
+  for (std::size_t k = 0; k < camera_count_; ++k) {
+    const Camera& cam = cameras_[k];
+    RawDetection d;
+    d.capture_ns = now_ns_;
+    d.frame_number = frame_number_;
+    d.camera = static_cast<std::uint32_t>(k);
+    const auto x = [&](Vec p) { return noisy(p.x, s.position_noise_mm) + cam.error.x; };
+    const auto y = [&](Vec p) { return noisy(p.y, s.position_noise_mm) + cam.error.y; };
+    if (ball_present_ && cam.sees(ball_.p) && seen() && !(s.occlusion && ball_hidden(cam))) {
+      d.balls[0].x = x(ball_.p);
+      d.balls[0].y = y(ball_.p);
+      d.balls[0].confidence = 0.95F;
+      d.ball_count = 1;
+    }
+    for (const auto& r : robots_) {
+      if (!cam.sees(r.body.p) || !seen()) continue;
+      RawObject o;
+      o.x = x(r.body.p);
+      o.y = y(r.body.p);
+      o.theta = wrap_angle(noisy(r.body.theta, s.orientation_noise_rad));
+      o.id = r.id;
+      o.has_theta = 1;
+      if (r.team == shm::Team::blue && d.blue_count < d.blue.size()) d.blue[d.blue_count++] = o;
+      if (r.team == shm::Team::yellow && d.yellow_count < d.yellow.size()) d.yellow[d.yellow_count++] = o;
+    }
+    for (const auto& ob : obstacles_) {
+      if (!cam.sees(ob.p) || !seen() || d.obstacle_count >= d.obstacles.size()) continue;
+      RawObject& o = d.obstacles[d.obstacle_count++];
+      o.x = x(ob.p);
+      o.y = y(ob.p);
+      o.id = ob.id;
+    }
+    if (pending_size_ == kPending) {  // the consumer fell behind: drop the oldest frame
+      pending_head_ = (pending_head_ + 1) % kPending;
+      --pending_size_;
+    }
+    const std::size_t slot = (pending_head_ + pending_size_) % kPending;
+    pending_[slot] = d;
+    deliver_at_[slot] = now_ns_ + static_cast<std::int64_t>(s.vision_latency_us) * 1000;
+    ++pending_size_;
   }
-  for (const auto& r : robots_) {
-    if (!seen()) continue;
-    RawObject o{noisy(r.body.p.x, s.position_noise_mm), noisy(r.body.p.y, s.position_noise_mm),
-                wrap_angle(noisy(r.body.theta, s.orientation_noise_rad)), 1.0F, r.id, 1};
-    if (r.team == shm::Team::blue && d.blue_count < d.blue.size()) d.blue[d.blue_count++] = o;
-    if (r.team == shm::Team::yellow && d.yellow_count < d.yellow.size()) d.yellow[d.yellow_count++] = o;
-  }
-  for (const auto& ob : obstacles_) {
-    if (!seen() || d.obstacle_count >= d.obstacles.size()) continue;
-    d.obstacles[d.obstacle_count++] = {noisy(ob.p.x, s.position_noise_mm), noisy(ob.p.y, s.position_noise_mm), 0, 1.0F,
-                                       ob.id, 0};
-  }
-  if (pending_size_ == kPending) {  // the consumer fell behind: drop the oldest frame
-    pending_head_ = (pending_head_ + 1) % kPending;
-    --pending_size_;
-  }
-  const std::size_t slot = (pending_head_ + pending_size_) % kPending;
-  pending_[slot] = d;
-  deliver_at_[slot] = now_ns_ + static_cast<std::int64_t>(s.vision_latency_us) * 1000;
-  ++pending_size_;
 }
 
 bool Simulator::poll_vision(RawDetection& out) noexcept {

@@ -70,6 +70,9 @@ struct PerceptionConfig {
   std::uint32_t velocity_window = 6;        // samples in the velocity and turn-rate fits
   float max_ball_speed = 8000;              // mm/s; faster jumps are outliers
   float max_robot_speed = 4000;
+  // Cameras' calibrations disagree by a few cm where they overlap: each camera's offset from the
+  // others is learnt from the objects they see at one instant, and taken off its views.
+  bool align_cameras = true;
 };
 
 enum class OverrunPolicy : std::uint8_t { skip, resync };
@@ -199,9 +202,15 @@ struct SimulationConfig {
   float orientation_noise_rad = 0.01F;
   float dropout = 0.01F;               // chance an object is missing from a frame
   bool occlusion = true;               // robots hide the ball from an angled camera
-  float camera_x = 1370;
+  float camera_x = 1370;               // the one camera's place (cameras = 1)
   float camera_y = -1200;
   float camera_height = 2500;          // mm above the field
+  // 1: the one angled camera at camera_x/y; 2, 4, 6 or 8: overhead cameras in a grid of cells over
+  // the field (2 x 1, 2 x 2, 3 x 2, 4 x 2), each seeing its cell and camera_overlap_mm into each
+  // neighbour's, each with its own fixed calibration error (per seed).
+  std::uint32_t cameras = 1;
+  float camera_overlap_mm = 300;
+  float camera_calibration_mm = 0;     // the error's standard deviation, per axis
   float robot_height = 150;
   float ball_rolling_friction = 300;   // mm/s^2
   float ball_restitution = 0.3F;       // ball off a robot

@@ -10,6 +10,11 @@
 // sample (a camera whose frames come late) is left out, and of views of one instant too far
 // apart to be one object, the one nearer where it was kept (the more confident when it was
 // nowhere before).
+// Cameras' calibrations disagree a little where they overlap (a few cm), so an object crossing
+// from one camera's part of the field to another's would step, and its velocity with it: with
+// `align_cameras`, each camera's offset from the others is learnt from the views of one instant
+// that are merged, and taken off every view of that camera (the offsets' mean is kept at zero:
+// the field is where the cameras agree on average).
 //
 // Threading: one filter per vision thread; add() and frame() do not allocate.
 #include <array>
@@ -75,6 +80,16 @@ class PerceptualFilter {
   [[nodiscard]] shm::WorldFrame frame(std::int64_t now_ns) const noexcept;
   void reset() noexcept;
   [[nodiscard]] const DoubledViews& doubled() const noexcept { return doubled_; }
+  // What the filter has learnt of the cameras' calibrations (align_cameras): a camera's offset,
+  // mm, in the behaviour frame, taken off its views; `pairs`, how many of its views were seen by
+  // another camera at the same instant (what the offsets are learnt from).
+  struct CameraOffset {
+    float x = 0;
+    float y = 0;
+    std::uint64_t pairs = 0;
+  };
+  static constexpr std::size_t kAlignedCameras = 32;  // camera ids 0..31 (ssl-vision's are small)
+  [[nodiscard]] const std::array<CameraOffset, kAlignedCameras>& camera_offsets() const noexcept { return offsets_; }
 
  private:
   static constexpr std::size_t kHistory = 64;
@@ -93,6 +108,7 @@ class PerceptualFilter {
     std::uint32_t count = 0;  // samples in history
     std::uint8_t views = 0;  // cameras' views of one instant merged into the newest sample
     std::uint8_t theta_views = 0;  // of them, the views with an orientation
+    std::uint32_t cameras = 0;     // of them, a bit per camera (id < 32)
     float confidence = 0;  // the newest sample's (of merged views, the most confident's)
     std::uint32_t count_before_jump = 0;  // the newest sample's jump started a new track: what it had
     std::uint32_t head = 0;
@@ -102,7 +118,9 @@ class PerceptualFilter {
     std::array<float, kHistory> th{};  // orientation (wrapped; the last one's when a view had none)
   };
   // Returns how far apart two views of one instant were when they were too far to be one object, else 0.
-  float observe(Track& tr, const RawObject& o, std::int64_t t, float max_speed) noexcept;
+  float observe(Track& tr, const RawObject& o, std::uint32_t camera, std::int64_t t, float max_speed) noexcept;
+  // `camera`'s view differs by (dx, dy) from the mean of those of `others` (a bit per camera).
+  void learn_offset(std::uint32_t camera, std::uint32_t others, float dx, float dy) noexcept;
   void doubled(DoubledViews::Object object, std::uint32_t id, float apart_mm) noexcept;
   void fit(Track& tr) const noexcept;
   void fill(shm::ObjectState& out, const Track& tr, std::int64_t now, std::uint32_t lost_us) const noexcept;
@@ -115,6 +133,23 @@ class PerceptualFilter {
   std::uint64_t frames_ = 0;
   std::int64_t latest_capture_ns_ = 0;
   DoubledViews doubled_;
+  std::array<CameraOffset, kAlignedCameras> offsets_{};
+  std::array<std::uint64_t, kAlignedCameras> learnt_{};  // views each offset has been moved by
+  std::uint32_t cameras_seen_ = 0;  // a bit per camera id < 32 that has sent a detection
 };
+
+using CameraOffsets = std::array<PerceptualFilter::CameraOffset, PerceptualFilter::kAlignedCameras>;
+// A camera this far off the others (once learnt from kSettledPairs views) is warned about: a few cm
+// is what cameras calibrated one by one disagree by; more is a calibration to be done again.
+inline constexpr float kFarCameraOffsetMm = 25;
+inline constexpr std::uint64_t kSettledPairs = 100;
+// "camera 0 +12/-3 mm from 842 views, camera 1 -12/+3 mm from 842 views (x/y, learnt from what two
+// cameras see at once; taken off their views)", or empty when nothing has been learnt (one camera,
+// or none overlap).
+[[nodiscard]] std::string describe_camera_offsets(const CameraOffsets& offsets);
+// For each camera over kFarCameraOffsetMm from the cameras' mean, not in `said` (which then has
+// it), a warning: "camera 2's calibration is 41 mm off the cameras' mean (x +38, y -15 mm ...".
+// (Of two cameras, both: which is wrong cannot be told.)
+[[nodiscard]] std::vector<std::string> camera_offset_news(const CameraOffsets& offsets, std::uint32_t& said);
 
 }  // namespace archangel::drivers

@@ -174,6 +174,8 @@ class VisionReceiver {
   // The world model now (CLOCK_MONOTONIC `now_ns`).
   [[nodiscard]] shm::WorldFrame frame(std::int64_t now_ns) const noexcept { return filter_.frame(now_ns); }
   [[nodiscard]] const VisionStats& stats() const noexcept { return stats_; }
+  // Each camera's offset from the others, as the perceptual filter has learnt it (<perception align_cameras>).
+  [[nodiscard]] const CameraOffsets& camera_offsets() const noexcept { return filter_.camera_offsets(); }
   [[nodiscard]] const SslGeometry& geometry() const noexcept { return decoder_.geometry(); }
   [[nodiscard]] std::uint16_t port() const noexcept { return socket_.port(); }
   [[nodiscard]] std::string describe() const { return socket_.describe(); }

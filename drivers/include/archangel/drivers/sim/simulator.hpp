@@ -7,7 +7,10 @@
 //  - walls around the field with a goal mouth and pocket at each end (the ball can go in);
 //  - static obstacles (solid) and treasures (seen by vision as obstacles, not solid);
 //  - vision: frames at a rate, delivered after a latency, with position and orientation noise,
-//    per-object dropouts, and the ball hidden behind robots from an angled camera (thesis 4.2).
+//    per-object dropouts, and the ball hidden behind robots from an angled camera (thesis 4.2);
+//    or, as SSL-Vision and grSim see a field, several overhead cameras in a grid, each its own
+//    detection of its cell and an overlap into its neighbours' (the objects there seen twice or
+//    four times), each with a fixed calibration error, and the ball hidden from each on its own.
 // Coordinates: the behaviour frame (mm, rad). Deterministic for a seed.
 #include <array>
 #include <cstdint>
@@ -84,7 +87,17 @@ class Simulator {
   void collide_robots() noexcept;
   void step_ball(float dt) noexcept;
   void capture() noexcept;
-  [[nodiscard]] bool ball_hidden() const noexcept;
+  // A camera: where it hangs, what it sees (its cell and the overlap; unbounded at the field's
+  // edges) and its calibration error.
+  struct Camera {
+    Vec at;
+    float height = 0;
+    float x0 = 0, x1 = 0, y0 = 0, y1 = 0;
+    Vec error;
+    [[nodiscard]] bool sees(Vec p) const noexcept { return p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1; }
+  };
+  void place_cameras();
+  [[nodiscard]] bool ball_hidden(const Camera& camera) const noexcept;
   void place_random(const config::RandomObjects& spec, bool solid, float radius);
 
   config::SystemConfig cfg_;
@@ -98,6 +111,8 @@ class Simulator {
   std::int64_t next_capture_ns_ = 0;
   std::int64_t capture_period_ns_ = 0;
   std::uint64_t frame_number_ = 0;
+  std::array<Camera, 8> cameras_{};
+  std::size_t camera_count_ = 1;
   static constexpr std::size_t kPending = 64;
   std::array<RawDetection, kPending> pending_{};
   std::array<std::int64_t, kPending> deliver_at_{};
