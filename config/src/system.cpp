@@ -343,6 +343,7 @@ class Loader {
         }
         num(a, "camera_overlap_mm", s.camera_overlap_mm, kLength);
         num(a, "camera_calibration_mm", s.camera_calibration_mm, {0, 1000, "a length in mm"});
+        millis(a, "camera_skew_ms", s.camera_skew_us);
         num(a, "robot_height", s.robot_height, kPositiveLength);
         num(a, "ball_rolling_friction", s.ball_rolling_friction, {0, 1e5, "a deceleration in mm/s^2"});
         num(a, "ball_restitution", s.ball_restitution, kUnit);

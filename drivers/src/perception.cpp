@@ -64,7 +64,7 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::uint32_t cam
           tr.views = 1;
           tr.id = o.id;
           tr.confidence = o.confidence;
-          tr.cameras = camera_bit;
+          tr.cameras = tr.cams[last] = camera_bit;
           if (o.has_theta != 0) tr.th[last] = tr.theta = o.theta;
           tr.theta_views = o.has_theta != 0 ? 1 : 0;
         };
@@ -93,6 +93,7 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::uint32_t cam
         learn_offset(camera, tr.cameras, o.x - tr.x[last], o.y - tr.y[last]);
       }
       tr.cameras |= camera_bit;
+      tr.cams[last] = tr.cameras;
       const float n = static_cast<float>(tr.views);
       tr.x[last] = (tr.x[last] * n + o.x) / (n + 1);
       tr.y[last] = (tr.y[last] * n + o.y) / (n + 1);
@@ -118,6 +119,25 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::uint32_t cam
     if (!moves_on(tr.t[last], t, std::hypot(o.x - tr.x[last], o.y - tr.y[last]), max_speed)) {
       tr.count_before_jump = tr.count;
       tr.count = 0;
+    } else if (cfg_.align_cameras && camera_bit != 0 && std::has_single_bit(tr.cameras) &&
+               (tr.cameras & camera_bit) == 0 && t - tr.t[last] <= kAlignWithinNs) {
+      // Cameras that are not synchronised see an object in turn, not at one instant: this view
+      // against where the newest sample's camera, by its own last two samples, says the object
+      // is now says the same as a view of one instant. (Not the fitted line: through samples of
+      // cameras that disagree, a few ms apart, its slope is their disagreement.) A view off by
+      // more than calibrations are (a kick between the samples) is not taken.
+      const std::uint32_t other = tr.cameras;
+      for (std::uint32_t k = 2; k <= std::min<std::uint32_t>(tr.count, 12); ++k) {
+        const std::uint32_t before = (tr.head + kHistory - k) % kHistory;
+        if (tr.cams[before] != other) continue;
+        const std::int64_t base = tr.t[last] - tr.t[before];
+        if (base < kAlignWithinNs / 4 || base > 5 * kAlignWithinNs) break;
+        const float ahead = static_cast<float>(static_cast<double>(t - tr.t[last]) / static_cast<double>(base));
+        const float rx = o.x - (tr.x[last] + (tr.x[last] - tr.x[before]) * ahead);
+        const float ry = o.y - (tr.y[last] + (tr.y[last] - tr.y[before]) * ahead);
+        if (std::hypot(rx, ry) < kOneObjectMm) learn_offset(camera, other, rx, ry);
+        break;
+      }
     }
   }
   tr.id = o.id;
@@ -126,6 +146,7 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::uint32_t cam
   tr.x[tr.head] = o.x;
   tr.y[tr.head] = o.y;
   tr.th[tr.head] = tr.theta;  // a view without an orientation: the last one's (no turn)
+  tr.cams[tr.head] = camera_bit;
   tr.head = (tr.head + 1) % kHistory;
   tr.views = 1;
   tr.theta_views = o.has_theta != 0 ? 1 : 0;

@@ -331,13 +331,14 @@ std::vector<std::string> errors_of(const std::string& text) {
 
 TEST(SystemConfig, SimulatedCamerasAreOneOrAGrid) {
   Diagnostics d;
-  const auto cfg = parse(R"(<simulation cameras="8" camera_overlap_mm="250" camera_calibration_mm="15"/>
+  const auto cfg = parse(R"(<simulation cameras="8" camera_overlap_mm="250" camera_calibration_mm="15" camera_skew_ms="4"/>
 <perception align_cameras="false"/>)",
                          d);
   ASSERT_TRUE(cfg) << ::testing::PrintToString(messages(d));
   EXPECT_EQ(cfg->simulation.cameras, 8U);
   EXPECT_FLOAT_EQ(cfg->simulation.camera_overlap_mm, 250);
   EXPECT_FLOAT_EQ(cfg->simulation.camera_calibration_mm, 15);
+  EXPECT_EQ(cfg->simulation.camera_skew_us, 4000U);
   EXPECT_FALSE(cfg->perception.align_cameras);
   EXPECT_TRUE(config::SystemConfig{}.perception.align_cameras);
   EXPECT_EQ(error_of(R"(<simulation cameras="3"/>)"),

@@ -424,23 +424,28 @@ TEST(ChallengeAcceptance, HoldsAtSixtyFramesPerSecondToo) {
 
 // Four overhead cameras in a grid, as SSL-Vision and grSim see a field, their calibrations 30 mm
 // apart (per axis, standard deviation): every robot and the ball are seen twice or four times
-// near the middle lines, and each camera's views are off the others' by a few cm.
-Loaded four_cameras(Loaded l, float calibration_mm, bool align) {
+// near the middle lines, and each camera's views are off the others' by a few cm. Synchronised
+// (as grSim's), or each camera capturing `skew_us` after the one before (as ssl-vision's may).
+Loaded four_cameras(Loaded l, float calibration_mm, bool align, std::uint32_t skew_us = 0) {
   l.cfg.simulation.cameras = 4;
   l.cfg.simulation.camera_calibration_mm = calibration_mm;
+  l.cfg.simulation.camera_skew_us = skew_us;
   l.cfg.perception.align_cameras = align;
   return l;
 }
 
 TEST(ChallengeAcceptance, HoldsWithFourOverlappingCamerasWhoseCalibrationsDisagree) {
-  for (int s = 1; s <= 3; ++s) {
-    EXPECT_GE(run(four_cameras(load("racetrack"), 30, true), s).laps, 3u);
-    EXPECT_EQ(run(four_cameras(load("racetrack"), 30, true), s).corner_cuts, 0u);
-    EXPECT_EQ(run(four_cameras(load("treasure_hunt"), 30, true), s).marked_after_dwell, 5u);
-    EXPECT_GE(run(four_cameras(load("obstacle_run"), 30, true), s).crossings, 6u);
-    EXPECT_GE(run(four_cameras(load("goal_scoring"), 30, true), s).goals, 5u);
-    EXPECT_GE(run(four_cameras(load("goal_scoring_keeper"), 30, true), s).goals, 3u);
-    EXPECT_GE(run(four_cameras(load("passing"), 30, true), s).passes, 6u);
+  for (const std::uint32_t skew : {0U, 4000U}) {
+    for (int s = 1; s <= 3; ++s) {
+      const auto cams = [&](const char* challenge) { return four_cameras(load(challenge), 30, true, skew); };
+      EXPECT_GE(run(cams("racetrack"), s).laps, 3u) << skew;
+      EXPECT_EQ(run(cams("racetrack"), s).corner_cuts, 0u) << skew;
+      EXPECT_EQ(run(cams("treasure_hunt"), s).marked_after_dwell, 5u) << skew;
+      EXPECT_GE(run(cams("obstacle_run"), s).crossings, 6u) << skew;
+      EXPECT_GE(run(cams("goal_scoring"), s).goals, 5u) << skew;
+      EXPECT_GE(run(cams("goal_scoring_keeper"), s).goals, 3u) << skew;
+      EXPECT_GE(run(cams("passing"), s).passes, 6u) << skew;
+    }
   }
 }
 

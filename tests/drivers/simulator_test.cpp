@@ -204,6 +204,35 @@ TEST(Simulator, OverheadCamerasEachSeeTheirCellAndTheOverlap) {
   }
 }
 
+// The perceptual filter learns the simulated cameras' calibration errors (less their mean) from a
+// robot driving circles through the overlaps, with the cameras synchronised and 4 ms apart.
+TEST(Simulator, ThePerceptualFilterLearnsTheCamerasErrors) {
+  for (const std::uint32_t skew_us : {0U, 4000U}) {
+    auto cfg = world();
+    cfg.robots[0].start = {1370, 460};
+    cfg.simulation.cameras = 4;
+    cfg.simulation.camera_calibration_mm = 30;
+    cfg.simulation.camera_skew_us = skew_us;
+    cfg.simulation.position_noise_mm = 2;
+    cfg.simulation.seed = 7;
+    Simulator sim(cfg);
+    PerceptualFilter filter{config::PerceptionConfig{}};
+    RawDetection d;
+    for (int i = 0; i < 30'000; ++i) {  // 30 s of circles of 300 mm about the centre
+      sim.command(0, drive(400, 0, 400.0F / 300.0F));
+      sim.step();
+      while (sim.poll_vision(d)) filter.add(d);
+    }
+    Vec mean{};
+    for (std::size_t k = 0; k < 4; ++k) mean = mean + sim.camera_error(k) * 0.25F;
+    for (std::size_t k = 0; k < 4; ++k) {
+      const Vec truth = sim.camera_error(k) - mean;
+      EXPECT_NEAR(filter.camera_offsets()[k].x, truth.x, 3.0) << "camera " << k << ", skew " << skew_us;
+      EXPECT_NEAR(filter.camera_offsets()[k].y, truth.y, 3.0) << "camera " << k << ", skew " << skew_us;
+    }
+  }
+}
+
 TEST(Simulator, TheSameSeedPlacesTheSameObstacles) {
   auto cfg = world();
   cfg.challenge->random_obstacles = {6, {500, 200, 1700, 1100}, 400};

@@ -100,6 +100,7 @@ void Simulator::place_cameras() {
     cam.y1 = r + 1 == rows ? kEverywhere : h * static_cast<float>(r + 1) + s.camera_overlap_mm;
     const auto sigma = static_cast<double>(s.camera_calibration_mm);
     cam.error = {static_cast<float>(errors.normal() * sigma), static_cast<float>(errors.normal() * sigma)};
+    cam.next_capture_ns = static_cast<std::int64_t>(k) * s.camera_skew_us * 1000 % std::max<std::int64_t>(capture_period_ns_, 1);
   }
 }
 
@@ -151,9 +152,11 @@ void Simulator::step() noexcept {
   collide_robots();
   step_ball(dt);
   now_ns_ += tick_ns_;
-  if (now_ns_ >= next_capture_ns_) {
-    capture();
-    next_capture_ns_ += capture_period_ns_;
+  for (std::size_t k = 0; k < camera_count_; ++k) {
+    if (now_ns_ >= cameras_[k].next_capture_ns) {
+      capture(k);
+      cameras_[k].next_capture_ns += capture_period_ns_;
+    }
   }
 }
 
@@ -362,53 +365,50 @@ bool Simulator::ball_hidden(const Camera& camera) const noexcept {
   return false;
 }
 
-void Simulator::capture() noexcept {
+void Simulator::capture(std::size_t k) noexcept {
   const auto& s = cfg_.simulation;
-  ++frame_number_;
   const auto seen = [&]() { return random_.uniform() >= static_cast<double>(s.dropout); };
   const auto noisy = [&](float v, float sigma) { return v + static_cast<float>(random_.normal() * static_cast<double>(sigma)); };
-  // Every camera at the same instant (they are synchronised), each its own detection, in camera order.
-  for (std::size_t k = 0; k < camera_count_; ++k) {
-    const Camera& cam = cameras_[k];
-    RawDetection d;
-    d.capture_ns = now_ns_;
-    d.frame_number = frame_number_;
-    d.camera = static_cast<std::uint32_t>(k);
-    const auto x = [&](Vec p) { return noisy(p.x, s.position_noise_mm) + cam.error.x; };
-    const auto y = [&](Vec p) { return noisy(p.y, s.position_noise_mm) + cam.error.y; };
-    if (ball_present_ && cam.sees(ball_.p) && seen() && !(s.occlusion && ball_hidden(cam))) {
-      d.balls[0].x = x(ball_.p);
-      d.balls[0].y = y(ball_.p);
-      d.balls[0].confidence = 0.95F;
-      d.ball_count = 1;
-    }
-    for (const auto& r : robots_) {
-      if (!cam.sees(r.body.p) || !seen()) continue;
-      RawObject o;
-      o.x = x(r.body.p);
-      o.y = y(r.body.p);
-      o.theta = wrap_angle(noisy(r.body.theta, s.orientation_noise_rad));
-      o.id = r.id;
-      o.has_theta = 1;
-      if (r.team == shm::Team::blue && d.blue_count < d.blue.size()) d.blue[d.blue_count++] = o;
-      if (r.team == shm::Team::yellow && d.yellow_count < d.yellow.size()) d.yellow[d.yellow_count++] = o;
-    }
-    for (const auto& ob : obstacles_) {
-      if (!cam.sees(ob.p) || !seen() || d.obstacle_count >= d.obstacles.size()) continue;
-      RawObject& o = d.obstacles[d.obstacle_count++];
-      o.x = x(ob.p);
-      o.y = y(ob.p);
-      o.id = ob.id;
-    }
-    if (pending_size_ == kPending) {  // the consumer fell behind: drop the oldest frame
-      pending_head_ = (pending_head_ + 1) % kPending;
-      --pending_size_;
-    }
-    const std::size_t slot = (pending_head_ + pending_size_) % kPending;
-    pending_[slot] = d;
-    deliver_at_[slot] = now_ns_ + static_cast<std::int64_t>(s.vision_latency_us) * 1000;
-    ++pending_size_;
+  // One camera's detection (synchronised cameras capture at one tick, in camera order).
+  Camera& cam = cameras_[k];
+  RawDetection d;
+  d.capture_ns = now_ns_;
+  d.frame_number = ++cam.frames;
+  d.camera = static_cast<std::uint32_t>(k);
+  const auto x = [&](Vec p) { return noisy(p.x, s.position_noise_mm) + cam.error.x; };
+  const auto y = [&](Vec p) { return noisy(p.y, s.position_noise_mm) + cam.error.y; };
+  if (ball_present_ && cam.sees(ball_.p) && seen() && !(s.occlusion && ball_hidden(cam))) {
+    d.balls[0].x = x(ball_.p);
+    d.balls[0].y = y(ball_.p);
+    d.balls[0].confidence = 0.95F;
+    d.ball_count = 1;
   }
+  for (const auto& r : robots_) {
+    if (!cam.sees(r.body.p) || !seen()) continue;
+    RawObject o;
+    o.x = x(r.body.p);
+    o.y = y(r.body.p);
+    o.theta = wrap_angle(noisy(r.body.theta, s.orientation_noise_rad));
+    o.id = r.id;
+    o.has_theta = 1;
+    if (r.team == shm::Team::blue && d.blue_count < d.blue.size()) d.blue[d.blue_count++] = o;
+    if (r.team == shm::Team::yellow && d.yellow_count < d.yellow.size()) d.yellow[d.yellow_count++] = o;
+  }
+  for (const auto& ob : obstacles_) {
+    if (!cam.sees(ob.p) || !seen() || d.obstacle_count >= d.obstacles.size()) continue;
+    RawObject& o = d.obstacles[d.obstacle_count++];
+    o.x = x(ob.p);
+    o.y = y(ob.p);
+    o.id = ob.id;
+  }
+  if (pending_size_ == kPending) {  // the consumer fell behind: drop the oldest frame
+    pending_head_ = (pending_head_ + 1) % kPending;
+    --pending_size_;
+  }
+  const std::size_t slot = (pending_head_ + pending_size_) % kPending;
+  pending_[slot] = d;
+  deliver_at_[slot] = now_ns_ + static_cast<std::int64_t>(s.vision_latency_us) * 1000;
+  ++pending_size_;
 }
 
 bool Simulator::poll_vision(RawDetection& out) noexcept {

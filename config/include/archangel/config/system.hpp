@@ -211,6 +211,7 @@ struct SimulationConfig {
   std::uint32_t cameras = 1;
   float camera_overlap_mm = 300;
   float camera_calibration_mm = 0;     // the error's standard deviation, per axis
+  std::uint32_t camera_skew_us = 0;    // camera k captures k times this after camera 0 (0: synchronised)
   float robot_height = 150;
   float ball_rolling_friction = 300;   // mm/s^2
   float ball_restitution = 0.3F;       // ball off a robot

@@ -13,8 +13,10 @@
 // Cameras' calibrations disagree a little where they overlap (a few cm), so an object crossing
 // from one camera's part of the field to another's would step, and its velocity with it: with
 // `align_cameras`, each camera's offset from the others is learnt from the views of one instant
-// that are merged, and taken off every view of that camera (the offsets' mean is kept at zero:
-// the field is where the cameras agree on average).
+// that are merged (and, for cameras not synchronised, from a view by one camera against where
+// another camera's last two samples of the object, a few ms before, say it is), and taken off every
+// view of that camera (the offsets' mean is kept at zero: the field is where the cameras agree on
+// average).
 //
 // Threading: one filter per vision thread; add() and frame() do not allocate.
 #include <array>
@@ -98,6 +100,10 @@ class PerceptualFilter {
   // Views of one instant farther apart than this are not one object (cameras' calibrations differ
   // by a few cm where they overlap; two robots side by side are a robot's diameter apart).
   static constexpr float kOneObjectMm = 150;
+  // A view of another camera than the newest sample's, at most this after it, is compared with
+  // where that camera's own last two samples put the object, to learn the cameras' offsets
+  // (cameras not synchronised).
+  static constexpr std::int64_t kAlignWithinNs = 20'000'000;
   struct Track {
     std::int64_t last_seen_ns = INT64_MIN;
     std::uint32_t id = 0;
@@ -116,6 +122,7 @@ class PerceptualFilter {
     std::array<float, kHistory> x{};
     std::array<float, kHistory> y{};
     std::array<float, kHistory> th{};  // orientation (wrapped; the last one's when a view had none)
+    std::array<std::uint32_t, kHistory> cams{};  // the cameras of each sample's views (a bit per id < 32)
   };
   // Returns how far apart two views of one instant were when they were too far to be one object, else 0.
   float observe(Track& tr, const RawObject& o, std::uint32_t camera, std::int64_t t, float max_speed) noexcept;

@@ -78,6 +78,9 @@ class Simulator {
   [[nodiscard]] bool ball_in_their_goal() const noexcept;
   [[nodiscard]] bool ball_in_our_goal() const noexcept;
   [[nodiscard]] Random& random() noexcept { return random_; }
+  // The cameras (<simulation cameras>) and each one's calibration error, mm, in the behaviour frame.
+  [[nodiscard]] std::size_t camera_count() const noexcept { return camera_count_; }
+  [[nodiscard]] Vec camera_error(std::size_t camera) const noexcept { return cameras_[camera].error; }
   [[nodiscard]] const config::SystemConfig& config() const noexcept { return cfg_; }
   // Uniformly random point in `r` at least `clearance` from every robot, obstacle and the ball.
   [[nodiscard]] Vec free_point(const config::Rect& r, float clearance) noexcept;
@@ -86,7 +89,7 @@ class Simulator {
   void step_robot(SimRobot& r, float dt) noexcept;
   void collide_robots() noexcept;
   void step_ball(float dt) noexcept;
-  void capture() noexcept;
+  void capture(std::size_t camera) noexcept;
   // A camera: where it hangs, what it sees (its cell and the overlap; unbounded at the field's
   // edges) and its calibration error.
   struct Camera {
@@ -94,6 +97,8 @@ class Simulator {
     float height = 0;
     float x0 = 0, x1 = 0, y0 = 0, y1 = 0;
     Vec error;
+    std::int64_t next_capture_ns = 0;
+    std::uint64_t frames = 0;
     [[nodiscard]] bool sees(Vec p) const noexcept { return p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1; }
   };
   void place_cameras();
@@ -108,9 +113,7 @@ class Simulator {
   bool ball_present_ = false;
   std::int64_t now_ns_ = 0;
   std::int64_t tick_ns_ = 1'000'000;
-  std::int64_t next_capture_ns_ = 0;
   std::int64_t capture_period_ns_ = 0;
-  std::uint64_t frame_number_ = 0;
   std::array<Camera, 8> cameras_{};
   std::size_t camera_count_ = 1;
   static constexpr std::size_t kPending = 64;
