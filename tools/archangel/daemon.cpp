@@ -322,8 +322,8 @@ void say_doubled(const char* who, std::uint64_t seen, const float* apart_mm, std
   }
 }
 
-// Each camera whose calibration is far off the others', said once, when the filter has learnt it
-// (`said`: the cameras said).
+// Each camera more than drivers::kFarCameraOffsetMm off the cameras' mean, said once, when the
+// filter has learnt it (`said`: the cameras said).
 void say_offsets(const char* who, const drivers::CameraOffsets& offsets, std::uint32_t& said) {
   for (const auto& line : drivers::camera_offset_news(offsets, said)) {
     std::cerr << who << ": warning: vision: " << line << "\n" << std::flush;
@@ -391,7 +391,7 @@ int run_daemon(const ProcessArgs& a) {
   drivers::ForeignSenders said_senders;
   std::uint32_t said_silent = 0;  // the silent cameras last said
   std::uint64_t said_doubled = 0;  // objects said to be seen in two places at once
-  std::uint32_t said_offsets = 0;  // cameras said to be far off the others
+  std::uint32_t said_offsets = 0;  // cameras said to be far off the cameras' mean
   const auto say_vision = [&] {  // as the vision thread sees it now, not the status's second-old snapshot
     const auto v = pc->vision_now();
     say_cameras("archangel run", cfg, v.cameras_silent & v.cameras, v.cameras, said_silent);
@@ -521,7 +521,7 @@ int run_vision(const ProcessArgs& a) {
   // frames would warn about then, said here with what to check.
   bool said_nothing = false;
   std::uint64_t said_doubled = 0;  // objects said to be seen in two places at once
-  std::uint32_t said_offsets = 0;  // cameras said to be far off the others
+  std::uint32_t said_offsets = 0;  // cameras said to be far off the cameras' mean
   const std::int64_t nothing_heard_ns = static_cast<std::int64_t>(cfg.control.standstill_warning_us) * 1000;
   while (!signal && (end == 0 || rt::monotonic_ns() < end)) {
     if (receiver->poll(20)) (void)publisher->publish(receiver->frame(rt::monotonic_ns()));
