@@ -64,7 +64,7 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::uint32_t cam
           tr.views = 1;
           tr.id = o.id;
           tr.confidence = o.confidence;
-          tr.cameras = tr.cams[last] = camera_bit;
+          tr.cams[last] = camera_bit;
           if (o.has_theta != 0) tr.th[last] = tr.theta = o.theta;
           tr.theta_views = o.has_theta != 0 ? 1 : 0;
         };
@@ -89,11 +89,10 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::uint32_t cam
       // little apart; as separate samples, a few mm between their views over microseconds would
       // be a velocity of km/s): the sample is the mean of the views. A camera's first view of this
       // sample against the others' mean says how far its calibration is off theirs.
-      if (cfg_.align_cameras && camera_bit != 0 && tr.cameras != 0 && (tr.cameras & camera_bit) == 0) {
-        learn_offset(camera, tr.cameras, o.x - tr.x[last], o.y - tr.y[last]);
+      if (cfg_.align_cameras && camera_bit != 0 && tr.cams[last] != 0 && (tr.cams[last] & camera_bit) == 0) {
+        learn_offset(camera, tr.cams[last], o.x - tr.x[last], o.y - tr.y[last]);
       }
-      tr.cameras |= camera_bit;
-      tr.cams[last] = tr.cameras;
+      tr.cams[last] |= camera_bit;
       const float n = static_cast<float>(tr.views);
       tr.x[last] = (tr.x[last] * n + o.x) / (n + 1);
       tr.y[last] = (tr.y[last] * n + o.y) / (n + 1);
@@ -119,14 +118,14 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::uint32_t cam
     if (!moves_on(tr.t[last], t, std::hypot(o.x - tr.x[last], o.y - tr.y[last]), max_speed)) {
       tr.count_before_jump = tr.count;
       tr.count = 0;
-    } else if (cfg_.align_cameras && camera_bit != 0 && std::has_single_bit(tr.cameras) &&
-               (tr.cameras & camera_bit) == 0 && t - tr.t[last] <= kAlignWithinNs) {
+    } else if (cfg_.align_cameras && camera_bit != 0 && std::has_single_bit(tr.cams[last]) &&
+               (tr.cams[last] & camera_bit) == 0 && t - tr.t[last] <= kAlignWithinNs) {
       // Cameras that are not synchronised see an object in turn, not at one instant: this view
       // against where the newest sample's camera, by its own last two samples, says the object
       // is now says the same as a view of one instant. (Not the fitted line: through samples of
       // cameras that disagree, a few ms apart, its slope is their disagreement.) A view off by
       // more than calibrations are (a kick between the samples) is not taken.
-      const std::uint32_t other = tr.cameras;
+      const std::uint32_t other = tr.cams[last];
       for (std::uint32_t k = 2; k <= std::min<std::uint32_t>(tr.count, 12); ++k) {
         const std::uint32_t before = (tr.head + kHistory - k) % kHistory;
         if (tr.cams[before] != other) continue;
@@ -151,7 +150,6 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::uint32_t cam
   tr.views = 1;
   tr.theta_views = o.has_theta != 0 ? 1 : 0;
   tr.confidence = o.confidence;
-  tr.cameras = camera_bit;
   if (tr.count < kHistory) ++tr.count;
   tr.last_seen_ns = t;
   fit(tr);
@@ -332,7 +330,7 @@ void PerceptualFilter::add(const RawDetection& d) noexcept {
   // The ball: the detection nearest the tracked one (or the most confident when there is none:
   // none seen yet, or the ball lost, its hold past, so that where it was no longer counts).
   if (d.ball_count > 0) {
-    std::size_t best = 0;
+    RawObject best{};
     float best_score = 0;
     const std::int64_t hold_ns = static_cast<std::int64_t>(std::max(cfg_.lost_timeout_us, cfg_.ball_hold_us)) * 1000;
     const bool tracked = ball_.count > 0 && d.capture_ns - ball_.last_seen_ns <= hold_ns;
@@ -341,12 +339,11 @@ void PerceptualFilter::add(const RawDetection& d) noexcept {
       const RawObject b = view(d.balls[i]);
       const float score = tracked ? -std::hypot(b.x - ball_.x[last], b.y - ball_.y[last]) : b.confidence;
       if (i == 0 || score > best_score) {
-        best = i;
+        best = b;
         best_score = score;
       }
     }
-    if (const float apart = observe(ball_, view(d.balls[best]), d.camera, d.capture_ns, cfg_.max_ball_speed);
-        apart > 0) {
+    if (const float apart = observe(ball_, best, d.camera, d.capture_ns, cfg_.max_ball_speed); apart > 0) {
       doubled(DoubledViews::ball, 0, apart);
     }
   }

@@ -83,8 +83,8 @@ class PerceptualFilter {
   void reset() noexcept;
   [[nodiscard]] const DoubledViews& doubled() const noexcept { return doubled_; }
   // What the filter has learnt of the cameras' calibrations (align_cameras): a camera's offset,
-  // mm, in the behaviour frame, taken off its views; `pairs`, how many of its views were seen by
-  // another camera at the same instant (what the offsets are learnt from).
+  // mm, in the behaviour frame, taken off its views; `pairs`, how many of its views were compared
+  // with another camera's (at the same instant, or a few ms after): what the offsets are learnt from.
   struct CameraOffset {
     float x = 0;
     float y = 0;
@@ -114,7 +114,6 @@ class PerceptualFilter {
     std::uint32_t count = 0;  // samples in history
     std::uint8_t views = 0;  // cameras' views of one instant merged into the newest sample
     std::uint8_t theta_views = 0;  // of them, the views with an orientation
-    std::uint32_t cameras = 0;     // of them, a bit per camera (id < 32)
     float confidence = 0;  // the newest sample's (of merged views, the most confident's)
     std::uint32_t count_before_jump = 0;  // the newest sample's jump started a new track: what it had
     std::uint32_t head = 0;
