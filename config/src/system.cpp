@@ -275,7 +275,7 @@ class Loader {
         auto& p = cfg_.perception;
         millis(a, "lost_timeout_ms", p.lost_timeout_us, 1);
         millis(a, "ball_hold_ms", p.ball_hold_us);
-        whole(a, "velocity_window", p.velocity_window, 2, 64, "a number of samples");
+        whole(a, "velocity_window", p.velocity_window, 2, 64, "a number of frames");
         num(a, "max_ball_speed", p.max_ball_speed, kSpeed);
         num(a, "max_robot_speed", p.max_robot_speed, kSpeed);
         flag(a, "align_cameras", p.align_cameras);

@@ -266,8 +266,38 @@ std::vector<std::string> camera_offset_news(const CameraOffsets& offsets, std::u
 // taken the short way. The turn rate of one sample to the next would be the orientation's noise
 // times the frame rate: 0.01 rad at 30 Hz is 0.4 rad/s, which the motion's latency look-ahead
 // then turns into a heading error several times the noise.
+//
+// The window is `velocity_window` frames of a camera, not samples: walking back from the newest
+// sample, it ends with the sample that makes some camera's count of samples `velocity_window`. One
+// camera, or cameras that capture together (whose views of one instant are one sample), give
+// `velocity_window` samples. Cameras that capture in turn give a sample each: four seeing an
+// object, 4 ms apart, would make 6 samples span 20..50 ms instead of 83 ms at 60 Hz, and the
+// velocity's error from the positions' noise 3.5x as large; with the window per camera the fit takes
+// all of their samples of those 83 ms.
+std::uint32_t PerceptualFilter::window(const Track& tr) const noexcept {
+  const std::uint32_t limit = std::min<std::uint32_t>(tr.count, kHistory);
+  const std::uint32_t frames = std::min<std::uint32_t>(cfg_.velocity_window, kHistory);
+  const std::uint32_t newest = (tr.head + kHistory - 1) % kHistory;
+  // Mostly the same cameras see the object sample after sample: then it is `frames` samples.
+  std::uint32_t same = 0;
+  while (same < limit && tr.cams[(newest + kHistory - same) % kHistory] == tr.cams[newest]) {
+    if (++same == frames) return frames;
+  }
+  if (same == limit) return limit;
+  // Samples per camera id < 32, and one count for the views of cameras without a bit.
+  std::array<std::uint8_t, kAlignedCameras + 1> samples{};
+  for (std::uint32_t k = 0; k < limit; ++k) {
+    std::uint32_t cams = tr.cams[(newest + kHistory - k) % kHistory];
+    bool full = false;
+    if (cams == 0) full = ++samples[kAlignedCameras] >= frames;
+    for (; cams != 0; cams &= cams - 1) full = ++samples[static_cast<std::size_t>(std::countr_zero(cams))] >= frames || full;
+    if (full) return k + 1;
+  }
+  return limit;
+}
+
 void PerceptualFilter::fit(Track& tr) const noexcept {
-  const std::uint32_t n = std::min<std::uint32_t>(tr.count, std::min<std::uint32_t>(cfg_.velocity_window, kHistory));
+  const std::uint32_t n = window(tr);
   if (n < 2) {
     tr.vx = tr.vy = tr.omega = 0;
     return;

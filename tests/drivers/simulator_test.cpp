@@ -233,6 +233,58 @@ TEST(Simulator, ThePerceptualFilterLearnsTheCamerasErrors) {
   }
 }
 
+// Cameras that capture in turn give the filter a sample each: the velocity and turn rate are fitted
+// over the same time as with synchronised cameras (velocity_window frames of a camera), not over
+// velocity_window samples, which four cameras 4 ms apart squeeze into a quarter of the time. Measured
+// on a robot driving circles through the overlaps: the error of the velocity 39.7 mm/s (RMS)
+// synchronised, 42.3 in turn (150 when the window counted samples), of the turn rate 0.076 and
+// 0.090 rad/s (0.54).
+TEST(Simulator, VelocitiesFromCamerasThatCaptureInTurnAreAsGoodAsFromSynchronisedOnes) {
+  struct Errors {
+    double velocity = 0;   // mm/s, RMS
+    double turn_rate = 0;  // rad/s, RMS
+  };
+  const auto errors = [](std::uint32_t skew_us) {
+    auto cfg = world();
+    cfg.robots[0].start = {1370, 460};
+    cfg.simulation.cameras = 4;
+    cfg.simulation.camera_skew_us = skew_us;
+    cfg.simulation.position_noise_mm = 2;
+    cfg.simulation.orientation_noise_rad = 0.01F;
+    cfg.simulation.seed = 7;
+    Simulator sim(cfg);
+    PerceptualFilter filter{config::PerceptionConfig{}};
+    RawDetection d;
+    double v2 = 0;
+    double w2 = 0;
+    int n = 0;
+    for (int i = 0; i < 30'000; ++i) {  // 30 s of circles of 300 mm about the centre
+      sim.command(0, drive(400, 0, 400.0F / 300.0F));
+      sim.step();
+      bool seen = false;
+      while (sim.poll_vision(d)) {
+        filter.add(d);
+        seen = true;
+      }
+      if (!seen || i < 1000) continue;  // from the second second on, when it is up to speed
+      const shm::ObjectState r = filter.frame(d.capture_ns).blue[0];
+      if (r.found == 0) continue;
+      const Body& truth = sim.robots()[0].body;
+      v2 += static_cast<double>(behaviours::norm2(Vec{r.vx, r.vy} - truth.v));
+      w2 += static_cast<double>((r.omega - truth.omega) * (r.omega - truth.omega));
+      ++n;
+    }
+    EXPECT_GT(n, 1500) << skew_us;
+    return Errors{std::sqrt(v2 / std::max(n, 1)), std::sqrt(w2 / std::max(n, 1))};
+  };
+  const Errors together = errors(0);
+  const Errors in_turn = errors(4000);
+  EXPECT_LT(together.velocity, 60.0);
+  EXPECT_LT(together.turn_rate, 0.12);
+  EXPECT_LT(in_turn.velocity, 1.35 * together.velocity) << together.velocity;
+  EXPECT_LT(in_turn.turn_rate, 1.35 * together.turn_rate) << together.turn_rate;
+}
+
 TEST(Simulator, TheSameSeedPlacesTheSameObstacles) {
   auto cfg = world();
   cfg.challenge->random_obstacles = {6, {500, 200, 1700, 1100}, 400};

@@ -67,7 +67,7 @@ struct TaskManagerConfig {
 struct PerceptionConfig {
   std::uint32_t lost_timeout_us = 250'000;  // an object not seen this long is lost
   std::uint32_t ball_hold_us = 500'000;     // an occluded ball is held this long (thesis 4.2)
-  std::uint32_t velocity_window = 6;        // samples in the velocity and turn-rate fits
+  std::uint32_t velocity_window = 6;        // frames of a camera the velocity and turn-rate fits take (perception.cpp, window())
   float max_ball_speed = 8000;              // mm/s; faster jumps are outliers
   float max_robot_speed = 4000;
   // Cameras' calibrations disagree by a few cm where they overlap: each camera's offset from the

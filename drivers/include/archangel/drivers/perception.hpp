@@ -2,8 +2,9 @@
 // Perceptual processing (thesis 3.2.2): raw detections from one or more cameras -> the world
 // model as a WorldFrame. Per object: found while seen within the lost timeout; the ball, when it
 // disappears (occluded by a robot under an angled camera, thesis 4.2), is held at its last place
-// for the hold time; velocities and turn rates come from a least-squares line fit over the last
-// samples (of the object's track: one lost and seen again starts a new one).
+// for the hold time; velocities and turn rates come from a least-squares line fit over the
+// samples of the last `velocity_window` frames of a camera (of the object's track: one lost and
+// seen again starts a new one).
 // Several cameras may see the same object in one frame (grSim: four overlapping cameras): robots
 // merge by team and id, balls by nearness to the tracked ball, into the mean of the views of one
 // instant (of their orientations, the mean on the circle); a view older than the object's newest
@@ -128,6 +129,8 @@ class PerceptualFilter {
   // `camera`'s view differs by (dx, dy) from the mean of those of `others` (a bit per camera).
   void learn_offset(std::uint32_t camera, std::uint32_t others, float dx, float dy) noexcept;
   void doubled(DoubledViews::Object object, std::uint32_t id, float apart_mm) noexcept;
+  // How many of the newest samples the fits take: `velocity_window` frames of a camera (fit()).
+  [[nodiscard]] std::uint32_t window(const Track& tr) const noexcept;
   void fit(Track& tr) const noexcept;
   void fill(shm::ObjectState& out, const Track& tr, std::int64_t now, std::uint32_t lost_us) const noexcept;
 
