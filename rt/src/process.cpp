@@ -212,6 +212,42 @@ bool has_word(const std::string& text, const std::string& word) {
   return false;
 }
 
+// The numbered interrupts of /proc/interrupts whose effective affinity has `cpu` (a device's
+// interrupt there takes the control thread's CPU for microseconds, at the device's pace), and the
+// CPUs of its header ("CPU0 CPU1 ..."). A line is "  26:   0   2  IO-APIC  4-edge  ttyS0".
+void read_irqs(const std::string& root, int cpu, MachineFacts& m) {
+  std::FILE* f = std::fopen((root + "/proc/interrupts").c_str(), "r");
+  if (f == nullptr) return;
+  cpu_set_t cpus;
+  CPU_ZERO(&cpus);
+  char line[1024];
+  bool header = true;
+  while (std::fgets(line, sizeof line, f) != nullptr) {
+    std::string text = line;
+    while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+    if (header) {  // "           CPU0       CPU1"
+      header = false;
+      for (auto at = text.find("CPU"); at != std::string::npos; at = text.find("CPU", at + 3)) {
+        const long c = std::strtol(text.c_str() + at + 3, nullptr, 10);
+        if (c >= 0 && c < CPU_SETSIZE) CPU_SET(static_cast<int>(c), &cpus);
+      }
+      continue;
+    }
+    char* end = nullptr;
+    const char* start = text.c_str() + text.find_first_not_of(' ');
+    const long number = std::strtol(start, &end, 10);
+    if (end == start || *end != ':' || number < 0 || number > 1'000'000) continue;  // NMI, LOC, ...: not a device's
+    const std::string dir = root + "/proc/irq/" + std::to_string(number);
+    std::string routed = first_line(dir + "/effective_affinity_list");
+    if (routed.empty()) routed = first_line(dir + "/smp_affinity_list");
+    if (!in_cpu_list(routed, cpu)) continue;
+    const auto last = text.find_last_of(' ');
+    m.irqs_on_control.push_back({static_cast<int>(number), last == std::string::npos ? "" : text.substr(last + 1)});
+  }
+  std::fclose(f);
+  m.irq_cpus = cpu_list(cpus);
+}
+
 }  // namespace
 
 MachineFacts read_machine(int control_cpu, const std::string& root) {
@@ -239,6 +275,7 @@ MachineFacts read_machine(int control_cpu, const std::string& root) {
     m.smt_siblings = cpu_list(siblings);
   }
   m.irq_default = cpu_list(parse_cpu_mask(first_line(root + "/proc/irq/default_smp_affinity")));
+  if (control_cpu >= 0 && control_cpu < CPU_SETSIZE) read_irqs(root, control_cpu, m);
   return m;
 }
 
@@ -260,6 +297,23 @@ std::vector<std::string> machine_shortfalls(const MachineFacts& m, int control_c
     const std::string rest = cpu_list(others);
     out.push_back("interrupts on cpu " + n + " (irqaffinity=" + (rest.empty() ? std::string("another cpu") : rest) +
                   ")");
+  }
+  if (control_cpu >= 0 && !m.irqs_on_control.empty()) {
+    // Where to send them: the CPUs that take the others' ("0", "0,2-3"), else some other CPU.
+    cpu_set_t rest = parse_cpu_list(m.irq_cpus);
+    if (control_cpu < CPU_SETSIZE) CPU_CLR(control_cpu, &rest);
+    const std::string to = CPU_COUNT(&rest) > 0 ? cpu_list(rest) : std::string("another cpu");
+    constexpr std::size_t kNamed = 4;
+    std::string named;
+    for (std::size_t k = 0; k < m.irqs_on_control.size() && k < kNamed; ++k) {
+      const auto& irq = m.irqs_on_control[k];
+      named += (k == 0 ? "" : ", ") + std::to_string(irq.number) + (irq.name.empty() ? "" : " " + irq.name);
+    }
+    if (m.irqs_on_control.size() > kNamed) named += " and " + std::to_string(m.irqs_on_control.size() - kNamed) + " more";
+    const std::size_t count = m.irqs_on_control.size();
+    out.push_back(std::to_string(count) + (count == 1 ? " interrupt" : " interrupts") + " routed to cpu " + n + ": " +
+                  named + " (echo " + to + " > /proc/irq/N/smp_affinity_list; those that refuse: isolcpus=managed_irq," +
+                  n + ")");
   }
   if (!m.smt_siblings.empty()) {
     out.push_back("cpu " + n + " shares its core with cpu " + m.smt_siblings + " (nosmt, or SMT off in the firmware)");

@@ -260,6 +260,54 @@ TEST(Machine, InterruptsThatMayGoToTheControlCpuAreSaid) {
   EXPECT_EQ(read_machine(1, m.root()).irq_default, "");
 }
 
+// Section 2 also moves the interrupts already assigned when the machine boots: those the kernel
+// delivers to the control CPU (their effective affinity; a kernel without it, where they may go)
+// are named from /proc/interrupts, with how to move them and, for those the kernel keeps per CPU
+// (managed, which refuse a new affinity), the boot parameter.
+TEST(Machine, InterruptsRoutedToTheControlCpuAreNamed) {
+  MachineTree m;
+  m.write({.osrelease = "6.1.0-28-rt-amd64\n", .realtime = "1\n", .isolated = "1\n", .nohz_full = "1\n"});
+  m.write("proc/irq/default_smp_affinity", "1\n");  // irqaffinity=0: new ones on cpu 0
+  m.write("proc/interrupts",
+          "           CPU0       CPU1       \n"
+          "  0:         44          0   IO-APIC   2-edge      timer\n"
+          " 24:          1          0  IO-APIC   5-edge      ACPI:Ged\n"
+          " 26:          0       2817  IO-APIC   4-edge      ttyS0\n"
+          " 45:     120345     330218  PCI-MSIX-0000:00:03.0   1-edge      enp0s3-rx-0\n"
+          "NMI:          0          0   Non-maskable interrupts\n"
+          "LOC:    3181425    2964470   Local timer interrupts\n");
+  m.write("proc/irq/0/effective_affinity_list", "0\n");
+  m.write("proc/irq/24/effective_affinity_list", "0\n");
+  m.write("proc/irq/26/effective_affinity_list", "1\n");
+  m.write("proc/irq/45/smp_affinity_list", "0-1\n");  // no effective affinity: where it may go
+  const auto facts = read_machine(1, m.root());
+  EXPECT_EQ(facts.irqs_on_control, (std::vector<MachineFacts::Irq>{{26, "ttyS0"}, {45, "enp0s3-rx-0"}}));
+  EXPECT_EQ(facts.irq_cpus, "0-1");
+  EXPECT_EQ(machine_shortfalls(facts, 1),
+            std::vector<std::string>({"2 interrupts routed to cpu 1: 26 ttyS0, 45 enp0s3-rx-0 (echo 0 > "
+                                      "/proc/irq/N/smp_affinity_list; those that refuse: isolcpus=managed_irq,1)"}));
+  // Moved: nothing to say; the control thread not pinned: not judged.
+  m.write("proc/irq/26/effective_affinity_list", "0\n");
+  m.write("proc/irq/45/smp_affinity_list", "0\n");
+  EXPECT_TRUE(machine_shortfalls(read_machine(1, m.root()), 1).empty());
+  EXPECT_TRUE(read_machine(-1, m.root()).irqs_on_control.empty());
+  // Many: four named, the rest counted; the CPUs to send them to.
+  std::string many = "           CPU0       CPU1       CPU2       CPU3\n";
+  for (int irq = 30; irq < 37; ++irq) {
+    many += " " + std::to_string(irq) + ":   0   0   0   9  PCI-MSIX-0000:00:04.0  " + std::to_string(irq - 30) +
+            "-edge  nvme0q" + std::to_string(irq - 30) + "\n";
+    m.write("proc/irq/" + std::to_string(irq) + "/effective_affinity_list", "1\n");
+  }
+  m.write("proc/interrupts", many);
+  EXPECT_EQ(machine_shortfalls(read_machine(1, m.root()), 1),
+            std::vector<std::string>({"7 interrupts routed to cpu 1: 30 nvme0q0, 31 nvme0q1, 32 nvme0q2, 33 nvme0q3 "
+                                      "and 3 more (echo 0,2-3 > /proc/irq/N/smp_affinity_list; those that refuse: "
+                                      "isolcpus=managed_irq,1)"}));
+  // A line that is not one: left out.
+  m.write("proc/interrupts", "CPU0 CPU1\n 12 garbage\n:\n 99999999999: 1 2 x\n");
+  EXPECT_TRUE(read_machine(1, m.root()).irqs_on_control.empty());
+}
+
 TEST(Machine, AMachineThatSaysNothingIsNotJudged) {
   MachineTree m;  // nothing below it
   const auto facts = read_machine(1, m.root());

@@ -65,6 +65,16 @@ struct MachineFacts {
   std::string governor;     // the frequency governor of the control CPU (CPU 0 when it is not pinned)
   std::string smt_siblings;  // the control CPU's other hardware threads (SMT), a CPU list; "": none, or not pinned
   std::string irq_default;   // the CPUs new interrupts go to (irqaffinity=; /proc/irq/default_smp_affinity)
+  // The interrupts (of devices, numbered in /proc/interrupts) the kernel delivers to the control CPU
+  // (/proc/irq/N/effective_affinity_list, or smp_affinity_list on a kernel without it): number and
+  // the last word of its line, "26 ttyS0"; and the CPUs /proc/interrupts has, a kernel CPU list.
+  struct Irq {
+    int number = 0;
+    std::string name;
+    bool operator==(const Irq&) const = default;
+  };
+  std::vector<Irq> irqs_on_control;
+  std::string irq_cpus;
 };
 [[nodiscard]] MachineFacts read_machine(int control_cpu, const std::string& root = "");
 // What differs from a control PC as docs/deployment.md section 2 sets it up, a few words each
