@@ -561,6 +561,9 @@ void ControlPc::make_status(bool running) {
     s.vision_sender_configured = vision_->sender_configured ? 1 : 0;
     s.vision_cameras = now.cameras;
     s.vision_cameras_silent = now.cameras_silent;
+    const FarCameras far = far_cameras(now.camera_offsets);
+    s.vision_cameras_far = far.mask;
+    s.vision_camera_far_mm = far.worst_mm;
     s.vision_camera_silent_ms = static_cast<std::uint16_t>(cfg_.vision.camera_silent_us / 1000);
     s.vision_unpublished = vision_->publisher.bytes().failed();
   } else if (sim_) {
@@ -582,6 +585,8 @@ void ControlPc::make_status(bool running) {
     s.vision_sender_configured = p.sender_configured;
     s.vision_cameras = p.cameras;
     s.vision_cameras_silent = p.cameras_silent;
+    s.vision_cameras_far = p.cameras_far;
+    s.vision_camera_far_mm = p.camera_far_mm;
     s.vision_camera_silent_ms = p.camera_silent_ms;  // the vision process's, which said which are silent
     s.vision_unpublished = p.unpublished;
   }

@@ -240,12 +240,24 @@ std::string describe_camera_offsets(const CameraOffsets& offsets) {
   return out + " (x/y, learnt from what two cameras see at once; taken off their views)";
 }
 
+FarCameras far_cameras(const CameraOffsets& offsets) noexcept {
+  FarCameras out;
+  for (std::uint32_t k = 0; k < offsets.size(); ++k) {
+    const float off = std::hypot(offsets[k].x, offsets[k].y);
+    if (offsets[k].pairs < kSettledPairs || !(off > kFarCameraOffsetMm)) continue;
+    out.mask |= 1U << k;
+    out.worst_mm = std::max(out.worst_mm, off);
+  }
+  return out;
+}
+
 std::vector<std::string> camera_offset_news(const CameraOffsets& offsets, std::uint32_t& said) {
   std::vector<std::string> out;
+  const std::uint32_t fresh = far_cameras(offsets).mask & ~said;
   for (std::uint32_t k = 0; k < offsets.size(); ++k) {
     const auto& o = offsets[k];
     const float off = std::hypot(o.x, o.y);
-    if ((said >> k & 1U) != 0 || o.pairs < kSettledPairs || off <= kFarCameraOffsetMm) continue;
+    if ((fresh >> k & 1U) == 0) continue;
     said |= 1U << k;
     char line[320];
     std::snprintf(line, sizeof line,

@@ -1,6 +1,7 @@
 #include "archangel/drivers/status.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdarg>
 #include <cstdio>
 
@@ -103,6 +104,9 @@ std::string check_status(StatusReport& s, std::uint32_t size) {
            std::to_string(sizeof(StatusReport)) + " bytes): run the status of the daemon's own archangel";
   }
   s.robot_count = static_cast<std::uint8_t>(std::min<std::size_t>(s.robot_count, s.robots.size()));
+  terminate_text(s.recording_path);
+  terminate_text(s.recorder_stopped);
+  if (!(s.vision_camera_far_mm >= 0 && s.vision_camera_far_mm <= 1e6F)) s.vision_camera_far_mm = 0;  // not known
   for (auto& r : s.robots) {
     terminate_text(r.name);
     terminate_text(r.link);
@@ -130,6 +134,7 @@ std::string check_vision_status(VisionProcessStatus& v, std::uint32_t size) {
   }
   terminate_text(v.endpoint);
   terminate_text(v.nothing_heard);
+  if (!(v.camera_far_mm >= 0 && v.camera_far_mm <= 1e6F)) v.camera_far_mm = 0;  // not known
   return {};
 }
 
@@ -173,6 +178,10 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle, con
                   s.vision_foreign != 0 ? nlohmann::json(ipv4_text(s.vision_other_sender)) : nullptr},
                  {"cameras", cameras_json(s.vision_cameras)},
                  {"cameras_silent", cameras_json(s.vision_cameras_silent)},
+                 {"cameras_far", cameras_json(s.vision_cameras_far)},
+                 {"camera_far_mm", s.vision_cameras_far != 0 && s.vision_camera_far_mm > 0
+                                       ? nlohmann::json(std::round(s.vision_camera_far_mm))
+                                       : nullptr},
                  {"camera_silent_ms",
                   s.vision_camera_silent_ms != 0 ? nlohmann::json(s.vision_camera_silent_ms) : nullptr},
                  {"future_frames", s.future_frames},
@@ -274,6 +283,9 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
     const std::uint32_t silent = s.vision_cameras_silent & s.vision_cameras;
     if (silent != 0) {
       out += "warning: " + describe_silent_cameras(silent, s.vision_cameras, s.vision_camera_silent_ms) + "\n";
+    }
+    if (s.vision_cameras_far != 0) {
+      out += "warning: " + describe_far_cameras(s.vision_cameras_far, s.vision_camera_far_mm) + "\n";
     }
     if (s.vision_foreign != 0) {
       out += "warning: " +

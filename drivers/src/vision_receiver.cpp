@@ -1,5 +1,6 @@
 #include "archangel/drivers/vision_receiver.hpp"
 
+#include <bit>
 #include <cstdio>
 #include <stdexcept>
 
@@ -50,6 +51,9 @@ void fill_vision_status(VisionProcessStatus& out, const VisionReceiver& r, const
   out.cameras = s.cameras;
   out.cameras_silent = silent_cameras(s, now_ns);
   out.camera_silent_ms = static_cast<std::uint16_t>(s.camera_silent_ns / 1'000'000);
+  const FarCameras far = far_cameras(r.camera_offsets());
+  out.cameras_far = far.mask;
+  out.camera_far_mm = far.worst_mm;
   if (out.endpoint[0] == '\0') {  // the same for the process's life
     detail::copy_text(out.endpoint, r.describe());
     detail::copy_text(out.nothing_heard, describe_nothing_heard(v));
@@ -108,7 +112,8 @@ std::string describe_vision_process(const VisionProcessStatus& v) {
          v.endpoint.data() + ": " + std::to_string(v.frames) + " frames from " + std::to_string(v.packets) +
          " packets, " + std::to_string(v.malformed) + " malformed, " + std::to_string(v.oversized) + " oversized, " +
          std::to_string(v.unpublished) + " not published; sender " + describe_sender(v.sender, v.sender_configured != 0) +
-         "; cameras " + camera_list(v.cameras);
+         "; cameras " + camera_list(v.cameras) +
+         (v.cameras_far != 0 ? "; " + describe_far_cameras(v.cameras_far, v.camera_far_mm) : std::string());
 }
 
 VisionHeard heard_from(const VisionProcessStatus& v, const VisionCounts& then) {
@@ -142,6 +147,20 @@ std::string seconds_text(std::uint32_t ms) {
   char out[32];
   std::snprintf(out, sizeof out, "%g s", static_cast<double>(ms) / 1000.0);
   return out;
+}
+
+std::string describe_far_cameras(std::uint32_t mask, float worst_mm) {
+  if (mask == 0) return {};
+  const bool one = std::has_single_bit(mask);
+  char far[48];
+  if (worst_mm > 0) {
+    std::snprintf(far, sizeof far, "%s%.0f mm", one ? "" : "up to ", static_cast<double>(worst_mm));
+  } else {  // not known (a status that did not say)
+    std::snprintf(far, sizeof far, "over %.0f mm", static_cast<double>(kFarCameraOffsetMm));
+  }
+  return (one ? "camera " + camera_list(mask) + "'s calibration is " : "cameras " + camera_list(mask) + "' calibrations are ") +
+         far + " off the cameras' mean: calibrate " + (one ? "it" : "them") +
+         " again (meanwhile the filter takes the offsets off their views; the log gives each)";
 }
 
 std::string describe_silent_cameras(std::uint32_t silent, std::uint32_t seen, std::uint32_t silent_ms) {

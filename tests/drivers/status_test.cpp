@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -118,9 +119,33 @@ TEST(Status, SaysWhichVisionSenderTheFramesComeFromAndWhatAnotherSent) {
   EXPECT_EQ(j["cameras"], nlohmann::json::parse("[0, 1, 2, 3]"));
   EXPECT_EQ(j["cameras_silent"], nlohmann::json::parse("[2]"));
   EXPECT_EQ(j["camera_silent_ms"], 1000);
+  EXPECT_TRUE(j["cameras_far"].empty());
+  EXPECT_TRUE(j["camera_far_mm"].is_null());
   s->vision_camera_silent_ms = 2500;
   EXPECT_NE(status_text(*s, nullptr).find("warning: camera 2 has sent no detection for over 2.5 s while"),
             std::string::npos);
+  // A camera whose calibration is far off the others' (as the filter has learnt it), said until it
+  // is calibrated again: the log said it once.
+  s->vision_cameras_far = 0b0010;
+  s->vision_camera_far_mm = 41.4F;
+  const std::string far = status_text(*s, nullptr);
+  EXPECT_NE(far.find("warning: camera 1's calibration is 41 mm off the cameras' mean: calibrate it again (meanwhile "
+                     "the filter takes the offsets off their views; the log gives each)\n"),
+            std::string::npos)
+      << far;
+  const auto jf = nlohmann::json::parse(status_json(*s, nullptr))["vision"];
+  EXPECT_EQ(jf["cameras_far"], nlohmann::json::parse("[1]"));
+  EXPECT_EQ(jf["camera_far_mm"], 41);
+  s->vision_cameras_far = 0b1001;
+  EXPECT_NE(status_text(*s, nullptr).find("warning: cameras 0 3' calibrations are up to 41 mm off the cameras' mean: "
+                                          "calibrate them again"),
+            std::string::npos);
+  // A status whose figure is not a number: the cameras are still said.
+  s->vision_camera_far_mm = std::numeric_limits<float>::quiet_NaN();
+  ASSERT_EQ(check_status(*s, sizeof(StatusReport)), "");
+  EXPECT_NE(status_text(*s, nullptr).find("cameras 0 3' calibrations are over 25 mm off"), std::string::npos);
+  EXPECT_TRUE(nlohmann::json::parse(status_json(*s, nullptr))["vision"]["camera_far_mm"].is_null());
+  s->vision_cameras_far = 0;
   // Frames from shared memory or the simulator: no sender to name.
   s->vision_source = static_cast<std::uint8_t>(config::VisionSource::shm);
   EXPECT_EQ(status_text(*s, nullptr).find("vision sender"), std::string::npos);
@@ -158,9 +183,30 @@ TEST(Status, FramesFromAVisionProcessShowWhatItHearsAndWhichProcessItIs) {
   EXPECT_EQ(j["packets"], 900);
   EXPECT_EQ(j["sender"], "10.0.0.5");
   EXPECT_EQ(j["cameras_silent"], nlohmann::json::parse("[1]"));
+  s->vision_cameras_far = 0b01;  // what the vision process's filter learnt
+  s->vision_camera_far_mm = 30;
+  EXPECT_NE(status_text(*s, nullptr).find("warning: camera 0's calibration is 30 mm off the cameras' mean"),
+            std::string::npos);
   // The daemon's own vision, or the simulator: no process to name.
   s->vision_source = static_cast<std::uint8_t>(config::VisionSource::udp);
   EXPECT_EQ(status_text(*s, nullptr).find("vision process"), std::string::npos);
+}
+
+// What a vision process says of itself names the cameras its filter found far off the others.
+TEST(Status, AVisionProcessSaysWhichCamerasAreFarOffTheOthers) {
+  VisionProcessStatus v;
+  v.pid = 77;
+  v.cameras = 0b1111;
+  std::snprintf(v.endpoint.data(), v.endpoint.size(), "UDP 224.5.23.2:10006");
+  EXPECT_EQ(describe_vision_process(v).find("calibration"), std::string::npos);
+  v.cameras_far = 0b0100;
+  v.camera_far_mm = 39.6F;
+  EXPECT_NE(describe_vision_process(v).find("; cameras 0 1 2 3; camera 2's calibration is 40 mm off the cameras' mean"),
+            std::string::npos)
+      << describe_vision_process(v);
+  v.camera_far_mm = -1;  // not a figure a filter gives: not said, the camera still is
+  ASSERT_EQ(check_vision_status(v, sizeof v), "");
+  EXPECT_NE(describe_vision_process(v).find("camera 2's calibration is over 25 mm off"), std::string::npos);
 }
 
 // What a vision process publishes is read only when it is whole and of this version, its texts
@@ -172,8 +218,8 @@ TEST(Status, AVisionProcessStatusIsTakenOnlyWholeAndOfThisVersion) {
   EXPECT_EQ(check_vision_status(v, sizeof v), "");
   EXPECT_EQ(std::strlen(v.endpoint.data()), v.endpoint.size() - 1);
   EXPECT_EQ(std::strlen(v.nothing_heard.data()), v.nothing_heard.size() - 1);
-  EXPECT_NE(check_vision_status(v, sizeof v - 8).find("the vision process publishes its status in version 2 (496 "
-                                                     "bytes), this archangel reads version 2 (504 bytes)"),
+  EXPECT_NE(check_vision_status(v, sizeof v - 8).find("the vision process publishes its status in version 3 (504 "
+                                                     "bytes), this archangel reads version 3 (512 bytes)"),
             std::string::npos);
   // What makes its cameras silent is a time <vision camera_silent_ms> allows, or it is not a status at all.
   v.camera_silent_ms = 99;

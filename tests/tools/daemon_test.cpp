@@ -471,12 +471,16 @@ TEST_F(Daemon, AnObjectSeenInTwoPlacesAtOnceAndCamerasFarApartAreSaidOnce) {
   drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
   const std::uint16_t vision_port = free_port();
   const std::string config = write_config(vision_port, grsim.port());
-  test::ProcessResult daemon;
-  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 3500); });
+  test::ProcessResult daemon, asked;
+  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 4500); });
+  std::thread asking;
   drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
   const std::int64_t start = rt::monotonic_ns();
   std::uint32_t frame = 0;
-  for (double t = 0; t < 3.0; t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9) {
+  for (double t = 0; t < 4.0; t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9) {
+    if (t > 3.6 && !asking.joinable()) {  // the status of 3.x s: the offsets are learnt by 2.6 s
+      asking = std::thread([&] { asked = test::run_process({ARCHANGEL_CLI, "status", "--json"}); });
+    }
     if (t > 0.8) {
       drivers::SslScene a = ball_and_striker(++frame, t);
       a.yellow.push_back(at(1000, 400, 0, 5));  // a robot both cameras see, 70 mm apart in x
@@ -492,6 +496,7 @@ TEST_F(Daemon, AnObjectSeenInTwoPlacesAtOnceAndCamerasFarApartAreSaidOnce) {
     }
     rt::sleep_until(rt::monotonic_ns() + 16'666'667);
   }
+  asking.join();
   runner.join();
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   EXPECT_EQ(occurrences(daemon.err, "archangel run: warning: vision: blue robot 3 seen in two places at once (1.00 m "
@@ -516,6 +521,13 @@ TEST_F(Daemon, AnObjectSeenInTwoPlacesAtOnceAndCamerasFarApartAreSaidOnce) {
                                                        "[0-9]+ views, camera 1 \\+3[3-5]/\\+0 mm from [0-9]+ views "
                                                        "\\(x/y, learnt from what two cameras see at once")))
       << daemon.err;
+  // `archangel status` says them too, for as long as they are off.
+  ASSERT_EQ(asked.status, 0) << asked.err;
+  const auto j = nlohmann::json::parse(asked.out)["vision"];
+  EXPECT_EQ(j["cameras_far"], nlohmann::json::parse("[0, 1]")) << asked.out;
+  ASSERT_TRUE(j["camera_far_mm"].is_number()) << asked.out;
+  EXPECT_GE(j["camera_far_mm"].get<double>(), 30.0) << asked.out;
+  EXPECT_LE(j["camera_far_mm"].get<double>(), 35.0) << asked.out;
 }
 
 // With the vision in its own process, the daemon knows what that process hears (its status on

@@ -50,8 +50,9 @@ struct StatusReport {
   static constexpr std::size_t kText = 64;
   static constexpr std::uint32_t kMagic = 0x54534141;  // "AAST" in memory
   // 2: the behaviours running and their reloads; 3: the recorder; 4: the vision sender; 5: standing_ms;
-  // 6: vision_process_pid; 7: vision_camera_silent_ms; 8: what the robots' links answer
-  static constexpr std::uint32_t kVersion = 8;
+  // 6: vision_process_pid; 7: vision_camera_silent_ms; 8: what the robots' links answer;
+  // 9: vision_cameras_far
+  static constexpr std::uint32_t kVersion = 9;
   std::uint32_t magic = kMagic;
   std::uint32_t version = kVersion;
   std::uint64_t sequence = 0;
@@ -98,7 +99,11 @@ struct StatusReport {
   std::int32_t vision_process_pid = 0;
   std::uint64_t recorded_cycles = 0, recorded_frames = 0, recording_missing = 0;  // missing: the ring was full
   std::array<char, 120> recording_path{};   // cut to fit
-  std::array<char, 96> recorder_stopped{};  // kRecorderStopped: why (cut to fit)
+  std::array<char, 88> recorder_stopped{};  // kRecorderStopped: why (cut to fit)
+  // The cameras whose calibration is over kFarCameraOffsetMm off the cameras' mean, as the filter
+  // has learnt it (far_cameras(); a bit per camera id), and the largest of their offsets, mm.
+  std::uint32_t vision_cameras_far = 0;
+  float vision_camera_far_mm = 0;
   struct Robot {
     std::array<char, kName> name{};
     std::array<char, kText> link{};

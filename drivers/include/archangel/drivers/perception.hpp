@@ -156,6 +156,13 @@ inline constexpr std::uint64_t kSettledPairs = 100;
 // cameras see at once; taken off their views)", or empty when nothing has been learnt (one camera,
 // or none overlap).
 [[nodiscard]] std::string describe_camera_offsets(const CameraOffsets& offsets);
+// The cameras over kFarCameraOffsetMm from the cameras' mean, once learnt (a bit per camera id), and
+// the largest of their offsets, mm: what `archangel status` says of them.
+struct FarCameras {
+  std::uint32_t mask = 0;
+  float worst_mm = 0;
+};
+[[nodiscard]] FarCameras far_cameras(const CameraOffsets& offsets) noexcept;
 // For each camera over kFarCameraOffsetMm from the cameras' mean, not in `said` (which then has
 // it), a warning: "camera 2's calibration is 41 mm off the cameras' mean (x +38, y -15 mm ...".
 // (Of two cameras, both: which is wrong cannot be told.)

@@ -63,6 +63,9 @@ struct VisionStats {
 // "camera 2 has sent no detection for over 1 s while the others send ...", "cameras 0 1 2 3 silent
 // for over 1 s: the vision system sends no detections ..." (all of `seen`), or empty.
 [[nodiscard]] std::string describe_silent_cameras(std::uint32_t silent, std::uint32_t seen, std::uint32_t silent_ms);
+// Of far_cameras(): "camera 2's calibration is 41 mm off the cameras' mean: calibrate it again
+// (...)", "cameras 1 2' calibrations are up to 41 mm off ...", or empty for no camera.
+[[nodiscard]] std::string describe_far_cameras(std::uint32_t mask, float worst_mm);
 // A time of a configuration in milliseconds as a warning says it: "1 s", "0.5 s", "2.25 s".
 [[nodiscard]] std::string seconds_text(std::uint32_t ms);
 // The camera ids of a mask, "0 1 3", or "none".
@@ -108,7 +111,7 @@ inline constexpr shm::Topic kVisionStatusTopic{"archangel", "vision", "status"};
 // first (drivers/status.hpp: check_vision_status). A change of its layout raises kVersion.
 struct VisionProcessStatus {
   static constexpr std::uint32_t kMagic = 0x56414141;  // "AAAV" in memory
-  static constexpr std::uint32_t kVersion = 2;
+  static constexpr std::uint32_t kVersion = 3;  // 3: cameras_far, camera_far_mm
   // A status older than this is of a vision process that is gone (killed: it said no last one).
   static constexpr std::int64_t kLiveNs = 1'000'000'000;
   static constexpr std::int64_t kPeriodNs = 100'000'000;
@@ -124,10 +127,12 @@ struct VisionProcessStatus {
   std::uint64_t foreign = 0;           // datagrams of another sender, dropped
   std::uint32_t sender = 0, other_sender = 0;  // IPv4 (host order); 0: none yet
   std::uint32_t cameras = 0, cameras_silent = 0;  // a bit per camera id: sent detections; of them silent
+  std::uint32_t cameras_far = 0;  // of them, those whose calibration is far off the others' (far_cameras())
+  float camera_far_mm = 0;        // the largest of their offsets from the cameras' mean
   std::array<char, 96> endpoint{};        // where it listens, VisionReceiver::describe() (cut to fit)
   std::array<char, 320> nothing_heard{};  // describe_nothing_heard() of its <vision> (cut to fit)
 };
-static_assert(sizeof(VisionProcessStatus) == 504, "the vision status's layout changed: raise its kVersion and this size");
+static_assert(sizeof(VisionProcessStatus) == 512, "the vision status's layout changed: raise its kVersion and this size");
 
 // What a receiver (a daemon's vision thread, or a vision process, `pid`) has counted so far.
 struct VisionCounts {
