@@ -28,7 +28,10 @@ if(ARCHANGEL_WERROR)
   target_compile_options(archangel_warnings INTERFACE -Werror)
 endif()
 # Nothing reads errno after a math call; without this std::sqrt is a libm call on the hot path.
-add_compile_options(-fno-math-errno)
+# No a*b+c fused into one rounding: a build for a CPU with FMA (-march=native) would otherwise
+# decide otherwise than the default build, and a recording from the control PC would not replay bit
+# for bit in CI (measured: every golden command stream differed; with this, none does).
+add_compile_options(-fno-math-errno -ffp-contract=off)
 
 if(ARCHANGEL_SANITIZE)
   add_compile_options(-fsanitize=${ARCHANGEL_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)

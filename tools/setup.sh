@@ -60,7 +60,12 @@ case "${1:-}" in
     # The threads' tests again under ThreadSanitizer (only those binaries are built).
     cmake --preset tsan >/dev/null
     cmake --build --preset tsan -j "$jobs" --target rt_stress_tests rt_runtime_tests no_alloc_tests
-    ctest --preset tsan -L threads ;;
+    ctest --preset tsan -L threads
+    # Built for this CPU (FMA, AVX-512 where it has them), the engine, motion and simulator decide as
+    # the release build does: the golden command streams and a recording's replay, bit for bit.
+    cmake --preset native >/dev/null
+    cmake --build --preset native -j "$jobs" --target challenge_tests
+    ctest --preset native -R '^ChallengeDeterminism[.]' ;;
   *)
     echo "usage: tools/setup.sh demo|test|deps" >&2
     exit 2 ;;
