@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
 
 #include "archangel/rt/posix.hpp"
 
@@ -216,14 +217,13 @@ bool has_word(const std::string& text, const std::string& word) {
 // interrupt there takes the control thread's CPU for microseconds, at the device's pace), and the
 // CPUs of its header ("CPU0 CPU1 ..."). A line is "  26:   0   2  IO-APIC  4-edge  ttyS0".
 void read_irqs(const std::string& root, int cpu, MachineFacts& m) {
-  std::FILE* f = std::fopen((root + "/proc/interrupts").c_str(), "r");
-  if (f == nullptr) return;
+  std::ifstream in(root + "/proc/interrupts");
+  if (!in) return;
   cpu_set_t cpus;
   CPU_ZERO(&cpus);
-  char line[1024];
   bool header = true;
-  while (std::fgets(line, sizeof line, f) != nullptr) {
-    std::string text = line;
+  // Whole lines, however long (a machine of many CPUs has a column of counts for each).
+  for (std::string text; std::getline(in, text);) {
     while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
     if (header) {  // "           CPU0       CPU1"
       header = false;
@@ -233,8 +233,10 @@ void read_irqs(const std::string& root, int cpu, MachineFacts& m) {
       }
       continue;
     }
+    const auto first = text.find_first_not_of(' ');
+    if (first == std::string::npos) continue;
     char* end = nullptr;
-    const char* start = text.c_str() + text.find_first_not_of(' ');
+    const char* start = text.c_str() + first;
     const long number = std::strtol(start, &end, 10);
     if (end == start || *end != ':' || number < 0 || number > 1'000'000) continue;  // NMI, LOC, ...: not a device's
     const std::string dir = root + "/proc/irq/" + std::to_string(number);
@@ -244,7 +246,6 @@ void read_irqs(const std::string& root, int cpu, MachineFacts& m) {
     const auto last = text.find_last_of(' ');
     m.irqs_on_control.push_back({static_cast<int>(number), last == std::string::npos ? "" : text.substr(last + 1)});
   }
-  std::fclose(f);
   m.irq_cpus = cpu_list(cpus);
 }
 

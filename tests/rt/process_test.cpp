@@ -304,8 +304,19 @@ TEST(Machine, InterruptsRoutedToTheControlCpuAreNamed) {
                                       "and 3 more (echo 0,2-3 > /proc/irq/N/smp_affinity_list; those that refuse: "
                                       "isolcpus=managed_irq,1)"}));
   // A line that is not one: left out.
-  m.write("proc/interrupts", "CPU0 CPU1\n 12 garbage\n:\n 99999999999: 1 2 x\n");
+  m.write("proc/interrupts", "CPU0 CPU1\n 12 garbage\n:\n    \n\n 99999999999: 1 2 x\n");
   EXPECT_TRUE(read_machine(1, m.root()).irqs_on_control.empty());
+  // A machine of many CPUs: a line of counts longer than any buffer, its name at the end.
+  std::string wide = "";
+  for (int c = 0; c < 256; ++c) wide += "       CPU" + std::to_string(c);
+  wide += "\n 40:";
+  for (int c = 0; c < 256; ++c) wide += "          7";
+  wide += "  IR-PCI-MSI 524288-edge      enp1s0f0-TxRx-0\n";
+  m.write("proc/interrupts", wide);
+  m.write("proc/irq/40/effective_affinity_list", "1\n");
+  const auto many_cpus = read_machine(1, m.root());
+  EXPECT_EQ(many_cpus.irqs_on_control, (std::vector<MachineFacts::Irq>{{40, "enp1s0f0-TxRx-0"}}));
+  EXPECT_EQ(many_cpus.irq_cpus, "0-255");
 }
 
 TEST(Machine, AMachineThatSaysNothingIsNotJudged) {
