@@ -26,6 +26,7 @@ archangel_fuzzer(fuzz_recording archangel::drivers)
 archangel_fuzzer(fuzz_world_frames archangel::drivers)
 archangel_fuzzer(fuzz_perception archangel::drivers)
 archangel_fuzzer(fuzz_status_report archangel::drivers nlohmann_json::nlohmann_json)
+archangel_fuzzer(fuzz_machine archangel::rt)
 target_compile_definitions(fuzz_world_frames PRIVATE ARCHANGEL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(make_ssl_seeds make_ssl_seeds.cpp)
@@ -48,7 +49,7 @@ add_test(NAME fuzz_prepare_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory ${corpus}/behaviour_xml ${corpus}/table_file ${corpus}/table_seeds
           ${corpus}/behaviour_graph ${corpus}/config_xml ${corpus}/ssl_packet ${corpus}/ssl_seeds ${corpus}/link_frames
           ${corpus}/recording ${corpus}/recording_seeds ${corpus}/world_frames ${corpus}/frame_seeds
-          ${corpus}/status_report ${corpus}/sim_answer ${corpus}/answer_seeds ${corpus}/perception)
+          ${corpus}/status_report ${corpus}/sim_answer ${corpus}/answer_seeds ${corpus}/perception ${corpus}/machine)
 add_test(NAME fuzz_table_seeds
   COMMAND make_table_seeds ${PROJECT_SOURCE_DIR}/behaviours/library ${corpus}/table_seeds)
 add_test(NAME fuzz_ssl_seeds COMMAND make_ssl_seeds ${corpus}/ssl_seeds)
@@ -102,6 +103,10 @@ add_test(NAME fuzz_perception
 add_test(NAME fuzz_status_report
   COMMAND fuzz_status_report -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
           -max_len=12288 -len_control=0 ${corpus}/status_report)
+# What the machine says of itself (the kernel's CPU lists, /proc/interrupts), seeded from this one's.
+add_test(NAME fuzz_machine
+  COMMAND fuzz_machine -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
+          -max_len=8192 ${corpus}/machine ${CMAKE_CURRENT_SOURCE_DIR}/seeds/machine)
 set_tests_properties(fuzz_behaviour_xml fuzz_behaviour_graph fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_sim_answer fuzz_recording
-                     fuzz_world_frames fuzz_perception fuzz_status_report PROPERTIES
+                     fuzz_world_frames fuzz_perception fuzz_status_report fuzz_machine PROPERTIES
   FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT ${fuzz_timeout})
