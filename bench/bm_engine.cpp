@@ -16,6 +16,7 @@
 #include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/engine.hpp>
 #include <archangel/behaviours/motion.hpp>
+#include <archangel/behaviours/portable_math.hpp>
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/drivers/command_generators.hpp>
 #include <archangel/rt/controller.hpp>
@@ -129,6 +130,56 @@ void BM_ControlCycle_GoalScoring(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(test::AllocationCounter::count()), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_ControlCycle_GoalScoring);
+
+// Motion and the simulator turn a heading into its sine and cosine with the portable functions
+// (behaviours/portable_math.hpp), which give the same bits on every machine; beside them, libm's
+// sinf and cosf, which may not. Headings of a few turns, as the control cycle meets them.
+std::vector<float> headings() {
+  std::vector<float> h(4096);
+  for (std::size_t i = 0; i < h.size(); ++i) h[i] = -7.0F + 14.0F * static_cast<float>(i * 2654435761U % 4096U) / 4096.0F;
+  return h;
+}
+void BM_SinCos_Portable(benchmark::State& state) {
+  const auto h = headings();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const auto sc = behaviours::portable::sincos(h[i]);
+    benchmark::DoNotOptimize(sc);
+    i = (i + 1) & 4095U;
+  }
+}
+BENCHMARK(BM_SinCos_Portable);
+void BM_SinCos_Libm(benchmark::State& state) {
+  const auto h = headings();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const float s = std::sin(h[i]);
+    const float c = std::cos(h[i]);
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(c);
+    i = (i + 1) & 4095U;
+  }
+}
+BENCHMARK(BM_SinCos_Libm);
+// The same with each angle depending on the last result: the latency of one call, which is what a
+// control cycle waits for (the calls above overlap one another).
+void BM_SinCosChain_Portable(benchmark::State& state) {
+  float x = 0.3F;
+  for (auto _ : state) {
+    const auto sc = behaviours::portable::sincos(x);
+    x = 0.3F + (sc.sin + sc.cos) * 1e-9F;
+    benchmark::DoNotOptimize(x);
+  }
+}
+BENCHMARK(BM_SinCosChain_Portable);
+void BM_SinCosChain_Libm(benchmark::State& state) {
+  float x = 0.3F;
+  for (auto _ : state) {
+    x = 0.3F + (std::sin(x) + std::cos(x)) * 1e-9F;
+    benchmark::DoNotOptimize(x);
+  }
+}
+BENCHMARK(BM_SinCosChain_Libm);
 
 // The dearest part of a control cycle: the path planner replanning (rasterising the obstacles and
 // a Dijkstra over the whole field grid), which a cycle does only when the goal or an obstacle has
@@ -248,6 +299,8 @@ int main(int argc, char** argv) {
       argc, argv,
       {{"BM_Decision_GoalScoring", "BM_HandWritten_GoalScoring", 1.5},
        {"BM_ControlCycle_GoalScoring", "BM_Decision_GoalScoring", 0},
+       {"BM_SinCos_Portable", "BM_SinCos_Libm", 0},
+       {"BM_SinCosChain_Portable", "BM_SinCosChain_Libm", 0},
        {"BM_Decision_GoalScoring_Robots/16", "BM_Decision_GoalScoring_Robots/1", 0},
        {"BM_Decision_Synthetic/500", "BM_Decision_Synthetic/50", 0}},
       {{"BM_Decision_GoalScoring", 100}});

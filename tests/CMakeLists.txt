@@ -31,7 +31,8 @@ archangel_test(behaviours_tests unit
   behaviours/table_test.cpp
   behaviours/library_test.cpp
   behaviours/engine_test.cpp
-  behaviours/motion_test.cpp)
+  behaviours/motion_test.cpp
+  behaviours/portable_math_test.cpp)
 target_link_libraries(behaviours_tests PRIVATE archangel::behaviours)
 
 archangel_test(cli_tests integration tools/cli_test.cpp)

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "archangel/behaviours/portable_math.hpp"
+
 namespace archangel::behaviours {
 
 MotionParams motion_params(const config::RobotKindConfig& kind, const config::FieldConfig& field) {
@@ -237,8 +239,7 @@ MotionOutput plan_motion(const MotionParams& prm, const Intent& in, const shm::W
 
   out.world_vx = v.x;
   out.world_vy = v.y;
-  const float c = std::cos(theta);
-  const float s = std::sin(theta);
+  const auto [s, c] = portable::sincos(theta);
   if (prm.drive == config::Drive::holonomic) {
     out.vx = c * v.x + s * v.y;
     out.vy = -s * v.x + c * v.y;
@@ -258,7 +259,7 @@ MotionOutput plan_motion(const MotionParams& prm, const Intent& in, const shm::W
       error = wrap_angle(error + kPi);
     }
     // Keep rolling while turning hard, so a tank that cannot turn on the spot can still steer.
-    const float forward = speed * std::max(std::cos(error), 0.3F);
+    const float forward = speed * std::max(portable::cos(error), 0.3F);
     out.vx = sign * forward;
     out.omega = std::clamp(prm.turn_gain * error, -prm.max_omega, prm.max_omega);
   } else if (has_target_heading) {

@@ -5,13 +5,36 @@
 
 #include <archangel/behaviours/engine.hpp>
 #include <archangel/behaviours/motion.hpp>
+#include <archangel/behaviours/portable_math.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace archangel::drivers {
 
 using behaviours::KickType;
+
+namespace {
+
+// The omni wheels' directions, worked out once at load time (portable, so the same bits on every
+// machine; libm's sinf and cosf of a constant were folded by the compiler, the portable ones are not).
+struct WheelDirection {
+  float sin;
+  float cos;
+};
+std::array<WheelDirection, 4> wheel_directions() noexcept {
+  constexpr float kAngles[4] = {0.785398F, 2.356194F, 3.926991F, 5.497787F};
+  std::array<WheelDirection, 4> d{};
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    const auto sc = behaviours::portable::sincos(kAngles[i]);
+    d[i] = {sc.sin, sc.cos};
+  }
+  return d;
+}
+const std::array<WheelDirection, 4> kWheels = wheel_directions();
+
+}  // namespace
 
 KindCommandGenerator::KindCommandGenerator(const config::RobotKindConfig& kind) noexcept : kind_(kind) {}
 
@@ -75,14 +98,13 @@ void KindCommandGenerator::motor_levels(shm::Command& c) const noexcept {
     return;
   }
   // Four omni wheels at 45, 135, 225, 315 degrees; each drives along its tangent.
-  constexpr float kAngles[4] = {0.785398F, 2.356194F, 3.926991F, 5.497787F};
   float w[4];
   float top = kind_.max_speed;
-  for (int i = 0; i < 4; ++i) {
-    w[i] = -std::sin(kAngles[i]) * c.vx + std::cos(kAngles[i]) * c.vy + kind_.radius * c.omega;
+  for (std::size_t i = 0; i < 4; ++i) {
+    w[i] = -kWheels[i].sin * c.vx + kWheels[i].cos * c.vy + kind_.radius * c.omega;
     top = std::max(top, std::fabs(w[i]));
   }
-  for (int i = 0; i < 4; ++i) c.motor[static_cast<std::size_t>(i)] = level(w[i] / top);
+  for (int i = 0; i < 4; ++i) c.motor[i] = level(w[i] / top);
 }
 
 std::unique_ptr<rt::CommandGenerator> make_command_generator(const config::RobotKindConfig& kind) {

@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include <archangel/behaviours/geometry.hpp>
+#include <archangel/behaviours/portable_math.hpp>
 
 namespace archangel::drivers {
 
@@ -51,7 +52,7 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::uint32_t cam
     // others'): what it says of the past is not where the object is now, so it is left out.
     if (since <= -kSameInstantNs) return 0;
     if (since < kSameInstantNs) {
-      if (const float apart = std::hypot(o.x - tr.x[last], o.y - tr.y[last]); apart > kOneObjectMm) {
+      if (const float apart = behaviours::portable::hypot(o.x - tr.x[last], o.y - tr.y[last]); apart > kOneObjectMm) {
         // Views of one instant too far apart to be one object (two robots wearing one pattern, a
         // false ball): not their mean, a place where neither is, but the one nearer where the
         // object was before (when there is no before, the more confident: a false pattern is
@@ -73,8 +74,8 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::uint32_t cam
           return apart;
         }
         const std::uint32_t before = (tr.head + kHistory - 2) % kHistory;
-        const float from_before = std::hypot(o.x - tr.x[before], o.y - tr.y[before]);
-        if (from_before >= std::hypot(tr.x[last] - tr.x[before], tr.y[last] - tr.y[before])) return apart;
+        const float from_before = behaviours::portable::hypot(o.x - tr.x[before], o.y - tr.y[before]);
+        if (from_before >= behaviours::portable::hypot(tr.x[last] - tr.x[before], tr.y[last] - tr.y[before])) return apart;
         // After a jump, this view goes on from the sample before only if it could have moved there.
         if (after_jump && !moves_on(tr.t[before], t, from_before, max_speed)) return apart;
         take();
@@ -115,7 +116,7 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::uint32_t cam
   if (tr.count > 0) {
     const std::uint32_t last = (tr.head + kHistory - 1) % kHistory;
     // A jump faster than anything can move is a new object (a ball put back by hand): start over.
-    if (!moves_on(tr.t[last], t, std::hypot(o.x - tr.x[last], o.y - tr.y[last]), max_speed)) {
+    if (!moves_on(tr.t[last], t, behaviours::portable::hypot(o.x - tr.x[last], o.y - tr.y[last]), max_speed)) {
       tr.count_before_jump = tr.count;
       tr.count = 0;
     } else if (cfg_.align_cameras && camera_bit != 0 && std::has_single_bit(tr.cams[last]) &&
@@ -134,7 +135,7 @@ float PerceptualFilter::observe(Track& tr, const RawObject& o, std::uint32_t cam
         const float ahead = static_cast<float>(static_cast<double>(t - tr.t[last]) / static_cast<double>(base));
         const float rx = o.x - (tr.x[last] + (tr.x[last] - tr.x[before]) * ahead);
         const float ry = o.y - (tr.y[last] + (tr.y[last] - tr.y[before]) * ahead);
-        if (std::hypot(rx, ry) < kOneObjectMm) learn_offset(camera, other, rx, ry);
+        if (behaviours::portable::hypot(rx, ry) < kOneObjectMm) learn_offset(camera, other, rx, ry);
         break;
       }
     }
@@ -243,7 +244,7 @@ std::string describe_camera_offsets(const CameraOffsets& offsets) {
 FarCameras far_cameras(const CameraOffsets& offsets) noexcept {
   FarCameras out;
   for (std::uint32_t k = 0; k < offsets.size(); ++k) {
-    const float off = std::hypot(offsets[k].x, offsets[k].y);
+    const float off = behaviours::portable::hypot(offsets[k].x, offsets[k].y);
     if (offsets[k].pairs < kSettledPairs || !(off > kFarCameraOffsetMm)) continue;
     out.mask |= 1U << k;
     out.worst_mm = std::max(out.worst_mm, off);
@@ -256,7 +257,7 @@ std::vector<std::string> camera_offset_news(const CameraOffsets& offsets, std::u
   const std::uint32_t fresh = far_cameras(offsets).mask & ~said;
   for (std::uint32_t k = 0; k < offsets.size(); ++k) {
     const auto& o = offsets[k];
-    const float off = std::hypot(o.x, o.y);
+    const float off = behaviours::portable::hypot(o.x, o.y);
     if ((fresh >> k & 1U) == 0) continue;
     said |= 1U << k;
     char line[320];
@@ -379,7 +380,7 @@ void PerceptualFilter::add(const RawDetection& d) noexcept {
     const std::uint32_t last = (ball_.head + kHistory - 1) % kHistory;
     for (std::size_t i = 0; i < d.ball_count && i < d.balls.size(); ++i) {
       const RawObject b = view(d.balls[i]);
-      const float score = tracked ? -std::hypot(b.x - ball_.x[last], b.y - ball_.y[last]) : b.confidence;
+      const float score = tracked ? -behaviours::portable::hypot(b.x - ball_.x[last], b.y - ball_.y[last]) : b.confidence;
       if (i == 0 || score > best_score) {
         best = b;
         best_score = score;

@@ -361,7 +361,7 @@ TEST(RunPicture, WorldFramesAreDrawnAsTheReplayDecidesOnThem) {
 }
 
 // docs/authoring.md's example as written there: kicking only within 150 mm of the ball instead of
-// 200 mm, the goal scoring set scores no goal (the shipped one 49 at seed 1), and over a recording
+// 200 mm, the goal scoring set scores no goal (the shipped one 47 at seed 1), and over a recording
 // of the shipped set's first 60 s the first cycle decided otherwise is cycle 108, where the shipped
 // set kicks (kickForward applicability 0.45) and the changed one does not (0).
 TEST(AuthoringGuide, TheExampleChangeDoesWhatTheGuideSays) {
@@ -369,7 +369,7 @@ TEST(AuthoringGuide, TheExampleChangeDoesWhatTheGuideSays) {
   const auto changed = load("goal_scoring", {{"kickForward.xml", replace_all(library_file("goal_scoring/kickForward.xml"),
                                                                              "<robot within=\"200\">",
                                                                              "<robot within=\"150\">")}});
-  EXPECT_EQ(run(shipped, 1).goals, 49U);
+  EXPECT_EQ(run(shipped, 1).goals, 47U);
   EXPECT_EQ(run(changed, 1).goals, 0U);
 
   const std::string path = (fs::temp_directory_path() / ("archangel-guide-" + std::to_string(::getpid()) + ".rec")).string();

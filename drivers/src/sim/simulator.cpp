@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <archangel/behaviours/portable_math.hpp>
+
 namespace archangel::drivers::sim {
 
 using behaviours::dot;
@@ -168,8 +170,7 @@ void Simulator::step_robot(SimRobot& r, float dt) noexcept {
     return;
   }
   const auto& k = r.kind;
-  const float c = std::cos(b.theta);
-  const float s = std::sin(b.theta);
+  const auto [s, c] = behaviours::portable::sincos(b.theta);
   Vec target{};
   float target_omega = 0;
   if (r.command.kind != shm::CommandKind::stop) {
@@ -324,7 +325,8 @@ void Simulator::step_ball(float dt) noexcept {
     } else if (dist > min + 5.0F) {
       rb.touching_ball = false;
     }
-    const Vec heading{std::cos(body.theta), std::sin(body.theta)};
+    const auto [hs, hc] = behaviours::portable::sincos(body.theta);
+    const Vec heading{hc, hs};
     if (rb.kind.kicker && rb.command.kick != shm::KickCommand::none && dist < min + 20.0F && dist > 1e-3F &&
         dot(d * (1.0F / dist), heading) > 0.87F) {
       b.v = heading * std::min(rb.command.kick_speed, kMaxBallSpeed) + body.v;

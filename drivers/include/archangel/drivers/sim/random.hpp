@@ -1,9 +1,12 @@
 #pragma once
 // A seeded generator whose sequence is fixed by this file alone (xoshiro256** seeded through
 // splitmix64; uniform and normal draws written here, since std:: distributions may differ between
-// standard libraries). Same seed, same simulation, on every machine.
+// standard libraries, and their logarithm, sine and cosine the portable ones, since libm's may
+// differ between CPUs). Same seed, same simulation, on every machine.
 #include <cmath>
 #include <cstdint>
+
+#include <archangel/behaviours/portable_math.hpp>
 
 namespace archangel::drivers::sim {
 
@@ -43,10 +46,10 @@ class Random {
       u = uniform();
     } while (u <= 1e-300);
     const double v = uniform();
-    const double r = std::sqrt(-2.0 * std::log(u));
-    spare_ = r * std::sin(6.283185307179586 * v);
+    const double r = std::sqrt(-2.0 * behaviours::portable::log(u));
+    spare_ = r * behaviours::portable::sin(6.283185307179586 * v);
     have_spare_ = true;
-    return r * std::cos(6.283185307179586 * v);
+    return r * behaviours::portable::cos(6.283185307179586 * v);
   }
 
  private:
