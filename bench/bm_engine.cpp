@@ -30,10 +30,13 @@ namespace {
 
 using namespace archangel;
 
+// 60 s of play: 10 s from each of six games (seeds 1-6), each from a later part of its game than
+// the last. One stretch of one game is not enough: the hand-written goal scoring took 43 ns a
+// cycle over seed 1's first minute and 29 ns over seed 2's, with the engine at 57-65 ns in both.
 const bench::Recorded& recorded(const std::string& challenge) {
   static std::map<std::string, std::unique_ptr<bench::Recorded>> cache;
   auto& slot = cache[challenge];
-  if (!slot) slot = std::make_unique<bench::Recorded>(bench::record(ARCHANGEL_SOURCE_DIR, challenge, 60));
+  if (!slot) slot = std::make_unique<bench::Recorded>(bench::record_games(ARCHANGEL_SOURCE_DIR, challenge, 6, 10));
   return *slot;
 }
 
@@ -54,10 +57,8 @@ void decision(benchmark::State& state, const std::string& challenge) {
     benchmark::DoNotOptimize(d);
     tests += d.tests_evaluated;
     positions += d.positions_evaluated;
-    if (++i == rec.frames.size()) {
-      i = 0;
-      es.reset();
-    }
+    if (++i == rec.frames.size()) i = 0;
+    if (rec.starts_game(i)) es.reset();
   }
   test::AllocationCounter::disarm();
   state.counters["allocs/cycle"] =
@@ -91,10 +92,8 @@ void BM_HandWritten_GoalScoring(benchmark::State& state) {
   for (auto _ : state) {
     hand->step(rec.frames[i], rec.times[i], d);
     benchmark::DoNotOptimize(d);
-    if (++i == rec.frames.size()) {
-      i = 0;
-      hand = std::make_unique<bench::HandWrittenGoalScoring>(rec.table, ctx);
-    }
+    if (++i == rec.frames.size()) i = 0;
+    if (rec.starts_game(i)) hand = std::make_unique<bench::HandWrittenGoalScoring>(rec.table, ctx);
   }
 }
 BENCHMARK(BM_HandWritten_GoalScoring);
