@@ -327,6 +327,7 @@ class Loader {
         whole(a, "physics_hz", s.physics_hz, 100, 100'000, "a rate in Hz");
         whole(a, "vision_hz", s.vision_hz, 1, 1000, "a frame rate in Hz");
         millis(a, "vision_latency_ms", s.vision_latency_us);
+        millis(a, "vision_jitter_ms", s.vision_jitter_us);
         num(a, "position_noise_mm", s.position_noise_mm, kLength);
         angle(a, "orientation_noise_deg", s.orientation_noise_rad, {0, 90, "an angle in degrees"});
         num(a, "dropout", s.dropout, kUnit);

@@ -104,7 +104,7 @@ void KindCommandGenerator::motor_levels(shm::Command& c) const noexcept {
     w[i] = -kWheels[i].sin * c.vx + kWheels[i].cos * c.vy + kind_.radius * c.omega;
     top = std::max(top, std::fabs(w[i]));
   }
-  for (int i = 0; i < 4; ++i) c.motor[i] = level(w[i] / top);
+  for (std::size_t i = 0; i < 4; ++i) c.motor[i] = level(w[i] / top);
 }
 
 std::unique_ptr<rt::CommandGenerator> make_command_generator(const config::RobotKindConfig& kind) {

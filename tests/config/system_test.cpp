@@ -331,7 +331,8 @@ std::vector<std::string> errors_of(const std::string& text) {
 
 TEST(SystemConfig, SimulatedCamerasAreOneOrAGrid) {
   Diagnostics d;
-  const auto cfg = parse(R"(<simulation cameras="8" camera_overlap_mm="250" camera_calibration_mm="15" camera_skew_ms="4"/>
+  const auto cfg = parse(R"(<simulation cameras="8" camera_overlap_mm="250" camera_calibration_mm="15" camera_skew_ms="4"
+                                         vision_jitter_ms="3"/>
 <perception align_cameras="false"/>)",
                          d);
   ASSERT_TRUE(cfg) << ::testing::PrintToString(messages(d));
@@ -339,6 +340,8 @@ TEST(SystemConfig, SimulatedCamerasAreOneOrAGrid) {
   EXPECT_FLOAT_EQ(cfg->simulation.camera_overlap_mm, 250);
   EXPECT_FLOAT_EQ(cfg->simulation.camera_calibration_mm, 15);
   EXPECT_EQ(cfg->simulation.camera_skew_us, 4000U);
+  EXPECT_EQ(cfg->simulation.vision_jitter_us, 3000U);
+  EXPECT_EQ(config::SystemConfig{}.simulation.vision_jitter_us, 0U);
   EXPECT_FALSE(cfg->perception.align_cameras);
   EXPECT_TRUE(config::SystemConfig{}.perception.align_cameras);
   EXPECT_EQ(error_of(R"(<simulation cameras="3"/>)"),

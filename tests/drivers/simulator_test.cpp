@@ -239,50 +239,129 @@ TEST(Simulator, ThePerceptualFilterLearnsTheCamerasErrors) {
 // on a robot driving circles through the overlaps: the error of the velocity 39.7 mm/s (RMS)
 // synchronised, 42.3 in turn (150 when the window counted samples), of the turn rate 0.076 and
 // 0.090 rad/s (0.54).
-TEST(Simulator, VelocitiesFromCamerasThatCaptureInTurnAreAsGoodAsFromSynchronisedOnes) {
-  struct Errors {
-    double velocity = 0;   // mm/s, RMS
-    double turn_rate = 0;  // rad/s, RMS
-  };
-  const auto errors = [](std::uint32_t skew_us) {
-    auto cfg = world();
-    cfg.robots[0].start = {1370, 460};
-    cfg.simulation.cameras = 4;
-    cfg.simulation.camera_skew_us = skew_us;
-    cfg.simulation.position_noise_mm = 2;
-    cfg.simulation.orientation_noise_rad = 0.01F;
-    cfg.simulation.seed = 7;
-    Simulator sim(cfg);
-    PerceptualFilter filter{config::PerceptionConfig{}};
-    RawDetection d;
-    double v2 = 0;
-    double w2 = 0;
-    int n = 0;
-    for (int i = 0; i < 30'000; ++i) {  // 30 s of circles of 300 mm about the centre
-      sim.command(0, drive(400, 0, 400.0F / 300.0F));
-      sim.step();
-      bool seen = false;
-      while (sim.poll_vision(d)) {
-        filter.add(d);
-        seen = true;
-      }
-      if (!seen || i < 1000) continue;  // from the second second on, when it is up to speed
-      const shm::ObjectState r = filter.frame(d.capture_ns).blue[0];
-      if (r.found == 0) continue;
-      const Body& truth = sim.robots()[0].body;
-      v2 += static_cast<double>(behaviours::norm2(Vec{r.vx, r.vy} - truth.v));
-      w2 += static_cast<double>((r.omega - truth.omega) * (r.omega - truth.omega));
-      ++n;
+// The error of the filter's velocity and turn rate of a robot driving circles of 300 mm through the
+// overlaps of four cameras for 30 s (from the second second on, when it is up to speed), against the
+// simulator's truth: cameras `skew_us` apart, their frames arriving up to `jitter_us` late.
+struct FitErrors {
+  double velocity = 0;   // mm/s, RMS
+  double turn_rate = 0;  // rad/s, RMS
+  int frames = 0;
+};
+FitErrors fit_errors(std::uint32_t skew_us, std::uint32_t jitter_us) {
+  auto cfg = world();
+  cfg.robots[0].start = {1370, 460};
+  cfg.simulation.cameras = 4;
+  cfg.simulation.camera_skew_us = skew_us;
+  cfg.simulation.vision_jitter_us = jitter_us;
+  cfg.simulation.position_noise_mm = 2;
+  cfg.simulation.orientation_noise_rad = 0.01F;
+  cfg.simulation.seed = 7;
+  Simulator sim(cfg);
+  PerceptualFilter filter{config::PerceptionConfig{}};
+  RawDetection d;
+  double v2 = 0;
+  double w2 = 0;
+  FitErrors e;
+  std::int64_t newest = 0;
+  for (int i = 0; i < 30'000; ++i) {
+    sim.command(0, drive(400, 0, 400.0F / 300.0F));
+    sim.step();
+    bool seen = false;
+    while (sim.poll_vision(d)) {
+      filter.add(d);
+      newest = std::max(newest, d.capture_ns);
+      seen = true;
     }
-    EXPECT_GT(n, 1500) << skew_us;
-    return Errors{std::sqrt(v2 / std::max(n, 1)), std::sqrt(w2 / std::max(n, 1))};
-  };
-  const Errors together = errors(0);
-  const Errors in_turn = errors(4000);
+    if (!seen || i < 1000) continue;
+    const shm::ObjectState r = filter.frame(newest).blue[0];
+    if (r.found == 0) continue;
+    const Body& truth = sim.robots()[0].body;
+    v2 += static_cast<double>(behaviours::norm2(Vec{r.vx, r.vy} - truth.v));
+    w2 += static_cast<double>((r.omega - truth.omega) * (r.omega - truth.omega));
+    ++e.frames;
+  }
+  e.velocity = std::sqrt(v2 / std::max(e.frames, 1));
+  e.turn_rate = std::sqrt(w2 / std::max(e.frames, 1));
+  return e;
+}
+
+// Cameras that capture in turn give the filter a sample each: the velocity and turn rate are fitted
+// over the same time as with synchronised cameras (velocity_window frames of a camera), not over
+// velocity_window samples, which four cameras 4 ms apart squeeze into a quarter of the time. Measured
+// on a robot driving circles through the overlaps: the error of the velocity 39.7 mm/s (RMS)
+// synchronised, 42.3 in turn (150 when the window counted samples), of the turn rate 0.076 and
+// 0.090 rad/s (0.54).
+TEST(Simulator, VelocitiesFromCamerasThatCaptureInTurnAreAsGoodAsFromSynchronisedOnes) {
+  const FitErrors together = fit_errors(0, 0);
+  const FitErrors in_turn = fit_errors(4000, 0);
+  EXPECT_GT(together.frames, 1500);
+  EXPECT_GT(in_turn.frames, 1500);
   EXPECT_LT(together.velocity, 60.0);
   EXPECT_LT(together.turn_rate, 0.12);
   EXPECT_LT(in_turn.velocity, 1.35 * together.velocity) << together.velocity;
   EXPECT_LT(in_turn.turn_rate, 1.35 * together.turn_rate) << together.turn_rate;
+}
+
+// Frames of cameras 2 ms apart that take up to 6 ms more or less to arrive come out of the order they
+// were captured in (ssl-vision processes each camera's image in its own thread). The filter leaves a
+// view out that is older than the object's newest sample; what that costs is small, because it is
+// only in the overlaps, where another camera sees the object too. Measured: velocity 42.1 mm/s RMS
+// in order, 44.8 with 6 ms of jitter (46.7 with 10 ms); turn rate 0.090 and 0.093 rad/s (0.096).
+TEST(Simulator, VelocitiesFromFramesThatArriveOutOfOrderAreNearlyAsGood) {
+  const FitErrors in_order = fit_errors(2000, 0);
+  const FitErrors jittered = fit_errors(2000, 6000);
+  EXPECT_GT(jittered.frames, 1500);
+  EXPECT_LT(jittered.velocity, 1.15 * in_order.velocity) << in_order.velocity;
+  EXPECT_LT(jittered.turn_rate, 1.15 * in_order.turn_rate) << in_order.turn_rate;
+}
+
+// vision_jitter_ms: each frame arrives up to that much later again, so frames of cameras that capture
+// closer together than that come out of order; without it, in the order they were captured in. The
+// jitter has its own stream of the seed: the noise on the views is the same with it or without.
+TEST(Simulator, JitteredFramesArriveOutOfOrderAndKeepTheirNoise) {
+  struct Arrival {
+    std::int64_t capture_ns;
+    std::uint32_t camera;
+    float x;
+  };
+  const auto arrivals = [](std::uint32_t jitter_us) {
+    auto cfg = world();
+    cfg.robots[0].start = {1370, 760};  // where all four cameras see it
+    cfg.simulation.cameras = 4;
+    cfg.simulation.camera_skew_us = 2000;
+    cfg.simulation.vision_jitter_us = jitter_us;
+    cfg.simulation.dropout = 0;
+    Simulator sim(cfg);
+    std::vector<Arrival> out;
+    RawDetection d;
+    for (int i = 0; i < 3000; ++i) {
+      sim.step();
+      while (sim.poll_vision(d)) {
+        EXPECT_LE(d.capture_ns + 20'000'000, sim.now_ns()) << "not before the latency";
+        EXPECT_LE(sim.now_ns(), d.capture_ns + 20'000'000 + static_cast<std::int64_t>(jitter_us) * 1000 + 1'000'000);
+        out.push_back({d.capture_ns, d.camera, d.blue_count > 0 ? d.blue[0].x : 0.0F});
+      }
+    }
+    return out;
+  };
+  const auto ordered = arrivals(0);
+  const auto jittered = arrivals(6000);
+  ASSERT_GT(ordered.size(), 600U);
+  std::size_t out_of_order = 0;
+  for (std::size_t i = 1; i < ordered.size(); ++i) EXPECT_GE(ordered[i].capture_ns, ordered[i - 1].capture_ns) << i;
+  for (std::size_t i = 1; i < jittered.size(); ++i) out_of_order += jittered[i].capture_ns < jittered[i - 1].capture_ns ? 1 : 0;
+  EXPECT_GT(out_of_order, jittered.size() / 10);
+  // The same views, in another order (the last few may still be on their way).
+  std::size_t same = 0;
+  for (const auto& a : ordered) {
+    for (const auto& b : jittered) {
+      if (a.capture_ns == b.capture_ns && a.camera == b.camera) {
+        EXPECT_EQ(a.x, b.x) << a.capture_ns;
+        ++same;
+      }
+    }
+  }
+  EXPECT_GE(same, ordered.size() - 8);
 }
 
 TEST(Simulator, TheSameSeedPlacesTheSameObstacles) {

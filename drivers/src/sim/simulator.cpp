@@ -30,7 +30,8 @@ float segment_distance(Vec c, Vec a, Vec b) {
 
 }  // namespace
 
-Simulator::Simulator(const config::SystemConfig& cfg) : cfg_(cfg), random_(cfg.simulation.seed) {
+Simulator::Simulator(const config::SystemConfig& cfg)
+    : cfg_(cfg), random_(cfg.simulation.seed), arrival_(cfg.simulation.seed ^ 0xA2217A1000000000ULL) {
   tick_ns_ = 1'000'000'000LL / std::max<std::uint32_t>(cfg_.simulation.physics_hz, 1);
   capture_period_ns_ = 1'000'000'000LL / std::max<std::uint32_t>(cfg_.simulation.vision_hz, 1);
   const auto add_robot = [&](const config::RobotConfig& rc, bool is_static) {
@@ -403,21 +404,48 @@ void Simulator::capture(std::size_t k) noexcept {
     o.y = y(ob.p);
     o.id = ob.id;
   }
-  if (pending_size_ == kPending) {  // the consumer fell behind: drop the oldest frame
-    pending_head_ = (pending_head_ + 1) % kPending;
-    --pending_size_;
+  if (pending_size_ == kPending) {  // the consumer fell behind: drop the frame due first
+    take_pending(due_first());
   }
   const std::size_t slot = (pending_head_ + pending_size_) % kPending;
   pending_[slot] = d;
-  deliver_at_[slot] = now_ns_ + static_cast<std::int64_t>(s.vision_latency_us) * 1000;
+  std::int64_t latency_ns = static_cast<std::int64_t>(s.vision_latency_us) * 1000;
+  if (s.vision_jitter_us > 0) {
+    latency_ns += static_cast<std::int64_t>(arrival_.uniform() * static_cast<double>(s.vision_jitter_us) * 1000.0);
+  }
+  deliver_at_[slot] = now_ns_ + latency_ns;
   ++pending_size_;
 }
 
-bool Simulator::poll_vision(RawDetection& out) noexcept {
-  if (pending_size_ == 0 || deliver_at_[pending_head_] > now_ns_) return false;
-  out = pending_[pending_head_];
+// Of the pending frames, the one due first (of equals, the one captured first: without jitter the
+// frames arrive in the order they were captured).
+std::size_t Simulator::due_first() const noexcept {
+  std::size_t first = pending_head_;
+  for (std::size_t k = 1; k < pending_size_; ++k) {
+    const std::size_t slot = (pending_head_ + k) % kPending;
+    if (deliver_at_[slot] < deliver_at_[first]) first = slot;
+  }
+  return first;
+}
+
+// Takes one pending frame out: the oldest fills its place, so the others keep their order.
+void Simulator::take_pending(std::size_t slot) noexcept {
+  for (std::size_t at = slot; at != pending_head_;) {
+    const std::size_t before = (at + kPending - 1) % kPending;
+    pending_[at] = pending_[before];
+    deliver_at_[at] = deliver_at_[before];
+    at = before;
+  }
   pending_head_ = (pending_head_ + 1) % kPending;
   --pending_size_;
+}
+
+bool Simulator::poll_vision(RawDetection& out) noexcept {
+  if (pending_size_ == 0) return false;
+  const std::size_t slot = due_first();
+  if (deliver_at_[slot] > now_ns_) return false;
+  out = pending_[slot];
+  take_pending(slot);
   return true;
 }
 

@@ -198,6 +198,10 @@ struct SimulationConfig {
   std::uint32_t physics_hz = 1000;
   std::uint32_t vision_hz = 60;
   std::uint32_t vision_latency_us = 20'000;
+  // Each camera frame arrives up to this much later again (uniform, per frame, from its own stream of
+  // the seed), as an image takes its camera's processing longer or shorter: frames of cameras that
+  // capture less than this apart may then arrive out of the order they were captured in.
+  std::uint32_t vision_jitter_us = 0;
   float position_noise_mm = 2.0F;
   float orientation_noise_rad = 0.01F;
   float dropout = 0.01F;               // chance an object is missing from a frame

@@ -102,11 +102,14 @@ class Simulator {
     [[nodiscard]] bool sees(Vec p) const noexcept { return p.x >= x0 && p.x <= x1 && p.y >= y0 && p.y <= y1; }
   };
   void place_cameras();
+  [[nodiscard]] std::size_t due_first() const noexcept;
+  void take_pending(std::size_t slot) noexcept;
   [[nodiscard]] bool ball_hidden(const Camera& camera) const noexcept;
   void place_random(const config::RandomObjects& spec, bool solid, float radius);
 
   config::SystemConfig cfg_;
   Random random_;
+  Random arrival_;  // the frames' jitter (vision_jitter_us): its own stream, so noise is as without it
   std::vector<SimRobot> robots_;
   std::vector<SimObstacle> obstacles_;
   Body ball_;
