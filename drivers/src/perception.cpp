@@ -252,9 +252,27 @@ FarCameras far_cameras(const CameraOffsets& offsets) noexcept {
   return out;
 }
 
-std::vector<std::string> camera_offset_news(const CameraOffsets& offsets, std::uint32_t& said) {
+std::vector<std::string> camera_offset_news(const CameraOffsets& offsets, std::uint32_t& said, std::uint32_t cameras) {
   std::vector<std::string> out;
   const std::uint32_t fresh = far_cameras(offsets).mask & ~said;
+  if (fresh != 0 && far_pair(fresh, cameras)) {
+    const auto a = static_cast<unsigned>(std::countr_zero(fresh));
+    const auto b = static_cast<unsigned>(31 - std::countl_zero(fresh));
+    const float dx = offsets[b].x - offsets[a].x;
+    const float dy = offsets[b].y - offsets[a].y;
+    said |= fresh;
+    char line[512];
+    std::snprintf(line, sizeof line,
+                  "cameras %u and %u disagree by %.0f mm where they overlap (camera %u sees an object x %+.0f, "
+                  "y %+.0f mm from where camera %u sees it, from %llu views seen by both at once): calibrate one of "
+                  "them again; with two cameras it cannot be told which is off, so meanwhile half the difference is "
+                  "taken off each one's views (a shift only: a camera turned against the other stays off away from "
+                  "where they overlap)",
+                  a, b, static_cast<double>(behaviours::portable::hypot(dx, dy)), b, static_cast<double>(dx),
+                  static_cast<double>(dy), a, static_cast<unsigned long long>(std::min(offsets[a].pairs, offsets[b].pairs)));
+    out.emplace_back(line);
+    return out;
+  }
   for (std::uint32_t k = 0; k < offsets.size(); ++k) {
     const auto& o = offsets[k];
     const float off = behaviours::portable::hypot(o.x, o.y);

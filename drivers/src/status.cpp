@@ -285,7 +285,7 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
       out += "warning: " + describe_silent_cameras(silent, s.vision_cameras, s.vision_camera_silent_ms) + "\n";
     }
     if (s.vision_cameras_far != 0) {
-      out += "warning: " + describe_far_cameras(s.vision_cameras_far, s.vision_camera_far_mm) + "\n";
+      out += "warning: " + describe_far_cameras(s.vision_cameras_far, s.vision_camera_far_mm, s.vision_cameras) + "\n";
     }
     if (s.vision_foreign != 0) {
       out += "warning: " +

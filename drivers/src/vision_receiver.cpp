@@ -113,7 +113,7 @@ std::string describe_vision_process(const VisionProcessStatus& v) {
          " packets, " + std::to_string(v.malformed) + " malformed, " + std::to_string(v.oversized) + " oversized, " +
          std::to_string(v.unpublished) + " not published; sender " + describe_sender(v.sender, v.sender_configured != 0) +
          "; cameras " + camera_list(v.cameras) +
-         (v.cameras_far != 0 ? "; " + describe_far_cameras(v.cameras_far, v.camera_far_mm) : std::string());
+         (v.cameras_far != 0 ? "; " + describe_far_cameras(v.cameras_far, v.camera_far_mm, v.cameras) : std::string());
 }
 
 VisionHeard heard_from(const VisionProcessStatus& v, const VisionCounts& then) {
@@ -149,8 +149,18 @@ std::string seconds_text(std::uint32_t ms) {
   return out;
 }
 
-std::string describe_far_cameras(std::uint32_t mask, float worst_mm) {
+std::string describe_far_cameras(std::uint32_t mask, float worst_mm, std::uint32_t cameras) {
   if (mask == 0) return {};
+  if (far_pair(mask, cameras)) {  // each is half their difference off their mean
+    const auto a = static_cast<unsigned>(std::countr_zero(mask));
+    const auto b = static_cast<unsigned>(31 - std::countl_zero(mask));
+    char by[40];
+    std::snprintf(by, sizeof by, worst_mm > 0 ? "%.0f mm" : "over %.0f mm",
+                  static_cast<double>(2 * (worst_mm > 0 ? worst_mm : kFarCameraOffsetMm)));
+    return "cameras " + std::to_string(a) + " and " + std::to_string(b) + " disagree by " + by +
+           " where they overlap: calibrate one of them again (with two cameras it cannot be told which is off; "
+           "meanwhile the filter takes half the difference off each one's views; the log gives it)";
+  }
   const bool one = std::has_single_bit(mask);
   char far[48];
   if (worst_mm > 0) {

@@ -155,15 +155,38 @@ TEST(Perception, CamerasFarOffTheOthersAreSaidOnceTheirOffsetIsLearnt) {
   EXPECT_EQ(describe_camera_offsets(offsets), "camera 0 -8/+3 mm from 400 views, camera 2 +40/-2 mm from 90 views "
                                               "(x/y, learnt from what two cameras see at once; taken off their views)");
   std::uint32_t said = 0;
-  EXPECT_TRUE(camera_offset_news(offsets, said).empty()) << "camera 2: too few views yet; camera 0: near enough";
+  const std::uint32_t cameras = 0b0111;  // three cameras send
+  EXPECT_TRUE(camera_offset_news(offsets, said, cameras).empty()) << "camera 2: too few views yet; camera 0: near enough";
   offsets[2].pairs = kSettledPairs;
-  const auto lines = camera_offset_news(offsets, said);
+  const auto lines = camera_offset_news(offsets, said, cameras);
   ASSERT_EQ(lines.size(), 1U);
   EXPECT_EQ(lines[0], "camera 2's calibration is 40 mm off the cameras' mean (x +40, y -2 mm, from 100 views seen by "
                       "two cameras at once): calibrate it again; meanwhile the offset is taken off its views (a shift "
                       "only: a camera turned against the others stays off away from where they overlap)");
   EXPECT_EQ(said, 1U << 2);
-  EXPECT_TRUE(camera_offset_news(offsets, said).empty()) << "said once";
+  EXPECT_TRUE(camera_offset_news(offsets, said, cameras).empty()) << "said once";
+}
+
+// Of only two cameras, each is half their difference off their mean, so both would be "off": they
+// are said as one pair that disagrees, since which of the two is off cannot be told.
+TEST(Perception, TwoCamerasFarApartAreSaidAsAPairThatDisagrees) {
+  CameraOffsets offsets{};
+  offsets[1] = {-35, 4, 180};
+  offsets[3] = {35, -4, 180};
+  std::uint32_t said = 0;
+  const auto lines = camera_offset_news(offsets, said, 0b1010);
+  ASSERT_EQ(lines.size(), 1U);
+  EXPECT_EQ(lines[0], "cameras 1 and 3 disagree by 70 mm where they overlap (camera 3 sees an object x +70, y -8 mm "
+                      "from where camera 1 sees it, from 180 views seen by both at once): calibrate one of them again; "
+                      "with two cameras it cannot be told which is off, so meanwhile half the difference is taken off "
+                      "each one's views (a shift only: a camera turned against the other stays off away from where "
+                      "they overlap)");
+  EXPECT_EQ(said, 0b1010U);
+  EXPECT_TRUE(camera_offset_news(offsets, said, 0b1010).empty()) << "said once";
+  // The same two far off among three cameras are two cameras off the mean of three.
+  said = 0;
+  offsets[0] = {0, 0, 180};
+  EXPECT_EQ(camera_offset_news(offsets, said, 0b1011).size(), 2U);
 }
 
 // A turning robot's rate is the slope of the line through its orientations over the velocity

@@ -140,9 +140,20 @@ TEST(Status, SaysWhichVisionSenderTheFramesComeFromAndWhatAnotherSent) {
   EXPECT_NE(status_text(*s, nullptr).find("warning: cameras 0 3' calibrations are up to 41 mm off the cameras' mean: "
                                           "calibrate them again"),
             std::string::npos);
+  // Of only two cameras, both are as far off their mean: they are said as a pair that disagrees.
+  const std::uint32_t sending = s->vision_cameras;
+  s->vision_cameras = 0b1001;
+  EXPECT_NE(status_text(*s, nullptr).find("warning: cameras 0 and 3 disagree by 83 mm where they overlap: calibrate "
+                                          "one of them again (with two cameras it cannot be told which is off; "
+                                          "meanwhile the filter takes half the difference off each one's views; the "
+                                          "log gives it)\n"),
+            std::string::npos)
+      << status_text(*s, nullptr);
   // A status whose figure is not a number: the cameras are still said.
   s->vision_camera_far_mm = std::numeric_limits<float>::quiet_NaN();
   ASSERT_EQ(check_status(*s, sizeof(StatusReport)), "");
+  EXPECT_NE(status_text(*s, nullptr).find("cameras 0 and 3 disagree by over 50 mm"), std::string::npos);
+  s->vision_cameras = sending;
   EXPECT_NE(status_text(*s, nullptr).find("cameras 0 3' calibrations are over 25 mm off"), std::string::npos);
   EXPECT_TRUE(nlohmann::json::parse(status_json(*s, nullptr))["vision"]["camera_far_mm"].is_null());
   s->vision_cameras_far = 0;
@@ -207,6 +218,11 @@ TEST(Status, AVisionProcessSaysWhichCamerasAreFarOffTheOthers) {
   v.camera_far_mm = -1;  // not a figure a filter gives: not said, the camera still is
   ASSERT_EQ(check_vision_status(v, sizeof v), "");
   EXPECT_NE(describe_vision_process(v).find("camera 2's calibration is over 25 mm off"), std::string::npos);
+  v.cameras = v.cameras_far = 0b0110;  // the only two: a pair that disagrees
+  v.camera_far_mm = 20;
+  EXPECT_NE(describe_vision_process(v).find("; cameras 1 2; cameras 1 and 2 disagree by 40 mm where they overlap"),
+            std::string::npos)
+      << describe_vision_process(v);
 }
 
 // What a vision process publishes is read only when it is whole and of this version, its texts

@@ -507,15 +507,15 @@ TEST_F(Daemon, AnObjectSeenInTwoPlacesAtOnceAndCamerasFarApartAreSaidOnce) {
   EXPECT_EQ(occurrences(daemon.err, "archangel run: warning: vision: the ball seen in two places at once"), 1U)
       << daemon.err;
   EXPECT_EQ(occurrences(daemon.err, "seen in two places at once"), 2U) << daemon.err;
-  // Of two cameras 70 mm apart, each is 35 mm off their mean: both are said, once (as soon as 100
-  // views have been seen by both, when most of the 35 mm is learnt), and at the stop the
-  // statistics say what was learnt.
-  for (const char* camera : {"camera 0's calibration is 3", "camera 1's calibration is 3"}) {
-    EXPECT_EQ(occurrences(daemon.err, std::string("archangel run: warning: vision: ") + camera), 1U) << daemon.err;
-  }
-  EXPECT_TRUE(std::regex_search(daemon.err, std::regex("camera 0's calibration is 3[0-5] mm off the cameras' mean "
-                                                       "\\(x -3[0-5], y \\+0 mm, from 1[0-9][0-9] views seen by two "
-                                                       "cameras at once\\): calibrate it again")))
+  // Of two cameras 70 mm apart, each is 35 mm off their mean: they are said once, as a pair that
+  // disagrees (which is off cannot be told), as soon as 100 views have been seen by both, when most
+  // of the 70 mm is learnt; and at the stop the statistics say what was learnt.
+  EXPECT_EQ(occurrences(daemon.err, "archangel run: warning: vision: cameras 0 and 1 disagree by "), 1U) << daemon.err;
+  EXPECT_EQ(occurrences(daemon.err, "calibration is"), 0U) << daemon.err;
+  EXPECT_TRUE(std::regex_search(daemon.err, std::regex("cameras 0 and 1 disagree by (6[0-9]|70) mm where they overlap "
+                                                       "\\(camera 1 sees an object x \\+(6[0-9]|70), y [+-]0 mm from "
+                                                       "where camera 0 sees it, from 1[0-9][0-9] views seen by both at "
+                                                       "once\\): calibrate one of them again")))
       << daemon.err;
   EXPECT_TRUE(std::regex_search(daemon.err, std::regex("\nvision: cameras' offsets camera 0 -3[3-5]/\\+0 mm from "
                                                        "[0-9]+ views, camera 1 \\+3[3-5]/\\+0 mm from [0-9]+ views "

@@ -324,8 +324,8 @@ void say_doubled(const char* who, std::uint64_t seen, const float* apart_mm, std
 
 // Each camera more than drivers::kFarCameraOffsetMm off the cameras' mean, said once, when the
 // filter has learnt it (`said`: the cameras said).
-void say_offsets(const char* who, const drivers::CameraOffsets& offsets, std::uint32_t& said) {
-  for (const auto& line : drivers::camera_offset_news(offsets, said)) {
+void say_offsets(const char* who, const drivers::CameraOffsets& offsets, std::uint32_t cameras, std::uint32_t& said) {
+  for (const auto& line : drivers::camera_offset_news(offsets, said, cameras)) {
     std::cerr << who << ": warning: vision: " << line << "\n" << std::flush;
   }
 }
@@ -396,7 +396,7 @@ int run_daemon(const ProcessArgs& a) {
     const auto v = pc->vision_now();
     say_cameras("archangel run", cfg, v.cameras_silent & v.cameras, v.cameras, said_silent);
     say_doubled("archangel run", v.doubled_seen, v.doubled_apart_mm.data(), said_doubled);
-    say_offsets("archangel run", v.camera_offsets, said_offsets);
+    say_offsets("archangel run", v.camera_offsets, v.cameras, said_offsets);
     if (v.foreign == 0 || !said_senders.first_time(v.other_sender)) return;
     std::cerr << "archangel run: warning: vision: " << pc->vision_warning() << "\n" << std::flush;
   };
@@ -538,7 +538,7 @@ int run_vision(const ProcessArgs& a) {
                 receiver->stats().cameras, said_silent);
     say_doubled("archangel vision", receiver->stats().doubled.seen, receiver->stats().doubled.apart_mm.data(),
                 said_doubled);
-    say_offsets("archangel vision", receiver->camera_offsets(), said_offsets);
+    say_offsets("archangel vision", receiver->camera_offsets(), receiver->stats().cameras, said_offsets);
     if (const auto& s = receiver->stats(); s.foreign != 0 && said_senders.first_time(s.other_sender)) {
       std::cerr << "archangel vision: warning: "
                 << drivers::describe_foreign(s.foreign, s.other_sender, s.sender, s.sender_configured) << "\n"

@@ -21,6 +21,7 @@
 //
 // Threading: one filter per vision thread; add() and frame() do not allocate.
 #include <array>
+#include <bit>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -165,7 +166,15 @@ struct FarCameras {
 [[nodiscard]] FarCameras far_cameras(const CameraOffsets& offsets) noexcept;
 // For each camera over kFarCameraOffsetMm from the cameras' mean, not in `said` (which then has
 // it), a warning: "camera 2's calibration is 41 mm off the cameras' mean (x +38, y -15 mm ...".
-// (Of two cameras, both: which is wrong cannot be told.)
-[[nodiscard]] std::vector<std::string> camera_offset_news(const CameraOffsets& offsets, std::uint32_t& said);
+// When `cameras` (those sending, a bit per id) are two, and so both are as far off their mean, one
+// warning for the two: "cameras 0 and 1 disagree by 70 mm where they overlap ...", since which of
+// them is off cannot be told.
+[[nodiscard]] std::vector<std::string> camera_offset_news(const CameraOffsets& offsets, std::uint32_t& said,
+                                                          std::uint32_t cameras);
+// Whether the far cameras `far` are the only two cameras there are (`cameras`): then they disagree
+// with each other, and which is off cannot be told.
+[[nodiscard]] constexpr bool far_pair(std::uint32_t far, std::uint32_t cameras) noexcept {
+  return far == cameras && std::popcount(cameras) == 2;
+}
 
 }  // namespace archangel::drivers

@@ -63,9 +63,11 @@ struct VisionStats {
 // "camera 2 has sent no detection for over 1 s while the others send ...", "cameras 0 1 2 3 silent
 // for over 1 s: the vision system sends no detections ..." (all of `seen`), or empty.
 [[nodiscard]] std::string describe_silent_cameras(std::uint32_t silent, std::uint32_t seen, std::uint32_t silent_ms);
-// Of far_cameras(): "camera 2's calibration is 41 mm off the cameras' mean: calibrate it again
-// (...)", "cameras 1 2' calibrations are up to 41 mm off ...", or empty for no camera.
-[[nodiscard]] std::string describe_far_cameras(std::uint32_t mask, float worst_mm);
+// Of far_cameras(), of the cameras sending (`cameras`): "camera 2's calibration is 41 mm off the
+// cameras' mean: calibrate it again (...)", "cameras 1 2' calibrations are up to 41 mm off ...",
+// of the only two cameras "cameras 0 and 1 disagree by 82 mm where they overlap: calibrate one of
+// them again (...)", or empty for no camera.
+[[nodiscard]] std::string describe_far_cameras(std::uint32_t mask, float worst_mm, std::uint32_t cameras);
 // A time of a configuration in milliseconds as a warning says it: "1 s", "0.5 s", "2.25 s".
 [[nodiscard]] std::string seconds_text(std::uint32_t ms);
 // The camera ids of a mask, "0 1 3", or "none".
