@@ -6,9 +6,10 @@
 //    by a robot driving into it (dribbling by pushing), kicked by robots with a kicker;
 //  - walls around the field with a goal mouth and pocket at each end (the ball can go in);
 //  - static obstacles (solid) and treasures (seen by vision as obstacles, not solid);
-//  - vision: frames at a rate, delivered after a latency, with position and orientation noise,
-//    per-object dropouts, and the ball hidden behind robots from an angled camera (thesis 4.2);
-//    or, as SSL-Vision and grSim see a field, several overhead cameras in a grid, each its own
+//  - vision: frames at a rate, delivered after a latency (with vision_jitter_us, each up to that
+//    much later again, so that frames of cameras close in time come out of order), with position
+//    and orientation noise, per-object dropouts, and the ball hidden behind robots from an angled
+//    camera (thesis 4.2); or, as SSL-Vision and grSim see a field, several overhead cameras in a grid, each its own
 //    detection of its cell and an overlap into its neighbours' (the objects there seen twice or
 //    four times), each with a fixed calibration error, and the ball hidden from each on its own.
 // Coordinates: the behaviour frame (mm, rad). Deterministic for a seed.
