@@ -428,7 +428,7 @@ std::size_t Simulator::due_first() const noexcept {
   return first;
 }
 
-// Takes one pending frame out: the oldest fills its place, so the others keep their order.
+// Takes one pending frame out: those queued before it move up a place, so all keep their order.
 void Simulator::take_pending(std::size_t slot) noexcept {
   for (std::size_t at = slot; at != pending_head_;) {
     const std::size_t before = (at + kPending - 1) % kPending;
