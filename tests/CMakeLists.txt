@@ -74,6 +74,22 @@ gtest_discover_tests(daemon_alloc_tests PROPERTIES LABELS threads RESOURCE_LOCK 
 
 archangel_test(challenge_tests integration drivers/challenge_test.cpp)
 target_link_libraries(challenge_tests PRIVATE archangel::drivers)
+# The golden command streams once more with libm's transcendental functions one ulp off (a preload,
+# support/perturbed_libm.cpp): the decisions must not depend on them. Not in sanitised builds, whose
+# runtime has to be loaded first.
+if(NOT ARCHANGEL_SANITIZE)
+  add_library(archangel_perturbed_libm MODULE support/perturbed_libm.cpp)
+  target_link_libraries(archangel_perturbed_libm PRIVATE ${CMAKE_DL_LIBS})
+  add_dependencies(challenge_tests archangel_perturbed_libm)
+  add_test(NAME ChallengeDeterminism.WithLibmOneUlpOff
+           COMMAND challenge_tests
+                   --gtest_filter=ChallengeDeterminism.EveryChallengeCommandsAsItsGoldenRecordSays)
+  set_tests_properties(ChallengeDeterminism.WithLibmOneUlpOff PROPERTIES
+    LABELS integration
+    ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:archangel_perturbed_libm>;ARCHANGEL_EXPECT_PERTURBED_LIBM=1"
+    PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] 1 test\\."
+    FAIL_REGULAR_EXPRESSION "FAILED;cannot be preloaded")
+endif()
 
 archangel_test(drivers_tests unit drivers/perception_test.cpp drivers/simulator_test.cpp drivers/ssl_vision_test.cpp
   drivers/recording_test.cpp drivers/status_test.cpp drivers/standstill_test.cpp drivers/service_notify_test.cpp

@@ -16,6 +16,7 @@
 #include <archangel/behaviours/compile.hpp>
 #include <archangel/behaviours/dump.hpp>
 #include <archangel/behaviours/parse.hpp>
+#include <archangel/behaviours/portable_math.hpp>
 #include <archangel/config/system.hpp>
 #include <archangel/drivers/recording.hpp>
 #include <archangel/drivers/sim/challenge.hpp>
@@ -488,7 +489,18 @@ TEST(ChallengeDeterminism, SameSeedSameCommandStreamBitForBit) {
 // alters any decision anywhere (an engine optimisation that is not exact, a motion tweak, a
 // compiler flag) fails here even when the scores hold. After an intended change, regenerate with
 // ARCHANGEL_UPDATE_GOLDEN=1 and review the diff (the scores beside the hashes say what it did).
+// The ctest ChallengeDeterminism.WithLibmOneUlpOff runs this under tests/support/perturbed_libm.cpp,
+// which moves every result of libm's sin, cos, log, hypot, ... one ulp: the streams must hold there
+// too, so nothing on the way from a seed to the commands may use them (a CPU's or a libm build's
+// last bit would then decide).
 TEST(ChallengeDeterminism, EveryChallengeCommandsAsItsGoldenRecordSays) {
+  if (std::getenv("ARCHANGEL_EXPECT_PERTURBED_LIBM") != nullptr) {  // else that would prove nothing
+    volatile double x = 0.5;  // not folded by the compiler: libm is called
+    volatile float y = 0.5F;
+    ASSERT_NE(std::sin(x), behaviours::portable::sin(0.5)) << "libm is not one ulp off: the preload is not there";
+    ASSERT_NE(std::cos(y), behaviours::portable::cos(0.5F));
+    ASSERT_NE(std::log(x), behaviours::portable::log(0.5));
+  }
   std::ostringstream got;
   got << "# challenge seed seconds cycles command_hash headline (tests/drivers/challenge_test.cpp)\n";
   for (const char* c : {"racetrack", "treasure_hunt", "treasure_hunt_tank", "obstacle_run", "goal_scoring",
