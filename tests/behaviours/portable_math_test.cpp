@@ -84,6 +84,43 @@ TEST(PortableMath, LogarithmIsWithinOneUlp) {
   std::printf("worst error: log %.3f ulp\n", worst);
 }
 
+// Any double at all, by its bits (every exponent, subnormals, infinities, NaNs): a sine and cosine
+// bounded and on the unit circle, within 1 ulp where no fold is needed; a logarithm within 1 ulp.
+TEST(PortableMath, AnyBitPatternGivesASineCosineAndLogarithmThatHold) {
+  std::uint64_t state = 0x9E3779B97F4A7C15ULL;
+  const auto next = [&] {  // splitmix64
+    std::uint64_t z = (state += 0x9E3779B97F4A7C15ULL);
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+  };
+  double worst = 0;
+  for (int i = 0; i < 1'000'000; ++i) {
+    const std::uint64_t bits = next();
+    const double x = std::bit_cast<double>(bits);
+    // Half of them from the range angles come in, the other half anywhere.
+    const double a = (i & 1) != 0 ? x : std::ldexp(static_cast<double>(bits >> 11) * 0x1.0p-53 - 0.5, 1 + (i % 20));
+    const pm::SinCos sc = pm::sincos(a);
+    if (!std::isfinite(a)) {
+      ASSERT_TRUE(std::isnan(sc.sin) && std::isnan(sc.cos)) << a;
+    } else {
+      ASSERT_LE(std::fabs(sc.sin), 1.0) << a;
+      ASSERT_LE(std::fabs(sc.cos), 1.0) << a;
+      ASSERT_NEAR(sc.sin * sc.sin + sc.cos * sc.cos, 1.0, 1e-15) << a;
+      if (std::fabs(a) <= 5e5) {
+        worst = std::max({worst, ulps(sc.sin, sinl(a)), ulps(sc.cos, cosl(a))});
+      }
+    }
+    const double l = pm::log(std::fabs(x));
+    if (std::isnan(x)) {
+      ASSERT_TRUE(std::isnan(l));
+    } else if (std::fabs(x) > 0 && std::isfinite(x)) {
+      worst = std::max(worst, ulps(l, logl(std::fabs(x))));
+    }
+  }
+  EXPECT_LE(worst, 1.0);
+}
+
 TEST(PortableMath, SpecialValues) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
   EXPECT_EQ(std::bit_cast<std::uint64_t>(pm::sin(0.0)), 0U);
