@@ -26,7 +26,10 @@ Replayed replay_both(const Recorded& rec, const std::string& what) {
   Replayed r;
   behaviours::RobotContext ctx;
   std::string why;
-  EXPECT_TRUE(behaviours::make_context(rec.table, rec.cfg, rec.cfg.robots[0], ctx, why)) << why;
+  if (!behaviours::make_context(rec.table, rec.cfg, rec.cfg.robots[0], ctx, why)) {
+    ADD_FAILURE() << what << ": " << why;
+    return r;
+  }
   behaviours::EngineState state(rec.table);
   behaviours::Decision engine;
   behaviours::Decision hand;

@@ -323,7 +323,7 @@ void say_doubled(const char* who, std::uint64_t seen, const float* apart_mm, std
 }
 
 // Each camera more than drivers::kFarCameraOffsetMm off the cameras' mean, said once, when the
-// filter has learnt it (`said`: the cameras said).
+// filter has learnt it (`said`: the cameras said); of only two `cameras`, the pair, once.
 void say_offsets(const char* who, const drivers::CameraOffsets& offsets, std::uint32_t cameras, std::uint32_t& said) {
   for (const auto& line : drivers::camera_offset_news(offsets, said, cameras)) {
     std::cerr << who << ": warning: vision: " << line << "\n" << std::flush;
