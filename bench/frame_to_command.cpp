@@ -56,6 +56,16 @@ using namespace archangel;
 
 namespace {
 
+// A spin-wait hint, so the polling loop leaves the shared cache lines and the other hardware thread
+// alone between reads: PAUSE on x86-64, YIELD on arm64, nothing where there is none.
+inline void cpu_relax() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__) || defined(__arm__)
+  asm volatile("yield" ::: "memory");
+#endif
+}
+
 // The transport at the end of the path: records when the command reached it.
 class StampTransport final : public rt::Transport {
  public:
@@ -239,7 +249,7 @@ int main(int argc, char** argv) {
         continue;
       }
       if (!source.latest(*frame) || frame->frame_number == last) {  // poll, gently on the shared lines
-        __builtin_ia32_pause();
+        cpu_relax();
         continue;
       }
       last = frame->frame_number;

@@ -16,6 +16,12 @@ target_compile_definitions(archangel_test_support PUBLIC
   ARCHANGEL_CLI="$<TARGET_FILE:archangel>")
 target_link_libraries(archangel_test_support PUBLIC GTest::gtest GTest::gtest_main PRIVATE archangel_warnings)
 
+# Another CPU's build whose tests run under qemu (tools/cross-arm64.sh): the few checks of what the
+# emulator changes (the address space a limit applies to, a process's command line) know it.
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  add_compile_definitions(ARCHANGEL_TESTS_EMULATED=1)
+endif()
+
 function(archangel_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE archangel_test_support archangel_warnings)
@@ -81,12 +87,18 @@ if(NOT ARCHANGEL_SANITIZE)
   add_library(archangel_perturbed_libm MODULE support/perturbed_libm.cpp)
   target_link_libraries(archangel_perturbed_libm PRIVATE ${CMAKE_DL_LIBS})
   add_dependencies(challenge_tests archangel_perturbed_libm)
+  # Under qemu (a cross build) LD_PRELOAD would reach the emulator's own loader too, which cannot
+  # load an arm64 library and says so; QEMU_SET_ENV gives it to the emulated program only.
+  set(preload LD_PRELOAD)
+  if(CMAKE_CROSSCOMPILING_EMULATOR MATCHES "qemu")
+    set(preload QEMU_SET_ENV=LD_PRELOAD)
+  endif()
   add_test(NAME ChallengeDeterminism.WithLibmOneUlpOff
            COMMAND challenge_tests
                    --gtest_filter=ChallengeDeterminism.EveryChallengeCommandsAsItsGoldenRecordSays)
   set_tests_properties(ChallengeDeterminism.WithLibmOneUlpOff PROPERTIES
     LABELS integration
-    ENVIRONMENT "LD_PRELOAD=$<TARGET_FILE:archangel_perturbed_libm>;ARCHANGEL_EXPECT_PERTURBED_LIBM=1"
+    ENVIRONMENT "${preload}=$<TARGET_FILE:archangel_perturbed_libm>;ARCHANGEL_EXPECT_PERTURBED_LIBM=1"
     PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] 1 test\\."
     FAIL_REGULAR_EXPRESSION "FAILED;cannot be preloaded")
 endif()

@@ -804,7 +804,9 @@ namespace {
 Recording collect(RecordingReader& reader) {
   Recording r;
   r.version = reader.version();
-  r.robots = reader.robots();
+  // Copied into the empty vector: a copy assignment here made GCC 12 for arm64 see a null string in
+  // the elements it would destroy first (-Wnull-dereference, a false positive at -O3).
+  r.robots.assign(reader.robots().begin(), reader.robots().end());
   r.origin = reader.origin();
   r.records_at = reader.records_at();
   while (reader.next()) {

@@ -534,7 +534,9 @@ TEST(Cli, CheckSaysWhatFlattenWouldRefuseAndWhenThereIsNoWorkBound) {
             nlohmann::json({{"not_computed", "the tree under 'level0' is deeper than the engine descends"}}));
 }
 
-#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)  // they reserve terabytes of address space
+// Not with the sanitizers, which reserve terabytes of address space, nor under qemu, where the
+// limit is the emulator's, which reserves 128 MB for its translated code before the program starts.
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__) && !defined(ARCHANGEL_TESTS_EMULATED)
 // A command that needs more memory than the process may have says so, and where the limit may
 // come from, instead of calling it a bug of ours.
 TEST(Cli, OutOfMemoryIsSaidAsSuchNotAsAnInternalError) {

@@ -1164,8 +1164,12 @@ TEST_F(Daemon, RunsAgainstTheIoxRoudiDaemon) {
     EXPECT_EQ(vision.status, 1) << vision.err;
     EXPECT_NE(vision.err.find("another process publishes world frames on this RouDi"), std::string::npos)
         << vision.err;
-    EXPECT_NE(twin.err.find("`" ARCHANGEL_CLI " run --config " + path + " --seconds 8`"), std::string::npos)
-        << "names the process that has the name: " << twin.err;
+#ifndef ARCHANGEL_TESTS_EMULATED
+    const std::string twin_command = "`" ARCHANGEL_CLI " run --config " + path + " --seconds 8`";
+#else  // the kernel runs it through qemu's binfmt entry: `/usr/libexec/qemu-binfmt/... CLI CLI run ...`
+    const std::string twin_command = " " ARCHANGEL_CLI " run --config " + path + " --seconds 8`";
+#endif
+    EXPECT_NE(twin.err.find(twin_command), std::string::npos) << "names the process that has the name: " << twin.err;
     runner.join();
   }
   ASSERT_EQ(daemon.status, 0) << daemon.err;
