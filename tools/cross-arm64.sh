@@ -75,7 +75,8 @@ if [ ! -x "$roudi/usr/bin/iox-roudi" ] || [ "$(cat "$roudi/version" 2>/dev/null)
    rm -f iceoryx_*_arm64.deb)
   echo "$want" > "$roudi/version"
 fi
-file build/arm64/archangel
+machine=$(readelf -h build/arm64/archangel | awk -F: '/Machine/ {sub(/^ +/, "", $2); print $2}')
+echo "cross-arm64: built build/arm64/archangel for $machine"
 
 case "${1:-}" in
   build) exit 0 ;;
