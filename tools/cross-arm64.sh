@@ -6,7 +6,8 @@
 # commands, bit for bit, on either CPU (docs/deployment.md, "Another CPU"). Idempotent.
 #
 #   tools/cross-arm64.sh            install, build, run every test
-#   tools/cross-arm64.sh build      install and build only (build/arm64: copy bin/ to the robot PC)
+#   tools/cross-arm64.sh build      install and build only (build/arm64/archangel)
+#   tools/cross-arm64.sh package    install, build and make the tarball an arm64 machine installs
 #   tools/cross-arm64.sh -- ARGS    install, build, run ctest with ARGS (e.g. -R ChallengeDeterminism)
 set -euo pipefail
 
@@ -78,9 +79,38 @@ fi
 machine=$(readelf -h build/arm64/archangel | awk -F: '/Machine/ {sub(/^ +/, "", $2); print $2}')
 echo "cross-arm64: built build/arm64/archangel for $machine"
 
+# What an arm64 machine installs: `cmake --install` into /usr/local (bin/archangel and, beside it,
+# share/archangel: the configurations, challenges, behaviours and systemd units naming the binary
+# there) as one tarball, with the Debian packages the program needs there (those that hold the
+# libraries it is linked with, and iceoryx for iox-roudi) in share/archangel/debian-packages.txt.
+package() {
+  local stage=build/arm64/package
+  local version
+  version=$(sed -n 's/^CMAKE_PROJECT_VERSION:STATIC=//p' build/arm64/CMakeCache.txt)
+  rm -rf "$stage" && mkdir -p "$stage/root"
+  DESTDIR="$here/$stage/root" cmake --install build/arm64 --prefix /usr/local >/dev/null
+  local needed=() lib owner
+  for lib in $(readelf -d build/arm64/archangel | sed -n 's/.*Shared library: \[\(.*\)\]$/\1/p'); do
+    owner=$(dpkg -S "*/aarch64-linux-gnu/$lib" 2>/dev/null | sed -n 's/^\([^:]*\):arm64: .*/\1/p' | head -1)
+    if [ -z "$owner" ]; then
+      echo "cross-arm64: error: no arm64 package holds $lib, which build/arm64/archangel needs" >&2
+      exit 1
+    fi
+    needed+=("$owner")
+  done
+  printf '%s\n' "${needed[@]}" iceoryx | sort -u > "$stage/root/usr/local/share/archangel/debian-packages.txt"
+  local tarball="build/arm64/archangel-$version-arm64.tar.gz"
+  tar -C "$stage/root" --owner=0 --group=0 -czf "$tarball" usr
+  echo "cross-arm64: $tarball; on the arm64 machine (Debian 12):"
+  echo "  sudo apt-get install $(paste -sd ' ' "$stage/root/usr/local/share/archangel/debian-packages.txt")"
+  echo "  sudo tar -C / --no-overwrite-dir -xzf $(basename "$tarball")    # /usr/local/bin/archangel, /usr/local/share/archangel/"
+  echo "  then docs/deployment.md from section 1's copy into /etc/archangel"
+}
+
 case "${1:-}" in
   build) exit 0 ;;
+  package) package ;;
   --) shift; exec ctest --preset arm64 -j "$jobs" "$@" ;;
   "") exec ctest --preset arm64 -j "$jobs" ;;
-  *) echo "usage: tools/cross-arm64.sh [build | -- CTEST_ARGS...]" >&2; exit 2 ;;
+  *) echo "usage: tools/cross-arm64.sh [build | package | -- CTEST_ARGS...]" >&2; exit 2 ;;
 esac
