@@ -16,32 +16,17 @@ cd "$here"
 
 sudo=""
 [ "$(id -u)" -eq 0 ] || sudo="sudo"
-export DEBIAN_FRONTEND=noninteractive
 
-# The host's own build tools and header-only packages, as for the native build.
-tools/setup.sh deps
-
+# The host's own build tools and header-only packages, as for the native build, and the cross
+# compiler, qemu and the arm64 builds of the libraries beside the host's (multiarch).
 host=(crossbuild-essential-arm64 qemu-user qemu-user-binfmt)
 target=(libexpat1-dev libboost-dev libiceoryx-posh-dev libiceoryx-hoofs-dev libiceoryx-introspection-dev
         libacl1-dev libgtest-dev libgmock-dev libbenchmark-dev libprotobuf-dev libfmt-dev)
-missing=()
-for p in "${host[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-for p in "${target[@]}"; do
-  dpkg-query -W -f='${Status}' "$p:arm64" 2>/dev/null | grep -q "install ok installed" || missing+=("$p:arm64")
-done
-if [ ${#missing[@]} -eq 0 ]; then
-  echo "cross-arm64: all $((${#host[@]} + ${#target[@]})) packages present"
-else
-  if ! dpkg --print-foreign-architectures | grep -qx arm64; then
-    echo "cross-arm64: adding the arm64 architecture to dpkg (multiarch)"
-    $sudo dpkg --add-architecture arm64
-  fi
-  echo "cross-arm64: installing ${missing[*]}"
-  $sudo apt-get update -qq
-  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if ! dpkg --print-foreign-architectures | grep -qx arm64; then
+  echo "cross-arm64: adding the arm64 architecture to dpkg (multiarch)"
+  $sudo dpkg --add-architecture arm64
 fi
+tools/setup.sh deps "${host[@]}" "${target[@]/%/:arm64}"
 
 # The tests that start the `archangel` program (the command line's, the daemon's) exec an arm64
 # binary: the kernel hands it to qemu when binfmt_misc knows the format. qemu-user-binfmt ships the

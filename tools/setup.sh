@@ -5,7 +5,7 @@
 #
 #   tools/setup.sh demo   install, build (Release) and run the main job
 #   tools/setup.sh test   install, build (Release, fuzzers, ThreadSanitizer) and run every test
-#   tools/setup.sh deps   install only
+#   tools/setup.sh deps [PKG...]   install only (and these packages too; `name:arm64` for another CPU's)
 set -euo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -42,6 +42,8 @@ jobs=$(nproc 2>/dev/null || echo 2)
 
 case "${1:-}" in
   deps)
+    shift
+    packages+=("$@")
     install_packages ;;
   demo)
     install_packages
