@@ -54,32 +54,39 @@ void KindCommandGenerator::generate(const behaviours::Intent& intent, const beha
   out.vx = motion.vx;
   out.vy = motion.vy;
   out.omega = motion.omega;
-  if (intent.kick != KickType::none) {
-    if (kind_.kicker) {
-      out.kick = shm::KickCommand::flat;
-      out.kick_speed = kind_.kick_speed;
-    } else {
-      out.duration_us = kind_.kick_duration_us;
+  const bool kicks = intent.kick == KickType::forward || intent.kick == KickType::straight;
+  if (kind_.kicker && kicks) {
+    out.kick = shm::KickCommand::flat;
+    out.kick_speed = kind_.kick_speed;
+    // A kicker fires when the ball is at it: a state that kicks without driving anywhere (the
+    // thesis's sets, written for robots whose kick is a burst) drives ahead onto the ball.
+    if (intent.motion == behaviours::Intent::Motion::hold) {
+      out.vx = kind_.max_speed;
       out.vy = 0;
       out.omega = 0;
-      switch (intent.kick) {
-        case KickType::forward:
-        case KickType::straight: out.vx = kind_.max_speed; break;
-        case KickType::reverse: out.vx = -kind_.max_speed; break;
-        case KickType::spin_left:
-        case KickType::spin_right: {
-          const float sign = intent.kick == KickType::spin_left ? 1.0F : -1.0F;
-          out.omega = sign * kind_.max_omega;
-          // A drive that cannot turn on the spot spins as tightly as it can.
-          out.vx = kind_.min_turn_radius > 0 ? kind_.max_omega * kind_.min_turn_radius : 0.0F;
-          if (kind_.min_turn_radius > 0 && out.vx > kind_.max_speed) {
-            out.vx = kind_.max_speed;
-            out.omega = sign * kind_.max_speed / kind_.min_turn_radius;
-          }
-          break;
+    }
+  } else if (intent.kick != KickType::none) {
+    // A burst of driving; for a kicker robot too when the kick is not one of its kicker's.
+    out.duration_us = kind_.kick_duration_us;
+    out.vy = 0;
+    out.omega = 0;
+    switch (intent.kick) {
+      case KickType::forward:
+      case KickType::straight: out.vx = kind_.max_speed; break;
+      case KickType::reverse: out.vx = -kind_.max_speed; break;
+      case KickType::spin_left:
+      case KickType::spin_right: {
+        const float sign = intent.kick == KickType::spin_left ? 1.0F : -1.0F;
+        out.omega = sign * kind_.max_omega;
+        // A drive that cannot turn on the spot spins as tightly as it can.
+        out.vx = kind_.min_turn_radius > 0 ? kind_.max_omega * kind_.min_turn_radius : 0.0F;
+        if (kind_.min_turn_radius > 0 && out.vx > kind_.max_speed) {
+          out.vx = kind_.max_speed;
+          out.omega = sign * kind_.max_speed / kind_.min_turn_radius;
         }
-        case KickType::none: break;
+        break;
       }
+      case KickType::none: break;
     }
   }
   motor_levels(out);

@@ -126,6 +126,21 @@ TEST(ChallengeAcceptance, GoalScoringFiveGoalsIn300sAndThreePastAStaticKeeper) {
   }
 }
 
+// The goal-scoring set on the kind config/control-pc.xml drives in grSim: SSL-style robots with a
+// kicker (config/defaults.xml, "ssl"). Its kickForward kicks from a state that drives nowhere, as
+// the thesis's Lego robots kicked by driving; a kicker fires only with the ball at it, so until the
+// command generator drove such a robot onto the ball it stood beside the ball (0 goals in 120 s).
+TEST(ChallengeAcceptance, GoalScoringFiveGoalsIn300sWithKickerRobotsToo) {
+  auto l = load("goal_scoring");
+  ASSERT_NE(l.cfg.kind("ssl"), nullptr);
+  ASSERT_TRUE(l.cfg.kind("ssl")->kicker);
+  for (auto& r : l.cfg.robots) r.kind = "ssl";
+  for (int s = 1; s <= 5; ++s) {
+    const auto score = run(l, s);
+    EXPECT_GE(score.goals, 5u) << "seed " << s << ": " << score.summary();
+  }
+}
+
 TEST(ChallengeAcceptance, PassingSixPassesIn300s) {
   const auto l = load("passing");
   for (int s = 1; s <= kSeeds; ++s) {

@@ -291,13 +291,86 @@ TEST(CommandGenerators, KicksAreBurstsWithoutAKickerAndKicksWithOne) {
   ssl.kick_speed = 4000;
   drivers::KindCommandGenerator k(ssl);
   in.kick = behaviours::KickType::forward;
+  in.motion = behaviours::Intent::Motion::go_to;  // a kick while driving: the drive is the author's
   behaviours::MotionOutput m;
   m.vx = 300;
+  m.vy = 40;
   k.generate(in, m, c);
   EXPECT_EQ(c.kick, shm::KickCommand::flat);
   EXPECT_EQ(c.kick_speed, 4000);
   EXPECT_EQ(c.vx, 300);
+  EXPECT_EQ(c.vy, 40);
   EXPECT_EQ(c.duration_us, 0u);
+}
+
+// The thesis's sets kick from a state that drives nowhere (kickForward's "kick"), written for
+// robots whose kick is a burst. A kicker fires only with the ball at it, so such a robot stood
+// beside the ball with its kicker armed (goal scoring in the simulator with the grSim kind of
+// config/control-pc.xml: 0 goals in 120 s); it drives ahead onto the ball. Backing up and the spin
+// kicks are not the kicker's: they are bursts, as for any robot.
+TEST(CommandGenerators, AKickerRobotDrivesOntoTheBallAndBacksUpAndSpinsAsOthersDo) {
+  config::RobotKindConfig ssl;
+  ssl.kicker = true;
+  ssl.kick_speed = 4000;
+  ssl.max_speed = 2000;
+  ssl.max_omega = 6;
+  drivers::KindCommandGenerator k(ssl);
+  behaviours::Intent in;  // holds
+  in.kick = behaviours::KickType::straight;
+  behaviours::MotionOutput m;
+  m.omega = 0.5F;
+  shm::Command c;
+  k.generate(in, m, c);
+  EXPECT_EQ(c.kick, shm::KickCommand::flat);
+  EXPECT_EQ(c.kick_speed, 4000);
+  EXPECT_EQ(c.vx, 2000);
+  EXPECT_EQ(c.vy, 0);
+  EXPECT_EQ(c.omega, 0);
+  EXPECT_EQ(c.duration_us, 0u) << "decided again next cycle: it drives on only while it kicks";
+  in.kick = behaviours::KickType::reverse;
+  k.generate(in, m, c);
+  EXPECT_EQ(c.kick, shm::KickCommand::none);
+  EXPECT_EQ(c.kick_speed, 0);
+  EXPECT_EQ(c.vx, -2000);
+  EXPECT_EQ(c.duration_us, ssl.kick_duration_us);
+  in.kick = behaviours::KickType::spin_right;
+  in.motion = behaviours::Intent::Motion::go_to;
+  m.vx = 500;
+  k.generate(in, m, c);
+  EXPECT_EQ(c.kick, shm::KickCommand::none);
+  EXPECT_EQ(c.vx, 0) << "holonomic: on the spot";
+  EXPECT_EQ(c.omega, -6);
+  EXPECT_EQ(c.duration_us, ssl.kick_duration_us);
+}
+
+TEST(CommandGenerators, SpinKicksAreOnTheSpotOrAsTightATurnAsTheDriveAllows) {
+  config::RobotKindConfig lego;
+  lego.max_omega = 4;
+  drivers::KindCommandGenerator g(lego);
+  behaviours::Intent in;
+  in.kick = behaviours::KickType::spin_left;
+  shm::Command c;
+  g.generate(in, {}, c);
+  EXPECT_EQ(c.vx, 0);
+  EXPECT_EQ(c.omega, 4);
+  EXPECT_EQ(c.duration_us, lego.kick_duration_us);
+  config::RobotKindConfig tank;
+  tank.drive = config::Drive::differential;
+  tank.max_speed = 500;
+  tank.max_omega = 3;
+  tank.min_turn_radius = 120;
+  drivers::KindCommandGenerator t(tank);
+  t.generate(in, {}, c);
+  EXPECT_FLOAT_EQ(c.vx, 360);  // 3 rad/s on a 120 mm radius
+  EXPECT_EQ(c.omega, 3);
+  in.kick = behaviours::KickType::spin_right;
+  tank.min_turn_radius = 200;  // 3 rad/s would need 600 mm/s: the speed is the limit
+  drivers::KindCommandGenerator wide(tank);
+  wide.generate(in, {}, c);
+  EXPECT_EQ(c.vx, 500);
+  EXPECT_FLOAT_EQ(c.omega, -2.5F);
+  EXPECT_GT(c.motor[1], 0) << "both tracks ahead: a turn, not a spin on the spot";
+  EXPECT_GT(c.motor[0], c.motor[1]) << "clockwise: the left track faster than the right";
 }
 
 TEST(CommandGenerators, MotorLevelsForOmniWheelsAndTracks) {

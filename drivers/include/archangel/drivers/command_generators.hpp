@@ -5,7 +5,11 @@
 //  - no kicker (the Lego robots, the IR tanks): a kick is a burst of driving at full speed for the
 //    kick duration (forward/straight: ahead; reverse: back; spin kicks: on the spot, or as tight a
 //    turn as the drive allows), carried by a command with that duration;
-//  - a kicker (SSL-style robots, grSim): the kick speed goes with the ordinary motion command.
+//  - a kicker (SSL-style robots, grSim): a forward or straight kick arms the kicker (the kick speed
+//    goes with the motion command). A kicker fires only with the ball at it, so a kick from a state
+//    that drives nowhere (the thesis's sets kick so, written for robots whose kick is a burst)
+//    drives ahead at full speed onto the ball; with a goto the robot drives as the goto says.
+//    Backing up and the spin kicks are not the kicker's: they are bursts, as for the other kinds.
 // Every command also carries per-motor power levels (-7..7) for motor-level links (Power
 // Functions, RCX): four omni wheels at 45/135/225/315 degrees for a holonomic drive, left and right
 // tracks for a differential drive.
