@@ -136,6 +136,79 @@ TEST(TableFile, OversizedAndForeignFilesAreRejectedWithTheReason) {
   EXPECT_NE(why.find("truncated"), std::string::npos) << why;
 }
 
+// A file edited after it was written (a bad writer, a hostile file) with its payload size and CRC
+// made right again: the section reader says at which byte, and of which section, what is wrong.
+std::vector<std::uint8_t> resealed(std::vector<std::uint8_t> bytes) {
+  const std::uint64_t payload = bytes.size() - kTableHeaderBytes;
+  for (std::size_t i = 0; i < 8; ++i) bytes[24 + i] = static_cast<std::uint8_t>(payload >> (8 * i));
+  for (std::size_t i = 32; i < 36; ++i) bytes[i] = 0;
+  const std::uint32_t crc = crc32(bytes);
+  for (std::size_t i = 0; i < 4; ++i) bytes[32 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  return bytes;
+}
+std::uint32_t u32_at(const std::vector<std::uint8_t>& b, std::size_t at) {
+  return static_cast<std::uint32_t>(b[at]) | static_cast<std::uint32_t>(b[at + 1]) << 8 |
+         static_cast<std::uint32_t>(b[at + 2]) << 16 | static_cast<std::uint32_t>(b[at + 3]) << 24;
+}
+void set_u32(std::vector<std::uint8_t>& b, std::size_t at, std::uint32_t v) {
+  for (std::size_t i = 0; i < 4; ++i) b[at + i] = static_cast<std::uint8_t>(v >> (8 * i));
+}
+
+TEST(TableFile, CorruptSectionsUnderAValidCrcSayWhereAndWhat) {
+  const auto good = serialize(library_table());
+  std::string why;
+  ASSERT_TRUE(deserialize(resealed(good), why)) << why;  // resealing alone changes nothing
+  // The first section of fixed-size elements (a section: tag, entries, element size, then the
+  // elements; strings, of element size 0, each with its length first).
+  std::size_t first = kTableHeaderBytes;
+  while (u32_at(good, first + 8) == 0) {
+    std::size_t at = first + 12;
+    for (std::uint32_t n = u32_at(good, first + 4); n > 0; --n) at += 4 + u32_at(good, at);
+    first = at;
+    ASSERT_LT(first + 12, good.size());
+  }
+  const std::string tag(good.begin() + static_cast<std::ptrdiff_t>(first),
+                        good.begin() + static_cast<std::ptrdiff_t>(first) + 4);
+  const std::uint32_t size = u32_at(good, first + 8);
+
+  auto count = good;
+  set_u32(count, 36, 13);
+  EXPECT_FALSE(deserialize(resealed(count), why));
+  EXPECT_NE(why.find("13 sections, expected 14"), std::string::npos) << why;
+
+  auto renamed = good;
+  renamed[first] = 'Q';
+  EXPECT_FALSE(deserialize(resealed(renamed), why));
+  EXPECT_NE(why.find("at byte " + std::to_string(first + 12) + ": expected section " + tag + ", found Q" +
+                     tag.substr(1)),
+            std::string::npos)
+      << why;
+
+  auto element = good;
+  set_u32(element, first + 8, size + 4);
+  EXPECT_FALSE(deserialize(resealed(element), why));
+  EXPECT_NE(why.find("section " + tag + ": element size " + std::to_string(size + 4) + ", expected " +
+                     std::to_string(size)),
+            std::string::npos)
+      << why;
+
+  auto many = good;
+  set_u32(many, first + 4, 0x7FFFFFFF);
+  EXPECT_FALSE(deserialize(resealed(many), why));
+  EXPECT_NE(why.find("section " + tag + " has 2147483647 entries: the limit is "), std::string::npos) << why;
+
+  auto cut = good;  // the last section loses its last byte; the header is made to agree
+  cut.pop_back();
+  EXPECT_FALSE(deserialize(resealed(cut), why));
+  EXPECT_NE(why.find("corrupt table file at byte "), std::string::npos) << why;
+  EXPECT_NE(why.find("truncated"), std::string::npos) << why;
+
+  auto longer = good;
+  longer.insert(longer.end(), {1, 2, 3});
+  EXPECT_FALSE(deserialize(resealed(longer), why));
+  EXPECT_NE(why.find("3 unused bytes after the last section"), std::string::npos) << why;
+}
+
 // serialize() writes a correct CRC, so a table edited in memory gives a file whose only fault is
 // the edited index: the loader's bounds checks, not the CRC, must catch it.
 std::vector<std::uint8_t> with_fixed_crc(const Table& t) { return serialize(t); }
