@@ -316,6 +316,17 @@ TEST(Cli, CheckConfigSaysWhatTheDaemonWouldRefuseAndWhere) {
   EXPECT_EQ(cli({"check", "--config", empty}).err.rfind(
                 empty + ": error: the configuration has no <robot> to control [daemon-refuses]\n", 0),
             0U);
+  // The simulator as the world without a scenario, and a robot with no way to reach it.
+  const std::string unlinked = (dir / "unlinked.xml").string();
+  std::ofstream(unlinked) << "<archangel>\n  <include file=\"" << source_dir() << "/config/defaults.xml\"/>\n"
+                          << "  <behaviours path=\"" << test::library_dir() << "/goal_scoring\"/>\n"
+                          << "  <vision source=\"sim\"/>\n"
+                          << "  <robot name=\"striker\" team=\"blue\" id=\"0\" kind=\"lego\" root=\"shooting\"/>\n"
+                          << "</archangel>\n";
+  EXPECT_EQ(cli({"check", "--config", unlinked}).err,
+            unlinked + ":4:3: error: <vision source=\"sim\"> runs the field simulator, which needs a <challenge> "
+                       "scenario [daemon-refuses]\n" +
+                unlinked + ":5:3: error: robot 'striker' has no <link> [daemon-refuses]\n2 error(s), 0 warning(s)\n");
   // `run` refuses the same, said the same way, before it connects to shared memory (no RouDi runs
   // here) or opens a device.
   const auto no_robot = cli({"run", "--config", empty, "--seconds", "1"});
