@@ -14,6 +14,7 @@ option(ARCHANGEL_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ARCHANGEL_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(ARCHANGEL_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
 set(ARCHANGEL_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined | thread")
+option(ARCHANGEL_COVERAGE "Instrument for gcov line coverage (tools/coverage.sh; GCC)" OFF)
 
 # One interface target carries the project's warning policy; only our own targets link it.
 add_library(archangel_warnings INTERFACE)
@@ -41,6 +42,15 @@ if(ARCHANGEL_SANITIZE)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(archangel_warnings INTERFACE -Wno-maybe-uninitialized)
   endif()
+endif()
+if(ARCHANGEL_COVERAGE)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    message(FATAL_ERROR "ARCHANGEL_COVERAGE needs GCC (gcov); use the 'coverage' preset")
+  endif()
+  # -O1: the lockstep challenge runs stay fast, and lines still map to code. Atomic counters: the
+  # threaded tests count every thread's lines.
+  add_compile_options(--coverage -O1 -fprofile-update=atomic)
+  add_link_options(--coverage)
 endif()
 if(ARCHANGEL_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
