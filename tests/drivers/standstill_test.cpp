@@ -6,6 +6,7 @@
 #include <vector>
 
 #include <archangel/drivers/control_pc.hpp>
+#include <archangel/drivers/vision_receiver.hpp>
 
 namespace archangel::drivers {
 namespace {
@@ -127,6 +128,38 @@ struct AnswerFeed {
     }
   }
 };
+
+// Why the robots stand, from what the receiver heard since the last fresh frame (or the start):
+// each cause in the order the daemon tries them, and nothing when none explains it.
+TEST(StandstillWhy, EachCauseOfWhatWasHeardIsSaidAndNoneWhenNoneExplainsIt) {
+  VisionHeard h;
+  h.at = "UDP 224.5.23.2:10020";
+  h.foreign = "192.168.1.7 sends too";
+  h.nothing_heard = "is grSim sending there?";
+  h.then = {7, 100, 4, 1, 0};
+  h.now = h.then;
+  EXPECT_EQ(why_from_heard(h, false), "nothing has come on UDP 224.5.23.2:10020: is grSim sending there?");
+  EXPECT_EQ(why_from_heard(h, true), "nothing has come on UDP 224.5.23.2:10020 since the last fresh frame: the "
+                                     "vision system (ssl-vision, grSim) stopped sending, or the network between");
+  h.now.foreign += 5;
+  EXPECT_EQ(why_from_heard(h, true), "only datagrams of another sender came on UDP 224.5.23.2:10020: 192.168.1.7 sends too");
+  h.now.packets += 10;
+  h.now.bad += 10;
+  EXPECT_EQ(why_from_heard(h, true), "none of the 10 datagrams on UDP 224.5.23.2:10020 was an SSL-Vision packet "
+                                     "(malformed or oversized): is another program sending to this port?");
+  h.now.bad -= 2;
+  h.now.unpublished += 3;
+  EXPECT_EQ(why_from_heard(h, true).rfind("3 frames found no shared-memory chunk: RouDi's pools are used up", 0), 0U);
+  h.now.unpublished = h.then.unpublished;
+  EXPECT_EQ(why_from_heard(h, true), "10 SSL-Vision packets came on UDP 224.5.23.2:10020 but none with a detection "
+                                     "(geometry only: is ssl-vision's capture running?)");
+  h.cameras = 0b11;
+  h.cameras_silent = 0b11;
+  EXPECT_EQ(why_from_heard(h, true), describe_silent_cameras(0b11, 0b11, 1000));
+  EXPECT_NE(why_from_heard(h, true), "");
+  h.cameras_silent = 0b01;  // camera 1 still sends: what was heard does not explain the standstill
+  EXPECT_EQ(why_from_heard(h, true), "");
+}
 
 TEST(AnswerWatch, AFarEndThatNeverAnswersIsSaidOnceAfterItsTime) {
   AnswerFeed f;
