@@ -288,6 +288,15 @@ std::string expat_message(const ParseContext& ctx, XML_Error code, std::size_t o
       return "mismatched closing tag: expected " + open_element();
     case XML_ERROR_INVALID_TOKEN: {
       std::string m = "not well-formed XML";
+      if (offset >= 2 && offset <= ctx.text.size() && ctx.text.compare(offset - 2, 2, "--") == 0) {
+        // "--" ends a comment only as "-->": inside one (a command line's option, often) it is an error.
+        const std::size_t open = ctx.text.rfind("<!--", offset - 2);
+        if (open != std::string::npos && ctx.text.find("-->", open + 4) >= offset - 2) {
+          return m + ": '--' inside a comment (from line " +
+                 std::to_string(1 + std::count(ctx.text.begin(), ctx.text.begin() + static_cast<std::ptrdiff_t>(open), '\n')) +
+                 "): a comment may not hold two hyphens in a row before its end '-->'";
+        }
+      }
       if (offset < ctx.text.size()) {
         const char c = ctx.text[offset];
         if (c == '<') return m + ": '<' must start a tag name, a comment or </closing-tag>";
