@@ -32,7 +32,7 @@ echo "== archangel replay $recording   (every cycle the daemon ran, replayed and
 "$archangel" replay "$recording" 2> >(grep --line-buffered -v '^Log level' >&2)
 echo
 echo "== archangel sim --challenge NAME   (each thesis challenge lockstep, its shipped behaviours, seed 1)"
-for challenge in racetrack treasure_hunt treasure_hunt_tank obstacle_run goal_scoring goal_scoring_keeper passing; do
+for challenge in racetrack treasure_hunt treasure_hunt_tank obstacle_run goal_scoring goal_scoring_keeper goal_scoring_ssl passing; do
   "$archangel" sim --challenge "$challenge"
 done
 echo

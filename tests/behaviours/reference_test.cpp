@@ -100,7 +100,7 @@ TEST_P(EveryChallenge, EveryRobotDecidesAsTheDocumentSaysOnRecordedFrames) {
 
 INSTANTIATE_TEST_SUITE_P(Shipped, EveryChallenge,
                          ::testing::Values("racetrack", "treasure_hunt", "treasure_hunt_tank", "obstacle_run",
-                                           "goal_scoring", "goal_scoring_keeper", "passing"));
+                                           "goal_scoring", "goal_scoring_keeper", "goal_scoring_ssl", "passing"));
 
 TEST(ReferenceEngine, EveryLibraryBehaviourAsRootAndNoRootOnRandomScenes) {
   config::Diagnostics d;

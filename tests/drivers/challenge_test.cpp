@@ -126,16 +126,17 @@ TEST(ChallengeAcceptance, GoalScoringFiveGoalsIn300sAndThreePastAStaticKeeper) {
   }
 }
 
-// The goal-scoring set on the kind config/control-pc.xml drives in grSim: SSL-style robots with a
-// kicker (config/defaults.xml, "ssl"). Its kickForward kicks from a state that drives nowhere, as
-// the thesis's Lego robots kicked by driving; a kicker fires only with the ball at it, so until the
-// command generator drove such a robot onto the ball it stood beside the ball (0 goals in 120 s).
+// The goal-scoring set on the kind config/control-pc.xml drives in grSim (goal_scoring_ssl):
+// SSL-style robots with a kicker (config/defaults.xml, "ssl"). Its kickForward kicks from a state
+// that drives nowhere, as the thesis's Lego robots kicked by driving; a kicker fires only with the
+// ball at it, so until the command generator drove such a robot onto the ball it stood beside the
+// ball (0 goals in 300 s on every seed).
 TEST(ChallengeAcceptance, GoalScoringFiveGoalsIn300sWithKickerRobotsToo) {
-  auto l = load("goal_scoring");
-  ASSERT_NE(l.cfg.kind("ssl"), nullptr);
-  ASSERT_TRUE(l.cfg.kind("ssl")->kicker);
-  for (auto& r : l.cfg.robots) r.kind = "ssl";
-  for (int s = 1; s <= 5; ++s) {
+  const auto l = load("goal_scoring_ssl");
+  ASSERT_EQ(l.cfg.robots.size(), 1U);
+  ASSERT_NE(l.cfg.kind(l.cfg.robots[0].kind), nullptr);
+  ASSERT_TRUE(l.cfg.kind(l.cfg.robots[0].kind)->kicker);
+  for (int s = 1; s <= kSeeds; ++s) {
     const auto score = run(l, s);
     EXPECT_GE(score.goals, 5u) << "seed " << s << ": " << score.summary();
   }
@@ -519,7 +520,7 @@ TEST(ChallengeDeterminism, EveryChallengeCommandsAsItsGoldenRecordSays) {
   std::ostringstream got;
   got << "# challenge seed seconds cycles command_hash headline (tests/drivers/challenge_test.cpp)\n";
   for (const char* c : {"racetrack", "treasure_hunt", "treasure_hunt_tank", "obstacle_run", "goal_scoring",
-                        "goal_scoring_keeper", "passing"}) {
+                        "goal_scoring_keeper", "goal_scoring_ssl", "passing"}) {
     const auto l = load(c);
     for (const std::uint64_t seed : {1U, 2U}) {
       RunOptions options;

@@ -87,7 +87,7 @@ TEST_P(NoAllocation, TenThousandControlCyclesAllocateNothing) {
 
 INSTANTIATE_TEST_SUITE_P(EveryChallenge, NoAllocation,
                          ::testing::Values("racetrack", "treasure_hunt", "treasure_hunt_tank", "obstacle_run",
-                                           "goal_scoring", "goal_scoring_keeper", "passing"));
+                                           "goal_scoring", "goal_scoring_keeper", "goal_scoring_ssl", "passing"));
 
 // The real threads: the control thread (engine, motion, generators, queue pushes, cycle reports)
 // and the sender threads (queue drains, sequencers, transport writes, the final stops) allocate

@@ -381,7 +381,7 @@ void add_sim(CLI::App& app, Runner& run) {
   auto* cmd = app.add_subcommand("sim", "run a thesis challenge in the simulator and print its score");
   cmd->add_option("--challenge", a->challenge,
                   "racetrack, treasure_hunt, treasure_hunt_tank, obstacle_run, goal_scoring, goal_scoring_keeper, "
-                  "passing, or a challenge file")
+                  "goal_scoring_ssl, passing, or a challenge file")
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "random seed (placements, vision noise)")->check(whole_number())->each([a](const std::string&) {
     a->seed_given = true;
