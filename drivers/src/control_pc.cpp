@@ -138,10 +138,20 @@ std::vector<ConfigurationProblem> configuration_problems(const config::SystemCon
     out.push_back(
         {cfg.vision.loc, "<vision source=\"sim\"> runs the field simulator, which needs a <challenge> scenario"});
   }
+  // A challenge scenario (config/challenges/) is not a daemon's configuration by itself: its robots
+  // drive in the simulator, which the daemon runs only with <vision source="sim">. Said once.
+  const auto sim_link = [](const config::RobotConfig& r) { return r.link.type == config::LinkType::sim; };
+  const bool scenario = !simulated && cfg.challenge && !cfg.robots.empty() && std::all_of(cfg.robots.begin(), cfg.robots.end(), sim_link);
+  if (scenario) {
+    const std::string file = cfg.files.empty() ? std::string("FILE") : cfg.files.front();
+    out.push_back({std::nullopt, "a challenge scenario, whose robots drive in the simulator: `archangel sim --challenge " +
+                                     file + "` runs it; the daemon runs it from a configuration that includes it "
+                                     "and adds <vision source=\"sim\">, as config/control-pc-sim.xml does"});
+  }
   for (const auto& r : cfg.robots) {
     if (r.link.type == config::LinkType::none) {
       out.push_back({r.loc, "robot '" + r.name + "' has no <link>"});
-    } else if ((r.link.type == config::LinkType::sim) != simulated) {
+    } else if (!scenario && (r.link.type == config::LinkType::sim) != simulated) {
       out.push_back({r.loc, "robot '" + r.name + "': " +
                                 (simulated ? "with <vision source=\"sim\"> every robot's <link> is type=\"sim\""
                                            : "a <link type=\"sim\"> needs <vision source=\"sim\">")});

@@ -316,6 +316,13 @@ TEST(Cli, CheckConfigSaysWhatTheDaemonWouldRefuseAndWhere) {
   EXPECT_EQ(cli({"check", "--config", empty}).err.rfind(
                 empty + ": error: the configuration has no <robot> to control [daemon-refuses]\n", 0),
             0U);
+  // A challenge scenario is not a daemon's configuration by itself: said once, with what runs it.
+  const std::string scenario = source_dir() + "/config/challenges/passing.xml";
+  EXPECT_EQ(cli({"check", "--config", scenario}).err,
+            scenario + ": error: a challenge scenario, whose robots drive in the simulator: `archangel sim "
+                       "--challenge " + scenario + "` runs it; the daemon runs it from a configuration that includes "
+                       "it and adds <vision source=\"sim\">, as config/control-pc-sim.xml does [daemon-refuses]\n"
+                       "1 error(s), 0 warning(s)\n");
   // The simulator as the world without a scenario, and a robot with no way to reach it.
   const std::string unlinked = (dir / "unlinked.xml").string();
   std::ofstream(unlinked) << "<archangel>\n  <include file=\"" << source_dir() << "/config/defaults.xml\"/>\n"
