@@ -173,7 +173,7 @@ TEST(AcceptanceVerdict, SaysWhichSeedsFallShortAndWhy) {
   ASSERT_TRUE(v);
   EXPECT_EQ(v->rule, "at least 3 laps in 120 s without a corner cut");
   EXPECT_FALSE(v->met());
-  EXPECT_EQ(v->shortfalls, std::vector<std::string>{"seed 2: 2 laps, 1 corner cuts"});
+  EXPECT_EQ(v->shortfalls, std::vector<std::string>{"seed 2: 2 laps, 1 corner cut"});
   EXPECT_TRUE(judge(ch, scores_of("racetrack", 120, {good, good}))->met());
   EXPECT_FALSE(judge(ch, scores_of("racetrack", 60, {good}))) << "another time limit: not judged";
   EXPECT_FALSE(judge(ch, {}));

@@ -44,26 +44,37 @@ const char* Score::headline_name() const {
   return "score";
 }
 
+namespace {
+// "1 lap", "2 laps", "0 laps".
+std::string count(std::uint32_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+}  // namespace
+
 std::string Score::summary() const {
   char buf[512];
   if (challenge == "racetrack") {
     double best = 0;
     for (double l : lap_seconds) best = best == 0 ? l : std::min(best, l);
-    std::snprintf(buf, sizeof buf, "racetrack: %u laps in %.0f s, best lap %.1f s, %u corner cuts", laps, seconds, best,
-                  corner_cuts);
+    char lap[32] = "no lap done";
+    if (best > 0) std::snprintf(lap, sizeof lap, "best lap %.1f s", best);
+    std::snprintf(buf, sizeof buf, "racetrack: %s in %.0f s, %s, %s", count(laps, "lap", "laps").c_str(), seconds, lap,
+                  count(corner_cuts, "corner cut", "corner cuts").c_str());
   } else if (challenge == "treasure_hunt") {
     std::snprintf(buf, sizeof buf,
                   "treasure hunt: %u of %u treasures marked, %u after the dwell, %u too early, all marked %s", treasures_marked,
                   treasures, marked_after_dwell, premature_marks,
                   all_marked_at < 0 ? "never" : (std::to_string(all_marked_at).substr(0, 5) + " s").c_str());
   } else if (challenge == "obstacle_run") {
-    std::snprintf(buf, sizeof buf, "obstacle run: %u crossings in %.0f s, %u obstacle touches", crossings, seconds, touches);
+    std::snprintf(buf, sizeof buf, "obstacle run: %s in %.0f s, %s", count(crossings, "crossing", "crossings").c_str(),
+                  seconds, count(touches, "obstacle touch", "obstacle touches").c_str());
   } else if (challenge == "goal_scoring") {
-    std::snprintf(buf, sizeof buf, "goal scoring: %u goals in %.0f s (%u own goals, %u stuck ball%s freed by hand)", goals,
-                  seconds, own_goals, balls_freed, balls_freed == 1 ? "" : "s");
+    std::snprintf(buf, sizeof buf, "goal scoring: %s in %.0f s (%s, %s freed by hand)", count(goals, "goal", "goals").c_str(),
+                  seconds, count(own_goals, "own goal", "own goals").c_str(),
+                  count(balls_freed, "stuck ball", "stuck balls").c_str());
   } else {
-    std::snprintf(buf, sizeof buf, "passing: %u passes in %.0f s (%u crossings without a dribble)", passes, seconds,
-                  illegal_passes);
+    std::snprintf(buf, sizeof buf, "passing: %s in %.0f s (%s without a dribble)", count(passes, "pass", "passes").c_str(),
+                  seconds, count(illegal_passes, "crossing", "crossings").c_str());
   }
   return buf;
 }
@@ -261,8 +272,8 @@ std::optional<Acceptance> judge(const config::ChallengeConfig& ch, std::span<con
     case config::ChallengeKind::racetrack:
       a.rule = std::string("at least 3 laps") + limit + " without a corner cut";
       for (const auto& s : scores) {
-        if (s.laps < 3) fall_short(s, std::to_string(s.laps) + " laps");
-        if (s.corner_cuts > 0) fall_short(s, std::to_string(s.corner_cuts) + " corner cuts");
+        if (s.laps < 3) fall_short(s, count(s.laps, "lap", "laps"));
+        if (s.corner_cuts > 0) fall_short(s, count(s.corner_cuts, "corner cut", "corner cuts"));
       }
       break;
     case config::ChallengeKind::treasure_hunt:
@@ -279,7 +290,7 @@ std::optional<Acceptance> judge(const config::ChallengeConfig& ch, std::span<con
       a.rule = std::string("at least 6 crossings") + limit + ", at most 1 obstacle touch per run on average";
       double touches = 0;
       for (const auto& s : scores) {
-        if (s.crossings < 6) fall_short(s, std::to_string(s.crossings) + " crossings");
+        if (s.crossings < 6) fall_short(s, count(s.crossings, "crossing", "crossings"));
         touches += s.touches;
       }
       const double mean = touches / static_cast<double>(scores.size());
@@ -295,14 +306,14 @@ std::optional<Acceptance> judge(const config::ChallengeConfig& ch, std::span<con
       const std::uint32_t need = keeper ? 3 : 5;
       a.rule = "at least " + std::to_string(need) + " goals" + limit + (keeper ? " past the static goalkeeper" : "");
       for (const auto& s : scores) {
-        if (s.goals < need) fall_short(s, std::to_string(s.goals) + " goals");
+        if (s.goals < need) fall_short(s, count(s.goals, "goal", "goals"));
       }
       break;
     }
     case config::ChallengeKind::passing:
       a.rule = std::string("at least 6 passes") + limit;
       for (const auto& s : scores) {
-        if (s.passes < 6) fall_short(s, std::to_string(s.passes) + " passes");
+        if (s.passes < 6) fall_short(s, count(s.passes, "pass", "passes"));
       }
       break;
   }
