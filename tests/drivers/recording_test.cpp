@@ -638,6 +638,16 @@ TEST(CycleRecording, DamageIsLocatedAndTheIntactCyclesKept) {
         << r.error;
     EXPECT_NE(r.error.find("the 9 cycles before it are kept"), std::string::npos) << r.error;
   }
+  {  // cut inside the last record's own header (its size and CRC)
+    auto b = good;
+    b.resize(record_at(9) + 3);
+    const Recording r = parse(b);
+    EXPECT_EQ(r.cycles.size(), 9U);
+    EXPECT_NE(r.error.find("c.rec: byte " + std::to_string(record_at(9)) +
+                           ": truncated: cycle record 9 has 3 of its 8 header bytes; the 9 cycles before it are kept"),
+              std::string::npos)
+        << r.error;
+  }
   {  // a flipped bit in record 5
     auto b = good;
     b[record_at(5) + 100] ^= 0x04;
