@@ -28,11 +28,13 @@ fi
 tools/setup.sh deps gcovr
 
 jobs=$(nproc 2>/dev/null || echo 2)
-cmake --preset coverage >/dev/null
-cmake --build --preset coverage -j "$jobs"
-
 out=build/coverage
-find "$out" -name '*.gcda' -delete  # counts of this run only
+cmake --preset coverage >/dev/null
+# Counts of this run only. Before the build as well: the build runs the test programs to list their
+# tests, and counts left by an earlier build of a changed file would not fit it (gcov says so).
+find "$out" -name '*.gcda' -delete
+cmake --build --preset coverage -j "$jobs"
+find "$out" -name '*.gcda' -delete
 status=0
 ctest --preset coverage -j "$jobs" "${ctest_args[@]}" || status=$?
 
