@@ -292,8 +292,8 @@ std::string expat_message(const ParseContext& ctx, XML_Error code, std::size_t o
         // "--" ends a comment only as "-->": inside one (a command line's option, often) it is an error.
         const std::size_t open = ctx.text.rfind("<!--", offset - 2);
         if (open != std::string::npos && ctx.text.find("-->", open + 4) >= offset - 2) {
-          return m + ": '--' inside a comment (from line " +
-                 std::to_string(1 + std::count(ctx.text.begin(), ctx.text.begin() + static_cast<std::ptrdiff_t>(open), '\n')) +
+          const auto line = 1 + std::count(ctx.text.begin(), ctx.text.begin() + static_cast<std::ptrdiff_t>(open), '\n');
+          return m + ": '--' inside a comment (from line " + std::to_string(line) +
                  "): a comment may not hold two hyphens in a row before its end '-->'";
         }
       }

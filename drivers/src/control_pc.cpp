@@ -141,7 +141,8 @@ std::vector<ConfigurationProblem> configuration_problems(const config::SystemCon
   // A challenge scenario (config/challenges/) is not a daemon's configuration by itself: its robots
   // drive in the simulator, which the daemon runs only with <vision source="sim">. Said once.
   const auto sim_link = [](const config::RobotConfig& r) { return r.link.type == config::LinkType::sim; };
-  const bool scenario = !simulated && cfg.challenge && !cfg.robots.empty() && std::all_of(cfg.robots.begin(), cfg.robots.end(), sim_link);
+  const bool scenario = !simulated && cfg.challenge && !cfg.robots.empty() &&
+                        std::all_of(cfg.robots.begin(), cfg.robots.end(), sim_link);
   if (scenario) {
     const std::string file = cfg.files.empty() ? std::string("FILE") : cfg.files.front();
     out.push_back({std::nullopt, "a challenge scenario, whose robots drive in the simulator: `archangel sim --challenge " +
