@@ -16,6 +16,7 @@
 #include <archangel/behaviours/parse.hpp>
 #include <archangel/behaviours/table_io.hpp>
 
+#include "tables.hpp"
 #include "test_paths.hpp"
 
 namespace archangel::behaviours {
@@ -137,15 +138,9 @@ TEST(TableFile, OversizedAndForeignFilesAreRejectedWithTheReason) {
 }
 
 // A file edited after it was written (a bad writer, a hostile file) with its payload size and CRC
-// made right again: the section reader says at which byte, and of which section, what is wrong.
-std::vector<std::uint8_t> resealed(std::vector<std::uint8_t> bytes) {
-  const std::uint64_t payload = bytes.size() - kTableHeaderBytes;
-  for (std::size_t i = 0; i < 8; ++i) bytes[24 + i] = static_cast<std::uint8_t>(payload >> (8 * i));
-  for (std::size_t i = 32; i < 36; ++i) bytes[i] = 0;
-  const std::uint32_t crc = crc32(bytes);
-  for (std::size_t i = 0; i < 4; ++i) bytes[32 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
-  return bytes;
-}
+// made right again (test::resealed): the section reader says at which byte, and of which section,
+// what is wrong.
+using test::resealed;
 std::uint32_t u32_at(const std::vector<std::uint8_t>& b, std::size_t at) {
   return static_cast<std::uint32_t>(b[at]) | static_cast<std::uint32_t>(b[at + 1]) << 8 |
          static_cast<std::uint32_t>(b[at + 2]) << 16 | static_cast<std::uint32_t>(b[at + 3]) << 24;

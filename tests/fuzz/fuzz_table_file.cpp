@@ -11,6 +11,7 @@
 #include <archangel/behaviours/table_io.hpp>
 
 #include "run_engine.hpp"
+#include "tables.hpp"
 
 namespace {
 
@@ -40,12 +41,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using namespace archangel::behaviours;
   load(data, size);
   if (size < kTableHeaderBytes || !looks_like_table({data, size})) return 0;
-  std::vector<std::uint8_t> fixed(data, data + size);
-  const std::uint64_t payload = size - kTableHeaderBytes;
-  for (std::size_t i = 0; i < 8; ++i) fixed[24 + i] = static_cast<std::uint8_t>(payload >> (8 * i));
-  for (std::size_t i = 32; i < 36; ++i) fixed[i] = 0;
-  const std::uint32_t crc = crc32(fixed);
-  for (std::size_t i = 0; i < 4; ++i) fixed[32 + i] = static_cast<std::uint8_t>(crc >> (8 * i));
+  const std::vector<std::uint8_t> fixed = archangel::test::resealed({data, data + size});
   if (!std::equal(fixed.begin(), fixed.end(), data)) load(fixed.data(), fixed.size());
   return 0;
 }
