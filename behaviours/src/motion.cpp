@@ -97,7 +97,11 @@ MotionOutput plan_motion(const MotionParams& prm, const Intent& in, const shm::W
   const Vec p{self.x + self.vx * ahead, self.y + self.vy * ahead};
   const float theta = wrap_angle(self.theta + self.omega * ahead);
 
-  float max_speed = prm.max_speed;
+  // The robot's own speeds and acceleration are in world mm; the frame is `scale` times the world.
+  // A goto's maxSpeed is the behaviour author's, in the behaviour frame.
+  const float scale = shm::scale_of(f);
+  float max_speed = prm.max_speed * scale;
+  const float braking = prm.braking * scale;
   if ((in.control & flag::kMaxSpeedSet) != 0) max_speed = std::min(max_speed, in.max_speed);
   const auto avoid = [&](std::uint8_t set, std::uint8_t on, bool fallback) {
     return (in.control & set) != 0 ? (in.control & on) != 0 : fallback;
@@ -189,7 +193,6 @@ MotionOutput plan_motion(const MotionParams& prm, const Intent& in, const shm::W
       const float raw = norm(v);
       if (raw > max_speed) v = v * (max_speed / raw);
       // Never faster towards anything avoided than the robot can brake from before contact.
-      const float braking = prm.braking;
       if (avoid_obstacles) {
         for (const auto& o : f.obstacles) {
           if (o.found == 0) continue;
@@ -217,7 +220,7 @@ MotionOutput plan_motion(const MotionParams& prm, const Intent& in, const shm::W
       brake_towards(v, p, {p.x, p.y - 1}, p.y - prm.radius, braking);
       brake_towards(v, p, {p.x, p.y + 1}, prm.field_width - p.y - prm.radius, braking);
       // Never faster than the robot can brake to a stop at the goal (v^2 = 2 a d).
-      const float limit = std::min(max_speed, std::sqrt(2.0F * prm.braking * std::max(dist - in.tolerance, 0.0F)));
+      const float limit = std::min(max_speed, std::sqrt(2.0F * braking * std::max(dist - in.tolerance, 0.0F)));
       const float speed = norm(v);
       if (speed > limit) v = v * (limit / speed);
     }
@@ -241,8 +244,8 @@ MotionOutput plan_motion(const MotionParams& prm, const Intent& in, const shm::W
   out.world_vy = v.y;
   const auto [s, c] = portable::sincos(theta);
   if (prm.drive == config::Drive::holonomic) {
-    out.vx = c * v.x + s * v.y;
-    out.vy = -s * v.x + c * v.y;
+    out.vx = (c * v.x + s * v.y) / scale;  // in the robot's own units
+    out.vy = (-s * v.x + c * v.y) / scale;
     if (has_target_heading) {
       out.omega = std::clamp(prm.turn_gain * wrap_angle(target_heading - theta), -prm.max_omega, prm.max_omega);
     }
@@ -259,7 +262,7 @@ MotionOutput plan_motion(const MotionParams& prm, const Intent& in, const shm::W
       error = wrap_angle(error + kPi);
     }
     // Keep rolling while turning hard, so a tank that cannot turn on the spot can still steer.
-    const float forward = speed * std::max(portable::cos(error), 0.3F);
+    const float forward = speed * std::max(portable::cos(error), 0.3F) / scale;  // the robot's own units
     out.vx = sign * forward;
     out.omega = std::clamp(prm.turn_gain * error, -prm.max_omega, prm.max_omega);
   } else if (has_target_heading) {

@@ -310,6 +310,12 @@ class Loader {
           }
         }
         num(a, "scale", v.scale, {0, 1000, "a scale (behaviour mm per vision mm, 0: fit)"});
+        if (const auto* x = a.optional("scale"); x != nullptr && v.scale > 0 && v.scale < 1e-3F) {
+          a.diagnostics().error(x->value_loc, "out-of-range",
+                                "'scale' of <vision> is " + quote(x->value) +
+                                    ": expected 0 (fit the field) or a scale from 0.001 to 1000");
+          v.scale = 1;
+        }
         flag(a, "flip", v.flip);
         whole(a, "max_datagram", v.max_datagram, 512, 65536, "a size in bytes");
         std::uint64_t silent_ms = v.camera_silent_us / 1000;

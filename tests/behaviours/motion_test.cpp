@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include <archangel/behaviours/motion.hpp>
@@ -118,6 +119,100 @@ TEST(Motion, AvoidsTheBallOnlyWhenAsked) {
   EXPECT_NEAR(s.plan().vx, 1000, 1);  // avoidBall defaults off: drive into it
   s.intent.control = flag::kAvoidBallSet | flag::kAvoidBall;
   EXPECT_LT(s.plan().vx, 100);
+}
+
+// Vision scaled by s (grSim's 12 m field fitted onto the thesis's 2.74 m one: s = 0.228) shows the
+// robot a behaviour frame s times its world. Its kind's speeds and acceleration are its own, in
+// world mm: motion plans with them times s and gives the link the velocity divided by s.
+constexpr float kGrSimScale = 2740.0F / 12000.0F;
+
+config::RobotKindConfig ssl_kind() {
+  config::RobotKindConfig k;
+  k.max_speed = 2000;
+  k.max_accel = 3000;
+  return k;
+}
+
+TEST(Motion, DrivesTheRobotInItsOwnUnitsWhateverTheVisionScale) {
+  for (const float scale : {1.0F, kGrSimScale, 1.5F}) {
+    SCOPED_TRACE(scale);
+    const float x = 1370 - 500 * scale;
+    Scene s(x, 760);
+    s.params = motion_params(ssl_kind(), config::FieldConfig{});
+    s.frame.scale = scale;
+    s.go(x + 1100 * scale, 760, 20 * scale);  // 1.1 m away in the world
+    EXPECT_NEAR(s.plan().vx, 2000, 1e-2);     // the robot's top speed, 2 m/s
+    s.go(x + 300 * scale, 760, 20 * scale);   // 300 mm away: braking at 65 % of 3 m/s^2
+    EXPECT_NEAR(s.plan().vx, std::sqrt(2.0F * 0.65F * 3000.0F * 280.0F), 0.5);
+    s.go(x + 100 * scale, 760, 20 * scale);   // 100 mm away: the attraction, 4/s
+    EXPECT_NEAR(s.plan().vx, 400, 0.5);
+  }
+  // A frame without a scale, or with one no transform makes, is not scaled.
+  for (const float bad : {0.0F, -1.0F, 1e-4F, 1e4F, std::numeric_limits<float>::quiet_NaN()}) {
+    SCOPED_TRACE(bad);
+    Scene s(500, 760);
+    s.params = motion_params(ssl_kind(), config::FieldConfig{});
+    s.frame.scale = bad;
+    s.go(800, 760);
+    EXPECT_NEAR(s.plan().vx, std::sqrt(2.0F * 0.65F * 3000.0F * 280.0F), 0.5);
+  }
+}
+
+// How long the robot (2 m/s, 3 m/s^2, holonomic, facing +x) takes from standing to standing at a
+// goal 1.2 m away in the world, seen through vision scaled by `scale`, at 100 cycles a second.
+double seconds_to_the_goal(float scale, config::RobotKindConfig kind) {
+  const auto params = motion_params(kind, config::FieldConfig{});
+  Vec p{-600, 0};  // world mm from the field's centre
+  Vec v{};
+  const Vec goal{600, 0};
+  constexpr float kDt = 0.01F;
+  for (int i = 0; i < 1000; ++i) {
+    shm::WorldFrame f;
+    f.scale = scale;
+    auto& self = f.blue[0];
+    self.found = 1;
+    self.x = 1370 + p.x * scale;
+    self.y = 760 + p.y * scale;
+    self.vx = v.x * scale;
+    self.vy = v.y * scale;
+    Intent in;
+    in.motion = Intent::Motion::go_to;
+    in.x = 1370 + goal.x * scale;
+    in.y = 760 + goal.y * scale;
+    in.tolerance = 20 * scale;
+    const auto m = plan_motion(params, in, f, shm::Team::blue, 0);
+    Vec dv = Vec{m.vx, m.vy} - v;
+    const float step = kind.max_accel * kDt;
+    if (norm(dv) > step) dv = dv * (step / norm(dv));
+    v += dv;
+    p += v * kDt;
+    if (norm(p - goal) < 30 && norm(v) < 50) return (i + 1) * static_cast<double>(kDt);
+  }
+  return 1e9;
+}
+
+TEST(Motion, TheSameRobotTakesTheSameTimeToItsGoalWhateverTheVisionScale) {
+  const double unscaled = seconds_to_the_goal(1, ssl_kind());
+  const double grsim = seconds_to_the_goal(kGrSimScale, ssl_kind());
+  const double larger = seconds_to_the_goal(1.5F, ssl_kind());
+  RecordProperty("seconds", std::to_string(unscaled) + " " + std::to_string(grsim) + " " + std::to_string(larger));
+  EXPECT_LT(unscaled, 1.6);  // 1.2 m at up to 2 m/s, braking at 1.95 m/s^2
+  EXPECT_NEAR(grsim, unscaled, 0.021);  // two cycles at most
+  EXPECT_NEAR(larger, unscaled, 0.021);
+}
+
+TEST(Motion, ATankTurnsNoTighterThanItsTurnRadiusInTheWorldWhateverTheVisionScale) {
+  config::RobotKindConfig tank;
+  tank.drive = config::Drive::differential;
+  tank.min_turn_radius = 120;
+  Scene s(500, 760);
+  s.params = motion_params(tank, config::FieldConfig{});
+  s.frame.scale = 0.5F;
+  s.go(500, 1400);
+  const auto g = s.plan();
+  EXPECT_GT(g.omega, 0);
+  EXPECT_LE(std::fabs(g.omega), std::fabs(g.vx) / 120.0F + 1e-4F);  // vx: the robot's own mm/s
+  EXPECT_GT(std::fabs(g.omega), 0.9F * std::fabs(g.vx) / 120.0F);  // as tight as it can
 }
 
 TEST(PathPlanner, LeadsOutOfAPocketBetweenAWallAndAnObstacle) {

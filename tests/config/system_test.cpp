@@ -367,6 +367,10 @@ TEST(SystemConfig, BadVisionAndLinkAttributesAreLocated) {
   EXPECT_THAT(error_of(R"(<vision source="camera"/>)"), StartsWith("c.xml:2:17: error: "));
   EXPECT_THAT(error_of(R"(<vision source="camera"/>)"), ::testing::HasSubstr("udp"));
   EXPECT_THAT(error_of(R"(<shm roudi="maybe"/>)"), StartsWith("c.xml:2:13: error: "));
+  // A frame takes a scale below 1/1000 as none (shm::scale_of): the configuration does not give one.
+  EXPECT_EQ(error_of(R"(<vision scale="0.0001"/>)"),
+            "c.xml:2:16: error: 'scale' of <vision> is '0.0001': expected 0 (fit the field) or a scale from 0.001 "
+            "to 1000 [out-of-range]");
   EXPECT_THAT(errors_of(R"(<robot name="r"><link type="rcx"/></robot>)"),
               Contains("c.xml:2:17: error: <link type=\"rcx\"> needs 'device' (a tty such as /dev/ttyUSB0, or a LIRC "
                        "device /dev/lircN) [missing-attribute]"));

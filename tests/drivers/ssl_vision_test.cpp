@@ -252,6 +252,47 @@ TEST(VisionReceiver, ReceivesOn127001MergesCamerasAndDropsWhatIsWrong) {
   EXPECT_EQ(robots, 1);
 }
 
+// A frame says the scale its coordinates were made with, so motion can drive the robot in its own
+// units: the configured one, or the one fitted from the geometry (1 before any geometry came).
+TEST(VisionReceiver, FramesSayTheScaleTheirCoordinatesWereMadeWith) {
+  const auto receive = [](VisionReceiver& rx, UdpSender& tx, bool geometry) {
+    SslScene s;
+    s.frame_number = 1;
+    s.t_capture = s.t_sent = 10.0;
+    s.blue.push_back({3, 1200, 0, 0, 1});
+    s.with_geometry = geometry;
+    s.geometry.field_length = 12000;
+    s.geometry.field_width = 9000;
+    const std::string bytes = encode_ssl(s);
+    ASSERT_TRUE(tx.send(bytes.data(), bytes.size()));
+    const std::uint64_t before = rx.stats().ssl.packets;
+    for (int i = 0; i < 20 && rx.stats().ssl.packets == before; ++i) (void)rx.poll(50);
+    ASSERT_EQ(rx.stats().ssl.packets, before + 1);
+  };
+  VisionReceiverConfig cfg;
+  cfg.endpoint = {"127.0.0.1", 0, "0.0.0.0"};
+  cfg.transform.scale = 0;  // fit
+  VisionReceiver fitted(cfg);
+  UdpSender to_fitted({"127.0.0.1", fitted.port(), "0.0.0.0"});
+  receive(fitted, to_fitted, false);
+  auto f = fitted.frame(rt::monotonic_ns());
+  EXPECT_EQ(f.scale, 1.0F);
+  EXPECT_NEAR(f.blue[3].x, 1370 + 1200, 0.5);
+  VisionReceiver fitting(cfg);  // a first packet with the geometry, as grSim's
+  UdpSender to_fitting({"127.0.0.1", fitting.port(), "0.0.0.0"});
+  receive(fitting, to_fitting, true);
+  f = fitting.frame(rt::monotonic_ns());
+  EXPECT_FLOAT_EQ(f.scale, 2740.0F / 12000.0F);
+  EXPECT_NEAR(f.blue[3].x, 1370 + 1200 * 2740.0F / 12000.0F, 0.5);
+  cfg.transform.scale = 0.5F;  // configured: a geometry packet does not change it
+  VisionReceiver fixed(cfg);
+  UdpSender to_fixed({"127.0.0.1", fixed.port(), "0.0.0.0"});
+  receive(fixed, to_fixed, true);
+  f = fixed.frame(rt::monotonic_ns());
+  EXPECT_EQ(f.scale, 0.5F);
+  EXPECT_NEAR(f.blue[3].x, 1370 + 600, 0.5);
+}
+
 // A flood on the vision port cannot hold the vision thread (its frames, its stop): one poll takes
 // at most kPerPoll datagrams, and the rest wait for the next. Before, a sender faster than the
 // decoding kept one poll from ever returning.

@@ -21,6 +21,11 @@
 // A differential drive cannot move sideways: it steers towards the wanted velocity, drives forward
 // with cos(heading error) of it (backwards when the goal is behind), and with min_turn_radius > 0
 // it cannot turn faster than forward speed / min_turn_radius (the IR tanks, thesis 4.3.2).
+// Units: positions, radii and the fields are the behaviour frame's. The kind's speeds and
+// acceleration (and min_turn_radius) are the robot's own, in world mm: with vision scaled by s
+// (shm::WorldFrame::scale, grSim's field fitted onto the thesis's), motion plans with them times s
+// and gives the velocity divided by s, so the robot drives as it would on a field of the
+// behaviour frame's size, whatever the scale.
 #include <archangel/config/system.hpp>
 #include <archangel/shm/messages.hpp>
 
@@ -49,10 +54,10 @@ struct MotionParams {
 [[nodiscard]] MotionParams motion_params(const config::RobotKindConfig& kind, const config::FieldConfig& field);
 
 struct MotionOutput {
-  float vx = 0;     // mm/s, robot frame: forward
+  float vx = 0;     // mm/s, robot frame: forward (the robot's own mm: divided by the frame's scale)
   float vy = 0;     // mm/s, left
   float omega = 0;  // rad/s, counter-clockwise
-  float world_vx = 0;  // the same translation in the field frame, for reports
+  float world_vx = 0;  // the same translation in the field frame (behaviour mm/s), for reports
   float world_vy = 0;
   float aim_x = 0;   // where the robot heads: the goal, or the planner's waypoint
   float aim_y = 0;

@@ -178,8 +178,12 @@ class VisionReceiver {
   // detection came: frame() has news.
   static constexpr int kPerPoll = 64;
   bool poll(int timeout_ms);
-  // The world model now (CLOCK_MONOTONIC `now_ns`).
-  [[nodiscard]] shm::WorldFrame frame(std::int64_t now_ns) const noexcept { return filter_.frame(now_ns); }
+  // The world model now (CLOCK_MONOTONIC `now_ns`), with the scale its coordinates were made with.
+  [[nodiscard]] shm::WorldFrame frame(std::int64_t now_ns) const noexcept {
+    shm::WorldFrame f = filter_.frame(now_ns);
+    f.scale = decoder_.scale();
+    return f;
+  }
   [[nodiscard]] const VisionStats& stats() const noexcept { return stats_; }
   // Each camera's offset from the others, as the perceptual filter has learnt it (<perception align_cameras>).
   [[nodiscard]] const CameraOffsets& camera_offsets() const noexcept { return filter_.camera_offsets(); }

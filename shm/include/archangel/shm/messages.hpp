@@ -43,7 +43,11 @@ struct WorldFrame {
   std::uint64_t frame_number = 0;
   std::int64_t capture_time_ns = 0;  // CLOCK_MONOTONIC of the capture, as mapped by the vision driver
   std::uint32_t geometry_id = 0;     // which configured field geometry these coordinates use
-  std::uint32_t reserved = 0;
+  // Behaviour mm per world mm: the scale the vision transform applied to the camera's coordinates
+  // (<vision scale>, or fitted from the geometry packets). 0: not said, taken as 1 (the simulator,
+  // frames recorded before it was kept). A robot's own speeds are in world units: motion plans them
+  // multiplied by it and sends its velocities divided by it (scale_of).
+  float scale = 0;
   ObjectState ball;
   std::array<ObjectState, capacity::kRobotsPerTeam> blue{};
   std::array<ObjectState, capacity::kRobotsPerTeam> yellow{};
@@ -56,6 +60,12 @@ struct WorldFrame {
     return t == Team::blue ? blue : yellow;
   }
 };
+
+// The frame's scale, 1 when it says none or one no transform makes (not finite, or beyond the
+// configuration's range of 1/1000 to 1000). Written so that NaN fails both comparisons.
+[[nodiscard]] constexpr float scale_of(const WorldFrame& f) noexcept {
+  return f.scale >= 1e-3F && f.scale <= 1e3F ? f.scale : 1.0F;
+}
 
 // What a command generator produces for one robot and a sender turns into its wire protocol.
 enum class CommandKind : std::uint8_t {
