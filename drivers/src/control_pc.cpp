@@ -61,6 +61,8 @@ struct ControlPc::Vision {
     std::atomic<std::uint64_t> pairs{0};
   };
   std::array<Offset, PerceptualFilter::kAlignedCameras> offsets{};  // the filter's, as of its last poll
+  std::atomic<std::int32_t> field_length{0}, field_width{0};          // the geometry's, before its updates
+  std::atomic<std::uint32_t> geometry_updates{0};
   const bool sender_configured;
   std::thread thread;
 
@@ -88,6 +90,11 @@ struct ControlPc::Vision {
           if (((fresh >> b) & 1U) != 0) doubled_apart_mm[b].store(s.doubled.apart_mm[b], std::memory_order_relaxed);
         }
         doubled_seen.store(s.doubled.seen, std::memory_order_release);
+      }
+      if (const auto& g = receiver.geometry(); g.updates != geometry_updates.load(std::memory_order_relaxed)) {
+        field_length.store(g.field_length, std::memory_order_relaxed);
+        field_width.store(g.field_width, std::memory_order_relaxed);
+        geometry_updates.store(g.updates, std::memory_order_release);
       }
       const auto& learnt = receiver.camera_offsets();
       for (std::size_t k = 0; k < learnt.size(); ++k) {
@@ -868,6 +875,10 @@ ControlPc::VisionNow ControlPc::vision_now() const noexcept {
     if (((v.doubled_seen >> b) & 1U) != 0) v.doubled_apart_mm[b] = vision_->doubled_apart_mm[b].load(std::memory_order_relaxed);
   }
   v.camera_offsets = vision_->camera_offsets();
+  v.geometry.updates = vision_->geometry_updates.load(std::memory_order_acquire);
+  v.geometry.valid = v.geometry.updates != 0;
+  v.geometry.field_length = vision_->field_length.load(std::memory_order_relaxed);
+  v.geometry.field_width = vision_->field_width.load(std::memory_order_relaxed);
   return v;
 }
 

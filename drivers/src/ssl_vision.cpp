@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "ssl_vision_wrapper.pb.h"
@@ -136,6 +137,57 @@ SslDecoder::Result SslDecoder::decode(const void* data, std::size_t size, std::i
   out.blue_count = robots(d.robots_blue(), out.blue, t_, s, stats_.dropped_objects);
   out.yellow_count = robots(d.robots_yellow(), out.yellow, t_, s, stats_.dropped_objects);
   return Result::detection;
+}
+
+namespace {
+
+std::string mm(double v) { return std::to_string(std::lround(v)); }
+
+std::string scale_text(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, v < 100 ? "%.3g" : "%.0f", v);  // 0.228, 1.5, 2740
+  return buf;
+}
+
+}  // namespace
+
+std::optional<GeometryNews> geometry_news(const SslGeometry& g, const VisionTransform& t, std::uint32_t& said) {
+  if (!g.valid || g.updates == said) return std::nullopt;
+  said = g.updates;
+  const auto length = static_cast<double>(t.length);
+  const auto width = static_cast<double>(t.width);
+  const auto scale = static_cast<double>(t.scale);
+  const std::string field =
+      "the vision field is " + mm(g.field_length) + " x " + mm(g.field_width) + " mm (geometry packet)";
+  const std::string ours = mm(length) + " x " + mm(width) + " mm";
+  const double fit = length / g.field_length;
+  const auto off = [](double a, double b) { return std::fabs(a - b) > 0.1 * b; };
+  GeometryNews n;
+  if (scale <= 0) {
+    if (fit < 1e-3 || fit > 1e3) {
+      n.warning = true;
+      n.line = field + ": the behaviour field, " + ours + ", would take a scale of " + scale_text(fit) +
+               ", outside 0.001 to 1000: robots are driven as at scale 1 (is the geometry right?)";
+      return n;
+    }
+    n.line = field + ": fitted onto the behaviour field, " + ours + ", at scale " + scale_text(fit);
+    if (const double w = g.field_width * fit; off(w, width)) {
+      n.line += "; its width is " + mm(w) + " mm there, the behaviour field's " + mm(width) +
+                " (the fields are not the same shape)";
+    }
+    return n;
+  }
+  const double l = g.field_length * scale;
+  const double w = g.field_width * scale;
+  if (off(l, length) || off(w, width)) {
+    n.warning = true;
+    n.line = field + ": at <vision scale=\"" + scale_text(scale) + "\"> it is " + mm(l) + " x " + mm(w) +
+             " mm in the behaviour frame, whose <field> is " + ours + ": scale=\"" + scale_text(fit) +
+             "\" puts its length onto it, scale=\"0\" fits it from the geometry";
+  } else {
+    n.line = field + ": at scale " + scale_text(scale) + ", the behaviour field's " + ours;
+  }
+  return n;
 }
 
 std::string encode_ssl(const SslScene& scene) {

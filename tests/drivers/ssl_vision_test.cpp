@@ -96,6 +96,55 @@ TEST(SslDecoder, GeometryPacketsSetTheFieldAndFitTheScale) {
   EXPECT_EQ(dec.stats().geometry, 2u);
 }
 
+// What a geometry means for the behaviour frame is said once, and again when it changes.
+// What a first geometry of a vision field `length` x `width` says at `scale` (0: fitted); "-" for nothing.
+std::string geometry_said(std::int32_t length, std::int32_t width, float scale) {
+  SslGeometry g;
+  g.valid = length > 0;
+  g.field_length = length;
+  g.field_width = width;
+  g.updates = 1;
+  std::uint32_t said = 0;
+  const auto news = geometry_news(g, {2740, 1520, scale, false}, said);
+  return news ? (news->warning ? "warning: " : "") + news->line : "-";
+}
+
+TEST(SslDecoder, AGeometrySaysTheScaleItIsFittedAtOrThatTheConfiguredOneDoesNotFit) {
+  EXPECT_EQ(geometry_said(12000, 9000, 0),  // grSim's division A
+            "the vision field is 12000 x 9000 mm (geometry packet): fitted onto the behaviour field, 2740 x 1520 mm, "
+            "at scale 0.228; its width is 2055 mm there, the behaviour field's 1520 (the fields are not the same shape)");
+  EXPECT_EQ(geometry_said(5480, 3040, 0), "the vision field is 5480 x 3040 mm (geometry packet): fitted onto the "
+                                          "behaviour field, 2740 x 1520 mm, at scale 0.5");
+  // Configured: the common mistake, grSim's field at scale 1, is a warning with the scale that fits.
+  EXPECT_EQ(geometry_said(12000, 9000, 1),
+            "warning: the vision field is 12000 x 9000 mm (geometry packet): at <vision scale=\"1\"> it is 12000 x "
+            "9000 mm in the behaviour frame, whose <field> is 2740 x 1520 mm: scale=\"0.228\" puts its length onto it, "
+            "scale=\"0\" fits it from the geometry");
+  EXPECT_EQ(geometry_said(2750, 1500, 1),  // within 10 %
+            "the vision field is 2750 x 1500 mm (geometry packet): at scale 1, the behaviour field's 2740 x 1520 mm");
+  // A fit no frame takes (a field of a millimetre) is a warning; an invalid geometry is nothing.
+  EXPECT_EQ(geometry_said(1, 1, 0), "warning: the vision field is 1 x 1 mm (geometry packet): the behaviour field, "
+                                    "2740 x 1520 mm, would take a scale of 2740, outside 0.001 to 1000: robots are "
+                                    "driven as at scale 1 (is the geometry right?)");
+  EXPECT_EQ(geometry_said(0, 0, 0), "-");
+  // Said once, and again when the geometry changes.
+  SslGeometry g;
+  g.valid = true;
+  g.field_length = 12000;
+  g.field_width = 9000;
+  g.updates = 1;
+  std::uint32_t said = 0;
+  EXPECT_TRUE(geometry_news(g, {2740, 1520, 0, false}, said));
+  EXPECT_EQ(said, 1u);
+  EXPECT_FALSE(geometry_news(g, {2740, 1520, 0, false}, said));
+  g.updates = 2;
+  g.field_length = 9000;
+  g.field_width = 6000;
+  const auto news = geometry_news(g, {2740, 1520, 0, false}, said);
+  ASSERT_TRUE(news);
+  EXPECT_NE(news->line.find("9000 x 6000 mm"), std::string::npos) << news->line;
+}
+
 TEST(SslDecoder, KeepsWhatADetectionCanHoldAndCountsTheRest) {
   SslDecoder dec({});
   SslScene s;

@@ -1,6 +1,6 @@
 // libFuzzer target: one datagram into the SSL-Vision decoder, as the vision driver receives it
 // from the network. Must never crash, hang or grow without bound; whatever it accepts is within
-// the detection's capacities and finite.
+// the detection's capacities and finite; what a geometry means is said in a line.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -29,6 +29,15 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (d.yellow[i].id >= d.yellow.size() || !ok(d.yellow[i])) std::abort();
     }
     if (d.capture_ns > 1'000'000'000 || d.capture_ns < 0) std::abort();  // at most 1 s before arrival
+  }
+  // What the geometry it took means, fitted and at a configured scale: a line, never a crash.
+  static std::uint32_t said_fitted = 0;
+  static std::uint32_t said_configured = 0;
+  if (const auto n = geometry_news(decoder.geometry(), {2740, 1520, 0, false}, said_fitted); n && n->line.empty()) {
+    std::abort();
+  }
+  if (const auto n = geometry_news(decoder.geometry(), {2740, 1520, 1000, false}, said_configured); n && n->line.empty()) {
+    std::abort();
   }
   return 0;
 }

@@ -109,6 +109,12 @@ drivers::SslObject at(float bx, float by, float orientation, std::uint32_t id = 
   return {id, bx - 1370.0F, by - 760.0F, orientation, 1.0F};
 }
 
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
+  return n;
+}
+
 TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
   const std::uint16_t vision_port = free_port();
@@ -181,8 +187,14 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
     s.balls.push_back(at(1500, 760, 0));
     s.blue.push_back(t < 3.0 ? at(700, 760, 0, 3) : at(1365, 760, 0, 3));
     s.camera_id = 0;
+    // Now and then with a geometry, as grSim sends: its 12 x 9 m field, which this configuration's
+    // scale="1" does not fit onto the behaviour field (said once).
+    s.with_geometry = frame % 60 == 1;
+    s.geometry.field_length = 12000;
+    s.geometry.field_width = 9000;
     const std::string a = drivers::encode_ssl(s);
     ASSERT_TRUE(vision.send(a.data(), a.size()));
+    s.with_geometry = false;
     s.camera_id = 1;
     s.balls.clear();
     const std::string b = drivers::encode_ssl(s);
@@ -243,6 +255,12 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
             std::string::npos)
       << daemon.err;
   EXPECT_NE(daemon.err.find("vision: cameras 0 1\n"), std::string::npos) << daemon.err;
+  EXPECT_EQ(occurrences(daemon.err, "archangel run: warning: vision: the vision field is 12000 x 9000 mm (geometry "
+                                    "packet): at <vision scale=\"1\"> it is 12000 x 9000 mm in the behaviour frame, "
+                                    "whose <field> is 2740 x 1520 mm: scale=\"0.228\" puts its length onto it, "
+                                    "scale=\"0\" fits it from the geometry\n"),
+            1U)
+      << daemon.err;
 
   // Phase 1: driven forwards, towards the ball, without kicking (too far, goal scoring change 4).
   int forward = 0, phase1 = 0, kicks_far = 0;
@@ -317,12 +335,6 @@ drivers::SslScene ball_and_striker(std::uint32_t frame, double t) {
   s.balls.push_back(at(1500, 760, 0));
   s.blue.push_back(at(700, 760, 0, 3));
   return s;
-}
-
-std::size_t occurrences(const std::string& text, const std::string& what) {
-  std::size_t n = 0;
-  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + what.size())) ++n;
-  return n;
 }
 
 // Robots that stand for want of vision are said, with why, once they have stood 2 s, and the frames
@@ -553,8 +565,12 @@ TEST_F(Daemon, RobotsStandingOnAVisionProcessAreSaidWithWhatThatProcessHears) {
     if (t > 7.5 && !asked_after.joinable()) {
       asked_after = std::thread([&] { after = test::run_process({ARCHANGEL_CLI, "status", "--json"}); });
     }
-    if (t > 3.5 && t < 4.0) {  // 3.5 - 4.0 s  a robot and the ball, seen
-      const std::string bytes = drivers::encode_ssl(ball_and_striker(++frame, t));
+    if (t > 3.5 && t < 4.0) {  // 3.5 - 4.0 s  a robot and the ball, seen, the field's geometry with them
+      auto scene = ball_and_striker(++frame, t);
+      scene.with_geometry = true;
+      scene.geometry.field_length = 2740;
+      scene.geometry.field_width = 1520;
+      const std::string bytes = drivers::encode_ssl(scene);
       ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
     } else if (t >= 4.0 && t < 7.0) {  // then not SSL-Vision
       const std::string junk = "this is not an SSL-Vision packet";
@@ -568,6 +584,10 @@ TEST_F(Daemon, RobotsStandingOnAVisionProcessAreSaidWithWhatThatProcessHears) {
   d.join();
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   ASSERT_EQ(vision_process.status, 0) << vision_process.err;
+  EXPECT_EQ(occurrences(vision_process.err, "archangel vision: vision: the vision field is 2740 x 1520 mm (geometry "
+                                            "packet): at scale 1, the behaviour field's 2740 x 1520 mm\n"),
+            1U)
+      << vision_process.err;
   const std::string port = "UDP 127.0.0.1:" + std::to_string(vision_port);
   // Before anything came: the process runs, and nothing has come where it listens.
   const std::string process = "s since the start: the vision process (pid ";

@@ -330,6 +330,15 @@ void say_offsets(const char* who, const drivers::CameraOffsets& offsets, std::ui
   }
 }
 
+// The vision field's geometry and what it means for the behaviour frame, when it first comes and
+// when it changes (`said`: its updates last said).
+void say_geometry(const char* who, const drivers::SslGeometry& g, const drivers::VisionTransform& t,
+                  std::uint32_t& said) {
+  if (const auto news = drivers::geometry_news(g, t, said)) {
+    std::cerr << who << (news->warning ? ": warning: vision: " : ": vision: ") << news->line << "\n" << std::flush;
+  }
+}
+
 int run_daemon(const ProcessArgs& a) {
   const std::string file = a.config.empty() ? default_config(a.config_dir) : a.config;
   config::SystemConfig cfg;
@@ -392,8 +401,11 @@ int run_daemon(const ProcessArgs& a) {
   std::uint32_t said_silent = 0;  // the silent cameras last said
   std::uint64_t said_doubled = 0;  // objects said to be seen in two places at once
   std::uint32_t said_offsets = 0;  // cameras said to be far off the cameras' mean
+  std::uint32_t said_geometry = 0;  // the geometry's updates last said
+  const drivers::VisionTransform transform = drivers::vision_receiver_config(cfg).transform;
   const auto say_vision = [&] {  // as the vision thread sees it now, not the status's second-old snapshot
     const auto v = pc->vision_now();
+    say_geometry("archangel run", v.geometry, transform, said_geometry);
     say_cameras("archangel run", cfg, v.cameras_silent & v.cameras, v.cameras, said_silent);
     say_doubled("archangel run", v.doubled_seen, v.doubled_apart_mm.data(), said_doubled);
     say_offsets("archangel run", v.camera_offsets, v.cameras, said_offsets);
@@ -522,6 +534,8 @@ int run_vision(const ProcessArgs& a) {
   bool said_nothing = false;
   std::uint64_t said_doubled = 0;  // objects said to be seen in two places at once
   std::uint32_t said_offsets = 0;  // cameras said to be far off the cameras' mean
+  std::uint32_t said_geometry = 0;  // the geometry's updates last said
+  const drivers::VisionTransform transform = drivers::vision_receiver_config(cfg).transform;
   const std::int64_t nothing_heard_ns = static_cast<std::int64_t>(cfg.control.standstill_warning_us) * 1000;
   while (!signal && (end == 0 || rt::monotonic_ns() < end)) {
     if (receiver->poll(20)) (void)publisher->publish(receiver->frame(rt::monotonic_ns()));
@@ -539,6 +553,7 @@ int run_vision(const ProcessArgs& a) {
     say_doubled("archangel vision", receiver->stats().doubled.seen, receiver->stats().doubled.apart_mm.data(),
                 said_doubled);
     say_offsets("archangel vision", receiver->camera_offsets(), receiver->stats().cameras, said_offsets);
+    say_geometry("archangel vision", receiver->geometry(), transform, said_geometry);
     if (const auto& s = receiver->stats(); s.foreign != 0 && said_senders.first_time(s.other_sender)) {
       std::cerr << "archangel vision: warning: "
                 << drivers::describe_foreign(s.foreign, s.other_sender, s.sender, s.sender_configured) << "\n"

@@ -347,6 +347,7 @@ class ControlPc {
     std::uint64_t doubled_seen = 0;
     std::array<float, DoubledViews::kObjects> doubled_apart_mm{};
     CameraOffsets camera_offsets{};  // each camera's offset from the others, as the filter has learnt it
+    SslGeometry geometry{};          // the vision field's, as its geometry packets last said (length, width)
   };
   [[nodiscard]] VisionNow vision_now() const noexcept;
   // The main thread, after service(): when every robot has stood for want of a fresh frame for

@@ -17,6 +17,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,19 @@ class SslDecoder {
   SslGeometry geometry_;
   SslStats stats_;
 };
+
+// What a vision field's geometry means for the behaviour frame, once when it first comes and again
+// when it changes (`said`: the geometry's `updates` last said; nothing while it is not valid).
+// Fitted (<vision scale="0">): the scale, and the width the fit gives when it is not the behaviour
+// field's (the two fields are not the same shape). Configured: a warning when the vision field at
+// that scale is more than 10 % off the behaviour field in length or width, with the scale that
+// fits it; otherwise that it fits.
+struct GeometryNews {
+  std::string line;
+  bool warning = false;
+};
+[[nodiscard]] std::optional<GeometryNews> geometry_news(const SslGeometry& g, const VisionTransform& t,
+                                                        std::uint32_t& said);
 
 // What an SSL sender sees, in the vision frame (for the encoder).
 struct SslObject {
