@@ -62,14 +62,21 @@ struct Field {
   // `reach`: the obstacle's radius. An obstacle wholly beyond the goal along the way there cannot
   // be hit before the robot stops, so it does not repel: otherwise a goal close to an obstacle
   // (a set-up point behind the ball) would lie inside its repulsion and never be reached.
-  void repel(Vec from, float clearance, float range, float gain, float reach) noexcept {
+  // `inward` (a wall's, unit): the push's direction when the robot is seen on or beyond the wall's
+  // line (vision noise at a wall, a vision field wider than the behaviour field), where away from
+  // `from` would push it further out.
+  void repel(Vec from, float clearance, float range, float gain, float reach, Vec inward = {}) noexcept {
     const float m = push(clearance, range, gain);
     if (m <= 0) return;
     if (dot(from - p, towards_goal) - (self_radius + reach) > goal_distance) return;
     Vec n = p - from;
-    const float len = norm(n);
-    if (len < 1e-3F) return;
-    n = n * (1.0F / len);
+    if (norm2(inward) > 0 && dot(n, inward) <= 0) {
+      n = inward;
+    } else {
+      const float len = norm(n);
+      if (len < 1e-3F) return;
+      n = n * (1.0F / len);
+    }
     // Slide towards the goal's side; when the obstacle is right on the way, the side the robot
     // is already moving to decides, so noise cannot flip it from one cycle to the next.
     Vec t = perp(n);
@@ -183,10 +190,12 @@ MotionOutput plan_motion(const MotionParams& prm, const Intent& in, const shm::W
         field.repel(c, norm(p - c) - prm.radius - prm.ball_radius, cfg.ball_range, cfg.ball_gain, prm.ball_radius);
       }
       // Walls: the nearest point of each side of the field.
-      field.repel({0, p.y}, p.x - prm.radius, cfg.wall_range, cfg.wall_gain, 0);
-      field.repel({prm.field_length, p.y}, prm.field_length - p.x - prm.radius, cfg.wall_range, cfg.wall_gain, 0);
-      field.repel({p.x, 0}, p.y - prm.radius, cfg.wall_range, cfg.wall_gain, 0);
-      field.repel({p.x, prm.field_width}, prm.field_width - p.y - prm.radius, cfg.wall_range, cfg.wall_gain, 0);
+      field.repel({0, p.y}, p.x - prm.radius, cfg.wall_range, cfg.wall_gain, 0, {1, 0});
+      field.repel({prm.field_length, p.y}, prm.field_length - p.x - prm.radius, cfg.wall_range, cfg.wall_gain, 0,
+                  {-1, 0});
+      field.repel({p.x, 0}, p.y - prm.radius, cfg.wall_range, cfg.wall_gain, 0, {0, 1});
+      field.repel({p.x, prm.field_width}, prm.field_width - p.y - prm.radius, cfg.wall_range, cfg.wall_gain, 0,
+                  {0, -1});
       v += field.sum;
       // Saturate first: the braking filter below removes only what exceeds a speed the robot
       // can actually have; applied to the unsaturated attraction it would turn the direction.

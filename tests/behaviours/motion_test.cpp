@@ -110,6 +110,25 @@ TEST(Motion, ATankCannotTurnOnTheSpot) {
   EXPECT_GT(g.omega, 0);
 }
 
+// Vision can see a robot beyond a wall line (noise at the wall, a vision field wider than the
+// behaviour field, a robot put down off the field): the walls push it back in, never further out.
+TEST(Motion, ARobotSeenBeyondAWallIsDrivenBackIn) {
+  struct Case {
+    float x, y;  // seen here
+    float gx, gy;  // going there
+  };
+  // Goals near enough that the attraction (4/s) is less than a wall's push at contact (1400 mm/s).
+  for (const Case c : {Case{1370, -50, 1370, 250}, Case{1370, 1600, 1370, 1300}, Case{-40, 760, 260, 760},
+                       Case{2800, 760, 2500, 760}, Case{1370, 0, 1370, 300}, Case{-30, -30, 200, 200}}) {
+    SCOPED_TRACE(::testing::Message() << "at (" << c.x << ", " << c.y << ")");
+    Scene s(c.x, c.y);
+    s.go(c.gx, c.gy);
+    const auto m = s.plan();
+    const Vec in = Vec{c.gx - c.x, c.gy - c.y} * (1.0F / norm(Vec{c.gx - c.x, c.gy - c.y}));
+    EXPECT_GT(dot(Vec{m.world_vx, m.world_vy}, in), 100) << "towards the field, at " << m.world_vx << ", " << m.world_vy;
+  }
+}
+
 TEST(Motion, AvoidsTheBallOnlyWhenAsked) {
   Scene s(500, 760);
   s.frame.ball.found = 1;

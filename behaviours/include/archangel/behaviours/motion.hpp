@@ -9,7 +9,8 @@
 //               robot's edge pushes it away with speed gain * R * (1/c - 1/R), c the clearance
 //               (surface to surface, at least 10 mm), R the range — `gain` is the push at half the
 //               range — plus `tangential` times that speed sideways, towards the goal, so the robot
-//               slides around an obstacle instead of stopping in front of it;
+//               slides around an obstacle instead of stopping in front of it; a wall pushes
+//               inwards, also a robot seen beyond its line;
 //   the sum is capped at the speed limit (the kind's, or a goto's maxSpeed if lower) and at the
 //   speed from which the robot can still brake to a stop at the goal (v = sqrt(2 a d)). An
 //   obstacle wholly beyond the goal along the way does not repel (it cannot be hit before the robot
