@@ -297,10 +297,23 @@ std::string expat_message(const ParseContext& ctx, XML_Error code, std::size_t o
                  "): a comment may not hold two hyphens in a row before its end '-->'";
         }
       }
+      const auto before = [&](std::string_view what) {
+        return offset >= what.size() && offset <= ctx.text.size() &&
+               ctx.text.compare(offset - what.size(), what.size(), what) == 0;
+      };
+      if (before("<!")) {
+        return m + ": '<!' must start a comment <!-- ... --> or a CDATA section <![CDATA[ ... ]]> here (a "
+                   "<!DOCTYPE ...> comes before the root element only)";
+      }
+      if (before("]]")) return m + ": ']]>' may not appear in text: write ]]&gt;";
       if (offset < ctx.text.size()) {
         const char c = ctx.text[offset];
-        if (c == '<') return m + ": '<' must start a tag name, a comment or </closing-tag>";
-        if (c == '&') return m + ": '&' must start &amp;, &lt;, &gt;, &quot;, &apos; or &#...;";
+        if (c == '<' || before("<")) {
+          return m + ": '<' must start a tag name, a comment or </closing-tag> (&lt; writes one in text)";
+        }
+        if (c == '&' || before("&")) {
+          return m + ": '&' must start &amp;, &lt;, &gt;, &quot;, &apos; or &#...; (&amp; writes one in text)";
+        }
         std::size_t back = offset;
         while (back > 0 && is_xml_space(ctx.text[back - 1])) --back;
         if (back > 0 && ctx.text[back - 1] == '=') return m + ": expected a quoted attribute value (\"...\" or '...')";

@@ -164,6 +164,40 @@ TEST(XmlReader, EmptyAndMalformedInputSayWhatWasExpected) {
             "t.xml:2:4: error: unexpected end of file: expected </b> to close <b> from line 2 [xml-malformed]");
 }
 
+// Each way a file can be malformed is said with where, and what was expected there.
+TEST(XmlReader, EachMalformationSaysWhatWasExpectedWhere) {
+  EXPECT_EQ(first_error(*parse("  \n ")),
+            "t.xml:1:1: error: empty file: expected an XML document with a root element [xml-empty]");
+  const std::pair<const char*, const char*> cases[] = {
+      {"<a x='1' x='2'/>", "t.xml:1:10: error: duplicate attribute: each attribute may appear once per element"},
+      {"<a/>\n<b/>", "t.xml:2:1: error: content after the root element: expected the end of the file (a file has "
+                     "exactly one root element)"},
+      {"<a>&#0;</a>", "t.xml:1:4: error: invalid character reference: expected &#N; or &#xH; naming a character "
+                      "XML allows"},
+      {"<a><![CDATA[x</a>", "t.xml:1:18: error: unclosed CDATA section: expected ]]> before the end of the file"},
+      {"<a><?xml version='1.0'?></a>", "t.xml:1:4: error: XML declaration (<?xml ...?>) is only allowed at the "
+                                       "very start of the file"},
+      {"<?xml encoding='UTF-8'?><a/>", "t.xml:1:7: error: malformed XML declaration: expected <?xml "
+                                       "version=\"1.0\" encoding=\"UTF-8\"?>"},
+      {"<a\n", "t.xml:1:1: error: unclosed tag: expected '>' or '/>' before the end of the file"},
+      {"<a></a", "t.xml:1:4: error: unclosed tag: expected '>' or '/>' before the end of the file"},
+      {"<a>\n < b/></a>", "t.xml:2:3: error: not well-formed XML: '<' must start a tag name, a comment or "
+                          "</closing-tag> (&lt; writes one in text)"},
+      {"<a>fish & chips</a>", "t.xml:1:10: error: not well-formed XML: '&' must start &amp;, &lt;, &gt;, &quot;, "
+                              "&apos; or &#...; (&amp; writes one in text)"},
+      {"<a x=1/>", "t.xml:1:6: error: not well-formed XML: expected a quoted attribute value (\"...\" or '...')"},
+      {"<a><!DOCTYPE x></a>", "t.xml:1:6: error: not well-formed XML: '<!' must start a comment <!-- ... --> or a "
+                              "CDATA section <![CDATA[ ... ]]> here (a <!DOCTYPE ...> comes before the root element "
+                              "only)"},
+      {"<a>]]></a>", "t.xml:1:6: error: not well-formed XML: ']]>' may not appear in text: write ]]&gt;"},
+  };
+  for (const auto& [text, said] : cases) {
+    EXPECT_EQ(first_error(*parse(text)), std::string(said) + " [xml-malformed]") << text;
+  }
+  // Text of another declared encoding is read as the UTF-8 it must be (its bytes are checked as such).
+  EXPECT_TRUE(parse("<?xml version='1.0' encoding='ISO-8859-1'?><a>plain</a>")->doc);
+}
+
 TEST(XmlReader, ReadsFilesAndReportsMissingOnes) {
   Diagnostics diags;
   EXPECT_FALSE(read_xml_file("/nonexistent/dir/file.xml", diags));
