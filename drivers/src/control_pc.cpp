@@ -52,6 +52,7 @@ struct ControlPc::Vision {
   std::atomic<bool> stop{false};
   std::atomic<std::uint64_t> packets{0}, malformed{0}, oversized{0};  // frames: publisher's counts
   std::atomic<std::uint64_t> foreign{0};                               // datagrams of other senders
+  std::atomic<std::uint64_t> unfitted{0};  // detections dropped awaiting a geometry (SslStats)
   std::atomic<std::uint32_t> sender{0}, other_sender{0};
   std::atomic<std::uint32_t> cameras{0}, cameras_silent{0};
   std::array<std::atomic<float>, DoubledViews::kObjects> doubled_apart_mm{};  // each written once, before its bit
@@ -80,6 +81,7 @@ struct ControlPc::Vision {
       packets.store(s.ssl.packets + s.oversized, std::memory_order_relaxed);
       malformed.store(s.ssl.malformed, std::memory_order_relaxed);
       oversized.store(s.oversized, std::memory_order_relaxed);
+      unfitted.store(s.ssl.unfitted, std::memory_order_relaxed);
       sender.store(s.sender, std::memory_order_relaxed);
       other_sender.store(s.other_sender, std::memory_order_relaxed);
       foreign.store(s.foreign, std::memory_order_release);  // after the sender it names
@@ -908,6 +910,7 @@ ControlPc::VisionCounts ControlPc::vision_counts() const noexcept {
   c.bad = vision_->malformed.load(std::memory_order_relaxed) + vision_->oversized.load(std::memory_order_relaxed);
   c.foreign = vision_->foreign.load(std::memory_order_relaxed);
   c.unpublished = vision_->publisher.bytes().failed();
+  c.unfitted = vision_->unfitted.load(std::memory_order_relaxed);
   return c;
 }
 

@@ -95,6 +95,10 @@ SslDecoder::Result SslDecoder::decode(const void* data, std::size_t size, std::i
     ++stats_.malformed;
     return Result::malformed;
   }
+  if (t_.scale <= 0 && !geometry_.valid) {
+    ++stats_.unfitted;
+    return Result::nothing;
+  }
   ++stats_.detections;
   if (d.camera_id() < 32) stats_.cameras |= 1u << d.camera_id();
   const float s = scale();

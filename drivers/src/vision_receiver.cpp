@@ -45,6 +45,7 @@ void fill_vision_status(VisionProcessStatus& out, const VisionReceiver& r, const
   out.frames = published;
   out.unpublished = unpublished;
   out.foreign = s.foreign;
+  out.unfitted = s.ssl.unfitted;
   out.sender = s.sender;
   out.other_sender = s.other_sender;
   out.sender_configured = s.sender_configured ? 1 : 0;
@@ -93,6 +94,12 @@ std::string why_from_heard(const VisionHeard& h, bool ever_fresh) {
     return std::to_string(failed) + " frames found no shared-memory chunk: RouDi's pools are used up (its "
            "configuration: config/roudi.toml)";
   }
+  if (const std::uint64_t unfitted = h.now.unfitted - h.then.unfitted; unfitted > 0) {
+    return std::to_string(unfitted) + " detections came on " + h.at +
+           " but no geometry packet to fit them onto the behaviour field (<vision scale=\"0\">): they are dropped "
+           "until one comes. grSim sends its geometry every 120 frames; does the vision system send it? Else give "
+           "<vision scale>";
+  }
   if (h.cameras == 0) {
     return std::to_string(packets) + " SSL-Vision packets came on " + h.at +
            " but none with a detection (geometry only: is ssl-vision's capture running?)";
@@ -104,7 +111,7 @@ std::string why_from_heard(const VisionHeard& h, bool ever_fresh) {
 }
 
 VisionCounts counts_of(const VisionProcessStatus& v) noexcept {
-  return {v.pid, v.packets, v.malformed + v.oversized, v.foreign, v.unpublished};
+  return {v.pid, v.packets, v.malformed + v.oversized, v.foreign, v.unpublished, v.unfitted};
 }
 
 std::string describe_vision_process(const VisionProcessStatus& v) {

@@ -81,9 +81,18 @@ TEST(SslDecoder, GeometryPacketsSetTheFieldAndFitTheScale) {
   s.geometry.boundary_width = 300;
   s.geometry.ball_radius = 21.5F;
   s.balls.push_back({0, 6000, 0, 0, 1});  // on their goal line
-  const std::string bytes = encode_ssl(s);
   RawDetection d;
+  // Before any geometry, a detection is dropped, not taken at scale 1 (counted).
+  s.with_geometry = false;
+  const std::string early = encode_ssl(s);
+  EXPECT_EQ(dec.decode(early.data(), early.size(), kSecond, d), SslDecoder::Result::nothing);
+  EXPECT_EQ(dec.stats().unfitted, 1u);
+  EXPECT_EQ(dec.stats().detections, 0u);
+  s.with_geometry = true;
+  const std::string bytes = encode_ssl(s);
   ASSERT_EQ(dec.decode(bytes.data(), bytes.size(), kSecond, d), SslDecoder::Result::detection);
+  EXPECT_EQ(dec.decode(early.data(), early.size(), kSecond, d), SslDecoder::Result::detection);
+  EXPECT_EQ(dec.stats().unfitted, 1u);
   EXPECT_TRUE(dec.geometry().valid);
   EXPECT_EQ(dec.geometry().field_length, 12000);
   EXPECT_EQ(dec.geometry().goal_width, 1800);
@@ -302,7 +311,8 @@ TEST(VisionReceiver, ReceivesOn127001MergesCamerasAndDropsWhatIsWrong) {
 }
 
 // A frame says the scale its coordinates were made with, so motion can drive the robot in its own
-// units: the configured one, or the one fitted from the geometry (1 before any geometry came).
+// units: the configured one, or the one fitted from the geometry. A scale to be fitted makes no
+// frame before a geometry came: at scale 1 its coordinates would be wrong by the fit.
 TEST(VisionReceiver, FramesSayTheScaleTheirCoordinatesWereMadeWith) {
   const auto receive = [](VisionReceiver& rx, UdpSender& tx, bool geometry) {
     SslScene s;
@@ -324,13 +334,13 @@ TEST(VisionReceiver, FramesSayTheScaleTheirCoordinatesWereMadeWith) {
   VisionReceiver fitted(cfg);
   UdpSender to_fitted({"127.0.0.1", fitted.port(), "0.0.0.0"});
   receive(fitted, to_fitted, false);
+  EXPECT_EQ(fitted.stats().frames, 0u);
+  EXPECT_EQ(fitted.stats().ssl.unfitted, 1u);
+  EXPECT_EQ(fitted.stats().ssl.detections, 0u);
+  EXPECT_EQ(fitted.frame(rt::monotonic_ns()).blue[3].found, 0);
+  receive(fitted, to_fitted, true);  // grSim's geometry, every 120th frame
   auto f = fitted.frame(rt::monotonic_ns());
-  EXPECT_EQ(f.scale, 1.0F);
-  EXPECT_NEAR(f.blue[3].x, 1370 + 1200, 0.5);
-  VisionReceiver fitting(cfg);  // a first packet with the geometry, as grSim's
-  UdpSender to_fitting({"127.0.0.1", fitting.port(), "0.0.0.0"});
-  receive(fitting, to_fitting, true);
-  f = fitting.frame(rt::monotonic_ns());
+  EXPECT_EQ(fitted.stats().frames, 1u);
   EXPECT_FLOAT_EQ(f.scale, 2740.0F / 12000.0F);
   EXPECT_NEAR(f.blue[3].x, 1370 + 1200 * 2740.0F / 12000.0F, 0.5);
   cfg.transform.scale = 0.5F;  // configured: a geometry packet does not change it

@@ -151,6 +151,12 @@ TEST(StandstillWhy, EachCauseOfWhatWasHeardIsSaidAndNoneWhenNoneExplainsIt) {
   h.now.unpublished += 3;
   EXPECT_EQ(why_from_heard(h, true).rfind("3 frames found no shared-memory chunk: RouDi's pools are used up", 0), 0U);
   h.now.unpublished = h.then.unpublished;
+  h.now.unfitted += 8;  // <vision scale="0"> and no geometry yet
+  EXPECT_EQ(why_from_heard(h, true), "8 detections came on UDP 224.5.23.2:10020 but no geometry packet to fit them onto "
+                                     "the behaviour field (<vision scale=\"0\">): they are dropped until one comes. "
+                                     "grSim sends its geometry every 120 frames; does the vision system send it? Else "
+                                     "give <vision scale>");
+  h.now.unfitted = h.then.unfitted;
   EXPECT_EQ(why_from_heard(h, true), "10 SSL-Vision packets came on UDP 224.5.23.2:10020 but none with a detection "
                                      "(geometry only: is ssl-vision's capture running?)");
   h.cameras = 0b11;

@@ -234,8 +234,8 @@ TEST(Status, AVisionProcessStatusIsTakenOnlyWholeAndOfThisVersion) {
   EXPECT_EQ(check_vision_status(v, sizeof v), "");
   EXPECT_EQ(std::strlen(v.endpoint.data()), v.endpoint.size() - 1);
   EXPECT_EQ(std::strlen(v.nothing_heard.data()), v.nothing_heard.size() - 1);
-  EXPECT_NE(check_vision_status(v, sizeof v - 8).find("the vision process publishes its status in version 3 (504 "
-                                                     "bytes), this archangel reads version 3 (512 bytes)"),
+  EXPECT_NE(check_vision_status(v, sizeof v - 8).find("the vision process publishes its status in version 4 (504 "
+                                                     "bytes), this archangel reads version 4 (512 bytes)"),
             std::string::npos);
   // What makes its cameras silent is a time <vision camera_silent_ms> allows, or it is not a status at all.
   v.camera_silent_ms = 99;

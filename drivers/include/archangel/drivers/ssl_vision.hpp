@@ -53,6 +53,7 @@ struct SslStats {
                                      // whose coordinates or orientation are not finite or absurd
                                      // (beyond shm::kMaxMagnitude in the behaviour frame)
   std::uint32_t cameras = 0;         // bit per camera id seen (ids < 32)
+  std::uint64_t unfitted = 0;        // detections dropped while <vision scale="0"> had no geometry to fit them
 };
 
 class SslDecoder {
@@ -64,7 +65,9 @@ class SslDecoder {
 
   enum class Result : std::uint8_t { nothing, detection, malformed };
   // One datagram received at `arrival_ns`. `detection` when `out` holds a camera's detection
-  // (geometry in the same packet is applied too); `nothing` for a geometry-only packet.
+  // (geometry in the same packet is applied too); `nothing` for a geometry-only packet, and for a
+  // detection while the scale is to be fitted and no geometry has come (counted as `unfitted`: its
+  // coordinates would be taken at scale 1, wrong by the fit; grSim sends geometry every 120 frames).
   Result decode(const void* data, std::size_t size, std::int64_t arrival_ns, RawDetection& out);
 
   [[nodiscard]] const SslGeometry& geometry() const noexcept { return geometry_; }

@@ -113,7 +113,7 @@ inline constexpr shm::Topic kVisionStatusTopic{"archangel", "vision", "status"};
 // first (drivers/status.hpp: check_vision_status). A change of its layout raises kVersion.
 struct VisionProcessStatus {
   static constexpr std::uint32_t kMagic = 0x56414141;  // "AAAV" in memory
-  static constexpr std::uint32_t kVersion = 3;  // 3: cameras_far, camera_far_mm
+  static constexpr std::uint32_t kVersion = 4;  // 3: cameras_far, camera_far_mm; 4: unfitted
   // A status older than this is of a vision process that is gone (killed: it said no last one).
   static constexpr std::int64_t kLiveNs = 1'000'000'000;
   static constexpr std::int64_t kPeriodNs = 100'000'000;
@@ -127,12 +127,13 @@ struct VisionProcessStatus {
   std::uint64_t packets = 0, malformed = 0, oversized = 0;  // datagrams taken; of them dropped
   std::uint64_t frames = 0, unpublished = 0;  // world frames published; not (no shared-memory chunk)
   std::uint64_t foreign = 0;           // datagrams of another sender, dropped
+  std::uint64_t unfitted = 0;          // detections dropped awaiting a geometry to fit (SslStats)
   std::uint32_t sender = 0, other_sender = 0;  // IPv4 (host order); 0: none yet
   std::uint32_t cameras = 0, cameras_silent = 0;  // a bit per camera id: sent detections; of them silent
   std::uint32_t cameras_far = 0;  // of them, those whose calibration is far off the others' (far_cameras())
   float camera_far_mm = 0;        // the largest of their offsets from the cameras' mean
   std::array<char, 96> endpoint{};        // where it listens, VisionReceiver::describe() (cut to fit)
-  std::array<char, 320> nothing_heard{};  // describe_nothing_heard() of its <vision> (cut to fit)
+  std::array<char, 312> nothing_heard{};  // describe_nothing_heard() of its <vision> (cut to fit)
 };
 static_assert(sizeof(VisionProcessStatus) == 512, "the vision status's layout changed: raise its kVersion and this size");
 
@@ -140,6 +141,7 @@ static_assert(sizeof(VisionProcessStatus) == 512, "the vision status's layout ch
 struct VisionCounts {
   std::int32_t pid = 0;
   std::uint64_t packets = 0, bad = 0, foreign = 0, unpublished = 0;  // bad: malformed or oversized
+  std::uint64_t unfitted = 0;  // detections dropped awaiting a geometry (<vision scale="0">)
 };
 // What a receiver has heard, for the why of a standstill (every robot stopped for want of frames).
 struct VisionHeard {
@@ -152,7 +154,8 @@ struct VisionHeard {
 };
 // The why from what came since `then` (the last fresh frame when `ever_fresh`, else the start):
 // nothing, only another sender's datagrams, no SSL-Vision packet, frames that found no
-// shared-memory chunk, no detection, every camera silent; empty when none of that explains it.
+// shared-memory chunk, detections but no geometry to fit them, no detection, every camera silent;
+// empty when none of that explains it.
 [[nodiscard]] std::string why_from_heard(const VisionHeard& h, bool ever_fresh);
 // What a vision process's status says it heard, since `then` (of the same process: else since its start).
 [[nodiscard]] VisionHeard heard_from(const VisionProcessStatus& v, const VisionCounts& then);
