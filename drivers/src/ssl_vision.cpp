@@ -171,7 +171,7 @@ std::optional<GeometryNews> geometry_news(const SslGeometry& g, const VisionTran
     if (fit < 1e-3 || fit > 1e3) {
       n.warning = true;
       n.line = field + ": the behaviour field, " + ours + ", would take a scale of " + scale_text(fit) +
-               ", outside 0.001 to 1000: robots are driven as at scale 1 (is the geometry right?)";
+               ", outside 0.001 to 1000: is the geometry packet right? <vision scale> gives one instead of the fit";
       return n;
     }
     n.line = field + ": fitted onto the behaviour field, " + ours + ", at scale " + scale_text(fit);

@@ -133,8 +133,8 @@ TEST(SslDecoder, AGeometrySaysTheScaleItIsFittedAtOrThatTheConfiguredOneDoesNotF
             "the vision field is 2750 x 1500 mm (geometry packet): at scale 1, the behaviour field's 2740 x 1520 mm");
   // A fit no frame takes (a field of a millimetre) is a warning; an invalid geometry is nothing.
   EXPECT_EQ(geometry_said(1, 1, 0), "warning: the vision field is 1 x 1 mm (geometry packet): the behaviour field, "
-                                    "2740 x 1520 mm, would take a scale of 2740, outside 0.001 to 1000: robots are "
-                                    "driven as at scale 1 (is the geometry right?)");
+                                    "2740 x 1520 mm, would take a scale of 2740, outside 0.001 to 1000: is the "
+                                    "geometry packet right? <vision scale> gives one instead of the fit");
   EXPECT_EQ(geometry_said(0, 0, 0), "-");
   // Said once, and again when the geometry changes.
   SslGeometry g;
