@@ -95,9 +95,13 @@ UdpReceiver::UdpReceiver(const UdpEndpoint& at) : at_(at) {
     if (::setsockopt(fd_, IPPROTO_IP, IP_ADD_MEMBERSHIP, &mreq, sizeof mreq) != 0) {
       const int err = errno;
       ::close(fd_);
-      throw std::runtime_error(rt::errno_message("cannot join multicast group " + at.address + " on interface " +
-                                                     at.interface + " (is there a route for multicast?)",
-                                                 err));
+      const bool any = at.interface.empty() || at.interface == "0.0.0.0";
+      throw std::runtime_error(rt::errno_message(
+          "cannot join multicast group " + at.address + " on interface " + at.interface +
+              (any ? std::string(" (is there a route for multicast? <vision interface=\"...\"> names the NIC by its "
+                                 "address)")
+                   : " (is it the address of one of this machine's network interfaces? `ip -4 addr` lists them)"),
+          err));
     }
   }
   sockaddr_in bound{};

@@ -5,6 +5,7 @@
 #include <sys/stat.h>
 
 #include <filesystem>
+#include <functional>
 #include <iterator>
 #include <span>
 #include <sstream>
@@ -290,6 +291,56 @@ TEST(TableFile, CraftedIndicesWithAValidCrcAreRejected) {
   Table t = good;
   t.names[0] = "caf\xc3\xa9 \xe2\x82\xac \xf0\x9f\xa4\x96";  // é, €, a robot face
   EXPECT_TRUE(deserialize(with_fixed_crc(t), why)) << why;
+}
+
+// Each check of a loaded table names the element and what is wrong with it: a crafted or corrupt
+// file (its CRC made right) is refused with that, one corruption at a time.
+TEST(TableFile, EachCorruptionIsNamedWithTheElementAndWhatIsWrong) {
+  const Table good = library_table();
+  ASSERT_FALSE(good.draw.empty());
+  ASSERT_FALSE(good.target_lists.empty());
+  const auto first = [](const auto& items, const auto& pred) {
+    for (std::size_t i = 0; i < items.size(); ++i) {
+      if (pred(items[i])) return i;
+    }
+    throw std::runtime_error("the library has none");
+  };
+  const std::size_t distance = first(good.tests, [](const FlatTest& x) { return (x.flags & flag::kWithin) != 0; });
+  const std::size_t with_states = first(good.behaviours, [](const FlatBehaviour& b) { return b.states.count > 0; });
+  const std::size_t owner =
+      first(good.behaviours, [](const FlatBehaviour& b) { return (b.flags & flag::kOwnsTargetList) != 0; });
+  const std::size_t triggering = first(good.states, [](const FlatState& x) { return x.triggers.count > 0; });
+  const auto elsewhere = static_cast<std::uint32_t>(
+      first(good.states, [&](const FlatState& x) { return x.behaviour != good.states[triggering].behaviour; }));
+  const auto n = [](std::size_t i) { return std::to_string(i); };
+  const std::pair<std::function<void(Table&)>, std::string> cases[] = {
+      {[](Table& t) { t.tests[0].subject = static_cast<decltype(t.tests[0].subject)>(200); },
+       "test 0: enumerated value out of range"},
+      {[&](Table& t) { t.tests[distance].position = kNoIndex; }, "test " + n(distance) + ": a distance test without a position"},
+      {[](Table& t) { t.tests[0].probability = 2; }, "test 0: number out of range"},
+      {[](Table& t) { t.actions[0].kick = static_cast<KickType>(200); }, "action 0: enumerated value out of range"},
+      {[](Table& t) { t.actions[0].within = -1; }, "action 0: number out of range"},
+      {[](Table& t) { t.draw[0].a = std::numeric_limits<float>::infinity(); },
+       "draw primitive 0: not finite or beyond 2e6"},
+      {[](Table& t) { t.target_lists[0].updatable = 2; }, "target list 0: bad value"},
+      {[&](Table& t) { t.behaviours[with_states].initial_state = t.behaviours[with_states].states.end(); },
+       "behaviour " + n(with_states) + ": initial state outside its states"},
+      {[](Table& t) { t.behaviours[0].base = 1.5F; }, "behaviour 0: applicability or reward out of [0, 1]"},
+      {[&](Table& t) { t.behaviours[owner].flags &= static_cast<std::uint8_t>(~flag::kOwnsTargetList); },
+       "behaviour " + n(owner) + ": target list does not match its owner"},
+      {[](Table& t) { t.states[0].actions = {0x7FFF'0000u, 1}; }, "state 0: span out of range"},
+      {[&](Table& t) { t.transitions[t.states[triggering].triggers.first].target = elsewhere; },
+       "state " + n(triggering) + ": trigger target outside its behaviour"},
+  };
+  for (const auto& [corrupt, said] : cases) {
+    Table t = good;
+    corrupt(t);
+    EXPECT_EQ(validate(t).value_or("(valid)"), said);
+    std::string why;
+    EXPECT_FALSE(deserialize(with_fixed_crc(t), why));
+    EXPECT_NE(why.find(said), std::string::npos) << why;
+  }
+  EXPECT_EQ(validate(good), std::nullopt);
 }
 
 // File names are whatever the file system holds: the JSON dump replaces what is not UTF-8

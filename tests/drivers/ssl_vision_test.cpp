@@ -541,6 +541,18 @@ TEST(Udp, MulticastIsRecognisedAndBadAddressesAreRefusedClearly) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("'localhost' is not an IPv4 address"), std::string::npos) << e.what();
   }
+  // A multicast group is joined on the interface named by its address (nothing is sent): one that
+  // is no interface of this machine is said so.
+  UdpReceiver group({"224.5.23.2", 0, "127.0.0.1"});
+  EXPECT_GT(group.port(), 0);
+  try {
+    UdpReceiver r({"224.5.23.2", 0, "192.0.2.1"});  // TEST-NET-1: no interface here
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot join multicast group 224.5.23.2 on interface 192.0.2.1 (is it the address "
+                                     "of one of this machine's network interfaces? `ip -4 addr` lists them): No such "
+                                     "device");
+  }
   UdpReceiver first({"127.0.0.1", 0, "0.0.0.0"});
   EXPECT_GT(first.port(), 0);
   EXPECT_NE(first.describe().find("UDP 127.0.0.1:"), std::string::npos);
