@@ -624,6 +624,16 @@ TEST(Cli, ABehaviourSetsWarningsAreSaidWhenItIsLoaded) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["challenge"], "goal_scoring");
 }
 
+// --progress says the score every 10 s of the run, a line each when stderr is no terminal.
+TEST(Cli, SimProgressSaysTheScoreEveryTenSeconds) {
+  const auto r = cli({"sim", "--challenge", "racetrack", "--seconds", "25", "--progress"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("[    10 s] racetrack: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("[    20 s] racetrack: "), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("[    30 s]"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << "no terminal: no rewriting";
+}
+
 TEST(Cli, SimRealtimeRunsTheRealThreadsForItsDuration) {
   const auto r = cli({"sim", "--realtime", "--challenge", "goal_scoring", "--seconds", "2"});
   ASSERT_EQ(r.status, 0) << r.err;
@@ -673,6 +683,22 @@ TEST(Cli, SimRecordsItsRunAndTheReplayItSuggestsChecksIt) {
     EXPECT_NE(check.out.find("the same as recorded in all " + m[1].str() + " cycles"), std::string::npos)
         << check.out;
   }
+  // Of another behaviour set, the replay it suggests names the set too, and checks the run.
+  const std::string other = (dir / "other-set.rec").string();
+  const auto with_set = cli({"sim", "--challenge", "goal_scoring", "--seconds", "2", "--behaviours", lib("goal_scoring"),
+                             "--record", other});
+  ASSERT_EQ(with_set.status, 0) << with_set.err;
+  std::smatch suggested;
+  ASSERT_TRUE(std::regex_search(with_set.err, suggested,
+                                std::regex(R"(check it with: archangel (replay \S+ --config \S+ --behaviours \S+)\n)")))
+      << with_set.err;
+  std::vector<std::string> replay_set;
+  std::istringstream set_words(suggested[1].str());
+  for (std::string w; set_words >> w;) replay_set.push_back(w);
+  EXPECT_EQ(replay_set.back(), lib("goal_scoring"));
+  const auto set_check = cli(replay_set);
+  EXPECT_EQ(set_check.status, 0) << set_check.err << set_check.out;
+  EXPECT_NE(set_check.out.find("the same as recorded in all 200 cycles"), std::string::npos) << set_check.out;
   // Into a directory: a new file per run, named for it.
   const fs::path runs = dir / "runs";
   fs::create_directories(runs);
