@@ -288,7 +288,12 @@ std::string expat_message(const ParseContext& ctx, XML_Error code, std::size_t o
       return "mismatched closing tag: expected " + open_element();
     case XML_ERROR_INVALID_TOKEN: {
       std::string m = "not well-formed XML";
-      if (offset >= 2 && offset <= ctx.text.size() && ctx.text.compare(offset - 2, 2, "--") == 0) {
+      // The text just before the place expat stopped at is `what`.
+      const auto before = [&](std::string_view what) {
+        return offset >= what.size() && offset <= ctx.text.size() &&
+               ctx.text.compare(offset - what.size(), what.size(), what) == 0;
+      };
+      if (before("--")) {
         // "--" ends a comment only as "-->": inside one (a command line's option, often) it is an error.
         const std::size_t open = ctx.text.rfind("<!--", offset - 2);
         if (open != std::string::npos && ctx.text.find("-->", open + 4) >= offset - 2) {
@@ -297,10 +302,6 @@ std::string expat_message(const ParseContext& ctx, XML_Error code, std::size_t o
                  "): a comment may not hold two hyphens in a row before its end '-->'";
         }
       }
-      const auto before = [&](std::string_view what) {
-        return offset >= what.size() && offset <= ctx.text.size() &&
-               ctx.text.compare(offset - what.size(), what.size(), what) == 0;
-      };
       if (before("<!")) {
         return m + ": '<!' must start a comment <!-- ... --> or a CDATA section <![CDATA[ ... ]]> here (a "
                    "<!DOCTYPE ...> comes before the root element only)";
