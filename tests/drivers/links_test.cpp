@@ -474,6 +474,62 @@ TEST(SerialFrame, EveryCorruptionIsRejected) {
   }
 }
 
+// The frames of commands with sequences `first`, `first + 1`, ..., back to back.
+std::vector<unsigned char> frame_stream(std::uint64_t first, std::size_t count) {
+  std::vector<unsigned char> out;
+  for (std::size_t i = 0; i < count; ++i) {
+    shm::Command c = velocity(static_cast<float>(i), 0, 0);
+    c.sequence = first + i;
+    std::array<unsigned char, kSerialFrameSize> f{};
+    encode_serial_frame(c, 4, f);
+    out.insert(out.end(), f.begin(), f.end());
+  }
+  return out;
+}
+
+// The sequences of the frames a SerialFrameReader takes from `bytes`.
+std::vector<int> read_sequences(const std::vector<unsigned char>& bytes, SerialFrameReader& reader) {
+  std::vector<int> out;
+  SerialFrame f;
+  for (unsigned char b : bytes) {
+    if (reader.push(b, f)) out.push_back(f.sequence);
+  }
+  return out;
+}
+
+TEST(SerialFrameReader, TakesEachFrameOfAStreamAndLosesOnlyWhatIsDamaged) {
+  struct Case {
+    const char* what;
+    std::vector<unsigned char> bytes;
+    std::vector<int> sequences;
+    std::uint64_t dropped;
+  };
+  const auto three = frame_stream(1, 3);
+  auto cut = frame_stream(1, 3);
+  cut.erase(cut.begin() + kSerialFrameSize + 11, cut.begin() + 2 * kSerialFrameSize);  // frame 2 ends after 11 bytes
+  auto flipped = three;
+  flipped[kSerialFrameSize + 7] ^= 0x10;  // a bit of frame 2's vx
+  auto noise = std::vector<unsigned char>{0x00, kSerialSync, 0x10, kSerialSync, 0xFF, kSerialSync};
+  noise.insert(noise.end(), three.begin(), three.end());
+  auto only_start = three;
+  only_start.resize(2 * kSerialFrameSize + 5);  // frame 3 has not all come yet
+  const Case cases[] = {
+      {"frames back to back", three, {1, 2, 3}, 0},
+      {"a frame cut short (a write ended by its timeout)", cut, {1, 3}, 11},
+      {"a frame with a flipped bit", flipped, {1, 3}, kSerialFrameSize},
+      {"noise and false sync bytes before the frames", noise, {1, 2, 3}, 6},
+      {"a frame not yet complete", only_start, {1, 2}, 0},
+  };
+  for (const auto& c : cases) {
+    SerialFrameReader reader;
+    EXPECT_EQ(read_sequences(c.bytes, reader), c.sequences) << c.what;
+    EXPECT_EQ(reader.frames(), c.sequences.size()) << c.what;
+    EXPECT_EQ(reader.dropped(), c.dropped) << c.what;
+    // Every byte is in a frame taken, dropped, or in the frame begun.
+    EXPECT_EQ(reader.frames() * kSerialFrameSize + reader.dropped() + reader.pending(), c.bytes.size()) << c.what;
+  }
+}
+
 // A pty pair: the transport writes to the slave (a real tty), the test reads the master.
 struct Pty {
   int master = -1;
@@ -578,6 +634,46 @@ TEST(SerialBridge, AHungUpPeerIsAWriteErrorNotAHang) {
   EXPECT_EQ(link.write(velocity(1, 0, 0)), rt::WriteStatus::failed);
   EXPECT_LT(rt::monotonic_ns() - t0, 1'000'000'000) << "bounded by the write timeout";
   EXPECT_GE(link.failures(), 2U);
+}
+
+// A bridge that stops reading (its firmware hung, a USB CDC device that does not drain): the pty's
+// buffer fills. Each write then gives up within the write timeout. When the
+// bridge reads again, the frames flow again, and it has lost the frame that was cut and no other.
+TEST(SerialBridge, ABridgeThatStopsReadingCostsTheCutFrameOnly) {
+  Pty pty;
+  SerialBridgeTransport link(pty.slave, 115200, 3);
+  ASSERT_EQ(link.error(), "");
+  std::vector<int> taken;  // the sequences of the writes that returned ok
+  std::uint64_t sequence = 0;
+  int refused = 0;
+  std::int64_t longest = 0;
+  const auto write = [&]() {
+    shm::Command c = velocity(static_cast<float>(sequence % 300), 0, 0);
+    c.sequence = ++sequence;
+    const std::int64_t t0 = rt::monotonic_ns();
+    const rt::WriteStatus s = link.write(c);
+    longest = std::max(longest, rt::monotonic_ns() - t0);
+    if (s == rt::WriteStatus::ok) {
+      taken.push_back(static_cast<int>(c.sequence & 0xFF));
+    } else {
+      ++refused;
+    }
+    return s;
+  };
+  while (refused < 3 && sequence < 100'000) (void)write();  // nobody reads: the buffer fills
+  ASSERT_EQ(refused, 3);
+  EXPECT_GT(taken.size(), 100U) << "the pty buffers some kilobytes";
+  EXPECT_LT(longest, 200'000'000) << "a write is bounded by the 5 ms write timeout";
+  EXPECT_EQ(link.error(), "") << "a full buffer is no open error";
+
+  SerialFrameReader bridge;
+  std::vector<int> read = read_sequences(pty.read_bytes(std::size_t{1} << 20, 300), bridge);
+  for (int i = 0; i < 20; ++i) ASSERT_EQ(write(), rt::WriteStatus::ok) << "the bridge reads again";
+  const auto more = read_sequences(pty.read_bytes(20 * kSerialFrameSize), bridge);
+  read.insert(read.end(), more.begin(), more.end());
+  EXPECT_EQ(read, taken) << "every frame written whole arrives, in order";
+  EXPECT_LT(bridge.dropped(), 3 * kSerialFrameSize) << "the cut frame's bytes";
+  EXPECT_EQ(bridge.pending(), 0U);
 }
 
 // A failing link does not hold up the others on the same sender thread.

@@ -1,4 +1,5 @@
-// Fuzz target: the link frame parsers (the serial bridge's frames, the RCX tower's messages).
+// Fuzz target: the link frame parsers (the serial bridge's frames and its stream reader, the RCX
+// tower's messages).
 // Whatever parses must encode back to the same bytes.
 #include <cstddef>
 #include <cstdint>
@@ -31,6 +32,21 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       std::abort();
     }
   }
+  // The stream reader: each frame it takes is the 19 bytes it ended on, decoded the same; every byte
+  // is in a frame, dropped, or in the frame begun.
+  drivers::SerialFrameReader reader;
+  for (std::size_t i = 0; i < size; ++i) {
+    drivers::SerialFrame got;
+    if (!reader.push(data[i], got)) continue;
+    drivers::SerialFrame direct;
+    if (i + 1 < drivers::kSerialFrameSize ||
+        drivers::decode_serial_frame(in.subspan(i + 1 - drivers::kSerialFrameSize, drivers::kSerialFrameSize),
+                                     direct) != drivers::FrameError::none ||
+        direct.sequence != got.sequence || direct.vx != got.vx || direct.motor != got.motor) {
+      std::abort();
+    }
+  }
+  if (reader.frames() * drivers::kSerialFrameSize + reader.dropped() + reader.pending() != size) std::abort();
   std::array<std::uint8_t, drivers::rcx::kMaxPayload> payload{};
   const std::size_t n = drivers::rcx::unframe(in, payload);
   if (n > 0) {

@@ -1,6 +1,8 @@
 // The monotonic scheduler: both overrun policies exactly (pure arithmetic), then the real loop's
 // period accuracy against the clock and deadline-miss detection with an injected slow step.
 // Timing bounds are statistical and tolerant: this is a shared 2-core machine, not an RT kernel.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -8,6 +10,7 @@
 #include <vector>
 
 #include <archangel/rt/clock.hpp>
+#include <archangel/rt/process.hpp>
 #include <archangel/rt/scheduler.hpp>
 
 namespace archangel::rt {
@@ -47,6 +50,9 @@ TEST(PeriodicLoop, DeadlineIsAtMostOnePeriod) {
   EXPECT_EQ(PeriodicLoop({10 * kMs, 4 * kMs, Overrun::skip, 0}).config().deadline_ns, 4 * kMs);
 }
 
+// The loop runs as the control thread does, SCHED_FIFO, where the test may (root): a loaded machine's
+// other processes then cannot hold it off its releases. Without root it runs SCHED_OTHER, and the
+// bounds on time below are a loaded machine's to break.
 TEST(PeriodicLoop, RunsAtItsPeriodAgainstTheClock) {
   PeriodicLoop loop({2 * kMs, 0, Overrun::skip, 0});
   std::atomic<bool> stop{false};
@@ -54,17 +60,26 @@ TEST(PeriodicLoop, RunsAtItsPeriodAgainstTheClock) {
   std::vector<std::int64_t> wakes;
   releases.reserve(300);
   wakes.reserve(300);
-  const std::int64_t t0 = monotonic_ns();
-  loop.run(stop, [&](std::int64_t release, std::int64_t wake) noexcept {
-    releases.push_back(release);
-    wakes.push_back(wake);
-    if (releases.size() == 250) stop.store(true);
+  std::uint64_t skipped = 0;  // releases skipped before the last cycle (its own overrun would come after)
+  std::int64_t t0 = 0;
+  std::int64_t elapsed = 0;
+  RtThread thread;
+  (void)thread.start({"archangel-loop", 10, -1}, geteuid() == 0, [&] {
+    t0 = monotonic_ns();
+    loop.run(stop, [&](std::int64_t release, std::int64_t wake) noexcept {
+      releases.push_back(release);
+      wakes.push_back(wake);
+      if (releases.size() == 250) {
+        skipped = loop.stats().skipped_releases.load();
+        stop.store(true);
+      }
+    });
+    elapsed = monotonic_ns() - t0;
   });
-  const std::int64_t elapsed = monotonic_ns() - t0;
+  thread.join();
   ASSERT_EQ(releases.size(), 250u);
   EXPECT_EQ(loop.stats().cycles.load(), 250u);
   // Releases lie exactly on the grid (no drift: absolute deadlines), unless a cycle was skipped.
-  const std::uint64_t skipped = loop.stats().skipped_releases.load();
   EXPECT_EQ(releases.back() - releases.front(), (249 + static_cast<std::int64_t>(skipped)) * 2 * kMs);
   for (std::size_t i = 0; i < wakes.size(); ++i) EXPECT_GE(wakes[i], releases[i]);  // never early
   // 250 cycles of 2 ms take about 0.5 s: within 20 % even on a loaded machine.

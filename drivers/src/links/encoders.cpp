@@ -401,6 +401,37 @@ FrameError decode_serial_frame(std::span<const unsigned char> in, SerialFrame& o
   return FrameError::none;
 }
 
+bool SerialFrameReader::push(unsigned char byte, SerialFrame& out) noexcept {
+  if (have_ == 0 && byte != kSerialSync) {
+    ++dropped_;
+    return false;
+  }
+  buf_[have_++] = byte;
+  if (have_ == 2 && buf_[1] != kSerialFrameSize - 3) drop_to_next_sync();
+  if (have_ < kSerialFrameSize) return false;
+  if (decode_serial_frame(buf_, out) == FrameError::none) {
+    have_ = 0;
+    ++frames_;
+    return true;
+  }
+  drop_to_next_sync();
+  return false;
+}
+
+// Drops the byte that began the frame and every byte up to the next sync byte; again while what
+// is left cannot begin a frame (its length byte is wrong).
+void SerialFrameReader::drop_to_next_sync() noexcept {
+  while (have_ > 0) {
+    std::size_t k = 1;
+    while (k < have_ && buf_[k] != kSerialSync) ++k;
+    std::copy(buf_.begin() + static_cast<std::ptrdiff_t>(k), buf_.begin() + static_cast<std::ptrdiff_t>(have_),
+              buf_.begin());
+    have_ -= k;
+    dropped_ += k;
+    if (have_ < 2 || buf_[1] == kSerialFrameSize - 3) return;
+  }
+}
+
 // ---- Power Functions -----------------------------------------------------------------------
 
 namespace pf {

@@ -157,6 +157,27 @@ enum class FrameError : std::uint8_t { none, short_input, bad_sync, bad_length, 
 // Decodes one frame at the start of `in` (what the robot's end does; tests and the fuzz target).
 [[nodiscard]] FrameError decode_serial_frame(std::span<const unsigned char> in, SerialFrame& out) noexcept;
 
+// The robot end's reading of the byte stream, a byte at a time as a UART gives them (the
+// reference for a bridge's firmware; tests and the fuzz target). A frame is taken when a sync
+// byte starts 19 bytes whose length, CRC and fields hold. Anything else (a frame cut short by a
+// write the write timeout ended, a corrupted byte, line noise) is dropped a byte at a time, up
+// to the next sync byte: it costs the frames it touches and no other. Allocates nothing.
+class SerialFrameReader {
+ public:
+  // Takes one byte; true when it completes a frame, which is then in `out`.
+  bool push(unsigned char byte, SerialFrame& out) noexcept;
+  [[nodiscard]] std::uint64_t frames() const noexcept { return frames_; }
+  [[nodiscard]] std::uint64_t dropped() const noexcept { return dropped_; }  // bytes in no frame
+  [[nodiscard]] std::size_t pending() const noexcept { return have_; }      // bytes of a frame begun
+
+ private:
+  void drop_to_next_sync() noexcept;
+  std::array<unsigned char, kSerialFrameSize> buf_{};
+  std::size_t have_ = 0;
+  std::uint64_t frames_ = 0;
+  std::uint64_t dropped_ = 0;
+};
+
 // ---- LEGO Power Functions -----------------------------------------------------------------------
 
 namespace pf {
