@@ -338,40 +338,63 @@ drivers::SslScene ball_and_striker(std::uint32_t frame, double t) {
 }
 
 // Robots that stand for want of vision are said, with why, once they have stood 2 s, and the frames
-// that set them driving again. Nothing at first (no sender on the port), then frames, then only
-// datagrams that are not SSL-Vision (another program on the port).
+// that set them driving again. Nothing at first (no sender on the port) until the daemon's status
+// says its robots have stood over 2 s (its start-up is slower under a sanitizer on a loaded
+// machine: a schedule from the launch would send the frames before the warning is due), then frames
+// for 1 s, then for 3 s only datagrams that are not SSL-Vision (another program on the port).
 TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
   drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
   const std::uint16_t vision_port = free_port();
   const std::string config = write_config(vision_port, grsim.port());
+  const std::int64_t launch = rt::monotonic_ns();
+  const auto since_launch = [&] { return static_cast<double>(rt::monotonic_ns() - launch) * 1e-9; };
+  std::atomic<int> pid{0};
   test::ProcessResult daemon;
-  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 7000); });
-  drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
-  const std::int64_t start = rt::monotonic_ns();
-  std::uint32_t frame = 0;
+  std::thread runner([&] {
+    daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config},
+                               {{0, [&](int p) { pid.store(p); }},
+                                {30'000, [](int p) { ::kill(p, SIGTERM); }}});  // the test went wrong: no hang
+  });
   test::ProcessResult status;  // asked while the robots stand, before anything came
-  std::thread asked;
-  for (double t = 0; t < 6.6; t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9) {
-    if (t > 2.2 && !asked.joinable()) {
-      asked = std::thread([&] { status = test::run_process({ARCHANGEL_CLI, "status", "--json"}); });
+  std::atomic<bool> asked{false};
+  std::thread asking([&] {
+    while (since_launch() < 20.0) {
+      test::ProcessResult r = test::run_process({ARCHANGEL_CLI, "status", "--json"});
+      const auto js = nlohmann::json::parse(r.out, nullptr, false);
+      if (r.status == 0 && js.is_object() && js.value("standing_s", 0.0) > 2.1) {
+        status = std::move(r);
+        break;
+      }
+      rt::sleep_until(rt::monotonic_ns() + 100'000'000);
     }
-    if (t > 3.0 && t < 4.0) {  //   3.0 - 4.0 s  a robot and the ball, seen
+    asked.store(true);
+  });
+  while (!asked.load()) rt::sleep_until(rt::monotonic_ns() + 10'000'000);
+  drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
+  const double frames_from = since_launch();
+  std::uint32_t frame = 0;
+  for (double t = frames_from; t < frames_from + 4.0; t = since_launch()) {
+    if (t < frames_from + 1.0) {  // a robot and the ball, seen
       const std::string bytes = drivers::encode_ssl(ball_and_striker(++frame, t));
       ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
-    } else if (t >= 4.0) {  //   4.0 s -      not SSL-Vision
+    } else {  // not SSL-Vision
       const std::string junk = "this is not an SSL-Vision packet";
       ASSERT_TRUE(vision.send(junk.data(), junk.size()));
     }
     rt::sleep_until(rt::monotonic_ns() + 16'666'667);
   }
+  ASSERT_NE(pid.load(), 0);
+  ::kill(pid.load(), SIGTERM);
+  const double stopped_at = since_launch();
   runner.join();
-  asked.join();
+  asking.join();
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   ASSERT_EQ(status.status, 0) << status.err;
-  // The status says for how long (as of its last second): since the start, about 2 s by then.
+  // The status says for how long (as of its last second, published once a second): over 2.1 s, which
+  // it waited for, and less than a second more.
   const auto js = nlohmann::json::parse(status.out);
-  EXPECT_GT(js["standing_s"].get<double>(), 0.5) << status.out;
-  EXPECT_LT(js["standing_s"].get<double>(), 3.0) << status.out;
+  EXPECT_GT(js["standing_s"].get<double>(), 2.1) << status.out;
+  EXPECT_LT(js["standing_s"].get<double>(), 3.5) << status.out;
   const std::string port = "UDP 127.0.0.1:" + std::to_string(vision_port);
   const std::string first = "archangel run: warning: every robot stands: no fresh world frame in the 2.0";
   const std::string nothing = " s since the start: nothing has come on " + port +
@@ -390,18 +413,17 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
   EXPECT_EQ(occurrences(daemon.err, why), 1U) << daemon.err;
   EXPECT_LT(daemon.err.find(first), daemon.err.find(again)) << daemon.err;
   EXPECT_LT(daemon.err.find(again), daemon.err.find(junk)) << daemon.err;
-  // They stood from the start until the first frame, 3 s after the daemon was launched less its
-  // start-up (longer under a sanitizer on a loaded machine): its control thread ran N cycles of
-  // 10 ms until the SIGTERM 7 s after the launch, so it started 7 - N / 100 s after it.
+  // They stood from the start until the first frame: its control thread ran N cycles of 10 ms until
+  // the SIGTERM, so it started that long before the SIGTERM.
   const auto after = daemon.err.find(again) + again.size();
   const double stood = std::stod(daemon.err.substr(after));
   const std::string control = "\ncontrol: ";
   ASSERT_NE(daemon.err.find(control), std::string::npos) << daemon.err;
   const double ran = std::stod(daemon.err.substr(daemon.err.find(control) + control.size())) * 0.01;
-  const double started = 7.0 - ran;
+  const double started = stopped_at - ran;
   EXPECT_GT(started, 0.0) << daemon.err;
   EXPECT_LT(started, 1.5) << daemon.err;
-  EXPECT_NEAR(stood, 3.0 - started, 0.25) << "started " << started << " s after the launch: " << daemon.err;
+  EXPECT_NEAR(stood, frames_from - started, 0.25) << "started " << started << " s after the launch: " << daemon.err;
 }
 
 // <control standstill_warning_ms> is when every robot standing is said: here after 0.3 s, where the
