@@ -42,6 +42,11 @@ if(ARCHANGEL_SANITIZE)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(archangel_warnings INTERFACE -Wno-maybe-uninitialized)
   endif()
+  # Under ThreadSanitizer GCC 12 also reports null-dereference inside libstdc++'s std::string, as
+  # CLI11's split() (bench_loop.cpp) moves strings into a vector: a false positive, not our code.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND ARCHANGEL_SANITIZE MATCHES "thread")
+    target_compile_options(archangel_warnings INTERFACE -Wno-null-dereference)
+  endif()
 endif()
 if(ARCHANGEL_COVERAGE)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
