@@ -1,5 +1,6 @@
 # Tests mirror the source tree. Labels: unit (fast, in-process), integration (real binaries and
-# tools), threads (real threads and processes; the ThreadSanitizer job runs these). Fuzz targets
+# tools), threads (real threads and processes; the ThreadSanitizer job runs these, with
+# tests/tsan.supp for iceoryx's libraries). Fuzz targets
 # live in fuzz/ and build with the fuzz preset.
 if(ARCHANGEL_FUZZ)
   add_subdirectory(fuzz)

@@ -36,9 +36,34 @@
 #include <iceoryx_posh/runtime/posh_runtime_single_process.hpp>
 #include <iceoryx_posh/runtime/service_discovery.hpp>
 
+#if defined(__SANITIZE_THREAD__)
+#define ARCHANGEL_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define ARCHANGEL_TSAN 1
+#endif
+#endif
+#ifdef ARCHANGEL_TSAN
+extern "C" void __tsan_acquire(void* addr);
+extern "C" void __tsan_release(void* addr);
+#endif
+
 namespace archangel::shm {
 
 namespace {
+
+// A chunk passes from the publisher to a subscriber (publish, take) and back (release, loan) through
+// iceoryx's queues, whose atomics ThreadSanitizer does not see (Debian's iceoryx is not built with
+// it): without these it takes the subscriber's copy of a chunk and the publisher's write of its
+// next use for a race. Each hand-over is said as a release of the chunk's address by the side that
+// lets go of it and an acquire by the side that gets it. Nothing in a build without TSan.
+#ifdef ARCHANGEL_TSAN
+inline void let_go(const void* chunk) noexcept { __tsan_release(const_cast<void*>(chunk)); }
+inline void got(const void* chunk) noexcept { __tsan_acquire(const_cast<void*>(chunk)); }
+#else
+inline void let_go(const void*) noexcept {}
+inline void got(const void*) noexcept {}
+#endif
 
 // iceoryx 2.0: RouDi listens on the UNIX datagram socket /tmp/roudi (IOX_UDS_SOCKET_PATH_PREFIX +
 // IPC_CHANNEL_ROUDI_NAME).
@@ -335,7 +360,10 @@ BytePublisher::~BytePublisher() = default;
 bool BytePublisher::prepare() noexcept {
   if (impl_->prepared != nullptr) return true;
   impl_->publisher.loan(max_bytes_, alignof(std::max_align_t))
-      .and_then([&](void* chunk) { impl_->prepared = chunk; })
+      .and_then([&](void* chunk) {
+        got(chunk);
+        impl_->prepared = chunk;
+      })
       .or_else([](auto&) {});
   return impl_->prepared != nullptr;
 }
@@ -353,7 +381,10 @@ bool BytePublisher::send(const void* data, std::uint32_t size) noexcept {
     impl_->prepared = nullptr;
   } else {
     impl_->publisher.loan(size, alignof(std::max_align_t))
-        .and_then([&](void* c) { chunk = c; })
+        .and_then([&](void* c) {
+          got(c);
+          chunk = c;
+        })
         .or_else([](auto&) {});
   }
   if (chunk == nullptr) {
@@ -361,6 +392,7 @@ bool BytePublisher::send(const void* data, std::uint32_t size) noexcept {
     return false;
   }
   std::memcpy(chunk, data, size);
+  let_go(chunk);
   impl_->publisher.publish(chunk);
   published_.store(published_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
   return true;
@@ -404,7 +436,9 @@ std::uint64_t drain(iox::popo::UntypedSubscriber& subscriber, Use&& use) noexcep
     bool took = false;
     subscriber.take()
         .and_then([&](const void* payload) {
+          got(payload);
           use(payload, iox::mepoo::ChunkHeader::fromUserPayload(payload)->userPayloadSize());
+          let_go(payload);
           subscriber.release(payload);
           took = true;
         })

@@ -45,6 +45,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// How long the daemon may take to start (to its first control cycle): 1.5 s in a build that runs on
+// the control PC. Under a sanitizer every start-up is slower: 1.7 s measured under ThreadSanitizer
+// and under ASan beside the rest of the suite.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+constexpr double kStartUpSeconds = 4.0;
+#else
+constexpr double kStartUpSeconds = 1.5;
+#endif
+
 // A UDP port nobody listens on now (bound, read, released).
 std::uint16_t free_port() {
   drivers::UdpReceiver probe(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
@@ -422,7 +431,7 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
   const double ran = std::stod(daemon.err.substr(daemon.err.find(control) + control.size())) * 0.01;
   const double started = stopped_at - ran;
   EXPECT_GT(started, 0.0) << daemon.err;
-  EXPECT_LT(started, 1.5) << daemon.err;
+  EXPECT_LT(started, kStartUpSeconds) << daemon.err;
   EXPECT_NEAR(stood, frames_from - started, 0.25) << "started " << started << " s after the launch: " << daemon.err;
 }
 
@@ -1888,9 +1897,15 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
 // per line, until the daemon's last one.
 TEST_F(Daemon, StatusWatchFollowsTheDaemonUntilItStops) {
   test::ProcessResult watch;
+  // From 0.7 s after the launch, as soon as the daemon's RouDi runs (later under a sanitizer).
   const auto r = test::run_process({ARCHANGEL_CLI, "run", "--seconds", "3.5"},
                                    {{700, [&](int) {
-                                       watch = test::run_process({ARCHANGEL_CLI, "status", "--watch", "--json"});
+                                       for (const std::int64_t until = rt::monotonic_ns() + 5'000'000'000;;) {
+                                         watch = test::run_process({ARCHANGEL_CLI, "status", "--watch", "--json"});
+                                         if (watch.err.find("no RouDi runs") == std::string::npos) break;
+                                         if (rt::monotonic_ns() >= until) break;
+                                         rt::sleep_until(rt::monotonic_ns() + 100'000'000);
+                                       }
                                      }}});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(watch.status, 0) << watch.err;
