@@ -365,20 +365,15 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
                                 {30'000, [](int p) { ::kill(p, SIGTERM); }}});  // the test went wrong: no hang
   });
   test::ProcessResult status;  // asked while the robots stand, before anything came
-  std::atomic<bool> asked{false};
-  std::thread asking([&] {
-    while (since_launch() < 20.0) {
-      test::ProcessResult r = test::run_process({ARCHANGEL_CLI, "status", "--json"});
-      const auto js = nlohmann::json::parse(r.out, nullptr, false);
-      if (r.status == 0 && js.is_object() && js.value("standing_s", 0.0) > 2.1) {
-        status = std::move(r);
-        break;
-      }
-      rt::sleep_until(rt::monotonic_ns() + 100'000'000);
+  while (since_launch() < 20.0) {
+    test::ProcessResult r = test::run_process({ARCHANGEL_CLI, "status", "--json"});
+    const auto js = nlohmann::json::parse(r.out, nullptr, false);
+    if (r.status == 0 && js.is_object() && js.value("standing_s", 0.0) > 2.1) {
+      status = std::move(r);
+      break;
     }
-    asked.store(true);
-  });
-  while (!asked.load()) rt::sleep_until(rt::monotonic_ns() + 10'000'000);
+    rt::sleep_until(rt::monotonic_ns() + 100'000'000);
+  }
   drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
   const double frames_from = since_launch();
   std::uint32_t frame = 0;
@@ -396,7 +391,6 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
   ::kill(pid.load(), SIGTERM);
   const double stopped_at = since_launch();
   runner.join();
-  asking.join();
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   ASSERT_EQ(status.status, 0) << status.err;
   // The status says for how long (as of its last second, published once a second): over 2.1 s, which
