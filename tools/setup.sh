@@ -59,13 +59,13 @@ case "${1:-}" in
     cmake --preset fuzz >/dev/null
     cmake --build --preset fuzz -j "$jobs"
     ctest --preset fuzz
-    # The runtime's threads' tests again under ThreadSanitizer (only those binaries are built). The
-    # daemon's and shared memory's pass under it too (`ctest --preset tsan -L threads` on a whole
-    # tsan build, with tests/tsan.supp for iceoryx's libraries), but some daemon tests wait on a
-    # start-up that a TSan build does not always make in time, so CI does not run them yet.
+    # The threads' tests again under ThreadSanitizer (only those binaries are built): the runtime's,
+    # the shared memory's, and the daemon's (with its vision, control, sender and main threads, and
+    # the processes beside it), with tests/tsan.supp for iceoryx's own libraries.
     cmake --preset tsan >/dev/null
-    cmake --build --preset tsan -j "$jobs" --target rt_stress_tests rt_runtime_tests no_alloc_tests
-    ctest --preset tsan -L threads
+    cmake --build --preset tsan -j "$jobs" --target rt_stress_tests rt_runtime_tests no_alloc_tests shm_tests \
+      daemon_tests daemon_alloc_tests archangel
+    ctest --preset tsan -j "$jobs" -L threads
     # Built for this CPU (FMA, AVX-512 where it has them), the engine, motion and simulator decide as
     # the release build does: the golden command streams and a recording's replay, bit for bit.
     cmake --preset native >/dev/null

@@ -18,6 +18,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <sstream>
@@ -53,6 +54,70 @@ constexpr double kStartUpSeconds = 4.0;
 #else
 constexpr double kStartUpSeconds = 1.5;
 #endif
+
+// Asks `archangel status --json --timeout <wait_s>` until what it says is `done`: the seconds since
+// `launch_ns` then, or -1 if that did not come within 30 s of it. A test whose scene must find a
+// daemon or a vision process running waits for it first: a start-up takes a moment (a RouDi,
+// threads), and under a sanitizer on a loaded machine a second more.
+double status_says_after(std::int64_t launch_ns, const char* wait_s,
+                         const std::function<bool(const test::ProcessResult&)>& done) {
+  const auto since = [&] { return static_cast<double>(rt::monotonic_ns() - launch_ns) * 1e-9; };
+  while (since() < 30.0) {
+    if (done(test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", wait_s}))) return since();
+    rt::sleep_until(rt::monotonic_ns() + 50'000'000);
+  }
+  return -1.0;
+}
+
+// Until the daemon runs: its first status comes once its threads have started.
+double daemon_runs_after(std::int64_t launch_ns) {
+  return status_says_after(launch_ns, "1", [](const test::ProcessResult& r) {
+    const auto j = nlohmann::json::parse(r.out, nullptr, false);
+    return r.status == 0 && j.is_object() && j.value("running", false);
+  });
+}
+
+// Until a vision process runs, without a daemon: the status says what it hears.
+double vision_process_runs_after(std::int64_t launch_ns) {
+  return status_says_after(launch_ns, "0.2", [](const test::ProcessResult& r) {
+    return r.err.find("the vision process (pid ") != std::string::npos;
+  });
+}
+
+// `archangel <argv>` (the daemon, or a vision process) on a thread of the test, until stop(): the
+// test's SIGTERM, or one after 60 s if the test went wrong before it, so that nothing hangs.
+class DaemonRun {
+ public:
+  explicit DaemonRun(std::vector<std::string> argv)
+      : launch_(rt::monotonic_ns()), thread_([this, argv = std::move(argv)] {
+          result_ = test::run_process(argv, {{0, [this](int pid) { pid_.store(pid); }},
+                                             {60'000, [](int pid) { ::kill(pid, SIGTERM); }}});
+          ended_.store(true);
+        }) {}
+  DaemonRun(const DaemonRun&) = delete;
+  DaemonRun& operator=(const DaemonRun&) = delete;
+  ~DaemonRun() { (void)stop(); }
+
+  [[nodiscard]] double wait_until_running() const { return daemon_runs_after(launch_); }
+  [[nodiscard]] double wait_until_vision_runs() const { return vision_process_runs_after(launch_); }
+  [[nodiscard]] std::int64_t launch_ns() const { return launch_; }
+  // `signal` (once), then what it did, once it has ended.
+  const test::ProcessResult& stop(int signal = SIGTERM) {
+    if (thread_.joinable()) {
+      while (pid_.load() == 0 && !ended_.load()) rt::sleep_until(rt::monotonic_ns() + 1'000'000);
+      if (!ended_.load()) ::kill(pid_.load(), signal);
+      thread_.join();
+    }
+    return result_;
+  }
+
+ private:
+  std::int64_t launch_;
+  std::atomic<int> pid_{0};  // set by the first event, at 0
+  std::atomic<bool> ended_{false};
+  test::ProcessResult result_;
+  std::thread thread_;
+};
 
 // A UDP port nobody listens on now (bound, read, released).
 std::uint16_t free_port() {
@@ -130,13 +195,13 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   const std::uint16_t status_port = free_port();
   const std::string config = write_config(vision_port, grsim.port(), status_port);
 
-  // The daemon, until SIGTERM after 6.7 s: 0.7 s after camera 0 (below) has been silent for 1 s. The
-  // daemon says it from the vision thread's counters as they are, within its 5 ms pace (the status
-  // snapshot, taken once a second, could say it after the stop).
-  test::ProcessResult daemon;
-  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 6700); });
+  // The daemon, until SIGTERM 1.7 s after the scene: 0.7 s after camera 0 (below) has been silent for
+  // 1 s. The daemon says it from the vision thread's counters as they are, within its 5 ms pace (the
+  // status snapshot, taken once a second, could say it after the stop).
+  DaemonRun run({ARCHANGEL_CLI, "run", "--config", config});
 
-  // The scene, at 60 frames a second, two cameras (the robot is seen by both, as near an axis):
+  // The scene, from when the daemon runs, at 60 frames a second, two cameras (the robot is seen by
+  // both, as near an axis):
   //   0.0 - 3.0 s  robot at (700, 760) facing +x, ball at (1500, 760): behind the ball, lined up
   //                with their goal at x = 2740, but 800 mm away;
   //   3.0 - 5.0 s  robot at (1365, 760), touching the ball: lined up and close;
@@ -165,9 +230,10 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
   std::vector<Command> commands;
   std::atomic<int> commands_heard{0};
   std::atomic<bool> listening{true};
+  ASSERT_GT(run.wait_until_running(), 0.0) << run.stop().err;
+  const std::int64_t start = rt::monotonic_ns();
   std::thread listener([&] {
     unsigned char buf[512];
-    const std::int64_t t0 = rt::monotonic_ns();
     while (listening.load()) {
       const auto d = grsim.receive(buf, sizeof buf, 50);
       if (!d.ready) continue;
@@ -175,17 +241,15 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
       if (!p.ParseFromArray(buf, static_cast<int>(d.size)) || p.commands().robot_commands_size() != 1) continue;
       const auto& r = p.commands().robot_commands(0);
       if (r.id() != 3 || p.commands().isteamyellow()) continue;
-      commands.push_back({static_cast<double>(rt::monotonic_ns() - t0) * 1e-9, r.veltangent(), r.velnormal(),
+      commands.push_back({static_cast<double>(rt::monotonic_ns() - start) * 1e-9, r.veltangent(), r.velnormal(),
                           r.velangular(), r.kickspeedx()});
       commands_heard.store(1, std::memory_order_release);
     }
   });
 
-  // Wait until the daemon listens (its RouDi and threads take a moment): resend the first frame.
-  const std::int64_t start = rt::monotonic_ns();
   std::uint32_t frame = 0;
-  std::string status_json;
-  bool status_done = false;
+  test::ProcessResult status;  // asked on its own thread: the scene goes on meanwhile
+  std::thread asking;
   for (;;) {
     const double t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9;
     if (t >= 5.0) break;
@@ -224,18 +288,20 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
       if (statuses_sent == 0) first_status_t = t;
       ++statuses_sent;
     }
-    if (!status_done && t > 2.5) {
-      status_done = true;
-      const auto st = test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", "3"});
-      EXPECT_EQ(st.status, 0) << st.err;
-      status_json = st.out;
+    if (!asking.joinable() && t > 2.5) {
+      asking = std::thread([&] { status = test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", "3"}); });
     }
     rt::sleep_until(start + static_cast<std::int64_t>(frame) * 16'666'667);
   }
-  const double vision_stopped = static_cast<double>(rt::monotonic_ns() - start) * 1e-9;
-  runner.join();
+  const std::int64_t vision_stopped_ns = rt::monotonic_ns();
+  const double vision_stopped = static_cast<double>(vision_stopped_ns - start) * 1e-9;
+  asking.join();
+  rt::sleep_until(vision_stopped_ns + 1'700'000'000);
+  const test::ProcessResult& daemon = run.stop();
   listening = false;
   listener.join();
+  EXPECT_EQ(status.status, 0) << status.err;
+  const std::string& status_json = status.out;
 
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   EXPECT_NE(daemon.err.find("vision: thread receiving SSL-Vision on"), std::string::npos) << daemon.err;
@@ -464,14 +530,15 @@ TEST_F(Daemon, RobotsStandingAreSaidAfterTheConfiguredTime) {
 TEST_F(Daemon, AVisionProcessThatHearsNothingSaysWhatToCheck) {
   const std::uint16_t vision_port = free_port();
   const std::string config = write_config(vision_port, free_port());
-  test::ProcessResult r;
-  std::thread v([&] { r = test::run_process({ARCHANGEL_CLI, "vision", "--config", config, "--seconds", "3.5"}); });
-  rt::sleep_until(rt::monotonic_ns() + 1'500'000'000);  // its RouDi (in-process) runs by then
+  DaemonRun vision({ARCHANGEL_CLI, "vision", "--config", config});  // until 2.5 s after it runs
+  const double runs = vision.wait_until_vision_runs();  // its RouDi (in-process) runs then
+  ASSERT_GT(runs, 0.0) << vision.stop().err;
   test::ProcessResult watch;  // --watch, at the same time, says it when no daemon's status comes
   std::thread w([&] { watch = test::run_process({ARCHANGEL_CLI, "status", "--watch", "--timeout", "0.5"}); });
   const auto status = test::run_process({ARCHANGEL_CLI, "status", "--timeout", "0.5"});
   w.join();
-  v.join();
+  rt::sleep_until(vision.launch_ns() + static_cast<std::int64_t>((runs + 2.5) * 1e9));
+  const test::ProcessResult& r = vision.stop();
   const std::string heard = ") on UDP 127.0.0.1:" + std::to_string(vision_port) +
                             ": 0 frames from 0 packets, 0 malformed, 0 oversized, 0 not published; sender none yet; "
                             "cameras none\n";
@@ -508,8 +575,9 @@ TEST_F(Daemon, AnObjectSeenInTwoPlacesAtOnceAndCamerasFarApartAreSaidOnce) {
   drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
   const std::uint16_t vision_port = free_port();
   const std::string config = write_config(vision_port, grsim.port());
-  test::ProcessResult daemon, asked;
-  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 4500); });
+  DaemonRun run({ARCHANGEL_CLI, "run", "--config", config});  // until 4.5 s into the scene
+  ASSERT_GT(run.wait_until_running(), 0.0) << run.stop().err;
+  test::ProcessResult asked;
   std::thread asking;
   drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
   const std::int64_t start = rt::monotonic_ns();
@@ -534,7 +602,8 @@ TEST_F(Daemon, AnObjectSeenInTwoPlacesAtOnceAndCamerasFarApartAreSaidOnce) {
     rt::sleep_until(rt::monotonic_ns() + 16'666'667);
   }
   asking.join();
-  runner.join();
+  rt::sleep_until(start + 4'500'000'000);
+  const test::ProcessResult& daemon = run.stop();
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   EXPECT_EQ(occurrences(daemon.err, "archangel run: warning: vision: blue robot 3 seen in two places at once (1.00 m "
                                     "apart): do two robots wear its pattern? The view nearer where it was is taken "
@@ -574,30 +643,33 @@ TEST_F(Daemon, RobotsStandingOnAVisionProcessAreSaidWithWhatThatProcessHears) {
   drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
   const std::uint16_t vision_port = free_port();
   const std::string config = write_split_config(vision_port, grsim.port(), "archangel_heard");
-  test::ProcessResult daemon, vision_process, during, after;
-  std::thread d([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 8500); });
+  // From when the daemon runs (its robots stand from then, and are said to at 2 s): the vision process
+  // from 0 to about 6 s, its frames from 2.5 s.
+  DaemonRun run({ARCHANGEL_CLI, "run", "--config", config});  // until 7.5 s
+  ASSERT_GT(run.wait_until_running(), 0.0) << run.stop().err;
+  test::ProcessResult vision_process, during, after;
   std::thread v, asked_during, asked_after;
   drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
   const std::int64_t start = rt::monotonic_ns();
   std::uint32_t frame = 0;
-  for (double t = 0; t < 8.0; t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9) {
-    if (t > 1.0 && !v.joinable()) {  // the vision process: about 1.0 s .. 7.0 s
+  for (double t = 0; t < 7.0; t = static_cast<double>(rt::monotonic_ns() - start) * 1e-9) {
+    if (!v.joinable()) {  // the vision process: 0 .. about 6.0 s
       v = std::thread([&] { vision_process = test::run_process({ARCHANGEL_CLI, "vision", "--config", config}, "", SIGTERM, 6000); });
     }
-    if (t > 2.8 && !asked_during.joinable()) {
+    if (t > 1.8 && !asked_during.joinable()) {
       asked_during = std::thread([&] { during = test::run_process({ARCHANGEL_CLI, "status", "--json"}); });
     }
-    if (t > 7.5 && !asked_after.joinable()) {
+    if (t > 6.5 && !asked_after.joinable()) {
       asked_after = std::thread([&] { after = test::run_process({ARCHANGEL_CLI, "status", "--json"}); });
     }
-    if (t > 3.5 && t < 4.0) {  // 3.5 - 4.0 s  a robot and the ball, seen, the field's geometry with them
+    if (t > 2.5 && t < 3.0) {  // 2.5 - 3.0 s  a robot and the ball, seen, the field's geometry with them
       auto scene = ball_and_striker(++frame, t);
       scene.with_geometry = true;
       scene.geometry.field_length = 2740;
       scene.geometry.field_width = 1520;
       const std::string bytes = drivers::encode_ssl(scene);
       ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
-    } else if (t >= 4.0 && t < 7.0) {  // then not SSL-Vision
+    } else if (t >= 3.0 && t < 6.0) {  // then not SSL-Vision
       const std::string junk = "this is not an SSL-Vision packet";
       ASSERT_TRUE(vision.send(junk.data(), junk.size()));
     }
@@ -606,7 +678,8 @@ TEST_F(Daemon, RobotsStandingOnAVisionProcessAreSaidWithWhatThatProcessHears) {
   v.join();
   asked_during.join();
   asked_after.join();
-  d.join();
+  rt::sleep_until(start + 7'500'000'000);
+  const test::ProcessResult& daemon = run.stop();
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   ASSERT_EQ(vision_process.status, 0) << vision_process.err;
   EXPECT_EQ(occurrences(vision_process.err, "archangel vision: vision: the vision field is 2740 x 1520 mm (geometry "
@@ -666,10 +739,11 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
   <vision sender="127.0.0.1"/>
 </archangel>
 )";
+  DaemonRun run({ARCHANGEL_CLI, "run", "--config", config});  // until 10.5 s after it runs
+  ASSERT_GT(run.wait_until_running(), 0.0) << run.stop().err;
   const std::int64_t start = rt::monotonic_ns();
   const auto since = [&] { return static_cast<double>(rt::monotonic_ns() - start) * 1e-9; };
-  test::ProcessResult daemon, vision1, vision2;
-  std::thread d([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config}, "", SIGTERM, 10500); });
+  test::ProcessResult vision1, vision2;
   std::thread v1, v2;
   std::vector<Command> commands;
   std::atomic<bool> listening{true};
@@ -711,7 +785,8 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
   }
   v1.join();
   v2.join();
-  d.join();
+  rt::sleep_until(start + 10'500'000'000);
+  const test::ProcessResult& daemon = run.stop();
   listening = false;
   listener.join();
   ASSERT_EQ(daemon.status, 0) << daemon.err;
@@ -1256,8 +1331,10 @@ TEST_F(Daemon, ARouDiThatDiesLeavesTheDaemonDrivingAndSaysSo) {
     IoxRoudi roudi(test::source_dir() + "/config/roudi.toml");
     ASSERT_TRUE(roudi.up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
     const std::string path = external_sim_config(dir_, "archangel_orphan");
+    const std::int64_t launch = rt::monotonic_ns();
     std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "4"}); });
-    rt::sleep_until(rt::monotonic_ns() + 1'500'000'000);
+    EXPECT_GT(daemon_runs_after(launch), 0.0);
+    rt::sleep_until(rt::monotonic_ns() + 1'200'000'000);
     roudi.kill_now();
     runner.join();
   }
@@ -1305,11 +1382,12 @@ TEST_F(Daemon, ANewRouDiWhileTheRobotsStandForWantOfVisionEndsTheDaemonToBeStart
   {
     auto first = std::make_unique<IoxRoudi>(test::source_dir() + "/config/roudi.toml");
     ASSERT_TRUE(first->up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
+    const std::int64_t launch = rt::monotonic_ns();
     std::thread runner([&] {
       daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "12"});
       ended = rt::monotonic_ns();
     });
-    rt::sleep_until(rt::monotonic_ns() + 1'000'000'000);
+    EXPECT_GT(daemon_runs_after(launch), 0.0);
     first->kill_now();
     rt::sleep_until(rt::monotonic_ns() + 2'000'000'000);
     IoxRoudi second(test::source_dir() + "/config/roudi.toml");
@@ -1318,8 +1396,8 @@ TEST_F(Daemon, ANewRouDiWhileTheRobotsStandForWantOfVisionEndsTheDaemonToBeStart
     runner.join();
   }
   EXPECT_EQ(daemon.status, 1) << daemon.err;
-  // Said with the RouDi that is gone (killed at 1 s, before the robots had stood 2 s), not as if a
-  // vision process could be started on it.
+  // Said with the RouDi that is gone (killed once the daemon ran, before the robots had stood 2 s),
+  // not as if a vision process could be started on it.
   EXPECT_NE(daemon.err.find("warning: every robot stands: no fresh world frame in the 2.0"), std::string::npos)
       << daemon.err;
   EXPECT_NE(daemon.err.find(": no frame has reached the control thread, and RouDi stopped answering (/tmp/roudi): a "
@@ -1348,9 +1426,9 @@ TEST_F(Daemon, ADaemonStartedRightAfterOneWasKilledWaitsForRouDiToCleanUpInstead
   {
     IoxRoudi roudi(test::source_dir() + "/config/roudi.toml");
     ASSERT_TRUE(roudi.up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
-    const auto killed =
-        test::run_process({ARCHANGEL_CLI, "run", "--config", external_sim_config(dir_, "archangel_killed")}, "",
-                          SIGKILL, 1500);
+    DaemonRun run({ARCHANGEL_CLI, "run", "--config", external_sim_config(dir_, "archangel_killed")});
+    EXPECT_GT(run.wait_until_running(), 0.0);
+    const test::ProcessResult& killed = run.stop(SIGKILL);
     ASSERT_EQ(killed.status, 128 + SIGKILL) << killed.err;
     ASSERT_NE(killed.err.find("archangel run: started"), std::string::npos) << killed.err;
     // Asked at once, RouDi still has its last status, which says running: said to be gone, exit 1
@@ -1385,13 +1463,13 @@ TEST_F(Daemon, AVisionProcessIsRefusedBesideAnotherButNotAfterOneThatWasKilled) 
   {
     IoxRoudi roudi(test::source_dir() + "/config/roudi.toml");
     ASSERT_TRUE(roudi.up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
-    std::thread first([&] { killed = test::run_process({ARCHANGEL_CLI, "vision", "--config", config}, "", SIGKILL, 8000); });
-    rt::sleep_until(rt::monotonic_ns() + 1'500'000'000);
+    DaemonRun first({ARCHANGEL_CLI, "vision", "--config", config});
+    EXPECT_GT(first.wait_until_vision_runs(), 0.0);
     std::string other = test::read_text(config);
     other.replace(other.find("archangel_eye"), 13, "archangel_two");
     std::ofstream((dir_ / "vision2.xml").string()) << other;
     beside = test::run_process({ARCHANGEL_CLI, "vision", "--config", (dir_ / "vision2.xml").string(), "--seconds", "1"});
-    first.join();
+    killed = first.stop(SIGKILL);
     again = test::run_process({ARCHANGEL_CLI, "vision", "--config", config, "--seconds", "1"});
   }
   ASSERT_EQ(killed.status, 128 + SIGKILL) << killed.err;
@@ -1417,8 +1495,9 @@ TEST_F(Daemon, ARouDiShuttingDownIsSaidByEveryProcessItEndsAndIsNotAStopAskedFor
     IoxRoudi roudi(test::source_dir() + "/config/roudi.toml");
     ASSERT_TRUE(roudi.up()) << "iox-roudi did not come up (is the iceoryx package installed?)";
     const std::string path = external_sim_config(dir_, "archangel_ended");
+    const std::int64_t launch = rt::monotonic_ns();
     std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "20"}); });
-    rt::sleep_until(rt::monotonic_ns() + 1'500'000'000);
+    EXPECT_GT(daemon_runs_after(launch), 0.0);
     std::thread watcher([&] { watch = test::run_process({ARCHANGEL_CLI, "status", "--watch", "--json", "--timeout", "20"}); });
     const std::string out = (dir_ / "ended.rec").string();
     std::thread recording([&] { recorder = test::run_process({ARCHANGEL_CLI, "record", "--out", out, "--seconds", "20"}); });
@@ -1475,9 +1554,8 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   const std::string rec = (dir_ / "scene.rec").string();
   const fs::path sessions = dir_ / "sessions";
   fs::create_directories(sessions);
-  test::ProcessResult daemon;
-  std::thread runner([&] { daemon = test::run_process({ARCHANGEL_CLI, "run", "--seconds", "5"}); });
-  rt::sleep_until(rt::monotonic_ns() + 1'000'000'000);
+  DaemonRun run({ARCHANGEL_CLI, "run"});  // its default: the simulator, until the recordings are made
+  ASSERT_GT(run.wait_until_running(), 0.0) << run.stop().err;
   const auto r = test::run_process({ARCHANGEL_CLI, "record", "--out", rec, "--seconds", "2"});
   // Given a directory, a new file in it named for the run.
   const auto into_dir = test::run_process({ARCHANGEL_CLI, "record", "--out", sessions.string(), "--frames", "5"});
@@ -1519,7 +1597,7 @@ TEST_F(Daemon, RecordThenReplayGivesTheSameCommandsEveryTime) {
   const std::string unrecorded = (dir_ / "unrecorded.rec").string();
   const auto bad_config =
       test::run_process({ARCHANGEL_CLI, "record", "--out", unrecorded, "--frames", "5", "--config", broken});
-  runner.join();
+  const test::ProcessResult& daemon = run.stop();
   ASSERT_EQ(with_config.status, 0) << with_config.err;
   EXPECT_EQ(with_config.err.find("note:"), std::string::npos) << "the daemon runs that one: " << with_config.err;
   EXPECT_EQ(other_config.status, 0) << other_config.err;
