@@ -266,25 +266,25 @@ TEST_F(Daemon, DrivesTowardsTheBallKicksWhenLinedUpAndStopsWhenVisionStops) {
     s.geometry.field_length = 12000;
     s.geometry.field_width = 9000;
     const std::string a = drivers::encode_ssl(s);
-    ASSERT_TRUE(vision.send(a.data(), a.size()));
+    EXPECT_TRUE(vision.send(a.data(), a.size()));
     s.with_geometry = false;
     s.camera_id = 1;
     s.balls.clear();
     const std::string b = drivers::encode_ssl(s);
     if (t < 3.5) {  // then camera 1 stops, 1.5 s before camera 0
-      ASSERT_TRUE(vision.send(b.data(), b.size()));
+      EXPECT_TRUE(vision.send(b.data(), b.size()));
     }
     if (t > 2.6) {
       s.blue = {at(400, 300, 3.1F, 3)};
       s.balls = {at(2000, 1200, 0)};
       const std::string c = drivers::encode_ssl(s);
-      ASSERT_TRUE(other_field.send(c.data(), c.size()));
+      EXPECT_TRUE(other_field.send(c.data(), c.size()));
     }
     if ((statuses_sent == 0 && t > 0.5 && commands_heard.load(std::memory_order_acquire) != 0) ||
         (statuses_sent == 1 && t > first_status_t + 0.5)) {
       const std::string st = robot_status(statuses_sent == 0);
-      ASSERT_TRUE(grsim_status.send(st.data(), st.size()));
-      ASSERT_TRUE(other_status.send(st.data(), st.size()));
+      EXPECT_TRUE(grsim_status.send(st.data(), st.size()));
+      EXPECT_TRUE(other_status.send(st.data(), st.size()));
       if (statuses_sent == 0) first_status_t = t;
       ++statuses_sent;
     }
@@ -446,10 +446,10 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
   for (double t = frames_from; t < frames_from + 4.0; t = since_launch()) {
     if (t < frames_from + 1.0) {  // a robot and the ball, seen
       const std::string bytes = drivers::encode_ssl(ball_and_striker(++frame, t));
-      ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
+      EXPECT_TRUE(vision.send(bytes.data(), bytes.size()));
     } else {  // not SSL-Vision
       const std::string junk = "this is not an SSL-Vision packet";
-      ASSERT_TRUE(vision.send(junk.data(), junk.size()));
+      EXPECT_TRUE(vision.send(junk.data(), junk.size()));
     }
     rt::sleep_until(rt::monotonic_ns() + 16'666'667);
   }
@@ -596,7 +596,7 @@ TEST_F(Daemon, AnObjectSeenInTwoPlacesAtOnceAndCamerasFarApartAreSaidOnce) {
       b.yellow[0] = at(1070, 400, 0, 5);
       for (const auto& s : {a, b}) {
         const std::string bytes = drivers::encode_ssl(s);
-        ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
+        EXPECT_TRUE(vision.send(bytes.data(), bytes.size()));
       }
     }
     rt::sleep_until(rt::monotonic_ns() + 16'666'667);
@@ -668,10 +668,10 @@ TEST_F(Daemon, RobotsStandingOnAVisionProcessAreSaidWithWhatThatProcessHears) {
       scene.geometry.field_length = 2740;
       scene.geometry.field_width = 1520;
       const std::string bytes = drivers::encode_ssl(scene);
-      ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
+      EXPECT_TRUE(vision.send(bytes.data(), bytes.size()));
     } else if (t >= 3.0 && t < 6.0) {  // then not SSL-Vision
       const std::string junk = "this is not an SSL-Vision packet";
-      ASSERT_TRUE(vision.send(junk.data(), junk.size()));
+      EXPECT_TRUE(vision.send(junk.data(), junk.size()));
     }
     rt::sleep_until(rt::monotonic_ns() + 16'666'667);
   }
@@ -773,13 +773,13 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
     }
     drivers::SslScene s = ball_and_striker(++frame, since());
     const std::string bytes = drivers::encode_ssl(s);
-    ASSERT_TRUE(vision.send(bytes.data(), bytes.size()));
+    EXPECT_TRUE(vision.send(bytes.data(), bytes.size()));
     // Another field's vision system on the same port, while each vision process runs.
     if ((since() > 2.0 && since() < 3.5) || (since() > 7.5 && since() < 8.5)) {
       s.blue = {at(400, 300, 3.1F, 3)};
       s.balls = {at(2000, 1200, 0)};
       const std::string other = drivers::encode_ssl(s);
-      ASSERT_TRUE(other_field.send(other.data(), other.size()));
+      EXPECT_TRUE(other_field.send(other.data(), other.size()));
     }
     rt::sleep_until(start + static_cast<std::int64_t>(frame) * 16'666'667);
   }
