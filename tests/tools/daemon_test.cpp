@@ -421,25 +421,15 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
   drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
   const std::uint16_t vision_port = free_port();
   const std::string config = write_config(vision_port, grsim.port());
-  const std::int64_t launch = rt::monotonic_ns();
-  const auto since_launch = [&] { return static_cast<double>(rt::monotonic_ns() - launch) * 1e-9; };
-  std::atomic<int> pid{0};
-  test::ProcessResult daemon;
-  std::thread runner([&] {
-    daemon = test::run_process({ARCHANGEL_CLI, "run", "--config", config},
-                               {{0, [&](int p) { pid.store(p); }},
-                                {30'000, [](int p) { ::kill(p, SIGTERM); }}});  // the test went wrong: no hang
-  });
+  DaemonRun run({ARCHANGEL_CLI, "run", "--config", config});
+  const auto since_launch = [&] { return static_cast<double>(rt::monotonic_ns() - run.launch_ns()) * 1e-9; };
   test::ProcessResult status;  // asked while the robots stand, before anything came
-  while (since_launch() < 20.0) {
-    test::ProcessResult r = test::run_process({ARCHANGEL_CLI, "status", "--json"});
+  (void)status_says_after(run.launch_ns(), "3", [&](const test::ProcessResult& r) {
     const auto js = nlohmann::json::parse(r.out, nullptr, false);
-    if (r.status == 0 && js.is_object() && js.value("standing_s", 0.0) > 2.1) {
-      status = std::move(r);
-      break;
-    }
-    rt::sleep_until(rt::monotonic_ns() + 100'000'000);
-  }
+    if (r.status != 0 || !js.is_object() || js.value("standing_s", 0.0) <= 2.1) return false;
+    status = r;
+    return true;
+  });
   drivers::UdpSender vision(drivers::UdpEndpoint{"127.0.0.1", vision_port, "0.0.0.0"});
   const double frames_from = since_launch();
   std::uint32_t frame = 0;
@@ -453,10 +443,8 @@ TEST_F(Daemon, RobotsStandingForWantOfVisionAreSaidWithWhatCame) {
     }
     rt::sleep_until(rt::monotonic_ns() + 16'666'667);
   }
-  ASSERT_NE(pid.load(), 0);
-  ::kill(pid.load(), SIGTERM);
   const double stopped_at = since_launch();
-  runner.join();
+  const test::ProcessResult& daemon = run.stop();
   ASSERT_EQ(daemon.status, 0) << daemon.err;
   ASSERT_EQ(status.status, 0) << status.err;
   // The status says for how long (as of its last second, published once a second): over 2.1 s, which
