@@ -7,6 +7,8 @@
 // more candidates and drawing than the report holds, maximum state times).
 #include <gtest/gtest.h>
 
+#include <limits>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -32,11 +34,20 @@ struct Coverage {
   std::set<std::uint32_t> states_run;
 };
 
+// Where a comparison moves the engine's memo stamp counter: at a cycle, to that many stamps before
+// its wrap (0: the next stamp wraps).
+struct StampWrap {
+  std::size_t at_cycle = 0;
+  std::uint32_t stamps_left = 0;
+};
+
 // Runs the engine and the reference side by side; the first cycle whose decisions differ fails.
 template <typename NextFrame>
 void compare(const behaviours::Table& table, const behaviours::RobotContext& ctx, std::size_t cycles,
-             NextFrame&& next_frame, Coverage& cov, const std::string& what) {
+             NextFrame&& next_frame, Coverage& cov, const std::string& what,
+             std::optional<StampWrap> wrap = std::nullopt) {
   behaviours::EngineState state(table);
+  bool wrapped = false;
   ReferenceEngine reference(table);
   behaviours::Decision engine;
   behaviours::Decision expected;
@@ -44,7 +55,10 @@ void compare(const behaviours::Table& table, const behaviours::RobotContext& ctx
   std::int64_t now = 0;
   for (std::size_t i = 0; i < cycles; ++i) {
     next_frame(i, f, now);
+    if (wrap && i == wrap->at_cycle) state.set_stamp_for_testing(std::numeric_limits<std::uint32_t>::max() - wrap->stamps_left);
+    const std::uint32_t stamp_before = state.stamp();
     behaviours::step(table, ctx, f, now, state, engine);
+    wrapped = wrapped || state.stamp() < stamp_before;
     reference.step(ctx, f, now, expected);
     const std::string diff = decision_difference(engine, expected);
     ASSERT_EQ(diff, "") << what << ", cycle " << i;
@@ -55,6 +69,9 @@ void compare(const behaviours::Table& table, const behaviours::RobotContext& ctx
       cov.behaviours_run.insert(engine.path[k]);
       if (engine.state[k] != behaviours::kNoIndex) cov.states_run.insert(engine.state[k]);
     }
+  }
+  if (wrap) {
+    EXPECT_TRUE(wrapped) << what << ": the stamp did not wrap";
   }
 }
 
@@ -75,27 +92,48 @@ auto scenes(std::uint64_t seed, std::int64_t period_ns) {
   };
 }
 
+// Every robot of a recorded challenge, the engine against the reference on the recording's frames
+// at their times (with `wrap`, the engine's memo stamp moved as it says).
+void every_robot(const bench::Recorded& rec, Coverage& cov, const std::string& what,
+                 std::optional<StampWrap> wrap = std::nullopt) {
+  const auto replay = [&rec](std::size_t i, shm::WorldFrame& f, std::int64_t& now) {
+    f = rec.frames[i];
+    now = rec.times[i];
+  };
+  for (const auto& robot : rec.cfg.robots) {
+    behaviours::RobotContext ctx;
+    std::string why;
+    ASSERT_TRUE(behaviours::make_context(rec.table, rec.cfg, robot, ctx, why)) << why;
+    compare(rec.table, ctx, rec.frames.size(), replay, cov, what + ", robot " + robot.name, wrap);
+  }
+}
+
 class EveryChallenge : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryChallenge, EveryRobotDecidesAsTheDocumentSaysOnRecordedFrames) {
   const auto rec = bench::record(source_dir(), GetParam(), 90, 2);
   ASSERT_GT(rec.frames.size(), 1000u);
   Coverage cov;
-  for (const auto& robot : rec.cfg.robots) {
-    behaviours::RobotContext ctx;
-    std::string why;
-    ASSERT_TRUE(behaviours::make_context(rec.table, rec.cfg, robot, ctx, why)) << why;
-    compare(
-        rec.table, ctx, rec.frames.size(),
-        [&](std::size_t i, shm::WorldFrame& f, std::int64_t& now) {
-          f = rec.frames[i];
-          now = rec.times[i];
-        },
-        cov, GetParam() + ", robot " + robot.name);
-  }
+  every_robot(rec, cov, GetParam());
   // The frames took each robot through its behaviours or states, not only the first.
   EXPECT_GE(cov.behaviours_run.size() + cov.states_run.size(), 3u);
   EXPECT_GE(cov.transitions, 5u);
+}
+
+// A control PC that runs for weeks: the memo stamps (a cycle's, a mark_complete's) wrap after
+// 2^32, and no memo may be taken for the new round's: not one of the old round, not one never
+// written (its key is 0, which a stamp of 0 would match). The same frames against the reference
+// (which has no memo), the stamp moved to wrap at the first cycle, and to 20 stamps before the
+// wrap after 500 cycles. With the engine's reset at the wrap taken out, these still pass (what the
+// shipped sets remember is written again every cycle) and the corners' test below fails at its
+// first cycle (a memo never written has the key 0, which stamp 0 matches).
+TEST_P(EveryChallenge, AMemoStampThatWrapsChangesNoDecision) {
+  const auto rec = bench::record(source_dir(), GetParam(), 30, 3);
+  ASSERT_GT(rec.frames.size(), 600u);
+  Coverage cov;
+  for (const StampWrap wrap : {StampWrap{0, 0}, StampWrap{500, 20}}) {
+    every_robot(rec, cov, GetParam() + ", wrap at cycle " + std::to_string(wrap.at_cycle), wrap);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Shipped, EveryChallenge,
@@ -254,6 +292,26 @@ TEST(ReferenceEngine, CornersOfTheLanguageOnRandomScenes) {
   EXPECT_EQ(cov.states_run.size(), table.states.size());
   EXPECT_GT(cov.marked, 0u);
   EXPECT_GT(cov.transitions, 100u);
+}
+
+// The same across the memo stamp's wrap: the corners include the memos (one behaviour in two
+// lists, applicability taken from the children) and mark_complete's extra stamps.
+TEST(ReferenceEngine, CornersOfTheLanguageAcrossTheMemoStampsWrap) {
+  const behaviours::Table table = table_of(kCorners);
+  behaviours::RobotContext ctx = field_context();
+  Coverage cov;
+  for (const std::uint32_t root : {table.find_behaviour("top"), behaviours::kNoIndex}) {
+    ctx.root = root;
+    for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+      for (const StampWrap wrap : {StampWrap{0, 0}, StampWrap{100, 20}}) {
+        compare(table, ctx, 300, scenes(seed, 16'666'667), cov,
+                "root " + std::string(table.behaviour_name(root)) + ", seed " + std::to_string(seed) +
+                    ", wrap at cycle " + std::to_string(wrap.at_cycle),
+                wrap);
+      }
+    }
+  }
+  EXPECT_GT(cov.marked, 0u);
 }
 
 // More candidates than the report holds, and more drawing.

@@ -143,6 +143,14 @@ class EngineState {
   [[nodiscard]] const TargetList& target_list(std::uint32_t slot) const { return lists_.at(slot); }
   [[nodiscard]] std::uint32_t current_state(std::uint32_t behaviour) const { return runs_.at(behaviour).state; }
   [[nodiscard]] std::uint64_t cycles() const noexcept { return cycle_ - 1; }
+  // The memos' stamp counter as after `stamps` stamps (one a cycle, and one a mark_complete): a
+  // test's way to run a state across the counter's wrap, which must change no decision (2^32
+  // stamps are 50 days of cycles at 1 kHz). Keeps the memos, as a long run would.
+  void set_stamp_for_testing(std::uint32_t stamps) noexcept {
+    stamp_ = stamps;
+    stamp_key_ = static_cast<std::uint64_t>(stamps) << 32;
+  }
+  [[nodiscard]] std::uint32_t stamp() const noexcept { return stamp_; }
 
  private:
   template <bool kRemember>
