@@ -1014,8 +1014,7 @@ std::string ControlPc::statistics() const {
            ", running source hash " + behaviours::hex64(table_->source_hash) + " (" + std::to_string(table_->behaviours.size()) + " behaviours)\n";
   }
   if (recorder_) {
-    out += "recording: " + std::to_string(recorder_->cycles()) + " cycles and " + std::to_string(recorder_->frames()) +
-           " frames into " + options_.record_path;
+    out += "recording: " + recorder_->holds() + " into " + options_.record_path;
     if (recorder_->missing_cycles() > 0) {
       out += ", " + std::to_string(recorder_->missing_cycles()) +
              " cycles missing (the telemetry ring was full: replay stops at the first gap)";

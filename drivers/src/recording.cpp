@@ -1,6 +1,7 @@
 #include "archangel/drivers/recording.hpp"
 
 #include <fcntl.h>
+#include <stdio_ext.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -321,6 +322,7 @@ void RecordingWriter::open(std::uint32_t version, const std::vector<std::string>
     throw RecordingError(rt::errno_message("cannot write recording " + path_, err));
   }
   bytes_ = h.size();
+  mark();
 }
 
 void RecordingWriter::limit_space(std::uint64_t max_bytes, std::vector<RecordingFile> older, std::string option) {
@@ -334,11 +336,23 @@ void RecordingWriter::limit_space(std::uint64_t max_bytes, std::vector<Recording
   if (max_bytes_ != 0 && error_.empty()) (void)make_room(0);
 }
 
+namespace {
+std::string count(std::uint64_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+}  // namespace
+
+std::string RecordingWriter::ends() const {
+  if (version_ != kCycleRecordingVersion) return "after " + count(frames_, "frame", "frames");
+  return cycles_ == 0 ? std::string("before its first cycle") : "with cycle " + std::to_string(last_cycle_);
+}
+
+std::string RecordingWriter::holds() const {
+  if (version_ != kCycleRecordingVersion) return count(frames_, "frame", "frames");
+  return count(cycles_, "cycle", "cycles") + " and " + count(frames_, "frame", "frames");
+}
+
 bool RecordingWriter::make_room(std::uint64_t n) {
-  const auto ends = [&] {
-    return version_ == kCycleRecordingVersion ? "with cycle " + std::to_string(last_cycle_)
-                                              : "after " + std::to_string(frames_) + " frames";
-  };
   if (bytes_ + n > kMaxFileBytes) {
     // What read_recording takes: a longer file would be a recording no replay reads.
     error_ = "recording " + path_ + ": it reached the 4 GiB a recording may have (what replay reads): it ends " + ends();
@@ -395,8 +409,44 @@ bool RecordingWriter::put(const void* data, std::size_t n) {
     bytes_ += n;
     return true;
   }
-  error_ = rt::errno_message("cannot write recording " + path_, errno);
+  cut_to_whole(errno, true);
   return false;
+}
+
+void RecordingWriter::mark() noexcept {
+  marks_[marks_made_++ % marks_.size()] = {bytes_, frames_, cycles_, last_cycle_, missing_};
+}
+
+void RecordingWriter::cut_to_whole(int err, bool replace_error) {
+  const int fd = ::fileno(f_);
+  __fpurge(f_);  // what the file system did not take: written by fclose, it would land past the cut
+  std::string where = ": the file is not a whole recording";
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    where.clear();  // a device or FIFO: what reached it is not ours to cut
+  } else {
+    const auto on_disk = static_cast<std::uint64_t>(st.st_size);
+    for (std::size_t k = 0; k < std::min(marks_made_, marks_.size()); ++k) {
+      const Mark& m = marks_[(marks_made_ - 1 - k) % marks_.size()];  // the newest first
+      if (m.bytes > on_disk) continue;
+      if (::ftruncate(fd, static_cast<off_t>(m.bytes)) == 0) {
+        bytes_ = m.bytes;
+        frames_ = m.frames;
+        cycles_ = m.cycles;
+        last_cycle_ = m.last_cycle;
+        missing_ = m.missing;
+        where = ": the recording ends, whole, " + ends();
+      }
+      break;
+    }
+  }
+  std::fclose(f_);
+  f_ = nullptr;
+  if (replace_error || error_.empty()) {
+    error_ = rt::errno_message("cannot write recording " + path_, err) + where;
+  } else {
+    error_ += where.empty() ? "" : " (and a write failed" + where + ")";
+  }
 }
 
 bool RecordingWriter::write(const shm::WorldFrame& frame) {
@@ -409,6 +459,7 @@ bool RecordingWriter::write(const shm::WorldFrame& frame) {
   put32(crc, crc32(std::span<const unsigned char>(reinterpret_cast<const unsigned char*>(&frame), sizeof frame)));
   if (!make_room(4 + sizeof frame) || !put(crc, 4) || !put(&frame, sizeof frame)) return false;
   ++frames_;
+  mark();
   return true;
 }
 
@@ -440,19 +491,21 @@ bool RecordingWriter::write(const rt::CycleReport& report, const shm::WorldFrame
   if (!put(payload_.data(), payload_.size())) return false;
   ++cycles_;
   if (frame != nullptr) ++frames_;
+  mark();
   return true;
 }
 
 bool RecordingWriter::close() {
   if (f_ == nullptr) return error_.empty();
-  const bool ok = std::fflush(f_) == 0 && std::ferror(f_) == 0;
-  if (!ok && (error_.empty() || full_)) {  // a recording ended at its limit is whole only if all of it was written
-    error_ = rt::errno_message("cannot write recording " + path_, errno);
+  if (std::fflush(f_) != 0 || std::ferror(f_) != 0) {
+    // A recording ended at its limit is whole only if all of it was written: said as the write's.
+    cut_to_whole(errno, error_.empty() || full_);
     full_ = false;
+    return false;
   }
   std::fclose(f_);
   f_ = nullptr;
-  return ok && error_.empty();
+  return error_.empty();
 }
 
 void RecordingWriter::discard_if_empty() {

@@ -248,8 +248,9 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
   appendf(out, "behaviours: %u, source hash %s, reloaded %u time%s\n", s.behaviours,
           behaviours::hex64(s.behaviours_hash).c_str(), s.reloads, s.reloads == 1 ? "" : "s");
   if (s.recorder != StatusReport::kNotRecording) {
-    appendf(out, "recording: %llu cycles and %llu frames into %s", static_cast<ull>(s.recorded_cycles),
-            static_cast<ull>(s.recorded_frames), s.recording_path.data());
+    appendf(out, "recording: %llu cycle%s and %llu frame%s into %s", static_cast<ull>(s.recorded_cycles),
+            s.recorded_cycles == 1 ? "" : "s", static_cast<ull>(s.recorded_frames), s.recorded_frames == 1 ? "" : "s",
+            s.recording_path.data());
     if (s.recording_missing != 0) {
       appendf(out, ", %llu cycles missing (the telemetry ring was full)", static_cast<ull>(s.recording_missing));
     }

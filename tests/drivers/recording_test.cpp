@@ -2,8 +2,10 @@
 // reported with where and what, keeping the intact frames; replay is deterministic.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -765,6 +767,98 @@ TEST(Recording, ASpaceLimitEndsARecordingOfFramesWhole) {
   const Recording back = read_recording(t.path);
   EXPECT_EQ(back.error, "");
   EXPECT_EQ(back.frames.size(), n);
+}
+
+// A file size limit on this process (RLIMIT_FSIZE: what `ulimit -f` or a service's LimitFSIZE= set),
+// as a full disk: the write that passes it fails, having written what fits (EFBIG; SIGXFSZ
+// ignored, as `archangel` does). Restored at the end of the scope.
+class FileSizeLimit {
+ public:
+  explicit FileSizeLimit(std::uint64_t bytes) : old_signal_(std::signal(SIGXFSZ, SIG_IGN)) {
+    ok_ = ::getrlimit(RLIMIT_FSIZE, &old_) == 0;
+    rlimit limit = old_;
+    limit.rlim_cur = static_cast<rlim_t>(bytes);
+    ok_ = ok_ && ::setrlimit(RLIMIT_FSIZE, &limit) == 0;
+  }
+  FileSizeLimit(const FileSizeLimit&) = delete;
+  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
+  ~FileSizeLimit() {
+    (void)::setrlimit(RLIMIT_FSIZE, &old_);
+    (void)std::signal(SIGXFSZ, old_signal_);
+  }
+  [[nodiscard]] bool ok() const { return ok_; }
+
+ private:
+  rlimit old_{};
+  void (*old_signal_)(int);
+  bool ok_ = false;
+};
+
+// A write that fails (a full disk, a file size limit) leaves a whole recording: the file is cut
+// back to its last whole frame, and the writer says how far it got, counting only what the file
+// holds.
+TEST(Recording, AWriteThatFailsEndsTheRecordingWholeAtItsLastWholeFrame) {
+  TempFile t;
+  std::uint64_t n = 0;
+  std::string error;
+  {
+    RecordingWriter w(t.path, RecordingOrigin{});
+    const FileSizeLimit limit(50'000);
+    ASSERT_TRUE(limit.ok());
+    while (n < 1000 && w.write(frame(n))) ++n;
+    error = w.error();
+    EXPECT_EQ(error, "cannot write recording " + t.path + ": File too large: the recording ends, whole, after " +
+                         std::to_string(w.frames()) + " frames");
+    EXPECT_LT(w.frames(), n) << "stdio's buffer held the frames after the last the file took whole";
+    EXPECT_GT(w.frames(), 20U);
+    EXPECT_FALSE(w.write(frame(n))) << "it stays ended";
+    EXPECT_FALSE(w.close());
+    EXPECT_EQ(w.error(), error) << "closing adds nothing";
+    n = w.frames();
+  }
+  EXPECT_LE(fs::file_size(t.path), 50'000U);
+  EXPECT_GT(fs::file_size(t.path) + kRecordBytes, 50'000U) << "the file ends at the frame the limit cut";
+  const Recording back = read_recording(t.path);
+  EXPECT_EQ(back.error, "");
+  ASSERT_EQ(back.frames.size(), n);
+  for (std::uint64_t i = 0; i < n; ++i) {
+    const shm::WorldFrame want = frame(i);
+    EXPECT_EQ(std::memcmp(&back.frames[i], &want, sizeof want), 0) << i;
+  }
+}
+
+// The same when it is the last flush, at close, that fails: the cycles still in stdio's buffer
+// are not in the file, and the recording ends, whole, with the last cycle it holds.
+TEST(CycleRecording, AFlushThatFailsAtCloseEndsTheRecordingWholeAtItsLastWholeCycle) {
+  TempFile t;
+  RecordingWriter w(t.path, {"a"}, RecordingOrigin{});
+  rt::CycleReport r;
+  r.header.robot_count = 1;
+  std::uint64_t n = 0;
+  // Until the file has some of the cycles, and stdio's buffer holds more, not in the file yet.
+  while (n < 1000 && (fs::file_size(t.path) == 0 || w.bytes() == fs::file_size(t.path))) {
+    r.header.cycle = ++n;
+    r.robots[0].command.vx = static_cast<float>(n);
+    ASSERT_TRUE(w.write(r, nullptr)) << w.error();
+  }
+  const std::uint64_t on_disk = fs::file_size(t.path);
+  ASSERT_LT(on_disk, w.bytes());
+  {
+    const FileSizeLimit limit(on_disk);
+    ASSERT_TRUE(limit.ok());
+    EXPECT_FALSE(w.close());
+  }
+  const std::uint64_t whole = w.cycles();
+  EXPECT_LT(whole, n);
+  EXPECT_GT(whole, 0U);
+  EXPECT_EQ(w.error(), "cannot write recording " + t.path + ": File too large: the recording ends, whole, with cycle " +
+                           std::to_string(whole));
+  EXPECT_EQ(w.holds(), std::to_string(whole) + " cycles and 0 frames");
+  EXPECT_LE(fs::file_size(t.path), on_disk);
+  const Recording back = read_recording(t.path);
+  EXPECT_EQ(back.error, "");
+  ASSERT_EQ(back.cycles.size(), whole);
+  EXPECT_EQ(back.cycles.back().header.cycle, whole);
 }
 
 TEST(CycleRecording, ASpaceLimitDeletesTheOldestRecordingsFirstThenEndsWhole) {

@@ -715,6 +715,39 @@ TEST(Cli, SimRecordsItsRunAndTheReplayItSuggestsChecksIt) {
   fs::remove_all(dir);
 }
 
+// A recording that cannot be written to its end (a full disk; here a file size limit, `ulimit -f`,
+// which fails the write that passes it as a full disk does) ends whole at the last cycle the file
+// holds: said with that cycle, exit 1 (it is shorter than the run), and its replay checks every
+// cycle it holds. The process is not ended by SIGXFSZ.
+TEST(Cli, ARecordingCutByAFullDiskEndsWholeAndReplays) {
+  const fs::path dir = fs::temp_directory_path() / ("archangel-sim-full-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string rec = (dir / "cut.rec").string();
+  // 200 blocks: 100 KiB in the 512-byte blocks of dash (Debian's /bin/sh), 200 KiB in bash's; 20 s
+  // of goal scoring is about 700 KiB.
+  const auto r = run_process({"/bin/sh", "-c",
+                              "ulimit -f 200 && exec " + cli_path() +
+                                  " sim --challenge goal_scoring --seconds 20 --record " + rec});
+  EXPECT_EQ(r.status, 1) << r.err;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.err, m, std::regex(R"(recording: (\d+) cycles and \d+ frames into (\S+); stopped: )"
+                                                     R"(cannot write recording (\S+): File too large: the )"
+                                                     R"(recording ends, whole, with cycle (\d+)\n)")))
+      << r.err;
+  EXPECT_EQ(m[2].str(), rec);
+  EXPECT_EQ(m[4].str(), m[1].str()) << "the cycles from 1, none missing";
+  const int cycles = std::stoi(m[1].str());
+  EXPECT_GT(cycles, 30) << r.err;
+  EXPECT_LT(cycles, 2000) << "not all of the run's 2000";
+  EXPECT_NE(r.out.find("goal scoring: "), std::string::npos) << "the run went on to its score: " << r.out;
+  EXPECT_LE(fs::file_size(rec), 200U * 1024U);
+  const auto check = cli({"replay", rec});
+  EXPECT_EQ(check.status, 0) << check.err << check.out;
+  EXPECT_NE(check.out.find("the same as recorded in all " + m[1].str() + " cycles"), std::string::npos) << check.out;
+  EXPECT_EQ(check.err.find("truncated"), std::string::npos) << check.err;
+  fs::remove_all(dir);
+}
+
 // `replay` streams a recording: a run four times as long replays in about the memory of the short
 // one (it held the whole file, and the frames and cycles parsed from it, before: about 2.7 times the
 // file, some 40 MB more for the long run here). What a day's recording needs of the replaying machine.

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cctype>
+#include <csignal>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -99,6 +100,10 @@ std::string usage_error(const CLI::App& app, const CLI::ParseError& e, int argc,
 
 int main(int argc, char** argv) {
   using namespace archangel::cli;
+  // A file size limit (ulimit -f, a service's LimitFSIZE=) fails the write that passes it (EFBIG),
+  // said as any failed write is (a recording ends, whole, and the robots run on), instead of ending
+  // the process, the daemon's robots with it, by SIGXFSZ.
+  (void)std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "Archangel RT: real-time behaviour-based control for globally seen mobile robots.\n"
       "Behaviours are XML (thesis appendix A); see docs/behaviour-language.md.",

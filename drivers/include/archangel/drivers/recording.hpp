@@ -34,6 +34,7 @@
 // Integers are in the writing machine's byte order; the mark says which (a recording from a
 // machine of the other order is refused). The reader checks everything and says where a file is
 // wrong: a truncated tail keeps every complete record before it; a bad CRC stops at that record.
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -144,9 +145,15 @@ class RecordingWriter {
   bool close();
   // Closes and removes the file when it holds no frame and no cycle (a start-up that failed).
   void discard_if_empty();
+  // What the file holds: after a write that failed (a full disk, a file size limit), only the
+  // records it holds whole, for the file is cut back to the last of them.
   [[nodiscard]] std::uint64_t frames() const noexcept { return frames_; }
   [[nodiscard]] std::uint64_t cycles() const noexcept { return cycles_; }
   [[nodiscard]] std::uint64_t missing_cycles() const noexcept { return missing_; }
+  // "210 cycles and 64 frames" (a recording of control cycles), "1 frame".
+  [[nodiscard]] std::string holds() const;
+  // A write that failed: why, and where the file, cut back to its last whole record, now ends
+  // ("...: No space left on device: the recording ends, whole, with cycle 210").
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
 
   // A limit on the space recordings take (`run --record DIR --record-max-mb N`): this recording and
@@ -166,6 +173,14 @@ class RecordingWriter {
  private:
   void open(std::uint32_t version, const std::vector<std::string>& robots, const RecordingOrigin& origin);
   bool put(const void* data, std::size_t n);
+  // A record written whole (into stdio's buffer): where it ends, and what the file holds up to there.
+  void mark() noexcept;
+  // After a write or flush that failed with `err`: drops what stdio still buffers, cuts the file
+  // back to the last record it holds whole (the file system took some prefix of the stream), closes
+  // it, and says so in error() (in place of what it said, with `replace_error`).
+  void cut_to_whole(int err, bool replace_error);
+  // Where the recording ends: "with cycle 210", "after 64 frames".
+  [[nodiscard]] std::string ends() const;
   // Room for `n` more bytes within the limit, deleting the oldest older recordings as needed, and
   // within the 4 GiB read_recording takes; false (error() set) when there is none.
   bool make_room(std::uint64_t n);
@@ -190,6 +205,17 @@ class RecordingWriter {
   std::vector<std::string> deletions_;
   std::string limit_option_;
   bool full_ = false;
+  // The ends of the last records (a ring; stdio's buffer holds a few records at most, so the file
+  // after a failed write ends within the last of them), the header's first.
+  struct Mark {
+    std::uint64_t bytes = 0;
+    std::uint64_t frames = 0;
+    std::uint64_t cycles = 0;
+    std::uint64_t last_cycle = 0;
+    std::uint64_t missing = 0;
+  };
+  std::array<Mark, 64> marks_{};
+  std::size_t marks_made_ = 0;
 };
 
 struct Recording {
