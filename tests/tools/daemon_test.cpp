@@ -56,32 +56,40 @@ constexpr double kStartUpSeconds = 1.5;
 #endif
 
 // Asks `archangel status --json --timeout <wait_s>` until what it says is `done`: the seconds since
-// `launch_ns` then, or -1 if that did not come within 30 s of it. A test whose scene must find a
-// daemon or a vision process running waits for it first: a start-up takes a moment (a RouDi,
-// threads), and under a sanitizer on a loaded machine a second more.
+// `launch_ns` then, or -1 if that did not come within 30 s of it or `gone` says it cannot come any
+// more (the process ended). A test whose scene must find a daemon or a vision process running
+// waits for it first: a start-up takes a moment (a RouDi, threads), and under a sanitizer on a
+// loaded machine a second more.
 double status_says_after(std::int64_t launch_ns, const char* wait_s,
-                         const std::function<bool(const test::ProcessResult&)>& done) {
+                         const std::function<bool(const test::ProcessResult&)>& done,
+                         const std::function<bool()>& gone = {}) {
   const auto since = [&] { return static_cast<double>(rt::monotonic_ns() - launch_ns) * 1e-9; };
   while (since() < 30.0) {
     if (done(test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", wait_s}))) return since();
+    if (gone && gone()) return -1.0;
     rt::sleep_until(rt::monotonic_ns() + 50'000'000);
   }
   return -1.0;
 }
 
-// Until the daemon runs: its first status comes once its threads have started.
-double daemon_runs_after(std::int64_t launch_ns) {
-  return status_says_after(launch_ns, "1", [](const test::ProcessResult& r) {
-    const auto j = nlohmann::json::parse(r.out, nullptr, false);
-    return r.status == 0 && j.is_object() && j.value("running", false);
-  });
+// Until the daemon runs: its first status comes once its threads have started. With `pid`, that
+// daemon's status, not one of another daemon on the same RouDi (a developer's, left running).
+double daemon_runs_after(std::int64_t launch_ns, int pid = 0, const std::function<bool()>& gone = {}) {
+  return status_says_after(
+      launch_ns, "1",
+      [pid](const test::ProcessResult& r) {
+        const auto j = nlohmann::json::parse(r.out, nullptr, false);
+        return r.status == 0 && j.is_object() && j.value("running", false) && (pid == 0 || j.value("pid", 0) == pid);
+      },
+      gone);
 }
 
-// Until a vision process runs, without a daemon: the status says what it hears.
-double vision_process_runs_after(std::int64_t launch_ns) {
-  return status_says_after(launch_ns, "0.2", [](const test::ProcessResult& r) {
-    return r.err.find("the vision process (pid ") != std::string::npos;
-  });
+// Until a vision process runs, without a daemon: the status says what it hears (with `pid`, of
+// that process).
+double vision_process_runs_after(std::int64_t launch_ns, int pid = 0, const std::function<bool()>& gone = {}) {
+  const std::string says = "the vision process (pid " + (pid == 0 ? std::string() : std::to_string(pid));
+  return status_says_after(
+      launch_ns, "0.2", [says](const test::ProcessResult& r) { return r.err.find(says) != std::string::npos; }, gone);
 }
 
 // `archangel <argv>` (the daemon, or a vision process) on a thread of the test, until stop(): the
@@ -98,20 +106,36 @@ class DaemonRun {
   DaemonRun& operator=(const DaemonRun&) = delete;
   ~DaemonRun() { (void)stop(); }
 
-  [[nodiscard]] double wait_until_running() const { return daemon_runs_after(launch_); }
-  [[nodiscard]] double wait_until_vision_runs() const { return vision_process_runs_after(launch_); }
+  // Until its own status says it runs (-1: it ended first, or 30 s passed).
+  [[nodiscard]] double wait_until_running() const {
+    return daemon_runs_after(launch_, started_pid(), [this] { return ended_.load(); });
+  }
+  [[nodiscard]] double wait_until_vision_runs() const {
+    return vision_process_runs_after(launch_, started_pid(), [this] { return ended_.load(); });
+  }
   [[nodiscard]] std::int64_t launch_ns() const { return launch_; }
+  // `sig` to it while it runs (SIGHUP: reload), without waiting.
+  void signal(int sig) const {
+    const int pid = started_pid();
+    if (pid > 0 && !ended_.load()) ::kill(pid, sig);
+  }
   // `signal` (once), then what it did, once it has ended.
   const test::ProcessResult& stop(int signal = SIGTERM) {
     if (thread_.joinable()) {
-      while (pid_.load() == 0 && !ended_.load()) rt::sleep_until(rt::monotonic_ns() + 1'000'000);
-      if (!ended_.load()) ::kill(pid_.load(), signal);
+      const int pid = started_pid();
+      if (pid > 0 && !ended_.load()) ::kill(pid, signal);
       thread_.join();
     }
     return result_;
   }
 
  private:
+  // Its pid once run_process has started it (0 if it ended before that was said).
+  [[nodiscard]] int started_pid() const {
+    while (pid_.load() == 0 && !ended_.load()) rt::sleep_until(rt::monotonic_ns() + 1'000'000);
+    return pid_.load();
+  }
+
   std::int64_t launch_;
   std::atomic<int> pid_{0};  // set by the first event, at 0
   std::atomic<bool> ended_{false};
@@ -1838,32 +1862,35 @@ TEST_F(Daemon, SighupReloadsTheBehavioursAtACycleBoundaryAndKeepsThemWhenBroken)
     std::ofstream(kick) << t;
   };
   const std::string rec = (dir_ / "reload.rec").string();
-  test::ProcessResult status;
-  test::ProcessResult edited_status;
-  const auto r = test::run_process(
-      {ARCHANGEL_CLI, "run", "--config", cfg, "--seconds", "4", "--record", rec},
-      {{1000, [&](int pid) { ::kill(pid, SIGHUP); }},  // nothing edited yet
-       {1500,
-        [&](int pid) {
-          edit("<robot within=\"200\">", "<robot within=\"150\">");
-          ::kill(pid, SIGHUP);
-        }},
-       {2200, [&](int) { status = test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", "2"}); }},
-       {2500, [&](int pid) {
-          edit("</behaviour>", "</behaviour><behaviour name=\"half\"");
-          // The configuration itself edited too: SIGHUP does not apply that, and says so.
-          std::string c = test::read_text(cfg);
-          c.replace(c.find("interval_ms=\"10\""), 16, "interval_ms=\"20\"");
-          std::ofstream(cfg) << c;
-          ::kill(pid, SIGHUP);
-        }},
-       {2700, [&](int) { edited_status = test::run_process({ARCHANGEL_CLI, "status", "--timeout", "2"}); }},
-       {3000, [&](int pid) {
-          std::string c = test::read_text(cfg);
-          c.replace(c.find("kind=\"lego\""), 11, "kind=lego");
-          std::ofstream(cfg) << c;
-          ::kill(pid, SIGHUP);
-        }}});
+  // From its first status: the signals a daemon takes before its main loop runs are one pending
+  // SIGHUP, however many came (a slow start-up, under a sanitizer, would merge the first two).
+  DaemonRun run({ARCHANGEL_CLI, "run", "--config", cfg, "--record", rec});  // until 4.0 s after it runs
+  ASSERT_GT(run.wait_until_running(), 0.0) << run.stop().err;
+  const std::int64_t start = rt::monotonic_ns();
+  const auto scene_at = [&](std::int64_t ms) { rt::sleep_until(start + ms * 1'000'000); };
+  scene_at(700);
+  run.signal(SIGHUP);  // nothing edited yet
+  scene_at(1200);
+  edit("<robot within=\"200\">", "<robot within=\"150\">");
+  run.signal(SIGHUP);
+  scene_at(1900);
+  const test::ProcessResult status = test::run_process({ARCHANGEL_CLI, "status", "--json", "--timeout", "2"});
+  scene_at(2200);
+  edit("</behaviour>", "</behaviour><behaviour name=\"half\"");
+  // The configuration itself edited too: SIGHUP does not apply that, and says so.
+  std::string edited = test::read_text(cfg);
+  edited.replace(edited.find("interval_ms=\"10\""), 16, "interval_ms=\"20\"");
+  std::ofstream(cfg) << edited;
+  run.signal(SIGHUP);
+  scene_at(2400);
+  const test::ProcessResult edited_status = test::run_process({ARCHANGEL_CLI, "status", "--timeout", "2"});
+  scene_at(2700);
+  edited = test::read_text(cfg);
+  edited.replace(edited.find("kind=\"lego\""), 11, "kind=lego");
+  std::ofstream(cfg) << edited;
+  run.signal(SIGHUP);
+  scene_at(4000);
+  const test::ProcessResult& r = run.stop();
   ASSERT_EQ(r.status, 0) << r.err;
   // The same set again changes nothing: no robot starts afresh, the recording goes on (it ends at
   // the reload of the edited set, below, half a second later), and it is not counted as a reload
