@@ -1,7 +1,10 @@
 #include "archangel/shm/middleware.hpp"
 #include "archangel/shm/stderr_filter.hpp"
 
+#include <sys/resource.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
 #include <sys/un.h>
 #include <unistd.h>
 
@@ -27,7 +30,11 @@
 #include <iceoryx_hoofs/log/logmanager.hpp>
 #include <iceoryx_hoofs/posix_wrapper/posix_access_rights.hpp>
 #include <iceoryx_posh/iceoryx_posh_config.hpp>
+#include <iceoryx_hoofs/cxx/helplets.hpp>
+#include <iceoryx_posh/internal/mepoo/memory_manager.hpp>
+#include <iceoryx_posh/internal/roudi/memory/port_pool_memory_block.hpp>
 #include <iceoryx_posh/internal/roudi/roudi.hpp>
+#include <iceoryx_posh/roudi/memory/default_roudi_memory.hpp>
 #include <iceoryx_posh/mepoo/chunk_header.hpp>
 #include <iceoryx_posh/popo/untyped_publisher.hpp>
 #include <iceoryx_posh/popo/untyped_subscriber.hpp>
@@ -221,6 +228,75 @@ struct Middleware::Impl {
   std::unique_ptr<iox::runtime::PoshRuntimeSingleProcess> single;
 };
 
+namespace {
+// The in-process RouDi's configuration: one segment of the two pools, for this process's group.
+iox::RouDiConfig_t roudi_config(const MiddlewareConfig& cfg) {
+  iox::RouDiConfig_t config;
+  iox::mepoo::MePooConfig pools;
+  pools.addMemPool({cfg.small_chunk_bytes, cfg.small_chunks});
+  pools.addMemPool({cfg.large_chunk_bytes, cfg.large_chunks});
+  const auto group = iox::posix::PosixGroup::getGroupOfCurrentProcess();
+  config.m_sharedMemorySegments.push_back({group.getName(), group.getName(), pools});
+  return config;
+}
+
+std::string megabytes(std::uint64_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f MB", static_cast<double>(bytes) / 1e6);
+  return text;
+}
+}  // namespace
+
+Middleware::SharedMemoryNeeds Middleware::in_process_needs(const MiddlewareConfig& cfg) {
+  const iox::RouDiConfig_t config = roudi_config(cfg);
+  // The management segment holds these blocks, each aligned, in this order (iceoryx 2.0.3's
+  // DefaultRouDiMemory and IceOryxRouDiMemoryManager; MemoryProvider::create sums them so).
+  const iox::roudi::DefaultRouDiMemory memory(config);
+  const iox::roudi::PortPoolMemoryBlock ports;
+  const iox::roudi::MemoryBlock* blocks[] = {&memory.m_introspectionMemPoolBlock, &memory.m_segmentManagerBlock, &ports};
+  SharedMemoryNeeds needs;
+  for (const auto* block : blocks) {
+    const std::uint64_t alignment = block->alignment();
+    needs.management = iox::cxx::align(needs.management, alignment) + iox::cxx::align(block->size(), alignment);
+  }
+  for (const auto& segment : config.m_sharedMemorySegments) {
+    needs.pools += iox::mepoo::MemoryManager::requiredChunkMemorySize(segment.m_mempoolConfig);
+  }
+  return needs;
+}
+
+std::string Middleware::in_process_room(const MiddlewareConfig& cfg, const std::string& dir) {
+  const SharedMemoryNeeds needs = in_process_needs(cfg);
+  const std::uint64_t largest = std::max(needs.management, needs.pools);
+  const std::string what = "iceoryx's RouDi in this process needs " + megabytes(needs.management + needs.pools) +
+                           " of shared memory in " + dir + " (a segment of " + megabytes(needs.management) +
+                           " and one of " + megabytes(needs.pools) + ")";
+  rlimit fsize{};
+  if (::getrlimit(RLIMIT_FSIZE, &fsize) == 0 && fsize.rlim_cur != RLIM_INFINITY && fsize.rlim_cur < largest) {
+    return what + ", but this process may not make a file larger than " +
+           megabytes(static_cast<std::uint64_t>(fsize.rlim_cur)) +
+           " (its file size limit: ulimit -f, a service's LimitFSIZE=): raise the limit, or connect to an external "
+           "RouDi (<shm roudi=\"external\">, the iox-roudi service: docs/deployment.md)";
+  }
+  struct statvfs fs {};
+  if (::statvfs(dir.c_str(), &fs) != 0) return "";  // no such directory: iceoryx says what it finds
+  std::uint64_t room = static_cast<std::uint64_t>(fs.f_bavail) * fs.f_frsize;
+  // An earlier RouDi's segments (one that crashed leaves them) are replaced: their space is room.
+  const auto group = iox::posix::PosixGroup::getGroupOfCurrentProcess();
+  for (const std::string& name : {std::string("iceoryx_mgmt"), std::string(group.getName().c_str())}) {
+    struct stat st {};
+    if (::stat((dir + "/" + name).c_str(), &st) == 0 && S_ISREG(st.st_mode)) {
+      room += static_cast<std::uint64_t>(st.st_blocks) * 512U;
+    }
+  }
+  // Files take whole pages.
+  const auto page = static_cast<std::uint64_t>(std::max(::sysconf(_SC_PAGESIZE), 1L));
+  if (room >= iox::cxx::align(needs.management, page) + iox::cxx::align(needs.pools, page)) return "";
+  return what + ", which has " + megabytes(room) +
+         " free (a container's /dev/shm is 64 MB unless it is given more: docker run --shm-size=256m, or "
+         "shm_size in compose): make room, or connect to an external RouDi (<shm roudi=\"external\">) that has it";
+}
+
 Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Impl>()), roudi_(cfg.roudi) {
   {
     std::lock_guard<std::mutex> lock(made_mutex);
@@ -254,12 +330,8 @@ Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Imp
       }
       // Its RouDi is this process's, but other processes connect to it, by their own names.
       if (const std::string taken = claim_name(name.c_str()); !taken.empty()) throw std::runtime_error(taken);
-      iox::RouDiConfig_t config;
-      iox::mepoo::MePooConfig pools;
-      pools.addMemPool({cfg.small_chunk_bytes, cfg.small_chunks});
-      pools.addMemPool({cfg.large_chunk_bytes, cfg.large_chunks});
-      const auto group = iox::posix::PosixGroup::getGroupOfCurrentProcess();
-      config.m_sharedMemorySegments.push_back({group.getName(), group.getName(), pools});
+      if (const std::string no_room = in_process_room(cfg); !no_room.empty()) throw std::runtime_error(no_room);
+      const iox::RouDiConfig_t config = roudi_config(cfg);
       StdoutToStderr quiet;
       impl_->components = std::make_unique<iox::roudi::IceOryxRouDiComponents>(config);
       // Monitoring on: other processes (`archangel vision`, `archangel status`) connect to this

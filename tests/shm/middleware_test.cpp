@@ -4,7 +4,10 @@
 // These tests share /dev/shm and /tmp/roudi: CTest runs them one at a time (RESOURCE_LOCK).
 #include <gtest/gtest.h>
 
+#include <grp.h>
 #include <poll.h>
+#include <sys/resource.h>
+#include <sys/stat.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -12,6 +15,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -285,6 +289,63 @@ TEST(Middleware, WithoutARunningRouDiTheClientSaysHowToStartOne) {
     EXPECT_NE(what.find("no iceoryx RouDi is running"), std::string::npos) << what;
     EXPECT_NE(what.find("iox-roudi"), std::string::npos) << what;
   }
+}
+
+// What in_process_needs says is what the RouDi creates: its two files in /dev/shm, byte for byte.
+// With them there, a second start still has room (a RouDi replaces an earlier one's segments).
+TEST(Middleware, AnInProcessRouDisSharedMemoryIsWhatItSaysItNeeds) {
+  const MiddlewareConfig cfg{RouDi::in_process, "archangel-test"};
+  const auto needs = Middleware::in_process_needs(cfg);
+  EXPECT_GT(needs.management, 10'000'000U);
+  EXPECT_GT(needs.pools, static_cast<std::uint64_t>(cfg.small_chunk_bytes) * cfg.small_chunks +
+                             static_cast<std::uint64_t>(cfg.large_chunk_bytes) * cfg.large_chunks);
+  Middleware mw(cfg);
+  const group* g = ::getgrgid(::getegid());
+  ASSERT_NE(g, nullptr);
+  struct stat mgmt {};
+  struct stat pools {};
+  ASSERT_EQ(::stat("/dev/shm/iceoryx_mgmt", &mgmt), 0);
+  ASSERT_EQ(::stat((std::string("/dev/shm/") + g->gr_name).c_str(), &pools), 0);
+  EXPECT_EQ(static_cast<std::uint64_t>(mgmt.st_size), needs.management);
+  EXPECT_EQ(static_cast<std::uint64_t>(pools.st_size), needs.pools);
+  EXPECT_EQ(Middleware::in_process_room(cfg), "");
+}
+
+// A file size limit below a segment (ulimit -f, LimitFSIZE=) fails iceoryx's ftruncate, on which
+// iceoryx 2.0.3 crashes: refused before, saying what the RouDi needs, what stops it, and what to do.
+TEST(Middleware, AnInProcessRouDiThatAFileSizeLimitWouldStopIsRefusedAndSaysWhy) {
+  const MiddlewareConfig cfg{RouDi::in_process, "archangel-test"};
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto restore = [&] { (void)::setrlimit(RLIMIT_FSIZE, &old); };
+  rlimit small = old;
+  small.rlim_cur = 1'000'000;
+  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+  std::string what;
+  try {
+    Middleware mw(cfg);
+  } catch (const std::runtime_error& e) {
+    what = e.what();
+  }
+  const std::string room = Middleware::in_process_room(cfg);
+  restore();
+  const auto needs = Middleware::in_process_needs(cfg);
+  const auto mb = [](std::uint64_t bytes) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.1f MB", static_cast<double>(bytes) / 1e6);
+    return std::string(text);
+  };
+  EXPECT_EQ(what.rfind("iceoryx's RouDi in this process needs " + mb(needs.management + needs.pools) +
+                           " of shared memory in /dev/shm (a segment of " + mb(needs.management) + " and one of " +
+                           mb(needs.pools) +
+                           "), but this process may not make a file larger than 1.0 MB (its file size limit: ulimit "
+                           "-f, a service's LimitFSIZE=): raise the limit, or connect to an external RouDi",
+                       0),
+            0U)
+      << what;
+  EXPECT_EQ(room, what);
+  EXPECT_EQ(Middleware::in_process_room(cfg), "") << "with the limit as it was";
+  Middleware after(cfg);  // and it starts
 }
 
 // A child process runs the in-process RouDi and a subscriber; this process connects to that RouDi

@@ -2260,6 +2260,52 @@ TEST_F(Daemon, ARouDiThatDoesNotAnswerIsSaidNotWaitedForAMinute) {
             std::string::npos);
 }
 
+// An in-process RouDi that cannot have its shared memory: a file size limit below its segments
+// (iceoryx 2.0.3 crashes when its ftruncate fails), or a /dev/shm without room for them (a
+// container's 64 MB: iceoryx ends the process with SIGBUS as it zeroes them). Refused at start,
+// exit 1, saying what it needs and what to do; a recording asked for is not left behind empty.
+TEST_F(Daemon, AnInProcessRouDiWithoutRoomForItsSharedMemoryIsRefusedAtStart) {
+  const fs::path runs = dir_ / "no-room";
+  fs::create_directories(runs);
+  const std::string run = std::string(ARCHANGEL_CLI) + " run --seconds 2 --record " + runs.string();
+  const auto limited = test::run_process({"/bin/sh", "-c", "ulimit -f 2000 && exec " + run});
+  EXPECT_EQ(limited.status, 1) << limited.err;
+  EXPECT_NE(limited.err.find(": iceoryx's RouDi in this process needs "), std::string::npos) << limited.err;
+  EXPECT_NE(limited.err.find(" of shared memory in /dev/shm (a segment of "), std::string::npos) << limited.err;
+  EXPECT_NE(limited.err.find("but this process may not make a file larger than 1.0 MB (its file size limit: "
+                             "ulimit -f, a service's LimitFSIZE=): raise the limit, or connect to an external RouDi"),
+            std::string::npos)
+      << limited.err;
+  EXPECT_TRUE(fs::is_empty(runs)) << "an empty recording left behind";
+  // `check --machine` says it before: what `run` would refuse on this machine.
+  const auto judged = test::run_process(
+      {"/bin/sh", "-c",
+       "ulimit -f 2000 && exec " + std::string(ARCHANGEL_CLI) + " check --machine --werror --config " +
+           test::source_dir() + "/config/control-pc-sim.xml"});
+  EXPECT_EQ(judged.status, 1) << judged.err;
+  EXPECT_NE(judged.err.find("control-pc-sim.xml: warning: <shm roudi=\"in_process\">: iceoryx's RouDi in this process "
+                            "needs "),
+            std::string::npos)
+      << judged.err;
+  EXPECT_NE(judged.err.find("(its file size limit: ulimit -f, a service's LimitFSIZE=)"), std::string::npos) << judged.err;
+  // A /dev/shm of 32 MB of its own, in a mount namespace of its own (root's, as on this machine;
+  // unshare is util-linux's, essential in Debian).
+  if (!fs::exists("/usr/bin/unshare")) GTEST_SKIP() << "no /usr/bin/unshare for a /dev/shm of its own";
+  const auto small = test::run_process(
+      {"/usr/bin/unshare", "--mount", "/bin/sh", "-c", "mount -t tmpfs -o size=32m tmpfs /dev/shm && exec " + run});
+  if (small.err.find("unshare failed") != std::string::npos || small.err.find("mount: ") != std::string::npos) {
+    GTEST_SKIP() << "no mount namespace with a tmpfs of its own here: " << small.err;
+  }
+  EXPECT_EQ(small.status, 1) << small.err;
+  EXPECT_NE(small.err.find(" of shared memory in /dev/shm (a segment of "), std::string::npos) << small.err;
+  EXPECT_NE(small.err.find("), which has 33.6 MB free (a container's /dev/shm is 64 MB unless it is given more: "
+                           "docker run --shm-size=256m, or shm_size in compose)"),
+            std::string::npos)
+      << small.err;
+  EXPECT_EQ(small.err.find("SIGBUS"), std::string::npos) << small.err;
+  EXPECT_TRUE(fs::is_empty(runs)) << "an empty recording left behind";
+}
+
 TEST_F(Daemon, StatusWithoutADaemonSaysSo) {
   const auto r = test::run_process({ARCHANGEL_CLI, "status", "--timeout", "0.5"});
   EXPECT_EQ(r.status, 1);

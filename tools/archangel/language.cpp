@@ -18,6 +18,7 @@
 #include <archangel/config/system.hpp>
 #include <archangel/drivers/control_pc.hpp>
 #include <archangel/rt/process.hpp>
+#include <archangel/shm/middleware.hpp>
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
@@ -184,6 +185,13 @@ int check_configuration(const CheckArgs& a) {
     diags.note(top, "machine", "this machine: " + rt::describe_facts(m));
     for (const auto& s : rt::machine_shortfalls(m, cfg->control.cpu)) {
       diags.warning(top, "machine", "unlike a control PC (docs/deployment.md section 2): " + s);
+    }
+    // What `run` would refuse at start on this machine: its own RouDi without room (/dev/shm, a
+    // file size limit).
+    if (cfg->shm.roudi == config::RouDiMode::in_process) {
+      if (const std::string room = shm::Middleware::in_process_room(shm::MiddlewareConfig{}); !room.empty()) {
+        diags.warning(top, "machine", "<shm roudi=\"in_process\">: " + room);
+      }
     }
   }
   return report(diags, a, a.stats && from_xml ? &checked.stats : nullptr);

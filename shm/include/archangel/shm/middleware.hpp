@@ -74,6 +74,22 @@ class Middleware {
   // What to say when probe_roudi() is not_permitted: what refuses, and what to do.
   [[nodiscard]] static std::string not_permitted_advice();
 
+  // The shared memory an in-process RouDi of `cfg` creates, files in /dev/shm: its management
+  // segment (`iceoryx_mgmt`: the port pool, introspection, the pools' bookkeeping) and the pools'
+  // segment (named for this process's group), in bytes, as iceoryx 2.0.3 sizes them.
+  struct SharedMemoryNeeds {
+    std::uint64_t management = 0;
+    std::uint64_t pools = 0;
+  };
+  [[nodiscard]] static SharedMemoryNeeds in_process_needs(const MiddlewareConfig& cfg);
+  // Why an in-process RouDi of `cfg` cannot have that memory in `dir` ("" when it can): a file
+  // size limit below a segment (ulimit -f, LimitFSIZE=: iceoryx's ftruncate fails, and iceoryx
+  // 2.0.3 then crashes), or less room in `dir` than both segments (a container's /dev/shm is
+  // 64 MB unless given more: iceoryx ends the process with SIGBUS when it zeroes the memory). The
+  // segments of an earlier RouDi, which a new one replaces, count as room. The constructor refuses
+  // to start such a RouDi, saying this.
+  [[nodiscard]] static std::string in_process_room(const MiddlewareConfig& cfg, const std::string& dir = "/dev/shm");
+
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
