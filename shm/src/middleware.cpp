@@ -26,11 +26,11 @@
 #include <utility>
 #include <vector>
 
+#include <iceoryx_hoofs/cxx/helplets.hpp>
 #include <iceoryx_hoofs/error_handling/error_handling.hpp>
 #include <iceoryx_hoofs/log/logmanager.hpp>
 #include <iceoryx_hoofs/posix_wrapper/posix_access_rights.hpp>
 #include <iceoryx_posh/iceoryx_posh_config.hpp>
-#include <iceoryx_hoofs/cxx/helplets.hpp>
 #include <iceoryx_posh/internal/mepoo/memory_manager.hpp>
 #include <iceoryx_posh/internal/roudi/memory/port_pool_memory_block.hpp>
 #include <iceoryx_posh/internal/roudi/roudi.hpp>
@@ -328,9 +328,9 @@ Middleware::Middleware(const MiddlewareConfig& cfg) : impl_(std::make_unique<Imp
             "an iceoryx RouDi is already running on this machine (/tmp/roudi answers): connect to it (external RouDi) "
             "or stop it before starting one in this process");
       }
+      if (const std::string no_room = in_process_room(cfg); !no_room.empty()) throw std::runtime_error(no_room);
       // Its RouDi is this process's, but other processes connect to it, by their own names.
       if (const std::string taken = claim_name(name.c_str()); !taken.empty()) throw std::runtime_error(taken);
-      if (const std::string no_room = in_process_room(cfg); !no_room.empty()) throw std::runtime_error(no_room);
       const iox::RouDiConfig_t config = roudi_config(cfg);
       StdoutToStderr quiet;
       impl_->components = std::make_unique<iox::roudi::IceOryxRouDiComponents>(config);
