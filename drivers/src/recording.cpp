@@ -25,6 +25,7 @@
 #include <archangel/rt/posix.hpp>
 
 #include "assembly.hpp"
+#include "text.hpp"
 
 namespace archangel::drivers {
 
@@ -336,11 +337,7 @@ void RecordingWriter::limit_space(std::uint64_t max_bytes, std::vector<Recording
   if (max_bytes_ != 0 && error_.empty()) (void)make_room(0);
 }
 
-namespace {
-std::string count(std::uint64_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
-}
-}  // namespace
+using detail::count;
 
 std::string RecordingWriter::ends() const {
   if (version_ != kCycleRecordingVersion) return "after " + count(frames_, "frame", "frames");

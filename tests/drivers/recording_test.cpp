@@ -2,10 +2,8 @@
 // reported with where and what, keeping the intact frames; replay is deterministic.
 #include <gtest/gtest.h>
 
-#include <sys/resource.h>
 #include <unistd.h>
 
-#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -20,6 +18,7 @@
 #include <archangel/drivers/recording.hpp>
 #include <archangel/rt/controller.hpp>
 
+#include "file_size_limit.hpp"
 #include "test_paths.hpp"
 #include "text_files.hpp"
 
@@ -769,30 +768,7 @@ TEST(Recording, ASpaceLimitEndsARecordingOfFramesWhole) {
   EXPECT_EQ(back.frames.size(), n);
 }
 
-// A file size limit on this process (RLIMIT_FSIZE: what `ulimit -f` or a service's LimitFSIZE= set),
-// as a full disk: the write that passes it fails, having written what fits (EFBIG; SIGXFSZ
-// ignored, as `archangel` does). Restored at the end of the scope.
-class FileSizeLimit {
- public:
-  explicit FileSizeLimit(std::uint64_t bytes) : old_signal_(std::signal(SIGXFSZ, SIG_IGN)) {
-    ok_ = ::getrlimit(RLIMIT_FSIZE, &old_) == 0;
-    rlimit limit = old_;
-    limit.rlim_cur = static_cast<rlim_t>(bytes);
-    ok_ = ok_ && ::setrlimit(RLIMIT_FSIZE, &limit) == 0;
-  }
-  FileSizeLimit(const FileSizeLimit&) = delete;
-  FileSizeLimit& operator=(const FileSizeLimit&) = delete;
-  ~FileSizeLimit() {
-    (void)::setrlimit(RLIMIT_FSIZE, &old_);
-    (void)std::signal(SIGXFSZ, old_signal_);
-  }
-  [[nodiscard]] bool ok() const { return ok_; }
-
- private:
-  rlimit old_{};
-  void (*old_signal_)(int);
-  bool ok_ = false;
-};
+using test::FileSizeLimit;
 
 // A write that fails (a full disk, a file size limit) leaves a whole recording: the file is cut
 // back to its last whole frame, and the writer says how far it got, counting only what the file

@@ -6,7 +6,6 @@
 
 #include <grp.h>
 #include <poll.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -26,6 +25,7 @@
 #include <archangel/shm/middleware.hpp>
 
 #include "alloc_counter.hpp"
+#include "file_size_limit.hpp"
 
 namespace archangel::shm {
 namespace {
@@ -315,20 +315,18 @@ TEST(Middleware, AnInProcessRouDisSharedMemoryIsWhatItSaysItNeeds) {
 // iceoryx 2.0.3 crashes: refused before, saying what the RouDi needs, what stops it, and what to do.
 TEST(Middleware, AnInProcessRouDiThatAFileSizeLimitWouldStopIsRefusedAndSaysWhy) {
   const MiddlewareConfig cfg{RouDi::in_process, "archangel-test"};
-  rlimit old{};
-  ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &old), 0);
-  const auto restore = [&] { (void)::setrlimit(RLIMIT_FSIZE, &old); };
-  rlimit small = old;
-  small.rlim_cur = 1'000'000;
-  ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
   std::string what;
-  try {
-    Middleware mw(cfg);
-  } catch (const std::runtime_error& e) {
-    what = e.what();
+  std::string room;
+  {
+    const test::FileSizeLimit limit(1'000'000);
+    ASSERT_TRUE(limit.ok());
+    try {
+      Middleware mw(cfg);
+    } catch (const std::runtime_error& e) {
+      what = e.what();
+    }
+    room = Middleware::in_process_room(cfg);
   }
-  const std::string room = Middleware::in_process_room(cfg);
-  restore();
   const auto needs = Middleware::in_process_needs(cfg);
   const auto mb = [](std::uint64_t bytes) {
     char text[32];

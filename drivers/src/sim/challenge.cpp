@@ -18,11 +18,13 @@
 #include <nlohmann/json.hpp>
 
 #include "../assembly.hpp"
+#include "../text.hpp"
 #include "scorer.hpp"
 
 namespace archangel::drivers::sim {
 
 using detail::at;
+using drivers::detail::count;
 using detail::kind_name;
 using detail::Scorer;
 
@@ -43,13 +45,6 @@ const char* Score::headline_name() const {
   if (challenge == "passing") return "passes";
   return "score";
 }
-
-namespace {
-// "1 lap", "2 laps", "0 laps".
-std::string count(std::uint32_t n, const char* one, const char* many) {
-  return std::to_string(n) + " " + (n == 1 ? one : many);
-}
-}  // namespace
 
 std::string Score::summary() const {
   char buf[512];
