@@ -317,10 +317,15 @@ void RecordingWriter::open(std::uint32_t version, const std::vector<std::string>
   }
   if (version == kCycleRecordingVersion || version == kFrameRecordingVersion) append_origin(origin, h);
   if (std::fwrite(h.data(), 1, h.size(), f_) != h.size()) {
+    // A header longer than stdio's buffer (a long origin) that the disk did not take: what of it
+    // went is no recording, and the file this made goes with it.
     const int err = errno;
+    __fpurge(f_);
     std::fclose(f_);
     f_ = nullptr;
-    throw RecordingError(rt::errno_message("cannot write recording " + path_, err));
+    const bool removed = std::remove(path_.c_str()) == 0;
+    throw RecordingError(rt::errno_message("cannot write recording " + path_, err) +
+                         (removed ? ": not even its header reached the file, which is removed" : ""));
   }
   bytes_ = h.size();
   mark();
@@ -423,9 +428,11 @@ void RecordingWriter::cut_to_whole(int err, bool replace_error) {
     where.clear();  // a device or FIFO: what reached it is not ours to cut
   } else {
     const auto on_disk = static_cast<std::uint64_t>(st.st_size);
+    bool cut = false;
     for (std::size_t k = 0; k < std::min(marks_made_, marks_.size()); ++k) {
       const Mark& m = marks_[(marks_made_ - 1 - k) % marks_.size()];  // the newest first
       if (m.bytes > on_disk) continue;
+      cut = true;
       if (::ftruncate(fd, static_cast<off_t>(m.bytes)) == 0) {
         bytes_ = m.bytes;
         frames_ = m.frames;
@@ -435,6 +442,16 @@ void RecordingWriter::cut_to_whole(int err, bool replace_error) {
         where = ": the recording ends, whole, " + ends();
       }
       break;
+    }
+    // Not even the header reached the file (the first flush failed): it holds nothing to replay, so
+    // it goes, unless the path names another file by now.
+    if (!cut && marks_made_ <= marks_.size()) {
+      struct stat named {};
+      if (::stat(path_.c_str(), &named) == 0 && named.st_dev == st.st_dev && named.st_ino == st.st_ino &&
+          ::unlink(path_.c_str()) == 0) {
+        bytes_ = frames_ = cycles_ = last_cycle_ = missing_ = 0;
+        where = ": not even its header reached the file, which is removed";
+      }
     }
   }
   std::fclose(f_);

@@ -837,6 +837,52 @@ TEST(CycleRecording, AFlushThatFailsAtCloseEndsTheRecordingWholeAtItsLastWholeCy
   EXPECT_EQ(back.cycles.back().header.cycle, whole);
 }
 
+// A disk that takes not even the header (the first flush fails): the file would hold nothing a
+// replay reads, so it is removed, and the writer says so and counts nothing.
+TEST(CycleRecording, ARecordingWhoseHeaderNeverReachedTheFileIsRemoved) {
+  TempFile t;
+  RecordingWriter w(t.path, {"a", "b"}, RecordingOrigin{});
+  ASSERT_EQ(fs::file_size(t.path), 0U) << "the header waits in stdio's buffer";
+  rt::CycleReport r;
+  r.header.robot_count = 2;
+  std::uint64_t n = 0;
+  {
+    const FileSizeLimit limit(20);  // the header's first 20 bytes go, no more
+    ASSERT_TRUE(limit.ok());
+    bool ok = true;
+    while (n < 1000 && ok) {
+      r.header.cycle = ++n;
+      ok = w.write(r, nullptr);
+    }
+    EXPECT_FALSE(ok);
+  }
+  EXPECT_GT(n, 1U) << "the first cycles went into stdio's buffer";
+  EXPECT_EQ(w.error(), "cannot write recording " + t.path +
+                           ": File too large: not even its header reached the file, which is removed");
+  EXPECT_FALSE(fs::exists(t.path));
+  EXPECT_EQ(w.holds(), "0 cycles and 0 frames");
+  EXPECT_FALSE(w.close());
+  EXPECT_FALSE(fs::exists(t.path)) << "closing writes nothing again";
+}
+
+// The same for a header longer than stdio's buffer (a long origin), which goes out as it is written:
+// the writer cannot be made, and leaves no file.
+TEST(CycleRecording, AHeaderTheDiskDoesNotTakeLeavesNoFile) {
+  TempFile t;
+  RecordingOrigin origin;
+  origin.recorder = std::string(12'000, 'r');
+  const FileSizeLimit limit(1000);
+  ASSERT_TRUE(limit.ok());
+  try {
+    RecordingWriter w(t.path, {"a"}, origin);
+    ADD_FAILURE() << "a header of " << w.bytes() << " bytes was taken";
+  } catch (const RecordingError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write recording " + t.path +
+                                         ": File too large: not even its header reached the file, which is removed");
+  }
+  EXPECT_FALSE(fs::exists(t.path));
+}
+
 TEST(CycleRecording, ASpaceLimitDeletesTheOldestRecordingsFirstThenEndsWhole) {
   const fs::path dir = fs::temp_directory_path() / ("archangel-reclimit-" + std::to_string(::getpid()));
   fs::remove_all(dir);
