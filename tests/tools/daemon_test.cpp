@@ -2009,26 +2009,47 @@ TEST_F(Daemon, StatusWatchFollowsTheDaemonUntilItStops) {
 }
 
 // Under systemd (Type=notify, WatchdogSec=): a datagram socket stands in for systemd's, named by
-// NOTIFY_SOCKET as systemd names it to the service's main process.
-TEST_F(Daemon, TellsSystemdWhenItRunsReloadsAndStopsAndPetsTheWatchdogWhileItCycles) {
-  const std::string path = (dir_ / "notify.sock").string();
-  test::FakeSystemd fake(path, 100);
-  ASSERT_TRUE(fake.bound()) << path;
-  std::atomic<bool> done{false};
-  std::vector<std::string> told;
-  std::thread systemd([&] {
-    while (!done.load()) {
-      if (std::string m = fake.next(); !m.empty()) told.push_back(std::move(m));
+// NOTIFY_SOCKET as systemd names it to the service's main process, with a watchdog of 400 ms.
+// What the processes started meanwhile tell it is collected until finish().
+class SystemdNotifications {
+ public:
+  explicit SystemdNotifications(const std::string& path) : fake_(path, 100) {
+    thread_ = std::thread([this] {
+      while (!done_.load()) {
+        if (std::string m = fake_.next(); !m.empty()) told_.push_back(std::move(m));
+      }
+    });
+    ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
+    ::setenv("WATCHDOG_USEC", "400000", 1);
+  }
+  SystemdNotifications(const SystemdNotifications&) = delete;
+  SystemdNotifications& operator=(const SystemdNotifications&) = delete;
+  ~SystemdNotifications() { (void)finish(); }
+  [[nodiscard]] bool bound() const { return fake_.bound(); }
+  // Once the processes have ended: what they told, in order.
+  const std::vector<std::string>& finish() {
+    if (thread_.joinable()) {
+      ::unsetenv("NOTIFY_SOCKET");
+      ::unsetenv("WATCHDOG_USEC");
+      rt::sleep_until(rt::monotonic_ns() + 200'000'000);
+      done_ = true;
+      thread_.join();
     }
-  });
-  ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
-  ::setenv("WATCHDOG_USEC", "400000", 1);
+    return told_;
+  }
+
+ private:
+  test::FakeSystemd fake_;
+  std::atomic<bool> done_{false};
+  std::vector<std::string> told_;
+  std::thread thread_;
+};
+
+TEST_F(Daemon, TellsSystemdWhenItRunsReloadsAndStopsAndPetsTheWatchdogWhileItCycles) {
+  SystemdNotifications systemd((dir_ / "notify.sock").string());
+  ASSERT_TRUE(systemd.bound());
   const auto r = test::run_process({ARCHANGEL_CLI, "run", "--seconds", "3"}, "", SIGHUP, 1500);
-  ::unsetenv("NOTIFY_SOCKET");
-  ::unsetenv("WATCHDOG_USEC");
-  rt::sleep_until(rt::monotonic_ns() + 200'000'000);
-  done = true;
-  systemd.join();
+  const std::vector<std::string>& told = systemd.finish();
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err.find("cannot notify"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("watchdog"), std::string::npos) << "it cycled all along: " << r.err;
@@ -2057,6 +2078,28 @@ TEST_F(Daemon, TellsSystemdWhenItRunsReloadsAndStopsAndPetsTheWatchdogWhileItCyc
             1U)
       << lost.err;
   EXPECT_NE(lost.err.find("final stop written"), std::string::npos) << lost.err;
+}
+
+// The vision process is a Type=notify unit with a watchdog too (tools/systemd/archangel-vision.service):
+// ready once it receives, what it receives on as its status, petted while its loop turns (heard
+// or not), stopping at the end.
+TEST_F(Daemon, TheVisionProcessTellsSystemdWhenItRunsAndPetsTheWatchdogWhileItTurns) {
+  const std::uint16_t vision_port = free_port();
+  const std::string config = write_config(vision_port, free_port());
+  SystemdNotifications systemd((dir_ / "vision-notify.sock").string());
+  ASSERT_TRUE(systemd.bound());
+  const auto r = test::run_process({ARCHANGEL_CLI, "vision", "--config", config, "--seconds", "3"});
+  const std::vector<std::string>& told = systemd.finish();
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("cannot notify"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("watchdog"), std::string::npos) << "it turned all along: " << r.err;
+  ASSERT_GE(told.size(), 3U);
+  EXPECT_EQ(told.front(), "READY=1\nSTATUS=receiving on UDP 127.0.0.1:" + std::to_string(vision_port)) << told.front();
+  EXPECT_EQ(told.back(), "STOPPING=1");
+  // Petted every 200 ms (half the interval) over the 3 s it ran, and nothing else said meanwhile.
+  const auto pets = std::count(told.begin(), told.end(), std::string("WATCHDOG=1"));
+  EXPECT_GE(pets, 8) << "petted " << pets << " times";
+  EXPECT_EQ(static_cast<std::size_t>(pets) + 2, told.size());
 }
 
 // The watchdog's other half: a control thread that stops cycling is not covered for. A thread of
