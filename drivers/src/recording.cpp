@@ -321,9 +321,9 @@ void RecordingWriter::open(std::uint32_t version, const std::vector<std::string>
     // went is no recording, and the file this made goes with it.
     const int err = errno;
     __fpurge(f_);
+    const bool removed = remove_written(::fileno(f_));
     std::fclose(f_);
     f_ = nullptr;
-    const bool removed = std::remove(path_.c_str()) == 0;
     throw RecordingError(rt::errno_message("cannot write recording " + path_, err) +
                          (removed ? ": not even its header reached the file, which is removed" : ""));
   }
@@ -419,6 +419,15 @@ void RecordingWriter::mark() noexcept {
   marks_[marks_made_++ % marks_.size()] = {bytes_, frames_, cycles_, last_cycle_, missing_};
 }
 
+bool RecordingWriter::remove_written(int fd) const noexcept {
+  // Only a regular file, and only while the path still names the one open here: never a device
+  // (--record /dev/full), nor a file made at the path since.
+  struct stat open_file {};
+  struct stat named {};
+  return ::fstat(fd, &open_file) == 0 && S_ISREG(open_file.st_mode) && ::stat(path_.c_str(), &named) == 0 &&
+         named.st_dev == open_file.st_dev && named.st_ino == open_file.st_ino && ::unlink(path_.c_str()) == 0;
+}
+
 void RecordingWriter::cut_to_whole(int err, bool replace_error) {
   const int fd = ::fileno(f_);
   __fpurge(f_);  // what the file system did not take: written by fclose, it would land past the cut
@@ -445,13 +454,9 @@ void RecordingWriter::cut_to_whole(int err, bool replace_error) {
     }
     // Not even the header reached the file (the first flush failed): it holds nothing to replay, so
     // it goes, unless the path names another file by now.
-    if (!cut && marks_made_ <= marks_.size()) {
-      struct stat named {};
-      if (::stat(path_.c_str(), &named) == 0 && named.st_dev == st.st_dev && named.st_ino == st.st_ino &&
-          ::unlink(path_.c_str()) == 0) {
-        bytes_ = frames_ = cycles_ = last_cycle_ = missing_ = 0;
-        where = ": not even its header reached the file, which is removed";
-      }
+    if (!cut && marks_made_ <= marks_.size() && remove_written(fd)) {
+      bytes_ = frames_ = cycles_ = last_cycle_ = missing_ = 0;
+      where = ": not even its header reached the file, which is removed";
     }
   }
   std::fclose(f_);

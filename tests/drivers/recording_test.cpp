@@ -2,6 +2,8 @@
 // reported with where and what, keeping the intact frames; replay is deterministic.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 #include <cstring>
@@ -881,6 +883,23 @@ TEST(CycleRecording, AHeaderTheDiskDoesNotTakeLeavesNoFile) {
                                          ": File too large: not even its header reached the file, which is removed");
   }
   EXPECT_FALSE(fs::exists(t.path));
+}
+
+// ... but never a device: a writer onto a full one (a node of /dev/full's, made here so that a
+// fault would remove it and not /dev/full) fails with the device in place.
+TEST(CycleRecording, AHeaderThatADeviceDoesNotTakeLeavesTheDevice) {
+  const std::string node = temp_recording_path() + ".full";
+  if (::mknod(node.c_str(), S_IFCHR | 0600, ::makedev(1, 7)) != 0) GTEST_SKIP() << "mknod needs root";
+  RecordingOrigin origin;
+  origin.recorder = std::string(12'000, 'r');
+  try {
+    RecordingWriter w(node, {"a"}, origin);
+    ADD_FAILURE() << "a full device took the header";
+  } catch (const RecordingError& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write recording " + node + ": No space left on device");
+  }
+  EXPECT_TRUE(fs::is_character_file(node));
+  fs::remove(node);
 }
 
 TEST(CycleRecording, ASpaceLimitDeletesTheOldestRecordingsFirstThenEndsWhole) {

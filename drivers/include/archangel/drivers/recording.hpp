@@ -179,6 +179,8 @@ class RecordingWriter {
   // back to the last record it holds whole (the file system took some prefix of the stream), closes
   // it, and says so in error() (in place of what it said, with `replace_error`).
   void cut_to_whole(int err, bool replace_error);
+  // Unlinks the file open as `fd` when it is a regular file the path still names; true if it did.
+  [[nodiscard]] bool remove_written(int fd) const noexcept;
   // Where the recording ends: "with cycle 210", "after 64 frames".
   [[nodiscard]] std::string ends() const;
   // Room for `n` more bytes within the limit, deleting the oldest older recordings as needed, and
