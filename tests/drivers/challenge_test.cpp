@@ -136,10 +136,16 @@ TEST(ChallengeAcceptance, GoalScoringFiveGoalsIn300sWithKickerRobotsToo) {
   ASSERT_EQ(l.cfg.robots.size(), 1U);
   ASSERT_NE(l.cfg.kind(l.cfg.robots[0].kind), nullptr);
   ASSERT_TRUE(l.cfg.kind(l.cfg.robots[0].kind)->kicker);
+  std::uint32_t own_goals = 0;
   for (int s = 1; s <= kSeeds; ++s) {
     const auto score = run(l, s);
     EXPECT_GE(score.goals, 5u) << "seed " << s << ": " << score.summary();
+    own_goals += score.own_goals;
   }
+  // A kicker kicks along its heading: the kind's facing tolerance keeps it on the line through the
+  // ball (config/defaults.xml). At the Lego kind's 30 degrees the shots past the post came back
+  // into our own goal, 45 times over these seeds; 5 at the shipped 8.
+  EXPECT_LE(own_goals, static_cast<std::uint32_t>(kSeeds) / 2) << "own goals over " << kSeeds << " seeds";
 }
 
 TEST(ChallengeAcceptance, PassingSixPassesIn300s) {
