@@ -449,20 +449,4 @@ bool Simulator::poll_vision(RawDetection& out) noexcept {
   return true;
 }
 
-shm::WorldFrame Simulator::truth() const noexcept {
-  shm::WorldFrame w;
-  w.capture_time_ns = now_ns_;
-  if (ball_present_) {
-    w.ball = {1, 0, 0, 0, ball_.p.x, ball_.p.y, 0, ball_.v.x, ball_.v.y, 0};
-  }
-  for (const auto& r : robots_) {
-    if (r.id >= capacity::kRobotsPerTeam) continue;
-    w.team(r.team)[r.id] = {1, 0, 0, r.id, r.body.p.x, r.body.p.y, r.body.theta, r.body.v.x, r.body.v.y, r.body.omega};
-  }
-  for (const auto& o : obstacles_) {
-    if (o.id < w.obstacles.size()) w.obstacles[o.id] = {1, 0, 0, o.id, o.p.x, o.p.y, 0, 0, 0, 0};
-  }
-  return w;
-}
-
 }  // namespace archangel::drivers::sim

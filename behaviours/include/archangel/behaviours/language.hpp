@@ -49,12 +49,6 @@ inline constexpr std::array<Spelling<Reference>, 14> kReferenceNames{{
     {"World::ourGoalCenter", Reference::our_goal_center},
     {"World::theirGoalCenter", Reference::their_goal_center},
 }};
-// References whose position moves with the world (the rest are field geometry).
-[[nodiscard]] constexpr bool is_dynamic(Reference r) noexcept {
-  return r == Reference::closest_target || r == Reference::self || r == Reference::ball ||
-         r == Reference::closest_obstacle || r == Reference::closest_robot;
-}
-
 // Descriptive offsets of relative positions (`offsetPos`), mapped to millimetres per robot kind by
 // the configuration. "behind" = beyond the reference, on the line from the focus point through it;
 // "in front" = from the reference towards the focus point; "midway" = halfway between the two.

@@ -67,7 +67,6 @@ class Runtime {
   std::vector<std::string> start();
   // Any thread; only stores an atomic.
   void request_stop() noexcept { control_stop_.store(true, std::memory_order_release); }
-  [[nodiscard]] bool stop_requested() const noexcept { return control_stop_.load(std::memory_order_acquire); }
   // The starting thread: stops the control thread, then the senders (which write the stops), joins.
   void stop_and_join();
 
@@ -81,7 +80,6 @@ class Runtime {
   [[nodiscard]] bool control_fifo() const noexcept { return control_thread_.fifo(); }
   [[nodiscard]] const std::vector<std::unique_ptr<Sender>>& senders() const noexcept { return senders_; }
   [[nodiscard]] const RobotCommandQueue& queue(std::size_t robot) const noexcept { return *queues_[robot]; }
-  [[nodiscard]] std::uint64_t reports_pushed() const noexcept { return ring_->pushed(); }
   [[nodiscard]] std::uint64_t reports_dropped() const noexcept { return ring_->dropped(); }
   [[nodiscard]] const Controller& controller() const noexcept { return controller_; }
   // Statistics for the end of a run, several lines.

@@ -54,9 +54,6 @@ class Sender {
   [[nodiscard]] std::size_t robot_count() const noexcept { return robots_.size(); }
   [[nodiscard]] std::size_t robot(std::size_t k) const noexcept { return robots_[k]->spec.robot; }
   [[nodiscard]] const SenderStats& stats(std::size_t k) const noexcept { return robots_[k]->stats; }
-  [[nodiscard]] const SequencerStats& sequencer_stats(std::size_t k) const noexcept {
-    return robots_[k]->sequencer.stats();
-  }
   [[nodiscard]] const LoopStats& loop_stats() const noexcept { return loop_.stats(); }
   [[nodiscard]] std::int64_t interval_ns() const noexcept { return loop_.config().period_ns; }
 

@@ -68,8 +68,6 @@ class Simulator {
 
   // A vision frame whose delivery time has come; false when none is due.
   [[nodiscard]] bool poll_vision(RawDetection& out) noexcept;
-  // Ground truth as a world frame (no noise, nothing hidden): for scoring and tests.
-  [[nodiscard]] shm::WorldFrame truth() const noexcept;
 
   [[nodiscard]] std::vector<SimRobot>& robots() noexcept { return robots_; }
   [[nodiscard]] const std::vector<SimRobot>& robots() const noexcept { return robots_; }
