@@ -623,6 +623,35 @@ class Loader {
   std::uint32_t reads_ = 0;  // files read so far, the top one included
 };
 
+// A kicker sends the ball along the robot's heading, and <shot_on_goal checkFacingGoal> holds at
+// probability "high" with the heading up to facing_tolerance * (1 - high) off the line from the
+// robot through the ball. Kicked with that error from the far end of the field, the ball passes
+// the goal mouth (less the ball's radius) beside the centre: such a tolerance lets shots go past
+// the post (the Lego kind's 30 degrees, 9 at "high", did so for a kicker in the simulator, and
+// the shots rebounded into our own goal).
+void check_kicker_facing(const RobotKindConfig& k, const FieldConfig& f, Diagnostics& d) {
+  if (!k.kicker) return;
+  const double off = static_cast<double>(k.facing_tolerance_rad) * (1.0 - static_cast<double>(k.probability[3]));
+  const bool sideways = off >= std::numbers::pi / 2;  // "high" itself lets a kick go anywhere
+  const double wide = sideways ? 0 : static_cast<double>(f.length) * std::tan(off);
+  const double room = static_cast<double>(f.goal_width) / 2 - static_cast<double>(f.ball_radius);
+  if (!sideways && wide <= room) return;
+  const auto whole = [](double v) { return std::to_string(static_cast<long long>(std::lround(v))); };
+  const auto tenth = [](double v) {
+    const long long t = std::llround(v * 10);
+    return std::to_string(t / 10) + (t % 10 != 0 ? "." + std::to_string(t % 10) : "");
+  };
+  const double deg = 180.0 / std::numbers::pi;
+  d.warning(k.loc, "kicker-facing",
+            "robot kind '" + k.name + "' has a kicker, which kicks along its heading, and facing_tolerance_deg " +
+                tenth(static_cast<double>(k.facing_tolerance_rad) * deg) +
+                ": at <shot_on_goal probability=\"high\"> the heading may be " + tenth(off * deg) +
+                " degrees off the line through the ball, so a kick aimed at the goal's centre from the far end of the "
+                "field passes " + (sideways ? std::string("the goal line anywhere") : whole(wide) + " mm beside it") +
+                ", past the " + whole(room) +
+                " mm the mouth leaves the ball: such shots go past the post (the shipped ssl kind has 8 degrees)");
+}
+
 // Cross-checks once everything is read.
 void validate(SystemConfig& cfg, Diagnostics& d) {
   std::set<std::pair<int, std::uint32_t>> ids;
@@ -670,6 +699,7 @@ void validate(SystemConfig& cfg, Diagnostics& d) {
     if (k.drive == Drive::holonomic && k.min_turn_radius > 0) {
       d.warning(k.loc, "ignored-setting", "robot kind '" + k.name + "': min_turn_radius has no effect on a holonomic drive");
     }
+    check_kicker_facing(k, cfg.field, d);
   }
 }
 

@@ -439,6 +439,38 @@ TEST(SystemConfig, CrossChecksNameTheRobot) {
             "c.xml:2:1: warning: robot kind 'h': min_turn_radius has no effect on a holonomic drive [ignored-setting]");
 }
 
+// A kicker kicks along its heading: a facing tolerance that lets "high" take a heading so far off
+// the line through the ball that a kick from the far end of the field misses the mouth is said
+// (the Lego kind's 30 degrees: 9 at "high", 434 mm beside the centre on the thesis field, past the
+// 285 mm the mouth leaves a 40 mm ball). The same tolerance without a kicker, or the shipped ssl
+// kind's 8 degrees (ShippedDefaultsAndEveryChallengeLoadCleanly), is not.
+TEST(SystemConfig, AKickerWhoseFacingToleranceLetsShotsPassThePostIsAWarning) {
+  const std::string field = R"(<field length="2740" width="1520" goal_width="650" ball_radius="40"/>)";
+  Diagnostics w;
+  EXPECT_TRUE(parse(field + "\n" + R"(<robot_kind name="k" kicker="true" kick_speed="4000"/>)", w));
+  ASSERT_EQ(w.warnings(), 1u);
+  EXPECT_EQ(messages(w).at(0),
+            "c.xml:3:1: warning: robot kind 'k' has a kicker, which kicks along its heading, and facing_tolerance_deg "
+            "30: at <shot_on_goal probability=\"high\"> the heading may be 9 degrees off the line through the ball, so a "
+            "kick aimed at the goal's centre from the far end of the field passes 434 mm beside it, past the 285 mm the "
+            "mouth leaves the ball: such shots go past the post (the shipped ssl kind has 8 degrees) [kicker-facing]");
+  for (const char* fine : {R"(<robot_kind name="k" kicker="false"/>)",
+                           R"(<robot_kind name="k" kicker="true"><probability facing_tolerance_deg="19"/></robot_kind>)",
+                           R"(<robot_kind name="k" kicker="true"><probability high="0.9"/></robot_kind>)"}) {
+    Diagnostics d;
+    EXPECT_TRUE(parse(field + "\n" + fine, d)) << fine;
+    EXPECT_EQ(d.warnings(), 0u) << fine << ::testing::PrintToString(messages(d));
+  }
+  // "high" at 0 takes any heading.
+  Diagnostics any;
+  EXPECT_TRUE(parse(R"(<robot_kind name="k" kicker="true"><probability high="0" facing_tolerance_deg="120"/></robot_kind>)", any));
+  ASSERT_EQ(any.warnings(), 1u);
+  EXPECT_NE(messages(any).at(0).find("the heading may be 120 degrees off the line through the ball, so a kick aimed at "
+                                     "the goal's centre from the far end of the field passes the goal line anywhere"),
+            std::string::npos)
+      << messages(any).at(0);
+}
+
 TEST(SystemConfig, IncludesResolveRelativelyAndRefuseCyclesDepthAndMissingFiles) {
   Files f;
   f.write("sub/beh/x.xml", "<behaviour/>");
