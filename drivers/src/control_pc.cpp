@@ -29,6 +29,7 @@ namespace archangel::drivers {
 namespace {
 
 using detail::copy_text;
+using detail::count;
 
 std::string number(float v) {
   char buf[32];
@@ -427,6 +428,7 @@ ControlPc::ControlPc(const config::SystemConfig& cfg, const behaviours::Table& t
   }
   answer_watches_.assign(transports_.size(), AnswerWatch(static_cast<std::int64_t>(cfg.control.standstill_warning_us) * 1000));
   said_news_.resize(transports_.size());
+  said_discards_.assign(transports_.size(), SaidDiscards{});
   discard.started = true;
   // Only a start-up that succeeded makes room for its recording (systemd may retry a failing one).
   if (recorder_ && options.record_max_bytes != 0) {
@@ -712,6 +714,13 @@ std::vector<std::string> ControlPc::link_news() {
         out.push_back("warning: " + robot() + ": the simulator answers: " + news);
         said.push_back(std::move(news));
       }
+    }
+    if (const std::uint64_t n = link.stale_discards(); n != said_discards_[i].count && now >= said_discards_[i].next_ns) {
+      out.push_back("warning: " + robot() +
+                    ": the far end does not read what is sent (a bridge whose firmware hangs, a USB device that does "
+                    "not drain): the tty's buffer filled, and the commands waiting in it were discarded so that it gets "
+                    "the newest when it reads again (" + (n == 1 ? std::string("the first time") : std::to_string(n) + " times so far") + ")");
+      said_discards_[i] = {n, now + 10'000'000'000LL};
     }
     const LinkAnswers a = link.answers();
     const rt::SenderStats* st = sender_stats(i);
@@ -1033,6 +1042,10 @@ std::string ControlPc::statistics() const {
     if (link->failures() > 0) {
       out += "robot '" + cfg_.robots[i].name + "': " + std::to_string(link->failures()) + " failed writes on " +
              link->describe() + (link->error().empty() ? "" : " (" + link->error() + ")") + "\n";
+    }
+    if (link->stale_discards() > 0) {
+      out += "robot '" + cfg_.robots[i].name + "': " + count(link->stale_discards(), "time", "times") + " the far end of " +
+             link->describe() + " did not read until the tty's buffer was full: the commands waiting there were discarded\n";
     }
     if (const GrSimStatusReceiver::Robot* g = grsim_status_of(i); g != nullptr) {
       out += "robot '" + cfg_.robots[i].name + "': grSim said its status " + std::to_string(g->messages) +

@@ -636,34 +636,38 @@ TEST(SerialBridge, AHungUpPeerIsAWriteErrorNotAHang) {
   EXPECT_GE(link.failures(), 2U);
 }
 
-// A bridge that stops reading (its firmware hung, a USB CDC device that does not drain): the pty's
-// buffer fills. Each write then gives up within the write timeout. When the
-// bridge reads again, the frames flow again, and it has lost the frame that was cut and no other.
-TEST(SerialBridge, ABridgeThatStopsReadingCostsTheCutFrameOnly) {
+// A bridge that stops reading (its firmware hung, a USB CDC device that does not drain): the tty's
+// buffer fills. A write that finds it full discards what it holds, the commands the bridge never
+// read, and writes on, so every write is taken. When the bridge reads again it gets what came since
+// the last discard, in order, up to the newest. Before that, only what had already reached the far
+// end's own buffer, which no discard on this side reaches: here the pty master's line buffer of
+// 4 KiB, the oldest 215 frames; a USB serial chip's FIFO. When the buffer was kept, the bridge got
+// all it held first: some 20 KiB here, 1 100 frames, 11 s of stale commands at 100 Hz.
+TEST(SerialBridge, ABridgeThatStopsReadingGetsTheNewestCommandsNotTheStaleOnes) {
   Pty pty;
   SerialBridgeTransport link(pty.slave, 115200, 3);
   ASSERT_EQ(link.error(), "");
-  std::vector<int> taken;  // the sequences of the writes that returned ok
+  std::vector<int> since_discard;  // the sequences written since the last discard
   std::uint64_t sequence = 0;
-  int refused = 0;
   std::int64_t longest = 0;
   const auto write = [&]() {
     shm::Command c = velocity(static_cast<float>(sequence % 300), 0, 0);
     c.sequence = ++sequence;
+    const std::uint64_t discards = link.stale_discards();
     const std::int64_t t0 = rt::monotonic_ns();
     const rt::WriteStatus s = link.write(c);
     longest = std::max(longest, rt::monotonic_ns() - t0);
-    if (s == rt::WriteStatus::ok) {
-      taken.push_back(static_cast<int>(c.sequence & 0xFF));
-    } else {
-      ++refused;
-    }
+    if (link.stale_discards() != discards) since_discard.clear();
+    if (s == rt::WriteStatus::ok) since_discard.push_back(static_cast<int>(c.sequence & 0xFF));
     return s;
   };
-  while (refused < 3 && sequence < 100'000) (void)write();  // nobody reads: the buffer fills
-  ASSERT_EQ(refused, 3);
-  EXPECT_GT(taken.size(), 100U) << "the pty buffers some kilobytes";
+  // Nobody reads: until the buffer has filled, and been emptied, twice.
+  while (link.stale_discards() < 2 && sequence < 100'000) ASSERT_EQ(write(), rt::WriteStatus::ok) << sequence;
+  for (int i = 0; i < 50; ++i) ASSERT_EQ(write(), rt::WriteStatus::ok);
+  EXPECT_EQ(link.stale_discards(), 2U);
+  EXPECT_GT(sequence, 1000U) << "the pty buffers some kilobytes";
   EXPECT_LT(longest, 200'000'000) << "a write is bounded by the 5 ms write timeout";
+  EXPECT_EQ(link.failures(), 0U);
   EXPECT_EQ(link.error(), "") << "a full buffer is no open error";
 
   SerialFrameReader bridge;
@@ -671,8 +675,13 @@ TEST(SerialBridge, ABridgeThatStopsReadingCostsTheCutFrameOnly) {
   for (int i = 0; i < 20; ++i) ASSERT_EQ(write(), rt::WriteStatus::ok) << "the bridge reads again";
   const auto more = read_sequences(pty.read_bytes(20 * kSerialFrameSize), bridge);
   read.insert(read.end(), more.begin(), more.end());
-  EXPECT_EQ(read, taken) << "every frame written whole arrives, in order";
-  EXPECT_LT(bridge.dropped(), 3 * kSerialFrameSize) << "the cut frame's bytes";
+  ASSERT_GE(read.size(), since_discard.size());
+  const std::size_t stale = read.size() - since_discard.size();
+  EXPECT_EQ(std::vector<int>(read.begin() + static_cast<std::ptrdiff_t>(stale), read.end()), since_discard)
+      << "what came since the last discard, whole and in order, up to the newest";
+  EXPECT_LE(stale * kSerialFrameSize, 4096U) << "before it, only what the far end's own buffer held";
+  for (std::size_t k = 0; k < stale; ++k) EXPECT_EQ(read[k], static_cast<int>(k + 1)) << "the oldest, in order";
+  EXPECT_LT(bridge.dropped(), kSerialFrameSize) << "the frame cut where the far end's buffer ended";
   EXPECT_EQ(bridge.pending(), 0U);
 }
 

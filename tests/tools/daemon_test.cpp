@@ -5,6 +5,7 @@
 // SIGTERM stops it with a stop for the robot.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/utsname.h>
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <csignal>
 #include <cstring>
 #include <filesystem>
@@ -176,6 +178,21 @@ class Daemon : public ::testing::Test {
     <link type="grsim" address="127.0.0.1" port=")" << grsim_port << R"(" status_port=")" << status_port
                         << R"(" interval_ms="10" keep_alive_ms="100" stop_after_ms="500"/>
   </robot>
+</archangel>
+)";
+    return path;
+  }
+
+  // The goal-scoring set with vision on a UDP port nobody sends to (every robot stands: stop
+  // commands), in an in-process RouDi named app_name, and `rest` (robots, links, more settings).
+  std::string write_unheard_config(const std::string& file, const std::string& app_name, const std::string& rest) {
+    const std::string src = test::source_dir();
+    const std::string path = (dir_ / file).string();
+    std::ofstream(path) << R"(<archangel>
+  <include file=")" << src << R"(/config/defaults.xml"/>
+  <behaviours path=")" << src << R"(/behaviours/library/goal_scoring"/>
+  <vision source="udp" address="127.0.0.1" port=")" << free_port() << R"("/>
+  <shm roudi="in_process" app_name=")" << app_name << R"("/>)" << rest << R"(
 </archangel>
 )";
     return path;
@@ -849,21 +866,13 @@ TEST_F(Daemon, AVisionProcessThatGoesAwayStopsTheRobotsAndOneThatComesBackIsPick
 
 TEST_F(Daemon, MissingDeviceIsReportedAndTheOtherRobotRuns) {
   drivers::UdpReceiver grsim(drivers::UdpEndpoint{"127.0.0.1", 0, "0.0.0.0"});
-  const std::string src = test::source_dir();
-  const std::string path = (dir_ / "two.xml").string();
-  std::ofstream(path) << R"(<archangel>
-  <include file=")" << src << R"(/config/defaults.xml"/>
-  <behaviours path=")" << src << R"(/behaviours/library/goal_scoring"/>
-  <vision source="udp" address="127.0.0.1" port=")" << free_port() << R"("/>
-  <shm roudi="in_process" app_name="archangel_e2e2"/>
+  const std::string path = write_unheard_config("two.xml", "archangel_e2e2", R"(
   <robot name="gone" team="blue" id="1" kind="lego" root="shooting">
     <link type="serial" device="/dev/archangel-unplugged" baud="115200"/>
   </robot>
   <robot name="here" team="blue" id="2" kind="ssl" root="shooting">
-    <link type="grsim" address="127.0.0.1" port=")" << grsim.port() << R"("/>
-  </robot>
-</archangel>
-)";
+    <link type="grsim" address="127.0.0.1" port=")" + std::to_string(grsim.port()) + R"("/>
+  </robot>)");
   const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "1.5"});
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("warning: robot 'gone': cannot open serial device /dev/archangel-unplugged: No such file or "
@@ -874,6 +883,40 @@ TEST_F(Daemon, MissingDeviceIsReportedAndTheOtherRobotRuns) {
   unsigned char buf[256];
   while (grsim.receive(buf, sizeof buf, 100).ready) ++packets;
   EXPECT_GT(packets, 20) << "the other robot got its (stop) commands all along";
+}
+
+// A serial bridge that does not read (a pty whose master nobody reads): at a command a millisecond
+// the tty's buffer is full in about a second. The daemon discards the stale commands each time and
+// writes on (none of its writes fails, none waits out the write timeout), says so as it happens, and
+// counts it at the stop.
+TEST_F(Daemon, ASerialBridgeThatDoesNotReadIsSaidAndItsStaleCommandsDiscarded) {
+  const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
+  ASSERT_GE(master, 0);
+  ASSERT_EQ(::grantpt(master), 0);
+  ASSERT_EQ(::unlockpt(master), 0);
+  const std::string slave = ::ptsname(master);
+  const std::string path = write_unheard_config("stalled.xml", "archangel_stalled", R"(
+  <control period_us="1000"/>
+  <robot name="stalled" team="blue" id="1" kind="lego" root="shooting">
+    <link type="serial" device=")" + slave + R"(" baud="921600" interval_ms="1"/>
+  </robot>)");
+  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "4"});
+  ::close(master);
+  ASSERT_EQ(r.status, 0) << r.err;
+  const std::string link = "robot 'stalled' (serial " + slave + " @921600 id 1)";
+  EXPECT_EQ(occurrences(r.err, "archangel run: warning: " + link +
+                                   ": the far end does not read what is sent (a bridge whose firmware hangs, a USB device "
+                                   "that does not drain): the tty's buffer filled, and the commands waiting in it were "
+                                   "discarded so that it gets the newest when it reads again (the first time)\n"),
+            1U)
+      << r.err;
+  EXPECT_NE(r.err.find(" 0 would block, 0 failed, "), std::string::npos) << "every write taken: " << r.err;
+  EXPECT_NE(r.err.find("\nrobot 'stalled': "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" times the far end of serial " + slave +
+                       " @921600 id 1 did not read until the tty's buffer was full: the commands waiting there were "
+                       "discarded\n"),
+            std::string::npos)
+      << r.err;
 }
 
 // A configuration with one robot, 'striker' (blue 2, goal scoring), driven over the SSL simulation

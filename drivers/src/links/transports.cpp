@@ -121,6 +121,7 @@ rt::WriteStatus SerialPort::write_all(const unsigned char* bytes, std::size_t si
   if (fd_ < 0) return rt::WriteStatus::failed;
   std::size_t done = 0;
   const std::int64_t deadline = rt::monotonic_ns() + s_.write_timeout_ns;
+  bool discarded = false;
   while (done < size) {
     const ssize_t n = ::write(fd_, bytes + done, size - done);
     if (n > 0) {
@@ -131,6 +132,14 @@ rt::WriteStatus SerialPort::write_all(const unsigned char* bytes, std::size_t si
     if (n < 0 && errno != EAGAIN) {
       last_errno_ = errno;
       return rt::WriteStatus::failed;
+    }
+    if (s_.discard_stale && !discarded && ::tcflush(fd_, TCOFLUSH) == 0) {
+      // The far end has not read what the buffer holds: older commands, the start of this one
+      // with them. It gets this one whole, next, when it reads again.
+      discarded = true;
+      done = 0;
+      discards_.store(discards_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+      continue;
     }
     const std::int64_t left = deadline - rt::monotonic_ns();
     if (left <= 0) break;
@@ -281,7 +290,7 @@ std::string baud_problem(const std::string& device, std::uint32_t baud) {
 }  // namespace
 
 SerialBridgeTransport::SerialBridgeTransport(const std::string& device, std::uint32_t baud, std::uint8_t robot_id)
-    : port_(SerialSettings{device, baud, false, 5'000'000}), id_(robot_id) {
+    : port_(SerialSettings{device, baud, false, 5'000'000, true}), id_(robot_id) {
   if (const std::string problem = baud_problem(device, baud); !problem.empty()) throw std::runtime_error(problem);
   describe_ = "serial " + device + " @" + std::to_string(baud) + " id " + std::to_string(robot_id);
   (void)port_.open();  // a missing device is reported by error() and retried from write()
@@ -433,7 +442,7 @@ std::int64_t PowerFunctionsTransport::airtime_ns() const noexcept { return pf_ai
 // ---- RCX tower -----------------------------------------------------------------------------------
 
 RcxTransport::RcxTransport(const std::string& device)
-    : port_(SerialSettings{device, rcx::kBaud, true, 400'000'000}) {
+    : port_(SerialSettings{device, rcx::kBaud, true, 400'000'000, false}) {
   // 2400 baud 8O1 carries about 218 bytes a second: a full motor update (~75 bytes) takes about
   // 350 ms, so the write timeout is generous and only changes are sent.
   describe_ = "RCX tower " + device;

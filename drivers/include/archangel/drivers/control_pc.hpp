@@ -412,6 +412,12 @@ class ControlPc {
   static constexpr std::size_t kSaidPerLink = 32;
   std::vector<AnswerWatch> answer_watches_;
   std::vector<std::vector<std::string>> said_news_;
+  // Per robot: its link's stale discards as last said, and when it may say more (every 10 s).
+  struct SaidDiscards {
+    std::uint64_t count = 0;
+    std::int64_t next_ns = 0;
+  };
+  std::vector<SaidDiscards> said_discards_;
   std::vector<std::unique_ptr<GrSimStatusReceiver>> grsim_status_;
   std::vector<int> robot_status_;
   std::unique_ptr<Sim> sim_;

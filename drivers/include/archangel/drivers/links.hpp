@@ -260,6 +260,10 @@ struct SerialSettings {
   std::uint32_t baud = 115200;
   bool odd_parity = false;
   std::int64_t write_timeout_ns = 5'000'000;
+  // A write that finds the tty's output buffer full discards what it holds (tcflush) and writes on:
+  // for frames that each say the whole command, where what waits there is only older commands.
+  // Not for a link that sends only changes (the RCX tower).
+  bool discard_stale = false;
 };
 
 class SerialPort {
@@ -273,8 +277,11 @@ class SerialPort {
   [[nodiscard]] bool is_open() const noexcept { return fd_ >= 0; }
   void close() noexcept;
   // Writes all of `bytes` within the write timeout: ok, would_block (nothing written: the device
-  // takes nothing now) or failed (an error, or a partial write; errno in last_errno()).
+  // takes nothing now) or failed (an error, or a partial write; errno in last_errno()). With
+  // discard_stale, a full output buffer is emptied first, once a write, and `bytes` written whole.
   [[nodiscard]] rt::WriteStatus write_all(const unsigned char* bytes, std::size_t size) noexcept;
+  // Times a full output buffer was emptied (discard_stale); any thread.
+  [[nodiscard]] std::uint64_t discards() const noexcept { return discards_.load(std::memory_order_relaxed); }
   // What went wrong when opening ("" when open). Not on the sender thread (builds a string).
   [[nodiscard]] std::string error() const;
   [[nodiscard]] int last_errno() const noexcept { return last_errno_; }
@@ -288,6 +295,7 @@ class SerialPort {
   // Written by the sender thread, read by error() on another: atomics.
   std::atomic<int> last_errno_{0};
   std::atomic<Stage> stage_{Stage::none};
+  std::atomic<std::uint64_t> discards_{0};
 };
 
 // Whether `baud` is one termios supports (50 .. 4000000).
@@ -319,6 +327,9 @@ class LinkTransport : public rt::Transport {
   [[nodiscard]] virtual std::string error() const = 0;
   // Writes that failed (device gone, write error) since start.
   [[nodiscard]] std::uint64_t failures() const noexcept { return failures_.load(std::memory_order_relaxed); }
+  // Times the link found its device's buffer full of commands the far end had not read (it stopped
+  // reading) and discarded them, so that it gets the newest when it reads again (the serial bridge).
+  [[nodiscard]] virtual std::uint64_t stale_discards() const noexcept { return 0; }
   // The longest time one write keeps the link (and its sender thread) busy: the signal's airtime
   // on IR, the bytes' time on a serial line; 0 for UDP. The daemon warns when a sender's robots
   // need more than its interval.
@@ -445,6 +456,7 @@ class SerialBridgeTransport final : public LinkTransport {
   [[nodiscard]] std::int64_t airtime_ns() const noexcept override;
   [[nodiscard]] const char* describe() const noexcept override { return describe_.c_str(); }
   [[nodiscard]] std::string error() const override { return port_.error(); }
+  [[nodiscard]] std::uint64_t stale_discards() const noexcept override { return port_.discards(); }
 
  private:
   SerialPort port_;
