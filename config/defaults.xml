@@ -42,10 +42,10 @@
        not along the line from the robot through the ball as a Lego robot's push does, so
        <shot_on_goal checkFacingGoal> must hold the heading close to that line: at 8 degrees,
        probability "high" (0.7) means within 2.4 degrees, 115 mm over the field's length, inside
-       the mouth's 285 mm either side of the centre less the ball. At the 30 degrees of the Lego
-       kind (9 degrees at "high") a shot could leave past the post and rebound the length of this
-       walled field into our own goal: 45 own goals over goal_scoring_ssl's seeds 1 to 20, 5 now
-       (and 73.2 goals a run on average, 69.7 before). -->
+       the 285 mm either side of the goal's centre that the mouth leaves the ball. At the Lego
+       kind's 30 degrees (9 at "high") a shot could leave past the post and rebound the length of
+       this walled field into our own goal: 45 own goals over goal_scoring_ssl's seeds 1 to 20, 5
+       now (and 73.2 goals a run on average, 69.7 before). -->
   <robot_kind name="ssl" drive="holonomic" radius="90" max_speed="2000" max_accel="3000" max_omega="6"
               kicker="true" kick_speed="4000" kick_ms="100">
     <probability facing_tolerance_deg="8"/>

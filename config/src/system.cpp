@@ -631,7 +631,9 @@ class Loader {
 // the shots rebounded into our own goal).
 void check_kicker_facing(const RobotKindConfig& k, const FieldConfig& f, Diagnostics& d) {
   if (!k.kicker) return;
-  const double off = static_cast<double>(k.facing_tolerance_rad) * (1.0 - static_cast<double>(k.probability[3]));
+  constexpr std::size_t kHigh = 3;  // in probability[]: veryLow, low, medium, high, veryHigh
+  const double high = static_cast<double>(k.probability[kHigh]);
+  const double off = static_cast<double>(k.facing_tolerance_rad) * (1.0 - high);
   const bool sideways = off >= std::numbers::pi / 2;  // "high" itself lets a kick go anywhere
   const double wide = sideways ? 0 : static_cast<double>(f.length) * std::tan(off);
   const double room = static_cast<double>(f.goal_width) / 2 - static_cast<double>(f.ball_radius);

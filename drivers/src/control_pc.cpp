@@ -715,12 +715,14 @@ std::vector<std::string> ControlPc::link_news() {
         said.push_back(std::move(news));
       }
     }
-    if (const std::uint64_t n = link.stale_discards(); n != said_discards_[i].count && now >= said_discards_[i].next_ns) {
+    SaidDiscards& discards = said_discards_[i];
+    if (const std::uint64_t n = link.stale_discards(); n != discards.count && now >= discards.next_ns) {
+      const std::string times = n == 1 ? std::string("the first time") : std::to_string(n) + " times so far";
       out.push_back("warning: " + robot() +
                     ": the far end does not read what is sent (a bridge whose firmware hangs, a USB device that does "
-                    "not drain): the tty's buffer filled, and the commands waiting in it were discarded so that it gets "
-                    "the newest when it reads again (" + (n == 1 ? std::string("the first time") : std::to_string(n) + " times so far") + ")");
-      said_discards_[i] = {n, now + 10'000'000'000LL};
+                    "not drain): the tty's buffer filled, and the commands waiting in it were discarded so that it "
+                    "gets the newest when it reads again (" + times + ")");
+      discards = {n, now + 10'000'000'000LL};
     }
     const LinkAnswers a = link.answers();
     const rt::SenderStats* st = sender_stats(i);
@@ -1043,9 +1045,10 @@ std::string ControlPc::statistics() const {
       out += "robot '" + cfg_.robots[i].name + "': " + std::to_string(link->failures()) + " failed writes on " +
              link->describe() + (link->error().empty() ? "" : " (" + link->error() + ")") + "\n";
     }
-    if (link->stale_discards() > 0) {
-      out += "robot '" + cfg_.robots[i].name + "': " + count(link->stale_discards(), "time", "times") + " the far end of " +
-             link->describe() + " did not read until the tty's buffer was full: the commands waiting there were discarded\n";
+    if (const std::uint64_t n = link->stale_discards(); n > 0) {
+      out += "robot '" + cfg_.robots[i].name + "': " + count(n, "time", "times") + " the far end of " +
+             link->describe() +
+             " did not read until the tty's buffer was full: the commands waiting there were discarded\n";
     }
     if (const GrSimStatusReceiver::Robot* g = grsim_status_of(i); g != nullptr) {
       out += "robot '" + cfg_.robots[i].name + "': grSim said its status " + std::to_string(g->messages) +

@@ -463,7 +463,9 @@ TEST(SystemConfig, AKickerWhoseFacingToleranceLetsShotsPassThePostIsAWarning) {
   }
   // "high" at 0 takes any heading.
   Diagnostics any;
-  EXPECT_TRUE(parse(R"(<robot_kind name="k" kicker="true"><probability high="0" facing_tolerance_deg="120"/></robot_kind>)", any));
+  EXPECT_TRUE(parse(R"(<robot_kind name="k" kicker="true">
+<probability high="0" facing_tolerance_deg="120"/></robot_kind>)",
+                    any));
   ASSERT_EQ(any.warnings(), 1u);
   EXPECT_NE(messages(any).at(0).find("the heading may be 120 degrees off the line through the ball, so a kick aimed at "
                                      "the goal's centre from the far end of the field passes the goal line anywhere"),

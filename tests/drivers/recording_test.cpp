@@ -2,6 +2,7 @@
 // reported with where and what, keeping the intact frames; replay is deterministic.
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <sys/stat.h>
 #include <sys/sysmacros.h>
 #include <unistd.h>
@@ -890,6 +891,12 @@ TEST(CycleRecording, AHeaderTheDiskDoesNotTakeLeavesNoFile) {
 TEST(CycleRecording, AHeaderThatADeviceDoesNotTakeLeavesTheDevice) {
   const std::string node = temp_recording_path() + ".full";
   if (::mknod(node.c_str(), S_IFCHR | 0600, ::makedev(1, 7)) != 0) GTEST_SKIP() << "mknod needs root";
+  if (const int fd = ::open(node.c_str(), O_WRONLY | O_CLOEXEC); fd >= 0) {
+    ::close(fd);
+  } else {
+    fs::remove(node);
+    GTEST_SKIP() << "a device node cannot be opened in " << fs::temp_directory_path() << " (nodev)";
+  }
   RecordingOrigin origin;
   origin.recorder = std::string(12'000, 'r');
   try {

@@ -912,7 +912,7 @@ TEST_F(Daemon, ASerialBridgeThatDoesNotReadIsSaidAndItsStaleCommandsDiscarded) {
       << r.err;
   EXPECT_NE(r.err.find(" 0 would block, 0 failed, "), std::string::npos) << "every write taken: " << r.err;
   EXPECT_NE(r.err.find("\nrobot 'stalled': "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find(" times the far end of serial " + slave +
+  EXPECT_NE(r.err.find(" the far end of serial " + slave +
                        " @921600 id 1 did not read until the tty's buffer was full: the commands waiting there were "
                        "discarded\n"),
             std::string::npos)

@@ -176,8 +176,9 @@ class RecordingWriter {
   // A record written whole (into stdio's buffer): where it ends, and what the file holds up to there.
   void mark() noexcept;
   // After a write or flush that failed with `err`: drops what stdio still buffers, cuts the file
-  // back to the last record it holds whole (the file system took some prefix of the stream), closes
-  // it, and says so in error() (in place of what it said, with `replace_error`).
+  // back to the last record it holds whole (the file system took some prefix of the stream), or
+  // removes it when not even the header is whole, closes it, and says so in error() (in place of
+  // what it said, with `replace_error`).
   void cut_to_whole(int err, bool replace_error);
   // Unlinks the file open as `fd` when it is a regular file the path still names; true if it did.
   [[nodiscard]] bool remove_written(int fd) const noexcept;
