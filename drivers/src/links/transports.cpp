@@ -290,7 +290,8 @@ std::string baud_problem(const std::string& device, std::uint32_t baud) {
 }  // namespace
 
 SerialBridgeTransport::SerialBridgeTransport(const std::string& device, std::uint32_t baud, std::uint8_t robot_id)
-    : port_(SerialSettings{device, baud, false, 5'000'000, true}), id_(robot_id) {
+    : port_(SerialSettings{.device = device, .baud = baud, .write_timeout_ns = 5'000'000, .discard_stale = true}),
+      id_(robot_id) {
   if (const std::string problem = baud_problem(device, baud); !problem.empty()) throw std::runtime_error(problem);
   describe_ = "serial " + device + " @" + std::to_string(baud) + " id " + std::to_string(robot_id);
   (void)port_.open();  // a missing device is reported by error() and retried from write()
@@ -442,7 +443,7 @@ std::int64_t PowerFunctionsTransport::airtime_ns() const noexcept { return pf_ai
 // ---- RCX tower -----------------------------------------------------------------------------------
 
 RcxTransport::RcxTransport(const std::string& device)
-    : port_(SerialSettings{device, rcx::kBaud, true, 400'000'000, false}) {
+    : port_(SerialSettings{.device = device, .baud = rcx::kBaud, .odd_parity = true, .write_timeout_ns = 400'000'000}) {
   // 2400 baud 8O1 carries about 218 bytes a second: a full motor update (~75 bytes) takes about
   // 350 ms, so the write timeout is generous and only changes are sent.
   describe_ = "RCX tower " + device;
