@@ -641,13 +641,14 @@ void ControlPc::make_status(bool running) {
     if (const rt::SenderStats* st = sender_stats(i); st != nullptr) {
       out.writes = st->writes.load(std::memory_order_relaxed);
       out.failed = st->failed.load(std::memory_order_relaxed);
-      out.would_block = st->would_block.load(std::memory_order_relaxed);
+      out.would_block = at_most_u32(st->would_block.load(std::memory_order_relaxed));
       out.keep_alives = at_most_u32(st->keep_alives.load(std::memory_order_relaxed));
       out.starvation_stops = at_most_u32(st->starvation_stops.load(std::memory_order_relaxed));
     }
     out.link_ok = 1;
     if (!transports_.empty()) {
       out.link_ok = transports_[i]->error().empty() ? 1 : 0;
+      out.stale_discards = at_most_u32(transports_[i]->stale_discards());
       const LinkAnswers a = transports_[i]->answers();
       out.link_answers = a.answers_back ? 1 : 0;
       out.ball_contact = static_cast<std::uint8_t>(a.ball_contact);
@@ -1025,7 +1026,7 @@ std::string ControlPc::statistics() const {
            ", running source hash " + behaviours::hex64(table_->source_hash) + " (" + std::to_string(table_->behaviours.size()) + " behaviours)\n";
   }
   if (recorder_) {
-    out += "recording: " + recorder_->holds() + " into " + options_.record_path;
+    out += "recording: " + recorder_->kept();
     if (recorder_->missing_cycles() > 0) {
       out += ", " + std::to_string(recorder_->missing_cycles()) +
              " cycles missing (the telemetry ring was full: replay stops at the first gap)";

@@ -354,6 +354,8 @@ std::string RecordingWriter::holds() const {
   return count(cycles_, "cycle", "cycles") + " and " + count(frames_, "frame", "frames");
 }
 
+std::string RecordingWriter::kept() const { return removed_ ? "nothing kept" : holds() + " into " + path_; }
+
 bool RecordingWriter::make_room(std::uint64_t n) {
   if (bytes_ + n > kMaxFileBytes) {
     // What read_recording takes: a longer file would be a recording no replay reads.
@@ -456,6 +458,7 @@ void RecordingWriter::cut_to_whole(int err, bool replace_error) {
     // it goes, unless the path names another file by now.
     if (!cut && marks_made_ <= marks_.size() && remove_written(fd)) {
       bytes_ = frames_ = cycles_ = last_cycle_ = missing_ = 0;
+      removed_ = true;
       where = ": not even its header reached the file, which is removed";
     }
   }

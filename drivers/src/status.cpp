@@ -215,6 +215,7 @@ std::string status_json(const StatusReport& s, const rt::CycleReport* cycle, con
                            {"writes", r.writes},
                            {"failed", r.failed},
                            {"would_block", r.would_block},
+                           {"stale_discards", r.stale_discards},
                            {"keep_alives", r.keep_alives},
                            {"starvation_stops", r.starvation_stops},
                            {"replans", r.replans},
@@ -318,6 +319,12 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
             static_cast<double>(cmd ? cmd->vx : r.vx), static_cast<double>(cmd ? cmd->vy : r.vy),
             static_cast<double>(cmd ? cmd->omega : r.omega), static_cast<ull>(r.writes), static_cast<ull>(r.failed),
             static_cast<ull>(r.keep_alives), static_cast<ull>(r.starvation_stops), static_cast<ull>(r.replans));
+    if (r.stale_discards != 0) {
+      appendf(out,
+              "    link: %llu time%s the far end did not read until the tty's buffer was full: the commands "
+              "waiting there were discarded\n",
+              static_cast<ull>(r.stale_discards), r.stale_discards == 1 ? "" : "s");
+    }
     if (r.link_answers != 0) {
       appendf(out, "    link answers %llu, errors %llu; ball contact %s\n", static_cast<ull>(r.answers),
               static_cast<ull>(r.answer_errors), contact_text(r.ball_contact));

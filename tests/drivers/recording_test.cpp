@@ -833,6 +833,7 @@ TEST(CycleRecording, AFlushThatFailsAtCloseEndsTheRecordingWholeAtItsLastWholeCy
   EXPECT_EQ(w.error(), "cannot write recording " + t.path + ": File too large: the recording ends, whole, with cycle " +
                            std::to_string(whole));
   EXPECT_EQ(w.holds(), std::to_string(whole) + " cycles and 0 frames");
+  EXPECT_EQ(w.kept(), w.holds() + " into " + t.path);
   EXPECT_LE(fs::file_size(t.path), on_disk);
   const Recording back = read_recording(t.path);
   EXPECT_EQ(back.error, "");
@@ -864,6 +865,7 @@ TEST(CycleRecording, ARecordingWhoseHeaderNeverReachedTheFileIsRemoved) {
                            ": File too large: not even its header reached the file, which is removed");
   EXPECT_FALSE(fs::exists(t.path));
   EXPECT_EQ(w.holds(), "0 cycles and 0 frames");
+  EXPECT_EQ(w.kept(), "nothing kept") << "not 'into' a file that is gone";
   EXPECT_FALSE(w.close());
   EXPECT_FALSE(fs::exists(t.path)) << "closing writes nothing again";
 }

@@ -274,6 +274,23 @@ TEST(Status, SaysWhatARobotsLinkHearsBack) {
   EXPECT_NE(status_text(*s, nullptr).find("ball contact unknown"), std::string::npos);
 }
 
+// A serial bridge that does not read: its writes succeed (the discards make room), so only the
+// discards say that the robot gets nothing. Not said for a link that has had none.
+TEST(Status, SaysARobotsLinkWhoseFarEndDoesNotRead) {
+  auto s = status_with_robots(2);
+  EXPECT_EQ(status_text(*s, nullptr).find("did not read"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(status_json(*s, nullptr))["robots"][0]["stale_discards"], 0);
+  s->robots[1].stale_discards = 7;
+  const std::string text = status_text(*s, nullptr);
+  const std::string said = "    link: 7 times the far end did not read until the tty's buffer was full: the commands "
+                           "waiting there were discarded\n";
+  ASSERT_NE(text.find(said), std::string::npos) << text;
+  EXPECT_GT(text.find(said), text.find("robot-1")) << "under robot-1: " << text;
+  s->robots[1].stale_discards = 1;
+  EXPECT_NE(status_text(*s, nullptr).find("    link: 1 time the far end"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(status_json(*s, nullptr))["robots"][1]["stale_discards"], 1);
+}
+
 // The flight recorder's state: not said when the daemon does not record; what it has written
 // while it records; why it stopped when it did.
 // docs/deployment.md documents every field of `status --json`, nested ones too.

@@ -748,6 +748,26 @@ TEST(Cli, ARecordingCutByAFullDiskEndsWholeAndReplays) {
   fs::remove_all(dir);
 }
 
+// A disk that takes not even the header (`ulimit -f 0`): the file is removed, and the line at the end
+// says nothing was kept, not that cycles went into a file that is gone. The run goes on to its score.
+TEST(Cli, ARecordingWhoseHeaderTheDiskDoesNotTakeIsSaidAsNothingKept) {
+  const fs::path dir = fs::temp_directory_path() / ("archangel-sim-none-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string rec = (dir / "none.rec").string();
+  const auto r = run_process({"/bin/sh", "-c",
+                              "ulimit -f 0 && exec " + cli_path() +
+                                  " sim --challenge goal_scoring --seconds 5 --record " + rec});
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("archangel sim: recording: nothing kept; stopped: cannot write recording " + rec +
+                       ": File too large: not even its header reached the file, which is removed\n"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find(" into "), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("goal scoring: "), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(rec));
+  fs::remove_all(dir);
+}
+
 // `replay` streams a recording: a run four times as long replays in about the memory of the short
 // one (it held the whole file, and the frames and cycles parsed from it, before: about 2.7 times the
 // file, some 40 MB more for the long run here). What a day's recording needs of the replaying machine.

@@ -887,8 +887,8 @@ TEST_F(Daemon, MissingDeviceIsReportedAndTheOtherRobotRuns) {
 
 // A serial bridge that does not read (a pty whose master nobody reads): at a command a millisecond
 // the tty's buffer is full in about a second. The daemon discards the stale commands each time and
-// writes on (none of its writes fails, none waits out the write timeout), says so as it happens, and
-// counts it at the stop.
+// writes on (none of its writes fails, none waits out the write timeout), says so as it happens,
+// `archangel status` shows it, and it is counted at the stop.
 TEST_F(Daemon, ASerialBridgeThatDoesNotReadIsSaidAndItsStaleCommandsDiscarded) {
   const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
   ASSERT_GE(master, 0);
@@ -900,7 +900,22 @@ TEST_F(Daemon, ASerialBridgeThatDoesNotReadIsSaidAndItsStaleCommandsDiscarded) {
   <robot name="stalled" team="blue" id="1" kind="lego" root="shooting">
     <link type="serial" device=")" + slave + R"(" baud="921600" interval_ms="1"/>
   </robot>)");
-  const auto r = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--seconds", "4"});
+  DaemonRun run({ARCHANGEL_CLI, "run", "--config", path});
+  ASSERT_GT(run.wait_until_running(), 0.0) << run.stop().err;
+  const double discarded = status_says_after(run.launch_ns(), "1", [](const test::ProcessResult& s) {
+    const auto j = nlohmann::json::parse(s.out, nullptr, false);
+    return s.status == 0 && j.is_object() && j["robots"].size() == 1 &&
+           j["robots"][0].value("stale_discards", 0U) > 0U && j["robots"][0].value("failed", 1U) == 0U;
+  });
+  EXPECT_GT(discarded, 0.0) << "the status counts the discards, and no failed write";
+  const auto text = test::run_process({ARCHANGEL_CLI, "status"});
+  EXPECT_EQ(text.status, 0) << text.err;
+  EXPECT_TRUE(std::regex_search(text.out, std::regex(R"(\n    link: \d+ times? the far end did not read until the )"
+                                                     R"(tty's buffer was full: the commands waiting there were )"
+                                                     R"(discarded\n)")))
+      << text.out;
+  rt::sleep_until(run.launch_ns() + 4'000'000'000);
+  const test::ProcessResult& r = run.stop();
   ::close(master);
   ASSERT_EQ(r.status, 0) << r.err;
   const std::string link = "robot 'stalled' (serial " + slave + " @921600 id 1)";

@@ -907,7 +907,7 @@ int run_record(const RecordArgs& a) {
     std::cerr << "archangel record: " << writer->error() << "\n";
     return kExitInput;
   }
-  std::cerr << "archangel record: " << writer->holds() << " into " << path << "\n";
+  std::cerr << "archangel record: " << writer->kept() << "\n";
   if (sub->bytes().wrong_size() != 0) {
     std::cerr << "archangel record: " << sub->bytes().wrong_size() << " frames not recorded: not of this build's size ("
               << sizeof(shm::WorldFrame) << " bytes; a publisher of another version)\n";

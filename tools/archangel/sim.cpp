@@ -95,7 +95,7 @@ bool close_recording(drivers::RecordingWriter* w, const std::string& path, const
                      const std::string& challenge_file) {
   if (w == nullptr) return true;
   const bool ok = w->close();
-  std::cerr << "archangel sim: recording: " << w->holds() << " into " << path;
+  std::cerr << "archangel sim: recording: " << w->kept();
   if (w->missing_cycles() > 0) {
     std::cerr << ", " << w->missing_cycles() << " cycles missing (the telemetry ring was full)";
   }

@@ -51,8 +51,8 @@ struct StatusReport {
   static constexpr std::uint32_t kMagic = 0x54534141;  // "AAST" in memory
   // 2: the behaviours running and their reloads; 3: the recorder; 4: the vision sender; 5: standing_ms;
   // 6: vision_process_pid; 7: vision_camera_silent_ms; 8: what the robots' links answer;
-  // 9: vision_cameras_far
-  static constexpr std::uint32_t kVersion = 9;
+  // 9: vision_cameras_far; 10: a robot's stale_discards (its would_block at most UINT32_MAX)
+  static constexpr std::uint32_t kVersion = 10;
   std::uint32_t magic = kMagic;
   std::uint32_t version = kVersion;
   std::uint64_t sequence = 0;
@@ -113,7 +113,11 @@ struct StatusReport {
     std::uint8_t link_ok = 1;             // 0: its device failed or is missing
     std::uint8_t link_answers = 0;        // 1: its link reads what the far end answers (LinkAnswers)
     std::uint8_t ball_contact = 0;        // BallContact: the newest feedback of the far end
-    std::uint64_t writes = 0, failed = 0, would_block = 0;
+    std::uint64_t writes = 0, failed = 0;
+    std::uint32_t would_block = 0;  // at most UINT32_MAX
+    // Serial bridge: the times a write found the tty's buffer full (the far end does not read) and
+    // discarded the commands it held (LinkTransport::stale_discards), at most UINT32_MAX.
+    std::uint32_t stale_discards = 0;
     std::uint32_t keep_alives = 0, starvation_stops = 0;  // at most UINT32_MAX
     std::uint32_t answers = 0, answer_errors = 0;  // LinkAnswers' answers and errors, at most UINT32_MAX
     std::uint64_t replans = 0;  // its path planner's grid searches so far

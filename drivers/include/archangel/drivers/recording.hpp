@@ -152,6 +152,9 @@ class RecordingWriter {
   [[nodiscard]] std::uint64_t missing_cycles() const noexcept { return missing_; }
   // "210 cycles and 64 frames" (a recording of control cycles), "1 frame".
   [[nodiscard]] std::string holds() const;
+  // What it holds and where, for the line said at the end: "210 cycles and 64 frames into PATH", or
+  // "nothing kept" when the file was removed (not even its header reached it: error() says so).
+  [[nodiscard]] std::string kept() const;
   // A write that failed: why, and where the file, cut back to its last whole record, now ends
   // ("...: No space left on device: the recording ends, whole, with cycle 210").
   [[nodiscard]] const std::string& error() const noexcept { return error_; }
@@ -190,6 +193,7 @@ class RecordingWriter {
 
   std::FILE* f_ = nullptr;
   std::string path_;
+  bool removed_ = false;  // the file is gone: not even its header reached it
   std::uint32_t version_ = kRecordingVersion;
   std::size_t robots_ = 0;
   std::uint64_t frames_ = 0;
