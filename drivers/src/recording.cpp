@@ -525,16 +525,23 @@ bool RecordingWriter::close() {
     full_ = false;
     return false;
   }
-  std::fclose(f_);
+  // All was flushed; a file system may still say at the close that it could not keep it (NFS, a
+  // quota): then its end is not known to be whole.
+  const bool closed = std::fclose(f_) == 0;
   f_ = nullptr;
-  return error_.empty();
+  if (!closed && error_.empty()) {
+    error_ = rt::errno_message("cannot write recording " + path_, errno) + ": its end may not be on the disk";
+  }
+  return closed && error_.empty();
 }
 
 void RecordingWriter::discard_if_empty() {
   if (f_ == nullptr || frames_ != 0 || cycles_ != 0) return;
+  // Only the file this made: never a device (`run --record /dev/null` whose RouDi is not there
+  // would, as root, remove /dev/null), nor a file made at the path since.
+  (void)remove_written(::fileno(f_));
   std::fclose(f_);
   f_ = nullptr;
-  std::remove(path_.c_str());
 }
 
 RecordingReader::RecordingReader(std::span<const unsigned char> bytes, std::string name)

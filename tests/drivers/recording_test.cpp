@@ -70,6 +70,20 @@ struct TempFile {
   }
 };
 
+// A node at `path` of the memory device `minor` (3: /dev/null's, 7: /dev/full's), so that a test that
+// a writer leaves a device alone would, failing, remove its own node and not the machine's. Empty
+// when it can be written; else why not (not root, a nodev file system), and no node is left.
+std::string make_device_node(const std::string& path, unsigned minor) {
+  if (::mknod(path.c_str(), S_IFCHR | 0600, ::makedev(1, minor)) != 0) return "mknod needs root";
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::close(fd);
+    return "";
+  }
+  fs::remove(path);
+  return "a device node cannot be opened in " + fs::temp_directory_path().string() + " (nodev)";
+}
+
 void record(const TempFile& t, int n) {
   RecordingWriter w(t.path);
   for (int i = 0; i < n; ++i) ASSERT_TRUE(w.write(frame(static_cast<std::uint64_t>(i))));
@@ -892,13 +906,7 @@ TEST(CycleRecording, AHeaderTheDiskDoesNotTakeLeavesNoFile) {
 // fault would remove it and not /dev/full) fails with the device in place.
 TEST(CycleRecording, AHeaderThatADeviceDoesNotTakeLeavesTheDevice) {
   const std::string node = temp_recording_path() + ".full";
-  if (::mknod(node.c_str(), S_IFCHR | 0600, ::makedev(1, 7)) != 0) GTEST_SKIP() << "mknod needs root";
-  if (const int fd = ::open(node.c_str(), O_WRONLY | O_CLOEXEC); fd >= 0) {
-    ::close(fd);
-  } else {
-    fs::remove(node);
-    GTEST_SKIP() << "a device node cannot be opened in " << fs::temp_directory_path() << " (nodev)";
-  }
+  if (const std::string no = make_device_node(node, 7); !no.empty()) GTEST_SKIP() << no;
   RecordingOrigin origin;
   origin.recorder = std::string(12'000, 'r');
   try {
@@ -908,6 +916,27 @@ TEST(CycleRecording, AHeaderThatADeviceDoesNotTakeLeavesTheDevice) {
     EXPECT_EQ(std::string(e.what()), "cannot write recording " + node + ": No space left on device");
   }
   EXPECT_TRUE(fs::is_character_file(node));
+  fs::remove(node);
+}
+
+// A start-up that fails discards the empty recording it made: the file, never a device it was
+// given (`run --record /dev/null`; a node of /dev/null's, made here, so that a fault would remove it
+// and not /dev/null).
+TEST(CycleRecording, AnEmptyRecordingIsDiscardedButADeviceIsNot) {
+  {
+    TempFile t;
+    RecordingWriter w(t.path, {"a"}, RecordingOrigin{});
+    ASSERT_TRUE(fs::exists(t.path));
+    w.discard_if_empty();
+    EXPECT_FALSE(fs::exists(t.path));
+  }
+  const std::string node = temp_recording_path() + ".null";
+  if (const std::string no = make_device_node(node, 3); !no.empty()) GTEST_SKIP() << no;
+  {
+    RecordingWriter w(node, {"a"}, RecordingOrigin{});
+    w.discard_if_empty();
+  }
+  EXPECT_TRUE(fs::is_character_file(node)) << "the device is still there";
   fs::remove(node);
 }
 

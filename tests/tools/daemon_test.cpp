@@ -8,6 +8,8 @@
 #include <fcntl.h>
 #include <pthread.h>
 #include <sched.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <sys/utsname.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -2277,6 +2279,15 @@ TEST_F(Daemon, ExternalRouDiNotRunningIsAClearErrorAtStart) {
   EXPECT_EQ(recorded.status, 1) << recorded.err;
   EXPECT_NE(recorded.err.find("no iceoryx RouDi is running"), std::string::npos) << recorded.err;
   EXPECT_TRUE(fs::is_empty(runs)) << "an empty recording left behind";
+  // ... but a device it records into stays (`--record /dev/null`; a node of /dev/null's, made
+  // here, so that a fault would remove it and not /dev/null: root may remove a device).
+  const std::string null_node = (dir_ / "null").string();
+  if (::mknod(null_node.c_str(), S_IFCHR | 0600, ::makedev(1, 3)) == 0) {
+    const auto into_null = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--record", null_node});
+    EXPECT_EQ(into_null.status, 1) << into_null.err;
+    EXPECT_NE(into_null.err.find("no iceoryx RouDi is running"), std::string::npos) << into_null.err;
+    EXPECT_TRUE(fs::is_character_file(null_node)) << "the device recorded into was removed";
+  }
   const auto unwritable = test::run_process({ARCHANGEL_CLI, "run", "--config", path, "--record", "/nonexistent/x.rec"});
   EXPECT_EQ(unwritable.status, 1);
   EXPECT_EQ(unwritable.err.find("RouDi"), std::string::npos) << "the recording is checked first: " << unwritable.err;

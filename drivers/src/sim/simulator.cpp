@@ -318,7 +318,7 @@ void Simulator::step_ball(float dt) noexcept {
   for (auto& rb : robots_) {
     const Body& body = rb.body;
     const Vec d = b.p - body.p;
-    float dist = norm(d);
+    const float dist = norm(d);
     const float min = r + body.radius;
     if (dist < min + 1.0F) {
       if (!rb.touching_ball) ++rb.ball_touches;
@@ -334,7 +334,6 @@ void Simulator::step_ball(float dt) noexcept {
     }
     if (dist >= min) continue;
     const Vec n = dist > 1e-3F ? d * (1.0F / dist) : heading;
-    dist = std::max(dist, 1e-3F);
     b.p = body.p + n * min;
     const Vec contact = body.v + perp(n) * (body.omega * body.radius);
     const float vn = dot(b.v - contact, n);

@@ -143,7 +143,8 @@ class RecordingWriter {
   // Flushes and closes; false when anything failed on the way or the recording ended early (full()
   // stays true only when it ended at its limit and all it holds was written).
   bool close();
-  // Closes and removes the file when it holds no frame and no cycle (a start-up that failed).
+  // Closes and removes the file when it holds no frame and no cycle (a start-up that failed); only a
+  // regular file the path still names, never a device.
   void discard_if_empty();
   // What the file holds: after a write that failed (a full disk, a file size limit), only the
   // records it holds whole, for the file is cut back to the last of them.
