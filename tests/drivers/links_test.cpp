@@ -900,6 +900,54 @@ TEST(Rcx, TransportWritesTheTowerBytesAndStopsWithABrake) {
   EXPECT_EQ(m.back()[1], 0x47) << "every output off (brake)";
 }
 
+// A tower whose tty does not drain (a pty nobody reads; a real UART drains at its baud, so only a
+// stalled USB adapter would do this): the write that finds the buffer full waits out its timeout
+// (400 ms, generous at 2400 baud) and fails, cutting no more than its own message, and the device
+// stays open. Once the tower reads again, the next command sends every motor's whole state, not
+// only what changed since the last one that was written.
+TEST(Rcx, ATowerThatDoesNotDrainFailsAWriteAtItsTimeoutAndThenGetsTheWholeState) {
+  Pty pty;
+  RcxTransport link(pty.slave);
+  ASSERT_EQ(link.error(), "");
+  shm::Command c = velocity(0, 0, 0);
+  rt::WriteStatus s = rt::WriteStatus::ok;
+  int written = 0;
+  std::int64_t failed_after_ns = 0;
+  for (int i = 0; i < 20'000 && s == rt::WriteStatus::ok; ++i) {
+    // Every motor changes every time: the most a write can carry.
+    const auto level = static_cast<std::int8_t>(i % 2 == 0 ? 7 : -7);
+    c.motor = {level, static_cast<std::int8_t>(-level), level, 0};
+    const std::int64_t t0 = rt::monotonic_ns();
+    s = link.write(c);
+    if (s == rt::WriteStatus::ok) ++written;
+    failed_after_ns = rt::monotonic_ns() - t0;
+  }
+  ASSERT_NE(s, rt::WriteStatus::ok) << "the pty's buffer never filled in " << written << " writes";
+  EXPECT_GT(written, 10);
+  EXPECT_GE(failed_after_ns, 390'000'000) << "it waited for room";
+  EXPECT_LT(failed_after_ns, 2'000'000'000) << "no longer than its timeout (and a loaded machine's delay)";
+  EXPECT_EQ(link.error(), "") << "a full buffer is not a device that failed";
+  EXPECT_EQ(link.failures(), 1U);
+  // The tower reads again: what the buffer held goes (the tower's RCX would resynchronise on the
+  // next message's header after a cut one).
+  while (!pty.read_bytes(4096, 100).empty()) {
+  }
+  c.motor = {3, -5, 0, 0};
+  ASSERT_EQ(link.write(c), rt::WriteStatus::ok);
+  std::vector<unsigned char> bytes;
+  for (auto part = pty.read_bytes(4096, 500); !part.empty(); part = pty.read_bytes(4096, 200)) {
+    bytes.insert(bytes.end(), part.begin(), part.end());
+  }
+  const auto m = messages(bytes);
+  // Power A 3, power B 5, directions A forward and B reverse, A and B on, C off: all of it, though
+  // A's and B's directions and C's state were the same in the last command written whole.
+  ASSERT_EQ(m.size(), 6U) << "the whole state";
+  EXPECT_EQ(m[0], (std::vector<std::uint8_t>{0x13, 0x01, 0x02, 0x03}));
+  EXPECT_EQ(m[1][3], 5);
+  EXPECT_EQ(m[4][1], 0x83) << "A and B on";
+  EXPECT_EQ(m[5][1], 0x44) << "C off";
+}
+
 TEST(Rcx, MissingTowerIsReported) {
   RcxTransport link("/dev/archangel-no-tower");
   EXPECT_NE(link.error().find("cannot open serial device /dev/archangel-no-tower"), std::string::npos);
