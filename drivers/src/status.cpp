@@ -313,12 +313,13 @@ std::string status_text(const StatusReport& s, const rt::CycleReport* cycle, con
     const shm::Command* cmd = command_of(cycle, i);
     appendf(out, "  %-12s %-40s %s\n", r.name.data(), r.link.data(), r.link_ok != 0 ? "" : "LINK DOWN");
     appendf(out,
-            "    behaviour %s; command %s vx %.0f vy %.0f omega %.2f; writes %llu failed %llu keep-alives %llu "
-            "starvation stops %llu; path replans %llu\n",
+            "    behaviour %s; command %s vx %.0f vy %.0f omega %.2f; writes %llu failed %llu would block %llu "
+            "keep-alives %llu starvation stops %llu; path replans %llu\n",
             r.behaviour.data(), std::string(shm::name(cmd ? cmd->kind : static_cast<shm::CommandKind>(r.kind))).c_str(),
             static_cast<double>(cmd ? cmd->vx : r.vx), static_cast<double>(cmd ? cmd->vy : r.vy),
             static_cast<double>(cmd ? cmd->omega : r.omega), static_cast<ull>(r.writes), static_cast<ull>(r.failed),
-            static_cast<ull>(r.keep_alives), static_cast<ull>(r.starvation_stops), static_cast<ull>(r.replans));
+            static_cast<ull>(r.would_block), static_cast<ull>(r.keep_alives), static_cast<ull>(r.starvation_stops),
+            static_cast<ull>(r.replans));
     if (r.stale_discards != 0) {
       appendf(out,
               "    link: %llu time%s the far end did not read until the tty's buffer was full: the commands "

@@ -46,6 +46,11 @@ TEST(Status, AWholeStatusOfThisVersionIsShownAsTextAndJson) {
   const std::string wrong = status_text(*s, nullptr);
   EXPECT_NE(wrong.find("refused: 3 world frames not of this build's size"), std::string::npos) << wrong;
   EXPECT_NE(text.find("robot-1"), std::string::npos) << text;
+  s->robots[1].failed = 2;
+  s->robots[1].would_block = 5;
+  EXPECT_NE(status_text(*s, nullptr).find("; writes 11 failed 2 would block 5 keep-alives 0 starvation stops 0;"),
+            std::string::npos)
+      << status_text(*s, nullptr);
   const auto j = nlohmann::json::parse(status_json(*s, nullptr));
   ASSERT_EQ(j["robots"].size(), 2U);
   EXPECT_EQ(j["robots"][1]["name"], "robot-1");
