@@ -29,7 +29,8 @@ add_library(archangel_drivers
   src/sim/simulator.cpp
   src/sim/challenge.cpp
   src/sim/svg.cpp
-  src/sim/realtime.cpp)
+  src/sim/realtime.cpp
+  src/sim/wire.cpp)
 add_library(archangel::drivers ALIAS archangel_drivers)
 target_include_directories(archangel_drivers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # The version a recording names as its recorder's, and `archangel --version`.

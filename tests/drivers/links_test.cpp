@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <archangel/drivers/links.hpp>
+#include <archangel/drivers/sim/wire.hpp>
 #include <archangel/drivers/udp.hpp>
 #include <archangel/rt/clock.hpp>
 #include <archangel/rt/sender.hpp>
@@ -128,6 +129,81 @@ TEST(GrSim, TransportSendsOnePacketPerCommandOverUdp) {
   EXPECT_NE(std::string(tx.describe()).find("blue 4"), std::string::npos);
   expect_a_datagram_per_command<grsim::grSim_Packet>(
       tx, rx, [](const grsim::grSim_Packet& p) { return p.commands().robot_commands(0).veltangent(); });
+}
+
+// What `archangel sim --serve` takes from a grSim_Packet is what the link meant: the daemon's own
+// encoding decodes to its command (mm/s from grSim's m/s; a kick by its type and speed; the
+// dribbler), for its team and robot.
+TEST(GrSim, TheServedSimulatorTakesWhatTheLinkSent) {
+  std::array<unsigned char, kGrSimPacketMax> buf{};
+  std::array<sim::GrSimRobotCommand, 2> out{};
+  sim::GrSimPacketCommands got;
+  std::string why;
+  shm::Command c = velocity(800, -250, 1.5F);
+  c.kick = shm::KickCommand::flat;
+  c.kick_speed = 3000;
+  c.dribble = 1;
+  std::size_t n = encode_grsim(c, shm::Team::yellow, 7, buf);
+  ASSERT_TRUE(sim::decode_grsim_packet({buf.data(), n}, out, got, why)) << why;
+  ASSERT_EQ(got.count, 1U);
+  EXPECT_FALSE(got.replacement);
+  EXPECT_EQ(out[0].team, shm::Team::yellow);
+  EXPECT_EQ(out[0].id, 7U);
+  EXPECT_EQ(out[0].command.kind, shm::CommandKind::velocity);
+  EXPECT_NEAR(out[0].command.vx, 800, 1e-3);
+  EXPECT_NEAR(out[0].command.vy, -250, 1e-3);
+  EXPECT_NEAR(out[0].command.omega, 1.5, 1e-6);
+  EXPECT_EQ(out[0].command.kick, shm::KickCommand::flat);
+  EXPECT_NEAR(out[0].command.kick_speed, 3000, 1e-2);
+  EXPECT_EQ(out[0].command.dribble, 1);
+  c.kick = shm::KickCommand::chip;
+  n = encode_grsim(c, shm::Team::blue, 2, buf);
+  ASSERT_TRUE(sim::decode_grsim_packet({buf.data(), n}, out, got, why)) << why;
+  EXPECT_EQ(out[0].team, shm::Team::blue);
+  EXPECT_EQ(out[0].command.kick, shm::KickCommand::chip);
+  EXPECT_NEAR(out[0].command.kick_speed, 3000, 1e-1) << "the speed, not its forward part";
+  shm::Command stop;
+  stop.kind = shm::CommandKind::stop;
+  n = encode_grsim(stop, shm::Team::blue, 2, buf);
+  ASSERT_TRUE(sim::decode_grsim_packet({buf.data(), n}, out, got, why)) << why;
+  EXPECT_EQ(out[0].command.vx, 0.0F);
+  EXPECT_EQ(out[0].command.kick, shm::KickCommand::none);
+}
+
+// A datagram that is not a grSim_Packet is refused, said with its size; more robot commands than
+// there is room for are all counted; speeds beyond any robot's (or not numbers) stay finite.
+TEST(GrSim, TheServedSimulatorRefusesWhatIsNotAPacketAndKeepsEverySpeedFinite) {
+  std::array<sim::GrSimRobotCommand, 2> out{};
+  sim::GrSimPacketCommands got;
+  std::string why;
+  const unsigned char junk[] = {0x0a, 0x40, 0x01};
+  EXPECT_FALSE(sim::decode_grsim_packet({junk, sizeof junk}, out, got, why));
+  EXPECT_EQ(why, "not a grSim_Packet (3 bytes that protobuf does not parse as one with its required fields)");
+  grsim::grSim_Packet p;
+  p.mutable_commands()->set_timestamp(0);
+  p.mutable_commands()->set_isteamyellow(false);
+  for (std::uint32_t id = 0; id < 3; ++id) {
+    auto* r = p.mutable_commands()->add_robot_commands();
+    r->set_id(id);
+    r->set_kickspeedx(id == 0 ? 3e38F : 0.0F);
+    r->set_kickspeedz(0);
+    r->set_veltangent(id == 1 ? std::numeric_limits<float>::quiet_NaN() : 3e38F);
+    r->set_velnormal(-3e38F);
+    r->set_velangular(std::numeric_limits<float>::infinity());
+    r->set_spinner(false);
+    r->set_wheelsspeed(false);
+  }
+  p.mutable_replacement()->mutable_ball()->set_x(0);
+  const std::string bytes = p.SerializeAsString();
+  ASSERT_TRUE(sim::decode_grsim_packet({reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()}, out, got,
+                                       why));
+  EXPECT_EQ(got.count, 3U) << "all counted, two kept";
+  EXPECT_TRUE(got.replacement);
+  EXPECT_EQ(out[0].command.vx, 100'000.0F) << "100 m/s at most";
+  EXPECT_EQ(out[0].command.vy, -100'000.0F);
+  EXPECT_EQ(out[0].command.omega, 0.0F) << "not a number: 0";
+  EXPECT_EQ(out[0].command.kick_speed, 100'000.0F);
+  EXPECT_EQ(out[1].command.vx, 0.0F);
 }
 
 // ---- SSL simulation protocol ------------------------------------------------------------------------

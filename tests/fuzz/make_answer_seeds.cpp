@@ -1,6 +1,6 @@
 // Writes a seed corpus for fuzz_sim_answer: answers as a simulator sends them (feedback for a team's
 // robots, with and without the ball; errors with a code and a message; the custom feedback), built
-// with protobuf; and grSim's robot status for a team.
+// with protobuf; grSim's robot status for a team; and grSim_Packet commands (fuzz_grsim_packet).
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -45,5 +45,28 @@ int main(int argc, char** argv) {
     std::ofstream(std::string(argv[1]) + "/status-" + std::to_string(id) + ".bin", std::ios::binary)
         << status.SerializeAsString();
   }
+  // What a control PC sends grSim (fuzz_grsim_packet): a team's robot commands, moving, kicking
+  // flat and chipping, and a replacement.
+  archangel::grsim::grSim_Packet packet;
+  auto* commands = packet.mutable_commands();
+  commands->set_timestamp(12.5);
+  commands->set_isteamyellow(false);
+  for (std::uint32_t id = 0; id < 3; ++id) {
+    auto* c = commands->add_robot_commands();
+    c->set_id(id);
+    c->set_kickspeedx(id == 1 ? 4.0F : 0.0F);
+    c->set_kickspeedz(id == 2 ? 2.0F : 0.0F);
+    c->set_veltangent(0.8F);
+    c->set_velnormal(-0.2F);
+    c->set_velangular(1.5F);
+    c->set_spinner(id == 0);
+    c->set_wheelsspeed(false);
+    std::ofstream(std::string(argv[1]) + "/packet-" + std::to_string(id) + ".bin", std::ios::binary)
+        << packet.SerializeAsString();
+  }
+  auto* ball = packet.mutable_replacement()->mutable_ball();
+  ball->set_x(0.5);
+  ball->set_y(-0.25);
+  std::ofstream(std::string(argv[1]) + "/packet-replacement.bin", std::ios::binary) << packet.SerializeAsString();
   return 0;
 }

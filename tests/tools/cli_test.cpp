@@ -9,7 +9,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/utsname.h>
 #include <unistd.h>
 
@@ -746,6 +749,36 @@ TEST(Cli, ARecordingCutByAFullDiskEndsWholeAndReplays) {
   EXPECT_NE(check.out.find("the same as recorded in all " + m[1].str() + " cycles"), std::string::npos) << check.out;
   EXPECT_EQ(check.err.find("truncated"), std::string::npos) << check.err;
   fs::remove_all(dir);
+}
+
+// `sim --serve`: an address that is not ADDRESS:PORT and the lockstep run's outputs are usage
+// errors; a commands port another program listens on (grSim itself) is said, exit 1, before the
+// world runs.
+TEST(Cli, TheServedSimulatorSaysWhatItCannotServe) {
+  const auto bad = cli({"sim", "--serve", "--vision-to", "127.0.0.1"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("--vision-to: '127.0.0.1' is not ADDRESS:PORT (e.g. 127.0.0.1:10020)"), std::string::npos)
+      << bad.err;
+  const auto recorded = cli({"sim", "--serve", "--record", "x.rec"});
+  EXPECT_EQ(recorded.status, 2);
+  EXPECT_NE(recorded.err.find("--serve runs the world only"), std::string::npos) << recorded.err;
+  const int other = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(other, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(other, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0);
+  socklen_t len = sizeof a;
+  ASSERT_EQ(::getsockname(other, reinterpret_cast<sockaddr*>(&a), &len), 0);
+  const std::string port = std::to_string(ntohs(a.sin_port));
+  const auto taken = cli({"sim", "--serve", "--vision-to", "127.0.0.1:9", "--commands-port", port, "--seconds", "1"});
+  ::close(other);
+  EXPECT_EQ(taken.status, 1);
+  EXPECT_NE(taken.err.find("archangel sim: --serve: UDP port " + port +
+                           " is taken (grSim, or another served simulator, listens there)"),
+            std::string::npos)
+      << taken.err;
+  EXPECT_EQ(taken.out, "") << "no world ran";
 }
 
 // A disk that takes not even the header (`ulimit -f 0`): the file is removed, and the line at the end

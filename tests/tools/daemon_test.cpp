@@ -936,6 +936,61 @@ TEST_F(Daemon, ASerialBridgeThatDoesNotReadIsSaidAndItsStaleCommandsDiscarded) {
       << r.err;
 }
 
+// The control PC's own configuration (config/control-pc.xml: the grSim kind, its vision scale fitted
+// from the geometry packets) against `archangel sim --serve`, the goal-scoring world behind grSim's
+// protocol, over real UDP on 127.0.0.1: the daemon fits the served field at scale 1, drives the
+// striker, and the served challenge scores its goals.
+TEST_F(Daemon, TheControlPcsConfigurationScoresGoalsInTheServedSimulator) {
+  const std::uint16_t vision_port = free_port();
+  const std::uint16_t commands_port = free_port();
+  const std::uint16_t status_port = free_port();
+  const std::string path = (dir_ / "served.xml").string();
+  std::ofstream(path) << R"(<archangel>
+  <include file=")" << test::source_dir() << R"(/config/control-pc.xml"/>
+  <vision source="udp" address="127.0.0.1" port=")" << vision_port << R"("/>
+  <shm roudi="in_process" app_name="archangel_served"/>
+  <robot name="striker">
+    <link type="grsim" address="127.0.0.1" port=")" << commands_port << R"(" status_port=")" << status_port << R"("/>
+  </robot>
+</archangel>
+)";
+  test::ProcessResult served;
+  std::thread serving([&] {
+    served = test::run_process({ARCHANGEL_CLI, "sim", "--challenge", "goal_scoring_ssl", "--serve", "--vision-to",
+                                "127.0.0.1:" + std::to_string(vision_port), "--commands-port",
+                                std::to_string(commands_port), "--status-port", std::to_string(status_port),
+                                "--seconds", "20", "--json"});
+  });
+  DaemonRun run({ARCHANGEL_CLI, "run", "--config", path});
+  const double up = run.wait_until_running();
+  serving.join();
+  const test::ProcessResult& daemon = run.stop();
+  ASSERT_GT(up, 0.0) << daemon.err;
+  ASSERT_EQ(served.status, 0) << served.err;
+  ASSERT_EQ(daemon.status, 0) << daemon.err;
+  EXPECT_NE(daemon.err.find("vision: the vision field is 2740 x 1520 mm (geometry packet): fitted onto the behaviour "
+                            "field, 2740 x 1520 mm, at scale 1\n"),
+            std::string::npos)
+      << daemon.err;
+  const auto score = nlohmann::json::parse(served.out, nullptr, false);
+  ASSERT_TRUE(score.is_object()) << served.out;
+  EXPECT_GE(score.value("goals", 0), 1) << served.out << served.err << daemon.err;
+  EXPECT_EQ(score.value("own_goals", -1), 0) << served.out;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(served.err, m,
+                                std::regex(R"(wire: (\d+) SSL-Vision datagrams sent \(0 refused\), (\d+) command )"
+                                           R"(datagrams \(0 malformed\), (\d+) robot commands taken, 0 for no robot )")))
+      << served.err;
+  EXPECT_GT(std::stoi(m[1].str()), 500) << "30 Hz for 20 s";
+  EXPECT_GT(std::stoi(m[3].str()), 500) << "the striker's commands, every 16 ms while it drives";
+  // The striker's ball contact, said back as grSim says it, and read by its link.
+  ASSERT_TRUE(std::regex_search(daemon.err, m,
+                                std::regex("robot 'striker': grSim said its status (\\d+) times on UDP port " +
+                                           std::to_string(status_port))))
+      << daemon.err;
+  EXPECT_GT(std::stoi(m[1].str()), 2) << daemon.err;
+}
+
 // A configuration with one robot, 'striker' (blue 2, goal scoring), driven over the SSL simulation
 // protocol to 127.0.0.1:`sim_port`, vision from 127.0.0.1:`vision_port`; `control` is more of it.
 std::string ssl_sim_config(const std::filesystem::path& dir, std::uint16_t sim_port, std::uint16_t vision_port,

@@ -25,6 +25,7 @@
 #include <archangel/drivers/recording.hpp>
 #include <archangel/drivers/sim/challenge.hpp>
 #include <archangel/drivers/sim/realtime.hpp>
+#include <archangel/drivers/sim/wire.hpp>
 #include <archangel/drivers/sim/svg.hpp>
 #include <archangel/rt/process.hpp>
 #include <archangel/rt/signals.hpp>
@@ -53,6 +54,10 @@ struct SimArgs {
   std::uint32_t cameras = 0;  // 0: the configuration's
   bool realtime = false;
   std::uint32_t seeds = 0;  // --seeds: that many runs, from --seed on
+  bool serve = false;       // --serve: behind grSim's wire protocol
+  std::string vision_to = "127.0.0.1:10020";
+  std::uint16_t commands_port = 20011;
+  std::uint16_t status_port = 30011;
 };
 
 // --record: the writer of a recording of control cycles for the challenge's robots (null without
@@ -179,6 +184,70 @@ int stopped_by(int signal, double seconds, double of) {
   return 128 + signal;
 }
 
+// --serve: the challenge's world in real time behind grSim's wire protocol, for a control PC's own
+// configuration to drive over UDP; its score, and what came and went, at the end. Signals end it.
+int run_served(const SimArgs& a, const std::string& file, const config::SystemConfig& cfg) {
+  drivers::sim::WireOptions o;
+  const auto colon = a.vision_to.rfind(':');
+  unsigned long port = 0;
+  if (colon != std::string::npos && colon > 0) {
+    const std::string digits = a.vision_to.substr(colon + 1);
+    if (!digits.empty() && digits.size() <= 5 && std::all_of(digits.begin(), digits.end(), [](char c) {
+          return c >= '0' && c <= '9';
+        })) {
+      port = std::stoul(digits);
+    }
+  }
+  if (port == 0 || port > 65535) {
+    std::cerr << "archangel sim: --vision-to: '" << a.vision_to << "' is not ADDRESS:PORT (e.g. 127.0.0.1:10020)\n";
+    return kExitUsage;
+  }
+  o.vision = drivers::UdpEndpoint{a.vision_to.substr(0, colon), static_cast<std::uint16_t>(port), "0.0.0.0"};
+  o.commands_port = a.commands_port;
+  o.status_port = a.status_port;
+  o.seconds = a.seconds;
+  rt::ShutdownSignals::block();
+  int signal = 0;
+  o.should_stop = [&signal] {
+    if (signal == 0) signal = rt::ShutdownSignals::wait(0);
+    return signal != 0;
+  };
+  o.listening = [&](std::uint16_t commands) {
+    std::cerr << "archangel sim: serving " << a.challenge << " behind grSim's protocol: SSL-Vision to UDP "
+              << o.vision.address << ":" << o.vision.port << ", grSim_Packet commands on UDP port " << commands
+              << " (" << cfg.field.length << " x " << cfg.field.width << " mm field, origin at its centre)";
+    if (o.status_port != 0) {
+      std::cerr << "; robot status to the commands' sender at UDP port " << o.status_port << " (blue), "
+                << o.status_port + 1 << " (yellow)";
+    }
+    std::cerr << "\n";
+  };
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  if (a.progress || (!a.json && terminal)) {
+    o.progress = [terminal](double t, const drivers::sim::Score& s) {
+      std::fprintf(stderr, terminal ? "\r[%6.0f s] %s\033[K" : "[%6.0f s] %s\n", t, s.summary().c_str());
+      std::fflush(stderr);
+    };
+  }
+  drivers::sim::WireStats stats;
+  drivers::sim::Score score;
+  try {
+    score = drivers::sim::serve_challenge(cfg, o, stats);
+  } catch (const std::exception& e) {
+    std::cerr << "archangel sim: --serve: " << e.what() << "\n";
+    return kExitInput;
+  }
+  if (o.progress && terminal) std::fprintf(stderr, "\n");
+  std::cerr << "archangel sim: " << stats.summary() << "\n";
+  if (a.json) {
+    std::cout << with_file(score, file) << "\n";
+  } else {
+    std::cout << score.summary() << "  (seed " << score.seed << ", served)\n";
+  }
+  if (score.stopped) return stopped_by(signal, score.seconds, a.seconds > 0 ? a.seconds : cfg.challenge->seconds);
+  return kExitOk;
+}
+
 // --seeds: the challenge over seeds first..first+n-1, lockstep; each seed's score, the headline's
 // spread and whether the runs meet the challenge's acceptance. Exit 1 when they do not.
 int run_seeds(const SimArgs& a, const LoadedChallenge& loaded) {
@@ -288,6 +357,14 @@ int run_sim(const SimArgs& a) {
       return kExitUsage;
     }
     return run_seeds(a, loaded);
+  }
+  if (a.serve) {
+    if (a.realtime || !a.record.empty() || !a.trace.empty() || !a.svg.empty() || !a.behaviours.empty()) {
+      std::cerr << "archangel sim: --serve runs the world only (the control PC that drives it runs the behaviours): "
+                   "without --realtime, --record, --trace, --svg or --behaviours\n";
+      return kExitUsage;
+    }
+    return run_served(a, loaded.file, loaded.cfg);
   }
   const std::string& file = loaded.file;
   config::SystemConfig* cfg = &loaded.cfg;
@@ -414,6 +491,16 @@ void add_sim(CLI::App& app, Runner& run) {
   cmd->add_flag("--realtime", a->realtime,
                 "run at real speed with the real threads (control and sender threads, SCHED_FIFO when allowed); "
                 "SIGINT/SIGTERM stop every robot and print the statistics");
+  cmd->add_flag("--serve", a->serve,
+                "run the challenge's world in real time behind grSim's protocol: SSL-Vision datagrams out, "
+                "grSim_Packet commands in, for a control PC's configuration (config/control-pc.xml) to drive");
+  cmd->add_option("--vision-to", a->vision_to, "--serve: where the SSL-Vision datagrams go (default 127.0.0.1:10020)");
+  cmd->add_option("--commands-port", a->commands_port,
+                  "--serve: the UDP port grSim_Packet commands come to (default 20011; 0: a free one, said)");
+  cmd->add_option("--status-port", a->status_port,
+                  "--serve: grSim's robot status goes to the commands' sender at this port for blue, the next for "
+                  "yellow (default 30011; 0: not sent)")
+      ->check(CLI::Range(0, 65534));
   cmd->callback([a, &run] { run = [a] { return run_sim(*a); }; });
 }
 

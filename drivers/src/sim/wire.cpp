@@ -1,0 +1,286 @@
+#include "archangel/drivers/sim/wire.hpp"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <cerrno>
+
+#include <algorithm>
+#include <array>
+#include <memory>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include <archangel/behaviours/portable_math.hpp>
+#include <archangel/drivers/sim/simulator.hpp>
+#include <archangel/drivers/ssl_vision.hpp>
+#include <archangel/rt/clock.hpp>
+#include <archangel/rt/scheduler.hpp>
+
+#include "grsim_packet.pb.h"
+#include "scorer.hpp"
+
+namespace archangel::drivers::sim {
+
+namespace {
+
+// A speed from the wire as the simulator takes it: one that is not finite is 0, and none is
+// taken beyond +-100 (m/s, rad/s: far beyond any robot's), so that in mm/s it stays finite.
+float sane(float v) noexcept { return std::isfinite(v) ? std::clamp(v, -100.0F, 100.0F) : 0.0F; }
+
+// The field's geometry goes with a camera's first frame and then at least once a second (grSim
+// sends it every 120 frames, 2 s at 60 Hz: a control PC that starts later waits that long).
+constexpr std::int64_t kGeometryEveryNs = 1'000'000'000;
+
+SslObject vision_object(const RawObject& o, const config::FieldConfig& field) {
+  SslObject s;
+  s.id = o.id;
+  s.x = o.x - field.length / 2;
+  s.y = o.y - field.width / 2;
+  s.orientation = o.theta;
+  s.confidence = o.confidence;
+  return s;
+}
+
+// grSim's infrared: the ball at the robot's front, where its kicker reaches it (what the simulator
+// kicks: within 20 mm of touching, at most 30 degrees off the heading).
+bool ball_at_kicker(const SimRobot& r, const Body& ball) noexcept {
+  const Vec d{ball.p.x - r.body.p.x, ball.p.y - r.body.p.y};
+  const float dist = std::hypot(d.x, d.y);
+  if (!(dist > 1e-3F) || dist >= r.body.radius + ball.radius + 20.0F) return false;
+  const auto [s, c] = behaviours::portable::sincos(r.body.theta);
+  return (d.x * c + d.y * s) / dist > 0.87F;
+}
+
+// Throws when another socket has the commands' port (grSim itself, another served simulator):
+// the project's receiver shares a port (SO_REUSEADDR, for multicast), and of two sockets on one
+// port only the later gets its unicast datagrams, so both would run and one would hear nothing.
+void claim_port(std::uint16_t port) {
+  if (port == 0) return;
+  const int fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  if (fd < 0) return;  // the receiver's own bind says what is wrong
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(port);
+  a.sin_addr.s_addr = htonl(INADDR_ANY);
+  const bool taken = ::bind(fd, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 && errno == EADDRINUSE;
+  ::close(fd);
+  if (taken) {
+    throw std::runtime_error("UDP port " + std::to_string(port) +
+                             " is taken (grSim, or another served simulator, listens there): stop it, or give "
+                             "--commands-port another");
+  }
+}
+
+}  // namespace
+
+std::string WireStats::summary() const {
+  return "wire: " + std::to_string(vision_sent) + " SSL-Vision datagrams sent (" + std::to_string(vision_failed) +
+         " refused), " + std::to_string(command_datagrams) + " command datagrams (" + std::to_string(malformed) +
+         " malformed), " + std::to_string(robot_commands) + " robot commands taken, " + std::to_string(unknown_robots) +
+         " for no robot of the challenge, " + std::to_string(replacements) + " replacements not carried out, " +
+         std::to_string(status_sent) + " robot status datagrams sent";
+}
+
+bool decode_grsim_packet(std::span<const unsigned char> bytes, std::span<GrSimRobotCommand> out,
+                         GrSimPacketCommands& got, std::string& why) {
+  got = GrSimPacketCommands{};
+  grsim::grSim_Packet p;
+  if (bytes.size() > static_cast<std::size_t>(INT32_MAX) ||
+      !p.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
+    why = "not a grSim_Packet (" + std::to_string(bytes.size()) +
+          " bytes that protobuf does not parse as one with its required fields)";
+    return false;
+  }
+  got.replacement = p.has_replacement();
+  if (!p.has_commands()) return true;
+  const auto& commands = p.commands();
+  const shm::Team team = commands.isteamyellow() ? shm::Team::yellow : shm::Team::blue;
+  for (const auto& rc : commands.robot_commands()) {
+    if (got.count < out.size()) {
+      GrSimRobotCommand& c = out[got.count];
+      c = GrSimRobotCommand{};
+      c.team = team;
+      c.id = rc.id();
+      c.command.kind = shm::CommandKind::velocity;
+      c.command.vx = sane(rc.veltangent()) * 1000.0F;
+      c.command.vy = sane(rc.velnormal()) * 1000.0F;
+      c.command.omega = sane(rc.velangular());
+      const float kx = std::max(sane(rc.kickspeedx()), 0.0F);
+      const float kz = std::max(sane(rc.kickspeedz()), 0.0F);
+      if (kx > 0 || kz > 0) {
+        c.command.kick = kz > 0 ? shm::KickCommand::chip : shm::KickCommand::flat;
+        c.command.kick_speed = std::hypot(kx, kz) * 1000.0F;
+      }
+      c.command.dribble = rc.spinner() ? 1 : 0;
+    }
+    ++got.count;
+  }
+  return true;
+}
+
+Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& options, WireStats& stats) {
+  if (!cfg.challenge) throw std::runtime_error("the configuration has no <challenge>");
+  stats = WireStats{};
+  Score score;
+  score.challenge = detail::kind_name(cfg.challenge->kind);
+  score.seed = cfg.simulation.seed;
+  score.seconds = options.seconds > 0 ? options.seconds : cfg.challenge->seconds;
+
+  claim_port(options.commands_port);
+  UdpReceiver commands(UdpEndpoint{"0.0.0.0", options.commands_port, "0.0.0.0"});
+  UdpSender vision(options.vision);
+  if (options.listening) options.listening(commands.port());
+
+  Simulator sim(cfg);
+  detail::Scorer scorer(cfg, sim, score);
+  const auto& field = cfg.field;
+  SslGeometry geometry;
+  geometry.valid = true;
+  geometry.field_length = static_cast<std::int32_t>(std::lround(field.length));
+  geometry.field_width = static_cast<std::int32_t>(std::lround(field.width));
+  geometry.goal_width = static_cast<std::int32_t>(std::lround(field.goal_width));
+  geometry.goal_depth = static_cast<std::int32_t>(std::lround(field.goal_depth));
+  geometry.ball_radius = field.ball_radius;
+  // Which simulated robot a (team, id) drives: only the challenge's controlled ones (the static
+  // robots, a goalkeeper, stand).
+  const auto robot_of = [&](shm::Team team, std::uint32_t id) -> std::ptrdiff_t {
+    const auto& robots = sim.robots();
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      if (robots[i].team == team && robots[i].id == id && !robots[i].is_static) return static_cast<std::ptrdiff_t>(i);
+    }
+    return -1;
+  };
+
+  // grSim's robot status, per team: to where that team's commands come from, once they have.
+  struct StatusOut {
+    std::uint32_t from = 0;  // the commands' sender (host order), 0: none yet
+    std::unique_ptr<UdpSender> to;
+  };
+  std::array<StatusOut, 2> status_out;
+  std::vector<bool> contact(sim.robots().size(), false);
+  const auto say_status = [&](shm::Team team) {
+    StatusOut& out = status_out[team == shm::Team::yellow ? 1 : 0];
+    if (!out.to) return;
+    grsim::Robots_Status st;
+    const auto& robots = sim.robots();
+    for (std::size_t i = 0; i < robots.size(); ++i) {
+      if (robots[i].team != team || robots[i].is_static) continue;
+      auto* r = st.add_robots_status();
+      r->set_robot_id(static_cast<std::int32_t>(robots[i].id));
+      r->set_infrared(contact[i]);
+      r->set_flat_kick(false);
+      r->set_chip_kick(false);
+    }
+    const std::string bytes = st.SerializeAsString();
+    if (out.to->send(bytes.data(), bytes.size())) ++stats.status_sent;
+  };
+
+  std::array<unsigned char, 65536> datagram{};
+  std::array<GrSimRobotCommand, 32> taken{};
+  std::vector<std::int64_t> next_geometry(8, 0);
+  const auto end = static_cast<std::int64_t>(score.seconds * 1e9);
+  const std::int64_t t0 = rt::monotonic_ns();
+  std::int64_t next_progress = 10'000'000'000LL;
+  std::int64_t next_stop_check = 0;
+  RawDetection d;
+  std::string why;
+  while (sim.now_ns() < end) {
+    const std::int64_t now = sim.now_ns();
+    if (options.should_stop && now >= next_stop_check) {
+      next_stop_check = now + 5'000'000;
+      if (options.should_stop()) {
+        score.stopped = true;
+        score.seconds = static_cast<double>(now) * 1e-9;
+        break;
+      }
+    }
+    // The physics on the wall clock: wait for this step's time, taking what comes meanwhile.
+    rt::sleep_until(t0 + now);
+    for (;;) {
+      const UdpReceiver::Datagram g = commands.receive(datagram.data(), datagram.size(), 0);
+      if (!g.ready) break;
+      ++stats.command_datagrams;
+      GrSimPacketCommands got;
+      if (g.truncated || !decode_grsim_packet(std::span<const unsigned char>(datagram.data(), g.size), taken, got, why)) {
+        ++stats.malformed;
+        continue;
+      }
+      if (got.replacement) ++stats.replacements;
+      if (options.status_port != 0 && got.count > 0 && g.from != 0) {
+        const bool yellow = taken[0].team == shm::Team::yellow;
+        StatusOut& out = status_out[yellow ? 1 : 0];
+        if (out.from != g.from) {
+          in_addr a{};
+          a.s_addr = htonl(g.from);
+          char text[INET_ADDRSTRLEN] = "";
+          ::inet_ntop(AF_INET, &a, text, sizeof text);
+          out.to = std::make_unique<UdpSender>(
+              UdpEndpoint{text, static_cast<std::uint16_t>(options.status_port + (yellow ? 1 : 0)), "0.0.0.0"});
+          out.from = g.from;
+        }
+      }
+      for (std::size_t k = 0; k < std::min(got.count, taken.size()); ++k) {
+        const std::ptrdiff_t i = robot_of(taken[k].team, taken[k].id);
+        if (i < 0) {
+          ++stats.unknown_robots;
+          continue;
+        }
+        shm::Command c = taken[k].command;
+        c.robot = static_cast<std::uint16_t>(i);
+        c.created_ns = now;
+        sim.command(static_cast<std::size_t>(i), c);
+        ++stats.robot_commands;
+      }
+      stats.unknown_robots += got.count > taken.size() ? got.count - taken.size() : 0;
+    }
+    sim.step();
+    scorer.tick();
+    bool changed[2] = {false, false};
+    for (std::size_t i = 0; i < contact.size(); ++i) {
+      const SimRobot& r = sim.robots()[i];
+      const bool now_in_front = ball_at_kicker(r, sim.ball());
+      if (now_in_front == contact[i]) continue;
+      contact[i] = now_in_front;
+      changed[r.team == shm::Team::yellow ? 1 : 0] = true;
+    }
+    if (changed[0]) say_status(shm::Team::blue);
+    if (changed[1]) say_status(shm::Team::yellow);
+    while (sim.poll_vision(d)) {
+      SslScene scene;
+      scene.camera_id = d.camera;
+      scene.frame_number = static_cast<std::uint32_t>(d.frame_number);
+      scene.t_capture = static_cast<double>(d.capture_ns) * 1e-9;
+      scene.t_sent = static_cast<double>(sim.now_ns()) * 1e-9;
+      for (std::uint8_t k = 0; k < d.ball_count && k < d.balls.size(); ++k) scene.balls.push_back(vision_object(d.balls[k], field));
+      for (std::uint8_t k = 0; k < d.blue_count && k < d.blue.size(); ++k) scene.blue.push_back(vision_object(d.blue[k], field));
+      for (std::uint8_t k = 0; k < d.yellow_count && k < d.yellow.size(); ++k) {
+        scene.yellow.push_back(vision_object(d.yellow[k], field));
+      }
+      if (d.camera >= next_geometry.size() || sim.now_ns() >= next_geometry[d.camera]) {
+        scene.with_geometry = true;
+        if (d.camera < next_geometry.size()) next_geometry[d.camera] = sim.now_ns() + kGeometryEveryNs;
+      }
+      scene.geometry = geometry;
+      const std::string bytes = encode_ssl(scene);
+      if (vision.send(bytes.data(), bytes.size())) {
+        ++stats.vision_sent;
+      } else {
+        ++stats.vision_failed;
+      }
+    }
+    if (options.progress && sim.now_ns() >= next_progress) {
+      next_progress += 10'000'000'000LL;
+      const double total = score.seconds;
+      score.seconds = static_cast<double>(sim.now_ns()) * 1e-9;
+      options.progress(score.seconds, score);
+      score.seconds = total;
+    }
+  }
+  return score;
+}
+
+}  // namespace archangel::drivers::sim
