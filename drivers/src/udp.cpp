@@ -120,6 +120,15 @@ UdpReceiver::Datagram UdpReceiver::receive(void* buffer, std::size_t capacity, i
   return datagram_now(fd_, buffer, capacity);
 }
 
+bool UdpReceiver::reply(const Datagram& to, const void* data, std::size_t size) noexcept {
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(to.from_port);
+  a.sin_addr.s_addr = htonl(to.from);
+  return ::sendto(fd_, data, size, MSG_DONTWAIT | MSG_NOSIGNAL, reinterpret_cast<const sockaddr*>(&a), sizeof a) ==
+         static_cast<ssize_t>(size);
+}
+
 std::string UdpReceiver::describe() const {
   return "UDP " + at_.address + ":" + std::to_string(port_) + (is_multicast(at_.address) ? " (multicast)" : "");
 }

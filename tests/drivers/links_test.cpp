@@ -136,8 +136,8 @@ TEST(GrSim, TransportSendsOnePacketPerCommandOverUdp) {
 // dribbler), for its team and robot.
 TEST(GrSim, TheServedSimulatorTakesWhatTheLinkSent) {
   std::array<unsigned char, kGrSimPacketMax> buf{};
-  std::array<sim::GrSimRobotCommand, 2> out{};
-  sim::GrSimPacketCommands got;
+  std::array<sim::WireCommand, 2> out{};
+  sim::WireCommands got;
   std::string why;
   shm::Command c = velocity(800, -250, 1.5F);
   c.kick = shm::KickCommand::flat;
@@ -170,11 +170,61 @@ TEST(GrSim, TheServedSimulatorTakesWhatTheLinkSent) {
   EXPECT_EQ(out[0].command.kick, shm::KickCommand::none);
 }
 
+// The same over the SSL simulation protocol: the link's RobotControl decodes to its command (local
+// velocities; a chip by its angle); a global velocity and wheel velocities are marked for the
+// simulator (turned into the robot's frame; not simulated).
+TEST(SslSim, TheServedSimulatorTakesWhatTheLinkSent) {
+  std::array<unsigned char, kSslSimPacketMax> buf{};
+  std::array<sim::WireCommand, 2> out{};
+  sim::WireCommands got;
+  std::string why;
+  shm::Command c = velocity(600, 150, -0.5F);
+  c.kick = shm::KickCommand::chip;
+  c.kick_speed = 2500;
+  c.dribble = 1;
+  const std::size_t n = encode_ssl_sim(c, 4, buf);
+  ASSERT_TRUE(sim::decode_ssl_sim_control({buf.data(), n}, shm::Team::yellow, out, got, why)) << why;
+  ASSERT_EQ(got.count, 1U);
+  EXPECT_EQ(out[0].team, shm::Team::yellow);
+  EXPECT_EQ(out[0].id, 4U);
+  EXPECT_NEAR(out[0].command.vx, 600, 1e-3);
+  EXPECT_NEAR(out[0].command.vy, 150, 1e-3);
+  EXPECT_NEAR(out[0].command.omega, -0.5, 1e-6);
+  EXPECT_EQ(out[0].command.kick, shm::KickCommand::chip);
+  EXPECT_NEAR(out[0].command.kick_speed, 2500, 1e-2);
+  EXPECT_EQ(out[0].command.dribble, 1);
+  EXPECT_FALSE(out[0].global);
+  sslsim::RobotControl p;
+  auto* g = p.add_robot_commands();
+  g->set_id(1);
+  g->mutable_move_command()->mutable_global_velocity()->set_x(0.5F);
+  g->mutable_move_command()->mutable_global_velocity()->set_y(0);
+  g->mutable_move_command()->mutable_global_velocity()->set_angular(0);
+  auto* w = p.add_robot_commands();
+  w->set_id(2);
+  auto* wheels = w->mutable_move_command()->mutable_wheel_velocity();
+  wheels->set_front_right(1);
+  wheels->set_back_right(1);
+  wheels->set_back_left(1);
+  wheels->set_front_left(1);
+  const std::string bytes = p.SerializeAsString();
+  ASSERT_TRUE(sim::decode_ssl_sim_control({reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size()},
+                                          shm::Team::blue, out, got, why));
+  ASSERT_EQ(got.count, 2U);
+  EXPECT_TRUE(out[0].global);
+  EXPECT_NEAR(out[0].command.vx, 500, 1e-3);
+  EXPECT_TRUE(out[1].unsupported);
+  EXPECT_EQ(out[1].command.kind, shm::CommandKind::stop);
+  const unsigned char junk[] = {0x0a, 0x05, 0x10};
+  EXPECT_FALSE(sim::decode_ssl_sim_control({junk, sizeof junk}, shm::Team::blue, out, got, why));
+  EXPECT_EQ(why, "not a RobotControl (3 bytes that protobuf does not parse as one with its required fields)");
+}
+
 // A datagram that is not a grSim_Packet is refused, said with its size; more robot commands than
 // there is room for are all counted; speeds beyond any robot's (or not numbers) stay finite.
 TEST(GrSim, TheServedSimulatorRefusesWhatIsNotAPacketAndKeepsEverySpeedFinite) {
-  std::array<sim::GrSimRobotCommand, 2> out{};
-  sim::GrSimPacketCommands got;
+  std::array<sim::WireCommand, 2> out{};
+  sim::WireCommands got;
   std::string why;
   const unsigned char junk[] = {0x0a, 0x40, 0x01};
   EXPECT_FALSE(sim::decode_grsim_packet({junk, sizeof junk}, out, got, why));

@@ -22,7 +22,7 @@ archangel_fuzzer(fuzz_config_xml archangel::drivers)
 archangel_fuzzer(fuzz_ssl_packet archangel::drivers)
 archangel_fuzzer(fuzz_link_frames archangel::drivers)
 archangel_fuzzer(fuzz_sim_answer archangel::drivers archangel_protocols)
-archangel_fuzzer(fuzz_grsim_packet archangel::drivers archangel_protocols)
+archangel_fuzzer(fuzz_wire_commands archangel::drivers archangel_protocols)
 archangel_fuzzer(fuzz_recording archangel::drivers)
 archangel_fuzzer(fuzz_world_frames archangel::drivers)
 archangel_fuzzer(fuzz_perception archangel::drivers)
@@ -50,7 +50,7 @@ add_test(NAME fuzz_prepare_corpus
   COMMAND ${CMAKE_COMMAND} -E make_directory ${corpus}/behaviour_xml ${corpus}/table_file ${corpus}/table_seeds
           ${corpus}/behaviour_graph ${corpus}/config_xml ${corpus}/ssl_packet ${corpus}/ssl_seeds ${corpus}/link_frames
           ${corpus}/recording ${corpus}/recording_seeds ${corpus}/world_frames ${corpus}/frame_seeds
-          ${corpus}/status_report ${corpus}/sim_answer ${corpus}/grsim_packet ${corpus}/answer_seeds ${corpus}/perception ${corpus}/machine)
+          ${corpus}/status_report ${corpus}/sim_answer ${corpus}/wire_commands ${corpus}/answer_seeds ${corpus}/perception ${corpus}/machine)
 add_test(NAME fuzz_table_seeds
   COMMAND make_table_seeds ${PROJECT_SOURCE_DIR}/behaviours/library ${corpus}/table_seeds)
 add_test(NAME fuzz_ssl_seeds COMMAND make_ssl_seeds ${corpus}/ssl_seeds)
@@ -88,10 +88,11 @@ add_test(NAME fuzz_link_frames
 add_test(NAME fuzz_sim_answer
   COMMAND fuzz_sim_answer -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=2048
           ${corpus}/sim_answer ${corpus}/answer_seeds)
-# What `sim --serve` reads on grSim's command port, against protobuf's parser.
-add_test(NAME fuzz_grsim_packet
-  COMMAND fuzz_grsim_packet -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=2048
-          ${corpus}/grsim_packet ${corpus}/answer_seeds)
+# What `sim --serve` reads (grSim_Packet, RobotControl), against protobuf's parser; its seeds have a
+# first byte that chooses which (make_answer_seeds).
+add_test(NAME fuzz_wire_commands
+  COMMAND fuzz_wire_commands -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=2048
+          ${corpus}/wire_commands ${corpus}/answer_seeds)
 add_test(NAME fuzz_recording
   COMMAND fuzz_recording -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 -max_len=8192
           ${corpus}/recording ${corpus}/recording_seeds)
@@ -112,6 +113,6 @@ add_test(NAME fuzz_status_report
 add_test(NAME fuzz_machine
   COMMAND fuzz_machine -max_total_time=${fuzz_short_seconds} -timeout=10 -rss_limit_mb=2048 -print_final_stats=1
           -max_len=8192 ${corpus}/machine ${CMAKE_CURRENT_SOURCE_DIR}/seeds/machine)
-set_tests_properties(fuzz_behaviour_xml fuzz_behaviour_graph fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_sim_answer fuzz_grsim_packet fuzz_recording
+set_tests_properties(fuzz_behaviour_xml fuzz_behaviour_graph fuzz_table_file fuzz_config_xml fuzz_ssl_packet fuzz_link_frames fuzz_sim_answer fuzz_wire_commands fuzz_recording
                      fuzz_world_frames fuzz_perception fuzz_status_report fuzz_machine PROPERTIES
   FIXTURES_REQUIRED fuzz_corpus LABELS fuzz TIMEOUT ${fuzz_timeout})

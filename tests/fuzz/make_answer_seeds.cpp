@@ -1,6 +1,6 @@
 // Writes a seed corpus for fuzz_sim_answer: answers as a simulator sends them (feedback for a team's
 // robots, with and without the ball; errors with a code and a message; the custom feedback), built
-// with protobuf; grSim's robot status for a team; and grSim_Packet commands (fuzz_grsim_packet).
+// with protobuf; grSim's robot status for a team; and what a served simulator reads (fuzz_wire_commands).
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -45,8 +45,13 @@ int main(int argc, char** argv) {
     std::ofstream(std::string(argv[1]) + "/status-" + std::to_string(id) + ".bin", std::ios::binary)
         << status.SerializeAsString();
   }
-  // What a control PC sends grSim (fuzz_grsim_packet): a team's robot commands, moving, kicking
-  // flat and chipping, and a replacement.
+  // What a control PC sends a served simulator (fuzz_wire_commands: a first byte of 0, then a
+  // grSim_Packet; of 1, then a RobotControl): a team's robot commands, moving, kicking flat and
+  // chipping, and a replacement; the same over the SSL simulation protocol, with a global velocity
+  // and wheel velocities.
+  const auto wire = [&](const std::string& name, char which, const std::string& bytes) {
+    std::ofstream(std::string(argv[1]) + "/" + name + ".bin", std::ios::binary) << which << bytes;
+  };
   archangel::grsim::grSim_Packet packet;
   auto* commands = packet.mutable_commands();
   commands->set_timestamp(12.5);
@@ -61,12 +66,39 @@ int main(int argc, char** argv) {
     c->set_velangular(1.5F);
     c->set_spinner(id == 0);
     c->set_wheelsspeed(false);
-    std::ofstream(std::string(argv[1]) + "/packet-" + std::to_string(id) + ".bin", std::ios::binary)
-        << packet.SerializeAsString();
+    wire("packet-" + std::to_string(id), '\0', packet.SerializeAsString());
   }
   auto* ball = packet.mutable_replacement()->mutable_ball();
   ball->set_x(0.5);
   ball->set_y(-0.25);
-  std::ofstream(std::string(argv[1]) + "/packet-replacement.bin", std::ios::binary) << packet.SerializeAsString();
+  wire("packet-replacement", '\0', packet.SerializeAsString());
+  archangel::sslsim::RobotControl control;
+  for (std::uint32_t id = 0; id < 3; ++id) {
+    auto* c = control.add_robot_commands();
+    c->set_id(id);
+    auto* move = c->mutable_move_command();
+    if (id == 0) {
+      auto* v = move->mutable_local_velocity();
+      v->set_forward(0.8F);
+      v->set_left(-0.2F);
+      v->set_angular(1.5F);
+      c->set_kick_speed(4.0F);
+    } else if (id == 1) {
+      auto* v = move->mutable_global_velocity();
+      v->set_x(0.3F);
+      v->set_y(0.4F);
+      v->set_angular(-1.0F);
+      c->set_kick_speed(2.0F);
+      c->set_kick_angle(45.0F);
+    } else {
+      auto* w = move->mutable_wheel_velocity();
+      w->set_front_right(1);
+      w->set_back_right(1);
+      w->set_back_left(1);
+      w->set_front_left(1);
+      c->set_dribbler_speed(100.0F);
+    }
+    wire("control-" + std::to_string(id), '\1', control.SerializeAsString());
+  }
   return 0;
 }

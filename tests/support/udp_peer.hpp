@@ -11,16 +11,19 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace archangel::test {
 
 class UdpPeer {
  public:
-  UdpPeer() {
+  // On a free port of 127.0.0.1, or on `port` (throws when it is taken).
+  explicit UdpPeer(std::uint16_t port = 0) {
     fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
     if (fd_ < 0) throw std::runtime_error("UdpPeer: no socket");
     sockaddr_in a{};
     a.sin_family = AF_INET;
+    a.sin_port = htons(port);
     a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     socklen_t n = sizeof a;
     if (::bind(fd_, reinterpret_cast<const sockaddr*>(&a), sizeof a) != 0 ||
@@ -48,6 +51,14 @@ class UdpPeer {
   // To the sender of the last datagram received, from this peer's port.
   void answer(const std::string& bytes) {
     (void)::sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&from_), sizeof from_);
+  }
+  // To 127.0.0.1:`port`, from this peer's port.
+  void send_to(std::uint16_t port, std::string_view bytes) {
+    sockaddr_in to{};
+    to.sin_family = AF_INET;
+    to.sin_port = htons(port);
+    to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    (void)::sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to);
   }
   // The port the last datagram came from.
   [[nodiscard]] std::uint16_t from_port() const noexcept { return ntohs(from_.sin_port); }

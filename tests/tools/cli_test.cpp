@@ -9,10 +9,7 @@
 #include <fstream>
 #include <sstream>
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <signal.h>
-#include <sys/socket.h>
 #include <sys/utsname.h>
 #include <unistd.h>
 
@@ -21,6 +18,7 @@
 #include "run_process.hpp"
 #include "test_paths.hpp"
 #include "text_files.hpp"
+#include "udp_peer.hpp"
 
 namespace archangel::test {
 namespace {
@@ -762,23 +760,52 @@ TEST(Cli, TheServedSimulatorSaysWhatItCannotServe) {
   const auto recorded = cli({"sim", "--serve", "--record", "x.rec"});
   EXPECT_EQ(recorded.status, 2);
   EXPECT_NE(recorded.err.find("--serve runs the world only"), std::string::npos) << recorded.err;
-  const int other = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-  ASSERT_GE(other, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(::bind(other, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0);
-  socklen_t len = sizeof a;
-  ASSERT_EQ(::getsockname(other, reinterpret_cast<sockaddr*>(&a), &len), 0);
-  const std::string port = std::to_string(ntohs(a.sin_port));
+  const test::UdpPeer other;  // another program on the port
+  const std::string port = std::to_string(other.port());
   const auto taken = cli({"sim", "--serve", "--vision-to", "127.0.0.1:9", "--commands-port", port, "--seconds", "1"});
-  ::close(other);
   EXPECT_EQ(taken.status, 1);
   EXPECT_NE(taken.err.find("archangel sim: --serve: UDP port " + port +
                            " is taken (grSim, or another served simulator, listens there)"),
             std::string::npos)
       << taken.err;
   EXPECT_EQ(taken.out, "") << "no world ran";
+}
+
+// Garbage on the served simulator's ports (another program's datagrams) is counted and, on the SSL
+// simulation protocol's, answered with an error; none of it is logged (protobuf logs a message that
+// misses a required field when asked to), and the world runs on.
+TEST(Cli, GarbageOnTheServedSimulatorsPortsIsCountedNotLogged) {
+  // The ports: probed free (closed before the simulator binds them), the SSL pair consecutive.
+  const std::uint16_t commands = test::UdpPeer().port();
+  std::uint16_t ssl = 0;
+  for (int tries = 0; tries < 50 && ssl == 0; ++tries) {
+    const std::uint16_t port = test::UdpPeer().port();
+    try {
+      if (port < 65535) test::UdpPeer next(static_cast<std::uint16_t>(port + 1));
+      ssl = port < 65535 ? port : 0;
+    } catch (const std::runtime_error&) {
+    }
+  }
+  ASSERT_NE(ssl, 0);
+  test::UdpPeer sender;
+  // Field 1, empty: grSim's commands, or a RobotCommand, without their required fields.
+  const std::string junk("\x0a\x00", 2);
+  std::vector<test::WhileRunning> events;
+  for (int k = 0; k < 20; ++k) {
+    events.push_back({300 + 20 * k, [&](int) {
+                        sender.send_to(commands, junk);
+                        sender.send_to(ssl, junk);
+                      }});
+  }
+  const auto r = test::run_process({cli_path(), "sim", "--serve", "--vision-to", "127.0.0.1:9", "--commands-port",
+                                    std::to_string(commands), "--ssl-port", std::to_string(ssl), "--seconds", "1.5"},
+                                   events);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find("libprotobuf"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" 20 command datagrams (20 malformed), 0 robot commands taken"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("SSL simulation protocol: 20 datagrams (20 malformed), 20 answers sent"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.out.find("goal scoring: "), std::string::npos) << r.out;
 }
 
 // A disk that takes not even the header (`ulimit -f 0`): the file is removed, and the line at the end

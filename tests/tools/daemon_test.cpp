@@ -936,59 +936,115 @@ TEST_F(Daemon, ASerialBridgeThatDoesNotReadIsSaidAndItsStaleCommandsDiscarded) {
       << r.err;
 }
 
-// The control PC's own configuration (config/control-pc.xml: the grSim kind, its vision scale fitted
-// from the geometry packets) against `archangel sim --serve`, the goal-scoring world behind grSim's
-// protocol, over real UDP on 127.0.0.1: the daemon fits the served field at scale 1, drives the
-// striker, and the served challenge scores its goals.
-TEST_F(Daemon, TheControlPcsConfigurationScoresGoalsInTheServedSimulator) {
+// A free UDP port whose next port is free too (a served simulator takes a port per team).
+std::uint16_t free_port_pair() {
+  for (;;) {
+    const std::uint16_t port = free_port();
+    if (port == 65535) continue;
+    try {
+      drivers::UdpReceiver next(drivers::UdpEndpoint{"0.0.0.0", static_cast<std::uint16_t>(port + 1), "0.0.0.0"});
+      return port;
+    } catch (const std::runtime_error&) {
+    }
+  }
+}
+
+// `archangel sim --challenge goal_scoring_ssl --serve` for 20 s with `serve_args`, and beside it the
+// daemon on the control PC's own configuration (config/control-pc.xml: the grSim kind, its vision
+// scale fitted from the geometry packets), its vision on the served one's port and its striker's
+// <link> as `link` says; what each said.
+struct Served {
+  test::ProcessResult sim, daemon;
+};
+Served serve_control_pc(const fs::path& dir, const std::string& link, const std::vector<std::string>& serve_args) {
   const std::uint16_t vision_port = free_port();
-  const std::uint16_t commands_port = free_port();
-  const std::uint16_t status_port = free_port();
-  const std::string path = (dir_ / "served.xml").string();
+  const std::string path = (dir / "served.xml").string();
   std::ofstream(path) << R"(<archangel>
   <include file=")" << test::source_dir() << R"(/config/control-pc.xml"/>
   <vision source="udp" address="127.0.0.1" port=")" << vision_port << R"("/>
   <shm roudi="in_process" app_name="archangel_served"/>
   <robot name="striker">
-    <link type="grsim" address="127.0.0.1" port=")" << commands_port << R"(" status_port=")" << status_port << R"("/>
+    )" << link << R"(
   </robot>
 </archangel>
 )";
-  test::ProcessResult served;
-  std::thread serving([&] {
-    served = test::run_process({ARCHANGEL_CLI, "sim", "--challenge", "goal_scoring_ssl", "--serve", "--vision-to",
-                                "127.0.0.1:" + std::to_string(vision_port), "--commands-port",
-                                std::to_string(commands_port), "--status-port", std::to_string(status_port),
-                                "--seconds", "20", "--json"});
-  });
+  Served out;
+  std::vector<std::string> argv{ARCHANGEL_CLI, "sim", "--challenge", "goal_scoring_ssl", "--serve", "--vision-to",
+                                "127.0.0.1:" + std::to_string(vision_port), "--seconds", "20", "--json"};
+  argv.insert(argv.end(), serve_args.begin(), serve_args.end());
+  std::thread serving([&] { out.sim = test::run_process(argv); });
   DaemonRun run({ARCHANGEL_CLI, "run", "--config", path});
   const double up = run.wait_until_running();
   serving.join();
-  const test::ProcessResult& daemon = run.stop();
-  ASSERT_GT(up, 0.0) << daemon.err;
-  ASSERT_EQ(served.status, 0) << served.err;
-  ASSERT_EQ(daemon.status, 0) << daemon.err;
-  EXPECT_NE(daemon.err.find("vision: the vision field is 2740 x 1520 mm (geometry packet): fitted onto the behaviour "
-                            "field, 2740 x 1520 mm, at scale 1\n"),
+  out.daemon = run.stop();
+  EXPECT_GT(up, 0.0) << out.daemon.err;
+  return out;
+}
+
+// What both served runs show: the daemon fitted the served field at scale 1, and the striker scored
+// with every command taken; the wire's counts, SSL-Vision datagrams and robot commands.
+void expect_served_goals(const Served& s, std::smatch& wire) {
+  ASSERT_EQ(s.sim.status, 0) << s.sim.err;
+  ASSERT_EQ(s.daemon.status, 0) << s.daemon.err;
+  EXPECT_NE(s.daemon.err.find("vision: the vision field is 2740 x 1520 mm (geometry packet): fitted onto the behaviour "
+                              "field, 2740 x 1520 mm, at scale 1\n"),
             std::string::npos)
-      << daemon.err;
-  const auto score = nlohmann::json::parse(served.out, nullptr, false);
-  ASSERT_TRUE(score.is_object()) << served.out;
-  EXPECT_GE(score.value("goals", 0), 1) << served.out << served.err << daemon.err;
-  EXPECT_EQ(score.value("own_goals", -1), 0) << served.out;
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(served.err, m,
+      << s.daemon.err;
+  const auto score = nlohmann::json::parse(s.sim.out, nullptr, false);
+  ASSERT_TRUE(score.is_object()) << s.sim.out;
+  EXPECT_GE(score.value("goals", 0), 1) << s.sim.out << s.sim.err << s.daemon.err;
+  EXPECT_EQ(score.value("own_goals", -1), 0) << s.sim.out;
+  ASSERT_TRUE(std::regex_search(s.sim.err, wire,
                                 std::regex(R"(wire: (\d+) SSL-Vision datagrams sent \(0 refused\), (\d+) command )"
-                                           R"(datagrams \(0 malformed\), (\d+) robot commands taken, 0 for no robot )")))
-      << served.err;
-  EXPECT_GT(std::stoi(m[1].str()), 500) << "30 Hz for 20 s";
-  EXPECT_GT(std::stoi(m[3].str()), 500) << "the striker's commands, every 16 ms while it drives";
-  // The striker's ball contact, said back as grSim says it, and read by its link.
-  ASSERT_TRUE(std::regex_search(daemon.err, m,
+                                           R"(datagrams \(0 malformed\), (\d+) robot commands taken, 0 for no robot )"
+                                           R"(of the challenge, .*; SSL simulation protocol: (\d+) datagrams )"
+                                           R"(\(0 malformed\), (\d+) answers sent)")))
+      << s.sim.err;
+  EXPECT_GT(std::stoi(wire[1].str()), 500) << "30 Hz for 20 s";
+  EXPECT_GT(std::stoi(wire[3].str()), 500) << "the striker's commands, every 10 or 16 ms while it drives";
+}
+
+// The control PC's own configuration against `archangel sim --serve`, the goal-scoring world behind
+// grSim's protocol, over real UDP on 127.0.0.1: the daemon drives the striker, the served challenge
+// scores its goals, and the striker's ball contact comes back as grSim's robot status.
+TEST_F(Daemon, TheControlPcsConfigurationScoresGoalsInTheServedSimulator) {
+  const std::uint16_t commands_port = free_port();
+  const std::uint16_t status_port = free_port_pair();
+  const Served s = serve_control_pc(dir_,
+                                    R"(<link type="grsim" address="127.0.0.1" port=")" +
+                                        std::to_string(commands_port) + R"(" status_port=")" +
+                                        std::to_string(status_port) + R"("/>)",
+                                    {"--commands-port", std::to_string(commands_port), "--status-port",
+                                     std::to_string(status_port), "--ssl-port", "0"});
+  std::smatch m;
+  expect_served_goals(s, m);
+  EXPECT_EQ(m[4].str(), "0") << "no SSL simulation protocol";
+  ASSERT_TRUE(std::regex_search(s.daemon.err, m,
                                 std::regex("robot 'striker': grSim said its status (\\d+) times on UDP port " +
                                            std::to_string(status_port))))
-      << daemon.err;
-  EXPECT_GT(std::stoi(m[1].str()), 2) << daemon.err;
+      << s.daemon.err;
+  EXPECT_GT(std::stoi(m[1].str()), 2) << s.daemon.err;
+}
+
+// The same over the SSL simulation protocol (<link type="ssl_sim">, the ER-Force simulator's): each
+// RobotControl answered from the team's port, every answer taken by the link, no error.
+TEST_F(Daemon, TheControlPcsConfigurationScoresGoalsInTheServedSimulatorOverTheSslSimulationProtocol) {
+  const std::uint16_t ssl_port = free_port_pair();
+  const Served s = serve_control_pc(
+      dir_, R"(<link type="ssl_sim" address="127.0.0.1" port=")" + std::to_string(ssl_port) + R"(" interval_ms="10"/>)",
+      {"--commands-port", std::to_string(free_port()), "--ssl-port", std::to_string(ssl_port)});
+  std::smatch m;
+  expect_served_goals(s, m);
+  EXPECT_EQ(m[2].str(), "0") << "no grSim_Packet";
+  const int answers = std::stoi(m[5].str());
+  EXPECT_GT(answers, 500) << s.sim.err;
+  EXPECT_EQ(m[4].str(), m[5].str()) << "every datagram answered";
+  ASSERT_TRUE(std::regex_search(s.daemon.err, m,
+                                std::regex(R"(robot 'striker': (\d+) answers from the simulator on [^\n]*, 0 errors, )"
+                                           R"(0 malformed\n)")))
+      << s.daemon.err;
+  EXPECT_GT(std::stoi(m[1].str()), answers / 2) << "the link read them: " << s.daemon.err;
+  EXPECT_EQ(s.daemon.err.find("has answered none"), std::string::npos) << s.daemon.err;
 }
 
 // A configuration with one robot, 'striker' (blue 2, goal scoring), driven over the SSL simulation

@@ -58,6 +58,7 @@ struct SimArgs {
   std::string vision_to = "127.0.0.1:10020";
   std::uint16_t commands_port = 20011;
   std::uint16_t status_port = 30011;
+  std::uint16_t ssl_port = 10301;
 };
 
 // --record: the writer of a recording of control cycles for the challenge's robots (null without
@@ -184,7 +185,7 @@ int stopped_by(int signal, double seconds, double of) {
   return 128 + signal;
 }
 
-// --serve: the challenge's world in real time behind grSim's wire protocol, for a control PC's own
+// --serve: the challenge's world in real time behind grSim's and the SSL simulation protocol, for a control PC's own
 // configuration to drive over UDP; its score, and what came and went, at the end. Signals end it.
 int run_served(const SimArgs& a, const std::string& file, const config::SystemConfig& cfg) {
   drivers::sim::WireOptions o;
@@ -205,6 +206,7 @@ int run_served(const SimArgs& a, const std::string& file, const config::SystemCo
   o.vision = drivers::UdpEndpoint{a.vision_to.substr(0, colon), static_cast<std::uint16_t>(port), "0.0.0.0"};
   o.commands_port = a.commands_port;
   o.status_port = a.status_port;
+  o.ssl_port = a.ssl_port;
   o.seconds = a.seconds;
   rt::ShutdownSignals::block();
   int signal = 0;
@@ -213,12 +215,16 @@ int run_served(const SimArgs& a, const std::string& file, const config::SystemCo
     return signal != 0;
   };
   o.listening = [&](std::uint16_t commands) {
-    std::cerr << "archangel sim: serving " << a.challenge << " behind grSim's protocol: SSL-Vision to UDP "
+    std::cerr << "archangel sim: serving " << a.challenge << ": SSL-Vision to UDP "
               << o.vision.address << ":" << o.vision.port << ", grSim_Packet commands on UDP port " << commands
               << " (" << cfg.field.length << " x " << cfg.field.width << " mm field, origin at its centre)";
     if (o.status_port != 0) {
       std::cerr << "; robot status to the commands' sender at UDP port " << o.status_port << " (blue), "
                 << o.status_port + 1 << " (yellow)";
+    }
+    if (o.ssl_port != 0) {
+      std::cerr << "; SSL simulation protocol on UDP ports " << o.ssl_port << " (blue), " << o.ssl_port + 1
+                << " (yellow)";
     }
     std::cerr << "\n";
   };
@@ -492,14 +498,19 @@ void add_sim(CLI::App& app, Runner& run) {
                 "run at real speed with the real threads (control and sender threads, SCHED_FIFO when allowed); "
                 "SIGINT/SIGTERM stop every robot and print the statistics");
   cmd->add_flag("--serve", a->serve,
-                "run the challenge's world in real time behind grSim's protocol: SSL-Vision datagrams out, "
-                "grSim_Packet commands in, for a control PC's configuration (config/control-pc.xml) to drive");
+                "run the challenge's world in real time behind grSim's protocol and the SSL simulation protocol: "
+                "SSL-Vision datagrams out, grSim_Packet or RobotControl commands in, for a control PC's "
+                "configuration (config/control-pc.xml) to drive");
   cmd->add_option("--vision-to", a->vision_to, "--serve: where the SSL-Vision datagrams go (default 127.0.0.1:10020)");
   cmd->add_option("--commands-port", a->commands_port,
                   "--serve: the UDP port grSim_Packet commands come to (default 20011; 0: a free one, said)");
   cmd->add_option("--status-port", a->status_port,
                   "--serve: grSim's robot status goes to the commands' sender at this port for blue, the next for "
                   "yellow (default 30011; 0: not sent)")
+      ->check(CLI::Range(0, 65534));
+  cmd->add_option("--ssl-port", a->ssl_port,
+                  "--serve: the SSL simulation protocol's RobotControl comes to this UDP port for blue, the next "
+                  "for yellow, each answered (default 10301; 0: none)")
       ->check(CLI::Range(0, 65534));
   cmd->callback([a, &run] { run = [a] { return run_sim(*a); }; });
 }

@@ -21,6 +21,7 @@
 #include <archangel/rt/scheduler.hpp>
 
 #include "grsim_packet.pb.h"
+#include "ssl_simulation_robot_control.pb.h"
 #include "scorer.hpp"
 
 namespace archangel::drivers::sim {
@@ -75,6 +76,32 @@ void claim_port(std::uint16_t port) {
   }
 }
 
+// `bytes` as the protocol's message `m` (`what`: "a grSim_Packet"), with its required fields; else
+// false and why. ParsePartialFromArray and IsInitialized: ParseFromArray would log each datagram
+// that misses a required field on stderr, and a sender of garbage would fill the journal.
+template <typename Message>
+bool parse(std::span<const unsigned char> bytes, Message& m, const char* what, std::string& why) {
+  if (bytes.size() <= static_cast<std::size_t>(INT32_MAX) &&
+      m.ParsePartialFromArray(bytes.data(), static_cast<int>(bytes.size())) && m.IsInitialized()) {
+    return true;
+  }
+  why = std::string("not ") + what + " (" + std::to_string(bytes.size()) +
+        " bytes that protobuf does not parse as one with its required fields)";
+  return false;
+}
+
+// Where the next robot command of a datagram is kept, begun as a velocity command of (team, id);
+// null when `out` is full (the command is only counted).
+WireCommand* next_kept(std::span<WireCommand> out, const WireCommands& got, shm::Team team, std::uint32_t id) noexcept {
+  if (got.count >= out.size()) return nullptr;
+  WireCommand& c = out[got.count];
+  c = WireCommand{};
+  c.team = team;
+  c.id = id;
+  c.command.kind = shm::CommandKind::velocity;
+  return &c;
+}
+
 }  // namespace
 
 std::string WireStats::summary() const {
@@ -82,30 +109,23 @@ std::string WireStats::summary() const {
          " refused), " + std::to_string(command_datagrams) + " command datagrams (" + std::to_string(malformed) +
          " malformed), " + std::to_string(robot_commands) + " robot commands taken, " + std::to_string(unknown_robots) +
          " for no robot of the challenge, " + std::to_string(replacements) + " replacements not carried out, " +
-         std::to_string(status_sent) + " robot status datagrams sent";
+         std::to_string(status_sent) + " robot status datagrams sent; SSL simulation protocol: " +
+         std::to_string(ssl_datagrams) + " datagrams (" + std::to_string(ssl_malformed) + " malformed), " +
+         std::to_string(answers_sent) + " answers sent";
 }
 
-bool decode_grsim_packet(std::span<const unsigned char> bytes, std::span<GrSimRobotCommand> out,
-                         GrSimPacketCommands& got, std::string& why) {
-  got = GrSimPacketCommands{};
+bool decode_grsim_packet(std::span<const unsigned char> bytes, std::span<WireCommand> out,
+                         WireCommands& got, std::string& why) {
+  got = WireCommands{};
   grsim::grSim_Packet p;
-  if (bytes.size() > static_cast<std::size_t>(INT32_MAX) ||
-      !p.ParseFromArray(bytes.data(), static_cast<int>(bytes.size()))) {
-    why = "not a grSim_Packet (" + std::to_string(bytes.size()) +
-          " bytes that protobuf does not parse as one with its required fields)";
-    return false;
-  }
+  if (!parse(bytes, p, "a grSim_Packet", why)) return false;
   got.replacement = p.has_replacement();
   if (!p.has_commands()) return true;
   const auto& commands = p.commands();
   const shm::Team team = commands.isteamyellow() ? shm::Team::yellow : shm::Team::blue;
   for (const auto& rc : commands.robot_commands()) {
-    if (got.count < out.size()) {
-      GrSimRobotCommand& c = out[got.count];
-      c = GrSimRobotCommand{};
-      c.team = team;
-      c.id = rc.id();
-      c.command.kind = shm::CommandKind::velocity;
+    if (WireCommand* kept = next_kept(out, got, team, rc.id()); kept != nullptr) {
+      WireCommand& c = *kept;
       c.command.vx = sane(rc.veltangent()) * 1000.0F;
       c.command.vy = sane(rc.velnormal()) * 1000.0F;
       c.command.omega = sane(rc.velangular());
@@ -122,6 +142,41 @@ bool decode_grsim_packet(std::span<const unsigned char> bytes, std::span<GrSimRo
   return true;
 }
 
+bool decode_ssl_sim_control(std::span<const unsigned char> bytes, shm::Team team, std::span<WireCommand> out,
+                            WireCommands& got, std::string& why) {
+  got = WireCommands{};
+  sslsim::RobotControl p;
+  if (!parse(bytes, p, "a RobotControl", why)) return false;
+  for (const auto& rc : p.robot_commands()) {
+    if (WireCommand* kept = next_kept(out, got, team, rc.id()); kept != nullptr) {
+      WireCommand& c = *kept;
+      const auto& move = rc.move_command();
+      if (move.has_local_velocity()) {
+        c.command.vx = sane(move.local_velocity().forward()) * 1000.0F;
+        c.command.vy = sane(move.local_velocity().left()) * 1000.0F;
+        c.command.omega = sane(move.local_velocity().angular());
+      } else if (move.has_global_velocity()) {
+        c.global = true;
+        c.command.vx = sane(move.global_velocity().x()) * 1000.0F;
+        c.command.vy = sane(move.global_velocity().y()) * 1000.0F;
+        c.command.omega = sane(move.global_velocity().angular());
+      } else if (move.has_wheel_velocity()) {
+        c.unsupported = true;
+        c.command.kind = shm::CommandKind::stop;
+      }
+      // No move command: no velocity (the robot stands), as the command's other fields say.
+      const float speed = std::max(sane(rc.kick_speed()), 0.0F);
+      if (speed > 0) {
+        c.command.kick = sane(rc.kick_angle()) > 0 ? shm::KickCommand::chip : shm::KickCommand::flat;
+        c.command.kick_speed = speed * 1000.0F;
+      }
+      c.command.dribble = sane(rc.dribbler_speed()) > 0 ? 1 : 0;
+    }
+    ++got.count;
+  }
+  return true;
+}
+
 Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& options, WireStats& stats) {
   if (!cfg.challenge) throw std::runtime_error("the configuration has no <challenge>");
   stats = WireStats{};
@@ -132,6 +187,15 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
 
   claim_port(options.commands_port);
   UdpReceiver commands(UdpEndpoint{"0.0.0.0", options.commands_port, "0.0.0.0"});
+  // The SSL simulation protocol's ports, blue then yellow.
+  std::array<std::unique_ptr<UdpReceiver>, 2> ssl;
+  if (options.ssl_port != 0) {
+    for (std::uint16_t k = 0; k < 2; ++k) {
+      const auto port = static_cast<std::uint16_t>(options.ssl_port + k);
+      claim_port(port);
+      ssl[k] = std::make_unique<UdpReceiver>(UdpEndpoint{"0.0.0.0", port, "0.0.0.0"});
+    }
+  }
   UdpSender vision(options.vision);
   if (options.listening) options.listening(commands.port());
 
@@ -179,8 +243,29 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
     if (out.to->send(bytes.data(), bytes.size())) ++stats.status_sent;
   };
 
+  // A robot command into the simulator: which robot (-1: none of the challenge's controlled ones,
+  // counted), a global velocity turned into the robot's frame; a wheel-velocity command stops it.
+  const auto apply = [&](const WireCommand& w, std::int64_t now) -> std::ptrdiff_t {
+    const std::ptrdiff_t i = robot_of(w.team, w.id);
+    if (i < 0) {
+      ++stats.unknown_robots;
+      return i;
+    }
+    shm::Command c = w.command;
+    if (w.global) {
+      const auto [s, co] = behaviours::portable::sincos(sim.robots()[static_cast<std::size_t>(i)].body.theta);
+      c.vx = co * w.command.vx + s * w.command.vy;
+      c.vy = -s * w.command.vx + co * w.command.vy;
+    }
+    c.robot = static_cast<std::uint16_t>(i);
+    c.created_ns = now;
+    sim.command(static_cast<std::size_t>(i), c);
+    ++stats.robot_commands;
+    return i;
+  };
+
   std::array<unsigned char, 65536> datagram{};
-  std::array<GrSimRobotCommand, 32> taken{};
+  std::array<WireCommand, 32> taken{};
   std::vector<std::int64_t> next_geometry(8, 0);
   const auto end = static_cast<std::int64_t>(score.seconds * 1e9);
   const std::int64_t t0 = rt::monotonic_ns();
@@ -204,7 +289,7 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
       const UdpReceiver::Datagram g = commands.receive(datagram.data(), datagram.size(), 0);
       if (!g.ready) break;
       ++stats.command_datagrams;
-      GrSimPacketCommands got;
+      WireCommands got;
       if (g.truncated || !decode_grsim_packet(std::span<const unsigned char>(datagram.data(), g.size), taken, got, why)) {
         ++stats.malformed;
         continue;
@@ -223,19 +308,42 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
           out.from = g.from;
         }
       }
-      for (std::size_t k = 0; k < std::min(got.count, taken.size()); ++k) {
-        const std::ptrdiff_t i = robot_of(taken[k].team, taken[k].id);
-        if (i < 0) {
-          ++stats.unknown_robots;
-          continue;
-        }
-        shm::Command c = taken[k].command;
-        c.robot = static_cast<std::uint16_t>(i);
-        c.created_ns = now;
-        sim.command(static_cast<std::size_t>(i), c);
-        ++stats.robot_commands;
-      }
+      for (std::size_t k = 0; k < std::min(got.count, taken.size()); ++k) (void)apply(taken[k], now);
       stats.unknown_robots += got.count > taken.size() ? got.count - taken.size() : 0;
+    }
+    for (std::size_t team = 0; team < ssl.size(); ++team) {
+      if (!ssl[team]) continue;
+      for (;;) {
+        const UdpReceiver::Datagram g = ssl[team]->receive(datagram.data(), datagram.size(), 0);
+        if (!g.ready) break;
+        ++stats.ssl_datagrams;
+        WireCommands got;
+        sslsim::RobotControlResponse answer;
+        if (g.truncated || !decode_ssl_sim_control(std::span<const unsigned char>(datagram.data(), g.size),
+                                                   team == 1 ? shm::Team::yellow : shm::Team::blue, taken, got, why)) {
+          ++stats.ssl_malformed;
+          auto* e = answer.add_errors();
+          e->set_code("MALFORMED_CONTROL");
+          e->set_message(g.truncated ? "a datagram larger than 64 KiB" : why);
+        }
+        for (std::size_t k = 0; k < std::min(got.count, taken.size()); ++k) {
+          const std::ptrdiff_t i = apply(taken[k], now);
+          if (i < 0 || taken[k].unsupported) {
+            auto* e = answer.add_errors();
+            e->set_code(i < 0 ? "INVALID_ROBOT_ID" : "UNSUPPORTED_MOVE_COMMAND");
+            e->set_message(i < 0 ? "robot " + std::to_string(taken[k].id) + " of team " +
+                                       (team == 1 ? "yellow" : "blue") + " is not on the field"
+                                 : "wheel velocities are not simulated: send local or global velocities");
+            continue;
+          }
+          auto* f = answer.add_feedback();
+          f->set_id(taken[k].id);
+          f->set_dribbler_ball_contact(contact[static_cast<std::size_t>(i)]);
+        }
+        stats.unknown_robots += got.count > taken.size() ? got.count - taken.size() : 0;
+        const std::string bytes = answer.SerializeAsString();
+        if (ssl[team]->reply(g, bytes.data(), bytes.size())) ++stats.answers_sent;
+      }
     }
     sim.step();
     scorer.tick();

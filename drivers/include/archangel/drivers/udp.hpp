@@ -39,6 +39,9 @@ class UdpReceiver {
   };
   // Waits up to `timeout_ms` for one datagram.
   [[nodiscard]] Datagram receive(void* buffer, std::size_t capacity, int timeout_ms) noexcept;
+  // Sends a datagram back to where `to` came from, from this socket's port (as a simulator answers:
+  // the asker takes answers only from the address and port it sends to). False when refused.
+  [[nodiscard]] bool reply(const Datagram& to, const void* data, std::size_t size) noexcept;
   [[nodiscard]] std::uint16_t port() const noexcept { return port_; }  // the bound port (useful with port 0)
   [[nodiscard]] std::string describe() const;
 

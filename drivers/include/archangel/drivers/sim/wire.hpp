@@ -2,7 +2,8 @@
 // The field simulator behind grSim's wire protocol (`archangel sim --serve`): a challenge's world
 // stepped on the wall clock, its cameras' frames sent as SSL-Vision datagrams (detection, and
 // geometry with each camera's first frame and then once a second), and its robots driven by the
-// grSim_Packet commands that come to a UDP port. So a control PC's own configuration
+// grSim_Packet commands that come to a UDP port, or by the SSL simulation protocol's RobotControl
+// (the ER-Force simulator's) on a team's port. So a control PC's own configuration
 // (config/control-pc.xml: `archangel run`, or `archangel vision` and the daemon) runs closed-loop
 // on real UDP, without grSim, and the challenge scores what it did.
 //
@@ -29,6 +30,10 @@ struct WireOptions {
   // Where grSim's robot status goes, as grSim sends it: to the address the commands come from, at
   // this port for the blue team and the next for yellow (grSim's 30011, 30012); 0: not sent.
   std::uint16_t status_port = 30011;
+  // Where the SSL simulation protocol's RobotControl comes: this port for the blue team and the next
+  // for yellow (the ER-Force simulator's 10301, 10302); each is answered from its port with a
+  // RobotControlResponse (the robots' ball contact, an error for a robot that is not there). 0: none.
+  std::uint16_t ssl_port = 10301;
   double seconds = 0;                                 // 0: the challenge's own duration
   // Called every 10 s of the run with the score so far.
   std::function<void(double seconds, const Score&)> progress;
@@ -48,26 +53,38 @@ struct WireStats {
   std::uint64_t unknown_robots = 0;      // commands for a robot the challenge has not, or one that stands
   std::uint64_t replacements = 0;        // grSim_Replacement packets (not carried out: counted)
   std::uint64_t status_sent = 0;         // Robots_Status datagrams sent (a robot's ball contact changed)
+  std::uint64_t ssl_datagrams = 0;       // datagrams on the SSL simulation protocol's ports
+  std::uint64_t ssl_malformed = 0;       // of them, not a RobotControl
+  std::uint64_t answers_sent = 0;        // RobotControlResponse datagrams sent
   [[nodiscard]] std::string summary() const;
 };
 
-// One grSim robot command as the simulator takes it: body velocities in mm/s and rad/s (grSim's
-// m/s), a kick when kickspeedx or kickspeedz is above 0 (flat, or chip with a lift), the spinner
-// as the dribbler.
-struct GrSimRobotCommand {
+// One robot command from the wire as the simulator takes it: velocities in mm/s and rad/s (the
+// protocols' m/s), in the robot's frame (or, `global`, the field's: the simulator turns them into
+// the robot's), a kick by its type and speed, the dribbler on or off.
+struct WireCommand {
   shm::Team team = shm::Team::blue;
   std::uint32_t id = 0;
   shm::Command command;
+  bool global = false;       // SSL simulation protocol: MoveGlobalVelocity
+  bool unsupported = false;  // SSL simulation protocol: wheel velocities, which are not simulated
 };
-// What a datagram on grSim's command port holds: its robot commands (at most `out.size()` kept,
-// all counted in `count`) and whether it carried a replacement. False when it is not a
-// grSim_Packet (`why` says what is wrong).
-struct GrSimPacketCommands {
+// What a datagram holds: its robot commands (at most `out.size()` kept, all counted in `count`) and
+// whether it carried a replacement (grSim).
+struct WireCommands {
   std::size_t count = 0;
   bool replacement = false;
 };
-[[nodiscard]] bool decode_grsim_packet(std::span<const unsigned char> bytes, std::span<GrSimRobotCommand> out,
-                                       GrSimPacketCommands& got, std::string& why);
+// A datagram on grSim's command port: body velocities (veltangent, velnormal, velangular), a kick
+// when kickspeedx or kickspeedz is above 0 (flat, or chip with a lift), the spinner. False when it is
+// not a grSim_Packet (`why` says what is wrong).
+[[nodiscard]] bool decode_grsim_packet(std::span<const unsigned char> bytes, std::span<WireCommand> out,
+                                       WireCommands& got, std::string& why);
+// A datagram on a team's port of the SSL simulation protocol (RobotControl): local or global
+// velocities, kick_speed with kick_angle (degrees; above 0 a chip), dribbler_speed. False when it
+// is not a RobotControl (`why` says what is wrong).
+[[nodiscard]] bool decode_ssl_sim_control(std::span<const unsigned char> bytes, shm::Team team,
+                                          std::span<WireCommand> out, WireCommands& got, std::string& why);
 
 // Runs the challenge of `cfg` (it must hold a <challenge>) in real time behind the wire, until its
 // time or should_stop. Throws std::runtime_error when a socket cannot be opened (the port is taken).
