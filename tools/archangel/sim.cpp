@@ -187,7 +187,8 @@ int stopped_by(int signal, double seconds, double of) {
 
 // --serve: the challenge's world in real time behind grSim's and the SSL simulation protocol, for a control PC's own
 // configuration to drive over UDP; its score, and what came and went, at the end. Signals end it.
-int run_served(const SimArgs& a, const std::string& file, const config::SystemConfig& cfg) {
+int run_served(const SimArgs& a, const std::string& file, config::SystemConfig cfg) {
+  if (a.vision_hz != 0) cfg.simulation.vision_hz = a.vision_hz;
   drivers::sim::WireOptions o;
   const auto colon = a.vision_to.rfind(':');
   unsigned long port = 0;
