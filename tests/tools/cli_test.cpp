@@ -749,8 +749,8 @@ TEST(Cli, ARecordingCutByAFullDiskEndsWholeAndReplays) {
   fs::remove_all(dir);
 }
 
-// `sim --serve`: an address that is not ADDRESS:PORT and the lockstep run's outputs are usage
-// errors; a commands port another program listens on (grSim itself) is said, exit 1, before the
+// `sim --serve`: an address that is not ADDRESS:PORT, the lockstep run's outputs and seeds, and
+// --serve's options without it are usage errors; a commands port another program listens on (grSim itself) is said, exit 1, before the
 // world runs.
 TEST(Cli, TheServedSimulatorSaysWhatItCannotServe) {
   const auto bad = cli({"sim", "--serve", "--vision-to", "127.0.0.1"});
@@ -760,6 +760,12 @@ TEST(Cli, TheServedSimulatorSaysWhatItCannotServe) {
   const auto recorded = cli({"sim", "--serve", "--record", "x.rec"});
   EXPECT_EQ(recorded.status, 2);
   EXPECT_NE(recorded.err.find("--serve runs the world only"), std::string::npos) << recorded.err;
+  const auto seeds = cli({"sim", "--serve", "--seeds", "2"});
+  EXPECT_EQ(seeds.status, 2);
+  EXPECT_NE(seeds.err.find("--seeds runs lockstep without --realtime, --serve,"), std::string::npos) << seeds.err;
+  const auto lockstep = cli({"sim", "--vision-to", "127.0.0.1:5", "--seconds", "1"});
+  EXPECT_EQ(lockstep.status, 2) << "a --serve option without --serve: " << lockstep.err;
+  EXPECT_NE(lockstep.err.find("--vision-to requires --serve"), std::string::npos) << lockstep.err;
   const test::UdpPeer other;  // another program on the port
   const std::string port = std::to_string(other.port());
   const auto taken = cli({"sim", "--serve", "--vision-to", "127.0.0.1:9", "--commands-port", port, "--seconds", "1"});

@@ -54,7 +54,7 @@ struct SimArgs {
   std::uint32_t cameras = 0;  // 0: the configuration's
   bool realtime = false;
   std::uint32_t seeds = 0;  // --seeds: that many runs, from --seed on
-  bool serve = false;       // --serve: behind grSim's wire protocol
+  bool serve = false;       // --serve: behind grSim's and the SSL simulation protocol
   std::string vision_to = "127.0.0.1:10020";
   std::uint16_t commands_port = 20011;
   std::uint16_t status_port = 30011;
@@ -185,8 +185,9 @@ int stopped_by(int signal, double seconds, double of) {
   return 128 + signal;
 }
 
-// --serve: the challenge's world in real time behind grSim's and the SSL simulation protocol, for a control PC's own
-// configuration to drive over UDP; its score, and what came and went, at the end. Signals end it.
+// --serve: the challenge's world in real time behind grSim's and the SSL simulation protocol, for a
+// control PC's own configuration to drive over UDP; its score, and what came and went, at the end.
+// Signals end it.
 int run_served(const SimArgs& a, const std::string& file, config::SystemConfig cfg) {
   if (a.vision_hz != 0) cfg.simulation.vision_hz = a.vision_hz;
   drivers::sim::WireOptions o;
@@ -359,8 +360,8 @@ int run_sim(const SimArgs& a) {
   }
   if (a.cameras != 0) loaded.cfg.simulation.cameras = a.cameras;
   if (a.seeds > 0) {
-    if (a.realtime || !a.record.empty() || !a.trace.empty() || !a.svg.empty()) {
-      std::cerr << "archangel sim: --seeds runs lockstep without --realtime, --record, --trace or --svg\n";
+    if (a.realtime || a.serve || !a.record.empty() || !a.trace.empty() || !a.svg.empty()) {
+      std::cerr << "archangel sim: --seeds runs lockstep without --realtime, --serve, --record, --trace or --svg\n";
       return kExitUsage;
     }
     return run_seeds(a, loaded);
@@ -498,21 +499,25 @@ void add_sim(CLI::App& app, Runner& run) {
   cmd->add_flag("--realtime", a->realtime,
                 "run at real speed with the real threads (control and sender threads, SCHED_FIFO when allowed); "
                 "SIGINT/SIGTERM stop every robot and print the statistics");
-  cmd->add_flag("--serve", a->serve,
+  CLI::Option* serve = cmd->add_flag("--serve", a->serve,
                 "run the challenge's world in real time behind grSim's protocol and the SSL simulation protocol: "
                 "SSL-Vision datagrams out, grSim_Packet or RobotControl commands in, for a control PC's "
                 "configuration (config/control-pc.xml) to drive");
-  cmd->add_option("--vision-to", a->vision_to, "--serve: where the SSL-Vision datagrams go (default 127.0.0.1:10020)");
+  cmd->add_option("--vision-to", a->vision_to, "--serve: where the SSL-Vision datagrams go (default 127.0.0.1:10020)")
+      ->needs(serve);
   cmd->add_option("--commands-port", a->commands_port,
-                  "--serve: the UDP port grSim_Packet commands come to (default 20011; 0: a free one, said)");
+                  "--serve: the UDP port grSim_Packet commands come to (default 20011; 0: a free one, said)")
+      ->needs(serve);
   cmd->add_option("--status-port", a->status_port,
                   "--serve: grSim's robot status goes to the commands' sender at this port for blue, the next for "
                   "yellow (default 30011; 0: not sent)")
-      ->check(CLI::Range(0, 65534));
+      ->check(CLI::Range(0, 65534))
+      ->needs(serve);
   cmd->add_option("--ssl-port", a->ssl_port,
                   "--serve: the SSL simulation protocol's RobotControl comes to this UDP port for blue, the next "
                   "for yellow, each answered (default 10301; 0: none)")
-      ->check(CLI::Range(0, 65534));
+      ->check(CLI::Range(0, 65534))
+      ->needs(serve);
   cmd->callback([a, &run] { run = [a] { return run_sim(*a); }; });
 }
 

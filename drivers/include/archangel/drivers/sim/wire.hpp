@@ -1,5 +1,6 @@
 #pragma once
-// The field simulator behind grSim's wire protocol (`archangel sim --serve`): a challenge's world
+// The field simulator behind grSim's protocol and the SSL simulation protocol (`archangel sim
+// --serve`): a challenge's world
 // stepped on the wall clock, its cameras' frames sent as SSL-Vision datagrams (detection, and
 // geometry with each camera's first frame and then once a second), and its robots driven by the
 // grSim_Packet commands that come to a UDP port, or by the SSL simulation protocol's RobotControl
