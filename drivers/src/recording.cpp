@@ -528,9 +528,10 @@ bool RecordingWriter::close() {
   // All was flushed; a file system may still say at the close that it could not keep it (NFS, a
   // quota): then its end is not known to be whole.
   const bool closed = std::fclose(f_) == 0;
+  const int err = errno;
   f_ = nullptr;
   if (!closed && error_.empty()) {
-    error_ = rt::errno_message("cannot write recording " + path_, errno) + ": its end may not be on the disk";
+    error_ = rt::errno_message("cannot write recording " + path_, err) + ": its end may not be on the disk";
   }
   return closed && error_.empty();
 }
