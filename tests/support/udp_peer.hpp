@@ -69,4 +69,18 @@ class UdpPeer {
   sockaddr_in from_{};
 };
 
+// A free port of 127.0.0.1 whose next port is free too (a served simulator takes a port per team).
+inline std::uint16_t free_port_pair() {
+  for (int tries = 0; tries < 100; ++tries) {
+    const std::uint16_t port = UdpPeer().port();
+    if (port == 65535) continue;
+    try {
+      const UdpPeer next(static_cast<std::uint16_t>(port + 1));
+      return port;
+    } catch (const std::runtime_error&) {
+    }
+  }
+  throw std::runtime_error("free_port_pair: no two free ports side by side");
+}
+
 }  // namespace archangel::test

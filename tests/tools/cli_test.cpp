@@ -783,16 +783,7 @@ TEST(Cli, TheServedSimulatorSaysWhatItCannotServe) {
 TEST(Cli, GarbageOnTheServedSimulatorsPortsIsCountedNotLogged) {
   // The ports: probed free (closed before the simulator binds them), the SSL pair consecutive.
   const std::uint16_t commands = test::UdpPeer().port();
-  std::uint16_t ssl = 0;
-  for (int tries = 0; tries < 50 && ssl == 0; ++tries) {
-    const std::uint16_t port = test::UdpPeer().port();
-    try {
-      if (port < 65535) test::UdpPeer next(static_cast<std::uint16_t>(port + 1));
-      ssl = port < 65535 ? port : 0;
-    } catch (const std::runtime_error&) {
-    }
-  }
-  ASSERT_NE(ssl, 0);
+  const std::uint16_t ssl = test::free_port_pair();
   test::UdpPeer sender;
   // Field 1, empty: grSim's commands, or a RobotCommand, without their required fields.
   const std::string junk("\x0a\x00", 2);

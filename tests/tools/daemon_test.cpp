@@ -936,19 +936,6 @@ TEST_F(Daemon, ASerialBridgeThatDoesNotReadIsSaidAndItsStaleCommandsDiscarded) {
       << r.err;
 }
 
-// A free UDP port whose next port is free too (a served simulator takes a port per team).
-std::uint16_t free_port_pair() {
-  for (;;) {
-    const std::uint16_t port = free_port();
-    if (port == 65535) continue;
-    try {
-      drivers::UdpReceiver next(drivers::UdpEndpoint{"0.0.0.0", static_cast<std::uint16_t>(port + 1), "0.0.0.0"});
-      return port;
-    } catch (const std::runtime_error&) {
-    }
-  }
-}
-
 // `archangel sim --challenge goal_scoring_ssl --serve` for 20 s with `serve_args`, and beside it the
 // daemon on the control PC's own configuration (config/control-pc.xml: the grSim kind, its vision
 // scale fitted from the geometry packets), its vision on the served one's port and its striker's
@@ -1009,7 +996,7 @@ void expect_served_goals(const Served& s, std::smatch& wire) {
 // scores its goals, and the striker's ball contact comes back as grSim's robot status.
 TEST_F(Daemon, TheControlPcsConfigurationScoresGoalsInTheServedSimulator) {
   const std::uint16_t commands_port = free_port();
-  const std::uint16_t status_port = free_port_pair();
+  const std::uint16_t status_port = test::free_port_pair();
   const Served s = serve_control_pc(dir_,
                                     R"(<link type="grsim" address="127.0.0.1" port=")" +
                                         std::to_string(commands_port) + R"(" status_port=")" +
@@ -1029,7 +1016,7 @@ TEST_F(Daemon, TheControlPcsConfigurationScoresGoalsInTheServedSimulator) {
 // The same over the SSL simulation protocol (<link type="ssl_sim">, the ER-Force simulator's): each
 // RobotControl answered from the team's port, every answer taken by the link, no error.
 TEST_F(Daemon, TheControlPcsConfigurationScoresGoalsInTheServedSimulatorOverTheSslSimulationProtocol) {
-  const std::uint16_t ssl_port = free_port_pair();
+  const std::uint16_t ssl_port = test::free_port_pair();
   const Served s = serve_control_pc(
       dir_, R"(<link type="ssl_sim" address="127.0.0.1" port=")" + std::to_string(ssl_port) + R"(" interval_ms="10"/>)",
       {"--commands-port", std::to_string(free_port()), "--ssl-port", std::to_string(ssl_port)});

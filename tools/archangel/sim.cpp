@@ -185,6 +185,16 @@ int stopped_by(int signal, double seconds, double of) {
   return 128 + signal;
 }
 
+// The progress line (--progress, or on a terminal without --json), none otherwise: on a terminal it
+// rewrites itself; into a file or pipe it is one line each.
+std::function<void(double, const drivers::sim::Score&)> progress_line(const SimArgs& a, bool terminal) {
+  if (!a.progress && (a.json || !terminal)) return {};
+  return [terminal](double t, const drivers::sim::Score& s) {
+    std::fprintf(stderr, terminal ? "\r[%6.0f s] %s\033[K" : "[%6.0f s] %s\n", t, s.summary().c_str());
+    std::fflush(stderr);
+  };
+}
+
 // --serve: the challenge's world in real time behind grSim's and the SSL simulation protocol, for a
 // control PC's own configuration to drive over UDP; its score, and what came and went, at the end.
 // Signals end it.
@@ -231,12 +241,7 @@ int run_served(const SimArgs& a, const std::string& file, config::SystemConfig c
     std::cerr << "\n";
   };
   const bool terminal = isatty(STDERR_FILENO) != 0;
-  if (a.progress || (!a.json && terminal)) {
-    o.progress = [terminal](double t, const drivers::sim::Score& s) {
-      std::fprintf(stderr, terminal ? "\r[%6.0f s] %s\033[K" : "[%6.0f s] %s\n", t, s.summary().c_str());
-      std::fflush(stderr);
-    };
-  }
+  o.progress = progress_line(a, terminal);
   drivers::sim::WireStats stats;
   drivers::sim::Score score;
   try {
@@ -377,15 +382,8 @@ int run_sim(const SimArgs& a) {
   const std::string& file = loaded.file;
   config::SystemConfig* cfg = &loaded.cfg;
   const behaviours::Table* table = &loaded.table;
-  // On a terminal the progress line rewrites itself; into a file or pipe it is one line each.
   const bool terminal = isatty(STDERR_FILENO) != 0;
-  std::function<void(double, const drivers::sim::Score&)> progress;
-  if (a.progress || (!a.json && terminal)) {
-    progress = [terminal](double t, const drivers::sim::Score& s) {
-      std::fprintf(stderr, terminal ? "\r[%6.0f s] %s\033[K" : "[%6.0f s] %s\n", t, s.summary().c_str());
-      std::fflush(stderr);
-    };
-  }
+  const auto progress = progress_line(a, terminal);
   if (a.realtime) {
     if (!a.trace.empty() || !a.svg.empty()) {
       std::cerr << "archangel sim: " << (a.trace.empty() ? "--svg" : "--trace")
