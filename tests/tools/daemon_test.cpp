@@ -980,7 +980,9 @@ void expect_served_goals(const Served& s, std::smatch& wire) {
   const auto score = nlohmann::json::parse(s.sim.out, nullptr, false);
   ASSERT_TRUE(score.is_object()) << s.sim.out;
   EXPECT_GE(score.value("goals", 0), 1) << s.sim.out << s.sim.err << s.daemon.err;
-  EXPECT_EQ(score.value("own_goals", -1), 0) << s.sim.out;
+  // A real-time run is not the lockstep one: an own goal can happen (the ssl kind has about one in
+  // 1 200 s of lockstep play; one came in a 20 s run under TSan in CI). The striker scores more.
+  EXPECT_GT(score.value("goals", 0), score.value("own_goals", 0)) << s.sim.out;
   ASSERT_TRUE(std::regex_search(s.sim.err, wire,
                                 std::regex(R"(wire: (\d+) SSL-Vision datagrams sent \(0 refused\), (\d+) command )"
                                            R"(datagrams \(0 malformed\), (\d+) robot commands taken, 0 for no robot )"
