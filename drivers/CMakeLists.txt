@@ -7,7 +7,7 @@ find_package(Protobuf REQUIRED)
 # The wire protocols' messages (SSL-Vision, grSim, the SSL simulation protocol), generated from the project's own .proto files.
 add_library(archangel_protocols STATIC
   proto/ssl_vision_detection.proto proto/ssl_vision_geometry.proto proto/ssl_vision_wrapper.proto
-  proto/grsim_packet.proto proto/ssl_simulation_robot_control.proto)
+  proto/grsim_packet.proto proto/ssl_simulation_robot_control.proto proto/ssl_simulation_control.proto)
 protobuf_generate(TARGET archangel_protocols LANGUAGE cpp APPEND_PATH IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/proto
                   PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR}/proto)
 target_include_directories(archangel_protocols PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/proto)

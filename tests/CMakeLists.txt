@@ -110,7 +110,7 @@ archangel_test(drivers_tests unit drivers/perception_test.cpp drivers/simulator_
 target_link_libraries(drivers_tests PRIVATE archangel::drivers nlohmann_json::nlohmann_json)
 
 # Robot links against real UDP and pty pairs; counts allocations of the writes.
-archangel_test(links_tests unit drivers/links_test.cpp support/alloc_counter.cpp)
+archangel_test(links_tests unit drivers/links_test.cpp drivers/wire_test.cpp support/alloc_counter.cpp)
 target_link_libraries(links_tests PRIVATE archangel::drivers archangel_protocols)
 
 archangel_test(rt_tests unit rt/controller_test.cpp rt/histogram_test.cpp rt/scheduler_test.cpp rt/queue_test.cpp

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "grsim_packet.pb.h"
+#include "ssl_simulation_control.pb.h"
 #include "ssl_simulation_robot_control.pb.h"
 
 int main(int argc, char** argv) {
@@ -46,8 +47,8 @@ int main(int argc, char** argv) {
         << status.SerializeAsString();
   }
   // What a control PC sends a served simulator (fuzz_wire_commands: a first byte of 0, then a
-  // grSim_Packet; of 1, then a RobotControl): a team's robot commands, moving, kicking flat and
-  // chipping, and a replacement; the same over the SSL simulation protocol, with a global velocity
+  // grSim_Packet; of 1, then a RobotControl; of 2, then a SimulatorCommand): a team's robot commands, moving, kicking flat and
+  // chipping, and a replacement of the ball and a robot; the same over the SSL simulation protocol, with a global velocity
   // and wheel velocities.
   const auto wire = [&](const std::string& name, char which, const std::string& bytes) {
     std::ofstream(std::string(argv[1]) + "/" + name + ".bin", std::ios::binary) << which << bytes;
@@ -71,6 +72,14 @@ int main(int argc, char** argv) {
   auto* ball = packet.mutable_replacement()->mutable_ball();
   ball->set_x(0.5);
   ball->set_y(-0.25);
+  ball->set_vx(1.0);
+  auto* placed = packet.mutable_replacement()->add_robots();
+  placed->set_x(-1.0);
+  placed->set_y(0.3);
+  placed->set_dir(135);
+  placed->set_id(1);
+  placed->set_yellowteam(true);
+  placed->set_turnon(true);
   wire("packet-replacement", '\0', packet.SerializeAsString());
   archangel::sslsim::RobotControl control;
   for (std::uint32_t id = 0; id < 3; ++id) {
@@ -100,5 +109,27 @@ int main(int argc, char** argv) {
     }
     wire("control-" + std::to_string(id), '\1', control.SerializeAsString());
   }
+  // The control port's SimulatorCommand: the ball's teleport, a robot's of each team (one with a
+  // velocity, one taken off the field), a simulation speed; and a configuration.
+  archangel::sslsim::SimulatorCommand command;
+  auto* teleport_ball = command.mutable_control()->mutable_teleport_ball();
+  teleport_ball->set_x(0.2F);
+  teleport_ball->set_vy(-1.0F);
+  auto* blue = command.mutable_control()->add_teleport_robot();
+  blue->mutable_id()->set_id(2);
+  blue->mutable_id()->set_team(archangel::sslsim::BLUE);
+  blue->set_x(-0.5F);
+  blue->set_y(0.1F);
+  blue->set_orientation(1.0F);
+  blue->set_v_x(0.5F);
+  auto* yellow = command.mutable_control()->add_teleport_robot();
+  yellow->mutable_id()->set_id(1);
+  yellow->mutable_id()->set_team(archangel::sslsim::YELLOW);
+  yellow->set_present(false);
+  command.mutable_control()->set_simulation_speed(1.0F);
+  wire("simulator-command", '\2', command.SerializeAsString());
+  archangel::sslsim::SimulatorCommand config;
+  config.mutable_config();
+  wire("simulator-config", '\2', config.SerializeAsString());
   return 0;
 }

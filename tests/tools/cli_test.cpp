@@ -778,29 +778,37 @@ TEST(Cli, TheServedSimulatorSaysWhatItCannotServe) {
 }
 
 // Garbage on the served simulator's ports (another program's datagrams) is counted and, on the SSL
-// simulation protocol's, answered with an error; none of it is logged (protobuf logs a message that
+// simulation protocol's (its teams' and its control port), answered with an error; none of it is logged (protobuf logs a message that
 // misses a required field when asked to), and the world runs on.
 TEST(Cli, GarbageOnTheServedSimulatorsPortsIsCountedNotLogged) {
   // The ports: probed free (closed before the simulator binds them), the SSL pair consecutive.
   const std::uint16_t commands = test::UdpPeer().port();
   const std::uint16_t ssl = test::free_port_pair();
+  const std::uint16_t control = test::UdpPeer().port();
   test::UdpPeer sender;
   // Field 1, empty: grSim's commands, or a RobotCommand, without their required fields.
   const std::string junk("\x0a\x00", 2);
+  // Field 1 holding a teleported robot without its required id (an empty SimulatorControl would be a
+  // SimulatorCommand that asks nothing).
+  const std::string control_junk("\x0a\x02\x12\x00", 4);
   std::vector<test::WhileRunning> events;
   for (int k = 0; k < 20; ++k) {
     events.push_back({300 + 20 * k, [&](int) {
                         sender.send_to(commands, junk);
                         sender.send_to(ssl, junk);
+                        sender.send_to(control, control_junk);
                       }});
   }
   const auto r = test::run_process({cli_path(), "sim", "--serve", "--vision-to", "127.0.0.1:9", "--commands-port",
-                                    std::to_string(commands), "--ssl-port", std::to_string(ssl), "--seconds", "1.5"},
+                                    std::to_string(commands), "--ssl-port", std::to_string(ssl), "--control-port",
+                                    std::to_string(control), "--seconds", "1.5"},
                                    events);
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_EQ(r.err.find("libprotobuf"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find(" 20 command datagrams (20 malformed), 0 robot commands taken"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("SSL simulation protocol: 20 datagrams (20 malformed), 20 answers sent"), std::string::npos)
+  EXPECT_NE(r.err.find("SSL simulation protocol: 20 datagrams (20 malformed), 20 answers sent; simulator control: 20 "
+                       "datagrams (20 malformed), 0 teleports (0 refused), 20 answers sent"),
+            std::string::npos)
       << r.err;
   EXPECT_NE(r.out.find("goal scoring: "), std::string::npos) << r.out;
 }

@@ -957,7 +957,8 @@ Served serve_control_pc(const fs::path& dir, const std::string& link, const std:
 )";
   Served out;
   std::vector<std::string> argv{ARCHANGEL_CLI, "sim", "--challenge", "goal_scoring_ssl", "--serve", "--vision-to",
-                                "127.0.0.1:" + std::to_string(vision_port), "--seconds", "20", "--json"};
+                                "127.0.0.1:" + std::to_string(vision_port), "--seconds", "20", "--json",
+                                "--control-port", "0"};
   argv.insert(argv.end(), serve_args.begin(), serve_args.end());
   std::thread serving([&] { out.sim = test::run_process(argv); });
   DaemonRun run({ARCHANGEL_CLI, "run", "--config", path});
@@ -995,7 +996,7 @@ void expect_served_goals(const Served& s, std::smatch& wire) {
 
 // The control PC's own configuration against `archangel sim --serve`, the goal-scoring world behind
 // grSim's protocol, over real UDP on 127.0.0.1: the daemon drives the striker, the served challenge
-// scores its goals, and the striker's ball contact comes back as grSim's robot status.
+// scores its goals, and the striker's ball contact and kicks come back as grSim's robot status.
 TEST_F(Daemon, TheControlPcsConfigurationScoresGoalsInTheServedSimulator) {
   const std::uint16_t commands_port = free_port();
   const std::uint16_t status_port = test::free_port_pair();
@@ -1010,9 +1011,10 @@ TEST_F(Daemon, TheControlPcsConfigurationScoresGoalsInTheServedSimulator) {
   EXPECT_EQ(m[4].str(), "0") << "no SSL simulation protocol";
   ASSERT_TRUE(std::regex_search(s.daemon.err, m,
                                 std::regex("robot 'striker': grSim said its status (\\d+) times on UDP port " +
-                                           std::to_string(status_port))))
+                                           std::to_string(status_port) + " \\(flat kicks (\\d+), chips 0")))
       << s.daemon.err;
   EXPECT_GT(std::stoi(m[1].str()), 2) << s.daemon.err;
+  EXPECT_GE(std::stoi(m[2].str()), 1) << "the striker kicked for its goals, and the status said so: " << s.daemon.err;
 }
 
 // The same over the SSL simulation protocol (<link type="ssl_sim">, the ER-Force simulator's): each

@@ -59,6 +59,7 @@ struct SimArgs {
   std::uint16_t commands_port = 20011;
   std::uint16_t status_port = 30011;
   std::uint16_t ssl_port = 10301;
+  std::uint16_t control_port = 10300;
 };
 
 // --record: the writer of a recording of control cycles for the challenge's robots (null without
@@ -219,6 +220,7 @@ int run_served(const SimArgs& a, const std::string& file, config::SystemConfig c
   o.commands_port = a.commands_port;
   o.status_port = a.status_port;
   o.ssl_port = a.ssl_port;
+  o.control_port = a.control_port;
   o.seconds = a.seconds;
   rt::ShutdownSignals::block();
   int signal = 0;
@@ -238,6 +240,7 @@ int run_served(const SimArgs& a, const std::string& file, config::SystemConfig c
       std::cerr << "; SSL simulation protocol on UDP ports " << o.ssl_port << " (blue), " << o.ssl_port + 1
                 << " (yellow)";
     }
+    if (o.control_port != 0) std::cerr << "; its simulator control on UDP port " << o.control_port;
     std::cerr << "\n";
   };
   const bool terminal = isatty(STDERR_FILENO) != 0;
@@ -515,6 +518,10 @@ void add_sim(CLI::App& app, Runner& run) {
                   "--serve: the SSL simulation protocol's RobotControl comes to this UDP port for blue, the next "
                   "for yellow, each answered (default 10301; 0: none)")
       ->check(CLI::Range(0, 65534))
+      ->needs(serve);
+  cmd->add_option("--control-port", a->control_port,
+                  "--serve: the SSL simulation protocol's SimulatorCommand (teleports of the ball and the robots) "
+                  "comes to this UDP port, each answered (default 10300; 0: none)")
       ->needs(serve);
   cmd->callback([a, &run] { run = [a] { return run_sim(*a); }; });
 }

@@ -328,10 +328,13 @@ void Simulator::step_ball(float dt) noexcept {
     }
     const auto [hs, hc] = behaviours::portable::sincos(body.theta);
     const Vec heading{hc, hs};
-    if (rb.kind.kicker && rb.command.kick != shm::KickCommand::none && dist < min + 20.0F && dist > 1e-3F &&
-        dot(d * (1.0F / dist), heading) > 0.87F) {
+    const bool kicks = rb.kind.kicker && rb.command.kick != shm::KickCommand::none && dist < min + 20.0F &&
+                       dist > 1e-3F && dot(d * (1.0F / dist), heading) > 0.87F;
+    if (kicks) {
       b.v = heading * std::min(rb.command.kick_speed, kMaxBallSpeed) + body.v;
+      if (!rb.kicking) ++(rb.command.kick == shm::KickCommand::chip ? rb.chip_kicks : rb.flat_kicks);
     }
+    rb.kicking = kicks;
     if (dist >= min) continue;
     const Vec n = dist > 1e-3F ? d * (1.0F / dist) : heading;
     b.p = body.p + n * min;

@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <array>
-#include <memory>
 #include <cmath>
+#include <functional>
+#include <memory>
+#include <numbers>
 #include <stdexcept>
 #include <vector>
 
@@ -21,6 +23,7 @@
 #include <archangel/rt/scheduler.hpp>
 
 #include "grsim_packet.pb.h"
+#include "ssl_simulation_control.pb.h"
 #include "ssl_simulation_robot_control.pb.h"
 #include "scorer.hpp"
 
@@ -31,6 +34,31 @@ namespace {
 // A speed from the wire as the simulator takes it: one that is not finite is 0, and none is
 // taken beyond +-100 (m/s, rad/s: far beyond any robot's), so that in mm/s it stays finite.
 float sane(float v) noexcept { return std::isfinite(v) ? std::clamp(v, -100.0F, 100.0F) : 0.0F; }
+float sane(double v) noexcept { return std::isfinite(v) ? static_cast<float>(std::clamp(v, -100.0, 100.0)) : 0.0F; }
+
+// A replacement's position (m) in mm; beyond a kilometre, or not a number, NaN: off any field, so
+// the simulator refuses it (and the cast to float stays defined).
+float placed_mm(double m) noexcept {
+  return std::isfinite(m) && std::fabs(m) <= 1000.0 ? static_cast<float>(m * 1000.0) : std::nanf("");
+}
+// An angle from the wire (grSim's `dir`, degrees: `full_turn` 360; the simulation protocol's
+// orientation, rad: 2 pi) in rad, in [-pi, pi]; NaN when it is not a number, or so large that its
+// turn would be only rounding.
+float placed_angle(double angle, double full_turn) noexcept {
+  if (!std::isfinite(angle) || std::fabs(angle) > 1e9) return std::nanf("");
+  return static_cast<float>(std::remainder(angle, full_turn) * (2 * std::numbers::pi / full_turn));
+}
+
+// The ball's placement from grSim's BallReplacement or the simulation protocol's TeleportBall
+// (the same fields: x, y, vx, vy).
+template <typename Ball>
+void place_ball_from(const Ball& b, WireBallPlacement& out) noexcept {
+  out.given = true;
+  if (b.has_x()) out.x = placed_mm(static_cast<double>(b.x()));
+  if (b.has_y()) out.y = placed_mm(static_cast<double>(b.y()));
+  if (b.has_vx()) out.vx = sane(b.vx()) * 1000.0F;
+  if (b.has_vy()) out.vy = sane(b.vy()) * 1000.0F;
+}
 
 // The field's geometry goes with a camera's first frame and then at least once a second (grSim
 // sends it every 120 frames, 2 s at 60 Hz: a control PC that starts later waits that long).
@@ -108,10 +136,14 @@ std::string WireStats::summary() const {
   return "wire: " + std::to_string(vision_sent) + " SSL-Vision datagrams sent (" + std::to_string(vision_failed) +
          " refused), " + std::to_string(command_datagrams) + " command datagrams (" + std::to_string(malformed) +
          " malformed), " + std::to_string(robot_commands) + " robot commands taken, " + std::to_string(unknown_robots) +
-         " for no robot of the challenge, " + std::to_string(replacements) + " replacements not carried out, " +
+         " for no robot of the challenge, " + std::to_string(replacements) + " replacements (" +
+         std::to_string(placements_refused) + " placements refused), " +
          std::to_string(status_sent) + " robot status datagrams sent; SSL simulation protocol: " +
          std::to_string(ssl_datagrams) + " datagrams (" + std::to_string(ssl_malformed) + " malformed), " +
-         std::to_string(answers_sent) + " answers sent";
+         std::to_string(answers_sent) + " answers sent; simulator control: " + std::to_string(control_datagrams) +
+         " datagrams (" + std::to_string(control_malformed) + " malformed), " + std::to_string(teleports) +
+         " teleports (" + std::to_string(teleports_refused) + " refused), " + std::to_string(control_answers) +
+         " answers sent";
 }
 
 bool decode_grsim_packet(std::span<const unsigned char> bytes, std::span<WireCommand> out,
@@ -120,6 +152,24 @@ bool decode_grsim_packet(std::span<const unsigned char> bytes, std::span<WireCom
   grsim::grSim_Packet p;
   if (!parse(bytes, p, "a grSim_Packet", why)) return false;
   got.replacement = p.has_replacement();
+  if (got.replacement) {
+    const auto& r = p.replacement();
+    WirePlacements& placed = got.placed;
+    if (r.has_ball()) place_ball_from(r.ball(), placed.ball);
+    for (const auto& rr : r.robots()) {
+      if (placed.robot_count < placed.robots.size()) {
+        WireRobotPlacement& w = placed.robots[placed.robot_count];
+        w = WireRobotPlacement{};
+        w.team = rr.yellowteam() ? shm::Team::yellow : shm::Team::blue;
+        w.id = rr.id();
+        w.x = placed_mm(rr.x());
+        w.y = placed_mm(rr.y());
+        w.theta = placed_angle(rr.dir(), 360);
+        w.turn_off = rr.has_turnon() && !rr.turnon();
+      }
+      ++placed.robot_count;
+    }
+  }
   if (!p.has_commands()) return true;
   const auto& commands = p.commands();
   const shm::Team team = commands.isteamyellow() ? shm::Team::yellow : shm::Team::blue;
@@ -177,6 +227,36 @@ bool decode_ssl_sim_control(std::span<const unsigned char> bytes, shm::Team team
   return true;
 }
 
+bool decode_ssl_sim_command(std::span<const unsigned char> bytes, WireControl& got, std::string& why) {
+  got = WireControl{};
+  sslsim::SimulatorCommand p;
+  if (!parse(bytes, p, "a SimulatorCommand", why)) return false;
+  got.config = p.has_config();
+  if (!p.has_control()) return true;
+  const auto& c = p.control();
+  got.simulation_speed = c.has_simulation_speed();
+  WirePlacements& placed = got.placed;
+  if (c.has_teleport_ball()) place_ball_from(c.teleport_ball(), placed.ball);
+  for (const auto& t : c.teleport_robot()) {
+    if (placed.robot_count < placed.robots.size()) {
+      WireRobotPlacement& w = placed.robots[placed.robot_count];
+      w = WireRobotPlacement{};
+      if (t.id().team() == sslsim::YELLOW) w.team = shm::Team::yellow;
+      if (t.id().team() == sslsim::BLUE) w.team = shm::Team::blue;
+      w.id = t.id().id();
+      if (t.has_x()) w.x = placed_mm(static_cast<double>(t.x()));
+      if (t.has_y()) w.y = placed_mm(static_cast<double>(t.y()));
+      if (t.has_orientation()) w.theta = placed_angle(static_cast<double>(t.orientation()), 2 * std::numbers::pi);
+      w.vx = sane(t.v_x()) * 1000.0F;
+      w.vy = sane(t.v_y()) * 1000.0F;
+      w.omega = sane(t.v_angular());
+      w.turn_off = t.has_present() && !t.present();
+    }
+    ++placed.robot_count;
+  }
+  return true;
+}
+
 Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& options, WireStats& stats) {
   if (!cfg.challenge) throw std::runtime_error("the configuration has no <challenge>");
   stats = WireStats{};
@@ -195,6 +275,12 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
       claim_port(port);
       ssl[k] = std::make_unique<UdpReceiver>(UdpEndpoint{"0.0.0.0", port, "0.0.0.0"});
     }
+  }
+  // The SSL simulation protocol's control port (SimulatorCommand).
+  std::unique_ptr<UdpReceiver> control;
+  if (options.control_port != 0) {
+    claim_port(options.control_port);
+    control = std::make_unique<UdpReceiver>(UdpEndpoint{"0.0.0.0", options.control_port, "0.0.0.0"});
   }
   UdpSender vision(options.vision);
   if (options.listening) options.listening(commands.port());
@@ -226,6 +312,12 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
   };
   std::array<StatusOut, 2> status_out;
   std::vector<bool> contact(sim.robots().size(), false);
+  // Each robot's kicks as its team's status last said them: a status says a robot kicked, flat or
+  // chipped, when it has since.
+  struct Said {
+    std::uint32_t flat = 0, chip = 0;
+  };
+  std::vector<Said> said(sim.robots().size());
   const auto say_status = [&](shm::Team team) {
     StatusOut& out = status_out[team == shm::Team::yellow ? 1 : 0];
     if (!out.to) return;
@@ -236,8 +328,9 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
       auto* r = st.add_robots_status();
       r->set_robot_id(static_cast<std::int32_t>(robots[i].id));
       r->set_infrared(contact[i]);
-      r->set_flat_kick(false);
-      r->set_chip_kick(false);
+      r->set_flat_kick(robots[i].flat_kicks != said[i].flat);
+      r->set_chip_kick(robots[i].chip_kicks != said[i].chip);
+      said[i] = Said{robots[i].flat_kicks, robots[i].chip_kicks};
     }
     const std::string bytes = st.SerializeAsString();
     if (out.to->send(bytes.data(), bytes.size())) ++stats.status_sent;
@@ -262,6 +355,70 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
     sim.command(static_cast<std::size_t>(i), c);
     ++stats.robot_commands;
     return i;
+  };
+
+  // Placements (grSim's replacement, after the same packet's commands; the simulation protocol's
+  // teleports), each carried out or refused: `refused` is told why (a code and what for a person)
+  // of each refused, and the count of those carried out is returned. A robot put somewhere has its
+  // command dropped (it stands until its next, as in grSim) and moves at the velocity placed.
+  const auto on_field = [&](Vec p) {
+    return p.x >= 0 && p.x <= field.length && p.y >= 0 && p.y <= field.width;  // false for NaN
+  };
+  const auto place_all = [&](const WirePlacements& placed,
+                             const std::function<void(const char* code, const std::string& what, std::uint64_t n)>&
+                                 refused) {
+    std::uint64_t done = 0;
+    if (placed.ball.given) {
+      const Body& ball = sim.ball();
+      const WireBallPlacement& b = placed.ball;
+      const Vec p{b.x ? *b.x + field.length / 2 : ball.p.x, b.y ? *b.y + field.width / 2 : ball.p.y};
+      if (on_field(p)) {
+        sim.place_ball(p, Vec{b.vx.value_or(ball.v.x), b.vy.value_or(ball.v.y)});
+        ++done;
+      } else {
+        refused("OUTSIDE_FIELD", "the ball's placement is not on the field", 1);
+      }
+    }
+    if (placed.robot_count > placed.robots.size()) {
+      refused("TOO_MANY_ROBOTS",
+              std::to_string(placed.robot_count - placed.robots.size()) + " robots placed beyond the first " +
+                  std::to_string(placed.robots.size()) + ", which are all that are taken",
+              placed.robot_count - placed.robots.size());
+    }
+    auto& robots = sim.robots();
+    for (std::size_t k = 0; k < std::min(placed.robot_count, placed.robots.size()); ++k) {
+      const WireRobotPlacement& w = placed.robots[k];
+      const std::string who = "robot " + std::to_string(w.id) + " of team " +
+                              (!w.team ? "(none)" : *w.team == shm::Team::yellow ? "yellow" : "blue");
+      const auto r = std::find_if(robots.begin(), robots.end(),
+                                  [&](const SimRobot& s) { return w.team && s.team == *w.team && s.id == w.id; });
+      if (r == robots.end()) {
+        refused("INVALID_ROBOT_ID", who + " is not on the field", 1);
+        continue;
+      }
+      if (w.turn_off) {
+        refused("UNSUPPORTED_PRESENCE", who + ": taking a robot off the field is not simulated", 1);
+        continue;
+      }
+      const Vec p{w.x ? *w.x + field.length / 2 : r->body.p.x, w.y ? *w.y + field.width / 2 : r->body.p.y};
+      const float theta = w.theta.value_or(r->body.theta);
+      if (!on_field(p)) {
+        refused("OUTSIDE_FIELD", who + ": its placement is not on the field", 1);
+        continue;
+      }
+      if (!std::isfinite(theta)) {
+        refused("INVALID_ORIENTATION", who + ": its orientation is not a number", 1);
+        continue;
+      }
+      r->body.p = p;
+      r->body.v = Vec{w.vx, w.vy};
+      r->body.theta = theta;
+      r->body.omega = w.omega;
+      r->command = shm::Command{};
+      r->command.robot = static_cast<std::uint16_t>(r - robots.begin());
+      ++done;
+    }
+    return done;
   };
 
   std::array<unsigned char, 65536> datagram{};
@@ -294,7 +451,6 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
         ++stats.malformed;
         continue;
       }
-      if (got.replacement) ++stats.replacements;
       if (options.status_port != 0 && got.count > 0 && g.from != 0) {
         const bool yellow = taken[0].team == shm::Team::yellow;
         StatusOut& out = status_out[yellow ? 1 : 0];
@@ -310,6 +466,11 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
       }
       for (std::size_t k = 0; k < std::min(got.count, taken.size()); ++k) (void)apply(taken[k], now);
       stats.unknown_robots += got.count > taken.size() ? got.count - taken.size() : 0;
+      if (got.replacement) {
+        ++stats.replacements;
+        (void)place_all(got.placed,
+                        [&](const char*, const std::string&, std::uint64_t n) { stats.placements_refused += n; });
+      }
     }
     for (std::size_t team = 0; team < ssl.size(); ++team) {
       if (!ssl[team]) continue;
@@ -345,13 +506,43 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
         if (ssl[team]->reply(g, bytes.data(), bytes.size())) ++stats.answers_sent;
       }
     }
+    while (control) {
+      const UdpReceiver::Datagram g = control->receive(datagram.data(), datagram.size(), 0);
+      if (!g.ready) break;
+      ++stats.control_datagrams;
+      sslsim::SimulatorResponse answer;
+      const auto error = [&](const char* code, const std::string& what) {
+        auto* e = answer.add_errors();
+        e->set_code(code);
+        e->set_message(what);
+      };
+      WireControl got;
+      if (g.truncated ||
+          !decode_ssl_sim_command(std::span<const unsigned char>(datagram.data(), g.size), got, why)) {
+        ++stats.control_malformed;
+        error("MALFORMED_COMMAND", g.truncated ? "a datagram larger than 64 KiB" : why);
+      } else {
+        stats.teleports += place_all(got.placed, [&](const char* code, const std::string& what, std::uint64_t n) {
+          stats.teleports_refused += n;
+          error(code, what);
+        });
+        if (got.simulation_speed) {
+          error("UNSUPPORTED_SIMULATION_SPEED", "the served world runs on the wall clock: its speed is not set");
+        }
+        if (got.config) {
+          error("UNSUPPORTED_CONFIG", "the simulator's configuration is not simulated: the challenge's sets the world");
+        }
+      }
+      const std::string bytes = answer.SerializeAsString();
+      if (control->reply(g, bytes.data(), bytes.size())) ++stats.control_answers;
+    }
     sim.step();
     scorer.tick();
     bool changed[2] = {false, false};
     for (std::size_t i = 0; i < contact.size(); ++i) {
       const SimRobot& r = sim.robots()[i];
       const bool now_in_front = ball_at_kicker(r, sim.ball());
-      if (now_in_front == contact[i]) continue;
+      if (now_in_front == contact[i] && r.flat_kicks == said[i].flat && r.chip_kicks == said[i].chip) continue;
       contact[i] = now_in_front;
       changed[r.team == shm::Team::yellow ? 1 : 0] = true;
     }

@@ -45,6 +45,11 @@ struct SimRobot {
   std::uint32_t obstacle_touches = 0;
   std::uint32_t ball_touches = 0;  // contacts with the ball (each counted when it starts)
   bool touching_ball = false;
+  // Kicks its kicker fired, by type (each counted on the first step it sped the ball: it fires on
+  // every step the ball is still at it).
+  std::uint32_t flat_kicks = 0;
+  std::uint32_t chip_kicks = 0;
+  bool kicking = false;
 };
 
 struct SimObstacle {

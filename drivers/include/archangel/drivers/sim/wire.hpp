@@ -11,11 +11,17 @@
 // The vision frame is SSL-Vision's: the origin at the field's centre, mm, the geometry the
 // behaviour field's own size, so that a daemon fitting its scale (<vision scale="0">) fits 1.
 // SSL-Vision has no obstacles: the challenge's obstacles and treasures are not sent. A robot keeps
-// its last command until the next (as grSim's do). grSim's robot status (Robots_Status: a robot
-// touching the ball, its infrared) goes to the address the commands come from when it changes; its
-// kick flags stay false. Not for a real-time thread: protobuf allocates.
+// its last command until the next (as grSim's do). grSim's replacements are carried out: the ball
+// put where it says (a coordinate it leaves out keeps the ball's own, as grSim does), a robot put
+// there at rest, turned as it says, its command dropped; and so are the SSL simulation protocol's
+// teleports (SimulatorCommand, on its control port), each datagram answered with what was refused.
+// grSim's robot status (Robots_Status: a robot touching the ball, its infrared, and whether it
+// kicked, flat or chipped) goes to the address the commands come from when it changes. Not for a
+// real-time thread: protobuf allocates.
+#include <array>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <string>
 
@@ -35,6 +41,11 @@ struct WireOptions {
   // for yellow (the ER-Force simulator's 10301, 10302); each is answered from its port with a
   // RobotControlResponse (the robots' ball contact, an error for a robot that is not there). 0: none.
   std::uint16_t ssl_port = 10301;
+  // Where the SSL simulation protocol's SimulatorCommand comes (its 10300): the ball's and the
+  // robots' teleports, each datagram answered from its port with a SimulatorResponse (an error for
+  // each teleport refused, and for a simulation speed or configuration, which are not simulated).
+  // 0: none.
+  std::uint16_t control_port = 10300;
   double seconds = 0;                                 // 0: the challenge's own duration
   // Called every 10 s of the run with the score so far.
   std::function<void(double seconds, const Score&)> progress;
@@ -52,11 +63,18 @@ struct WireStats {
   std::uint64_t malformed = 0;           // of them, not a grSim_Packet with its required fields
   std::uint64_t robot_commands = 0;      // robot commands taken
   std::uint64_t unknown_robots = 0;      // commands for a robot the challenge has not, or one that stands
-  std::uint64_t replacements = 0;        // grSim_Replacement packets (not carried out: counted)
-  std::uint64_t status_sent = 0;         // Robots_Status datagrams sent (a robot's ball contact changed)
+  std::uint64_t replacements = 0;        // grSim_Replacement packets carried out
+  std::uint64_t placements_refused = 0;  // of their placements, for a robot not on the field, to a point off
+                                         // the field (or not a number), or turning a robot off (not simulated)
+  std::uint64_t status_sent = 0;         // Robots_Status datagrams sent (a robot's ball contact changed, or it kicked)
   std::uint64_t ssl_datagrams = 0;       // datagrams on the SSL simulation protocol's ports
   std::uint64_t ssl_malformed = 0;       // of them, not a RobotControl
   std::uint64_t answers_sent = 0;        // RobotControlResponse datagrams sent
+  std::uint64_t control_datagrams = 0;   // datagrams on the simulation protocol's control port
+  std::uint64_t control_malformed = 0;   // of them, not a SimulatorCommand
+  std::uint64_t teleports = 0;           // teleports carried out (a ball's or a robot's)
+  std::uint64_t teleports_refused = 0;   // for a robot not on the field, to a point off it, removing a robot
+  std::uint64_t control_answers = 0;     // SimulatorResponse datagrams sent
   [[nodiscard]] std::string summary() const;
 };
 
@@ -70,15 +88,50 @@ struct WireCommand {
   bool global = false;       // SSL simulation protocol: MoveGlobalVelocity
   bool unsupported = false;  // SSL simulation protocol: wheel velocities, which are not simulated
 };
+// Placements: grSim's replacement, or the SSL simulation protocol's teleports, in the vision
+// frame (mm, rad; mm/s, rad/s). The ball's: each coordinate and velocity only when given (the
+// ball keeps its own of the others). A robot's: where and how turned, each only when given (grSim
+// gives all; its `dir`, degrees, as rad), and the velocity it is put at (grSim: at rest; the
+// simulation protocol: what it gives, else 0); `team` none when the teleport names none;
+// `turn_off` when it says so (grSim's `turnon`, the protocol's `present`, false).
+struct WireBallPlacement {
+  bool given = false;
+  std::optional<float> x, y, vx, vy;
+};
+struct WireRobotPlacement {
+  std::optional<shm::Team> team;
+  std::uint32_t id = 0;
+  std::optional<float> x, y, theta;
+  float vx = 0;
+  float vy = 0;
+  float omega = 0;
+  bool turn_off = false;
+};
+// The ball's placement and at most `robots.size()` robots' (all counted in `robot_count`).
+struct WirePlacements {
+  WireBallPlacement ball;
+  std::array<WireRobotPlacement, 2 * capacity::kRobotsPerTeam> robots{};
+  std::size_t robot_count = 0;
+};
 // What a datagram holds: its robot commands (at most `out.size()` kept, all counted in `count`) and
-// whether it carried a replacement (grSim).
+// whether it carried a replacement (grSim), with its placements.
 struct WireCommands {
   std::size_t count = 0;
   bool replacement = false;
+  WirePlacements placed;
+};
+// What a SimulatorCommand holds (the SSL simulation protocol's control port): its teleports, and
+// whether it asks for what is not simulated (a simulation speed, a configuration).
+struct WireControl {
+  WirePlacements placed;
+  bool simulation_speed = false;
+  bool config = false;
 };
 // A datagram on grSim's command port: body velocities (veltangent, velnormal, velangular), a kick
-// when kickspeedx or kickspeedz is above 0 (flat, or chip with a lift), the spinner. False when it is
-// not a grSim_Packet (`why` says what is wrong).
+// when kickspeedx or kickspeedz is above 0 (flat, or chip with a lift), the spinner; and its
+// replacement's placements (a position or direction that is not a number is kept as it is, for the
+// simulator to refuse; a ball's velocity is kept finite). False when it is not a grSim_Packet
+// (`why` says what is wrong).
 [[nodiscard]] bool decode_grsim_packet(std::span<const unsigned char> bytes, std::span<WireCommand> out,
                                        WireCommands& got, std::string& why);
 // A datagram on a team's port of the SSL simulation protocol (RobotControl): local or global
@@ -86,6 +139,11 @@ struct WireCommands {
 // is not a RobotControl (`why` says what is wrong).
 [[nodiscard]] bool decode_ssl_sim_control(std::span<const unsigned char> bytes, shm::Team team,
                                           std::span<WireCommand> out, WireCommands& got, std::string& why);
+// A datagram on the SSL simulation protocol's control port (SimulatorCommand): teleport_ball and
+// teleport_robot as placements (a position that is not a number kept for the simulator to refuse,
+// velocities kept finite), and whether it asks for a simulation speed or a configuration. False
+// when it is not a SimulatorCommand (`why` says what is wrong).
+[[nodiscard]] bool decode_ssl_sim_command(std::span<const unsigned char> bytes, WireControl& got, std::string& why);
 
 // Runs the challenge of `cfg` (it must hold a <challenge>) in real time behind the wire, until its
 // time or should_stop. Throws std::runtime_error when a socket cannot be opened (the port is taken).
