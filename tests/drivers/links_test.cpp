@@ -767,7 +767,7 @@ TEST(SerialBridge, AHungUpPeerIsAWriteErrorNotAHang) {
 // read, and writes on, so every write is taken. When the bridge reads again it gets what came since
 // the last discard, in order, up to the newest. Before that, only what had already reached the far
 // end's own buffer, which no discard on this side reaches: here the pty master's line buffer of
-// 4 KiB, the oldest 215 frames; a USB serial chip's FIFO. When the buffer was kept, the bridge got
+// 4 KiB, at most the oldest 215 frames; a USB serial chip's FIFO. When the buffer was kept, the bridge got
 // all it held first: some 20 KiB here, 1 100 frames, 11 s of stale commands at 100 Hz.
 TEST(SerialBridge, ABridgeThatStopsReadingGetsTheNewestCommandsNotTheStaleOnes) {
   Pty pty;
@@ -806,7 +806,18 @@ TEST(SerialBridge, ABridgeThatStopsReadingGetsTheNewestCommandsNotTheStaleOnes) 
   EXPECT_EQ(std::vector<int>(read.begin() + static_cast<std::ptrdiff_t>(stale), read.end()), since_discard)
       << "what came since the last discard, whole and in order, up to the newest";
   EXPECT_LE(stale * kSerialFrameSize, 4096U) << "before it, only what the far end's own buffer held";
-  for (std::size_t k = 0; k < stale; ++k) EXPECT_EQ(read[k], static_cast<int>(k + 1)) << "the oldest, in order";
+  // The stale frames: the oldest first, in order, but for a jump where a discard before the last
+  // dropped what the far end had not yet taken. The kernel moves a pty's bytes into the far end's
+  // buffer on its own time, so how much of them got there before a discard varies (in about one
+  // run in six here, none, or only frame 1 before an early discard that dropped the next ~90).
+  if (stale > 0) {
+    EXPECT_EQ(read[0], 1) << "the oldest first";
+  }
+  std::uint64_t jumps = 0;
+  for (std::size_t k = 1; k < stale; ++k) {
+    if (read[k] != ((read[k - 1] + 1) & 0xFF)) ++jumps;
+  }
+  EXPECT_LT(jumps, link.stale_discards()) << "in order, but where a discard before the last dropped some";
   EXPECT_LT(bridge.dropped(), kSerialFrameSize) << "the frame cut where the far end's buffer ended";
   EXPECT_EQ(bridge.pending(), 0U);
 }
