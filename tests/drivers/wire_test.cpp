@@ -170,10 +170,12 @@ struct Seen {
 };
 
 // The served goal-scoring world (its striker of the ssl kind) on a thread, its vision to a peer of
-// the test; `commands` and `control` are its ports (control: 0 for none).
+// the test and read back into the behaviour frame (`flip`: as a daemon with <vision flip="true">);
+// `commands` and `control` are its ports (control: 0 for none).
 class ServedWorld {
  public:
-  explicit ServedWorld(bool with_control = false, std::uint16_t status_port = 0) {
+  explicit ServedWorld(bool with_control = false, std::uint16_t status_port = 0, bool flip = false)
+      : decoder_(VisionTransform{2740, 1520, 1, flip}) {
     config::Diagnostics diags;
     auto cfg = config::load_config(test::source_dir() + "/config/challenges/goal_scoring_ssl.xml", diags);
     if (!cfg) throw std::runtime_error("config/challenges/goal_scoring_ssl.xml does not load");
@@ -185,6 +187,7 @@ class ServedWorld {
     options.ssl_port = 0;
     options.control_port = with_control ? test::UdpPeer().port() : 0;  // probed free
     control_port_ = options.control_port;
+    options.flip = flip;
     options.seconds = 30;
     options.listening = [this](std::uint16_t port) { commands_port_ = port; };
     options.should_stop = [this] { return done_.load(); };
@@ -242,7 +245,7 @@ class ServedWorld {
  private:
   config::SystemConfig cfg_;
   test::UdpPeer vision_;
-  SslDecoder decoder_{VisionTransform{2740, 1520, 1, false}};
+  SslDecoder decoder_;  // into the behaviour frame, as a daemon configured to match
   std::atomic<std::uint16_t> commands_port_{0};
   std::uint16_t control_port_ = 0;
   std::atomic<bool> done_{false};
@@ -290,6 +293,33 @@ TEST(GrSimReplacement, TheServedWorldPutsTheBallAndARobotWhereTheReplacementSays
   EXPECT_NEAR(world.seen.striker.x, 500, 25) << "the striker stands where it was put: its command was dropped";
   EXPECT_NEAR(world.seen.striker.y, 1100, 25);
   EXPECT_NEAR(world.seen.striker.theta, std::numbers::pi / 2, 0.1);
+}
+
+// `--flip`: the served world's vision turned half round, so that a daemon with <vision flip="true">
+// sees the striker where the challenge starts it, facing the goal it attacks; and a replacement,
+// in that vision frame, lands where that daemon would see it.
+TEST(GrSimReplacement, AFlippedWorldIsSeenAndPlacedInTheTurnedFrame) {
+  ServedWorld world(false, 0, true);
+  ASSERT_NE(world.commands_port(), 0) << world.stop();
+  const auto& start = world.cfg().robots[0];
+  world.watch(300);
+  ASSERT_TRUE(world.seen.striker_seen);
+  EXPECT_NEAR(world.seen.striker.x, start.start.x, 25) << "un-flipped by the daemon's decoder";
+  EXPECT_NEAR(world.seen.striker.y, start.start.y, 25);
+  EXPECT_NEAR(world.seen.striker.theta, start.start_orientation, 0.1);
+
+  grsim::grSim_Packet p = command(start.id);
+  place(p, start.id, false, 0.5, 0.2, 0);  // in SSL-Vision's frame: +x is the behaviour frame's -x
+  p.mutable_replacement()->mutable_ball()->set_x(-0.4);
+  test::UdpPeer control;
+  control.send_to(world.commands_port(), p.SerializeAsString());
+  world.watch(500);
+  ASSERT_EQ(world.stop(), "");
+  EXPECT_EQ(world.stats().placements_refused, 0U) << world.stats().summary();
+  EXPECT_NEAR(world.seen.striker.x, world.half_length() - 500, 25);
+  EXPECT_NEAR(world.seen.striker.y, world.half_width() - 200, 25);
+  EXPECT_NEAR(std::fabs(world.seen.striker.theta), std::numbers::pi, 0.1) << "facing the vision frame's +x";
+  EXPECT_NEAR(world.seen.ball.x, world.half_length() + 400, 25);
 }
 
 // A served robot that kicks says so in grSim's robot status, as grSim does, so that the daemon

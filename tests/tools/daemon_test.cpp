@@ -943,12 +943,13 @@ TEST_F(Daemon, ASerialBridgeThatDoesNotReadIsSaidAndItsStaleCommandsDiscarded) {
 struct Served {
   test::ProcessResult sim, daemon;
 };
-Served serve_control_pc(const fs::path& dir, const std::string& link, const std::vector<std::string>& serve_args) {
+Served serve_control_pc(const fs::path& dir, const std::string& link, const std::vector<std::string>& serve_args,
+                        bool flip = false) {
   const std::uint16_t vision_port = free_port();
   const std::string path = (dir / "served.xml").string();
   std::ofstream(path) << R"(<archangel>
   <include file=")" << test::source_dir() << R"(/config/control-pc.xml"/>
-  <vision source="udp" address="127.0.0.1" port=")" << vision_port << R"("/>
+  <vision source="udp" address="127.0.0.1" port=")" << vision_port << (flip ? R"(" flip="true)" : "") << R"("/>
   <shm roudi="in_process" app_name="archangel_served"/>
   <robot name="striker">
     )" << link << R"(
@@ -960,6 +961,7 @@ Served serve_control_pc(const fs::path& dir, const std::string& link, const std:
                                 "127.0.0.1:" + std::to_string(vision_port), "--seconds", "20", "--json",
                                 "--control-port", "0"};
   argv.insert(argv.end(), serve_args.begin(), serve_args.end());
+  if (flip) argv.emplace_back("--flip");
   std::thread serving([&] { out.sim = test::run_process(argv); });
   DaemonRun run({ARCHANGEL_CLI, "run", "--config", path});
   const double up = run.wait_until_running();
@@ -1017,13 +1019,15 @@ TEST_F(Daemon, TheControlPcsConfigurationScoresGoalsInTheServedSimulator) {
   EXPECT_GE(std::stoi(m[2].str()), 1) << "the striker kicked for its goals, and the status said so: " << s.daemon.err;
 }
 
-// The same over the SSL simulation protocol (<link type="ssl_sim">, the ER-Force simulator's): each
-// RobotControl answered from the team's port, every answer taken by the link, no error.
+// The same over the SSL simulation protocol (<link type="ssl_sim">, the ER-Force simulator's), and
+// on the other half: the served vision turned half round (--flip) and the daemon's <vision
+// flip="true">. Each RobotControl answered from the team's port, every answer taken by the link, no
+// error.
 TEST_F(Daemon, TheControlPcsConfigurationScoresGoalsInTheServedSimulatorOverTheSslSimulationProtocol) {
   const std::uint16_t ssl_port = test::free_port_pair();
   const Served s = serve_control_pc(
       dir_, R"(<link type="ssl_sim" address="127.0.0.1" port=")" + std::to_string(ssl_port) + R"(" interval_ms="10"/>)",
-      {"--commands-port", std::to_string(free_port()), "--ssl-port", std::to_string(ssl_port)});
+      {"--commands-port", std::to_string(free_port()), "--ssl-port", std::to_string(ssl_port)}, true);
   std::smatch m;
   expect_served_goals(s, m);
   EXPECT_EQ(m[2].str(), "0") << "no grSim_Packet";

@@ -60,6 +60,7 @@ struct SimArgs {
   std::uint16_t status_port = 30011;
   std::uint16_t ssl_port = 10301;
   std::uint16_t control_port = 10300;
+  bool flip = false;
 };
 
 // --record: the writer of a recording of control cycles for the challenge's robots (null without
@@ -221,6 +222,7 @@ int run_served(const SimArgs& a, const std::string& file, config::SystemConfig c
   o.status_port = a.status_port;
   o.ssl_port = a.ssl_port;
   o.control_port = a.control_port;
+  o.flip = a.flip;
   o.seconds = a.seconds;
   rt::ShutdownSignals::block();
   int signal = 0;
@@ -231,7 +233,8 @@ int run_served(const SimArgs& a, const std::string& file, config::SystemConfig c
   o.listening = [&](std::uint16_t commands) {
     std::cerr << "archangel sim: serving " << a.challenge << ": SSL-Vision to UDP "
               << o.vision.address << ":" << o.vision.port << ", grSim_Packet commands on UDP port " << commands
-              << " (" << cfg.field.length << " x " << cfg.field.width << " mm field, origin at its centre)";
+              << " (" << cfg.field.length << " x " << cfg.field.width << " mm field, origin at its centre"
+              << (o.flip ? ", turned half round: the challenge attacks towards -x" : "") << ")";
     if (o.status_port != 0) {
       std::cerr << "; robot status to the commands' sender at UDP port " << o.status_port << " (blue), "
                 << o.status_port + 1 << " (yellow)";
@@ -518,6 +521,10 @@ void add_sim(CLI::App& app, Runner& run) {
                   "--serve: the SSL simulation protocol's RobotControl comes to this UDP port for blue, the next "
                   "for yellow, each answered (default 10301; 0: none)")
       ->check(CLI::Range(0, 65534))
+      ->needs(serve);
+  cmd->add_flag("--flip", a->flip,
+                "--serve: the vision frame turned half round, the challenge attacking towards SSL-Vision's -x "
+                "(for a configuration with <vision flip=\"true\">)")
       ->needs(serve);
   cmd->add_option("--control-port", a->control_port,
                   "--serve: the SSL simulation protocol's SimulatorCommand (teleports of the ball and the robots) "

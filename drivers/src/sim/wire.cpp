@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include <archangel/behaviours/geometry.hpp>
 #include <archangel/behaviours/portable_math.hpp>
 #include <archangel/drivers/sim/simulator.hpp>
 #include <archangel/drivers/ssl_vision.hpp>
@@ -64,15 +65,30 @@ void place_ball_from(const Ball& b, WireBallPlacement& out) noexcept {
 // sends it every 120 frames, 2 s at 60 Hz: a control PC that starts later waits that long).
 constexpr std::int64_t kGeometryEveryNs = 1'000'000'000;
 
-SslObject vision_object(const RawObject& o, const config::FieldConfig& field) {
-  SslObject s;
-  s.id = o.id;
-  s.x = o.x - field.length / 2;
-  s.y = o.y - field.width / 2;
-  s.orientation = o.theta;
-  s.confidence = o.confidence;
-  return s;
-}
+// The wire's frame, SSL-Vision's, against the behaviour frame: the origin at the field's centre,
+// and (flip) turned half round, so that the behaviour frame's +x is the vision frame's -x. Each
+// axis on its own, for a placement that gives one coordinate.
+struct WireFrame {
+  float cx = 0;
+  float cy = 0;
+  bool flip = false;
+  [[nodiscard]] float sign() const noexcept { return flip ? -1.0F : 1.0F; }
+  [[nodiscard]] float x_of(float vision_x) const noexcept { return cx + sign() * vision_x; }
+  [[nodiscard]] float y_of(float vision_y) const noexcept { return cy + sign() * vision_y; }
+  // An orientation either way (a half turn is its own inverse).
+  [[nodiscard]] float turned(float theta) const noexcept {
+    return flip ? behaviours::wrap_angle(theta + behaviours::kPi) : theta;
+  }
+  [[nodiscard]] SslObject vision_object(const RawObject& o) const noexcept {
+    SslObject s;
+    s.id = o.id;
+    s.x = sign() * (o.x - cx);
+    s.y = sign() * (o.y - cy);
+    s.orientation = turned(o.theta);
+    s.confidence = o.confidence;
+    return s;
+  }
+};
 
 // grSim's infrared: the ball at the robot's front, where its kicker reaches it (what the simulator
 // kicks: within 20 mm of touching, at most 30 degrees off the heading).
@@ -288,6 +304,7 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
   Simulator sim(cfg);
   detail::Scorer scorer(cfg, sim, score);
   const auto& field = cfg.field;
+  const WireFrame frame{field.length / 2, field.width / 2, options.flip};
   SslGeometry geometry;
   geometry.valid = true;
   geometry.field_length = static_cast<std::int32_t>(std::lround(field.length));
@@ -347,8 +364,10 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
     shm::Command c = w.command;
     if (w.global) {
       const auto [s, co] = behaviours::portable::sincos(sim.robots()[static_cast<std::size_t>(i)].body.theta);
-      c.vx = co * w.command.vx + s * w.command.vy;
-      c.vy = -s * w.command.vx + co * w.command.vy;
+      const float gx = frame.sign() * w.command.vx;  // in the behaviour frame
+      const float gy = frame.sign() * w.command.vy;
+      c.vx = co * gx + s * gy;
+      c.vy = -s * gx + co * gy;
     }
     c.robot = static_cast<std::uint16_t>(i);
     c.created_ns = now;
@@ -371,9 +390,9 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
     if (placed.ball.given) {
       const Body& ball = sim.ball();
       const WireBallPlacement& b = placed.ball;
-      const Vec p{b.x ? *b.x + field.length / 2 : ball.p.x, b.y ? *b.y + field.width / 2 : ball.p.y};
+      const Vec p{b.x ? frame.x_of(*b.x) : ball.p.x, b.y ? frame.y_of(*b.y) : ball.p.y};
       if (on_field(p)) {
-        sim.place_ball(p, Vec{b.vx.value_or(ball.v.x), b.vy.value_or(ball.v.y)});
+        sim.place_ball(p, Vec{b.vx ? frame.sign() * *b.vx : ball.v.x, b.vy ? frame.sign() * *b.vy : ball.v.y});
         ++done;
       } else {
         refused("OUTSIDE_FIELD", "the ball's placement is not on the field", 1);
@@ -400,8 +419,8 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
         refused("UNSUPPORTED_PRESENCE", who + ": taking a robot off the field is not simulated", 1);
         continue;
       }
-      const Vec p{w.x ? *w.x + field.length / 2 : r->body.p.x, w.y ? *w.y + field.width / 2 : r->body.p.y};
-      const float theta = w.theta.value_or(r->body.theta);
+      const Vec p{w.x ? frame.x_of(*w.x) : r->body.p.x, w.y ? frame.y_of(*w.y) : r->body.p.y};
+      const float theta = w.theta ? frame.turned(*w.theta) : r->body.theta;
       if (!on_field(p)) {
         refused("OUTSIDE_FIELD", who + ": its placement is not on the field", 1);
         continue;
@@ -411,7 +430,7 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
         continue;
       }
       r->body.p = p;
-      r->body.v = Vec{w.vx, w.vy};
+      r->body.v = Vec{frame.sign() * w.vx, frame.sign() * w.vy};
       r->body.theta = theta;
       r->body.omega = w.omega;
       r->command = shm::Command{};
@@ -554,10 +573,10 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
       scene.frame_number = static_cast<std::uint32_t>(d.frame_number);
       scene.t_capture = static_cast<double>(d.capture_ns) * 1e-9;
       scene.t_sent = static_cast<double>(sim.now_ns()) * 1e-9;
-      for (std::uint8_t k = 0; k < d.ball_count && k < d.balls.size(); ++k) scene.balls.push_back(vision_object(d.balls[k], field));
-      for (std::uint8_t k = 0; k < d.blue_count && k < d.blue.size(); ++k) scene.blue.push_back(vision_object(d.blue[k], field));
+      for (std::uint8_t k = 0; k < d.ball_count && k < d.balls.size(); ++k) scene.balls.push_back(frame.vision_object(d.balls[k]));
+      for (std::uint8_t k = 0; k < d.blue_count && k < d.blue.size(); ++k) scene.blue.push_back(frame.vision_object(d.blue[k]));
       for (std::uint8_t k = 0; k < d.yellow_count && k < d.yellow.size(); ++k) {
-        scene.yellow.push_back(vision_object(d.yellow[k], field));
+        scene.yellow.push_back(frame.vision_object(d.yellow[k]));
       }
       if (d.camera >= next_geometry.size() || sim.now_ns() >= next_geometry[d.camera]) {
         scene.with_geometry = true;

@@ -9,7 +9,8 @@
 // on real UDP, without grSim, and the challenge scores what it did.
 //
 // The vision frame is SSL-Vision's: the origin at the field's centre, mm, the geometry the
-// behaviour field's own size, so that a daemon fitting its scale (<vision scale="0">) fits 1.
+// behaviour field's own size, so that a daemon fitting its scale (<vision scale="0">) fits 1;
+// turned half round with `flip`, for a daemon that attacks towards -x.
 // SSL-Vision has no obstacles: the challenge's obstacles and treasures are not sent. A robot keeps
 // its last command until the next (as grSim's do). grSim's replacements are carried out: the ball
 // put where it says (a coordinate it leaves out keeps the ball's own, as grSim does), a robot put
@@ -46,6 +47,10 @@ struct WireOptions {
   // each teleport refused, and for a simulation speed or configuration, which are not simulated).
   // 0: none.
   std::uint16_t control_port = 10300;
+  // The vision frame turned half round: the behaviour frame's +x (the goal the challenge attacks)
+  // is SSL-Vision's -x, for a configuration with <vision flip="true">. Positions, orientations and
+  // velocities on the wire (the vision, placements, global velocities) are in that frame.
+  bool flip = false;
   double seconds = 0;                                 // 0: the challenge's own duration
   // Called every 10 s of the run with the score so far.
   std::function<void(double seconds, const Score&)> progress;
