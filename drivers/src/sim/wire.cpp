@@ -146,6 +146,17 @@ WireCommand* next_kept(std::span<WireCommand> out, const WireCommands& got, shm:
   return &c;
 }
 
+// Where the next robot placement of a datagram is kept, begun for robot `id` (no team, at rest);
+// null when there is no room (it is only counted). Counts it either way.
+WireRobotPlacement* next_placement(WirePlacements& placed, std::uint32_t id) noexcept {
+  const std::size_t k = placed.robot_count++;
+  if (k >= placed.robots.size()) return nullptr;
+  WireRobotPlacement& w = placed.robots[k];
+  w = WireRobotPlacement{};
+  w.id = id;
+  return &w;
+}
+
 }  // namespace
 
 std::string WireStats::summary() const {
@@ -173,17 +184,13 @@ bool decode_grsim_packet(std::span<const unsigned char> bytes, std::span<WireCom
     WirePlacements& placed = got.placed;
     if (r.has_ball()) place_ball_from(r.ball(), placed.ball);
     for (const auto& rr : r.robots()) {
-      if (placed.robot_count < placed.robots.size()) {
-        WireRobotPlacement& w = placed.robots[placed.robot_count];
-        w = WireRobotPlacement{};
-        w.team = rr.yellowteam() ? shm::Team::yellow : shm::Team::blue;
-        w.id = rr.id();
-        w.x = placed_mm(rr.x());
-        w.y = placed_mm(rr.y());
-        w.theta = placed_angle(rr.dir(), 360);
-        w.turn_off = rr.has_turnon() && !rr.turnon();
+      if (WireRobotPlacement* w = next_placement(placed, rr.id()); w != nullptr) {
+        w->team = rr.yellowteam() ? shm::Team::yellow : shm::Team::blue;
+        w->x = placed_mm(rr.x());
+        w->y = placed_mm(rr.y());
+        w->theta = placed_angle(rr.dir(), 360);
+        w->turn_off = rr.has_turnon() && !rr.turnon();
       }
-      ++placed.robot_count;
     }
   }
   if (!p.has_commands()) return true;
@@ -254,21 +261,17 @@ bool decode_ssl_sim_command(std::span<const unsigned char> bytes, WireControl& g
   WirePlacements& placed = got.placed;
   if (c.has_teleport_ball()) place_ball_from(c.teleport_ball(), placed.ball);
   for (const auto& t : c.teleport_robot()) {
-    if (placed.robot_count < placed.robots.size()) {
-      WireRobotPlacement& w = placed.robots[placed.robot_count];
-      w = WireRobotPlacement{};
-      if (t.id().team() == sslsim::YELLOW) w.team = shm::Team::yellow;
-      if (t.id().team() == sslsim::BLUE) w.team = shm::Team::blue;
-      w.id = t.id().id();
-      if (t.has_x()) w.x = placed_mm(static_cast<double>(t.x()));
-      if (t.has_y()) w.y = placed_mm(static_cast<double>(t.y()));
-      if (t.has_orientation()) w.theta = placed_angle(static_cast<double>(t.orientation()), 2 * std::numbers::pi);
-      w.vx = sane(t.v_x()) * 1000.0F;
-      w.vy = sane(t.v_y()) * 1000.0F;
-      w.omega = sane(t.v_angular());
-      w.turn_off = t.has_present() && !t.present();
+    if (WireRobotPlacement* w = next_placement(placed, t.id().id()); w != nullptr) {
+      if (t.id().team() == sslsim::YELLOW) w->team = shm::Team::yellow;
+      if (t.id().team() == sslsim::BLUE) w->team = shm::Team::blue;
+      if (t.has_x()) w->x = placed_mm(static_cast<double>(t.x()));
+      if (t.has_y()) w->y = placed_mm(static_cast<double>(t.y()));
+      if (t.has_orientation()) w->theta = placed_angle(static_cast<double>(t.orientation()), 2 * std::numbers::pi);
+      w->vx = sane(t.v_x()) * 1000.0F;
+      w->vy = sane(t.v_y()) * 1000.0F;
+      w->omega = sane(t.v_angular());
+      w->turn_off = t.has_present() && !t.present();
     }
-    ++placed.robot_count;
   }
   return true;
 }
