@@ -806,16 +806,16 @@ TEST(SerialBridge, ABridgeThatStopsReadingGetsTheNewestCommandsNotTheStaleOnes) 
   EXPECT_EQ(std::vector<int>(read.begin() + static_cast<std::ptrdiff_t>(stale), read.end()), since_discard)
       << "what came since the last discard, whole and in order, up to the newest";
   EXPECT_LE(stale * kSerialFrameSize, 4096U) << "before it, only what the far end's own buffer held";
-  // The stale frames: the oldest first, in order, but for a jump where a discard before the last
+  // The stale frames: from frame 1 on, in order, but for a jump where a discard before the last
   // dropped what the far end had not yet taken. The kernel moves a pty's bytes into the far end's
-  // buffer on its own time, so how much of them got there before a discard varies (in about one
-  // run in six here, none, or only frame 1 before an early discard that dropped the next ~90).
-  if (stale > 0) {
-    EXPECT_EQ(read[0], 1) << "the oldest first";
-  }
+  // buffer on its own time, so how much of them got there before a discard varies: in about one
+  // run in six here, an early discard that found the tty full for a moment dropped the first ~90
+  // frames, all of them or all but frame 1; in others no stale frame was left at all.
   std::uint64_t jumps = 0;
-  for (std::size_t k = 1; k < stale; ++k) {
-    if (read[k] != ((read[k - 1] + 1) & 0xFF)) ++jumps;
+  int previous = 0;  // before frame 1
+  for (std::size_t k = 0; k < stale; ++k) {
+    if (read[k] != ((previous + 1) & 0xFF)) ++jumps;
+    previous = read[k];
   }
   EXPECT_LT(jumps, link.stale_discards()) << "in order, but where a discard before the last dropped some";
   EXPECT_LT(bridge.dropped(), kSerialFrameSize) << "the frame cut where the far end's buffer ended";
