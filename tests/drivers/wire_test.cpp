@@ -420,5 +420,60 @@ TEST(SslSimControl, TheServedWorldTeleportsAndAnswersWhatItRefused) {
   EXPECT_NEAR(world.seen.striker.theta, -std::numbers::pi / 2, 0.1);
 }
 
+// A robot taken off the field (grSim's `turnon` false) is seen by no camera and touches nothing:
+// the ball put where it stands stays there, not pushed out of it. A teleport with `present` true
+// puts it back where it says, seen again.
+TEST(SslSimControl, ARobotTakenOffTheFieldIsNotThereUntilItIsPutBack) {
+  ServedWorld world(true);
+  ASSERT_NE(world.commands_port(), 0) << world.stop();
+  const std::uint32_t striker = world.cfg().robots[0].id;
+  world.watch(300);
+  ASSERT_TRUE(world.seen.striker_seen);
+  const RawObject was = world.seen.striker;
+  const float vx = (was.x - world.half_length()) / 1000.0F;  // in the vision frame, m
+  const float vy = (was.y - world.half_width()) / 1000.0F;
+
+  grsim::grSim_Packet off;
+  place(off, striker, false, vx, vy, 0)->set_turnon(false);
+  auto* ball = off.mutable_replacement()->mutable_ball();
+  ball->set_x(vx);
+  ball->set_y(vy);
+  ball->set_vx(0);
+  ball->set_vy(0);
+  test::UdpPeer control;
+  control.send_to(world.commands_port(), off.SerializeAsString());
+  world.watch(150);  // what was in flight before
+  world.seen = Seen{};
+  world.watch(500);
+  EXPECT_FALSE(world.seen.striker_seen) << "off the field";
+  ASSERT_TRUE(world.seen.ball_seen);
+  EXPECT_NEAR(world.seen.ball.x, was.x, 25) << "the ball where the striker stood, not pushed off it";
+  EXPECT_NEAR(world.seen.ball.y, was.y, 25);
+
+  sslsim::SimulatorCommand back;
+  auto* t = teleport(back, striker, sslsim::BLUE);
+  t->set_x((600 - world.half_length()) / 1000.0F);
+  t->set_y((400 - world.half_width()) / 1000.0F);
+  t->set_present(true);
+  control.send_to(world.control_port(), back.SerializeAsString());
+  const auto answer = control.receive(2000);
+  ASSERT_TRUE(answer.has_value()) << "answered";
+  sslsim::SimulatorResponse r;
+  ASSERT_TRUE(r.ParseFromString(*answer));
+  EXPECT_EQ(r.errors_size(), 0) << r.DebugString();
+  world.watch(150);
+  world.seen = Seen{};
+  world.watch(400);
+  ASSERT_EQ(world.stop(), "");
+  ASSERT_TRUE(world.seen.striker_seen) << "put back";
+  EXPECT_NEAR(world.seen.striker.x, 600, 25);
+  EXPECT_NEAR(world.seen.striker.y, 400, 25);
+  const sim::WireStats& stats = world.stats();
+  EXPECT_EQ(stats.replacements, 1U) << stats.summary();
+  EXPECT_EQ(stats.placements_refused, 0U) << stats.summary();
+  EXPECT_EQ(stats.teleports, 1U) << stats.summary();
+  EXPECT_EQ(stats.teleports_refused, 0U) << stats.summary();
+}
+
 }  // namespace
 }  // namespace archangel::drivers

@@ -69,7 +69,7 @@ class Scorer {
     const Vec p = robots.empty() ? Vec{} : robots[0].body.p;
     switch (ch_.kind) {
       case config::ChallengeKind::racetrack: racetrack(p, t); break;
-      case config::ChallengeKind::treasure_hunt: treasure(p); break;
+      case config::ChallengeKind::treasure_hunt: treasure(p, !robots.empty() && robots[0].present); break;
       case config::ChallengeKind::obstacle_run: obstacle_run(p, t); break;
       case config::ChallengeKind::goal_scoring: goal_scoring(t); break;
       case config::ChallengeKind::passing: passing(t); break;
@@ -110,11 +110,12 @@ class Scorer {
     if (next_gate_ == 0) all_gates_ = true;
   }
 
-  void treasure(Vec p) {
+  // The dwell on each treasure; none while the robot is off the field (served world).
+  void treasure(Vec p, bool present) {
     const std::int64_t dt = sim_.tick_ns();
     for (auto& tr : treasures_) {
       const auto& o = sim_.obstacles()[tr.id];
-      tr.dwell_ns = norm(p - o.p) <= ch_.treasure_radius ? tr.dwell_ns + dt : 0;
+      tr.dwell_ns = present && norm(p - o.p) <= ch_.treasure_radius ? tr.dwell_ns + dt : 0;
     }
   }
 

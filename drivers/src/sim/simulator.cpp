@@ -114,7 +114,9 @@ Vec Simulator::free_point(const config::Rect& r, float clearance) noexcept {
     const Vec p{static_cast<float>(random_.uniform(static_cast<double>(r.x), static_cast<double>(r.x + r.width))),
                 static_cast<float>(random_.uniform(static_cast<double>(r.y), static_cast<double>(r.y + r.height)))};
     float gap = 1e9F;
-    for (const auto& rb : robots_) gap = std::min(gap, norm(p - rb.body.p));
+    for (const auto& rb : robots_) {
+      if (rb.present) gap = std::min(gap, norm(p - rb.body.p));
+    }
     for (const auto& o : obstacles_) gap = std::min(gap, norm(p - o.p));
     if (ball_present_) gap = std::min(gap, norm(p - ball_.p));
     if (gap >= clearance) return p;
@@ -144,6 +146,18 @@ bool Simulator::ball_in_their_goal() const noexcept {
   return ball_present_ && ball_.p.x > f.length && ball_.p.y >= f.goal_low() && ball_.p.y <= f.goal_high();
 }
 
+void Simulator::take_off(std::size_t robot) noexcept {
+  SimRobot& r = robots_[robot];
+  r.present = false;
+  r.body.v = {};
+  r.body.omega = 0;
+  r.command = shm::Command{};
+  r.command.robot = static_cast<std::uint16_t>(robot);
+  r.touching_ball = false;
+  r.kicking = false;
+  std::fill(touching_[robot].begin(), touching_[robot].end(), std::uint8_t{0});
+}
+
 bool Simulator::ball_in_our_goal() const noexcept {
   const auto& f = cfg_.field;
   return ball_present_ && ball_.p.x < 0 && ball_.p.y >= f.goal_low() && ball_.p.y <= f.goal_high();
@@ -165,6 +179,7 @@ void Simulator::step() noexcept {
 
 void Simulator::step_robot(SimRobot& r, float dt) noexcept {
   Body& b = r.body;
+  if (!r.present) return;
   if (r.is_static) {
     b.v = {};
     b.omega = 0;
@@ -201,7 +216,7 @@ void Simulator::collide_robots() noexcept {
   const auto& f = cfg_.field;
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     Body& b = robots_[i].body;
-    if (robots_[i].is_static) continue;
+    if (robots_[i].is_static || !robots_[i].present) continue;
     // Walls.
     if (b.p.x < b.radius) {
       b.p.x = b.radius;
@@ -245,6 +260,7 @@ void Simulator::collide_robots() noexcept {
   // Robot against robot: split the overlap between the movable ones.
   for (std::size_t i = 0; i < robots_.size(); ++i) {
     for (std::size_t j = i + 1; j < robots_.size(); ++j) {
+      if (!robots_[i].present || !robots_[j].present) continue;
       Body& a = robots_[i].body;
       Body& c = robots_[j].body;
       const Vec d = a.p - c.p;
@@ -316,6 +332,10 @@ void Simulator::step_ball(float dt) noexcept {
   }
   // Robots push and kick the ball.
   for (auto& rb : robots_) {
+    if (!rb.present) {
+      rb.touching_ball = rb.kicking = false;
+      continue;
+    }
     const Body& body = rb.body;
     const Vec d = b.p - body.p;
     const float dist = norm(d);
@@ -365,7 +385,7 @@ bool Simulator::ball_hidden(const Camera& camera) const noexcept {
   const float share = std::clamp((s.robot_height - ball_.radius) / rise, 0.0F, 1.0F);
   const Vec top = ball_.p + (cam - ball_.p) * share;  // where the line of sight leaves robot height
   for (const auto& r : robots_) {
-    if (segment_distance(r.body.p, ball_.p, top) < r.body.radius) return true;
+    if (r.present && segment_distance(r.body.p, ball_.p, top) < r.body.radius) return true;
   }
   return false;
 }
@@ -389,7 +409,7 @@ void Simulator::capture(std::size_t k) noexcept {
     d.ball_count = 1;
   }
   for (const auto& r : robots_) {
-    if (!cam.sees(r.body.p) || !seen()) continue;
+    if (!r.present || !cam.sees(r.body.p) || !seen()) continue;
     RawObject o;
     o.x = x(r.body.p);
     o.y = y(r.body.p);

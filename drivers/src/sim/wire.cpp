@@ -344,7 +344,7 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
     grsim::Robots_Status st;
     const auto& robots = sim.robots();
     for (std::size_t i = 0; i < robots.size(); ++i) {
-      if (robots[i].team != team || robots[i].is_static) continue;
+      if (robots[i].team != team || robots[i].is_static || !robots[i].present) continue;
       auto* r = st.add_robots_status();
       r->set_robot_id(static_cast<std::int32_t>(robots[i].id));
       r->set_infrared(contact[i]);
@@ -382,7 +382,9 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
   // Placements (grSim's replacement, after the same packet's commands; the simulation protocol's
   // teleports), each carried out or refused: `refused` is told why (a code and what for a person)
   // of each refused, and the count of those carried out is returned. A robot put somewhere has its
-  // command dropped (it stands until its next, as in grSim) and moves at the velocity placed.
+  // command dropped (it stands until its next, as in grSim) and moves at the velocity placed. One
+  // taken off (`turn_off`) is off the field, where it was placed or not, until a placement puts it
+  // back.
   const auto on_field = [&](Vec p) {
     return p.x >= 0 && p.x <= field.length && p.y >= 0 && p.y <= field.width;  // false for NaN
   };
@@ -418,8 +420,9 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
         refused("INVALID_ROBOT_ID", who + " is not on the field", 1);
         continue;
       }
-      if (w.turn_off) {
-        refused("UNSUPPORTED_PRESENCE", who + ": taking a robot off the field is not simulated", 1);
+      if (w.turn_off) {  // off the field: where it was placed does not matter
+        sim.take_off(static_cast<std::size_t>(r - robots.begin()));
+        ++done;
         continue;
       }
       const Vec p{w.x ? frame.x_of(*w.x) : r->body.p.x, w.y ? frame.y_of(*w.y) : r->body.p.y};
@@ -432,6 +435,7 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
         refused("INVALID_ORIENTATION", who + ": its orientation is not a number", 1);
         continue;
       }
+      r->present = true;  // one taken off is put back so
       r->body.p = p;
       r->body.v = Vec{frame.sign() * w.vx, frame.sign() * w.vy};
       r->body.theta = theta;
@@ -563,7 +567,7 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
     bool changed[2] = {false, false};
     for (std::size_t i = 0; i < contact.size(); ++i) {
       const SimRobot& r = sim.robots()[i];
-      const bool now_in_front = ball_at_kicker(r, sim.ball());
+      const bool now_in_front = r.present && ball_at_kicker(r, sim.ball());
       if (now_in_front == contact[i] && r.flat_kicks == said[i].flat && r.chip_kicks == said[i].chip) continue;
       contact[i] = now_in_front;
       changed[r.team == shm::Team::yellow ? 1 : 0] = true;

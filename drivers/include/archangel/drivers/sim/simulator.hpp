@@ -40,6 +40,9 @@ struct SimRobot {
   shm::Team team = shm::Team::blue;
   std::uint32_t id = 0;
   bool is_static = false;
+  // On the field. One taken off (grSim's `turnon`, the simulation protocol's `present`, false)
+  // neither moves nor touches anything, and no camera sees it, until it is put back.
+  bool present = true;
   config::RobotKindConfig kind;
   shm::Command command;  // what it is executing
   std::uint32_t obstacle_touches = 0;
@@ -79,6 +82,9 @@ class Simulator {
   [[nodiscard]] const std::vector<SimObstacle>& obstacles() const noexcept { return obstacles_; }
   [[nodiscard]] const Body& ball() const noexcept { return ball_; }
   void place_ball(Vec p, Vec v = {}) noexcept;
+  // Takes a robot off the field (`present` false): it stops, its command is dropped and it touches
+  // nothing. Putting it back is setting `present` again, where it is placed.
+  void take_off(std::size_t robot) noexcept;
   [[nodiscard]] bool ball_in_their_goal() const noexcept;
   [[nodiscard]] bool ball_in_our_goal() const noexcept;
   [[nodiscard]] Random& random() noexcept { return random_; }

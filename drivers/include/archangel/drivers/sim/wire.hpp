@@ -14,7 +14,8 @@
 // SSL-Vision has no obstacles: the challenge's obstacles and treasures are not sent. A robot keeps
 // its last command until the next (as grSim's do). grSim's replacements are carried out: the ball
 // put where it says (a coordinate it leaves out keeps the ball's own, as grSim does), a robot put
-// there at rest, turned as it says, its command dropped; and so are the SSL simulation protocol's
+// there at rest, turned as it says, its command dropped, or taken off the field (`turnon` false:
+// no camera sees it and nothing touches it) until one puts it back; and so are the SSL simulation protocol's
 // teleports (SimulatorCommand, on its control port), each datagram answered with what was refused.
 // grSim's robot status (Robots_Status: a robot touching the ball, its infrared, and whether it
 // kicked, flat or chipped) goes to the address the commands come from when it changes. Not for a
@@ -69,8 +70,8 @@ struct WireStats {
   std::uint64_t robot_commands = 0;      // robot commands taken
   std::uint64_t unknown_robots = 0;      // commands for a robot the challenge has not, or one that stands
   std::uint64_t replacements = 0;        // grSim_Replacement packets carried out
-  std::uint64_t placements_refused = 0;  // of their placements, for a robot not on the field, to a point off
-                                         // the field (or not a number), or turning a robot off (not simulated)
+  std::uint64_t placements_refused = 0;  // of their placements, for a robot not on the field or to a point
+                                         // off the field (or not a number)
   std::uint64_t status_sent = 0;         // Robots_Status datagrams sent (a robot's ball contact changed, or it kicked)
   std::uint64_t ssl_datagrams = 0;       // datagrams on the SSL simulation protocol's ports
   std::uint64_t ssl_malformed = 0;       // of them, not a RobotControl
@@ -78,7 +79,7 @@ struct WireStats {
   std::uint64_t control_datagrams = 0;   // datagrams on the simulation protocol's control port
   std::uint64_t control_malformed = 0;   // of them, not a SimulatorCommand
   std::uint64_t teleports = 0;           // teleports carried out (a ball's or a robot's)
-  std::uint64_t teleports_refused = 0;   // for a robot not on the field, to a point off it, removing a robot
+  std::uint64_t teleports_refused = 0;   // for a robot the challenge has not, or to a point off the field
   std::uint64_t control_answers = 0;     // SimulatorResponse datagrams sent
   [[nodiscard]] std::string summary() const;
 };
