@@ -9,6 +9,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -87,6 +88,7 @@ TEST(GrSimReplacement, DecodesEachPlacementInMillimetresAndRadians) {
   EXPECT_FLOAT_EQ(*placed.ball.x, 250);
   EXPECT_FALSE(placed.ball.y.has_value()) << "not given: the ball keeps its own";
   EXPECT_FALSE(placed.ball.vx.has_value());
+  EXPECT_FALSE(placed.ball.safely) << "grSim's replacement has no teleport_safely";
   ASSERT_TRUE(placed.ball.vy.has_value());
   EXPECT_FLOAT_EQ(*placed.ball.vy, 100'000) << "100 m/s at most";
   ASSERT_EQ(placed.robot_count, 3U);
@@ -119,6 +121,7 @@ TEST(SslSimControl, DecodesEachTeleport) {
   sslsim::SimulatorCommand p;
   p.mutable_control()->mutable_teleport_ball()->set_y(-0.4F);
   p.mutable_control()->mutable_teleport_ball()->set_vx(2.0F);
+  p.mutable_control()->mutable_teleport_ball()->set_teleport_safely(true);
   auto* striker = teleport(p, 2, sslsim::BLUE);
   striker->set_x(0.5F);
   striker->set_orientation(7.0F);
@@ -137,6 +140,7 @@ TEST(SslSimControl, DecodesEachTeleport) {
   EXPECT_FALSE(placed.ball.x.has_value());
   EXPECT_FLOAT_EQ(placed.ball.y.value_or(0), -400);
   EXPECT_FLOAT_EQ(placed.ball.vx.value_or(0), 2000);
+  EXPECT_TRUE(placed.ball.safely);
   ASSERT_EQ(placed.robot_count, 3U);
   EXPECT_EQ(placed.robots[0].team, shm::Team::blue);
   EXPECT_EQ(placed.robots[0].id, 2U);
@@ -240,9 +244,27 @@ class ServedWorld {
       }
     }
   }
+  // Reads the world's vision anew: after what was in flight (150 ms), each object as last seen in
+  // `ms` more.
+  void watch_anew(int ms) {
+    watch(150);
+    seen = Seen{};
+    watch(ms);
+  }
   Seen seen;
 
+  // A SimulatorCommand to the control port, and its answer (none: none in 2 s, or not a
+  // SimulatorResponse).
+  std::optional<sslsim::SimulatorResponse> control(const sslsim::SimulatorCommand& c) {
+    control_peer_.send_to(control_port_, c.SerializeAsString());
+    const auto answer = control_peer_.receive(2000);
+    sslsim::SimulatorResponse r;
+    if (!answer || !r.ParseFromString(*answer)) return std::nullopt;
+    return r;
+  }
+
  private:
+  test::UdpPeer control_peer_;
   config::SystemConfig cfg_;
   test::UdpPeer vision_;
   SslDecoder decoder_;  // into the behaviour frame, as a daemon configured to match
@@ -442,9 +464,7 @@ TEST(SslSimControl, ARobotTakenOffTheFieldIsNotThereUntilItIsPutBack) {
   ball->set_vy(0);
   test::UdpPeer control;
   control.send_to(world.commands_port(), off.SerializeAsString());
-  world.watch(150);  // what was in flight before
-  world.seen = Seen{};
-  world.watch(500);
+  world.watch_anew(500);
   EXPECT_FALSE(world.seen.striker_seen) << "off the field";
   ASSERT_TRUE(world.seen.ball_seen);
   EXPECT_NEAR(world.seen.ball.x, was.x, 25) << "the ball where the striker stood, not pushed off it";
@@ -455,15 +475,10 @@ TEST(SslSimControl, ARobotTakenOffTheFieldIsNotThereUntilItIsPutBack) {
   t->set_x((600 - world.half_length()) / 1000.0F);
   t->set_y((400 - world.half_width()) / 1000.0F);
   t->set_present(true);
-  control.send_to(world.control_port(), back.SerializeAsString());
-  const auto answer = control.receive(2000);
+  const auto answer = world.control(back);
   ASSERT_TRUE(answer.has_value()) << "answered";
-  sslsim::SimulatorResponse r;
-  ASSERT_TRUE(r.ParseFromString(*answer));
-  EXPECT_EQ(r.errors_size(), 0) << r.DebugString();
-  world.watch(150);
-  world.seen = Seen{};
-  world.watch(400);
+  EXPECT_EQ(answer->errors_size(), 0) << answer->DebugString();
+  world.watch_anew(400);
   ASSERT_EQ(world.stop(), "");
   ASSERT_TRUE(world.seen.striker_seen) << "put back";
   EXPECT_NEAR(world.seen.striker.x, 600, 25);
@@ -473,6 +488,44 @@ TEST(SslSimControl, ARobotTakenOffTheFieldIsNotThereUntilItIsPutBack) {
   EXPECT_EQ(stats.placements_refused, 0U) << stats.summary();
   EXPECT_EQ(stats.teleports, 1U) << stats.summary();
   EXPECT_EQ(stats.teleports_refused, 0U) << stats.summary();
+}
+
+// A ball teleported safely (`teleport_safely`) onto the striker: the striker is moved straight out
+// of its way, just clear of it, and the ball stays where it was put. Without it the striker would
+// stand there and push the ball off its spot.
+TEST(SslSimControl, ABallTeleportedSafelyMovesTheRobotThereOutOfItsWay) {
+  ServedWorld world(true);
+  ASSERT_NE(world.commands_port(), 0) << world.stop();
+  const auto& cfg = world.cfg();
+  const auto kind = std::find_if(cfg.kinds.begin(), cfg.kinds.end(),
+                                 [&](const config::RobotKindConfig& k) { return k.name == cfg.robots[0].kind; });
+  ASSERT_NE(kind, cfg.kinds.end());
+  world.watch(300);
+  ASSERT_TRUE(world.seen.striker_seen);
+  const RawObject was = world.seen.striker;
+  // A little off the striker's centre, so that it is moved away from the ball along that line.
+  const float bx = was.x + 20;
+  const float by = was.y;
+
+  sslsim::SimulatorCommand p;
+  auto* ball = p.mutable_control()->mutable_teleport_ball();
+  ball->set_x((bx - world.half_length()) / 1000.0F);
+  ball->set_y((by - world.half_width()) / 1000.0F);
+  ball->set_vx(0);
+  ball->set_vy(0);
+  ball->set_teleport_safely(true);
+  const auto answer = world.control(p);
+  ASSERT_TRUE(answer.has_value()) << "answered";
+  EXPECT_EQ(answer->errors_size(), 0) << answer->DebugString();
+  world.watch_anew(400);
+  ASSERT_EQ(world.stop(), "");
+  ASSERT_TRUE(world.seen.ball_seen && world.seen.striker_seen);
+  EXPECT_NEAR(world.seen.ball.x, bx, 25) << "the ball where it was put";
+  EXPECT_NEAR(world.seen.ball.y, by, 25);
+  const float apart = std::hypot(world.seen.striker.x - bx, world.seen.striker.y - by);
+  EXPECT_NEAR(apart, kind->radius + cfg.field.ball_radius + 10, 25) << "the striker just clear of the ball";
+  EXPECT_LT(world.seen.striker.x, bx) << "moved straight away from it";
+  EXPECT_EQ(world.stats().teleports, 1U) << world.stats().summary();
 }
 
 }  // namespace

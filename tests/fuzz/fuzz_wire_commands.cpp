@@ -67,6 +67,7 @@ void ssl_sim_command(const std::uint8_t* data, std::size_t size) {
   const auto& c = theirs.control();
   if (got.config != theirs.has_config() || got.simulation_speed != c.has_simulation_speed()) std::abort();
   check_ball(got.placed.ball, c.has_teleport_ball(), c.teleport_ball());
+  if (got.placed.ball.safely != c.teleport_ball().teleport_safely()) std::abort();
   if (got.placed.robot_count != static_cast<std::size_t>(c.teleport_robot_size())) std::abort();
   for (std::size_t i = 0; i < got.placed.robot_count && i < got.placed.robots.size(); ++i) {
     const auto& w = got.placed.robots[i];
@@ -136,6 +137,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   // [-pi, pi].
   const auto& r = theirs.replacement();
   check_ball(got.placed.ball, r.has_ball(), r.ball());
+  if (got.placed.ball.safely) std::abort();  // grSim's replacement has no teleport_safely
   if (got.placed.robot_count != static_cast<std::size_t>(r.robots_size())) std::abort();
   for (std::size_t i = 0; i < got.placed.robot_count && i < got.placed.robots.size(); ++i) {
     const auto& w = got.placed.robots[i];

@@ -141,6 +141,29 @@ void Simulator::place_ball(Vec p, Vec v) noexcept {
   ball_.v = v;
 }
 
+std::size_t Simulator::clear_ball(float clearance, float close_by) noexcept {
+  std::size_t moved = 0;
+  for (auto& r : robots_) {
+    if (!r.present) continue;
+    Body& b = r.body;
+    const Vec d = b.p - ball_.p;
+    const float dist = norm(d);
+    const float min = b.radius + ball_.radius + clearance;
+    if (dist < min) {
+      // Straight away from the ball; from its centre, backwards along its heading.
+      const auto [s, c] = behaviours::portable::sincos(b.theta);
+      const Vec away = dist > 1e-3F ? d * (1.0F / dist) : Vec{-c, -s};
+      b.p = ball_.p + away * min;
+      ++moved;
+    }
+    if (dist < close_by) {
+      b.v = {};
+      b.omega = 0;
+    }
+  }
+  return moved;
+}
+
 bool Simulator::ball_in_their_goal() const noexcept {
   const auto& f = cfg_.field;
   return ball_present_ && ball_.p.x > f.length && ball_.p.y >= f.goal_low() && ball_.p.y <= f.goal_high();

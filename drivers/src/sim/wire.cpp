@@ -65,6 +65,11 @@ void place_ball_from(const Ball& b, WireBallPlacement& out) noexcept {
 // sends it every 120 frames, 2 s at 60 Hz: a control PC that starts later waits that long).
 constexpr std::int64_t kGeometryEveryNs = 1'000'000'000;
 
+// A ball teleported safely: the robots it overlaps moved until 10 mm of the ball's way is clear,
+// and those within 500 mm of it, centre to centre, stopped.
+constexpr float kSafeClearance = 10;
+constexpr float kSafeCloseBy = 500;
+
 // The wire's frame, SSL-Vision's, against the behaviour frame: the origin at the field's centre,
 // and (flip) turned half round, so that the behaviour frame's +x is the vision frame's -x. Each
 // axis on its own, for a placement that gives one coordinate.
@@ -259,7 +264,10 @@ bool decode_ssl_sim_command(std::span<const unsigned char> bytes, WireControl& g
   const auto& c = p.control();
   got.simulation_speed = c.has_simulation_speed();
   WirePlacements& placed = got.placed;
-  if (c.has_teleport_ball()) place_ball_from(c.teleport_ball(), placed.ball);
+  if (c.has_teleport_ball()) {
+    place_ball_from(c.teleport_ball(), placed.ball);
+    placed.ball.safely = c.teleport_ball().teleport_safely();
+  }
   for (const auto& t : c.teleport_robot()) {
     if (WireRobotPlacement* w = next_placement(placed, t.id().id()); w != nullptr) {
       if (t.id().team() == sslsim::YELLOW) w->team = shm::Team::yellow;
@@ -398,6 +406,7 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
       const Vec p{b.x ? frame.x_of(*b.x) : ball.p.x, b.y ? frame.y_of(*b.y) : ball.p.y};
       if (on_field(p)) {
         sim.place_ball(p, Vec{b.vx ? frame.sign() * *b.vx : ball.v.x, b.vy ? frame.sign() * *b.vy : ball.v.y});
+        if (b.safely) (void)sim.clear_ball(kSafeClearance, kSafeCloseBy);
         ++done;
       } else {
         refused("OUTSIDE_FIELD", "the ball's placement is not on the field", 1);

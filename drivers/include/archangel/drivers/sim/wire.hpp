@@ -103,6 +103,7 @@ struct WireCommand {
 struct WireBallPlacement {
   bool given = false;
   std::optional<float> x, y, vx, vy;
+  bool safely = false;  // the simulation protocol's `teleport_safely`: the robots there moved out of the way
 };
 struct WireRobotPlacement {
   std::optional<shm::Team> team;
