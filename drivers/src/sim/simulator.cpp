@@ -141,8 +141,7 @@ void Simulator::place_ball(Vec p, Vec v) noexcept {
   ball_.v = v;
 }
 
-std::size_t Simulator::clear_ball(float clearance, float close_by) noexcept {
-  std::size_t moved = 0;
+void Simulator::clear_ball(float clearance, float close_by) noexcept {
   for (auto& r : robots_) {
     if (!r.present) continue;
     Body& b = r.body;
@@ -154,14 +153,12 @@ std::size_t Simulator::clear_ball(float clearance, float close_by) noexcept {
       const auto [s, c] = behaviours::portable::sincos(b.theta);
       const Vec away = dist > 1e-3F ? d * (1.0F / dist) : Vec{-c, -s};
       b.p = ball_.p + away * min;
-      ++moved;
     }
     if (dist < close_by) {
       b.v = {};
       b.omega = 0;
     }
   }
-  return moved;
 }
 
 bool Simulator::ball_in_their_goal() const noexcept {
@@ -355,10 +352,7 @@ void Simulator::step_ball(float dt) noexcept {
   }
   // Robots push and kick the ball.
   for (auto& rb : robots_) {
-    if (!rb.present) {
-      rb.touching_ball = rb.kicking = false;
-      continue;
-    }
+    if (!rb.present) continue;  // taken off: its contact and kick ended then
     const Body& body = rb.body;
     const Vec d = b.p - body.p;
     const float dist = norm(d);

@@ -406,7 +406,7 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
       const Vec p{b.x ? frame.x_of(*b.x) : ball.p.x, b.y ? frame.y_of(*b.y) : ball.p.y};
       if (on_field(p)) {
         sim.place_ball(p, Vec{b.vx ? frame.sign() * *b.vx : ball.v.x, b.vy ? frame.sign() * *b.vy : ball.v.y});
-        if (b.safely) (void)sim.clear_ball(kSafeClearance, kSafeCloseBy);
+        if (b.safely) sim.clear_ball(kSafeClearance, kSafeCloseBy);
         ++done;
       } else {
         refused("OUTSIDE_FIELD", "the ball's placement is not on the field", 1);

@@ -84,8 +84,8 @@ class Simulator {
   void place_ball(Vec p, Vec v = {}) noexcept;
   // Room for the ball where it is (the simulation protocol's `teleport_safely`): each robot on the
   // field that it overlaps moved straight away from it until they are `clearance` apart, and each
-  // robot within `close_by` of it (centre to centre) stopped. The robots moved, counted.
-  std::size_t clear_ball(float clearance, float close_by) noexcept;
+  // robot within `close_by` of it (centre to centre) stopped.
+  void clear_ball(float clearance, float close_by) noexcept;
   // Takes a robot off the field (`present` false): it stops, its command is dropped and it touches
   // nothing. Putting it back is setting `present` again, where it is placed.
   void take_off(std::size_t robot) noexcept;

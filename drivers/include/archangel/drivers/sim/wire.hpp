@@ -14,12 +14,12 @@
 // SSL-Vision has no obstacles: the challenge's obstacles and treasures are not sent. A robot keeps
 // its last command until the next (as grSim's do). grSim's replacements are carried out: the ball
 // put where it says (a coordinate it leaves out keeps the ball's own, as grSim does), a robot put
-// there at rest, turned as it says, its command dropped, or taken off the field (`turnon` false:
-// no camera sees it and nothing touches it) until one puts it back; and so are the SSL simulation protocol's
-// teleports (SimulatorCommand, on its control port), each datagram answered with what was refused.
-// grSim's robot status (Robots_Status: a robot touching the ball, its infrared, and whether it
-// kicked, flat or chipped) goes to the address the commands come from when it changes. Not for a
-// real-time thread: protobuf allocates.
+// there at rest, turned as it says, its command dropped, or taken off the field (`turnon` false: no
+// camera sees it and nothing touches it) until one puts it back; and so are the SSL simulation
+// protocol's teleports (SimulatorCommand, on its control port), each datagram answered with what
+// was refused. grSim's robot status (Robots_Status: a robot touching the ball, its infrared, and
+// whether it kicked, flat or chipped) goes to the address the commands come from when it changes.
+// Not for a real-time thread: protobuf allocates.
 #include <array>
 #include <cstdint>
 #include <functional>
