@@ -166,13 +166,21 @@ bool Simulator::ball_in_their_goal() const noexcept {
   return ball_present_ && ball_.p.x > f.length && ball_.p.y >= f.goal_low() && ball_.p.y <= f.goal_high();
 }
 
-void Simulator::take_off(std::size_t robot) noexcept {
+void Simulator::place_robot(std::size_t robot, Vec p, float theta, Vec v, float omega) noexcept {
   SimRobot& r = robots_[robot];
-  r.present = false;
-  r.body.v = {};
-  r.body.omega = 0;
+  r.present = true;
+  r.body.p = p;
+  r.body.theta = theta;
+  r.body.v = v;
+  r.body.omega = omega;
   r.command = shm::Command{};
   r.command.robot = static_cast<std::uint16_t>(robot);
+}
+
+void Simulator::take_off(std::size_t robot) noexcept {
+  SimRobot& r = robots_[robot];
+  place_robot(robot, r.body.p, r.body.theta);
+  r.present = false;
   r.touching_ball = false;
   r.kicking = false;
   std::fill(touching_[robot].begin(), touching_[robot].end(), std::uint8_t{0});

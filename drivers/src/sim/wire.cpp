@@ -418,7 +418,7 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
                   std::to_string(placed.robots.size()) + ", which are all that are taken",
               placed.robot_count - placed.robots.size());
     }
-    auto& robots = sim.robots();
+    const auto& robots = sim.robots();
     for (std::size_t k = 0; k < std::min(placed.robot_count, placed.robots.size()); ++k) {
       const WireRobotPlacement& w = placed.robots[k];
       const std::string who = "robot " + std::to_string(w.id) + " of team " +
@@ -444,13 +444,8 @@ Score serve_challenge(const config::SystemConfig& cfg, const WireOptions& option
         refused("INVALID_ORIENTATION", who + ": its orientation is not a number", 1);
         continue;
       }
-      r->present = true;  // one taken off is put back so
-      r->body.p = p;
-      r->body.v = Vec{frame.sign() * w.vx, frame.sign() * w.vy};
-      r->body.theta = theta;
-      r->body.omega = w.omega;
-      r->command = shm::Command{};
-      r->command.robot = static_cast<std::uint16_t>(r - robots.begin());
+      sim.place_robot(static_cast<std::size_t>(r - robots.begin()), p, theta,
+                      Vec{frame.sign() * w.vx, frame.sign() * w.vy}, w.omega);
       ++done;
     }
     return done;

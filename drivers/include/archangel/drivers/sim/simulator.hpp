@@ -86,8 +86,11 @@ class Simulator {
   // field that it overlaps moved straight away from it until they are `clearance` apart, and each
   // robot within `close_by` of it (centre to centre) stopped.
   void clear_ball(float clearance, float close_by) noexcept;
+  // Puts a robot at `p`, turned to `theta`, moving at `v` and `omega`, its command dropped (it
+  // stands until its next); one taken off is put back on the field so.
+  void place_robot(std::size_t robot, Vec p, float theta, Vec v = {}, float omega = 0) noexcept;
   // Takes a robot off the field (`present` false): it stops, its command is dropped and it touches
-  // nothing. Putting it back is setting `present` again, where it is placed.
+  // nothing until `place_robot` puts it back.
   void take_off(std::size_t robot) noexcept;
   [[nodiscard]] bool ball_in_their_goal() const noexcept;
   [[nodiscard]] bool ball_in_our_goal() const noexcept;
